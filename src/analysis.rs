@@ -1,0 +1,314 @@
+//! Workspace analysis: the global manipulability index (eq. 4.6) and index
+//! maps over a z-slice (paper Fig. 4). Natively the samples run on all
+//! cores (rayon); on wasm32 they run on the calling thread.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::error::{InputError, KinematicsError};
+use crate::indices::{Indices, PolytopeKind};
+use crate::limits::Limit;
+use crate::polytope::{P3, Zonotope};
+use crate::robots::rpc3::{Actuation, Rpc3, Workspace};
+
+/// Errors of the workspace analyses.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum AnalysisError {
+    /// Bad grid or workspace.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// No sample of the grid could be evaluated.
+    #[error("no pose of the {samples}-sample grid is reachable and non-singular")]
+    NothingReachable {
+        /// Grid size.
+        samples: usize,
+    },
+}
+
+/// The global manipulability index over a workspace grid.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Gmi {
+    /// Mean of `m` over the evaluated samples (eq. 4.6 by the midpoint
+    /// rule), task-unit^d.
+    pub gmi: f64,
+    /// Samples evaluated (reachable and non-singular).
+    pub samples: usize,
+    /// Samples outside the joint limits, not in the mean.
+    pub excluded: usize,
+    /// Samples at a singular pose, not in the mean.
+    pub singular: usize,
+    /// Grid counts along x, y, z.
+    pub grid: [usize; 3],
+    /// The workspace box.
+    pub workspace: Workspace,
+}
+
+/// Cell midpoints of `[lo, hi]` split into `n` equal cells.
+pub fn midpoints(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let h = (hi - lo) / n as f64;
+    (0..n).map(|i| lo + (i as f64 + 0.5) * h).collect()
+}
+
+fn check_grid(grid: [usize; 3]) -> Result<(), InputError> {
+    if grid.contains(&0) {
+        return Err(InputError::EmptyGrid(grid));
+    }
+    Ok(())
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn map_layers<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    use rayon::prelude::*;
+    (0..n).into_par_iter().map(f).collect()
+}
+
+#[cfg(target_arch = "wasm32")]
+fn map_layers<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    (0..n).map(f).collect()
+}
+
+/// The mean of `eval` over the cell midpoints of `workspace` on `grid`
+/// (eq. 4.6, midpoint rule). `eval` returns `m` at a pose or why it
+/// cannot; out-of-reach poses count as `excluded`, singular ones as
+/// `singular`. `progress(done, total)` is called after every z-layer.
+pub fn gmi_with(
+    workspace: Workspace,
+    grid: [usize; 3],
+    eval: impl Fn(P3) -> Result<f64, KinematicsError> + Sync + Send,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Gmi, AnalysisError> {
+    check_grid(grid)?;
+    let xs = midpoints(workspace.min[0], workspace.max[0], grid[0]);
+    let ys = midpoints(workspace.min[1], workspace.max[1], grid[1]);
+    let zs = midpoints(workspace.min[2], workspace.max[2], grid[2]);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let layers = map_layers(zs.len(), |iz| {
+        let (mut sum, mut ok, mut out, mut sing) = (0.0, 0usize, 0usize, 0usize);
+        for &y in &ys {
+            for &x in &xs {
+                match eval([x, y, zs[iz]]) {
+                    Ok(m) => {
+                        sum += m;
+                        ok += 1;
+                    }
+                    Err(KinematicsError::Singular { .. }) => sing += 1,
+                    Err(_) => out += 1,
+                }
+            }
+        }
+        let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        progress(d, zs.len());
+        (sum, ok, out, sing)
+    });
+    let (sum, samples, excluded, singular) = layers.into_iter().fold((0.0, 0, 0, 0), |a, l| {
+        (a.0 + l.0, a.1 + l.1, a.2 + l.2, a.3 + l.3)
+    });
+    if samples == 0 {
+        return Err(AnalysisError::NothingReachable {
+            samples: grid.iter().product(),
+        });
+    }
+    Ok(Gmi {
+        gmi: sum / samples as f64,
+        samples,
+        excluded,
+        singular,
+        grid,
+        workspace,
+    })
+}
+
+/// The manipulability `m` of the 3-RPC at `p`: the volume of the mixed
+/// (Minkowski-sum) or the consistent polytope.
+pub fn rpc3_volume(
+    robot: &Rpc3,
+    p: P3,
+    actuation: Actuation,
+    limits: &[Limit],
+    kind: PolytopeKind,
+) -> Result<f64, KinematicsError> {
+    let model = robot.velocity_model(p, actuation, limits)?;
+    Ok(match kind {
+        PolytopeKind::Sum => {
+            let mut gens = Vec::with_capacity(6);
+            let mut c = [0.0; 3];
+            for z in model.group_zonotopes()? {
+                gens.extend_from_slice(z.generators());
+                for r in 0..3 {
+                    c[r] += z.center()[r];
+                }
+            }
+            Zonotope::new(3, c, gens)?.volume()
+        }
+        PolytopeKind::Consistent => model.consistent_polytope()?.volume()?,
+    })
+}
+
+/// The global manipulability index of the 3-RPC (paper Table 2).
+pub fn rpc3_gmi(
+    robot: &Rpc3,
+    actuation: Actuation,
+    limits: &[Limit],
+    kind: PolytopeKind,
+    workspace: Workspace,
+    grid: [usize; 3],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Gmi, AnalysisError> {
+    if limits.len() != actuation.count() {
+        return Err(InputError::WrongLength {
+            what: "limits",
+            expected: actuation.count(),
+            got: limits.len(),
+        }
+        .into());
+    }
+    gmi_with(
+        workspace,
+        grid,
+        |p| rpc3_volume(robot, p, actuation, limits, kind),
+        progress,
+    )
+}
+
+/// Indices over an `nx × ny` grid of cell midpoints at height `z`
+/// (paper Fig. 4): the data of a heat map.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IndexMap {
+    /// Height of the slice, m.
+    pub z: f64,
+    /// Cell-centre x coordinates, m.
+    pub xs: Vec<f64>,
+    /// Cell-centre y coordinates, m.
+    pub ys: Vec<f64>,
+    /// Row-major (`cells[iy * nx + ix]`); `None` where the pose is out of
+    /// reach or singular.
+    pub cells: Vec<Option<Indices>>,
+}
+
+impl IndexMap {
+    /// One scalar per cell (e.g. `|i| i.summary.volume`), `None` where
+    /// excluded.
+    pub fn values(&self, f: impl Fn(&Indices) -> f64) -> Vec<Option<f64>> {
+        self.cells.iter().map(|c| c.as_ref().map(&f)).collect()
+    }
+}
+
+/// The 3-RPC's indices over a z-slice of `workspace`.
+pub fn rpc3_index_map(
+    robot: &Rpc3,
+    actuation: Actuation,
+    limits: &[Limit],
+    kind: PolytopeKind,
+    workspace: Workspace,
+    z: f64,
+    counts: [usize; 2],
+) -> Result<IndexMap, AnalysisError> {
+    check_grid([counts[0], counts[1], 1])?;
+    if !z.is_finite() {
+        return Err(InputError::NonFinite {
+            what: "slice height",
+            value: z,
+        }
+        .into());
+    }
+    let xs = midpoints(workspace.min[0], workspace.max[0], counts[0]);
+    let ys = midpoints(workspace.min[1], workspace.max[1], counts[1]);
+    let rows = map_layers(ys.len(), |iy| {
+        xs.iter()
+            .map(|&x| robot.indices([x, ys[iy], z], actuation, limits, kind).ok())
+            .collect::<Vec<_>>()
+    });
+    Ok(IndexMap {
+        z,
+        cells: rows.into_iter().flatten().collect(),
+        xs,
+        ys,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn midpoint_rule() {
+        assert_eq!(midpoints(0.0, 1.0, 2), vec![0.25, 0.75]);
+        // The mean of a linear function is exact under the midpoint rule.
+        let g = gmi_with(
+            Workspace::new([0.0; 3], [1.0, 2.0, 3.0]).unwrap(),
+            [3, 4, 5],
+            |p| Ok(p[0] + p[1] + p[2]),
+            &|_, _| {},
+        )
+        .unwrap();
+        assert_relative_eq!(g.gmi, 0.5 + 1.0 + 1.5, epsilon = 1e-12);
+        assert_eq!((g.samples, g.excluded), (60, 0));
+    }
+
+    #[test]
+    fn exclusions_are_counted() {
+        let r = Rpc3::default();
+        // A box reaching above the legs' 0.8 m limit.
+        let ws = Workspace::new([-0.05, -0.05, 0.5], [0.05, 0.05, 1.0]).unwrap();
+        let a = Actuation::Prismatic;
+        let g = rpc3_gmi(
+            &r,
+            a,
+            &a.default_limits(),
+            PolytopeKind::Sum,
+            ws,
+            [4, 4, 10],
+            &|_, _| {},
+        )
+        .unwrap();
+        assert!(g.excluded > 0 && g.samples > 0);
+        assert_eq!(g.samples + g.excluded + g.singular, 160);
+        let far = Workspace::new([0.0, 0.0, 2.0], [0.1, 0.1, 3.0]).unwrap();
+        assert!(matches!(
+            rpc3_gmi(
+                &r,
+                a,
+                &a.default_limits(),
+                PolytopeKind::Sum,
+                far,
+                [2, 2, 2],
+                &|_, _| {}
+            ),
+            Err(AnalysisError::NothingReachable { samples: 8 })
+        ));
+        assert!(
+            rpc3_gmi(
+                &r,
+                a,
+                &a.default_limits(),
+                PolytopeKind::Sum,
+                ws,
+                [0, 2, 2],
+                &|_, _| {}
+            )
+            .is_err()
+        );
+    }
+
+    #[test]
+    fn index_map_matches_pointwise() {
+        let r = Rpc3::default();
+        let a = Actuation::Mixed;
+        let lim = a.default_limits();
+        let m = rpc3_index_map(
+            &r,
+            a,
+            &lim,
+            PolytopeKind::Sum,
+            Workspace::default(),
+            0.5,
+            [5, 3],
+        )
+        .unwrap();
+        assert_eq!(m.cells.len(), 15);
+        let v = m.values(|i| i.summary.volume);
+        let direct = rpc3_volume(&r, [m.xs[4], m.ys[2], 0.5], a, &lim, PolytopeKind::Sum).unwrap();
+        assert_relative_eq!(v[2 * 5 + 4].unwrap(), direct, max_relative = 1e-12);
+    }
+}

@@ -1,0 +1,12 @@
+#![doc = include_str!("../README.md")]
+
+pub mod analysis;
+pub mod error;
+pub mod indices;
+pub mod limits;
+pub mod polytope;
+pub mod robots;
+
+pub use error::{InputError, KinematicsError};
+pub use indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
+pub use limits::Limit;

@@ -1,0 +1,392 @@
+//! The kinematically consistent polytope: an intersection of slabs
+//! `min_k ≤ a_k · ẋ ≤ max_k`, one per actuator.
+
+use std::collections::HashSet;
+
+use nalgebra::{DMatrix, Point3};
+use serde::{Deserialize, Serialize};
+
+use super::{FLAT_TOL, P3, PolytopeError, REL_TOL, Summary, cross, dot, norm, scale, sub};
+use crate::error::InputError;
+use crate::limits::Limit;
+
+/// `{ẋ : q̇min_k ≤ a_k · ẋ ≤ q̇max_k for every actuator k}`, where `a_k` is
+/// row `k` of an inverse Jacobian `q̇ = J⁻¹ ẋ`.
+///
+/// For a redundantly actuated parallel robot every actuator must follow the
+/// platform, so the task velocities it can really reach are the
+/// intersection of all groups' slabs — smaller than any one group's
+/// polytope, where the paper's Minkowski sum is larger. This set is beyond
+/// the paper and labelled so wherever it is shown. For a single square,
+/// invertible group it equals that group's [`Zonotope`](super::Zonotope).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SlabPolytope {
+    dim: usize,
+    rows: Vec<P3>,
+    limits: Vec<Limit>,
+}
+
+impl SlabPolytope {
+    /// The slabs of an n×d inverse Jacobian (`q̇ = A ẋ`) and n limits.
+    ///
+    /// # Errors
+    /// d outside 1..=3, a limit count different from the row count, or a
+    /// non-finite entry.
+    pub fn from_inverse_jacobian(
+        a: &DMatrix<f64>,
+        limits: &[Limit],
+    ) -> Result<Self, PolytopeError> {
+        let dim = a.ncols();
+        if !(1..=3).contains(&dim) {
+            return Err(InputError::Dimension(dim).into());
+        }
+        if a.nrows() != limits.len() {
+            return Err(InputError::WrongLength {
+                what: "limits",
+                expected: a.nrows(),
+                got: limits.len(),
+            }
+            .into());
+        }
+        let mut rows = Vec::with_capacity(a.nrows());
+        for (k, lim) in limits.iter().enumerate() {
+            lim.validate()?;
+            let mut r = [0.0; 3];
+            for (c, v) in r.iter_mut().enumerate().take(dim) {
+                let x = a[(k, c)];
+                if !x.is_finite() {
+                    return Err(InputError::NonFinite {
+                        what: "inverse Jacobian entry",
+                        value: x,
+                    }
+                    .into());
+                }
+                *v = x;
+            }
+            rows.push(r);
+        }
+        Ok(Self {
+            dim,
+            rows,
+            limits: limits.to_vec(),
+        })
+    }
+
+    /// Intersection with another slab set of the same dimension.
+    pub fn intersect(&self, other: &Self) -> Result<Self, PolytopeError> {
+        if self.dim != other.dim {
+            return Err(PolytopeError::DimensionMismatch(self.dim, other.dim));
+        }
+        let mut s = self.clone();
+        s.rows.extend_from_slice(&other.rows);
+        s.limits.extend_from_slice(&other.limits);
+        Ok(s)
+    }
+
+    /// Task-space dimension d.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// The half-spaces `normal · x ≤ offset`, two per slab (max side first).
+    fn halfspaces(&self) -> Vec<(P3, f64)> {
+        self.rows
+            .iter()
+            .zip(&self.limits)
+            .flat_map(|(a, l)| [(*a, l.max), (scale(*a, -1.0), -l.min)])
+            .filter(|(a, _)| norm(*a) > 0.0)
+            .collect()
+    }
+
+    /// Rank of the stacked constraint rows.
+    pub fn rank(&self) -> usize {
+        if self.rows.is_empty() {
+            return 0;
+        }
+        let m = DMatrix::from_fn(self.rows.len(), self.dim, |r, c| self.rows[r][c]);
+        let sv = m.singular_values();
+        let top = sv.iter().copied().fold(0.0, f64::max);
+        sv.iter().filter(|&&s| s > REL_TOL * top && s > 0.0).count()
+    }
+
+    /// Whether `x` satisfies every slab (with a relative tolerance).
+    pub fn contains(&self, x: P3) -> bool {
+        self.rows.iter().zip(&self.limits).all(|(a, l)| {
+            let v = dot(*a, x);
+            let tol = 1e-9 * (norm(*a) * norm(x) + l.min.abs().max(l.max.abs()));
+            v >= l.min - tol && v <= l.max + tol
+        })
+    }
+
+    /// Vertices of the intersection.
+    ///
+    /// # Algorithm
+    /// Every d-subset of the `2n` half-space boundaries is solved (Cramer's
+    /// rule); solutions inside all slabs are kept and deduplicated.
+    /// `O((2n)^d · n)`: 220 triples for the 12 half-spaces of the mixed 3-RPC.
+    ///
+    /// # Errors
+    /// [`PolytopeError::Unbounded`] when the rows do not span task space.
+    /// An empty intersection (possible with asymmetric limits) gives no
+    /// vertices, not an error.
+    pub fn vertices(&self) -> Result<Vec<P3>, PolytopeError> {
+        let rank = self.rank();
+        if rank < self.dim {
+            return Err(PolytopeError::Unbounded {
+                rank,
+                dim: self.dim,
+            });
+        }
+        let hs = self.halfspaces();
+        let mut cand: Vec<P3> = Vec::new();
+        let m = hs.len();
+        match self.dim {
+            1 => cand.extend(hs.iter().map(|(a, b)| [b / a[0], 0.0, 0.0])),
+            2 => {
+                for i in 0..m {
+                    for j in i + 1..m {
+                        let (a, b) = (hs[i].0, hs[j].0);
+                        let det = a[0] * b[1] - a[1] * b[0];
+                        if det.abs() <= REL_TOL * norm(a) * norm(b) {
+                            continue;
+                        }
+                        let (bi, bj) = (hs[i].1, hs[j].1);
+                        cand.push([
+                            (bi * b[1] - bj * a[1]) / det,
+                            (a[0] * bj - b[0] * bi) / det,
+                            0.0,
+                        ]);
+                    }
+                }
+            }
+            _ => {
+                for i in 0..m {
+                    for j in i + 1..m {
+                        let cij = cross(hs[i].0, hs[j].0);
+                        for k in j + 1..m {
+                            let (a, b, c) = (hs[i].0, hs[j].0, hs[k].0);
+                            let det = dot(cij, c);
+                            if det.abs() <= REL_TOL * norm(a) * norm(b) * norm(c) {
+                                continue;
+                            }
+                            let bc = cross(b, c);
+                            let ca = cross(c, a);
+                            let mut p = [0.0; 3];
+                            for r in 0..3 {
+                                p[r] = (hs[i].1 * bc[r] + hs[j].1 * ca[r] + hs[k].1 * cij[r]) / det;
+                            }
+                            cand.push(p);
+                        }
+                    }
+                }
+            }
+        }
+        let mut out: Vec<P3> = Vec::new();
+        let scale_len = cand
+            .iter()
+            .map(|p| norm(*p))
+            .fold(0.0, f64::max)
+            .max(f64::MIN_POSITIVE);
+        for p in cand {
+            if !p.iter().all(|v| v.is_finite()) || !self.contains(p) {
+                continue;
+            }
+            if out.iter().all(|q| norm(sub(*q, p)) > 1e-9 * scale_len) {
+                out.push(p);
+            }
+        }
+        Ok(out)
+    }
+
+    /// Convex hull of the vertices (3-D only): points and outward
+    /// triangles, via parry3d. `None` when the polytope is flat, empty or
+    /// not 3-D.
+    pub fn hull(&self) -> Result<Option<(Vec<P3>, Vec<[u32; 3]>)>, PolytopeError> {
+        if self.dim != 3 {
+            return Ok(None);
+        }
+        let v = self.vertices()?;
+        Ok(hull3(&v))
+    }
+
+    /// Volume (area in 2-D, length in 1-D) of the intersection; 0 when it
+    /// is empty or flat.
+    pub fn volume(&self) -> Result<f64, PolytopeError> {
+        let v = self.vertices()?;
+        Ok(volume_of(self.dim, &v))
+    }
+
+    /// Volume, μmin, μmax, dexterity, vertex and facet counts.
+    ///
+    /// `μmin` is the distance from the origin to the nearest constraint
+    /// plane, `min_k b_k/|a_k|`: the ball of that radius lies in every
+    /// half-space, and its touching point lies on the boundary.
+    pub fn summary(&self) -> Result<Summary, PolytopeError> {
+        let verts = self.vertices()?;
+        let volume = volume_of(self.dim, &verts);
+        let hs = self.halfspaces();
+        let mut mu_min = f64::INFINITY;
+        let mut inside = volume > 0.0;
+        for (a, b) in &hs {
+            let d = b / norm(*a);
+            if *b <= 1e-12 * norm(*a) * verts.iter().map(|p| norm(*p)).fold(0.0, f64::max) {
+                inside = false;
+            }
+            mu_min = mu_min.min(d);
+        }
+        let mu_max = verts.iter().map(|p| norm(*p)).fold(0.0, f64::max);
+        // Facets: half-spaces touched by at least d vertices, one per
+        // distinct vertex set (duplicate rows describe the same facet).
+        let mut seen: HashSet<Vec<usize>> = HashSet::new();
+        if volume > 0.0 {
+            for (a, b) in &hs {
+                let tol = 1e-9 * (norm(*a) * mu_max + b.abs());
+                let on: Vec<usize> = (0..verts.len())
+                    .filter(|&i| (dot(*a, verts[i]) - b).abs() <= tol)
+                    .collect();
+                if on.len() >= self.dim {
+                    seen.insert(on);
+                }
+            }
+        }
+        Ok(Summary::new(
+            self.dim,
+            volume,
+            mu_min,
+            mu_max,
+            inside,
+            verts.len(),
+            seen.len(),
+        ))
+    }
+}
+
+/// Convex hull of 3-D points by parry3d; `None` when degenerate.
+pub(crate) fn hull3(points: &[P3]) -> Option<(Vec<P3>, Vec<[u32; 3]>)> {
+    if points.len() < 4 {
+        return None;
+    }
+    let pts: Vec<Point3<f64>> = points
+        .iter()
+        .map(|p| Point3::new(p[0], p[1], p[2]))
+        .collect();
+    let (v, t) = parry3d_f64::transformation::try_convex_hull(&pts).ok()?;
+    if t.is_empty() {
+        return None;
+    }
+    Some((v.iter().map(|p| [p.x, p.y, p.z]).collect(), t))
+}
+
+/// Volume of the convex hull of `points` in `dim` dimensions; 0 if flat.
+pub(crate) fn volume_of(dim: usize, points: &[P3]) -> f64 {
+    let ext = points.iter().map(|p| norm(*p)).fold(0.0, f64::max);
+    let raw = match dim {
+        1 => {
+            let lo = points.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
+            let hi = points
+                .iter()
+                .map(|p| p[0])
+                .fold(f64::NEG_INFINITY, f64::max);
+            if points.is_empty() { 0.0 } else { hi - lo }
+        }
+        2 => {
+            if points.len() < 3 {
+                return 0.0;
+            }
+            let n = points.len() as f64;
+            let cx = points.iter().map(|p| p[0]).sum::<f64>() / n;
+            let cy = points.iter().map(|p| p[1]).sum::<f64>() / n;
+            let mut pts: Vec<(f64, P3)> = points
+                .iter()
+                .map(|p| ((p[1] - cy).atan2(p[0] - cx), *p))
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut s = 0.0;
+            for i in 0..pts.len() {
+                let (a, b) = (pts[i].1, pts[(i + 1) % pts.len()].1);
+                s += a[0] * b[1] - a[1] * b[0];
+            }
+            0.5 * s.abs()
+        }
+        _ => match hull3(points) {
+            None => 0.0,
+            Some((v, t)) => {
+                let s: f64 = t
+                    .iter()
+                    .map(|f| {
+                        let (a, b, c) = (v[f[0] as usize], v[f[1] as usize], v[f[2] as usize]);
+                        dot(a, cross(b, c))
+                    })
+                    .sum();
+                (s / 6.0).abs()
+            }
+        },
+    };
+    if raw <= FLAT_TOL * (2.0 * ext).powi(dim as i32) {
+        0.0
+    } else {
+        raw
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::polytope::Zonotope;
+    use approx::assert_relative_eq;
+
+    fn sym(v: &[f64]) -> Vec<Limit> {
+        v.iter().map(|&x| Limit::symmetric(x).unwrap()).collect()
+    }
+
+    #[test]
+    fn single_square_group_equals_its_zonotope() {
+        let a = DMatrix::from_row_slice(3, 3, &[1.0, 0.2, 0.0, 0.1, 0.9, 0.3, -0.2, 0.0, 1.1]);
+        let lim = sym(&[0.25, 0.5, 1.0]);
+        let slab = SlabPolytope::from_inverse_jacobian(&a, &lim).unwrap();
+        let j = a.clone().try_inverse().unwrap();
+        let z = Zonotope::from_jacobian(&j, &lim).unwrap();
+        let (s, zs) = (slab.summary().unwrap(), z.summary());
+        assert_relative_eq!(s.volume, zs.volume, max_relative = 1e-9);
+        assert_relative_eq!(s.mu_min, zs.mu_min, max_relative = 1e-9);
+        assert_relative_eq!(s.mu_max, zs.mu_max, max_relative = 1e-9);
+        assert_eq!((s.vertices, s.facets), (8, 6));
+    }
+
+    #[test]
+    fn intersection_is_inside_each_group() {
+        let a1 = DMatrix::<f64>::identity(2, 2);
+        let a2 = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, -1.0]);
+        let p1 = SlabPolytope::from_inverse_jacobian(&a1, &sym(&[1.0, 1.0])).unwrap();
+        let p2 = SlabPolytope::from_inverse_jacobian(&a2, &sym(&[1.0, 1.0])).unwrap();
+        let both = p1.intersect(&p2).unwrap();
+        // Square ∩ diamond |x|+|y| ≤ 1 is the diamond: area 2.
+        assert_relative_eq!(both.volume().unwrap(), 2.0, epsilon = 1e-12);
+        let s = both.summary().unwrap();
+        assert_relative_eq!(s.mu_min, 0.5f64.sqrt(), epsilon = 1e-12);
+        assert_relative_eq!(s.mu_max, 1.0, epsilon = 1e-12);
+        assert_eq!((s.vertices, s.facets), (4, 4));
+    }
+
+    #[test]
+    fn unbounded_and_empty() {
+        let a = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+        let p = SlabPolytope::from_inverse_jacobian(&a, &sym(&[1.0, 1.0])).unwrap();
+        assert!(matches!(
+            p.volume(),
+            Err(PolytopeError::Unbounded { rank: 2, dim: 3 })
+        ));
+        // x ∈ [1, 2] and x ∈ [−2, −1]: empty.
+        let a = DMatrix::from_row_slice(2, 1, &[1.0, 1.0]);
+        let lims = vec![
+            Limit::new(1.0, 2.0).unwrap(),
+            Limit::new(-2.0, -1.0).unwrap(),
+        ];
+        let p = SlabPolytope::from_inverse_jacobian(&a, &lims).unwrap();
+        let s = p.summary().unwrap();
+        assert_eq!(
+            (s.volume, s.vertices, s.mu_max, s.dexterity),
+            (0.0, 0, 0.0, 0.0)
+        );
+    }
+}

@@ -1,0 +1,3 @@
+//! The mechanisms: geometry, inverse kinematics, Jacobians, velocity models.
+
+pub mod rpc3;

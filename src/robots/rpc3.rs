@@ -1,0 +1,553 @@
+//! The 3-RPC translational parallel manipulator (paper sec. 4, Table 1).
+//!
+//! Frame: base in the plane z = 0, z up, metres. Limb i has its revolute
+//! joint at `a_i = r_a (cos α_i, sin α_i, 0)` with the horizontal, tangential
+//! axis `e_i = (−sin α_i, cos α_i, 0)` ("triangular" frame); the
+//! cylindrical joint at the platform point `b_i = r_b (cos α_i, sin α_i, 0)`
+//! slides along an axis parallel to `e_i`. For the platform position `p`,
+//! `w_i = p + b_i − a_i`, the C-joint slide is `s_i = −e_i·w_i`, and the
+//! leg `d_i d_i0 = w_i − (e_i·w_i) e_i` lies in limb i's vertical plane.
+
+use std::f64::consts::PI;
+use std::fmt;
+use std::str::FromStr;
+
+use nalgebra::{DMatrix, Matrix3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{InputError, KinematicsError};
+use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
+use crate::limits::Limit;
+use crate::polytope::P3;
+
+/// Geometry of the 3-RPC (defaults: paper sec. 4.1, DESIGN §3).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Rpc3Geometry {
+    /// Base radius `r_a`, m.
+    pub r_a: f64,
+    /// Platform radius `r_b`, m.
+    pub r_b: f64,
+    /// Limb angles `α_i`, rad.
+    pub alpha: [f64; 3],
+    /// Shortest leg length `d_min`, m.
+    pub leg_min: f64,
+    /// Longest leg length `d_max`, m (stroke `d_max − d_min`).
+    pub leg_max: f64,
+}
+
+impl Default for Rpc3Geometry {
+    fn default() -> Self {
+        Self {
+            r_a: 0.5,
+            r_b: 0.2,
+            alpha: [0.0, 2.0 * PI / 3.0, 4.0 * PI / 3.0],
+            leg_min: 0.4,
+            leg_max: 0.8,
+        }
+    }
+}
+
+/// Which joints are actuated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Actuation {
+    /// The three prismatic leg joints (3-RPC), speeds `ḋ_i` in m/s.
+    Prismatic,
+    /// The three revolute base joints (3-RPC), speeds `θ̇_i` in rad/s.
+    Revolute,
+    /// All six (redundant): prismatic first, then revolute. The default.
+    #[default]
+    Mixed,
+}
+
+impl Actuation {
+    /// All variants, for menus and tables.
+    pub const ALL: [Self; 3] = [Self::Prismatic, Self::Revolute, Self::Mixed];
+
+    /// Number of actuators.
+    pub fn count(self) -> usize {
+        match self {
+            Self::Mixed => 6,
+            _ => 3,
+        }
+    }
+
+    /// Default limits (sec. 4.1): 0.25 m/s prismatic, 0.5 rad/s revolute.
+    pub fn default_limits(self) -> Vec<Limit> {
+        let p = Limit {
+            min: -0.25,
+            max: 0.25,
+        };
+        let r = Limit {
+            min: -0.5,
+            max: 0.5,
+        };
+        match self {
+            Self::Prismatic => vec![p; 3],
+            Self::Revolute => vec![r; 3],
+            Self::Mixed => vec![p, p, p, r, r, r],
+        }
+    }
+}
+
+impl FromStr for Actuation {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "prismatic" => Ok(Self::Prismatic),
+            "revolute" => Ok(Self::Revolute),
+            "mixed" => Ok(Self::Mixed),
+            _ => Err(format!(
+                "unknown actuation '{s}' (expected prismatic, revolute or mixed)"
+            )),
+        }
+    }
+}
+
+impl fmt::Display for Actuation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::Prismatic => "prismatic",
+            Self::Revolute => "revolute",
+            Self::Mixed => "mixed",
+        })
+    }
+}
+
+/// The state of one limb at a platform position.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Leg {
+    /// Revolute joint centre `a_i`, m.
+    pub base: P3,
+    /// Revolute (and cylindrical) joint axis `e_i`, unit.
+    pub axis: P3,
+    /// Platform attachment point `p + b_i`, m.
+    pub platform_point: P3,
+    /// End of the leg `a_i + d_i d_i0`, where it enters the C joint, m.
+    pub leg_end: P3,
+    /// Leg length `d_i`, m.
+    pub length: f64,
+    /// Leg unit vector `d_i0`.
+    pub direction: P3,
+    /// C-joint slide `s_i` along `e_i`, m.
+    pub slide: f64,
+    /// Revolute joint angle `θ_i`, rad: the leg's elevation from the base
+    /// plane, measured about `e_i` from the inward horizontal `−u_i`.
+    pub angle: f64,
+}
+
+/// Workspace box (DESIGN §3: a 0.15 m square around the axis, z ∈ [0.4, 0.6] m).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Workspace {
+    /// Lower corner, m.
+    pub min: P3,
+    /// Upper corner, m.
+    pub max: P3,
+}
+
+impl Default for Workspace {
+    fn default() -> Self {
+        Self {
+            min: [-0.075, -0.075, 0.4],
+            max: [0.075, 0.075, 0.6],
+        }
+    }
+}
+
+impl Workspace {
+    /// A box, checked: finite and `min ≤ max` on every axis.
+    pub fn new(min: P3, max: P3) -> Result<Self, InputError> {
+        for (a, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
+            for v in [min[a], max[a]] {
+                if !v.is_finite() {
+                    return Err(InputError::NonFinite {
+                        what: "workspace bound",
+                        value: v,
+                    });
+                }
+            }
+            if min[a] > max[a] {
+                return Err(InputError::Workspace {
+                    axis,
+                    min: min[a],
+                    max: max[a],
+                });
+            }
+        }
+        Ok(Self { min, max })
+    }
+}
+
+/// The 3-RPC manipulator.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Rpc3 {
+    geometry: Rpc3Geometry,
+}
+
+fn dot(a: P3, b: P3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross(a: P3, b: P3) -> P3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+impl Rpc3 {
+    /// A manipulator, checked: finite geometry, positive radii,
+    /// `0 ≤ d_min < d_max`.
+    pub fn new(geometry: Rpc3Geometry) -> Result<Self, InputError> {
+        let g = &geometry;
+        for (what, v) in [
+            ("r_a", g.r_a),
+            ("r_b", g.r_b),
+            ("leg_min", g.leg_min),
+            ("leg_max", g.leg_max),
+        ]
+        .into_iter()
+        .chain(g.alpha.iter().map(|&a| ("alpha", a)))
+        {
+            if !v.is_finite() {
+                return Err(InputError::NonFinite { what, value: v });
+            }
+        }
+        if g.r_a <= 0.0 || g.r_b < 0.0 || g.leg_min < 0.0 {
+            return Err(InputError::NonFinite {
+                what: "a positive radius and leg length",
+                value: g.r_a.min(g.r_b).min(g.leg_min),
+            });
+        }
+        if g.leg_min >= g.leg_max {
+            return Err(InputError::MinAboveMax {
+                min: g.leg_min,
+                max: g.leg_max,
+            });
+        }
+        Ok(Self { geometry })
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &Rpc3Geometry {
+        &self.geometry
+    }
+
+    /// Limb states at platform position `p` (m), without limit checks —
+    /// for drawing a pose that is out of reach. Legs of zero length get a
+    /// vertical direction.
+    pub fn legs(&self, p: P3) -> [Leg; 3] {
+        let g = &self.geometry;
+        std::array::from_fn(|i| {
+            let (s, c) = g.alpha[i].sin_cos();
+            let u = [c, s, 0.0];
+            let e = [-s, c, 0.0];
+            let base = [g.r_a * c, g.r_a * s, 0.0];
+            let platform_point = [p[0] + g.r_b * c, p[1] + g.r_b * s, p[2]];
+            let w = [
+                platform_point[0] - base[0],
+                platform_point[1] - base[1],
+                platform_point[2] - base[2],
+            ];
+            let ew = dot(e, w);
+            let leg = [w[0] - ew * e[0], w[1] - ew * e[1], w[2] - ew * e[2]];
+            let length = dot(leg, leg).sqrt();
+            let direction = if length > 0.0 {
+                [leg[0] / length, leg[1] / length, leg[2] / length]
+            } else {
+                [0.0, 0.0, 1.0]
+            };
+            let angle = direction[2].atan2(-dot(direction, u));
+            Leg {
+                base,
+                axis: e,
+                platform_point,
+                leg_end: [base[0] + leg[0], base[1] + leg[1], base[2] + leg[2]],
+                length,
+                direction,
+                slide: -ew,
+                angle,
+            }
+        })
+    }
+
+    /// Inverse kinematics: the limbs at `p`, checked against the leg-length
+    /// limits.
+    ///
+    /// # Errors
+    /// A non-finite coordinate, or [`KinematicsError::OutOfReach`] naming the
+    /// first leg outside `[d_min, d_max]`.
+    pub fn inverse_kinematics(&self, p: P3) -> Result<[Leg; 3], KinematicsError> {
+        for v in p {
+            if !v.is_finite() {
+                return Err(InputError::NonFinite {
+                    what: "pose coordinate",
+                    value: v,
+                }
+                .into());
+            }
+        }
+        let legs = self.legs(p);
+        let g = &self.geometry;
+        for (i, l) in legs.iter().enumerate() {
+            if l.length < g.leg_min || l.length > g.leg_max {
+                return Err(KinematicsError::OutOfReach {
+                    joint: format!("leg {}", i + 1),
+                    length: l.length,
+                    min: g.leg_min,
+                    max: g.leg_max,
+                });
+            }
+        }
+        Ok(legs)
+    }
+
+    /// Inverse Jacobians `(A_d, A_θ)`: `ḋ = A_d ṗ` with rows `d_i0ᵀ`, and
+    /// `θ̇ = A_θ ṗ` with rows `(e_i × d_i0)ᵀ / d_i` (eq. 4.2–4.3).
+    pub fn inverse_jacobians(
+        &self,
+        p: P3,
+    ) -> Result<(Matrix3<f64>, Matrix3<f64>), KinematicsError> {
+        let legs = self.inverse_kinematics(p)?;
+        let mut ad = Matrix3::zeros();
+        let mut at = Matrix3::zeros();
+        for (i, l) in legs.iter().enumerate() {
+            let r = cross(l.axis, l.direction);
+            for c in 0..3 {
+                ad[(i, c)] = l.direction[c];
+                at[(i, c)] = r[c] / l.length;
+            }
+        }
+        Ok((ad, at))
+    }
+
+    /// A group's forward Jacobian `J = A⁻¹` (`J_d`, `J_θ` of eq. 4.2–4.5);
+    /// `Err(det)` when `A` is singular relative to its row norms.
+    fn forward(a: &Matrix3<f64>) -> Result<Matrix3<f64>, f64> {
+        let det = a.determinant();
+        let scale: f64 = (0..3).map(|r| a.row(r).norm()).product();
+        if !(det.abs() > 1e-9 * scale) {
+            return Err(det);
+        }
+        a.try_inverse().ok_or(det)
+    }
+
+    /// The velocity model at `p` for an actuation variant: one group per
+    /// actuator type, forward and inverse Jacobians, the given limits
+    /// (prismatic first). Task rows `(ẋ, ẏ, ż)` in m/s.
+    ///
+    /// # Errors
+    /// Out of reach, a wrong number of limits, or
+    /// [`KinematicsError::Singular`] when a used group cannot control the
+    /// platform.
+    pub fn velocity_model(
+        &self,
+        p: P3,
+        actuation: Actuation,
+        limits: &[Limit],
+    ) -> Result<VelocityModel, KinematicsError> {
+        if limits.len() != actuation.count() {
+            return Err(InputError::WrongLength {
+                what: "limits",
+                expected: actuation.count(),
+                got: limits.len(),
+            }
+            .into());
+        }
+        let (ad, at) = self.inverse_jacobians(p)?;
+        let group = |name: &'static str, kind, a: &Matrix3<f64>, lim: &[Limit]| {
+            let j =
+                Self::forward(a).map_err(|det| KinematicsError::Singular { group: name, det })?;
+            Ok::<_, KinematicsError>(ActuatorGroup {
+                name: name.to_owned(),
+                kind,
+                jacobian: DMatrix::from_iterator(3, 3, j.iter().copied()),
+                inverse: Some(DMatrix::from_iterator(3, 3, a.iter().copied())),
+                limits: lim.to_vec(),
+            })
+        };
+        let groups = match actuation {
+            Actuation::Prismatic => vec![group("prismatic", ActuatorKind::Prismatic, &ad, limits)?],
+            Actuation::Revolute => vec![group("revolute", ActuatorKind::Revolute, &at, limits)?],
+            Actuation::Mixed => vec![
+                group("prismatic", ActuatorKind::Prismatic, &ad, &limits[..3])?,
+                group("revolute", ActuatorKind::Revolute, &at, &limits[3..])?,
+            ],
+        };
+        let rows = ["ẋ", "ẏ", "ż"].map(|n| TaskRow::new(n, "m/s")).to_vec();
+        Ok(VelocityModel::new(rows, groups)?)
+    }
+
+    /// All indices at `p`.
+    pub fn indices(
+        &self,
+        p: P3,
+        actuation: Actuation,
+        limits: &[Limit],
+        kind: PolytopeKind,
+    ) -> Result<Indices, KinematicsError> {
+        let model = self.velocity_model(p, actuation, limits)?;
+        Ok(model.indices(kind)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn robot() -> Rpc3 {
+        Rpc3::default()
+    }
+
+    #[test]
+    fn on_axis_legs_are_symmetric() {
+        let legs = robot().inverse_kinematics([0.0, 0.0, 0.4]).unwrap();
+        for l in &legs {
+            assert_relative_eq!(l.length, 0.5, epsilon = 1e-15);
+            assert_relative_eq!(l.slide, 0.0, epsilon = 1e-15);
+            assert_relative_eq!(l.angle, 0.8f64.atan2(0.6), epsilon = 1e-15);
+            // The leg ends at the platform point when the slide is zero.
+            for c in 0..3 {
+                assert_relative_eq!(l.leg_end[c], l.platform_point[c], epsilon = 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn closure_equation_holds_off_axis() {
+        // p = a_i + d_i d_i0 − b_i − s_i e_i (eq. 4.1).
+        let p = [0.06, -0.05, 0.47];
+        let g = Rpc3Geometry::default();
+        for (i, l) in robot().inverse_kinematics(p).unwrap().iter().enumerate() {
+            let (s, c) = g.alpha[i].sin_cos();
+            for k in 0..3 {
+                let b = [g.r_b * c, g.r_b * s, 0.0][k];
+                let q = l.base[k] + l.length * l.direction[k] - b - l.slide * l.axis[k];
+                assert_relative_eq!(q, p[k], epsilon = 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn jacobians_match_finite_differences() {
+        let r = robot();
+        let h = 1e-6;
+        for p in [[0.0, 0.0, 0.5], [0.07, -0.03, 0.42], [-0.05, 0.06, 0.58]] {
+            let (ad, at) = r.inverse_jacobians(p).unwrap();
+            for c in 0..3 {
+                let mut pp = p;
+                let mut pm = p;
+                pp[c] += h;
+                pm[c] -= h;
+                let (lp, lm) = (r.legs(pp), r.legs(pm));
+                for i in 0..3 {
+                    let dd = (lp[i].length - lm[i].length) / (2.0 * h);
+                    let dt = (lp[i].angle - lm[i].angle) / (2.0 * h);
+                    assert_relative_eq!(ad[(i, c)], dd, epsilon = 1e-8);
+                    assert_relative_eq!(at[(i, c)], dt, epsilon = 1e-8);
+                }
+            }
+            // Forward Jacobians invert them.
+            let m = r
+                .velocity_model(p, Actuation::Mixed, &Actuation::Mixed.default_limits())
+                .unwrap();
+            let jd = &m.groups[0].jacobian;
+            let prod = DMatrix::from_iterator(3, 3, ad.iter().copied()) * jd;
+            assert_relative_eq!(prod, DMatrix::identity(3, 3), epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn out_of_reach_and_bad_input() {
+        let r = robot();
+        let e = r.inverse_kinematics([0.0, 0.0, 0.9]).unwrap_err();
+        assert!(matches!(e, KinematicsError::OutOfReach { .. }), "{e}");
+        assert!(e.to_string().contains("leg 1"), "{e}");
+        assert!(r.inverse_kinematics([f64::NAN, 0.0, 0.5]).is_err());
+        assert!(
+            r.velocity_model([0.0, 0.0, 0.5], Actuation::Mixed, &[])
+                .is_err()
+        );
+        let mut g = Rpc3Geometry::default();
+        g.leg_min = 0.9;
+        assert!(Rpc3::new(g).is_err());
+    }
+
+    #[test]
+    fn singular_group_is_an_error_not_nan() {
+        // Legs horizontal (z = 0) at leg length 0.3 (limits relaxed): every
+        // d_i0 is horizontal, A_d has rank 2.
+        let r = Rpc3::new(Rpc3Geometry {
+            leg_min: 0.0,
+            ..Rpc3Geometry::default()
+        })
+        .unwrap();
+        let e = r
+            .indices(
+                [0.0, 0.0, 0.0],
+                Actuation::Prismatic,
+                &Actuation::Prismatic.default_limits(),
+                PolytopeKind::Sum,
+            )
+            .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                KinematicsError::Singular {
+                    group: "prismatic",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn mixed_beats_each_group() {
+        let r = robot();
+        let p = [0.02, 0.01, 0.5];
+        let i = r
+            .indices(
+                p,
+                Actuation::Mixed,
+                &Actuation::Mixed.default_limits(),
+                PolytopeKind::Sum,
+            )
+            .unwrap();
+        let vp = r
+            .indices(
+                p,
+                Actuation::Prismatic,
+                &Actuation::Prismatic.default_limits(),
+                PolytopeKind::Sum,
+            )
+            .unwrap()
+            .summary
+            .volume;
+        let vr = r
+            .indices(
+                p,
+                Actuation::Revolute,
+                &Actuation::Revolute.default_limits(),
+                PolytopeKind::Sum,
+            )
+            .unwrap()
+            .summary
+            .volume;
+        assert_relative_eq!(i.group_volumes[0].volume, vp, max_relative = 1e-12);
+        assert_relative_eq!(i.group_volumes[1].volume, vr, max_relative = 1e-12);
+        assert!(i.summary.volume > vp + vr);
+        let c = r
+            .indices(
+                p,
+                Actuation::Mixed,
+                &Actuation::Mixed.default_limits(),
+                PolytopeKind::Consistent,
+            )
+            .unwrap();
+        assert!(c.summary.volume < vp.min(vr));
+        assert!(c.summary.volume > 0.0);
+    }
+}
