@@ -1,0 +1,310 @@
+//! Polytope properties against independent computations: parry3d's convex
+//! hull, scaling laws, Minkowski-sum algebra, degenerate inputs, and
+//! property tests over random Jacobians.
+
+use approx::assert_relative_eq;
+use manipulab::polytope::{P3, SlabPolytope, Zonotope};
+use manipulab::{Limit, PolytopeKind};
+use nalgebra::{DMatrix, Point3};
+use proptest::prelude::*;
+
+fn sym(v: &[f64]) -> Vec<Limit> {
+    v.iter().map(|&x| Limit::symmetric(x).unwrap()).collect()
+}
+
+/// Volume of the convex hull of `pts` by parry3d (independent of our
+/// determinant formula and facet enumeration).
+fn parry_hull_volume(pts: &[P3]) -> f64 {
+    let p: Vec<Point3<f64>> = pts.iter().map(|q| Point3::new(q[0], q[1], q[2])).collect();
+    let (v, t) = parry3d_f64::transformation::convex_hull(&p);
+    let s: f64 = t
+        .iter()
+        .map(|f| {
+            let (a, b, c) = (v[f[0] as usize], v[f[1] as usize], v[f[2] as usize]);
+            a.coords.dot(&b.coords.cross(&c.coords))
+        })
+        .sum();
+    (s / 6.0).abs()
+}
+
+/// All 2^n corner images `c + Σ ±g_k` (a superset of the vertices).
+fn corner_images(z: &Zonotope) -> Vec<P3> {
+    let g = z.generators();
+    (0..1u32 << g.len())
+        .map(|mask| {
+            let mut p = z.center();
+            for (k, gk) in g.iter().enumerate() {
+                let s = if mask >> k & 1 == 1 { 1.0 } else { -1.0 };
+                for r in 0..3 {
+                    p[r] += s * gk[r];
+                }
+            }
+            p
+        })
+        .collect()
+}
+
+fn jac(d: usize, n: usize, v: &[f64]) -> DMatrix<f64> {
+    DMatrix::from_row_slice(d, n, v)
+}
+
+/// A mixed 3×6 Jacobian of the 3-RPC kind at the workspace centre.
+fn mixed_3x6() -> Zonotope {
+    let r = manipulab::robots::rpc3::Rpc3::default();
+    let a = manipulab::robots::rpc3::Actuation::Mixed;
+    r.velocity_model([0.01, -0.02, 0.5], a, &a.default_limits())
+        .unwrap()
+        .mixed_polytope()
+        .unwrap()
+}
+
+#[test]
+fn cartesian_robot_j_identity() {
+    // Paper sec. 3.2: the 2-norm calls it isotropic; the ∞-norm polytope is
+    // a square with μmin = 1, μmax = √2.
+    let z = Zonotope::from_jacobian(&DMatrix::identity(2, 2), &sym(&[1.0, 1.0])).unwrap();
+    let s = z.summary();
+    assert_relative_eq!(s.mu_min, 1.0);
+    assert_relative_eq!(s.mu_max, 2f64.sqrt());
+    assert_relative_eq!(s.dexterity, 1.0 / 2f64.sqrt());
+}
+
+#[test]
+fn zonotope_volume_equals_parry_hull_volume() {
+    let z = mixed_3x6();
+    let b = z.boundary();
+    let verts: Vec<P3> = b.vertices.iter().map(|v| v.point).collect();
+    assert_relative_eq!(z.volume(), parry_hull_volume(&verts), max_relative = 1e-9);
+    // The vertex set is the hull of all 2^n corner images.
+    assert_relative_eq!(
+        z.volume(),
+        parry_hull_volume(&corner_images(&z)),
+        max_relative = 1e-9
+    );
+    // Euler: V − E + F = 2 and our count agrees with the built boundary.
+    let s = z.summary();
+    assert_eq!((s.vertices, s.facets), (b.vertices.len(), b.facets.len()));
+    let edges: usize = b.facets.iter().map(|f| f.vertices.len()).sum::<usize>() / 2;
+    assert_eq!(s.vertices + s.facets, edges + 2);
+    // The mesh closes around the same volume.
+    assert_relative_eq!(z.mesh().enclosed_volume(), z.volume(), max_relative = 1e-9);
+}
+
+#[test]
+fn scaling_limits_scales_volume_by_c_to_the_d() {
+    let cases = [
+        (1, jac(1, 3, &[1.0, -0.5, 2.0])),
+        (2, jac(2, 3, &[1.0, 0.2, -0.4, 0.3, 1.0, 0.8])),
+        (
+            3,
+            jac(
+                3,
+                4,
+                &[1.0, 0.2, 0.0, 0.5, 0.1, 0.9, 0.3, -0.2, -0.2, 0.0, 1.1, 0.4],
+            ),
+        ),
+    ];
+    for (d, j) in cases {
+        let lim = sym(&vec![0.3; j.ncols()]);
+        let v = Zonotope::from_jacobian(&j, &lim).unwrap().volume();
+        for c in [0.5, 2.0, 7.0] {
+            let lc: Vec<Limit> = lim
+                .iter()
+                .map(|l| Limit::new(l.min * c, l.max * c).unwrap())
+                .collect();
+            let vc = Zonotope::from_jacobian(&j, &lc).unwrap().volume();
+            assert_relative_eq!(vc, v * c.powi(d), max_relative = 1e-12);
+        }
+    }
+}
+
+#[test]
+fn minkowski_sum_commutes_and_grows() {
+    let r = manipulab::robots::rpc3::Rpc3::default();
+    let a = manipulab::robots::rpc3::Actuation::Mixed;
+    let m = r
+        .velocity_model([0.03, 0.02, 0.45], a, &a.default_limits())
+        .unwrap();
+    let zs = m.group_zonotopes().unwrap();
+    let ab = zs[0].minkowski_sum(&zs[1]).unwrap();
+    let ba = zs[1].minkowski_sum(&zs[0]).unwrap();
+    assert_relative_eq!(ab.volume(), ba.volume(), max_relative = 1e-12);
+    let mut pa: Vec<P3> = ab.boundary().vertices.iter().map(|v| v.point).collect();
+    let mut pb: Vec<P3> = ba.boundary().vertices.iter().map(|v| v.point).collect();
+    let key = |p: &P3| (p[0] * 1e9).round() as i64;
+    pa.sort_by_key(key);
+    pb.sort_by_key(key);
+    assert_eq!(pa.len(), pb.len());
+    for (p, q) in pa.iter().zip(&pb) {
+        for k in 0..3 {
+            assert_relative_eq!(p[k], q[k], epsilon = 1e-12);
+        }
+    }
+    assert!(ab.volume() >= zs[0].volume() && ab.volume() >= zs[1].volume());
+    // Brunn–Minkowski: vol(A ⊕ B)^(1/3) ≥ vol(A)^(1/3) + vol(B)^(1/3).
+    assert!(ab.volume().cbrt() >= zs[0].volume().cbrt() + zs[1].volume().cbrt() - 1e-12);
+    assert!(
+        zs[0]
+            .minkowski_sum(&zs[0].project(&[0, 1]).unwrap())
+            .is_err()
+    );
+}
+
+#[test]
+fn singular_and_rank_deficient_jacobians() {
+    let cases = [
+        jac(3, 3, &[1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.5, 1.0, 1.5]), // rank 1
+        jac(3, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0]), // rank 2
+        jac(
+            3,
+            6,
+            &[
+                1.0, 0.0, 1.0, 2.0, -1.0, 0.5, 0.0, 1.0, 1.0, 0.3, 0.2, 0.1, 0.0, 0.0, 0.0, 0.0,
+                0.0, 0.0,
+            ],
+        ),
+        jac(3, 2, &[1.0, 0.0, 0.0, 1.0, 0.0, 0.0]), // fewer actuators than DOF
+        DMatrix::zeros(3, 3),
+        jac(2, 2, &[1.0, -1.0, -1.0, 1.0]),
+    ];
+    for j in cases {
+        let n = j.ncols();
+        let lim = sym(&vec![0.5; n]);
+        let z = Zonotope::from_jacobian(&j, &lim).unwrap();
+        let s = z.summary();
+        assert_eq!(s.volume, 0.0, "{j}");
+        assert_eq!(s.dexterity, 0.0);
+        assert_eq!(s.mu_min, 0.0);
+        assert!(!s.origin_inside);
+        assert!(s.mu_max.is_finite());
+        let model = manipulab::VelocityModel::new(
+            (0..j.nrows())
+                .map(|_| manipulab::TaskRow::new("v", "m/s"))
+                .collect(),
+            vec![manipulab::ActuatorGroup {
+                name: "g".into(),
+                kind: manipulab::ActuatorKind::Prismatic,
+                jacobian: j.clone(),
+                inverse: None,
+                limits: lim,
+            }],
+        )
+        .unwrap();
+        let i = model.indices(PolytopeKind::Sum).unwrap();
+        assert!(
+            i.yoshikawa.abs() < 1e-12 && i.inv_condition.abs() < 1e-12,
+            "{i:?}"
+        );
+        let _ = z.mesh();
+    }
+}
+
+#[test]
+fn non_finite_inputs_are_errors() {
+    let j = jac(2, 2, &[1.0, f64::NAN, 0.0, 1.0]);
+    assert!(Zonotope::from_jacobian(&j, &sym(&[1.0, 1.0])).is_err());
+    let j = DMatrix::identity(2, 2);
+    assert!(Zonotope::from_jacobian(&j, &sym(&[1.0])).is_err());
+    assert!(Zonotope::from_jacobian(&DMatrix::identity(4, 4), &sym(&[1.0; 4])).is_err());
+    let bad = [
+        Limit {
+            min: 1.0,
+            max: -1.0,
+        },
+        Limit {
+            min: -1.0,
+            max: 1.0,
+        },
+    ];
+    assert!(Zonotope::from_jacobian(&j, &bad).is_err());
+    assert!(SlabPolytope::from_inverse_jacobian(&j, &bad).is_err());
+}
+
+fn arb_case() -> impl Strategy<Value = (usize, DMatrix<f64>, Vec<Limit>)> {
+    (2usize..=3, 0usize..=5, any::<bool>()).prop_flat_map(|(d, extra, deficient)| {
+        let n = d + extra;
+        (
+            prop::collection::vec(-2.0f64..2.0, d * n),
+            prop::collection::vec((-1.0f64..0.0, 0.0f64..1.0, any::<bool>()), n),
+        )
+            .prop_map(move |(v, l)| {
+                let mut j = DMatrix::from_row_slice(d, n, &v);
+                if deficient {
+                    // Make every column lie in the plane (or line) of the first d−1.
+                    for c in d - 1..n {
+                        let w = 0.3 * (c as f64 + 1.0);
+                        let col = j.column(0) * w + j.column(d - 2) * (1.0 - w);
+                        j.set_column(c, &col);
+                    }
+                }
+                let lims = l
+                    .into_iter()
+                    .map(|(lo, hi, symmetric)| {
+                        if symmetric {
+                            Limit::symmetric(hi + 0.05).unwrap()
+                        } else {
+                            Limit::new(lo, hi).unwrap()
+                        }
+                    })
+                    .collect();
+                (d, j, lims)
+            })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn random_jacobians_are_consistent((d, j, lims) in arb_case()) {
+        let z = Zonotope::from_jacobian(&j, &lims).unwrap();
+        let s = z.summary();
+        for v in [s.volume, s.mu_min, s.mu_max, s.dexterity] {
+            prop_assert!(v.is_finite() && v >= 0.0);
+        }
+        prop_assert!(s.mu_min <= s.mu_max + 1e-12);
+        prop_assert!(s.dexterity <= 1.0);
+        let b = z.boundary();
+        prop_assert_eq!(s.vertices, b.vertices.len());
+        prop_assert_eq!(s.facets, b.facets.len());
+        // μmax is attained at a vertex and bounds every corner image.
+        let vmax = b.vertices.iter().map(|v| v.point.iter().map(|x| x * x).sum::<f64>().sqrt()).fold(0.0, f64::max);
+        prop_assert!((vmax - s.mu_max).abs() <= 1e-9 * (1.0 + s.mu_max));
+        if z.generators().len() <= 8 {
+            for p in corner_images(&z) {
+                prop_assert!(p.iter().map(|x| x * x).sum::<f64>().sqrt() <= s.mu_max * (1.0 + 1e-9) + 1e-12);
+            }
+        }
+        // The ball of radius μmin fits inside: h(u) ≥ μmin for any unit u.
+        for u in [[1.0f64, 0.0, 0.0], [0.0, 1.0, 0.0], [0.6, -0.8, 0.0], [0.48, 0.6, 0.64]] {
+            let u = if d == 2 { [u[0], u[1], 0.0] } else { u };
+            let nu = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+            let u = [u[0] / nu, u[1] / nu, u[2] / nu];
+            prop_assert!(z.support(u) >= s.mu_min - 1e-9);
+        }
+        // Every facet's vertices lie on its plane.
+        for f in &b.facets {
+            for &i in &f.vertices {
+                let p = b.vertices[i].point;
+                let h = f.normal[0] * p[0] + f.normal[1] * p[1] + f.normal[2] * p[2];
+                prop_assert!((h - f.offset).abs() <= 1e-9 * (1.0 + f.offset.abs()));
+            }
+        }
+        if d == 3 && s.volume > 1e-6 && z.generators().len() <= 8 {
+            let hull = parry_hull_volume(&corner_images(&z));
+            prop_assert!((hull - s.volume).abs() <= 1e-7 * s.volume, "{} vs {}", hull, s.volume);
+            prop_assert!((z.mesh().enclosed_volume() - s.volume).abs() <= 1e-9 * s.volume);
+        }
+    }
+
+    #[test]
+    fn square_groups_consistent_equals_zonotope(v in prop::collection::vec(-1.0f64..1.0, 9), l in prop::collection::vec(0.05f64..1.0, 3)) {
+        let a = DMatrix::from_row_slice(3, 3, &v) + DMatrix::identity(3, 3) * 2.5;
+        let lims = sym(&l);
+        let slab = SlabPolytope::from_inverse_jacobian(&a, &lims).unwrap().summary().unwrap();
+        let z = Zonotope::from_jacobian(&a.try_inverse().unwrap(), &lims).unwrap().summary();
+        prop_assert!((slab.volume - z.volume).abs() <= 1e-8 * z.volume);
+        prop_assert!((slab.mu_min - z.mu_min).abs() <= 1e-8 * z.mu_max);
+        prop_assert!((slab.mu_max - z.mu_max).abs() <= 1e-8 * z.mu_max);
+    }
+}
