@@ -1,1 +1,47 @@
+//! The `manipulab` binary: the command line (and, later, the desktop app).
+
+#[cfg(not(target_arch = "wasm32"))]
+mod cli;
+
+#[cfg(not(target_arch = "wasm32"))]
+fn main() {
+    use clap::Parser as _;
+    use clap::error::ErrorKind;
+    use std::io::Write as _;
+
+    let parsed = match cli::Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => match e.kind() {
+            ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => e.exit(),
+            _ => {
+                // One line that names the bad value; clap's usage hints stay out.
+                // (The first paragraph, joined: "required arguments were not
+                // provided: --pose <X,Y,Z>".)
+                let text = e.to_string();
+                let line: Vec<&str> = text
+                    .lines()
+                    .take_while(|l| !l.trim().is_empty())
+                    .map(str::trim)
+                    .collect();
+                eprintln!("{}", line.join(" "));
+                std::process::exit(2);
+            }
+        },
+    };
+    match cli::run(parsed) {
+        Ok(out) => {
+            let mut stdout = std::io::stdout().lock();
+            // A closed pipe (`| head`) is not an error worth a panic.
+            let _ = stdout.write_all(out.as_bytes());
+        }
+        Err(f) => {
+            eprintln!("error: {}", f.message);
+            std::process::exit(f.code);
+        }
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
 fn main() {}

@@ -1,0 +1,213 @@
+//! The command line as scripts use it: JSON on stdout, one-line errors.
+
+use std::process::{Command, Output};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_manipulab"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+#[test]
+fn index_json_has_every_field() {
+    let v = json(&[
+        "index",
+        "--robot",
+        "rpc3",
+        "--actuation",
+        "mixed",
+        "--pose",
+        "0,0,0.5",
+        "--json",
+    ]);
+    for k in [
+        "yoshikawa",
+        "inv_condition",
+        "volume",
+        "mu_min",
+        "mu_max",
+        "dexterity",
+        "origin_inside",
+        "vertices",
+        "facets",
+    ] {
+        assert!(!v[k].is_null(), "missing {k}");
+    }
+    let g = &v["group_volumes"];
+    assert!(g["prismatic"].as_f64().unwrap() > 0.0 && g["revolute"].as_f64().unwrap() > 0.0);
+    assert!(v["volume"].as_f64().unwrap() > g["prismatic"].as_f64().unwrap());
+    assert_eq!(v["origin_inside"], true);
+    assert_eq!(v["vertices"], 32);
+}
+
+#[test]
+fn index_matches_the_library() {
+    let v = json(&[
+        "index",
+        "--actuation",
+        "prismatic",
+        "--pose",
+        "0,0,0.4",
+        "--limits",
+        "1,1,0.25",
+        "--json",
+    ]);
+    let lim: Vec<manipulab::Limit> = [1.0, 1.0, 0.25]
+        .iter()
+        .map(|&x| manipulab::Limit::symmetric(x).unwrap())
+        .collect();
+    let i = manipulab::robots::rpc3::Rpc3::default()
+        .indices(
+            [0.0, 0.0, 0.4],
+            manipulab::robots::rpc3::Actuation::Prismatic,
+            &lim,
+            manipulab::PolytopeKind::Sum,
+        )
+        .unwrap();
+    assert_eq!(v["volume"].as_f64().unwrap(), i.summary.volume);
+    assert_eq!(v["yoshikawa"].as_f64().unwrap(), i.yoshikawa);
+}
+
+#[test]
+fn asymmetric_limits_and_negative_coordinates() {
+    let v = json(&[
+        "index",
+        "--actuation",
+        "prismatic",
+        "--pose",
+        "-0.05,0.02,0.5",
+        "--limits",
+        "0:0.25,-0.25:0.25,-0.25:0.25",
+        "--json",
+    ]);
+    // Actuator 1 can only extend: the origin lies on the boundary.
+    assert_eq!(v["origin_inside"], false);
+    assert_eq!(v["mu_min"], 0.0);
+    assert_eq!(v["dexterity"], 0.0);
+    assert!(v["volume"].as_f64().unwrap() > 0.0);
+    let c = json(&[
+        "index",
+        "--pose",
+        "0,0,0.5",
+        "--polytope",
+        "consistent",
+        "--json",
+    ]);
+    assert_eq!(c["polytope"], "consistent");
+    assert!(c["volume"].as_f64().unwrap() < c["group_volumes"]["revolute"].as_f64().unwrap());
+}
+
+#[test]
+fn gmi_json() {
+    let v = json(&[
+        "gmi",
+        "--robot",
+        "rpc3",
+        "--actuation",
+        "prismatic",
+        "--grid",
+        "5,5,5",
+        "--json",
+    ]);
+    assert_eq!(v["samples"], 125);
+    assert_eq!(v["excluded"], 0);
+    let g = v["gmi"].as_f64().unwrap();
+    assert!((0.2..0.23).contains(&g), "{g}");
+    let w = json(&[
+        "gmi",
+        "--actuation",
+        "prismatic",
+        "--grid",
+        "3,3,6",
+        "--workspace",
+        "-0.05,0.05,-0.05,0.05,0.5,1.0",
+        "--json",
+    ]);
+    assert!(w["excluded"].as_u64().unwrap() > 0);
+    assert_eq!(
+        w["samples"].as_u64().unwrap() + w["excluded"].as_u64().unwrap(),
+        54
+    );
+}
+
+#[test]
+fn bad_input_exits_non_zero_with_one_line_naming_the_value() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["index", "--robot", "scara", "--pose", "0,0,0.5"], "scara"),
+        (
+            &["index", "--actuation", "hydraulic", "--pose", "0,0,0.5"],
+            "hydraulic",
+        ),
+        (&["index", "--pose", "0,0"], "0,0"),
+        (&["index", "--pose", "0,zero,0.5"], "zero"),
+        (&["index", "--pose", "0,0,inf"], "inf"),
+        (&["index", "--pose", "0,0,NaN"], "NaN"),
+        (
+            &["index", "--pose", "0,0,0.5", "--limits", "0.25,0.25"],
+            "got 2",
+        ),
+        (
+            &[
+                "index",
+                "--pose",
+                "0,0,0.5",
+                "--actuation",
+                "prismatic",
+                "--limits",
+                "0.3:0.1,1,1",
+            ],
+            "0.3:0.1",
+        ),
+        (
+            &[
+                "index",
+                "--pose",
+                "0,0,0.5",
+                "--actuation",
+                "prismatic",
+                "--limits",
+                "1,,1",
+            ],
+            "''",
+        ),
+        (&["index", "--pose", "0,0,0.95"], "leg 1"),
+        (
+            &["index", "--pose", "0,0,0.5", "--polytope", "union"],
+            "union",
+        ),
+        (&["gmi", "--grid", "4,0,4"], "at least 1"),
+        (&["gmi", "--grid", "4,4"], "4,4"),
+        (&["gmi", "--workspace", "0.1,-0.1,0,0,0.4,0.6"], "0.1"),
+        (&["index"], "--pose"),
+        (&["frobnicate"], "frobnicate"),
+    ];
+    for (args, needle) in cases {
+        let out = run(args);
+        assert!(!out.status.success(), "{args:?} should fail");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: '{err}' does not name '{needle}'"
+        );
+        assert!(out.stdout.is_empty());
+    }
+}
+
+#[test]
+fn no_arguments_prints_help() {
+    let out = run(&[]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("index"));
+}
