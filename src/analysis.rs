@@ -8,7 +8,7 @@ use thiserror::Error;
 use crate::error::{InputError, KinematicsError};
 use crate::indices::{Indices, PolytopeKind};
 use crate::limits::Limit;
-use crate::polytope::{P3, Zonotope};
+use crate::polytope::P3;
 use crate::robots::rpc3::{Actuation, Rpc3, Workspace};
 
 /// Errors of the workspace analyses.
@@ -129,17 +129,7 @@ pub fn rpc3_volume(
 ) -> Result<f64, KinematicsError> {
     let model = robot.velocity_model(p, actuation, limits)?;
     Ok(match kind {
-        PolytopeKind::Sum => {
-            let mut gens = Vec::with_capacity(6);
-            let mut c = [0.0; 3];
-            for z in model.group_zonotopes()? {
-                gens.extend_from_slice(z.generators());
-                for r in 0..3 {
-                    c[r] += z.center()[r];
-                }
-            }
-            Zonotope::new(3, c, gens)?.volume()
-        }
+        PolytopeKind::Sum => model.mixed_polytope()?.volume(),
         PolytopeKind::Consistent => model.consistent_polytope()?.volume()?,
     })
 }

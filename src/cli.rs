@@ -188,14 +188,14 @@ pub struct Failure {
     pub code: i32,
 }
 
-fn fail(message: impl ToString) -> Failure {
+fn fail(message: &impl ToString) -> Failure {
     Failure {
         message: message.to_string(),
         code: 1,
     }
 }
 
-fn usage(message: impl ToString) -> Failure {
+fn usage(message: &impl ToString) -> Failure {
     Failure {
         message: message.to_string(),
         code: 2,
@@ -207,7 +207,7 @@ impl Common {
         match &self.limits {
             None => Ok(self.actuation.default_limits()),
             Some(LimitList(l)) if l.len() == self.actuation.count() => Ok(l.clone()),
-            Some(LimitList(l)) => Err(usage(format!(
+            Some(LimitList(l)) => Err(usage(&format!(
                 "--limits needs {} values for {} actuation (prismatic first), got {}",
                 self.actuation.count(),
                 self.actuation,
@@ -250,7 +250,7 @@ fn index(a: &IndexArgs) -> Result<String, Failure> {
     let i = c
         .robot()
         .indices(pose, c.actuation, &limits, c.polytope)
-        .map_err(fail)?;
+        .map_err(|e| fail(&e))?;
     if c.json {
         let mut v = json!({
             "robot": "rpc3",
@@ -349,7 +349,7 @@ fn gmi(a: &GmiArgs) -> Result<String, Failure> {
     let workspace = match a.workspace {
         None => Workspace::default(),
         Some(Numbers(w)) => {
-            Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(usage)?
+            Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))?
         }
     };
     let grid = a.grid.0;
@@ -374,7 +374,7 @@ fn gmi(a: &GmiArgs) -> Result<String, Failure> {
         grid,
         &|done, _| bar.set_position(done as u64),
     )
-    .map_err(fail)?;
+    .map_err(|e| fail(&e))?;
     bar.finish_and_clear();
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     if c.json {

@@ -257,7 +257,7 @@ impl VelocityModel {
         let sv = js.singular_values();
         let max = sv.iter().copied().fold(0.0, f64::max);
         let min = sv.iter().copied().fold(f64::INFINITY, f64::min);
-        if !(max > 0.0) || !sv.iter().all(|s| s.is_finite()) {
+        if max.is_nan() || max <= 0.0 || !sv.iter().all(|s| s.is_finite()) {
             return (0.0, 0.0);
         }
         (sv.iter().product(), min / max)

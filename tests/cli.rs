@@ -1,5 +1,7 @@
 //! The command line as scripts use it: JSON on stdout, one-line errors.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 use std::process::{Command, Output};
 
 fn run(args: &[&str]) -> Output {

@@ -6,6 +6,8 @@
 //! asserted against closed forms or independent computations, and the
 //! difference is explained in docs/VALIDATION.md — the model is not bent.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 use std::f64::consts::PI;
 
 use approx::assert_relative_eq;
@@ -228,5 +230,10 @@ fn table2_mixed_value_is_bounded_below_by_brunn_minkowski() {
         &|_, _| {},
     )
     .unwrap();
-    assert!(bound.gmi > 1.7 && bound.gmi > 0.9536, "{}", bound.gmi);
+    assert!(bound.gmi > 1.7, "{}", bound.gmi);
+    let printed_mixed = 0.9536;
+    assert!(
+        bound.gmi / printed_mixed > 1.7,
+        "the bound exceeds the printed value"
+    );
 }

@@ -2,6 +2,8 @@
 //! hull, scaling laws, Minkowski-sum algebra, degenerate inputs, and
 //! property tests over random Jacobians.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 use approx::assert_relative_eq;
 use manipulab::polytope::{P3, SlabPolytope, Zonotope};
 use manipulab::{Limit, PolytopeKind};

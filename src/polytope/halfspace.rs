@@ -10,6 +10,9 @@ use super::{FLAT_TOL, P3, PolytopeError, REL_TOL, Summary, cross, dot, norm, sca
 use crate::error::InputError;
 use crate::limits::Limit;
 
+/// A convex hull: its points and outward triangles (index triples).
+pub type Hull = (Vec<P3>, Vec<[u32; 3]>);
+
 /// `{ẋ : q̇min_k ≤ a_k · ẋ ≤ q̇max_k for every actuator k}`, where `a_k` is
 /// row `k` of an inverse Jacobian `q̇ = J⁻¹ ẋ`.
 ///
@@ -201,7 +204,7 @@ impl SlabPolytope {
     /// Convex hull of the vertices (3-D only): points and outward
     /// triangles, via parry3d. `None` when the polytope is flat, empty or
     /// not 3-D.
-    pub fn hull(&self) -> Result<Option<(Vec<P3>, Vec<[u32; 3]>)>, PolytopeError> {
+    pub fn hull(&self) -> Result<Option<Hull>, PolytopeError> {
         if self.dim != 3 {
             return Ok(None);
         }
@@ -262,7 +265,7 @@ impl SlabPolytope {
 }
 
 /// Convex hull of 3-D points by parry3d; `None` when degenerate.
-pub(crate) fn hull3(points: &[P3]) -> Option<(Vec<P3>, Vec<[u32; 3]>)> {
+pub(crate) fn hull3(points: &[P3]) -> Option<Hull> {
     if points.len() < 4 {
         return None;
     }

@@ -178,8 +178,8 @@ impl Zonotope {
     /// placed at a point of another).
     pub fn translated(&self, t: P3) -> Self {
         let mut z = self.clone();
-        for r in 0..self.dim {
-            z.center[r] += t[r];
+        for (c, v) in z.center.iter_mut().zip(t).take(self.dim) {
+            *c += v;
         }
         z
     }
@@ -833,8 +833,8 @@ mod tests {
             for (k, g) in z.generators().iter().enumerate() {
                 p = add(p, scale(*g, f64::from(v.signs[k])));
             }
-            for r in 0..3 {
-                assert_relative_eq!(p[r], v.point[r], epsilon = 1e-12);
+            for (a, b) in p.iter().zip(v.point) {
+                assert_relative_eq!(*a, b, epsilon = 1e-12);
             }
         }
         assert!(

@@ -327,7 +327,7 @@ impl Rpc3 {
     fn forward(a: &Matrix3<f64>) -> Result<Matrix3<f64>, f64> {
         let det = a.determinant();
         let scale: f64 = (0..3).map(|r| a.row(r).norm()).product();
-        if !(det.abs() > 1e-9 * scale) {
+        if det.is_nan() || det.abs() <= 1e-9 * scale {
             return Err(det);
         }
         a.try_inverse().ok_or(det)
@@ -470,8 +470,10 @@ mod tests {
             r.velocity_model([0.0, 0.0, 0.5], Actuation::Mixed, &[])
                 .is_err()
         );
-        let mut g = Rpc3Geometry::default();
-        g.leg_min = 0.9;
+        let g = Rpc3Geometry {
+            leg_min: 0.9,
+            ..Rpc3Geometry::default()
+        };
         assert!(Rpc3::new(g).is_err());
     }
 
