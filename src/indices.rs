@@ -208,23 +208,24 @@ impl VelocityModel {
     /// The kinematically consistent polytope `∩_g {ẋ : A_g ẋ ∈ box_g}`.
     ///
     /// # Errors
-    /// A group without an inverse Jacobian (`Dimension` error naming the
-    /// missing rows), or an unbounded intersection.
+    /// A group without an inverse Jacobian, or an unbounded intersection.
     pub fn consistent_polytope(&self) -> Result<SlabPolytope, PolytopeError> {
         let mut acc: Option<SlabPolytope> = None;
         for g in &self.groups {
-            let a = g.inverse.as_ref().ok_or(InputError::WrongLength {
-                what: "inverse Jacobian rows",
-                expected: g.limits.len(),
-                got: 0,
-            })?;
+            let a = g
+                .inverse
+                .as_ref()
+                .ok_or_else(|| PolytopeError::MissingInverse(g.name.clone()))?;
             let s = SlabPolytope::from_inverse_jacobian(a, &g.limits)?;
             acc = Some(match acc {
                 None => s,
                 Some(p) => p.intersect(&s)?,
             });
         }
-        acc.ok_or_else(|| InputError::Dimension(0).into())
+        acc.ok_or(PolytopeError::Unbounded {
+            rank: 0,
+            dim: self.dim(),
+        })
     }
 
     /// The limit-scaled Jacobian `J_s = [J_g diag(h_g)]`, `h` the limits'
@@ -360,7 +361,10 @@ mod tests {
         assert_relative_eq!(i.group_volumes[1].volume, 0.72, epsilon = 1e-12);
         assert!(i.summary.volume > i.group_volumes[0].volume);
         // Without inverse Jacobians the consistent polytope is undefined.
-        assert!(m.indices(PolytopeKind::Consistent).is_err());
+        assert_eq!(
+            m.indices(PolytopeKind::Consistent).unwrap_err(),
+            PolytopeError::MissingInverse("linear".into())
+        );
     }
 
     #[test]

@@ -99,6 +99,11 @@ pub enum PolytopeError {
     /// Polytopes of different dimension cannot be summed or intersected.
     #[error("dimension mismatch: {0}-D and {1}-D")]
     DimensionMismatch(usize, usize),
+    /// The consistent polytope needs every group's inverse Jacobian.
+    #[error(
+        "the consistent polytope needs the inverse Jacobian of group '{0}', which is not given"
+    )]
+    MissingInverse(String),
     /// The slab rows do not span task space, so the intersection is unbounded.
     #[error("the consistent polytope is unbounded: its constraint rows have rank {rank} < {dim}")]
     Unbounded {
