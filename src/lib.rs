@@ -4,6 +4,7 @@ pub mod analysis;
 pub mod error;
 pub mod indices;
 pub mod limits;
+pub mod planning;
 pub mod polytope;
 pub mod robots;
 

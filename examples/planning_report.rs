@@ -1,0 +1,65 @@
+//! Prints the numbers of docs/PLANNING.md:
+//! `cargo run --release --example planning_report`.
+
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use manipulab::planning::{GaParams, Mesh, Method, NullSpace, Planner, Problem, Scenario, Xi};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    println!("Formulation P: V against constant k_d (ξ = ones)");
+    println!(
+        "| k_d | V (n = 0) | kinetic | V (n = 1) | n/m part | max |z err| (m) | max |α err| (rad) | max |β err| (rad) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for i in 0..=20 {
+        let kd = f64::from(i) * 0.05;
+        let p = |n: f64| NullSpace {
+            scenario: Scenario {
+                n,
+                ..Scenario::default()
+            },
+            xi: Xi::Ones,
+            per_stage: false,
+            kd_range: [0.0, 1.0],
+            levels: 21,
+        };
+        let (a, b) = (p(0.0).simulate(&[kd]), p(1.0).simulate(&[kd]));
+        match (a, b) {
+            (Some(a), Some(b)) => println!(
+                "| {kd:.2} | {:.6} | {:.6} | {:.6} | {:.6} | {:.2e} | {:.2e} | {:.2e} |",
+                a.cost.total(),
+                a.cost.kinetic,
+                b.cost.total(),
+                b.cost.manipulability,
+                a.tracking_error[0],
+                a.tracking_error[1],
+                a.tracking_error[2]
+            ),
+            _ => println!("| {kd:.2} | infeasible | | | | | | |"),
+        }
+    }
+    for n in [0.0, 1.0, 5.0] {
+        let m = Mesh::beta(Scenario {
+            n,
+            ..Scenario::default()
+        });
+        let p = Arc::new(Problem::Mesh(m.grid()?));
+        let plan = Planner::new(p, Method::Dp, &GaParams::default())?
+            .run(&AtomicBool::new(false), |_| {})?;
+        let betas: Vec<String> = plan
+            .trajectory
+            .poses
+            .iter()
+            .map(|x| format!("{:.4}", x[2]))
+            .collect();
+        println!(
+            "R n={n}: V={:.6} kin={:.6} man={:.6} beta=[{}]",
+            plan.cost,
+            plan.kinetic_energy,
+            plan.manipulability_term,
+            betas.join(", ")
+        );
+    }
+    Ok(())
+}

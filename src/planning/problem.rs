@@ -1,0 +1,575 @@
+//! The planning problem (paper sec. 6, 8.3) and its two formulations.
+
+use std::f64::consts::PI;
+
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+use super::PlanError;
+use crate::error::InputError;
+use crate::limits::Limit;
+use crate::polytope::P3;
+use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
+
+/// The common part of every plan: robot, limits, stages, weight, index.
+///
+/// Cost `V = ∫₀¹ (½|l̇|² + n/m) dt` (sec. 8.3; the paper prints `d²`, it
+/// means `ḋ²`), Euler-discretised on `N` equal stages (sec. 6.3):
+/// `V ≈ Σ_k (½|l̇_k|² + n/m(x_k)) Δt`, `Δt = 1/N`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    /// The platform.
+    pub robot: Pu3rpr,
+    /// Joint speed limits `(l̇_1, l̇_2, l̇_3, ḋ)`, m/s.
+    pub limits: Vec<Limit>,
+    /// Number of stages `N`.
+    pub stages: usize,
+    /// Weight `n ≥ 0` of the manipulability term.
+    pub n: f64,
+    /// Which index is `m`: the whole polytope's volume, or a part.
+    pub part: TaskPart,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        let robot = Pu3rpr::default();
+        Self {
+            limits: robot.default_limits(),
+            robot,
+            stages: 20,
+            n: 0.0,
+            part: TaskPart::Volume,
+        }
+    }
+}
+
+/// Cost parts of a trajectory.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CostParts {
+    /// `∫ ½|l̇|² dt`, m²/s.
+    pub kinetic: f64,
+    /// `∫ n/m dt`.
+    pub manipulability: f64,
+}
+
+impl CostParts {
+    /// `V`.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.manipulability
+    }
+}
+
+impl Scenario {
+    /// Check the numbers: at least one stage, `n` finite and ≥ 0, four
+    /// valid limits.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        if self.stages == 0 {
+            return Err(PlanError::Input("stages must be at least 1, got 0".into()));
+        }
+        if !self.n.is_finite() || self.n < 0.0 {
+            return Err(PlanError::Input(format!(
+                "n must be a finite number ≥ 0, got {}",
+                self.n
+            )));
+        }
+        if self.limits.len() != 4 {
+            return Err(InputError::WrongLength {
+                what: "limits",
+                expected: 4,
+                got: self.limits.len(),
+            }
+            .into());
+        }
+        for l in &self.limits {
+            l.validate()?;
+        }
+        Ok(())
+    }
+
+    /// Stage length `Δt = 1/N`, s.
+    pub fn dt(&self) -> f64 {
+        1.0 / self.stages as f64
+    }
+
+    /// Time of node `k`, s.
+    pub fn time(&self, k: usize) -> f64 {
+        k as f64 * self.dt()
+    }
+
+    /// The desired path (sec. 8.3): `z = 0.5 + 0.1 t`, `α = π t/18`, `β = 0`.
+    pub fn desired(&self, t: f64) -> P3 {
+        [0.5 + 0.1 * t, PI * t / 18.0, 0.0]
+    }
+
+    /// `m` at a pose (0 where the polytope cannot be built).
+    pub fn manipulability(&self, x: P3) -> Option<f64> {
+        self.robot.manipulability(x, &self.limits, self.part).ok()
+    }
+
+    /// The stage cost of joint rate `l̇` at a pose with index `m`, or `None`
+    /// when `l̇` breaks a speed limit or `m = 0` with `n > 0`.
+    pub fn stage_cost(&self, rate: &[f64; 4], m: f64) -> Option<CostParts> {
+        for (v, l) in rate.iter().zip(&self.limits) {
+            let tol = 1e-12 * (1.0 + l.max.abs().max(l.min.abs()));
+            if *v < l.min - tol || *v > l.max + tol {
+                return None;
+            }
+        }
+        let dt = self.dt();
+        let kinetic = 0.5 * rate.iter().map(|v| v * v).sum::<f64>() * dt;
+        let manipulability = if self.n == 0.0 {
+            0.0
+        } else if m > 0.0 {
+            self.n / m * dt
+        } else {
+            return None;
+        };
+        Some(CostParts {
+            kinetic,
+            manipulability,
+        })
+    }
+}
+
+/// The vector ξ of the null-space term in formulation P.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Xi {
+    /// `ξ = (1, 1, 1, 1)`: the literal reading of eq. 8.13. The default.
+    #[default]
+    Ones,
+    /// `ξ = ∇_l m = J_fᵀ ∇_x m` (gradient projection).
+    Gradient,
+}
+
+/// Formulation P, as printed (eq. 6.2, 8.13): all three pose coordinates
+/// prescribed, `l̇ = J_f⁺ ẏ_d + k_d (I − J_f⁺ J_f) ξ`, the joint state
+/// integrated, `J` and `m` evaluated at the forward-kinematics pose.
+///
+/// `J_f⁺ = (J⁺)⁺ = J` for the full-rank 4×3 inverse Jacobian, so the
+/// null-space projector is `I − J J⁺`, the projector onto `null(J_f)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NullSpace {
+    /// The common problem.
+    pub scenario: Scenario,
+    /// ξ.
+    pub xi: Xi,
+    /// One constant `k_d` (the paper's search) or one per stage.
+    pub per_stage: bool,
+    /// Range of `k_d` (the paper: [0, 1]).
+    pub kd_range: [f64; 2],
+    /// Levels of `k_d` over the range (the GA's alleles).
+    pub levels: usize,
+}
+
+/// The trajectory of a plan, node by node.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Trajectory {
+    /// Node times, s.
+    pub t: Vec<f64>,
+    /// Poses `(z, α, β)`, m and rad.
+    pub poses: Vec<P3>,
+    /// Joints `(l_1, l_2, l_3, d)`, m.
+    pub joints: Vec<[f64; 4]>,
+    /// Joint rates of each stage (one fewer than nodes), m/s.
+    pub rates: Vec<[f64; 4]>,
+    /// `m` at each node (in the unit of the chosen part).
+    pub manipulability: Vec<f64>,
+    /// Cumulative cost `V` at each node.
+    pub cumulative_cost: Vec<f64>,
+    /// Cost parts.
+    pub cost: CostParts,
+    /// Largest |pose − desired| over the nodes, per coordinate (m, rad, rad),
+    /// prescribed coordinates only.
+    pub tracking_error: P3,
+}
+
+impl Trajectory {
+    fn push_stage(&mut self, rate: [f64; 4], parts: CostParts) {
+        self.rates.push(rate);
+        self.cost.kinetic += parts.kinetic;
+        self.cost.manipulability += parts.manipulability;
+        self.cumulative_cost.push(self.cost.total());
+    }
+}
+
+impl NullSpace {
+    /// `k_d` of allele `level`.
+    pub fn kd(&self, level: u16) -> f64 {
+        let [lo, hi] = self.kd_range;
+        if self.levels < 2 {
+            return lo;
+        }
+        lo + (hi - lo) * f64::from(level) / (self.levels - 1) as f64
+    }
+
+    /// Check the problem.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        self.scenario.validate()?;
+        if self.levels < 2 {
+            return Err(PlanError::Input(format!(
+                "levels must be at least 2, got {}",
+                self.levels
+            )));
+        }
+        let [lo, hi] = self.kd_range;
+        if !lo.is_finite() || !hi.is_finite() || lo > hi {
+            return Err(PlanError::Input(format!(
+                "k_d range [{lo}, {hi}] is empty or not finite"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Simulate with one `k_d` per stage (a constant repeats). `None` when
+    /// the trajectory leaves the joint or speed limits.
+    pub fn simulate(&self, kd: &[f64]) -> Option<Trajectory> {
+        let sc = &self.scenario;
+        let r = &sc.robot;
+        let dt = sc.dt();
+        let x0 = sc.desired(0.0);
+        let mut l = r.inverse_kinematics(x0).ok()?;
+        let mut x = x0;
+        let mut tr = Trajectory::default();
+        let mut err: P3 = [0.0; 3];
+        for k in 0..=sc.stages {
+            let m = sc.manipulability(x)?;
+            let yd = sc.desired(sc.time(k));
+            for c in 0..3 {
+                err[c] = err[c].max((x[c] - yd[c]).abs());
+            }
+            tr.t.push(sc.time(k));
+            tr.poses.push(x);
+            tr.joints.push(l);
+            tr.manipulability.push(m);
+            if k == 0 {
+                tr.cumulative_cost.push(0.0);
+            }
+            if k == sc.stages {
+                break;
+            }
+            let ydot = {
+                let a = sc.desired(sc.time(k));
+                let b = sc.desired(sc.time(k + 1));
+                SVector::<f64, 3>::from_fn(|c, _| (b[c] - a[c]) / dt)
+            };
+            let j = r.inverse_jacobian(x);
+            let jf = r.forward_jacobian(x).ok()?;
+            let proj = SMatrix::<f64, 4, 4>::identity() - j * jf;
+            let xi = match self.xi {
+                Xi::Ones => SVector::<f64, 4>::repeat(1.0),
+                Xi::Gradient => jf.transpose() * self.gradient(x)?,
+            };
+            let kd_k = kd.get(k).or(kd.last()).copied().unwrap_or(0.0);
+            let rate_v = j * ydot + proj * xi * kd_k;
+            let rate = [rate_v[0], rate_v[1], rate_v[2], rate_v[3]];
+            let parts = sc.stage_cost(&rate, m)?;
+            tr.push_stage(rate, parts);
+            for (q, v) in l.iter_mut().zip(rate) {
+                *q += v * dt;
+            }
+            r.check_joints(&l).ok()?;
+            x = r.forward_kinematics(&l, [x[1], x[2]]).ok()?;
+        }
+        tr.tracking_error = err;
+        Some(tr)
+    }
+
+    /// `∇_x m` by central differences (step 1e-6 in m and rad).
+    fn gradient(&self, x: P3) -> Option<SVector<f64, 3>> {
+        let h = 1e-6;
+        let mut g = SVector::<f64, 3>::zeros();
+        for c in 0..3 {
+            let (mut xp, mut xm) = (x, x);
+            xp[c] += h;
+            xm[c] -= h;
+            g[c] =
+                (self.scenario.manipulability(xp)? - self.scenario.manipulability(xm)?) / (2.0 * h);
+        }
+        Some(g)
+    }
+}
+
+/// Formulation R — redundancy in the pose: some coordinates follow the
+/// desired path, the free ones (default β) are chosen on a meshgrid of `S`
+/// levels over `N` stages (paper Fig. 6a). Joint rates are always
+/// consistent: `l̇_k = (l(x_{k+1}) − l(x_k))/Δt`, the secant of the inverse
+/// kinematics, which equals `J(x̄) ẋ` at an intermediate pose (and the
+/// Euler `J(x_k) ẋ_k` to `O(Δt)`). A transition that breaks a joint or
+/// speed limit is infeasible.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mesh {
+    /// The common problem.
+    pub scenario: Scenario,
+    /// Free pose coordinates (0 = z, 1 = α, 2 = β) and their ranges.
+    pub free: Vec<(usize, [f64; 2])>,
+    /// Levels per free coordinate, `S ≥ 2`.
+    pub levels: usize,
+    /// End state: free (default), or fixed at the start level.
+    pub fixed_end: bool,
+}
+
+/// One node of the meshgrid: pose, joints and `m`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Node {
+    /// Pose.
+    pub pose: P3,
+    /// Joints.
+    pub joints: [f64; 4],
+    /// `m` at the pose.
+    pub m: f64,
+}
+
+/// The meshgrid with every node evaluated once.
+#[derive(Clone, Debug)]
+pub struct MeshGrid {
+    /// The problem.
+    pub mesh: Mesh,
+    /// `nodes[k][s]`: stage k, state s (`None` where out of reach).
+    pub nodes: Vec<Vec<Option<Node>>>,
+    /// The start state.
+    pub start: usize,
+}
+
+impl Mesh {
+    /// The paper's default: β free on 41 levels over [−0.35, 0.35] rad.
+    pub fn beta(scenario: Scenario) -> Self {
+        Self {
+            scenario,
+            free: vec![(2, [-0.35, 0.35])],
+            levels: 41,
+            fixed_end: false,
+        }
+    }
+
+    /// Check the problem.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        self.scenario.validate()?;
+        if self.levels < 2 {
+            return Err(PlanError::Input(format!(
+                "levels must be at least 2, got {}",
+                self.levels
+            )));
+        }
+        if self.free.is_empty() || self.free.len() > 2 {
+            return Err(PlanError::Input(format!(
+                "formulation R needs 1 or 2 free coordinates, got {}",
+                self.free.len()
+            )));
+        }
+        for (i, (c, [lo, hi])) in self.free.iter().enumerate() {
+            if *c > 2 || self.free[..i].iter().any(|(d, _)| d == c) {
+                return Err(PlanError::Input(format!(
+                    "free coordinate {c} is not one of z, α, β or repeats"
+                )));
+            }
+            if !lo.is_finite() || !hi.is_finite() || lo >= hi {
+                return Err(PlanError::Input(format!(
+                    "range [{lo}, {hi}] of a free coordinate is empty"
+                )));
+            }
+        }
+        let states = self
+            .levels
+            .checked_pow(self.free.len() as u32)
+            .unwrap_or(usize::MAX);
+        if states > 10_000 {
+            return Err(PlanError::Input(format!(
+                "{states} states per stage is too many (at most 10000)"
+            )));
+        }
+        Ok(())
+    }
+
+    /// States per stage, `S^k`.
+    pub fn states(&self) -> usize {
+        self.levels.pow(self.free.len() as u32)
+    }
+
+    /// Value of level `i` of free coordinate `f`.
+    pub fn value(&self, f: usize, i: usize) -> f64 {
+        let [lo, hi] = self.free[f].1;
+        lo + (hi - lo) * i as f64 / (self.levels - 1) as f64
+    }
+
+    /// Pose of state `s` at stage `k`.
+    pub fn pose(&self, k: usize, s: usize) -> P3 {
+        let mut x = self.scenario.desired(self.scenario.time(k));
+        let mut rest = s;
+        for f in 0..self.free.len() {
+            x[self.free[f].0] = self.value(f, rest % self.levels);
+            rest /= self.levels;
+        }
+        x
+    }
+
+    /// Evaluate every node.
+    pub fn grid(&self) -> Result<MeshGrid, PlanError> {
+        self.validate()?;
+        let sc = &self.scenario;
+        let nodes: Vec<Vec<Option<Node>>> = (0..=sc.stages)
+            .map(|k| {
+                (0..self.states())
+                    .map(|s| {
+                        let pose = self.pose(k, s);
+                        let joints = sc.robot.inverse_kinematics(pose).ok()?;
+                        let m = sc.manipulability(pose)?;
+                        Some(Node { pose, joints, m })
+                    })
+                    .collect()
+            })
+            .collect();
+        // Start: the state nearest the desired pose at t = 0 in every free
+        // coordinate (β = 0 on the default grid).
+        let x0 = sc.desired(0.0);
+        let mut start = 0;
+        let mut mul = 1;
+        for f in 0..self.free.len() {
+            let target = x0[self.free[f].0];
+            let i = (0..self.levels)
+                .min_by(|&a, &b| {
+                    (self.value(f, a) - target)
+                        .abs()
+                        .total_cmp(&(self.value(f, b) - target).abs())
+                })
+                .unwrap_or(0);
+            start += i * mul;
+            mul *= self.levels;
+        }
+        if nodes[0][start].is_none() {
+            return Err(PlanError::Infeasible(
+                "the start pose is out of reach".into(),
+            ));
+        }
+        Ok(MeshGrid {
+            mesh: self.clone(),
+            nodes,
+            start,
+        })
+    }
+}
+
+impl MeshGrid {
+    /// Cost of the transition `(k, s) → (k+1, s2)`, or `None` if infeasible.
+    #[inline]
+    pub fn transition(&self, k: usize, s: usize, s2: usize) -> Option<(CostParts, [f64; 4])> {
+        let a = self.nodes[k][s].as_ref()?;
+        let b = self.nodes[k + 1][s2].as_ref()?;
+        let dt = self.mesh.scenario.dt();
+        let rate = std::array::from_fn(|i| (b.joints[i] - a.joints[i]) / dt);
+        Some((self.mesh.scenario.stage_cost(&rate, a.m)?, rate))
+    }
+
+    /// The trajectory of a state path (one state per node, starting at the
+    /// start state), or `None` if any transition is infeasible.
+    pub fn trajectory(&self, states: &[usize]) -> Option<Trajectory> {
+        let sc = &self.mesh.scenario;
+        let mut tr = Trajectory::default();
+        tr.cumulative_cost.push(0.0);
+        for (k, &s) in states.iter().enumerate() {
+            let n = self.nodes.get(k)?.get(s)?.as_ref()?;
+            tr.t.push(sc.time(k));
+            tr.poses.push(n.pose);
+            tr.joints.push(n.joints);
+            tr.manipulability.push(n.m);
+            if k + 1 < states.len() {
+                let (parts, rate) = self.transition(k, s, states[k + 1])?;
+                tr.push_stage(rate, parts);
+            }
+        }
+        // Prescribed coordinates follow the path exactly by construction.
+        let mut err = [0.0; 3];
+        for (k, x) in tr.poses.iter().enumerate() {
+            let yd = sc.desired(sc.time(k));
+            for (c, e) in err.iter_mut().enumerate() {
+                if !self.mesh.free.iter().any(|(f, _)| *f == c) {
+                    *e = f64::max(*e, (x[c] - yd[c]).abs());
+                }
+            }
+        }
+        tr.tracking_error = err;
+        Some(tr)
+    }
+}
+
+/// The one-gain variant of formulation R: `ṙ = k_d ∂m/∂r` from `r(0)` at
+/// the desired value (gradient projection in pose space), so that
+/// "search the best `k_d`" has a consistent meaning. Euler steps; joint
+/// rates consistent as in [`Mesh`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Gain {
+    /// The common problem.
+    pub scenario: Scenario,
+    /// Free coordinates (0 = z, 1 = α, 2 = β).
+    pub free: Vec<usize>,
+    /// Range of `k_d`.
+    pub kd_range: [f64; 2],
+    /// Levels of `k_d`.
+    pub levels: usize,
+}
+
+impl Gain {
+    /// `k_d` of allele `level`.
+    pub fn kd(&self, level: u16) -> f64 {
+        let [lo, hi] = self.kd_range;
+        lo + (hi - lo) * f64::from(level) / (self.levels.max(2) - 1) as f64
+    }
+
+    /// Check the problem.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        self.scenario.validate()?;
+        if self.levels < 2 {
+            return Err(PlanError::Input(format!(
+                "levels must be at least 2, got {}",
+                self.levels
+            )));
+        }
+        let [lo, hi] = self.kd_range;
+        if !lo.is_finite() || !hi.is_finite() || lo > hi {
+            return Err(PlanError::Input(format!(
+                "k_d range [{lo}, {hi}] is empty or not finite"
+            )));
+        }
+        if self.free.is_empty() || self.free.iter().any(|&c| c > 2) {
+            return Err(PlanError::Input(
+                "the gain variant needs free coordinates among z, α, β".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Simulate with gain `kd`.
+    pub fn simulate(&self, kd: f64) -> Option<Trajectory> {
+        let sc = &self.scenario;
+        let dt = sc.dt();
+        let mut x = sc.desired(0.0);
+        let mut l = sc.robot.inverse_kinematics(x).ok()?;
+        let mut tr = Trajectory::default();
+        tr.cumulative_cost.push(0.0);
+        for k in 0..=sc.stages {
+            let m = sc.manipulability(x)?;
+            tr.t.push(sc.time(k));
+            tr.poses.push(x);
+            tr.joints.push(l);
+            tr.manipulability.push(m);
+            if k == sc.stages {
+                break;
+            }
+            let mut next = sc.desired(sc.time(k + 1));
+            for &c in &self.free {
+                let h = 1e-6;
+                let (mut xp, mut xm) = (x, x);
+                xp[c] += h;
+                xm[c] -= h;
+                let g = (sc.manipulability(xp)? - sc.manipulability(xm)?) / (2.0 * h);
+                next[c] = x[c] + kd * g * dt;
+            }
+            let l2 = sc.robot.inverse_kinematics(next).ok()?;
+            let rate = std::array::from_fn(|i| (l2[i] - l[i]) / dt);
+            tr.push_stage(rate, sc.stage_cost(&rate, m)?);
+            x = next;
+            l = l2;
+        }
+        Some(tr)
+    }
+}

@@ -1,0 +1,289 @@
+//! Trajectory planning: formulations P and R, DP, GA-DP and brute force.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use approx::assert_relative_eq;
+use manipulab::planning::{
+    GaParams, Gain, Mesh, Method, NullSpace, PlanError, Planner, Problem, Scenario, Xi,
+};
+use manipulab::robots::pu3rpr::Pu3rpr;
+use nalgebra::{SMatrix, SVector};
+
+fn mesh(stages: usize, levels: usize, n: f64) -> Arc<Problem> {
+    let sc = Scenario {
+        stages,
+        n,
+        ..Scenario::default()
+    };
+    let mut m = Mesh::beta(sc);
+    m.levels = levels;
+    m.free = vec![(2, [-0.12, 0.12])];
+    Arc::new(Problem::Mesh(m.grid().unwrap()))
+}
+
+fn solve(p: &Arc<Problem>, method: Method, ga: &GaParams) -> manipulab::planning::Plan {
+    Planner::new(Arc::clone(p), method, ga)
+        .unwrap()
+        .run(&AtomicBool::new(false), |_| {})
+        .unwrap()
+}
+
+#[test]
+fn null_space_term_keeps_the_task_velocity() {
+    let r = Pu3rpr::default();
+    for x in [[0.5, 0.0, 0.0], [0.56, 0.1, -0.2]] {
+        let j = r.inverse_jacobian(x);
+        let jf = r.forward_jacobian(x).unwrap();
+        let yd = SVector::<f64, 3>::new(0.1, std::f64::consts::PI / 18.0, 0.0);
+        let proj = SMatrix::<f64, 4, 4>::identity() - j * jf;
+        for kd in [0.0, 0.2, 1.0] {
+            let ldot = j * yd + proj * SVector::<f64, 4>::repeat(1.0) * kd;
+            assert_relative_eq!(jf * ldot, yd, epsilon = 1e-12);
+        }
+        // The projector is idempotent and of rank 1 (one degree of redundancy).
+        assert_relative_eq!(proj * proj, proj, epsilon = 1e-12);
+        assert_relative_eq!(proj.trace(), 1.0, epsilon = 1e-12);
+    }
+}
+
+#[test]
+fn dp_equals_brute_force() {
+    for n in [0.0, 1.0, 5.0] {
+        let p = mesh(4, 6, n);
+        let dp = solve(&p, Method::Dp, &GaParams::default());
+        let bf = solve(&p, Method::Brute, &GaParams::default());
+        assert_relative_eq!(dp.cost, bf.cost, max_relative = 1e-12);
+        assert_eq!(bf.evaluations, 6u64.pow(4));
+        assert_relative_eq!(
+            dp.cost,
+            dp.kinetic_energy + dp.manipulability_term,
+            max_relative = 1e-12
+        );
+        if n == 0.0 {
+            assert_eq!(dp.manipulability_term, 0.0);
+        }
+    }
+}
+
+#[test]
+fn ga_reaches_the_dp_optimum_for_fixed_seeds() {
+    let p = mesh(6, 7, 1.0);
+    let dp = solve(&p, Method::Dp, &GaParams::default());
+    for seed in [1, 2, 3] {
+        let ga = GaParams {
+            seed,
+            ..GaParams::default()
+        };
+        let g = solve(&p, Method::Ga, &ga);
+        assert_relative_eq!(g.cost, dp.cost, max_relative = 1e-12);
+    }
+}
+
+#[test]
+fn same_seed_same_result() {
+    let p = mesh(10, 15, 1.0);
+    let ga = GaParams {
+        seed: 42,
+        generations: 40,
+        ..GaParams::default()
+    };
+    let a = solve(&p, Method::Ga, &ga);
+    let b = solve(&p, Method::Ga, &ga);
+    assert_eq!(
+        (a.cost, &a.genome, a.evaluations),
+        (b.cost, &b.genome, b.evaluations)
+    );
+}
+
+#[test]
+fn cancel_stops_within_one_step() {
+    let p = mesh(10, 15, 1.0);
+    let cancel = AtomicBool::new(false);
+    let mut planner = Planner::new(
+        Arc::clone(&p),
+        Method::Ga,
+        &GaParams {
+            stall: 1000,
+            ..GaParams::default()
+        },
+    )
+    .unwrap();
+    let mut seen = 0;
+    let r = planner.run(&cancel, |ev| {
+        seen += 1;
+        assert!(ev.best <= ev.mean && ev.mean <= ev.worst);
+        if ev.step == 3 {
+            cancel.store(true, Ordering::Relaxed);
+        }
+    });
+    assert_eq!(seen, 3);
+    assert_eq!(r.unwrap_err(), PlanError::Cancelled);
+    assert!(planner.step().is_none());
+}
+
+#[test]
+fn progress_events_stream_and_dp_stage_by_stage() {
+    let p = mesh(8, 9, 1.0);
+    let mut planner = Planner::new(Arc::clone(&p), Method::Dp, &GaParams::default()).unwrap();
+    let mut events = Vec::new();
+    while let Some(e) = planner.step() {
+        events.push(e);
+    }
+    assert_eq!(events.len(), 8);
+    assert!(
+        events
+            .windows(2)
+            .all(|w| w[1].evaluations > w[0].evaluations)
+    );
+    assert_eq!(events.last().unwrap().best_genome.len(), 8);
+    let plan = planner.result().unwrap();
+    assert_relative_eq!(plan.cost, events.last().unwrap().best, max_relative = 1e-12);
+    assert_eq!(plan.trajectory.poses.len(), 9);
+    assert_eq!(plan.trajectory.tracking_error, [0.0, 0.0, 0.0]);
+    assert_relative_eq!(
+        *plan.trajectory.cumulative_cost.last().unwrap(),
+        plan.cost,
+        max_relative = 1e-12
+    );
+}
+
+#[test]
+fn infeasible_and_inapplicable_are_clear_errors() {
+    // Cables that can hardly move: no path keeps the cable speeds.
+    let mut sc = Scenario {
+        stages: 5,
+        ..Scenario::default()
+    };
+    for l in &mut sc.limits {
+        l.min = -0.001;
+        l.max = 0.001;
+    }
+    let mut m = Mesh::beta(sc);
+    m.levels = 5;
+    let p = Arc::new(Problem::Mesh(m.grid().unwrap()));
+    let e = Planner::new(Arc::clone(&p), Method::Dp, &GaParams::default())
+        .unwrap()
+        .run(&AtomicBool::new(false), |_| {})
+        .unwrap_err();
+    assert!(matches!(e, PlanError::Infeasible(_)), "{e}");
+    let e = Planner::new(p, Method::Ga, &GaParams::default())
+        .unwrap()
+        .run(&AtomicBool::new(false), |_| {})
+        .unwrap_err();
+    assert!(matches!(e, PlanError::Infeasible(_)), "{e}");
+    // Start out of reach.
+    let mut m = Mesh::beta(Scenario::default());
+    m.free = vec![(0, [2.0, 3.0])];
+    assert!(matches!(m.grid(), Err(PlanError::Infeasible(_))));
+    // Bad settings.
+    assert!(
+        Mesh::beta(Scenario {
+            stages: 0,
+            ..Scenario::default()
+        })
+        .grid()
+        .is_err()
+    );
+    assert!(
+        Mesh::beta(Scenario {
+            n: -1.0,
+            ..Scenario::default()
+        })
+        .grid()
+        .is_err()
+    );
+    let mut m = Mesh::beta(Scenario::default());
+    m.levels = 1;
+    assert!(m.grid().is_err());
+    // DP does not apply to formulation P; brute force refuses huge grids.
+    let np = Arc::new(Problem::NullSpace(NullSpace {
+        scenario: Scenario::default(),
+        xi: Xi::Ones,
+        per_stage: true,
+        kd_range: [0.0, 1.0],
+        levels: 11,
+    }));
+    assert!(matches!(
+        Planner::new(Arc::clone(&np), Method::Dp, &GaParams::default()),
+        Err(PlanError::NotApplicable(_))
+    ));
+    assert!(matches!(
+        Planner::new(np, Method::Brute, &GaParams::default()),
+        Err(PlanError::TooLarge(_))
+    ));
+    assert!(
+        Planner::new(
+            mesh(4, 5, 0.0),
+            Method::Ga,
+            &GaParams {
+                population: 1,
+                ..GaParams::default()
+            }
+        )
+        .is_err()
+    );
+}
+
+#[test]
+fn formulation_p_null_space_drifts_the_pose_and_barely_moves_v() {
+    let problem = NullSpace {
+        scenario: Scenario::default(),
+        xi: Xi::Ones,
+        per_stage: false,
+        kd_range: [0.0, 1.0],
+        levels: 21,
+    };
+    let t0 = problem.simulate(&[0.0]).unwrap();
+    // k_d = 0: Euler integration of consistent rates tracks the path.
+    assert!(
+        t0.tracking_error.iter().all(|e| *e < 1e-3),
+        "{:?}",
+        t0.tracking_error
+    );
+    // k_d > 0: the null-space rates are not consistent with any platform
+    // motion; forward kinematics (z = d) turns them into a drift of the pose
+    // that grows with k_d (docs/PLANNING.md).
+    let t2 = problem.simulate(&[0.2]).unwrap();
+    assert!(
+        t2.tracking_error[0] > 0.015 && t2.tracking_error[0] < 0.025,
+        "{:?}",
+        t2.tracking_error
+    );
+    assert!(t2.cost.kinetic > t0.cost.kinetic);
+    let t05 = problem.simulate(&[0.05]).unwrap();
+    assert!((t05.cost.total() - t0.cost.total()).abs() < 1e-3 * t0.cost.total());
+    // ξ = ∇_l m = J_fᵀ ∇_x m lies in range(J), so its projection vanishes:
+    // k_d has no effect to first order.
+    let grad = NullSpace {
+        xi: Xi::Gradient,
+        ..problem.clone()
+    };
+    let g0 = grad.simulate(&[0.0]).unwrap();
+    let g1 = grad.simulate(&[1.0]).unwrap();
+    assert_relative_eq!(g0.cost.total(), g1.cost.total(), max_relative = 1e-6);
+    // The solvers agree on the best constant k_d.
+    let p = Arc::new(Problem::NullSpace(problem));
+    let bf = solve(&p, Method::Brute, &GaParams::default());
+    let ga = solve(&p, Method::Ga, &GaParams::default());
+    assert_relative_eq!(ga.cost, bf.cost, max_relative = 1e-12);
+    assert_eq!(ga.kd, bf.kd);
+}
+
+#[test]
+fn gain_variant_runs() {
+    let g = Gain {
+        scenario: Scenario {
+            n: 1.0,
+            ..Scenario::default()
+        },
+        free: vec![2],
+        kd_range: [0.0, 0.5],
+        levels: 11,
+    };
+    let p = Arc::new(Problem::Gain(g));
+    let bf = solve(&p, Method::Brute, &GaParams::default());
+    assert!(bf.cost.is_finite() && bf.kd.len() == 1);
+}
