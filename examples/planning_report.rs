@@ -61,5 +61,58 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             betas.join(", ")
         );
     }
+    println!("\nDP against GA-DP (formulation R, N = 20)");
+    println!(
+        "| free | S | n | DP V | DP transitions | DP ms | GA V (seeds 1–5) | gap to DP | GA evaluations (median) | GA ms (median) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for (free, levels) in [
+        (vec![(2usize, [-0.35, 0.35])], 41usize),
+        (vec![(1, [-0.1, 0.3]), (2, [-0.35, 0.35])], 15),
+    ] {
+        for n in [0.0, 1.0, 5.0] {
+            let mut m = Mesh::beta(Scenario {
+                n,
+                ..Scenario::default()
+            });
+            m.free = free.clone();
+            m.levels = levels;
+            let p = Arc::new(Problem::Mesh(m.grid()?));
+            let dp = Planner::new(Arc::clone(&p), Method::Dp, &GaParams::default())?
+                .run(&AtomicBool::new(false), |_| {})?;
+            let mut costs = Vec::new();
+            let mut evals = Vec::new();
+            let mut ms = Vec::new();
+            for seed in 1..=5 {
+                let ga = GaParams {
+                    seed,
+                    population: 80,
+                    generations: 600,
+                    stall: 120,
+                    ..GaParams::default()
+                };
+                let g = Planner::new(Arc::clone(&p), Method::Ga, &ga)?
+                    .run(&AtomicBool::new(false), |_| {})?;
+                costs.push(g.cost);
+                evals.push(g.evaluations);
+                ms.push(g.wall_ms);
+            }
+            evals.sort_unstable();
+            ms.sort_by(f64::total_cmp);
+            let worst = costs.iter().copied().fold(0.0, f64::max);
+            let names = if free.len() == 1 { "β" } else { "α, β" };
+            let cs: Vec<String> = costs.iter().map(|c| format!("{c:.6}")).collect();
+            println!(
+                "| {names} | {levels} | {n} | {:.6} | {} | {:.1} | {} | {:+.3} % | {} | {:.1} |",
+                dp.cost,
+                dp.evaluations,
+                dp.wall_ms,
+                cs.join(", "),
+                100.0 * (worst - dp.cost) / dp.cost,
+                evals[2],
+                ms[2]
+            );
+        }
+    }
     Ok(())
 }

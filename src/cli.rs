@@ -9,6 +9,8 @@ use std::str::FromStr;
 
 use clap::{Args, Parser, Subcommand};
 use manipulab::analysis::rpc3_gmi;
+use manipulab::polytope::Summary;
+use manipulab::robots::pu3rpr::Pu3rpr;
 use manipulab::robots::rpc3::{Actuation, Rpc3, Workspace};
 use manipulab::{Indices, Limit, PolytopeKind};
 use serde_json::{Value, json};
@@ -29,18 +31,21 @@ enum Command {
     Index(IndexArgs),
     /// Global manipulability index: the mean of m over a workspace grid (eq. 4.6).
     Gmi(GmiArgs),
+    /// Optimal trajectory of the PU-3RPR by DP, GA-DP or brute force (sec. 6–8.3).
+    Plan(crate::plan::PlanArgs),
 }
 
 #[derive(Debug, Args)]
 struct Common {
-    /// Mechanism: rpc3 (the 3-RPC of the paper's sec. 4).
+    /// Mechanism: rpc3 (the 3-RPC of sec. 4) or pu3rpr (the cable platform of sec. 8).
     #[arg(long, default_value = "rpc3")]
     robot: Robot,
-    /// Actuated joints: prismatic, revolute or mixed (all six).
+    /// Actuated joints of the 3-RPC: prismatic, revolute or mixed (all six).
     #[arg(long, default_value = "mixed")]
     actuation: Actuation,
     /// Speed limits, one per actuator, prismatic first: V for ±V, or MIN:MAX
-    /// (m/s for prismatic, rad/s for revolute). Default: 0.25 m/s, 0.5 rad/s.
+    /// (m/s for prismatic, rad/s for revolute). Default: 0.25 m/s, 0.5 rad/s
+    /// (3-RPC); cables 0.5 m/s and cylinder 0.25 m/s (PU-3RPR, l1, l2, l3, d).
     #[arg(long, value_name = "V1,V2,…", allow_hyphen_values = true)]
     limits: Option<LimitList>,
     /// Polytope: sum (the paper's Minkowski sum) or consistent (the
@@ -56,7 +61,8 @@ struct Common {
 struct IndexArgs {
     #[command(flatten)]
     common: Common,
-    /// Platform position in metres.
+    /// Pose: platform position X,Y,Z in metres (rpc3), or Z,ALPHA,BETA in
+    /// metres and radians (pu3rpr).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pose: Numbers<3>,
 }
@@ -77,6 +83,7 @@ struct GmiArgs {
 #[derive(Clone, Copy, Debug)]
 enum Robot {
     Rpc3,
+    Pu3rpr,
 }
 
 impl FromStr for Robot {
@@ -84,7 +91,8 @@ impl FromStr for Robot {
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
             "rpc3" => Ok(Self::Rpc3),
-            _ => Err(format!("unknown robot '{s}' (expected rpc3)")),
+            "pu3rpr" => Ok(Self::Pu3rpr),
+            _ => Err(format!("unknown robot '{s}' (expected rpc3 or pu3rpr)")),
         }
     }
 }
@@ -103,7 +111,7 @@ fn number(s: &str) -> Result<f64, String> {
 
 /// Exactly `N` comma-separated finite numbers.
 #[derive(Clone, Copy, Debug)]
-struct Numbers<const N: usize>([f64; N]);
+pub(crate) struct Numbers<const N: usize>(pub(crate) [f64; N]);
 
 impl<const N: usize> FromStr for Numbers<N> {
     type Err = String;
@@ -188,14 +196,14 @@ pub struct Failure {
     pub code: i32,
 }
 
-fn fail(message: &impl ToString) -> Failure {
+pub(crate) fn fail(message: &impl ToString) -> Failure {
     Failure {
         message: message.to_string(),
         code: 1,
     }
 }
 
-fn usage(message: &impl ToString) -> Failure {
+pub(crate) fn usage(message: &impl ToString) -> Failure {
     Failure {
         message: message.to_string(),
         code: 2,
@@ -204,6 +212,16 @@ fn usage(message: &impl ToString) -> Failure {
 
 impl Common {
     fn limits(&self) -> Result<Vec<Limit>, Failure> {
+        if let Robot::Pu3rpr = self.robot {
+            return match &self.limits {
+                None => Ok(Pu3rpr::default().default_limits()),
+                Some(LimitList(l)) if l.len() == 4 => Ok(l.clone()),
+                Some(LimitList(l)) => Err(usage(&format!(
+                    "--limits needs 4 values for pu3rpr (l1, l2, l3, d), got {}",
+                    l.len()
+                ))),
+            };
+        }
         match &self.limits {
             None => Ok(self.actuation.default_limits()),
             Some(LimitList(l)) if l.len() == self.actuation.count() => Ok(l.clone()),
@@ -216,9 +234,10 @@ impl Common {
         }
     }
 
-    fn robot(&self) -> Rpc3 {
+    fn rpc3(&self, command: &str) -> Result<Rpc3, Failure> {
         match self.robot {
-            Robot::Rpc3 => Rpc3::default(),
+            Robot::Rpc3 => Ok(Rpc3::default()),
+            Robot::Pu3rpr => Err(usage(&format!("{command} supports --robot rpc3 only"))),
         }
     }
 }
@@ -232,10 +251,11 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         )),
         Some(Command::Index(a)) => index(&a),
         Some(Command::Gmi(a)) => gmi(&a),
+        Some(Command::Plan(a)) => crate::plan::plan(&a),
     }
 }
 
-fn limits_json(l: &[Limit]) -> Value {
+pub(crate) fn limits_json(l: &[Limit]) -> Value {
     Value::Array(
         l.iter()
             .map(|l| json!({"min": l.min, "max": l.max}))
@@ -247,8 +267,11 @@ fn index(a: &IndexArgs) -> Result<String, Failure> {
     let c = &a.common;
     let limits = c.limits()?;
     let pose = a.pose.0;
+    if let Robot::Pu3rpr = c.robot {
+        return pu3rpr_index(c, pose, &limits);
+    }
     let i = c
-        .robot()
+        .rpc3("index")?
         .indices(pose, c.actuation, &limits, c.polytope)
         .map_err(|e| fail(&e))?;
     if c.json {
@@ -366,7 +389,7 @@ fn gmi(a: &GmiArgs) -> Result<String, Failure> {
     bar.set_message("gmi");
     let start = web_time::Instant::now();
     let g = rpc3_gmi(
-        &c.robot(),
+        &c.rpc3("gmi")?,
         c.actuation,
         &limits,
         c.polytope,
@@ -413,5 +436,83 @@ fn gmi(a: &GmiArgs) -> Result<String, Failure> {
     );
     let _ = writeln!(o, "  singular  {:>12}", g.singular);
     let _ = writeln!(o, "  wall time {:>12.1}  ms", wall_ms);
+    Ok(o)
+}
+
+fn summary_json(s: &Summary) -> Value {
+    json!({
+        "volume": s.volume,
+        "mu_min": s.mu_min,
+        "mu_max": s.mu_max,
+        "dexterity": s.dexterity,
+        "origin_inside": s.origin_inside,
+    })
+}
+
+fn pu3rpr_index(c: &Common, pose: [f64; 3], limits: &[Limit]) -> Result<String, Failure> {
+    let r = Pu3rpr::default();
+    let p = r.indices(pose, limits, c.polytope).map_err(|e| fail(&e))?;
+    let i = &p.indices;
+    if c.json {
+        let mut v = json!({
+            "robot": "pu3rpr",
+            "pose": pose,
+            "joints": r.joints(pose),
+            "polytope": c.polytope.to_string(),
+            "limits": limits_json(limits),
+            "yoshikawa": i.yoshikawa,
+            "inv_condition": i.inv_condition,
+            "volume": i.summary.volume,
+            "mu_min": i.summary.mu_min,
+            "mu_max": i.summary.mu_max,
+            "dexterity": i.summary.dexterity,
+            "origin_inside": i.summary.origin_inside,
+            "vertices": i.summary.vertices,
+            "facets": i.summary.facets,
+            "axial": summary_json(&p.axial),
+            "angular": summary_json(&p.angular),
+            "units": {
+                "task": ["m/s", "rad/s", "rad/s"],
+                "volume": "m·rad^2/s^3",
+                "axial": "m/s",
+                "angular": "rad^2/s^2",
+            },
+        });
+        v["group_volumes"] = i
+            .group_volumes
+            .iter()
+            .map(|g| (g.name.clone(), json!(g.volume)))
+            .collect::<serde_json::Map<_, _>>()
+            .into();
+        return Ok(format!("{v:#}\n"));
+    }
+    let s = &i.summary;
+    let l = r.joints(pose);
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "PU-3RPR, pose z = {} m, α = {} rad, β = {} rad; joints l = ({:.4}, {:.4}, {:.4}) m, d = {:.4} m",
+        pose[0], pose[1], pose[2], l[0], l[1], l[2], l[3]
+    );
+    let _ = writeln!(o, "  conventional (limit-scaled J_f = J⁺; mixed units)");
+    let _ = writeln!(o, "    w     {:>12.6}", i.yoshikawa);
+    let _ = writeln!(o, "    κ⁻¹   {:>12.6}", i.inv_condition);
+    let _ = writeln!(o, "  task-velocity polytope J_f · box(l̇) in (ż, α̇, β̇)");
+    let _ = writeln!(o, "    m     {:>12.6}  m·rad²/s³", s.volume);
+    let _ = writeln!(
+        o,
+        "    ι     {:>12.6}  (mixed units: read the parts below)",
+        s.dexterity
+    );
+    let _ = writeln!(
+        o,
+        "  axial (ż)       length {:>10.6} m/s      μmin {:.6} m/s    μmax {:.6} m/s    ι {:.6}",
+        p.axial.volume, p.axial.mu_min, p.axial.mu_max, p.axial.dexterity
+    );
+    let _ = writeln!(
+        o,
+        "  angular (α̇, β̇)  area   {:>10.6} rad²/s²  μmin {:.6} rad/s  μmax {:.6} rad/s  ι {:.6}",
+        p.angular.volume, p.angular.mu_min, p.angular.mu_max, p.angular.dexterity
+    );
     Ok(o)
 }

@@ -2,6 +2,8 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 mod cli;
+#[cfg(not(target_arch = "wasm32"))]
+mod plan;
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {

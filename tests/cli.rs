@@ -213,3 +213,130 @@ fn no_arguments_prints_help() {
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).contains("index"));
 }
+
+#[test]
+fn pu3rpr_index_has_axial_and_angular_parts() {
+    let v = json(&[
+        "index",
+        "--robot",
+        "pu3rpr",
+        "--pose",
+        "0.5,0.1,-0.05",
+        "--json",
+    ]);
+    assert!(v["volume"].as_f64().unwrap() > 0.0);
+    assert!(v["axial"]["volume"].as_f64().unwrap() > 0.0);
+    assert!(v["angular"]["volume"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["units"]["volume"], "m·rad^2/s^3");
+    let out = run(&["index", "--robot", "pu3rpr", "--pose", "0.95,0,0"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cylinder"));
+}
+
+#[test]
+fn plan_json_matches_the_library_for_a_fixed_seed() {
+    let v = json(&[
+        "plan",
+        "--robot",
+        "pu3rpr",
+        "--formulation",
+        "R",
+        "--method",
+        "ga",
+        "--n",
+        "1",
+        "--stages",
+        "8",
+        "--levels",
+        "9",
+        "--seed",
+        "5",
+        "--json",
+    ]);
+    for k in [
+        "cost",
+        "kinetic_energy",
+        "manipulability_term",
+        "evaluations",
+        "wall_ms",
+        "path",
+        "tracking_error",
+    ] {
+        assert!(!v[k].is_null(), "missing {k}");
+    }
+    assert_eq!(v["path"].as_array().unwrap().len(), 9);
+    use manipulab::planning::{GaParams, Mesh, Method, Planner, Problem, Scenario};
+    let mut m = Mesh::beta(Scenario {
+        n: 1.0,
+        stages: 8,
+        ..Scenario::default()
+    });
+    m.levels = 9;
+    let p = std::sync::Arc::new(Problem::Mesh(m.grid().unwrap()));
+    let plan = Planner::new(
+        p,
+        Method::Ga,
+        &GaParams {
+            seed: 5,
+            ..GaParams::default()
+        },
+    )
+    .unwrap()
+    .run(&std::sync::atomic::AtomicBool::new(false), |_| {})
+    .unwrap();
+    assert_eq!(v["cost"].as_f64().unwrap(), plan.cost);
+    let dp = json(&[
+        "plan",
+        "--formulation",
+        "R",
+        "--method",
+        "dp",
+        "--n",
+        "1",
+        "--stages",
+        "8",
+        "--levels",
+        "9",
+        "--json",
+    ]);
+    assert!(dp["cost"].as_f64().unwrap() <= plan.cost);
+    let p = json(&[
+        "plan",
+        "--formulation",
+        "P",
+        "--method",
+        "brute",
+        "--levels",
+        "11",
+        "--stages",
+        "10",
+        "--json",
+    ]);
+    assert_eq!(p["kd"].as_array().unwrap().len(), 1);
+}
+
+#[test]
+fn plan_bad_input() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["plan", "--formulation", "X"], "'X'"),
+        (&["plan", "--stages", "0"], "stages"),
+        (&["plan", "--levels", "1"], "levels"),
+        (&["plan", "--n", "-2"], "-2"),
+        (&["plan", "--seed", "x1"], "x1"),
+        (&["plan", "--formulation", "P", "--method", "dp"], "DP"),
+        (&["plan", "--method", "brute"], "brute force"),
+        (&["plan", "--method", "annealing"], "annealing"),
+        (&["plan", "--robot", "rpc3"], "rpc3"),
+        (&["gmi", "--robot", "pu3rpr"], "rpc3 only"),
+    ];
+    for (args, needle) in cases {
+        let out = run(args);
+        assert!(!out.status.success(), "{args:?} should fail");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: '{err}' does not name '{needle}'"
+        );
+    }
+}

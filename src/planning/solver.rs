@@ -187,6 +187,9 @@ pub struct GaParams {
     pub mutation: f64,
     /// Share of mutations that are ±1 creep steps (the rest reset a gene).
     pub creep: f64,
+    /// Probability per child of a segment creep: a run of stages of one
+    /// free coordinate shifted by ±1 level (path genomes only).
+    pub segment: f64,
     /// Best individuals copied unchanged.
     pub elitism: usize,
     /// Tournament size.
@@ -205,6 +208,7 @@ impl Default for GaParams {
             crossover: 0.9,
             mutation: 0.05,
             creep: 0.8,
+            segment: 0.5,
             elitism: 2,
             tournament: 3,
             stall: 60,
@@ -514,13 +518,13 @@ impl Planner {
             if last && g.mesh.fixed_end && s2 != g.start {
                 continue;
             }
-            for s in 0..n_states {
-                if !cost[s].is_finite() {
+            for (s, &cs) in cost.iter().enumerate() {
+                if !cs.is_finite() {
                     continue;
                 }
                 evals += 1;
                 if let Some((c, _)) = g.transition(k, s, s2) {
-                    let v = cost[s] + c.total();
+                    let v = cs + c.total();
                     if v < next[s2] {
                         next[s2] = v;
                         p[s2] = s;
@@ -544,8 +548,7 @@ impl Planner {
             .iter()
             .enumerate()
             .min_by(|a, b| a.1.total_cmp(b.1))
-            .map(|(i, c)| (i, *c))
-            .unwrap_or((g.start, f64::INFINITY));
+            .map_or((g.start, f64::INFINITY), |(i, c)| (i, *c));
         let mut states = vec![s];
         for pk in pred.iter().rev() {
             s = pk[s];
@@ -640,6 +643,31 @@ impl Planner {
                     }
                     child[i * block..j * block].copy_from_slice(&pop[b].1[i * block..j * block]);
                 }
+                if block > 0 && genes > block && rng.unit() < params.segment {
+                    // Segment creep: shift one free coordinate by ±1 level
+                    // over a run of stages. On a path this changes only the
+                    // two transitions at the run's ends, where a single-gene
+                    // creep would put a kink in the path.
+                    let stages = genes / block;
+                    let (mut i, mut j) = (rng.below(stages), rng.below(stages + 1));
+                    if i > j {
+                        std::mem::swap(&mut i, &mut j);
+                    }
+                    if rng.unit() < 0.5 {
+                        // A whole suffix: "go one level further from here on".
+                        j = stages;
+                    }
+                    let f = rng.below(block);
+                    let up = rng.unit() < 0.5;
+                    for k in i..j.max(i + 1) {
+                        let x = &mut child[k * block + f];
+                        *x = if up {
+                            (*x + 1).min(alleles as u16 - 1)
+                        } else {
+                            x.saturating_sub(1)
+                        };
+                    }
+                }
                 for x in &mut child {
                     if rng.unit() < params.mutation {
                         if rng.unit() < params.creep {
@@ -663,12 +691,11 @@ impl Planner {
             *pop = next;
         }
         *generation += 1;
-        let (bi, _) = pop
+        let bi = pop
             .iter()
             .enumerate()
             .min_by(|a, b| a.1.0.total_cmp(&b.1.0))
-            .map(|(i, p)| (i, p.0))
-            .unwrap_or((0, f64::INFINITY));
+            .map_or(0, |(i, _)| i);
         let best = pop[bi].clone();
         let mean = pop.iter().map(|p| p.0).sum::<f64>() / pop.len() as f64;
         let worst = pop.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);

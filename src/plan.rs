@@ -1,0 +1,333 @@
+//! `manipulab plan`: optimal trajectories of the PU-3RPR (DESIGN §4, §6).
+
+use std::fmt::Write as _;
+use std::str::FromStr;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use clap::Args;
+use manipulab::planning::{
+    GaParams, Gain, Mesh, Method, NullSpace, Plan, Planner, Problem, Scenario, Xi,
+};
+use manipulab::robots::pu3rpr::TaskPart;
+use serde_json::json;
+
+use crate::cli::{Failure, Numbers, fail, limits_json, usage};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Formulation {
+    P,
+    R,
+}
+
+impl FromStr for Formulation {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "P" | "p" => Ok(Self::P),
+            "R" | "r" => Ok(Self::R),
+            _ => Err(format!(
+                "unknown formulation '{s}' (expected P, the printed null-space form, or R, redundancy in the pose)"
+            )),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Coords(Vec<usize>);
+
+impl FromStr for Coords {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        s.split(',')
+            .map(|c| match c.trim() {
+                "z" => Ok(0),
+                "alpha" => Ok(1),
+                "beta" => Ok(2),
+                other => Err(format!(
+                    "unknown pose coordinate '{other}' (expected z, alpha, beta)"
+                )),
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Self)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// Mechanism: pu3rpr.
+    #[arg(long, default_value = "pu3rpr")]
+    robot: String,
+    /// P (as printed: null-space term in joint space) or R (redundancy in the pose).
+    #[arg(long, default_value = "R")]
+    formulation: Formulation,
+    /// Solver: dp (formulation R's meshgrid), ga (GA-DP) or brute (tiny problems).
+    #[arg(long, default_value = "dp")]
+    method: Method,
+    /// Weight n ≥ 0 of the manipulability term n/m.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    n: f64,
+    /// Number of stages N.
+    #[arg(long, default_value_t = 20)]
+    stages: usize,
+    /// Levels S per free coordinate (R) or of k_d (P and --variant gain).
+    #[arg(long)]
+    levels: Option<usize>,
+    /// Index used for m: volume, axial or angular.
+    #[arg(long, default_value = "volume")]
+    index: TaskPart,
+    /// GA seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// R: free pose coordinates, e.g. beta or alpha,beta (the others follow the path).
+    #[arg(long, default_value = "beta")]
+    free: Coords,
+    /// R: range of every free coordinate, rad or m.
+    #[arg(
+        long,
+        value_name = "LO,HI",
+        default_value = "-0.35,0.35",
+        allow_hyphen_values = true
+    )]
+    range: Numbers<2>,
+    /// R: fix the end state at the start level (default: free end).
+    #[arg(long)]
+    fixed_end: bool,
+    /// R: mesh (meshgrid of levels) or gain (ṙ = k_d ∂m/∂r, one gain).
+    #[arg(long, default_value = "mesh")]
+    variant: String,
+    /// P: one constant k_d (the paper's search) or one per stage.
+    #[arg(long)]
+    per_stage: bool,
+    /// P: ξ = ones (literal reading) or gradient (∇_l m).
+    #[arg(long, default_value = "ones")]
+    xi: String,
+    /// P and gain: range of k_d.
+    #[arg(
+        long,
+        value_name = "LO,HI",
+        default_value = "0,1",
+        allow_hyphen_values = true
+    )]
+    kd_range: Numbers<2>,
+    /// GA population.
+    #[arg(long, default_value_t = 60)]
+    population: usize,
+    /// GA generation limit.
+    #[arg(long, default_value_t = 300)]
+    generations: usize,
+    /// GA crossover probability.
+    #[arg(long, default_value_t = 0.9)]
+    crossover: f64,
+    /// GA per-gene mutation probability.
+    #[arg(long, default_value_t = 0.05)]
+    mutation: f64,
+    /// GA elite individuals kept.
+    #[arg(long, default_value_t = 2)]
+    elitism: usize,
+    /// GA: stop after this many generations without improvement.
+    #[arg(long, default_value_t = 60)]
+    stall: usize,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+fn problem(a: &PlanArgs) -> Result<Problem, Failure> {
+    if a.robot != "pu3rpr" {
+        return Err(usage(&format!(
+            "unknown robot '{}' for plan (expected pu3rpr)",
+            a.robot
+        )));
+    }
+    let scenario = Scenario {
+        stages: a.stages,
+        n: a.n,
+        part: a.index,
+        ..Scenario::default()
+    };
+    let err = |e: manipulab::planning::PlanError| usage(&e);
+    Ok(match a.formulation {
+        Formulation::P => {
+            let xi = match a.xi.as_str() {
+                "ones" => Xi::Ones,
+                "gradient" => Xi::Gradient,
+                other => {
+                    return Err(usage(&format!(
+                        "unknown xi '{other}' (expected ones or gradient)"
+                    )));
+                }
+            };
+            let p = NullSpace {
+                scenario,
+                xi,
+                per_stage: a.per_stage,
+                kd_range: a.kd_range.0,
+                levels: a.levels.unwrap_or(21),
+            };
+            p.validate().map_err(err)?;
+            Problem::NullSpace(p)
+        }
+        Formulation::R => match a.variant.as_str() {
+            "mesh" => {
+                let m = Mesh {
+                    scenario,
+                    free: a.free.0.iter().map(|&c| (c, a.range.0)).collect(),
+                    levels: a.levels.unwrap_or(41),
+                    fixed_end: a.fixed_end,
+                };
+                Problem::Mesh(m.grid().map_err(|e| match e {
+                    manipulab::planning::PlanError::Infeasible(_) => fail(&e),
+                    other => usage(&other),
+                })?)
+            }
+            "gain" => {
+                let g = Gain {
+                    scenario,
+                    free: a.free.0.clone(),
+                    kd_range: a.kd_range.0,
+                    levels: a.levels.unwrap_or(21),
+                };
+                g.validate().map_err(err)?;
+                Problem::Gain(g)
+            }
+            other => {
+                return Err(usage(&format!(
+                    "unknown variant '{other}' (expected mesh or gain)"
+                )));
+            }
+        },
+    })
+}
+
+pub fn plan(a: &PlanArgs) -> Result<String, Failure> {
+    let problem = Arc::new(problem(a)?);
+    let ga = GaParams {
+        population: a.population,
+        generations: a.generations,
+        crossover: a.crossover,
+        mutation: a.mutation,
+        elitism: a.elitism,
+        stall: a.stall,
+        seed: a.seed,
+        ..GaParams::default()
+    };
+    let mut planner = Planner::new(Arc::clone(&problem), a.method, &ga).map_err(|e| usage(&e))?;
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(format!("{} best -", a.method));
+    let never = AtomicBool::new(false);
+    let plan = planner
+        .run(&never, |p| {
+            bar.set_length(p.steps as u64);
+            bar.set_position(p.step as u64);
+            bar.set_message(format!("{} best {:.6}", a.method, p.best));
+        })
+        .map_err(|e| fail(&e))?;
+    bar.finish_and_clear();
+    Ok(if a.json {
+        plan_json(a, &problem, &plan)
+    } else {
+        plan_table(a, &plan)
+    })
+}
+
+fn plan_json(a: &PlanArgs, problem: &Problem, plan: &Plan) -> String {
+    let t = &plan.trajectory;
+    let path: Vec<_> = (0..t.t.len())
+        .map(|k| {
+            json!({
+                "t": t.t[k],
+                "z": t.poses[k][0],
+                "alpha": t.poses[k][1],
+                "beta": t.poses[k][2],
+                "l": &t.joints[k][..3],
+                "d": t.joints[k][3],
+                "m": t.manipulability[k],
+                "cumulative_cost": t.cumulative_cost.get(k),
+            })
+        })
+        .collect();
+    let limits = match problem {
+        Problem::NullSpace(p) => &p.scenario.limits,
+        Problem::Mesh(g) => &g.mesh.scenario.limits,
+        Problem::Gain(g) => &g.scenario.limits,
+    };
+    let v = json!({
+        "robot": "pu3rpr",
+        "formulation": if a.formulation == Formulation::P { "P" } else { "R" },
+        "method": plan.method.to_string(),
+        "n": a.n,
+        "stages": a.stages,
+        "index": a.index.to_string(),
+        "limits": limits_json(limits),
+        "cost": plan.cost,
+        "kinetic_energy": plan.kinetic_energy,
+        "manipulability_term": plan.manipulability_term,
+        "evaluations": plan.evaluations,
+        "wall_ms": plan.wall_ms,
+        "steps": plan.steps,
+        "kd": plan.kd,
+        "genome": plan.genome,
+        "tracking_error": {"z": t.tracking_error[0], "alpha": t.tracking_error[1], "beta": t.tracking_error[2]},
+        "path": path,
+    });
+    format!("{v:#}\n")
+}
+
+fn plan_table(a: &PlanArgs, plan: &Plan) -> String {
+    let t = &plan.trajectory;
+    let mut o = String::new();
+    let form = match a.formulation {
+        Formulation::P => "P (null-space term, as printed)",
+        Formulation::R => "R (redundancy in the pose)",
+    };
+    let _ = writeln!(
+        o,
+        "PU-3RPR plan, formulation {form}, {} stages, n = {}, m = {}",
+        a.stages, a.n, a.index
+    );
+    let _ = writeln!(o, "  method              {}", plan.method);
+    let _ = writeln!(o, "  V                   {:.6}", plan.cost);
+    let _ = writeln!(o, "  ∫ ½|l̇|² dt          {:.6} m²/s", plan.kinetic_energy);
+    let _ = writeln!(o, "  ∫ n/m dt            {:.6}", plan.manipulability_term);
+    if !plan.kd.is_empty() {
+        let kd: Vec<String> = plan.kd.iter().map(|k| format!("{k:.3}")).collect();
+        let _ = writeln!(o, "  k_d                 {}", kd.join(", "));
+    }
+    let _ = writeln!(o, "  evaluations         {}", plan.evaluations);
+    let _ = writeln!(o, "  steps               {}", plan.steps);
+    let _ = writeln!(o, "  wall time           {:.1} ms", plan.wall_ms);
+    let _ = writeln!(
+        o,
+        "  tracking error      z {:.2e} m, α {:.2e} rad, β {:.2e} rad",
+        t.tracking_error[0], t.tracking_error[1], t.tracking_error[2]
+    );
+    let _ = writeln!(
+        o,
+        "       t        z        α        β       l1       l2       l3        d        m        V"
+    );
+    for k in 0..t.t.len() {
+        let x = t.poses[k];
+        let l = t.joints[k];
+        let _ = writeln!(
+            o,
+            "  {:>6.3} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.5}",
+            t.t[k],
+            x[0],
+            x[1],
+            x[2],
+            l[0],
+            l[1],
+            l[2],
+            l[3],
+            t.manipulability[k],
+            t.cumulative_cost.get(k).copied().unwrap_or(f64::NAN)
+        );
+    }
+    o
+}
