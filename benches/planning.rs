@@ -21,9 +21,9 @@ fn problem(free: Vec<(usize, [f64; 2])>, levels: usize, n: f64) -> Arc<Problem> 
 
 fn solve(p: &Arc<Problem>, method: Method) -> f64 {
     let ga = GaParams {
-        population: 80,
-        generations: 600,
-        stall: 120,
+        population: 120,
+        generations: 1500,
+        stall: 300,
         ..GaParams::default()
     };
     Planner::new(Arc::clone(p), method, &ga)

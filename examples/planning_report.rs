@@ -63,9 +63,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     println!("\nDP against GA-DP (formulation R, N = 20)");
     println!(
-        "| free | S | n | DP V | DP transitions | DP ms | GA V (seeds 1–5) | gap to DP | GA evaluations (median) | GA ms (median) |"
+        "| free | S | n | DP V | DP transitions | DP ms | GA V (seeds 1–5) | worst gap | seeds within 0.1 % | evaluations to 0.1 % (median) | ms to 0.1 % (median) |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (free, levels) in [
         (vec![(2usize, [-0.35, 0.35])], 41usize),
         (vec![(1, [-0.1, 0.3]), (2, [-0.35, 0.35])], 15),
@@ -86,31 +86,50 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             for seed in 1..=5 {
                 let ga = GaParams {
                     seed,
-                    population: 80,
-                    generations: 600,
-                    stall: 120,
+                    population: 120,
+                    generations: 1500,
+                    stall: 300,
                     ..GaParams::default()
                 };
-                let g = Planner::new(Arc::clone(&p), Method::Ga, &ga)?
-                    .run(&AtomicBool::new(false), |_| {})?;
+                // The first generation whose best is within 0.1 % of DP's V.
+                let mut reached = None;
+                let g = Planner::new(Arc::clone(&p), Method::Ga, &ga)?.run(
+                    &AtomicBool::new(false),
+                    |e| {
+                        if reached.is_none() && e.best <= dp.cost * 1.001 {
+                            reached = Some((e.evaluations, e.elapsed_ms));
+                        }
+                    },
+                )?;
                 costs.push(g.cost);
-                evals.push(g.evaluations);
-                ms.push(g.wall_ms);
+                if let Some((ev, t)) = reached {
+                    evals.push(ev);
+                    ms.push(t);
+                }
             }
             evals.sort_unstable();
             ms.sort_by(f64::total_cmp);
+            let hits = evals.len();
             let worst = costs.iter().copied().fold(0.0, f64::max);
             let names = if free.len() == 1 { "β" } else { "α, β" };
             let cs: Vec<String> = costs.iter().map(|c| format!("{c:.6}")).collect();
+            let median = |v: &[f64]| {
+                if v.is_empty() {
+                    f64::NAN
+                } else {
+                    v[v.len() / 2]
+                }
+            };
+            let ev: Vec<f64> = evals.iter().map(|&e| e as f64).collect();
             println!(
-                "| {names} | {levels} | {n} | {:.6} | {} | {:.1} | {} | {:+.3} % | {} | {:.1} |",
+                "| {names} | {levels} | {n} | {:.6} | {} | {:.1} | {} | {:+.2} % | {hits}/5 | {:.0} | {:.1} |",
                 dp.cost,
                 dp.evaluations,
                 dp.wall_ms,
                 cs.join(", "),
                 100.0 * (worst - dp.cost) / dp.cost,
-                evals[2],
-                ms[2]
+                median(&ev),
+                median(&ms)
             );
         }
     }

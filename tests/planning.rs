@@ -287,3 +287,67 @@ fn gain_variant_runs() {
     let bf = solve(&p, Method::Brute, &GaParams::default());
     assert!(bf.cost.is_finite() && bf.kd.len() == 1);
 }
+
+#[test]
+fn review_regressions() {
+    // A feasible plan with V far above any fixed penalty is still a plan.
+    let sc = Scenario {
+        stages: 5,
+        n: 1000.0,
+        part: manipulab::robots::pu3rpr::TaskPart::Axial,
+        ..Scenario::default()
+    };
+    let mut m = Mesh::beta(sc);
+    m.levels = 7;
+    let p = Arc::new(Problem::Mesh(m.grid().unwrap()));
+    let dp = solve(&p, Method::Dp, &GaParams::default());
+    assert!(dp.cost > 1000.0, "{}", dp.cost);
+    let bf = solve(&p, Method::Brute, &GaParams::default());
+    assert_relative_eq!(dp.cost, bf.cost, max_relative = 1e-12);
+    // A fixed end carries no genes, and DP, brute force and the GA agree.
+    let mut m = Mesh::beta(Scenario {
+        stages: 5,
+        n: 1.0,
+        ..Scenario::default()
+    });
+    m.levels = 7;
+    m.free = vec![(2, [-0.1, 0.1])];
+    m.fixed_end = true;
+    let p = Arc::new(Problem::Mesh(m.grid().unwrap()));
+    assert_eq!(p.genes(), 4);
+    let dp = solve(&p, Method::Dp, &GaParams::default());
+    let bf = solve(&p, Method::Brute, &GaParams::default());
+    let ga = solve(&p, Method::Ga, &GaParams::default());
+    assert_relative_eq!(dp.cost, bf.cost, max_relative = 1e-12);
+    assert_relative_eq!(dp.cost, ga.cost, max_relative = 1e-12);
+    assert_eq!(dp.genome, bf.genome);
+    assert_eq!(bf.evaluations, 7u64.pow(4));
+    let last = dp.trajectory.poses.last().unwrap();
+    assert!(
+        last[2].abs() < 1e-12,
+        "the end is pinned to the start level β = 0"
+    );
+    // Short or out-of-range genomes map to a path instead of panicking.
+    let _ = p.evaluate(&[]);
+    let _ = p.evaluate(&[u16::MAX; 9]);
+    // Too many k_d levels and stall = 0 are refused.
+    let np = NullSpace {
+        scenario: Scenario::default(),
+        xi: Xi::Ones,
+        per_stage: false,
+        kd_range: [0.0, 1.0],
+        levels: 100_000,
+    };
+    assert!(np.validate().is_err());
+    assert!(
+        Planner::new(
+            p,
+            Method::Ga,
+            &GaParams {
+                stall: 0,
+                ..GaParams::default()
+            }
+        )
+        .is_err()
+    );
+}

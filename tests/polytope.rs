@@ -93,6 +93,42 @@ fn zonotope_volume_equals_parry_hull_volume() {
 }
 
 #[test]
+fn parry_hull_can_fail_on_thin_polytopes_ours_does_not() {
+    // A thin parallelepiped (det J = 0.0017) with asymmetric limits, found
+    // by the property test: SciPy's Qhull gives 1.7147333444734674e-5.
+    let j = jac(
+        3,
+        3,
+        &[
+            -0.18154756589115922,
+            -1.0981554890547127,
+            -1.3130449788319438,
+            0.6642952390499097,
+            -0.9920520162086593,
+            -0.4474752537782499,
+            -0.7329552442777001,
+            -1.0113192303090588,
+            -1.711874513979828,
+        ],
+    );
+    let lims = [
+        Limit::new(0.0, 0.16765278880928983).unwrap(),
+        Limit::new(-0.05, 0.05).unwrap(),
+        Limit::new(0.0, 0.5898480900198818).unwrap(),
+    ];
+    let z = Zonotope::from_jacobian(&j, &lims).unwrap();
+    assert_relative_eq!(z.volume(), 1.714_733_344_473_467_4e-5, max_relative = 1e-9);
+    let slab =
+        SlabPolytope::from_inverse_jacobian(&j.clone().try_inverse().unwrap(), &lims).unwrap();
+    assert_relative_eq!(slab.volume().unwrap(), z.volume(), max_relative = 1e-9);
+    assert_relative_eq!(
+        slab.mesh().unwrap().enclosed_volume(),
+        z.volume(),
+        max_relative = 1e-9
+    );
+}
+
+#[test]
 fn scaling_limits_scales_volume_by_c_to_the_d() {
     let cases = [
         (1, jac(1, 3, &[1.0, -0.5, 2.0])),
@@ -292,10 +328,24 @@ proptest! {
                 prop_assert!((h - f.offset).abs() <= 1e-9 * (1.0 + f.offset.abs()));
             }
         }
-        if d == 3 && s.volume > 1e-6 && z.generators().len() <= 8 {
+        if d == 3 && s.volume > 0.0 {
+            prop_assert!((z.mesh().enclosed_volume() - s.volume).abs() <= 1e-9 * s.volume);
+        }
+        // parry3d's hull, where it is reliable: well-conditioned polytopes
+        // (it can lose facets of very thin ones, see
+        // `parry_hull_can_fail_on_thin_polytopes_ours_does_not`).
+        let extent: f64 = z.generators().iter().map(|g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt()).sum();
+        if d == 3 && s.volume > 1e-2 * extent.powi(3) && z.generators().len() <= 8 {
             let hull = parry_hull_volume(&corner_images(&z));
             prop_assert!((hull - s.volume).abs() <= 1e-7 * s.volume, "{} vs {}", hull, s.volume);
-            prop_assert!((z.mesh().enclosed_volume() - s.volume).abs() <= 1e-9 * s.volume);
+        }
+        // A square Jacobian: the slab form of the same box is independent
+        // code (vertex enumeration, facet pyramids) for the same set.
+        if d == 3 && j.ncols() == 3 && s.volume > 0.0 {
+            if let Some(inv) = j.clone().try_inverse() {
+                let slab = SlabPolytope::from_inverse_jacobian(&inv, &lims).unwrap().summary().unwrap();
+                prop_assert!((slab.volume - s.volume).abs() <= 1e-6 * s.volume, "{} vs {}", slab.volume, s.volume);
+            }
         }
     }
 

@@ -17,7 +17,7 @@ mod problem;
 mod solver;
 
 pub use problem::{CostParts, Gain, Mesh, MeshGrid, Node, NullSpace, Scenario, Trajectory, Xi};
-pub use solver::{GaParams, Method, PENALTY, Plan, Planner, Problem, Progress, Rng};
+pub use solver::{Fitness, GaParams, Method, Plan, Planner, Problem, Progress, Rng};
 
 use thiserror::Error;
 

@@ -101,7 +101,7 @@ impl Scenario {
         [0.5 + 0.1 * t, PI * t / 18.0, 0.0]
     }
 
-    /// `m` at a pose (0 where the polytope cannot be built).
+    /// `m` at a pose (`None` where the pose is out of reach or singular).
     pub fn manipulability(&self, x: P3) -> Option<f64> {
         self.robot.manipulability(x, &self.limits, self.part).ok()
     }
@@ -111,7 +111,7 @@ impl Scenario {
     pub fn stage_cost(&self, rate: &[f64; 4], m: f64) -> Option<CostParts> {
         for (v, l) in rate.iter().zip(&self.limits) {
             let tol = 1e-12 * (1.0 + l.max.abs().max(l.min.abs()));
-            if *v < l.min - tol || *v > l.max + tol {
+            if !v.is_finite() || *v < l.min - tol || *v > l.max + tol {
                 return None;
             }
         }
@@ -209,6 +209,13 @@ impl NullSpace {
         if self.levels < 2 {
             return Err(PlanError::Input(format!(
                 "levels must be at least 2, got {}",
+                self.levels
+            )));
+        }
+        if self.levels > usize::from(u16::MAX) {
+            return Err(PlanError::Input(format!(
+                "levels must be at most {}, got {}",
+                u16::MAX,
                 self.levels
             )));
         }
@@ -351,6 +358,13 @@ impl Mesh {
                 self.levels
             )));
         }
+        if self.levels > usize::from(u16::MAX) {
+            return Err(PlanError::Input(format!(
+                "levels must be at most {}, got {}",
+                u16::MAX,
+                self.levels
+            )));
+        }
         if self.free.is_empty() || self.free.len() > 2 {
             return Err(PlanError::Input(format!(
                 "formulation R needs 1 or 2 free coordinates, got {}",
@@ -453,8 +467,8 @@ impl MeshGrid {
     /// Cost of the transition `(k, s) → (k+1, s2)`, or `None` if infeasible.
     #[inline]
     pub fn transition(&self, k: usize, s: usize, s2: usize) -> Option<(CostParts, [f64; 4])> {
-        let a = self.nodes[k][s].as_ref()?;
-        let b = self.nodes[k + 1][s2].as_ref()?;
+        let a = self.nodes.get(k)?.get(s)?.as_ref()?;
+        let b = self.nodes.get(k + 1)?.get(s2)?.as_ref()?;
         let dt = self.mesh.scenario.dt();
         let rate = std::array::from_fn(|i| (b.joints[i] - a.joints[i]) / dt);
         Some((self.mesh.scenario.stage_cost(&rate, a.m)?, rate))
@@ -521,6 +535,13 @@ impl Gain {
         if self.levels < 2 {
             return Err(PlanError::Input(format!(
                 "levels must be at least 2, got {}",
+                self.levels
+            )));
+        }
+        if self.levels > usize::from(u16::MAX) {
+            return Err(PlanError::Input(format!(
+                "levels must be at most {}, got {}",
+                u16::MAX,
                 self.levels
             )));
         }

@@ -15,10 +15,62 @@ use web_time::Instant;
 use super::PlanError;
 use super::problem::{Gain, MeshGrid, NullSpace, Trajectory};
 
-/// Cost added per infeasible stage in the GA's penalised fitness, so every
-/// feasible path beats every infeasible one (V is far below it) and
-/// infeasible ones are ranked by how many stages break a limit.
-pub const PENALTY: f64 = 1e3;
+/// The fitness of a genome, ordered lexicographically: fewer infeasible
+/// stages first, then lower cost. Every feasible genome beats every
+/// infeasible one whatever the size of `V`; on the meshgrid infeasible ones
+/// are ranked by how many stages break a limit (formulation P and the gain
+/// variant count a failed simulation as wholly infeasible).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Fitness {
+    /// Stages that break a joint or speed limit (0: feasible).
+    pub infeasible: u32,
+    /// `V` over the feasible stages.
+    pub cost: f64,
+}
+
+impl Fitness {
+    fn feasible(cost: f64) -> Self {
+        Self {
+            infeasible: 0,
+            cost,
+        }
+    }
+
+    /// Lexicographic comparison.
+    pub fn cmp_key(&self, other: &Self) -> std::cmp::Ordering {
+        self.infeasible
+            .cmp(&other.infeasible)
+            .then(self.cost.total_cmp(&other.cost))
+    }
+
+    fn better(&self, other: &Self) -> bool {
+        self.cmp_key(other).is_lt()
+    }
+
+    /// `V` when feasible, +∞ otherwise.
+    pub fn value(&self) -> f64 {
+        if self.infeasible == 0 {
+            self.cost
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// Mean and worst `V` of the feasible members (+∞ when there are none).
+fn feasible_stats<'a>(it: impl Iterator<Item = &'a Fitness>) -> (f64, f64) {
+    let (mut sum, mut worst, mut n) = (0.0, f64::NEG_INFINITY, 0usize);
+    for f in it.filter(|f| f.infeasible == 0) {
+        sum += f.cost;
+        worst = worst.max(f.cost);
+        n += 1;
+    }
+    if n == 0 {
+        (f64::INFINITY, f64::INFINITY)
+    } else {
+        (sum / n as f64, worst)
+    }
+}
 
 /// The decision space of a planning problem: a genome of `genes` alleles
 /// in `0..alleles`.
@@ -43,7 +95,10 @@ impl Problem {
                     1
                 }
             }
-            Self::Mesh(g) => g.mesh.scenario.stages * g.mesh.free.len(),
+            // A fixed end pins the last stage: it carries no genes.
+            Self::Mesh(g) => {
+                (g.mesh.scenario.stages - usize::from(g.mesh.fixed_end)) * g.mesh.free.len()
+            }
             Self::Gain(_) => 1,
         }
     }
@@ -57,26 +112,28 @@ impl Problem {
         }
     }
 
-    /// Mesh states of a genome (start state first; the end pinned to the
-    /// start when the end is fixed).
+    /// Mesh states of a genome: the start state, one state per gene block,
+    /// then the start state again when the end is fixed. Missing genes read
+    /// as level 0 and levels beyond the grid are clamped, so any genome
+    /// maps to a path.
     pub fn states(g: &MeshGrid, genome: &[u16]) -> Vec<usize> {
         let nf = g.mesh.free.len();
         let s_lv = g.mesh.levels;
+        let free_stages = g.mesh.scenario.stages - usize::from(g.mesh.fixed_end);
         let mut out = Vec::with_capacity(g.mesh.scenario.stages + 1);
         out.push(g.start);
-        for k in 0..g.mesh.scenario.stages {
+        for k in 0..free_stages {
             let mut s = 0;
             let mut mul = 1;
             for f in 0..nf {
-                s += usize::from(genome[k * nf + f]) * mul;
+                let level = genome.get(k * nf + f).copied().unwrap_or(0);
+                s += usize::from(level).min(s_lv - 1) * mul;
                 mul *= s_lv;
             }
             out.push(s);
         }
-        if g.mesh.fixed_end
-            && let Some(last) = out.last_mut()
-        {
-            *last = g.start;
+        if g.mesh.fixed_end {
+            out.push(g.start);
         }
         out
     }
@@ -90,27 +147,31 @@ impl Problem {
         }
     }
 
-    /// Penalised cost: `V` when feasible, otherwise at least [`PENALTY`].
-    pub fn evaluate(&self, genome: &[u16]) -> f64 {
+    /// The fitness of a genome: `V` and the number of infeasible stages.
+    pub fn evaluate(&self, genome: &[u16]) -> Fitness {
+        let whole = |stages: usize| Fitness {
+            infeasible: u32::try_from(stages).unwrap_or(u32::MAX).max(1),
+            cost: 0.0,
+        };
         match self {
             Self::Mesh(g) => {
                 let st = Self::states(g, genome);
-                let mut v = 0.0;
-                for k in 0..st.len() - 1 {
-                    v += match g.transition(k, st[k], st[k + 1]) {
-                        Some((c, _)) => c.total(),
-                        None => PENALTY,
-                    };
+                let mut f = Fitness::feasible(0.0);
+                for k in 0..st.len().saturating_sub(1) {
+                    match g.transition(k, st[k], st[k + 1]) {
+                        Some((c, _)) => f.cost += c.total(),
+                        None => f.infeasible += 1,
+                    }
                 }
-                v
+                f
             }
             Self::NullSpace(p) => match p.simulate(&self.kd(genome)) {
-                Some(t) => t.cost.total(),
-                None => PENALTY * p.scenario.stages as f64,
+                Some(t) => Fitness::feasible(t.cost.total()),
+                None => whole(p.scenario.stages),
             },
-            Self::Gain(g) => match g.simulate(self.kd(genome)[0]) {
-                Some(t) => t.cost.total(),
-                None => PENALTY * g.scenario.stages as f64,
+            Self::Gain(g) => match self.kd(genome).first().and_then(|&kd| g.simulate(kd)) {
+                Some(t) => Fitness::feasible(t.cost.total()),
+                None => whole(g.scenario.stages),
             },
         }
     }
@@ -120,15 +181,21 @@ impl Problem {
         match self {
             Self::Mesh(g) => g.trajectory(&Self::states(g, genome)),
             Self::NullSpace(p) => p.simulate(&self.kd(genome)),
-            Self::Gain(g) => g.simulate(self.kd(genome)[0]),
+            Self::Gain(g) => g.simulate(*self.kd(genome).first()?),
         }
     }
 
     /// The genome of a mesh state path (inverse of [`Problem::states`]).
     fn genome_of_states(g: &MeshGrid, states: &[usize]) -> Vec<u16> {
         let nf = g.mesh.free.len();
-        let mut out = Vec::with_capacity(states.len().saturating_sub(1) * nf);
-        for &s in &states[1..] {
+        // A complete path with a fixed end: its last state is not a gene.
+        let end = if g.mesh.fixed_end && states.len() == g.mesh.scenario.stages + 1 {
+            states.len() - 1
+        } else {
+            states.len()
+        };
+        let mut out = Vec::with_capacity(end.saturating_sub(1) * nf);
+        for &s in states.get(1..end).unwrap_or(&[]) {
             let mut rest = s;
             for _ in 0..nf {
                 out.push((rest % g.mesh.levels) as u16);
@@ -187,8 +254,9 @@ pub struct GaParams {
     pub mutation: f64,
     /// Share of mutations that are ±1 creep steps (the rest reset a gene).
     pub creep: f64,
-    /// Probability per child of a segment creep: a run of stages of one
-    /// free coordinate shifted by ±1 level (path genomes only).
+    /// Probability per child of a segment creep: a run of stages (often a
+    /// whole suffix) of one free coordinate, or of per-stage `k_d` genes,
+    /// shifted by 1–4 levels. Not used on one-gene genomes.
     pub segment: f64,
     /// Best individuals copied unchanged.
     pub elitism: usize,
@@ -246,6 +314,9 @@ impl GaParams {
         }
         if self.tournament == 0 {
             return bad("tournament size must be at least 1, got 0".into());
+        }
+        if self.stall == 0 {
+            return bad("stall must be at least 1 generation, got 0".into());
         }
         Ok(())
     }
@@ -339,8 +410,8 @@ enum State {
         params: GaParams,
         rng: Rng,
         /// Costs of genomes already evaluated: a GA revisits many.
-        cache: std::collections::HashMap<Vec<u16>, f64>,
-        pop: Vec<(f64, Vec<u16>)>,
+        cache: std::collections::HashMap<Vec<u16>, Fitness>,
+        pop: Vec<(Fitness, Vec<u16>)>,
         generation: usize,
         since_best: usize,
     },
@@ -356,7 +427,7 @@ pub struct Planner {
     problem: Arc<Problem>,
     method: Method,
     state: State,
-    best: Option<(f64, Vec<u16>)>,
+    best: Option<(Fitness, Vec<u16>)>,
     evaluations: u64,
     steps: usize,
     done: bool,
@@ -451,22 +522,18 @@ impl Planner {
 
     fn total_steps(&self) -> usize {
         match &self.state {
-            State::Dp { .. } => self.problem.genes() / self.mesh_free().max(1),
+            State::Dp { .. } => match self.problem.as_ref() {
+                Problem::Mesh(g) => g.mesh.scenario.stages,
+                _ => 0,
+            },
             State::Ga { params, .. } => params.generations,
             State::Brute { total, .. } => total.div_ceil(BRUTE_CHUNK) as usize,
         }
     }
 
-    fn mesh_free(&self) -> usize {
-        match self.problem.as_ref() {
-            Problem::Mesh(g) => g.mesh.free.len(),
-            _ => 1,
-        }
-    }
-
-    fn consider(&mut self, cost: f64, genome: &[u16]) -> bool {
-        if self.best.as_ref().is_none_or(|(b, _)| cost < *b) {
-            self.best = Some((cost, genome.to_vec()));
+    fn consider(&mut self, fit: Fitness, genome: &[u16]) -> bool {
+        if self.best.as_ref().is_none_or(|(b, _)| fit.better(b)) {
+            self.best = Some((fit, genome.to_vec()));
             return true;
         }
         false
@@ -485,7 +552,7 @@ impl Planner {
         };
         let (best, best_genome) = match (&self.best, best_now) {
             (_, Some(b)) => b,
-            (Some((c, g)), None) => (*c, g.clone()),
+            (Some((c, g)), None) => (c.value(), g.clone()),
             (None, None) => (f64::INFINITY, Vec::new()),
         };
         Some(Progress {
@@ -559,7 +626,7 @@ impl Planner {
         if *stage == g.mesh.scenario.stages {
             self.done = true;
             // Complete genome only now: record it as the result.
-            self.best = Some((best, genome.clone()));
+            self.best = Some((Fitness::feasible(best), genome.clone()));
         }
         (mean, worst, Some((best, genome)))
     }
@@ -582,8 +649,10 @@ impl Planner {
             return (f64::NAN, f64::NAN, None);
         };
         if pop.is_empty() {
-            // Initial population: random walks of ±1 creep steps from the
-            // start level (mostly feasible), plus uniform random genomes.
+            // Initial population: random walks from the start level, each
+            // with its own drift of −2…+2 levels per stage (ramps of every
+            // slope, mostly feasible), plus one in eight uniform random
+            // genomes for diversity.
             for i in 0..params.population {
                 let mut g = vec![0u16; genes];
                 if let Problem::Mesh(m) = problem.as_ref() {
@@ -591,11 +660,13 @@ impl Planner {
                     let mut cur: Vec<i64> = (0..nf)
                         .map(|f| ((m.start / m.mesh.levels.pow(f as u32)) % m.mesh.levels) as i64)
                         .collect();
-                    for k in 0..m.mesh.scenario.stages {
+                    let drift: Vec<i64> = (0..nf).map(|_| rng.below(5) as i64 - 2).collect();
+                    for k in 0..genes / nf.max(1) {
                         for f in 0..nf {
-                            if i % 4 != 3 {
-                                cur[f] =
-                                    (cur[f] + rng.below(3) as i64 - 1).clamp(0, alleles as i64 - 1);
+                            if i % 8 != 7 {
+                                let d = if rng.unit() < 0.5 { drift[f] } else { 0 };
+                                cur[f] = (cur[f] + d + rng.below(3) as i64 - 1)
+                                    .clamp(0, alleles as i64 - 1);
                             } else {
                                 cur[f] = rng.below(alleles) as i64;
                             }
@@ -614,8 +685,8 @@ impl Planner {
                 pop.push((c, g));
             }
         } else {
-            pop.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let mut next: Vec<(f64, Vec<u16>)> = pop[..params.elitism].to_vec();
+            pop.sort_by(|a, b| a.0.cmp_key(&b.0));
+            let mut next: Vec<(Fitness, Vec<u16>)> = pop[..params.elitism].to_vec();
             let block = match problem.as_ref() {
                 Problem::Mesh(m) => m.mesh.free.len(),
                 _ => 1,
@@ -625,7 +696,7 @@ impl Planner {
                     let mut best = rng.below(pop.len());
                     for _ in 1..params.tournament {
                         let c = rng.below(pop.len());
-                        if pop[c].0 < pop[best].0 {
+                        if pop[c].0.better(&pop[best].0) {
                             best = c;
                         }
                     }
@@ -659,12 +730,19 @@ impl Planner {
                     }
                     let f = rng.below(block);
                     let up = rng.unit() < 0.5;
+                    // Mostly one level; sometimes 2–4, to leave a local
+                    // optimum such as the untilted path.
+                    let by = if rng.unit() < 0.7 {
+                        1
+                    } else {
+                        2 + rng.below(3) as u16
+                    };
                     for k in i..j.max(i + 1) {
                         let x = &mut child[k * block + f];
                         *x = if up {
-                            (*x + 1).min(alleles as u16 - 1)
+                            (*x + by).min(alleles as u16 - 1)
                         } else {
-                            x.saturating_sub(1)
+                            x.saturating_sub(by)
                         };
                     }
                 }
@@ -694,16 +772,15 @@ impl Planner {
         let bi = pop
             .iter()
             .enumerate()
-            .min_by(|a, b| a.1.0.total_cmp(&b.1.0))
+            .min_by(|a, b| a.1.0.cmp_key(&b.1.0))
             .map_or(0, |(i, _)| i);
         let best = pop[bi].clone();
-        let mean = pop.iter().map(|p| p.0).sum::<f64>() / pop.len() as f64;
-        let worst = pop.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+        let (mean, worst) = feasible_stats(pop.iter().map(|p| &p.0));
         let gens = *generation;
         let (limit, stall) = (params.generations, params.stall);
         self.evaluations += evals;
         if self.consider(best.0, &best.1) {
-            improved_to = Some(best);
+            improved_to = Some((best.0.value(), best.1));
             if let State::Ga { since_best, .. } = &mut self.state {
                 *since_best = 0;
             }
@@ -725,8 +802,9 @@ impl Planner {
             return (f64::NAN, f64::NAN, None);
         };
         let end = (*next + BRUTE_CHUNK).min(*total);
-        let (mut sum, mut worst, mut count) = (0.0, f64::NEG_INFINITY, 0u64);
-        let mut local: Option<(f64, Vec<u16>)> = None;
+        let mut count = 0u64;
+        let mut fits = Vec::with_capacity(BRUTE_CHUNK as usize);
+        let mut local: Option<(Fitness, Vec<u16>)> = None;
         let mut g = vec![0u16; genes];
         for idx in *next..end {
             let mut rest = idx;
@@ -735,10 +813,9 @@ impl Planner {
                 rest /= alleles;
             }
             let c = problem.evaluate(&g);
-            sum += c;
-            worst = worst.max(c);
+            fits.push(c);
             count += 1;
-            if local.as_ref().is_none_or(|(b, _)| c < *b) {
+            if local.as_ref().is_none_or(|(b, _)| c.better(b)) {
                 local = Some((c, g.clone()));
             }
         }
@@ -751,7 +828,8 @@ impl Planner {
         if let Some((c, g)) = local {
             self.consider(c, &g);
         }
-        (sum / count.max(1) as f64, worst, None)
+        let (mean, worst) = feasible_stats(fits.iter());
+        (mean, worst, None)
     }
 
     /// The finished plan.
@@ -759,23 +837,24 @@ impl Planner {
     /// # Errors
     /// Not finished, cancelled, or no feasible path exists.
     pub fn result(&self) -> Result<Plan, PlanError> {
-        if self.cancelled {
+        if self.cancelled && !self.done {
             return Err(PlanError::Cancelled);
         }
         if !self.done {
             return Err(PlanError::Input("the solver has not finished".into()));
         }
-        let Some((cost, genome)) = &self.best else {
+        let Some((fit, genome)) = &self.best else {
             return Err(PlanError::Infeasible(
                 "no path through the meshgrid respects the joint and speed limits".into(),
             ));
         };
         let infeasible = || {
             PlanError::Infeasible(format!(
-                "no feasible path found (best penalised cost {cost:.3e}): every candidate breaks a joint or speed limit"
+                "no feasible path found: the best candidate breaks a joint or speed limit on {} stage(s)",
+                fit.infeasible.max(1)
             ))
         };
-        if !cost.is_finite() || *cost >= PENALTY {
+        if fit.infeasible > 0 {
             return Err(infeasible());
         }
         let trajectory = self.problem.trajectory(genome).ok_or_else(infeasible)?;

@@ -184,16 +184,16 @@ impl SlabPolytope {
                 }
             }
         }
-        let mut out: Vec<P3> = Vec::new();
+        // Only feasible points set the length scale of the merge tolerance:
+        // nearly parallel rows make far-away infeasible candidates.
+        cand.retain(|p| p.iter().all(|v| v.is_finite()) && self.contains(*p));
         let scale_len = cand
             .iter()
             .map(|p| norm(*p))
             .fold(0.0, f64::max)
             .max(f64::MIN_POSITIVE);
+        let mut out: Vec<P3> = Vec::new();
         for p in cand {
-            if !p.iter().all(|v| v.is_finite()) || !self.contains(p) {
-                continue;
-            }
             if out.iter().all(|q| norm(sub(*q, p)) > 1e-9 * scale_len) {
                 out.push(p);
             }
@@ -212,11 +212,30 @@ impl SlabPolytope {
         Ok(hull3(&v))
     }
 
+    /// The facets of a 3-D polytope: outward unit normal, offset
+    /// (`normal · x = offset`) and the polygon of vertices on it,
+    /// counter-clockwise seen from outside; one per distinct plane.
+    /// Empty below 3-D or when the polytope is flat or empty.
+    pub fn facets(&self) -> Result<Vec<(P3, f64, Vec<P3>)>, PolytopeError> {
+        let verts = self.vertices()?;
+        Ok(facets_of(self.dim, &self.halfspaces(), &verts))
+    }
+
     /// Volume (area in 2-D, length in 1-D) of the intersection; 0 when it
     /// is empty or flat.
+    ///
+    /// # Algorithm
+    /// 3-D: the pyramids from the vertex centroid over every facet polygon,
+    /// `Σ_f h_f · area_f / 3` — from the vertex enumeration alone, so it
+    /// stays exact for thin polytopes where a general hull algorithm can
+    /// lose facets.
     pub fn volume(&self) -> Result<f64, PolytopeError> {
         let v = self.vertices()?;
-        Ok(volume_of(self.dim, &v))
+        Ok(if self.dim == 3 {
+            volume_from_facets(&v, &facets_of(3, &self.halfspaces(), &v))
+        } else {
+            volume_of(self.dim, &v)
+        })
     }
 
     /// Volume, μmin, μmax, dexterity, vertex and facet counts.
@@ -226,8 +245,12 @@ impl SlabPolytope {
     /// half-space, and its touching point lies on the boundary.
     pub fn summary(&self) -> Result<Summary, PolytopeError> {
         let verts = self.vertices()?;
-        let volume = volume_of(self.dim, &verts);
         let hs = self.halfspaces();
+        let volume = if self.dim == 3 {
+            volume_from_facets(&verts, &facets_of(3, &hs, &verts))
+        } else {
+            volume_of(self.dim, &verts)
+        };
         let mut mu_min = f64::INFINITY;
         let mut inside = volume > 0.0;
         for (a, b) in &hs {
@@ -241,7 +264,7 @@ impl SlabPolytope {
         // Facets: half-spaces touched by at least d vertices, one per
         // distinct vertex set (duplicate rows describe the same facet).
         let mut seen: HashSet<Vec<usize>> = HashSet::new();
-        if volume > 0.0 {
+        if volume > 0.0 && self.dim < 3 {
             for (a, b) in &hs {
                 let tol = 1e-9 * (norm(*a) * mu_max + b.abs());
                 let on: Vec<usize> = (0..verts.len())
@@ -252,6 +275,11 @@ impl SlabPolytope {
                 }
             }
         }
+        let facets = if self.dim == 3 && volume > 0.0 {
+            facets_of(3, &hs, &verts).len()
+        } else {
+            seen.len()
+        };
         Ok(Summary::new(
             self.dim,
             volume,
@@ -259,8 +287,82 @@ impl SlabPolytope {
             mu_max,
             inside,
             verts.len(),
-            seen.len(),
+            facets,
         ))
+    }
+}
+
+/// Facet polygons of a 3-D polytope from its half-spaces and vertices.
+fn facets_of(dim: usize, hs: &[(P3, f64)], verts: &[P3]) -> Vec<(P3, f64, Vec<P3>)> {
+    if dim != 3 || verts.len() < 4 {
+        return Vec::new();
+    }
+    let ext = verts.iter().map(|p| norm(*p)).fold(0.0, f64::max);
+    let mut seen: HashSet<Vec<usize>> = HashSet::new();
+    let mut out = Vec::new();
+    for (a, b) in hs {
+        let na = norm(*a);
+        let (n, off) = (scale(*a, 1.0 / na), b / na);
+        let tol = 1e-9 * (ext + off.abs());
+        let on: Vec<usize> = (0..verts.len())
+            .filter(|&i| (dot(n, verts[i]) - off).abs() <= tol)
+            .collect();
+        if on.len() < 3 || !seen.insert(on.clone()) {
+            continue;
+        }
+        let k = on.len() as f64;
+        let c = on.iter().fold([0.0; 3], |acc, &i| {
+            [
+                acc[0] + verts[i][0] / k,
+                acc[1] + verts[i][1] / k,
+                acc[2] + verts[i][2] / k,
+            ]
+        });
+        // In-plane basis (e1, e2) with (e1, e2, n) right-handed.
+        let Some(e1) = on
+            .iter()
+            .map(|&i| sub(verts[i], c))
+            .find(|d| norm(*d) > tol)
+            .map(|d| scale(d, 1.0 / norm(d)))
+        else {
+            continue;
+        };
+        let e2 = cross(n, e1);
+        let mut poly: Vec<(f64, P3)> = on
+            .iter()
+            .map(|&i| {
+                let d = sub(verts[i], c);
+                (dot(d, e2).atan2(dot(d, e1)), verts[i])
+            })
+            .collect();
+        poly.sort_by(|x, y| x.0.total_cmp(&y.0));
+        out.push((n, off, poly.into_iter().map(|(_, p)| p).collect()));
+    }
+    out
+}
+
+/// `Σ_f h_f · area_f / 3` from the vertex centroid; 0 when flat.
+fn volume_from_facets(verts: &[P3], facets: &[(P3, f64, Vec<P3>)]) -> f64 {
+    if verts.is_empty() {
+        return 0.0;
+    }
+    let k = verts.len() as f64;
+    let p = verts.iter().fold([0.0; 3], |acc, v| {
+        [acc[0] + v[0] / k, acc[1] + v[1] / k, acc[2] + v[2] / k]
+    });
+    let mut vol = 0.0;
+    for (n, off, poly) in facets {
+        let mut area = 0.0;
+        for i in 1..poly.len().saturating_sub(1) {
+            area += 0.5 * dot(*n, cross(sub(poly[i], poly[0]), sub(poly[i + 1], poly[0])));
+        }
+        vol += (off - dot(*n, p)) * area / 3.0;
+    }
+    let ext = verts.iter().map(|q| norm(*q)).fold(0.0, f64::max);
+    if vol <= FLAT_TOL * (2.0 * ext).powi(3) {
+        0.0
+    } else {
+        vol
     }
 }
 
@@ -369,6 +471,25 @@ mod tests {
         assert_relative_eq!(s.mu_min, 0.5f64.sqrt(), epsilon = 1e-12);
         assert_relative_eq!(s.mu_max, 1.0, epsilon = 1e-12);
         assert_eq!((s.vertices, s.facets), (4, 4));
+    }
+
+    #[test]
+    fn nearly_parallel_rows_do_not_merge_vertices() {
+        // The (1, 0) and (1, 2e-10) rows meet ±1e10 away; that infeasible
+        // candidate must not set the merge tolerance.
+        let a = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 1.0, 2e-10]);
+        let p = SlabPolytope::from_inverse_jacobian(&a, &sym(&[1.0, 1.0, 1.0])).unwrap();
+        let s = p.summary().unwrap();
+        assert_relative_eq!(s.volume, 4.0, max_relative = 1e-6);
+        // The four corners are found (the crossing of the two nearly
+        // parallel edges may add a point on an edge).
+        let v = p.vertices().unwrap();
+        for c in [[1.0, 1.0], [1.0, -1.0], [-1.0, 1.0], [-1.0, -1.0]] {
+            assert!(
+                v.iter()
+                    .any(|q| (q[0] - c[0]).abs() < 1e-6 && (q[1] - c[1]).abs() < 1e-6)
+            );
+        }
     }
 
     #[test]

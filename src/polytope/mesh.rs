@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{P3, PolytopeError, SlabPolytope, Zonotope, cross, dot, norm, scale, sub};
+use super::{P3, PolytopeError, SlabPolytope, Zonotope, cross, dot, norm, sub};
 
 /// A triangle mesh with flat shading: every facet gets its own copies of
 /// its vertices so each carries the facet's outward normal. Triangles are
@@ -96,49 +96,13 @@ impl Zonotope {
 }
 
 impl SlabPolytope {
-    /// The boundary of a 3-D consistent polytope as a triangle mesh (hull
-    /// triangles by parry3d, coplanar triangles merged into facets for the
-    /// outline). Empty when the polytope is empty, flat or not 3-D.
+    /// The boundary of a 3-D consistent polytope as a flat-shaded triangle
+    /// mesh, one fan per facet polygon, with the facet outlines as edges.
+    /// Empty when the polytope is empty, flat or not 3-D.
     pub fn mesh(&self) -> Result<Mesh, PolytopeError> {
         let mut m = Mesh::default();
-        let Some((v, tris)) = self.hull()? else {
-            return Ok(m);
-        };
-        for t in &tris {
-            let [a, b, c] = t.map(|i| v[i as usize]);
-            let n = cross(sub(b, a), sub(c, a));
-            let nn = norm(n);
-            if nn == 0.0 {
-                continue;
-            }
-            let normal = scale(n, 1.0 / nn);
-            let base = m.positions.len() as u32;
-            m.positions.extend_from_slice(&[a, b, c]);
-            m.normals.extend_from_slice(&[normal; 3]);
-            m.triangles.push([base, base + 1, base + 2]);
-        }
-        // Outline: triangle edges whose two neighbours are not coplanar.
-        let mut edge_faces: std::collections::HashMap<(u32, u32), Vec<usize>> =
-            std::collections::HashMap::new();
-        for (fi, t) in tris.iter().enumerate() {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                edge_faces.entry((a.min(b), a.max(b))).or_default().push(fi);
-            }
-        }
-        let normal_of = |t: &[u32; 3]| {
-            let [a, b, c] = t.map(|i| v[i as usize]);
-            let n = cross(sub(b, a), sub(c, a));
-            scale(n, 1.0 / norm(n).max(f64::MIN_POSITIVE))
-        };
-        for ((a, b), faces) in &edge_faces {
-            let crease = match faces.as_slice() {
-                [f, g] => dot(normal_of(&tris[*f]), normal_of(&tris[*g])) < 1.0 - 1e-9,
-                _ => true,
-            };
-            if crease {
-                m.edges.push([v[*a as usize], v[*b as usize]]);
-            }
+        for (normal, _, poly) in self.facets()? {
+            m.push_polygon(&poly, normal);
         }
         Ok(m)
     }

@@ -56,8 +56,8 @@ pub struct Summary {
     pub origin_inside: bool,
     /// Number of vertices.
     pub vertices: usize,
-    /// Number of facets ((d−1)-faces; the two sides of a flat polytope
-    /// count as its faces).
+    /// Number of facets ((d−1)-faces). A flat zonotope reports its two
+    /// sides; a flat consistent polytope reports none.
     pub facets: usize,
 }
 

@@ -176,12 +176,22 @@ impl Zonotope {
 
     /// The zonotope moved by `t` (the sweep animation's copy of one group
     /// placed at a point of another).
-    pub fn translated(&self, t: P3) -> Self {
+    ///
+    /// # Errors
+    /// A non-finite coordinate of `t`.
+    pub fn translated(&self, t: P3) -> Result<Self, PolytopeError> {
         let mut z = self.clone();
         for (c, v) in z.center.iter_mut().zip(t).take(self.dim) {
+            if !v.is_finite() {
+                return Err(InputError::NonFinite {
+                    what: "translation",
+                    value: v,
+                }
+                .into());
+            }
             *c += v;
         }
-        z
+        Ok(z)
     }
 
     /// Projection onto the chosen task rows (sec. 3.3: the axial part keeps
@@ -798,7 +808,8 @@ mod tests {
 
     #[test]
     fn offset_centre_puts_origin_outside() {
-        let z = cube().translated([1.5, 0.0, 0.0]);
+        let z = cube().translated([1.5, 0.0, 0.0]).unwrap();
+        assert!(cube().translated([f64::NAN, 0.0, 0.0]).is_err());
         let s = z.summary();
         assert!(!s.origin_inside);
         assert_eq!((s.mu_min, s.dexterity), (0.0, 0.0));

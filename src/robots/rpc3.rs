@@ -197,7 +197,7 @@ fn cross(a: P3, b: P3) -> P3 {
 }
 
 impl Rpc3 {
-    /// A manipulator, checked: finite geometry, positive radii,
+    /// A manipulator, checked: finite geometry, `r_a > 0`, `r_b ≥ 0`,
     /// `0 ≤ d_min < d_max`.
     pub fn new(geometry: Rpc3Geometry) -> Result<Self, InputError> {
         let g = &geometry;
