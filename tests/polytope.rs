@@ -341,11 +341,13 @@ proptest! {
         }
         // A square Jacobian: the slab form of the same box is independent
         // code (vertex enumeration, facet pyramids) for the same set.
-        if d == 3 && j.ncols() == 3 && s.volume > 0.0 {
-            if let Some(inv) = j.clone().try_inverse() {
-                let slab = SlabPolytope::from_inverse_jacobian(&inv, &lims).unwrap().summary().unwrap();
-                prop_assert!((slab.volume - s.volume).abs() <= 1e-6 * s.volume, "{} vs {}", slab.volume, s.volume);
-            }
+        if d == 3
+            && j.ncols() == 3
+            && s.volume > 0.0
+            && let Some(inv) = j.clone().try_inverse()
+        {
+            let slab = SlabPolytope::from_inverse_jacobian(&inv, &lims).unwrap().summary().unwrap();
+            prop_assert!((slab.volume - s.volume).abs() <= 1e-6 * s.volume, "{} vs {}", slab.volume, s.volume);
         }
     }
 
