@@ -651,8 +651,8 @@ impl Planner {
         if pop.is_empty() {
             // Initial population: random walks from the start level, each
             // with its own drift of −2…+2 levels per stage (ramps of every
-            // slope, mostly feasible), plus one in eight uniform random
-            // genomes for diversity.
+            // slope, mostly feasible; a third without noise), plus one in
+            // eight uniform random genomes for diversity.
             for i in 0..params.population {
                 let mut g = vec![0u16; genes];
                 if let Problem::Mesh(m) = problem.as_ref() {
@@ -661,12 +661,15 @@ impl Planner {
                         .map(|f| ((m.start / m.mesh.levels.pow(f as u32)) % m.mesh.levels) as i64)
                         .collect();
                     let drift: Vec<i64> = (0..nf).map(|_| rng.below(5) as i64 - 2).collect();
+                    // A third of the walks are noise-free, so straight
+                    // paths (the constant one included) are in the pool.
+                    let noisy = i % 3 != 0;
                     for k in 0..genes / nf.max(1) {
                         for f in 0..nf {
                             if i % 8 != 7 {
                                 let d = if rng.unit() < 0.5 { drift[f] } else { 0 };
-                                cur[f] = (cur[f] + d + rng.below(3) as i64 - 1)
-                                    .clamp(0, alleles as i64 - 1);
+                                let noise = if noisy { rng.below(3) as i64 - 1 } else { 0 };
+                                cur[f] = (cur[f] + d + noise).clamp(0, alleles as i64 - 1);
                             } else {
                                 cur[f] = rng.below(alleles) as i64;
                             }
@@ -691,6 +694,8 @@ impl Planner {
                 Problem::Mesh(m) => m.mesh.free.len(),
                 _ => 1,
             };
+            let mut seen: std::collections::HashSet<Vec<u16>> =
+                next.iter().map(|(_, g)| g.clone()).collect();
             while next.len() < params.population {
                 let pick = |rng: &mut Rng| {
                     let mut best = rng.below(pop.len());
@@ -760,6 +765,24 @@ impl Planner {
                         }
                     }
                 }
+                // Diversity: a child already in this generation gets a
+                // fresh random walk instead (copies crowd out the rest of
+                // the population around one local optimum).
+                if genes >= block && seen.contains(&child) {
+                    // A random walk from the child's first block, one
+                    // drift per coordinate.
+                    let mut cur: Vec<i64> = child[..block].iter().map(|&x| i64::from(x)).collect();
+                    let drift: Vec<i64> = (0..block).map(|_| rng.below(5) as i64 - 2).collect();
+                    for k in 1..genes / block {
+                        for f in 0..block {
+                            let d = if rng.unit() < 0.5 { drift[f] } else { 0 };
+                            cur[f] =
+                                (cur[f] + d + rng.below(3) as i64 - 1).clamp(0, alleles as i64 - 1);
+                            child[k * block + f] = cur[f] as u16;
+                        }
+                    }
+                }
+                seen.insert(child.clone());
                 let c = *cache.entry(child.clone()).or_insert_with(|| {
                     evals += 1;
                     problem.evaluate(&child)
