@@ -249,6 +249,10 @@ fn plan_json(a: &PlanArgs, problem: &Problem, plan: &Plan) -> String {
                 "d": t.joints[k][3],
                 "m": t.manipulability[k],
                 "cumulative_cost": t.cumulative_cost.get(k),
+                // Joint rates and pseudo kinetic energy ½|l̇|² of the stage
+                // that starts here (none at the last node).
+                "rate": t.rates.get(k),
+                "kinetic_power": t.rates.get(k).map(|r| 0.5 * r.iter().map(|v| v * v).sum::<f64>()),
             })
         })
         .collect();
