@@ -351,3 +351,39 @@ fn review_regressions() {
         .is_err()
     );
 }
+
+#[test]
+fn planner_runs_on_a_named_worker_thread_and_progress_serialises() {
+    fn assert_send<T: Send + 'static>() {}
+    assert_send::<Planner>();
+    let p = mesh(6, 7, 1.0);
+    let (tx, rx) = std::sync::mpsc::channel();
+    let worker = std::thread::Builder::new()
+        .name("planner".into())
+        .spawn(move || {
+            let mut planner = Planner::new(
+                p,
+                Method::Ga,
+                &GaParams {
+                    seed: 9,
+                    ..GaParams::default()
+                },
+            )
+            .unwrap();
+            planner
+                .run(&AtomicBool::new(false), |e| {
+                    tx.send(serde_json::to_string(e).unwrap()).unwrap();
+                })
+                .unwrap()
+                .cost
+        })
+        .unwrap();
+    let cost = worker.join().unwrap();
+    let events: Vec<manipulab::planning::Progress> = rx
+        .iter()
+        .map(|s| serde_json::from_str(&s).unwrap())
+        .collect();
+    assert!(!events.is_empty());
+    assert_eq!(events.last().unwrap().best, cost);
+    assert!(events.windows(2).all(|w| w[1].best <= w[0].best));
+}
