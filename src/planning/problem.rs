@@ -131,6 +131,37 @@ impl Scenario {
     }
 }
 
+/// `k_d` of allele `level` on `levels` equal steps over `range`.
+fn kd_of_level(range: [f64; 2], levels: usize, level: u16) -> f64 {
+    let [lo, hi] = range;
+    if levels < 2 {
+        return lo;
+    }
+    lo + (hi - lo) * f64::from(level) / (levels - 1) as f64
+}
+
+/// `2 ≤ levels ≤ 65535` (alleles are `u16`) and a finite, ordered range.
+fn check_kd_levels(levels: usize, range: [f64; 2]) -> Result<(), PlanError> {
+    if levels < 2 {
+        return Err(PlanError::Input(format!(
+            "levels must be at least 2, got {levels}"
+        )));
+    }
+    if levels > usize::from(u16::MAX) {
+        return Err(PlanError::Input(format!(
+            "levels must be at most {}, got {levels}",
+            u16::MAX
+        )));
+    }
+    let [lo, hi] = range;
+    if !lo.is_finite() || !hi.is_finite() || lo > hi {
+        return Err(PlanError::Input(format!(
+            "k_d range [{lo}, {hi}] is empty or not finite"
+        )));
+    }
+    Ok(())
+}
+
 /// The vector ξ of the null-space term in formulation P.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -196,35 +227,13 @@ impl Trajectory {
 impl NullSpace {
     /// `k_d` of allele `level`.
     pub fn kd(&self, level: u16) -> f64 {
-        let [lo, hi] = self.kd_range;
-        if self.levels < 2 {
-            return lo;
-        }
-        lo + (hi - lo) * f64::from(level) / (self.levels - 1) as f64
+        kd_of_level(self.kd_range, self.levels, level)
     }
 
     /// Check the problem.
     pub fn validate(&self) -> Result<(), PlanError> {
         self.scenario.validate()?;
-        if self.levels < 2 {
-            return Err(PlanError::Input(format!(
-                "levels must be at least 2, got {}",
-                self.levels
-            )));
-        }
-        if self.levels > usize::from(u16::MAX) {
-            return Err(PlanError::Input(format!(
-                "levels must be at most {}, got {}",
-                u16::MAX,
-                self.levels
-            )));
-        }
-        let [lo, hi] = self.kd_range;
-        if !lo.is_finite() || !hi.is_finite() || lo > hi {
-            return Err(PlanError::Input(format!(
-                "k_d range [{lo}, {hi}] is empty or not finite"
-            )));
-        }
+        check_kd_levels(self.levels, self.kd_range)?;
         Ok(())
     }
 
@@ -525,32 +534,13 @@ pub struct Gain {
 impl Gain {
     /// `k_d` of allele `level`.
     pub fn kd(&self, level: u16) -> f64 {
-        let [lo, hi] = self.kd_range;
-        lo + (hi - lo) * f64::from(level) / (self.levels.max(2) - 1) as f64
+        kd_of_level(self.kd_range, self.levels, level)
     }
 
     /// Check the problem.
     pub fn validate(&self) -> Result<(), PlanError> {
         self.scenario.validate()?;
-        if self.levels < 2 {
-            return Err(PlanError::Input(format!(
-                "levels must be at least 2, got {}",
-                self.levels
-            )));
-        }
-        if self.levels > usize::from(u16::MAX) {
-            return Err(PlanError::Input(format!(
-                "levels must be at most {}, got {}",
-                u16::MAX,
-                self.levels
-            )));
-        }
-        let [lo, hi] = self.kd_range;
-        if !lo.is_finite() || !hi.is_finite() || lo > hi {
-            return Err(PlanError::Input(format!(
-                "k_d range [{lo}, {hi}] is empty or not finite"
-            )));
-        }
+        check_kd_levels(self.levels, self.kd_range)?;
         if self.free.is_empty() || self.free.iter().any(|&c| c > 2) {
             return Err(PlanError::Input(
                 "the gain variant needs free coordinates among z, α, β".into(),
