@@ -255,6 +255,31 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
     }
 }
 
+/// The fields every `index --json` carries: conventional and new indices,
+/// counts, and the per-group volumes.
+fn add_indices_json(v: &mut Value, i: &Indices) {
+    let s = &i.summary;
+    let fields = json!({
+        "yoshikawa": i.yoshikawa,
+        "inv_condition": i.inv_condition,
+        "volume": s.volume,
+        "mu_min": s.mu_min,
+        "mu_max": s.mu_max,
+        "dexterity": s.dexterity,
+        "origin_inside": s.origin_inside,
+        "vertices": s.vertices,
+        "facets": s.facets,
+        "group_volumes": i
+            .group_volumes
+            .iter()
+            .map(|g| (g.name.clone(), json!(g.volume)))
+            .collect::<serde_json::Map<_, _>>(),
+    });
+    if let (Value::Object(dst), Value::Object(src)) = (v, fields) {
+        dst.extend(src);
+    }
+}
+
 pub(crate) fn limits_json(l: &[Limit]) -> Value {
     Value::Array(
         l.iter()
@@ -281,23 +306,9 @@ fn index(a: &IndexArgs) -> Result<String, Failure> {
             "pose": pose,
             "polytope": c.polytope.to_string(),
             "limits": limits_json(&limits),
-            "yoshikawa": i.yoshikawa,
-            "inv_condition": i.inv_condition,
-            "volume": i.summary.volume,
-            "mu_min": i.summary.mu_min,
-            "mu_max": i.summary.mu_max,
-            "dexterity": i.summary.dexterity,
-            "origin_inside": i.summary.origin_inside,
-            "vertices": i.summary.vertices,
-            "facets": i.summary.facets,
             "units": {"task": "m/s", "volume": "(m/s)^3", "yoshikawa": "(m/s)^3", "mu": "m/s"},
         });
-        v["group_volumes"] = i
-            .group_volumes
-            .iter()
-            .map(|g| (g.name.clone(), json!(g.volume)))
-            .collect::<serde_json::Map<_, _>>()
-            .into();
+        add_indices_json(&mut v, &i);
         return Ok(format!("{v:#}\n"));
     }
     Ok(index_table(c, pose, &i))
@@ -460,15 +471,6 @@ fn pu3rpr_index(c: &Common, pose: [f64; 3], limits: &[Limit]) -> Result<String, 
             "joints": r.joints(pose),
             "polytope": c.polytope.to_string(),
             "limits": limits_json(limits),
-            "yoshikawa": i.yoshikawa,
-            "inv_condition": i.inv_condition,
-            "volume": i.summary.volume,
-            "mu_min": i.summary.mu_min,
-            "mu_max": i.summary.mu_max,
-            "dexterity": i.summary.dexterity,
-            "origin_inside": i.summary.origin_inside,
-            "vertices": i.summary.vertices,
-            "facets": i.summary.facets,
             "axial": summary_json(&p.axial),
             "angular": summary_json(&p.angular),
             "units": {
@@ -478,12 +480,7 @@ fn pu3rpr_index(c: &Common, pose: [f64; 3], limits: &[Limit]) -> Result<String, 
                 "angular": "rad^2/s^2",
             },
         });
-        v["group_volumes"] = i
-            .group_volumes
-            .iter()
-            .map(|g| (g.name.clone(), json!(g.volume)))
-            .collect::<serde_json::Map<_, _>>()
-            .into();
+        add_indices_json(&mut v, i);
         return Ok(format!("{v:#}\n"));
     }
     let s = &i.summary;

@@ -21,6 +21,22 @@ fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
+/// Each command fails, prints nothing on stdout, and one stderr line that
+/// names the bad value.
+fn assert_one_line_errors(cases: &[(&[&str], &str)]) {
+    for (args, needle) in cases {
+        let out = run(args);
+        assert!(!out.status.success(), "{args:?} should fail");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: '{err}' does not name '{needle}'"
+        );
+        assert!(out.stdout.is_empty(), "{args:?}");
+    }
+}
+
 #[test]
 fn index_json_has_every_field() {
     let v = json(&[
@@ -194,17 +210,7 @@ fn bad_input_exits_non_zero_with_one_line_naming_the_value() {
         (&["index"], "--pose"),
         (&["frobnicate"], "frobnicate"),
     ];
-    for (args, needle) in cases {
-        let out = run(args);
-        assert!(!out.status.success(), "{args:?} should fail");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-        assert!(
-            err.contains(needle),
-            "{args:?}: '{err}' does not name '{needle}'"
-        );
-        assert!(out.stdout.is_empty());
-    }
+    assert_one_line_errors(cases);
 }
 
 #[test]
@@ -329,14 +335,5 @@ fn plan_bad_input() {
         (&["plan", "--robot", "rpc3"], "rpc3"),
         (&["gmi", "--robot", "pu3rpr"], "rpc3 only"),
     ];
-    for (args, needle) in cases {
-        let out = run(args);
-        assert!(!out.status.success(), "{args:?} should fail");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-        assert!(
-            err.contains(needle),
-            "{args:?}: '{err}' does not name '{needle}'"
-        );
-    }
+    assert_one_line_errors(cases);
 }
