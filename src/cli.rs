@@ -33,6 +33,8 @@ enum Command {
     Gmi(GmiArgs),
     /// Optimal trajectory of the PU-3RPR by DP, GA-DP or brute force (sec. 6–8.3).
     Plan(crate::plan::PlanArgs),
+    /// Open the desktop app (also what `manipulab` with no arguments does).
+    App,
 }
 
 #[derive(Debug, Args)]
@@ -243,9 +245,16 @@ impl Common {
 }
 
 /// Run the parsed command line; returns what to print on stdout.
+impl Cli {
+    /// Whether this invocation opens the desktop app: no subcommand, or `app`.
+    pub fn wants_app(&self) -> bool {
+        matches!(self.command, None | Some(Command::App))
+    }
+}
+
 pub fn run(cli: Cli) -> Result<String, Failure> {
     match cli.command {
-        None => Ok(format!(
+        None | Some(Command::App) => Ok(format!(
             "{}\n",
             <Cli as clap::CommandFactory>::command().render_help()
         )),

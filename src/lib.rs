@@ -1,6 +1,8 @@
 #![doc = include_str!("../README.md")]
 
 pub mod analysis;
+#[cfg(feature = "app")]
+pub mod app;
 pub mod error;
 pub mod indices;
 pub mod limits;

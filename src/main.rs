@@ -1,4 +1,5 @@
-//! The `manipulab` binary: the command line (and, later, the desktop app).
+//! The `manipulab` binary: the desktop app (no arguments, or `app`) and the
+//! command line (`index`, `gmi`, `plan`).
 
 #[cfg(not(target_arch = "wasm32"))]
 mod cli;
@@ -32,6 +33,14 @@ fn main() {
             }
         },
     };
+    #[cfg(feature = "app")]
+    if parsed.wants_app() {
+        if let Err(e) = manipulab::app::run_native() {
+            eprintln!("error: could not open the app: {e}");
+            std::process::exit(1);
+        }
+        return;
+    }
     match cli::run(parsed) {
         Ok(out) => {
             let mut stdout = std::io::stdout().lock();

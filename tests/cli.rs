@@ -214,8 +214,9 @@ fn bad_input_exits_non_zero_with_one_line_naming_the_value() {
 }
 
 #[test]
-fn no_arguments_prints_help() {
-    let out = run(&[]);
+fn help_lists_the_subcommands() {
+    // With no arguments the binary opens the app; `--help` prints the usage.
+    let out = run(&["--help"]);
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).contains("index"));
 }

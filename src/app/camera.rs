@@ -1,0 +1,289 @@
+//! An orbit camera for the 3D views: a pure struct, no GPU.
+//!
+//! The world is z-up. The eye sits on a sphere of radius `distance` around
+//! `target`, at azimuth `yaw` (from +x towards +y) and elevation `pitch`.
+//! Drag rotates, right-drag pans, the wheel zooms, a double-click returns
+//! to the home view. The projection is right-handed with depth in `[0, 1]`
+//! (wgpu's clip space).
+
+use nalgebra::{Matrix4, Point3, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
+
+/// Limit on |pitch|, just short of the poles so that "up" stays defined.
+const MAX_PITCH: f32 = 1.55;
+
+/// Orbit camera state.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OrbitCamera {
+    /// Point looked at.
+    pub target: [f32; 3],
+    /// Azimuth of the eye, rad.
+    pub yaw: f32,
+    /// Elevation of the eye, rad, in `(−π/2, π/2)`.
+    pub pitch: f32,
+    /// Eye–target distance, in world units.
+    pub distance: f32,
+    /// Vertical field of view, rad.
+    pub fov_y: f32,
+    /// The view that a reset returns to.
+    home: Home,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Home {
+    target: [f32; 3],
+    yaw: f32,
+    pitch: f32,
+    distance: f32,
+}
+
+impl OrbitCamera {
+    /// A camera looking at `target` from `distance`, which is also its home.
+    pub fn new(target: [f32; 3], distance: f32, yaw: f32, pitch: f32) -> Self {
+        let distance = if distance.is_finite() && distance > 0.0 {
+            distance
+        } else {
+            1.0
+        };
+        let pitch = pitch.clamp(-MAX_PITCH, MAX_PITCH);
+        Self {
+            target,
+            yaw,
+            pitch,
+            distance,
+            fov_y: 40f32.to_radians(),
+            home: Home {
+                target,
+                yaw,
+                pitch,
+                distance,
+            },
+        }
+    }
+
+    /// Back to the home view (double-click).
+    pub fn reset(&mut self) {
+        self.target = self.home.target;
+        self.yaw = self.home.yaw;
+        self.pitch = self.home.pitch;
+        self.distance = self.home.distance;
+    }
+
+    /// Move the home view so that a sphere of `radius` around `center` fills
+    /// the view, keeping the current angles; the current view follows.
+    pub fn frame(&mut self, center: [f32; 3], radius: f32) {
+        let r = if radius.is_finite() && radius > 1e-9 {
+            radius
+        } else {
+            1.0
+        };
+        let d = r / (0.5 * self.fov_y).sin() * 1.1;
+        self.home.target = center;
+        self.home.distance = d;
+        self.target = center;
+        self.distance = d;
+    }
+
+    /// Unit vector from the target to the eye.
+    fn back(&self) -> Vector3<f32> {
+        let (sy, cy) = self.yaw.sin_cos();
+        let (sp, cp) = self.pitch.sin_cos();
+        Vector3::new(cp * cy, cp * sy, sp)
+    }
+
+    /// Eye position.
+    pub fn eye(&self) -> [f32; 3] {
+        let e = Vector3::from(self.target) + self.back() * self.distance;
+        [e.x, e.y, e.z]
+    }
+
+    /// Drag with the primary button: `delta` in points; a full width of
+    /// 400 points turns the view by about 180°.
+    pub fn rotate(&mut self, delta: [f32; 2]) {
+        if !(delta[0].is_finite() && delta[1].is_finite()) {
+            return;
+        }
+        self.yaw -= delta[0] * 0.008;
+        self.pitch = (self.pitch + delta[1] * 0.008).clamp(-MAX_PITCH, MAX_PITCH);
+    }
+
+    /// Drag with the secondary button: the target point follows the cursor
+    /// in the view plane. `view_height` is the view's height in points.
+    pub fn pan(&mut self, delta: [f32; 2], view_height: f32) {
+        if !(delta[0].is_finite() && delta[1].is_finite()) || view_height <= 0.0 {
+            return;
+        }
+        let (right, up) = self.basis();
+        let per_point = 2.0 * self.distance * (0.5 * self.fov_y).tan() / view_height;
+        let t = Vector3::from(self.target) - right * (delta[0] * per_point)
+            + up * (delta[1] * per_point);
+        self.target = [t.x, t.y, t.z];
+    }
+
+    /// Wheel: positive `scroll` (points) zooms in, by 10 % per 50 points.
+    pub fn zoom(&mut self, scroll: f32) {
+        if !scroll.is_finite() {
+            return;
+        }
+        let f = (-scroll / 50.0 * 0.1f32.ln_1p()).exp();
+        self.distance = (self.distance * f).clamp(1e-4, 1e4);
+    }
+
+    /// Camera right and up vectors in world space.
+    fn basis(&self) -> (Vector3<f32>, Vector3<f32>) {
+        let back = self.back();
+        let right = Vector3::z().cross(&back).normalize();
+        let up = back.cross(&right);
+        (right, up)
+    }
+
+    /// World-to-view matrix (right-handed, camera looks down −z).
+    pub fn view(&self) -> Matrix4<f32> {
+        let eye = Point3::from(self.eye());
+        let target = Point3::from(self.target);
+        let (_, up) = self.basis();
+        Matrix4::look_at_rh(&eye, &target, &up)
+    }
+
+    /// Perspective projection with depth in `[0, 1]`.
+    pub fn projection(&self, aspect: f32) -> Matrix4<f32> {
+        let aspect = if aspect.is_finite() && aspect > 0.0 {
+            aspect
+        } else {
+            1.0
+        };
+        let near = self.distance * 0.01;
+        let far = self.distance * 100.0;
+        let f = 1.0 / (0.5 * self.fov_y).tan();
+        let mut m = Matrix4::zeros();
+        m[(0, 0)] = f / aspect;
+        m[(1, 1)] = f;
+        m[(2, 2)] = far / (near - far);
+        m[(2, 3)] = near * far / (near - far);
+        m[(3, 2)] = -1.0;
+        m
+    }
+
+    /// `projection · view`.
+    pub fn view_projection(&self, aspect: f32) -> Matrix4<f32> {
+        self.projection(aspect) * self.view()
+    }
+
+    /// Screen position (points, origin top-left) of a world point in a view
+    /// of `size` points, or `None` when the point is behind the eye or
+    /// outside the depth range.
+    pub fn project(&self, p: [f32; 3], size: [f32; 2]) -> Option<[f32; 2]> {
+        let clip = self.view_projection(size[0] / size[1]) * Vector4::new(p[0], p[1], p[2], 1.0);
+        if clip.w <= 1e-9 {
+            return None;
+        }
+        let ndc = clip.xyz() / clip.w;
+        if !(0.0..=1.0).contains(&ndc.z) {
+            return None;
+        }
+        Some([(ndc.x + 1.0) * 0.5 * size[0], (1.0 - ndc.y) * 0.5 * size[1]])
+    }
+}
+
+impl Default for OrbitCamera {
+    fn default() -> Self {
+        Self::new([0.0, 0.0, 0.3], 1.6, 0.6, 0.45)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn cam() -> OrbitCamera {
+        OrbitCamera::new([0.0, 0.0, 0.0], 2.0, 0.0, 0.0)
+    }
+
+    #[test]
+    fn target_projects_to_the_centre() {
+        let c = OrbitCamera::new([0.1, -0.2, 0.3], 1.5, 0.7, 0.4);
+        let p = c.project([0.1, -0.2, 0.3], [800.0, 600.0]).unwrap();
+        assert_relative_eq!(p[0], 400.0, epsilon = 1e-3);
+        assert_relative_eq!(p[1], 300.0, epsilon = 1e-3);
+    }
+
+    #[test]
+    fn projection_matches_the_pinhole_model() {
+        // Eye at (2, 0, 0) looking at the origin, z up: world +y is screen
+        // right. A point at height h on the target plane lands f·h/d above
+        // the centre, f = (H/2) / tan(fov/2).
+        let c = cam();
+        let size = [600.0, 600.0];
+        let h = 0.3;
+        let p = c.project([0.0, 0.0, h], size).unwrap();
+        let f = 300.0 / (0.5 * c.fov_y).tan();
+        assert_relative_eq!(p[0], 300.0, epsilon = 1e-3);
+        assert_relative_eq!(p[1], 300.0 - f * h / 2.0, epsilon = 1e-2);
+        let q = c.project([0.0, 0.3, 0.0], size).unwrap();
+        assert_relative_eq!(q[0], 300.0 + f * 0.3 / 2.0, epsilon = 1e-2);
+    }
+
+    #[test]
+    fn depth_is_in_zero_one_and_points_behind_are_rejected() {
+        let c = cam();
+        let vp = c.view_projection(1.0);
+        let near = vp * Vector4::new(2.0 - c.distance * 0.01, 0.0, 0.0, 1.0);
+        let far = vp * Vector4::new(2.0 - c.distance * 100.0, 0.0, 0.0, 1.0);
+        assert_relative_eq!(near.z / near.w, 0.0, epsilon = 1e-5);
+        assert_relative_eq!(far.z / far.w, 1.0, epsilon = 1e-4);
+        assert!(c.project([3.0, 0.0, 0.0], [100.0, 100.0]).is_none());
+    }
+
+    #[test]
+    fn rotate_keeps_distance_and_clamps_pitch() {
+        let mut c = cam();
+        c.rotate([120.0, 10_000.0]);
+        let e = Vector3::from(c.eye());
+        assert_relative_eq!(e.norm(), 2.0, epsilon = 1e-5);
+        assert!(c.pitch <= MAX_PITCH);
+        c.rotate([f32::NAN, 0.0]);
+        assert!(c.yaw.is_finite());
+    }
+
+    #[test]
+    fn pan_moves_the_target_with_the_cursor() {
+        let mut c = cam();
+        let size = [600.0, 600.0];
+        let before = c.project([0.0, 0.0, 0.0], size).unwrap();
+        c.pan([30.0, -20.0], 600.0);
+        let after = c.project([0.0, 0.0, 0.0], size).unwrap();
+        // The world origin moves with the cursor.
+        assert_relative_eq!(after[0] - before[0], 30.0, epsilon = 1e-2);
+        assert_relative_eq!(after[1] - before[1], -20.0, epsilon = 1e-2);
+    }
+
+    #[test]
+    fn zoom_and_reset() {
+        let mut c = cam();
+        c.zoom(50.0);
+        assert_relative_eq!(c.distance, 2.0 / 1.1, epsilon = 1e-5);
+        c.zoom(-50.0);
+        assert_relative_eq!(c.distance, 2.0, epsilon = 1e-5);
+        c.rotate([50.0, 50.0]);
+        c.pan([5.0, 5.0], 100.0);
+        c.reset();
+        assert_eq!(c, cam());
+    }
+
+    #[test]
+    fn frame_fits_a_sphere() {
+        let mut c = cam();
+        c.frame([1.0, 2.0, 3.0], 0.5);
+        let size = [500.0, 500.0];
+        // The sphere's silhouette stays inside the view.
+        let (right, up) = c.basis();
+        for d in [right, -right, up, -up] {
+            let p = Vector3::new(1.0, 2.0, 3.0) + d * 0.5;
+            let s = c.project([p.x, p.y, p.z], size).unwrap();
+            assert!(s[0] > 0.0 && s[0] < 500.0 && s[1] > 0.0 && s[1] < 500.0);
+        }
+        c.frame([0.0; 3], f32::NAN);
+        assert!(c.distance.is_finite());
+    }
+}

@@ -1,0 +1,331 @@
+//! Scenes of the two 3D views, built from the kinematics and the
+//! evaluation: the robot view and the velocity-space view.
+
+use crate::polytope::P3;
+use crate::robots::pu3rpr::Pu3rpr;
+use crate::robots::rpc3::{Actuation, Rpc3};
+
+use super::model::{Display, RobotKind, Settings, Velocity};
+use super::scene::{Scene, palette, srgb};
+
+fn c((r, g, b): (u8, u8, u8), a: f32) -> [f32; 4] {
+    srgb(r, g, b, a)
+}
+
+fn sub(a: P3, b: P3) -> P3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn norm(a: P3) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+/// Which joints of the drawn pose are beyond their limits (true = fault).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Faults {
+    /// One flag per leg or cable, then the cylinder (PU-3RPR).
+    pub joints: Vec<bool>,
+}
+
+impl Faults {
+    /// Whether anything is beyond its limits.
+    pub fn any(&self) -> bool {
+        self.joints.iter().any(|&f| f)
+    }
+}
+
+/// The robot at the settings' pose, drawn even when out of reach (the
+/// offending joints in red), with a ground grid and axes.
+pub fn robot_scene(s: &Settings) -> (Scene, Faults) {
+    let mut scene = Scene::default();
+    scene.ground_grid(0.6, 0.1);
+    scene.axes([0.0; 3], 0.15);
+    let faults = match s.robot {
+        RobotKind::Rpc3 => match Rpc3::new(s.rpc3_geometry.clone()) {
+            Ok(r) => rpc3(&mut scene, &r, s.rpc3_pose, s.actuation),
+            Err(_) => Faults::default(),
+        },
+        RobotKind::Pu3rpr => match Pu3rpr::new(s.pu_geometry.clone()) {
+            Ok(r) => pu3rpr(&mut scene, &r, s.pu_pose),
+            Err(_) => Faults::default(),
+        },
+    };
+    (scene, faults)
+}
+
+fn rpc3(scene: &mut Scene, r: &Rpc3, p: P3, act: Actuation) -> Faults {
+    if p.iter().any(|v| !v.is_finite()) {
+        return Faults::default();
+    }
+    let g = r.geometry();
+    let legs = r.legs(p);
+    let prismatic = matches!(act, Actuation::Prismatic | Actuation::Mixed);
+    let revolute = matches!(act, Actuation::Revolute | Actuation::Mixed);
+    let link = c(palette::LINK, 1.0);
+    let fault = c(palette::FAULT, 1.0);
+    let base: Vec<P3> = legs
+        .iter()
+        .map(|l| [l.base[0], l.base[1], -0.004])
+        .collect();
+    scene.plate(&base, c(palette::PLATE, 1.0));
+    let mut faults = Faults::default();
+    for l in &legs {
+        let bad = l.length < g.leg_min || l.length > g.leg_max;
+        faults.joints.push(bad);
+        // Revolute joint at a_i with its axis e_i (group colour when actuated).
+        let rev = if revolute {
+            c(palette::group(usize::from(prismatic)), 1.0)
+        } else {
+            link
+        };
+        scene.sphere(l.base, 0.022, rev);
+        let e = l.axis;
+        let h = 0.06;
+        scene.cylinder(
+            [
+                l.base[0] - h * e[0],
+                l.base[1] - h * e[1],
+                l.base[2] - h * e[2],
+            ],
+            [
+                l.base[0] + h * e[0],
+                l.base[1] + h * e[1],
+                l.base[2] + h * e[2],
+            ],
+            0.008,
+            rev,
+        );
+        // The prismatic leg a_i → leg end (group colour when actuated).
+        let leg = if bad {
+            fault
+        } else if prismatic {
+            c(palette::group(0), 1.0)
+        } else {
+            link
+        };
+        scene.cylinder(l.base, l.leg_end, 0.012, leg);
+        // The cylindrical joint: a slide along e_i to the platform point.
+        scene.sphere(l.leg_end, 0.016, link);
+        scene.cylinder(l.leg_end, l.platform_point, 0.006, link);
+    }
+    let plat: Vec<P3> = legs.iter().map(|l| l.platform_point).collect();
+    scene.plate(&plat, c(palette::PLATE, 1.0));
+    scene.axes(p, 0.08);
+    faults
+}
+
+fn pu3rpr(scene: &mut Scene, r: &Pu3rpr, x: P3) -> Faults {
+    if x.iter().any(|v| !v.is_finite()) {
+        return Faults::default();
+    }
+    let g = r.geometry();
+    let link = c(palette::LINK, 1.0);
+    let fault = c(palette::FAULT, 1.0);
+    let anchors: Vec<P3> = (0..3).map(|i| r.anchor(i)).collect();
+    let base: Vec<P3> = anchors.iter().map(|a| [a[0], a[1], a[2] - 0.004]).collect();
+    scene.plate(&base, c(palette::PLATE, 1.0));
+    let pts = r.platform_points(x);
+    let mut faults = Faults::default();
+    for (a, p) in anchors.iter().zip(&pts) {
+        let len = norm(sub(*p, *a));
+        let bad = len < g.cable_length[0] || len > g.cable_length[1];
+        faults.joints.push(bad);
+        scene.sphere(*a, 0.02, c(palette::group(0), 1.0));
+        scene.cylinder(
+            *a,
+            *p,
+            0.004,
+            if bad {
+                fault
+            } else {
+                c(palette::group(0), 1.0)
+            },
+        );
+        scene.sphere(*p, 0.012, link);
+    }
+    let d = x[0];
+    let bad = d < g.cylinder_length[0] || d > g.cylinder_length[1];
+    faults.joints.push(bad);
+    let cyl = if bad {
+        fault
+    } else {
+        c(palette::group(1), 1.0)
+    };
+    // The cylinder: a fixed sleeve up to d_min and the moving rod above it.
+    let sleeve = g.cylinder_length[0].min(d).max(0.0);
+    scene.cylinder([0.0; 3], [0.0, 0.0, sleeve], 0.03, link);
+    scene.cylinder([0.0, 0.0, sleeve], [0.0, 0.0, d], 0.018, cyl);
+    scene.sphere([0.0, 0.0, d], 0.025, link);
+    scene.plate(&pts, c(palette::PLATE, 1.0));
+    faults
+}
+
+/// Point of the sweep path at `phase`: the ray from the centre of `a` in
+/// the direction of a spiral over the sphere, cut with `a`'s boundary.
+pub fn sweep_point(v: &Velocity, phase: f64) -> Option<P3> {
+    let (_, a, _) = v.groups.first()?;
+    let b = a.boundary();
+    let ctr = a.center();
+    let t = phase.rem_euclid(1.0);
+    let theta = std::f64::consts::PI * 0.5 * (1.0 - (std::f64::consts::TAU * t).cos());
+    let phi = std::f64::consts::TAU * 6.0 * t;
+    let u = [
+        theta.sin() * phi.cos(),
+        theta.sin() * phi.sin(),
+        theta.cos(),
+    ];
+    let mut best = f64::INFINITY;
+    for f in &b.facets {
+        let nu: f64 = (0..3).map(|k| f.normal[k] * u[k]).sum();
+        if nu > 1e-12 {
+            let nc: f64 = (0..3).map(|k| f.normal[k] * ctr[k]).sum();
+            best = best.min((f.offset - nc) / nu);
+        }
+    }
+    if !best.is_finite() {
+        // A flat or degenerate zonotope: slide along its support instead.
+        best = a.support(u);
+    }
+    let s = best.max(0.0);
+    Some([ctr[0] + s * u[0], ctr[1] + s * u[1], ctr[2] + s * u[2]])
+}
+
+/// The velocity-space scene: groups, mixed polytope, ellipsoid,
+/// consistent polytope and the sweep, as the toggles say.
+pub fn velocity_scene(v: &Velocity, d: &Display) -> Scene {
+    let mut scene = Scene::default();
+    let r = v
+        .mixed
+        .generators()
+        .iter()
+        .map(|g| norm(*g))
+        .sum::<f64>()
+        .max(1e-6);
+    scene.axes([0.0; 3], 0.6 * r);
+    let dark = srgb(20, 22, 28, 1.0);
+    let sweeping = d.sweep && v.groups.len() >= 2;
+    if sweeping {
+        let am = &v.groups[0].2;
+        let bm = &v.groups[1].2;
+        scene.polytope(
+            am,
+            [0.0; 3],
+            c(palette::group(0), 0.45),
+            c(palette::group(0), 1.0),
+        );
+        // Ghosts: earlier positions of B as outlines, fading.
+        for k in 1..=24 {
+            let ph = d.sweep_phase - f64::from(k) * 0.004;
+            if let Some(p) = sweep_point(v, ph) {
+                let off = p;
+                #[allow(clippy::cast_precision_loss)]
+                let alpha = 0.5 * (1.0 - k as f32 / 25.0);
+                let mut ghost = bm.clone();
+                ghost.triangles.clear();
+                ghost.normals.clear();
+                scene.polytope(&ghost, off, [0.0; 4], c(palette::group(1), alpha));
+            }
+        }
+        if let Some(p) = sweep_point(v, d.sweep_phase) {
+            let off = p;
+            scene.polytope(
+                bm,
+                off,
+                c(palette::group(1), 0.55),
+                c(palette::group(1), 1.0),
+            );
+            scene.sphere(p, (0.015 * r) as f32, dark);
+        }
+        scene.polytope(
+            &v.mixed_mesh,
+            [0.0; 3],
+            c(palette::MIXED, 0.12),
+            c(palette::MIXED, 0.9),
+        );
+    } else {
+        if d.groups {
+            for (k, (_, _, m)) in v.groups.iter().enumerate() {
+                scene.polytope(
+                    m,
+                    [0.0; 3],
+                    c(palette::group(k), 0.35),
+                    c(palette::group(k), 1.0),
+                );
+            }
+        }
+        if let (true, Some(m)) = (d.consistent, &v.consistent) {
+            scene.polytope(
+                m,
+                [0.0; 3],
+                c(palette::CONSISTENT, 0.35),
+                c(palette::CONSISTENT, 1.0),
+            );
+        }
+        if d.mixed {
+            scene.polytope(&v.mixed_mesh, [0.0; 3], c(palette::MIXED, 0.28), dark);
+        }
+    }
+    if d.ellipsoid {
+        let (ctr, a) = &v.ellipsoid;
+        scene.ellipsoid(*ctr, a, c(palette::ELLIPSOID, 1.0));
+    }
+    scene
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn robot_scene_flags_the_leg_out_of_reach() {
+        let mut s = Settings::default();
+        let (scene, f) = robot_scene(&s);
+        assert!(!scene.opaque.is_empty());
+        assert_eq!(f.joints, vec![false; 3]);
+        s.rpc3_pose = [0.0, 0.0, 0.9];
+        let (_, f) = robot_scene(&s);
+        assert!(f.any());
+        s.robot = RobotKind::Pu3rpr;
+        s.pu_pose = [0.9, 0.0, 0.0];
+        let (_, f) = robot_scene(&s);
+        assert_eq!(f.joints, vec![false, false, false, true]);
+    }
+
+    #[test]
+    fn sweep_point_lies_on_the_first_group_boundary() {
+        let v = Settings::default().evaluate().velocity.unwrap();
+        let a = &v.groups[0].1;
+        for k in 0..50 {
+            let p = sweep_point(&v, f64::from(k) / 50.0).unwrap();
+            let b = a.boundary();
+            let worst = b
+                .facets
+                .iter()
+                .map(|f| (0..3).map(|i| f.normal[i] * p[i]).sum::<f64>() - f.offset)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert!(worst.abs() < 1e-9, "{worst}");
+        }
+        // Translating the second group to any such point stays inside the sum.
+        let p = sweep_point(&v, 0.37).unwrap();
+        let moved = v.groups[1].1.translated(p).unwrap();
+        for vert in moved.boundary().vertices {
+            for f in &v.boundary.facets {
+                let h: f64 = (0..3).map(|i| f.normal[i] * vert.point[i]).sum();
+                assert!(h <= f.offset + 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn velocity_scene_follows_the_toggles() {
+        let mut s = Settings::default();
+        let v = s.evaluate().velocity.unwrap();
+        let all = velocity_scene(&v, &s.display);
+        assert_eq!(all.translucent.len(), 3);
+        s.display.groups = false;
+        assert_eq!(velocity_scene(&v, &s.display).translucent.len(), 1);
+        s.display.sweep = true;
+        let sw = velocity_scene(&v, &s.display);
+        assert_eq!(sw.translucent.len(), 3);
+    }
+}

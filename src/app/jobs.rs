@@ -1,0 +1,213 @@
+//! Plot data computed a slice at a time, inside a per-frame time budget,
+//! so that the frame never stalls (the same code natively and in the
+//! browser, where there are no threads): indices along z (paper Fig. 5 /
+//! Table 3) and a workspace slice at the current z (Fig. 4).
+
+use web_time::{Duration, Instant};
+
+use crate::indices::Indices;
+use crate::polytope::P3;
+
+use super::model::{Display, RobotKind, Settings};
+
+/// Samples along z.
+pub const Z_SAMPLES: usize = 61;
+/// Cells per side of the heat map.
+pub const MAP_SIDE: usize = 41;
+
+/// A list of poses whose indices are computed a few at a time.
+#[derive(Clone, Debug)]
+pub struct Job {
+    key: Settings,
+    poses: Vec<P3>,
+    /// One result per pose, filled in order (`None`: out of reach or singular).
+    pub cells: Vec<Option<Indices>>,
+}
+
+impl Job {
+    fn new(key: Settings, poses: Vec<P3>) -> Self {
+        Self {
+            key,
+            cells: Vec::with_capacity(poses.len()),
+            poses,
+        }
+    }
+
+    /// Whether all poses are done.
+    pub fn is_done(&self) -> bool {
+        self.cells.len() == self.poses.len()
+    }
+
+    /// Fraction done.
+    pub fn progress(&self) -> f32 {
+        #[allow(clippy::cast_precision_loss)]
+        let f = self.cells.len() as f32 / self.poses.len().max(1) as f32;
+        f
+    }
+
+    /// The poses.
+    pub fn poses(&self) -> &[P3] {
+        &self.poses
+    }
+
+    fn step(&mut self, deadline: Instant) {
+        let mut s = self.key.clone();
+        while !self.is_done() {
+            *s.pose_mut() = self.poses[self.cells.len()];
+            self.cells.push(s.indices().ok());
+            if self.cells.len() % 4 == 0 && Instant::now() >= deadline {
+                break;
+            }
+        }
+    }
+}
+
+/// The settings that a plot depends on: everything but the display and
+/// the coordinates that the plot varies.
+fn key(s: &Settings, vary: &[usize]) -> Settings {
+    let mut k = s.clone();
+    k.display = Display::default();
+    for &i in vary {
+        k.pose_mut()[i] = 0.0;
+    }
+    k
+}
+
+/// Index of z in the pose, and of the two coordinates of the map.
+fn axes(robot: RobotKind) -> (usize, [usize; 2]) {
+    match robot {
+        RobotKind::Rpc3 => (2, [0, 1]),
+        RobotKind::Pu3rpr => (0, [1, 2]),
+    }
+}
+
+/// Both plots' jobs.
+#[derive(Clone, Debug, Default)]
+pub struct Jobs {
+    /// Indices along z at the current other coordinates.
+    pub along_z: Option<Job>,
+    /// Indices over the map plane at the current z (row-major, y outer).
+    pub map: Option<Job>,
+    /// Bumped whenever the map gains cells (to refresh its texture).
+    pub map_revision: u64,
+}
+
+impl Jobs {
+    /// Restart the jobs whose inputs changed.
+    pub fn sync(&mut self, s: &Settings) {
+        let (z, plane) = axes(s.robot);
+        let kz = key(s, &[z]);
+        if self.along_z.as_ref().is_none_or(|j| j.key != kz) {
+            let (lo, hi) = s.pose_ranges()[z].2;
+            let poses = (0..Z_SAMPLES)
+                .map(|k| {
+                    let mut p = s.pose();
+                    #[allow(clippy::cast_precision_loss)]
+                    let t = k as f64 / (Z_SAMPLES - 1) as f64;
+                    p[z] = lo + (hi - lo) * t;
+                    p
+                })
+                .collect();
+            self.along_z = Some(Job::new(kz, poses));
+        }
+        let km = key(s, &plane);
+        if self.map.as_ref().is_none_or(|j| j.key != km) {
+            let r = s.pose_ranges();
+            let (ax, ay) = (r[plane[0]].2, r[plane[1]].2);
+            let mut poses = Vec::with_capacity(MAP_SIDE * MAP_SIDE);
+            for iy in 0..MAP_SIDE {
+                for ix in 0..MAP_SIDE {
+                    let mut p = s.pose();
+                    #[allow(clippy::cast_precision_loss)]
+                    let f = |i: usize, (lo, hi): (f64, f64)| {
+                        lo + (hi - lo) * (i as f64 + 0.5) / MAP_SIDE as f64
+                    };
+                    p[plane[0]] = f(ix, ax);
+                    p[plane[1]] = f(iy, ay);
+                    poses.push(p);
+                }
+            }
+            self.map = Some(Job::new(km, poses));
+            self.map_revision += 1;
+        }
+    }
+
+    /// Work until `budget` has passed or everything is done; true while
+    /// work remains.
+    pub fn advance(&mut self, budget: Duration) -> bool {
+        let deadline = Instant::now() + budget;
+        if let Some(j) = self.along_z.as_mut().filter(|j| !j.is_done()) {
+            j.step(deadline);
+        }
+        if let Some(j) = self.map.as_mut().filter(|j| !j.is_done()) {
+            j.step(deadline);
+            self.map_revision += 1;
+        }
+        self.along_z.as_ref().is_some_and(|j| !j.is_done())
+            || self.map.as_ref().is_some_and(|j| !j.is_done())
+    }
+
+    /// Run to completion (tests, exports).
+    pub fn finish(&mut self) {
+        while self.advance(Duration::from_secs(1)) {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jobs_restart_only_when_their_inputs_change() {
+        let mut s = Settings::default();
+        let mut j = Jobs::default();
+        j.sync(&s);
+        j.finish();
+        let rev = j.map_revision;
+        // Moving z keeps the z sweep, restarts the map.
+        s.rpc3_pose[2] = 0.45;
+        j.sync(&s);
+        assert!(j.along_z.as_ref().unwrap().is_done());
+        assert!(j.map.as_ref().unwrap().cells.is_empty());
+        assert!(j.map_revision > rev);
+        // Moving x restarts the sweep, keeps nothing else.
+        j.finish();
+        s.rpc3_pose[0] = 0.01;
+        j.sync(&s);
+        assert!(j.along_z.as_ref().unwrap().cells.is_empty());
+        assert!(j.map.as_ref().unwrap().is_done());
+        // Display toggles change nothing.
+        j.finish();
+        s.display.ellipsoid = true;
+        j.sync(&s);
+        assert!(j.along_z.as_ref().unwrap().is_done());
+    }
+
+    #[test]
+    fn along_z_agrees_with_direct_evaluation() {
+        let s = Settings::default();
+        let mut j = Jobs::default();
+        j.sync(&s);
+        j.finish();
+        let job = j.along_z.unwrap();
+        assert_eq!(job.cells.len(), Z_SAMPLES);
+        for (p, c) in job.poses().iter().zip(&job.cells) {
+            let mut t = s.clone();
+            t.rpc3_pose = *p;
+            assert_eq!(t.indices().ok(), *c);
+        }
+        // The slider range reaches past the legs: some samples are out of reach.
+        assert!(job.cells.iter().any(Option::is_none));
+        assert!(job.cells.iter().any(Option::is_some));
+    }
+
+    #[test]
+    fn a_zero_budget_still_makes_progress() {
+        let mut j = Jobs::default();
+        let mut s = Settings::default();
+        s.robot = RobotKind::Pu3rpr;
+        j.sync(&s);
+        assert!(j.advance(Duration::ZERO));
+        assert!(!j.map.as_ref().unwrap().cells.is_empty());
+    }
+}

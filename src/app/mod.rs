@@ -1,0 +1,561 @@
+//! The interactive app (eframe + wgpu): both mechanisms and their velocity
+//! polytopes in 3D, the paper's indices beside the conventional ones, and
+//! plots along z and over the workspace. Native and in the browser.
+//!
+//! Layout follows DESIGN §5: controls on the left, the robot and velocity
+//! views in the centre, readouts on the right, plots below the views. The
+//! science stays in the core: this module only calls it and draws.
+
+pub mod camera;
+pub mod draw;
+pub mod jobs;
+pub mod model;
+pub mod panels;
+pub mod render;
+pub mod scene;
+
+use serde::{Deserialize, Serialize};
+use web_time::{Duration, Instant};
+
+use camera::OrbitCamera;
+use draw::Faults;
+use model::{Evaluation, RobotKind, Settings};
+use render::{Renderer3d, ViewTarget};
+use scene::Scene;
+
+/// Key of the persisted state in eframe's storage.
+const STORAGE_KEY: &str = "manipulab-v1";
+
+/// What survives a restart.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Persisted {
+    /// All settings.
+    pub settings: Settings,
+    /// Robot-view camera.
+    pub robot_camera: Option<OrbitCamera>,
+    /// Velocity-view camera.
+    pub velocity_camera: Option<OrbitCamera>,
+}
+
+struct Gpu {
+    renderer: Renderer3d,
+    robot: Option<ViewTarget>,
+    velocity: Option<ViewTarget>,
+}
+
+/// Median CPU time of recent frames.
+#[derive(Clone, Debug, Default)]
+pub struct FrameStats {
+    recent: Vec<f64>,
+    render: Vec<f64>,
+    frames: u64,
+    render_this_frame: f64,
+    submit: Vec<f64>,
+}
+
+impl FrameStats {
+    fn push(&mut self, ms: f64, submit_ms: f64) {
+        if self.recent.len() == 120 {
+            self.recent.remove(0);
+            self.render.remove(0);
+            self.submit.remove(0);
+        }
+        self.submit.push(submit_ms);
+        self.recent.push(ms);
+        self.render.push(self.render_this_frame);
+        self.render_this_frame = 0.0;
+        self.frames += 1;
+    }
+
+    fn median(v: &[f64]) -> Option<f64> {
+        if v.is_empty() {
+            return None;
+        }
+        let mut v = v.to_vec();
+        v.sort_by(f64::total_cmp);
+        Some(v[v.len() / 2])
+    }
+
+    /// Median CPU time of the last (up to) 120 frames' `ui` calls, ms.
+    pub fn median_ms(&self) -> Option<f64> {
+        Self::median(&self.recent)
+    }
+
+    /// Median of the part spent encoding and submitting the 3D views, ms
+    /// (with a software rasteriser this includes its wait).
+    pub fn median_render_ms(&self) -> Option<f64> {
+        Self::median(&self.render)
+    }
+
+    /// Median of the part spent in `queue.submit`, ms (the software
+    /// rasteriser's work on a machine without a GPU).
+    pub fn median_submit_ms(&self) -> Option<f64> {
+        Self::median(&self.submit)
+    }
+
+    /// Median CPU time of the app's own work (all but `queue.submit`), ms.
+    pub fn median_app_ms(&self) -> Option<f64> {
+        let v: Vec<f64> = self
+            .recent
+            .iter()
+            .zip(&self.submit)
+            .map(|(a, b)| a - b)
+            .collect();
+        Self::median(&v)
+    }
+
+    /// Frames drawn so far.
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+}
+
+/// The app.
+pub struct ManipulabApp {
+    /// Everything the user sets.
+    pub settings: Settings,
+    evaluated: Option<Settings>,
+    /// The evaluation of `settings`.
+    pub evaluation: Evaluation,
+    robot_scene: Scene,
+    /// Bumped whenever a scene is rebuilt (the renderer re-uploads then).
+    scene_generation: u64,
+    /// Joints beyond their limits in the drawn pose.
+    pub faults: Faults,
+    velocity_scene: Scene,
+    /// Robot-view camera.
+    pub robot_camera: OrbitCamera,
+    /// Velocity-view camera.
+    pub velocity_camera: OrbitCamera,
+    framed: Option<(RobotKind, f32)>,
+    /// Plot jobs.
+    pub jobs: jobs::Jobs,
+    map_texture: Option<((u64, model::PlotIndex), egui::TextureHandle, (f64, f64))>,
+    gpu: Option<Gpu>,
+    /// CPU time per frame.
+    pub stats: FrameStats,
+    exit_after: Option<u64>,
+    last_time: Option<f64>,
+}
+
+impl ManipulabApp {
+    /// Create the app, restoring the persisted state when there is one.
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        let persisted: Persisted = cc
+            .storage
+            .and_then(|s| eframe::get_value(s, STORAGE_KEY))
+            .unwrap_or_default();
+        install_fonts(&cc.egui_ctx);
+        let mut app = Self::with_state(persisted);
+        app.gpu = cc.wgpu_render_state.as_ref().map(|rs| Gpu {
+            renderer: Renderer3d::new(rs),
+            robot: None,
+            velocity: None,
+        });
+        app.exit_after = exit_after_from_env();
+        app
+    }
+
+    /// The app without a GPU (its 3D views show a note), from a state.
+    pub fn with_state(p: Persisted) -> Self {
+        let mut app = Self {
+            settings: p.settings,
+            evaluated: None,
+            evaluation: Settings::default().evaluate(),
+            robot_scene: Scene::default(),
+            scene_generation: 0,
+            faults: Faults::default(),
+            velocity_scene: Scene::default(),
+            robot_camera: p.robot_camera.unwrap_or_default(),
+            velocity_camera: p
+                .velocity_camera
+                .unwrap_or_else(|| OrbitCamera::new([0.0; 3], 1.0, 0.7, 0.4)),
+            framed: None,
+            jobs: jobs::Jobs::default(),
+            map_texture: None,
+            gpu: None,
+            stats: FrameStats::default(),
+            exit_after: None,
+            last_time: None,
+        };
+        app.refresh();
+        if p.velocity_camera.is_some() {
+            app.framed = Some((app.settings.robot, app.velocity_radius()));
+        }
+        app
+    }
+
+    /// Whether the 3D views render (a wgpu device is present).
+    pub fn has_gpu(&self) -> bool {
+        self.gpu.is_some()
+    }
+
+    /// Restore every default (settings and cameras).
+    pub fn reset(&mut self) {
+        *self = Self {
+            gpu: self.gpu.take(),
+            exit_after: self.exit_after,
+            ..Self::with_state(Persisted::default())
+        };
+    }
+
+    fn velocity_radius(&self) -> f32 {
+        self.velocity_scene.bounds().map_or(1.0, |(_, r)| r)
+    }
+
+    /// Re-evaluate after a change of settings; cheap when nothing changed.
+    pub fn refresh(&mut self) {
+        if self.evaluated.as_ref() == Some(&self.settings) {
+            return;
+        }
+        let s = &self.settings;
+        let geometry_changed = self.evaluated.as_ref().is_none_or(|e| {
+            let mut a = e.clone();
+            a.display = s.display.clone();
+            a != *s
+        });
+        if geometry_changed {
+            self.evaluation = s.evaluate();
+            let (scene, faults) = draw::robot_scene(s);
+            self.robot_scene = scene;
+            self.faults = faults;
+        } else if s.display.consistent
+            && self
+                .evaluation
+                .velocity
+                .as_ref()
+                .is_some_and(|v| v.consistent.is_none())
+        {
+            self.evaluation = s.evaluate();
+        }
+        self.scene_generation += 1;
+        self.velocity_scene = self
+            .evaluation
+            .velocity
+            .as_ref()
+            .map(|v| draw::velocity_scene(v, &s.display))
+            .unwrap_or_default();
+        self.jobs.sync(s);
+        // Frame the velocity view when the robot changes or the polytope
+        // outgrows (or shrinks well inside) the view.
+        let r = self.velocity_radius();
+        let refit = match self.framed {
+            None => true,
+            Some((robot, r0)) => robot != s.robot || !(0.55..=1.8).contains(&(r / r0)),
+        };
+        if refit && self.evaluation.velocity.is_some() {
+            self.velocity_camera.frame([0.0; 3], r);
+            self.framed = Some((s.robot, r));
+        }
+        self.evaluated = Some(self.settings.clone());
+    }
+
+    /// The persisted part of the state.
+    pub fn persisted(&self) -> Persisted {
+        Persisted {
+            settings: self.settings.clone(),
+            robot_camera: Some(self.robot_camera),
+            velocity_camera: Some(self.velocity_camera),
+        }
+    }
+
+    fn view_3d(&mut self, ui: &mut egui::Ui, which: View, rs: Option<&egui_wgpu::RenderState>) {
+        let size = ui.available_size();
+        let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        let cam = match which {
+            View::Robot => &mut self.robot_camera,
+            View::Velocity => &mut self.velocity_camera,
+        };
+        if resp.dragged_by(egui::PointerButton::Primary) {
+            let d = resp.drag_delta();
+            cam.rotate([d.x, d.y]);
+        }
+        if resp.dragged_by(egui::PointerButton::Secondary) {
+            let d = resp.drag_delta();
+            cam.pan([d.x, d.y], rect.height());
+        }
+        if resp.double_clicked() {
+            cam.reset();
+        }
+        if resp.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                cam.zoom(scroll);
+            }
+        }
+        let cam = *cam;
+        let dark = ui.visuals().dark_mode;
+        let bg = if dark {
+            [0.02, 0.022, 0.03]
+        } else {
+            [0.93, 0.94, 0.96]
+        };
+        let ppp = ui.ctx().pixels_per_point();
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let px = [
+            (rect.width() * ppp).round().max(1.0) as u32,
+            (rect.height() * ppp).round().max(1.0) as u32,
+        ];
+        let painter = ui.painter_at(rect);
+        let scene = match which {
+            View::Robot => &self.robot_scene,
+            View::Velocity => &self.velocity_scene,
+        };
+        match (&mut self.gpu, rs) {
+            (Some(gpu), Some(rs)) if rect.width() >= 1.0 && rect.height() >= 1.0 => {
+                let slot = match which {
+                    View::Robot => &mut gpu.robot,
+                    View::Velocity => &mut gpu.velocity,
+                };
+                let t0 = Instant::now();
+                let id = gpu
+                    .renderer
+                    .render(rs, slot, px, &cam, scene, self.scene_generation, bg);
+                self.stats.render_this_frame += t0.elapsed().as_secs_f64() * 1e3;
+                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                painter.image(id, rect, uv, egui::Color32::WHITE);
+            }
+            _ => {
+                painter.rect_filled(rect, 0.0, ui.visuals().extreme_bg_color);
+                painter.text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    "3D view needs a wgpu device",
+                    egui::FontId::proportional(14.0),
+                    ui.visuals().weak_text_color(),
+                );
+            }
+        }
+        let title = match which {
+            View::Robot => format!(
+                "{} — drag: rotate · right-drag: pan · wheel: zoom · double-click: reset",
+                self.settings.robot.label()
+            ),
+            View::Velocity => {
+                let rows = self
+                    .evaluation
+                    .velocity
+                    .as_ref()
+                    .map(|v| v.rows.join(", "))
+                    .unwrap_or_default();
+                format!("Velocity space ({rows})")
+            }
+        };
+        painter.text(
+            rect.left_top() + egui::vec2(8.0, 6.0),
+            egui::Align2::LEFT_TOP,
+            title,
+            egui::FontId::proportional(12.0),
+            ui.visuals().text_color(),
+        );
+        match which {
+            View::Robot => {
+                if let Err(msg) = &self.evaluation.readout {
+                    painter.text(
+                        rect.center_bottom() - egui::vec2(0.0, 12.0),
+                        egui::Align2::CENTER_BOTTOM,
+                        format!("⚠ {msg}"),
+                        egui::FontId::proportional(14.0),
+                        egui::Color32::from_rgb(220, 50, 40),
+                    );
+                }
+            }
+            View::Velocity => self.hover_vertex(ui, &resp, rect, &cam),
+        }
+    }
+
+    /// Hover on a vertex of the mixed polytope: which actuator speeds make it.
+    fn hover_vertex(
+        &self,
+        ui: &egui::Ui,
+        resp: &egui::Response,
+        rect: egui::Rect,
+        cam: &OrbitCamera,
+    ) {
+        let Some(v) = &self.evaluation.velocity else {
+            return;
+        };
+        if !self.settings.display.mixed && !self.settings.display.sweep {
+            return;
+        }
+        let Some(pos) = resp.hover_pos() else {
+            return;
+        };
+        let size = [rect.width(), rect.height()];
+        let mut best: Option<(f32, usize, egui::Pos2)> = None;
+        for (k, vert) in v.boundary.vertices.iter().enumerate() {
+            #[allow(clippy::cast_possible_truncation)]
+            let p = vert.point.map(|x| x as f32);
+            if let Some(s) = cam.project(p, size) {
+                let sp = rect.min + egui::vec2(s[0], s[1]);
+                let d = sp.distance(pos);
+                if d < 10.0 && best.is_none_or(|b| d < b.0) {
+                    best = Some((d, k, sp));
+                }
+            }
+        }
+        let Some((_, k, sp)) = best else {
+            return;
+        };
+        ui.painter().circle_stroke(
+            sp,
+            5.0,
+            egui::Stroke::new(2.0, egui::Color32::from_rgb(250, 200, 20)),
+        );
+        let text = panels::vertex_text(
+            &v.boundary.vertices[k],
+            &v.rows,
+            &self.evaluation.actuators,
+            &self.evaluation,
+        );
+        egui::Tooltip::always_open(
+            ui.ctx().clone(),
+            ui.layer_id(),
+            resp.id.with("vertex"),
+            egui::PopupAnchor::Pointer,
+        )
+        .show(|ui| {
+            ui.label(egui::RichText::new(text).monospace());
+        });
+    }
+}
+
+#[derive(Clone, Copy)]
+enum View {
+    Robot,
+    Velocity,
+}
+
+/// Add a glyph subset of DejaVu Sans as a fallback font: egui's default
+/// fonts lack the paper's symbols (ẋ, θ̇, κ⁻¹).
+pub fn install_fonts(ctx: &egui::Context) {
+    let mut fonts = egui::FontDefinitions::default();
+    fonts.font_data.insert(
+        "dejavu-math".into(),
+        std::sync::Arc::new(egui::FontData::from_static(include_bytes!(
+            "../../assets/fonts/DejaVuSans-math-subset.ttf"
+        ))),
+    );
+    for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+        fonts
+            .families
+            .entry(family)
+            .or_default()
+            .push("dejavu-math".into());
+    }
+    ctx.set_fonts(fonts);
+}
+
+fn exit_after_from_env() -> Option<u64> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        std::env::var("MANIPULAB_EXIT_AFTER_FRAMES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        None
+    }
+}
+
+impl eframe::App for ManipulabApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let start = Instant::now();
+        let rs = frame.wgpu_render_state().cloned();
+        let now = ui.input(|i| i.time);
+        let dt = self.last_time.map_or(0.0, |t| (now - t).clamp(0.0, 0.1));
+        self.last_time = Some(now);
+        if self.settings.display.sweep && self.settings.display.sweep_playing {
+            self.settings.display.sweep_phase =
+                (self.settings.display.sweep_phase + dt / 20.0).rem_euclid(1.0);
+            ui.ctx().request_repaint();
+        }
+
+        egui::Panel::top("top").show(ui, |ui| panels::top_bar(self, ui));
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(270.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| panels::controls(self, ui));
+            });
+        self.refresh();
+        egui::Panel::right("readouts")
+            .resizable(true)
+            .default_size(290.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| panels::readouts(self, ui));
+            });
+        let working = self.jobs.advance(Duration::from_millis(3));
+        if working {
+            ui.ctx().request_repaint();
+        }
+        egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(260.0)
+            .show(ui, |ui| panels::plots(self, ui));
+        egui::CentralPanel::default().show(ui, |ui| {
+            let w = ui.available_width();
+            let h = ui.available_height();
+            ui.horizontal(|ui| {
+                ui.spacing_mut().item_spacing.x = 4.0;
+                let half = egui::vec2((w - 4.0) / 2.0, h);
+                ui.allocate_ui(half, |ui| self.view_3d(ui, View::Robot, rs.as_ref()));
+                ui.allocate_ui(half, |ui| self.view_3d(ui, View::Velocity, rs.as_ref()));
+            });
+        });
+
+        let submit = self
+            .gpu
+            .as_ref()
+            .map_or(0.0, |g| g.renderer.take_submit_ms());
+        self.stats.push(start.elapsed().as_secs_f64() * 1e3, submit);
+        if let Some(n) = self.exit_after
+            && self.stats.frames() >= n
+        {
+            #[cfg(not(target_arch = "wasm32"))]
+            println!(
+                "manipulab: {} frames; median per frame: {:.2} ms in ui(), of which 3D views {:.2} ms, queue.submit {:.2} ms; app's own CPU time {:.2} ms; 3D views {}",
+                self.stats.frames(),
+                self.stats.median_ms().unwrap_or(0.0),
+                self.stats.median_render_ms().unwrap_or(0.0),
+                self.stats.median_submit_ms().unwrap_or(0.0),
+                self.stats.median_app_ms().unwrap_or(0.0),
+                if self.has_gpu() {
+                    "rendered with wgpu"
+                } else {
+                    "not rendered"
+                },
+            );
+            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+        if self.exit_after.is_some() {
+            ui.ctx().request_repaint();
+        }
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, STORAGE_KEY, &self.persisted());
+    }
+}
+
+/// Open the desktop app.
+///
+/// # Errors
+/// When no window or GPU context can be created.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn run_native() -> eframe::Result {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("manipulab")
+            .with_inner_size([1280.0, 800.0])
+            .with_min_inner_size([800.0, 500.0]),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "manipulab",
+        options,
+        Box::new(|cc| Ok(Box::new(ManipulabApp::new(cc)))),
+    )
+}

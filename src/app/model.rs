@@ -1,0 +1,527 @@
+//! What the app shows, as plain data: the persisted settings (robot, pose,
+//! limits, geometry, display), the paper's presets, and the evaluation of a
+//! setting (indices, polytopes, meshes) by the science core.
+
+use std::f64::consts::PI;
+
+use nalgebra::Matrix3;
+use serde::{Deserialize, Serialize};
+
+use crate::indices::{Indices, PolytopeKind, VelocityModel};
+use crate::limits::Limit;
+use crate::polytope::{Boundary, Mesh, P3, Summary, Zonotope};
+use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry};
+use crate::robots::rpc3::{Actuation, Rpc3, Rpc3Geometry};
+
+/// Which mechanism.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum RobotKind {
+    /// The 3-RPC translational platform (paper sec. 4–5).
+    #[default]
+    Rpc3,
+    /// The PU-3RPR cable platform with a central cylinder (paper sec. 8).
+    Pu3rpr,
+}
+
+impl RobotKind {
+    /// Display name.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Rpc3 => "3-RPC",
+            Self::Pu3rpr => "PU-3RPR",
+        }
+    }
+}
+
+/// The index a plot shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum PlotIndex {
+    /// Manipulability `m`, the polytope volume.
+    #[default]
+    Volume,
+    /// Dexterity `ι`/`ζ = μmin/μmax`.
+    Dexterity,
+    /// `μmin`.
+    MuMin,
+    /// Yoshikawa's `w = √det(J_s J_sᵀ)`.
+    Yoshikawa,
+    /// `κ⁻¹`.
+    InvCondition,
+}
+
+impl PlotIndex {
+    /// All, for menus.
+    pub const ALL: [Self; 5] = [
+        Self::Volume,
+        Self::Dexterity,
+        Self::MuMin,
+        Self::Yoshikawa,
+        Self::InvCondition,
+    ];
+
+    /// Symbol and name.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Volume => "m (manipulability)",
+            Self::Dexterity => "ζ (dexterity)",
+            Self::MuMin => "μmin",
+            Self::Yoshikawa => "w (conventional)",
+            Self::InvCondition => "κ⁻¹ (conventional)",
+        }
+    }
+
+    /// The value in an evaluation.
+    pub fn of(self, i: &Indices) -> f64 {
+        match self {
+            Self::Volume => i.summary.volume,
+            Self::Dexterity => i.summary.dexterity,
+            Self::MuMin => i.summary.mu_min,
+            Self::Yoshikawa => i.yoshikawa,
+            Self::InvCondition => i.inv_condition,
+        }
+    }
+}
+
+/// Display toggles of the velocity view.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Display {
+    /// Each actuator group's zonotope.
+    pub groups: bool,
+    /// The mixed polytope (Minkowski sum of the groups).
+    pub mixed: bool,
+    /// The 2-norm ellipsoid of the scaled Jacobian.
+    pub ellipsoid: bool,
+    /// The kinematically consistent polytope.
+    pub consistent: bool,
+    /// The sweep animation: one group's zonotope slid over the other's surface.
+    pub sweep: bool,
+    /// Whether the sweep plays.
+    pub sweep_playing: bool,
+    /// Phase of the sweep in `[0, 1)`.
+    pub sweep_phase: f64,
+    /// Index shown in the plots.
+    pub plot_index: PlotIndex,
+}
+
+impl Default for Display {
+    fn default() -> Self {
+        Self {
+            groups: true,
+            mixed: true,
+            ellipsoid: false,
+            consistent: false,
+            sweep: false,
+            sweep_playing: true,
+            sweep_phase: 0.0,
+            plot_index: PlotIndex::Volume,
+        }
+    }
+}
+
+/// Everything the user sets; persisted between runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// Mechanism.
+    pub robot: RobotKind,
+    /// 3-RPC actuation variant.
+    pub actuation: Actuation,
+    /// 3-RPC platform position (x, y, z), m.
+    pub rpc3_pose: P3,
+    /// 3-RPC prismatic joint speed limits, m/s.
+    pub rpc3_prismatic: [Limit; 3],
+    /// 3-RPC revolute joint speed limits, rad/s.
+    pub rpc3_revolute: [Limit; 3],
+    /// 3-RPC geometry.
+    pub rpc3_geometry: Rpc3Geometry,
+    /// PU-3RPR pose (z m, α rad, β rad).
+    pub pu_pose: P3,
+    /// PU-3RPR cable speed limits, m/s.
+    pub pu_cables: [Limit; 3],
+    /// PU-3RPR cylinder speed limit, m/s.
+    pub pu_cylinder: Limit,
+    /// PU-3RPR geometry.
+    pub pu_geometry: Pu3rprGeometry,
+    /// Velocity-view toggles.
+    pub display: Display,
+}
+
+fn sym(v: f64) -> Limit {
+    Limit { min: -v, max: v }
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        let pu = Pu3rprGeometry::default();
+        Self {
+            robot: RobotKind::Rpc3,
+            actuation: Actuation::Mixed,
+            rpc3_pose: [0.0, 0.0, 0.5],
+            rpc3_prismatic: [sym(0.25); 3],
+            rpc3_revolute: [sym(0.5); 3],
+            rpc3_geometry: Rpc3Geometry::default(),
+            pu_pose: [0.5, 0.0, 0.0],
+            pu_cables: [sym(pu.cable_speed); 3],
+            pu_cylinder: sym(pu.cylinder_speed),
+            pu_geometry: pu,
+            display: Display::default(),
+        }
+    }
+}
+
+/// A preset of the paper's setups.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// Table 3 / Fig. 5: prismatic 3-RPC on the axis, ḋ1, ḋ2 ∈ ±1 m/s,
+    /// ḋ3 ∈ ±0.25 m/s, at z = 0.4 m.
+    Table3,
+    /// Fig. 4: the mixed 3-RPC (±0.25 m/s, ±0.5 rad/s) at z = 0.4 m.
+    Fig4Low,
+    /// Fig. 4: the mixed 3-RPC at z = 0.5 m.
+    Fig4High,
+    /// Sec. 8.3, n = 0: the PU-3RPR at the start of the desired path.
+    Sec83N0,
+    /// Sec. 8.3, n = 1: the same start pose (the weight only changes planning).
+    Sec83N1,
+}
+
+impl Preset {
+    /// All presets, for the panel.
+    pub const ALL: [Self; 5] = [
+        Self::Table3,
+        Self::Fig4Low,
+        Self::Fig4High,
+        Self::Sec83N0,
+        Self::Sec83N1,
+    ];
+
+    /// Button text.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Table3 => "Table 3 (prismatic, z = 0.4)",
+            Self::Fig4Low => "Fig. 4, z = 0.4 (mixed)",
+            Self::Fig4High => "Fig. 4, z = 0.5 (mixed)",
+            Self::Sec83N0 => "Sec. 8.3, n = 0 (PU-3RPR)",
+            Self::Sec83N1 => "Sec. 8.3, n = 1 (PU-3RPR)",
+        }
+    }
+
+    /// The settings of this preset; display toggles are kept.
+    pub fn apply(self, s: &mut Settings) {
+        let display = s.display.clone();
+        *s = Settings::default();
+        s.display = display;
+        match self {
+            Self::Table3 => {
+                s.actuation = Actuation::Prismatic;
+                s.rpc3_pose = [0.0, 0.0, 0.4];
+                s.rpc3_prismatic = [sym(1.0), sym(1.0), sym(0.25)];
+            }
+            Self::Fig4Low => s.rpc3_pose = [0.0, 0.0, 0.4],
+            Self::Fig4High => s.rpc3_pose = [0.0, 0.0, 0.5],
+            Self::Sec83N0 | Self::Sec83N1 => {
+                s.robot = RobotKind::Pu3rpr;
+                // x(0) of z = 0.5 + 0.1 t, α = π t / 18, β = 0.
+                s.pu_pose = [0.5, 0.0, 0.0];
+            }
+        }
+    }
+}
+
+/// One actuator, for tooltips and the limits panel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Actuator {
+    /// Name with the paper's symbol, e.g. `ḋ1`.
+    pub name: String,
+    /// Unit of its speed.
+    pub unit: &'static str,
+    /// Its limit.
+    pub limit: Limit,
+}
+
+/// Units of the readouts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Units {
+    /// Of `m`.
+    pub volume: &'static str,
+    /// Of `μmin`, `μmax` (and of the task rows).
+    pub speed: &'static str,
+}
+
+/// Readouts at a reachable, non-singular pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Readout {
+    /// Indices of the mixed polytope (sum of groups) and the conventional ones.
+    pub indices: Indices,
+    /// Indices of the consistent polytope (computed when shown).
+    pub consistent: Option<Summary>,
+    /// PU-3RPR: the ż projection.
+    pub axial: Option<Summary>,
+    /// PU-3RPR: the (α̇, β̇) projection.
+    pub angular: Option<Summary>,
+    /// Units.
+    pub units: Units,
+}
+
+/// Geometry of the velocity view.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Velocity {
+    /// Group names, zonotopes and meshes (in the order of the actuators).
+    pub groups: Vec<(String, Zonotope, Mesh)>,
+    /// The mixed polytope.
+    pub mixed: Zonotope,
+    /// Its mesh.
+    pub mixed_mesh: Mesh,
+    /// Its vertices with sign vectors (for hover).
+    pub boundary: Boundary,
+    /// The 2-norm ellipsoid: centre and the map of the unit sphere.
+    pub ellipsoid: (P3, Matrix3<f64>),
+    /// The consistent polytope's mesh, when shown and bounded.
+    pub consistent: Option<Mesh>,
+    /// Task-row names, e.g. `ẋ`.
+    pub rows: Vec<String>,
+}
+
+/// The evaluation of one setting.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    /// Readouts, or why there are none (out of reach, singular, bad limits).
+    pub readout: Result<Readout, String>,
+    /// Velocity-space geometry (when the readout exists).
+    pub velocity: Option<Velocity>,
+    /// The actuators, in order.
+    pub actuators: Vec<Actuator>,
+}
+
+impl Settings {
+    /// The actuators of the current robot and variant.
+    pub fn actuators(&self) -> Vec<Actuator> {
+        let mk = |name: String, unit, limit| Actuator { name, unit, limit };
+        match self.robot {
+            RobotKind::Rpc3 => {
+                let p = (0..3).map(|i| mk(format!("ḋ{}", i + 1), "m/s", self.rpc3_prismatic[i]));
+                let r = (0..3).map(|i| mk(format!("θ̇{}", i + 1), "rad/s", self.rpc3_revolute[i]));
+                match self.actuation {
+                    Actuation::Prismatic => p.collect(),
+                    Actuation::Revolute => r.collect(),
+                    Actuation::Mixed => p.chain(r).collect(),
+                }
+            }
+            RobotKind::Pu3rpr => (0..3)
+                .map(|i| mk(format!("l̇{}", i + 1), "m/s", self.pu_cables[i]))
+                .chain(std::iter::once(mk("ḋ".into(), "m/s", self.pu_cylinder)))
+                .collect(),
+        }
+    }
+
+    /// Limits of the current actuators, in order.
+    pub fn limits(&self) -> Vec<Limit> {
+        self.actuators().into_iter().map(|a| a.limit).collect()
+    }
+
+    fn model(&self) -> Result<VelocityModel, String> {
+        let limits = self.limits();
+        match self.robot {
+            RobotKind::Rpc3 => Rpc3::new(self.rpc3_geometry.clone())
+                .map_err(|e| format!("geometry: {e}"))?
+                .velocity_model(self.rpc3_pose, self.actuation, &limits)
+                .map_err(|e| e.to_string()),
+            RobotKind::Pu3rpr => Pu3rpr::new(self.pu_geometry.clone())
+                .map_err(|e| format!("geometry: {e}"))?
+                .velocity_model(self.pu_pose, &limits)
+                .map_err(|e| e.to_string()),
+        }
+    }
+
+    /// The indices used by the plots (cheap: no meshes).
+    pub fn indices(&self) -> Result<Indices, String> {
+        self.model()?
+            .indices(PolytopeKind::Sum)
+            .map_err(|e| e.to_string())
+    }
+
+    /// Evaluate: readouts and velocity geometry, or a message.
+    pub fn evaluate(&self) -> Evaluation {
+        let actuators = self.actuators();
+        match self.evaluate_inner() {
+            Ok((r, v)) => Evaluation {
+                readout: Ok(r),
+                velocity: Some(v),
+                actuators,
+            },
+            Err(e) => Evaluation {
+                readout: Err(e),
+                velocity: None,
+                actuators,
+            },
+        }
+    }
+
+    fn evaluate_inner(&self) -> Result<(Readout, Velocity), String> {
+        let model = self.model()?;
+        let err = |e: crate::polytope::PolytopeError| e.to_string();
+        let indices = model.indices(PolytopeKind::Sum).map_err(err)?;
+        for v in [
+            indices.summary.volume,
+            indices.summary.mu_min,
+            indices.summary.mu_max,
+            indices.yoshikawa,
+            indices.inv_condition,
+        ] {
+            if !v.is_finite() {
+                return Err("the indices are not finite at this pose (near a singularity)".into());
+            }
+        }
+        let mixed = model.mixed_polytope().map_err(err)?;
+        let groups = model
+            .group_zonotopes()
+            .map_err(err)?
+            .into_iter()
+            .zip(&model.groups)
+            .map(|(z, g)| {
+                let m = z.mesh();
+                (g.name.clone(), z, m)
+            })
+            .collect();
+        let consistent_poly = if self.display.consistent {
+            model.consistent_polytope().ok()
+        } else {
+            None
+        };
+        let consistent = consistent_poly.as_ref().and_then(|p| p.summary().ok());
+        let consistent_mesh = consistent_poly.as_ref().and_then(|p| p.mesh().ok());
+        let (axial, angular) = match self.robot {
+            RobotKind::Pu3rpr => (
+                mixed.project(&[0]).ok().map(|z| z.summary()),
+                mixed.project(&[1, 2]).ok().map(|z| z.summary()),
+            ),
+            RobotKind::Rpc3 => (None, None),
+        };
+        let units = match self.robot {
+            RobotKind::Rpc3 => Units {
+                volume: "m³/s³",
+                speed: "m/s",
+            },
+            RobotKind::Pu3rpr => Units {
+                volume: "m·rad²/s³",
+                speed: "(m/s, rad/s)",
+            },
+        };
+        let js = model.scaled_jacobian();
+        let svd = js.clone().svd(true, false);
+        let mut a = Matrix3::zeros();
+        if let Some(u) = svd.u {
+            for k in 0..svd.singular_values.len().min(3) {
+                for r in 0..3.min(u.nrows()) {
+                    a[(r, k)] = u[(r, k)] * svd.singular_values[k];
+                }
+            }
+        }
+        let velocity = Velocity {
+            groups,
+            mixed_mesh: mixed.mesh(),
+            boundary: mixed.boundary(),
+            ellipsoid: (mixed.center(), a),
+            consistent: consistent_mesh,
+            rows: model.task_rows.iter().map(|r| r.name.clone()).collect(),
+            mixed,
+        };
+        Ok((
+            Readout {
+                indices,
+                consistent,
+                axial,
+                angular,
+                units,
+            },
+            velocity,
+        ))
+    }
+
+    /// Pose sliders: (label, unit, range, value) for the current robot.
+    pub fn pose_ranges(&self) -> [(&'static str, &'static str, (f64, f64)); 3] {
+        match self.robot {
+            RobotKind::Rpc3 => [
+                ("x", "m", (-0.15, 0.15)),
+                ("y", "m", (-0.15, 0.15)),
+                ("z", "m", (0.3, 0.8)),
+            ],
+            RobotKind::Pu3rpr => [
+                ("z", "m", (0.25, 0.85)),
+                ("α", "rad", (-PI / 4.0, PI / 4.0)),
+                ("β", "rad", (-PI / 4.0, PI / 4.0)),
+            ],
+        }
+    }
+
+    /// The current pose.
+    pub fn pose(&self) -> P3 {
+        match self.robot {
+            RobotKind::Rpc3 => self.rpc3_pose,
+            RobotKind::Pu3rpr => self.pu_pose,
+        }
+    }
+
+    /// Mutable pose of the current robot.
+    pub fn pose_mut(&mut self) -> &mut P3 {
+        match self.robot {
+            RobotKind::Rpc3 => &mut self.rpc3_pose,
+            RobotKind::Pu3rpr => &mut self.pu_pose,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_evaluates_and_is_finite() {
+        let e = Settings::default().evaluate();
+        let r = e.readout.unwrap();
+        assert!(r.indices.summary.volume > 0.0);
+        assert_eq!(e.actuators.len(), 6);
+        let v = e.velocity.unwrap();
+        assert_eq!(v.groups.len(), 2);
+        assert!(v.boundary.vertices.iter().all(|x| x.signs.len() == 6));
+    }
+
+    #[test]
+    fn unreachable_pose_is_a_message() {
+        let mut s = Settings::default();
+        s.rpc3_pose = [0.0, 0.0, 0.9];
+        let e = s.evaluate();
+        let msg = e.readout.unwrap_err();
+        assert!(msg.contains("out of reach"), "{msg}");
+        assert!(e.velocity.is_none());
+    }
+
+    #[test]
+    fn presets_load_the_paper_setups() {
+        let mut s = Settings::default();
+        Preset::Table3.apply(&mut s);
+        let i = s.indices().unwrap();
+        // Table 3 at z = 0.4: w = 0.334, m = 8.018 / 3 (see tests/paper_tables.rs).
+        assert!((i.yoshikawa - 0.334).abs() < 1e-3);
+        assert!((3.0 * i.summary.volume - 8.018).abs() < 1e-3);
+        Preset::Sec83N1.apply(&mut s);
+        assert_eq!(s.robot, RobotKind::Pu3rpr);
+        let v = s.indices().unwrap().summary.volume;
+        assert!((v - 16.62).abs() < 0.01, "{v}");
+    }
+
+    #[test]
+    fn ellipsoid_is_inscribed_in_the_box_image() {
+        // Every ellipsoid point lies inside the mixed zonotope.
+        let e = Settings::default().evaluate();
+        let v = e.velocity.unwrap();
+        let (c, a) = v.ellipsoid;
+        for f in &v.boundary.facets {
+            let n = nalgebra::Vector3::from(f.normal);
+            // max over the ellipsoid of n·x is n·c + |Aᵀ n|.
+            let h = n.dot(&nalgebra::Vector3::from(c)) + (a.transpose() * n).norm();
+            assert!(h <= f.offset + 1e-9);
+        }
+    }
+}

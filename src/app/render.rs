@@ -1,0 +1,465 @@
+//! The wgpu renderer of the 3D views (shaders in `shaders/scene.wgsl`).
+//!
+//! Each view renders offscreen into its own MSAA colour and depth targets,
+//! resolved into a texture that egui shows as an image: the view owns its
+//! depth buffer and sample count whatever the surrounding egui pass uses,
+//! and the same texture can be read back for a PNG.
+
+use egui_wgpu::RenderState;
+use egui_wgpu::wgpu;
+use egui_wgpu::wgpu::util::DeviceExt;
+
+use super::camera::OrbitCamera;
+use super::scene::{LineVertex, MeshVertex, Scene};
+
+const COLOR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Uniforms {
+    view_proj: [[f32; 4]; 4],
+    eye: [f32; 4],
+    light: [f32; 4],
+}
+
+/// Pipelines shared by all views.
+pub struct Renderer3d {
+    opaque: wgpu::RenderPipeline,
+    back: wgpu::RenderPipeline,
+    front: wgpu::RenderPipeline,
+    lines: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    samples: u32,
+    submit_ms: std::cell::Cell<f64>,
+}
+
+/// One view's targets and the egui texture that shows it.
+pub struct ViewTarget {
+    size: [u32; 2],
+    msaa: Option<wgpu::TextureView>,
+    resolve: wgpu::Texture,
+    resolve_view: wgpu::TextureView,
+    depth: wgpu::TextureView,
+    uniforms: wgpu::Buffer,
+    bind: wgpu::BindGroup,
+    geometry: Option<(u64, Geometry)>,
+    /// The egui texture of the resolved image.
+    pub texture: egui::TextureId,
+}
+
+/// A scene uploaded to vertex buffers.
+struct Geometry {
+    opaque: Option<(wgpu::Buffer, u32)>,
+    lines: Option<(wgpu::Buffer, u32)>,
+    bodies: Vec<(wgpu::Buffer, u32)>,
+}
+
+impl Geometry {
+    fn upload(device: &wgpu::Device, scene: &Scene) -> Self {
+        let buffer = |label, bytes: &[u8], n: usize| {
+            (
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents: bytes,
+                    usage: wgpu::BufferUsages::VERTEX,
+                }),
+                count(n),
+            )
+        };
+        Self {
+            opaque: (!scene.opaque.is_empty()).then(|| {
+                buffer(
+                    "opaque",
+                    bytemuck::cast_slice(&scene.opaque),
+                    scene.opaque.len(),
+                )
+            }),
+            lines: (!scene.lines.is_empty()).then(|| {
+                buffer(
+                    "lines",
+                    bytemuck::cast_slice(&scene.lines),
+                    scene.lines.len(),
+                )
+            }),
+            bodies: scene
+                .translucent
+                .iter()
+                .filter(|b| !b.is_empty())
+                .map(|b| buffer("body", bytemuck::cast_slice(b), b.len()))
+                .collect(),
+        }
+    }
+}
+
+impl ViewTarget {
+    /// The resolved colour texture (for read-back).
+    pub fn texture(&self) -> &wgpu::Texture {
+        &self.resolve
+    }
+}
+
+fn mesh_layout() -> wgpu::VertexBufferLayout<'static> {
+    const ATTRS: [wgpu::VertexAttribute; 3] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+    wgpu::VertexBufferLayout {
+        array_stride: size_of::<MeshVertex>() as wgpu::BufferAddress,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &ATTRS,
+    }
+}
+
+fn line_layout() -> wgpu::VertexBufferLayout<'static> {
+    const ATTRS: [wgpu::VertexAttribute; 2] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
+    wgpu::VertexBufferLayout {
+        array_stride: size_of::<LineVertex>() as wgpu::BufferAddress,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &ATTRS,
+    }
+}
+
+impl Renderer3d {
+    /// Build the pipelines on egui's device.
+    pub fn new(rs: &RenderState) -> Self {
+        let device = &rs.device;
+        let flags = rs.adapter.get_texture_format_features(COLOR).flags;
+        let want = msaa_from_env().unwrap_or(4);
+        let samples = if want > 1 && flags.sample_count_supported(want) {
+            want
+        } else {
+            1
+        };
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("manipulab scene"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/scene.wgsl").into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("manipulab uniforms"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("manipulab scene"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let blend = wgpu::BlendState {
+            color: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::SrcAlpha,
+                dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+                operation: wgpu::BlendOperation::Add,
+            },
+            alpha: wgpu::BlendComponent::OVER,
+        };
+        let make = |label: &str,
+                    vs: &str,
+                    fs: &str,
+                    buffer: wgpu::VertexBufferLayout<'static>,
+                    topology: wgpu::PrimitiveTopology,
+                    depth_write: bool| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(vs),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    buffers: &[Some(buffer)],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology,
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH,
+                    depth_write_enabled: Some(depth_write),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(fs),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: COLOR,
+                        blend: Some(blend),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let tri = wgpu::PrimitiveTopology::TriangleList;
+        Self {
+            opaque: make("opaque", "vs_mesh", "fs_mesh", mesh_layout(), tri, true),
+            back: make(
+                "back faces",
+                "vs_mesh",
+                "fs_back",
+                mesh_layout(),
+                tri,
+                false,
+            ),
+            front: make(
+                "front faces",
+                "vs_mesh",
+                "fs_front",
+                mesh_layout(),
+                tri,
+                false,
+            ),
+            lines: make(
+                "lines",
+                "vs_line",
+                "fs_line",
+                line_layout(),
+                wgpu::PrimitiveTopology::LineList,
+                true,
+            ),
+            layout,
+            samples,
+            submit_ms: std::cell::Cell::new(0.0),
+        }
+    }
+
+    /// Time spent in `queue.submit` since the last call, ms: with a
+    /// software rasteriser (lavapipe, llvmpipe) the rasterising happens
+    /// there, on the CPU; on a GPU it is a hand-off.
+    pub fn take_submit_ms(&self) -> f64 {
+        self.submit_ms.replace(0.0)
+    }
+
+    /// MSAA sample count in use (4 where the adapter allows, else 1).
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    fn target(&self, rs: &RenderState, size: [u32; 2], old: Option<ViewTarget>) -> ViewTarget {
+        let device = &rs.device;
+        let extent = wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        };
+        let tex = |label, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: extent,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let resolve = tex(
+            "view colour",
+            COLOR,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+        );
+        let resolve_view = resolve.create_view(&wgpu::TextureViewDescriptor::default());
+        let msaa = (self.samples > 1).then(|| {
+            tex(
+                "view msaa",
+                COLOR,
+                self.samples,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+            .create_view(&wgpu::TextureViewDescriptor::default())
+        });
+        let depth = tex(
+            "view depth",
+            DEPTH,
+            self.samples,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        )
+        .create_view(&wgpu::TextureViewDescriptor::default());
+        let mut renderer = rs.renderer.write();
+        let (texture, uniforms, bind) = match old {
+            Some(o) => {
+                renderer.update_egui_texture_from_wgpu_texture(
+                    device,
+                    &resolve_view,
+                    wgpu::FilterMode::Linear,
+                    o.texture,
+                );
+                (o.texture, o.uniforms, o.bind)
+            }
+            None => {
+                let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("view uniforms"),
+                    size: size_of::<Uniforms>() as wgpu::BufferAddress,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("view uniforms"),
+                    layout: &self.layout,
+                    entries: &[wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: uniforms.as_entire_binding(),
+                    }],
+                });
+                let id = renderer.register_native_texture(
+                    device,
+                    &resolve_view,
+                    wgpu::FilterMode::Linear,
+                );
+                (id, uniforms, bind)
+            }
+        };
+        ViewTarget {
+            geometry: None,
+            size,
+            msaa,
+            resolve,
+            resolve_view,
+            depth,
+            uniforms,
+            bind,
+            texture,
+        }
+    }
+
+    /// Render `scene` seen by `camera` into `slot` (created or resized as
+    /// needed) at `size` pixels; returns the egui texture to show. The
+    /// scene's vertex buffers are uploaded again only when `generation`
+    /// differs from the last call's.
+    #[allow(clippy::too_many_arguments)]
+    pub fn render(
+        &self,
+        rs: &RenderState,
+        slot: &mut Option<ViewTarget>,
+        size: [u32; 2],
+        camera: &OrbitCamera,
+        scene: &Scene,
+        generation: u64,
+        background: [f64; 3],
+    ) -> egui::TextureId {
+        let size = [size[0].clamp(1, 8192), size[1].clamp(1, 8192)];
+        if slot.as_ref().is_none_or(|t| t.size != size) {
+            let old = slot.take();
+            *slot = Some(self.target(rs, size, old));
+        }
+        let Some(t) = slot.as_mut() else {
+            unreachable!("the view target was just created")
+        };
+        if t.geometry.as_ref().is_none_or(|(g, _)| *g != generation) {
+            t.geometry = Some((generation, Geometry::upload(&rs.device, scene)));
+        }
+        let t = &*t;
+        let Some((_, geo)) = &t.geometry else {
+            unreachable!("the geometry was just uploaded")
+        };
+        #[allow(clippy::cast_precision_loss)]
+        let aspect = size[0] as f32 / size[1] as f32;
+        let eye = camera.eye();
+        let back = nalgebra::Vector3::from(eye) - nalgebra::Vector3::from(camera.target);
+        let light = back.normalize() + nalgebra::Vector3::new(0.3, -0.2, 0.8);
+        let u = Uniforms {
+            view_proj: camera.view_projection(aspect).into(),
+            eye: [eye[0], eye[1], eye[2], 1.0],
+            light: [light.x, light.y, light.z, 0.0],
+        };
+        rs.queue
+            .write_buffer(&t.uniforms, 0, bytemuck::bytes_of(&u));
+        let device = &rs.device;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("manipulab view"),
+        });
+        {
+            let (view, resolve_target) = match &t.msaa {
+                Some(m) => (m, Some(&t.resolve_view)),
+                None => (&t.resolve_view, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("manipulab view"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: background[0],
+                            g: background[1],
+                            b: background[2],
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &t.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &t.bind, &[]);
+            if let Some((b, n)) = &geo.opaque {
+                pass.set_pipeline(&self.opaque);
+                pass.set_vertex_buffer(0, b.slice(..));
+                pass.draw(0..*n, 0..1);
+            }
+            if let Some((b, n)) = &geo.lines {
+                pass.set_pipeline(&self.lines);
+                pass.set_vertex_buffer(0, b.slice(..));
+                pass.draw(0..*n, 0..1);
+            }
+            for (b, n) in &geo.bodies {
+                pass.set_vertex_buffer(0, b.slice(..));
+                pass.set_pipeline(&self.back);
+                pass.draw(0..*n, 0..1);
+                pass.set_pipeline(&self.front);
+                pass.draw(0..*n, 0..1);
+            }
+        }
+        let commands = encoder.finish();
+        let t0 = web_time::Instant::now();
+        rs.queue.submit([commands]);
+        self.submit_ms
+            .set(self.submit_ms.get() + t0.elapsed().as_secs_f64() * 1e3);
+        t.texture
+    }
+}
+
+/// `MANIPULAB_MSAA=1|2|4|8` overrides the sample count (native only).
+fn msaa_from_env() -> Option<u32> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        std::env::var("MANIPULAB_MSAA").ok()?.parse().ok()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        None
+    }
+}
+
+fn count(n: usize) -> u32 {
+    u32::try_from(n).unwrap_or(u32::MAX)
+}

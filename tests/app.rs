@@ -1,0 +1,166 @@
+//! UI tests of the app, headless (egui_kittest, no GPU): the widgets a user
+//! touches change what the readouts say.
+#![cfg(feature = "app")]
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use manipulab::app::model::{RobotKind, Settings};
+use manipulab::app::{ManipulabApp, Persisted};
+
+fn harness() -> Harness<'static, ManipulabApp> {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1400.0, 900.0))
+        .build_eframe(|_cc| ManipulabApp::with_state(Persisted::default()));
+    h.run();
+    h
+}
+
+/// Text of the first label that starts with `prefix`.
+fn readout(h: &Harness<'_, ManipulabApp>, prefix: &str) -> String {
+    let node = h.get_by(|n| n.label().is_some_and(|l| l.starts_with(prefix)));
+    node.label().unwrap_or_default()
+}
+
+fn all_text(h: &Harness<'_, ManipulabApp>) -> Vec<String> {
+    h.query_all(|n| n.label().is_some())
+        .filter_map(|n| n.label())
+        .collect()
+}
+
+#[test]
+fn moving_the_z_slider_changes_the_readouts() {
+    let mut h = harness();
+    let before = readout(&h, "m = ");
+    let w_before = readout(&h, "w = ");
+    h.get_by_label("z").set_value_accesskit(0.55);
+    h.run();
+    assert!((h.state().settings.rpc3_pose[2] - 0.55).abs() < 1e-9);
+    let after = readout(&h, "m = ");
+    assert_ne!(before, after, "m readout did not change");
+    assert_ne!(w_before, readout(&h, "w = "));
+    // The readout is the core's number, formatted.
+    let m = h
+        .state()
+        .evaluation
+        .readout
+        .as_ref()
+        .unwrap()
+        .indices
+        .summary
+        .volume;
+    assert!(
+        after.contains(&manipulab::app::panels::num(m)),
+        "{after} vs {m}"
+    );
+}
+
+#[test]
+fn mixed_actuation_has_a_larger_volume_than_prismatic() {
+    let mut h = harness();
+    h.get_by_label("prismatic").click();
+    h.run();
+    let prismatic = h
+        .state()
+        .evaluation
+        .readout
+        .as_ref()
+        .unwrap()
+        .indices
+        .summary
+        .volume;
+    let text_p = readout(&h, "m = ");
+    h.get_by_label("mixed").click();
+    h.run();
+    let mixed = h
+        .state()
+        .evaluation
+        .readout
+        .as_ref()
+        .unwrap()
+        .indices
+        .summary
+        .volume;
+    let text_m = readout(&h, "m = ");
+    assert!(mixed > prismatic, "{mixed} <= {prismatic}");
+    let parse = |t: &str| {
+        t.trim_start_matches("m = ")
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse::<f64>()
+            .unwrap()
+    };
+    assert!(parse(&text_m) > parse(&text_p), "{text_m} vs {text_p}");
+}
+
+#[test]
+fn table3_preset_loads_the_paper_values() {
+    let mut h = harness();
+    h.get_by_label("Table 3 (prismatic, z = 0.4)").click();
+    h.run();
+    let s = &h.state().settings;
+    assert_eq!(s.robot, RobotKind::Rpc3);
+    assert_eq!(s.rpc3_pose, [0.0, 0.0, 0.4]);
+    // Paper Table 3 at z = 0.4: w = 0.334; new manipulability 8.018 = 3 m.
+    let w = readout(&h, "w = ");
+    assert!(w.starts_with("w = 0.334"), "{w}");
+    let m = readout(&h, "m = ");
+    assert!(m.starts_with("m = 2.67"), "{m}");
+    // And the sec. 8.3 preset switches to the PU-3RPR at the path start.
+    h.get_by_label("Sec. 8.3, n = 1 (PU-3RPR)").click();
+    h.run();
+    assert_eq!(h.state().settings.robot, RobotKind::Pu3rpr);
+    assert!(readout(&h, "m = ").starts_with("m = 16.6"));
+    assert!(readout(&h, "m_axial = ").ends_with("m/s"));
+}
+
+#[test]
+fn an_unreachable_pose_shows_a_message_and_no_nan() {
+    let mut h = harness();
+    h.get_by_label("z").set_value_accesskit(0.8);
+    h.run();
+    let text = all_text(&h);
+    assert!(
+        text.iter().any(|t| t.contains("out of reach")),
+        "no out-of-reach message in {text:?}"
+    );
+    assert!(
+        text.iter()
+            .all(|t| !t.contains("NaN") && !t.contains("inf"))
+    );
+    assert!(h.state().faults.any());
+    // Back in reach, the readouts return.
+    h.get_by_label("z").set_value_accesskit(0.5);
+    h.run();
+    assert!(readout(&h, "m = ").ends_with("m³/s³"));
+}
+
+#[test]
+fn reset_restores_defaults_and_state_round_trips() {
+    let mut h = harness();
+    h.get_by_label("PU-3RPR").click();
+    h.run();
+    let p = h.state().persisted();
+    let json = serde_json::to_string(&p).unwrap();
+    let back: Persisted = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, p);
+    assert_eq!(
+        ManipulabApp::with_state(back).settings.robot,
+        RobotKind::Pu3rpr
+    );
+    h.get_by_label("Reset to defaults").click();
+    h.run();
+    assert_eq!(h.state().settings, Settings::default());
+}
+
+#[test]
+fn bad_limits_are_a_message() {
+    let mut h = harness();
+    h.state_mut().settings.rpc3_prismatic[0].min = 1.0;
+    h.run();
+    let text = all_text(&h);
+    assert!(
+        text.iter().any(|t| t.contains("greater than max")),
+        "{text:?}"
+    );
+}
