@@ -2,28 +2,45 @@
 //! touches change what the readouts say.
 #![cfg(feature = "app")]
 
+use egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable as _;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use manipulab::app::model::{RobotKind, Settings};
 use manipulab::app::{ManipulabApp, Persisted};
 
 fn harness() -> Harness<'static, ManipulabApp> {
     let mut h = Harness::builder()
         .with_size(egui::vec2(1400.0, 900.0))
-        .build_eframe(|_cc| ManipulabApp::with_state(Persisted::default()));
+        .with_max_steps(64)
+        .build_eframe(|cc| ManipulabApp::new(cc));
     h.run();
     h
 }
 
-/// Text of the first label that starts with `prefix`.
-fn readout(h: &Harness<'_, ManipulabApp>, prefix: &str) -> String {
-    let node = h.get_by(|n| n.label().is_some_and(|l| l.starts_with(prefix)));
-    node.label().unwrap_or_default()
+/// A node's text: a label's value, else its label.
+fn text(n: &egui_kittest::kittest::AccessKitNode<'_>) -> Option<String> {
+    n.value().or_else(|| n.label())
 }
 
+/// Text of the label that starts with `prefix` (accesskit may list a label
+/// and its text run; they must agree).
+fn readout(h: &Harness<'_, ManipulabApp>, prefix: &str) -> String {
+    let all: Vec<String> = h
+        .get_all_by(|n| text(n).is_some_and(|l| l.starts_with(prefix)))
+        .filter_map(|n| text(&n.accesskit_node()))
+        .collect();
+    assert!(all.windows(2).all(|w| w[0] == w[1]), "{all:?}");
+    all[0].clone()
+}
+
+fn slider<'h>(h: &'h Harness<'_, ManipulabApp>, label: &'h str) -> egui_kittest::Node<'h> {
+    h.get_by_role_and_label(Role::Slider, label)
+}
+
+/// Every text on screen.
 fn all_text(h: &Harness<'_, ManipulabApp>) -> Vec<String> {
-    h.query_all(|n| n.label().is_some())
-        .filter_map(|n| n.label())
+    h.query_all_by(|n| text(n).is_some())
+        .filter_map(|n| text(&n.accesskit_node()))
         .collect()
 }
 
@@ -32,7 +49,7 @@ fn moving_the_z_slider_changes_the_readouts() {
     let mut h = harness();
     let before = readout(&h, "m = ");
     let w_before = readout(&h, "w = ");
-    h.get_by_label("z").set_value_accesskit(0.55);
+    slider(&h, "z").set_value_accesskit(0.55);
     h.run();
     assert!((h.state().settings.rpc3_pose[2] - 0.55).abs() < 1e-9);
     let after = readout(&h, "m = ");
@@ -117,7 +134,7 @@ fn table3_preset_loads_the_paper_values() {
 #[test]
 fn an_unreachable_pose_shows_a_message_and_no_nan() {
     let mut h = harness();
-    h.get_by_label("z").set_value_accesskit(0.8);
+    slider(&h, "z").set_value_accesskit(0.8);
     h.run();
     let text = all_text(&h);
     assert!(
@@ -130,7 +147,7 @@ fn an_unreachable_pose_shows_a_message_and_no_nan() {
     );
     assert!(h.state().faults.any());
     // Back in reach, the readouts return.
-    h.get_by_label("z").set_value_accesskit(0.5);
+    slider(&h, "z").set_value_accesskit(0.5);
     h.run();
     assert!(readout(&h, "m = ").ends_with("m³/s³"));
 }

@@ -187,7 +187,7 @@ impl OrbitCamera {
 
 impl Default for OrbitCamera {
     fn default() -> Self {
-        Self::new([0.0, 0.0, 0.3], 1.6, 0.6, 0.45)
+        Self::new([0.0, 0.0, 0.3], 2.3, 0.5, 0.35)
     }
 }
 

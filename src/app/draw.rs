@@ -190,17 +190,23 @@ pub fn sweep_point(v: &Velocity, phase: f64) -> Option<P3> {
     Some([ctr[0] + s * u[0], ctr[1] + s * u[1], ctr[2] + s * u[2]])
 }
 
-/// The velocity-space scene: groups, mixed polytope, ellipsoid,
-/// consistent polytope and the sweep, as the toggles say.
-pub fn velocity_scene(v: &Velocity, d: &Display) -> Scene {
-    let mut scene = Scene::default();
-    let r = v
+/// Length of the velocity view's axes: 0.6 × the sum of the mixed
+/// polytope's generator lengths (a bound on its radius).
+pub fn axis_length(v: &Velocity) -> f64 {
+    0.6 * v
         .mixed
         .generators()
         .iter()
         .map(|g| norm(*g))
         .sum::<f64>()
-        .max(1e-6);
+        .max(1e-6)
+}
+
+/// The velocity-space scene: groups, mixed polytope, ellipsoid,
+/// consistent polytope and the sweep, as the toggles say.
+pub fn velocity_scene(v: &Velocity, d: &Display) -> Scene {
+    let mut scene = Scene::default();
+    let r = axis_length(v) / 0.6;
     scene.axes([0.0; 3], 0.6 * r);
     let dark = srgb(20, 22, 28, 1.0);
     let sweeping = d.sweep && v.groups.len() >= 2;

@@ -328,32 +328,75 @@ impl ManipulabApp {
             }
         }
         let title = match which {
-            View::Robot => format!(
-                "{} — drag: rotate · right-drag: pan · wheel: zoom · double-click: reset",
-                self.settings.robot.label()
-            ),
-            View::Velocity => {
-                let rows = self
-                    .evaluation
-                    .velocity
-                    .as_ref()
-                    .map(|v| v.rows.join(", "))
-                    .unwrap_or_default();
-                format!("Velocity space ({rows})")
+            View::Robot => {
+                let [a, b, c] = self.settings.pose_ranges().map(|r| r.0);
+                let p = self.settings.pose();
+                format!(
+                    "{} at ({a}, {b}, {c}) = ({}, {}, {})",
+                    self.settings.robot.label(),
+                    panels::num(p[0]),
+                    panels::num(p[1]),
+                    panels::num(p[2])
+                )
             }
+            View::Velocity => "Velocity space".to_owned(),
         };
         painter.text(
             rect.left_top() + egui::vec2(8.0, 6.0),
             egui::Align2::LEFT_TOP,
             title,
-            egui::FontId::proportional(12.0),
+            egui::FontId::proportional(13.0),
             ui.visuals().text_color(),
+        );
+        // Axis names at the axis tips.
+        let labels: Vec<(String, [f32; 3])> = match which {
+            View::Robot => vec![
+                ("x".into(), [0.18, 0.0, 0.0]),
+                ("y".into(), [0.0, 0.18, 0.0]),
+                ("z".into(), [0.0, 0.0, 0.18]),
+            ],
+            View::Velocity => self
+                .evaluation
+                .velocity
+                .as_ref()
+                .map(|v| {
+                    #[allow(clippy::cast_possible_truncation)]
+                    let r = draw::axis_length(v) as f32 * 1.08;
+                    v.rows
+                        .iter()
+                        .enumerate()
+                        .map(|(k, name)| {
+                            let mut p = [0.0; 3];
+                            p[k] = r;
+                            (name.clone(), p)
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
+        };
+        for (name, p) in labels {
+            if let Some(s) = cam.project(p, [rect.width(), rect.height()]) {
+                painter.text(
+                    rect.min + egui::vec2(s[0], s[1]),
+                    egui::Align2::CENTER_CENTER,
+                    name,
+                    egui::FontId::proportional(14.0),
+                    ui.visuals().strong_text_color(),
+                );
+            }
+        }
+        painter.text(
+            rect.left_bottom() + egui::vec2(8.0, -6.0),
+            egui::Align2::LEFT_BOTTOM,
+            "drag: rotate · right-drag: pan · wheel: zoom · double-click: reset",
+            egui::FontId::proportional(11.0),
+            ui.visuals().weak_text_color(),
         );
         match which {
             View::Robot => {
                 if let Err(msg) = &self.evaluation.readout {
                     painter.text(
-                        rect.center_bottom() - egui::vec2(0.0, 12.0),
+                        rect.center_bottom() - egui::vec2(0.0, 26.0),
                         egui::Align2::CENTER_BOTTOM,
                         format!("⚠ {msg}"),
                         egui::FontId::proportional(14.0),

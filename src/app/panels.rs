@@ -110,17 +110,20 @@ fn group_limits(
                 }
             }
         });
-    egui::CollapsingHeader::new(format!("{group}: per actuator"))
-        .id_salt(format!("{id}-each"))
-        .show(ui, |ui| {
-            egui::Grid::new(format!("{id}-grid"))
-                .num_columns(4)
-                .show(ui, |ui| {
-                    for (n, l) in names.iter().zip(lims.iter_mut()) {
-                        limit_row(ui, n, unit, l);
-                    }
-                });
-        });
+    egui::CollapsingHeader::new(format!(
+        "{}: per actuator",
+        group.trim_end_matches(" (all)")
+    ))
+    .id_salt(format!("{id}-each"))
+    .show(ui, |ui| {
+        egui::Grid::new(format!("{id}-grid"))
+            .num_columns(4)
+            .show(ui, |ui| {
+                for (n, l) in names.iter().zip(lims.iter_mut()) {
+                    limit_row(ui, n, unit, l);
+                }
+            });
+    });
 }
 
 pub(super) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
@@ -166,7 +169,7 @@ pub(super) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 group_limits(
                     ui,
                     "rpc3-p",
-                    "prismatic",
+                    "prismatic (all)",
                     &names,
                     "m/s",
                     &mut s.rpc3_prismatic,
@@ -177,7 +180,7 @@ pub(super) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 group_limits(
                     ui,
                     "rpc3-r",
-                    "revolute",
+                    "revolute (all)",
                     &names,
                     "rad/s",
                     &mut s.rpc3_revolute,
@@ -186,7 +189,7 @@ pub(super) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         }
         RobotKind::Pu3rpr => {
             let names: Vec<String> = (1..=3).map(|i| format!("l̇{i}")).collect();
-            group_limits(ui, "pu-c", "cables", &names, "m/s", &mut s.pu_cables);
+            group_limits(ui, "pu-c", "cables (all)", &names, "m/s", &mut s.pu_cables);
             egui::Grid::new("pu-cyl").num_columns(4).show(ui, |ui| {
                 limit_row(ui, "cylinder ḋ", "m/s", &mut s.pu_cylinder);
             });
@@ -433,8 +436,7 @@ fn map_image(app: &ManipulabApp, index: PlotIndex) -> Option<(egui::ColorImage, 
 pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let index = app.settings.display.plot_index;
     ui.horizontal(|ui| {
-        ui.label("Plot");
-        egui::ComboBox::from_id_salt("plot-index")
+        egui::ComboBox::from_label("plotted")
             .selected_text(index.label())
             .show_ui(ui, |ui| {
                 for i in PlotIndex::ALL {
@@ -571,7 +573,7 @@ mod tests {
 
     #[test]
     fn vertex_text_names_each_actuator() {
-        let s = Settings::default();
+        let s = super::super::model::Settings::default();
         let e = s.evaluate();
         let v = e.velocity.as_ref().unwrap();
         let t = vertex_text(&v.boundary.vertices[0], &v.rows, &e.actuators, &e);

@@ -367,7 +367,8 @@ mod tests {
         );
         assert_eq!(s.translucent.len(), 1);
         assert_eq!(s.translucent[0].len(), 12 * 3);
-        assert_eq!(s.lines.len(), 12 * 2);
+        // Each of the 6 square facets outlines its 4 edges: 24 segments.
+        assert_eq!(s.lines.len(), 24 * 2);
         let (c, r) = s.bounds().unwrap();
         assert!((c[0] - 1.0).abs() < 1e-6 && (r - 3f32.sqrt()).abs() < 1e-5);
     }
