@@ -34,7 +34,16 @@ enum Command {
     /// Optimal trajectory of the PU-3RPR by DP, GA-DP or brute force (sec. 6–8.3).
     Plan(crate::plan::PlanArgs),
     /// Open the desktop app (also what `manipulab` with no arguments does).
-    App,
+    App(AppArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct AppArgs {
+    /// Start from these settings instead of the saved state: a JSON object
+    /// of the app's settings (robot, actuation, poses, limits, geometry,
+    /// display); missing fields take their defaults.
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -246,15 +255,20 @@ impl Common {
 
 /// Run the parsed command line; returns what to print on stdout.
 impl Cli {
-    /// Whether this invocation opens the desktop app: no subcommand, or `app`.
-    pub fn wants_app(&self) -> bool {
-        matches!(self.command, None | Some(Command::App))
+    /// Whether this invocation opens the desktop app (no subcommand, or
+    /// `app`), and with which settings file.
+    pub fn app(&self) -> Option<Option<&std::path::Path>> {
+        match &self.command {
+            None => Some(None),
+            Some(Command::App(a)) => Some(a.settings.as_deref()),
+            Some(_) => None,
+        }
     }
 }
 
 pub fn run(cli: Cli) -> Result<String, Failure> {
     match cli.command {
-        None | Some(Command::App) => Ok(format!(
+        None | Some(Command::App(_)) => Ok(format!(
             "{}\n",
             <Cli as clap::CommandFactory>::command().render_help()
         )),

@@ -34,8 +34,17 @@ fn main() {
         },
     };
     #[cfg(feature = "app")]
-    if parsed.wants_app() {
-        if let Err(e) = manipulab::app::run_native() {
+    if let Some(file) = parsed.app() {
+        let initial = file.map(|path| {
+            let parsed = std::fs::read_to_string(path)
+                .map_err(|e| e.to_string())
+                .and_then(|text| serde_json::from_str(&text).map_err(|e| e.to_string()));
+            parsed.unwrap_or_else(|e| {
+                eprintln!("error: settings file {}: {e}", path.display());
+                std::process::exit(2);
+            })
+        });
+        if let Err(e) = manipulab::app::run_native(initial) {
             eprintln!("error: could not open the app: {e}");
             std::process::exit(1);
         }

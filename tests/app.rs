@@ -181,3 +181,46 @@ fn bad_limits_are_a_message() {
         "{text:?}"
     );
 }
+
+#[test]
+fn hovering_a_vertex_lists_the_actuator_speeds() {
+    let mut h = harness();
+    let rect = h.state().velocity_rect.unwrap();
+    let cam = h.state().velocity_camera;
+    let v = h.state().evaluation.velocity.clone().unwrap();
+    // The vertex nearest the camera is not hidden by anything in front.
+    let eye = cam.eye();
+    let vert = v
+        .boundary
+        .vertices
+        .iter()
+        .min_by(|a, b| {
+            let d = |p: [f64; 3]| (0..3).map(|k| (p[k] - f64::from(eye[k])).powi(2)).sum::<f64>();
+            d(a.point).total_cmp(&d(b.point))
+        })
+        .unwrap();
+    #[allow(clippy::cast_possible_truncation)]
+    let p = cam.project(vert.point.map(|x| x as f32), [rect.width(), rect.height()]).unwrap();
+    h.hover_at(rect.min + egui::vec2(p[0], p[1]));
+    h.run();
+    let text = all_text(&h);
+    let tip = text
+        .iter()
+        .find(|t| t.starts_with("vertex "))
+        .unwrap_or_else(|| panic!("no vertex tooltip in {text:?}"));
+    // One line per actuator, each at the limit its sign picks.
+    for (k, (a, &sg)) in h.state().evaluation.actuators.iter().zip(&vert.signs).enumerate() {
+        let want = if sg > 0 { a.limit.max } else { a.limit.min };
+        let line = tip.lines().nth(k + 1).unwrap();
+        assert!(line.contains(&a.name) && line.contains(&format!("{want:+.4}")), "{line}");
+    }
+}
+
+#[test]
+fn a_settings_file_restores_a_setup() {
+    let json = r#"{"robot": "Pu3rpr", "pu_pose": [0.6, 0.1, -0.05]}"#;
+    let s: Settings = serde_json::from_str(json).unwrap();
+    assert_eq!(s.robot, RobotKind::Pu3rpr);
+    assert_eq!(s.pu_pose, [0.6, 0.1, -0.05]);
+    assert_eq!(s.rpc3_pose, Settings::default().rpc3_pose);
+}

@@ -55,7 +55,7 @@ impl Job {
         while !self.is_done() {
             *s.pose_mut() = self.poses[self.cells.len()];
             self.cells.push(s.indices().ok());
-            if self.cells.len() % 4 == 0 && Instant::now() >= deadline {
+            if self.cells.len().is_multiple_of(4) && Instant::now() >= deadline {
                 break;
             }
         }
@@ -204,8 +204,10 @@ mod tests {
     #[test]
     fn a_zero_budget_still_makes_progress() {
         let mut j = Jobs::default();
-        let mut s = Settings::default();
-        s.robot = RobotKind::Pu3rpr;
+        let s = Settings {
+            robot: RobotKind::Pu3rpr,
+            ..Settings::default()
+        };
         j.sync(&s);
         assert!(j.advance(Duration::ZERO));
         assert!(!j.map.as_ref().unwrap().cells.is_empty());

@@ -111,6 +111,10 @@ impl FrameStats {
     }
 }
 
+/// The heat map's texture: the job revision and index it shows, and the
+/// value range of its colour scale.
+type MapTexture = ((u64, model::PlotIndex), egui::TextureHandle, (f64, f64));
+
 /// The app.
 pub struct ManipulabApp {
     /// Everything the user sets.
@@ -131,10 +135,12 @@ pub struct ManipulabApp {
     framed: Option<(RobotKind, f32)>,
     /// Plot jobs.
     pub jobs: jobs::Jobs,
-    map_texture: Option<((u64, model::PlotIndex), egui::TextureHandle, (f64, f64))>,
+    map_texture: Option<MapTexture>,
     gpu: Option<Gpu>,
     /// CPU time per frame.
     pub stats: FrameStats,
+    /// Where the velocity view was drawn last frame (points).
+    pub velocity_rect: Option<egui::Rect>,
     exit_after: Option<u64>,
     last_time: Option<f64>,
 }
@@ -176,6 +182,7 @@ impl ManipulabApp {
             map_texture: None,
             gpu: None,
             stats: FrameStats::default(),
+            velocity_rect: None,
             exit_after: None,
             last_time: None,
         };
@@ -404,7 +411,10 @@ impl ManipulabApp {
                     );
                 }
             }
-            View::Velocity => self.hover_vertex(ui, &resp, rect, &cam),
+            View::Velocity => {
+                self.velocity_rect = Some(rect);
+                self.hover_vertex(ui, &resp, rect, &cam);
+            }
         }
     }
 
@@ -583,12 +593,13 @@ impl eframe::App for ManipulabApp {
     }
 }
 
-/// Open the desktop app.
+/// Open the desktop app, starting from `initial` settings when given
+/// (else from the saved state).
 ///
 /// # Errors
 /// When no window or GPU context can be created.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn run_native() -> eframe::Result {
+pub fn run_native(initial: Option<Settings>) -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("manipulab")
@@ -599,6 +610,13 @@ pub fn run_native() -> eframe::Result {
     eframe::run_native(
         "manipulab",
         options,
-        Box::new(|cc| Ok(Box::new(ManipulabApp::new(cc)))),
+        Box::new(|cc| {
+            let mut app = ManipulabApp::new(cc);
+            if let Some(s) = initial {
+                app.settings = s;
+                app.refresh();
+            }
+            Ok(Box::new(app))
+        }),
     )
 }

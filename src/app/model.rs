@@ -489,8 +489,10 @@ mod tests {
 
     #[test]
     fn unreachable_pose_is_a_message() {
-        let mut s = Settings::default();
-        s.rpc3_pose = [0.0, 0.0, 0.9];
+        let s = Settings {
+            rpc3_pose: [0.0, 0.0, 0.9],
+            ..Settings::default()
+        };
         let e = s.evaluate();
         let msg = e.readout.unwrap_err();
         assert!(msg.contains("out of reach"), "{msg}");
