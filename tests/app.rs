@@ -195,12 +195,18 @@ fn hovering_a_vertex_lists_the_actuator_speeds() {
         .vertices
         .iter()
         .min_by(|a, b| {
-            let d = |p: [f64; 3]| (0..3).map(|k| (p[k] - f64::from(eye[k])).powi(2)).sum::<f64>();
+            let d = |p: [f64; 3]| {
+                (0..3)
+                    .map(|k| (p[k] - f64::from(eye[k])).powi(2))
+                    .sum::<f64>()
+            };
             d(a.point).total_cmp(&d(b.point))
         })
         .unwrap();
     #[allow(clippy::cast_possible_truncation)]
-    let p = cam.project(vert.point.map(|x| x as f32), [rect.width(), rect.height()]).unwrap();
+    let p = cam
+        .project(vert.point.map(|x| x as f32), [rect.width(), rect.height()])
+        .unwrap();
     h.hover_at(rect.min + egui::vec2(p[0], p[1]));
     h.run();
     let text = all_text(&h);
@@ -209,10 +215,20 @@ fn hovering_a_vertex_lists_the_actuator_speeds() {
         .find(|t| t.starts_with("vertex "))
         .unwrap_or_else(|| panic!("no vertex tooltip in {text:?}"));
     // One line per actuator, each at the limit its sign picks.
-    for (k, (a, &sg)) in h.state().evaluation.actuators.iter().zip(&vert.signs).enumerate() {
+    for (k, (a, &sg)) in h
+        .state()
+        .evaluation
+        .actuators
+        .iter()
+        .zip(&vert.signs)
+        .enumerate()
+    {
         let want = if sg > 0 { a.limit.max } else { a.limit.min };
         let line = tip.lines().nth(k + 1).unwrap();
-        assert!(line.contains(&a.name) && line.contains(&format!("{want:+.4}")), "{line}");
+        assert!(
+            line.contains(&a.name) && line.contains(&format!("{want:+.4}")),
+            "{line}"
+        );
     }
 }
 

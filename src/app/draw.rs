@@ -190,6 +190,10 @@ pub fn sweep_point(v: &Velocity, phase: f64) -> Option<P3> {
     Some([ctr[0] + s * u[0], ctr[1] + s * u[1], ctr[2] + s * u[2]])
 }
 
+/// Outlines left behind by the sweep, and their spacing in phase.
+const GHOSTS: u32 = 8;
+const GHOST_STEP: f64 = 0.01;
+
 /// Length of the velocity view's axes: 0.6 × the sum of the mixed
 /// polytope's generator lengths (a bound on its radius).
 pub fn axis_length(v: &Velocity) -> f64 {
@@ -220,12 +224,12 @@ pub fn velocity_scene(v: &Velocity, d: &Display) -> Scene {
             c(palette::group(0), 1.0),
         );
         // Ghosts: earlier positions of B as outlines, fading.
-        for k in 1..=24 {
-            let ph = d.sweep_phase - f64::from(k) * 0.004;
+        for k in 1..=GHOSTS {
+            let ph = d.sweep_phase - f64::from(k) * GHOST_STEP;
             if let Some(p) = sweep_point(v, ph) {
                 let off = p;
                 #[allow(clippy::cast_precision_loss)]
-                let alpha = 0.5 * (1.0 - k as f32 / 25.0);
+                let alpha = 0.4 * (1.0 - k as f32 / (GHOSTS + 1) as f32);
                 let mut ghost = bm.clone();
                 ghost.triangles.clear();
                 ghost.normals.clear();

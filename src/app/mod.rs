@@ -402,16 +402,33 @@ impl ManipulabApp {
         match which {
             View::Robot => {
                 if let Err(msg) = &self.evaluation.readout {
-                    painter.text(
-                        rect.center_bottom() - egui::vec2(0.0, 26.0),
-                        egui::Align2::CENTER_BOTTOM,
+                    let color = egui::Color32::from_rgb(230, 60, 45);
+                    let galley = painter.layout(
                         format!("⚠ {msg}"),
                         egui::FontId::proportional(14.0),
-                        egui::Color32::from_rgb(220, 50, 40),
+                        color,
+                        (rect.width() - 24.0).max(40.0),
                     );
+                    let pos = rect.center_bottom()
+                        - egui::vec2(0.5 * galley.size().x, 26.0 + galley.size().y);
+                    painter.rect_filled(
+                        egui::Rect::from_min_size(pos, galley.size()).expand(4.0),
+                        4.0,
+                        ui.visuals().extreme_bg_color.gamma_multiply(0.85),
+                    );
+                    painter.galley(pos, galley, color);
                 }
             }
             View::Velocity => {
+                if self.evaluation.velocity.is_none() {
+                    painter.text(
+                        rect.center(),
+                        egui::Align2::CENTER_CENTER,
+                        "no velocity polytope at this pose",
+                        egui::FontId::proportional(14.0),
+                        ui.visuals().weak_text_color(),
+                    );
+                }
                 self.velocity_rect = Some(rect);
                 self.hover_vertex(ui, &resp, rect, &cam);
             }

@@ -1,6 +1,6 @@
 //! The panels: controls (left), readouts (right), plots (bottom), top bar.
 
-use egui_plot::{Legend, Line, Plot, PlotImage, PlotPoint, PlotPoints, Points, VLine};
+use egui_plot::{Line, Plot, PlotImage, PlotPoint, PlotPoints, Points, VLine};
 
 use crate::limits::Limit;
 use crate::polytope::{Summary, Vertex};
@@ -464,86 +464,107 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let w = (ui.available_width() - 8.0) / 2.0;
     let h = ui.available_height();
     ui.horizontal(|ui| {
-        ui.allocate_ui(egui::vec2(w, h), |ui| {
-            let pts: Vec<[f64; 2]> = app
-                .jobs
-                .along_z
-                .as_ref()
-                .map(|j| {
-                    j.poses()
-                        .iter()
-                        .zip(&j.cells)
-                        .filter_map(|(p, c)| c.as_ref().map(|i| [p[zi], index.of(i)]))
-                        .collect()
-                })
-                .unwrap_or_default();
-            Plot::new("along-z")
-                .legend(Legend::default())
-                .x_axis_label(format!("{} / {}", ranges[zi].0, ranges[zi].1))
-                .y_axis_label(index.label())
-                .allow_scroll(false)
-                .show(ui, |p| {
-                    p.line(
-                        Line::new(index.label(), PlotPoints::from(pts))
-                            .color(rgb(palette::MIXED))
-                            .width(2.0),
-                    );
-                    p.vline(VLine::new("current", s.pose()[zi]).color(egui::Color32::GRAY));
-                });
-        });
-        ui.allocate_ui(egui::vec2(w, h), |ui| {
-            let key = (app.jobs.map_revision, index);
-            if app.map_texture.as_ref().is_none_or(|(k, _, _)| *k != key)
-                && let Some((img, lo, hi)) = map_image(app, index)
-            {
-                match &mut app.map_texture {
-                    Some((k, t, r)) => {
-                        t.set(img, egui::TextureOptions::NEAREST);
-                        *k = key;
-                        *r = (lo, hi);
-                    }
-                    None => {
-                        let t =
-                            ui.ctx()
-                                .load_texture("index-map", img, egui::TextureOptions::NEAREST);
-                        app.map_texture = Some((key, t, (lo, hi)));
-                    }
-                }
-            }
-            let range = app.map_texture.as_ref().map(|(_, _, r)| *r);
-            let (ax, ay) = (ranges[plane[0]], ranges[plane[1]]);
-            let title = match range {
-                Some((lo, hi)) if lo.is_finite() => format!(
-                    "{} at {} = {}: {} … {}",
+        ui.allocate_ui_with_layout(
+            egui::vec2(w, h),
+            egui::Layout::top_down(egui::Align::LEFT),
+            |ui| {
+                let pts: Vec<[f64; 2]> = app
+                    .jobs
+                    .along_z
+                    .as_ref()
+                    .map(|j| {
+                        j.poses()
+                            .iter()
+                            .zip(&j.cells)
+                            .filter_map(|(p, c)| c.as_ref().map(|i| [p[zi], index.of(i)]))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let others: Vec<String> = (0..3)
+                    .filter(|&k| k != zi)
+                    .map(|k| format!("{} = {}", ranges[k].0, num(s.pose()[k])))
+                    .collect();
+                ui.label(format!(
+                    "{} along {} at {}",
                     index.label(),
                     ranges[zi].0,
-                    num(s.pose()[zi]),
-                    num(lo),
-                    num(hi)
-                ),
-                _ => "no reachable pose in this slice".to_owned(),
-            };
-            Plot::new("map")
-                .data_aspect(1.0)
-                .x_axis_label(format!("{} / {}", ax.0, ax.1))
-                .y_axis_label(format!("{} / {}", ay.0, ay.1))
-                .allow_scroll(false)
-                .legend(Legend::default())
-                .show(ui, |p| {
-                    if let Some((_, t, _)) = &app.map_texture {
-                        let c = PlotPoint::new(0.5 * (ax.2.0 + ax.2.1), 0.5 * (ay.2.0 + ay.2.1));
-                        #[allow(clippy::cast_possible_truncation)]
-                        let size = egui::vec2((ax.2.1 - ax.2.0) as f32, (ay.2.1 - ay.2.0) as f32);
-                        p.image(PlotImage::new(title.clone(), t.id(), c, size));
+                    others.join(", ")
+                ));
+                Plot::new("along-z")
+                    .x_axis_label(format!("{} / {}", ranges[zi].0, ranges[zi].1))
+                    .y_axis_label(index.label())
+                    .allow_scroll(false)
+                    .show(ui, |p| {
+                        p.line(
+                            Line::new(index.label(), PlotPoints::from(pts))
+                                .color(rgb(palette::MIXED))
+                                .width(2.0),
+                        );
+                        p.vline(VLine::new("current", s.pose()[zi]).color(egui::Color32::GRAY));
+                    });
+            },
+        );
+        ui.allocate_ui_with_layout(
+            egui::vec2(w, h),
+            egui::Layout::top_down(egui::Align::LEFT),
+            |ui| {
+                let key = (app.jobs.map_revision, index);
+                if app.map_texture.as_ref().is_none_or(|(k, _, _)| *k != key)
+                    && let Some((img, lo, hi)) = map_image(app, index)
+                {
+                    match &mut app.map_texture {
+                        Some((k, t, r)) => {
+                            t.set(img, egui::TextureOptions::NEAREST);
+                            *k = key;
+                            *r = (lo, hi);
+                        }
+                        None => {
+                            let t = ui.ctx().load_texture(
+                                "index-map",
+                                img,
+                                egui::TextureOptions::NEAREST,
+                            );
+                            app.map_texture = Some((key, t, (lo, hi)));
+                        }
                     }
-                    let cur = s.pose();
-                    p.points(
-                        Points::new("pose", vec![[cur[plane[0]], cur[plane[1]]]])
-                            .radius(4.0)
-                            .color(egui::Color32::RED),
-                    );
-                });
-        });
+                }
+                let range = app.map_texture.as_ref().map(|(_, _, r)| *r);
+                let (ax, ay) = (ranges[plane[0]], ranges[plane[1]]);
+                let title = match range {
+                    Some((lo, hi)) if lo.is_finite() => format!(
+                        "{} at {} = {}: {} … {}",
+                        index.label(),
+                        ranges[zi].0,
+                        num(s.pose()[zi]),
+                        num(lo),
+                        num(hi)
+                    ),
+                    _ => "no reachable pose in this slice".to_owned(),
+                };
+                ui.label(&title);
+                Plot::new("map")
+                    .data_aspect(1.0)
+                    .x_axis_label(format!("{} / {}", ax.0, ax.1))
+                    .y_axis_label(format!("{} / {}", ay.0, ay.1))
+                    .allow_scroll(false)
+                    .show(ui, |p| {
+                        if let Some((_, t, _)) = &app.map_texture {
+                            let c =
+                                PlotPoint::new(0.5 * (ax.2.0 + ax.2.1), 0.5 * (ay.2.0 + ay.2.1));
+                            #[allow(clippy::cast_possible_truncation)]
+                            let size =
+                                egui::vec2((ax.2.1 - ax.2.0) as f32, (ay.2.1 - ay.2.0) as f32);
+                            p.image(PlotImage::new(index.label(), t.id(), c, size));
+                        }
+                        let cur = s.pose();
+                        p.points(
+                            Points::new("pose", vec![[cur[plane[0]], cur[plane[1]]]])
+                                .radius(4.0)
+                                .color(egui::Color32::RED),
+                        );
+                    });
+            },
+        );
     });
 }
 
