@@ -33,6 +33,12 @@ fn readout(h: &Harness<'_, ManipulabApp>, prefix: &str) -> String {
     all[0].clone()
 }
 
+/// The core's volume behind the readout.
+fn volume(h: &Harness<'_, ManipulabApp>) -> f64 {
+    let r = h.state().evaluation.readout.as_ref();
+    r.expect("a readout").indices.summary.volume
+}
+
 fn slider<'h>(h: &'h Harness<'_, ManipulabApp>, label: &'h str) -> egui_kittest::Node<'h> {
     h.get_by_role_and_label(Role::Slider, label)
 }
@@ -56,15 +62,7 @@ fn moving_the_z_slider_changes_the_readouts() {
     assert_ne!(before, after, "m readout did not change");
     assert_ne!(w_before, readout(&h, "w = "));
     // The readout is the core's number, formatted.
-    let m = h
-        .state()
-        .evaluation
-        .readout
-        .as_ref()
-        .unwrap()
-        .indices
-        .summary
-        .volume;
+    let m = volume(&h);
     assert!(
         after.contains(&manipulab::app::panels::num(m)),
         "{after} vs {m}"
@@ -76,27 +74,11 @@ fn mixed_actuation_has_a_larger_volume_than_prismatic() {
     let mut h = harness();
     h.get_by_label("prismatic").click();
     h.run();
-    let prismatic = h
-        .state()
-        .evaluation
-        .readout
-        .as_ref()
-        .unwrap()
-        .indices
-        .summary
-        .volume;
+    let prismatic = volume(&h);
     let text_p = readout(&h, "m = ");
     h.get_by_label("mixed").click();
     h.run();
-    let mixed = h
-        .state()
-        .evaluation
-        .readout
-        .as_ref()
-        .unwrap()
-        .indices
-        .summary
-        .volume;
+    let mixed = volume(&h);
     let text_m = readout(&h, "m = ");
     assert!(mixed > prismatic, "{mixed} <= {prismatic}");
     let parse = |t: &str| {

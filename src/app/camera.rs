@@ -187,7 +187,7 @@ impl OrbitCamera {
 
 impl Default for OrbitCamera {
     fn default() -> Self {
-        Self::new([0.0, 0.0, 0.3], 2.3, 0.5, 0.35)
+        Self::new([0.0, 0.0, 0.25], 1.9, 0.5, 0.35)
     }
 }
 
