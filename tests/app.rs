@@ -33,10 +33,11 @@ fn readout(h: &Harness<'_, ManipulabApp>, prefix: &str) -> String {
     all[0].clone()
 }
 
-/// The core's volume behind the readout.
+/// The core's volume behind the readout (NaN when there is none, which
+/// fails every comparison the tests make).
 fn volume(h: &Harness<'_, ManipulabApp>) -> f64 {
     let r = h.state().evaluation.readout.as_ref();
-    r.expect("a readout").indices.summary.volume
+    r.map_or(f64::NAN, |r| r.indices.summary.volume)
 }
 
 fn slider<'h>(h: &'h Harness<'_, ManipulabApp>, label: &'h str) -> egui_kittest::Node<'h> {
