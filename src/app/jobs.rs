@@ -74,7 +74,7 @@ fn key(s: &Settings, vary: &[usize]) -> Settings {
 }
 
 /// Index of z in the pose, and of the two coordinates of the map.
-fn axes(robot: RobotKind) -> (usize, [usize; 2]) {
+pub fn axes(robot: RobotKind) -> (usize, [usize; 2]) {
     match robot {
         RobotKind::Rpc3 => (2, [0, 1]),
         RobotKind::Pu3rpr => (0, [1, 2]),

@@ -456,10 +456,7 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         }
     });
     let s = app.settings.clone();
-    let (zi, plane) = match s.robot {
-        RobotKind::Rpc3 => (2, [0, 1]),
-        RobotKind::Pu3rpr => (0, [1, 2]),
-    };
+    let (zi, plane) = super::jobs::axes(s.robot);
     let ranges = s.pose_ranges();
     let w = (ui.available_width() - 8.0) / 2.0;
     let h = ui.available_height();
