@@ -7,9 +7,10 @@ use std::sync::atomic::AtomicBool;
 
 use clap::Args;
 use manipulab::planning::{
-    GaParams, Gain, Mesh, Method, NullSpace, Plan, Planner, Problem, Scenario, Xi,
+    self as spec, GaParams, Method, Plan, PlanError, PlanSpec, Planner, Problem, Solvers, Variant,
+    Xi,
 };
-use manipulab::robots::pu3rpr::TaskPart;
+use manipulab::robots::pu3rpr::{Pu3rpr, TaskPart};
 use serde_json::json;
 
 use crate::cli::{Failure, Numbers, fail, limits_json, usage};
@@ -133,86 +134,89 @@ pub struct PlanArgs {
     json: bool,
 }
 
-fn problem(a: &PlanArgs) -> Result<Problem, Failure> {
+/// The CLI flags as a [`PlanSpec`]: the app's panel builds the same value.
+fn spec(a: &PlanArgs) -> Result<PlanSpec, Failure> {
     if a.robot != "pu3rpr" {
         return Err(usage(&format!(
             "unknown robot '{}' for plan (expected pu3rpr)",
             a.robot
         )));
     }
-    let scenario = Scenario {
-        stages: a.stages,
-        n: a.n,
-        part: a.index,
-        ..Scenario::default()
-    };
-    let err = |e: manipulab::planning::PlanError| usage(&e);
-    Ok(match a.formulation {
-        Formulation::P => {
-            let xi = match a.xi.as_str() {
-                "ones" => Xi::Ones,
-                "gradient" => Xi::Gradient,
-                other => {
-                    return Err(usage(&format!(
-                        "unknown xi '{other}' (expected ones or gradient)"
-                    )));
-                }
-            };
-            let p = NullSpace {
-                scenario,
-                xi,
-                per_stage: a.per_stage,
-                kd_range: a.kd_range.0,
-                levels: a.levels.unwrap_or(21),
-            };
-            p.validate().map_err(err)?;
-            Problem::NullSpace(p)
+    let variant = match a.variant.as_str() {
+        "mesh" => Variant::Mesh,
+        "gain" => Variant::Gain,
+        other => {
+            return Err(usage(&format!(
+                "unknown variant '{other}' (expected mesh or gain)"
+            )));
         }
-        Formulation::R => match a.variant.as_str() {
-            "mesh" => {
-                let m = Mesh {
-                    scenario,
-                    free: a.free.0.iter().map(|&c| (c, a.range.0)).collect(),
-                    levels: a.levels.unwrap_or(41),
-                    fixed_end: a.fixed_end,
-                };
-                Problem::Mesh(m.grid().map_err(|e| match e {
-                    manipulab::planning::PlanError::Infeasible(_) => fail(&e),
-                    other => usage(&other),
-                })?)
-            }
-            "gain" => {
-                let g = Gain {
-                    scenario,
-                    free: a.free.0.clone(),
-                    kd_range: a.kd_range.0,
-                    levels: a.levels.unwrap_or(21),
-                };
-                g.validate().map_err(err)?;
-                Problem::Gain(g)
-            }
-            other => {
-                return Err(usage(&format!(
-                    "unknown variant '{other}' (expected mesh or gain)"
-                )));
-            }
+    };
+    let xi = match a.xi.as_str() {
+        "ones" => Xi::Ones,
+        "gradient" => Xi::Gradient,
+        other => {
+            return Err(usage(&format!(
+                "unknown xi '{other}' (expected ones or gradient)"
+            )));
+        }
+    };
+    let formulation = match a.formulation {
+        Formulation::P => spec::Formulation::P,
+        Formulation::R => spec::Formulation::R,
+    };
+    let mesh = formulation == spec::Formulation::R && variant == Variant::Mesh;
+    let mut free = [false; 3];
+    for &c in &a.free.0 {
+        free[c] = true;
+    }
+    if a.free.0.len() != free.iter().filter(|&&f| f).count() {
+        return Err(usage(&"free coordinates repeat"));
+    }
+    Ok(PlanSpec {
+        formulation,
+        variant,
+        free,
+        ranges: [a.range.0; 3],
+        n: a.n,
+        stages: a.stages,
+        levels: a.levels.unwrap_or(if mesh { 41 } else { 21 }),
+        kd_range: a.kd_range.0,
+        per_stage: a.per_stage,
+        xi,
+        fixed_end: a.fixed_end,
+        part: a.index,
+        solvers: match a.method {
+            Method::Dp => Solvers::Dp,
+            Method::Ga => Solvers::Ga,
+            Method::Brute => Solvers::Brute,
+        },
+        ga: GaParams {
+            population: a.population,
+            generations: a.generations,
+            crossover: a.crossover,
+            mutation: a.mutation,
+            elitism: a.elitism,
+            stall: a.stall,
+            seed: a.seed,
+            ..GaParams::default()
         },
     })
 }
 
+fn problem(spec: &PlanSpec) -> Result<Problem, Failure> {
+    let robot = Pu3rpr::default();
+    let limits = robot.default_limits();
+    spec.problem(robot, limits).map_err(|e| match e {
+        PlanError::Infeasible(_) => fail(&e),
+        other => usage(&other),
+    })
+}
+
 pub fn plan(a: &PlanArgs) -> Result<String, Failure> {
-    let problem = Arc::new(problem(a)?);
-    let ga = GaParams {
-        population: a.population,
-        generations: a.generations,
-        crossover: a.crossover,
-        mutation: a.mutation,
-        elitism: a.elitism,
-        stall: a.stall,
-        seed: a.seed,
-        ..GaParams::default()
-    };
-    let mut planner = Planner::new(Arc::clone(&problem), a.method, &ga).map_err(|e| usage(&e))?;
+    let spec = spec(a)?;
+    let problem = Arc::new(problem(&spec)?);
+    let mut planner =
+        Planner::new(Arc::clone(&problem), a.method, &spec.ga).map_err(|e| usage(&e))?;
     let bar = indicatif::ProgressBar::new(0);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed}")

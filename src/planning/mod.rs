@@ -9,15 +9,21 @@
 //!   variant ([`Gain`]) `ṙ = k_d ∂m/∂r`.
 //! * [`Planner`]: exact DP, GA-DP and brute force behind one step-wise
 //!   interface with [`Progress`] events.
+//! * [`PlanSpec`]: a whole setup as one serde value (CLI flags, app panel).
+//! * [`worker`]: the request/event protocol of the planner worker and its
+//!   driver (a named thread natively, a Web Worker in the browser).
 //!
 //! No UI dependency: the app's worker, the CLI and the tests drive the
 //! same code.
 
 mod problem;
 mod solver;
+mod spec;
+pub mod worker;
 
 pub use problem::{CostParts, Gain, Mesh, MeshGrid, Node, NullSpace, Scenario, Trajectory, Xi};
 pub use solver::{Fitness, GaParams, Method, Plan, Planner, Problem, Progress, Rng};
+pub use spec::{COORDS, Formulation, PlanSpec, Solvers, Variant};
 
 use thiserror::Error;
 

@@ -286,7 +286,11 @@ impl Default for GaParams {
 }
 
 impl GaParams {
-    fn validate(&self) -> Result<(), PlanError> {
+    /// Check the parameters.
+    ///
+    /// # Errors
+    /// The first bad parameter, in words.
+    pub fn validate(&self) -> Result<(), PlanError> {
         let bad = |m: String| Err(PlanError::Input(m));
         if self.population < 2 {
             return bad(format!(
@@ -331,10 +335,13 @@ pub struct Progress {
     pub steps: usize,
     /// Best (penalised) cost so far. For DP: the best partial cost of the
     /// stage just solved.
+    #[serde(with = "infinite_as_null")]
     pub best: f64,
     /// Mean cost of this step's population / stage states / chunk.
+    #[serde(with = "infinite_as_null")]
     pub mean: f64,
     /// Worst cost of this step.
+    #[serde(with = "infinite_as_null")]
     pub worst: f64,
     /// The best genome so far (for DP: the best partial path's).
     pub best_genome: Vec<u16>,
@@ -498,6 +505,11 @@ impl Planner {
             cancelled: false,
             start: Instant::now(),
         })
+    }
+
+    /// The solver.
+    pub fn method(&self) -> Method {
+        self.method
     }
 
     /// The problem.
@@ -916,3 +928,21 @@ impl Planner {
 }
 
 const BRUTE_CHUNK: u64 = 4096;
+
+/// JSON has no ∞: a cost of +∞ (no feasible member yet) is written as
+/// `null` and read back as +∞, so progress events survive `postMessage`.
+mod infinite_as_null {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_finite() {
+            s.serialize_f64(*v)
+        } else {
+            s.serialize_none()
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+    }
+}

@@ -1,0 +1,304 @@
+//! A whole planning setup as one serialisable value: what the CLI's `plan`
+//! flags, the app's planning panel and the worker protocol all describe.
+
+use serde::{Deserialize, Serialize};
+
+use super::problem::{Gain, Mesh, NullSpace, Scenario, Xi};
+use super::solver::{GaParams, Method, Problem};
+use super::PlanError;
+use crate::limits::Limit;
+use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
+
+/// Which redundancy the planner searches (DESIGN §4).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Formulation {
+    /// As printed: all pose coordinates prescribed, the null-space term
+    /// `k_d (I − J_f⁺J_f) ξ` in joint space (eq. 6.2, 8.13).
+    P,
+    /// Redundancy in the pose: free coordinates on a meshgrid (Fig. 6a).
+    #[default]
+    R,
+}
+
+/// Formulation R's two forms.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Variant {
+    /// Free coordinates on a meshgrid of levels; DP and GA-DP apply.
+    #[default]
+    Mesh,
+    /// One gain, `ṙ = k_d ∂m/∂r` (gradient projection).
+    Gain,
+}
+
+/// Which solvers run, in order.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Solvers {
+    /// GA-DP only.
+    #[default]
+    Ga,
+    /// Exact DP only (formulation R's meshgrid).
+    Dp,
+    /// DP, then GA-DP on the same problem, for comparison.
+    Both,
+    /// Every genome (tiny problems).
+    Brute,
+}
+
+impl Solvers {
+    /// The methods, in the order they run.
+    pub fn methods(self) -> Vec<Method> {
+        match self {
+            Self::Ga => vec![Method::Ga],
+            Self::Dp => vec![Method::Dp],
+            Self::Both => vec![Method::Dp, Method::Ga],
+            Self::Brute => vec![Method::Brute],
+        }
+    }
+}
+
+/// Names of the pose coordinates (z, α, β), by index.
+pub const COORDS: [&str; 3] = ["z", "α", "β"];
+
+/// A planning setup: the problem (sec. 8.3) and the solvers with their
+/// parameters. The robot and its limits come separately (the app takes them
+/// from its PU-3RPR settings, the CLI uses the defaults).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PlanSpec {
+    /// P or R.
+    pub formulation: Formulation,
+    /// R: meshgrid or one gain.
+    pub variant: Variant,
+    /// R: which pose coordinates (z, α, β) are free; the others follow the
+    /// desired path. Formulation P prescribes all three.
+    pub free: [bool; 3],
+    /// R, meshgrid: the range of each free coordinate (m for z, rad for α
+    /// and β).
+    pub ranges: [[f64; 2]; 3],
+    /// Weight `n ≥ 0` of the term `n/m`.
+    pub n: f64,
+    /// Stages `N`.
+    pub stages: usize,
+    /// Levels `S` per free coordinate (meshgrid) or of `k_d` (P, gain).
+    pub levels: usize,
+    /// P and gain: the range of `k_d`.
+    pub kd_range: [f64; 2],
+    /// P: one `k_d` per stage instead of one constant.
+    pub per_stage: bool,
+    /// P: the vector ξ.
+    pub xi: Xi,
+    /// R, meshgrid: the end state fixed at the start level.
+    pub fixed_end: bool,
+    /// Which index is `m`.
+    pub part: TaskPart,
+    /// Solvers to run.
+    pub solvers: Solvers,
+    /// GA parameters.
+    pub ga: GaParams,
+}
+
+impl Default for PlanSpec {
+    /// The paper's sec. 8.3 setup with n = 0: β free on 41 levels over
+    /// [−0.35, 0.35] rad, 20 stages, GA-DP.
+    fn default() -> Self {
+        Self {
+            formulation: Formulation::R,
+            variant: Variant::Mesh,
+            free: [false, false, true],
+            ranges: [[0.45, 0.65], [-0.35, 0.35], [-0.35, 0.35]],
+            n: 0.0,
+            stages: 20,
+            levels: 41,
+            kd_range: [0.0, 1.0],
+            per_stage: false,
+            xi: Xi::Ones,
+            fixed_end: false,
+            part: TaskPart::Volume,
+            solvers: Solvers::Ga,
+            ga: GaParams::default(),
+        }
+    }
+}
+
+impl PlanSpec {
+    /// The paper's second scenario (sec. 8.3): the same with `n = 1`.
+    pub fn paper(n: f64) -> Self {
+        Self {
+            n,
+            ..Self::default()
+        }
+    }
+
+    /// Indices of the free coordinates (formulation R).
+    pub fn free_coords(&self) -> Vec<usize> {
+        (0..3).filter(|&c| self.free[c]).collect()
+    }
+
+    /// Whether the problem lives on a meshgrid (DP applies).
+    pub fn is_mesh(&self) -> bool {
+        self.formulation == Formulation::R && self.variant == Variant::Mesh
+    }
+
+    fn scenario(&self, robot: Pu3rpr, limits: Vec<Limit>) -> Scenario {
+        Scenario {
+            robot,
+            limits,
+            stages: self.stages,
+            n: self.n,
+            part: self.part,
+        }
+    }
+
+    fn mesh(&self, scenario: Scenario) -> Mesh {
+        Mesh {
+            scenario,
+            free: self
+                .free_coords()
+                .into_iter()
+                .map(|c| (c, self.ranges[c]))
+                .collect(),
+            levels: self.levels,
+            fixed_end: self.fixed_end,
+        }
+    }
+
+    /// Check every setting without evaluating the meshgrid: cheap enough to
+    /// run on every edit.
+    ///
+    /// # Errors
+    /// The first bad setting, in words (zero stages, an empty range, DP on a
+    /// problem without a meshgrid, bad GA parameters, …).
+    pub fn validate(&self, robot: &Pu3rpr, limits: &[Limit]) -> Result<(), PlanError> {
+        let scenario = self.scenario(robot.clone(), limits.to_vec());
+        match (self.formulation, self.variant) {
+            (Formulation::P, _) => self.null_space(scenario).validate()?,
+            (Formulation::R, Variant::Mesh) => self.mesh(scenario).validate()?,
+            (Formulation::R, Variant::Gain) => self.gain(scenario).validate()?,
+        }
+        let methods = self.solvers.methods();
+        if !self.is_mesh() && methods.contains(&Method::Dp) {
+            return Err(PlanError::NotApplicable(
+                "DP needs formulation R's meshgrid; formulation P and the gain variant have a continuous state: choose GA-DP".into(),
+            ));
+        }
+        if methods.contains(&Method::Ga) {
+            self.ga.validate()?;
+        }
+        if methods.contains(&Method::Brute) {
+            let genes = match self.formulation {
+                Formulation::P if self.per_stage => self.stages,
+                Formulation::R if self.variant == Variant::Mesh => {
+                    (self.stages - usize::from(self.fixed_end)) * self.free_coords().len()
+                }
+                _ => 1,
+            };
+            let total = (self.levels as f64).powi(genes as i32);
+            if total > 1e6 {
+                return Err(PlanError::TooLarge(format!(
+                    "brute force would try {}^{genes} ≈ {total:.1e} paths (at most 10^6)",
+                    self.levels
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn null_space(&self, scenario: Scenario) -> NullSpace {
+        NullSpace {
+            scenario,
+            xi: self.xi,
+            per_stage: self.per_stage,
+            kd_range: self.kd_range,
+            levels: self.levels,
+        }
+    }
+
+    fn gain(&self, scenario: Scenario) -> Gain {
+        Gain {
+            scenario,
+            free: self.free_coords(),
+            kd_range: self.kd_range,
+            levels: self.levels,
+        }
+    }
+
+    /// Build the problem; for the meshgrid this evaluates every node
+    /// (`(N + 1)·S^k` inverse kinematics and indices).
+    ///
+    /// # Errors
+    /// Bad settings ([`validate`](Self::validate)), or a start pose out of
+    /// reach.
+    pub fn problem(&self, robot: Pu3rpr, limits: Vec<Limit>) -> Result<Problem, PlanError> {
+        self.validate(&robot, &limits)?;
+        let scenario = self.scenario(robot, limits);
+        Ok(match (self.formulation, self.variant) {
+            (Formulation::P, _) => Problem::NullSpace(self.null_space(scenario)),
+            (Formulation::R, Variant::Mesh) => Problem::Mesh(self.mesh(scenario).grid()?),
+            (Formulation::R, Variant::Gain) => Problem::Gain(self.gain(scenario)),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn defaults() -> (Pu3rpr, Vec<Limit>) {
+        let r = Pu3rpr::default();
+        let l = r.default_limits();
+        (r, l)
+    }
+
+    #[test]
+    fn default_is_the_papers_beta_meshgrid() {
+        let (r, l) = defaults();
+        let Problem::Mesh(g) = PlanSpec::default().problem(r.clone(), l.clone()).unwrap() else {
+            panic!("expected a meshgrid");
+        };
+        assert_eq!(g.mesh, Mesh::beta(Scenario::default()));
+        assert_eq!(PlanSpec::paper(1.0).problem(r, l).unwrap().genes(), 20);
+    }
+
+    #[test]
+    fn bad_settings_are_named() {
+        let (r, l) = defaults();
+        let check = |s: PlanSpec, want: &str| {
+            let e = s.validate(&r, &l).unwrap_err().to_string();
+            assert!(e.contains(want), "{e:?} lacks {want:?}");
+            assert!(s.problem(r.clone(), l.clone()).is_err());
+        };
+        check(PlanSpec { stages: 0, ..PlanSpec::default() }, "stages");
+        let mut s = PlanSpec::default();
+        s.ranges[2] = [0.2, 0.2];
+        check(s, "empty");
+        check(PlanSpec { free: [false; 3], ..PlanSpec::default() }, "free");
+        check(
+            PlanSpec {
+                formulation: Formulation::P,
+                solvers: Solvers::Both,
+                ..PlanSpec::default()
+            },
+            "DP needs",
+        );
+        let mut s = PlanSpec::default();
+        s.ga.population = 1;
+        check(s, "population");
+        check(PlanSpec { solvers: Solvers::Brute, ..PlanSpec::default() }, "brute");
+        check(PlanSpec { n: -1.0, ..PlanSpec::default() }, "n must");
+    }
+
+    #[test]
+    fn spec_round_trips_through_json() {
+        let mut s = PlanSpec::paper(1.0);
+        s.free = [false, true, true];
+        s.solvers = Solvers::Both;
+        s.ga.seed = 7;
+        let text = serde_json::to_string(&s).unwrap();
+        assert_eq!(serde_json::from_str::<PlanSpec>(&text).unwrap(), s);
+        // Missing fields take their defaults.
+        let partial: PlanSpec = serde_json::from_str(r#"{"n": 1.0}"#).unwrap();
+        assert_eq!(partial, PlanSpec::paper(1.0));
+    }
+}
