@@ -41,7 +41,8 @@ enum Command {
 pub struct AppArgs {
     /// Start from these settings instead of the saved state: a JSON object
     /// of the app's settings (robot, actuation, poses, limits, geometry,
-    /// display); missing fields take their defaults.
+    /// display), or a whole state {"settings": …, "mode": "Plan", "plan": …};
+    /// missing fields take their defaults.
     #[arg(long, value_name = "FILE")]
     pub settings: Option<std::path::PathBuf>,
 }

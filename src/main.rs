@@ -38,7 +38,7 @@ fn main() {
         let initial = file.map(|path| {
             let parsed = std::fs::read_to_string(path)
                 .map_err(|e| e.to_string())
-                .and_then(|text| serde_json::from_str(&text).map_err(|e| e.to_string()));
+                .and_then(|text| manipulab::app::parse_state(&text));
             parsed.unwrap_or_else(|e| {
                 eprintln!("error: settings file {}: {e}", path.display());
                 std::process::exit(2);

@@ -8,20 +8,51 @@
 
 pub mod camera;
 pub mod draw;
+pub mod export;
 pub mod jobs;
 pub mod model;
 pub mod panels;
+pub mod plan;
 pub mod render;
 pub mod scene;
 
 use serde::{Deserialize, Serialize};
 use web_time::{Duration, Instant};
 
+use crate::planning::PlanSpec;
 use camera::OrbitCamera;
 use draw::Faults;
 use model::{Evaluation, RobotKind, Settings};
 use render::{Renderer3d, ViewTarget};
 use scene::Scene;
+
+/// A state from JSON: either the whole persisted state (`{"settings": …,
+/// "mode": …, "plan": …}`, what the browser puts in a shared link) or just
+/// the settings object.
+///
+/// # Errors
+/// Not JSON, or neither shape.
+pub fn parse_state(text: &str) -> Result<Persisted, String> {
+    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    let whole = [
+        "settings",
+        "mode",
+        "plan",
+        "robot_camera",
+        "velocity_camera",
+    ]
+    .iter()
+    .any(|k| v.get(k).is_some());
+    if whole {
+        serde_json::from_value(v).map_err(|e| e.to_string())
+    } else {
+        let settings: Settings = serde_json::from_value(v).map_err(|e| e.to_string())?;
+        Ok(Persisted {
+            settings,
+            ..Persisted::default()
+        })
+    }
+}
 
 /// Key of the persisted state in eframe's storage.
 const STORAGE_KEY: &str = "manipulab-v1";
@@ -36,7 +67,24 @@ pub struct Persisted {
     pub robot_camera: Option<OrbitCamera>,
     /// Velocity-view camera.
     pub velocity_camera: Option<OrbitCamera>,
+    /// Explore or plan.
+    pub mode: Mode,
+    /// The planning setup.
+    pub plan: PlanSpec,
 }
+
+/// The app's two modes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mode {
+    /// Both mechanisms, their polytopes and indices.
+    #[default]
+    Explore,
+    /// The PU-3RPR's trajectory planning (DP, GA-DP).
+    Plan,
+}
+
+/// A screenshot that has arrived, with the view it was taken for.
+type Shot = std::sync::Arc<std::sync::Mutex<Option<(View, std::sync::Arc<egui::ColorImage>)>>>;
 
 struct Gpu {
     renderer: Renderer3d,
@@ -143,6 +191,19 @@ pub struct ManipulabApp {
     pub velocity_rect: Option<egui::Rect>,
     exit_after: Option<u64>,
     last_time: Option<f64>,
+    /// Explore or plan.
+    pub mode: Mode,
+    /// Trajectory planning.
+    pub planning: plan::Planning,
+    /// Where exports go.
+    pub platform: Box<dyn export::Platform>,
+    /// Where each 3D view was drawn last frame (points).
+    view_rects: [Option<egui::Rect>; 2],
+    shot: Shot,
+    shared: String,
+    screen_width: f32,
+    /// The last export's outcome, in words.
+    pub export_message: Option<String>,
 }
 
 impl ManipulabApp {
@@ -185,12 +246,39 @@ impl ManipulabApp {
             velocity_rect: None,
             exit_after: None,
             last_time: None,
+            mode: p.mode,
+            planning: plan::Planning::new(p.plan),
+            platform: export::default_platform(),
+            view_rects: [None; 2],
+            shot: Shot::default(),
+            shared: String::new(),
+            screen_width: 0.0,
+            export_message: None,
         };
         app.refresh();
         if p.velocity_camera.is_some() {
             app.framed = Some((app.settings.robot, app.velocity_radius()));
         }
         app
+    }
+
+    /// Take over a saved or shared state (settings, cameras, mode, plan
+    /// setup); the GPU, the worker and the platform stay.
+    pub fn apply_state(&mut self, p: Persisted) {
+        self.settings = p.settings;
+        if let Some(c) = p.robot_camera {
+            self.robot_camera = c;
+        }
+        if let Some(c) = p.velocity_camera {
+            self.velocity_camera = c;
+            self.framed = None;
+        }
+        self.mode = p.mode;
+        self.planning.spec = p.plan;
+        self.refresh();
+        if p.velocity_camera.is_some() {
+            self.framed = Some((self.settings.robot, self.velocity_radius()));
+        }
     }
 
     /// Whether the 3D views render (a wgpu device is present).
@@ -200,9 +288,14 @@ impl ManipulabApp {
 
     /// Restore every default (settings and cameras).
     pub fn reset(&mut self) {
+        self.planning.reset_run();
+        let mut planning = std::mem::take(&mut self.planning);
+        planning.spec = PlanSpec::default();
         *self = Self {
             gpu: self.gpu.take(),
             exit_after: self.exit_after,
+            platform: std::mem::replace(&mut self.platform, Box::new(export::Nowhere)),
+            planning,
             ..Self::with_state(Persisted::default())
         };
     }
@@ -264,12 +357,57 @@ impl ManipulabApp {
             settings: self.settings.clone(),
             robot_camera: Some(self.robot_camera),
             velocity_camera: Some(self.velocity_camera),
+            mode: self.mode,
+            plan: self.planning.spec.clone(),
         }
+    }
+
+    /// Ask for a PNG of a 3D view; it is saved when the frame arrives.
+    pub fn request_png(&mut self, ctx: &egui::Context, which: View) {
+        let slot = std::sync::Arc::clone(&self.shot);
+        let repaint = ctx.clone();
+        ctx.request_screenshot(move |img| {
+            if let Ok(mut s) = slot.lock() {
+                *s = Some((which, img));
+            }
+            repaint.request_repaint();
+        });
+    }
+
+    fn take_screenshot(&mut self) {
+        let Some((which, img)) = self.shot.lock().ok().and_then(|mut s| s.take()) else {
+            return;
+        };
+        let Some(rect) = self.view_rects[which as usize] else {
+            return;
+        };
+        // The screenshot is in pixels; the rect in points.
+        #[allow(clippy::cast_precision_loss)]
+        let ppp = img.size[0] as f32 / self.screen_width.max(1.0);
+        let bounds = egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(img.size[0] as f32, img.size[1] as f32) / ppp,
+        );
+        let rect = rect.intersect(bounds);
+        let outcome = if rect.is_positive() {
+            export::png(&img.region(&rect, Some(ppp)))
+                .and_then(|bytes| self.platform.save(which.file_name(), "image/png", &bytes))
+        } else {
+            Err("the view is not on screen".into())
+        };
+        self.export_message = Some(outcome.unwrap_or_else(|e| format!("⚠ {e}")));
+    }
+
+    /// Save text through the platform and remember the outcome.
+    pub fn save_text(&mut self, name: &str, mime: &str, text: &str) {
+        let outcome = self.platform.save(name, mime, text.as_bytes());
+        self.export_message = Some(outcome.unwrap_or_else(|e| format!("⚠ {e}")));
     }
 
     fn view_3d(&mut self, ui: &mut egui::Ui, which: View, rs: Option<&egui_wgpu::RenderState>) {
         let size = ui.available_size();
         let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        self.view_rects[which as usize] = Some(rect);
         let cam = match which {
             View::Robot => &mut self.robot_camera,
             View::Velocity => &mut self.velocity_camera,
@@ -491,10 +629,22 @@ impl ManipulabApp {
     }
 }
 
-#[derive(Clone, Copy)]
-enum View {
-    Robot,
-    Velocity,
+/// The two 3D views.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum View {
+    /// The mechanism.
+    Robot = 0,
+    /// Its velocity polytopes.
+    Velocity = 1,
+}
+
+impl View {
+    fn file_name(self) -> &'static str {
+        match self {
+            Self::Robot => "manipulab-robot-view.png",
+            Self::Velocity => "manipulab-velocity-view.png",
+        }
+    }
 }
 
 /// Add a glyph subset of DejaVu Sans as a fallback font: egui's default
@@ -534,6 +684,7 @@ impl eframe::App for ManipulabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let start = Instant::now();
         let rs = frame.wgpu_render_state().cloned();
+        self.screen_width = ui.ctx().content_rect().width();
         let now = ui.input(|i| i.time);
         let dt = self.last_time.map_or(0.0, |t| (now - t).clamp(0.0, 0.1));
         self.last_time = Some(now);
@@ -543,28 +694,61 @@ impl eframe::App for ManipulabApp {
             ui.ctx().request_repaint();
         }
 
+        self.planning.poll();
+        if self.planning.is_active() {
+            // The worker asks for a repaint with each batch; this keeps the
+            // in-frame fallback going too.
+            ui.ctx().request_repaint_after(Duration::from_millis(30));
+        }
+        if self.mode == Mode::Plan {
+            self.settings.robot = RobotKind::Pu3rpr;
+            if self.planning.playback.playing {
+                ui.ctx().request_repaint();
+            }
+            if let Some(pose) = self.planning.advance(dt) {
+                self.settings.pu_pose = pose;
+            }
+        }
+        self.take_screenshot();
+
         egui::Panel::top("top").show(ui, |ui| panels::top_bar(self, ui));
+        if self.mode == Mode::Plan {
+            // Full width: five plots side by side.
+            egui::Panel::bottom("plan-plots")
+                .resizable(true)
+                .default_size(280.0)
+                .show(ui, |ui| plan::plots(self, ui));
+        }
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(270.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| panels::controls(self, ui));
+                egui::ScrollArea::vertical().show(ui, |ui| match self.mode {
+                    Mode::Explore => panels::controls(self, ui),
+                    Mode::Plan => plan::controls(self, ui),
+                });
             });
         self.refresh();
         egui::Panel::right("readouts")
             .resizable(true)
             .default_size(290.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| panels::readouts(self, ui));
+                egui::ScrollArea::vertical().show(ui, |ui| match self.mode {
+                    Mode::Explore => panels::readouts(self, ui),
+                    Mode::Plan => plan::readouts(self, ui),
+                });
             });
-        let working = self.jobs.advance(Duration::from_millis(3));
+        // The index plots are hidden while planning: their jobs wait.
+        let working = self.mode == Mode::Explore && self.jobs.advance(Duration::from_millis(3));
         if working {
             ui.ctx().request_repaint();
         }
-        egui::Panel::bottom("plots")
-            .resizable(true)
-            .default_size(260.0)
-            .show(ui, |ui| panels::plots(self, ui));
+        if self.mode == Mode::Explore {
+            egui::Panel::bottom("plots")
+                .resizable(true)
+                .default_size(260.0)
+                .show(ui, |ui| panels::plots(self, ui));
+        }
         egui::CentralPanel::default().show(ui, |ui| {
             let w = ui.available_width();
             let h = ui.available_height();
@@ -603,6 +787,11 @@ impl eframe::App for ManipulabApp {
         if self.exit_after.is_some() {
             ui.ctx().request_repaint();
         }
+        let shared = serde_json::to_string(&self.persisted()).unwrap_or_default();
+        if shared != self.shared {
+            self.platform.share_state(&shared);
+            self.shared = shared;
+        }
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
@@ -616,7 +805,7 @@ impl eframe::App for ManipulabApp {
 /// # Errors
 /// When no window or GPU context can be created.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn run_native(initial: Option<Settings>) -> eframe::Result {
+pub fn run_native(initial: Option<Persisted>) -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("manipulab")
@@ -629,9 +818,8 @@ pub fn run_native(initial: Option<Settings>) -> eframe::Result {
         options,
         Box::new(|cc| {
             let mut app = ManipulabApp::new(cc);
-            if let Some(s) = initial {
-                app.settings = s;
-                app.refresh();
+            if let Some(p) = initial {
+                app.apply_state(p);
             }
             Ok(Box::new(app))
         }),

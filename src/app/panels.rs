@@ -6,10 +6,11 @@ use crate::limits::Limit;
 use crate::polytope::{Summary, Vertex};
 use crate::robots::rpc3::Actuation;
 
-use super::ManipulabApp;
+use super::export;
 use super::jobs::MAP_SIDE;
 use super::model::{Evaluation, PlotIndex, Preset, RobotKind};
 use super::scene::palette;
+use super::{ManipulabApp, Mode, View};
 
 /// A number with four significant digits (fixed for ordinary magnitudes).
 pub fn num(v: f64) -> String {
@@ -36,6 +37,16 @@ pub(super) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         ui.heading("manipulab");
         ui.label("mixed prismatic/revolute velocity performance");
+        ui.separator();
+        ui.selectable_value(&mut app.mode, Mode::Explore, "Explore")
+            .on_hover_text("Both mechanisms, their velocity polytopes and indices");
+        if ui
+            .selectable_value(&mut app.mode, Mode::Plan, "Plan trajectory")
+            .on_hover_text("The PU-3RPR's optimal path by DP and GA-DP (sec. 8.3)")
+            .clicked()
+        {
+            app.settings.robot = RobotKind::Pu3rpr;
+        }
         ui.separator();
         if ui
             .button("Reset to defaults")
@@ -349,6 +360,8 @@ pub(super) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     legend(ui, palette::ELLIPSOID, "2-norm ellipsoid");
     legend(ui, palette::CONSISTENT, "consistent polytope");
     ui.weak("Hover a vertex of the mixed polytope to see the actuator speeds that make it.");
+    ui.separator();
+    export_buttons(app, ui);
 }
 
 /// Tooltip text for a vertex: its position and each actuator's speed.
@@ -379,7 +392,7 @@ pub(super) fn vertex_text(
     s.trim_end().to_owned()
 }
 
-fn colormap(t: f64) -> egui::Color32 {
+pub(super) fn colormap(t: f64) -> egui::Color32 {
     // A perceptually ordered ramp (dark blue → teal → yellow), viridis-like.
     const STOPS: [(f64, [u8; 3]); 5] = [
         (0.0, [68, 1, 84]),
@@ -431,6 +444,111 @@ fn map_image(app: &ManipulabApp, index: PlotIndex) -> Option<(egui::ColorImage, 
         };
     }
     Some((img, lo, hi))
+}
+
+/// Export buttons: the index tables, the plans, the 3D views.
+pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
+    egui::CollapsingHeader::new("Export")
+        .default_open(true)
+        .show(ui, |ui| {
+            let coords = match app.settings.robot {
+                RobotKind::Rpc3 => ["x_m", "y_m", "z_m"],
+                RobotKind::Pu3rpr => ["z_m", "alpha_rad", "beta_rad"],
+            };
+            let robot = match app.settings.robot {
+                RobotKind::Rpc3 => "rpc3",
+                RobotKind::Pu3rpr => "pu3rpr",
+            };
+            // What can be saved; the text is only built on a click.
+            #[derive(Clone, Copy)]
+            enum Table {
+                Index(bool, bool),
+                Plan(usize, bool),
+            }
+            let mut tables: Vec<(String, Table)> = Vec::new();
+            for (k, (what, job)) in [("along-z", &app.jobs.along_z), ("map", &app.jobs.map)]
+                .into_iter()
+                .enumerate()
+            {
+                if app.mode == Mode::Explore && job.as_ref().is_some_and(|j| j.is_done()) {
+                    for json in [false, true] {
+                        let ext = if json { "json" } else { "csv" };
+                        tables.push((
+                            format!("manipulab-{robot}-{what}.{ext}"),
+                            Table::Index(k == 1, json),
+                        ));
+                    }
+                }
+            }
+            if app.mode == Mode::Plan {
+                for (k, plan) in app.planning.run.plans.iter().enumerate() {
+                    for json in [false, true] {
+                        let ext = if json { "json" } else { "csv" };
+                        tables.push((
+                            format!("manipulab-plan-{}.{ext}", plan.method),
+                            Table::Plan(k, json),
+                        ));
+                    }
+                }
+            }
+            if tables.is_empty() {
+                ui.weak("Tables appear here once the plots (or plans) are complete.");
+            }
+            let mut save = None;
+            ui.horizontal_wrapped(|ui| {
+                for (name, table) in &tables {
+                    if ui
+                        .small_button(name.trim_start_matches("manipulab-"))
+                        .on_hover_text(format!("Save {name}"))
+                        .clicked()
+                    {
+                        save = Some((name.clone(), *table));
+                    }
+                }
+            });
+            let save = save.and_then(|(name, table)| {
+                let mime = |json| if json { "application/json" } else { "text/csv" };
+                match table {
+                    Table::Index(map, json) => {
+                        let job = if map {
+                            app.jobs.map.as_ref()
+                        } else {
+                            app.jobs.along_z.as_ref()
+                        }?;
+                        let text = if json {
+                            export::index_json(job, coords)
+                        } else {
+                            export::index_csv(job, coords)
+                        };
+                        Some((name, text, mime(json)))
+                    }
+                    Table::Plan(k, json) => {
+                        let plan = app.planning.run.plans.get(k)?;
+                        let job = app.planning.run.job.as_ref()?;
+                        let text = if json {
+                            export::plan_json(&job.spec, &job.robot, &job.limits, plan)
+                        } else {
+                            export::plan_csv(plan)
+                        };
+                        Some((name, text, mime(json)))
+                    }
+                }
+            });
+            if let Some((name, text, mime)) = save {
+                app.save_text(&name, mime, &text);
+            }
+            ui.horizontal(|ui| {
+                if ui.small_button("robot view PNG").clicked() {
+                    app.request_png(ui.ctx(), View::Robot);
+                }
+                if ui.small_button("velocity view PNG").clicked() {
+                    app.request_png(ui.ctx(), View::Velocity);
+                }
+            });
+            if let Some(msg) = &app.export_message {
+                ui.weak(msg);
+            }
+        });
 }
 
 pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {

@@ -3,9 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::PlanError;
 use super::problem::{Gain, Mesh, NullSpace, Scenario, Xi};
 use super::solver::{GaParams, Method, Problem};
-use super::PlanError;
 use crate::limits::Limit;
 use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
 
@@ -269,11 +269,23 @@ mod tests {
             assert!(e.contains(want), "{e:?} lacks {want:?}");
             assert!(s.problem(r.clone(), l.clone()).is_err());
         };
-        check(PlanSpec { stages: 0, ..PlanSpec::default() }, "stages");
+        check(
+            PlanSpec {
+                stages: 0,
+                ..PlanSpec::default()
+            },
+            "stages",
+        );
         let mut s = PlanSpec::default();
         s.ranges[2] = [0.2, 0.2];
         check(s, "empty");
-        check(PlanSpec { free: [false; 3], ..PlanSpec::default() }, "free");
+        check(
+            PlanSpec {
+                free: [false; 3],
+                ..PlanSpec::default()
+            },
+            "free",
+        );
         check(
             PlanSpec {
                 formulation: Formulation::P,
@@ -285,8 +297,20 @@ mod tests {
         let mut s = PlanSpec::default();
         s.ga.population = 1;
         check(s, "population");
-        check(PlanSpec { solvers: Solvers::Brute, ..PlanSpec::default() }, "brute");
-        check(PlanSpec { n: -1.0, ..PlanSpec::default() }, "n must");
+        check(
+            PlanSpec {
+                solvers: Solvers::Brute,
+                ..PlanSpec::default()
+            },
+            "brute",
+        );
+        check(
+            PlanSpec {
+                n: -1.0,
+                ..PlanSpec::default()
+            },
+            "n must",
+        );
     }
 
     #[test]

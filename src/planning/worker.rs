@@ -14,9 +14,9 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 use web_time::{Duration, Instant};
 
+use super::problem::Trajectory;
 use super::solver::{Method, Plan, Planner, Problem, Progress};
 use super::spec::PlanSpec;
-use super::problem::Trajectory;
 use crate::limits::Limit;
 use crate::robots::pu3rpr::Pu3rpr;
 
@@ -346,8 +346,7 @@ fn grid_view(problem: &Problem) -> Option<GridView> {
             .map(|k| mesh.scenario.time(k))
             .collect(),
         values: (0..levels).map(|i| mesh.value(0, i)).collect(),
-        m: g
-            .nodes
+        m: g.nodes
             .iter()
             .map(|stage| (0..levels).map(|i| stage[base + i].map(|n| n.m)).collect())
             .collect(),
@@ -516,7 +515,11 @@ mod tests {
         let mut core = WorkerCore::new();
         let mut events = core.handle(job(3, small()));
         events.extend(drain(&mut core));
-        assert!(events.iter().any(|e| matches!(e, Event::Started { grid: Some(_), .. })));
+        assert!(
+            events
+                .iter()
+                .any(|e| matches!(e, Event::Started { grid: Some(_), .. }))
+        );
         // GA's first generations may hold an infeasible best (+∞): it
         // must survive JSON (as null) too.
         for e in &events {
@@ -524,7 +527,12 @@ mod tests {
             let back: Event = serde_json::from_str(&text).unwrap();
             assert_eq!(&back, e, "{text}");
         }
-        for r in [job(1, small()), Request::Pause, Request::Resume, Request::Stop] {
+        for r in [
+            job(1, small()),
+            Request::Pause,
+            Request::Resume,
+            Request::Stop,
+        ] {
             let text = serde_json::to_string(&r).unwrap();
             assert_eq!(serde_json::from_str::<Request>(&text).unwrap(), r);
         }
@@ -560,7 +568,14 @@ mod tests {
         assert_eq!(direct.genome, plans[1].genome);
         assert_eq!(direct.cost, plans[1].cost);
         // GA progress carries the improving best path.
-        assert!(events.iter().any(|e| matches!(e, Event::Progress { method: Method::Ga, best_path: Some(_), .. })));
+        assert!(events.iter().any(|e| matches!(
+            e,
+            Event::Progress {
+                method: Method::Ga,
+                best_path: Some(_),
+                ..
+            }
+        )));
     }
 
     #[test]
@@ -587,8 +602,16 @@ mod tests {
     #[test]
     fn bad_settings_fail_without_running() {
         let mut core = WorkerCore::new();
-        let ev = core.handle(job(5, PlanSpec { stages: 0, ..PlanSpec::default() }));
-        assert!(matches!(&ev[0], Event::Failed { method: None, error, .. } if error.contains("stages")));
+        let ev = core.handle(job(
+            5,
+            PlanSpec {
+                stages: 0,
+                ..PlanSpec::default()
+            },
+        ));
+        assert!(
+            matches!(&ev[0], Event::Failed { method: None, error, .. } if error.contains("stages"))
+        );
         assert!(!core.active());
     }
 
