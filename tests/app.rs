@@ -223,3 +223,230 @@ fn a_settings_file_restores_a_setup() {
     assert_eq!(s.pu_pose, [0.6, 0.1, -0.05]);
     assert_eq!(s.rpc3_pose, Settings::default().rpc3_pose);
 }
+
+// ---- Planning mode: the worker, live plots, export ----------------------
+
+use manipulab::app::plan::Status;
+use manipulab::planning::{Method, PlanSpec, Solvers};
+use std::time::{Duration, Instant};
+
+/// The app in planning mode.
+fn planning_harness() -> Harness<'static, ManipulabApp> {
+    let mut h = harness();
+    h.get_by_label("Plan trajectory").click();
+    h.run();
+    assert_eq!(h.state().mode, manipulab::app::Mode::Plan);
+    assert_eq!(h.state().settings.robot, RobotKind::Pu3rpr);
+    h
+}
+
+/// Step frames (the worker runs on its own thread) until `done` or 60 s.
+fn step_until(
+    h: &mut Harness<'_, ManipulabApp>,
+    mut done: impl FnMut(&Harness<'_, ManipulabApp>) -> bool,
+) {
+    let start = Instant::now();
+    while !done(h) {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "timed out: {}",
+            manipulab::app::plan::status_text(&h.state().planning)
+        );
+        std::thread::sleep(Duration::from_millis(5));
+        h.step();
+    }
+}
+
+fn has_text(h: &Harness<'_, ManipulabApp>, prefix: &str) -> bool {
+    all_text(h).iter().any(|t| t.starts_with(prefix))
+}
+
+#[test]
+fn a_plan_streams_progress_and_the_cost_plot_fills() {
+    let mut h = planning_harness();
+    // Long enough to watch: no stall stop.
+    let spec = &mut h.state_mut().planning.spec;
+    spec.ga.generations = 100_000;
+    spec.ga.stall = 100_000;
+    h.get_by_label("Run").click();
+    h.run();
+    step_until(&mut h, |h| h.state().planning.run.ga.points.len() >= 5);
+    h.step();
+    assert!(
+        has_text(&h, "status: running, GA-DP step"),
+        "{:?}",
+        all_text(&h)
+    );
+    let n1 = h.state().planning.run.ga.points.len();
+    step_until(&mut h, |h| h.state().planning.run.ga.points.len() > n1 + 5);
+    let run = &h.state().planning.run;
+    assert!(run.events as usize >= run.ga.points.len());
+    // Best costs never get worse; the live best path is there to plot.
+    let best: Vec<f64> = run
+        .ga
+        .points
+        .iter()
+        .map(|p| p[1])
+        .filter(|v| v.is_finite())
+        .collect();
+    assert!(!best.is_empty() && best.windows(2).all(|w| w[1] <= w[0]));
+    assert!(run.live_path.is_some() && run.grid.is_some());
+    assert_eq!(h.state().planning.backend_name(), Some("worker thread"));
+    h.get_by_label("Stop").click();
+    h.run();
+    assert_eq!(h.state().planning.run.status, Status::Stopped);
+}
+
+#[test]
+fn stop_ends_the_worker_within_one_step() {
+    let mut h = planning_harness();
+    // DP over α and β: each stage is 41⁴ ≈ 2.8 M transitions, a slow step.
+    let spec = &mut h.state_mut().planning.spec;
+    spec.free = [false, true, true];
+    spec.solvers = Solvers::Dp;
+    h.get_by_label("Run").click();
+    h.run();
+    step_until(&mut h, |h| !h.state().planning.run.dp.points.is_empty());
+    assert!(
+        h.state().planning.run.dp.points.len() < 20,
+        "DP finished too soon to test Stop"
+    );
+    h.get_by_label("Stop").click();
+    h.run();
+    step_until(&mut h, |h| {
+        h.state().planning.stop_trace.is_some_and(|t| t.confirmed)
+    });
+    let trace = h.state().planning.stop_trace.unwrap();
+    assert!(trace.late_steps <= 1, "{trace:?}");
+    h.step();
+    assert!(has_text(&h, "status: stopped"), "{:?}", all_text(&h));
+    assert!(h.state().planning.run.plans.is_empty());
+    // The worker is free again: a small run finishes.
+    h.state_mut().planning.spec = PlanSpec {
+        stages: 5,
+        levels: 7,
+        solvers: Solvers::Dp,
+        ..PlanSpec::default()
+    };
+    h.get_by_label("Run").click();
+    h.run();
+    step_until(&mut h, |h| h.state().planning.run.status == Status::Done);
+    assert_eq!(h.state().planning.run.plans.len(), 1);
+}
+
+#[test]
+fn a_fixed_seed_ga_run_reports_the_clis_cost() {
+    let mut h = planning_harness();
+    h.get_by_label("Sec. 8.3, n = 1").click();
+    h.run();
+    h.state_mut().planning.spec.ga.seed = 5;
+    h.get_by_label("Run").click();
+    h.run();
+    step_until(&mut h, |h| h.state().planning.run.status == Status::Done);
+    h.run();
+    let plan = h
+        .state()
+        .planning
+        .run
+        .plan(Method::Ga)
+        .expect("a GA-DP plan")
+        .clone();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_manipulab"))
+        .args([
+            "plan", "--method", "ga", "--n", "1", "--seed", "5", "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let cli: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(cli["cost"].as_f64(), Some(plan.cost));
+    let genome: Vec<u16> = serde_json::from_value(cli["genome"].clone()).unwrap();
+    assert_eq!(genome, plan.genome);
+    let label = format!("GA-DP: V = {}", manipulab::app::panels::num(plan.cost));
+    assert!(has_text(&h, &label), "{label} not in {:?}", all_text(&h));
+}
+
+#[test]
+fn bad_plan_settings_show_a_message_and_nothing_runs() {
+    let mut h = planning_harness();
+    for (edit, message) in [
+        (
+            (|s: &mut PlanSpec| s.stages = 0) as fn(&mut PlanSpec),
+            "⚠ stages must be at least 1",
+        ),
+        (
+            |s: &mut PlanSpec| s.ranges[2] = [0.2, 0.2],
+            "⚠ range [0.2, 0.2] of a free coordinate is empty",
+        ),
+        (
+            |s: &mut PlanSpec| s.free = [false; 3],
+            "⚠ formulation R needs 1 or 2 free coordinates",
+        ),
+    ] {
+        h.state_mut().planning.spec = PlanSpec::default();
+        edit(&mut h.state_mut().planning.spec);
+        h.run();
+        assert!(has_text(&h, message), "{message} not in {:?}", all_text(&h));
+        h.get_by_label("Run").click();
+        h.run();
+        let p = &h.state().planning;
+        assert_eq!(p.run.status, Status::Idle);
+        assert!(p.backend_name().is_none(), "a worker was started");
+    }
+}
+
+#[test]
+fn a_finished_plan_plays_back_and_exports() {
+    let mut h = planning_harness();
+    let dir = std::env::temp_dir().join(format!("manipulab-export-test-{}", std::process::id()));
+    h.state_mut().platform = Box::new(manipulab::app::export::Files { dir: dir.clone() });
+    h.state_mut().planning.spec.solvers = Solvers::Both;
+    h.get_by_label("Run").click();
+    h.run();
+    step_until(&mut h, |h| h.state().planning.run.status == Status::Done);
+    h.run();
+    assert!(has_text(&h, "GA-DP − DP = "));
+    // Playback moves the robot along the path.
+    let before = h.state().settings.pu_pose;
+    slider(&h, "t").set_value_accesskit(0.5);
+    h.run();
+    let after = h.state().settings.pu_pose;
+    assert!(
+        (after[0] - 0.55).abs() < 1e-9,
+        "z follows the path: {after:?}"
+    );
+    assert_ne!(before, after);
+    // Export the DP plan as CSV: a row per node.
+    h.get_by_label("plan-dp.csv").click();
+    h.run();
+    let csv = std::fs::read_to_string(dir.join("manipulab-plan-dp.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 21);
+    let json = std::fs::read_to_string(dir.join("manipulab-plan-ga.json"));
+    assert!(json.is_err(), "only what was clicked is written");
+    h.get_by_label("plan-ga.json").click();
+    h.run();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manipulab-plan-ga.json")).unwrap())
+            .unwrap();
+    assert_eq!(v["plan"]["method"], "ga");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_shared_state_restores_mode_and_plan_setup() {
+    let text = r#"{"mode": "Plan", "plan": {"n": 1.0, "free": [false, true, true]}, "settings": {"robot": "Pu3rpr"}}"#;
+    let p = manipulab::app::parse_state(text).unwrap();
+    assert_eq!(p.mode, manipulab::app::Mode::Plan);
+    assert_eq!(p.plan.n, 1.0);
+    let mut app = ManipulabApp::with_state(Persisted::default());
+    app.apply_state(p.clone());
+    assert_eq!(app.persisted().plan, p.plan);
+    // A bare settings object still works.
+    let s = manipulab::app::parse_state(r#"{"robot": "Pu3rpr"}"#).unwrap();
+    assert_eq!(s.settings.robot, RobotKind::Pu3rpr);
+    assert!(manipulab::app::parse_state("not json").is_err());
+}

@@ -210,8 +210,22 @@ impl Default for Playback {
     }
 }
 
+/// What the worker did after a Stop: the proof that it stops within one
+/// step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StopTrace {
+    /// The stopped job.
+    pub id: u64,
+    /// Progress events of that job that arrived after the Stop.
+    pub late_steps: usize,
+    /// Whether the worker confirmed the stop.
+    pub confirmed: bool,
+}
+
 /// The planning mode's state.
 pub struct Planning {
+    /// The last Stop and what followed it.
+    pub stop_trace: Option<StopTrace>,
     /// The setup (persisted).
     pub spec: PlanSpec,
     /// The current (or last) run.
@@ -255,6 +269,7 @@ impl Planning {
             run: Run::default(),
             playback: Playback::default(),
             message: None,
+            stop_trace: None,
             backend: None,
             id: 0,
             grid_texture: None,
@@ -341,6 +356,10 @@ impl Planning {
         if self.is_active() {
             self.send(Request::Stop);
             self.run.status = Status::Stopped;
+            self.stop_trace = Some(StopTrace {
+                id: self.id,
+                ..StopTrace::default()
+            });
             // Ignore whatever the old job still sends.
             self.id += 1;
         }
@@ -370,6 +389,13 @@ impl Planning {
     /// Apply one event of the current job (others are ignored).
     pub fn apply(&mut self, e: Event) {
         if e.id() != self.id {
+            if let Some(t) = self.stop_trace.as_mut().filter(|t| t.id == e.id()) {
+                match e {
+                    Event::Progress { .. } => t.late_steps += 1,
+                    Event::Stopped { .. } => t.confirmed = true,
+                    _ => {}
+                }
+            }
             return;
         }
         let run = &mut self.run;
@@ -592,41 +618,47 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
     egui::Grid::new("plan-numbers")
         .num_columns(2)
         .show(ui, |ui| {
-            ui.label("n (weight of n/m)");
-            ui.add(
-                egui::DragValue::new(&mut s.n)
-                    .speed(0.05)
-                    .range(0.0..=1e6)
-                    .max_decimals(4),
+            let n = egui::DragValue::new(&mut s.n)
+                .speed(0.05)
+                .range(0.0..=1e6)
+                .max_decimals(4);
+            row(ui, "n (weight of n/m)", n);
+            row(
+                ui,
+                "stages N",
+                egui::DragValue::new(&mut s.stages).range(0..=500),
             );
-            ui.end_row();
-            ui.label("stages N");
-            ui.add(egui::DragValue::new(&mut s.stages).range(0..=500));
-            ui.end_row();
-            ui.label(if s.is_mesh() {
+            let levels = if s.is_mesh() {
                 "levels S"
             } else {
                 "k_d levels"
-            });
-            ui.add(egui::DragValue::new(&mut s.levels).range(0..=10_000));
-            ui.end_row();
-            ui.label("index m");
+            };
+            row(
+                ui,
+                levels,
+                egui::DragValue::new(&mut s.levels).range(0..=10_000),
+            );
+            let l = ui.label("index m");
             egui::ComboBox::from_id_salt("plan-index")
                 .selected_text(part_name(s.part))
                 .show_ui(ui, |ui| {
                     for p in [TaskPart::Volume, TaskPart::Axial, TaskPart::Angular] {
                         ui.selectable_value(&mut s.part, p, part_name(p));
                     }
-                });
+                })
+                .response
+                .labelled_by(l.id);
             ui.end_row();
-            ui.label("method");
+            let l = ui.label("method");
             egui::ComboBox::from_id_salt("plan-method")
                 .selected_text(solvers_name(s.solvers))
                 .show_ui(ui, |ui| {
                     for m in [Solvers::Ga, Solvers::Dp, Solvers::Both, Solvers::Brute] {
                         ui.selectable_value(&mut s.solvers, m, solvers_name(m));
                     }
-                });
+                })
+                .response
+                .labelled_by(l.id);
             ui.end_row();
         });
     egui::CollapsingHeader::new("GA parameters")
@@ -634,37 +666,50 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
         .show(ui, |ui| {
             let g = &mut s.ga;
             egui::Grid::new("ga-numbers").num_columns(2).show(ui, |ui| {
-                ui.label("population");
-                ui.add(egui::DragValue::new(&mut g.population).range(0..=100_000));
-                ui.end_row();
-                ui.label("generations");
-                ui.add(egui::DragValue::new(&mut g.generations).range(0..=1_000_000));
-                ui.end_row();
-                ui.label("crossover rate");
-                ui.add(
+                row(
+                    ui,
+                    "population",
+                    egui::DragValue::new(&mut g.population).range(0..=100_000),
+                );
+                row(
+                    ui,
+                    "generations",
+                    egui::DragValue::new(&mut g.generations).range(0..=1_000_000),
+                );
+                row(
+                    ui,
+                    "crossover rate",
                     egui::DragValue::new(&mut g.crossover)
                         .speed(0.01)
                         .range(0.0..=1.0),
                 );
-                ui.end_row();
-                ui.label("mutation rate");
-                ui.add(
+                row(
+                    ui,
+                    "mutation rate",
                     egui::DragValue::new(&mut g.mutation)
                         .speed(0.005)
                         .range(0.0..=1.0),
                 );
-                ui.end_row();
-                ui.label("elitism");
-                ui.add(egui::DragValue::new(&mut g.elitism).range(0..=100_000));
-                ui.end_row();
-                ui.label("stall generations");
-                ui.add(egui::DragValue::new(&mut g.stall).range(0..=1_000_000));
-                ui.end_row();
-                ui.label("seed");
-                ui.add(egui::DragValue::new(&mut g.seed));
-                ui.end_row();
+                row(
+                    ui,
+                    "elitism",
+                    egui::DragValue::new(&mut g.elitism).range(0..=100_000),
+                );
+                row(
+                    ui,
+                    "stall generations",
+                    egui::DragValue::new(&mut g.stall).range(0..=1_000_000),
+                );
+                row(ui, "seed", egui::DragValue::new(&mut g.seed));
             });
         });
+}
+
+/// A grid row: a label and the widget it names (for screen readers too).
+fn row(ui: &mut egui::Ui, name: &str, widget: impl egui::Widget) {
+    let l = ui.label(name);
+    ui.add(widget).labelled_by(l.id);
+    ui.end_row();
 }
 
 fn part_name(p: TaskPart) -> &'static str {
@@ -709,7 +754,14 @@ pub fn status_text(p: &Planning) -> String {
             Some(m) => format!("status: paused, {}", step(m)),
             None => "status: paused".into(),
         },
-        Status::Stopped => format!("status: stopped after {} steps", run.events),
+        Status::Stopped => {
+            let confirmed = p.stop_trace.is_some_and(|t| t.confirmed);
+            format!(
+                "status: stopped after {} steps{}",
+                run.events,
+                if confirmed { " (worker confirmed)" } else { "" }
+            )
+        }
         Status::Done => format!("status: done, {} steps", run.events),
     }
 }

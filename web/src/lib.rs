@@ -1,11 +1,25 @@
 //! Browser entry point of manipulab: starts the app on the page's canvas
 //! (`#manipulab_canvas`), with eframe's wgpu renderer (WebGPU where the
 //! browser has it, WebGL2 otherwise). Built by `scripts/web-build`.
+//!
+//! Beside the app it provides what only a browser has:
+//! * the planner's Web Worker: `worker.js` loads this same module and
+//!   drives [`PlannerWorker`]; the page talks to it through
+//!   [`WebWorkerBackend`];
+//! * downloads for exports, and the current setup in the URL (`#s=…`), so
+//!   a shared link restores it.
 
 #[cfg(target_arch = "wasm32")]
 mod entry {
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    use manipulab::app::export::Platform;
+    use manipulab::app::plan::{InlineBackend, PlannerBackend};
+    use manipulab::planning::worker::{Event, Request, WorkerCore};
     use wasm_bindgen::JsCast as _;
-    use wasm_bindgen::prelude::wasm_bindgen;
+    use wasm_bindgen::prelude::{Closure, JsValue, wasm_bindgen};
+    use web_time::Duration;
 
     fn show_status(document: &web_sys::Document, text: &str) {
         if let Some(el) = document.get_element_by_id("status") {
@@ -13,14 +27,242 @@ mod entry {
         }
     }
 
-    /// Runs when the module loads.
+    /// The planner inside the Web Worker: JSON requests in, JSON arrays of
+    /// events out (see `worker.js`).
+    #[wasm_bindgen]
+    pub struct PlannerWorker {
+        core: WorkerCore,
+    }
+
+    fn events_json(events: &[Event]) -> String {
+        serde_json::to_string(events).unwrap_or_else(|_| "[]".into())
+    }
+
+    #[wasm_bindgen]
+    impl PlannerWorker {
+        /// An idle worker.
+        #[wasm_bindgen(constructor)]
+        #[allow(clippy::new_without_default)]
+        pub fn new() -> Self {
+            Self {
+                core: WorkerCore::new(),
+            }
+        }
+
+        /// Act on one request (JSON); the events it causes (JSON array).
+        pub fn handle(&mut self, request: &str) -> String {
+            match serde_json::from_str::<Request>(request) {
+                Ok(r) => events_json(&self.core.handle(r)),
+                Err(e) => {
+                    log::error!("manipulab worker: bad request {request:?}: {e}");
+                    "[]".into()
+                }
+            }
+        }
+
+        /// Work for up to `ms` milliseconds; the events (JSON array).
+        pub fn pump(&mut self, ms: f64) -> String {
+            events_json(&self.core.pump(Duration::from_secs_f64(ms.max(0.0) / 1e3)))
+        }
+
+        /// Whether there is work to do.
+        pub fn busy(&self) -> bool {
+            self.core.busy()
+        }
+    }
+
+    type Inbox = Rc<RefCell<Vec<Event>>>;
+
+    /// The page's side of the Web Worker. If the worker cannot start (an
+    /// old browser, or the page opened from `file://`), it falls back to
+    /// in-frame steps and says so.
+    pub struct WebWorkerBackend {
+        worker: Option<web_sys::Worker>,
+        inbox: Inbox,
+        failed: Rc<RefCell<Option<String>>>,
+        fallback: Option<InlineBackend>,
+        last_start: Option<Request>,
+        _on_message: Option<Closure<dyn FnMut(web_sys::MessageEvent)>>,
+        _on_error: Option<Closure<dyn FnMut(web_sys::ErrorEvent)>>,
+    }
+
+    impl WebWorkerBackend {
+        /// Start `worker.js` as a module worker.
+        pub fn new(ctx: &eframe::egui::Context) -> Self {
+            let inbox: Inbox = Rc::default();
+            let failed: Rc<RefCell<Option<String>>> = Rc::default();
+            let opts = web_sys::WorkerOptions::new();
+            opts.set_type(web_sys::WorkerType::Module);
+            let worker = match web_sys::Worker::new_with_options("./worker.js", &opts) {
+                Ok(w) => w,
+                Err(e) => {
+                    *failed.borrow_mut() = Some(format!("{e:?}"));
+                    return Self {
+                        worker: None,
+                        inbox,
+                        failed,
+                        fallback: None,
+                        last_start: None,
+                        _on_message: None,
+                        _on_error: None,
+                    };
+                }
+            };
+            let on_message = {
+                let (inbox, failed, ctx) = (Rc::clone(&inbox), Rc::clone(&failed), ctx.clone());
+                Closure::<dyn FnMut(_)>::new(move |e: web_sys::MessageEvent| {
+                    let Some(text) = e.data().as_string() else {
+                        return;
+                    };
+                    match serde_json::from_str::<Vec<Event>>(&text) {
+                        Ok(ev) => inbox.borrow_mut().extend(ev),
+                        Err(_) => {
+                            *failed.borrow_mut() = Some(text);
+                        }
+                    }
+                    ctx.request_repaint();
+                })
+            };
+            let on_error = {
+                let (failed, ctx) = (Rc::clone(&failed), ctx.clone());
+                Closure::<dyn FnMut(_)>::new(move |e: web_sys::ErrorEvent| {
+                    *failed.borrow_mut() = Some(e.message());
+                    ctx.request_repaint();
+                })
+            };
+            worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+            worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+            Self {
+                worker: Some(worker),
+                inbox,
+                failed,
+                fallback: None,
+                last_start: None,
+                _on_message: Some(on_message),
+                _on_error: Some(on_error),
+            }
+        }
+
+        fn fall_back(&mut self) {
+            if self.fallback.is_some() {
+                return;
+            }
+            let Some(reason) = self.failed.borrow().clone() else {
+                return;
+            };
+            log::error!("manipulab: the planner's Web Worker failed ({reason}); planning in-frame");
+            if let Some(w) = self.worker.take() {
+                w.terminate();
+            }
+            let mut inline = InlineBackend::new(Duration::from_millis(6));
+            if let Some(r) = self.last_start.take() {
+                inline.send(r);
+            }
+            self.fallback = Some(inline);
+        }
+    }
+
+    impl PlannerBackend for WebWorkerBackend {
+        fn send(&mut self, request: Request) {
+            self.fall_back();
+            if let Some(f) = self.fallback.as_mut() {
+                f.send(request);
+                return;
+            }
+            if matches!(request, Request::Start(_)) {
+                self.last_start = Some(request.clone());
+            }
+            if let (Some(w), Ok(text)) = (&self.worker, serde_json::to_string(&request)) {
+                if let Err(e) = w.post_message(&JsValue::from_str(&text)) {
+                    *self.failed.borrow_mut() = Some(format!("{e:?}"));
+                }
+            }
+        }
+
+        fn poll(&mut self) -> Vec<Event> {
+            self.fall_back();
+            let mut out = std::mem::take(&mut *self.inbox.borrow_mut());
+            if let Some(f) = self.fallback.as_mut() {
+                out.extend(f.poll());
+            }
+            if out
+                .iter()
+                .any(|e| matches!(e, Event::Done { .. } | Event::Stopped { .. }))
+            {
+                self.last_start = None;
+            }
+            out
+        }
+
+        fn name(&self) -> &'static str {
+            if self.fallback.is_some() {
+                "in-frame steps (the Web Worker failed; see the console)"
+            } else {
+                "Web Worker"
+            }
+        }
+    }
+
+    /// Downloads, and the setup in the URL.
+    struct WebPlatform;
+
+    impl Platform for WebPlatform {
+        fn save(&self, name: &str, mime: &str, bytes: &[u8]) -> Result<String, String> {
+            let err = |e: JsValue| format!("cannot download {name}: {e:?}");
+            let document = web_sys::window()
+                .and_then(|w| w.document())
+                .ok_or_else(|| "no document".to_owned())?;
+            let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
+            let opts = web_sys::BlobPropertyBag::new();
+            opts.set_type(mime);
+            let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &opts)
+                .map_err(err)?;
+            let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(err)?;
+            let a: web_sys::HtmlAnchorElement = document
+                .create_element("a")
+                .map_err(err)?
+                .dyn_into()
+                .map_err(|_| "not an anchor".to_owned())?;
+            a.set_href(&url);
+            a.set_download(name);
+            a.click();
+            web_sys::Url::revoke_object_url(&url).map_err(err)?;
+            Ok(format!("downloaded {name}"))
+        }
+
+        fn share_state(&self, json: &str) {
+            let Some(w) = web_sys::window() else { return };
+            let encoded: String = js_sys::encode_uri_component(json).into();
+            if let Ok(h) = w.history() {
+                let _ =
+                    h.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#s={encoded}")));
+            }
+        }
+    }
+
+    /// The setup in the page's URL, if any (`#s=<JSON, URI-encoded>`).
+    fn state_from_url() -> Option<manipulab::app::Persisted> {
+        let hash = web_sys::window()?.location().hash().ok()?;
+        let encoded = hash.strip_prefix("#s=")?;
+        let json: String = js_sys::decode_uri_component(encoded).ok()?.into();
+        match manipulab::app::parse_state(&json) {
+            Ok(p) => Some(p),
+            Err(e) => {
+                log::warn!("manipulab: ignoring the setup in the URL: {e}");
+                None
+            }
+        }
+    }
+
+    /// Runs when the module loads (on the page, and in the worker, where
+    /// there is no window and it does nothing).
     #[wasm_bindgen(start)]
     pub fn start() {
         eframe::WebLogger::init(log::LevelFilter::Warn).ok();
-        wasm_bindgen_futures::spawn_local(async {
-            let Some(document) = web_sys::window().and_then(|w| w.document()) else {
-                return;
-            };
+        let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+            return;
+        };
+        wasm_bindgen_futures::spawn_local(async move {
             let Some(canvas) = document
                 .get_element_by_id("manipulab_canvas")
                 .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
@@ -32,7 +274,16 @@ mod entry {
                 .start(
                     canvas,
                     eframe::WebOptions::default(),
-                    Box::new(|cc| Ok(Box::new(manipulab::app::ManipulabApp::new(cc)))),
+                    Box::new(|cc| {
+                        let mut app = manipulab::app::ManipulabApp::new(cc);
+                        app.platform = Box::new(WebPlatform);
+                        app.planning
+                            .set_backend(Box::new(WebWorkerBackend::new(&cc.egui_ctx)));
+                        if let Some(p) = state_from_url() {
+                            app.apply_state(p);
+                        }
+                        Ok(Box::new(app))
+                    }),
                 )
                 .await;
             match started {

@@ -1,0 +1,44 @@
+// The planner's Web Worker: the same wasm module as the page, running the
+// step-wise solvers (manipulab::planning::worker::WorkerCore) off the UI
+// thread. Messages are JSON strings of the worker protocol: requests in,
+// arrays of events out. Built into target/web by scripts/web-build.
+import init, { PlannerWorker } from "./manipulab_web.js";
+
+let worker = null;
+const pending = [];
+let scheduled = false;
+
+function post(events) {
+  if (events !== "[]") self.postMessage(events);
+}
+
+// Steps for up to 20 ms, then yields so that Stop and Pause get through.
+function pump() {
+  scheduled = false;
+  post(worker.pump(20));
+  schedule();
+}
+
+function schedule() {
+  if (!scheduled && worker.busy()) {
+    scheduled = true;
+    setTimeout(pump, 0);
+  }
+}
+
+function handle(message) {
+  post(worker.handle(message));
+  schedule();
+}
+
+// Messages that arrive while the module loads wait here.
+self.onmessage = (e) => (worker ? handle(e.data) : pending.push(e.data));
+
+init()
+  .then(() => {
+    worker = new PlannerWorker();
+    for (const m of pending.splice(0)) handle(m);
+  })
+  .catch((e) => {
+    self.postMessage(JSON.stringify({ worker_error: String(e) }));
+  });
