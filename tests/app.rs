@@ -373,9 +373,10 @@ fn a_fixed_seed_ga_run_reports_the_clis_cost() {
 #[test]
 fn bad_plan_settings_show_a_message_and_nothing_runs() {
     let mut h = planning_harness();
-    for (edit, message) in [
+    type Edit = (fn(&mut PlanSpec), &'static str);
+    let edits: [Edit; 3] = [
         (
-            (|s: &mut PlanSpec| s.stages = 0) as fn(&mut PlanSpec),
+            |s: &mut PlanSpec| s.stages = 0,
             "⚠ stages must be at least 1",
         ),
         (
@@ -386,7 +387,8 @@ fn bad_plan_settings_show_a_message_and_nothing_runs() {
             |s: &mut PlanSpec| s.free = [false; 3],
             "⚠ formulation R needs 1 or 2 free coordinates",
         ),
-    ] {
+    ];
+    for (edit, message) in edits {
         h.state_mut().planning.spec = PlanSpec::default();
         edit(&mut h.state_mut().planning.spec);
         h.run();

@@ -22,6 +22,24 @@ pub trait Platform {
     /// The file could not be written.
     fn save(&self, name: &str, mime: &str, bytes: &[u8]) -> Result<String, String>;
 
+    /// Save an image as PNG; returns where it went, in words. Natively
+    /// the `png` crate encodes it; the browser's platform lets its canvas
+    /// encode (which keeps an encoder out of the bundle).
+    ///
+    /// # Errors
+    /// Encoding or saving failed.
+    fn save_png(&self, name: &str, image: &egui::ColorImage) -> Result<String, String> {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            self.save(name, "image/png", &png(image)?)
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = image;
+            Err(format!("cannot save {name}: no PNG encoder here"))
+        }
+    }
+
     /// Publish the current setup (JSON) for sharing; the browser puts it
     /// in the page's URL. Natively nothing.
     fn share_state(&self, _json: &str) {}
@@ -192,6 +210,7 @@ pub fn index_json(job: &Job, coords: [&str; 3]) -> String {
 ///
 /// # Errors
 /// The encoder failed.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
     let [w, h] = image.size;
     let mut out = Vec::new();
@@ -204,7 +223,11 @@ pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
         enc.set_color(png::ColorType::Rgba);
         enc.set_depth(png::BitDepth::Eight);
         let mut writer = enc.write_header().map_err(|e| e.to_string())?;
-        let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+        let bytes: Vec<u8> = image
+            .pixels
+            .iter()
+            .flat_map(egui::Color32::to_array)
+            .collect();
         writer.write_image_data(&bytes).map_err(|e| e.to_string())?;
     }
     Ok(out)

@@ -83,6 +83,9 @@ pub enum Mode {
     Plan,
 }
 
+/// Called with the app at the end of every frame.
+pub type FrameHook = Box<dyn FnMut(&ManipulabApp)>;
+
 /// A screenshot that has arrived, with the view it was taken for.
 type Shot = std::sync::Arc<std::sync::Mutex<Option<(View, std::sync::Arc<egui::ColorImage>)>>>;
 
@@ -100,9 +103,27 @@ pub struct FrameStats {
     frames: u64,
     render_this_frame: f64,
     submit: Vec<f64>,
+    interval: Vec<f64>,
+    last_start: Option<Instant>,
 }
 
 impl FrameStats {
+    /// A frame starts: the interval since the last one.
+    fn start(&mut self, now: Instant) {
+        if let Some(last) = self.last_start.replace(now) {
+            if self.interval.len() == 120 {
+                self.interval.remove(0);
+            }
+            self.interval.push((now - last).as_secs_f64() * 1e3);
+        }
+    }
+
+    /// Median wall time between frames, ms (includes waiting for events
+    /// or the display).
+    pub fn median_interval_ms(&self) -> Option<f64> {
+        Self::median(&self.interval)
+    }
+
     fn push(&mut self, ms: f64, submit_ms: f64) {
         if self.recent.len() == 120 {
             self.recent.remove(0);
@@ -201,9 +222,13 @@ pub struct ManipulabApp {
     view_rects: [Option<egui::Rect>; 2],
     shot: Shot,
     shared: String,
+    shared_at: f64,
     screen_width: f32,
     /// The last export's outcome, in words.
     pub export_message: Option<String>,
+    /// Called at the end of every frame (the web crate publishes
+    /// [`status_json`](Self::status_json) for the page's scripts).
+    pub frame_hook: Option<FrameHook>,
 }
 
 impl ManipulabApp {
@@ -252,8 +277,10 @@ impl ManipulabApp {
             view_rects: [None; 2],
             shot: Shot::default(),
             shared: String::new(),
+            shared_at: f64::NEG_INFINITY,
             screen_width: 0.0,
             export_message: None,
+            frame_hook: None,
         };
         app.refresh();
         if p.velocity_camera.is_some() {
@@ -279,6 +306,48 @@ impl ManipulabApp {
         if p.velocity_camera.is_some() {
             self.framed = Some((self.settings.robot, self.velocity_radius()));
         }
+    }
+
+    /// What a script (or a test) may ask about the running app, as JSON:
+    /// mode, robot, pose, the index readouts (or the message), the plan's
+    /// status and progress, and the frame statistics.
+    pub fn status_json(&self) -> String {
+        let readout = match &self.evaluation.readout {
+            Ok(r) => serde_json::json!({
+                "m": r.indices.summary.volume,
+                "mu_min": r.indices.summary.mu_min,
+                "dexterity": r.indices.summary.dexterity,
+                "yoshikawa": r.indices.yoshikawa,
+                "inv_condition": r.indices.inv_condition,
+            }),
+            Err(msg) => serde_json::json!({ "error": msg }),
+        };
+        let run = &self.planning.run;
+        let plans: Vec<_> = run
+            .plans
+            .iter()
+            .map(|p| serde_json::json!({"method": p.method, "cost": p.cost, "steps": p.steps}))
+            .collect();
+        serde_json::json!({
+            "mode": self.mode,
+            "robot": self.settings.robot,
+            "pose": self.settings.pose(),
+            "readout": readout,
+            "plan": {
+                "status": plan::status_text(&self.planning),
+                "backend": self.planning.backend_name(),
+                "events": run.events,
+                "ga_steps": run.ga.points.len(),
+                "dp_steps": run.dp.points.len(),
+                "plans": plans,
+                "errors": run.errors,
+            },
+            "frames": self.stats.frames(),
+            "median_frame_ms": self.stats.median_ms(),
+            "median_app_ms": self.stats.median_app_ms(),
+            "median_interval_ms": self.stats.median_interval_ms(),
+        })
+        .to_string()
     }
 
     /// Whether the 3D views render (a wgpu device is present).
@@ -390,8 +459,8 @@ impl ManipulabApp {
         );
         let rect = rect.intersect(bounds);
         let outcome = if rect.is_positive() {
-            export::png(&img.region(&rect, Some(ppp)))
-                .and_then(|bytes| self.platform.save(which.file_name(), "image/png", &bytes))
+            self.platform
+                .save_png(which.file_name(), &img.region(&rect, Some(ppp)))
         } else {
             Err("the view is not on screen".into())
         };
@@ -683,6 +752,7 @@ fn exit_after_from_env() -> Option<u64> {
 impl eframe::App for ManipulabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let start = Instant::now();
+        self.stats.start(start);
         let rs = frame.wgpu_render_state().cloned();
         self.screen_width = ui.ctx().content_rect().width();
         let now = ui.input(|i| i.time);
@@ -770,12 +840,14 @@ impl eframe::App for ManipulabApp {
         {
             #[cfg(not(target_arch = "wasm32"))]
             println!(
-                "manipulab: {} frames; median per frame: {:.2} ms in ui(), of which 3D views {:.2} ms, queue.submit {:.2} ms; app's own CPU time {:.2} ms; 3D views {}",
+                "manipulab: {} frames; median per frame: {:.2} ms between frames, {:.2} ms in ui(), of which 3D views {:.2} ms, queue.submit {:.2} ms; app's own CPU time {:.2} ms; plan: {}; 3D views {}",
                 self.stats.frames(),
+                self.stats.median_interval_ms().unwrap_or(0.0),
                 self.stats.median_ms().unwrap_or(0.0),
                 self.stats.median_render_ms().unwrap_or(0.0),
                 self.stats.median_submit_ms().unwrap_or(0.0),
                 self.stats.median_app_ms().unwrap_or(0.0),
+                plan::status_text(&self.planning),
                 if self.has_gpu() {
                     "rendered with wgpu"
                 } else {
@@ -787,10 +859,19 @@ impl eframe::App for ManipulabApp {
         if self.exit_after.is_some() {
             ui.ctx().request_repaint();
         }
-        let shared = serde_json::to_string(&self.persisted()).unwrap_or_default();
-        if shared != self.shared {
-            self.platform.share_state(&shared);
-            self.shared = shared;
+        if let Some(mut hook) = self.frame_hook.take() {
+            hook(self);
+            self.frame_hook = Some(hook);
+        }
+        // Publish the setup for sharing at most twice a second (browsers
+        // throttle URL updates that come faster).
+        if now - self.shared_at >= 0.5 {
+            self.shared_at = now;
+            let shared = serde_json::to_string(&self.persisted()).unwrap_or_default();
+            if shared != self.shared {
+                self.platform.share_state(&shared);
+                self.shared = shared;
+            }
         }
     }
 
@@ -806,13 +887,18 @@ impl eframe::App for ManipulabApp {
 /// When no window or GPU context can be created.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run_native(initial: Option<Persisted>) -> eframe::Result {
-    let options = eframe::NativeOptions {
+    let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("manipulab")
             .with_inner_size([1280.0, 800.0])
             .with_min_inner_size([800.0, 500.0]),
         ..Default::default()
     };
+    if exit_after_from_env().is_some() {
+        // Measuring: draw as fast as frames can be made, not at the
+        // display's (or Xvfb's emulated) refresh.
+        options.wgpu_options.surface.present_mode = egui_wgpu::wgpu::PresentMode::AutoNoVsync;
+    }
     eframe::run_native(
         "manipulab",
         options,

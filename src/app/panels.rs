@@ -470,7 +470,8 @@ pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 .into_iter()
                 .enumerate()
             {
-                if app.mode == Mode::Explore && job.as_ref().is_some_and(|j| j.is_done()) {
+                if app.mode == Mode::Explore && job.as_ref().is_some_and(super::jobs::Job::is_done)
+                {
                     for json in [false, true] {
                         let ext = if json { "json" } else { "csv" };
                         tables.push((

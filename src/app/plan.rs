@@ -564,11 +564,11 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
                 }
             ));
             if s.variant == Variant::Mesh {
-                for c in 0..3 {
+                for (c, name) in COORDS.iter().enumerate() {
                     if s.free[c] {
                         let unit = if c == 0 { "m" } else { "rad" };
                         ui.horizontal(|ui| {
-                            ui.label(format!("{} range", COORDS[c]));
+                            ui.label(format!("{name} range"));
                             ui.add(
                                 egui::DragValue::new(&mut s.ranges[c][0])
                                     .speed(0.01)
@@ -844,6 +844,19 @@ pub(super) fn readouts(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     super::panels::export_buttons(app, ui);
 }
 
+/// At most about 2000 points of a long curve (every k-th and the last),
+/// finite values only: plotting 50 000 generations would cost frames.
+fn thin(points: &[[f64; 3]], i: usize) -> Vec<[f64; 2]> {
+    let k = points.len().div_ceil(2000).max(1);
+    let last = points.len().saturating_sub(1);
+    points
+        .iter()
+        .enumerate()
+        .filter(|&(j, q)| (j % k == 0 || j == last) && q[i].is_finite())
+        .map(|(_, q)| [q[0], q[i]])
+        .collect()
+}
+
 fn line(name: &str, pts: Vec<[f64; 2]>, color: egui::Color32) -> Line<'static> {
     Line::new(name.to_owned(), PlotPoints::from(pts))
         .color(color)
@@ -915,14 +928,7 @@ pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                 .y_axis_label("V")
                 .allow_scroll(false)
                 .show(ui, |pl| {
-                    let pts = |i: usize| -> Vec<[f64; 2]> {
-                        run.ga
-                            .points
-                            .iter()
-                            .filter(|q| q[i].is_finite())
-                            .map(|q| [q[0], q[i]])
-                            .collect()
-                    };
+                    let pts = |i: usize| thin(&run.ga.points, i);
                     pl.line(line("GA-DP best", pts(1), palette[0]).width(2.0));
                     pl.line(line("GA-DP mean", pts(2), palette[1]));
                     if let Some(dp) = run.plan(Method::Dp) {
@@ -1049,6 +1055,16 @@ pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_curves_are_thinned_to_about_2000_points() {
+        let pts: Vec<[f64; 3]> = (0..50_000).map(|j| [j as f64, 1.0, f64::NAN]).collect();
+        let t = thin(&pts, 1);
+        assert!((2000..=2001).contains(&t.len()), "{}", t.len());
+        assert_eq!(t.last(), Some(&[49_999.0, 1.0]));
+        assert!(thin(&pts, 2).is_empty(), "NaN is left out");
+        assert_eq!(thin(&pts[..10], 1).len(), 10);
+    }
 
     #[test]
     fn pose_interpolates_between_nodes() {

@@ -230,6 +230,53 @@ mod entry {
             Ok(format!("downloaded {name}"))
         }
 
+        fn save_png(&self, name: &str, image: &eframe::egui::ColorImage) -> Result<String, String> {
+            let err = |e: JsValue| format!("cannot save {name}: {e:?}");
+            let document = web_sys::window()
+                .and_then(|w| w.document())
+                .ok_or_else(|| "no document".to_owned())?;
+            let [w, h] = image.size;
+            let (w, h) = (
+                u32::try_from(w).map_err(|e| e.to_string())?,
+                u32::try_from(h).map_err(|e| e.to_string())?,
+            );
+            let canvas: web_sys::HtmlCanvasElement = document
+                .create_element("canvas")
+                .map_err(err)?
+                .dyn_into()
+                .map_err(|_| "not a canvas".to_owned())?;
+            canvas.set_width(w);
+            canvas.set_height(h);
+            let ctx: web_sys::CanvasRenderingContext2d = canvas
+                .get_context("2d")
+                .map_err(err)?
+                .ok_or_else(|| "no 2d context".to_owned())?
+                .dyn_into()
+                .map_err(|_| "not a 2d context".to_owned())?;
+            let bytes: Vec<u8> = image
+                .pixels
+                .iter()
+                .flat_map(eframe::egui::Color32::to_array)
+                .collect();
+            let data = web_sys::ImageData::new_with_u8_clamped_array_and_sh(
+                wasm_bindgen::Clamped(&bytes),
+                w,
+                h,
+            )
+            .map_err(err)?;
+            ctx.put_image_data(&data, 0.0, 0.0).map_err(err)?;
+            let url = canvas.to_data_url_with_type("image/png").map_err(err)?;
+            let a: web_sys::HtmlAnchorElement = document
+                .create_element("a")
+                .map_err(err)?
+                .dyn_into()
+                .map_err(|_| "not an anchor".to_owned())?;
+            a.set_href(&url);
+            a.set_download(name);
+            a.click();
+            Ok(format!("downloaded {name}"))
+        }
+
         fn share_state(&self, json: &str) {
             let Some(w) = web_sys::window() else { return };
             let encoded: String = js_sys::encode_uri_component(json).into();
@@ -252,6 +299,18 @@ mod entry {
                 None
             }
         }
+    }
+
+    thread_local! {
+        static STATUS: RefCell<String> = const { RefCell::new(String::new()) };
+    }
+
+    /// The running app's status as JSON (see `ManipulabApp::status_json`):
+    /// the page exposes it as `window.manipulab_query()` for scripts and
+    /// the browser test. Empty until the first frame.
+    #[wasm_bindgen]
+    pub fn query() -> String {
+        STATUS.with(|s| s.borrow().clone())
     }
 
     /// Runs when the module loads (on the page, and in the worker, where
@@ -282,6 +341,9 @@ mod entry {
                         if let Some(p) = state_from_url() {
                             app.apply_state(p);
                         }
+                        app.frame_hook = Some(Box::new(|app| {
+                            STATUS.with(|s| *s.borrow_mut() = app.status_json());
+                        }));
                         Ok(Box::new(app))
                     }),
                 )
