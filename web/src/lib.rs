@@ -203,6 +203,19 @@ mod entry {
         }
     }
 
+    /// Let the browser download `url` as `name` (a click on an `<a download>`).
+    fn download(document: &web_sys::Document, url: &str, name: &str) -> Result<String, String> {
+        let a: web_sys::HtmlAnchorElement = document
+            .create_element("a")
+            .map_err(|e| format!("cannot download {name}: {e:?}"))?
+            .dyn_into()
+            .map_err(|_| "not an anchor".to_owned())?;
+        a.set_href(url);
+        a.set_download(name);
+        a.click();
+        Ok(format!("downloaded {name}"))
+    }
+
     /// Downloads, and the setup in the URL.
     struct WebPlatform;
 
@@ -218,16 +231,9 @@ mod entry {
             let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &opts)
                 .map_err(err)?;
             let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(err)?;
-            let a: web_sys::HtmlAnchorElement = document
-                .create_element("a")
-                .map_err(err)?
-                .dyn_into()
-                .map_err(|_| "not an anchor".to_owned())?;
-            a.set_href(&url);
-            a.set_download(name);
-            a.click();
+            let done = download(&document, &url, name);
             web_sys::Url::revoke_object_url(&url).map_err(err)?;
-            Ok(format!("downloaded {name}"))
+            done
         }
 
         fn save_png(&self, name: &str, image: &eframe::egui::ColorImage) -> Result<String, String> {
@@ -266,15 +272,7 @@ mod entry {
             .map_err(err)?;
             ctx.put_image_data(&data, 0.0, 0.0).map_err(err)?;
             let url = canvas.to_data_url_with_type("image/png").map_err(err)?;
-            let a: web_sys::HtmlAnchorElement = document
-                .create_element("a")
-                .map_err(err)?
-                .dyn_into()
-                .map_err(|_| "not an anchor".to_owned())?;
-            a.set_href(&url);
-            a.set_download(name);
-            a.click();
-            Ok(format!("downloaded {name}"))
+            download(&document, &url, name)
         }
 
         fn share_state(&self, json: &str) {

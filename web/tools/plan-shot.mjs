@@ -46,10 +46,12 @@ console.log(`idle: ${stats(await page.evaluate(() => window.__frames.splice(0)))
 await page.mouse.click(27, 118); // "Run"
 await page.waitForTimeout(1500);
 await page.screenshot({ path: `${out}-1-running.png` });
+console.log(`running: ${JSON.stringify(await page.evaluate(() => window.manipulab_query()))}`);
 await page.waitForTimeout(2500);
 await page.screenshot({ path: `${out}-2-running.png` });
 console.log(`planning: ${stats(await page.evaluate(() => window.__frames.splice(0)))}`);
 await page.waitForTimeout(8000);
 await page.screenshot({ path: `${out}-3-later.png` });
+console.log(`status: ${JSON.stringify(await page.evaluate(() => window.manipulab_query()))}`);
 console.log(`errors: ${errors.length}`);
 await browser.close();
