@@ -172,10 +172,10 @@ mod entry {
             if matches!(request, Request::Start(_)) {
                 self.last_start = Some(request.clone());
             }
-            if let (Some(w), Ok(text)) = (&self.worker, serde_json::to_string(&request)) {
-                if let Err(e) = w.post_message(&JsValue::from_str(&text)) {
-                    *self.failed.borrow_mut() = Some(format!("{e:?}"));
-                }
+            if let (Some(w), Ok(text)) = (&self.worker, serde_json::to_string(&request))
+                && let Err(e) = w.post_message(&JsValue::from_str(&text))
+            {
+                *self.failed.borrow_mut() = Some(format!("{e:?}"));
             }
         }
 
