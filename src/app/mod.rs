@@ -364,6 +364,7 @@ impl ManipulabApp {
             gpu: self.gpu.take(),
             exit_after: self.exit_after,
             platform: std::mem::replace(&mut self.platform, Box::new(export::Nowhere)),
+            frame_hook: self.frame_hook.take(),
             planning,
             ..Self::with_state(Persisted::default())
         };

@@ -400,7 +400,16 @@ impl Planning {
         }
         let run = &mut self.run;
         match e {
-            Event::Started { grid, .. } => run.grid = grid,
+            Event::Started { grid, .. } => {
+                // A (re)start of this job: anything from an earlier start
+                // (the browser's fallback replays a job) is dropped.
+                *run = Run {
+                    status: run.status,
+                    job: run.job.take(),
+                    grid,
+                    ..Run::default()
+                };
+            }
             Event::Progress {
                 method,
                 progress,

@@ -58,6 +58,13 @@ impl Solvers {
     }
 }
 
+/// Most stages a setup may have.
+pub const MAX_STAGES: usize = 1000;
+/// Largest GA population.
+pub const MAX_POPULATION: usize = 100_000;
+/// Most GA generations.
+pub const MAX_GENERATIONS: usize = 10_000_000;
+
 /// Names of the pose coordinates (z, α, β), by index.
 pub const COORDS: [&str; 3] = ["z", "α", "β"];
 
@@ -171,6 +178,19 @@ impl PlanSpec {
     /// The first bad setting, in words (zero stages, an empty range, DP on a
     /// problem without a meshgrid, bad GA parameters, …).
     pub fn validate(&self, robot: &Pu3rpr, limits: &[Limit]) -> Result<(), PlanError> {
+        // Bounds that keep a setup from a file or a shared link within
+        // memory (the meshgrid holds (N + 1)·S^k nodes).
+        for (name, value, max) in [
+            ("stages", self.stages, MAX_STAGES),
+            ("population", self.ga.population, MAX_POPULATION),
+            ("generations", self.ga.generations, MAX_GENERATIONS),
+        ] {
+            if value > max {
+                return Err(PlanError::Input(format!(
+                    "{name} must be at most {max}, got {value}"
+                )));
+            }
+        }
         let scenario = self.scenario(robot.clone(), limits.to_vec());
         match (self.formulation, self.variant) {
             (Formulation::P, _) => self.null_space(scenario).validate()?,
@@ -194,6 +214,8 @@ impl PlanSpec {
                 }
                 _ => 1,
             };
+            // genes ≤ 2·MAX_STAGES: the cast is exact.
+            #[allow(clippy::cast_possible_truncation, clippy::cast_possible_wrap)]
             let total = (self.levels as f64).powi(genes as i32);
             if total > 1e6 {
                 return Err(PlanError::TooLarge(format!(
@@ -311,6 +333,16 @@ mod tests {
             },
             "n must",
         );
+        check(
+            PlanSpec {
+                stages: 1_000_000,
+                ..PlanSpec::default()
+            },
+            "stages must be at most",
+        );
+        let mut s = PlanSpec::default();
+        s.ga.generations = usize::MAX;
+        check(s, "generations must be at most");
     }
 
     #[test]

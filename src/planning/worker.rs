@@ -600,6 +600,23 @@ mod tests {
     }
 
     #[test]
+    fn an_infinite_cost_survives_json_as_null() {
+        let p = Progress {
+            step: 1,
+            steps: 2,
+            best: f64::INFINITY,
+            mean: f64::INFINITY,
+            worst: f64::INFINITY,
+            best_genome: vec![3, 4],
+            evaluations: 5,
+            elapsed_ms: 0.5,
+        };
+        let text = serde_json::to_string(&p).unwrap();
+        assert!(text.contains(r#""best":null"#), "{text}");
+        assert_eq!(serde_json::from_str::<Progress>(&text).unwrap(), p);
+    }
+
+    #[test]
     fn bad_settings_fail_without_running() {
         let mut core = WorkerCore::new();
         let ev = core.handle(job(
@@ -618,35 +635,38 @@ mod tests {
     #[test]
     fn thread_worker_runs_and_stops_within_a_step() {
         let w = spawn(|| {}).unwrap();
-        let mut spec = small();
-        spec.solvers = Solvers::Ga;
-        spec.ga.generations = 100_000;
-        spec.ga.stall = 100_000;
+        // DP over α and β on 41 levels: every stage is 41⁴ ≈ 2.8 M
+        // transitions, a step slow enough that no events queue up unseen.
+        let spec = PlanSpec {
+            free: [false, true, true],
+            solvers: Solvers::Dp,
+            ..PlanSpec::default()
+        };
         w.send(job(9, spec));
-        let timeout = Duration::from_secs(20);
-        // Wait for a few generations.
-        let mut seen = 0;
-        while seen < 3 {
+        let timeout = Duration::from_secs(60);
+        loop {
             match w.wait(timeout) {
-                Some(Event::Progress { .. }) => seen += 1,
+                Some(Event::Progress { .. }) => break,
                 Some(_) => {}
                 None => panic!("no progress from the worker thread"),
             }
         }
         w.send(Request::Stop);
-        // After Stop, at most one more step reports before Stopped.
+        // The step under way when the flag went up may still report; no
+        // other step may.
         let mut after = 0;
         loop {
             match w.wait(timeout) {
                 Some(Event::Stopped { id: 9 }) => break,
-                Some(Event::Progress { .. }) => after += 1,
+                Some(Event::Progress { progress, .. }) => {
+                    after += 1;
+                    assert!(progress.step < 20, "DP ran to its end");
+                }
                 Some(e) => panic!("unexpected {e:?}"),
                 None => panic!("the worker did not stop"),
             }
         }
-        // Progress already queued before the Stop may still arrive; the
-        // thread itself takes at most one step after the flag is raised.
-        let _ = after;
+        assert!(after <= 1, "{after} steps after Stop");
         assert!(w.poll().is_empty());
         // Restart on the same thread.
         w.send(job(10, small()));

@@ -83,7 +83,7 @@ mod entry {
         fallback: Option<InlineBackend>,
         last_start: Option<Request>,
         _on_message: Option<Closure<dyn FnMut(web_sys::MessageEvent)>>,
-        _on_error: Option<Closure<dyn FnMut(web_sys::ErrorEvent)>>,
+        _on_error: Option<Closure<dyn FnMut(web_sys::Event)>>,
     }
 
     impl WebWorkerBackend {
@@ -125,8 +125,13 @@ mod entry {
             };
             let on_error = {
                 let (failed, ctx) = (Rc::clone(&failed), ctx.clone());
-                Closure::<dyn FnMut(_)>::new(move |e: web_sys::ErrorEvent| {
-                    *failed.borrow_mut() = Some(e.message());
+                // A script that fails to load raises a plain Event, not an
+                // ErrorEvent.
+                Closure::<dyn FnMut(_)>::new(move |e: web_sys::Event| {
+                    let why = e
+                        .dyn_ref::<web_sys::ErrorEvent>()
+                        .map_or_else(|| "worker.js failed to load".to_owned(), |e| e.message());
+                    *failed.borrow_mut() = Some(why);
                     ctx.request_repaint();
                 })
             };
@@ -169,8 +174,11 @@ mod entry {
                 f.send(request);
                 return;
             }
-            if matches!(request, Request::Start(_)) {
-                self.last_start = Some(request.clone());
+            match &request {
+                Request::Start(_) => self.last_start = Some(request.clone()),
+                // A stopped job is not replayed by the fallback.
+                Request::Stop => self.last_start = None,
+                Request::Pause | Request::Resume => {}
             }
             if let (Some(w), Ok(text)) = (&self.worker, serde_json::to_string(&request))
                 && let Err(e) = w.post_message(&JsValue::from_str(&text))
@@ -185,9 +193,12 @@ mod entry {
             if let Some(f) = self.fallback.as_mut() {
                 out.extend(f.poll());
             }
-            if out
-                .iter()
-                .any(|e| matches!(e, Event::Done { .. } | Event::Stopped { .. }))
+            // Forget the job once it has ended (events of older jobs do not
+            // count).
+            if let Some(Request::Start(job)) = &self.last_start
+                && out.iter().any(|e| {
+                    e.id() == job.id && matches!(e, Event::Done { .. } | Event::Stopped { .. })
+                })
             {
                 self.last_start = None;
             }
@@ -204,15 +215,21 @@ mod entry {
     }
 
     /// Let the browser download `url` as `name` (a click on an `<a download>`).
+    /// The anchor is in the page while it is clicked (some browsers ignore
+    /// a detached one).
     fn download(document: &web_sys::Document, url: &str, name: &str) -> Result<String, String> {
+        let err = |e: JsValue| format!("cannot download {name}: {e:?}");
         let a: web_sys::HtmlAnchorElement = document
             .create_element("a")
-            .map_err(|e| format!("cannot download {name}: {e:?}"))?
+            .map_err(err)?
             .dyn_into()
             .map_err(|_| "not an anchor".to_owned())?;
         a.set_href(url);
         a.set_download(name);
+        let body = document.body().ok_or_else(|| "no body".to_owned())?;
+        body.append_child(&a).map_err(err)?;
         a.click();
+        a.remove();
         Ok(format!("downloaded {name}"))
     }
 
@@ -232,7 +249,16 @@ mod entry {
                 .map_err(err)?;
             let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(err)?;
             let done = download(&document, &url, name);
-            web_sys::Url::revoke_object_url(&url).map_err(err)?;
+            // Revoke once the download has started, not at once.
+            let revoke = Closure::once_into_js(move || {
+                let _ = web_sys::Url::revoke_object_url(&url);
+            });
+            if let Some(w) = web_sys::window() {
+                let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
+                    revoke.unchecked_ref(),
+                    10_000,
+                );
+            }
             done
         }
 
