@@ -221,6 +221,7 @@ pub struct ManipulabApp {
     /// Where each 3D view was drawn last frame (points).
     view_rects: [Option<egui::Rect>; 2],
     shot: Shot,
+    shot_requested: Option<f64>,
     shared: String,
     shared_at: f64,
     screen_width: f32,
@@ -276,6 +277,7 @@ impl ManipulabApp {
             platform: export::default_platform(),
             view_rects: [None; 2],
             shot: Shot::default(),
+            shot_requested: None,
             shared: String::new(),
             shared_at: f64::NEG_INFINITY,
             screen_width: 0.0,
@@ -442,12 +444,25 @@ impl ManipulabApp {
             }
             repaint.request_repaint();
         });
+        self.shot_requested = Some(ctx.input(|i| i.time));
     }
 
-    fn take_screenshot(&mut self) {
+    fn take_screenshot(&mut self, ctx: &egui::Context) {
         let Some((which, img)) = self.shot.lock().ok().and_then(|mut s| s.take()) else {
+            // Keep frames coming while the picture is on its way (reading
+            // it back may need a few); give up after 10 s with a message.
+            if let Some(t0) = self.shot_requested {
+                if ctx.input(|i| i.time) - t0 > 10.0 {
+                    self.shot_requested = None;
+                    self.export_message =
+                        Some("⚠ the screenshot for the PNG did not arrive".into());
+                } else {
+                    ctx.request_repaint_after(Duration::from_millis(50));
+                }
+            }
             return;
         };
+        self.shot_requested = None;
         let Some(rect) = self.view_rects[which as usize] else {
             return;
         };
@@ -780,7 +795,7 @@ impl eframe::App for ManipulabApp {
                 self.settings.pu_pose = pose;
             }
         }
-        self.take_screenshot();
+        self.take_screenshot(&ui.ctx().clone());
 
         egui::Panel::top("top").show(ui, |ui| panels::top_bar(self, ui));
         if self.mode == Mode::Plan {

@@ -53,5 +53,26 @@ console.log(`planning: ${stats(await page.evaluate(() => window.__frames.splice(
 await page.waitForTimeout(8000);
 await page.screenshot({ path: `${out}-3-later.png` });
 console.log(`status: ${JSON.stringify(await page.evaluate(() => window.manipulab_query()))}`);
+// Downloads: the plan as CSV, the robot view as PNG (buttons of the Export
+// box once the plan is done, at their places in a 1280×800 page).
+const download = async (x, y) => {
+  const [d] = await Promise.all([page.waitForEvent("download", { timeout: 30000 }), page.mouse.click(x, y)]);
+  const file = `${out}-${d.suggestedFilename()}`;
+  await d.saveAs(file);
+  return file;
+};
+try {
+  const csv = await download(1056, 289);
+  const { readFileSync } = await import("node:fs");
+  const lines = readFileSync(csv, "utf8").trim().split("\n");
+  console.log(`download ${csv}: ${lines.length} lines; header ${lines[0].slice(0, 40)}…`);
+  const png = await download(1070, 312);
+  const bytes = readFileSync(png);
+  console.log(`download ${png}: ${bytes.length} bytes, PNG signature ${bytes.subarray(1, 4).toString()}`);
+} catch (e) {
+  errors.push(`download: ${e}`);
+  console.log(`download failed: ${e}`);
+  await page.screenshot({ path: `${out}-4-download-failed.png` });
+}
 console.log(`errors: ${errors.length}`);
 await browser.close();
