@@ -426,24 +426,29 @@ fn map_image(app: &ManipulabApp, index: PlotIndex) -> Option<(egui::ColorImage, 
         .iter()
         .map(|c| c.as_ref().map(|i| index.of(i)))
         .collect();
+    Some(heat_image(MAP_SIDE, MAP_SIDE, &vals))
+}
+
+/// A heat map of `w × h` cells, `vals[x + y·w]` (`None`: unreachable, in
+/// grey), coloured over the finite range; with that range. Row 0 of the
+/// image is the top, the largest y.
+pub(super) fn heat_image(w: usize, h: usize, vals: &[Option<f64>]) -> (egui::ColorImage, f64, f64) {
     let (lo, hi) = vals
         .iter()
         .flatten()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
-    let mut img = egui::ColorImage::filled([MAP_SIDE, MAP_SIDE], egui::Color32::TRANSPARENT);
-    for (k, v) in vals.iter().enumerate() {
-        let (ix, iy) = (k % MAP_SIDE, k / MAP_SIDE);
-        // Row 0 of the image is the top: largest y.
-        let px = ix + (MAP_SIDE - 1 - iy) * MAP_SIDE;
-        img.pixels[px] = match v {
+    let mut img = egui::ColorImage::filled([w, h], egui::Color32::TRANSPARENT);
+    for (k, v) in vals.iter().enumerate().take(w * h) {
+        let (ix, iy) = (k % w, k / w);
+        img.pixels[ix + (h - 1 - iy) * w] = match v {
             Some(v) if hi > lo => colormap((v - lo) / (hi - lo)),
             Some(_) => colormap(0.5),
             None => egui::Color32::from_gray(90).gamma_multiply(0.35),
         };
     }
-    Some((img, lo, hi))
+    (img, lo, hi)
 }
 
 /// Export buttons: the index tables, the plans, the 3D views.
@@ -696,6 +701,17 @@ mod tests {
         assert_eq!(num(0.0), "0");
         assert_eq!(num(f64::NAN), "—");
         assert_eq!(num(1.5e-5), "1.500e-5");
+    }
+
+    #[test]
+    fn heat_image_puts_large_y_on_top_and_unreachable_in_grey() {
+        // 2 × 2: (x, y) = (0, 0) low, (1, 1) high, (1, 0) unreachable.
+        let (img, lo, hi) = heat_image(2, 2, &[Some(1.0), None, Some(2.0), Some(3.0)]);
+        assert_eq!((lo, hi), (1.0, 3.0));
+        assert_eq!(img.pixels[2], colormap(0.0), "(0, 0) is bottom left");
+        assert_eq!(img.pixels[1], colormap(1.0), "(1, 1) is top right");
+        assert_eq!(img.pixels[0], colormap(0.5));
+        assert_ne!(img.pixels[3], colormap(0.0));
     }
 
     #[test]

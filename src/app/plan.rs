@@ -19,7 +19,7 @@ use crate::polytope::P3;
 use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
 
 use super::model::Settings;
-use super::panels::{colormap, num};
+use super::panels::{heat_image, num};
 
 /// Where plan requests go and events come from.
 pub trait PlannerBackend {
@@ -873,27 +873,17 @@ fn line(name: &str, pts: Vec<[f64; 2]>, color: egui::Color32) -> Line<'static> {
 }
 
 fn grid_image(g: &GridView) -> egui::ColorImage {
+    // x: stage, y: level.
     let (w, h) = (g.times.len(), g.values.len());
-    let (lo, hi) =
-        g.m.iter()
-            .flatten()
-            .flatten()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                (a.min(v), b.max(v))
-            });
-    let mut img = egui::ColorImage::filled([w, h], egui::Color32::TRANSPARENT);
-    for (k, stage) in g.m.iter().enumerate() {
-        for (i, v) in stage.iter().enumerate() {
-            // Row 0 of the image is the top: the largest level.
-            let px = k + (h - 1 - i) * w;
-            img.pixels[px] = match v {
-                Some(v) if hi > lo => colormap((v - lo) / (hi - lo)),
-                Some(_) => colormap(0.5),
-                None => egui::Color32::from_gray(90).gamma_multiply(0.35),
-            };
-        }
-    }
-    img
+    let vals: Vec<Option<f64>> = (0..w * h)
+        .map(|c| {
+            g.m.get(c % w)
+                .and_then(|stage| stage.get(c / w))
+                .copied()
+                .flatten()
+        })
+        .collect();
+    heat_image(w, h, &vals).0
 }
 
 /// The bottom panel in planning mode: progress and the best path (paper
