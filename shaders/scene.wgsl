@@ -38,6 +38,16 @@ fn vs_mesh(v: MeshIn) -> MeshOut {
     return o;
 }
 
+// The views render into a plain (non-sRGB) 8-bit texture that egui shows
+// as it shows its own textures, as gamma-encoded values: colours are lit
+// in linear RGB and encoded to sRGB on output.
+fn encode(rgb: vec3<f32>) -> vec3<f32> {
+    let c = clamp(rgb, vec3<f32>(0.0), vec3<f32>(1.0));
+    let lo = c * 12.92;
+    let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - vec3<f32>(0.055);
+    return select(hi, lo, c <= vec3<f32>(0.0031308));
+}
+
 fn shade(f: MeshOut, n_in: vec3<f32>) -> vec4<f32> {
     let view = normalize(u.eye.xyz - f.world);
     var n = normalize(n_in);
@@ -50,7 +60,7 @@ fn shade(f: MeshOut, n_in: vec3<f32>) -> vec4<f32> {
     let h = normalize(l + view);
     let spec = pow(max(dot(n, h), 0.0), 48.0) * 0.3;
     let rgb = f.color.rgb * (0.32 + 0.6 * diffuse + fill) + vec3<f32>(spec) * f.color.a;
-    return vec4<f32>(rgb, f.color.a);
+    return vec4<f32>(encode(rgb), f.color.a);
 }
 
 @fragment
@@ -100,5 +110,5 @@ fn vs_line(v: LineIn) -> LineOut {
 
 @fragment
 fn fs_line(f: LineOut) -> @location(0) vec4<f32> {
-    return f.color;
+    return vec4<f32>(encode(f.color.rgb), f.color.a);
 }

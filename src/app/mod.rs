@@ -87,7 +87,16 @@ pub enum Mode {
 pub type FrameHook = Box<dyn FnMut(&ManipulabApp)>;
 
 /// A screenshot that has arrived, with the view it was taken for.
-type Shot = std::sync::Arc<std::sync::Mutex<Option<(View, std::sync::Arc<egui::ColorImage>)>>>;
+type Shot = std::sync::Arc<std::sync::Mutex<Option<(Capture, std::sync::Arc<egui::ColorImage>)>>>;
+
+/// What a screenshot is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Capture {
+    /// A 3D view's PNG export (the frame cropped to the view).
+    View(View),
+    /// The whole window, saved at exit (`MANIPULAB_SCREENSHOT`).
+    Window,
+}
 
 struct Gpu {
     renderer: Renderer3d,
@@ -230,7 +239,22 @@ pub struct ManipulabApp {
     /// Called at the end of every frame (the web crate publishes
     /// [`status_json`](Self::status_json) for the page's scripts).
     pub frame_hook: Option<FrameHook>,
+    /// Screen rectangles (points) of widgets that scripts and tests look
+    /// for: `"slider z"` (one per pose coordinate), `"Run"`, `"heat map"`.
+    /// Refilled as the widgets are drawn; published by
+    /// [`status_json`](Self::status_json).
+    pub landmarks: std::collections::BTreeMap<String, egui::Rect>,
+    /// Print no wall-clock times (frame time, a plan's run time), so that
+    /// two renders of the same state are the same picture (snapshot tests).
+    pub stable_text: bool,
+    /// `MANIPULAB_SCREENSHOT`: save the whole window as this PNG before
+    /// closing at `MANIPULAB_EXIT_AFTER_FRAMES` (native only).
+    exit_screenshot: Option<std::path::PathBuf>,
 }
+
+/// Background of the 3D views (linear RGB, the clear colour), dark and
+/// light theme.
+pub const VIEW_BACKGROUND: [[f64; 3]; 2] = [[0.02, 0.022, 0.03], [0.93, 0.94, 0.96]];
 
 impl ManipulabApp {
     /// Create the app, restoring the persisted state when there is one.
@@ -247,6 +271,10 @@ impl ManipulabApp {
             velocity: None,
         });
         app.exit_after = exit_after_from_env();
+        #[cfg(not(target_arch = "wasm32"))]
+        if app.exit_after.is_some() {
+            app.exit_screenshot = std::env::var_os("MANIPULAB_SCREENSHOT").map(Into::into);
+        }
         app
     }
 
@@ -283,6 +311,9 @@ impl ManipulabApp {
             screen_width: 0.0,
             export_message: None,
             frame_hook: None,
+            landmarks: std::collections::BTreeMap::new(),
+            stable_text: false,
+            exit_screenshot: None,
         };
         app.refresh();
         if p.velocity_camera.is_some() {
@@ -344,12 +375,22 @@ impl ManipulabApp {
                 "plans": plans,
                 "errors": run.errors,
             },
+            "widgets": self
+                .landmarks
+                .iter()
+                .map(|(k, r)| (k.clone(), serde_json::json!([r.min.x, r.min.y, r.max.x, r.max.y])))
+                .collect::<serde_json::Map<_, _>>(),
             "frames": self.stats.frames(),
             "median_frame_ms": self.stats.median_ms(),
             "median_app_ms": self.stats.median_app_ms(),
             "median_interval_ms": self.stats.median_interval_ms(),
         })
         .to_string()
+    }
+
+    /// Where a 3D view was last drawn (points).
+    pub fn view_rect(&self, which: View) -> Option<egui::Rect> {
+        self.view_rects[which as usize]
     }
 
     /// Whether the 3D views render (a wgpu device is present).
@@ -436,6 +477,10 @@ impl ManipulabApp {
 
     /// Ask for a PNG of a 3D view; it is saved when the frame arrives.
     pub fn request_png(&mut self, ctx: &egui::Context, which: View) {
+        self.request_capture(ctx, Capture::View(which));
+    }
+
+    fn request_capture(&mut self, ctx: &egui::Context, which: Capture) {
         let slot = std::sync::Arc::clone(&self.shot);
         let repaint = ctx.clone();
         ctx.request_screenshot(move |img| {
@@ -454,6 +499,7 @@ impl ManipulabApp {
             if let Some(t0) = self.shot_requested {
                 if ctx.input(|i| i.time) - t0 > 10.0 {
                     self.shot_requested = None;
+                    self.exit_screenshot = None;
                     self.export_message =
                         Some("⚠ the screenshot for the PNG did not arrive".into());
                 } else {
@@ -463,6 +509,17 @@ impl ManipulabApp {
             return;
         };
         self.shot_requested = None;
+        let which = match which {
+            Capture::View(v) => v,
+            Capture::Window => {
+                let Some(path) = self.exit_screenshot.take() else {
+                    return;
+                };
+                let outcome = write_png(&path, &img);
+                self.export_message = Some(outcome.unwrap_or_else(|e| format!("⚠ {e}")));
+                return;
+            }
+        };
         let Some(rect) = self.view_rects[which as usize] else {
             return;
         };
@@ -516,11 +573,7 @@ impl ManipulabApp {
         }
         let cam = *cam;
         let dark = ui.visuals().dark_mode;
-        let bg = if dark {
-            [0.02, 0.022, 0.03]
-        } else {
-            [0.93, 0.94, 0.96]
-        };
+        let bg = VIEW_BACKGROUND[usize::from(!dark)];
         let ppp = ui.ctx().pixels_per_point();
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let px = [
@@ -771,6 +824,7 @@ impl eframe::App for ManipulabApp {
         self.stats.start(start);
         let rs = frame.wgpu_render_state().cloned();
         self.screen_width = ui.ctx().content_rect().width();
+        self.landmarks.clear();
         let now = ui.input(|i| i.time);
         let dt = self.last_time.map_or(0.0, |t| (now - t).clamp(0.0, 0.1));
         self.last_time = Some(now);
@@ -853,7 +907,19 @@ impl eframe::App for ManipulabApp {
         self.stats.push(start.elapsed().as_secs_f64() * 1e3, submit);
         if let Some(n) = self.exit_after
             && self.stats.frames() >= n
+            && self.exit_screenshot.is_some()
         {
+            // Take the picture of the window first; close once it is saved.
+            if self.shot_requested.is_none() {
+                self.request_capture(ui.ctx(), Capture::Window);
+            }
+        } else if let Some(n) = self.exit_after
+            && self.stats.frames() >= n
+        {
+            #[cfg(not(target_arch = "wasm32"))]
+            if let Some(msg) = &self.export_message {
+                println!("manipulab: {msg}");
+            }
             #[cfg(not(target_arch = "wasm32"))]
             println!(
                 "manipulab: {} frames; median per frame: {:.2} ms between frames, {:.2} ms in ui(), of which 3D views {:.2} ms, queue.submit {:.2} ms; app's own CPU time {:.2} ms; plan: {}; 3D views {}",
@@ -893,6 +959,21 @@ impl eframe::App for ManipulabApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, STORAGE_KEY, &self.persisted());
+    }
+}
+
+/// Save a screenshot as a PNG file.
+fn write_png(path: &std::path::Path, img: &egui::ColorImage) -> Result<String, String> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let bytes = export::png(img)?;
+        std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        Ok(format!("saved the window as {}", path.display()))
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = img;
+        Err(format!("cannot write {}: no files here", path.display()))
     }
 }
 

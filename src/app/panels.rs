@@ -67,7 +67,9 @@ pub(super) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     egui::Theme::Dark
                 });
             }
-            if let Some(ms) = app.stats.median_ms() {
+            if let Some(ms) = app.stats.median_ms()
+                && !app.stable_text
+            {
                 ui.weak(format!("CPU {ms:.1} ms/frame (median)"));
             }
         });
@@ -160,13 +162,14 @@ pub(super) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let ranges = s.pose_ranges();
     let pose = s.pose_mut();
     for (k, (name, unit, (lo, hi))) in ranges.iter().enumerate() {
-        ui.add(
+        let r = ui.add(
             egui::Slider::new(&mut pose[k], *lo..=*hi)
                 .text(*name)
                 .suffix(format!(" {unit}"))
                 .max_decimals(4)
                 .clamping(egui::SliderClamping::Never),
         );
+        app.landmarks.insert(format!("slider {name}"), r.rect);
     }
 
     ui.separator();
@@ -663,7 +666,7 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     _ => "no reachable pose in this slice".to_owned(),
                 };
                 ui.label(&title);
-                Plot::new("map")
+                let shown = Plot::new("map")
                     .data_aspect(1.0)
                     .x_axis_label(format!("{} / {}", ax.0, ax.1))
                     .y_axis_label(format!("{} / {}", ay.0, ay.1))
@@ -684,6 +687,7 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                                 .color(egui::Color32::RED),
                         );
                     });
+                app.landmarks.insert("heat map".into(), shown.response.rect);
             },
         );
     });

@@ -506,10 +506,9 @@ pub(super) fn controls(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     }
     ui.horizontal_wrapped(|ui| {
         let status = app.planning.run.status;
-        if ui
-            .add_enabled(check.is_ok() && !active, egui::Button::new("Run"))
-            .clicked()
-        {
+        let run = ui.add_enabled(check.is_ok() && !active, egui::Button::new("Run"));
+        app.landmarks.insert("Run".into(), run.rect);
+        if run.clicked() {
             let ctx = ui.ctx().clone();
             app.planning.message = app.planning.start(&ctx, &app.settings).err();
         }
@@ -777,6 +776,7 @@ pub fn status_text(p: &Planning) -> String {
 
 /// The right panel in planning mode: status, results, playback, export.
 pub(super) fn readouts(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
+    let stable_text = app.stable_text;
     let p = &mut app.planning;
     ui.heading("Plan");
     ui.label(status_text(p));
@@ -809,9 +809,14 @@ pub(super) fn readouts(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
             let kd: Vec<String> = plan.kd.iter().map(|&k| num(k)).collect();
             ui.label(format!("k_d = {}", kd.join(", ")));
         }
+        let wall = if stable_text {
+            "– ms".to_owned()
+        } else {
+            format!("{:.1} ms", plan.wall_ms)
+        };
         ui.label(format!(
-            "{} evaluations, {} steps, {:.1} ms",
-            plan.evaluations, plan.steps, plan.wall_ms
+            "{} evaluations, {} steps, {wall}",
+            plan.evaluations, plan.steps
         ));
         let e = plan.trajectory.tracking_error;
         ui.weak(format!(

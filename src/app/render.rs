@@ -12,7 +12,20 @@ use egui_wgpu::wgpu::util::DeviceExt;
 use super::camera::OrbitCamera;
 use super::scene::{LineVertex, MeshVertex, Scene};
 
-const COLOR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// Not an sRGB format: egui samples a texture's bytes as gamma-encoded
+/// values (its own textures are), so the shaders write sRGB-encoded colour
+/// (`encode` in the shader) and the clear colour is encoded here.
+const COLOR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// The sRGB encoding of a linear RGB component in `[0, 1]`.
+pub fn srgb_encode(v: f64) -> f64 {
+    let v = v.clamp(0.0, 1.0);
+    if v <= 0.003_130_8 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
+}
 const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 #[repr(C)]
@@ -400,9 +413,9 @@ impl Renderer3d {
                     resolve_target,
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: background[0],
-                            g: background[1],
-                            b: background[2],
+                            r: srgb_encode(background[0]),
+                            g: srgb_encode(background[1]),
+                            b: srgb_encode(background[2]),
                             a: 1.0,
                         }),
                         store: wgpu::StoreOp::Store,
@@ -462,4 +475,22 @@ fn msaa_from_env() -> Option<u32> {
 
 fn count(n: usize) -> u32 {
     u32::try_from(n).unwrap_or(u32::MAX)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::srgb_encode;
+
+    #[test]
+    fn srgb_encoding_matches_the_standard() {
+        // IEC 61966-2-1: the linear segment, its joint, and mid-grey.
+        assert!((srgb_encode(0.0)).abs() < 1e-15);
+        assert!((srgb_encode(1.0) - 1.0).abs() < 1e-12);
+        assert!((srgb_encode(0.002) - 0.025_84).abs() < 1e-12);
+        assert!((srgb_encode(0.003_130_8) - 0.040_45).abs() < 1e-4);
+        assert!((srgb_encode(0.214_041) - 0.5).abs() < 1e-5);
+        // Out of range is clamped.
+        assert!((srgb_encode(2.0) - 1.0).abs() < 1e-12);
+        assert!(srgb_encode(-1.0).abs() < 1e-15);
+    }
 }
