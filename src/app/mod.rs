@@ -99,6 +99,8 @@ enum Capture {
 }
 
 struct Gpu {
+    /// The adapter: backend and name, e.g. `Vulkan: llvmpipe (…)`.
+    adapter: String,
     renderer: Renderer3d,
     robot: Option<ViewTarget>,
     velocity: Option<ViewTarget>,
@@ -266,6 +268,10 @@ impl ManipulabApp {
         install_fonts(&cc.egui_ctx);
         let mut app = Self::with_state(persisted);
         app.gpu = cc.wgpu_render_state.as_ref().map(|rs| Gpu {
+            adapter: {
+                let i = rs.adapter.get_info();
+                format!("{:?}: {}", i.backend, i.name)
+            },
             renderer: Renderer3d::new(rs),
             robot: None,
             velocity: None,
@@ -375,6 +381,8 @@ impl ManipulabApp {
                 "plans": plans,
                 "errors": run.errors,
             },
+            "renderer": self.gpu.as_ref().map(|g| g.adapter.clone()),
+            "export_message": self.export_message,
             "widgets": self
                 .landmarks
                 .iter()

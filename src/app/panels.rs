@@ -38,13 +38,15 @@ pub(super) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         ui.heading("manipulab");
         ui.label("mixed prismatic/revolute velocity performance");
         ui.separator();
-        ui.selectable_value(&mut app.mode, Mode::Explore, "Explore")
+        let explore = ui
+            .selectable_value(&mut app.mode, Mode::Explore, "Explore")
             .on_hover_text("Both mechanisms, their velocity polytopes and indices");
-        if ui
+        app.landmarks.insert("Explore".into(), explore.rect);
+        let plan = ui
             .selectable_value(&mut app.mode, Mode::Plan, "Plan trajectory")
-            .on_hover_text("The PU-3RPR's optimal path by DP and GA-DP (sec. 8.3)")
-            .clicked()
-        {
+            .on_hover_text("The PU-3RPR's optimal path by DP and GA-DP (sec. 8.3)");
+        app.landmarks.insert("Plan trajectory".into(), plan.rect);
+        if plan.clicked() {
             app.settings.robot = RobotKind::Pu3rpr;
         }
         ui.separator();
@@ -506,11 +508,10 @@ pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             let mut save = None;
             ui.horizontal_wrapped(|ui| {
                 for (name, table) in &tables {
-                    if ui
-                        .small_button(name.trim_start_matches("manipulab-"))
-                        .on_hover_text(format!("Save {name}"))
-                        .clicked()
-                    {
+                    let short = name.trim_start_matches("manipulab-");
+                    let b = ui.small_button(short).on_hover_text(format!("Save {name}"));
+                    app.landmarks.insert(short.to_owned(), b.rect);
+                    if b.clicked() {
                         save = Some((name.clone(), *table));
                     }
                 }
@@ -547,11 +548,15 @@ pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 app.save_text(&name, mime, &text);
             }
             ui.horizontal(|ui| {
-                if ui.small_button("robot view PNG").clicked() {
-                    app.request_png(ui.ctx(), View::Robot);
-                }
-                if ui.small_button("velocity view PNG").clicked() {
-                    app.request_png(ui.ctx(), View::Velocity);
+                for (label, view) in [
+                    ("robot view PNG", View::Robot),
+                    ("velocity view PNG", View::Velocity),
+                ] {
+                    let b = ui.small_button(label);
+                    app.landmarks.insert(label.to_owned(), b.rect);
+                    if b.clicked() {
+                        app.request_png(ui.ctx(), view);
+                    }
                 }
             });
             if let Some(msg) = &app.export_message {

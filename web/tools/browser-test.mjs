@@ -1,0 +1,247 @@
+// The browser test: the web bundle in Debian's headless Chromium, driven by
+// playwright-core, once on WebGL2 and once on WebGPU (both SwiftShader).
+//
+//   node web/tools/browser-test.mjs [BUNDLE_DIR] [OUT_DIR]
+//
+// BUNDLE_DIR is scripts/web-build's output (default target/web-bundle); the
+// screenshots, the downloads and the page's console go to OUT_DIR (default
+// target/browser). The bundle is served on 127.0.0.1 by this script;
+// /noworker/ serves it without worker.js, to test the planner's fallback.
+// The app is read through window.manipulab_query() (the app's status JSON:
+// readouts, plan progress, frame count, widget rectangles). Prints one line
+// per test and a closing "N passed, M failed"; exits 1 when one failed.
+import { chromium } from "playwright-core";
+import http from "node:http";
+import fs from "node:fs";
+import path from "node:path";
+
+const bundle = path.resolve(process.argv[2] ?? "target/web-bundle");
+const out = path.resolve(process.argv[3] ?? "target/browser");
+const chromiumPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
+fs.mkdirSync(out, { recursive: true });
+if (!fs.existsSync(path.join(bundle, "index.html"))) {
+  console.error(`no bundle in ${bundle}: run scripts/web-build first`);
+  process.exit(2);
+}
+
+// ---- a static server for the bundle --------------------------------------
+const types = {
+  ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm",
+  ".json": "application/json", ".svg": "image/svg+xml",
+};
+const server = http.createServer((req, res) => {
+  let p = decodeURIComponent(new URL(req.url, "http://localhost").pathname);
+  const noWorker = p.startsWith("/noworker/");
+  if (noWorker) p = p.slice("/noworker".length);
+  if (p.endsWith("/")) p += "index.html";
+  const file = path.join(bundle, path.normalize(p));
+  if (!file.startsWith(bundle) || (noWorker && p === "/worker.js") || !fs.existsSync(file)) {
+    res.writeHead(404).end("not found");
+    return;
+  }
+  res.writeHead(200, { "content-type": types[path.extname(file)] ?? "application/octet-stream" });
+  fs.createReadStream(file).pipe(res);
+});
+await new Promise((ok) => server.listen(0, "127.0.0.1", ok));
+const base = `http://127.0.0.1:${server.address().port}`;
+
+// ---- the harness ----------------------------------------------------------
+const results = [];
+const log = fs.createWriteStream(path.join(out, "console.log"));
+async function test(name, fn) {
+  const t0 = Date.now();
+  try {
+    await fn();
+    results.push(true);
+    console.log(`ok      ${name} (${((Date.now() - t0) / 1000).toFixed(1)} s)`);
+  } catch (e) {
+    results.push(false);
+    console.log(`FAILED  ${name} (${((Date.now() - t0) / 1000).toFixed(1)} s): ${e.message}`);
+  }
+}
+function check(cond, msg) {
+  if (!cond) throw new Error(msg);
+}
+const query = (page) => page.evaluate(() => window.manipulab_query?.() ?? null);
+const centre = (r) => [(r[0] + r[2]) / 2, (r[1] + r[3]) / 2];
+const sleep = (ms) => new Promise((ok) => setTimeout(ok, ms));
+
+const baseFlags = [
+  "--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
+  "--disable-component-update", "--disable-sync",
+];
+const modes = {
+  webgl2: { flags: ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"], renderer: "Gl" },
+  webgpu: {
+    flags: ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-angle=vulkan",
+      "--use-vulkan=swiftshader", "--use-webgpu-adapter=swiftshader", "--enable-unsafe-swiftshader"],
+    renderer: "BrowserWebGpu",
+  },
+};
+
+// A plan long enough to watch (several seconds in the worker): sec. 8.3,
+// n = 1, β free, 4000 generations without a stall stop. The in-frame
+// fallback gets a short one: it advances a few milliseconds per frame, and
+// a SwiftShader frame takes about half a second.
+const planState = (generations) => ({
+  mode: "Plan",
+  settings: { robot: "Pu3rpr" },
+  plan: { n: 1.0, ga: { population: 200, generations, stall: generations, seed: 3 } },
+});
+const planUrl = (prefix, generations) =>
+  `${base}${prefix}?plan#s=${encodeURIComponent(JSON.stringify(planState(generations)))}`;
+
+async function openPage(browser, mode, errors) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+  page.on("console", (m) => {
+    log.write(`[${mode} console.${m.type()}] ${m.text()}\n`);
+    if (m.type() === "error") errors.push(m.text());
+  });
+  page.on("pageerror", (e) => {
+    log.write(`[${mode} pageerror] ${e}\n`);
+    errors.push(String(e));
+  });
+  return page;
+}
+
+/// Load `url` and wait for the app's first frame.
+async function load(page, url) {
+  await page.goto(url);
+  await page.waitForFunction(() => (window.manipulab_query?.()?.frames ?? 0) >= 1, null, { timeout: 120000 });
+  return query(page);
+}
+
+/// Click the Run button and follow the plan to its end; returns samples.
+async function runPlan(page) {
+  const q0 = await query(page);
+  check(q0.mode === "Plan", `mode ${q0.mode}`);
+  check(q0.widgets.Run, "no Run button on screen");
+  await page.mouse.click(...centre(q0.widgets.Run));
+  const samples = [];
+  const t0 = Date.now();
+  for (;;) {
+    const q = await query(page);
+    samples.push({ t: Date.now() - t0, frames: q.frames, status: q.plan.status, ga: q.plan.ga_steps, q });
+    if (q.plan.plans.length > 0 && q.plan.status.startsWith("status: done")) break;
+    check(!q.plan.status.startsWith("status: stopped"), q.plan.status);
+    check(q.plan.errors.length === 0, `plan errors: ${q.plan.errors}`);
+    check(Date.now() - t0 < 180000, `no end after 180 s: ${q.plan.status}`);
+    await sleep(150);
+  }
+  return samples;
+}
+
+async function download(page, q, label, file) {
+  const r = q.widgets[label];
+  check(r, `no "${label}" button on screen`);
+  const [d] = await Promise.all([
+    page.waitForEvent("download", { timeout: 40000 }),
+    page.mouse.click(...centre(r)),
+  ]);
+  const to = path.join(out, file);
+  await d.saveAs(to);
+  return fs.readFileSync(to);
+}
+
+for (const [mode, { flags, renderer }] of Object.entries(modes)) {
+  const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...flags] });
+  const errors = [];
+  const page = await openPage(browser, mode, errors);
+
+  await test(`${mode}: the app loads and draws its first frame`, async () => {
+    const q = await load(page, `${base}/`);
+    check(q.renderer?.startsWith(renderer), `renderer ${q.renderer}, want ${renderer}`);
+    check(q.readout.m > 0, `readout ${JSON.stringify(q.readout)}`);
+    await sleep(1000);
+    await page.screenshot({ path: path.join(out, `${mode}-explore.png`) });
+  });
+
+  await test(`${mode}: dragging the z slider changes the pose and m`, async () => {
+    const q0 = await query(page);
+    const r = q0.widgets["slider z"];
+    check(r, "no z slider on screen");
+    // The rail is the slider's first 100 points; drag from 20 % to 70 %.
+    const y = (r[1] + r[3]) / 2;
+    await page.mouse.move(r[0] + 20, y);
+    await page.mouse.down();
+    await page.mouse.move(r[0] + 70, y, { steps: 8 });
+    await page.mouse.up();
+    await page.waitForFunction(
+      ([z, m]) => {
+        const q = window.manipulab_query();
+        return q.pose[2] !== z && q.readout.m !== undefined && q.readout.m !== m;
+      },
+      [q0.pose[2], q0.readout.m],
+      { timeout: 60000 },
+    );
+    const q1 = await query(page);
+    check(q1.pose[2] > q0.pose[2], `z went from ${q0.pose[2]} to ${q1.pose[2]}`);
+    check(Number.isFinite(q1.readout.m) && q1.readout.m !== q0.readout.m, `m ${q0.readout.m} → ${q1.readout.m}`);
+    await page.screenshot({ path: path.join(out, `${mode}-slider.png`) });
+  });
+
+  let planned = null;
+  await test(`${mode}: GA-DP runs in the Web Worker while frames keep coming`, async () => {
+    await load(page, planUrl("", 4000));
+    const samples = await runPlan(page);
+    const end = samples.at(-1).q;
+    check(end.plan.backend === "Web Worker", `backend ${end.plan.backend}`);
+    const running = samples.filter((s) => s.status.startsWith("status: running, GA-DP"));
+    check(running.length >= 3, `only ${running.length} samples while GA-DP ran: ${samples.map((s) => s.status)}`);
+    const [a, b] = [running[0], running.at(-1)];
+    check(b.ga > a.ga, `GA progress did not grow while running (${a.ga} → ${b.ga})`);
+    // The UI is not held up by the solver: at least one frame a second
+    // (a SwiftShader frame takes about 0.5 s here).
+    const frames = b.frames - a.frames;
+    check(frames >= 3 && frames >= (b.t - a.t) / 1000,
+      `frames did not keep coming (${a.frames} → ${b.frames} in ${b.t - a.t} ms)`);
+    const ga = end.plan.plans.find((p) => p.method === "ga");
+    check(ga && Number.isFinite(ga.cost) && ga.cost > 0, `plans ${JSON.stringify(end.plan.plans)}`);
+    planned = end;
+    console.log(`        GA-DP V = ${ga.cost} in ${ga.steps} steps; ${running.length} samples while running, frames ${a.frames} → ${b.frames} in ${((b.t - a.t) / 1000).toFixed(1)} s`);
+    await page.screenshot({ path: path.join(out, `${mode}-plan.png`) });
+  });
+
+  await test(`${mode}: the plan downloads as CSV and a 3D view as PNG`, async () => {
+    check(planned, "no finished plan");
+    const q = await query(page);
+    const csv = (await download(page, q, "plan-ga.csv", `${mode}-plan-ga.csv`)).toString("utf8").trim().split("\n");
+    check(csv.length === 22 && csv[0].startsWith("t_s,"), `CSV of ${csv.length} lines, header ${csv[0]}`);
+    const png = await download(page, q, "robot view PNG", `${mode}-robot-view.png`);
+    check(png.subarray(1, 4).toString() === "PNG", "not a PNG");
+    const w = png.readUInt32BE(16);
+    const h = png.readUInt32BE(20);
+    check(w > 100 && h > 100 && w < 1280 && h < 800, `PNG of ${w}×${h}, want the robot view only`);
+  });
+
+  await test(`${mode}: no panic and no console error`, async () => {
+    check(errors.length === 0, `${errors.length} errors: ${errors.slice(0, 3).join(" | ")}`);
+  });
+  await browser.close();
+}
+
+// The fallback: without worker.js the plan runs in-frame, and says so.
+{
+  const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgl2.flags] });
+  const errors = [];
+  const page = await openPage(browser, "noworker", errors);
+  await test("webgl2 without worker.js: the plan runs in-frame and says so", async () => {
+    await load(page, planUrl("/noworker/", 20));
+    const samples = await runPlan(page);
+    const end = samples.at(-1).q;
+    check(end.plan.backend?.startsWith("in-frame steps"), `backend ${end.plan.backend}`);
+    check(end.plan.plans.some((p) => p.method === "ga"), "no GA-DP plan");
+    // The only errors are the missing worker's.
+    const other = errors.filter((e) => !/worker|404|Not Found/i.test(e));
+    check(other.length === 0, `other errors: ${other.slice(0, 3).join(" | ")}`);
+    await page.screenshot({ path: path.join(out, "noworker-plan.png") });
+  });
+  await browser.close();
+}
+
+server.close();
+log.end();
+const passed = results.filter(Boolean).length;
+const failed = results.length - passed;
+console.log(`browser tests: ${passed} passed, ${failed} failed (screenshots and console in ${path.relative(process.cwd(), out)})`);
+process.exit(failed ? 1 : 0);
