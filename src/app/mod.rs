@@ -252,6 +252,8 @@ pub struct ManipulabApp {
     /// `MANIPULAB_SCREENSHOT`: save the whole window as this PNG before
     /// closing at `MANIPULAB_EXIT_AFTER_FRAMES` (native only).
     exit_screenshot: Option<std::path::PathBuf>,
+    /// The closing line is printed and the window asked to close.
+    exit_announced: bool,
 }
 
 /// Background of the 3D views (linear RGB, the clear colour), dark and
@@ -320,6 +322,7 @@ impl ManipulabApp {
             landmarks: std::collections::BTreeMap::new(),
             stable_text: false,
             exit_screenshot: None,
+            exit_announced: false,
         };
         app.refresh();
         if p.velocity_camera.is_some() {
@@ -923,7 +926,9 @@ impl eframe::App for ManipulabApp {
             }
         } else if let Some(n) = self.exit_after
             && self.stats.frames() >= n
+            && !self.exit_announced
         {
+            self.exit_announced = true;
             #[cfg(not(target_arch = "wasm32"))]
             if let Some(msg) = &self.export_message {
                 println!("manipulab: {msg}");

@@ -14,6 +14,7 @@ import { chromium } from "playwright-core";
 import http from "node:http";
 import fs from "node:fs";
 import path from "node:path";
+import { execFileSync } from "node:child_process";
 
 const bundle = path.resolve(process.argv[2] ?? "target/web-bundle");
 const out = path.resolve(process.argv[3] ?? "target/browser");
@@ -88,6 +89,13 @@ const planState = (generations) => ({
   settings: { robot: "Pu3rpr" },
   plan: { n: 1.0, ga: { population: 200, generations, stall: generations, seed: 3 } },
 });
+// The same run on the command line (the native build, when there is one):
+// the browser's GA-DP must give exactly its cost.
+const cli = process.env.MANIPULAB_BIN ?? "target/release/manipulab";
+const cliCost = fs.existsSync(cli)
+  ? JSON.parse(execFileSync(cli, ["plan", "--n", "1", "--method", "ga", "--population", "200",
+    "--generations", "4000", "--stall", "4000", "--seed", "3", "--json"])).cost
+  : null;
 const planUrl = (prefix, generations) =>
   `${base}${prefix}?plan#s=${encodeURIComponent(JSON.stringify(planState(generations)))}`;
 
@@ -197,8 +205,11 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
       `frames did not keep coming (${a.frames} → ${b.frames} in ${b.t - a.t} ms)`);
     const ga = end.plan.plans.find((p) => p.method === "ga");
     check(ga && Number.isFinite(ga.cost) && ga.cost > 0, `plans ${JSON.stringify(end.plan.plans)}`);
+    if (cliCost !== null) {
+      check(ga.cost === cliCost, `GA-DP V = ${ga.cost} in the browser, ${cliCost} on the command line`);
+    }
     planned = end;
-    console.log(`        GA-DP V = ${ga.cost} in ${ga.steps} steps; ${running.length} samples while running, frames ${a.frames} → ${b.frames} in ${((b.t - a.t) / 1000).toFixed(1)} s`);
+    console.log(`        GA-DP V = ${ga.cost} in ${ga.steps} steps (command line: ${cliCost ?? "not built"}); ${running.length} samples while running, frames ${a.frames} → ${b.frames} in ${((b.t - a.t) / 1000).toFixed(1)} s`);
     await page.screenshot({ path: path.join(out, `${mode}-plan.png`) });
   });
 
