@@ -1,7 +1,7 @@
 // The planner's Web Worker: the same wasm module as the page, running the
 // step-wise solvers (manipulab::planning::worker::WorkerCore) off the UI
 // thread. Messages are JSON strings of the worker protocol: requests in,
-// arrays of events out. Built into target/web by scripts/web-build.
+// arrays of events out. Copied into target/web-bundle by scripts/web-build.
 import init, { PlannerWorker } from "./manipulab_web.js";
 
 let worker = null;
