@@ -452,3 +452,64 @@ fn a_shared_state_restores_mode_and_plan_setup() {
     assert_eq!(s.settings.robot, RobotKind::Pu3rpr);
     assert!(manipulab::app::parse_state("not json").is_err());
 }
+
+#[test]
+fn the_concepts_view_shows_the_papers_planar_examples() {
+    let mut h = harness();
+    h.get_by_label("Concepts").click();
+    h.run();
+    assert_eq!(h.state().mode, manipulab::app::Mode::Concepts);
+    // Sec. 3.2: J = I is isotropic by the 2-norm, not by the ∞-norm.
+    assert_eq!(readout(&h, "μmin = "), "μmin = 1.000 m/s");
+    assert_eq!(readout(&h, "μmax = "), "μmax = 1.414 m/s");
+    assert_eq!(readout(&h, "ι = "), "ι = μmin/μmax = 0.7071");
+    assert_eq!(readout(&h, "κ⁻¹ = "), "κ⁻¹ = 1.000");
+    assert_eq!(readout(&h, "m = "), "m = 4.000 (m/s)² (area)");
+    assert!(has_text(&h, "isotropic by the 2-norm"));
+    // Eq. 3.4: the mixed polygon, larger than both groups together. The
+    // sweep plays (and repaints) until paused.
+    h.get_by_label("Mixed actuation (eq. 3.4)").click();
+    h.run_steps(3);
+    let phase = h.state().concepts.sweep_phase;
+    h.run_steps(3);
+    assert_ne!(
+        phase,
+        h.state().concepts.sweep_phase,
+        "the sweep does not play"
+    );
+    h.get_by_label("play").click();
+    h.run();
+    assert!(!h.state().concepts.sweep_playing);
+    let f = h.state().concepts.figure().unwrap();
+    let m = f.indices.summary.volume;
+    let groups: f64 = f.indices.group_volumes.iter().map(|g| g.volume).sum();
+    assert!(m > groups, "{m} vs {groups}");
+    let label = format!("m = {} (m/s)² (area)", manipulab::app::panels::num(m));
+    assert_eq!(readout(&h, "m = "), label);
+    assert!(readout(&h, "ζ = ").starts_with("ζ = μmin/μmax = "));
+    // A singular block: a flat polygon, zeros, no NaN anywhere on screen.
+    h.state_mut().concepts.jq = [[1.0, 1.0], [1.0, 1.0]];
+    h.state_mut().concepts.jtheta = [[0.0, 0.0], [0.0, 0.0]];
+    h.run();
+    assert_eq!(readout(&h, "m = "), "m = 0 (m/s)² (area)");
+    assert!(
+        all_text(&h)
+            .iter()
+            .all(|t| !t.contains("NaN") && !t.contains("inf"))
+    );
+    // min > max is a message, not a figure.
+    h.state_mut().concepts.q_limits[0].min = 2.0;
+    h.run();
+    assert!(
+        all_text(&h)
+            .iter()
+            .any(|t| t.starts_with("⚠") && t.contains("min")),
+        "{:?}",
+        all_text(&h)
+    );
+    // The setup persists.
+    let p = h.state().persisted();
+    let back: Persisted = serde_json::from_str(&serde_json::to_string(&p).unwrap()).unwrap();
+    assert_eq!(back.concepts, h.state().concepts);
+    assert_eq!(back.mode, manipulab::app::Mode::Concepts);
+}

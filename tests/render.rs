@@ -397,6 +397,30 @@ fn snapshot_planning_after_a_fixed_seed_run() {
     assert_polytope_where_projected(&mut h, &img);
 }
 
+#[test]
+fn snapshot_concepts_mixed_polygon_with_the_sweep() {
+    let mut s = state(None);
+    s.mode = Mode::Concepts;
+    s.concepts.example = manipulab::app::concepts::Example::Mixed;
+    s.concepts.sweep_playing = false;
+    s.concepts.sweep_phase = 0.3;
+    let mut h = harness(s);
+    let img = snapshot(&mut h, "concepts_mixed_sweep");
+    // The plot is drawn: many colours where the polygons are.
+    let rect = *h
+        .state()
+        .landmarks
+        .get("concepts plot")
+        .expect("the plot is on screen");
+    let plot = Px::of(rect, &img);
+    let colours: std::collections::HashSet<[u8; 3]> = plot.pixels(&img).collect();
+    assert!(
+        colours.len() > 50,
+        "the concepts plot has {} colours",
+        colours.len()
+    );
+}
+
 /// The desktop app in a real window on a virtual display: it starts,
 /// renders a frame that is not blank and closes cleanly when asked.
 /// Needs `Xvfb` (apt package xvfb); without it the test says so and passes,

@@ -7,6 +7,7 @@
 //! science stays in the core: this module only calls it and draws.
 
 pub mod camera;
+pub mod concepts;
 pub mod draw;
 pub mod export;
 pub mod jobs;
@@ -71,11 +72,15 @@ pub struct Persisted {
     pub mode: Mode,
     /// The planning setup.
     pub plan: PlanSpec,
+    /// The Concepts view's example and its settings.
+    pub concepts: concepts::ConceptSettings,
 }
 
-/// The app's two modes.
+/// The app's modes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Mode {
+    /// The planar examples of the paper's sec. 3 (Fig. 1–2).
+    Concepts,
     /// Both mechanisms, their polytopes and indices.
     #[default]
     Explore,
@@ -225,6 +230,8 @@ pub struct ManipulabApp {
     last_time: Option<f64>,
     /// Explore or plan.
     pub mode: Mode,
+    /// The Concepts view's settings.
+    pub concepts: concepts::ConceptSettings,
     /// Trajectory planning.
     pub planning: plan::Planning,
     /// Where exports go.
@@ -309,6 +316,7 @@ impl ManipulabApp {
             exit_after: None,
             last_time: None,
             mode: p.mode,
+            concepts: p.concepts,
             planning: plan::Planning::new(p.plan),
             platform: export::default_platform(),
             view_rects: [None; 2],
@@ -343,6 +351,7 @@ impl ManipulabApp {
             self.framed = None;
         }
         self.mode = p.mode;
+        self.concepts = p.concepts;
         self.planning.spec = p.plan;
         self.refresh();
         if p.velocity_camera.is_some() {
@@ -384,6 +393,17 @@ impl ManipulabApp {
                 "plans": plans,
                 "errors": run.errors,
             },
+            "concepts": self.concepts.figure().ok().map(|f| {
+                let s = f.indices.summary;
+                serde_json::json!({
+                    "example": self.concepts.example,
+                    "m": s.volume,
+                    "mu_min": s.mu_min,
+                    "mu_max": s.mu_max,
+                    "dexterity": s.dexterity,
+                    "inv_condition": f.indices.inv_condition,
+                })
+            }),
             "renderer": self.gpu.as_ref().map(|g| g.adapter.clone()),
             "export_message": self.export_message,
             "widgets": self
@@ -483,6 +503,7 @@ impl ManipulabApp {
             velocity_camera: Some(self.velocity_camera),
             mode: self.mode,
             plan: self.planning.spec.clone(),
+            concepts: self.concepts.clone(),
         }
     }
 
@@ -839,6 +860,15 @@ impl eframe::App for ManipulabApp {
         let now = ui.input(|i| i.time);
         let dt = self.last_time.map_or(0.0, |t| (now - t).clamp(0.0, 0.1));
         self.last_time = Some(now);
+        let c = &mut self.concepts;
+        if self.mode == Mode::Concepts
+            && c.example == concepts::Example::Mixed
+            && c.sweep
+            && c.sweep_playing
+        {
+            c.sweep_phase = (c.sweep_phase + dt / 12.0).rem_euclid(1.0);
+            ui.ctx().request_repaint();
+        }
         if self.settings.display.sweep && self.settings.display.sweep_playing {
             self.settings.display.sweep_phase =
                 (self.settings.display.sweep_phase + dt / 20.0).rem_euclid(1.0);
@@ -875,6 +905,7 @@ impl eframe::App for ManipulabApp {
             .default_size(270.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| match self.mode {
+                    Mode::Concepts => concepts::controls(self, ui),
                     Mode::Explore => panels::controls(self, ui),
                     Mode::Plan => plan::controls(self, ui),
                 });
@@ -885,6 +916,7 @@ impl eframe::App for ManipulabApp {
             .default_size(290.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| match self.mode {
+                    Mode::Concepts => concepts::readouts(self, ui),
                     Mode::Explore => panels::readouts(self, ui),
                     Mode::Plan => plan::readouts(self, ui),
                 });
@@ -901,6 +933,10 @@ impl eframe::App for ManipulabApp {
                 .show(ui, |ui| panels::plots(self, ui));
         }
         egui::CentralPanel::default().show(ui, |ui| {
+            if self.mode == Mode::Concepts {
+                concepts::view(self, ui);
+                return;
+            }
             let w = ui.available_width();
             let h = ui.available_height();
             ui.horizontal(|ui| {

@@ -38,6 +38,10 @@ pub(super) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         ui.heading("manipulab");
         ui.label("mixed prismatic/revolute velocity performance");
         ui.separator();
+        let concepts = ui
+            .selectable_value(&mut app.mode, Mode::Concepts, "Concepts")
+            .on_hover_text("The paper's planar examples (sec. 3, Fig. 1–2): why the ∞-norm, and the mixed polygon");
+        app.landmarks.insert("Concepts".into(), concepts.rect);
         let explore = ui
             .selectable_value(&mut app.mode, Mode::Explore, "Explore")
             .on_hover_text("Both mechanisms, their velocity polytopes and indices");

@@ -1,0 +1,756 @@
+//! The Concepts view (paper sec. 3, Fig. 1–2): a planar 2-DOF task with
+//! editable 2 × 2 Jacobian blocks and limits, for the first minutes of a
+//! lecture.
+//!
+//! - *Cartesian robot* (sec. 3.2): `J = I`. The 2-norm ellipse is a circle,
+//!   so `w` and `κ⁻¹ = 1` call the robot isotropic; the ∞-norm square shows
+//!   that it is not: `μmin = 1`, `μmax = √2`, `ι = 1/√2` (eq. 3.1–3.3).
+//! - *Mixed actuation* (eq. 3.4): two linear and two rotary actuators, one
+//!   parallelogram per group; the rotary one slides around the linear one's
+//!   perimeter and sweeps out the mixed polygon, whose area is `m` and whose
+//!   `ζ = |ṙ|min / |ṙ|max` (eq. 3.5).
+//!
+//! Everything is computed by the same core as the 3D views
+//! ([`VelocityModel`] with d = 2); this module only orders vertices for
+//! drawing and builds the ellipse and the sweep.
+
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
+use crate::limits::Limit;
+use crate::polytope::Zonotope;
+
+use super::panels::num;
+use super::scene::palette;
+
+/// The two examples of sec. 3.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Example {
+    /// The orthogonal Cartesian robot, `J = I` (sec. 3.2, Fig. 1).
+    #[default]
+    Cartesian,
+    /// Two linear and two rotary actuators (eq. 3.4, Fig. 2).
+    Mixed,
+}
+
+/// A 2 × 2 matrix, row-major.
+pub type M2 = [[f64; 2]; 2];
+
+/// What the user sets in the Concepts view.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ConceptSettings {
+    /// Which example.
+    pub example: Example,
+    /// Cartesian robot: its Jacobian (m/s per m/s).
+    pub j: M2,
+    /// Cartesian robot: the joints' speed limits, m/s.
+    pub limits: [Limit; 2],
+    /// Mixed: the linear actuators' block `J_q` (m/s per m/s).
+    pub jq: M2,
+    /// Mixed: the rotary actuators' block `J_θ` (m/s per rad/s).
+    pub jtheta: M2,
+    /// Mixed: linear speed limits, m/s.
+    pub q_limits: [Limit; 2],
+    /// Mixed: rotary speed limits, rad/s.
+    pub theta_limits: [Limit; 2],
+    /// Mixed: show the rotary parallelogram sliding around the linear one.
+    pub sweep: bool,
+    /// Whether the sweep plays.
+    pub sweep_playing: bool,
+    /// Phase of the sweep along the linear parallelogram's perimeter, `[0, 1)`.
+    pub sweep_phase: f64,
+}
+
+const UNIT: Limit = Limit {
+    min: -1.0,
+    max: 1.0,
+};
+
+impl Default for ConceptSettings {
+    fn default() -> Self {
+        Self {
+            example: Example::Cartesian,
+            j: [[1.0, 0.0], [0.0, 1.0]],
+            limits: [UNIT; 2],
+            // The linear block the identity, the rotary one a rotated,
+            // smaller square: the paper bounds both speeds in [−1, 1].
+            jq: [[1.0, 0.0], [0.0, 1.0]],
+            jtheta: [[0.3, -0.3], [0.3, 0.3]],
+            q_limits: [UNIT; 2],
+            theta_limits: [UNIT; 2],
+            sweep: true,
+            sweep_playing: true,
+            sweep_phase: 0.125,
+        }
+    }
+}
+
+fn matrix(m: &M2) -> DMatrix<f64> {
+    DMatrix::from_row_slice(2, 2, &[m[0][0], m[0][1], m[1][0], m[1][1]])
+}
+
+fn group(name: &str, kind: ActuatorKind, j: &M2, limits: &[Limit; 2]) -> ActuatorGroup {
+    ActuatorGroup {
+        name: name.into(),
+        kind,
+        jacobian: matrix(j),
+        inverse: None,
+        limits: limits.to_vec(),
+    }
+}
+
+/// A convex polygon's vertices, counter-clockwise.
+pub type Polygon = Vec<[f64; 2]>;
+
+/// What the view draws and the readouts print.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    /// The indices: the polytope's (eq. 3.1–3.5) and the 2-norm ones (2.1, 2.3).
+    pub indices: Indices,
+    /// Each group's parallelogram, with its name.
+    pub groups: Vec<(String, Polygon)>,
+    /// The polytope of all actuators (the mixed polygon, or the Cartesian
+    /// robot's square).
+    pub polygon: Polygon,
+    /// The 2-norm ellipse `{J_s u : |u| ≤ 1}` of the limit-scaled Jacobian.
+    pub ellipse: Polygon,
+    /// The sweep: where the rotary parallelogram's centre is on the linear
+    /// one's perimeter, the parallelogram there, and a trail behind it.
+    pub sweep: Option<([f64; 2], Polygon, Vec<Polygon>)>,
+    /// The polygon's boundary point nearest the origin (`|ṙ|min`, when the
+    /// origin is inside) and its farthest point (`|ṙ|max`), measured on the
+    /// drawn outline.
+    pub extremes: Option<([f64; 2], [f64; 2])>,
+}
+
+impl ConceptSettings {
+    /// The velocity model of the chosen example (task ẋ1, ẋ2 in m/s).
+    ///
+    /// # Errors
+    /// A limit with min > max or a non-finite entry.
+    pub fn model(&self) -> Result<VelocityModel, String> {
+        let rows = vec![TaskRow::new("ẋ1", "m/s"), TaskRow::new("ẋ2", "m/s")];
+        let groups = match self.example {
+            Example::Cartesian => vec![group(
+                "joints",
+                ActuatorKind::Prismatic,
+                &self.j,
+                &self.limits,
+            )],
+            Example::Mixed => vec![
+                group("linear", ActuatorKind::Prismatic, &self.jq, &self.q_limits),
+                group(
+                    "rotary",
+                    ActuatorKind::Revolute,
+                    &self.jtheta,
+                    &self.theta_limits,
+                ),
+            ],
+        };
+        let all = [self.j, self.jq, self.jtheta];
+        if all.iter().flatten().flatten().any(|v| !v.is_finite()) {
+            return Err("a Jacobian entry is not a finite number".into());
+        }
+        VelocityModel::new(rows, groups).map_err(|e| e.to_string())
+    }
+
+    /// Indices, polygons, ellipse and sweep of the current settings.
+    ///
+    /// # Errors
+    /// Bad settings (see [`model`](Self::model)).
+    pub fn figure(&self) -> Result<Figure, String> {
+        let model = self.model()?;
+        let indices = model
+            .indices(PolytopeKind::Sum)
+            .map_err(|e| e.to_string())?;
+        let zs = model.group_zonotopes().map_err(|e| e.to_string())?;
+        let mixed = model.mixed_polytope().map_err(|e| e.to_string())?;
+        let groups: Vec<(String, Polygon)> = model
+            .groups
+            .iter()
+            .zip(&zs)
+            .map(|(g, z)| (g.name.clone(), polygon(z)))
+            .collect();
+        let sweep = match (self.example, zs.as_slice()) {
+            (Example::Mixed, [lin, rot]) if self.sweep => {
+                let outline = polygon(lin);
+                let at = |phase: f64| perimeter_point(&outline, phase);
+                let moved = |c: [f64; 2]| translated(&polygon(rot), c);
+                let c = at(self.sweep_phase);
+                let trail = (1..=12)
+                    .map(|k| moved(at(self.sweep_phase - f64::from(k) / 48.0)))
+                    .collect();
+                Some((c, moved(c), trail))
+            }
+            _ => None,
+        };
+        let outline = polygon(&mixed);
+        Ok(Figure {
+            extremes: extremes(&outline).filter(|_| indices.summary.origin_inside),
+            polygon: outline,
+            ellipse: ellipse(&model.scaled_jacobian(), 96),
+            indices,
+            groups,
+            sweep,
+        })
+    }
+}
+
+/// The vertices of a planar zonotope in counter-clockwise order (by angle
+/// about its centre). A segment gives its two end points, a point one.
+pub fn polygon(z: &Zonotope) -> Polygon {
+    let c = z.center();
+    let mut v: Vec<[f64; 2]> = z
+        .boundary()
+        .vertices
+        .iter()
+        .map(|v| [v.point[0], v.point[1]])
+        .collect();
+    v.sort_by(|a, b| {
+        let ang = |p: &[f64; 2]| (p[1] - c[1]).atan2(p[0] - c[0]);
+        ang(a).total_cmp(&ang(b))
+    });
+    v
+}
+
+/// The boundary point of a closed polygon nearest the origin (the closest
+/// point of each edge) and its vertex farthest from it; `None` for fewer
+/// than three vertices.
+pub fn extremes(p: &[[f64; 2]]) -> Option<([f64; 2], [f64; 2])> {
+    if p.len() < 3 {
+        return None;
+    }
+    let n = p.len();
+    let norm = |q: [f64; 2]| q[0].hypot(q[1]);
+    let nearest = (0..n)
+        .map(|i| {
+            let (a, b) = (p[i], p[(i + 1) % n]);
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let l2 = d[0] * d[0] + d[1] * d[1];
+            let t = if l2 > 0.0 {
+                (-(a[0] * d[0] + a[1] * d[1]) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            [a[0] + t * d[0], a[1] + t * d[1]]
+        })
+        .min_by(|x, y| norm(*x).total_cmp(&norm(*y)))?;
+    let farthest = p
+        .iter()
+        .copied()
+        .max_by(|x, y| norm(*x).total_cmp(&norm(*y)))?;
+    Some((nearest, farthest))
+}
+
+/// A polygon moved by `t`.
+fn translated(p: &[[f64; 2]], t: [f64; 2]) -> Polygon {
+    p.iter().map(|q| [q[0] + t[0], q[1] + t[1]]).collect()
+}
+
+/// Signed area of a polygon (shoelace; positive when counter-clockwise).
+pub fn area(p: &[[f64; 2]]) -> f64 {
+    let n = p.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (p[i], p[(i + 1) % n]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
+/// The point at `phase` (wrapped into `[0, 1)`) of the way around a closed
+/// polygon's perimeter, by arc length, from its first vertex.
+pub fn perimeter_point(p: &[[f64; 2]], phase: f64) -> [f64; 2] {
+    let n = p.len();
+    match n {
+        0 => return [0.0; 2],
+        1 => return p[0],
+        _ => {}
+    }
+    let len = |i: usize| {
+        let (a, b) = (p[i], p[(i + 1) % n]);
+        (b[0] - a[0]).hypot(b[1] - a[1])
+    };
+    let total: f64 = (0..n).map(len).sum();
+    if total.is_nan() || total <= 0.0 {
+        return p[0];
+    }
+    let mut s = phase.rem_euclid(1.0) * total;
+    for i in 0..n {
+        let l = len(i);
+        if s <= l || i == n - 1 {
+            let (a, b) = (p[i], p[(i + 1) % n]);
+            let t = if l > 0.0 { (s / l).min(1.0) } else { 0.0 };
+            return [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+        }
+        s -= l;
+    }
+    p[0]
+}
+
+/// `n` points on the ellipse `{J u : |u|₂ ≤ 1}` of a 2 × k matrix: the
+/// image of the unit k-ball is `U Σ` applied to the unit circle. A rank-1
+/// matrix gives a segment traced back and forth; a zero one the origin.
+pub fn ellipse(j: &DMatrix<f64>, n: usize) -> Polygon {
+    let svd = j.clone().svd(true, false);
+    let (Some(u), s) = (svd.u, svd.singular_values) else {
+        return vec![[0.0; 2]];
+    };
+    let s0 = s.get(0).copied().unwrap_or(0.0);
+    let s1 = s.get(1).copied().unwrap_or(0.0);
+    (0..n)
+        .map(|k| {
+            #[allow(clippy::cast_precision_loss)]
+            let t = std::f64::consts::TAU * k as f64 / n as f64;
+            let (a, b) = (s0 * t.cos(), s1 * t.sin());
+            [u[(0, 0)] * a + u[(0, 1)] * b, u[(1, 0)] * a + u[(1, 1)] * b]
+        })
+        .collect()
+}
+
+// ---- UI --------------------------------------------------------------------
+
+use egui_plot::{
+    Arrows, Legend, Line, LineStyle, Plot, PlotPoints, Points, Polygon as PlotPolygon,
+};
+
+fn rgb((r, g, b): (u8, u8, u8)) -> egui::Color32 {
+    egui::Color32::from_rgb(r, g, b)
+}
+
+/// A 2 × 2 block as a grid of drag values, each named `J[r,c]` for screen
+/// readers and tests.
+fn matrix_editor(ui: &mut egui::Ui, id: &str, name: &str, m: &mut M2) {
+    egui::Grid::new(id).num_columns(3).show(ui, |ui| {
+        for (r, row) in m.iter_mut().enumerate() {
+            ui.label(if r == 0 { name } else { "" });
+            for (c, v) in row.iter_mut().enumerate() {
+                let cell = format!("{name}[{},{}]", r + 1, c + 1);
+                let enabled = ui.is_enabled();
+                let r = ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(3));
+                let value = *v;
+                r.on_hover_text(&cell).widget_info(|| egui::WidgetInfo {
+                    label: Some(cell.clone()),
+                    ..egui::WidgetInfo::drag_value(enabled, value)
+                });
+            }
+            ui.end_row();
+        }
+    });
+}
+
+fn limits_editor(ui: &mut egui::Ui, names: [&str; 2], unit: &str, lims: &mut [Limit; 2]) {
+    egui::Grid::new(names[0]).num_columns(3).show(ui, |ui| {
+        for (name, l) in names.iter().zip(lims.iter_mut()) {
+            ui.label(*name);
+            let enabled = ui.is_enabled();
+            for (end, v) in [("min", &mut l.min), ("max", &mut l.max)] {
+                let label = format!("{name} {end}");
+                let r = ui.add(
+                    egui::DragValue::new(v)
+                        .speed(0.01)
+                        .prefix(format!("{end} "))
+                        .suffix(format!(" {unit}")),
+                );
+                let value = *v;
+                r.widget_info(|| egui::WidgetInfo {
+                    label: Some(label.clone()),
+                    ..egui::WidgetInfo::drag_value(enabled, value)
+                });
+            }
+            ui.end_row();
+        }
+    });
+}
+
+/// Left panel in the Concepts mode.
+pub(super) fn controls(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
+    let s = &mut app.concepts;
+    ui.heading("Concepts (sec. 3)");
+    ui.label("A planar task, ẋ = J q̇: why the ∞-norm and the mixed polytope.");
+    ui.horizontal_wrapped(|ui| {
+        ui.selectable_value(&mut s.example, Example::Cartesian, "Cartesian robot, J = I");
+        ui.selectable_value(&mut s.example, Example::Mixed, "Mixed actuation (eq. 3.4)");
+    });
+    ui.separator();
+    match s.example {
+        Example::Cartesian => {
+            matrix_editor(ui, "concepts-j", "J", &mut s.j);
+            ui.label("Joint speed limits");
+            limits_editor(ui, ["q̇1", "q̇2"], "m/s", &mut s.limits);
+        }
+        Example::Mixed => {
+            matrix_editor(ui, "concepts-jq", "J_q", &mut s.jq);
+            limits_editor(ui, ["q̇1", "q̇2"], "m/s", &mut s.q_limits);
+            matrix_editor(ui, "concepts-jt", "J_θ", &mut s.jtheta);
+            limits_editor(ui, ["θ̇1", "θ̇2"], "rad/s", &mut s.theta_limits);
+            ui.separator();
+            ui.checkbox(
+                &mut s.sweep,
+                "sweep: slide the rotary polygon around the linear one",
+            );
+            if s.sweep {
+                ui.horizontal(|ui| {
+                    ui.checkbox(&mut s.sweep_playing, "play");
+                    ui.add(egui::Slider::new(&mut s.sweep_phase, 0.0..=1.0).text("phase"));
+                });
+            }
+        }
+    }
+    ui.separator();
+    if ui.button("Reset the example").clicked() {
+        let example = s.example;
+        *s = ConceptSettings {
+            example,
+            ..ConceptSettings::default()
+        };
+    }
+}
+
+/// Right panel in the Concepts mode: the indices, with what they say.
+pub(super) fn readouts(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
+    let s = &app.concepts;
+    ui.heading("Indices");
+    let f = match s.figure() {
+        Ok(f) => f,
+        Err(e) => {
+            ui.colored_label(egui::Color32::from_rgb(230, 60, 60), format!("⚠ {e}"));
+            return;
+        }
+    };
+    let i = &f.indices;
+    let sm = &i.summary;
+    let polytope = match s.example {
+        Example::Cartesian => "∞-norm polygon (eq. 3.1–3.3)",
+        Example::Mixed => "Mixed polygon (eq. 3.4–3.5)",
+    };
+    ui.strong(polytope);
+    ui.label(format!("m = {} (m/s)² (area)", num(sm.volume)));
+    ui.label(format!("μmin = {} m/s", num(sm.mu_min)));
+    ui.label(format!("μmax = {} m/s", num(sm.mu_max)));
+    let dex = match s.example {
+        Example::Cartesian => "ι",
+        Example::Mixed => "ζ",
+    };
+    ui.label(format!("{dex} = μmin/μmax = {}", num(sm.dexterity)));
+    if !sm.origin_inside {
+        ui.weak("The origin is on the boundary: some direction cannot be moved in at all.");
+    }
+    if s.example == Example::Mixed {
+        for gv in &i.group_volumes {
+            ui.label(format!("{}: area {} (m/s)²", gv.name, num(gv.volume)));
+        }
+    }
+    ui.add_space(6.0);
+    ui.strong("2-norm ellipse (eq. 2.1, 2.3)");
+    ui.label(format!("w = {}", num(i.yoshikawa)));
+    ui.label(format!("κ⁻¹ = {}", num(i.inv_condition)));
+    let isotropic = (i.inv_condition - 1.0).abs() < 1e-9;
+    ui.add_space(6.0);
+    let note = match s.example {
+        Example::Cartesian if isotropic => format!(
+            "The ellipse is a circle, so κ⁻¹ = 1 calls the robot isotropic. But the joints \
+             move independently (∞-norm): the end effector reaches μmax = {} m/s along a \
+             diagonal and only μmin = {} m/s along an axis, ι = {}.",
+            num(sm.mu_max),
+            num(sm.mu_min),
+            num(sm.dexterity)
+        ),
+        Example::Cartesian => "κ⁻¹ and ι disagree: the ellipse assumes the joint speeds share one \
+                               2-norm budget; the polygon lets each joint run at its own limit."
+            .to_owned(),
+        Example::Mixed => "J = [J_q J_θ] mixes m/s and rad/s, so its ellipse (and w, κ⁻¹) depends \
+                           on the choice of units. Each group's polygon has one unit; their \
+                           Minkowski sum, the rotary polygon slid around the linear one, is the \
+                           set of reachable velocities: its area is m, and ζ compares its nearest \
+                           and farthest boundary points."
+            .to_owned(),
+    };
+    ui.label(note);
+    if s.example == Example::Cartesian && isotropic {
+        ui.weak("isotropic by the 2-norm, not by the ∞-norm");
+    }
+}
+
+/// The central plot: polygons, ellipse, the μmin and μmax circles, sweep.
+pub(super) fn view(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
+    let s = &app.concepts;
+    let Ok(f) = s.figure() else {
+        ui.centered_and_justified(|ui| ui.weak("no figure for these settings"));
+        return;
+    };
+    let closed = |p: &[[f64; 2]]| {
+        let mut v = p.to_vec();
+        if let Some(first) = p.first() {
+            v.push(*first);
+        }
+        v
+    };
+    let circle = |r: f64| -> Vec<[f64; 2]> {
+        (0..=96)
+            .map(|k| {
+                let t = std::f64::consts::TAU * f64::from(k) / 96.0;
+                [r * t.cos(), r * t.sin()]
+            })
+            .collect()
+    };
+    let sm = f.indices.summary;
+    let shown = Plot::new("concepts")
+        .data_aspect(1.0)
+        .legend(Legend::default())
+        .x_axis_label("ẋ1 / (m/s)")
+        .y_axis_label("ẋ2 / (m/s)")
+        .allow_scroll(false)
+        .show(ui, |p| {
+            let whole = match s.example {
+                Example::Cartesian => "∞-norm polygon",
+                Example::Mixed => "mixed polygon",
+            };
+            p.polygon(
+                PlotPolygon::new(whole, PlotPoints::from(f.polygon.clone()))
+                    .fill_color(rgb(palette::MIXED).gamma_multiply(0.25))
+                    .stroke(egui::Stroke::new(2.0, rgb(palette::MIXED))),
+            );
+            if s.example == Example::Mixed {
+                for (k, (name, poly)) in f.groups.iter().enumerate() {
+                    let c = rgb(palette::group(k));
+                    p.polygon(
+                        PlotPolygon::new(format!("{name} group"), PlotPoints::from(poly.clone()))
+                            .fill_color(c.gamma_multiply(0.3))
+                            .stroke(egui::Stroke::new(1.5, c)),
+                    );
+                }
+                if let Some((c, poly, trail)) = &f.sweep {
+                    let blue = rgb(palette::group(1));
+                    for (k, t) in trail.iter().enumerate() {
+                        #[allow(clippy::cast_precision_loss)]
+                        let fade = 0.5 * (1.0 - k as f32 / trail.len() as f32);
+                        p.line(
+                            Line::new("sweep", PlotPoints::from(closed(t)))
+                                .color(blue.gamma_multiply(fade))
+                                .width(1.0),
+                        );
+                    }
+                    p.polygon(
+                        PlotPolygon::new("sweep", PlotPoints::from(poly.clone()))
+                            .fill_color(blue.gamma_multiply(0.45))
+                            .stroke(egui::Stroke::new(2.0, blue)),
+                    );
+                    p.points(Points::new("sweep", vec![*c]).radius(4.0).color(blue));
+                }
+            }
+            p.line(
+                Line::new("2-norm ellipse", PlotPoints::from(closed(&f.ellipse)))
+                    .color(rgb(palette::ELLIPSOID))
+                    .width(2.0),
+            );
+            for (name, r) in [("μmin", sm.mu_min), ("μmax", sm.mu_max)] {
+                if r > 0.0 {
+                    p.line(
+                        Line::new(name, PlotPoints::from(circle(r)))
+                            .color(egui::Color32::GRAY)
+                            .style(LineStyle::dashed_dense())
+                            .width(1.0),
+                    );
+                }
+            }
+            p.points(Points::new("origin", vec![[0.0, 0.0]]).radius(3.0));
+            if let Some((near, far)) = f.extremes {
+                p.arrows(
+                    Arrows::new(
+                        "|ṙ|min, |ṙ|max",
+                        vec![[0.0, 0.0], [0.0, 0.0]],
+                        vec![near, far],
+                    )
+                    .color(egui::Color32::from_gray(200))
+                    .tip_length(10.0),
+                );
+            }
+        });
+    app.landmarks
+        .insert("concepts plot".into(), shown.response.rect);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn mixed() -> ConceptSettings {
+        ConceptSettings {
+            example: Example::Mixed,
+            ..ConceptSettings::default()
+        }
+    }
+
+    #[test]
+    fn the_cartesian_robot_is_isotropic_only_by_the_2_norm() {
+        let f = ConceptSettings::default().figure().unwrap();
+        let s = f.indices.summary;
+        assert_relative_eq!(s.mu_min, 1.0, epsilon = 1e-12);
+        assert_relative_eq!(s.mu_max, 2f64.sqrt(), epsilon = 1e-12);
+        assert_relative_eq!(s.dexterity, 0.5f64.sqrt(), epsilon = 1e-12);
+        assert_relative_eq!(s.volume, 4.0, epsilon = 1e-12);
+        assert_relative_eq!(f.indices.inv_condition, 1.0, epsilon = 1e-12);
+        // The square, counter-clockwise, and the unit circle.
+        assert_eq!(f.polygon.len(), 4);
+        assert_relative_eq!(area(&f.polygon), 4.0, epsilon = 1e-12);
+        for p in &f.ellipse {
+            assert_relative_eq!(p[0].hypot(p[1]), 1.0, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_mixed_polygon_is_the_minkowski_sum_drawn() {
+        let f = mixed().figure().unwrap();
+        // The drawn outline has the core's area (an independent shoelace).
+        assert!(area(&f.polygon) > 0.0, "counter-clockwise");
+        assert_relative_eq!(area(&f.polygon), f.indices.summary.volume, epsilon = 1e-12);
+        // Two squares: side 2 and side 2·0.3√2; the sum is an octagon whose
+        // area is 4 + 0.72 + 2 · 4 · 0.3 · (|det| of the mixed generator pairs).
+        let g = [[1.0, 0.0], [0.0, 1.0], [0.3, 0.3], [-0.3, 0.3]];
+        let mut want = 0.0;
+        for i in 0..4 {
+            for j in i + 1..4 {
+                let d: f64 = g[i][0] * g[j][1] - g[i][1] * g[j][0];
+                want += 4.0 * d.abs();
+            }
+        }
+        assert_relative_eq!(f.indices.summary.volume, want, epsilon = 1e-12);
+        assert_eq!(f.polygon.len(), 8);
+        assert_relative_eq!(area(&f.groups[0].1), 4.0, epsilon = 1e-12);
+        assert_relative_eq!(area(&f.groups[1].1), 0.72, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn the_swept_polygon_stays_inside_the_mixed_one_and_touches_it() {
+        let mut s = mixed();
+        let f0 = s.figure().unwrap();
+        let outline = f0.polygon.clone();
+        // Outward edge normals and offsets of the mixed polygon.
+        let n = outline.len();
+        let edges: Vec<([f64; 2], f64)> = (0..n)
+            .map(|i| {
+                let (a, b) = (outline[i], outline[(i + 1) % n]);
+                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                let l = dx.hypot(dy);
+                let u = [dy / l, -dx / l];
+                (u, u[0] * a[0] + u[1] * a[1])
+            })
+            .collect();
+        for k in 0..40 {
+            s.sweep_phase = f64::from(k) / 40.0;
+            let (c, poly, trail) = s.figure().unwrap().sweep.unwrap();
+            assert_eq!(trail.len(), 12);
+            let mut gap = f64::INFINITY;
+            for v in &poly {
+                for (u, h) in &edges {
+                    let slack = h - (u[0] * v[0] + u[1] * v[1]);
+                    assert!(
+                        slack > -1e-9,
+                        "phase {}: vertex {v:?} outside",
+                        s.sweep_phase
+                    );
+                    gap = gap.min(slack);
+                }
+            }
+            assert!(
+                gap < 1e-9,
+                "phase {}: does not touch the boundary",
+                s.sweep_phase
+            );
+            // Its centre is on the linear square's perimeter.
+            assert_relative_eq!(c[0].abs().max(c[1].abs()), 1.0, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn area_scales_with_the_square_of_the_limits() {
+        let mut s = mixed();
+        let a = s.figure().unwrap().indices.summary.volume;
+        for l in s.q_limits.iter_mut().chain(s.theta_limits.iter_mut()) {
+            *l = Limit {
+                min: 3.0 * l.min,
+                max: 3.0 * l.max,
+            };
+        }
+        assert_relative_eq!(
+            s.figure().unwrap().indices.summary.volume,
+            9.0 * a,
+            epsilon = 1e-9
+        );
+    }
+
+    #[test]
+    fn singular_and_bad_settings_give_clear_results() {
+        // A singular Jacobian: a flat polygon, zero indices, no NaN.
+        let s = ConceptSettings {
+            j: [[1.0, 1.0], [1.0, 1.0]],
+            ..ConceptSettings::default()
+        };
+        let f = s.figure().unwrap();
+        let sm = f.indices.summary;
+        assert!(sm.volume.abs() < 1e-12 && sm.mu_min == 0.0 && sm.dexterity == 0.0);
+        assert!(f.indices.inv_condition.abs() < 1e-12);
+        assert!(f.ellipse.iter().flatten().all(|v| v.is_finite()));
+        // min > max is an error that names the limit.
+        let s = ConceptSettings {
+            limits: [
+                Limit {
+                    min: 1.0,
+                    max: -1.0,
+                },
+                UNIT,
+            ],
+            ..ConceptSettings::default()
+        };
+        let e = s.figure().unwrap_err();
+        assert!(e.contains("min"), "{e}");
+        // A NaN entry is an error too.
+        let s = ConceptSettings {
+            j: [[f64::NAN, 0.0], [0.0, 1.0]],
+            ..ConceptSettings::default()
+        };
+        assert!(s.figure().is_err());
+    }
+
+    #[test]
+    fn the_drawn_extremes_are_the_cores_mu_min_and_mu_max() {
+        // Measured on the drawn outline, independently of the core's
+        // support-function computation.
+        for s in [ConceptSettings::default(), mixed()] {
+            let f = s.figure().unwrap();
+            let (near, far) = f.extremes.unwrap();
+            assert_relative_eq!(
+                near[0].hypot(near[1]),
+                f.indices.summary.mu_min,
+                epsilon = 1e-12
+            );
+            assert_relative_eq!(
+                far[0].hypot(far[1]),
+                f.indices.summary.mu_max,
+                epsilon = 1e-12
+            );
+        }
+        // The origin on the boundary: no |ṙ|min to show.
+        let s = ConceptSettings {
+            limits: [Limit { min: 0.0, max: 1.0 }, UNIT],
+            ..ConceptSettings::default()
+        };
+        assert!(s.figure().unwrap().extremes.is_none());
+    }
+
+    #[test]
+    fn perimeter_points_walk_around_by_arc_length() {
+        let sq = vec![[1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0]];
+        assert_eq!(perimeter_point(&sq, 0.0), [1.0, -1.0]);
+        assert_eq!(perimeter_point(&sq, 0.125), [1.0, 0.0]);
+        assert_eq!(perimeter_point(&sq, 0.5), [-1.0, 1.0]);
+        assert_eq!(perimeter_point(&sq, 1.25), [1.0, 1.0]);
+        assert_eq!(perimeter_point(&sq, -0.25), [-1.0, -1.0]);
+        assert_eq!(perimeter_point(&[], 0.3), [0.0, 0.0]);
+    }
+}
