@@ -498,6 +498,7 @@ pub(super) fn view(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
             .collect()
     };
     let sm = f.indices.summary;
+    let fg = ui.visuals().strong_text_color();
     let shown = Plot::new("concepts")
         .data_aspect(1.0)
         .legend(Legend::default())
@@ -565,7 +566,7 @@ pub(super) fn view(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                         vec![[0.0, 0.0], [0.0, 0.0]],
                         vec![near, far],
                     )
-                    .color(egui::Color32::from_gray(200))
+                    .color(fg)
                     .tip_length(10.0),
                 );
             }

@@ -188,6 +188,20 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     await page.screenshot({ path: path.join(out, `${mode}-slider.png`) });
   });
 
+  await test(`${mode}: the Concepts view shows J = I's square (μmin 1, μmax √2)`, async () => {
+    const q0 = await query(page);
+    check(q0.widgets.Concepts, "no Concepts button on screen");
+    await page.mouse.click(...centre(q0.widgets.Concepts));
+    await page.waitForFunction(() => window.manipulab_query().mode === "Concepts", null, { timeout: 30000 });
+    await page.waitForFunction(() => window.manipulab_query().widgets["concepts plot"], null, { timeout: 30000 });
+    const c = (await query(page)).concepts;
+    check(c && c.example === "Cartesian", `concepts ${JSON.stringify(c)}`);
+    check(Math.abs(c.mu_min - 1) < 1e-12 && Math.abs(c.mu_max - Math.SQRT2) < 1e-12 && Math.abs(c.m - 4) < 1e-12,
+      `μmin ${c.mu_min}, μmax ${c.mu_max}, m ${c.m}`);
+    check(Math.abs(c.inv_condition - 1) < 1e-12, `κ⁻¹ ${c.inv_condition}`);
+    await page.screenshot({ path: path.join(out, `${mode}-concepts.png`) });
+  });
+
   let planned = null;
   await test(`${mode}: GA-DP runs in the Web Worker while frames keep coming`, async () => {
     await load(page, planUrl("", 4000));
