@@ -345,7 +345,7 @@ fn matrix_editor(ui: &mut egui::Ui, id: &str, name: &str, m: &mut M2) {
 fn limits_editor(ui: &mut egui::Ui, names: [&str; 2], unit: &str, lims: &mut [Limit; 2]) {
     egui::Grid::new(names[0]).num_columns(3).show(ui, |ui| {
         for (name, l) in names.iter().zip(lims.iter_mut()) {
-            ui.label(*name);
+            ui.label(super::marked(name));
             let enabled = ui.is_enabled();
             for (end, v) in [("min", &mut l.min), ("max", &mut l.max)] {
                 let label = format!("{name} {end}");
@@ -370,7 +370,9 @@ fn limits_editor(ui: &mut egui::Ui, names: [&str; 2], unit: &str, lims: &mut [Li
 pub(super) fn controls(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     let s = &mut app.concepts;
     ui.heading("Concepts (sec. 3)");
-    ui.label("A planar task, ẋ = J q̇: why the ∞-norm and the mixed polytope.");
+    ui.label(super::marked(
+        "A planar task, ẋ = J q̇: why the ∞-norm and the mixed polytope.",
+    ));
     ui.horizontal_wrapped(|ui| {
         ui.selectable_value(&mut s.example, Example::Cartesian, "Cartesian robot, J = I");
         ui.selectable_value(&mut s.example, Example::Mixed, "Mixed actuation (eq. 3.4)");

@@ -84,7 +84,7 @@ pub(super) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
 
 fn limit_row(ui: &mut egui::Ui, label: &str, unit: &str, lim: &mut Limit) -> bool {
     let mut changed = false;
-    ui.label(label);
+    ui.label(super::marked(label));
     changed |= ui
         .add(
             egui::DragValue::new(&mut lim.min)
