@@ -21,7 +21,7 @@ use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow
 use crate::limits::Limit;
 use crate::polytope::Zonotope;
 
-use super::panels::num;
+use super::panels::{num, rgb};
 use super::scene::palette;
 
 /// The two examples of sec. 3.
@@ -316,10 +316,6 @@ pub fn ellipse(j: &DMatrix<f64>, n: usize) -> Polygon {
 use egui_plot::{
     Arrows, Legend, Line, LineStyle, Plot, PlotPoints, Points, Polygon as PlotPolygon,
 };
-
-fn rgb((r, g, b): (u8, u8, u8)) -> egui::Color32 {
-    egui::Color32::from_rgb(r, g, b)
-}
 
 /// A 2 × 2 block as a grid of drag values, each named `J[r,c]` for screen
 /// readers and tests.

@@ -393,7 +393,10 @@ impl ManipulabApp {
                 "plans": plans,
                 "errors": run.errors,
             },
-            "concepts": self.concepts.figure().ok().map(|f| {
+            "concepts": (self.mode == Mode::Concepts)
+                .then(|| self.concepts.figure().ok())
+                .flatten()
+                .map(|f| {
                 let s = f.indices.summary;
                 serde_json::json!({
                     "example": self.concepts.example,
@@ -989,38 +992,37 @@ impl eframe::App for ManipulabApp {
         self.stats.push(start.elapsed().as_secs_f64() * 1e3, submit);
         if let Some(n) = self.exit_after
             && self.stats.frames() >= n
-            && self.exit_screenshot.is_some()
-        {
-            // Take the picture of the window first; close once it is saved.
-            if self.shot_requested.is_none() {
-                self.request_capture(ui.ctx(), Capture::Window);
-            }
-        } else if let Some(n) = self.exit_after
-            && self.stats.frames() >= n
             && !self.exit_announced
         {
-            self.exit_announced = true;
-            #[cfg(not(target_arch = "wasm32"))]
-            if let Some(msg) = &self.export_message {
-                println!("manipulab: {msg}");
+            if self.exit_screenshot.is_some() {
+                // Take the picture of the window first; close once it is saved.
+                if self.shot_requested.is_none() {
+                    self.request_capture(ui.ctx(), Capture::Window);
+                }
+            } else {
+                self.exit_announced = true;
+                #[cfg(not(target_arch = "wasm32"))]
+                if let Some(msg) = &self.export_message {
+                    println!("manipulab: {msg}");
+                }
+                #[cfg(not(target_arch = "wasm32"))]
+                println!(
+                    "manipulab: {} frames; median per frame: {:.2} ms between frames, {:.2} ms in ui(), of which 3D views {:.2} ms, queue.submit {:.2} ms; app's own CPU time {:.2} ms; plan: {}; 3D views {}",
+                    self.stats.frames(),
+                    self.stats.median_interval_ms().unwrap_or(0.0),
+                    self.stats.median_ms().unwrap_or(0.0),
+                    self.stats.median_render_ms().unwrap_or(0.0),
+                    self.stats.median_submit_ms().unwrap_or(0.0),
+                    self.stats.median_app_ms().unwrap_or(0.0),
+                    plan::status_text(&self.planning),
+                    if self.has_gpu() {
+                        "rendered with wgpu"
+                    } else {
+                        "not rendered"
+                    },
+                );
+                ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
             }
-            #[cfg(not(target_arch = "wasm32"))]
-            println!(
-                "manipulab: {} frames; median per frame: {:.2} ms between frames, {:.2} ms in ui(), of which 3D views {:.2} ms, queue.submit {:.2} ms; app's own CPU time {:.2} ms; plan: {}; 3D views {}",
-                self.stats.frames(),
-                self.stats.median_interval_ms().unwrap_or(0.0),
-                self.stats.median_ms().unwrap_or(0.0),
-                self.stats.median_render_ms().unwrap_or(0.0),
-                self.stats.median_submit_ms().unwrap_or(0.0),
-                self.stats.median_app_ms().unwrap_or(0.0),
-                plan::status_text(&self.planning),
-                if self.has_gpu() {
-                    "rendered with wgpu"
-                } else {
-                    "not rendered"
-                },
-            );
-            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
         }
         if self.exit_after.is_some() {
             ui.ctx().request_repaint();
@@ -1046,13 +1048,19 @@ impl eframe::App for ManipulabApp {
     }
 }
 
-/// Save a screenshot as a PNG file.
+/// Save a screenshot as a PNG file, through the export's file platform.
 fn write_png(path: &std::path::Path, img: &egui::ColorImage) -> Result<String, String> {
     #[cfg(not(target_arch = "wasm32"))]
     {
-        let bytes = export::png(img)?;
-        std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        Ok(format!("saved the window as {}", path.display()))
+        let dir = path
+            .parent()
+            .unwrap_or(std::path::Path::new(""))
+            .to_path_buf();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .ok_or_else(|| format!("{} is not a file name", path.display()))?;
+        export::Platform::save_png(&export::Files { dir }, name, img)
     }
     #[cfg(target_arch = "wasm32")]
     {

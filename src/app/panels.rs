@@ -29,7 +29,7 @@ pub fn num(v: f64) -> String {
     }
 }
 
-fn rgb((r, g, b): (u8, u8, u8)) -> egui::Color32 {
+pub(super) fn rgb((r, g, b): (u8, u8, u8)) -> egui::Color32 {
     egui::Color32::from_rgb(r, g, b)
 }
 
