@@ -8,11 +8,14 @@ use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use manipulab::app::model::{RobotKind, Settings};
 use manipulab::app::{ManipulabApp, Persisted};
 
+mod common;
+
 fn harness() -> Harness<'static, ManipulabApp> {
-    let mut h = Harness::builder()
+    let builder = Harness::builder()
         .with_size(egui::vec2(1400.0, 900.0))
-        .with_max_steps(64)
-        .build_eframe(|cc| ManipulabApp::new(cc));
+        .with_max_steps(64);
+    let app = ManipulabApp::with_render_state(Persisted::default(), None);
+    let mut h = common::build(builder, app, None);
     h.run();
     h
 }

@@ -20,28 +20,32 @@ use manipulab::app::{ManipulabApp, Mode, Persisted, VIEW_BACKGROUND, View};
 use manipulab::robots::pu3rpr::Pu3rpr;
 use std::time::{Duration, Instant};
 
+mod common;
+
 const SIZE: [f32; 2] = [1280.0, 800.0];
 
 /// The app at `state`, rendered with wgpu, its index plots computed.
 fn harness(state: Persisted) -> Harness<'static, ManipulabApp> {
-    let mut h = Harness::builder()
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    let i = rs.adapter.get_info();
+    eprintln!(
+        "wgpu adapter: {} ({:?}, {:?})",
+        i.name, i.backend, i.device_type
+    );
+    let mut app = ManipulabApp::with_render_state(Persisted::default(), Some(&rs));
+    app.apply_state(state);
+    app.stable_text = true;
+    let builder = Harness::builder()
         .with_size(egui::vec2(SIZE[0], SIZE[1]))
         .with_pixels_per_point(1.0)
         .with_max_steps(64)
-        .wgpu()
-        .build_eframe(move |cc| {
-            if let Some(rs) = &cc.wgpu_render_state {
-                let i = rs.adapter.get_info();
-                eprintln!(
-                    "wgpu adapter: {} ({:?}, {:?})",
-                    i.name, i.backend, i.device_type
-                );
-            }
-            let mut app = ManipulabApp::new(cc);
-            app.apply_state(state);
-            app.stable_text = true;
-            app
-        });
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            rs.clone(),
+        ));
+    let mut h = common::build(builder, app, Some(rs));
     assert!(
         h.state().has_gpu(),
         "the harness gave the app no wgpu device"

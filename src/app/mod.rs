@@ -275,8 +275,15 @@ impl ManipulabApp {
             .and_then(|s| eframe::get_value(s, STORAGE_KEY))
             .unwrap_or_default();
         install_fonts(&cc.egui_ctx);
+        Self::with_render_state(persisted, cc.wgpu_render_state.as_ref())
+    }
+
+    /// The app at a state, drawing its 3D views with `rs` when there is
+    /// one. Its fonts go into the context separately ([`install_fonts`]);
+    /// [`ManipulabApp::new`] does both, for eframe.
+    pub fn with_render_state(persisted: Persisted, rs: Option<&egui_wgpu::RenderState>) -> Self {
         let mut app = Self::with_state(persisted);
-        app.gpu = cc.wgpu_render_state.as_ref().map(|rs| Gpu {
+        app.gpu = rs.map(|rs| Gpu {
             adapter: {
                 let i = rs.adapter.get_info();
                 format!("{:?}: {}", i.backend, i.name)
@@ -890,9 +897,22 @@ fn exit_after_from_env() -> Option<u64> {
 
 impl eframe::App for ManipulabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let rs = frame.wgpu_render_state().cloned();
+        self.show(ui, rs.as_ref());
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, STORAGE_KEY, &self.persisted());
+    }
+}
+
+impl ManipulabApp {
+    /// One frame of the whole window: `ui` is the window's root, `rs` draws
+    /// the 3D views (without it they show a note). eframe calls this
+    /// through [`eframe::App::ui`]; the UI tests call it directly.
+    pub fn show(&mut self, ui: &mut egui::Ui, rs: Option<&egui_wgpu::RenderState>) {
         let start = Instant::now();
         self.stats.start(start);
-        let rs = frame.wgpu_render_state().cloned();
         self.screen_width = ui.ctx().content_rect().width();
         self.landmarks.clear();
         let now = ui.input(|i| i.time);
@@ -980,8 +1000,8 @@ impl eframe::App for ManipulabApp {
             ui.horizontal(|ui| {
                 ui.spacing_mut().item_spacing.x = 4.0;
                 let half = egui::vec2((w - 4.0) / 2.0, h);
-                ui.allocate_ui(half, |ui| self.view_3d(ui, View::Robot, rs.as_ref()));
-                ui.allocate_ui(half, |ui| self.view_3d(ui, View::Velocity, rs.as_ref()));
+                ui.allocate_ui(half, |ui| self.view_3d(ui, View::Robot, rs));
+                ui.allocate_ui(half, |ui| self.view_3d(ui, View::Velocity, rs));
             });
         });
 
@@ -1041,10 +1061,6 @@ impl eframe::App for ManipulabApp {
                 self.shared = shared;
             }
         }
-    }
-
-    fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, STORAGE_KEY, &self.persisted());
     }
 }
 
