@@ -80,10 +80,12 @@ const modes = {
   },
 };
 
-// A plan long enough to watch (several seconds in the worker): sec. 8.3,
-// n = 1, β free, 4000 generations without a stall stop. The in-frame
+// A plan long enough to watch (about 10 s in the worker, so about ten
+// SwiftShader frames): sec. 8.3, n = 1, β free, 10 000 generations without
+// a stall stop. The in-frame
 // fallback gets a short one: it advances a few milliseconds per frame, and
 // a SwiftShader frame takes about half a second.
+const GENERATIONS = 10000;
 const planState = (generations) => ({
   mode: "Plan",
   settings: { robot: "Pu3rpr" },
@@ -94,7 +96,7 @@ const planState = (generations) => ({
 const cli = process.env.MANIPULAB_BIN ?? "target/release/manipulab";
 const cliCost = fs.existsSync(cli)
   ? JSON.parse(execFileSync(cli, ["plan", "--n", "1", "--method", "ga", "--population", "200",
-    "--generations", "4000", "--stall", "4000", "--seed", "3", "--json"])).cost
+    "--generations", String(GENERATIONS), "--stall", String(GENERATIONS), "--seed", "3", "--json"])).cost
   : null;
 const planUrl = (prefix, generations) =>
   `${base}${prefix}?plan#s=${encodeURIComponent(JSON.stringify(planState(generations)))}`;
@@ -204,7 +206,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
 
   let planned = null;
   await test(`${mode}: GA-DP runs in the Web Worker while frames keep coming`, async () => {
-    await load(page, planUrl("", 4000));
+    await load(page, planUrl("", GENERATIONS));
     const samples = await runPlan(page);
     const end = samples.at(-1).q;
     planned = end;
