@@ -897,8 +897,7 @@ fn exit_after_from_env() -> Option<u64> {
 
 impl eframe::App for ManipulabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        let rs = frame.wgpu_render_state().cloned();
-        self.show(ui, rs.as_ref());
+        self.show(ui, frame.wgpu_render_state());
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

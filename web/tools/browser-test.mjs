@@ -80,11 +80,10 @@ const modes = {
   },
 };
 
-// A plan long enough to watch (about 10 s in the worker, so about ten
+// A plan long enough to watch (14 to 21 s in the worker here, about 20
 // SwiftShader frames): sec. 8.3, n = 1, β free, 10 000 generations without
-// a stall stop. The in-frame
-// fallback gets a short one: it advances a few milliseconds per frame, and
-// a SwiftShader frame takes about half a second.
+// a stall stop. The in-frame fallback gets a short one: it advances a few
+// milliseconds per frame, and a SwiftShader frame takes 0.5 s or more.
 const GENERATIONS = 10000;
 const planState = (generations) => ({
   mode: "Plan",
