@@ -7,16 +7,16 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use manipulab::planning::{GaParams, Mesh, Method, Planner, Problem, Scenario};
+use manipulab::planning::{GaParams, Meshgrid, Method, Planner, Problem, Scenario};
 
 fn problem(free: Vec<(usize, [f64; 2])>, levels: usize, n: f64) -> Arc<Problem> {
-    let mut m = Mesh::beta(Scenario {
+    let mut m = Meshgrid::beta(Scenario {
         n,
         ..Scenario::default()
     });
     m.free = free;
     m.levels = levels;
-    Arc::new(Problem::Mesh(m.grid().expect("feasible grid")))
+    Arc::new(Problem::Meshgrid(m.grid().expect("feasible grid")))
 }
 
 fn solve(p: &Arc<Problem>, method: Method) -> f64 {

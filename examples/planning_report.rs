@@ -4,7 +4,7 @@
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use manipulab::planning::{GaParams, Mesh, Method, NullSpace, Planner, Problem, Scenario, Xi};
+use manipulab::planning::{GaParams, Meshgrid, Method, NullSpace, Planner, Problem, Scenario, Xi};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("Formulation P: V against constant k_d (ξ = ones)");
@@ -40,11 +40,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     for n in [0.0, 1.0, 5.0] {
-        let m = Mesh::beta(Scenario {
+        let m = Meshgrid::beta(Scenario {
             n,
             ..Scenario::default()
         });
-        let p = Arc::new(Problem::Mesh(m.grid()?));
+        let p = Arc::new(Problem::Meshgrid(m.grid()?));
         let plan = Planner::new(p, Method::Dp, &GaParams::default())?
             .run(&AtomicBool::new(false), |_| {})?;
         let betas: Vec<String> = plan
@@ -71,13 +71,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (vec![(1, [-0.1, 0.3]), (2, [-0.35, 0.35])], 15),
     ] {
         for n in [0.0, 1.0, 5.0] {
-            let mut m = Mesh::beta(Scenario {
+            let mut m = Meshgrid::beta(Scenario {
                 n,
                 ..Scenario::default()
             });
             m.free = free.clone();
             m.levels = levels;
-            let p = Arc::new(Problem::Mesh(m.grid()?));
+            let p = Arc::new(Problem::Meshgrid(m.grid()?));
             let dp = Planner::new(Arc::clone(&p), Method::Dp, &GaParams::default())?
                 .run(&AtomicBool::new(false), |_| {})?;
             let mut costs = Vec::new();

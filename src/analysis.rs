@@ -5,10 +5,11 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::error::{InputError, KinematicsError};
-use crate::indices::{Indices, PolytopeKind};
+use crate::error::InputError;
+use crate::indices::PolytopeKind;
 use crate::limits::Limit;
 use crate::polytope::P3;
+use crate::robots::KinematicsError;
 use crate::robots::rpc3::{Actuation, Rpc3, Workspace};
 
 /// Errors of the workspace analyses.
@@ -160,62 +161,6 @@ pub fn rpc3_gmi(
     )
 }
 
-/// Indices over an `nx × ny` grid of cell midpoints at height `z`
-/// (paper Fig. 4): the data of a heat map.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct IndexMap {
-    /// Height of the slice, m.
-    pub z: f64,
-    /// Cell-centre x coordinates, m.
-    pub xs: Vec<f64>,
-    /// Cell-centre y coordinates, m.
-    pub ys: Vec<f64>,
-    /// Row-major (`cells[iy * nx + ix]`); `None` where the pose is out of
-    /// reach or singular.
-    pub cells: Vec<Option<Indices>>,
-}
-
-impl IndexMap {
-    /// One scalar per cell (e.g. `|i| i.summary.volume`), `None` where
-    /// excluded.
-    pub fn values(&self, f: impl Fn(&Indices) -> f64) -> Vec<Option<f64>> {
-        self.cells.iter().map(|c| c.as_ref().map(&f)).collect()
-    }
-}
-
-/// The 3-RPC's indices over a z-slice of `workspace`.
-pub fn rpc3_index_map(
-    robot: &Rpc3,
-    actuation: Actuation,
-    limits: &[Limit],
-    kind: PolytopeKind,
-    workspace: Workspace,
-    z: f64,
-    counts: [usize; 2],
-) -> Result<IndexMap, AnalysisError> {
-    check_grid([counts[0], counts[1], 1])?;
-    if !z.is_finite() {
-        return Err(InputError::NonFinite {
-            what: "slice height",
-            value: z,
-        }
-        .into());
-    }
-    let xs = midpoints(workspace.min[0], workspace.max[0], counts[0]);
-    let ys = midpoints(workspace.min[1], workspace.max[1], counts[1]);
-    let rows = map_layers(ys.len(), |iy| {
-        xs.iter()
-            .map(|&x| robot.indices([x, ys[iy], z], actuation, limits, kind).ok())
-            .collect::<Vec<_>>()
-    });
-    Ok(IndexMap {
-        z,
-        cells: rows.into_iter().flatten().collect(),
-        xs,
-        ys,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -279,26 +224,5 @@ mod tests {
             )
             .is_err()
         );
-    }
-
-    #[test]
-    fn index_map_matches_pointwise() {
-        let r = Rpc3::default();
-        let a = Actuation::Mixed;
-        let lim = a.default_limits();
-        let m = rpc3_index_map(
-            &r,
-            a,
-            &lim,
-            PolytopeKind::Sum,
-            Workspace::default(),
-            0.5,
-            [5, 3],
-        )
-        .unwrap();
-        assert_eq!(m.cells.len(), 15);
-        let v = m.values(|i| i.summary.volume);
-        let direct = rpc3_volume(&r, [m.xs[4], m.ys[2], 0.5], a, &lim, PolytopeKind::Sum).unwrap();
-        assert_relative_eq!(v[2 * 5 + 4].unwrap(), direct, max_relative = 1e-12);
     }
 }

@@ -1,4 +1,7 @@
-//! Error types of the science core. Every message names the offending value.
+//! The leaf error of the science core: malformed numeric input. Every
+//! message names the offending value. Each layer above has its own error
+//! type that wraps this one (`PolytopeError`, `KinematicsError`,
+//! `AnalysisError`, `PlanError`).
 
 use thiserror::Error;
 
@@ -55,39 +58,4 @@ pub enum InputError {
         /// Upper bound given.
         max: f64,
     },
-}
-
-/// Why a pose cannot be evaluated.
-#[derive(Clone, Debug, Error, PartialEq)]
-pub enum KinematicsError {
-    /// A leg or cable would need a length outside its limits.
-    #[error("pose out of reach: {joint} length {length:.4} m is outside [{min}, {max}] m")]
-    OutOfReach {
-        /// Which joint, e.g. "leg 2".
-        joint: String,
-        /// Length the pose needs, m.
-        length: f64,
-        /// Lower limit, m.
-        min: f64,
-        /// Upper limit, m.
-        max: f64,
-    },
-    /// The inverse Jacobian of an actuator group is singular: the platform
-    /// would gain an uncontrolled motion (parallel singularity), so no
-    /// bounded velocity polytope exists.
-    #[error(
-        "singular pose: the {group} inverse Jacobian has |det| = {det:.3e}, the platform is not controllable by that group"
-    )]
-    Singular {
-        /// Actuator group.
-        group: &'static str,
-        /// Determinant of the group's inverse Jacobian.
-        det: f64,
-    },
-    /// Bad numbers in the pose or geometry.
-    #[error(transparent)]
-    Input(#[from] InputError),
-    /// The polytope at this pose cannot be built.
-    #[error(transparent)]
-    Polytope(#[from] crate::polytope::PolytopeError),
 }

@@ -4,12 +4,12 @@
 use std::fmt;
 use std::str::FromStr;
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Matrix3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::limits::Limit;
-use crate::polytope::{PolytopeError, SlabPolytope, Summary, Zonotope};
+use crate::polytope::{P3, PolytopeError, SlabPolytope, Summary, Zonotope};
 
 /// The physical type of an actuator, which fixes the unit of its speed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -144,6 +144,30 @@ pub struct Indices {
     pub group_volumes: Vec<GroupVolume>,
 }
 
+/// The 2-norm manipulability ellipsoid `{c + A u : |u| ≤ 1}` of the
+/// limit-scaled Jacobian (the conventional picture behind eq. 2.1–2.3),
+/// centred where the mixed polytope is: `A = U Σ` from the SVD
+/// `J_s = U Σ Vᵀ`, so its columns are the semi-axes (task units). It is
+/// inscribed in the box image `M` (the unit ball lies in the box of the
+/// limits' half-widths). Rows and columns beyond d are zero.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ellipsoid {
+    /// Centre `c = Σ_g J_g (q̇max + q̇min)/2`, task units.
+    pub center: P3,
+    /// The map of the unit ball, `A = U Σ`: column k is the k-th semi-axis.
+    pub axes: Matrix3<f64>,
+}
+
+/// The polytopes of one pose, built once: each group's zonotope and their
+/// Minkowski sum (eq. 3.4–3.5).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SumPolytopes {
+    /// `Z_g` per group, in the model's order.
+    pub groups: Vec<Zonotope>,
+    /// `M = Z_1 ⊕ Z_2 ⊕ …`.
+    pub mixed: Zonotope,
+}
+
 impl VelocityModel {
     /// A model, checked: 1 ≤ d ≤ 3, every group's Jacobian has d rows and
     /// one limit per column, every inverse is n_g × d.
@@ -198,11 +222,48 @@ impl VelocityModel {
 
     /// The mixed manipulability polytope `M = Z_1 ⊕ Z_2 ⊕ …` (eq. 3.4–3.5).
     pub fn mixed_polytope(&self) -> Result<Zonotope, PolytopeError> {
-        let mut acc = Zonotope::new(self.dim(), [0.0; 3], Vec::new())?;
-        for z in self.group_zonotopes()? {
-            acc = acc.minkowski_sum(&z)?;
+        Ok(self.sum_polytopes()?.mixed)
+    }
+
+    /// The groups' zonotopes and their sum, each built once.
+    pub fn sum_polytopes(&self) -> Result<SumPolytopes, PolytopeError> {
+        let groups = self.group_zonotopes()?;
+        let mut mixed = Zonotope::new(self.dim(), [0.0; 3], Vec::new())?;
+        for z in &groups {
+            mixed = mixed.minkowski_sum(z)?;
         }
-        Ok(acc)
+        Ok(SumPolytopes { groups, mixed })
+    }
+
+    /// The 2-norm ellipsoid of the limit-scaled Jacobian [`Self::scaled_jacobian`].
+    /// A rank-deficient `J_s` gives a flat ellipsoid (zero semi-axes), a
+    /// non-finite one (an SVD that fails) the point at the centre.
+    pub fn ellipsoid(&self) -> Ellipsoid {
+        let mut center = [0.0; 3];
+        for g in &self.groups {
+            for (k, l) in g.limits.iter().enumerate() {
+                let mid = 0.5 * (l.min + l.max);
+                for (r, c) in center.iter_mut().enumerate().take(self.dim()) {
+                    *c += g.jacobian[(r, k)] * mid;
+                }
+            }
+        }
+        let js = self.scaled_jacobian();
+        let mut axes = Matrix3::zeros();
+        if js.iter().all(|v| v.is_finite()) && js.ncols() > 0 {
+            let svd = js.svd(true, false);
+            if let Some(u) = svd.u {
+                for k in 0..svd.singular_values.len().min(3) {
+                    for r in 0..u.nrows().min(3) {
+                        axes[(r, k)] = u[(r, k)] * svd.singular_values[k];
+                    }
+                }
+            }
+        }
+        if !axes.iter().all(|v| v.is_finite()) {
+            axes = Matrix3::zeros();
+        }
+        Ellipsoid { center, axes }
     }
 
     /// The kinematically consistent polytope `∩_g {ẋ : A_g ẋ ∈ box_g}`.
@@ -266,29 +327,35 @@ impl VelocityModel {
 
     /// All indices for the chosen polytope.
     pub fn indices(&self, kind: PolytopeKind) -> Result<Indices, PolytopeError> {
-        let zs = self.group_zonotopes()?;
+        let p = self.sum_polytopes()?;
+        let summary = match kind {
+            PolytopeKind::Sum => p.mixed.summary(),
+            PolytopeKind::Consistent => self.consistent_polytope()?.summary()?,
+        };
+        Ok(self.indices_of(kind, &p.groups, summary))
+    }
+
+    /// The indices with the polytope's `summary` already computed (from
+    /// [`Self::sum_polytopes`], whose `groups` give the per-group volumes).
+    pub fn indices_of(&self, kind: PolytopeKind, groups: &[Zonotope], summary: Summary) -> Indices {
         let group_volumes = self
             .groups
             .iter()
-            .zip(&zs)
+            .zip(groups)
             .map(|(g, z)| GroupVolume {
                 name: g.name.clone(),
                 kind: g.kind,
                 volume: z.volume(),
             })
             .collect();
-        let summary = match kind {
-            PolytopeKind::Sum => self.mixed_polytope()?.summary(),
-            PolytopeKind::Consistent => self.consistent_polytope()?.summary()?,
-        };
         let (yoshikawa, inv_condition) = self.conventional();
-        Ok(Indices {
+        Indices {
             polytope: kind,
             yoshikawa,
             inv_condition,
             summary,
             group_volumes,
-        })
+        }
     }
 }
 
@@ -310,6 +377,47 @@ mod tests {
             }],
         )
         .unwrap()
+    }
+
+    #[test]
+    fn the_ellipsoid_of_the_cartesian_robot_is_the_unit_circle() {
+        // J = I, limits ±1: J_s = I, so A = U Σ is orthogonal with unit
+        // semi-axes (the circle inscribed in the square M), centre 0.
+        let e = cartesian().ellipsoid();
+        assert_eq!(e.center, [0.0; 3]);
+        let a = e.axes;
+        let aat = a * a.transpose();
+        for r in 0..3 {
+            for c in 0..3 {
+                let want = if r == c && r < 2 { 1.0 } else { 0.0 };
+                assert_relative_eq!(aat[(r, c)], want, epsilon = 1e-12);
+            }
+        }
+        // Limits [0, 2] on ẋ and [-3, 1] on ẏ: centre (1, -1), semi-axes 1 and 2.
+        let mut m = cartesian();
+        m.groups[0].limits = vec![
+            Limit::new(0.0, 2.0).unwrap(),
+            Limit::new(-3.0, 1.0).unwrap(),
+        ];
+        let e = m.ellipsoid();
+        assert_relative_eq!(e.center[0], 1.0);
+        assert_relative_eq!(e.center[1], -1.0);
+        let aat = e.axes * e.axes.transpose();
+        assert_relative_eq!(aat[(0, 0)], 1.0, epsilon = 1e-12);
+        assert_relative_eq!(aat[(1, 1)], 4.0, epsilon = 1e-12);
+        assert_relative_eq!(aat[(0, 1)], 0.0, epsilon = 1e-12);
+        // A zero Jacobian: a point, no NaN.
+        m.groups[0].jacobian = DMatrix::zeros(2, 2);
+        let e = m.ellipsoid();
+        assert!(e.axes.iter().all(|v| *v == 0.0));
+    }
+
+    #[test]
+    fn sum_polytopes_agree_with_the_indices() {
+        let m = cartesian();
+        let p = m.sum_polytopes().unwrap();
+        let i = m.indices_of(PolytopeKind::Sum, &p.groups, p.mixed.summary());
+        assert_eq!(i, m.indices(PolytopeKind::Sum).unwrap());
     }
 
     #[test]

@@ -3,8 +3,6 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 mod cli;
-#[cfg(not(target_arch = "wasm32"))]
-mod plan;
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {

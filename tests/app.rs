@@ -6,7 +6,7 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use manipulab::app::model::{RobotKind, Settings};
-use manipulab::app::{ManipulabApp, Persisted};
+use manipulab::app::{ManipulabApp, State};
 
 mod common;
 
@@ -14,7 +14,7 @@ fn harness() -> Harness<'static, ManipulabApp> {
     let builder = Harness::builder()
         .with_size(egui::vec2(1400.0, 900.0))
         .with_max_steps(64);
-    let app = ManipulabApp::with_render_state(Persisted::default(), None);
+    let app = ManipulabApp::with_render_state(State::default(), None);
     let mut h = common::build(builder, app, None);
     h.run();
     h
@@ -39,7 +39,7 @@ fn readout(h: &Harness<'_, ManipulabApp>, prefix: &str) -> String {
 /// The core's volume behind the readout (NaN when there is none, which
 /// fails every comparison the tests make).
 fn volume(h: &Harness<'_, ManipulabApp>) -> f64 {
-    let r = h.state().evaluation.readout.as_ref();
+    let r = h.state().evaluation().readout.as_ref();
     r.map_or(f64::NAN, |r| r.indices.summary.volume)
 }
 
@@ -61,14 +61,14 @@ fn moving_the_z_slider_changes_the_readouts() {
     let w_before = readout(&h, "w = ");
     slider(&h, "z").set_value_accesskit(0.55);
     h.run();
-    assert!((h.state().settings.rpc3_pose[2] - 0.55).abs() < 1e-9);
+    assert!((h.state().state.settings.rpc3_pose[2] - 0.55).abs() < 1e-9);
     let after = readout(&h, "m = ");
     assert_ne!(before, after, "m readout did not change");
     assert_ne!(w_before, readout(&h, "w = "));
     // The readout is the core's number, formatted.
     let m = volume(&h);
     assert!(
-        after.contains(&manipulab::app::panels::num(m)),
+        after.contains(&manipulab::app::format::num(m)),
         "{after} vs {m}"
     );
 }
@@ -101,7 +101,7 @@ fn table3_preset_loads_the_paper_values() {
     let mut h = harness();
     h.get_by_label("Table 3 (prismatic, z = 0.4)").click();
     h.run();
-    let s = &h.state().settings;
+    let s = &h.state().state.settings;
     assert_eq!(s.robot, RobotKind::Rpc3);
     assert_eq!(s.rpc3_pose, [0.0, 0.0, 0.4]);
     // Paper Table 3 at z = 0.4: w = 0.334; new manipulability 8.018 = 3 m.
@@ -112,7 +112,7 @@ fn table3_preset_loads_the_paper_values() {
     // And the sec. 8.3 preset switches to the PU-3RPR at the path start.
     h.get_by_label("Sec. 8.3, n = 1 (PU-3RPR)").click();
     h.run();
-    assert_eq!(h.state().settings.robot, RobotKind::Pu3rpr);
+    assert_eq!(h.state().state.settings.robot, RobotKind::Pu3rpr);
     assert!(readout(&h, "m = ").starts_with("m = 16.6"));
     assert!(readout(&h, "m_axial = ").ends_with("m/s"));
 }
@@ -131,7 +131,7 @@ fn an_unreachable_pose_shows_a_message_and_no_nan() {
         text.iter()
             .all(|t| !t.contains("NaN") && !t.contains("inf"))
     );
-    assert!(h.state().faults.any());
+    assert!(h.state().faults().any());
     // Back in reach, the readouts return.
     slider(&h, "z").set_value_accesskit(0.5);
     h.run();
@@ -143,23 +143,23 @@ fn reset_restores_defaults_and_state_round_trips() {
     let mut h = harness();
     h.get_by_label("PU-3RPR").click();
     h.run();
-    let p = h.state().persisted();
+    let p = h.state().state.clone();
     let json = serde_json::to_string(&p).unwrap();
-    let back: Persisted = serde_json::from_str(&json).unwrap();
+    let back: State = serde_json::from_str(&json).unwrap();
     assert_eq!(back, p);
     assert_eq!(
-        ManipulabApp::with_state(back).settings.robot,
+        ManipulabApp::with_state(back).state.settings.robot,
         RobotKind::Pu3rpr
     );
     h.get_by_label("Reset to defaults").click();
     h.run();
-    assert_eq!(h.state().settings, Settings::default());
+    assert_eq!(h.state().state.settings, Settings::default());
 }
 
 #[test]
 fn bad_limits_are_a_message() {
     let mut h = harness();
-    h.state_mut().settings.rpc3_prismatic[0].min = 1.0;
+    h.state_mut().state.settings.rpc3_prismatic[0].min = 1.0;
     h.run();
     let text = all_text(&h);
     assert!(
@@ -171,9 +171,9 @@ fn bad_limits_are_a_message() {
 #[test]
 fn hovering_a_vertex_lists_the_actuator_speeds() {
     let mut h = harness();
-    let rect = h.state().velocity_rect.unwrap();
-    let cam = h.state().velocity_camera;
-    let v = h.state().evaluation.velocity.clone().unwrap();
+    let rect = h.state().view_rect(manipulab::app::View::Velocity).unwrap();
+    let cam = h.state().state.velocity_camera.unwrap();
+    let v = h.state().evaluation().velocity.clone().unwrap();
     // The vertex nearest the camera is not hidden by anything in front.
     let eye = cam.eye();
     let vert = v
@@ -203,7 +203,7 @@ fn hovering_a_vertex_lists_the_actuator_speeds() {
     // One line per actuator, each at the limit its sign picks.
     for (k, (a, &sg)) in h
         .state()
-        .evaluation
+        .evaluation()
         .actuators
         .iter()
         .zip(&vert.signs)
@@ -238,8 +238,8 @@ fn planning_harness() -> Harness<'static, ManipulabApp> {
     let mut h = harness();
     h.get_by_label("Plan trajectory").click();
     h.run();
-    assert_eq!(h.state().mode, manipulab::app::Mode::Plan);
-    assert_eq!(h.state().settings.robot, RobotKind::Pu3rpr);
+    assert_eq!(h.state().state.mode, manipulab::app::Mode::Plan);
+    assert_eq!(h.state().state.settings.robot, RobotKind::Pu3rpr);
     h
 }
 
@@ -253,7 +253,7 @@ fn step_until(
         assert!(
             start.elapsed() < Duration::from_secs(60),
             "timed out: {}",
-            manipulab::app::plan::status_text(&h.state().planning)
+            manipulab::app::plan::status_text(h.state().planning())
         );
         std::thread::sleep(Duration::from_millis(5));
         h.step();
@@ -268,21 +268,23 @@ fn has_text(h: &Harness<'_, ManipulabApp>, prefix: &str) -> bool {
 fn a_plan_streams_progress_and_the_cost_plot_fills() {
     let mut h = planning_harness();
     // Long enough to watch: no stall stop.
-    let spec = &mut h.state_mut().planning.spec;
+    let spec = &mut h.state_mut().state.plan;
     spec.ga.generations = 100_000;
     spec.ga.stall = 100_000;
     h.get_by_label("Run").click();
     h.run();
-    step_until(&mut h, |h| h.state().planning.run.ga.points.len() >= 5);
+    step_until(&mut h, |h| h.state().planning().run.ga.points.len() >= 5);
     h.step();
     assert!(
         has_text(&h, "status: running, GA-DP step"),
         "{:?}",
         all_text(&h)
     );
-    let n1 = h.state().planning.run.ga.points.len();
-    step_until(&mut h, |h| h.state().planning.run.ga.points.len() > n1 + 5);
-    let run = &h.state().planning.run;
+    let n1 = h.state().planning().run.ga.points.len();
+    step_until(&mut h, |h| {
+        h.state().planning().run.ga.points.len() > n1 + 5
+    });
+    let run = &h.state().planning().run;
     assert!(run.events as usize >= run.ga.points.len());
     // Best costs never get worse; the live best path is there to plot.
     let best: Vec<f64> = run
@@ -294,38 +296,38 @@ fn a_plan_streams_progress_and_the_cost_plot_fills() {
         .collect();
     assert!(!best.is_empty() && best.windows(2).all(|w| w[1] <= w[0]));
     assert!(run.live_path.is_some() && run.grid.is_some());
-    assert_eq!(h.state().planning.backend_name(), Some("worker thread"));
+    assert_eq!(h.state().planning().backend_name(), Some("worker thread"));
     h.get_by_label("Stop").click();
     h.run();
-    assert_eq!(h.state().planning.run.status, Status::Stopped);
+    assert_eq!(h.state().planning().run.status, Status::Stopped);
 }
 
 #[test]
 fn stop_ends_the_worker_within_one_step() {
     let mut h = planning_harness();
     // DP over α and β: each stage is 41⁴ ≈ 2.8 M transitions, a slow step.
-    let spec = &mut h.state_mut().planning.spec;
+    let spec = &mut h.state_mut().state.plan;
     spec.free = [false, true, true];
     spec.solvers = Solvers::Dp;
     h.get_by_label("Run").click();
     h.run();
-    step_until(&mut h, |h| !h.state().planning.run.dp.points.is_empty());
+    step_until(&mut h, |h| !h.state().planning().run.dp.points.is_empty());
     assert!(
-        h.state().planning.run.dp.points.len() < 20,
+        h.state().planning().run.dp.points.len() < 20,
         "DP finished too soon to test Stop"
     );
     h.get_by_label("Stop").click();
     h.run();
     step_until(&mut h, |h| {
-        h.state().planning.stop_trace.is_some_and(|t| t.confirmed)
+        h.state().planning().stop_trace.is_some_and(|t| t.confirmed)
     });
-    let trace = h.state().planning.stop_trace.unwrap();
+    let trace = h.state().planning().stop_trace.unwrap();
     assert!(trace.late_steps <= 1, "{trace:?}");
     h.step();
     assert!(has_text(&h, "status: stopped"), "{:?}", all_text(&h));
-    assert!(h.state().planning.run.plans.is_empty());
+    assert!(h.state().planning().run.plans.is_empty());
     // The worker is free again: a small run finishes.
-    h.state_mut().planning.spec = PlanSpec {
+    h.state_mut().state.plan = PlanSpec {
         stages: 5,
         levels: 7,
         solvers: Solvers::Dp,
@@ -333,8 +335,8 @@ fn stop_ends_the_worker_within_one_step() {
     };
     h.get_by_label("Run").click();
     h.run();
-    step_until(&mut h, |h| h.state().planning.run.status == Status::Done);
-    assert_eq!(h.state().planning.run.plans.len(), 1);
+    step_until(&mut h, |h| h.state().planning().run.status == Status::Done);
+    assert_eq!(h.state().planning().run.plans.len(), 1);
 }
 
 #[test]
@@ -342,14 +344,14 @@ fn a_fixed_seed_ga_run_reports_the_clis_cost() {
     let mut h = planning_harness();
     h.get_by_label("Sec. 8.3, n = 1").click();
     h.run();
-    h.state_mut().planning.spec.ga.seed = 5;
+    h.state_mut().state.plan.ga.seed = 5;
     h.get_by_label("Run").click();
     h.run();
-    step_until(&mut h, |h| h.state().planning.run.status == Status::Done);
+    step_until(&mut h, |h| h.state().planning().run.status == Status::Done);
     h.run();
     let plan = h
         .state()
-        .planning
+        .planning()
         .run
         .plan(Method::Ga)
         .expect("a GA-DP plan")
@@ -369,7 +371,7 @@ fn a_fixed_seed_ga_run_reports_the_clis_cost() {
     assert_eq!(cli["cost"].as_f64(), Some(plan.cost));
     let genome: Vec<u16> = serde_json::from_value(cli["genome"].clone()).unwrap();
     assert_eq!(genome, plan.genome);
-    let label = format!("GA-DP: V = {}", manipulab::app::panels::num(plan.cost));
+    let label = format!("GA-DP: V = {}", manipulab::app::format::num(plan.cost));
     assert!(has_text(&h, &label), "{label} not in {:?}", all_text(&h));
 }
 
@@ -392,13 +394,13 @@ fn bad_plan_settings_show_a_message_and_nothing_runs() {
         ),
     ];
     for (edit, message) in edits {
-        h.state_mut().planning.spec = PlanSpec::default();
-        edit(&mut h.state_mut().planning.spec);
+        h.state_mut().state.plan = PlanSpec::default();
+        edit(&mut h.state_mut().state.plan);
         h.run();
         assert!(has_text(&h, message), "{message} not in {:?}", all_text(&h));
         h.get_by_label("Run").click();
         h.run();
-        let p = &h.state().planning;
+        let p = h.state().planning();
         assert_eq!(p.run.status, Status::Idle);
         assert!(p.backend_name().is_none(), "a worker was started");
     }
@@ -408,18 +410,19 @@ fn bad_plan_settings_show_a_message_and_nothing_runs() {
 fn a_finished_plan_plays_back_and_exports() {
     let mut h = planning_harness();
     let dir = std::env::temp_dir().join(format!("manipulab-export-test-{}", std::process::id()));
-    h.state_mut().platform = Box::new(manipulab::app::export::Files { dir: dir.clone() });
-    h.state_mut().planning.spec.solvers = Solvers::Both;
+    h.state_mut()
+        .set_platform(Box::new(manipulab::app::export::Files { dir: dir.clone() }));
+    h.state_mut().state.plan.solvers = Solvers::Both;
     h.get_by_label("Run").click();
     h.run();
-    step_until(&mut h, |h| h.state().planning.run.status == Status::Done);
+    step_until(&mut h, |h| h.state().planning().run.status == Status::Done);
     h.run();
     assert!(has_text(&h, "GA-DP − DP = "));
     // Playback moves the robot along the path.
-    let before = h.state().settings.pu_pose;
+    let before = h.state().shown_settings().pu_pose;
     slider(&h, "t").set_value_accesskit(0.5);
     h.run();
-    let after = h.state().settings.pu_pose;
+    let after = h.state().shown_settings().pu_pose;
     assert!(
         (after[0] - 0.55).abs() < 1e-9,
         "z follows the path: {after:?}"
@@ -447,9 +450,9 @@ fn a_shared_state_restores_mode_and_plan_setup() {
     let p = manipulab::app::parse_state(text).unwrap();
     assert_eq!(p.mode, manipulab::app::Mode::Plan);
     assert_eq!(p.plan.n, 1.0);
-    let mut app = ManipulabApp::with_state(Persisted::default());
+    let mut app = ManipulabApp::with_state(State::default());
     app.apply_state(p.clone());
-    assert_eq!(app.persisted().plan, p.plan);
+    assert_eq!(app.state.clone().plan, p.plan);
     // A bare settings object still works.
     let s = manipulab::app::parse_state(r#"{"robot": "Pu3rpr"}"#).unwrap();
     assert_eq!(s.settings.robot, RobotKind::Pu3rpr);
@@ -461,7 +464,7 @@ fn the_concepts_view_shows_the_papers_planar_examples() {
     let mut h = harness();
     h.get_by_label("Concepts").click();
     h.run();
-    assert_eq!(h.state().mode, manipulab::app::Mode::Concepts);
+    assert_eq!(h.state().state.mode, manipulab::app::Mode::Concepts);
     // Sec. 3.2: J = I is isotropic by the 2-norm, not by the ∞-norm.
     assert_eq!(readout(&h, "μmin = "), "μmin = 1.000 m/s");
     assert_eq!(readout(&h, "μmax = "), "μmax = 1.414 m/s");
@@ -473,26 +476,26 @@ fn the_concepts_view_shows_the_papers_planar_examples() {
     // sweep plays (and repaints) until paused.
     h.get_by_label("Mixed actuation (eq. 3.4)").click();
     h.run_steps(3);
-    let phase = h.state().concepts.sweep_phase;
+    let phase = h.state().animation.concepts_sweep.phase;
     h.run_steps(3);
     assert_ne!(
         phase,
-        h.state().concepts.sweep_phase,
+        h.state().animation.concepts_sweep.phase,
         "the sweep does not play"
     );
     h.get_by_label("play").click();
     h.run();
-    assert!(!h.state().concepts.sweep_playing);
-    let f = h.state().concepts.figure().unwrap();
+    assert!(!h.state().animation.concepts_sweep.playing);
+    let f = h.state_mut().concept_figure().clone().unwrap();
     let m = f.indices.summary.volume;
     let groups: f64 = f.indices.group_volumes.iter().map(|g| g.volume).sum();
     assert!(m > groups, "{m} vs {groups}");
-    let label = format!("m = {} (m/s)² (area)", manipulab::app::panels::num(m));
+    let label = format!("m = {} (m/s)² (area)", manipulab::app::format::num(m));
     assert_eq!(readout(&h, "m = "), label);
     assert!(readout(&h, "ζ = ").starts_with("ζ = μmin/μmax = "));
     // A singular block: a flat polygon, zeros, no NaN anywhere on screen.
-    h.state_mut().concepts.jq = [[1.0, 1.0], [1.0, 1.0]];
-    h.state_mut().concepts.jtheta = [[0.0, 0.0], [0.0, 0.0]];
+    h.state_mut().state.concepts.jq = [[1.0, 1.0], [1.0, 1.0]];
+    h.state_mut().state.concepts.jtheta = [[0.0, 0.0], [0.0, 0.0]];
     h.run();
     assert_eq!(readout(&h, "m = "), "m = 0 (m/s)² (area)");
     assert!(
@@ -501,7 +504,7 @@ fn the_concepts_view_shows_the_papers_planar_examples() {
             .all(|t| !t.contains("NaN") && !t.contains("inf"))
     );
     // min > max is a message, not a figure.
-    h.state_mut().concepts.q_limits[0].min = 2.0;
+    h.state_mut().state.concepts.q_limits[0].min = 2.0;
     h.run();
     assert!(
         all_text(&h)
@@ -511,8 +514,8 @@ fn the_concepts_view_shows_the_papers_planar_examples() {
         all_text(&h)
     );
     // The setup persists.
-    let p = h.state().persisted();
-    let back: Persisted = serde_json::from_str(&serde_json::to_string(&p).unwrap()).unwrap();
-    assert_eq!(back.concepts, h.state().concepts);
+    let p = h.state().state.clone();
+    let back: State = serde_json::from_str(&serde_json::to_string(&p).unwrap()).unwrap();
+    assert_eq!(back.concepts, h.state().state.concepts);
     assert_eq!(back.mode, manipulab::app::Mode::Concepts);
 }

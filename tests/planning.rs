@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use approx::assert_relative_eq;
 use manipulab::planning::{
-    GaParams, Gain, Mesh, Method, NullSpace, PlanError, Planner, Problem, Scenario, Xi,
+    GaParams, Gain, Meshgrid, Method, NullSpace, PlanError, Planner, Problem, Scenario, Xi,
 };
 use manipulab::robots::pu3rpr::Pu3rpr;
 use nalgebra::{SMatrix, SVector};
@@ -18,10 +18,10 @@ fn mesh(stages: usize, levels: usize, n: f64) -> Arc<Problem> {
         n,
         ..Scenario::default()
     };
-    let mut m = Mesh::beta(sc);
+    let mut m = Meshgrid::beta(sc);
     m.levels = levels;
     m.free = vec![(2, [-0.12, 0.12])];
-    Arc::new(Problem::Mesh(m.grid().unwrap()))
+    Arc::new(Problem::Meshgrid(m.grid().unwrap()))
 }
 
 fn solve(p: &Arc<Problem>, method: Method, ga: &GaParams) -> manipulab::planning::Plan {
@@ -161,9 +161,9 @@ fn infeasible_and_inapplicable_are_clear_errors() {
         l.min = -0.001;
         l.max = 0.001;
     }
-    let mut m = Mesh::beta(sc);
+    let mut m = Meshgrid::beta(sc);
     m.levels = 5;
-    let p = Arc::new(Problem::Mesh(m.grid().unwrap()));
+    let p = Arc::new(Problem::Meshgrid(m.grid().unwrap()));
     let e = Planner::new(Arc::clone(&p), Method::Dp, &GaParams::default())
         .unwrap()
         .run(&AtomicBool::new(false), |_| {})
@@ -175,12 +175,12 @@ fn infeasible_and_inapplicable_are_clear_errors() {
         .unwrap_err();
     assert!(matches!(e, PlanError::Infeasible(_)), "{e}");
     // Start out of reach.
-    let mut m = Mesh::beta(Scenario::default());
+    let mut m = Meshgrid::beta(Scenario::default());
     m.free = vec![(0, [2.0, 3.0])];
     assert!(matches!(m.grid(), Err(PlanError::Infeasible(_))));
     // Bad settings.
     assert!(
-        Mesh::beta(Scenario {
+        Meshgrid::beta(Scenario {
             stages: 0,
             ..Scenario::default()
         })
@@ -188,14 +188,14 @@ fn infeasible_and_inapplicable_are_clear_errors() {
         .is_err()
     );
     assert!(
-        Mesh::beta(Scenario {
+        Meshgrid::beta(Scenario {
             n: -1.0,
             ..Scenario::default()
         })
         .grid()
         .is_err()
     );
-    let mut m = Mesh::beta(Scenario::default());
+    let mut m = Meshgrid::beta(Scenario::default());
     m.levels = 1;
     assert!(m.grid().is_err());
     // DP does not apply to formulation P; brute force refuses huge grids.
@@ -297,15 +297,15 @@ fn review_regressions() {
         part: manipulab::robots::pu3rpr::TaskPart::Axial,
         ..Scenario::default()
     };
-    let mut m = Mesh::beta(sc);
+    let mut m = Meshgrid::beta(sc);
     m.levels = 7;
-    let p = Arc::new(Problem::Mesh(m.grid().unwrap()));
+    let p = Arc::new(Problem::Meshgrid(m.grid().unwrap()));
     let dp = solve(&p, Method::Dp, &GaParams::default());
     assert!(dp.cost > 1000.0, "{}", dp.cost);
     let bf = solve(&p, Method::Brute, &GaParams::default());
     assert_relative_eq!(dp.cost, bf.cost, max_relative = 1e-12);
     // A fixed end carries no genes, and DP, brute force and the GA agree.
-    let mut m = Mesh::beta(Scenario {
+    let mut m = Meshgrid::beta(Scenario {
         stages: 5,
         n: 1.0,
         ..Scenario::default()
@@ -313,7 +313,7 @@ fn review_regressions() {
     m.levels = 7;
     m.free = vec![(2, [-0.1, 0.1])];
     m.fixed_end = true;
-    let p = Arc::new(Problem::Mesh(m.grid().unwrap()));
+    let p = Arc::new(Problem::Meshgrid(m.grid().unwrap()));
     assert_eq!(p.genes(), 4);
     let dp = solve(&p, Method::Dp, &GaParams::default());
     let bf = solve(&p, Method::Brute, &GaParams::default());

@@ -16,7 +16,7 @@ use image::RgbaImage;
 use manipulab::app::model::{Preset, RobotKind, Settings};
 use manipulab::app::plan::Status;
 use manipulab::app::render::srgb_encode;
-use manipulab::app::{ManipulabApp, Mode, Persisted, VIEW_BACKGROUND, View};
+use manipulab::app::{Animation, ManipulabApp, Mode, State, Sweep, VIEW_BACKGROUND, View};
 use manipulab::robots::pu3rpr::Pu3rpr;
 use std::time::{Duration, Instant};
 
@@ -25,7 +25,12 @@ mod common;
 const SIZE: [f32; 2] = [1280.0, 800.0];
 
 /// The app at `state`, rendered with wgpu, its index plots computed.
-fn harness(state: Persisted) -> Harness<'static, ManipulabApp> {
+fn harness(state: State) -> Harness<'static, ManipulabApp> {
+    harness_animated(state, Animation::default())
+}
+
+/// [`harness`] with the sweeps at `animation`.
+fn harness_animated(state: State, animation: Animation) -> Harness<'static, ManipulabApp> {
     let rs = egui_kittest::wgpu::create_render_state(
         egui_kittest::wgpu::default_wgpu_setup(),
         egui_wgpu::RendererOptions::PREDICTABLE,
@@ -35,9 +40,10 @@ fn harness(state: Persisted) -> Harness<'static, ManipulabApp> {
         "wgpu adapter: {} ({:?}, {:?})",
         i.name, i.backend, i.device_type
     );
-    let mut app = ManipulabApp::with_render_state(Persisted::default(), Some(&rs));
+    let mut app = ManipulabApp::with_render_state(State::default(), Some(&rs));
     app.apply_state(state);
-    app.stable_text = true;
+    app.animation = animation;
+    app.set_stable_text(true);
     let builder = Harness::builder()
         .with_size(egui::vec2(SIZE[0], SIZE[1]))
         .with_pixels_per_point(1.0)
@@ -57,18 +63,18 @@ fn harness(state: Persisted) -> Harness<'static, ManipulabApp> {
 /// Finish the background index jobs (the plots), then let the UI settle.
 fn settle(h: &mut Harness<'_, ManipulabApp>) {
     h.run_steps(2);
-    h.state_mut().jobs.finish();
+    h.state_mut().finish_plot_jobs();
     h.run();
 }
 
-fn state(preset: Option<Preset>) -> Persisted {
+fn state(preset: Option<Preset>) -> State {
     let mut settings = Settings::default();
     if let Some(p) = preset {
         p.apply(&mut settings);
     }
-    Persisted {
+    State {
         settings,
-        ..Persisted::default()
+        ..State::default()
     }
 }
 
@@ -240,8 +246,8 @@ fn assert_polytope_where_projected(h: &mut Harness<'_, ManipulabApp>, img: &Rgba
     let view = Px::of(rect, img);
     let dark = h.ctx.theme() == egui::Theme::Dark;
     let bg = assert_view_drawn(img, view, dark, "velocity view");
-    let v = app.evaluation.velocity.as_ref().expect("a polytope");
-    let cam = app.velocity_camera;
+    let v = app.evaluation().velocity.as_ref().expect("a polytope");
+    let cam = app.state.velocity_camera.expect("framed");
     let size = [rect.width(), rect.height()];
     #[allow(clippy::cast_possible_truncation)]
     let projected: Vec<[f32; 2]> = v
@@ -293,7 +299,7 @@ fn assert_robot_drawn(h: &mut Harness<'_, ManipulabApp>, img: &RgbaImage) {
     let view = Px::of(rect, img);
     let dark = h.ctx.theme() == egui::Theme::Dark;
     let bg = assert_view_drawn(img, view, dark, "robot view");
-    let s = &app.settings;
+    let s = app.shown_settings();
     let centre = match s.robot {
         RobotKind::Rpc3 => s.rpc3_pose,
         RobotKind::Pu3rpr => {
@@ -304,7 +310,9 @@ fn assert_robot_drawn(h: &mut Harness<'_, ManipulabApp>, img: &RgbaImage) {
     };
     #[allow(clippy::cast_possible_truncation)]
     let p = app
+        .state
         .robot_camera
+        .expect("a robot camera")
         .project(centre.map(|x| x as f32), [rect.width(), rect.height()])
         .expect("the platform is in front of the camera");
     let f = drawn_near(img, view, bg, p);
@@ -315,7 +323,7 @@ fn assert_robot_drawn(h: &mut Harness<'_, ManipulabApp>, img: &RgbaImage) {
 fn snapshot_rpc3_mixed_at_the_table3_pose() {
     // Table 3's pose (z = 0.4 m) with Fig. 4's mixed limits.
     let mut h = harness(state(Some(Preset::Fig4Low)));
-    assert!((h.state().settings.rpc3_pose[2] - 0.4).abs() < 1e-12);
+    assert!((h.state().state.settings.rpc3_pose[2] - 0.4).abs() < 1e-12);
     let img = snapshot(&mut h, "rpc3_mixed_table3_pose");
     assert_robot_drawn(&mut h, &img);
     assert_polytope_where_projected(&mut h, &img);
@@ -324,7 +332,7 @@ fn snapshot_rpc3_mixed_at_the_table3_pose() {
 #[test]
 fn snapshot_pu3rpr_at_the_start_of_the_sec83_path() {
     let mut h = harness(state(Some(Preset::Sec83N0)));
-    assert_eq!(h.state().settings.robot, RobotKind::Pu3rpr);
+    assert_eq!(h.state().state.settings.robot, RobotKind::Pu3rpr);
     let img = snapshot(&mut h, "pu3rpr_sec83_start");
     assert_robot_drawn(&mut h, &img);
     assert_polytope_where_projected(&mut h, &img);
@@ -334,9 +342,17 @@ fn snapshot_pu3rpr_at_the_start_of_the_sec83_path() {
 fn snapshot_sweep_at_a_fixed_phase() {
     let mut s = state(None);
     s.settings.display.sweep = true;
-    s.settings.display.sweep_playing = false;
-    s.settings.display.sweep_phase = 0.3;
-    let mut h = harness(s);
+    let still = Sweep {
+        phase: 0.3,
+        playing: false,
+    };
+    let mut h = harness_animated(
+        s,
+        Animation {
+            velocity_sweep: still,
+            ..Animation::default()
+        },
+    );
     let img = snapshot(&mut h, "sweep_phase_0_3");
     assert_robot_drawn(&mut h, &img);
     assert_polytope_where_projected(&mut h, &img);
@@ -349,7 +365,7 @@ fn snapshot_workspace_heat_map() {
     let img = h.render().expect("render");
     let rect = *h
         .state()
-        .landmarks
+        .landmarks()
         .get("heat map")
         .expect("the heat map is on screen");
     let map = Px::of(rect, &img);
@@ -379,15 +395,16 @@ fn snapshot_planning_after_a_fixed_seed_run() {
     s.plan = manipulab::planning::PlanSpec::paper(1.0);
     s.plan.ga.seed = 5;
     let mut h = harness(s);
-    assert_eq!(h.state().mode, Mode::Plan);
+    assert_eq!(h.state().state.mode, Mode::Plan);
     let ctx = h.ctx.clone();
-    let settings = h.state().settings.clone();
+    let settings = h.state().state.settings.clone();
+    let spec = h.state().state.plan.clone();
     h.state_mut()
-        .planning
-        .start(&ctx, &settings)
+        .planning_mut()
+        .start(&ctx, &spec, &settings)
         .expect("start");
     let t0 = Instant::now();
-    while h.state().planning.run.status != Status::Done {
+    while h.state().planning().run.status != Status::Done {
         assert!(
             t0.elapsed() < Duration::from_secs(120),
             "the run did not finish"
@@ -406,14 +423,22 @@ fn snapshot_concepts_mixed_polygon_with_the_sweep() {
     let mut s = state(None);
     s.mode = Mode::Concepts;
     s.concepts.example = manipulab::app::concepts::Example::Mixed;
-    s.concepts.sweep_playing = false;
-    s.concepts.sweep_phase = 0.3;
-    let mut h = harness(s);
+    let still = Sweep {
+        phase: 0.3,
+        playing: false,
+    };
+    let mut h = harness_animated(
+        s,
+        Animation {
+            concepts_sweep: still,
+            ..Animation::default()
+        },
+    );
     let img = snapshot(&mut h, "concepts_mixed_sweep");
     // The plot is drawn: many colours where the polygons are.
     let rect = *h
         .state()
-        .landmarks
+        .landmarks()
         .get("concepts plot")
         .expect("the plot is on screen");
     let plot = Px::of(rect, &img);

@@ -1,8 +1,9 @@
-// The planner's Web Worker: the same wasm module as the page, running the
-// step-wise solvers (manipulab::planning::worker::WorkerCore) off the UI
-// thread. Messages are JSON strings of the worker protocol: requests in,
-// arrays of events out. Copied into target/web-bundle by scripts/web-build.
-import init, { PlannerWorker } from "./manipulab_web.js";
+// The Web Worker for long computations (today: the planner's step-wise
+// solvers): the same wasm module as the page, running
+// manipulab::worker::WorkerCore off the UI thread. Messages are JSON
+// strings of the worker protocol: requests in, arrays of events out.
+// Copied into target/web-bundle by scripts/web-build.
+import init, { TaskWorker } from "./manipulab_web.js";
 
 let worker = null;
 const pending = [];
@@ -36,7 +37,7 @@ self.onmessage = (e) => (worker ? handle(e.data) : pending.push(e.data));
 
 init()
   .then(() => {
-    worker = new PlannerWorker();
+    worker = new TaskWorker();
     for (const m of pending.splice(0)) handle(m);
   })
   .catch((e) => {

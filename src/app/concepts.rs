@@ -17,11 +17,15 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
+use crate::indices::{
+    ActuatorGroup, ActuatorKind, Ellipsoid, Indices, PolytopeKind, SumPolytopes, TaskRow,
+    VelocityModel,
+};
 use crate::limits::Limit;
 use crate::polytope::Zonotope;
 
-use super::panels::{num, rgb};
+use super::color::rgb;
+use super::format::num;
 use super::scene::palette;
 
 /// The two examples of sec. 3.
@@ -55,12 +59,10 @@ pub struct ConceptSettings {
     pub q_limits: [Limit; 2],
     /// Mixed: rotary speed limits, rad/s.
     pub theta_limits: [Limit; 2],
-    /// Mixed: show the rotary parallelogram sliding around the linear one.
+    /// Mixed: show the rotary parallelogram sliding around the linear one
+    /// (its phase and whether it plays are animation, in
+    /// [`super::Animation`]).
     pub sweep: bool,
-    /// Whether the sweep plays.
-    pub sweep_playing: bool,
-    /// Phase of the sweep along the linear parallelogram's perimeter, `[0, 1)`.
-    pub sweep_phase: f64,
 }
 
 const UNIT: Limit = Limit {
@@ -81,8 +83,6 @@ impl Default for ConceptSettings {
             q_limits: [UNIT; 2],
             theta_limits: [UNIT; 2],
             sweep: true,
-            sweep_playing: true,
-            sweep_phase: 0.125,
         }
     }
 }
@@ -156,17 +156,16 @@ impl ConceptSettings {
         VelocityModel::new(rows, groups).map_err(|e| e.to_string())
     }
 
-    /// Indices, polygons, ellipse and sweep of the current settings.
+    /// Indices, polygons, ellipse and the sweep at `sweep_phase` (in
+    /// `[0, 1)` along the linear parallelogram's perimeter).
     ///
     /// # Errors
     /// Bad settings (see [`model`](Self::model)).
-    pub fn figure(&self) -> Result<Figure, String> {
+    pub fn figure(&self, sweep_phase: f64) -> Result<Figure, String> {
         let model = self.model()?;
-        let indices = model
-            .indices(PolytopeKind::Sum)
-            .map_err(|e| e.to_string())?;
-        let zs = model.group_zonotopes().map_err(|e| e.to_string())?;
-        let mixed = model.mixed_polytope().map_err(|e| e.to_string())?;
+        let SumPolytopes { groups: zs, mixed } =
+            model.sum_polytopes().map_err(|e| e.to_string())?;
+        let indices = model.indices_of(PolytopeKind::Sum, &zs, mixed.summary());
         let groups: Vec<(String, Polygon)> = model
             .groups
             .iter()
@@ -176,11 +175,12 @@ impl ConceptSettings {
         let sweep = match (self.example, zs.as_slice()) {
             (Example::Mixed, [lin, rot]) if self.sweep => {
                 let outline = polygon(lin);
+                let rotary = polygon(rot);
                 let at = |phase: f64| perimeter_point(&outline, phase);
-                let moved = |c: [f64; 2]| translated(&polygon(rot), c);
-                let c = at(self.sweep_phase);
+                let moved = |c: [f64; 2]| translated(&rotary, c);
+                let c = at(sweep_phase);
                 let trail = (1..=12)
-                    .map(|k| moved(at(self.sweep_phase - f64::from(k) / 48.0)))
+                    .map(|k| moved(at(sweep_phase - f64::from(k) / 48.0)))
                     .collect();
                 Some((c, moved(c), trail))
             }
@@ -190,7 +190,7 @@ impl ConceptSettings {
         Ok(Figure {
             extremes: extremes(&outline).filter(|_| indices.summary.origin_inside),
             polygon: outline,
-            ellipse: ellipse(&model.scaled_jacobian(), 96),
+            ellipse: ellipse(&model.ellipsoid(), 96),
             indices,
             groups,
             sweep,
@@ -291,22 +291,21 @@ pub fn perimeter_point(p: &[[f64; 2]], phase: f64) -> [f64; 2] {
     p[0]
 }
 
-/// `n` points on the ellipse `{J u : |u|₂ ≤ 1}` of a 2 × k matrix: the
-/// image of the unit k-ball is `U Σ` applied to the unit circle. A rank-1
-/// matrix gives a segment traced back and forth; a zero one the origin.
-pub fn ellipse(j: &DMatrix<f64>, n: usize) -> Polygon {
-    let svd = j.clone().svd(true, false);
-    let (Some(u), s) = (svd.u, svd.singular_values) else {
-        return vec![[0.0; 2]];
-    };
-    let s0 = s.get(0).copied().unwrap_or(0.0);
-    let s1 = s.get(1).copied().unwrap_or(0.0);
+/// `n` points on the 2-norm ellipse of a planar model (its first two
+/// rows): `c + A (cos t, sin t)` with `A = U Σ` from the core
+/// ([`VelocityModel::ellipsoid`]). A rank-1 model gives a segment traced
+/// back and forth, a zero one its centre.
+pub fn ellipse(e: &Ellipsoid, n: usize) -> Polygon {
+    let a = &e.axes;
     (0..n)
         .map(|k| {
             #[allow(clippy::cast_precision_loss)]
             let t = std::f64::consts::TAU * k as f64 / n as f64;
-            let (a, b) = (s0 * t.cos(), s1 * t.sin());
-            [u[(0, 0)] * a + u[(0, 1)] * b, u[(1, 0)] * a + u[(1, 1)] * b]
+            let (c, s) = (t.cos(), t.sin());
+            [
+                e.center[0] + a[(0, 0)] * c + a[(0, 1)] * s,
+                e.center[1] + a[(1, 0)] * c + a[(1, 1)] * s,
+            ]
         })
         .collect()
 }
@@ -364,7 +363,8 @@ fn limits_editor(ui: &mut egui::Ui, names: [&str; 2], unit: &str, lims: &mut [Li
 
 /// Left panel in the Concepts mode.
 pub(super) fn controls(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
-    let s = &mut app.concepts;
+    let s = &mut app.state.concepts;
+    let sweep = &mut app.animation.concepts_sweep;
     ui.heading("Concepts (sec. 3)");
     ui.label(super::marked(
         "A planar task, ẋ = J q̇: why the ∞-norm and the mixed polytope.",
@@ -392,8 +392,8 @@ pub(super) fn controls(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
             );
             if s.sweep {
                 ui.horizontal(|ui| {
-                    ui.checkbox(&mut s.sweep_playing, "play");
-                    ui.add(egui::Slider::new(&mut s.sweep_phase, 0.0..=1.0).text("phase"));
+                    ui.checkbox(&mut sweep.playing, "play");
+                    ui.add(egui::Slider::new(&mut sweep.phase, 0.0..=1.0).text("phase"));
                 });
             }
         }
@@ -410,9 +410,9 @@ pub(super) fn controls(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
 
 /// Right panel in the Concepts mode: the indices, with what they say.
 pub(super) fn readouts(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
-    let s = &app.concepts;
+    let s = &app.state.concepts;
     ui.heading("Indices");
-    let f = match s.figure() {
+    let f = match app.derived.figure(s, app.animation.concepts_sweep.phase) {
         Ok(f) => f,
         Err(e) => {
             ui.colored_label(egui::Color32::from_rgb(230, 60, 60), format!("⚠ {e}"));
@@ -475,8 +475,8 @@ pub(super) fn readouts(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
 
 /// The central plot: polygons, ellipse, the μmin and μmax circles, sweep.
 pub(super) fn view(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
-    let s = &app.concepts;
-    let Ok(f) = s.figure() else {
+    let s = &app.state.concepts;
+    let Ok(f) = app.derived.figure(s, app.animation.concepts_sweep.phase) else {
         ui.centered_and_justified(|ui| ui.weak("no figure for these settings"));
         return;
     };
@@ -569,7 +569,8 @@ pub(super) fn view(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                 );
             }
         });
-    app.landmarks
+    app.runtime
+        .landmarks
         .insert("concepts plot".into(), shown.response.rect);
 }
 
@@ -587,7 +588,7 @@ mod tests {
 
     #[test]
     fn the_cartesian_robot_is_isotropic_only_by_the_2_norm() {
-        let f = ConceptSettings::default().figure().unwrap();
+        let f = ConceptSettings::default().figure(0.125).unwrap();
         let s = f.indices.summary;
         assert_relative_eq!(s.mu_min, 1.0, epsilon = 1e-12);
         assert_relative_eq!(s.mu_max, 2f64.sqrt(), epsilon = 1e-12);
@@ -604,7 +605,7 @@ mod tests {
 
     #[test]
     fn the_mixed_polygon_is_the_minkowski_sum_drawn() {
-        let f = mixed().figure().unwrap();
+        let f = mixed().figure(0.125).unwrap();
         // The drawn outline has the core's area (an independent shoelace).
         assert!(area(&f.polygon) > 0.0, "counter-clockwise");
         assert_relative_eq!(area(&f.polygon), f.indices.summary.volume, epsilon = 1e-12);
@@ -626,8 +627,8 @@ mod tests {
 
     #[test]
     fn the_swept_polygon_stays_inside_the_mixed_one_and_touches_it() {
-        let mut s = mixed();
-        let f0 = s.figure().unwrap();
+        let s = mixed();
+        let f0 = s.figure(0.125).unwrap();
         let outline = f0.polygon.clone();
         // Outward edge normals and offsets of the mixed polygon.
         let n = outline.len();
@@ -641,26 +642,18 @@ mod tests {
             })
             .collect();
         for k in 0..40 {
-            s.sweep_phase = f64::from(k) / 40.0;
-            let (c, poly, trail) = s.figure().unwrap().sweep.unwrap();
+            let phase = f64::from(k) / 40.0;
+            let (c, poly, trail) = s.figure(phase).unwrap().sweep.unwrap();
             assert_eq!(trail.len(), 12);
             let mut gap = f64::INFINITY;
             for v in &poly {
                 for (u, h) in &edges {
                     let slack = h - (u[0] * v[0] + u[1] * v[1]);
-                    assert!(
-                        slack > -1e-9,
-                        "phase {}: vertex {v:?} outside",
-                        s.sweep_phase
-                    );
+                    assert!(slack > -1e-9, "phase {}: vertex {v:?} outside", phase);
                     gap = gap.min(slack);
                 }
             }
-            assert!(
-                gap < 1e-9,
-                "phase {}: does not touch the boundary",
-                s.sweep_phase
-            );
+            assert!(gap < 1e-9, "phase {}: does not touch the boundary", phase);
             // Its centre is on the linear square's perimeter.
             assert_relative_eq!(c[0].abs().max(c[1].abs()), 1.0, epsilon = 1e-12);
         }
@@ -669,7 +662,7 @@ mod tests {
     #[test]
     fn area_scales_with_the_square_of_the_limits() {
         let mut s = mixed();
-        let a = s.figure().unwrap().indices.summary.volume;
+        let a = s.figure(0.125).unwrap().indices.summary.volume;
         for l in s.q_limits.iter_mut().chain(s.theta_limits.iter_mut()) {
             *l = Limit {
                 min: 3.0 * l.min,
@@ -677,7 +670,7 @@ mod tests {
             };
         }
         assert_relative_eq!(
-            s.figure().unwrap().indices.summary.volume,
+            s.figure(0.125).unwrap().indices.summary.volume,
             9.0 * a,
             epsilon = 1e-9
         );
@@ -690,7 +683,7 @@ mod tests {
             j: [[1.0, 1.0], [1.0, 1.0]],
             ..ConceptSettings::default()
         };
-        let f = s.figure().unwrap();
+        let f = s.figure(0.125).unwrap();
         let sm = f.indices.summary;
         assert!(sm.volume.abs() < 1e-12 && sm.mu_min == 0.0 && sm.dexterity == 0.0);
         assert!(f.indices.inv_condition.abs() < 1e-12);
@@ -706,14 +699,14 @@ mod tests {
             ],
             ..ConceptSettings::default()
         };
-        let e = s.figure().unwrap_err();
+        let e = s.figure(0.125).unwrap_err();
         assert!(e.contains("min"), "{e}");
         // A NaN entry is an error too.
         let s = ConceptSettings {
             j: [[f64::NAN, 0.0], [0.0, 1.0]],
             ..ConceptSettings::default()
         };
-        assert!(s.figure().is_err());
+        assert!(s.figure(0.125).is_err());
     }
 
     #[test]
@@ -721,7 +714,7 @@ mod tests {
         // Measured on the drawn outline, independently of the core's
         // support-function computation.
         for s in [ConceptSettings::default(), mixed()] {
-            let f = s.figure().unwrap();
+            let f = s.figure(0.125).unwrap();
             let (near, far) = f.extremes.unwrap();
             assert_relative_eq!(
                 near[0].hypot(near[1]),
@@ -739,7 +732,7 @@ mod tests {
             limits: [Limit { min: 0.0, max: 1.0 }, UNIT],
             ..ConceptSettings::default()
         };
-        assert!(s.figure().unwrap().extremes.is_none());
+        assert!(s.figure(0.125).unwrap().extremes.is_none());
     }
 
     #[test]

@@ -5,7 +5,7 @@ use crate::polytope::P3;
 use crate::robots::pu3rpr::Pu3rpr;
 use crate::robots::rpc3::{Actuation, Rpc3};
 
-use super::model::{Display, RobotKind, Settings, Velocity};
+use super::model::{RobotKind, Settings, Velocity, ViewToggles};
 use super::scene::{Scene, palette, srgb};
 
 fn c((r, g, b): (u8, u8, u8), a: f32) -> [f32; 4] {
@@ -160,12 +160,12 @@ fn pu3rpr(scene: &mut Scene, r: &Pu3rpr, x: P3) -> Faults {
     faults
 }
 
-/// Point of the sweep path at `phase`: the ray from the centre of `a` in
-/// the direction of a spiral over the sphere, cut with `a`'s boundary.
+/// Point of the sweep path at `phase`: the ray from the centre of the
+/// first group's zonotope in the direction of a spiral over the sphere, cut
+/// with its boundary (the facets cached in [`Velocity::sweep`]).
 pub fn sweep_point(v: &Velocity, phase: f64) -> Option<P3> {
-    let (_, a, _) = v.groups.first()?;
-    let b = a.boundary();
-    let ctr = a.center();
+    let path = v.sweep.as_ref()?;
+    let ctr = path.center;
     let t = phase.rem_euclid(1.0);
     let theta = std::f64::consts::PI * 0.5 * (1.0 - (std::f64::consts::TAU * t).cos());
     let phi = std::f64::consts::TAU * 6.0 * t;
@@ -175,16 +175,16 @@ pub fn sweep_point(v: &Velocity, phase: f64) -> Option<P3> {
         theta.cos(),
     ];
     let mut best = f64::INFINITY;
-    for f in &b.facets {
-        let nu: f64 = (0..3).map(|k| f.normal[k] * u[k]).sum();
+    for (normal, offset) in &path.facets {
+        let nu: f64 = (0..3).map(|k| normal[k] * u[k]).sum();
         if nu > 1e-12 {
-            let nc: f64 = (0..3).map(|k| f.normal[k] * ctr[k]).sum();
-            best = best.min((f.offset - nc) / nu);
+            let nc: f64 = (0..3).map(|k| normal[k] * ctr[k]).sum();
+            best = best.min((offset - nc) / nu);
         }
     }
     if !best.is_finite() {
         // A flat or degenerate zonotope: slide along its support instead.
-        best = a.support(u);
+        best = path.zonotope.support(u);
     }
     let s = best.max(0.0);
     Some([ctr[0] + s * u[0], ctr[1] + s * u[1], ctr[2] + s * u[2]])
@@ -207,16 +207,17 @@ pub fn axis_length(v: &Velocity) -> f64 {
 }
 
 /// The velocity-space scene: groups, mixed polytope, ellipsoid,
-/// consistent polytope and the sweep, as the toggles say.
-pub fn velocity_scene(v: &Velocity, d: &Display) -> Scene {
+/// consistent polytope and the sweep (at `sweep_phase`), as the toggles say.
+pub fn velocity_scene(v: &Velocity, d: &ViewToggles, sweep_phase: f64) -> Scene {
     let mut scene = Scene::default();
     let r = axis_length(v) / 0.6;
     scene.axes([0.0; 3], 0.6 * r);
     let dark = srgb(20, 22, 28, 1.0);
     let sweeping = d.sweep && v.groups.len() >= 2;
     if sweeping {
-        let am = &v.groups[0].2;
-        let bm = &v.groups[1].2;
+        let am = &v.groups[0].mesh;
+        let bm = &v.groups[1].mesh;
+        let b_outline = &v.groups[1].outline;
         scene.polytope(
             am,
             [0.0; 3],
@@ -225,18 +226,15 @@ pub fn velocity_scene(v: &Velocity, d: &Display) -> Scene {
         );
         // Ghosts: earlier positions of B as outlines, fading.
         for k in 1..=GHOSTS {
-            let ph = d.sweep_phase - f64::from(k) * GHOST_STEP;
+            let ph = sweep_phase - f64::from(k) * GHOST_STEP;
             if let Some(p) = sweep_point(v, ph) {
                 let off = p;
                 #[allow(clippy::cast_precision_loss)]
                 let alpha = 0.4 * (1.0 - k as f32 / (GHOSTS + 1) as f32);
-                let mut ghost = bm.clone();
-                ghost.triangles.clear();
-                ghost.normals.clear();
-                scene.polytope(&ghost, off, [0.0; 4], c(palette::group(1), alpha));
+                scene.polytope(b_outline, off, [0.0; 4], c(palette::group(1), alpha));
             }
         }
-        if let Some(p) = sweep_point(v, d.sweep_phase) {
+        if let Some(p) = sweep_point(v, sweep_phase) {
             let off = p;
             scene.polytope(
                 bm,
@@ -254,9 +252,9 @@ pub fn velocity_scene(v: &Velocity, d: &Display) -> Scene {
         );
     } else {
         if d.groups {
-            for (k, (_, _, m)) in v.groups.iter().enumerate() {
+            for (k, g) in v.groups.iter().enumerate() {
                 scene.polytope(
-                    m,
+                    &g.mesh,
                     [0.0; 3],
                     c(palette::group(k), 0.35),
                     c(palette::group(k), 1.0),
@@ -276,8 +274,11 @@ pub fn velocity_scene(v: &Velocity, d: &Display) -> Scene {
         }
     }
     if d.ellipsoid {
-        let (ctr, a) = &v.ellipsoid;
-        scene.ellipsoid(*ctr, a, c(palette::ELLIPSOID, 1.0));
+        scene.ellipsoid(
+            v.ellipsoid.center,
+            &v.ellipsoid.axes,
+            c(palette::ELLIPSOID, 1.0),
+        );
     }
     scene
 }
@@ -285,6 +286,7 @@ pub fn velocity_scene(v: &Velocity, d: &Display) -> Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::polytope::Zonotope;
 
     #[test]
     fn robot_scene_flags_the_leg_out_of_reach() {
@@ -304,7 +306,7 @@ mod tests {
     #[test]
     fn sweep_point_lies_on_the_first_group_boundary() {
         let v = Settings::default().evaluate().velocity.unwrap();
-        let a = &v.groups[0].1;
+        let a = &v.groups[0].zonotope;
         for k in 0..50 {
             let p = sweep_point(&v, f64::from(k) / 50.0).unwrap();
             let b = a.boundary();
@@ -317,7 +319,14 @@ mod tests {
         }
         // Translating the second group to any such point stays inside the sum.
         let p = sweep_point(&v, 0.37).unwrap();
-        let moved = v.groups[1].1.translated(p).unwrap();
+        let g = &v.groups[1].zonotope;
+        let c = g.center();
+        let moved = Zonotope::new(
+            3,
+            [c[0] + p[0], c[1] + p[1], c[2] + p[2]],
+            g.generators().to_vec(),
+        )
+        .unwrap();
         for vert in moved.boundary().vertices {
             for f in &v.boundary.facets {
                 let h: f64 = (0..3).map(|i| f.normal[i] * vert.point[i]).sum();
@@ -330,12 +339,12 @@ mod tests {
     fn velocity_scene_follows_the_toggles() {
         let mut s = Settings::default();
         let v = s.evaluate().velocity.unwrap();
-        let all = velocity_scene(&v, &s.display);
+        let all = velocity_scene(&v, &s.display, 0.0);
         assert_eq!(all.translucent.len(), 3);
         s.display.groups = false;
-        assert_eq!(velocity_scene(&v, &s.display).translucent.len(), 1);
+        assert_eq!(velocity_scene(&v, &s.display, 0.0).translucent.len(), 1);
         s.display.sweep = true;
-        let sw = velocity_scene(&v, &s.display);
+        let sw = velocity_scene(&v, &s.display, 0.0);
         assert_eq!(sw.translucent.len(), 3);
     }
 }

@@ -9,10 +9,9 @@ use std::fmt::Write as _;
 use serde_json::json;
 
 use crate::indices::Indices;
-use crate::planning::{Plan, PlanSpec};
-use crate::robots::pu3rpr::Pu3rpr;
+use crate::planning::Plan;
 
-use super::jobs::Job;
+use super::plot_jobs::PlotJob;
 
 /// Where exported bytes go, and where the shareable state is written.
 pub trait Platform {
@@ -139,23 +138,6 @@ pub fn plan_csv(plan: &Plan) -> String {
     o
 }
 
-/// A plan with its setup and robot, as JSON.
-pub fn plan_json(
-    spec: &PlanSpec,
-    robot: &Pu3rpr,
-    limits: &[crate::limits::Limit],
-    plan: &Plan,
-) -> String {
-    let v = json!({
-        "robot": "pu3rpr",
-        "geometry": robot,
-        "limits": limits,
-        "spec": spec,
-        "plan": plan,
-    });
-    format!("{v:#}\n")
-}
-
 /// Column names of an index table.
 const INDEX_COLUMNS: &str = "m,mu_min,mu_max,dexterity,yoshikawa,inv_condition,vertices,facets";
 
@@ -179,7 +161,7 @@ fn index_cells(i: Option<&Indices>) -> String {
 
 /// An index table (indices along z, or a heat-map slice): one row per pose;
 /// `coords` names the three pose columns (with units).
-pub fn index_csv(job: &Job, coords: [&str; 3]) -> String {
+pub fn index_csv(job: &PlotJob, coords: [&str; 3]) -> String {
     let mut o = format!("{},{INDEX_COLUMNS}\n", coords.join(","));
     for (p, c) in job.poses().iter().zip(&job.cells) {
         let _ = writeln!(
@@ -196,7 +178,7 @@ pub fn index_csv(job: &Job, coords: [&str; 3]) -> String {
 
 /// The same table as JSON: `{"coords": [...], "rows": [{"pose": [...],
 /// "indices": {...} | null}]}`.
-pub fn index_json(job: &Job, coords: [&str; 3]) -> String {
+pub fn index_json(job: &PlotJob, coords: [&str; 3]) -> String {
     let rows: Vec<_> = job
         .poses()
         .iter()
@@ -236,7 +218,8 @@ pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planning::{Method, Planner};
+    use crate::planning::{Method, PlanSpec, Planner};
+    use crate::robots::pu3rpr::Pu3rpr;
     use std::sync::Arc;
 
     fn plan() -> (PlanSpec, Plan) {
@@ -284,7 +267,7 @@ mod tests {
     fn plan_json_parses_back() {
         let (spec, plan) = plan();
         let r = Pu3rpr::default();
-        let text = plan_json(&spec, &r, &r.default_limits(), &plan);
+        let text = crate::document::plan_json(&spec, &r, &r.default_limits(), &plan);
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(v["plan"]["cost"].as_f64(), Some(plan.cost));
         let back: Plan = serde_json::from_value(v["plan"].clone()).unwrap();

@@ -4,10 +4,9 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
 
-use crate::indices::{Indices, PolytopeKind, VelocityModel};
+use crate::indices::{Ellipsoid, Indices, PolytopeKind, SumPolytopes, VelocityModel};
 use crate::limits::Limit;
 use crate::polytope::{Boundary, Mesh, P3, Summary, Zonotope};
 use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry};
@@ -82,10 +81,11 @@ impl PlotIndex {
     }
 }
 
-/// Display toggles of the velocity view.
+/// Toggles of the velocity view (persisted; the sweep's phase and whether
+/// it plays are animation, in [`super::Animation`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
-pub struct Display {
+pub struct ViewToggles {
     /// Each actuator group's zonotope.
     pub groups: bool,
     /// The mixed polytope (Minkowski sum of the groups).
@@ -96,15 +96,11 @@ pub struct Display {
     pub consistent: bool,
     /// The sweep animation: one group's zonotope slid over the other's surface.
     pub sweep: bool,
-    /// Whether the sweep plays.
-    pub sweep_playing: bool,
-    /// Phase of the sweep in `[0, 1)`.
-    pub sweep_phase: f64,
     /// Index shown in the plots.
     pub plot_index: PlotIndex,
 }
 
-impl Default for Display {
+impl Default for ViewToggles {
     fn default() -> Self {
         Self {
             groups: true,
@@ -112,8 +108,6 @@ impl Default for Display {
             ellipsoid: false,
             consistent: false,
             sweep: false,
-            sweep_playing: true,
-            sweep_phase: 0.0,
             plot_index: PlotIndex::Volume,
         }
     }
@@ -144,7 +138,7 @@ pub struct Settings {
     /// PU-3RPR geometry.
     pub pu_geometry: Pu3rprGeometry,
     /// Velocity-view toggles.
-    pub display: Display,
+    pub display: ViewToggles,
 }
 
 fn sym(v: f64) -> Limit {
@@ -165,7 +159,7 @@ impl Default for Settings {
             pu_cables: [sym(pu.cable_speed); 3],
             pu_cylinder: sym(pu.cylinder_speed),
             pu_geometry: pu,
-            display: Display::default(),
+            display: ViewToggles::default(),
         }
     }
 }
@@ -264,23 +258,49 @@ pub struct Readout {
     pub units: Units,
 }
 
+/// One actuator group's polytope in the velocity view.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroupShape {
+    /// Group name, e.g. `prismatic`.
+    pub name: String,
+    /// Its zonotope `Z_g`.
+    pub zonotope: Zonotope,
+    /// Its boundary as triangles with edges.
+    pub mesh: Mesh,
+    /// The same boundary's edges only (the sweep's fading copies).
+    pub outline: Mesh,
+}
+
+/// The first group's facets, which the sweep's path runs on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepPath {
+    /// Centre of the first group's zonotope.
+    pub center: P3,
+    /// Its facets: outward unit normal and offset (`n · x = offset`).
+    pub facets: Vec<(P3, f64)>,
+    /// Its zonotope, for the support function where it is flat.
+    pub zonotope: Zonotope,
+}
+
 /// Geometry of the velocity view.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Velocity {
-    /// Group names, zonotopes and meshes (in the order of the actuators).
-    pub groups: Vec<(String, Zonotope, Mesh)>,
+    /// The groups' polytopes, in the order of the actuators.
+    pub groups: Vec<GroupShape>,
     /// The mixed polytope.
     pub mixed: Zonotope,
     /// Its mesh.
     pub mixed_mesh: Mesh,
     /// Its vertices with sign vectors (for hover).
     pub boundary: Boundary,
-    /// The 2-norm ellipsoid: centre and the map of the unit sphere.
-    pub ellipsoid: (P3, Matrix3<f64>),
+    /// The 2-norm ellipsoid.
+    pub ellipsoid: Ellipsoid,
     /// The consistent polytope's mesh, when shown and bounded.
     pub consistent: Option<Mesh>,
     /// Task-row names, e.g. `ẋ`.
     pub rows: Vec<String>,
+    /// The sweep's path on the first group (with two groups or more).
+    pub sweep: Option<SweepPath>,
 }
 
 /// The evaluation of one setting.
@@ -361,7 +381,9 @@ impl Settings {
     fn evaluate_inner(&self) -> Result<(Readout, Velocity), String> {
         let model = self.model()?;
         let err = |e: crate::polytope::PolytopeError| e.to_string();
-        let indices = model.indices(PolytopeKind::Sum).map_err(err)?;
+        let SumPolytopes { groups, mixed } = model.sum_polytopes().map_err(err)?;
+        let boundary = mixed.boundary();
+        let indices = model.indices_of(PolytopeKind::Sum, &groups, mixed.summary());
         for v in [
             indices.summary.volume,
             indices.summary.mu_min,
@@ -373,15 +395,34 @@ impl Settings {
                 return Err("the indices are not finite at this pose (near a singularity)".into());
             }
         }
-        let mixed = model.mixed_polytope().map_err(err)?;
-        let groups = model
-            .group_zonotopes()
-            .map_err(err)?
+        let sweep = (groups.len() >= 2).then(|| {
+            let a = &groups[0];
+            SweepPath {
+                center: a.center(),
+                facets: a
+                    .boundary()
+                    .facets
+                    .iter()
+                    .map(|f| (f.normal, f.offset))
+                    .collect(),
+                zonotope: a.clone(),
+            }
+        });
+        let groups: Vec<GroupShape> = groups
             .into_iter()
             .zip(&model.groups)
             .map(|(z, g)| {
-                let m = z.mesh();
-                (g.name.clone(), z, m)
+                let mesh = z.mesh();
+                let outline = Mesh {
+                    edges: mesh.edges.clone(),
+                    ..Mesh::default()
+                };
+                GroupShape {
+                    name: g.name.clone(),
+                    zonotope: z,
+                    mesh,
+                    outline,
+                }
             })
             .collect();
         let consistent_poly = if self.display.consistent {
@@ -408,24 +449,15 @@ impl Settings {
                 speed: "(m/s, rad/s)",
             },
         };
-        let js = model.scaled_jacobian();
-        let svd = js.clone().svd(true, false);
-        let mut a = Matrix3::zeros();
-        if let Some(u) = svd.u {
-            for k in 0..svd.singular_values.len().min(3) {
-                for r in 0..3.min(u.nrows()) {
-                    a[(r, k)] = u[(r, k)] * svd.singular_values[k];
-                }
-            }
-        }
         let velocity = Velocity {
             groups,
-            mixed_mesh: mixed.mesh(),
-            boundary: mixed.boundary(),
-            ellipsoid: (mixed.center(), a),
+            mixed_mesh: mixed.mesh_of(&boundary),
+            boundary,
+            ellipsoid: model.ellipsoid(),
             consistent: consistent_mesh,
             rows: model.task_rows.iter().map(|r| r.name.clone()).collect(),
             mixed,
+            sweep,
         };
         Ok((
             Readout {
@@ -518,7 +550,7 @@ mod tests {
         // Every ellipsoid point lies inside the mixed zonotope.
         let e = Settings::default().evaluate();
         let v = e.velocity.unwrap();
-        let (c, a) = v.ellipsoid;
+        let (c, a) = (v.ellipsoid.center, v.ellipsoid.axes);
         for f in &v.boundary.facets {
             let n = nalgebra::Vector3::from(f.normal);
             // max over the ellipsoid of n·x is n·c + |Aᵀ n|.

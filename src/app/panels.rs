@@ -7,31 +7,16 @@ use crate::polytope::{Summary, Vertex};
 use crate::robots::rpc3::Actuation;
 
 use super::export;
-use super::jobs::MAP_SIDE;
 use super::model::{Evaluation, PlotIndex, Preset, RobotKind};
+use super::plot_jobs::MAP_SIDE;
+
+/// The heat map's texture: the job revision and index it shows, and the
+/// value range of its colour scale.
+pub(super) type MapTexture = ((u64, PlotIndex), egui::TextureHandle, (f64, f64));
+use super::color::{heat_image, rgb};
+use super::format::num;
 use super::scene::palette;
 use super::{ManipulabApp, Mode, View};
-
-/// A number with four significant digits (fixed for ordinary magnitudes).
-pub fn num(v: f64) -> String {
-    if !v.is_finite() {
-        return "—".into();
-    }
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if (1e-3..1e4).contains(&a) {
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
-        format!("{v:.digits$}")
-    } else {
-        format!("{v:.3e}")
-    }
-}
-
-pub(super) fn rgb((r, g, b): (u8, u8, u8)) -> egui::Color32 {
-    egui::Color32::from_rgb(r, g, b)
-}
 
 pub(super) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
@@ -39,19 +24,19 @@ pub(super) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         ui.label("mixed prismatic/revolute velocity performance");
         ui.separator();
         let concepts = ui
-            .selectable_value(&mut app.mode, Mode::Concepts, "Concepts")
+            .selectable_value(&mut app.state.mode, Mode::Concepts, "Concepts")
             .on_hover_text("The paper's planar examples (sec. 3, Fig. 1–2): why the ∞-norm, and the mixed polygon");
-        app.landmarks.insert("Concepts".into(), concepts.rect);
+        app.runtime.landmarks.insert("Concepts".into(), concepts.rect);
         let explore = ui
-            .selectable_value(&mut app.mode, Mode::Explore, "Explore")
+            .selectable_value(&mut app.state.mode, Mode::Explore, "Explore")
             .on_hover_text("Both mechanisms, their velocity polytopes and indices");
-        app.landmarks.insert("Explore".into(), explore.rect);
+        app.runtime.landmarks.insert("Explore".into(), explore.rect);
         let plan = ui
-            .selectable_value(&mut app.mode, Mode::Plan, "Plan trajectory")
+            .selectable_value(&mut app.state.mode, Mode::Plan, "Plan trajectory")
             .on_hover_text("The PU-3RPR's optimal path by DP and GA-DP (sec. 8.3)");
-        app.landmarks.insert("Plan trajectory".into(), plan.rect);
+        app.runtime.landmarks.insert("Plan trajectory".into(), plan.rect);
         if plan.clicked() {
-            app.settings.robot = RobotKind::Pu3rpr;
+            app.state.settings.robot = RobotKind::Pu3rpr;
         }
         ui.separator();
         if ui
@@ -73,8 +58,8 @@ pub(super) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     egui::Theme::Dark
                 });
             }
-            if let Some(ms) = app.stats.median_ms()
-                && !app.stable_text
+            if let Some(ms) = app.runtime.stats.median_ms()
+                && !app.runtime.stable_text
             {
                 ui.weak(format!("CPU {ms:.1} ms/frame (median)"));
             }
@@ -146,7 +131,7 @@ fn group_limits(
 }
 
 pub(super) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
-    let s = &mut app.settings;
+    let s = &mut app.state.settings;
     ui.heading("Robot");
     ui.horizontal(|ui| {
         ui.selectable_value(&mut s.robot, RobotKind::Rpc3, RobotKind::Rpc3.label());
@@ -175,7 +160,9 @@ pub(super) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 .max_decimals(4)
                 .clamping(egui::SliderClamping::Never),
         );
-        app.landmarks.insert(format!("slider {name}"), r.rect);
+        app.runtime
+            .landmarks
+            .insert(format!("slider {name}"), r.rect);
     }
 
     ui.separator();
@@ -262,9 +249,10 @@ pub(super) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     ui.checkbox(&mut d.consistent, "kinematically consistent polytope");
     ui.checkbox(&mut d.sweep, "sweep: slide one zonotope over the other");
     if d.sweep {
+        let sweep = &mut app.animation.velocity_sweep;
         ui.horizontal(|ui| {
-            ui.checkbox(&mut d.sweep_playing, "play");
-            ui.add(egui::Slider::new(&mut d.sweep_phase, 0.0..=1.0).text("phase"));
+            ui.checkbox(&mut sweep.playing, "play");
+            ui.add(egui::Slider::new(&mut sweep.phase, 0.0..=1.0).text("phase"));
         });
     }
 }
@@ -289,7 +277,7 @@ fn summary_rows(
 
 pub(super) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     ui.heading("Indices");
-    match &app.evaluation.readout {
+    match &app.derived.evaluation().readout {
         Err(msg) => {
             ui.colored_label(egui::Color32::from_rgb(220, 50, 40), format!("⚠ {msg}"));
             ui.label("No indices at this pose.");
@@ -339,7 +327,7 @@ pub(super) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     ui.strong("Consistent polytope");
                 });
                 summary_rows(ui, "m_c", "ι_c", c, r.units.volume, r.units.speed);
-            } else if app.settings.display.consistent {
+            } else if app.derived.shown().display.consistent {
                 ui.label("Consistent polytope: unbounded or empty here");
             }
             if let (Some(ax), Some(an)) = (&r.axial, &r.angular) {
@@ -360,9 +348,9 @@ pub(super) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             ui.label(t);
         });
     };
-    if let Some(v) = &app.evaluation.velocity {
-        for (k, (name, _, _)) in v.groups.iter().enumerate() {
-            legend(ui, palette::group(k), &format!("{name} zonotope"));
+    if let Some(v) = &app.derived.evaluation().velocity {
+        for (k, g) in v.groups.iter().enumerate() {
+            legend(ui, palette::group(k), &format!("{} zonotope", g.name));
         }
     }
     legend(ui, palette::MIXED, "mixed polytope");
@@ -401,35 +389,8 @@ pub(super) fn vertex_text(
     s.trim_end().to_owned()
 }
 
-pub(super) fn colormap(t: f64) -> egui::Color32 {
-    // A perceptually ordered ramp (dark blue → teal → yellow), viridis-like.
-    const STOPS: [(f64, [u8; 3]); 5] = [
-        (0.0, [68, 1, 84]),
-        (0.25, [59, 82, 139]),
-        (0.5, [33, 145, 140]),
-        (0.75, [94, 201, 98]),
-        (1.0, [253, 231, 37]),
-    ];
-    let t = t.clamp(0.0, 1.0);
-    for w in STOPS.windows(2) {
-        let ((t0, c0), (t1, c1)) = (w[0], w[1]);
-        if t <= t1 {
-            let f = (t - t0) / (t1 - t0);
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            let mix =
-                |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
-            return egui::Color32::from_rgb(
-                mix(c0[0], c1[0]),
-                mix(c0[1], c1[1]),
-                mix(c0[2], c1[2]),
-            );
-        }
-    }
-    egui::Color32::from_rgb(253, 231, 37)
-}
-
 fn map_image(app: &ManipulabApp, index: PlotIndex) -> Option<(egui::ColorImage, f64, f64)> {
-    let job = app.jobs.map.as_ref()?;
+    let job = app.derived.jobs().map.as_ref()?;
     let vals: Vec<Option<f64>> = job
         .cells
         .iter()
@@ -438,38 +399,16 @@ fn map_image(app: &ManipulabApp, index: PlotIndex) -> Option<(egui::ColorImage, 
     Some(heat_image(MAP_SIDE, MAP_SIDE, &vals))
 }
 
-/// A heat map of `w × h` cells, `vals[x + y·w]` (`None`: unreachable, in
-/// grey), coloured over the finite range; with that range. Row 0 of the
-/// image is the top, the largest y.
-pub(super) fn heat_image(w: usize, h: usize, vals: &[Option<f64>]) -> (egui::ColorImage, f64, f64) {
-    let (lo, hi) = vals
-        .iter()
-        .flatten()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    let mut img = egui::ColorImage::filled([w, h], egui::Color32::TRANSPARENT);
-    for (k, v) in vals.iter().enumerate().take(w * h) {
-        let (ix, iy) = (k % w, k / w);
-        img.pixels[ix + (h - 1 - iy) * w] = match v {
-            Some(v) if hi > lo => colormap((v - lo) / (hi - lo)),
-            Some(_) => colormap(0.5),
-            None => egui::Color32::from_gray(90).gamma_multiply(0.35),
-        };
-    }
-    (img, lo, hi)
-}
-
 /// Export buttons: the index tables, the plans, the 3D views.
 pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new("Export")
         .default_open(true)
         .show(ui, |ui| {
-            let coords = match app.settings.robot {
+            let coords = match app.derived.shown().robot {
                 RobotKind::Rpc3 => ["x_m", "y_m", "z_m"],
                 RobotKind::Pu3rpr => ["z_m", "alpha_rad", "beta_rad"],
             };
-            let robot = match app.settings.robot {
+            let robot = match app.derived.shown().robot {
                 RobotKind::Rpc3 => "rpc3",
                 RobotKind::Pu3rpr => "pu3rpr",
             };
@@ -480,11 +419,15 @@ pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 Plan(usize, bool),
             }
             let mut tables: Vec<(String, Table)> = Vec::new();
-            for (k, (what, job)) in [("along-z", &app.jobs.along_z), ("map", &app.jobs.map)]
-                .into_iter()
-                .enumerate()
+            for (k, (what, job)) in [
+                ("along-z", &app.derived.jobs().along_z),
+                ("map", &app.derived.jobs().map),
+            ]
+            .into_iter()
+            .enumerate()
             {
-                if app.mode == Mode::Explore && job.as_ref().is_some_and(super::jobs::Job::is_done)
+                if app.state.mode == Mode::Explore
+                    && job.as_ref().is_some_and(super::plot_jobs::PlotJob::is_done)
                 {
                     for json in [false, true] {
                         let ext = if json { "json" } else { "csv" };
@@ -495,7 +438,7 @@ pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     }
                 }
             }
-            if app.mode == Mode::Plan {
+            if app.state.mode == Mode::Plan {
                 for (k, plan) in app.planning.run.plans.iter().enumerate() {
                     for json in [false, true] {
                         let ext = if json { "json" } else { "csv" };
@@ -514,7 +457,7 @@ pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 for (name, table) in &tables {
                     let short = name.trim_start_matches("manipulab-");
                     let b = ui.small_button(short).on_hover_text(format!("Save {name}"));
-                    app.landmarks.insert(short.to_owned(), b.rect);
+                    app.runtime.landmarks.insert(short.to_owned(), b.rect);
                     if b.clicked() {
                         save = Some((name.clone(), *table));
                     }
@@ -524,10 +467,11 @@ pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 let mime = |json| if json { "application/json" } else { "text/csv" };
                 match table {
                     Table::Index(map, json) => {
+                        let jobs = app.derived.jobs();
                         let job = if map {
-                            app.jobs.map.as_ref()
+                            jobs.map.as_ref()
                         } else {
-                            app.jobs.along_z.as_ref()
+                            jobs.along_z.as_ref()
                         }?;
                         let text = if json {
                             export::index_json(job, coords)
@@ -540,7 +484,7 @@ pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                         let plan = app.planning.run.plans.get(k)?;
                         let job = app.planning.run.job.as_ref()?;
                         let text = if json {
-                            export::plan_json(&job.spec, &job.robot, &job.limits, plan)
+                            crate::document::plan_json(&job.spec, &job.robot, &job.limits, plan)
                         } else {
                             export::plan_csv(plan)
                         };
@@ -557,29 +501,32 @@ pub(super) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     ("velocity view PNG", View::Velocity),
                 ] {
                     let b = ui.small_button(label);
-                    app.landmarks.insert(label.to_owned(), b.rect);
+                    app.runtime.landmarks.insert(label.to_owned(), b.rect);
                     if b.clicked() {
                         app.request_png(ui.ctx(), view);
                     }
                 }
             });
-            if let Some(msg) = &app.export_message {
+            if let Some(msg) = &app.runtime.export_message {
                 ui.weak(msg);
             }
         });
 }
 
 pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
-    let index = app.settings.display.plot_index;
+    let index = app.state.settings.display.plot_index;
     ui.horizontal(|ui| {
         egui::ComboBox::from_label("plotted")
             .selected_text(index.label())
             .show_ui(ui, |ui| {
                 for i in PlotIndex::ALL {
-                    ui.selectable_value(&mut app.settings.display.plot_index, i, i.label());
+                    ui.selectable_value(&mut app.state.settings.display.plot_index, i, i.label());
                 }
             });
-        for (name, job) in [("along z", &app.jobs.along_z), ("map", &app.jobs.map)] {
+        for (name, job) in [
+            ("along z", &app.derived.jobs().along_z),
+            ("map", &app.derived.jobs().map),
+        ] {
             if let Some(j) = job
                 && !j.is_done()
             {
@@ -591,8 +538,8 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             }
         }
     });
-    let s = app.settings.clone();
-    let (zi, plane) = super::jobs::axes(s.robot);
+    let s = app.derived.shown().clone();
+    let (zi, plane) = super::plot_jobs::axes(s.robot);
     let ranges = s.pose_ranges();
     let w = (ui.available_width() - 8.0) / 2.0;
     let h = ui.available_height();
@@ -602,7 +549,8 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             egui::Layout::top_down(egui::Align::LEFT),
             |ui| {
                 let pts: Vec<[f64; 2]> = app
-                    .jobs
+                    .derived
+                    .jobs()
                     .along_z
                     .as_ref()
                     .map(|j| {
@@ -641,11 +589,15 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             egui::vec2(w, h),
             egui::Layout::top_down(egui::Align::LEFT),
             |ui| {
-                let key = (app.jobs.map_revision, index);
-                if app.map_texture.as_ref().is_none_or(|(k, _, _)| *k != key)
+                let key = (app.derived.jobs().map_revision, index);
+                if app
+                    .derived
+                    .map_texture
+                    .as_ref()
+                    .is_none_or(|(k, _, _)| *k != key)
                     && let Some((img, lo, hi)) = map_image(app, index)
                 {
-                    match &mut app.map_texture {
+                    match &mut app.derived.map_texture {
                         Some((k, t, r)) => {
                             t.set(img, egui::TextureOptions::NEAREST);
                             *k = key;
@@ -657,11 +609,11 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                                 img,
                                 egui::TextureOptions::NEAREST,
                             );
-                            app.map_texture = Some((key, t, (lo, hi)));
+                            app.derived.map_texture = Some((key, t, (lo, hi)));
                         }
                     }
                 }
-                let range = app.map_texture.as_ref().map(|(_, _, r)| *r);
+                let range = app.derived.map_texture.as_ref().map(|(_, _, r)| *r);
                 let (ax, ay) = (ranges[plane[0]], ranges[plane[1]]);
                 let title = match range {
                     Some((lo, hi)) if lo.is_finite() => format!(
@@ -681,7 +633,7 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     .y_axis_label(format!("{} / {}", ay.0, ay.1))
                     .allow_scroll(false)
                     .show(ui, |p| {
-                        if let Some((_, t, _)) = &app.map_texture {
+                        if let Some((_, t, _)) = &app.derived.map_texture {
                             let c =
                                 PlotPoint::new(0.5 * (ax.2.0 + ax.2.1), 0.5 * (ay.2.0 + ay.2.1));
                             #[allow(clippy::cast_possible_truncation)]
@@ -696,7 +648,9 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                                 .color(egui::Color32::RED),
                         );
                     });
-                app.landmarks.insert("heat map".into(), shown.response.rect);
+                app.runtime
+                    .landmarks
+                    .insert("heat map".into(), shown.response.rect);
             },
         );
     });
@@ -705,37 +659,6 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn numbers_format_with_four_significant_digits() {
-        assert_eq!(num(2.673_41), "2.673");
-        assert_eq!(num(0.128_39), "0.1284");
-        assert_eq!(num(16.62), "16.62");
-        assert_eq!(num(0.0), "0");
-        assert_eq!(num(f64::NAN), "—");
-        assert_eq!(num(1.5e-5), "1.500e-5");
-    }
-
-    #[test]
-    fn heat_image_puts_large_y_on_top_and_unreachable_in_grey() {
-        // 2 × 2: (x, y) = (0, 0) low, (1, 1) high, (1, 0) unreachable.
-        let (img, lo, hi) = heat_image(2, 2, &[Some(1.0), None, Some(2.0), Some(3.0)]);
-        assert_eq!((lo, hi), (1.0, 3.0));
-        assert_eq!(img.pixels[2], colormap(0.0), "(0, 0) is bottom left");
-        assert_eq!(img.pixels[1], colormap(1.0), "(1, 1) is top right");
-        assert_eq!(img.pixels[0], colormap(0.5));
-        assert_ne!(img.pixels[3], colormap(0.0));
-    }
-
-    #[test]
-    fn colormap_endpoints() {
-        assert_eq!(colormap(0.0), egui::Color32::from_rgb(68, 1, 84));
-        assert_eq!(colormap(1.0), egui::Color32::from_rgb(253, 231, 37));
-        assert_eq!(
-            colormap(f64::NAN.max(2.0)),
-            egui::Color32::from_rgb(253, 231, 37)
-        );
-    }
 
     #[test]
     fn vertex_text_names_each_actuator() {

@@ -2,7 +2,7 @@
 //! planned by DP and GA-DP in a background worker, with live plots, the
 //! robot playing the best path back, and export.
 //!
-//! The worker speaks [`crate::planning::worker`]'s protocol. Natively it is
+//! The worker speaks [`crate::worker`]'s protocol. Natively it is
 //! a named thread; in the browser the web crate plugs in a Web Worker
 //! through [`PlannerBackend`]. [`InlineBackend`] (time-sliced steps inside
 //! the frame) is the fallback where neither exists.
@@ -11,15 +11,16 @@ use egui_plot::{HLine, Legend, Line, Plot, PlotImage, PlotPoint, PlotPoints, Poi
 use web_time::Duration;
 
 use crate::limits::Limit;
-use crate::planning::worker::{Event, GridView, Job, Request, WorkerCore};
 use crate::planning::{
     COORDS, Formulation, Method, Plan, PlanSpec, Solvers, Trajectory, Variant, Xi,
 };
 use crate::polytope::P3;
 use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
+use crate::worker::{Event, GridView, PlanJob, Request, WorkerCore};
 
+use super::color::heat_image;
+use super::format::num;
 use super::model::Settings;
-use super::panels::{heat_image, num};
 
 /// Where plan requests go and events come from.
 pub trait PlannerBackend {
@@ -66,7 +67,7 @@ impl PlannerBackend for InlineBackend {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
-struct ThreadBackend(crate::planning::worker::ThreadWorker);
+struct ThreadBackend(crate::worker::ThreadWorker);
 
 #[cfg(not(target_arch = "wasm32"))]
 impl PlannerBackend for ThreadBackend {
@@ -88,7 +89,7 @@ pub fn default_backend(ctx: &egui::Context) -> Box<dyn PlannerBackend> {
     #[cfg(not(target_arch = "wasm32"))]
     {
         let ctx = ctx.clone();
-        match crate::planning::worker::spawn(move || ctx.request_repaint()) {
+        match crate::worker::spawn(move || ctx.request_repaint()) {
             Ok(w) => Box::new(ThreadBackend(w)),
             Err(e) => {
                 log::warn!("planner thread failed to start ({e}); planning in-frame");
@@ -119,16 +120,58 @@ pub enum Status {
     Done,
 }
 
+/// Points a progress curve keeps at most: beyond, it keeps every second
+/// one (and then every fourth, …), so a run of 10⁷ generations holds
+/// between 2 048 and 4 096 points and the plot stays cheap.
+pub const CURVE_POINTS: usize = 4096;
+
 /// One solver's progress curve.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Curve {
-    /// `[step, best, mean]`; non-finite costs (no feasible member yet) as
-    /// NaN, which the plot leaves out.
+    /// `[step, best, mean]` of every `stride`-th step received (the first
+    /// included); non-finite costs (no feasible member yet) as NaN, which
+    /// the plot leaves out. At most [`CURVE_POINTS`].
     pub points: Vec<[f64; 3]>,
+    /// The latest step, when `points` skipped it.
+    pub latest: Option<[f64; 3]>,
     /// Steps expected.
     pub steps: usize,
     /// Evaluations so far.
     pub evaluations: u64,
+    received: usize,
+    stride: usize,
+}
+
+impl Curve {
+    /// Add the next step's point.
+    pub fn push(&mut self, point: [f64; 3]) {
+        let stride = self.stride.max(1);
+        if self.received.is_multiple_of(stride) {
+            self.points.push(point);
+            self.latest = None;
+            if self.points.len() > CURVE_POINTS {
+                let mut k = 0;
+                self.points.retain(|_| {
+                    k += 1;
+                    k % 2 == 1
+                });
+                self.stride = 2 * stride;
+            }
+        } else {
+            self.latest = Some(point);
+        }
+        self.received += 1;
+    }
+
+    /// Steps received so far (whether kept in `points` or not).
+    pub fn steps_received(&self) -> usize {
+        self.received
+    }
+
+    /// The kept points and the latest one, in order.
+    pub fn all_points(&self) -> impl Iterator<Item = &[f64; 3]> {
+        self.points.iter().chain(&self.latest)
+    }
 }
 
 /// What a run has produced so far.
@@ -137,7 +180,7 @@ pub struct Run {
     /// Status.
     pub status: Status,
     /// The job as sent (its robot and limits are what the plan used).
-    pub job: Option<Job>,
+    pub job: Option<PlanJob>,
     /// GA-DP's curve.
     pub ga: Curve,
     /// DP's curve (best partial cost per stage).
@@ -226,8 +269,6 @@ pub struct StopTrace {
 pub struct Planning {
     /// The last Stop and what followed it.
     pub stop_trace: Option<StopTrace>,
-    /// The setup (persisted).
-    pub spec: PlanSpec,
     /// The current (or last) run.
     pub run: Run,
     /// Playback.
@@ -241,7 +282,7 @@ pub struct Planning {
 
 impl Default for Planning {
     fn default() -> Self {
-        Self::new(PlanSpec::default())
+        Self::new()
     }
 }
 
@@ -262,10 +303,10 @@ pub fn robot_of(s: &Settings) -> Result<(Pu3rpr, Vec<Limit>), String> {
 }
 
 impl Planning {
-    /// Planning with a setup, nothing run yet.
-    pub fn new(spec: PlanSpec) -> Self {
+    /// Planning with nothing run yet (the setup, a [`PlanSpec`], is part of
+    /// the app's persisted state and is passed to [`Self::start`]).
+    pub fn new() -> Self {
         Self {
-            spec,
             run: Run::default(),
             playback: Playback::default(),
             message: None,
@@ -291,28 +332,32 @@ impl Planning {
         matches!(self.run.status, Status::Running | Status::Paused)
     }
 
-    /// Check the setup against the robot in `settings`.
+    /// Check the setup `spec` against the robot in `settings`.
     ///
     /// # Errors
     /// The first bad setting, in words.
-    pub fn validate(&self, settings: &Settings) -> Result<(), String> {
+    pub fn validate(spec: &PlanSpec, settings: &Settings) -> Result<(), String> {
         let (robot, limits) = robot_of(settings)?;
-        self.spec
-            .validate(&robot, &limits)
-            .map_err(|e| e.to_string())
+        spec.validate(&robot, &limits).map_err(|e| e.to_string())
     }
 
-    /// Start a run of the current setup. Bad settings start nothing.
+    /// Start a run of the setup `spec` on the robot of `settings`. Bad
+    /// settings start nothing.
     ///
     /// # Errors
     /// The first bad setting, in words.
-    pub fn start(&mut self, ctx: &egui::Context, settings: &Settings) -> Result<(), String> {
-        self.validate(settings)?;
+    pub fn start(
+        &mut self,
+        ctx: &egui::Context,
+        spec: &PlanSpec,
+        settings: &Settings,
+    ) -> Result<(), String> {
+        Self::validate(spec, settings)?;
         let (robot, limits) = robot_of(settings)?;
         self.id += 1;
-        let job = Job {
+        let job = PlanJob {
             id: self.id,
-            spec: self.spec.clone(),
+            spec: spec.clone(),
             robot,
             limits,
         };
@@ -325,7 +370,7 @@ impl Planning {
         self.grid_texture = None;
         self.backend
             .get_or_insert_with(|| default_backend(ctx))
-            .send(Request::Start(Box::new(job)));
+            .send(Request::start(job));
         Ok(())
     }
 
@@ -420,8 +465,7 @@ impl Planning {
                 let c = run.curve_mut(method);
                 let fin = |v: f64| if v.is_finite() { v } else { f64::NAN };
                 #[allow(clippy::cast_precision_loss)]
-                c.points
-                    .push([progress.step as f64, fin(progress.best), fin(progress.mean)]);
+                c.push([progress.step as f64, fin(progress.best), fin(progress.mean)]);
                 c.steps = progress.steps;
                 c.evaluations = progress.evaluations;
                 if let Some(p) = best_path {
@@ -496,21 +540,24 @@ pub(super) fn controls(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                 .on_hover_text("The paper's scenario: β free on 41 levels, 20 stages")
                 .clicked()
             {
-                app.planning.spec = PlanSpec::paper(n);
+                app.state.plan = PlanSpec::paper(n);
             }
         }
     });
-    let check = app.planning.validate(&app.settings);
+    let check = Planning::validate(&app.state.plan, &app.state.settings);
     if let Err(msg) = &check {
         ui.colored_label(RED, format!("⚠ {msg}"));
     }
     ui.horizontal_wrapped(|ui| {
         let status = app.planning.run.status;
         let run = ui.add_enabled(check.is_ok() && !active, egui::Button::new("Run"));
-        app.landmarks.insert("Run".into(), run.rect);
+        app.runtime.landmarks.insert("Run".into(), run.rect);
         if run.clicked() {
             let ctx = ui.ctx().clone();
-            app.planning.message = app.planning.start(&ctx, &app.settings).err();
+            app.planning.message = app
+                .planning
+                .start(&ctx, &app.state.plan, &app.state.settings)
+                .err();
         }
         if status == Status::Paused {
             if ui.button("Resume").clicked() {
@@ -533,7 +580,7 @@ pub(super) fn controls(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
         ui.colored_label(RED, format!("⚠ {m}"));
     }
     ui.separator();
-    ui.add_enabled_ui(!active, |ui| spec_controls(&mut app.planning.spec, ui));
+    ui.add_enabled_ui(!active, |ui| spec_controls(&mut app.state.plan, ui));
     ui.separator();
     ui.weak("Robot and joint speed limits: the PU-3RPR settings of the Explore mode.");
 }
@@ -747,10 +794,10 @@ pub fn status_text(p: &Planning) -> String {
         .unwrap_or_default()
         .into_iter()
         .rev()
-        .find(|&m| !run.curve(m).points.is_empty());
+        .find(|&m| run.curve(m).steps_received() > 0);
     let step = |m: Method| {
         let c = run.curve(m);
-        format!("{} step {}/{}", method_name(m), c.points.len(), c.steps)
+        format!("{} step {}/{}", method_name(m), c.steps_received(), c.steps)
     };
     match run.status {
         Status::Idle => "status: idle".into(),
@@ -776,7 +823,7 @@ pub fn status_text(p: &Planning) -> String {
 
 /// The right panel in planning mode: status, results, playback, export.
 pub(super) fn readouts(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
-    let stable_text = app.stable_text;
+    let stable_text = app.runtime.stable_text;
     let p = &mut app.planning;
     ui.heading("Plan");
     ui.label(status_text(p));
@@ -785,12 +832,12 @@ pub(super) fn readouts(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     }
     if let Some(m) = [Method::Ga, Method::Dp, Method::Brute]
         .into_iter()
-        .find(|&m| !p.run.curve(m).points.is_empty() && p.run.plan(m).is_none())
+        .find(|&m| p.run.curve(m).steps_received() > 0 && p.run.plan(m).is_none())
         && p.is_active()
     {
         let c = p.run.curve(m);
         #[allow(clippy::cast_precision_loss)]
-        let f = c.points.len() as f32 / c.steps.max(1) as f32;
+        let f = c.steps_received() as f32 / c.steps.max(1) as f32;
         ui.add(egui::ProgressBar::new(f.min(1.0)).text(method_name(m)));
     }
     for e in &p.run.errors {
@@ -932,9 +979,9 @@ pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                 .y_axis_label("V")
                 .allow_scroll(false)
                 .show(ui, |pl| {
-                    let pts = |i: usize| thin(&run.ga.points, i);
-                    pl.line(line("GA-DP best", pts(1), palette[0]).width(2.0));
-                    pl.line(line("GA-DP mean", pts(2), palette[1]));
+                    let ga: Vec<[f64; 3]> = run.ga.all_points().copied().collect();
+                    pl.line(line("GA-DP best", thin(&ga, 1), palette[0]).width(2.0));
+                    pl.line(line("GA-DP mean", thin(&ga, 2), palette[1]));
                     if let Some(dp) = run.plan(Method::Dp) {
                         pl.hline(
                             HLine::new("DP optimum", dp.cost)
@@ -1071,6 +1118,35 @@ mod tests {
     }
 
     #[test]
+    fn a_long_run_keeps_a_bounded_curve() {
+        let mut c = Curve::default();
+        let n = 1_000_000;
+        for j in 0..n {
+            c.push([j as f64, 1.0 / (1.0 + j as f64), 0.0]);
+        }
+        assert_eq!(c.steps_received(), n);
+        assert!(
+            (CURVE_POINTS / 2..=CURVE_POINTS).contains(&c.points.len()),
+            "{}",
+            c.points.len()
+        );
+        // The first step stays, the kept steps are evenly spaced, and the
+        // latest step is there to draw.
+        assert_eq!(c.points[0][0], 0.0);
+        let gap = c.points[1][0] - c.points[0][0];
+        assert!(c.points.windows(2).all(|w| w[1][0] - w[0][0] == gap));
+        let last = c.all_points().last().copied().unwrap();
+        assert_eq!(last[0], (n - 1) as f64);
+        // A short run keeps every step.
+        let mut short = Curve::default();
+        for j in 0..10 {
+            short.push([f64::from(j), 1.0, 1.0]);
+        }
+        assert_eq!(short.points.len(), 10);
+        assert!(short.latest.is_none());
+    }
+
+    #[test]
     fn pose_interpolates_between_nodes() {
         let tr = Trajectory {
             t: vec![0.0, 0.5, 1.0],
@@ -1087,16 +1163,17 @@ mod tests {
     #[test]
     fn inline_backend_plans_and_ignores_old_jobs() {
         let ctx = egui::Context::default();
-        let mut p = Planning::new(PlanSpec {
+        let mut p = Planning::new();
+        let mut spec = PlanSpec {
             stages: 6,
             levels: 9,
             solvers: Solvers::Both,
             ..PlanSpec::default()
-        });
-        p.spec.ga.generations = 10;
+        };
+        spec.ga.generations = 10;
         p.set_backend(Box::new(InlineBackend::new(Duration::from_millis(50))));
         let s = Settings::default();
-        p.start(&ctx, &s).unwrap();
+        p.start(&ctx, &spec, &s).unwrap();
         for _ in 0..1000 {
             p.poll();
             if p.run.status == Status::Done {
@@ -1114,8 +1191,8 @@ mod tests {
         );
         assert!(status_text(&p).starts_with("status: done"));
         // Bad settings start nothing.
-        p.spec.stages = 0;
-        assert!(p.start(&ctx, &s).unwrap_err().contains("stages"));
+        spec.stages = 0;
+        assert!(p.start(&ctx, &spec, &s).unwrap_err().contains("stages"));
         assert_eq!(p.run.status, Status::Done);
     }
 }

@@ -51,14 +51,16 @@ pub struct Renderer3d {
 pub struct ViewTarget {
     size: [u32; 2],
     msaa: Option<wgpu::TextureView>,
-    resolve: wgpu::Texture,
     resolve_view: wgpu::TextureView,
     depth: wgpu::TextureView,
     uniforms: wgpu::Buffer,
     bind: wgpu::BindGroup,
     geometry: Option<(u64, Geometry)>,
+    /// What the resolved image shows: the scene generation, camera and
+    /// background it was rendered with (its size is the target's).
+    shown: Option<(u64, OrbitCamera, [f64; 3])>,
     /// The egui texture of the resolved image.
-    pub texture: egui::TextureId,
+    texture: egui::TextureId,
 }
 
 /// A scene uploaded to vertex buffers.
@@ -102,13 +104,6 @@ impl Geometry {
                 .map(|b| buffer("body", bytemuck::cast_slice(b), b.len()))
                 .collect(),
         }
-    }
-}
-
-impl ViewTarget {
-    /// The resolved colour texture (for read-back).
-    pub fn texture(&self) -> &wgpu::Texture {
-        &self.resolve
     }
 }
 
@@ -258,11 +253,6 @@ impl Renderer3d {
         self.submit_ms.replace(0.0)
     }
 
-    /// MSAA sample count in use (4 where the adapter allows, else 1).
-    pub fn samples(&self) -> u32 {
-        self.samples
-    }
-
     fn target(&self, rs: &RenderState, size: [u32; 2], old: Option<ViewTarget>) -> ViewTarget {
         let device = &rs.device;
         let extent = wgpu::Extent3d {
@@ -343,9 +333,9 @@ impl Renderer3d {
         };
         ViewTarget {
             geometry: None,
+            shown: None,
             size,
             msaa,
-            resolve,
             resolve_view,
             depth,
             uniforms,
@@ -355,9 +345,12 @@ impl Renderer3d {
     }
 
     /// Render `scene` seen by `camera` into `slot` (created or resized as
-    /// needed) at `size` pixels; returns the egui texture to show. The
-    /// scene's vertex buffers are uploaded again only when `generation`
-    /// differs from the last call's.
+    /// needed) at `size` pixels; returns the egui texture to show and
+    /// whether it was rendered now. It is rendered only when the target is
+    /// new (a new size, or a new renderer with its own sample count) or
+    /// `generation`, `camera` or `background` (the theme) changed since the
+    /// last render: an idle frame submits no work. The scene's vertex
+    /// buffers are uploaded again only when `generation` changed.
     #[allow(clippy::too_many_arguments)]
     pub fn render(
         &self,
@@ -368,7 +361,7 @@ impl Renderer3d {
         scene: &Scene,
         generation: u64,
         background: [f64; 3],
-    ) -> egui::TextureId {
+    ) -> (egui::TextureId, bool) {
         let size = [size[0].clamp(1, 8192), size[1].clamp(1, 8192)];
         if slot.as_ref().is_none_or(|t| t.size != size) {
             let old = slot.take();
@@ -377,6 +370,11 @@ impl Renderer3d {
         let Some(t) = slot.as_mut() else {
             unreachable!("the view target was just created")
         };
+        let key = (generation, *camera, background);
+        if t.shown == Some(key) {
+            return (t.texture, false);
+        }
+        t.shown = Some(key);
         if t.geometry.as_ref().is_none_or(|(g, _)| *g != generation) {
             t.geometry = Some((generation, Geometry::upload(&rs.device, scene)));
         }
@@ -457,7 +455,7 @@ impl Renderer3d {
         rs.queue.submit([commands]);
         self.submit_ms
             .set(self.submit_ms.get() + t0.elapsed().as_secs_f64() * 1e3);
-        t.texture
+        (t.texture, true)
     }
 }
 

@@ -1,29 +1,58 @@
 //! Optimal trajectory planning for the PU-3RPR (paper sec. 6–8.3).
 //!
+//! The problem:
 //! * [`Scenario`]: the desired path, the cost `V = ∫(½|l̇|² + n/m) dt` on
 //!   `N` stages, the index used for `m`.
-//! * Formulation P ([`NullSpace`]), as printed: the joint-space null-space
-//!   term `k_d (I − J_f⁺J_f) ξ` (eq. 6.2, 8.13).
-//! * Formulation R ([`Mesh`]), redundancy in the pose: free coordinates on
-//!   a meshgrid (Fig. 6a), consistent joint rates; and its one-gain
-//!   variant ([`Gain`]) `ṙ = k_d ∂m/∂r`.
-//! * [`Planner`]: exact DP, GA-DP and brute force behind one step-wise
-//!   interface with [`Progress`] events.
-//! * [`PlanSpec`]: a whole setup as one serde value (CLI flags, app panel).
-//! * [`worker`]: the request/event protocol of the planner worker and its
-//!   driver (a named thread natively, a Web Worker in the browser).
+//! * [`Formulation::P`], as printed — the [`NullSpace`] problem: the
+//!   joint-space null-space term `k_d (I − J_f⁺J_f) ξ` (eq. 6.2, 8.13).
+//! * [`Formulation::R`], redundancy in the pose: free coordinates on a
+//!   [`Meshgrid`] (Fig. 6a, [`Variant::Meshgrid`]; evaluated once into a
+//!   [`Grid`]) with consistent joint rates, or one [`Gain`]
+//!   ([`Variant::Gain`]), `ṙ = k_d ∂m/∂r`.
+//! * [`Problem`]: the decision space every solver searches — a genome of
+//!   alleles, its [`Fitness`] and its [`Trajectory`].
+//!
+//! The solvers, argmin-style: the [`Solver`] trait (init / step /
+//! terminate) with [`DynamicProgramming`] (Bellman, eq. 6.4),
+//! [`GeneticAlgorithm`] (GA-DP, sec. 7; its operators in [`ga`]) and
+//! [`BruteForce`]; [`Planner`],
+//! the executor, drives one, keeps the best genome, the evaluation count,
+//! the clock and the [`Termination`] reason, and reports [`Progress`] to
+//! its [`Observer`]s ([`ObserverMode`]).
+//!
+//! [`PlanSpec`] is a whole setup as one serde value (CLI flags, app panel).
+//! The worker that runs plans off the UI thread is [`crate::worker`].
 //!
 //! No UI dependency: the app's worker, the CLI and the tests drive the
 //! same code.
 
+pub mod brute;
+pub mod dp;
+pub mod ga;
+mod meshgrid;
+mod observer;
+mod planner;
 mod problem;
 mod solver;
 mod spec;
-pub mod worker;
 
-pub use problem::{CostParts, Gain, Mesh, MeshGrid, Node, NullSpace, Scenario, Trajectory, Xi};
-pub use solver::{Fitness, GaParams, Method, Plan, Planner, Problem, Progress, Rng};
-pub use spec::{COORDS, Formulation, PlanSpec, Solvers, Variant};
+pub use brute::{BruteForce, ChunkReport};
+pub use dp::{DynamicProgramming, StageReport};
+pub use ga::{GaParams, GenerationReport, GeneticAlgorithm, GenomeCache, Rng};
+pub use meshgrid::{Grid, MAX_STATES, Meshgrid, Node};
+pub use observer::{Observer, ObserverMode};
+pub use planner::{Plan, Planner, Progress};
+pub use problem::{CostParts, Fitness, Gain, NullSpace, Problem, Scenario, Trajectory, Xi};
+pub use solver::{Candidate, Method, RunState, Solver, StepReport, Termination};
+pub use spec::{
+    COORDS, Formulation, MAX_GENERATIONS, MAX_POPULATION, MAX_STAGES, PlanSpec, Solvers, Variant,
+};
+
+/// Transitional: the old name of [`Meshgrid`], so callers compile while
+/// they move. Remove once `tests/cli.rs` says `Meshgrid`: it collides with
+/// [`crate::polytope::Mesh`].
+#[doc(hidden)]
+pub type Mesh = Meshgrid;
 
 use thiserror::Error;
 
@@ -52,3 +81,6 @@ impl From<crate::error::InputError> for PlanError {
         Self::Input(e.to_string())
     }
 }
+
+#[cfg(test)]
+mod tests;

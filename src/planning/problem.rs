@@ -1,4 +1,7 @@
-//! The planning problem (paper sec. 6, 8.3) and its two formulations.
+//! The planning problem (paper sec. 6, 8.3): the scenario, formulation P
+//! ([`NullSpace`]) and formulation R's one-gain variant ([`Gain`]) — the
+//! meshgrid is in [`super::meshgrid`] — and [`Problem`], the decision space
+//! every solver searches, with its [`Fitness`].
 
 use std::f64::consts::PI;
 
@@ -6,6 +9,7 @@ use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use super::PlanError;
+use super::meshgrid::Grid;
 use crate::error::InputError;
 use crate::limits::Limit;
 use crate::polytope::P3;
@@ -173,6 +177,27 @@ pub enum Xi {
     Gradient,
 }
 
+impl std::str::FromStr for Xi {
+    type Err = String;
+    /// `ones` or `gradient` (the command line's `--xi`).
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "ones" => Ok(Self::Ones),
+            "gradient" => Ok(Self::Gradient),
+            _ => Err(format!("unknown xi '{s}' (expected ones or gradient)")),
+        }
+    }
+}
+
+impl std::fmt::Display for Xi {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Ones => "ones",
+            Self::Gradient => "gradient",
+        })
+    }
+}
+
 /// Formulation P, as printed (eq. 6.2, 8.13): all three pose coordinates
 /// prescribed, `l̇ = J_f⁺ ẏ_d + k_d (I − J_f⁺ J_f) ξ`, the joint state
 /// integrated, `J` and `m` evaluated at the forward-kinematics pose.
@@ -216,7 +241,7 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    fn push_stage(&mut self, rate: [f64; 4], parts: CostParts) {
+    pub(super) fn push_stage(&mut self, rate: [f64; 4], parts: CostParts) {
         self.rates.push(rate);
         self.cost.kinetic += parts.kinetic;
         self.cost.manipulability += parts.manipulability;
@@ -306,219 +331,10 @@ impl NullSpace {
     }
 }
 
-/// Formulation R — redundancy in the pose: some coordinates follow the
-/// desired path, the free ones (default β) are chosen on a meshgrid of `S`
-/// levels over `N` stages (paper Fig. 6a). Joint rates are always
-/// consistent: `l̇_k = (l(x_{k+1}) − l(x_k))/Δt`, the secant of the inverse
-/// kinematics, which equals `J(x̄) ẋ` at an intermediate pose (and the
-/// Euler `J(x_k) ẋ_k` to `O(Δt)`). A transition that breaks a joint or
-/// speed limit is infeasible.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Mesh {
-    /// The common problem.
-    pub scenario: Scenario,
-    /// Free pose coordinates (0 = z, 1 = α, 2 = β) and their ranges.
-    pub free: Vec<(usize, [f64; 2])>,
-    /// Levels per free coordinate, `S ≥ 2`.
-    pub levels: usize,
-    /// End state: free (default), or fixed at the start level.
-    pub fixed_end: bool,
-}
-
-/// One node of the meshgrid: pose, joints and `m`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Node {
-    /// Pose.
-    pub pose: P3,
-    /// Joints.
-    pub joints: [f64; 4],
-    /// `m` at the pose.
-    pub m: f64,
-}
-
-/// The meshgrid with every node evaluated once.
-#[derive(Clone, Debug)]
-pub struct MeshGrid {
-    /// The problem.
-    pub mesh: Mesh,
-    /// `nodes[k][s]`: stage k, state s (`None` where out of reach).
-    pub nodes: Vec<Vec<Option<Node>>>,
-    /// The start state.
-    pub start: usize,
-}
-
-impl Mesh {
-    /// The paper's default: β free on 41 levels over [−0.35, 0.35] rad.
-    pub fn beta(scenario: Scenario) -> Self {
-        Self {
-            scenario,
-            free: vec![(2, [-0.35, 0.35])],
-            levels: 41,
-            fixed_end: false,
-        }
-    }
-
-    /// Check the problem.
-    pub fn validate(&self) -> Result<(), PlanError> {
-        self.scenario.validate()?;
-        if self.levels < 2 {
-            return Err(PlanError::Input(format!(
-                "levels must be at least 2, got {}",
-                self.levels
-            )));
-        }
-        if self.levels > usize::from(u16::MAX) {
-            return Err(PlanError::Input(format!(
-                "levels must be at most {}, got {}",
-                u16::MAX,
-                self.levels
-            )));
-        }
-        if self.free.is_empty() || self.free.len() > 2 {
-            return Err(PlanError::Input(format!(
-                "formulation R needs 1 or 2 free coordinates, got {}",
-                self.free.len()
-            )));
-        }
-        for (i, (c, [lo, hi])) in self.free.iter().enumerate() {
-            if *c > 2 || self.free[..i].iter().any(|(d, _)| d == c) {
-                return Err(PlanError::Input(format!(
-                    "free coordinate {c} is not one of z, α, β or repeats"
-                )));
-            }
-            if !lo.is_finite() || !hi.is_finite() || lo >= hi {
-                return Err(PlanError::Input(format!(
-                    "range [{lo}, {hi}] of a free coordinate is empty"
-                )));
-            }
-        }
-        let states = self
-            .levels
-            .checked_pow(self.free.len() as u32)
-            .unwrap_or(usize::MAX);
-        if states > 10_000 {
-            return Err(PlanError::Input(format!(
-                "{states} states per stage is too many (at most 10000)"
-            )));
-        }
-        Ok(())
-    }
-
-    /// States per stage, `S^k`.
-    pub fn states(&self) -> usize {
-        self.levels.pow(self.free.len() as u32)
-    }
-
-    /// Value of level `i` of free coordinate `f`.
-    pub fn value(&self, f: usize, i: usize) -> f64 {
-        let [lo, hi] = self.free[f].1;
-        lo + (hi - lo) * i as f64 / (self.levels - 1) as f64
-    }
-
-    /// Pose of state `s` at stage `k`.
-    pub fn pose(&self, k: usize, s: usize) -> P3 {
-        let mut x = self.scenario.desired(self.scenario.time(k));
-        let mut rest = s;
-        for f in 0..self.free.len() {
-            x[self.free[f].0] = self.value(f, rest % self.levels);
-            rest /= self.levels;
-        }
-        x
-    }
-
-    /// Evaluate every node.
-    pub fn grid(&self) -> Result<MeshGrid, PlanError> {
-        self.validate()?;
-        let sc = &self.scenario;
-        let nodes: Vec<Vec<Option<Node>>> = (0..=sc.stages)
-            .map(|k| {
-                (0..self.states())
-                    .map(|s| {
-                        let pose = self.pose(k, s);
-                        let joints = sc.robot.inverse_kinematics(pose).ok()?;
-                        let m = sc.manipulability(pose)?;
-                        Some(Node { pose, joints, m })
-                    })
-                    .collect()
-            })
-            .collect();
-        // Start: the state nearest the desired pose at t = 0 in every free
-        // coordinate (β = 0 on the default grid).
-        let x0 = sc.desired(0.0);
-        let mut start = 0;
-        let mut mul = 1;
-        for f in 0..self.free.len() {
-            let target = x0[self.free[f].0];
-            let i = (0..self.levels)
-                .min_by(|&a, &b| {
-                    (self.value(f, a) - target)
-                        .abs()
-                        .total_cmp(&(self.value(f, b) - target).abs())
-                })
-                .unwrap_or(0);
-            start += i * mul;
-            mul *= self.levels;
-        }
-        if nodes[0][start].is_none() {
-            return Err(PlanError::Infeasible(
-                "the start pose is out of reach".into(),
-            ));
-        }
-        Ok(MeshGrid {
-            mesh: self.clone(),
-            nodes,
-            start,
-        })
-    }
-}
-
-impl MeshGrid {
-    /// Cost of the transition `(k, s) → (k+1, s2)`, or `None` if infeasible.
-    #[inline]
-    pub fn transition(&self, k: usize, s: usize, s2: usize) -> Option<(CostParts, [f64; 4])> {
-        let a = self.nodes.get(k)?.get(s)?.as_ref()?;
-        let b = self.nodes.get(k + 1)?.get(s2)?.as_ref()?;
-        let dt = self.mesh.scenario.dt();
-        let rate = std::array::from_fn(|i| (b.joints[i] - a.joints[i]) / dt);
-        Some((self.mesh.scenario.stage_cost(&rate, a.m)?, rate))
-    }
-
-    /// The trajectory of a state path (one state per node, starting at the
-    /// start state), or `None` if any transition is infeasible.
-    pub fn trajectory(&self, states: &[usize]) -> Option<Trajectory> {
-        let sc = &self.mesh.scenario;
-        let mut tr = Trajectory::default();
-        tr.cumulative_cost.push(0.0);
-        for (k, &s) in states.iter().enumerate() {
-            let n = self.nodes.get(k)?.get(s)?.as_ref()?;
-            tr.t.push(sc.time(k));
-            tr.poses.push(n.pose);
-            tr.joints.push(n.joints);
-            tr.manipulability.push(n.m);
-            if k + 1 < states.len() {
-                let (parts, rate) = self.transition(k, s, states[k + 1])?;
-                tr.push_stage(rate, parts);
-            }
-        }
-        // Prescribed coordinates follow the path exactly by construction.
-        let mut err = [0.0; 3];
-        for (k, x) in tr.poses.iter().enumerate() {
-            let yd = sc.desired(sc.time(k));
-            for (c, e) in err.iter_mut().enumerate() {
-                if !self.mesh.free.iter().any(|(f, _)| *f == c) {
-                    *e = f64::max(*e, (x[c] - yd[c]).abs());
-                }
-            }
-        }
-        tr.tracking_error = err;
-        Some(tr)
-    }
-}
-
 /// The one-gain variant of formulation R: `ṙ = k_d ∂m/∂r` from `r(0)` at
 /// the desired value (gradient projection in pose space), so that
 /// "search the best `k_d`" has a consistent meaning. Euler steps; joint
-/// rates consistent as in [`Mesh`].
+/// rates consistent as in [`Meshgrid`](super::Meshgrid).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Gain {
     /// The common problem.
@@ -582,5 +398,159 @@ impl Gain {
             l = l2;
         }
         Some(tr)
+    }
+}
+
+/// The fitness of a genome, ordered lexicographically: fewer infeasible
+/// stages first, then lower cost. Every feasible genome beats every
+/// infeasible one whatever the size of `V`; on the meshgrid infeasible ones
+/// are ranked by how many stages break a limit (formulation P and the gain
+/// variant count a failed simulation as wholly infeasible).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Fitness {
+    /// Stages that break a joint or speed limit (0: feasible).
+    pub infeasible: u32,
+    /// `V` summed over the feasible stages (`∫ ½|l̇|² dt` in m²/s plus
+    /// `∫ n/m dt`).
+    pub cost: f64,
+}
+
+impl Fitness {
+    /// A feasible genome of cost `V`.
+    pub fn feasible(cost: f64) -> Self {
+        Self {
+            infeasible: 0,
+            cost,
+        }
+    }
+
+    /// Lexicographic comparison.
+    pub fn cmp_key(&self, other: &Self) -> std::cmp::Ordering {
+        self.infeasible
+            .cmp(&other.infeasible)
+            .then(self.cost.total_cmp(&other.cost))
+    }
+
+    /// Strictly better than `other` ([`cmp_key`](Self::cmp_key) less).
+    pub fn better(&self, other: &Self) -> bool {
+        self.cmp_key(other).is_lt()
+    }
+
+    /// `V` when feasible, +∞ otherwise.
+    pub fn value(&self) -> f64 {
+        if self.infeasible == 0 {
+            self.cost
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// The decision space of a planning problem, what every solver searches:
+/// a genome of [`genes`](Self::genes) alleles in `0..`[`alleles`](Self::alleles),
+/// with its [`Fitness`] ([`evaluate`](Self::evaluate)) and its
+/// [`Trajectory`].
+#[derive(Clone, Debug)]
+pub enum Problem {
+    /// Formulation P: `k_d` levels (one, or one per stage).
+    NullSpace(NullSpace),
+    /// Formulation R on its meshgrid: a level per stage and free
+    /// coordinate (formerly `Problem::Mesh`).
+    Meshgrid(Grid),
+    /// Formulation R, one-gain variant: one `k_d` level.
+    Gain(Gain),
+}
+
+impl Problem {
+    /// The common part: robot, limits, stages, `n`, index.
+    pub fn scenario(&self) -> &Scenario {
+        match self {
+            Self::NullSpace(p) => &p.scenario,
+            Self::Meshgrid(g) => &g.meshgrid.scenario,
+            Self::Gain(g) => &g.scenario,
+        }
+    }
+
+    /// Genome length.
+    pub fn genes(&self) -> usize {
+        match self {
+            Self::NullSpace(p) => {
+                if p.per_stage {
+                    p.scenario.stages
+                } else {
+                    1
+                }
+            }
+            Self::Meshgrid(g) => g.genes(),
+            Self::Gain(_) => 1,
+        }
+    }
+
+    /// Alleles per gene.
+    pub fn alleles(&self) -> usize {
+        match self {
+            Self::NullSpace(p) => p.levels,
+            Self::Meshgrid(g) => g.meshgrid.levels,
+            Self::Gain(g) => g.levels,
+        }
+    }
+
+    /// `k_d` values of a genome (formulation P and the gain variant; empty
+    /// on the meshgrid).
+    pub fn kd(&self, genome: &[u16]) -> Vec<f64> {
+        match self {
+            Self::NullSpace(p) => genome.iter().map(|&a| p.kd(a)).collect(),
+            Self::Gain(g) => genome.iter().map(|&a| g.kd(a)).collect(),
+            Self::Meshgrid(_) => Vec::new(),
+        }
+    }
+
+    /// The fitness of a genome: `V ≈ Σ_k (½|l̇_k|² + n/m(x_k)) Δt` (sec.
+    /// 6.3, 8.3) and the number of infeasible stages. Deterministic: the
+    /// same genome always gives the same bits.
+    pub fn evaluate(&self, genome: &[u16]) -> Fitness {
+        let whole = |stages: usize| Fitness {
+            infeasible: u32::try_from(stages).unwrap_or(u32::MAX).max(1),
+            cost: 0.0,
+        };
+        match self {
+            Self::Meshgrid(g) => {
+                let st = g.states(genome);
+                let mut f = Fitness::feasible(0.0);
+                for k in 0..st.len().saturating_sub(1) {
+                    match g.transition(k, st[k], st[k + 1]) {
+                        Some((c, _)) => f.cost += c.total(),
+                        None => f.infeasible += 1,
+                    }
+                }
+                f
+            }
+            Self::NullSpace(p) => match p.simulate(&self.kd(genome)) {
+                Some(t) => Fitness::feasible(t.cost.total()),
+                None => whole(p.scenario.stages),
+            },
+            Self::Gain(g) => match self.kd(genome).first().and_then(|&kd| g.simulate(kd)) {
+                Some(t) => Fitness::feasible(t.cost.total()),
+                None => whole(g.scenario.stages),
+            },
+        }
+    }
+
+    /// The trajectory of a genome, if feasible.
+    pub fn trajectory(&self, genome: &[u16]) -> Option<Trajectory> {
+        match self {
+            Self::Meshgrid(g) => g.trajectory(&g.states(genome)),
+            Self::NullSpace(p) => p.simulate(&self.kd(genome)),
+            Self::Gain(g) => g.simulate(*self.kd(genome).first()?),
+        }
+    }
+
+    /// Transitional: the old name of [`Problem::Meshgrid`], so callers
+    /// compile while they move. Remove once `tests/cli.rs` says
+    /// `Problem::Meshgrid`.
+    #[doc(hidden)]
+    #[allow(non_snake_case)]
+    pub fn Mesh(grid: Grid) -> Self {
+        Self::Meshgrid(grid)
     }
 }

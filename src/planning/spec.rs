@@ -4,12 +4,17 @@
 use serde::{Deserialize, Serialize};
 
 use super::PlanError;
-use super::problem::{Gain, Mesh, NullSpace, Scenario, Xi};
-use super::solver::{GaParams, Method, Problem};
+use super::ga::GaParams;
+use super::meshgrid::Meshgrid;
+use super::problem::{Gain, NullSpace, Problem, Scenario, Xi};
+use super::solver::Method;
 use crate::limits::Limit;
 use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
 
-/// Which redundancy the planner searches (DESIGN §4).
+/// Which redundancy the planner searches (DESIGN §4). The vocabulary:
+/// formulation P is the [`NullSpace`] problem; formulation R is either the
+/// [`Meshgrid`] ([`Variant::Meshgrid`], searched as a [`Grid`](super::Grid))
+/// or one [`Gain`] ([`Variant::Gain`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Formulation {
     /// As printed: all pose coordinates prescribed, the null-space term
@@ -20,15 +25,75 @@ pub enum Formulation {
     R,
 }
 
+impl std::str::FromStr for Formulation {
+    type Err = String;
+    /// `P` or `R` (either case), as the command line's `--formulation`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "P" | "p" => Ok(Self::P),
+            "R" | "r" => Ok(Self::R),
+            _ => Err(format!(
+                "unknown formulation '{s}' (expected P, the printed null-space form, or R, redundancy in the pose)"
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for Formulation {
+    /// `P` or `R`; `{:#}` adds what it means.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match (self, f.alternate()) {
+            (Self::P, false) => "P",
+            (Self::R, false) => "R",
+            (Self::P, true) => "P (null-space term, as printed)",
+            (Self::R, true) => "R (redundancy in the pose)",
+        })
+    }
+}
+
 /// Formulation R's two forms.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Variant {
-    /// Free coordinates on a meshgrid of levels; DP and GA-DP apply.
+    /// Free coordinates on a meshgrid of levels ([`Meshgrid`]); DP and
+    /// GA-DP apply. Saved as `"mesh"` (its name before); `"meshgrid"`
+    /// reads too.
     #[default]
-    Mesh,
-    /// One gain, `ṙ = k_d ∂m/∂r` (gradient projection).
+    #[serde(rename = "mesh", alias = "meshgrid")]
+    Meshgrid,
+    /// One gain, `ṙ = k_d ∂m/∂r` (gradient projection, [`Gain`]).
     Gain,
+}
+
+impl Variant {
+    /// Transitional: the old name of [`Variant::Meshgrid`], so callers
+    /// compile while they move. Remove once no caller says
+    /// `Variant::Mesh`.
+    #[doc(hidden)]
+    #[allow(non_upper_case_globals)]
+    pub const Mesh: Self = Self::Meshgrid;
+}
+
+impl std::str::FromStr for Variant {
+    type Err = String;
+    /// `mesh` (or `meshgrid`) or `gain`, as the command line's `--variant`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "mesh" | "meshgrid" => Ok(Self::Meshgrid),
+            "gain" => Ok(Self::Gain),
+            _ => Err(format!("unknown variant '{s}' (expected mesh or gain)")),
+        }
+    }
+}
+
+impl std::fmt::Display for Variant {
+    /// `mesh` or `gain`, the names [`FromStr`](std::str::FromStr) reads.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Meshgrid => "mesh",
+            Self::Gain => "gain",
+        })
+    }
 }
 
 /// Which solvers run, in order.
@@ -44,6 +109,43 @@ pub enum Solvers {
     Both,
     /// Every genome (tiny problems).
     Brute,
+}
+
+impl From<Method> for Solvers {
+    /// The one method alone.
+    fn from(m: Method) -> Self {
+        match m {
+            Method::Dp => Self::Dp,
+            Method::Ga => Self::Ga,
+            Method::Brute => Self::Brute,
+        }
+    }
+}
+
+impl std::str::FromStr for Solvers {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "ga" => Ok(Self::Ga),
+            "dp" => Ok(Self::Dp),
+            "both" => Ok(Self::Both),
+            "brute" => Ok(Self::Brute),
+            _ => Err(format!(
+                "unknown solvers '{s}' (expected ga, dp, both or brute)"
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for Solvers {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Ga => "ga",
+            Self::Dp => "dp",
+            Self::Both => "both",
+            Self::Brute => "brute",
+        })
+    }
 }
 
 impl Solvers {
@@ -112,7 +214,7 @@ impl Default for PlanSpec {
     fn default() -> Self {
         Self {
             formulation: Formulation::R,
-            variant: Variant::Mesh,
+            variant: Variant::Meshgrid,
             free: [false, false, true],
             ranges: [[0.45, 0.65], [-0.35, 0.35], [-0.35, 0.35]],
             n: 0.0,
@@ -144,8 +246,14 @@ impl PlanSpec {
     }
 
     /// Whether the problem lives on a meshgrid (DP applies).
+    pub fn is_meshgrid(&self) -> bool {
+        self.formulation == Formulation::R && self.variant == Variant::Meshgrid
+    }
+
+    /// Transitional: the old name of [`is_meshgrid`](Self::is_meshgrid).
+    #[doc(hidden)]
     pub fn is_mesh(&self) -> bool {
-        self.formulation == Formulation::R && self.variant == Variant::Mesh
+        self.is_meshgrid()
     }
 
     fn scenario(&self, robot: Pu3rpr, limits: Vec<Limit>) -> Scenario {
@@ -158,8 +266,8 @@ impl PlanSpec {
         }
     }
 
-    fn mesh(&self, scenario: Scenario) -> Mesh {
-        Mesh {
+    fn meshgrid(&self, scenario: Scenario) -> Meshgrid {
+        Meshgrid {
             scenario,
             free: self
                 .free_coords()
@@ -194,11 +302,11 @@ impl PlanSpec {
         let scenario = self.scenario(robot.clone(), limits.to_vec());
         match (self.formulation, self.variant) {
             (Formulation::P, _) => self.null_space(scenario).validate()?,
-            (Formulation::R, Variant::Mesh) => self.mesh(scenario).validate()?,
+            (Formulation::R, Variant::Meshgrid) => self.meshgrid(scenario).validate()?,
             (Formulation::R, Variant::Gain) => self.gain(scenario).validate()?,
         }
         let methods = self.solvers.methods();
-        if !self.is_mesh() && methods.contains(&Method::Dp) {
+        if !self.is_meshgrid() && methods.contains(&Method::Dp) {
             return Err(PlanError::NotApplicable(
                 "DP needs formulation R's meshgrid; formulation P and the gain variant have a continuous state: choose GA-DP".into(),
             ));
@@ -209,7 +317,7 @@ impl PlanSpec {
         if methods.contains(&Method::Brute) {
             let genes = match self.formulation {
                 Formulation::P if self.per_stage => self.stages,
-                Formulation::R if self.variant == Variant::Mesh => {
+                Formulation::R if self.variant == Variant::Meshgrid => {
                     (self.stages - usize::from(self.fixed_end)) * self.free_coords().len()
                 }
                 _ => 1,
@@ -257,7 +365,9 @@ impl PlanSpec {
         let scenario = self.scenario(robot, limits);
         Ok(match (self.formulation, self.variant) {
             (Formulation::P, _) => Problem::NullSpace(self.null_space(scenario)),
-            (Formulation::R, Variant::Mesh) => Problem::Mesh(self.mesh(scenario).grid()?),
+            (Formulation::R, Variant::Meshgrid) => {
+                Problem::Meshgrid(self.meshgrid(scenario).grid()?)
+            }
             (Formulation::R, Variant::Gain) => Problem::Gain(self.gain(scenario)),
         })
     }
@@ -276,10 +386,11 @@ mod tests {
     #[test]
     fn default_is_the_papers_beta_meshgrid() {
         let (r, l) = defaults();
-        let Problem::Mesh(g) = PlanSpec::default().problem(r.clone(), l.clone()).unwrap() else {
+        let Problem::Meshgrid(g) = PlanSpec::default().problem(r.clone(), l.clone()).unwrap()
+        else {
             panic!("expected a meshgrid");
         };
-        assert_eq!(g.mesh, Mesh::beta(Scenario::default()));
+        assert_eq!(g.meshgrid, Meshgrid::beta(Scenario::default()));
         assert_eq!(PlanSpec::paper(1.0).problem(r, l).unwrap().genes(), 20);
     }
 
@@ -343,6 +454,48 @@ mod tests {
         let mut s = PlanSpec::default();
         s.ga.generations = usize::MAX;
         check(s, "generations must be at most");
+    }
+
+    #[test]
+    fn names_parse_and_print_back() {
+        for f in [Formulation::P, Formulation::R] {
+            assert_eq!(f.to_string().parse::<Formulation>(), Ok(f));
+            assert_eq!(f.to_string().to_lowercase().parse::<Formulation>(), Ok(f));
+        }
+        assert!(format!("{:#}", Formulation::P).contains("null-space"));
+        for v in [Variant::Meshgrid, Variant::Gain] {
+            assert_eq!(v.to_string().parse::<Variant>(), Ok(v));
+        }
+        assert_eq!("meshgrid".parse::<Variant>(), Ok(Variant::Meshgrid));
+        for s in [Solvers::Ga, Solvers::Dp, Solvers::Both, Solvers::Brute] {
+            assert_eq!(s.to_string().parse::<Solvers>(), Ok(s));
+        }
+        for m in [Method::Dp, Method::Ga, Method::Brute] {
+            assert_eq!(Solvers::from(m).methods(), vec![m]);
+        }
+        for x in [Xi::Ones, Xi::Gradient] {
+            assert_eq!(x.to_string().parse::<Xi>(), Ok(x));
+        }
+        let e = "X".parse::<Formulation>().unwrap_err();
+        assert!(e.contains("'X'"), "{e}");
+        assert!("grid".parse::<Variant>().unwrap_err().contains("'grid'"));
+    }
+
+    #[test]
+    fn saved_variant_names_still_load() {
+        // Saved app states and shared links say "mesh"; the new name reads
+        // too, and "mesh" is what is written.
+        for (text, want) in [
+            (r#"{"variant": "mesh"}"#, Variant::Meshgrid),
+            (r#"{"variant": "meshgrid"}"#, Variant::Meshgrid),
+            (r#"{"variant": "gain"}"#, Variant::Gain),
+        ] {
+            let s: PlanSpec = serde_json::from_str(text).unwrap();
+            assert_eq!(s.variant, want);
+        }
+        let text = serde_json::to_string(&PlanSpec::default()).unwrap();
+        assert!(text.contains(r#""variant":"mesh""#), "{text}");
+        assert!(text.contains(r#""formulation":"R""#), "{text}");
     }
 
     #[test]

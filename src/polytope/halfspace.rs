@@ -3,15 +3,12 @@
 
 use std::collections::HashSet;
 
-use nalgebra::{DMatrix, Point3};
+use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::{FLAT_TOL, P3, PolytopeError, REL_TOL, Summary, cross, dot, norm, scale, sub};
 use crate::error::InputError;
 use crate::limits::Limit;
-
-/// A convex hull: its points and outward triangles (index triples).
-pub type Hull = (Vec<P3>, Vec<[u32; 3]>);
 
 /// `{ẋ : q̇min_k ≤ a_k · ẋ ≤ q̇max_k for every actuator k}`, where `a_k` is
 /// row `k` of an inverse Jacobian `q̇ = J⁻¹ ẋ`.
@@ -201,17 +198,6 @@ impl SlabPolytope {
         Ok(out)
     }
 
-    /// Convex hull of the vertices (3-D only): points and outward
-    /// triangles, via parry3d. `None` when the polytope is flat, empty or
-    /// not 3-D.
-    pub fn hull(&self) -> Result<Option<Hull>, PolytopeError> {
-        if self.dim != 3 {
-            return Ok(None);
-        }
-        let v = self.vertices()?;
-        Ok(hull3(&v))
-    }
-
     /// The facets of a 3-D polytope: outward unit normal, offset
     /// (`normal · x = offset`) and the polygon of vertices on it,
     /// counter-clockwise seen from outside; one per distinct plane.
@@ -366,23 +352,8 @@ fn volume_from_facets(verts: &[P3], facets: &[(P3, f64, Vec<P3>)]) -> f64 {
     }
 }
 
-/// Convex hull of 3-D points by parry3d; `None` when degenerate.
-pub(crate) fn hull3(points: &[P3]) -> Option<Hull> {
-    if points.len() < 4 {
-        return None;
-    }
-    let pts: Vec<Point3<f64>> = points
-        .iter()
-        .map(|p| Point3::new(p[0], p[1], p[2]))
-        .collect();
-    let (v, t) = parry3d_f64::transformation::try_convex_hull(&pts).ok()?;
-    if t.is_empty() {
-        return None;
-    }
-    Some((v.iter().map(|p| [p.x, p.y, p.z]).collect(), t))
-}
-
-/// Volume of the convex hull of `points` in `dim` dimensions; 0 if flat.
+/// Length (1-D) or area (2-D) of the convex hull of `points`; 0 if flat.
+/// 3-D volumes come from the facets ([`volume_from_facets`]).
 pub(crate) fn volume_of(dim: usize, points: &[P3]) -> f64 {
     let ext = points.iter().map(|p| norm(*p)).fold(0.0, f64::max);
     let raw = match dim {
@@ -413,19 +384,7 @@ pub(crate) fn volume_of(dim: usize, points: &[P3]) -> f64 {
             }
             0.5 * s.abs()
         }
-        _ => match hull3(points) {
-            None => 0.0,
-            Some((v, t)) => {
-                let s: f64 = t
-                    .iter()
-                    .map(|f| {
-                        let (a, b, c) = (v[f[0] as usize], v[f[1] as usize], v[f[2] as usize]);
-                        dot(a, cross(b, c))
-                    })
-                    .sum();
-                (s / 6.0).abs()
-            }
-        },
+        _ => 0.0,
     };
     if raw <= FLAT_TOL * (2.0 * ext).powi(dim as i32) {
         0.0

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{P3, PolytopeError, SlabPolytope, Zonotope, cross, dot, norm, sub};
+use super::{Boundary, P3, PolytopeError, SlabPolytope, Zonotope, cross, dot, norm, sub};
 
 /// A triangle mesh with flat shading: every facet gets its own copies of
 /// its vertices so each carries the facet's outward normal. Triangles are
@@ -65,7 +65,12 @@ impl Zonotope {
     /// 2-D: the polygon in the z = 0 plane, normal +z. Lower-dimensional
     /// shapes give an empty triangle list but their outline in `edges`.
     pub fn mesh(&self) -> Mesh {
-        let b = self.boundary();
+        self.mesh_of(&self.boundary())
+    }
+
+    /// [`Self::mesh`] from a boundary already computed ([`Self::boundary`]
+    /// of this zonotope).
+    pub fn mesh_of(&self, b: &Boundary) -> Mesh {
         let mut m = Mesh::default();
         match self.dim() {
             3 => {

@@ -17,7 +17,7 @@ mod halfspace;
 mod mesh;
 mod zonotope;
 
-pub use halfspace::{Hull, SlabPolytope};
+pub use halfspace::SlabPolytope;
 pub use mesh::Mesh;
 pub use zonotope::{Boundary, Facet, Vertex, Zonotope};
 

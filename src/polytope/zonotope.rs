@@ -174,26 +174,6 @@ impl Zonotope {
         })
     }
 
-    /// The zonotope moved by `t` (the sweep animation's copy of one group
-    /// placed at a point of another).
-    ///
-    /// # Errors
-    /// A non-finite coordinate of `t`.
-    pub fn translated(&self, t: P3) -> Result<Self, PolytopeError> {
-        let mut z = self.clone();
-        for (c, v) in z.center.iter_mut().zip(t).take(self.dim) {
-            if !v.is_finite() {
-                return Err(InputError::NonFinite {
-                    what: "translation",
-                    value: v,
-                }
-                .into());
-            }
-            *c += v;
-        }
-        Ok(z)
-    }
-
     /// Projection onto the chosen task rows (sec. 3.3: the axial part keeps
     /// the translational rows, the angular part the rotational rows). The
     /// result's dimension is `rows.len()`; its units are those rows' units.
@@ -808,8 +788,8 @@ mod tests {
 
     #[test]
     fn offset_centre_puts_origin_outside() {
-        let z = cube().translated([1.5, 0.0, 0.0]).unwrap();
-        assert!(cube().translated([f64::NAN, 0.0, 0.0]).is_err());
+        let z = Zonotope::new(3, [1.5, 0.0, 0.0], cube().generators().to_vec()).unwrap();
+        assert!(Zonotope::new(3, [f64::NAN, 0.0, 0.0], cube().generators().to_vec()).is_err());
         let s = z.summary();
         assert!(!s.origin_inside);
         assert_eq!((s.mu_min, s.dexterity), (0.0, 0.0));

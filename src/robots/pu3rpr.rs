@@ -15,10 +15,11 @@
 use nalgebra::{DMatrix, Matrix2, Matrix3, SMatrix, Vector2};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{InputError, KinematicsError};
+use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
 use crate::limits::Limit;
 use crate::polytope::{P3, Summary, Zonotope};
+use crate::robots::KinematicsError;
 
 /// The 4×3 inverse Jacobian `l̇ = J ẋ`.
 pub type InverseJacobian = SMatrix<f64, 4, 3>;

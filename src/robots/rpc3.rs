@@ -15,10 +15,11 @@ use std::str::FromStr;
 use nalgebra::{DMatrix, Matrix3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{InputError, KinematicsError};
+use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
 use crate::limits::Limit;
 use crate::polytope::P3;
+use crate::robots::KinematicsError;
 
 /// Geometry of the 3-RPC (defaults: paper sec. 4.1, DESIGN §3).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -3,9 +3,9 @@
 //! browser has it, WebGL2 otherwise). Built by `scripts/web-build`.
 //!
 //! Beside the app it provides what only a browser has:
-//! * the planner's Web Worker: `worker.js` loads this same module and
-//!   drives [`PlannerWorker`]; the page talks to it through
-//!   [`WebWorkerBackend`];
+//! * the Web Worker for long computations (today: the planner):
+//!   `worker.js` loads this same module and drives [`TaskWorker`]; the
+//!   page talks to it through [`WebWorkerBackend`];
 //! * downloads for exports, and the current setup in the URL (`#s=…`), so
 //!   a shared link restores it.
 
@@ -16,7 +16,7 @@ mod entry {
 
     use manipulab::app::export::Platform;
     use manipulab::app::plan::{InlineBackend, PlannerBackend};
-    use manipulab::planning::worker::{Event, Request, WorkerCore};
+    use manipulab::worker::{Event, Request, WorkerCore};
     use wasm_bindgen::JsCast as _;
     use wasm_bindgen::prelude::{Closure, JsValue, wasm_bindgen};
     use web_time::Duration;
@@ -27,10 +27,10 @@ mod entry {
         }
     }
 
-    /// The planner inside the Web Worker: JSON requests in, JSON arrays of
-    /// events out (see `worker.js`).
+    /// [`WorkerCore`] inside the Web Worker: JSON requests in, JSON arrays
+    /// of events out (see `worker.js`).
     #[wasm_bindgen]
-    pub struct PlannerWorker {
+    pub struct TaskWorker {
         core: WorkerCore,
     }
 
@@ -39,7 +39,7 @@ mod entry {
     }
 
     #[wasm_bindgen]
-    impl PlannerWorker {
+    impl TaskWorker {
         /// An idle worker.
         #[wasm_bindgen(constructor)]
         #[allow(clippy::new_without_default)]
@@ -195,9 +195,9 @@ mod entry {
             }
             // Forget the job once it has ended (events of older jobs do not
             // count).
-            if let Some(Request::Start(job)) = &self.last_start
+            if let Some(Request::Start(task)) = &self.last_start
                 && out.iter().any(|e| {
-                    e.id() == job.id && matches!(e, Event::Done { .. } | Event::Stopped { .. })
+                    e.id() == task.id() && matches!(e, Event::Done { .. } | Event::Stopped { .. })
                 })
             {
                 self.last_start = None;
@@ -312,7 +312,7 @@ mod entry {
     }
 
     /// The setup in the page's URL, if any (`#s=<JSON, URI-encoded>`).
-    fn state_from_url() -> Option<manipulab::app::Persisted> {
+    fn state_from_url() -> Option<manipulab::app::State> {
         let hash = web_sys::window()?.location().hash().ok()?;
         let encoded = hash.strip_prefix("#s=")?;
         let json: String = js_sys::decode_uri_component(encoded).ok()?.into();
@@ -327,6 +327,10 @@ mod entry {
 
     thread_local! {
         static STATUS: RefCell<String> = const { RefCell::new(String::new()) };
+        /// A script asked since the last frame: the next frame builds the status.
+        static WANTED: std::cell::Cell<bool> = const { std::cell::Cell::new(true) };
+        /// The app's context, to ask for that frame.
+        static CONTEXT: RefCell<Option<eframe::egui::Context>> = const { RefCell::new(None) };
     }
 
     /// The running app's status as JSON (see `ManipulabApp::status_json`):
@@ -334,6 +338,14 @@ mod entry {
     /// the browser test. Empty until the first frame.
     #[wasm_bindgen]
     pub fn query() -> String {
+        // The status is built by the frame after a query, not every frame:
+        // this answers with the latest one and asks for the next.
+        WANTED.with(|w| w.set(true));
+        CONTEXT.with(|c| {
+            if let Some(ctx) = c.borrow().as_ref() {
+                ctx.request_repaint();
+            }
+        });
         STATUS.with(|s| s.borrow().clone())
     }
 
@@ -359,14 +371,17 @@ mod entry {
                     eframe::WebOptions::default(),
                     Box::new(|cc| {
                         let mut app = manipulab::app::ManipulabApp::new(cc);
-                        app.platform = Box::new(WebPlatform);
-                        app.planning
+                        app.set_platform(Box::new(WebPlatform));
+                        CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
+                        app.planning_mut()
                             .set_backend(Box::new(WebWorkerBackend::new(&cc.egui_ctx)));
                         if let Some(p) = state_from_url() {
                             app.apply_state(p);
                         }
-                        app.frame_hook = Some(Box::new(|app| {
-                            STATUS.with(|s| *s.borrow_mut() = app.status_json());
+                        app.set_frame_hook(Box::new(|app| {
+                            if WANTED.with(|w| w.replace(false)) {
+                                STATUS.with(|s| *s.borrow_mut() = app.status_json());
+                            }
                         }));
                         Ok(Box::new(app))
                     }),

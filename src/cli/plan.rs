@@ -6,14 +6,15 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use clap::Args;
+use manipulab::Limit;
 use manipulab::planning::{
     self as spec, GaParams, Method, Plan, PlanError, PlanSpec, Planner, Problem, Solvers, Variant,
     Xi,
 };
 use manipulab::robots::pu3rpr::{Pu3rpr, TaskPart};
-use serde_json::json;
 
-use crate::cli::{Failure, Numbers, fail, limits_json, usage};
+use super::args::Numbers;
+use super::output::{Failure, fail, usage};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Formulation {
@@ -203,18 +204,20 @@ fn spec(a: &PlanArgs) -> Result<PlanSpec, Failure> {
     })
 }
 
-fn problem(spec: &PlanSpec) -> Result<Problem, Failure> {
-    let robot = Pu3rpr::default();
-    let limits = robot.default_limits();
-    spec.problem(robot, limits).map_err(|e| match e {
-        PlanError::Infeasible(_) => fail(&e),
-        other => usage(&other),
-    })
+fn problem(spec: &PlanSpec, robot: &Pu3rpr, limits: &[Limit]) -> Result<Problem, Failure> {
+    spec.problem(robot.clone(), limits.to_vec())
+        .map_err(|e| match e {
+            PlanError::Infeasible(_) => fail(&e),
+            other => usage(&other),
+        })
 }
 
-pub fn plan(a: &PlanArgs) -> Result<String, Failure> {
+/// Run `plan`.
+pub(super) fn run(a: &PlanArgs) -> Result<String, Failure> {
     let spec = spec(a)?;
-    let problem = Arc::new(problem(&spec)?);
+    let robot = Pu3rpr::default();
+    let limits = robot.default_limits();
+    let problem = Arc::new(problem(&spec, &robot, &limits)?);
     let mut planner =
         Planner::new(Arc::clone(&problem), a.method, &spec.ga).map_err(|e| usage(&e))?;
     let bar = indicatif::ProgressBar::new(0);
@@ -234,57 +237,10 @@ pub fn plan(a: &PlanArgs) -> Result<String, Failure> {
         .map_err(|e| fail(&e))?;
     bar.finish_and_clear();
     Ok(if a.json {
-        plan_json(a, &problem, &plan)
+        manipulab::document::plan_json(&spec, &robot, &limits, &plan)
     } else {
         plan_table(a, &plan)
     })
-}
-
-fn plan_json(a: &PlanArgs, problem: &Problem, plan: &Plan) -> String {
-    let t = &plan.trajectory;
-    let path: Vec<_> = (0..t.t.len())
-        .map(|k| {
-            json!({
-                "t": t.t[k],
-                "z": t.poses[k][0],
-                "alpha": t.poses[k][1],
-                "beta": t.poses[k][2],
-                "l": &t.joints[k][..3],
-                "d": t.joints[k][3],
-                "m": t.manipulability[k],
-                "cumulative_cost": t.cumulative_cost.get(k),
-                // Joint rates and pseudo kinetic energy ½|l̇|² of the stage
-                // that starts here (none at the last node).
-                "rate": t.rates.get(k),
-                "kinetic_power": t.rates.get(k).map(|r| 0.5 * r.iter().map(|v| v * v).sum::<f64>()),
-            })
-        })
-        .collect();
-    let limits = match problem {
-        Problem::NullSpace(p) => &p.scenario.limits,
-        Problem::Mesh(g) => &g.mesh.scenario.limits,
-        Problem::Gain(g) => &g.scenario.limits,
-    };
-    let v = json!({
-        "robot": "pu3rpr",
-        "formulation": if a.formulation == Formulation::P { "P" } else { "R" },
-        "method": plan.method.to_string(),
-        "n": a.n,
-        "stages": a.stages,
-        "index": a.index.to_string(),
-        "limits": limits_json(limits),
-        "cost": plan.cost,
-        "kinetic_energy": plan.kinetic_energy,
-        "manipulability_term": plan.manipulability_term,
-        "evaluations": plan.evaluations,
-        "wall_ms": plan.wall_ms,
-        "steps": plan.steps,
-        "kd": plan.kd,
-        "genome": plan.genome,
-        "tracking_error": {"z": t.tracking_error[0], "alpha": t.tracking_error[1], "beta": t.tracking_error[2]},
-        "path": path,
-    });
-    format!("{v:#}\n")
 }
 
 fn plan_table(a: &PlanArgs, plan: &Plan) -> String {

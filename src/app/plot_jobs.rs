@@ -8,7 +8,7 @@ use web_time::{Duration, Instant};
 use crate::indices::Indices;
 use crate::polytope::P3;
 
-use super::model::{Display, RobotKind, Settings};
+use super::model::{RobotKind, Settings, ViewToggles};
 
 /// Samples along z.
 pub const Z_SAMPLES: usize = 61;
@@ -17,14 +17,14 @@ pub const MAP_SIDE: usize = 41;
 
 /// A list of poses whose indices are computed a few at a time.
 #[derive(Clone, Debug)]
-pub struct Job {
+pub struct PlotJob {
     key: Settings,
     poses: Vec<P3>,
     /// One result per pose, filled in order (`None`: out of reach or singular).
     pub cells: Vec<Option<Indices>>,
 }
 
-impl Job {
+impl PlotJob {
     fn new(key: Settings, poses: Vec<P3>) -> Self {
         Self {
             key,
@@ -66,7 +66,7 @@ impl Job {
 /// the coordinates that the plot varies.
 fn key(s: &Settings, vary: &[usize]) -> Settings {
     let mut k = s.clone();
-    k.display = Display::default();
+    k.display = ViewToggles::default();
     for &i in vary {
         k.pose_mut()[i] = 0.0;
     }
@@ -81,18 +81,18 @@ pub fn axes(robot: RobotKind) -> (usize, [usize; 2]) {
     }
 }
 
-/// Both plots' jobs.
+/// Both plots' jobs (the app's derived state: restarted when their inputs change).
 #[derive(Clone, Debug, Default)]
-pub struct Jobs {
+pub struct PlotJobs {
     /// Indices along z at the current other coordinates.
-    pub along_z: Option<Job>,
+    pub along_z: Option<PlotJob>,
     /// Indices over the map plane at the current z (row-major, y outer).
-    pub map: Option<Job>,
+    pub map: Option<PlotJob>,
     /// Bumped whenever the map gains cells (to refresh its texture).
     pub map_revision: u64,
 }
 
-impl Jobs {
+impl PlotJobs {
     /// Restart the jobs whose inputs changed.
     pub fn sync(&mut self, s: &Settings) {
         let (z, plane) = axes(s.robot);
@@ -108,7 +108,7 @@ impl Jobs {
                     p
                 })
                 .collect();
-            self.along_z = Some(Job::new(kz, poses));
+            self.along_z = Some(PlotJob::new(kz, poses));
         }
         let km = key(s, &plane);
         if self.map.as_ref().is_none_or(|j| j.key != km) {
@@ -127,7 +127,7 @@ impl Jobs {
                     poses.push(p);
                 }
             }
-            self.map = Some(Job::new(km, poses));
+            self.map = Some(PlotJob::new(km, poses));
             self.map_revision += 1;
         }
     }
@@ -160,7 +160,7 @@ mod tests {
     #[test]
     fn jobs_restart_only_when_their_inputs_change() {
         let mut s = Settings::default();
-        let mut j = Jobs::default();
+        let mut j = PlotJobs::default();
         j.sync(&s);
         j.finish();
         let rev = j.map_revision;
@@ -186,7 +186,7 @@ mod tests {
     #[test]
     fn along_z_agrees_with_direct_evaluation() {
         let s = Settings::default();
-        let mut j = Jobs::default();
+        let mut j = PlotJobs::default();
         j.sync(&s);
         j.finish();
         let job = j.along_z.unwrap();
@@ -203,7 +203,7 @@ mod tests {
 
     #[test]
     fn a_zero_budget_still_makes_progress() {
-        let mut j = Jobs::default();
+        let mut j = PlotJobs::default();
         let s = Settings {
             robot: RobotKind::Pu3rpr,
             ..Settings::default()

@@ -1,0 +1,206 @@
+//! The app's derived state: what the persisted state and the animation
+//! determine, cached and keyed on exactly the inputs it comes from, so that
+//! an idle frame, a camera drag or a playing sweep recomputes only what
+//! changed.
+//!
+//! | derived                  | key                                              |
+//! |--------------------------|--------------------------------------------------|
+//! | evaluation, robot scene  | the shown settings without the view toggles (but with `consistent`, which adds a polytope) |
+//! | velocity scene           | the evaluation's revision, the toggles, the sweep phase while the sweep is shown |
+//! | Concepts figure          | the Concepts settings and the sweep phase         |
+//! | plot jobs                | (inside [`PlotJobs::sync`]) the settings but the varied coordinates |
+//!
+//! Each 3D scene carries a generation from one counter that only grows, so
+//! a generation never means two different scenes, not even across a
+//! *Reset*; the renderer uploads a scene again only when its generation
+//! changes.
+
+use super::State;
+use super::concepts::{ConceptSettings, Figure};
+use super::draw::{self, Faults};
+use super::model::{Evaluation, RobotKind, Settings, ViewToggles};
+use super::plot_jobs::PlotJobs;
+use super::scene::Scene;
+use super::{Animation, camera::OrbitCamera};
+
+/// A 3D view's scene and the generation it was built at.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Versioned {
+    pub(super) scene: Scene,
+    pub(super) generation: u64,
+}
+
+/// What the velocity scene is built from.
+#[derive(Clone, Debug, PartialEq)]
+struct VelocityKey {
+    revision: u64,
+    toggles: ViewToggles,
+    /// The sweep's phase, while the sweep is shown.
+    phase: Option<f64>,
+}
+
+pub(super) struct Derived {
+    /// The last generation handed out.
+    generations: u64,
+    /// The settings the views show (the playback's pose in Plan mode).
+    shown: Settings,
+    eval_key: Option<Settings>,
+    evaluation: Evaluation,
+    /// Bumped with every new evaluation.
+    revision: u64,
+    faults: Faults,
+    pub(super) robot: Versioned,
+    velocity_key: Option<VelocityKey>,
+    pub(super) velocity: Versioned,
+    /// The robot and polytope radius the velocity camera was framed for.
+    framed: Option<(RobotKind, f32)>,
+    /// Take the state's velocity camera as framed on the next refresh (it
+    /// came with a loaded state).
+    trust_camera: bool,
+    figure: Option<((ConceptSettings, u64), Result<Figure, String>)>,
+    jobs: PlotJobs,
+    /// The heat map's texture, with the job revision and index it shows.
+    pub(super) map_texture: Option<super::panels::MapTexture>,
+}
+
+impl Derived {
+    pub(super) fn new() -> Self {
+        Self {
+            generations: 0,
+            shown: Settings::default(),
+            eval_key: None,
+            evaluation: Evaluation {
+                readout: Err("not evaluated yet".into()),
+                velocity: None,
+                actuators: Vec::new(),
+            },
+            revision: 0,
+            faults: Faults::default(),
+            robot: Versioned::default(),
+            velocity_key: None,
+            velocity: Versioned::default(),
+            framed: None,
+            trust_camera: false,
+            figure: None,
+            jobs: PlotJobs::default(),
+            map_texture: None,
+        }
+    }
+
+    fn next_generation(&mut self) -> u64 {
+        self.generations += 1;
+        self.generations
+    }
+
+    /// Frame the velocity view on the next refresh, unless `trust_camera`:
+    /// then the state's camera (loaded with it) counts as framed.
+    pub(super) fn forget_framing(&mut self, trust_camera: bool) {
+        self.framed = None;
+        self.trust_camera = trust_camera;
+    }
+
+    fn velocity_radius(&self) -> f32 {
+        self.velocity.scene.bounds().map_or(1.0, |(_, r)| r)
+    }
+
+    /// Bring everything up to date with `shown` (the settings the views
+    /// show) and the animation; frame the state's velocity camera when the
+    /// robot changed or the polytope outgrew the view.
+    pub(super) fn refresh(&mut self, state: &mut State, shown: Settings, animation: &Animation) {
+        let mut key = shown.clone();
+        key.display = ViewToggles {
+            consistent: shown.display.consistent,
+            ..ViewToggles::default()
+        };
+        if self.eval_key.as_ref() != Some(&key) {
+            self.evaluation = shown.evaluate();
+            let (scene, faults) = draw::robot_scene(&shown);
+            let generation = self.next_generation();
+            self.robot = Versioned { scene, generation };
+            self.faults = faults;
+            self.revision += 1;
+            self.jobs.sync(&shown);
+            self.eval_key = Some(key);
+        }
+        let d = &shown.display;
+        let vkey = VelocityKey {
+            revision: self.revision,
+            toggles: d.clone(),
+            phase: d.sweep.then_some(animation.velocity_sweep.phase),
+        };
+        if self.velocity_key.as_ref() != Some(&vkey) {
+            let scene = self
+                .evaluation
+                .velocity
+                .as_ref()
+                .map(|v| draw::velocity_scene(v, d, animation.velocity_sweep.phase))
+                .unwrap_or_default();
+            let generation = self.next_generation();
+            self.velocity = Versioned { scene, generation };
+            self.velocity_key = Some(vkey);
+        }
+        self.shown = shown;
+        // Frame the velocity view when the robot changes or the polytope
+        // outgrows (or shrinks well inside) the view.
+        let r = self.velocity_radius();
+        if self.trust_camera && state.velocity_camera.is_some() {
+            self.framed = Some((self.shown.robot, r));
+        }
+        self.trust_camera = false;
+        let refit = match self.framed {
+            None => true,
+            Some((robot, r0)) => robot != self.shown.robot || !(0.55..=1.8).contains(&(r / r0)),
+        };
+        if refit && self.evaluation.velocity.is_some() {
+            state
+                .velocity_camera
+                .get_or_insert_with(default_velocity_camera)
+                .frame([0.0; 3], r);
+            self.framed = Some((self.shown.robot, r));
+        }
+        state
+            .velocity_camera
+            .get_or_insert_with(default_velocity_camera);
+        state.robot_camera.get_or_insert_with(OrbitCamera::default);
+    }
+
+    pub(super) fn shown(&self) -> &Settings {
+        &self.shown
+    }
+
+    pub(super) fn evaluation(&self) -> &Evaluation {
+        &self.evaluation
+    }
+
+    pub(super) fn faults(&self) -> &Faults {
+        &self.faults
+    }
+
+    /// The Concepts figure at `phase`, computed when the settings or the
+    /// phase (while the sweep shows) changed.
+    pub(super) fn figure(&mut self, c: &ConceptSettings, phase: f64) -> &Result<Figure, String> {
+        let shows_sweep = c.sweep && c.example == super::concepts::Example::Mixed;
+        let key = (c.clone(), if shows_sweep { phase.to_bits() } else { 0 });
+        if self.figure.as_ref().is_none_or(|(k, _)| *k != key) {
+            let f = c.figure(phase);
+            self.figure = Some((key, f));
+        }
+        match &self.figure {
+            Some((_, f)) => f,
+            None => unreachable!("the figure was just computed"),
+        }
+    }
+
+    pub(super) fn jobs(&self) -> &PlotJobs {
+        &self.jobs
+    }
+
+    pub(super) fn jobs_mut(&mut self) -> &mut PlotJobs {
+        &mut self.jobs
+    }
+}
+
+/// The velocity view's camera before it is framed.
+pub(super) fn default_velocity_camera() -> OrbitCamera {
+    OrbitCamera::new([0.0; 3], 1.0, 0.7, 0.4)
+}

@@ -1,0 +1,56 @@
+//! The fonts: egui's defaults with DejaVu subsets for the paper's symbols.
+
+/// Add a glyph subset of DejaVu Sans as a fallback font: egui's default
+/// fonts lack the paper's symbols (ẋ, θ̇, κ⁻¹).
+pub fn install_fonts(ctx: &egui::Context) {
+    let mut fonts = egui::FontDefinitions::default();
+    fonts.font_data.insert(
+        "dejavu-math".into(),
+        std::sync::Arc::new(egui::FontData::from_static(include_bytes!(
+            "../../assets/fonts/DejaVuSans-math-subset.ttf"
+        ))),
+    );
+    for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+        fonts
+            .families
+            .entry(family)
+            .or_default()
+            .push("dejavu-math".into());
+    }
+    // egui shapes each run in one font and drops a combining mark that the
+    // run's font lacks, so `q̇` in the default font loses its dot. The
+    // `marks` family puts a DejaVu subset with q, θ, the digits and the
+    // combining dot (U+0307, with its GPOS anchors) first; see [`marked`].
+    fonts.font_data.insert(
+        "dejavu-marks".into(),
+        std::sync::Arc::new(egui::FontData::from_static(include_bytes!(
+            "../../assets/fonts/DejaVuSans-marks-subset.ttf"
+        ))),
+    );
+    let mut marks = vec!["dejavu-marks".to_owned()];
+    marks.extend(
+        fonts
+            .families
+            .get(&egui::FontFamily::Proportional)
+            .cloned()
+            .unwrap_or_default(),
+    );
+    fonts
+        .families
+        .insert(egui::FontFamily::Name(MARKS.into()), marks);
+    ctx.set_fonts(fonts);
+}
+
+/// The font family of [`marked`] text.
+pub const MARKS: &str = "marks";
+
+/// A label's text, drawn in the [`MARKS`] family when it holds a combining
+/// dot (`q̇1`, `θ̇2`) so that the dot shows.
+pub fn marked(text: &str) -> egui::RichText {
+    let t = egui::RichText::new(text);
+    if text.contains('\u{307}') {
+        t.family(egui::FontFamily::Name(MARKS.into()))
+    } else {
+        t
+    }
+}

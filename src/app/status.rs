@@ -1,0 +1,77 @@
+//! What a script (or a test) may ask about the running app, as JSON.
+
+use super::{ManipulabApp, Mode, plan};
+
+impl ManipulabApp {
+    /// The app's status as JSON: mode, robot, pose, the index readouts (or
+    /// the message), the plan's status and progress, the Concepts figure's
+    /// indices, the widgets' rectangles, the frame statistics and how often
+    /// each 3D view was rendered. Built only when asked (the browser builds
+    /// it when the page's script queries it, not every frame).
+    pub fn status_json(&mut self) -> String {
+        let concepts = if self.state.mode == Mode::Concepts {
+            let example = self.state.concepts.example;
+            self.concept_figure().as_ref().ok().map(|f| {
+                let s = f.indices.summary;
+                serde_json::json!({
+                    "example": example,
+                    "m": s.volume,
+                    "mu_min": s.mu_min,
+                    "mu_max": s.mu_max,
+                    "dexterity": s.dexterity,
+                    "inv_condition": f.indices.inv_condition,
+                })
+            })
+        } else {
+            None
+        };
+        let readout = match &self.evaluation().readout {
+            Ok(r) => serde_json::json!({
+                "m": r.indices.summary.volume,
+                "mu_min": r.indices.summary.mu_min,
+                "dexterity": r.indices.summary.dexterity,
+                "yoshikawa": r.indices.yoshikawa,
+                "inv_condition": r.indices.inv_condition,
+            }),
+            Err(msg) => serde_json::json!({ "error": msg }),
+        };
+        let run = &self.planning.run;
+        let plans: Vec<_> = run
+            .plans
+            .iter()
+            .map(|p| serde_json::json!({"method": p.method, "cost": p.cost, "steps": p.steps}))
+            .collect();
+        let stats = &self.runtime.stats;
+        let [robot_renders, velocity_renders] = stats.renders();
+        serde_json::json!({
+            "mode": self.state.mode,
+            "robot": self.shown_settings().robot,
+            "pose": self.shown_settings().pose(),
+            "readout": readout,
+            "plan": {
+                "status": plan::status_text(&self.planning),
+                "backend": self.planning.backend_name(),
+                "events": run.events,
+                "ga_steps": run.ga.steps_received(),
+                "dp_steps": run.dp.steps_received(),
+                "plans": plans,
+                "errors": run.errors,
+            },
+            "concepts": concepts,
+            "renderer": self.runtime.gpu.as_ref().map(|g| g.adapter.clone()),
+            "export_message": self.runtime.export_message,
+            "widgets": self
+                .runtime
+                .landmarks
+                .iter()
+                .map(|(k, r)| (k.clone(), serde_json::json!([r.min.x, r.min.y, r.max.x, r.max.y])))
+                .collect::<serde_json::Map<_, _>>(),
+            "frames": stats.frames(),
+            "renders": {"robot": robot_renders, "velocity": velocity_renders},
+            "median_frame_ms": stats.median_ms(),
+            "median_app_ms": stats.median_app_ms(),
+            "median_interval_ms": stats.median_interval_ms(),
+        })
+        .to_string()
+    }
+}

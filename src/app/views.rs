@@ -1,0 +1,248 @@
+//! The two 3D views: their input (orbit, pan, zoom, hover), their
+//! rendering (only when something they show changed) and their labels.
+
+use web_time::Instant;
+
+use super::camera::OrbitCamera;
+use super::format::num;
+use super::{ManipulabApp, VIEW_BACKGROUND, derive, draw, panels};
+
+/// The two 3D views.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum View {
+    /// The mechanism.
+    Robot = 0,
+    /// Its velocity polytopes.
+    Velocity = 1,
+}
+
+impl ManipulabApp {
+    pub(super) fn view_3d(
+        &mut self,
+        ui: &mut egui::Ui,
+        which: View,
+        rs: Option<&egui_wgpu::RenderState>,
+    ) {
+        let size = ui.available_size();
+        let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        self.runtime.view_rects[which as usize] = Some(rect);
+        let cam = match which {
+            View::Robot => self
+                .state
+                .robot_camera
+                .get_or_insert_with(OrbitCamera::default),
+            View::Velocity => self
+                .state
+                .velocity_camera
+                .get_or_insert_with(derive::default_velocity_camera),
+        };
+        if resp.dragged_by(egui::PointerButton::Primary) {
+            let d = resp.drag_delta();
+            cam.rotate([d.x, d.y]);
+        }
+        if resp.dragged_by(egui::PointerButton::Secondary) {
+            let d = resp.drag_delta();
+            cam.pan([d.x, d.y], rect.height());
+        }
+        if resp.double_clicked() {
+            cam.reset();
+        }
+        if resp.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                cam.zoom(scroll);
+            }
+        }
+        let cam = *cam;
+        let dark = ui.visuals().dark_mode;
+        let bg = VIEW_BACKGROUND[usize::from(!dark)];
+        let ppp = ui.ctx().pixels_per_point();
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let px = [
+            (rect.width() * ppp).round().max(1.0) as u32,
+            (rect.height() * ppp).round().max(1.0) as u32,
+        ];
+        let painter = ui.painter_at(rect);
+        let scene = match which {
+            View::Robot => &self.derived.robot,
+            View::Velocity => &self.derived.velocity,
+        };
+        match (&mut self.runtime.gpu, rs) {
+            (Some(gpu), Some(rs)) if rect.width() >= 1.0 && rect.height() >= 1.0 => {
+                let slot = &mut gpu.targets[which as usize];
+                let t0 = Instant::now();
+                let (id, rendered) =
+                    gpu.renderer
+                        .render(rs, slot, px, &cam, &scene.scene, scene.generation, bg);
+                if rendered {
+                    self.runtime.stats.rendered(which as usize);
+                }
+                self.runtime.stats.render_this_frame += t0.elapsed().as_secs_f64() * 1e3;
+                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                painter.image(id, rect, uv, egui::Color32::WHITE);
+            }
+            _ => {
+                painter.rect_filled(rect, 0.0, ui.visuals().extreme_bg_color);
+                painter.text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    "3D view needs a wgpu device",
+                    egui::FontId::proportional(14.0),
+                    ui.visuals().weak_text_color(),
+                );
+            }
+        }
+        let title = match which {
+            View::Robot => {
+                let s = self.derived.shown();
+                let [a, b, c] = s.pose_ranges().map(|r| r.0);
+                let p = s.pose();
+                format!(
+                    "{} at ({a}, {b}, {c}) = ({}, {}, {})",
+                    s.robot.label(),
+                    num(p[0]),
+                    num(p[1]),
+                    num(p[2])
+                )
+            }
+            View::Velocity => "Velocity space".to_owned(),
+        };
+        painter.text(
+            rect.left_top() + egui::vec2(8.0, 6.0),
+            egui::Align2::LEFT_TOP,
+            title,
+            egui::FontId::proportional(13.0),
+            ui.visuals().text_color(),
+        );
+        // Axis names at the axis tips.
+        let labels: Vec<(String, [f32; 3])> = match which {
+            View::Robot => vec![
+                ("x".into(), [0.18, 0.0, 0.0]),
+                ("y".into(), [0.0, 0.18, 0.0]),
+                ("z".into(), [0.0, 0.0, 0.18]),
+            ],
+            View::Velocity => self
+                .derived
+                .evaluation()
+                .velocity
+                .as_ref()
+                .map(|v| {
+                    #[allow(clippy::cast_possible_truncation)]
+                    let r = draw::axis_length(v) as f32 * 1.08;
+                    v.rows
+                        .iter()
+                        .enumerate()
+                        .map(|(k, name)| {
+                            let mut p = [0.0; 3];
+                            p[k] = r;
+                            (name.clone(), p)
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
+        };
+        for (name, p) in labels {
+            if let Some(s) = cam.project(p, [rect.width(), rect.height()]) {
+                painter.text(
+                    rect.min + egui::vec2(s[0], s[1]),
+                    egui::Align2::CENTER_CENTER,
+                    name,
+                    egui::FontId::proportional(14.0),
+                    ui.visuals().strong_text_color(),
+                );
+            }
+        }
+        painter.text(
+            rect.left_bottom() + egui::vec2(8.0, -6.0),
+            egui::Align2::LEFT_BOTTOM,
+            "drag: rotate · right-drag: pan · wheel: zoom · double-click: reset",
+            egui::FontId::proportional(11.0),
+            ui.visuals().weak_text_color(),
+        );
+        match which {
+            View::Robot => {
+                if let Err(msg) = &self.derived.evaluation().readout {
+                    let color = egui::Color32::from_rgb(230, 60, 45);
+                    let galley = painter.layout(
+                        format!("⚠ {msg}"),
+                        egui::FontId::proportional(14.0),
+                        color,
+                        (rect.width() - 24.0).max(40.0),
+                    );
+                    let pos = rect.center_bottom()
+                        - egui::vec2(0.5 * galley.size().x, 26.0 + galley.size().y);
+                    painter.rect_filled(
+                        egui::Rect::from_min_size(pos, galley.size()).expand(4.0),
+                        4.0,
+                        ui.visuals().extreme_bg_color.gamma_multiply(0.85),
+                    );
+                    painter.galley(pos, galley, color);
+                }
+            }
+            View::Velocity => {
+                if self.derived.evaluation().velocity.is_none() {
+                    painter.text(
+                        rect.center(),
+                        egui::Align2::CENTER_CENTER,
+                        "no velocity polytope at this pose",
+                        egui::FontId::proportional(14.0),
+                        ui.visuals().weak_text_color(),
+                    );
+                }
+                self.hover_vertex(ui, &resp, rect, &cam);
+            }
+        }
+    }
+
+    /// Hover on a vertex of the mixed polytope: which actuator speeds make it.
+    fn hover_vertex(
+        &self,
+        ui: &egui::Ui,
+        resp: &egui::Response,
+        rect: egui::Rect,
+        cam: &OrbitCamera,
+    ) {
+        let Some(v) = &self.derived.evaluation().velocity else {
+            return;
+        };
+        let d = &self.derived.shown().display;
+        if !d.mixed && !d.sweep {
+            return;
+        }
+        let Some(pos) = resp.hover_pos() else {
+            return;
+        };
+        let size = [rect.width(), rect.height()];
+        let mut best: Option<(f32, usize, egui::Pos2)> = None;
+        for (k, vert) in v.boundary.vertices.iter().enumerate() {
+            #[allow(clippy::cast_possible_truncation)]
+            let p = vert.point.map(|x| x as f32);
+            if let Some(s) = cam.project(p, size) {
+                let sp = rect.min + egui::vec2(s[0], s[1]);
+                let d = sp.distance(pos);
+                if d < 10.0 && best.is_none_or(|b| d < b.0) {
+                    best = Some((d, k, sp));
+                }
+            }
+        }
+        let Some((_, k, sp)) = best else {
+            return;
+        };
+        ui.painter().circle_stroke(
+            sp,
+            5.0,
+            egui::Stroke::new(2.0, egui::Color32::from_rgb(250, 200, 20)),
+        );
+        let e = self.derived.evaluation();
+        let text = panels::vertex_text(&v.boundary.vertices[k], &v.rows, &e.actuators, e);
+        egui::Tooltip::always_open(
+            ui.ctx().clone(),
+            ui.layer_id(),
+            resp.id.with("vertex"),
+            egui::PopupAnchor::Pointer,
+        )
+        .show(|ui| {
+            ui.label(egui::RichText::new(text).monospace());
+        });
+    }
+}

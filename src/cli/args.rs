@@ -1,0 +1,171 @@
+//! Value parsers for the flags, and the flags `index` and `gmi` share.
+
+use std::str::FromStr;
+
+use clap::Args;
+use manipulab::robots::pu3rpr::Pu3rpr;
+use manipulab::robots::rpc3::{Actuation, Rpc3};
+use manipulab::{Limit, PolytopeKind};
+
+use super::output::{Failure, usage};
+
+#[derive(Debug, Args)]
+pub(super) struct Common {
+    /// Mechanism: rpc3 (the 3-RPC of sec. 4) or pu3rpr (the cable platform of sec. 8).
+    #[arg(long, default_value = "rpc3")]
+    pub(super) robot: Robot,
+    /// Actuated joints of the 3-RPC: prismatic, revolute or mixed (all six).
+    #[arg(long, default_value = "mixed")]
+    pub(super) actuation: Actuation,
+    /// Speed limits, one per actuator, prismatic first: V for ±V, or MIN:MAX
+    /// (m/s for prismatic, rad/s for revolute). Default: 0.25 m/s, 0.5 rad/s
+    /// (3-RPC); cables 0.5 m/s and cylinder 0.25 m/s (PU-3RPR, l1, l2, l3, d).
+    #[arg(long, value_name = "V1,V2,…", allow_hyphen_values = true)]
+    pub(super) limits: Option<LimitList>,
+    /// Polytope: sum (the paper's Minkowski sum) or consistent (the
+    /// intersection every actuator can follow; beyond the paper).
+    #[arg(long, default_value = "sum")]
+    pub(super) polytope: PolytopeKind,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub(super) json: bool,
+}
+
+impl Common {
+    pub(super) fn limits(&self) -> Result<Vec<Limit>, Failure> {
+        if let Robot::Pu3rpr = self.robot {
+            return match &self.limits {
+                None => Ok(Pu3rpr::default().default_limits()),
+                Some(LimitList(l)) if l.len() == 4 => Ok(l.clone()),
+                Some(LimitList(l)) => Err(usage(&format!(
+                    "--limits needs 4 values for pu3rpr (l1, l2, l3, d), got {}",
+                    l.len()
+                ))),
+            };
+        }
+        match &self.limits {
+            None => Ok(self.actuation.default_limits()),
+            Some(LimitList(l)) if l.len() == self.actuation.count() => Ok(l.clone()),
+            Some(LimitList(l)) => Err(usage(&format!(
+                "--limits needs {} values for {} actuation (prismatic first), got {}",
+                self.actuation.count(),
+                self.actuation,
+                l.len()
+            ))),
+        }
+    }
+
+    pub(super) fn rpc3(&self, command: &str) -> Result<Rpc3, Failure> {
+        match self.robot {
+            Robot::Rpc3 => Ok(Rpc3::default()),
+            Robot::Pu3rpr => Err(usage(&format!("{command} supports --robot rpc3 only"))),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Robot {
+    Rpc3,
+    Pu3rpr,
+}
+
+impl FromStr for Robot {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "rpc3" => Ok(Self::Rpc3),
+            "pu3rpr" => Ok(Self::Pu3rpr),
+            _ => Err(format!("unknown robot '{s}' (expected rpc3 or pu3rpr)")),
+        }
+    }
+}
+
+pub(super) fn number(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("'{s}' is not a finite number"))
+    }
+}
+
+/// Exactly `N` comma-separated finite numbers.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Numbers<const N: usize>(pub(super) [f64; N]);
+
+impl<const N: usize> FromStr for Numbers<N> {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(',').collect();
+        if parts.len() != N {
+            return Err(format!(
+                "needs {N} comma-separated numbers, got {}",
+                parts.len()
+            ));
+        }
+        let mut out = [0.0; N];
+        for (o, p) in out.iter_mut().zip(parts) {
+            *o = number(p)?;
+        }
+        Ok(Self(out))
+    }
+}
+
+/// Three positive integers.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Counts(pub(super) [usize; 3]);
+
+impl FromStr for Counts {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(',').collect();
+        if parts.len() != 3 {
+            return Err(format!(
+                "needs 3 comma-separated counts, got {}",
+                parts.len()
+            ));
+        }
+        let mut out = [0; 3];
+        for (o, p) in out.iter_mut().zip(parts) {
+            *o = p
+                .trim()
+                .parse()
+                .map_err(|_| format!("'{p}' is not a whole number"))?;
+            if *o == 0 {
+                return Err("grid counts must be at least 1, got 0".to_owned());
+            }
+        }
+        Ok(Self(out))
+    }
+}
+
+/// Limits: `V` (symmetric ±V) or `MIN:MAX`, comma-separated.
+#[derive(Clone, Debug)]
+pub(super) struct LimitList(pub(super) Vec<Limit>);
+
+impl FromStr for LimitList {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        s.split(',')
+            .map(|item| {
+                let lim = match item.split_once(':') {
+                    Some((lo, hi)) => Limit::new(number(lo)?, number(hi)?),
+                    None => {
+                        let v = number(item)?;
+                        if v < 0.0 {
+                            return Err(format!(
+                                "limit '{item}' is negative (give V for ±V, or MIN:MAX)"
+                            ));
+                        }
+                        Limit::symmetric(v)
+                    }
+                };
+                lim.map_err(|e| format!("limit '{item}': {e}"))
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Self)
+    }
+}

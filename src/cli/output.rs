@@ -1,0 +1,64 @@
+//! What the command line reports: failures (one line and an exit code)
+//! and the JSON pieces several subcommands print.
+
+use manipulab::{Indices, Limit};
+use serde_json::{Value, json};
+
+/// A failure to report: its one-line message and exit code.
+#[derive(Debug)]
+pub struct Failure {
+    /// One line naming the bad value.
+    pub message: String,
+    /// Process exit code.
+    pub code: i32,
+}
+
+/// A pose, grid or plan that cannot be evaluated (exit code 1).
+pub(super) fn fail(message: &impl ToString) -> Failure {
+    Failure {
+        message: message.to_string(),
+        code: 1,
+    }
+}
+
+/// A bad flag or value (exit code 2).
+pub(super) fn usage(message: &impl ToString) -> Failure {
+    Failure {
+        message: message.to_string(),
+        code: 2,
+    }
+}
+
+/// The fields every `index --json` carries: conventional and new indices,
+/// counts, and the per-group volumes.
+pub(super) fn add_indices_json(v: &mut Value, i: &Indices) {
+    let s = &i.summary;
+    let fields = json!({
+        "yoshikawa": i.yoshikawa,
+        "inv_condition": i.inv_condition,
+        "volume": s.volume,
+        "mu_min": s.mu_min,
+        "mu_max": s.mu_max,
+        "dexterity": s.dexterity,
+        "origin_inside": s.origin_inside,
+        "vertices": s.vertices,
+        "facets": s.facets,
+        "group_volumes": i
+            .group_volumes
+            .iter()
+            .map(|g| (g.name.clone(), json!(g.volume)))
+            .collect::<serde_json::Map<_, _>>(),
+    });
+    if let (Value::Object(dst), Value::Object(src)) = (v, fields) {
+        dst.extend(src);
+    }
+}
+
+/// Limits as `[{"min": …, "max": …}, …]`.
+pub(super) fn limits_json(l: &[Limit]) -> Value {
+    Value::Array(
+        l.iter()
+            .map(|l| json!({"min": l.min, "max": l.max}))
+            .collect(),
+    )
+}

@@ -1,0 +1,41 @@
+//! The robots layer's error: why a pose cannot be evaluated.
+
+use thiserror::Error;
+
+use crate::error::InputError;
+use crate::polytope::PolytopeError;
+
+/// Why a pose cannot be evaluated.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum KinematicsError {
+    /// A leg or cable would need a length outside its limits.
+    #[error("pose out of reach: {joint} length {length:.4} m is outside [{min}, {max}] m")]
+    OutOfReach {
+        /// Which joint, e.g. "leg 2".
+        joint: String,
+        /// Length the pose needs, m.
+        length: f64,
+        /// Lower limit, m.
+        min: f64,
+        /// Upper limit, m.
+        max: f64,
+    },
+    /// The inverse Jacobian of an actuator group is singular: the platform
+    /// would gain an uncontrolled motion (parallel singularity), so no
+    /// bounded velocity polytope exists.
+    #[error(
+        "singular pose: the {group} inverse Jacobian has |det| = {det:.3e}, the platform is not controllable by that group"
+    )]
+    Singular {
+        /// Actuator group.
+        group: &'static str,
+        /// Determinant of the group's inverse Jacobian.
+        det: f64,
+    },
+    /// Bad numbers in the pose or geometry.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The polytope at this pose cannot be built.
+    #[error(transparent)]
+    Polytope(#[from] PolytopeError),
+}

@@ -1,0 +1,271 @@
+//! The worker's protocol, state machine and thread.
+
+use std::sync::Arc;
+
+use super::*;
+use crate::planning::{PlanSpec, Planner, Solvers};
+use crate::robots::pu3rpr::Pu3rpr;
+
+fn job(id: u64, spec: PlanSpec) -> Request {
+    let robot = Pu3rpr::default();
+    let limits = robot.default_limits();
+    Request::start(PlanJob {
+        id,
+        spec,
+        robot,
+        limits,
+    })
+}
+
+fn small() -> PlanSpec {
+    let mut s = PlanSpec {
+        stages: 8,
+        levels: 11,
+        solvers: Solvers::Both,
+        ..PlanSpec::default()
+    };
+    s.ga.population = 20;
+    s.ga.generations = 15;
+    s
+}
+
+fn drain(core: &mut WorkerCore) -> Vec<Event> {
+    let mut out = Vec::new();
+    for _ in 0..10_000 {
+        if !core.busy() {
+            break;
+        }
+        out.extend(core.step());
+    }
+    out
+}
+
+#[test]
+fn messages_round_trip_through_json() {
+    let mut core = WorkerCore::new();
+    let mut events = core.handle(job(3, small()));
+    events.extend(drain(&mut core));
+    assert!(
+        events
+            .iter()
+            .any(|e| matches!(e, Event::Started { grid: Some(_), .. }))
+    );
+    // GA's first generations may hold an infeasible best (+∞): it
+    // must survive JSON (as null) too.
+    for e in &events {
+        let text = serde_json::to_string(e).unwrap();
+        let back: Event = serde_json::from_str(&text).unwrap();
+        assert_eq!(&back, e, "{text}");
+    }
+    for r in [
+        job(1, small()),
+        Request::Pause,
+        Request::Resume,
+        Request::Stop,
+    ] {
+        let text = serde_json::to_string(&r).unwrap();
+        assert_eq!(serde_json::from_str::<Request>(&text).unwrap(), r);
+    }
+}
+
+#[test]
+fn a_run_reports_dp_then_ga_and_ends() {
+    let mut core = WorkerCore::new();
+    let mut events = core.handle(job(1, small()));
+    events.extend(drain(&mut core));
+    let plans: Vec<&Plan> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Finished { plan, .. } => Some(plan.as_ref()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(plans.len(), 2);
+    assert_eq!((plans[0].method, plans[1].method), (Method::Dp, Method::Ga));
+    // DP is exact: GA-DP cannot beat it on the same grid.
+    assert!(plans[1].cost >= plans[0].cost - 1e-12);
+    assert!(matches!(events.last(), Some(Event::Done { id: 1 })));
+    assert!(!core.active());
+    // The same setup outside the worker gives the same plan.
+    let spec = small();
+    let robot = Pu3rpr::default();
+    let problem = Arc::new(spec.problem(robot.clone(), robot.default_limits()).unwrap());
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let direct = Planner::new(problem, Method::Ga, &spec.ga)
+        .unwrap()
+        .run(&never, |_| {})
+        .unwrap();
+    assert_eq!(direct.genome, plans[1].genome);
+    assert_eq!(direct.cost, plans[1].cost);
+    // GA progress carries the improving best path.
+    assert!(events.iter().any(|e| matches!(
+        e,
+        Event::Progress {
+            method: Method::Ga,
+            best_path: Some(_),
+            ..
+        }
+    )));
+}
+
+#[test]
+fn stop_pause_and_restart() {
+    let mut core = WorkerCore::new();
+    core.handle(job(1, small()));
+    core.step();
+    assert_eq!(core.handle(Request::Pause), vec![Event::Paused { id: 1 }]);
+    assert!(core.step().is_empty(), "a paused worker does no work");
+    assert_eq!(core.handle(Request::Resume), vec![Event::Resumed { id: 1 }]);
+    assert!(!core.step().is_empty());
+    assert_eq!(core.handle(Request::Stop), vec![Event::Stopped { id: 1 }]);
+    assert!(core.step().is_empty() && !core.active());
+    // A new start while running stops the old job first.
+    core.handle(job(2, small()));
+    let ev = core.handle(job(3, small()));
+    assert!(matches!(ev[0], Event::Stopped { id: 2 }));
+    assert!(matches!(ev[1], Event::Started { id: 3, .. }));
+    let rest = drain(&mut core);
+    assert!(rest.iter().all(|e| e.id() == 3));
+    assert!(matches!(rest.last(), Some(Event::Done { id: 3 })));
+}
+
+#[test]
+fn an_infinite_cost_survives_json_as_null() {
+    let p = Progress {
+        step: 1,
+        steps: 2,
+        best: f64::INFINITY,
+        mean: f64::INFINITY,
+        worst: f64::INFINITY,
+        best_genome: vec![3, 4],
+        evaluations: 5,
+        elapsed_ms: 0.5,
+        termination: None,
+    };
+    let text = serde_json::to_string(&p).unwrap();
+    assert!(text.contains(r#""best":null"#), "{text}");
+    assert_eq!(serde_json::from_str::<Progress>(&text).unwrap(), p);
+}
+
+#[test]
+fn bad_settings_fail_without_running() {
+    let mut core = WorkerCore::new();
+    let ev = core.handle(job(
+        5,
+        PlanSpec {
+            stages: 0,
+            ..PlanSpec::default()
+        },
+    ));
+    assert!(
+        matches!(&ev[0], Event::Failed { method: None, error, .. } if error.contains("stages"))
+    );
+    assert!(!core.active());
+}
+
+#[test]
+fn thread_worker_runs_and_stops_within_a_step() {
+    let w = spawn(|| {}).unwrap();
+    // DP over α and β on 41 levels: every stage is 41⁴ ≈ 2.8 M
+    // transitions, a step slow enough that no events queue up unseen.
+    let spec = PlanSpec {
+        free: [false, true, true],
+        solvers: Solvers::Dp,
+        ..PlanSpec::default()
+    };
+    w.send(job(9, spec));
+    let timeout = Duration::from_secs(60);
+    loop {
+        match w.wait(timeout) {
+            Some(Event::Progress { .. }) => break,
+            Some(_) => {}
+            None => panic!("no progress from the worker thread"),
+        }
+    }
+    w.send(Request::Stop);
+    // The step under way when the flag went up may still report; no
+    // other step may.
+    let mut after = 0;
+    loop {
+        match w.wait(timeout) {
+            Some(Event::Stopped { id: 9 }) => break,
+            Some(Event::Progress { progress, .. }) => {
+                after += 1;
+                assert!(progress.step < 20, "DP ran to its end");
+            }
+            Some(e) => panic!("unexpected {e:?}"),
+            None => panic!("the worker did not stop"),
+        }
+    }
+    assert!(after <= 1, "{after} steps after Stop");
+    assert!(w.poll().is_empty());
+    // Restart on the same thread.
+    w.send(job(10, small()));
+    loop {
+        match w.wait(timeout) {
+            Some(Event::Done { id: 10 }) => break,
+            Some(_) => {}
+            None => panic!("restart did not finish"),
+        }
+    }
+}
+
+#[test]
+fn a_start_carries_its_task_tagged_in_json() {
+    let text = serde_json::to_string(&job(4, small())).unwrap();
+    assert!(text.starts_with(r#"{"Start":{"Plan":{"id":4,"#), "{text}");
+    let Request::Start(task) = serde_json::from_str::<Request>(&text).unwrap() else {
+        panic!("not a start: {text}");
+    };
+    assert_eq!(task.id(), 4);
+    assert_eq!(serde_json::to_string(&Request::Stop).unwrap(), r#""Stop""#);
+}
+
+#[test]
+fn a_failed_start_is_done_and_plans_say_why_they_ended() {
+    let mut core = WorkerCore::new();
+    let ev = core.handle(job(
+        6,
+        PlanSpec {
+            levels: 1,
+            ..PlanSpec::default()
+        },
+    ));
+    assert!(matches!(
+        ev.as_slice(),
+        [Event::Failed { method: None, .. }, Event::Done { id: 6 }]
+    ));
+    let mut events = core.handle(job(7, small()));
+    events.extend(drain(&mut core));
+    let ends: Vec<_> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Finished { plan, .. } => Some((plan.method, plan.termination)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        ends[0],
+        (Method::Dp, Some(crate::planning::Termination::Converged))
+    );
+    assert!(matches!(
+        ends[1],
+        (
+            Method::Ga,
+            Some(crate::planning::Termination::Stalled | crate::planning::Termination::Limit)
+        )
+    ));
+    // The last progress event of each solver names the reason too.
+    let last_dp = events.iter().rev().find_map(|e| match e {
+        Event::Progress {
+            method: Method::Dp,
+            progress,
+            ..
+        } => Some(progress),
+        _ => None,
+    });
+    assert_eq!(
+        last_dp.and_then(|p| p.termination),
+        Some(crate::planning::Termination::Converged)
+    );
+}
