@@ -10,6 +10,12 @@
 //! DISPLAY=:97 MANIPULAB_EXIT_AFTER_FRAMES=300 cargo run --release
 //! ```
 //! The ratio of the two medians is what the README reports per mode.
+//!
+//! Two more baselines, to tell egui's cost from the rasteriser's:
+//! `BARE_PANEL=1` adds one `CentralPanel` (one window-sized layer of egui
+//! fill, egui's textured and blended shader); `BARE_QUAD=1` instead draws
+//! one window-sized quad through a paint callback with a minimal pipeline
+//! (a constant colour, no texture, no blending).
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {
@@ -17,6 +23,7 @@ fn main() -> eframe::Result {
         .ok()
         .and_then(|v| v.parse().ok());
     let panel = std::env::var_os("BARE_PANEL").is_some();
+    let quad = std::env::var_os("BARE_QUAD").is_some();
     let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("bare window")
@@ -27,13 +34,18 @@ fn main() -> eframe::Result {
     eframe::run_native(
         "bare window",
         options,
-        Box::new(move |_| {
+        Box::new(move |cc| {
+            if quad && let Some(rs) = &cc.wgpu_render_state {
+                let pipeline = quad_pipeline(rs);
+                rs.renderer.write().callback_resources.insert(pipeline);
+            }
             Ok(Box::new(Bare {
                 exit_after,
                 intervals: Vec::new(),
                 last: None,
                 frames: 0,
                 panel,
+                quad,
             }))
         }),
     )
@@ -46,6 +58,7 @@ struct Bare {
     last: Option<std::time::Instant>,
     frames: u64,
     panel: bool,
+    quad: bool,
 }
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -56,6 +69,11 @@ impl eframe::App for Bare {
             self.intervals.push((now - last).as_secs_f64() * 1e3);
         }
         self.frames += 1;
+        if self.quad {
+            let rect = ui.ctx().content_rect();
+            ui.painter()
+                .add(egui_wgpu::Callback::new_paint_callback(rect, Quad));
+        }
         if self.panel {
             egui::CentralPanel::default().show(ui, |ui| {
                 ui.label(format!("frame {}", self.frames));
@@ -73,6 +91,84 @@ impl eframe::App for Bare {
                 self.frames
             );
             ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+}
+
+/// The minimal pipeline of `BARE_QUAD`: one triangle over the viewport.
+#[cfg(not(target_arch = "wasm32"))]
+struct QuadPipeline(egui_wgpu::wgpu::RenderPipeline);
+
+#[cfg(not(target_arch = "wasm32"))]
+fn quad_pipeline(rs: &egui_wgpu::RenderState) -> QuadPipeline {
+    use egui_wgpu::wgpu;
+    let shader = rs
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("bare quad"),
+            source: wgpu::ShaderSource::Wgsl(
+                "@vertex fn vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+                     let x = f32(i32(i & 1u) * 4 - 1);
+                     let y = f32(i32(i >> 1u) * 4 - 1);
+                     return vec4<f32>(x, y, 0.0, 1.0);
+                 }
+                 @fragment fn fs() -> @location(0) vec4<f32> {
+                     return vec4<f32>(0.1, 0.1, 0.12, 1.0);
+                 }"
+                .into(),
+            ),
+        });
+    let layout = rs
+        .device
+        .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("bare quad"),
+            bind_group_layouts: &[],
+            immediate_size: 0,
+        });
+    QuadPipeline(
+        rs.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("bare quad"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some("vs"),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    buffers: &[],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some("fs"),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: rs.target_format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            }),
+    )
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+struct Quad;
+
+#[cfg(not(target_arch = "wasm32"))]
+impl egui_wgpu::CallbackTrait for Quad {
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut egui_wgpu::wgpu::RenderPass<'static>,
+        resources: &egui_wgpu::CallbackResources,
+    ) {
+        if let Some(QuadPipeline(p)) = resources.get::<QuadPipeline>() {
+            pass.set_pipeline(p);
+            pass.draw(0..3, 0..1);
         }
     }
 }

@@ -1,9 +1,12 @@
 //! The wgpu renderer of the 3D views (shaders in `shaders/scene.wgsl`).
 //!
 //! Each view renders offscreen into its own MSAA colour and depth targets,
-//! resolved into a texture that egui shows as an image: the view owns its
-//! depth buffer and sample count whatever the surrounding egui pass uses,
-//! and the same texture can be read back for a PNG.
+//! resolved into a texture: the view owns its depth buffer and sample count
+//! whatever the surrounding egui pass uses, and it renders only when what
+//! it shows changed. Every frame the texture is composited into egui's pass
+//! by a paint callback with its own pipeline (`shaders/composite.wgsl`: one
+//! `textureLoad` per pixel, no blending), which on a software rasteriser
+//! costs a small fraction of an egui image of the same size.
 
 use egui_wgpu::RenderState;
 use egui_wgpu::wgpu;
@@ -45,6 +48,8 @@ pub struct Renderer3d {
     layout: wgpu::BindGroupLayout,
     samples: u32,
     submit_ms: std::cell::Cell<f64>,
+    composite: wgpu::RenderPipeline,
+    composite_layout: wgpu::BindGroupLayout,
 }
 
 /// One view's targets and the egui texture that shows it.
@@ -59,8 +64,38 @@ pub struct ViewTarget {
     /// What the resolved image shows: the scene generation, camera and
     /// background it was rendered with (its size is the target's).
     shown: Option<(u64, OrbitCamera, [f64; 3])>,
-    /// The egui texture of the resolved image.
-    texture: egui::TextureId,
+    /// The image's placement in the frame (pixels), as last written.
+    placement: wgpu::Buffer,
+    placed_at: Option<[f32; 2]>,
+    /// The resolved image and its placement, for the composite pipeline.
+    composite_bind: wgpu::BindGroup,
+}
+
+/// Where the composite shader reads a view's image (`shaders/composite.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Placement {
+    origin: [f32; 2],
+    pad: [f32; 2],
+}
+
+/// The paint callback that composites a view's image into egui's pass.
+pub struct Composite {
+    pipeline: wgpu::RenderPipeline,
+    bind: wgpu::BindGroup,
+}
+
+impl egui_wgpu::CallbackTrait for Composite {
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        _resources: &egui_wgpu::CallbackResources,
+    ) {
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind, &[]);
+        pass.draw(0..3, 0..1);
+    }
 }
 
 /// A scene uploaded to vertex buffers.
@@ -213,6 +248,7 @@ impl Renderer3d {
                 cache: None,
             })
         };
+        let (composite, composite_layout) = composite_pipeline(rs);
         let tri = wgpu::PrimitiveTopology::TriangleList;
         Self {
             opaque: make("opaque", "vs_mesh", "fs_mesh", mesh_layout(), tri, true),
@@ -243,6 +279,8 @@ impl Renderer3d {
             layout,
             samples,
             submit_ms: std::cell::Cell::new(0.0),
+            composite,
+            composite_layout,
         }
     }
 
@@ -297,17 +335,8 @@ impl Renderer3d {
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         )
         .create_view(&wgpu::TextureViewDescriptor::default());
-        let mut renderer = rs.renderer.write();
-        let (texture, uniforms, bind) = match old {
-            Some(o) => {
-                renderer.update_egui_texture_from_wgpu_texture(
-                    device,
-                    &resolve_view,
-                    wgpu::FilterMode::Linear,
-                    o.texture,
-                );
-                (o.texture, o.uniforms, o.bind)
-            }
+        let (uniforms, bind, placement) = match old {
+            Some(o) => (o.uniforms, o.bind, o.placement),
             None => {
                 let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("view uniforms"),
@@ -323,14 +352,29 @@ impl Renderer3d {
                         resource: uniforms.as_entire_binding(),
                     }],
                 });
-                let id = renderer.register_native_texture(
-                    device,
-                    &resolve_view,
-                    wgpu::FilterMode::Linear,
-                );
-                (id, uniforms, bind)
+                let placement = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("view placement"),
+                    size: size_of::<Placement>() as wgpu::BufferAddress,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                (uniforms, bind, placement)
             }
         };
+        let composite_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("view composite"),
+            layout: &self.composite_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&resolve_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: placement.as_entire_binding(),
+                },
+            ],
+        });
         ViewTarget {
             geometry: None,
             shown: None,
@@ -340,13 +384,14 @@ impl Renderer3d {
             depth,
             uniforms,
             bind,
-            texture,
+            placement,
+            placed_at: None,
+            composite_bind,
         }
     }
 
     /// Render `scene` seen by `camera` into `slot` (created or resized as
-    /// needed) at `size` pixels; returns the egui texture to show and
-    /// whether it was rendered now. It is rendered only when the target is
+    /// needed) at `size` pixels; returns whether it was rendered now. It is rendered only when the target is
     /// new (a new size, or a new renderer with its own sample count) or
     /// `generation`, `camera` or `background` (the theme) changed since the
     /// last render: an idle frame submits no work. The scene's vertex
@@ -361,7 +406,7 @@ impl Renderer3d {
         scene: &Scene,
         generation: u64,
         background: [f64; 3],
-    ) -> (egui::TextureId, bool) {
+    ) -> bool {
         let size = [size[0].clamp(1, 8192), size[1].clamp(1, 8192)];
         if slot.as_ref().is_none_or(|t| t.size != size) {
             let old = slot.take();
@@ -372,7 +417,7 @@ impl Renderer3d {
         };
         let key = (generation, *camera, background);
         if t.shown == Some(key) {
-            return (t.texture, false);
+            return false;
         }
         t.shown = Some(key);
         if t.geometry.as_ref().is_none_or(|(g, _)| *g != generation) {
@@ -455,8 +500,103 @@ impl Renderer3d {
         rs.queue.submit([commands]);
         self.submit_ms
             .set(self.submit_ms.get() + t0.elapsed().as_secs_f64() * 1e3);
-        (t.texture, true)
+        true
     }
+
+    /// The paint callback that shows `target`'s image with its top-left
+    /// corner at `origin` (frame pixels); add it over the view's rect.
+    pub fn composite(
+        &self,
+        rs: &RenderState,
+        target: &mut ViewTarget,
+        origin: [f32; 2],
+    ) -> Composite {
+        if target.placed_at != Some(origin) {
+            let p = Placement {
+                origin,
+                pad: [0.0; 2],
+            };
+            rs.queue
+                .write_buffer(&target.placement, 0, bytemuck::bytes_of(&p));
+            target.placed_at = Some(origin);
+        }
+        Composite {
+            pipeline: self.composite.clone(),
+            bind: target.composite_bind.clone(),
+        }
+    }
+}
+
+/// The composite pipeline and its bind group layout, for egui's pass: its
+/// target format, one sample, no depth. An sRGB target gets the variant that
+/// decodes the image's sRGB bytes first (the target encodes them again).
+fn composite_pipeline(rs: &RenderState) -> (wgpu::RenderPipeline, wgpu::BindGroupLayout) {
+    let device = &rs.device;
+    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("manipulab composite"),
+        source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/composite.wgsl").into()),
+    });
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("manipulab composite"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
+        ],
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("manipulab composite"),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    let fs = if rs.target_format.is_srgb() {
+        "fs_srgb_target"
+    } else {
+        "fs_main"
+    };
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("manipulab composite"),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &shader,
+            entry_point: Some("vs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &shader,
+            entry_point: Some(fs),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: rs.target_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    (pipeline, layout)
 }
 
 /// `MANIPULAB_MSAA=1|2|4|8` overrides the sample count (native only).

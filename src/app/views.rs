@@ -71,15 +71,18 @@ impl ManipulabApp {
             (Some(gpu), Some(rs)) if rect.width() >= 1.0 && rect.height() >= 1.0 => {
                 let slot = &mut gpu.targets[which as usize];
                 let t0 = Instant::now();
-                let (id, rendered) =
+                let rendered =
                     gpu.renderer
                         .render(rs, slot, px, &cam, &scene.scene, scene.generation, bg);
                 if rendered {
                     self.runtime.stats.rendered(which as usize);
                 }
                 self.runtime.stats.render_this_frame += t0.elapsed().as_secs_f64() * 1e3;
-                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                painter.image(id, rect, uv, egui::Color32::WHITE);
+                if let Some(target) = slot.as_mut() {
+                    let origin = [(rect.min.x * ppp).round(), (rect.min.y * ppp).round()];
+                    let composite = gpu.renderer.composite(rs, target, origin);
+                    painter.add(egui_wgpu::Callback::new_paint_callback(rect, composite));
+                }
             }
             _ => {
                 painter.rect_filled(rect, 0.0, ui.visuals().extreme_bg_color);

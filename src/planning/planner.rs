@@ -58,9 +58,10 @@ pub struct Plan {
     pub manipulability_term: f64,
     /// Objective evaluations (GA-DP, brute force) or transition
     /// evaluations (DP). GA-DP counts distinct genomes while its bounded
-    /// cache ([`super::GenomeCache`], at most 200 000 genomes) holds them
-    /// all; beyond that a genome dropped from the cache and met again is
-    /// counted again (evaluation is deterministic: the plan is the same).
+    /// cache ([`super::GenomeCache`]: at most 200 000 genomes, fewer for
+    /// genomes of more than 40 genes) holds them all; beyond that a genome
+    /// dropped from the cache and met again is counted again (evaluation is
+    /// deterministic: the plan is the same).
     pub evaluations: u64,
     /// Wall time, ms.
     pub wall_ms: f64,

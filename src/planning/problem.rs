@@ -1,6 +1,6 @@
 //! The planning problem (paper sec. 6, 8.3): the scenario, formulation P
 //! ([`NullSpace`]) and formulation R's one-gain variant ([`Gain`]) — the
-//! meshgrid is in [`super::meshgrid`] — and [`Problem`], the decision space
+//! [`Meshgrid`](super::Meshgrid) has its own file — and [`Problem`], the decision space
 //! every solver searches, with its [`Fitness`].
 
 use std::f64::consts::PI;
