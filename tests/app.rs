@@ -519,3 +519,66 @@ fn the_concepts_view_shows_the_papers_planar_examples() {
     assert_eq!(back.concepts, h.state().state.concepts);
     assert_eq!(back.mode, manipulab::app::Mode::Concepts);
 }
+
+#[test]
+fn playing_the_sweep_leaves_the_state_and_the_link_unchanged() {
+    let mut h = harness();
+    h.get_by_label("sweep: slide one zonotope over the other")
+        .click();
+    h.run_steps(4);
+    assert!(h.state().animation.velocity_sweep.playing);
+    let state = h.state().state.clone();
+    let link = h.state().shared_state().to_owned();
+    assert!(!link.is_empty(), "the state was published");
+    let phase = h.state().animation.velocity_sweep.phase;
+    // 100 frames of 0.25 s: the sweep moves, the link is re-checked 50
+    // times (twice a second) and the persisted state never changes.
+    for _ in 0..100 {
+        h.step();
+        assert_eq!(h.state().state, state);
+    }
+    assert_ne!(h.state().animation.velocity_sweep.phase, phase);
+    assert_eq!(h.state().shared_state(), link);
+    let back = manipulab::app::parse_state(&link).unwrap();
+    assert_eq!(back, state);
+}
+
+#[test]
+fn a_state_round_trips_through_json_and_the_link() {
+    let mut h = harness();
+    h.get_by_label("PU-3RPR").click();
+    h.run();
+    {
+        let s = &mut h.state_mut().state;
+        s.settings.pu_pose = [0.55, 0.1, -0.05];
+        s.settings.display.ellipsoid = true;
+        s.plan.n = 1.0;
+        s.plan.free = [false, true, true];
+        s.concepts.jtheta = [[0.2, -0.1], [0.1, 0.2]];
+        if let Some(c) = s.robot_camera.as_mut() {
+            c.rotate([40.0, -10.0]);
+        }
+        if let Some(c) = s.velocity_camera.as_mut() {
+            c.zoom(3.0);
+        }
+    }
+    h.run_steps(4);
+    let state = h.state().state.clone();
+    // JSON, as eframe saves it and a settings file holds it.
+    let json = serde_json::to_string(&state).unwrap();
+    let back: State = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, state);
+    // The link, as the browser puts it in the URL and reads it back.
+    let link = h.state().shared_state().to_owned();
+    let from_link = manipulab::app::parse_state(&link).unwrap();
+    assert_eq!(from_link, state);
+    // An app started from it holds the same state, cameras included, after
+    // its frames.
+    let builder = Harness::builder()
+        .with_size(egui::vec2(1400.0, 900.0))
+        .with_max_steps(64);
+    let app = ManipulabApp::with_render_state(from_link, None);
+    let mut h2 = common::build(builder, app, None);
+    h2.run();
+    assert_eq!(h2.state().state, state);
+}

@@ -272,14 +272,14 @@ fn plan_json_matches_the_library_for_a_fixed_seed() {
         assert!(!v[k].is_null(), "missing {k}");
     }
     assert_eq!(v["path"].as_array().unwrap().len(), 9);
-    use manipulab::planning::{GaParams, Mesh, Method, Planner, Problem, Scenario};
-    let mut m = Mesh::beta(Scenario {
+    use manipulab::planning::{GaParams, Meshgrid, Method, Planner, Problem, Scenario};
+    let mut m = Meshgrid::beta(Scenario {
         n: 1.0,
         stages: 8,
         ..Scenario::default()
     });
     m.levels = 9;
-    let p = std::sync::Arc::new(Problem::Mesh(m.grid().unwrap()));
+    let p = std::sync::Arc::new(Problem::Meshgrid(m.grid().unwrap()));
     let plan = Planner::new(
         p,
         Method::Ga,

@@ -11,6 +11,7 @@
 // A test fails by panicking: unwrap and expect say where.
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
+use egui_kittest::kittest::Queryable as _;
 use egui_kittest::{Harness, SnapshotOptions};
 use image::RgbaImage;
 use manipulab::app::model::{Preset, RobotKind, Settings};
@@ -564,4 +565,71 @@ fn the_desktop_app_starts_under_xvfb_and_exits_cleanly() {
         );
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Pixels of a view that differ between two pictures by more than a
+/// rounding step.
+fn view_changes(a: &RgbaImage, b: &RgbaImage, view: Px) -> usize {
+    view.pixels(a)
+        .zip(view.pixels(b))
+        .filter(|(p, q)| p.iter().zip(q).any(|(x, y)| x.abs_diff(*y) > 2))
+        .count()
+}
+
+#[test]
+fn an_idle_frame_renders_no_3d_view() {
+    let mut h = harness(state(None));
+    let [robot, velocity] = h.state().stats().renders();
+    assert!(robot >= 1 && velocity >= 1, "both views were rendered");
+    let first = h.render().expect("render");
+    // Idle frames: nothing a view shows changes, so neither renders, and
+    // the frame still shows both (composited from their last render).
+    h.run_steps(10);
+    assert_eq!(h.state().stats().renders(), [robot, velocity]);
+    let idle = h.render().expect("render");
+    let rect = h.state().view_rect(View::Velocity).expect("velocity view");
+    assert_eq!(view_changes(&first, &idle, Px::of(rect, &idle)), 0);
+    let status: serde_json::Value =
+        serde_json::from_str(&h.state_mut().status_json()).expect("status JSON");
+    assert_eq!(status["renders"]["velocity"], velocity);
+    // Turning the velocity camera renders that view only.
+    if let Some(c) = h.state_mut().state.velocity_camera.as_mut() {
+        c.rotate([30.0, 0.0]);
+    }
+    h.run();
+    assert_eq!(h.state().stats().renders(), [robot, velocity + 1]);
+    // A new pose changes both views: each renders once more.
+    h.state_mut().state.settings.rpc3_pose[2] = 0.45;
+    h.run();
+    assert_eq!(h.state().stats().renders(), [robot + 1, velocity + 2]);
+}
+
+#[test]
+fn reset_after_a_restored_state_redraws_both_views() {
+    // A restored state (Table 3's prismatic robot at z = 0.4) ...
+    let mut h = harness(state(Some(Preset::Table3)));
+    let restored = h.render().expect("render");
+    let renders = h.state().stats().renders();
+    // ... then Reset: both views show the default robot and polytopes.
+    h.get_by_label("Reset to defaults").click();
+    settle(&mut h);
+    let after = h.state().stats().renders();
+    assert!(after[0] > renders[0] && after[1] > renders[1], "{after:?}");
+    let reset = h.render().expect("render");
+    let mut fresh = harness(state(None));
+    let default = fresh.render().expect("render");
+    for which in [View::Robot, View::Velocity] {
+        let rect = h.state().view_rect(which).expect("view");
+        let view = Px::of(rect, &reset);
+        assert!(
+            view_changes(&restored, &reset, view) > 1000,
+            "{which:?} still shows the restored state"
+        );
+        // Anti-aliased edges may round differently: a handful of pixels.
+        let left = view_changes(&default, &reset, view);
+        assert!(
+            left < 50,
+            "{which:?}: {left} pixels differ from a fresh app"
+        );
+    }
 }

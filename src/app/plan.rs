@@ -597,7 +597,7 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
         Formulation::R => {
             ui.horizontal(|ui| {
                 ui.label("Variant");
-                ui.selectable_value(&mut s.variant, Variant::Mesh, "meshgrid");
+                ui.selectable_value(&mut s.variant, Variant::Meshgrid, "meshgrid");
                 ui.selectable_value(&mut s.variant, Variant::Gain, "one gain")
                     .on_hover_text("ṙ = k_d ∂m/∂r with one scalar k_d");
             });
@@ -618,7 +618,7 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
                     prescribed.join(", ")
                 }
             ));
-            if s.variant == Variant::Mesh {
+            if s.variant == Variant::Meshgrid {
                 for (c, name) in COORDS.iter().enumerate() {
                     if s.free[c] {
                         let unit = if c == 0 { "m" } else { "rad" };
@@ -653,7 +653,7 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
             ui.checkbox(&mut s.per_stage, "one k_d per stage");
         }
     }
-    if !s.is_mesh() {
+    if !s.is_meshgrid() {
         ui.horizontal(|ui| {
             ui.label("k_d range");
             ui.add(
@@ -683,7 +683,7 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
                 "stages N",
                 egui::DragValue::new(&mut s.stages).range(0..=500),
             );
-            let levels = if s.is_mesh() {
+            let levels = if s.is_meshgrid() {
                 "levels S"
             } else {
                 "k_d levels"

@@ -16,25 +16,6 @@ use manipulab::robots::pu3rpr::{Pu3rpr, TaskPart};
 use super::args::Numbers;
 use super::output::{Failure, fail, usage};
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Formulation {
-    P,
-    R,
-}
-
-impl FromStr for Formulation {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "P" | "p" => Ok(Self::P),
-            "R" | "r" => Ok(Self::R),
-            _ => Err(format!(
-                "unknown formulation '{s}' (expected P, the printed null-space form, or R, redundancy in the pose)"
-            )),
-        }
-    }
-}
-
 #[derive(Clone, Debug)]
 pub struct Coords(Vec<usize>);
 
@@ -62,7 +43,7 @@ pub struct PlanArgs {
     robot: String,
     /// P (as printed: null-space term in joint space) or R (redundancy in the pose).
     #[arg(long, default_value = "R")]
-    formulation: Formulation,
+    formulation: spec::Formulation,
     /// Solver: dp (formulation R's meshgrid), ga (GA-DP) or brute (tiny problems).
     #[arg(long, default_value = "dp")]
     method: Method,
@@ -97,13 +78,13 @@ pub struct PlanArgs {
     fixed_end: bool,
     /// R: mesh (meshgrid of levels) or gain (ṙ = k_d ∂m/∂r, one gain).
     #[arg(long, default_value = "mesh")]
-    variant: String,
+    variant: Variant,
     /// P: one constant k_d (the paper's search) or one per stage.
     #[arg(long)]
     per_stage: bool,
     /// P: ξ = ones (literal reading) or gradient (∇_l m).
     #[arg(long, default_value = "ones")]
-    xi: String,
+    xi: Xi,
     /// P and gain: range of k_d.
     #[arg(
         long,
@@ -143,29 +124,8 @@ fn spec(a: &PlanArgs) -> Result<PlanSpec, Failure> {
             a.robot
         )));
     }
-    let variant = match a.variant.as_str() {
-        "mesh" => Variant::Mesh,
-        "gain" => Variant::Gain,
-        other => {
-            return Err(usage(&format!(
-                "unknown variant '{other}' (expected mesh or gain)"
-            )));
-        }
-    };
-    let xi = match a.xi.as_str() {
-        "ones" => Xi::Ones,
-        "gradient" => Xi::Gradient,
-        other => {
-            return Err(usage(&format!(
-                "unknown xi '{other}' (expected ones or gradient)"
-            )));
-        }
-    };
-    let formulation = match a.formulation {
-        Formulation::P => spec::Formulation::P,
-        Formulation::R => spec::Formulation::R,
-    };
-    let mesh = formulation == spec::Formulation::R && variant == Variant::Mesh;
+    let (formulation, variant, xi) = (a.formulation, a.variant, a.xi);
+    let mesh = formulation == spec::Formulation::R && variant == Variant::Meshgrid;
     let mut free = [false; 3];
     for &c in &a.free.0 {
         free[c] = true;
@@ -186,11 +146,7 @@ fn spec(a: &PlanArgs) -> Result<PlanSpec, Failure> {
         xi,
         fixed_end: a.fixed_end,
         part: a.index,
-        solvers: match a.method {
-            Method::Dp => Solvers::Dp,
-            Method::Ga => Solvers::Ga,
-            Method::Brute => Solvers::Brute,
-        },
+        solvers: Solvers::from(a.method),
         ga: GaParams {
             population: a.population,
             generations: a.generations,
@@ -246,10 +202,7 @@ pub(super) fn run(a: &PlanArgs) -> Result<String, Failure> {
 fn plan_table(a: &PlanArgs, plan: &Plan) -> String {
     let t = &plan.trajectory;
     let mut o = String::new();
-    let form = match a.formulation {
-        Formulation::P => "P (null-space term, as printed)",
-        Formulation::R => "R (redundancy in the pose)",
-    };
+    let form = format!("{:#}", a.formulation);
     let _ = writeln!(
         o,
         "PU-3RPR plan, formulation {form}, {} stages, n = {}, m = {}",
@@ -262,6 +215,9 @@ fn plan_table(a: &PlanArgs, plan: &Plan) -> String {
     if !plan.kd.is_empty() {
         let kd: Vec<String> = plan.kd.iter().map(|k| format!("{k:.3}")).collect();
         let _ = writeln!(o, "  k_d                 {}", kd.join(", "));
+    }
+    if let Some(t) = plan.termination {
+        let _ = writeln!(o, "  ended               {t}");
     }
     let _ = writeln!(o, "  evaluations         {}", plan.evaluations);
     let _ = writeln!(o, "  steps               {}", plan.steps);

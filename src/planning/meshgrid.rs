@@ -18,9 +18,6 @@ pub const MAX_STATES: usize = 10_000;
 /// kinematics, which equals `J(x̄) ẋ` at an intermediate pose (and the
 /// Euler `J(x_k) ẋ_k` to `O(Δt)`). A transition that breaks a joint or
 /// speed limit is infeasible.
-///
-/// Formerly `planning::Mesh` (renamed so that it no longer collides with
-/// [`crate::polytope::Mesh`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Meshgrid {
     /// The common problem.
@@ -46,7 +43,7 @@ pub struct Node {
 }
 
 /// The meshgrid with every node evaluated once: what DP, GA-DP and brute
-/// force search (formerly `MeshGrid`).
+/// force search.
 #[derive(Clone, Debug)]
 pub struct Grid {
     /// The problem.

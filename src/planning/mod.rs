@@ -48,12 +48,6 @@ pub use spec::{
     COORDS, Formulation, MAX_GENERATIONS, MAX_POPULATION, MAX_STAGES, PlanSpec, Solvers, Variant,
 };
 
-/// Transitional: the old name of [`Meshgrid`], so callers compile while
-/// they move. Remove once `tests/cli.rs` says `Meshgrid`: it collides with
-/// [`crate::polytope::Mesh`].
-#[doc(hidden)]
-pub type Mesh = Meshgrid;
-
 use thiserror::Error;
 
 /// Why a plan cannot be made.

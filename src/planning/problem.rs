@@ -455,7 +455,7 @@ pub enum Problem {
     /// Formulation P: `k_d` levels (one, or one per stage).
     NullSpace(NullSpace),
     /// Formulation R on its meshgrid: a level per stage and free
-    /// coordinate (formerly `Problem::Mesh`).
+    /// coordinate.
     Meshgrid(Grid),
     /// Formulation R, one-gain variant: one `k_d` level.
     Gain(Gain),
@@ -543,14 +543,5 @@ impl Problem {
             Self::NullSpace(p) => p.simulate(&self.kd(genome)),
             Self::Gain(g) => g.simulate(*self.kd(genome).first()?),
         }
-    }
-
-    /// Transitional: the old name of [`Problem::Meshgrid`], so callers
-    /// compile while they move. Remove once `tests/cli.rs` says
-    /// `Problem::Meshgrid`.
-    #[doc(hidden)]
-    #[allow(non_snake_case)]
-    pub fn Mesh(grid: Grid) -> Self {
-        Self::Meshgrid(grid)
     }
 }

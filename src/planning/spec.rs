@@ -65,15 +65,6 @@ pub enum Variant {
     Gain,
 }
 
-impl Variant {
-    /// Transitional: the old name of [`Variant::Meshgrid`], so callers
-    /// compile while they move. Remove once no caller says
-    /// `Variant::Mesh`.
-    #[doc(hidden)]
-    #[allow(non_upper_case_globals)]
-    pub const Mesh: Self = Self::Meshgrid;
-}
-
 impl std::str::FromStr for Variant {
     type Err = String;
     /// `mesh` (or `meshgrid`) or `gain`, as the command line's `--variant`.
@@ -248,12 +239,6 @@ impl PlanSpec {
     /// Whether the problem lives on a meshgrid (DP applies).
     pub fn is_meshgrid(&self) -> bool {
         self.formulation == Formulation::R && self.variant == Variant::Meshgrid
-    }
-
-    /// Transitional: the old name of [`is_meshgrid`](Self::is_meshgrid).
-    #[doc(hidden)]
-    pub fn is_mesh(&self) -> bool {
-        self.is_meshgrid()
     }
 
     fn scenario(&self, robot: Pu3rpr, limits: Vec<Limit>) -> Scenario {
