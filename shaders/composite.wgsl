@@ -43,3 +43,4 @@ fn fs_srgb_target(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> 
     let hi = pow((c.rgb + vec3<f32>(0.055)) / 1.055, vec3<f32>(2.4));
     return vec4<f32>(select(hi, lo, c.rgb <= vec3<f32>(0.04045)), c.a);
 }
+

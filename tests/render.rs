@@ -496,6 +496,9 @@ fn the_desktop_app_starts_under_xvfb_and_exits_cleanly() {
         .env("DISPLAY", &display)
         .env("MANIPULAB_EXIT_AFTER_FRAMES", "10")
         .env("MANIPULAB_SCREENSHOT", &shot)
+        // Its own storage: no state saved by an earlier run is restored.
+        .env("XDG_DATA_HOME", &dir)
+        .env("HOME", &dir)
         .env_remove("WAYLAND_DISPLAY")
         .current_dir(&dir)
         .stdout(std::process::Stdio::piped())

@@ -25,6 +25,7 @@ use crate::limits::Limit;
 use crate::polytope::Zonotope;
 
 use super::color::rgb;
+use super::fill;
 use super::format::num;
 use super::scene::palette;
 
@@ -497,13 +498,16 @@ pub(super) fn view(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     };
     let sm = f.indices.summary;
     let fg = ui.visuals().strong_text_color();
-    let shown = Plot::new("concepts")
-        .data_aspect(1.0)
-        .legend(Legend::default())
-        .x_axis_label("ẋ1 / (m/s)")
-        .y_axis_label("ẋ2 / (m/s)")
-        .allow_scroll(false)
-        .show(ui, |p| {
+    let shown = fill::show_plot(
+        ui,
+        app.runtime.gpu.as_ref().map(|g| &g.fills),
+        Plot::new("concepts")
+            .data_aspect(1.0)
+            .legend(Legend::default())
+            .x_axis_label("ẋ1 / (m/s)")
+            .y_axis_label("ẋ2 / (m/s)")
+            .allow_scroll(false),
+        |p| {
             let whole = match s.example {
                 Example::Cartesian => "∞-norm polygon",
                 Example::Mixed => "mixed polygon",
@@ -568,7 +572,8 @@ pub(super) fn view(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                     .tip_length(10.0),
                 );
             }
-        });
+        },
+    );
     app.runtime
         .landmarks
         .insert("concepts plot".into(), shown.response.rect);

@@ -26,6 +26,7 @@ pub mod concepts;
 mod derive;
 pub mod draw;
 pub mod export;
+mod fill;
 mod fonts;
 pub mod format;
 pub mod model;
@@ -162,6 +163,8 @@ struct Gpu {
     adapter: String,
     renderer: Renderer3d,
     targets: [Option<ViewTarget>; 2],
+    /// The plots' background fills.
+    fills: fill::Fills,
 }
 
 /// What the app holds besides its state: handles and bookkeeping that no
@@ -251,6 +254,7 @@ impl ManipulabApp {
             },
             renderer: Renderer3d::new(rs),
             targets: [None, None],
+            fills: fill::Fills::new(rs),
         });
         app.runtime.exit = capture::ExitPlan::from_env();
         app

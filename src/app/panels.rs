@@ -14,6 +14,7 @@ use super::plot_jobs::MAP_SIDE;
 /// value range of its colour scale.
 pub(super) type MapTexture = ((u64, PlotIndex), egui::TextureHandle, (f64, f64));
 use super::color::{heat_image, rgb};
+use super::fill;
 use super::format::num;
 use super::scene::palette;
 use super::{ManipulabApp, Mode, View};
@@ -571,18 +572,22 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     ranges[zi].0,
                     others.join(", ")
                 ));
-                Plot::new("along-z")
-                    .x_axis_label(format!("{} / {}", ranges[zi].0, ranges[zi].1))
-                    .y_axis_label(index.label())
-                    .allow_scroll(false)
-                    .show(ui, |p| {
+                fill::show_plot(
+                    ui,
+                    app.runtime.gpu.as_ref().map(|g| &g.fills),
+                    Plot::new("along-z")
+                        .x_axis_label(format!("{} / {}", ranges[zi].0, ranges[zi].1))
+                        .y_axis_label(index.label())
+                        .allow_scroll(false),
+                    |p| {
                         p.line(
                             Line::new(index.label(), PlotPoints::from(pts))
                                 .color(rgb(palette::MIXED))
                                 .width(2.0),
                         );
                         p.vline(VLine::new("current", s.pose()[zi]).color(egui::Color32::GRAY));
-                    });
+                    },
+                );
             },
         );
         ui.allocate_ui_with_layout(
@@ -627,12 +632,15 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     _ => "no reachable pose in this slice".to_owned(),
                 };
                 ui.label(&title);
-                let shown = Plot::new("map")
-                    .data_aspect(1.0)
-                    .x_axis_label(format!("{} / {}", ax.0, ax.1))
-                    .y_axis_label(format!("{} / {}", ay.0, ay.1))
-                    .allow_scroll(false)
-                    .show(ui, |p| {
+                let shown = fill::show_plot(
+                    ui,
+                    app.runtime.gpu.as_ref().map(|g| &g.fills),
+                    Plot::new("map")
+                        .data_aspect(1.0)
+                        .x_axis_label(format!("{} / {}", ax.0, ax.1))
+                        .y_axis_label(format!("{} / {}", ay.0, ay.1))
+                        .allow_scroll(false),
+                    |p| {
                         if let Some((_, t, _)) = &app.derived.map_texture {
                             let c =
                                 PlotPoint::new(0.5 * (ax.2.0 + ax.2.1), 0.5 * (ay.2.0 + ay.2.1));
@@ -647,7 +655,8 @@ pub(super) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                                 .radius(4.0)
                                 .color(egui::Color32::RED),
                         );
-                    });
+                    },
+                );
                 app.runtime
                     .landmarks
                     .insert("heat map".into(), shown.response.rect);

@@ -19,6 +19,7 @@ use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
 use crate::worker::{Event, GridView, PlanJob, Request, WorkerCore};
 
 use super::color::heat_image;
+use super::fill;
 use super::format::num;
 use super::model::Settings;
 
@@ -942,6 +943,7 @@ fn grid_image(g: &GridView) -> egui::ColorImage {
 /// Fig. 6a, 8, 9).
 pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     let p = &mut app.planning;
+    let fills = app.runtime.gpu.as_ref().map(|g| &g.fills);
     let w = (ui.available_width() - 16.0) / 5.0;
     let h = ui.available_height();
     let cell = |ui: &mut egui::Ui, title: &str, add: &mut dyn FnMut(&mut egui::Ui)| {
@@ -973,12 +975,15 @@ pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         cell(ui, "cost V per generation", &mut |ui| {
             let run = &p.run;
-            Plot::new("plan-cost")
-                .legend(Legend::default())
-                .x_axis_label("generation")
-                .y_axis_label("V")
-                .allow_scroll(false)
-                .show(ui, |pl| {
+            fill::show_plot(
+                ui,
+                fills,
+                Plot::new("plan-cost")
+                    .legend(Legend::default())
+                    .x_axis_label("generation")
+                    .y_axis_label("V")
+                    .allow_scroll(false),
+                |pl| {
                     let ga: Vec<[f64; 3]> = run.ga.all_points().copied().collect();
                     pl.line(line("GA-DP best", thin(&ga, 1), palette[0]).width(2.0));
                     pl.line(line("GA-DP mean", thin(&ga, 2), palette[1]));
@@ -992,16 +997,20 @@ pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                     if let Some(b) = run.plan(Method::Brute) {
                         pl.hline(HLine::new("brute force", b.cost).color(palette[3]));
                     }
-                });
+                },
+            );
         });
         let times = path.as_ref().map(|t| t.t.clone()).unwrap_or_default();
         cell(ui, "joints along the best path", &mut |ui| {
-            Plot::new("plan-joints")
-                .legend(Legend::default())
-                .x_axis_label("t / s")
-                .y_axis_label("m")
-                .allow_scroll(false)
-                .show(ui, |pl| {
+            fill::show_plot(
+                ui,
+                fills,
+                Plot::new("plan-joints")
+                    .legend(Legend::default())
+                    .x_axis_label("t / s")
+                    .y_axis_label("m")
+                    .allow_scroll(false),
+                |pl| {
                     if let Some(tr) = &path {
                         for (j, name) in ["l1", "l2", "l3", "d"].iter().enumerate() {
                             let pts = times
@@ -1013,14 +1022,18 @@ pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                         }
                         pl.vline(VLine::new("", t_now).color(egui::Color32::GRAY));
                     }
-                });
+                },
+            );
         });
         cell(ui, "V and ½|l̇|² along the path", &mut |ui| {
-            Plot::new("plan-energy")
-                .legend(Legend::default())
-                .x_axis_label("t / s")
-                .allow_scroll(false)
-                .show(ui, |pl| {
+            fill::show_plot(
+                ui,
+                fills,
+                Plot::new("plan-energy")
+                    .legend(Legend::default())
+                    .x_axis_label("t / s")
+                    .allow_scroll(false),
+                |pl| {
                     if let Some(tr) = &path {
                         let v = times
                             .iter()
@@ -1036,14 +1049,18 @@ pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                         pl.line(line("½|l̇|² (pseudo kinetic energy)", ke, palette[1]));
                         pl.vline(VLine::new("", t_now).color(egui::Color32::GRAY));
                     }
-                });
+                },
+            );
         });
         cell(ui, "m along the path", &mut |ui| {
-            Plot::new("plan-m")
-                .x_axis_label("t / s")
-                .y_axis_label("m")
-                .allow_scroll(false)
-                .show(ui, |pl| {
+            fill::show_plot(
+                ui,
+                fills,
+                Plot::new("plan-m")
+                    .x_axis_label("t / s")
+                    .y_axis_label("m")
+                    .allow_scroll(false),
+                |pl| {
                     if let Some(tr) = &path {
                         let m = times
                             .iter()
@@ -1053,7 +1070,8 @@ pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                         pl.line(line("m", m, palette[2]).width(2.0));
                         pl.vline(VLine::new("", t_now).color(egui::Color32::GRAY));
                     }
-                });
+                },
+            );
         });
         let title = match &p.run.grid {
             Some(g) => format!("meshgrid: m over t and {} (Fig. 6a)", COORDS[g.coord]),
@@ -1061,11 +1079,14 @@ pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
         };
         cell(ui, &title, &mut |ui| {
             let grid = p.run.grid.as_ref();
-            Plot::new("plan-grid")
-                .x_axis_label("t / s")
-                .y_axis_label(grid.map_or("", |g| COORDS[g.coord]))
-                .allow_scroll(false)
-                .show(ui, |pl| {
+            fill::show_plot(
+                ui,
+                fills,
+                Plot::new("plan-grid")
+                    .x_axis_label("t / s")
+                    .y_axis_label(grid.map_or("", |g| COORDS[g.coord]))
+                    .allow_scroll(false),
+                |pl| {
                     let Some(g) = grid else { return };
                     if let (Some((_, tex)), Some(&t1), Some(&v0), Some(&v1)) = (
                         &p.grid_texture,
@@ -1098,7 +1119,8 @@ pub(super) fn plots(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                                 .color(egui::Color32::WHITE),
                         );
                     }
-                });
+                },
+            );
         });
     });
 }

@@ -532,10 +532,6 @@ impl Renderer3d {
 /// decodes the image's sRGB bytes first (the target encodes them again).
 fn composite_pipeline(rs: &RenderState) -> (wgpu::RenderPipeline, wgpu::BindGroupLayout) {
     let device = &rs.device;
-    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("manipulab composite"),
-        source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/composite.wgsl").into()),
-    });
     let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("manipulab composite"),
         entries: &[
@@ -561,9 +557,32 @@ fn composite_pipeline(rs: &RenderState) -> (wgpu::RenderPipeline, wgpu::BindGrou
             },
         ],
     });
+    let pipeline = overlay_pipeline(
+        rs,
+        "manipulab composite",
+        include_str!("../../shaders/composite.wgsl"),
+        &layout,
+    );
+    (pipeline, layout)
+}
+
+/// A pipeline that draws into egui's pass over a paint callback's rect:
+/// `vs_main` (one triangle over the viewport) and `fs_main`, or
+/// `fs_srgb_target` on an sRGB target; one sample, no depth, no blending.
+pub(super) fn overlay_pipeline(
+    rs: &RenderState,
+    label: &str,
+    source: &str,
+    layout: &wgpu::BindGroupLayout,
+) -> wgpu::RenderPipeline {
+    let device = &rs.device;
+    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("manipulab composite"),
-        bind_group_layouts: &[Some(&layout)],
+        label: Some(label),
+        bind_group_layouts: &[Some(layout)],
         immediate_size: 0,
     });
     let fs = if rs.target_format.is_srgb() {
@@ -571,8 +590,8 @@ fn composite_pipeline(rs: &RenderState) -> (wgpu::RenderPipeline, wgpu::BindGrou
     } else {
         "fs_main"
     };
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("manipulab composite"),
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
         layout: Some(&pipeline_layout),
         vertex: wgpu::VertexState {
             module: &shader,
@@ -595,8 +614,7 @@ fn composite_pipeline(rs: &RenderState) -> (wgpu::RenderPipeline, wgpu::BindGrou
         }),
         multiview_mask: None,
         cache: None,
-    });
-    (pipeline, layout)
+    })
 }
 
 /// `MANIPULAB_MSAA=1|2|4|8` overrides the sample count (native only).
