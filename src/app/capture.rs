@@ -7,7 +7,7 @@ use std::sync::{Arc, Mutex};
 
 use web_time::Duration;
 
-use super::{ManipulabApp, View, export, plan};
+use super::{ManipulabApp, View};
 
 /// What a screenshot is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -171,7 +171,7 @@ impl ManipulabApp {
                 s.median_render_ms().unwrap_or(0.0),
                 s.median_submit_ms().unwrap_or(0.0),
                 s.median_app_ms().unwrap_or(0.0),
-                plan::status_text(&self.planning),
+                super::plan::status_text(&self.planning),
                 if self.has_gpu() {
                     "rendered with wgpu"
                 } else {
@@ -204,7 +204,7 @@ fn write_png(path: &std::path::Path, img: &egui::ColorImage) -> Result<String, S
             .file_name()
             .and_then(|n| n.to_str())
             .ok_or_else(|| format!("{} is not a file name", path.display()))?;
-        export::Platform::save_png(&export::Files { dir }, name, img)
+        super::export::Platform::save_png(&super::export::Files { dir }, name, img)
     }
     #[cfg(target_arch = "wasm32")]
     {

@@ -60,7 +60,7 @@ pub(super) struct Derived {
     figure: Option<((ConceptSettings, u64), Result<Figure, String>)>,
     jobs: PlotJobs,
     /// The heat map's texture, with the job revision and index it shows.
-    pub(super) map_texture: Option<super::panels::MapTexture>,
+    pub(super) map_texture: Option<super::explore::MapTexture>,
 }
 
 impl Derived {

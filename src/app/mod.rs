@@ -25,18 +25,20 @@ pub mod color;
 pub mod concepts;
 mod derive;
 pub mod draw;
+mod explore;
 pub mod export;
+mod export_buttons;
 mod fill;
 mod fonts;
 pub mod format;
 pub mod model;
-pub mod panels;
 pub mod plan;
 pub mod plot_jobs;
 pub mod render;
 pub mod scene;
 mod stats;
 mod status;
+mod top_bar;
 mod views;
 
 use serde::{Deserialize, Serialize};
@@ -513,7 +515,7 @@ impl ManipulabApp {
         let side = unfilled(egui::Frame::side_top_panel(&style));
         egui::Panel::top("top")
             .frame(side)
-            .show(ui, |ui| panels::top_bar(self, ui));
+            .show(ui, |ui| top_bar::top_bar(self, ui));
         if self.state.mode == Mode::Plan {
             // Full width: five plots side by side.
             egui::Panel::bottom("plan-plots")
@@ -529,7 +531,7 @@ impl ManipulabApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| match self.state.mode {
                     Mode::Concepts => concepts::controls(self, ui),
-                    Mode::Explore => panels::controls(self, ui),
+                    Mode::Explore => explore::controls(self, ui),
                     Mode::Plan => plan::controls(self, ui),
                 });
             });
@@ -541,7 +543,7 @@ impl ManipulabApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| match self.state.mode {
                     Mode::Concepts => concepts::readouts(self, ui),
-                    Mode::Explore => panels::readouts(self, ui),
+                    Mode::Explore => explore::readouts(self, ui),
                     Mode::Plan => plan::readouts(self, ui),
                 });
             });
@@ -556,7 +558,7 @@ impl ManipulabApp {
                 .frame(side)
                 .resizable(true)
                 .default_size(260.0)
-                .show(ui, |ui| panels::plots(self, ui));
+                .show(ui, |ui| explore::plots(self, ui));
         }
         egui::CentralPanel::default()
             .frame(unfilled(egui::Frame::central_panel(&style)))

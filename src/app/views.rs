@@ -5,7 +5,7 @@ use web_time::Instant;
 
 use super::camera::OrbitCamera;
 use super::format::num;
-use super::{ManipulabApp, VIEW_BACKGROUND, derive, draw, panels};
+use super::{ManipulabApp, VIEW_BACKGROUND, derive, draw, explore};
 
 /// The two 3D views.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -237,7 +237,7 @@ impl ManipulabApp {
             egui::Stroke::new(2.0, egui::Color32::from_rgb(250, 200, 20)),
         );
         let e = self.derived.evaluation();
-        let text = panels::vertex_text(&v.boundary.vertices[k], &v.rows, &e.actuators, e);
+        let text = explore::vertex_text(&v.boundary.vertices[k], &v.rows, &e.actuators, e);
         egui::Tooltip::always_open(
             ui.ctx().clone(),
             ui.layer_id(),

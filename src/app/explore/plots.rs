@@ -1,0 +1,176 @@
+//! The bottom panel: an index along z (paper Fig. 5 / Table 3) and over a
+//! workspace slice at the current z (Fig. 4), computed a slice at a time.
+
+use egui_plot::{Line, Plot, PlotImage, PlotPoint, PlotPoints, Points, VLine};
+
+use crate::app::color::{heat_image, rgb};
+use crate::app::format::num;
+use crate::app::model::PlotIndex;
+use crate::app::plot_jobs::MAP_SIDE;
+use crate::app::scene::palette;
+use crate::app::{ManipulabApp, fill};
+
+/// The heat map's texture: the job revision and index it shows, and the
+/// value range of its colour scale.
+pub(crate) type MapTexture = ((u64, PlotIndex), egui::TextureHandle, (f64, f64));
+
+fn map_image(app: &ManipulabApp, index: PlotIndex) -> Option<(egui::ColorImage, f64, f64)> {
+    let job = app.derived.jobs().map.as_ref()?;
+    let vals: Vec<Option<f64>> = job
+        .cells
+        .iter()
+        .map(|c| c.as_ref().map(|i| index.of(i)))
+        .collect();
+    Some(heat_image(MAP_SIDE, MAP_SIDE, &vals))
+}
+
+pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
+    let index = app.state.settings.display.plot_index;
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("plotted")
+            .selected_text(index.label())
+            .show_ui(ui, |ui| {
+                for i in PlotIndex::ALL {
+                    ui.selectable_value(&mut app.state.settings.display.plot_index, i, i.label());
+                }
+            });
+        for (name, job) in [
+            ("along z", &app.derived.jobs().along_z),
+            ("map", &app.derived.jobs().map),
+        ] {
+            if let Some(j) = job
+                && !j.is_done()
+            {
+                ui.add(
+                    egui::ProgressBar::new(j.progress())
+                        .desired_width(80.0)
+                        .text(name),
+                );
+            }
+        }
+    });
+    let s = app.derived.shown().clone();
+    let (zi, plane) = crate::app::plot_jobs::axes(s.robot);
+    let ranges = s.pose_ranges();
+    let w = (ui.available_width() - 8.0) / 2.0;
+    let h = ui.available_height();
+    ui.horizontal(|ui| {
+        ui.allocate_ui_with_layout(
+            egui::vec2(w, h),
+            egui::Layout::top_down(egui::Align::LEFT),
+            |ui| {
+                let pts: Vec<[f64; 2]> = app
+                    .derived
+                    .jobs()
+                    .along_z
+                    .as_ref()
+                    .map(|j| {
+                        j.poses()
+                            .iter()
+                            .zip(&j.cells)
+                            .filter_map(|(p, c)| c.as_ref().map(|i| [p[zi], index.of(i)]))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let others: Vec<String> = (0..3)
+                    .filter(|&k| k != zi)
+                    .map(|k| format!("{} = {}", ranges[k].0, num(s.pose()[k])))
+                    .collect();
+                ui.label(format!(
+                    "{} along {} at {}",
+                    index.label(),
+                    ranges[zi].0,
+                    others.join(", ")
+                ));
+                fill::show_plot(
+                    ui,
+                    app.runtime.gpu.as_ref().map(|g| &g.fills),
+                    Plot::new("along-z")
+                        .x_axis_label(format!("{} / {}", ranges[zi].0, ranges[zi].1))
+                        .y_axis_label(index.label())
+                        .allow_scroll(false),
+                    |p| {
+                        p.line(
+                            Line::new(index.label(), PlotPoints::from(pts))
+                                .color(rgb(palette::MIXED))
+                                .width(2.0),
+                        );
+                        p.vline(VLine::new("current", s.pose()[zi]).color(egui::Color32::GRAY));
+                    },
+                );
+            },
+        );
+        ui.allocate_ui_with_layout(
+            egui::vec2(w, h),
+            egui::Layout::top_down(egui::Align::LEFT),
+            |ui| {
+                let key = (app.derived.jobs().map_revision, index);
+                if app
+                    .derived
+                    .map_texture
+                    .as_ref()
+                    .is_none_or(|(k, _, _)| *k != key)
+                    && let Some((img, lo, hi)) = map_image(app, index)
+                {
+                    match &mut app.derived.map_texture {
+                        Some((k, t, r)) => {
+                            t.set(img, egui::TextureOptions::NEAREST);
+                            *k = key;
+                            *r = (lo, hi);
+                        }
+                        None => {
+                            let t = ui.ctx().load_texture(
+                                "index-map",
+                                img,
+                                egui::TextureOptions::NEAREST,
+                            );
+                            app.derived.map_texture = Some((key, t, (lo, hi)));
+                        }
+                    }
+                }
+                let range = app.derived.map_texture.as_ref().map(|(_, _, r)| *r);
+                let (ax, ay) = (ranges[plane[0]], ranges[plane[1]]);
+                let title = match range {
+                    Some((lo, hi)) if lo.is_finite() => format!(
+                        "{} at {} = {}: {} … {}",
+                        index.label(),
+                        ranges[zi].0,
+                        num(s.pose()[zi]),
+                        num(lo),
+                        num(hi)
+                    ),
+                    _ => "no reachable pose in this slice".to_owned(),
+                };
+                ui.label(&title);
+                let shown = fill::show_plot(
+                    ui,
+                    app.runtime.gpu.as_ref().map(|g| &g.fills),
+                    Plot::new("map")
+                        .data_aspect(1.0)
+                        .x_axis_label(format!("{} / {}", ax.0, ax.1))
+                        .y_axis_label(format!("{} / {}", ay.0, ay.1))
+                        .allow_scroll(false),
+                    |p| {
+                        if let Some((_, t, _)) = &app.derived.map_texture {
+                            let c =
+                                PlotPoint::new(0.5 * (ax.2.0 + ax.2.1), 0.5 * (ay.2.0 + ay.2.1));
+                            #[allow(clippy::cast_possible_truncation)]
+                            let size =
+                                egui::vec2((ax.2.1 - ax.2.0) as f32, (ay.2.1 - ay.2.0) as f32);
+                            p.image(PlotImage::new(index.label(), t.id(), c, size));
+                        }
+                        let cur = s.pose();
+                        p.points(
+                            Points::new("pose", vec![[cur[plane[0]], cur[plane[1]]]])
+                                .radius(4.0)
+                                .color(egui::Color32::RED),
+                        );
+                    },
+                );
+                app.runtime
+                    .landmarks
+                    .insert("heat map".into(), shown.response.rect);
+            },
+        );
+    });
+}

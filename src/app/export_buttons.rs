@@ -1,0 +1,119 @@
+//! The export buttons of the right panel: the index tables and the plans
+//! (CSV, JSON), the 3D views (PNG). Each text is built only on a click.
+
+use super::model::RobotKind;
+use super::{ManipulabApp, Mode, View, export};
+
+/// Export buttons: the index tables, the plans, the 3D views.
+pub(crate) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
+    egui::CollapsingHeader::new("Export")
+        .default_open(true)
+        .show(ui, |ui| {
+            let coords = match app.derived.shown().robot {
+                RobotKind::Rpc3 => ["x_m", "y_m", "z_m"],
+                RobotKind::Pu3rpr => ["z_m", "alpha_rad", "beta_rad"],
+            };
+            let robot = match app.derived.shown().robot {
+                RobotKind::Rpc3 => "rpc3",
+                RobotKind::Pu3rpr => "pu3rpr",
+            };
+            // What can be saved; the text is only built on a click.
+            #[derive(Clone, Copy)]
+            enum Table {
+                Index(bool, bool),
+                Plan(usize, bool),
+            }
+            let mut tables: Vec<(String, Table)> = Vec::new();
+            for (k, (what, job)) in [
+                ("along-z", &app.derived.jobs().along_z),
+                ("map", &app.derived.jobs().map),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                if app.state.mode == Mode::Explore
+                    && job.as_ref().is_some_and(super::plot_jobs::PlotJob::is_done)
+                {
+                    for json in [false, true] {
+                        let ext = if json { "json" } else { "csv" };
+                        tables.push((
+                            format!("manipulab-{robot}-{what}.{ext}"),
+                            Table::Index(k == 1, json),
+                        ));
+                    }
+                }
+            }
+            if app.state.mode == Mode::Plan {
+                for (k, plan) in app.planning.run.plans.iter().enumerate() {
+                    for json in [false, true] {
+                        let ext = if json { "json" } else { "csv" };
+                        tables.push((
+                            format!("manipulab-plan-{}.{ext}", plan.method),
+                            Table::Plan(k, json),
+                        ));
+                    }
+                }
+            }
+            if tables.is_empty() {
+                ui.weak("Tables appear here once the plots (or plans) are complete.");
+            }
+            let mut save = None;
+            ui.horizontal_wrapped(|ui| {
+                for (name, table) in &tables {
+                    let short = name.trim_start_matches("manipulab-");
+                    let b = ui.small_button(short).on_hover_text(format!("Save {name}"));
+                    app.runtime.landmarks.insert(short.to_owned(), b.rect);
+                    if b.clicked() {
+                        save = Some((name.clone(), *table));
+                    }
+                }
+            });
+            let save = save.and_then(|(name, table)| {
+                let mime = |json| if json { "application/json" } else { "text/csv" };
+                match table {
+                    Table::Index(map, json) => {
+                        let jobs = app.derived.jobs();
+                        let job = if map {
+                            jobs.map.as_ref()
+                        } else {
+                            jobs.along_z.as_ref()
+                        }?;
+                        let text = if json {
+                            export::index_json(job, coords)
+                        } else {
+                            export::index_csv(job, coords)
+                        };
+                        Some((name, text, mime(json)))
+                    }
+                    Table::Plan(k, json) => {
+                        let plan = app.planning.run.plans.get(k)?;
+                        let job = app.planning.run.job.as_ref()?;
+                        let text = if json {
+                            crate::document::plan_json(&job.spec, &job.robot, &job.limits, plan)
+                        } else {
+                            export::plan_csv(plan)
+                        };
+                        Some((name, text, mime(json)))
+                    }
+                }
+            });
+            if let Some((name, text, mime)) = save {
+                app.save_text(&name, mime, &text);
+            }
+            ui.horizontal(|ui| {
+                for (label, view) in [
+                    ("robot view PNG", View::Robot),
+                    ("velocity view PNG", View::Velocity),
+                ] {
+                    let b = ui.small_button(label);
+                    app.runtime.landmarks.insert(label.to_owned(), b.rect);
+                    if b.clicked() {
+                        app.request_png(ui.ctx(), view);
+                    }
+                }
+            });
+            if let Some(msg) = &app.runtime.export_message {
+                ui.weak(msg);
+            }
+        });
+}

@@ -1,0 +1,53 @@
+//! The top bar: the modes, Reset, the theme and the frame time.
+
+use super::model::RobotKind;
+use super::{ManipulabApp, Mode};
+
+pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        ui.heading("manipulab");
+        ui.label("mixed prismatic/revolute velocity performance");
+        ui.separator();
+        let concepts = ui
+            .selectable_value(&mut app.state.mode, Mode::Concepts, "Concepts")
+            .on_hover_text("The paper's planar examples (sec. 3, Fig. 1–2): why the ∞-norm, and the mixed polygon");
+        app.runtime.landmarks.insert("Concepts".into(), concepts.rect);
+        let explore = ui
+            .selectable_value(&mut app.state.mode, Mode::Explore, "Explore")
+            .on_hover_text("Both mechanisms, their velocity polytopes and indices");
+        app.runtime.landmarks.insert("Explore".into(), explore.rect);
+        let plan = ui
+            .selectable_value(&mut app.state.mode, Mode::Plan, "Plan trajectory")
+            .on_hover_text("The PU-3RPR's optimal path by DP and GA-DP (sec. 8.3)");
+        app.runtime.landmarks.insert("Plan trajectory".into(), plan.rect);
+        if plan.clicked() {
+            app.state.settings.robot = RobotKind::Pu3rpr;
+        }
+        ui.separator();
+        if ui
+            .button("Reset to defaults")
+            .on_hover_text("Restore all settings and both cameras")
+            .clicked()
+        {
+            app.reset();
+        }
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            let dark = ui.visuals().dark_mode;
+            if ui
+                .button(if dark { "Light theme" } else { "Dark theme" })
+                .clicked()
+            {
+                ui.ctx().set_theme(if dark {
+                    egui::Theme::Light
+                } else {
+                    egui::Theme::Dark
+                });
+            }
+            if let Some(ms) = app.runtime.stats.median_ms()
+                && !app.runtime.stable_text
+            {
+                ui.weak(format!("CPU {ms:.1} ms/frame (median)"));
+            }
+        });
+    });
+}
