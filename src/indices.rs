@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::limits::Limit;
-use crate::polytope::{P3, PolytopeError, SlabPolytope, Summary, Zonotope};
+use crate::polytope::{P3, PolytopeError, PolytopeIndices, SlabPolytope, Zonotope};
 
 /// The physical type of an actuator, which fixes the unit of its speed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -139,7 +139,7 @@ pub struct Indices {
     pub inv_condition: f64,
     /// Volume, μmin, μmax, dexterity, counts (eq. 3.1–3.5).
     #[serde(flatten)]
-    pub summary: Summary,
+    pub summary: PolytopeIndices,
     /// Volume of each group's own zonotope.
     pub group_volumes: Vec<GroupVolume>,
 }
@@ -337,7 +337,12 @@ impl VelocityModel {
 
     /// The indices with the polytope's `summary` already computed (from
     /// [`Self::sum_polytopes`], whose `groups` give the per-group volumes).
-    pub fn indices_of(&self, kind: PolytopeKind, groups: &[Zonotope], summary: Summary) -> Indices {
+    pub fn indices_of(
+        &self,
+        kind: PolytopeKind,
+        groups: &[Zonotope],
+        summary: PolytopeIndices,
+    ) -> Indices {
         let group_volumes = self
             .groups
             .iter()

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::indices::{Ellipsoid, Indices, PolytopeKind, SumPolytopes, VelocityModel};
 use crate::limits::Limit;
-use crate::polytope::{Boundary, Mesh, P3, Summary, Zonotope};
+use crate::polytope::{Boundary, Mesh, P3, PolytopeIndices, Zonotope};
 use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry};
 use crate::robots::rpc3::{Actuation, Rpc3, Rpc3Geometry};
 
@@ -249,11 +249,11 @@ pub struct Readout {
     /// Indices of the mixed polytope (sum of groups) and the conventional ones.
     pub indices: Indices,
     /// Indices of the consistent polytope (computed when shown).
-    pub consistent: Option<Summary>,
+    pub consistent: Option<PolytopeIndices>,
     /// PU-3RPR: the ż projection.
-    pub axial: Option<Summary>,
+    pub axial: Option<PolytopeIndices>,
     /// PU-3RPR: the (α̇, β̇) projection.
-    pub angular: Option<Summary>,
+    pub angular: Option<PolytopeIndices>,
     /// Units.
     pub units: Units,
 }

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use clap::Args;
-use manipulab::polytope::Summary;
+use manipulab::polytope::PolytopeIndices;
 use manipulab::robots::pu3rpr::Pu3rpr;
 use manipulab::{Indices, Limit, PolytopeKind};
 use serde_json::{Value, json};
@@ -111,7 +111,7 @@ fn index_table(c: &Common, pose: [f64; 3], i: &Indices) -> String {
     o
 }
 
-fn summary_json(s: &Summary) -> Value {
+fn summary_json(s: &PolytopeIndices) -> Value {
     json!({
         "volume": s.volume,
         "mu_min": s.mu_min,

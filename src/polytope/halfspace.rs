@@ -6,7 +6,7 @@ use std::collections::HashSet;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use super::{FLAT_TOL, P3, PolytopeError, REL_TOL, Summary, cross, dot, norm, scale, sub};
+use super::{FLAT_TOL, P3, PolytopeError, PolytopeIndices, REL_TOL, cross, dot, norm, scale, sub};
 use crate::error::InputError;
 use crate::limits::Limit;
 
@@ -229,7 +229,7 @@ impl SlabPolytope {
     /// `μmin` is the distance from the origin to the nearest constraint
     /// plane, `min_k b_k/|a_k|`: the ball of that radius lies in every
     /// half-space, and its touching point lies on the boundary.
-    pub fn summary(&self) -> Result<Summary, PolytopeError> {
+    pub fn summary(&self) -> Result<PolytopeIndices, PolytopeError> {
         let verts = self.vertices()?;
         let hs = self.halfspaces();
         let volume = if self.dim == 3 {
@@ -266,7 +266,7 @@ impl SlabPolytope {
         } else {
             seen.len()
         };
-        Ok(Summary::new(
+        Ok(PolytopeIndices::new(
             self.dim,
             volume,
             mu_min,

@@ -6,7 +6,7 @@
 //! * [`SlabPolytope`]: the *kinematically consistent* polytope
 //!   `{ẋ : q̇min ≤ J⁻¹ ẋ ≤ q̇max}` for redundant actuation (beyond the paper):
 //!   every actuator must follow the platform, so the groups intersect.
-//! * [`Summary`]: the scalar indices of either — volume `m`, `μmin`,
+//! * [`PolytopeIndices`]: the scalar indices of either — volume `m`, `μmin`,
 //!   `μmax`, dexterity `ι = μmin/μmax` (eq. 3.1–3.3, 3.5).
 //! * [`Mesh`]: a triangle mesh of the boundary for a renderer.
 //!
@@ -39,7 +39,7 @@ pub(crate) const FLAT_TOL: f64 = 1e-12;
 /// d = 2, a length for d = 1); `mu_min` and `mu_max` are in the task unit
 /// (Euclidean norm); `dexterity` is dimensionless in `[0, 1]`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Summary {
+pub struct PolytopeIndices {
     /// Task-space dimension d.
     pub dim: usize,
     /// Manipulability `m`: the d-volume of the polytope. 0 when flat.
@@ -61,7 +61,7 @@ pub struct Summary {
     pub facets: usize,
 }
 
-impl Summary {
+impl PolytopeIndices {
     pub(crate) fn new(
         dim: usize,
         volume: f64,

@@ -5,7 +5,9 @@ use std::collections::HashMap;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use super::{FLAT_TOL, P3, PolytopeError, REL_TOL, Summary, add, cross, dot, norm, scale, sub};
+use super::{
+    FLAT_TOL, P3, PolytopeError, PolytopeIndices, REL_TOL, add, cross, dot, norm, scale, sub,
+};
 use crate::error::InputError;
 use crate::limits::Limit;
 
@@ -327,7 +329,7 @@ impl Zonotope {
     /// facet normals when the origin is strictly inside, `μmax` the largest
     /// vertex norm. Vertex counts follow from Euler's formula
     /// `V = 2 − F + E`. `O(n^3)` in 3-D.
-    pub fn summary(&self) -> Summary {
+    pub fn summary(&self) -> PolytopeIndices {
         let volume = self.volume();
         let nz = self.nonzero();
         let l = self.extent();
@@ -338,7 +340,7 @@ impl Zonotope {
                 let hi = self.center[0] + l;
                 let inside = volume > 0.0 && lo < -inside_tol && hi > inside_tol;
                 let verts = if nz.is_empty() { 1 } else { 2 };
-                Summary::new(
+                PolytopeIndices::new(
                     1,
                     volume,
                     (-lo).min(hi),
@@ -357,7 +359,7 @@ impl Zonotope {
                     .fold(f64::INFINITY, f64::min);
                 let mu_max = b.vertices.iter().map(|v| norm(v.point)).fold(0.0, f64::max);
                 let inside = volume > 0.0 && mu_min > inside_tol;
-                Summary::new(
+                PolytopeIndices::new(
                     2,
                     volume,
                     mu_min,
@@ -406,13 +408,13 @@ impl Zonotope {
                     // Rank ≤ 1: a segment or a point.
                     let b = self.boundary();
                     let mu_max = b.vertices.iter().map(|v| norm(v.point)).fold(0.0, f64::max);
-                    return Summary::new(3, 0.0, 0.0, mu_max, false, b.vertices.len(), 0);
+                    return PolytopeIndices::new(3, 0.0, 0.0, mu_max, false, b.vertices.len(), 0);
                 }
                 // Every edge is shared by two faces.
                 let e = edges / 2;
                 let verts = 2 + e - faces;
                 let inside = volume > 0.0 && h_min > inside_tol;
-                Summary::new(3, volume, h_min, r2_max.sqrt(), inside, verts, faces)
+                PolytopeIndices::new(3, volume, h_min, r2_max.sqrt(), inside, verts, faces)
             }
         }
     }

@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
 use crate::limits::Limit;
-use crate::polytope::{P3, Summary, Zonotope};
+use crate::polytope::{P3, PolytopeIndices, Zonotope};
 use crate::robots::KinematicsError;
 
 /// The 4×3 inverse Jacobian `l̇ = J ẋ`.
@@ -106,9 +106,9 @@ pub struct Pu3rprIndices {
     #[serde(flatten)]
     pub indices: Indices,
     /// The ż projection (length m/s, μ in m/s).
-    pub axial: Summary,
+    pub axial: PolytopeIndices,
     /// The (α̇, β̇) projection (area rad²/s², μ in rad/s).
-    pub angular: Summary,
+    pub angular: PolytopeIndices,
 }
 
 /// The PU-3RPR platform.

@@ -2,7 +2,7 @@
 //! group, the consistent polytope, the axial/angular split, the legend, the
 //! exports; and the vertex tooltip's text.
 
-use crate::polytope::{Summary, Vertex};
+use crate::polytope::{PolytopeIndices, Vertex};
 
 use crate::app::color::rgb;
 use crate::app::format::num;
@@ -14,7 +14,7 @@ fn summary_rows(
     ui: &mut egui::Ui,
     sym_m: &str,
     sym_d: &str,
-    s: &Summary,
+    s: &PolytopeIndices,
     vol_unit: &str,
     speed_unit: &str,
 ) {
