@@ -9,7 +9,7 @@
 //! fixes the run: the same seed gives the same plan, genome and evaluation
 //! count on every platform.
 
-use std::collections::{HashMap, HashSet};
+use hashbrown::{HashMap, HashSet};
 
 use serde::{Deserialize, Serialize};
 
