@@ -15,7 +15,9 @@
 //! `BARE_PANEL=1` adds one `CentralPanel` (one window-sized layer of egui
 //! fill, egui's textured and blended shader); `BARE_QUAD=1` instead draws
 //! one window-sized quad through a paint callback with a minimal pipeline
-//! (a constant colour, no texture, no blending).
+//! (a constant colour, no texture, no blending). `BARE_WIDGETS=N` adds N
+//! small rounded rects with a word in each (50 × 20 points), the size of a
+//! button: what a shape costs apart from its pixels.
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {
@@ -24,6 +26,10 @@ fn main() -> eframe::Result {
         .and_then(|v| v.parse().ok());
     let panel = std::env::var_os("BARE_PANEL").is_some();
     let quad = std::env::var_os("BARE_QUAD").is_some();
+    let widgets: usize = std::env::var("BARE_WIDGETS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
     let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("bare window")
@@ -46,6 +52,7 @@ fn main() -> eframe::Result {
                 frames: 0,
                 panel,
                 quad,
+                widgets,
             }))
         }),
     )
@@ -59,6 +66,7 @@ struct Bare {
     frames: u64,
     panel: bool,
     quad: bool,
+    widgets: usize,
 }
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -73,6 +81,23 @@ impl eframe::App for Bare {
             let rect = ui.ctx().content_rect();
             ui.painter()
                 .add(egui_wgpu::Callback::new_paint_callback(rect, Quad));
+        }
+        for k in 0..self.widgets {
+            #[allow(clippy::cast_precision_loss)]
+            let (col, row) = ((k % 20) as f32, (k / 20) as f32);
+            let r = egui::Rect::from_min_size(
+                egui::pos2(10.0 + col * 60.0, 40.0 + row * 30.0),
+                egui::vec2(50.0, 20.0),
+            );
+            let p = ui.painter();
+            p.rect_filled(r, 2.0, egui::Color32::from_gray(60));
+            p.text(
+                r.center(),
+                egui::Align2::CENTER_CENTER,
+                "text",
+                egui::FontId::proportional(12.0),
+                egui::Color32::WHITE,
+            );
         }
         if self.panel {
             egui::CentralPanel::default().show(ui, |ui| {
