@@ -11,7 +11,7 @@
 //! ```
 //! The ratio of the two medians is what the README reports per mode.
 //!
-//! Two more baselines, to tell egui's cost from the rasteriser's:
+//! More baselines, to tell egui's cost from the rasteriser's:
 //! `BARE_PANEL=1` adds one `CentralPanel` (one window-sized layer of egui
 //! fill, egui's textured and blended shader); `BARE_QUAD=1` instead draws
 //! one window-sized quad through a paint callback with a minimal pipeline
