@@ -50,11 +50,31 @@ pub fn midpoints(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n).map(|i| lo + (i as f64 + 0.5) * h).collect()
 }
 
+/// Most poses a workspace grid may sample (about 30 s of the mixed
+/// 3-RPC's indices on two cores).
+pub const MAX_GRID_SAMPLES: usize = 10_000_000;
+
 fn check_grid(grid: [usize; 3]) -> Result<(), InputError> {
     if grid.contains(&0) {
         return Err(InputError::EmptyGrid(grid));
     }
-    Ok(())
+    let samples = grid.iter().try_fold(1usize, |acc, &n| acc.checked_mul(n));
+    match samples {
+        Some(n) if n <= MAX_GRID_SAMPLES => Ok(()),
+        _ => {
+            #[allow(clippy::cast_precision_loss)]
+            let (size, limit) = (
+                grid.iter().map(|&n| n as f64).product(),
+                MAX_GRID_SAMPLES as f64,
+            );
+            Err(InputError::TooLarge {
+                what: "the grid",
+                size,
+                unit: "samples",
+                limit,
+            })
+        }
+    }
 }
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -48,6 +48,28 @@ pub enum InputError {
     /// A grid with a zero count along some axis.
     #[error("grid counts must be at least 1, got {0:?}")]
     EmptyGrid([usize; 3]),
+    /// A value outside the range the model supports.
+    #[error("{what} {value:e} is outside the supported range: {range}")]
+    OutOfRange {
+        /// Which quantity.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+        /// The range, in words (with its unit).
+        range: &'static str,
+    },
+    /// A job whose size exceeds its bound.
+    #[error("{what} would be {size:e} {unit}, at most {limit:e}")]
+    TooLarge {
+        /// Which job.
+        what: &'static str,
+        /// Its size.
+        size: f64,
+        /// The unit of the size.
+        unit: &'static str,
+        /// The bound.
+        limit: f64,
+    },
     /// A workspace box with min > max on some axis.
     #[error("workspace axis {axis}: min {min} is greater than max {max}")]
     Workspace {

@@ -311,12 +311,25 @@ impl VelocityModel {
     /// `(w, κ⁻¹)` of the limit-scaled Jacobian (eq. 2.1, 2.3), from its
     /// singular values: `w = Π σ_i`, `κ⁻¹ = σmin/σmax`. Both 0 when
     /// `J_s` has fewer columns than rows or is zero.
+    ///
+    /// The SVD runs on `J_s` divided by its largest entry (the singular
+    /// values scale back linearly), so huge or tiny entries neither
+    /// overflow nor stall it, and it stops after a bounded number of
+    /// sweeps; a matrix with a non-finite entry, or one whose SVD does not
+    /// converge, gives 0 for both.
     pub fn conventional(&self) -> (f64, f64) {
         let js = self.scaled_jacobian();
         if js.ncols() < js.nrows() {
             return (0.0, 0.0);
         }
-        let sv = js.singular_values();
+        let scale = js.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if !scale.is_finite() || scale == 0.0 {
+            return (0.0, 0.0);
+        }
+        let Some(svd) = (js / scale).try_svd(false, false, f64::EPSILON, 1000) else {
+            return (0.0, 0.0);
+        };
+        let sv = svd.singular_values * scale;
         let max = sv.iter().copied().fold(0.0, f64::max);
         let min = sv.iter().copied().fold(f64::INFINITY, f64::min);
         if max.is_nan() || max <= 0.0 || !sv.iter().all(|s| s.is_finite()) {

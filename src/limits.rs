@@ -17,6 +17,17 @@ pub struct Limit {
     pub max: f64,
 }
 
+/// Largest speed a limit may have, in the actuator's unit per second (m/s
+/// or rad/s): far beyond any actuator, and small enough that the polytope's
+/// volume (up to `(2·MAX_SPEED·|J|)^d`) and the conventional indices stay
+/// finite in `f64`.
+pub const MAX_SPEED: f64 = 1e6;
+
+/// Smallest non-zero half-width `(max − min)/2` of a limit (a locked
+/// actuator, half-width 0, is allowed): below it the polytope's volume
+/// would underflow.
+pub const MIN_SPEED: f64 = 1e-9;
+
 impl Limit {
     /// `[−v, v]`, checked: `v` must be finite and non-negative.
     pub fn symmetric(v: f64) -> Result<Self, InputError> {
@@ -39,6 +50,24 @@ impl Limit {
         }
         if min > max {
             return Err(InputError::MinAboveMax { min, max });
+        }
+        const RANGE: &str = "|speed| ≤ 1e6 per second (m/s or rad/s)";
+        for (what, value) in [("limit min", min), ("limit max", max)] {
+            if value.abs() > MAX_SPEED {
+                return Err(InputError::OutOfRange {
+                    what,
+                    value,
+                    range: RANGE,
+                });
+            }
+        }
+        let half = 0.5 * (max - min);
+        if half > 0.0 && half < MIN_SPEED {
+            return Err(InputError::OutOfRange {
+                what: "limit half-width (max − min)/2",
+                value: half,
+                range: "0 (a locked actuator) or ≥ 1e-9 per second",
+            });
         }
         Ok(Self { min, max })
     }
@@ -94,5 +123,19 @@ mod tests {
         assert!(Limit::new(0.0, f64::INFINITY).is_err());
         let msg = Limit::new(2.0, 1.0).unwrap_err().to_string();
         assert!(msg.contains('2') && msg.contains('1'), "{msg}");
+    }
+
+    #[test]
+    fn absurd_speeds_are_errors_that_name_the_bound() {
+        for (lo, hi) in [(-1e308, 1e308), (0.0, 1e150), (-2e6, 0.0), (0.0, 1e-300)] {
+            let msg = Limit::new(lo, hi).unwrap_err().to_string();
+            assert!(msg.contains("supported range"), "{msg}");
+            assert!(!msg.contains('\n'), "one line: {msg}");
+        }
+        // The bounds themselves are fine, and so is a locked actuator.
+        assert!(Limit::symmetric(MAX_SPEED).is_ok());
+        assert!(Limit::new(0.0, 2.0 * MIN_SPEED).is_ok());
+        assert!(Limit::symmetric(0.0).is_ok());
+        assert!(Limit::new(0.3, 0.3).is_ok());
     }
 }

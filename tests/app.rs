@@ -582,3 +582,29 @@ fn a_state_round_trips_through_json_and_the_link() {
     h2.run();
     assert_eq!(h2.state().state, state);
 }
+
+#[test]
+fn a_settings_file_with_absurd_limits_shows_a_message() {
+    // Limits near f64::MAX hung the conventional indices' SVD before: the
+    // app never drew its first frame.
+    let text = r#"{"rpc3_prismatic": [{"min": -1e308, "max": 1e308}, {"min": -1, "max": 1}, {"min": -1, "max": 1}]}"#;
+    let state = manipulab::app::parse_state(text).unwrap();
+    let builder = Harness::builder()
+        .with_size(egui::vec2(1400.0, 900.0))
+        .with_max_steps(64);
+    let app = ManipulabApp::with_render_state(state, None);
+    let mut h = common::build(builder, app, None);
+    h.run();
+    let msg = h.state().evaluation().readout.clone().unwrap_err();
+    assert!(msg.contains("supported range"), "{msg}");
+    assert!(
+        all_text(&h)
+            .iter()
+            .any(|t| t.starts_with('⚠') && t.contains("supported range"))
+    );
+    assert!(
+        all_text(&h)
+            .iter()
+            .all(|t| !t.contains("NaN") && !t.contains("inf"))
+    );
+}

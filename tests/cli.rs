@@ -338,3 +338,74 @@ fn plan_bad_input() {
     ];
     assert_one_line_errors(cases);
 }
+
+#[test]
+fn absurd_limits_and_grids_are_one_line_errors_not_hangs() {
+    // Speed limits the model cannot carry (a hang in the SVD and NaN output
+    // before); a grid whose sample count overflows or would take hours.
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &[
+                "index",
+                "--actuation",
+                "prismatic",
+                "--pose",
+                "0,0,0.5",
+                "--limits",
+                "1e308,1,1",
+            ],
+            "supported range",
+        ),
+        (
+            &[
+                "index",
+                "--actuation",
+                "prismatic",
+                "--pose",
+                "0,0,0.5",
+                "--limits",
+                "-1e308:1e308,1,1",
+            ],
+            "supported range",
+        ),
+        (
+            &[
+                "index",
+                "--actuation",
+                "prismatic",
+                "--pose",
+                "0,0,0.5",
+                "--limits",
+                "1e150,1,1",
+            ],
+            "supported range",
+        ),
+        (
+            &[
+                "index",
+                "--actuation",
+                "prismatic",
+                "--pose",
+                "0,0,0.5",
+                "--limits",
+                "1e-300,1,1",
+            ],
+            "supported range",
+        ),
+        (
+            &[
+                "index",
+                "--robot",
+                "pu3rpr",
+                "--pose",
+                "0.5,0,0",
+                "--limits",
+                "1e308,0.5,0.5,0.25",
+            ],
+            "supported range",
+        ),
+        (&["gmi", "--grid", "4294967296,4294967296,2"], "at most 1e7"),
+        (&["gmi", "--grid", "1000,1000,1000"], "at most 1e7"),
+    ];
+    assert_one_line_errors(cases);
+}

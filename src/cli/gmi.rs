@@ -14,7 +14,8 @@ use super::output::{Failure, fail, limits_json, usage};
 pub(super) struct GmiArgs {
     #[command(flatten)]
     common: Common,
-    /// Grid counts along x, y, z (cell midpoints are sampled).
+    /// Grid counts along x, y, z (cell midpoints are sampled); at most 1e7
+    /// samples in all.
     #[arg(long, value_name = "NX,NY,NZ", default_value = "41,41,41")]
     grid: Counts,
     /// Workspace box in metres. Default: the paper's, a 0.15 m square
