@@ -608,3 +608,40 @@ fn a_settings_file_with_absurd_limits_shows_a_message() {
             .all(|t| !t.contains("NaN") && !t.contains("inf"))
     );
 }
+
+#[test]
+fn a_shared_state_with_broken_cameras_is_repaired_and_says_so() {
+    // Distance 0 and a field of view of 0 blanked both 3D views before,
+    // with no message; an infinite distance was written back.
+    let text = r#"{"mode": "Explore",
+        "robot_camera": {"target": [0, 0, 0.25], "yaw": 0.5, "pitch": 0.35, "distance": 0, "fov_y": 0,
+                         "home": {"target": [0, 0, 0.25], "yaw": 0.5, "pitch": 0.35, "distance": 1.9}},
+        "velocity_camera": {"target": [0, 0, 0], "yaw": 0.7, "pitch": 0.4, "distance": 1e38, "fov_y": 0.7,
+                            "home": {"target": [0, 0, 0], "yaw": 0.7, "pitch": 0.4, "distance": -1}}}"#;
+    let state = manipulab::app::parse_state(text).unwrap();
+    let builder = Harness::builder()
+        .with_size(egui::vec2(1400.0, 900.0))
+        .with_max_steps(64);
+    let app = ManipulabApp::with_render_state(state, None);
+    let mut h = common::build(builder, app, None);
+    h.run();
+    let notice = h.state().notice().unwrap().to_owned();
+    assert!(
+        notice.contains("robot view's distance, field of view")
+            && notice.contains("velocity view's distance, home view"),
+        "{notice}"
+    );
+    assert!(has_text(&h, "⚠ the loaded state had an invalid"));
+    for c in [
+        h.state().state.robot_camera,
+        h.state().state.velocity_camera,
+    ] {
+        let c = c.unwrap();
+        assert!(c.distance.is_finite() && c.distance > 0.0 && c.distance <= 1e4);
+        assert!(c.fov_y > 0.05);
+        assert_eq!(c.repaired().1, Vec::<&str>::new());
+    }
+    // What is saved and shared is the repaired state.
+    let saved = serde_json::to_string(&h.state().state).unwrap();
+    assert!(!saved.contains("1e38") && !saved.contains("inf"), "{saved}");
+}

@@ -185,6 +185,59 @@ impl OrbitCamera {
     }
 }
 
+/// Distances (world units) and fields of view (rad) a camera may have.
+const DISTANCE: (f32, f32) = (1e-4, 1e4);
+const FOV: (f32, f32) = (0.087, 2.1);
+/// Largest |coordinate| of a target, world units.
+const MAX_TARGET: f32 = 1e4;
+
+impl OrbitCamera {
+    /// The camera with every field in its range: a non-finite or
+    /// out-of-range value (from a settings file or a shared link) is
+    /// replaced by the default camera's, a pitch is clamped short of the
+    /// poles. Returns the names of the fields it replaced (none for a
+    /// camera made by the UI).
+    pub fn repaired(mut self) -> (Self, Vec<&'static str>) {
+        let d = Self::default();
+        let mut fixed = Vec::new();
+        let target_ok = |t: [f32; 3]| t.iter().all(|v| v.is_finite() && v.abs() <= MAX_TARGET);
+        let distance_ok = |v: f32| v.is_finite() && (DISTANCE.0..=DISTANCE.1).contains(&v);
+        if !target_ok(self.target) {
+            self.target = d.target;
+            fixed.push("target");
+        }
+        if !self.yaw.is_finite() {
+            self.yaw = d.yaw;
+            fixed.push("yaw");
+        }
+        if !self.pitch.is_finite() {
+            self.pitch = d.pitch;
+            fixed.push("pitch");
+        }
+        self.pitch = self.pitch.clamp(-MAX_PITCH, MAX_PITCH);
+        if !distance_ok(self.distance) {
+            self.distance = d.distance;
+            fixed.push("distance");
+        }
+        if !(self.fov_y.is_finite() && (FOV.0..=FOV.1).contains(&self.fov_y)) {
+            self.fov_y = d.fov_y;
+            fixed.push("field of view");
+        }
+        let h = &mut self.home;
+        let home_ok = target_ok(h.target)
+            && h.yaw.is_finite()
+            && h.pitch.is_finite()
+            && distance_ok(h.distance);
+        if !home_ok {
+            self.home = d.home;
+            fixed.push("home view");
+        } else {
+            h.pitch = h.pitch.clamp(-MAX_PITCH, MAX_PITCH);
+        }
+        (self, fixed)
+    }
+}
+
 impl Default for OrbitCamera {
     fn default() -> Self {
         Self::new([0.0, 0.0, 0.25], 1.9, 0.5, 0.35)
@@ -198,6 +251,29 @@ mod tests {
 
     fn cam() -> OrbitCamera {
         OrbitCamera::new([0.0, 0.0, 0.0], 2.0, 0.0, 0.0)
+    }
+
+    #[test]
+    fn a_loaded_camera_is_repaired_field_by_field() {
+        let good = OrbitCamera::new([0.1, 0.0, 0.2], 1.5, 0.3, 0.2);
+        assert_eq!(good.repaired(), (good, vec![]));
+        let mut bad = good;
+        bad.distance = 0.0;
+        bad.fov_y = 0.0;
+        bad.yaw = f32::NAN;
+        let (fixed, names) = bad.repaired();
+        assert_eq!(names, vec!["yaw", "distance", "field of view"]);
+        assert_eq!(fixed.target, good.target);
+        assert_eq!(fixed.distance, OrbitCamera::default().distance);
+        assert!(fixed.project([0.1, 0.0, 0.2], [100.0, 100.0]).is_some());
+        for distance in [-1.0, 1e38, f32::INFINITY] {
+            let mut c = good;
+            c.distance = distance;
+            assert_eq!(c.repaired().1, vec!["distance"], "{distance}");
+        }
+        let mut far = good;
+        far.target = [1e30, 0.0, 0.0];
+        assert_eq!(far.repaired().1, vec!["target"]);
     }
 
     #[test]

@@ -193,6 +193,8 @@ struct Runtime {
     /// Paint the panels' background: true unless eframe's clear colour
     /// does it (the tests' harness clears to transparent).
     paint_background: bool,
+    /// What a loaded state had that was replaced, shown in the top bar.
+    notice: Option<String>,
 }
 
 impl Runtime {
@@ -214,6 +216,7 @@ impl Runtime {
             stable_text: false,
             playback_pose: None,
             paint_background: true,
+            notice: None,
         }
     }
 }
@@ -279,6 +282,27 @@ impl ManipulabApp {
     /// and the derived caches stay (the caches are rebuilt where the state
     /// differs). A state without cameras keeps the current ones.
     pub fn apply_state(&mut self, mut state: State) {
+        // A camera from a file or a link goes through the same checks as
+        // one the UI makes; what is replaced is said once.
+        let mut replaced = Vec::new();
+        for (name, slot) in [
+            ("robot", &mut state.robot_camera),
+            ("velocity", &mut state.velocity_camera),
+        ] {
+            if let Some(camera) = slot.take() {
+                let (camera, fixed) = camera.repaired();
+                if !fixed.is_empty() {
+                    replaced.push(format!("the {name} view's {}", fixed.join(", ")));
+                }
+                *slot = Some(camera);
+            }
+        }
+        self.runtime.notice = (!replaced.is_empty()).then(|| {
+            format!(
+                "⚠ the loaded state had an invalid {}: replaced by the default",
+                replaced.join("; ")
+            )
+        });
         if state.robot_camera.is_none() {
             state.robot_camera = self.state.robot_camera;
         }
@@ -396,6 +420,11 @@ impl ManipulabApp {
     /// [`status_json`](Self::status_json).
     pub fn landmarks(&self) -> &std::collections::BTreeMap<String, egui::Rect> {
         &self.runtime.landmarks
+    }
+
+    /// What a loaded state had that was replaced (its cameras), in words.
+    pub fn notice(&self) -> Option<&str> {
+        self.runtime.notice.as_deref()
     }
 
     /// The last export's outcome, in words.

@@ -60,6 +60,7 @@ impl ManipulabApp {
             "concepts": concepts,
             "renderer": self.runtime.gpu.as_ref().map(|g| g.adapter.clone()),
             "export_message": self.runtime.export_message,
+            "notice": self.runtime.notice,
             "widgets": self
                 .runtime
                 .landmarks
