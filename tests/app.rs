@@ -627,11 +627,11 @@ fn a_shared_state_with_broken_cameras_is_repaired_and_says_so() {
     h.run();
     let notice = h.state().notice().unwrap().to_owned();
     assert!(
-        notice.contains("robot view's distance, field of view")
-            && notice.contains("velocity view's distance, home view"),
+        notice.contains("robot view distance, field of view")
+            && notice.contains("velocity view distance, home view"),
         "{notice}"
     );
-    assert!(has_text(&h, "⚠ the loaded state had an invalid"));
+    assert!(has_text(&h, "⚠ invalid in the loaded state"));
     for c in [
         h.state().state.robot_camera,
         h.state().state.velocity_camera,
@@ -644,4 +644,9 @@ fn a_shared_state_with_broken_cameras_is_repaired_and_says_so() {
     // What is saved and shared is the repaired state.
     let saved = serde_json::to_string(&h.state().state).unwrap();
     assert!(!saved.contains("1e38") && !saved.contains("inf"), "{saved}");
+    // Said once: dismissed, it is gone.
+    h.get_by_label("Dismiss").click();
+    h.run();
+    assert!(h.state().notice().is_none());
+    assert!(!has_text(&h, "⚠ invalid in the loaded state"));
 }

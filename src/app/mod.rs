@@ -193,7 +193,8 @@ struct Runtime {
     /// Paint the panels' background: true unless eframe's clear colour
     /// does it (the tests' harness clears to transparent).
     paint_background: bool,
-    /// What a loaded state had that was replaced, shown in the top bar.
+    /// What a loaded state had that was replaced, shown under the top bar
+    /// until dismissed.
     notice: Option<String>,
 }
 
@@ -292,14 +293,14 @@ impl ManipulabApp {
             if let Some(camera) = slot.take() {
                 let (camera, fixed) = camera.repaired();
                 if !fixed.is_empty() {
-                    replaced.push(format!("the {name} view's {}", fixed.join(", ")));
+                    replaced.push(format!("{name} view {}", fixed.join(", ")));
                 }
                 *slot = Some(camera);
             }
         }
         self.runtime.notice = (!replaced.is_empty()).then(|| {
             format!(
-                "⚠ the loaded state had an invalid {}: replaced by the default",
+                "⚠ invalid in the loaded state, replaced by the default camera's: {}",
                 replaced.join("; ")
             )
         });
@@ -545,6 +546,18 @@ impl ManipulabApp {
         egui::Panel::top("top")
             .frame(side)
             .show(ui, |ui| top_bar::top_bar(self, ui));
+        if self.runtime.notice.is_some() {
+            egui::Panel::top("notice").frame(side).show(ui, |ui| {
+                ui.horizontal_wrapped(|ui| {
+                    if let Some(n) = &self.runtime.notice {
+                        ui.colored_label(egui::Color32::from_rgb(220, 50, 40), n);
+                    }
+                    if ui.small_button("Dismiss").clicked() {
+                        self.runtime.notice = None;
+                    }
+                });
+            });
+        }
         if self.state.mode == Mode::Plan {
             // Full width: five plots side by side.
             egui::Panel::bottom("plan-plots")

@@ -43,9 +43,6 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     egui::Theme::Dark
                 });
             }
-            if let Some(n) = &app.runtime.notice {
-                ui.colored_label(egui::Color32::from_rgb(220, 50, 40), n);
-            }
             if let Some(ms) = app.runtime.stats.median_ms()
                 && !app.runtime.stable_text
             {
