@@ -406,6 +406,11 @@ fn absurd_limits_and_grids_are_one_line_errors_not_hangs() {
         ),
         (&["gmi", "--grid", "4294967296,4294967296,2"], "at most 1e7"),
         (&["gmi", "--grid", "1000,1000,1000"], "at most 1e7"),
+        // A negative count names its flag (it read as an unknown argument).
+        (&["plan", "--seed", "-1"], "--seed"),
+        (&["plan", "--stages", "-3"], "--stages"),
+        (&["plan", "--levels", "-41"], "--levels"),
+        (&["plan", "--population", "-5"], "--population"),
     ];
     assert_one_line_errors(cases);
 }

@@ -51,16 +51,16 @@ pub struct PlanArgs {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     n: f64,
     /// Number of stages N.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, allow_negative_numbers = true)]
     stages: usize,
     /// Levels S per free coordinate (R) or of k_d (P and --variant gain).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     levels: Option<usize>,
     /// Index used for m: volume, axial or angular.
     #[arg(long, default_value = "volume")]
     index: TaskPart,
     /// GA seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     seed: u64,
     /// R: free pose coordinates, e.g. beta or alpha,beta (the others follow the path).
     #[arg(long, default_value = "beta")]
@@ -94,10 +94,10 @@ pub struct PlanArgs {
     )]
     kd_range: Numbers<2>,
     /// GA population.
-    #[arg(long, default_value_t = 60)]
+    #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
     population: usize,
     /// GA generation limit.
-    #[arg(long, default_value_t = 300)]
+    #[arg(long, default_value_t = 300, allow_negative_numbers = true)]
     generations: usize,
     /// GA crossover probability.
     #[arg(long, default_value_t = 0.9)]
@@ -106,10 +106,10 @@ pub struct PlanArgs {
     #[arg(long, default_value_t = 0.05)]
     mutation: f64,
     /// GA elite individuals kept.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
     elitism: usize,
     /// GA: stop after this many generations without improvement.
-    #[arg(long, default_value_t = 60)]
+    #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
     stall: usize,
     /// Print JSON.
     #[arg(long)]
