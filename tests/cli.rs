@@ -406,6 +406,12 @@ fn absurd_limits_and_grids_are_one_line_errors_not_hangs() {
         ),
         (&["gmi", "--grid", "4294967296,4294967296,2"], "at most 1e7"),
         (&["gmi", "--grid", "1000,1000,1000"], "at most 1e7"),
+        // A pose far beyond reach: a clear range, not "leg length inf m".
+        (&["index", "--pose", "1e300,0,0.5"], "supported range"),
+        (
+            &["index", "--robot", "pu3rpr", "--pose", "0.5,1e300,0"],
+            "supported range",
+        ),
         // A negative count names its flag (it read as an unknown argument).
         (&["plan", "--seed", "-1"], "--seed"),
         (&["plan", "--stages", "-3"], "--stages"),

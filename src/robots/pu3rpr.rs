@@ -234,6 +234,14 @@ impl Pu3rpr {
                 }
                 .into());
             }
+            if v.abs() > crate::robots::MAX_POSE {
+                return Err(InputError::OutOfRange {
+                    what: "pose coordinate",
+                    value: v,
+                    range: "|coordinate| ≤ 1e3 (m or rad)",
+                }
+                .into());
+            }
         }
         let l = self.joints(x);
         self.check_joints(&l)?;

@@ -288,6 +288,14 @@ impl Rpc3 {
                 }
                 .into());
             }
+            if v.abs() > crate::robots::MAX_POSE {
+                return Err(InputError::OutOfRange {
+                    what: "pose coordinate",
+                    value: v,
+                    range: "|coordinate| ≤ 1e3 (m or rad)",
+                }
+                .into());
+            }
         }
         let legs = self.legs(p);
         let g = &self.geometry;
