@@ -11,10 +11,15 @@ use manipulab::app::{ManipulabApp, State};
 mod common;
 
 fn harness() -> Harness<'static, ManipulabApp> {
+    harness_at(State::default())
+}
+
+/// The app started from `state` (as from a settings file or a link).
+fn harness_at(state: State) -> Harness<'static, ManipulabApp> {
     let builder = Harness::builder()
         .with_size(egui::vec2(1400.0, 900.0))
         .with_max_steps(64);
-    let app = ManipulabApp::with_render_state(State::default(), None);
+    let app = ManipulabApp::with_render_state(state, None);
     let mut h = common::build(builder, app, None);
     h.run();
     h
@@ -574,12 +579,7 @@ fn a_state_round_trips_through_json_and_the_link() {
     assert_eq!(from_link, state);
     // An app started from it holds the same state, cameras included, after
     // its frames.
-    let builder = Harness::builder()
-        .with_size(egui::vec2(1400.0, 900.0))
-        .with_max_steps(64);
-    let app = ManipulabApp::with_render_state(from_link, None);
-    let mut h2 = common::build(builder, app, None);
-    h2.run();
+    let h2 = harness_at(from_link);
     assert_eq!(h2.state().state, state);
 }
 
@@ -589,12 +589,7 @@ fn a_settings_file_with_absurd_limits_shows_a_message() {
     // app never drew its first frame.
     let text = r#"{"rpc3_prismatic": [{"min": -1e308, "max": 1e308}, {"min": -1, "max": 1}, {"min": -1, "max": 1}]}"#;
     let state = manipulab::app::parse_state(text).unwrap();
-    let builder = Harness::builder()
-        .with_size(egui::vec2(1400.0, 900.0))
-        .with_max_steps(64);
-    let app = ManipulabApp::with_render_state(state, None);
-    let mut h = common::build(builder, app, None);
-    h.run();
+    let h = harness_at(state);
     let msg = h.state().evaluation().readout.clone().unwrap_err();
     assert!(msg.contains("supported range"), "{msg}");
     assert!(
@@ -619,12 +614,7 @@ fn a_shared_state_with_broken_cameras_is_repaired_and_says_so() {
         "velocity_camera": {"target": [0, 0, 0], "yaw": 0.7, "pitch": 0.4, "distance": 1e38, "fov_y": 0.7,
                             "home": {"target": [0, 0, 0], "yaw": 0.7, "pitch": 0.4, "distance": -1}}}"#;
     let state = manipulab::app::parse_state(text).unwrap();
-    let builder = Harness::builder()
-        .with_size(egui::vec2(1400.0, 900.0))
-        .with_max_steps(64);
-    let app = ManipulabApp::with_render_state(state, None);
-    let mut h = common::build(builder, app, None);
-    h.run();
+    let mut h = harness_at(state);
     let notice = h.state().notice().unwrap().to_owned();
     assert!(
         notice.contains("robot view distance, field of view")

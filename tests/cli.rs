@@ -343,55 +343,20 @@ fn plan_bad_input() {
 fn absurd_limits_and_grids_are_one_line_errors_not_hangs() {
     // Speed limits the model cannot carry (a hang in the SVD and NaN output
     // before); a grid whose sample count overflows or would take hours.
+    let prismatic = |limits: &'static str| -> Vec<&'static str> {
+        let pose = ["index", "--actuation", "prismatic", "--pose", "0,0,0.5"];
+        pose.into_iter().chain(["--limits", limits]).collect()
+    };
+    let absurd: Vec<Vec<&str>> = ["1e308,1,1", "-1e308:1e308,1,1", "1e150,1,1", "1e-300,1,1"]
+        .into_iter()
+        .map(prismatic)
+        .collect();
+    let cases: Vec<(&[&str], &str)> = absurd
+        .iter()
+        .map(|a| (a.as_slice(), "supported range"))
+        .collect();
+    assert_one_line_errors(&cases);
     let cases: &[(&[&str], &str)] = &[
-        (
-            &[
-                "index",
-                "--actuation",
-                "prismatic",
-                "--pose",
-                "0,0,0.5",
-                "--limits",
-                "1e308,1,1",
-            ],
-            "supported range",
-        ),
-        (
-            &[
-                "index",
-                "--actuation",
-                "prismatic",
-                "--pose",
-                "0,0,0.5",
-                "--limits",
-                "-1e308:1e308,1,1",
-            ],
-            "supported range",
-        ),
-        (
-            &[
-                "index",
-                "--actuation",
-                "prismatic",
-                "--pose",
-                "0,0,0.5",
-                "--limits",
-                "1e150,1,1",
-            ],
-            "supported range",
-        ),
-        (
-            &[
-                "index",
-                "--actuation",
-                "prismatic",
-                "--pose",
-                "0,0,0.5",
-                "--limits",
-                "1e-300,1,1",
-            ],
-            "supported range",
-        ),
         (
             &[
                 "index",

@@ -8,7 +8,7 @@ use egui_plot::{Plot, PlotResponse, PlotUi};
 use egui_wgpu::RenderState;
 use egui_wgpu::wgpu;
 
-use super::render::overlay_pipeline;
+use super::render::{Overlay, overlay_pipeline};
 
 /// The fill pipeline and its colour (one colour for every fill of a frame:
 /// the theme's `extreme_bg_color`, which egui_plot would paint).
@@ -18,25 +18,6 @@ pub struct Fills {
     color: wgpu::Buffer,
     queue: wgpu::Queue,
     written: std::cell::Cell<Option<[f32; 4]>>,
-}
-
-/// The paint callback of one fill.
-struct FillCallback {
-    pipeline: wgpu::RenderPipeline,
-    bind: wgpu::BindGroup,
-}
-
-impl egui_wgpu::CallbackTrait for FillCallback {
-    fn paint(
-        &self,
-        _info: egui::PaintCallbackInfo,
-        pass: &mut wgpu::RenderPass<'static>,
-        _resources: &egui_wgpu::CallbackResources,
-    ) {
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &self.bind, &[]);
-        pass.draw(0..3, 0..1);
-    }
 }
 
 impl Fills {
@@ -86,14 +67,14 @@ impl Fills {
 
     /// A callback that fills its rect with `color` (opaque; every fill of
     /// a frame has the last colour asked for).
-    fn fill(&self, color: egui::Color32) -> FillCallback {
+    fn fill(&self, color: egui::Color32) -> Overlay {
         let c = color.to_normalized_gamma_f32();
         if self.written.get() != Some(c) {
             self.queue
                 .write_buffer(&self.color, 0, bytemuck::cast_slice(&c));
             self.written.set(Some(c));
         }
-        FillCallback {
+        Overlay {
             pipeline: self.pipeline.clone(),
             bind: self.bind.clone(),
         }

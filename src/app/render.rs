@@ -79,13 +79,14 @@ struct Placement {
     pad: [f32; 2],
 }
 
-/// The paint callback that composites a view's image into egui's pass.
-pub struct Composite {
-    pipeline: wgpu::RenderPipeline,
-    bind: wgpu::BindGroup,
+/// The paint callback of an [`overlay_pipeline`]: one triangle over the
+/// callback's rect with one bind group (a view's image, a fill's colour).
+pub struct Overlay {
+    pub(super) pipeline: wgpu::RenderPipeline,
+    pub(super) bind: wgpu::BindGroup,
 }
 
-impl egui_wgpu::CallbackTrait for Composite {
+impl egui_wgpu::CallbackTrait for Overlay {
     fn paint(
         &self,
         _info: egui::PaintCallbackInfo,
@@ -510,7 +511,7 @@ impl Renderer3d {
         rs: &RenderState,
         target: &mut ViewTarget,
         origin: [f32; 2],
-    ) -> Composite {
+    ) -> Overlay {
         if target.placed_at != Some(origin) {
             let p = Placement {
                 origin,
@@ -520,7 +521,7 @@ impl Renderer3d {
                 .write_buffer(&target.placement, 0, bytemuck::bytes_of(&p));
             target.placed_at = Some(origin);
         }
-        Composite {
+        Overlay {
             pipeline: self.composite.clone(),
             bind: target.composite_bind.clone(),
         }

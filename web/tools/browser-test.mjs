@@ -11,8 +11,8 @@
 // readouts, plan progress, frame count, widget rectangles). Prints one line
 // per test and a closing "N passed, M failed"; exits 1 when one failed.
 import { chromium } from "playwright-core";
-import http from "node:http";
 import fs from "node:fs";
+import { serveBundle } from "./serve.mjs";
 import path from "node:path";
 import { execFileSync } from "node:child_process";
 
@@ -25,26 +25,7 @@ if (!fs.existsSync(path.join(bundle, "index.html"))) {
   process.exit(2);
 }
 
-// ---- a static server for the bundle --------------------------------------
-const types = {
-  ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm",
-  ".json": "application/json", ".svg": "image/svg+xml",
-};
-const server = http.createServer((req, res) => {
-  let p = decodeURIComponent(new URL(req.url, "http://localhost").pathname);
-  const noWorker = p.startsWith("/noworker/");
-  if (noWorker) p = p.slice("/noworker".length);
-  if (p.endsWith("/")) p += "index.html";
-  const file = path.join(bundle, path.normalize(p));
-  if (!file.startsWith(bundle) || (noWorker && p === "/worker.js") || !fs.existsSync(file)) {
-    res.writeHead(404).end("not found");
-    return;
-  }
-  res.writeHead(200, { "content-type": types[path.extname(file)] ?? "application/octet-stream" });
-  fs.createReadStream(file).pipe(res);
-});
-await new Promise((ok) => server.listen(0, "127.0.0.1", ok));
-const base = `http://127.0.0.1:${server.address().port}`;
+const { server, base } = await serveBundle(bundle);
 
 // ---- the harness ----------------------------------------------------------
 const results = [];

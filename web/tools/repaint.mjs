@@ -10,8 +10,8 @@
 // Scenes: Explore with the velocity view's sweep, Concepts with eq. 3.4's
 // sweep. Prints one line per scene.
 import { chromium } from "playwright-core";
-import http from "node:http";
 import fs from "node:fs";
+import { serveBundle } from "./serve.mjs";
 import path from "node:path";
 
 const bundle = path.resolve(process.argv[2] ?? "target/web-bundle");
@@ -21,23 +21,7 @@ if (!fs.existsSync(path.join(bundle, "index.html"))) {
   console.error(`no bundle in ${bundle}: run scripts/web-build first`);
   process.exit(2);
 }
-const types = {
-  ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm",
-  ".json": "application/json", ".svg": "image/svg+xml",
-};
-const server = http.createServer((req, res) => {
-  let p = decodeURIComponent(new URL(req.url, "http://localhost").pathname);
-  if (p.endsWith("/")) p += "index.html";
-  const file = path.join(bundle, path.normalize(p));
-  if (!file.startsWith(bundle) || !fs.existsSync(file)) {
-    res.writeHead(404).end("not found");
-    return;
-  }
-  res.writeHead(200, { "content-type": types[path.extname(file)] ?? "application/octet-stream" });
-  fs.createReadStream(file).pipe(res);
-});
-await new Promise((ok) => server.listen(0, "127.0.0.1", ok));
-const base = `http://127.0.0.1:${server.address().port}`;
+const { server, base } = await serveBundle(bundle);
 
 const scenes = {
   "Explore, sweep playing": { mode: "Explore", settings: { display: { sweep: true } } },
