@@ -21,12 +21,12 @@ pub struct Limit {
 /// or rad/s): far beyond any actuator, and small enough that the polytope's
 /// volume (up to `(2·MAX_SPEED·|J|)^d`) and the conventional indices stay
 /// finite in `f64`.
-pub const MAX_SPEED: f64 = 1e6;
+pub const MAX_SPEED: f64 = 1e9;
 
 /// Smallest non-zero half-width `(max − min)/2` of a limit (a locked
 /// actuator, half-width 0, is allowed): below it the polytope's volume
 /// would underflow.
-pub const MIN_SPEED: f64 = 1e-9;
+pub const MIN_SPEED: f64 = 1e-12;
 
 impl Limit {
     /// `[−v, v]`, checked: `v` must be finite and non-negative.
@@ -51,7 +51,7 @@ impl Limit {
         if min > max {
             return Err(InputError::MinAboveMax { min, max });
         }
-        const RANGE: &str = "|speed| ≤ 1e6 per second (m/s or rad/s)";
+        const RANGE: &str = "|speed| ≤ 1e9 per second (m/s or rad/s)";
         for (what, value) in [("limit min", min), ("limit max", max)] {
             if value.abs() > MAX_SPEED {
                 return Err(InputError::OutOfRange {
@@ -66,7 +66,7 @@ impl Limit {
             return Err(InputError::OutOfRange {
                 what: "limit half-width (max − min)/2",
                 value: half,
-                range: "0 (a locked actuator) or ≥ 1e-9 per second",
+                range: "0 (a locked actuator) or ≥ 1e-12 per second",
             });
         }
         Ok(Self { min, max })
@@ -127,7 +127,7 @@ mod tests {
 
     #[test]
     fn absurd_speeds_are_errors_that_name_the_bound() {
-        for (lo, hi) in [(-1e308, 1e308), (0.0, 1e150), (-2e6, 0.0), (0.0, 1e-300)] {
+        for (lo, hi) in [(-1e308, 1e308), (0.0, 1e150), (-2e9, 0.0), (0.0, 1e-300)] {
             let msg = Limit::new(lo, hi).unwrap_err().to_string();
             assert!(msg.contains("supported range"), "{msg}");
             assert!(!msg.contains('\n'), "one line: {msg}");

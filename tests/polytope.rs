@@ -362,3 +362,120 @@ proptest! {
         prop_assert!((slab.mu_max - z.mu_max).abs() <= 1e-8 * z.mu_max);
     }
 }
+
+/// Both robots' velocity models at a regular pose, with their default limits.
+fn robot_models(scale: &[f64]) -> Vec<(&'static str, manipulab::VelocityModel)> {
+    use manipulab::robots::pu3rpr::Pu3rpr;
+    use manipulab::robots::rpc3::{Actuation, Rpc3};
+    let scaled = |lims: Vec<Limit>| -> Vec<Limit> {
+        lims.iter()
+            .zip(scale.iter().cycle())
+            .map(|(l, c)| Limit::new(l.min * c, l.max * c).unwrap())
+            .collect()
+    };
+    let rpc = Rpc3::default()
+        .velocity_model(
+            [0.03, -0.02, 0.55],
+            Actuation::Mixed,
+            &scaled(Actuation::Mixed.default_limits()),
+        )
+        .unwrap();
+    let pu = Pu3rpr::default();
+    let pu_lims = scaled(pu.default_limits());
+    let pu = pu.velocity_model([0.6, 0.1, -0.05], &pu_lims).unwrap();
+    vec![("rpc3", rpc), ("pu3rpr", pu)]
+}
+
+/// Volumes of each group's zonotope, the mixed polytope and the consistent
+/// polytope, with μmin and whether the origin is inside.
+fn volumes(m: &manipulab::VelocityModel) -> Vec<(f64, f64, bool)> {
+    let sums = m.sum_polytopes().unwrap();
+    let mut out: Vec<(f64, f64, bool)> = sums
+        .groups
+        .iter()
+        .chain(std::iter::once(&sums.mixed))
+        .map(|z| {
+            let s = z.summary();
+            (s.volume, s.mu_min, s.origin_inside)
+        })
+        .collect();
+    let c = m.consistent_polytope().unwrap().summary().unwrap();
+    out.push((c.volume, c.mu_min, c.origin_inside));
+    out
+}
+
+/// Issue #13: limits × c give volume × c^d and μmin × c, for every group,
+/// the mixed and the consistent polytope of both robots, from c = 1e-9 to
+/// 1e9 (the tolerances are relative to the generators' scale).
+#[test]
+fn scale_invariance_from_1e_minus_9_to_1e9() {
+    let base: Vec<Vec<(f64, f64, bool)>> = robot_models(&[1.0])
+        .iter()
+        .map(|(_, m)| volumes(m))
+        .collect();
+    for e in -9..=9 {
+        let c = 10f64.powi(e);
+        for ((name, m), b) in robot_models(&[c]).iter().zip(&base) {
+            let d = m.dim() as i32;
+            for (k, (got, want)) in volumes(m).iter().zip(b).enumerate() {
+                if want.0 == 0.0 {
+                    // A flat group (the PU-3RPR's one cylinder) stays flat.
+                    assert!(got.0 == 0.0 && !got.2, "{name} polytope {k} at c = {c:e}");
+                    continue;
+                }
+                assert!(want.2, "{name} polytope {k} at c = 1");
+                assert_relative_eq!(got.0, want.0 * c.powi(d), max_relative = 1e-9);
+                assert_relative_eq!(got.1, want.1 * c, max_relative = 1e-9);
+                assert!(
+                    got.2,
+                    "{name} polytope {k}: origin reported outside at c = {c:e}"
+                );
+            }
+        }
+    }
+}
+
+/// Issue #13: one actuator 1e9 times slower or faster than the others used
+/// to flatten the polytope (volume exactly 0, origin outside) because the
+/// flatness test was relative to the whole extent. Scaling one limit by c
+/// scales each zonotope's volume by an amount the determinant sum gives
+/// exactly; the mixed polytope keeps the origin inside and a positive
+/// volume, and matches the determinant sum of its own generators.
+#[test]
+fn one_actuator_far_from_the_others_keeps_its_volume() {
+    for c in [1e-9, 1e-6, 1e6, 1e9] {
+        // Scale only the first actuator of each robot.
+        let mut scale = vec![1.0; 6];
+        scale[0] = c;
+        for (name, m) in robot_models(&scale) {
+            let sums = m.sum_polytopes().unwrap();
+            for z in sums.groups.iter().chain(std::iter::once(&sums.mixed)) {
+                if z.generators().len() < m.dim() {
+                    continue; // the PU-3RPR's cylinder alone is flat
+                }
+                let s = z.summary();
+                assert!(s.volume > 0.0, "{name} c = {c:e}: volume 0");
+                assert!(s.origin_inside, "{name} c = {c:e}: origin outside");
+                assert!(s.mu_min > 0.0 && s.mu_min.is_finite());
+                // Independent: the box corners' hull would lose the thin
+                // direction; the triple-product sum of the generators does not.
+                let g = z.generators();
+                let mut raw = 0.0;
+                if m.dim() == 3 {
+                    for i in 0..g.len() {
+                        for j in i + 1..g.len() {
+                            for k in j + 1..g.len() {
+                                let (a, b, cc) = (g[i], g[j], g[k]);
+                                raw += (a[0] * (b[1] * cc[2] - b[2] * cc[1])
+                                    - a[1] * (b[0] * cc[2] - b[2] * cc[0])
+                                    + a[2] * (b[0] * cc[1] - b[1] * cc[0]))
+                                    .abs();
+                            }
+                        }
+                    }
+                    assert_relative_eq!(s.volume, 8.0 * raw, max_relative = 1e-9);
+                }
+            }
+        }
+    }
+}

@@ -18,8 +18,8 @@ pub(super) struct Common {
     #[arg(long, default_value = "mixed")]
     pub(super) actuation: Actuation,
     /// Speed limits, one per actuator, prismatic first: V for ±V, or MIN:MAX
-    /// (m/s for prismatic, rad/s for revolute), each within ±1e6 and, unless
-    /// 0 (a locked actuator), at least 1e-9 wide. Default: 0.25 m/s, 0.5 rad/s
+    /// (m/s for prismatic, rad/s for revolute), each within ±1e9 and, unless
+    /// 0 (a locked actuator), at least 1e-12 wide. Default: 0.25 m/s, 0.5 rad/s
     /// (3-RPC); cables 0.5 m/s and cylinder 0.25 m/s (PU-3RPR, l1, l2, l3, d).
     #[arg(long, value_name = "V1,V2,…", allow_hyphen_values = true)]
     pub(super) limits: Option<LimitList>,

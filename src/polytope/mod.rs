@@ -29,7 +29,7 @@ pub type P3 = [f64; 3];
 
 /// Relative tolerance for "parallel", "in the plane" and "on the facet".
 pub(crate) const REL_TOL: f64 = 1e-10;
-/// Relative volume below which a polytope counts as flat (volume 0):
+/// Relative volume below which the consistent polytope counts as flat (volume 0):
 /// `vol ≤ FLAT_TOL · (2L)^d`, `L` the polytope's extent.
 pub(crate) const FLAT_TOL: f64 = 1e-12;
 

@@ -5,9 +5,7 @@ use std::collections::HashMap;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use super::{
-    FLAT_TOL, P3, PolytopeError, PolytopeIndices, REL_TOL, add, cross, dot, norm, scale, sub,
-};
+use super::{P3, PolytopeError, PolytopeIndices, REL_TOL, add, cross, dot, norm, scale, sub};
 use crate::error::InputError;
 use crate::limits::Limit;
 
@@ -193,10 +191,26 @@ impl Zonotope {
             }
             q
         };
+        // A generator with no component along the kept rows can come out of
+        // the Jacobian with rounding noise there instead of exact zeros;
+        // noise is judged against the generator's own length, never
+        // against the other generators'.
+        let generators = self
+            .generators
+            .iter()
+            .map(|g| {
+                let q = pick(g);
+                if norm(q) <= PROJECTION_NOISE * norm(*g) {
+                    [0.0; 3]
+                } else {
+                    q
+                }
+            })
+            .collect();
         Ok(Self {
             dim: rows.len(),
             center: pick(&self.center),
-            generators: self.generators.iter().map(pick).collect(),
+            generators,
         })
     }
 
@@ -217,30 +231,54 @@ impl Zonotope {
         self.generators.iter().map(|g| norm(*g)).sum()
     }
 
-    /// Indices of the generators that are not (numerically) zero.
+    /// Indices of the generators that are not zero. Exact: a generator's
+    /// size is never judged against the others' (an actuator 10⁻¹² times
+    /// slower than the rest still spans its direction); rounding noise
+    /// left by a projection is removed in [`Zonotope::project`], relative
+    /// to each generator's own length.
     fn nonzero(&self) -> Vec<usize> {
-        let tiny = 1e-14 * self.extent();
         (0..self.generators.len())
-            .filter(|&k| {
-                let n = norm(self.generators[k]);
-                n > tiny && n > 0.0
-            })
+            .filter(|&k| norm(self.generators[k]) > 0.0)
             .collect()
+    }
+
+    /// Whether the support `h(u) = u·c + Σ|u·g_k|` is positive beyond its
+    /// rounding error, which is relative to the terms that make it up (not
+    /// to the zonotope's extent): with the centre at the origin any
+    /// generator with a component along `u` makes it positive, whatever
+    /// the other generators' sizes.
+    fn support_positive(&self, u: P3) -> bool {
+        let uc = dot(u, self.center);
+        let hs: f64 = self.generators.iter().map(|g| dot(u, *g).abs()).sum();
+        uc + hs > REL_TOL * (uc.abs() + hs)
     }
 
     /// Exact volume `vol_d = 2^d Σ_{|S| = d} |det G_S|` over all d-subsets
     /// of generators (DESIGN §2). `O(n^d)`; 20 determinants for a 3×6
-    /// Jacobian. Flat zonotopes (relative volume below 1e-12) give 0.
+    /// Jacobian.
+    ///
+    /// A subset counts as flat (its determinant is rounding noise) when
+    /// `|det G_S|` is at most `REL_TOL` times the product of its
+    /// generators' lengths (in 3-D: `|g_i × g_j| |g_k|`) — the same test
+    /// that puts a generator in a facet's plane, so `volume() > 0` exactly
+    /// when the boundary has two-sided facets. Relative to each subset's
+    /// own lengths, the test is invariant under scaling any generator:
+    /// limits × c give volume × c^d, and one actuator far slower than the
+    /// others still counts (tested from c = 1e-9 to 1e9).
     pub fn volume(&self) -> f64 {
         let g = &self.generators;
         let n = g.len();
-        let raw = match self.dim {
+        match self.dim {
             1 => 2.0 * g.iter().map(|v| v[0].abs()).sum::<f64>(),
             2 => {
                 let mut s = 0.0;
                 for i in 0..n {
+                    let ni = g[i][0].hypot(g[i][1]);
                     for j in i + 1..n {
-                        s += (g[i][0] * g[j][1] - g[i][1] * g[j][0]).abs();
+                        let d = (g[i][0] * g[j][1] - g[i][1] * g[j][0]).abs();
+                        if d > REL_TOL * ni * g[j][0].hypot(g[j][1]) {
+                            s += d;
+                        }
                     }
                 }
                 4.0 * s
@@ -250,19 +288,20 @@ impl Zonotope {
                 for i in 0..n {
                     for j in i + 1..n {
                         let c = cross(g[i], g[j]);
+                        let nc = norm(c);
+                        if nc <= REL_TOL * norm(g[i]) * norm(g[j]) {
+                            continue;
+                        }
                         for gk in &g[j + 1..] {
-                            s += dot(c, *gk).abs();
+                            let d = dot(c, *gk).abs();
+                            if d > REL_TOL * nc * norm(*gk) {
+                                s += d;
+                            }
                         }
                     }
                 }
                 8.0 * s
             }
-        };
-        let l2 = 2.0 * self.extent();
-        if raw <= FLAT_TOL * l2.powi(self.dim as i32) {
-            0.0
-        } else {
-            raw
         }
     }
 
@@ -333,12 +372,13 @@ impl Zonotope {
         let volume = self.volume();
         let nz = self.nonzero();
         let l = self.extent();
-        let inside_tol = REL_TOL * l.max(norm(self.center));
         match self.dim {
             1 => {
                 let lo = self.center[0] - l;
                 let hi = self.center[0] + l;
-                let inside = volume > 0.0 && lo < -inside_tol && hi > inside_tol;
+                let inside = volume > 0.0
+                    && self.support_positive([1.0, 0.0, 0.0])
+                    && self.support_positive([-1.0, 0.0, 0.0]);
                 let verts = if nz.is_empty() { 1 } else { 2 };
                 PolytopeIndices::new(
                     1,
@@ -358,7 +398,9 @@ impl Zonotope {
                     .map(|f| f.offset)
                     .fold(f64::INFINITY, f64::min);
                 let mu_max = b.vertices.iter().map(|v| norm(v.point)).fold(0.0, f64::max);
-                let inside = volume > 0.0 && mu_min > inside_tol;
+                let inside = volume > 0.0
+                    && mu_min > 0.0
+                    && b.facets.iter().all(|f| self.support_positive(f.normal));
                 PolytopeIndices::new(
                     2,
                     volume,
@@ -373,12 +415,16 @@ impl Zonotope {
                 let mut faces = 0usize;
                 let mut edges = 0usize;
                 let mut h_min = f64::INFINITY;
+                let mut positive = true;
                 let mut r2_max: f64 = 0.0;
                 let c = self.center;
                 let mut scratch: Vec<[f64; 2]> = Vec::new();
                 self.for_each_plane(&nz, |pl| {
                     faces += 2;
                     h_min = h_min.min(pl.h_plus).min(pl.h_minus);
+                    positive = positive
+                        && self.support_positive(pl.u)
+                        && self.support_positive(scale(pl.u, -1.0));
                     let mut visit = |v: P3| {
                         let w = sub(scale(c, 2.0), v);
                         r2_max = r2_max.max(dot(v, v)).max(dot(w, w));
@@ -413,7 +459,7 @@ impl Zonotope {
                 // Every edge is shared by two faces.
                 let e = edges / 2;
                 let verts = 2 + e - faces;
-                let inside = volume > 0.0 && h_min > inside_tol;
+                let inside = volume > 0.0 && h_min > 0.0 && positive;
                 PolytopeIndices::new(3, volume, h_min, r2_max.sqrt(), inside, verts, faces)
             }
         }
@@ -583,6 +629,10 @@ impl Zonotope {
         out
     }
 }
+
+/// Relative length below which a projected generator is rounding noise
+/// (a few ulps of its unprojected length).
+const PROJECTION_NOISE: f64 = 1e-13;
 
 /// An orthonormal basis `(e1, e2)` of the plane with unit normal `u`, with
 /// `e1 ∥ g` and `(e1, e2, u)` right-handed, so counter-clockwise in
