@@ -11,6 +11,11 @@ use crate::error::InputError;
 use crate::limits::Limit;
 use crate::polytope::{P3, PolytopeError, PolytopeIndices, SlabPolytope, Zonotope};
 
+/// Iteration limit of every SVD of a limit-scaled Jacobian (at most 3 × 6:
+/// it converges in a few dozen sweeps); beyond it the SVD reports failure
+/// instead of looping.
+const SVD_ITERATIONS: usize = 1000;
+
 /// The physical type of an actuator, which fixes the unit of its speed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -250,12 +255,16 @@ impl VelocityModel {
         }
         let js = self.scaled_jacobian();
         let mut axes = Matrix3::zeros();
-        if js.iter().all(|v| v.is_finite()) && js.ncols() > 0 {
-            let svd = js.svd(true, false);
-            if let Some(u) = svd.u {
+        let scale = js.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if js.iter().all(|v| v.is_finite()) && js.ncols() > 0 && scale > 0.0 {
+            // Scaled to entries ≤ 1 and bounded like `conventional`'s: an
+            // unbounded SVD looped for ever on limits of 1e308.
+            if let Some(svd) = (&js / scale).try_svd(true, false, f64::EPSILON, SVD_ITERATIONS)
+                && let Some(u) = svd.u
+            {
                 for k in 0..svd.singular_values.len().min(3) {
                     for r in 0..u.nrows().min(3) {
-                        axes[(r, k)] = u[(r, k)] * svd.singular_values[k];
+                        axes[(r, k)] = u[(r, k)] * svd.singular_values[k] * scale;
                     }
                 }
             }
@@ -326,7 +335,7 @@ impl VelocityModel {
         if !scale.is_finite() || scale == 0.0 {
             return (0.0, 0.0);
         }
-        let Some(svd) = (js / scale).try_svd(false, false, f64::EPSILON, 1000) else {
+        let Some(svd) = (js / scale).try_svd(false, false, f64::EPSILON, SVD_ITERATIONS) else {
             return (0.0, 0.0);
         };
         let sv = svd.singular_values * scale;

@@ -3,10 +3,13 @@
 pub mod analysis;
 #[cfg(feature = "app")]
 pub mod app;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;
 pub mod document;
 pub mod error;
 pub mod indices;
 pub mod limits;
+pub mod numfmt;
 pub mod planning;
 pub mod polytope;
 pub mod robots;

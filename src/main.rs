@@ -1,64 +1,44 @@
 //! The `manipulab` binary: the desktop app (no arguments, or `app`) and the
-//! command line (`index`, `gmi`, `plan`).
-
-#[cfg(not(target_arch = "wasm32"))]
-mod cli;
+//! command line (`index`, `gmi`, `plan`), whose whole logic is
+//! [`manipulab::cli::execute`].
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {
-    use clap::Parser as _;
-    use clap::error::ErrorKind;
+    use manipulab::cli::{Invocation, execute};
     use std::io::Write as _;
 
-    let parsed = match cli::Cli::try_parse() {
-        Ok(c) => c,
-        Err(e) => match e.kind() {
-            ErrorKind::DisplayHelp
-            | ErrorKind::DisplayVersion
-            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => e.exit(),
-            _ => {
-                // One line that names the bad value; clap's usage hints stay out.
-                // (The first paragraph, joined: "required arguments were not
-                // provided: --pose <X,Y,Z>".)
-                let text = e.to_string();
-                let line: Vec<&str> = text
-                    .lines()
-                    .take_while(|l| !l.trim().is_empty())
-                    .map(str::trim)
-                    .collect();
-                eprintln!("{}", line.join(" "));
-                std::process::exit(2);
-            }
-        },
-    };
-    #[cfg(feature = "app")]
-    if let Some(file) = parsed.app() {
-        let initial = file.map(|path| {
-            let parsed = std::fs::read_to_string(path)
-                .map_err(|e| e.to_string())
-                .and_then(|text| manipulab::app::parse_state(&text));
-            parsed.unwrap_or_else(|e| {
-                eprintln!("error: settings file {}: {e}", path.display());
-                std::process::exit(2);
-            })
-        });
-        if let Err(e) = manipulab::app::run_native(initial) {
-            eprintln!("error: could not open the app: {e}");
-            std::process::exit(1);
-        }
-        return;
-    }
-    match cli::run(parsed) {
-        Ok(out) => {
-            let mut stdout = std::io::stdout().lock();
+    match execute(std::env::args_os()) {
+        Invocation::Done(out) => {
             // A closed pipe (`| head`) is not an error worth a panic.
-            let _ = stdout.write_all(out.as_bytes());
+            let _ = std::io::stdout().lock().write_all(out.stdout.as_bytes());
+            let _ = std::io::stderr().lock().write_all(out.stderr.as_bytes());
+            std::process::exit(out.code);
         }
-        Err(f) => {
-            eprintln!("error: {}", f.message);
-            std::process::exit(f.code);
-        }
+        Invocation::App(file) => app(file.as_deref()),
     }
+}
+
+#[cfg(all(not(target_arch = "wasm32"), feature = "app"))]
+fn app(file: Option<&std::path::Path>) {
+    let initial = file.map(|path| {
+        let parsed = std::fs::read_to_string(path)
+            .map_err(|e| e.to_string())
+            .and_then(|text| manipulab::app::parse_state(&text));
+        parsed.unwrap_or_else(|e| {
+            eprintln!("error: settings file {}: {e}", path.display());
+            std::process::exit(2);
+        })
+    });
+    if let Err(e) = manipulab::app::run_native(initial) {
+        eprintln!("error: could not open the app: {e}");
+        std::process::exit(1);
+    }
+}
+
+#[cfg(all(not(target_arch = "wasm32"), not(feature = "app")))]
+fn app(_file: Option<&std::path::Path>) {
+    eprintln!("error: this build has no app (built without the `app` feature)");
+    std::process::exit(2);
 }
 
 #[cfg(target_arch = "wasm32")]

@@ -1,8 +1,12 @@
 //! The fonts: egui's defaults with DejaVu subsets for the paper's symbols.
 
 /// Add a glyph subset of DejaVu Sans as a fallback font: egui's default
-/// fonts lack the paper's symbols (ẋ, θ̇, κ⁻¹).
+/// fonts lack the paper's symbols (ẋ, θ̇, κ⁻¹). Also sets the style-wide
+/// number format of drag values ([`crate::app::format::drag_number`]).
 pub fn install_fonts(ctx: &egui::Context) {
+    ctx.all_styles_mut(|s| {
+        s.number_formatter = egui::style::NumberFormatter::new(crate::app::format::drag_number);
+    });
     let mut fonts = egui::FontDefinitions::default();
     fonts.font_data.insert(
         "dejavu-math".into(),

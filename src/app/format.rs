@@ -18,9 +18,31 @@ pub fn num(v: f64) -> String {
     }
 }
 
+/// The text of every drag value and slider (egui's style-wide number
+/// formatter): egui's own within `1e-4 ≤ |v| < 1e6`, scientific notation
+/// with four significant digits beyond, so a limit of 1e150 loaded from a
+/// file is "1.000e150", not 151 digits that widen the panel.
+pub fn drag_number(v: f64, decimals: std::ops::RangeInclusive<usize>) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-4..1e6).contains(&a) {
+        format!("{v:.3e}")
+    } else {
+        egui::emath::format_with_decimals_in_range(v, decimals)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn drag_values_of_absurd_size_stay_short() {
+        assert_eq!(drag_number(0.25, 0..=4), "0.25");
+        assert_eq!(drag_number(-1e150, 0..=4), "-1.000e150");
+        assert_eq!(drag_number(1.5e-7, 0..=4), "1.500e-7");
+        assert_eq!(drag_number(0.0, 0..=4), "0");
+        assert!(drag_number(f64::MAX, 0..=6).len() < 12);
+    }
 
     #[test]
     fn numbers_format_with_four_significant_digits() {

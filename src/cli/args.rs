@@ -2,10 +2,10 @@
 
 use std::str::FromStr;
 
+use crate::robots::pu3rpr::Pu3rpr;
+use crate::robots::rpc3::{Actuation, Rpc3};
+use crate::{Limit, PolytopeKind};
 use clap::Args;
-use manipulab::robots::pu3rpr::Pu3rpr;
-use manipulab::robots::rpc3::{Actuation, Rpc3};
-use manipulab::{Limit, PolytopeKind};
 
 use super::output::{Failure, usage};
 

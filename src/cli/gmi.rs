@@ -2,9 +2,10 @@
 
 use std::fmt::Write as _;
 
+use crate::analysis::rpc3_gmi;
+use crate::numfmt::fixed;
+use crate::robots::rpc3::Workspace;
 use clap::Args;
-use manipulab::analysis::rpc3_gmi;
-use manipulab::robots::rpc3::Workspace;
 use serde_json::json;
 
 use super::args::{Common, Counts, Numbers};
@@ -84,8 +85,8 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
     );
     let _ = writeln!(
         o,
-        "  GMI       {:>12.6}  (m/s)^3  mean of m, eq. 4.6",
-        g.gmi
+        "  GMI       {:>12}  (m/s)^3  mean of m, eq. 4.6",
+        fixed(g.gmi, 6)
     );
     let _ = writeln!(o, "  samples   {:>12}", g.samples);
     let _ = writeln!(

@@ -2,14 +2,15 @@
 
 use std::fmt::Write as _;
 
+use crate::numfmt::fixed;
+use crate::polytope::PolytopeIndices;
+use crate::robots::pu3rpr::Pu3rpr;
+use crate::{Indices, Limit, PolytopeKind};
 use clap::Args;
-use manipulab::polytope::PolytopeIndices;
-use manipulab::robots::pu3rpr::Pu3rpr;
-use manipulab::{Indices, Limit, PolytopeKind};
 use serde_json::{Value, json};
 
 use super::args::{Common, Numbers, Robot};
-use super::output::{Failure, add_indices_json, fail, limits_json};
+use super::output::{Failure, add_indices_json, fail, limits_json, usage};
 
 #[derive(Debug, Args)]
 pub(super) struct IndexArgs {
@@ -19,6 +20,19 @@ pub(super) struct IndexArgs {
     /// metres and radians (pu3rpr).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pose: Numbers<3>,
+}
+
+/// `--actuation` chooses among the 3-RPC's joints; the PU-3RPR has one
+/// actuation.
+pub(super) fn check_applicable(a: &IndexArgs, given: &dyn Fn(&str) -> bool) -> Result<(), Failure> {
+    if let Robot::Pu3rpr = a.common.robot
+        && given("actuation")
+    {
+        return Err(usage(
+            &"--actuation applies to --robot rpc3 only (the PU-3RPR has one actuation: three cables and the cylinder)",
+        ));
+    }
+    Ok(())
 }
 
 /// Run `index`.
@@ -68,30 +82,34 @@ fn index_table(c: &Common, pose: [f64; 3], i: &Indices) -> String {
     let _ = writeln!(o, "  conventional (limit-scaled Jacobian)");
     let _ = writeln!(
         o,
-        "    w     {:>12.6}  (m/s)^3  Yoshikawa, eq. 2.1",
-        i.yoshikawa
+        "    w     {:>12}  (m/s)^3  Yoshikawa, eq. 2.1",
+        fixed(i.yoshikawa, 6)
     );
     let _ = writeln!(
         o,
-        "    κ⁻¹   {:>12.6}           inverse condition number, eq. 2.3",
-        i.inv_condition
+        "    κ⁻¹   {:>12}           inverse condition number, eq. 2.3",
+        fixed(i.inv_condition, 6)
     );
     let _ = writeln!(o, "  new (∞-norm polytope)");
-    let _ = writeln!(o, "    m     {:>12.6}  (m/s)^3  volume, eq. 3.5", s.volume);
     let _ = writeln!(
         o,
-        "    μmin  {:>12.6}  m/s      distance to the boundary, eq. 3.1",
-        s.mu_min
+        "    m     {:>12}  (m/s)^3  volume, eq. 3.5",
+        fixed(s.volume, 6)
     );
     let _ = writeln!(
         o,
-        "    μmax  {:>12.6}  m/s      farthest vertex, eq. 3.2",
-        s.mu_max
+        "    μmin  {:>12}  m/s      distance to the boundary, eq. 3.1",
+        fixed(s.mu_min, 6)
     );
     let _ = writeln!(
         o,
-        "    {dex}     {:>12.6}           dexterity μmin/μmax, eq. 3.3/3.5",
-        s.dexterity
+        "    μmax  {:>12}  m/s      farthest vertex, eq. 3.2",
+        fixed(s.mu_max, 6)
+    );
+    let _ = writeln!(
+        o,
+        "    {dex}     {:>12}           dexterity μmin/μmax, eq. 3.3/3.5",
+        fixed(s.dexterity, 6)
     );
     let _ = writeln!(
         o,
@@ -106,7 +124,7 @@ fn index_table(c: &Common, pose: [f64; 3], i: &Indices) -> String {
     );
     let _ = writeln!(o, "  per group (own zonotope)");
     for g in &i.group_volumes {
-        let _ = writeln!(o, "    {:<10}{:>12.6}  (m/s)^3", g.name, g.volume);
+        let _ = writeln!(o, "    {:<10}{:>12}  (m/s)^3", g.name, fixed(g.volume, 6));
     }
     o
 }
@@ -153,24 +171,30 @@ fn pu3rpr_index(c: &Common, pose: [f64; 3], limits: &[Limit]) -> Result<String, 
         pose[0], pose[1], pose[2], l[0], l[1], l[2], l[3]
     );
     let _ = writeln!(o, "  conventional (limit-scaled J_f = J⁺; mixed units)");
-    let _ = writeln!(o, "    w     {:>12.6}", i.yoshikawa);
-    let _ = writeln!(o, "    κ⁻¹   {:>12.6}", i.inv_condition);
+    let _ = writeln!(o, "    w     {:>12}", fixed(i.yoshikawa, 6));
+    let _ = writeln!(o, "    κ⁻¹   {:>12}", fixed(i.inv_condition, 6));
     let _ = writeln!(o, "  task-velocity polytope J_f · box(l̇) in (ż, α̇, β̇)");
-    let _ = writeln!(o, "    m     {:>12.6}  m·rad²/s³", s.volume);
+    let _ = writeln!(o, "    m     {:>12}  m·rad²/s³", fixed(s.volume, 6));
     let _ = writeln!(
         o,
-        "    ι     {:>12.6}  (mixed units: read the parts below)",
-        s.dexterity
+        "    ι     {:>12}  (mixed units: read the parts below)",
+        fixed(s.dexterity, 6)
     );
     let _ = writeln!(
         o,
-        "  axial (ż)       length {:>10.6} m/s      μmin {:.6} m/s    μmax {:.6} m/s    ι {:.6}",
-        p.axial.volume, p.axial.mu_min, p.axial.mu_max, p.axial.dexterity
+        "  axial (ż)       length {:>10} m/s      μmin {} m/s    μmax {} m/s    ι {}",
+        fixed(p.axial.volume, 6),
+        fixed(p.axial.mu_min, 6),
+        fixed(p.axial.mu_max, 6),
+        fixed(p.axial.dexterity, 6)
     );
     let _ = writeln!(
         o,
-        "  angular (α̇, β̇)  area   {:>10.6} rad²/s²  μmin {:.6} rad/s  μmax {:.6} rad/s  ι {:.6}",
-        p.angular.volume, p.angular.mu_min, p.angular.mu_max, p.angular.dexterity
+        "  angular (α̇, β̇)  area   {:>10} rad²/s²  μmin {} rad/s  μmax {} rad/s  ι {}",
+        fixed(p.angular.volume, 6),
+        fixed(p.angular.mu_min, 6),
+        fixed(p.angular.mu_max, 6),
+        fixed(p.angular.dexterity, 6)
     );
     Ok(o)
 }

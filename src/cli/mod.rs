@@ -19,6 +19,8 @@ use clap::{Args, Parser, Subcommand};
 
 pub use output::Failure;
 
+use std::ffi::OsString;
+
 /// Velocity performance of parallel robots with mixed prismatic and
 /// revolute actuators: the paper's polytope indices next to the
 /// conventional ones.
@@ -41,6 +43,7 @@ enum Command {
     App(AppArgs),
 }
 
+/// The flags of `manipulab app`.
 #[derive(Debug, Args)]
 pub struct AppArgs {
     /// Start from these settings instead of the saved state: a JSON object
@@ -61,6 +64,117 @@ impl Cli {
             Some(_) => None,
         }
     }
+}
+
+/// What one invocation of the command line did: its exit code and what it
+/// printed. [`execute`] returns it; the binary prints it and exits.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Outcome {
+    /// Process exit code: 0, 1 (cannot be evaluated) or 2 (usage).
+    pub code: i32,
+    /// Standard output.
+    pub stdout: String,
+    /// Standard error: one line ending in a newline when `code ≠ 0`.
+    pub stderr: String,
+}
+
+/// How the binary goes on after parsing its arguments.
+#[derive(Debug)]
+pub enum Invocation {
+    /// Open the desktop app, from this settings file if given.
+    App(Option<std::path::PathBuf>),
+    /// A subcommand ran (or the arguments were bad, or help was asked for).
+    Done(Outcome),
+}
+
+/// Parse `args` (the first is the program name, as in `std::env::args_os`)
+/// and run the subcommand in this process: the binary's whole command
+/// line, callable from tests and fuzzers. Never exits the process.
+pub fn execute<I, T>(args: I) -> Invocation
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    use clap::error::ErrorKind;
+    let parsed = match <Cli as clap::CommandFactory>::command()
+        .try_get_matches_from(args)
+        .and_then(|m| {
+            let cli = <Cli as clap::FromArgMatches>::from_arg_matches(&m)?;
+            Ok((cli, m))
+        }) {
+        Ok((cli, m)) => {
+            if let Err(f) = check_applicable(&cli, &m) {
+                return Invocation::Done(Outcome {
+                    code: f.code,
+                    stdout: String::new(),
+                    stderr: format!("error: {}\n", output::one_line(&f.message)),
+                });
+            }
+            cli
+        }
+        Err(e) => {
+            return Invocation::Done(match e.kind() {
+                ErrorKind::DisplayHelp
+                | ErrorKind::DisplayVersion
+                | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => Outcome {
+                    code: 0,
+                    stdout: e.to_string(),
+                    stderr: String::new(),
+                },
+                _ => Outcome {
+                    code: 2,
+                    stdout: String::new(),
+                    stderr: format!("{}\n", output::one_line(&clap_message(&e))),
+                },
+            });
+        }
+    };
+    if let Some(file) = parsed.app() {
+        return Invocation::App(file.map(std::path::Path::to_path_buf));
+    }
+    Invocation::Done(match run(parsed) {
+        Ok(stdout) => Outcome {
+            code: 0,
+            stdout,
+            stderr: String::new(),
+        },
+        Err(f) => Outcome {
+            code: f.code,
+            stdout: String::new(),
+            stderr: format!("error: {}\n", output::one_line(&f.message)),
+        },
+    })
+}
+
+/// A flag given on the command line that the chosen robot, formulation or
+/// method would ignore is an error (exit 2) that names it and says when it
+/// applies: a silently ignored flag reads as if it had taken effect.
+fn check_applicable(cli: &Cli, m: &clap::ArgMatches) -> Result<(), Failure> {
+    let Some((_, sub)) = m.subcommand() else {
+        return Ok(());
+    };
+    let given = |id: &str| {
+        sub.try_contains_id(id).unwrap_or(false)
+            && sub.value_source(id) == Some(clap::parser::ValueSource::CommandLine)
+    };
+    match &cli.command {
+        Some(Command::Index(a)) => index::check_applicable(a, &given),
+        Some(Command::Gmi(_)) => Ok(()),
+        Some(Command::Plan(a)) => plan::check_applicable(a, &given),
+        None | Some(Command::App(_)) => Ok(()),
+    }
+}
+
+/// clap's message without its usage hints: the first paragraph, joined
+/// ("required arguments were not provided: --pose <X,Y,Z>").
+fn clap_message(e: &clap::Error) -> String {
+    let text = e.to_string();
+    let line: Vec<&str> = text
+        .lines()
+        .take_while(|l| !l.trim().is_empty())
+        .map(str::trim)
+        .collect();
+    line.join(" ")
 }
 
 /// Run the parsed command line; returns what to print on stdout.

@@ -1,7 +1,7 @@
 //! What the command line reports: failures (one line and an exit code)
 //! and the JSON pieces several subcommands print.
 
-use manipulab::{Indices, Limit};
+use crate::{Indices, Limit};
 use serde_json::{Value, json};
 
 /// A failure to report: its one-line message and exit code.
@@ -11,6 +11,27 @@ pub struct Failure {
     pub message: String,
     /// Process exit code.
     pub code: i32,
+}
+
+/// Longest message printed, in characters: an argument of 100 KB is cut,
+/// not echoed whole.
+pub const MAX_MESSAGE: usize = 300;
+
+/// `message` as one line of at most [`MAX_MESSAGE`] characters: line breaks
+/// become spaces, and a longer text keeps its start and end around an
+/// ellipsis that says how much was left out.
+pub fn one_line(message: &str) -> String {
+    let flat: String = message
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    let n = flat.chars().count();
+    if n <= MAX_MESSAGE {
+        return flat;
+    }
+    let head: String = flat.chars().take(200).collect();
+    let tail: String = flat.chars().skip(n - 60).collect();
+    format!("{head}… ({} characters left out) …{tail}", n - 260)
 }
 
 /// A pose, grid or plan that cannot be evaluated (exit code 1).

@@ -5,13 +5,14 @@ use std::str::FromStr;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use clap::Args;
-use manipulab::Limit;
-use manipulab::planning::{
+use crate::Limit;
+use crate::numfmt::fixed;
+use crate::planning::{
     self as spec, GaParams, Method, Plan, PlanError, PlanSpec, Planner, Problem, Solvers, Variant,
     Xi,
 };
-use manipulab::robots::pu3rpr::{Pu3rpr, TaskPart};
+use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
+use clap::Args;
 
 use super::args::Numbers;
 use super::output::{Failure, fail, usage};
@@ -116,6 +117,77 @@ pub struct PlanArgs {
     json: bool,
 }
 
+/// Flags that the chosen formulation, variant or method would ignore.
+pub(super) fn check_applicable(a: &PlanArgs, given: &dyn Fn(&str) -> bool) -> Result<(), Failure> {
+    let mesh = a.formulation == spec::Formulation::R && a.variant == Variant::Meshgrid;
+    let gain = a.formulation == spec::Formulation::R && a.variant == Variant::Gain;
+    let p = a.formulation == spec::Formulation::P;
+    let rules: [(&str, &str, bool, &str); 13] = [
+        ("free", "--free", !p, "formulation R"),
+        (
+            "range",
+            "--range",
+            mesh,
+            "formulation R's meshgrid (--variant mesh)",
+        ),
+        (
+            "fixed_end",
+            "--fixed-end",
+            mesh,
+            "formulation R's meshgrid (--variant mesh)",
+        ),
+        ("variant", "--variant", !p, "formulation R"),
+        ("per_stage", "--per-stage", p, "formulation P"),
+        ("xi", "--xi", p, "formulation P"),
+        (
+            "kd_range",
+            "--kd-range",
+            p || gain,
+            "formulation P and --variant gain",
+        ),
+        (
+            "population",
+            "--population",
+            a.method == Method::Ga,
+            "--method ga",
+        ),
+        (
+            "generations",
+            "--generations",
+            a.method == Method::Ga,
+            "--method ga",
+        ),
+        (
+            "crossover",
+            "--crossover",
+            a.method == Method::Ga,
+            "--method ga",
+        ),
+        (
+            "mutation",
+            "--mutation",
+            a.method == Method::Ga,
+            "--method ga",
+        ),
+        (
+            "elitism",
+            "--elitism",
+            a.method == Method::Ga,
+            "--method ga",
+        ),
+        ("stall", "--stall", a.method == Method::Ga, "--method ga"),
+    ];
+    for (id, flag, applies, when) in rules {
+        if given(id) && !applies {
+            return Err(usage(&format!("{flag} applies to {when} only")));
+        }
+    }
+    if given("seed") && a.method != Method::Ga {
+        return Err(usage(&"--seed applies to --method ga only"));
+    }
+    Ok(())
+}
+
 /// The CLI flags as a [`PlanSpec`]: the app's panel builds the same value.
 fn spec(a: &PlanArgs) -> Result<PlanSpec, Failure> {
     if a.robot != "pu3rpr" {
@@ -188,12 +260,12 @@ pub(super) fn run(a: &PlanArgs) -> Result<String, Failure> {
         .run(&never, |p| {
             bar.set_length(p.steps as u64);
             bar.set_position(p.step as u64);
-            bar.set_message(format!("{} best {:.6}", a.method, p.best));
+            bar.set_message(format!("{} best {}", a.method, fixed(p.best, 6)));
         })
         .map_err(|e| fail(&e))?;
     bar.finish_and_clear();
     Ok(if a.json {
-        manipulab::document::plan_json(&spec, &robot, &limits, &plan)
+        crate::document::plan_json(&spec, &robot, &limits, &plan)
     } else {
         plan_table(a, &plan)
     })
@@ -209,11 +281,19 @@ fn plan_table(a: &PlanArgs, plan: &Plan) -> String {
         a.stages, a.n, a.index
     );
     let _ = writeln!(o, "  method              {}", plan.method);
-    let _ = writeln!(o, "  V                   {:.6}", plan.cost);
-    let _ = writeln!(o, "  ∫ ½|l̇|² dt          {:.6} m²/s", plan.kinetic_energy);
-    let _ = writeln!(o, "  ∫ n/m dt            {:.6}", plan.manipulability_term);
+    let _ = writeln!(o, "  V                   {}", fixed(plan.cost, 6));
+    let _ = writeln!(
+        o,
+        "  ∫ ½|l̇|² dt          {} m²/s",
+        fixed(plan.kinetic_energy, 6)
+    );
+    let _ = writeln!(
+        o,
+        "  ∫ n/m dt            {}",
+        fixed(plan.manipulability_term, 6)
+    );
     if !plan.kd.is_empty() {
-        let kd: Vec<String> = plan.kd.iter().map(|k| format!("{k:.3}")).collect();
+        let kd: Vec<String> = plan.kd.iter().map(|k| fixed(*k, 3)).collect();
         let _ = writeln!(o, "  k_d                 {}", kd.join(", "));
     }
     if let Some(t) = plan.termination {
@@ -236,7 +316,7 @@ fn plan_table(a: &PlanArgs, plan: &Plan) -> String {
         let l = t.joints[k];
         let _ = writeln!(
             o,
-            "  {:>6.3} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.5}",
+            "  {:>6.3} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8} {:>8}",
             t.t[k],
             x[0],
             x[1],
@@ -245,8 +325,10 @@ fn plan_table(a: &PlanArgs, plan: &Plan) -> String {
             l[1],
             l[2],
             l[3],
-            t.manipulability[k],
-            t.cumulative_cost.get(k).copied().unwrap_or(f64::NAN)
+            fixed(t.manipulability[k], 4),
+            t.cumulative_cost
+                .get(k)
+                .map_or_else(|| "—".to_owned(), |v| fixed(*v, 5))
         );
     }
     o

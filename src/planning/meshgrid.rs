@@ -11,6 +11,15 @@ use crate::polytope::P3;
 /// Most states per stage a meshgrid may have (`S^k`).
 pub const MAX_STATES: usize = 10_000;
 
+/// Bytes one meshgrid node takes with the solver's tables (its pose,
+/// joints and index, the DP's cost and predecessor): an estimate for the
+/// memory bound, measured as `size_of::<Option<Node>>()` plus 16.
+pub const NODE_BYTES: usize = 88;
+
+/// Most memory a meshgrid may take: 512 MB, about 5800 states over 1000
+/// stages.
+pub const MAX_GRID_BYTES: usize = 512_000_000;
+
 /// Formulation R — redundancy in the pose: some coordinates follow the
 /// desired path, the free ones (default β) are chosen on a meshgrid of `S`
 /// levels over `N` stages (paper Fig. 6a). Joint rates are always
@@ -104,6 +113,13 @@ impl Meshgrid {
                     "range [{lo}, {hi}] of a free coordinate is empty"
                 )));
             }
+            let max = crate::robots::MAX_POSE;
+            if lo.abs() > max || hi.abs() > max {
+                return Err(PlanError::Input(format!(
+                    "range [{lo:e}, {hi:e}] of {} must lie within ±{max:e} (m or rad)",
+                    super::spec::COORDS[*c]
+                )));
+            }
         }
         let states = self
             .levels
@@ -112,6 +128,16 @@ impl Meshgrid {
         if states > MAX_STATES {
             return Err(PlanError::Input(format!(
                 "{states} states per stage is too many (at most {MAX_STATES})"
+            )));
+        }
+        // The meshgrid holds (N + 1)·S^k nodes of about NODE_BYTES each.
+        let nodes = (self.scenario.stages.saturating_add(1)).saturating_mul(states);
+        let bytes = nodes.saturating_mul(NODE_BYTES);
+        if bytes > MAX_GRID_BYTES {
+            return Err(PlanError::TooLarge(format!(
+                "the meshgrid would hold {nodes} nodes, about {} MB (at most {} MB): fewer stages or levels",
+                bytes / 1_000_000,
+                MAX_GRID_BYTES / 1_000_000
             )));
         }
         Ok(())

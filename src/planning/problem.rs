@@ -144,7 +144,12 @@ fn kd_of_level(range: [f64; 2], levels: usize, level: u16) -> f64 {
     lo + (hi - lo) * f64::from(level) / (levels - 1) as f64
 }
 
-/// `2 ≤ levels ≤ 65535` (alleles are `u16`) and a finite, ordered range.
+/// Largest |k_d|: the default range is [0, 1], and a gain of 1e3 already
+/// drives every trajectory out of the joint limits in one stage.
+pub const MAX_GAIN: f64 = 1e3;
+
+/// `2 ≤ levels ≤ 65535` (alleles are `u16`) and a finite, ordered range
+/// within ±[`MAX_GAIN`].
 fn check_kd_levels(levels: usize, range: [f64; 2]) -> Result<(), PlanError> {
     if levels < 2 {
         return Err(PlanError::Input(format!(
@@ -161,6 +166,11 @@ fn check_kd_levels(levels: usize, range: [f64; 2]) -> Result<(), PlanError> {
     if !lo.is_finite() || !hi.is_finite() || lo > hi {
         return Err(PlanError::Input(format!(
             "k_d range [{lo}, {hi}] is empty or not finite"
+        )));
+    }
+    if lo.abs() > MAX_GAIN || hi.abs() > MAX_GAIN {
+        return Err(PlanError::Input(format!(
+            "k_d range [{lo:e}, {hi:e}] must lie within ±{MAX_GAIN:e}"
         )));
     }
     Ok(())

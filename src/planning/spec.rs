@@ -157,6 +157,9 @@ pub const MAX_STAGES: usize = 1000;
 pub const MAX_POPULATION: usize = 100_000;
 /// Most GA generations.
 pub const MAX_GENERATIONS: usize = 10_000_000;
+/// Most work a plan may take, in stage evaluations (DP transitions, or
+/// GA-DP genomes × stages): 2·10⁹, about half a minute of DP natively.
+pub const MAX_WORK: f64 = 2e9;
 
 /// Names of the pose coordinates (z, α, β), by index.
 pub const COORDS: [&str; 3] = ["z", "α", "β"];
@@ -299,6 +302,7 @@ impl PlanSpec {
         if methods.contains(&Method::Ga) {
             self.ga.validate()?;
         }
+        self.check_work(&methods)?;
         if methods.contains(&Method::Brute) {
             let genes = match self.formulation {
                 Formulation::P if self.per_stage => self.stages,
@@ -314,6 +318,31 @@ impl PlanSpec {
                 return Err(PlanError::TooLarge(format!(
                     "brute force would try {}^{genes} ≈ {total:.1e} paths (at most 10^6)",
                     self.levels
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The work a run would do, estimated before it starts, against
+    /// [`MAX_WORK`]: DP looks at `N·S^(2k)` transitions; GA-DP evaluates up
+    /// to `population × generations` genomes of `N` stages each.
+    fn check_work(&self, methods: &[Method]) -> Result<(), PlanError> {
+        let stages = self.stages as f64;
+        if methods.contains(&Method::Dp) {
+            let k = self.free_coords().len() as i32;
+            let transitions = stages * (self.levels as f64).powi(2 * k);
+            if transitions > MAX_WORK {
+                return Err(PlanError::TooLarge(format!(
+                    "DP would look at {transitions:.1e} transitions (stages × states²), at most {MAX_WORK:.0e}: fewer stages or levels"
+                )));
+            }
+        }
+        if methods.contains(&Method::Ga) {
+            let work = self.ga.population as f64 * self.ga.generations as f64 * stages;
+            if work > MAX_WORK {
+                return Err(PlanError::TooLarge(format!(
+                    "GA-DP would evaluate up to {work:.1e} stages (population × generations × stages), at most {MAX_WORK:.0e}: a smaller population or fewer generations"
                 )));
             }
         }
@@ -439,6 +468,55 @@ mod tests {
         let mut s = PlanSpec::default();
         s.ga.generations = usize::MAX;
         check(s, "generations must be at most");
+    }
+
+    /// Issue #13: ranges whose width overflows, gains of 1e300 and runs
+    /// that pass every per-value cap but would take minutes or gigabytes.
+    #[test]
+    fn absurd_ranges_and_costs_are_named_before_a_run() {
+        let (r, l) = defaults();
+        let check = |s: PlanSpec, want: &str| {
+            let e = s.validate(&r, &l).unwrap_err().to_string();
+            assert!(e.contains(want), "{e:?} lacks {want:?}");
+        };
+        let mut s = PlanSpec::default();
+        s.ranges[2] = [-1e300, 1e300];
+        check(s, "within ±1e3");
+        let mut s = PlanSpec::default();
+        s.ranges[2] = [-f64::MAX, f64::MAX];
+        check(s, "within ±1e3");
+        check(
+            PlanSpec {
+                formulation: Formulation::P,
+                kd_range: [-1e300, 1e300],
+                ..PlanSpec::default()
+            },
+            "within ±1e3",
+        );
+        // α and β at 100 levels over 1000 stages: 10⁴ states per stage,
+        // 10⁷ nodes (880 MB) and 10¹¹ DP transitions.
+        let mut s = PlanSpec {
+            stages: 1000,
+            levels: 100,
+            solvers: Solvers::Dp,
+            ..PlanSpec::default()
+        };
+        s.free = [false, true, true];
+        check(s.clone(), "MB (at most 512 MB)");
+        s.stages = 500;
+        check(s, "transitions (stages × states²), at most 2e9");
+        let mut s = PlanSpec {
+            stages: 1000,
+            ..PlanSpec::default()
+        };
+        s.ga.population = 100_000;
+        s.ga.generations = 1000;
+        check(s, "population × generations × stages");
+        // Within the bounds: the defaults and the paper's both-free grid.
+        let mut s = PlanSpec::default();
+        s.free = [false, true, true];
+        s.solvers = Solvers::Both;
+        assert!(s.validate(&r, &l).is_ok());
     }
 
     #[test]

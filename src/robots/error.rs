@@ -32,6 +32,14 @@ pub enum KinematicsError {
         /// Determinant of the group's inverse Jacobian.
         det: f64,
     },
+    /// An iterative solve stopped at its iteration limit.
+    #[error("{what} did not converge in {iterations} iterations")]
+    NoConvergence {
+        /// What was being solved.
+        what: &'static str,
+        /// The iteration limit.
+        iterations: usize,
+    },
     /// Bad numbers in the pose or geometry.
     #[error(transparent)]
     Input(#[from] InputError),

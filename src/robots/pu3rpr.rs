@@ -117,6 +117,10 @@ pub struct Pu3rpr {
     geometry: Pu3rprGeometry,
 }
 
+/// Iteration limit of the forward kinematics' Gauss–Newton solve (it
+/// converges in 3–6 from a nearby guess).
+const FK_ITERATIONS: usize = 50;
+
 fn rot(alpha: f64, beta: f64) -> Matrix3<f64> {
     let (sa, ca) = alpha.sin_cos();
     let (sb, cb) = beta.sin_cos();
@@ -126,45 +130,38 @@ fn rot(alpha: f64, beta: f64) -> Matrix3<f64> {
 }
 
 impl Pu3rpr {
-    /// A platform, checked: finite, positive radii, ordered limits,
-    /// positive speeds.
+    /// A platform, checked: radii in `(0, 1e3]` m, ordered joint ranges in
+    /// `[0, 1e3]` m, speeds in `(0, 1e9]` m/s, angles within ±1e3 rad.
     pub fn new(geometry: Pu3rprGeometry) -> Result<Self, InputError> {
+        use super::{check_angle, check_length};
         let g = &geometry;
-        let all = [
-            g.base_radius,
-            g.platform_radius,
-            g.cable_length[0],
-            g.cable_length[1],
-            g.cylinder_length[0],
-            g.cylinder_length[1],
-            g.cable_speed,
-            g.cylinder_speed,
-        ];
-        for v in all.into_iter().chain(g.gamma) {
-            if !v.is_finite() {
-                return Err(InputError::NonFinite {
-                    what: "PU-3RPR geometry value",
-                    value: v,
-                });
-            }
-        }
-        for [lo, hi] in [g.cable_length, g.cylinder_length] {
+        check_length("base radius", g.base_radius, false)?;
+        check_length("platform radius", g.platform_radius, false)?;
+        for (what, [lo, hi]) in [
+            ("cable length", g.cable_length),
+            ("cylinder length", g.cylinder_length),
+        ] {
+            check_length(what, lo, true)?;
+            check_length(what, hi, true)?;
             if lo > hi {
                 return Err(InputError::MinAboveMax { min: lo, max: hi });
             }
         }
-        for v in [
-            g.base_radius,
-            g.platform_radius,
-            g.cable_speed,
-            g.cylinder_speed,
+        for (what, v) in [
+            ("cable speed limit", g.cable_speed),
+            ("cylinder speed limit", g.cylinder_speed),
         ] {
+            Limit::symmetric(v)?;
             if v <= 0.0 {
-                return Err(InputError::NonFinite {
-                    what: "a positive radius or speed limit",
+                return Err(InputError::OutOfRange {
+                    what,
                     value: v,
+                    range: "0 < speed ≤ 1e9 m/s",
                 });
             }
+        }
+        for &a in &g.gamma {
+            check_angle("anchor angle gamma", a)?;
         }
         Ok(Self { geometry })
     }
@@ -339,7 +336,7 @@ impl Pu3rpr {
         }
         let z = l[3];
         let mut ab = Vector2::new(guess[0], guess[1]);
-        for _ in 0..50 {
+        for _ in 0..FK_ITERATIONS {
             let x = [z, ab.x, ab.y];
             let q = self.joints(x);
             let j = self.inverse_jacobian(x);
@@ -360,11 +357,10 @@ impl Pu3rpr {
                 return Ok([z, ab.x, ab.y]);
             }
         }
-        Err(InputError::NonFinite {
-            what: "forward kinematics (no convergence) at cylinder length",
-            value: z,
-        }
-        .into())
+        Err(KinematicsError::NoConvergence {
+            what: "the PU-3RPR's forward kinematics (Gauss–Newton on α, β)",
+            iterations: FK_ITERATIONS,
+        })
     }
 
     /// Joint speed limits, cables first then the cylinder.

@@ -198,28 +198,17 @@ fn cross(a: P3, b: P3) -> P3 {
 }
 
 impl Rpc3 {
-    /// A manipulator, checked: finite geometry, `r_a > 0`, `r_b ≥ 0`,
-    /// `0 ≤ d_min < d_max`.
+    /// A manipulator, checked: `0 < r_a ≤ 1e3` m, `0 ≤ r_b ≤ 1e3` m,
+    /// `0 ≤ d_min < d_max ≤ 1e3` m, angles within ±1e3 rad.
     pub fn new(geometry: Rpc3Geometry) -> Result<Self, InputError> {
+        use super::{check_angle, check_length};
         let g = &geometry;
-        for (what, v) in [
-            ("r_a", g.r_a),
-            ("r_b", g.r_b),
-            ("leg_min", g.leg_min),
-            ("leg_max", g.leg_max),
-        ]
-        .into_iter()
-        .chain(g.alpha.iter().map(|&a| ("alpha", a)))
-        {
-            if !v.is_finite() {
-                return Err(InputError::NonFinite { what, value: v });
-            }
-        }
-        if g.r_a <= 0.0 || g.r_b < 0.0 || g.leg_min < 0.0 {
-            return Err(InputError::NonFinite {
-                what: "a positive radius and leg length",
-                value: g.r_a.min(g.r_b).min(g.leg_min),
-            });
+        check_length("base radius r_a", g.r_a, false)?;
+        check_length("platform radius r_b", g.r_b, true)?;
+        check_length("leg_min", g.leg_min, true)?;
+        check_length("leg_max", g.leg_max, true)?;
+        for &a in &g.alpha {
+            check_angle("alpha", a)?;
         }
         if g.leg_min >= g.leg_max {
             return Err(InputError::MinAboveMax {
