@@ -63,7 +63,13 @@ pub use views::View;
 /// # Errors
 /// Not JSON, or neither shape.
 pub fn parse_state(text: &str) -> Result<State, String> {
-    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    if text.len() > MAX_STATE_BYTES {
+        return Err(format!(
+            "the state is {} bytes, at most {MAX_STATE_BYTES}",
+            text.len()
+        ));
+    }
+    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| one_line(&e.to_string()))?;
     let whole = [
         "settings",
         "mode",
@@ -75,13 +81,78 @@ pub fn parse_state(text: &str) -> Result<State, String> {
     .iter()
     .any(|k| v.get(k).is_some());
     if whole {
-        serde_json::from_value(v).map_err(|e| e.to_string())
+        serde_json::from_value(v).map_err(|e| one_line(&e.to_string()))
     } else {
-        let settings: Settings = serde_json::from_value(v).map_err(|e| e.to_string())?;
+        let settings: Settings =
+            serde_json::from_value(v).map_err(|e| one_line(&e.to_string()))?;
         Ok(State {
             settings,
             ..State::default()
         })
+    }
+}
+
+/// Longest state text read from a file, a link or the saved state: 1 MB
+/// (a full state is about 3 KB).
+pub const MAX_STATE_BYTES: usize = 1_000_000;
+
+/// The saved state as eframe stores it (RON), checked like a loaded one.
+///
+/// # Errors
+/// Too long, or not a state, in one line.
+pub fn saved_state(text: &str) -> Result<State, String> {
+    if text.len() > MAX_STATE_BYTES {
+        return Err(format!(
+            "{} bytes, at most {MAX_STATE_BYTES}",
+            text.len()
+        ));
+    }
+    ron::from_str(text).map_err(|e| one_line(&e.to_string()))
+}
+
+/// The setup in a page's URL fragment (`#s=<JSON, URI-encoded>`, what the
+/// browser's share writes): `None` when the fragment holds none.
+///
+/// # Errors
+/// Bad percent-encoding, text that is not UTF-8, too long, or not a state.
+pub fn state_from_fragment(hash: &str) -> Option<Result<State, String>> {
+    let encoded = hash.strip_prefix('#').unwrap_or(hash).strip_prefix("s=")?;
+    Some(percent_decode(encoded).and_then(|json| parse_state(&json)))
+}
+
+/// `decodeURIComponent`: `%XX` escapes to bytes, then UTF-8.
+fn percent_decode(s: &str) -> Result<String, String> {
+    if s.len() > 3 * MAX_STATE_BYTES {
+        return Err(format!("the link's setup is {} bytes, at most {}", s.len(), 3 * MAX_STATE_BYTES));
+    }
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = b
+                .get(i + 1..i + 3)
+                .and_then(|h| std::str::from_utf8(h).ok())
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
+                .ok_or_else(|| format!("bad percent-escape at byte {i} of the link's setup"))?;
+            out.push(hex);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).map_err(|_| "the link's setup is not UTF-8".to_owned())
+}
+
+/// An error message as one line of at most 200 characters.
+fn one_line(s: &str) -> String {
+    let flat: String = s.chars().map(|c| if c.is_control() { ' ' } else { c }).collect();
+    if flat.chars().count() <= 200 {
+        flat
+    } else {
+        let head: String = flat.chars().take(197).collect();
+        format!("{head}…")
     }
 }
 
@@ -239,13 +310,41 @@ pub const VIEW_BACKGROUND: [[f64; 3]; 2] = [[0.02, 0.022, 0.03], [0.93, 0.94, 0.
 
 impl ManipulabApp {
     /// Create the app, restoring the persisted state when there is one.
+    ///
+    /// A saved state that cannot be read (a corrupt file, a format from
+    /// another version) starts the app from the defaults and says so once
+    /// in the notice line; the next save replaces it.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        let state: State = cc
-            .storage
-            .and_then(|s| eframe::get_value(s, STORAGE_KEY))
-            .unwrap_or_default();
+        let saved = cc.storage.and_then(|s| s.get_string(STORAGE_KEY));
         install_fonts(&cc.egui_ctx);
-        Self::with_render_state(state, cc.wgpu_render_state.as_ref())
+        Self::with_saved(saved.as_deref(), cc.wgpu_render_state.as_ref())
+    }
+
+    /// The app from the text of a saved state (eframe's RON), as
+    /// [`ManipulabApp::new`] starts it: the defaults, and a notice, when
+    /// the text cannot be read.
+    pub fn with_saved(saved: Option<&str>, rs: Option<&egui_wgpu::RenderState>) -> Self {
+        let (state, problem) = match saved.map(saved_state) {
+            None => (State::default(), None),
+            Some(Ok(state)) => (state, None),
+            Some(Err(e)) => (State::default(), Some(e)),
+        };
+        let mut app = Self::with_render_state(state, rs);
+        if let Some(e) = problem {
+            app.add_notice(&format!(
+                "⚠ the saved state could not be read ({e}); started from the defaults"
+            ));
+        }
+        app
+    }
+
+    /// Add a line to the notice under the top bar (a loaded state's
+    /// problems, said once until dismissed).
+    pub fn add_notice(&mut self, line: &str) {
+        self.runtime.notice = Some(match self.runtime.notice.take() {
+            Some(n) => format!("{n} · {line}"),
+            None => line.to_owned(),
+        });
     }
 
     /// The app at a state, drawing its 3D views with `rs` when there is

@@ -101,10 +101,10 @@ pub struct PlanArgs {
     #[arg(long, default_value_t = 300, allow_negative_numbers = true)]
     generations: usize,
     /// GA crossover probability.
-    #[arg(long, default_value_t = 0.9)]
+    #[arg(long, default_value_t = 0.9, allow_negative_numbers = true)]
     crossover: f64,
     /// GA per-gene mutation probability.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
     mutation: f64,
     /// GA elite individuals kept.
     #[arg(long, default_value_t = 2, allow_negative_numbers = true)]

@@ -311,18 +311,11 @@ mod entry {
         }
     }
 
-    /// The setup in the page's URL, if any (`#s=<JSON, URI-encoded>`).
-    fn state_from_url() -> Option<manipulab::app::State> {
+    /// The setup in the page's URL, if any (`#s=<JSON, URI-encoded>`), or
+    /// why it cannot be used.
+    fn state_from_url() -> Option<Result<manipulab::app::State, String>> {
         let hash = web_sys::window()?.location().hash().ok()?;
-        let encoded = hash.strip_prefix("#s=")?;
-        let json: String = js_sys::decode_uri_component(encoded).ok()?.into();
-        match manipulab::app::parse_state(&json) {
-            Ok(p) => Some(p),
-            Err(e) => {
-                log::warn!("manipulab: ignoring the setup in the URL: {e}");
-                None
-            }
-        }
+        manipulab::app::state_from_fragment(&hash)
     }
 
     thread_local! {
@@ -375,8 +368,12 @@ mod entry {
                         CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
                         app.planning_mut()
                             .set_backend(Box::new(WebWorkerBackend::new(&cc.egui_ctx)));
-                        if let Some(p) = state_from_url() {
-                            app.apply_state(p);
+                        match state_from_url() {
+                            Some(Ok(p)) => app.apply_state(p),
+                            Some(Err(e)) => app.add_notice(&format!(
+                                "⚠ the setup in this link could not be used ({e}); started from the defaults"
+                            )),
+                            None => {}
                         }
                         app.set_frame_hook(Box::new(|app| {
                             if WANTED.with(|w| w.replace(false)) {

@@ -1,0 +1,599 @@
+//! The fuzz suite (issue #13): generated command lines through the CLI's
+//! own entry point ([`manipulab::cli::execute`], in this process), and
+//! generated states through the app's loaders (a settings file or shared
+//! state, a link's URL fragment, the saved state), then two frames of the
+//! app. Each must give a result with only finite numbers or one error
+//! line, never a panic.
+//!
+//! The values mix ordinary ones with finite but absurd ones (1e308,
+//! 1e-300, counts whose product overflows), malformed text and flags that
+//! do not apply. Costs stay small by construction: a count is either small
+//! or far beyond its bound, so no case runs for long (no timing is
+//! checked). `MANIPULAB_FUZZ_CASES=N` runs N cases per property instead of
+//! the default 64 (a nightly campaign: `MANIPULAB_FUZZ_CASES=5000 cargo
+//! test --release --test fuzz`). Failing inputs proptest finds are saved in
+//! `tests/fuzz.proptest-regressions` and replayed first; the inputs the
+//! first campaign found are replayed by `regressions_of_the_first_campaign`.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use manipulab::cli::{Invocation, Outcome, execute};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, FileFailurePersistence};
+use serde_json::Value;
+
+fn config() -> Config {
+    let cases = std::env::var("MANIPULAB_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(64);
+    Config {
+        cases,
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource(
+            "proptest-regressions",
+        ))),
+        ..Config::default()
+    }
+}
+
+/// Run one command line in-process; the outcome, or the panic's message.
+fn run(args: &[String]) -> Result<Outcome, String> {
+    let argv: Vec<String> = std::iter::once("manipulab".to_owned())
+        .chain(args.iter().cloned())
+        .collect();
+    match std::panic::catch_unwind(|| execute(argv)) {
+        Ok(Invocation::Done(out)) => Ok(out),
+        Ok(Invocation::App(_)) => Ok(Outcome {
+            code: 0,
+            stdout: String::new(),
+            stderr: String::new(),
+        }),
+        Err(p) => Err(p
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| p.downcast_ref::<&str>().map(|s| (*s).to_owned()))
+            .unwrap_or_default()),
+    }
+}
+
+/// JSON keys whose value may be null in a correct result.
+const NULL_OK: &[&str] = &[
+    "rate",
+    "kinetic_power",
+    "termination",
+    "kd",
+    "concepts",
+    "renderer",
+    "export_message",
+    "notice",
+    "median_frame_ms",
+    "median_app_ms",
+    "median_interval_ms",
+    "grid",
+    "best_path",
+    "backend",
+];
+
+/// Every null in `v` at a key that may be null; else the path of the first.
+fn nulls_ok(v: &Value, path: &str) -> Result<(), String> {
+    match v {
+        Value::Null => {
+            let key = path.rsplit('.').next().unwrap_or("");
+            if NULL_OK.contains(&key) {
+                Ok(())
+            } else {
+                Err(format!("null (a NaN or inf) at {path}"))
+            }
+        }
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, x)| nulls_ok(x, &format!("{path}[{i}]"))),
+        Value::Object(o) => o
+            .iter()
+            .try_for_each(|(k, x)| nulls_ok(x, &format!("{path}.{k}"))),
+        _ => Ok(()),
+    }
+}
+
+/// The property every command line must have.
+fn check_outcome(args: &[String], out: &Outcome) -> Result<(), String> {
+    if out.code == 0 {
+        if !out.stderr.is_empty() {
+            return Err(format!("exit 0 with stderr {:?}", out.stderr));
+        }
+        let text = out.stdout.trim_start();
+        if text.starts_with('{') {
+            let v: Value = serde_json::from_str(text).map_err(|e| format!("bad JSON: {e}"))?;
+            nulls_ok(&v, "$")?;
+        } else {
+            for word in text.split(|c: char| c.is_whitespace() || ",()[]=".contains(c)) {
+                if ["NaN", "inf", "-inf", "+inf"].contains(&word) {
+                    return Err(format!("{word:?} printed with exit 0"));
+                }
+            }
+        }
+        Ok(())
+    } else {
+        if !out.stdout.is_empty() {
+            return Err(format!("exit {} with stdout", out.code));
+        }
+        let lines: Vec<&str> = out.stderr.lines().collect();
+        if lines.len() != 1 || !out.stderr.ends_with('\n') {
+            return Err(format!("not one error line: {:?}", out.stderr));
+        }
+        if lines[0].chars().count() > 400 {
+            return Err(format!(
+                "an error line of {} characters",
+                lines[0].chars().count()
+            ));
+        }
+        if args.is_empty() {
+            return Err("no arguments must open the app".into());
+        }
+        Ok(())
+    }
+}
+
+fn check(args: &[String]) -> Result<(), TestCaseError> {
+    let out = run(args).map_err(|p| TestCaseError::fail(format!("panic {p:?} for {args:?}")))?;
+    check_outcome(args, &out).map_err(|e| TestCaseError::fail(format!("{e} for {args:?}")))
+}
+
+// ---- strategies ----------------------------------------------------------
+
+fn pick(items: &'static [&'static str]) -> BoxedStrategy<String> {
+    prop::sample::select(items).prop_map(str::to_owned).boxed()
+}
+
+/// A word: one of `valid` four times in five, else one of `invalid`.
+fn word(valid: &'static [&'static str], invalid: &'static [&'static str]) -> BoxedStrategy<String> {
+    prop_oneof![4 => pick(valid), 1 => pick(invalid)].boxed()
+}
+
+/// A number as text: mostly ordinary, sometimes extreme or malformed.
+fn float() -> BoxedStrategy<String> {
+    prop_oneof![
+        12 => (-1.5f64..1.5).prop_map(|v| format!("{v}")),
+        2 => pick(&[
+            "0", "-0", "0.5", "0.25", "1e-300", "-1e-300", "4e-324", "1e-12", "1e-9", "1e9",
+            "1e12", "1e150", "1e308", "-1e308", "1.7976931348623157e308", "nan", "NaN",
+            "inf", "-inf", "1e", ".", "", "0x10", "1_0", " 1", "abc", "--", "١",
+        ]),
+        1 => Just("9".repeat(400)),
+    ]
+    .boxed()
+}
+
+/// A count as text: small, or far beyond any bound, or malformed.
+fn count() -> BoxedStrategy<String> {
+    prop_oneof![
+        4 => (0usize..9).prop_map(|v| v.to_string()),
+        1 => pick(&[
+            "-1", "1000000000", "4294967296", "18446744073709551615",
+            "18446744073709551616", "1e3", "2.5", "", "abc", "99999999999999999999999",
+        ]),
+    ]
+    .boxed()
+}
+
+fn list(item: BoxedStrategy<String>, lens: std::ops::Range<usize>) -> BoxedStrategy<String> {
+    prop::collection::vec(item, lens)
+        .prop_map(|v| v.join(","))
+        .boxed()
+}
+
+/// A speed limit: `V` or `MIN:MAX`.
+fn limit() -> BoxedStrategy<String> {
+    prop_oneof![
+        6 => (0.01f64..1.5).prop_map(|v| format!("{v}")),
+        1 => float(),
+        1 => (float(), float()).prop_map(|(a, b)| format!("{a}:{b}")),
+    ]
+    .boxed()
+}
+
+/// A grid of at most 8³ samples, or an absurd one.
+fn grid() -> BoxedStrategy<String> {
+    prop_oneof![
+        3 => list((1usize..9).prop_map(|v| v.to_string()).boxed(), 3..4),
+        1 => list(count(), 2..5),
+    ]
+    .boxed()
+}
+
+/// Flags, each present or not, in a random order, for a subcommand.
+fn flags(
+    options: Vec<(&'static str, Option<BoxedStrategy<String>>)>,
+    presence: f64,
+) -> BoxedStrategy<Vec<String>> {
+    let each: Vec<BoxedStrategy<Vec<String>>> = options
+        .into_iter()
+        .map(|(flag, value)| {
+            let present = prop::bool::weighted(presence);
+            match value {
+                Some(v) => (present, v)
+                    .prop_map(move |(p, v)| if p { vec![flag.to_owned(), v] } else { vec![] })
+                    .boxed(),
+                None => present
+                    .prop_map(move |p| if p { vec![flag.to_owned()] } else { vec![] })
+                    .boxed(),
+            }
+        })
+        .collect();
+    each.prop_shuffle()
+        .prop_map(|groups| groups.into_iter().flatten().collect())
+        .boxed()
+}
+
+fn common_flags() -> Vec<(&'static str, Option<BoxedStrategy<String>>)> {
+    vec![
+        ("--robot", Some(word(&["rpc3", "pu3rpr"], &["RPC3", "x"]))),
+        (
+            "--actuation",
+            Some(word(&["prismatic", "revolute", "mixed"], &["both"])),
+        ),
+        (
+            "--limits",
+            Some(
+                prop_oneof![
+                    3 => prop::sample::select(&[3usize, 4, 6][..])
+                        .prop_flat_map(|n| list(limit(), n..n + 1)),
+                    1 => list(limit(), 0..9),
+                ]
+                .boxed(),
+            ),
+        ),
+        ("--polytope", Some(word(&["sum", "consistent"], &["union"]))),
+        ("--json", None),
+    ]
+}
+
+fn index_line() -> BoxedStrategy<Vec<String>> {
+    let pose = prop_oneof![
+        // Poses near both robots' workspaces, often reachable.
+        4 => ((-0.05f64..0.05), (-0.05f64..0.05), (0.45f64..0.75))
+            .prop_map(|(x, y, z)| format!("{x},{y},{z}")),
+        1 => list(float(), 2..5),
+    ];
+    // --pose is required: present in nine cases of ten.
+    (Just("index".to_owned()), flags(common_flags(), 0.3), pose, prop::bool::weighted(0.9))
+        .prop_map(|(c, f, pose, with_pose)| {
+            let mut v = vec![c];
+            v.extend(f);
+            if with_pose {
+                v.extend(["--pose".to_owned(), pose]);
+            }
+            v
+        })
+        .boxed()
+}
+
+fn gmi_line() -> BoxedStrategy<Vec<String>> {
+    let mut opts = common_flags();
+    opts.push(("--grid", Some(grid())));
+    opts.push(("--workspace", Some(list(float(), 5..7))));
+    (Just("gmi".to_owned()), flags(opts, 0.3))
+        .prop_map(|(c, f)| std::iter::once(c).chain(f).collect())
+        .boxed()
+}
+
+fn plan_line() -> BoxedStrategy<Vec<String>> {
+    let opts = vec![
+        ("--robot", Some(word(&["pu3rpr"], &["rpc3"]))),
+        ("--formulation", Some(word(&["R", "P"], &["r", "Q"]))),
+        ("--method", Some(word(&["dp", "ga", "brute"], &["sa"]))),
+        ("--n", Some(float())),
+        ("--stages", Some(count())),
+        ("--levels", Some(count())),
+        ("--index", Some(word(&["volume", "axial", "angular"], &["dexterity"]))),
+        ("--seed", Some(count())),
+        (
+            "--free",
+            Some(word(&["beta", "alpha", "z", "alpha,beta"], &["beta,beta", "x", ""])),
+        ),
+        ("--range", Some(list(float(), 1..4))),
+        ("--fixed-end", None),
+        ("--variant", Some(word(&["mesh", "meshgrid", "gain"], &["grid"]))),
+        ("--per-stage", None),
+        ("--xi", Some(word(&["ones", "gradient"], &["zero"]))),
+        ("--kd-range", Some(list(float(), 1..4))),
+        ("--population", Some(count())),
+        ("--generations", Some(count())),
+        ("--crossover", Some(float())),
+        ("--mutation", Some(float())),
+        ("--elitism", Some(count())),
+        ("--stall", Some(count())),
+        ("--json", None),
+    ];
+    (Just("plan".to_owned()), flags(opts, 0.1))
+        .prop_map(|(c, f)| std::iter::once(c).chain(f).collect())
+        .boxed()
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn fuzz_index(args in index_line()) {
+        check(&args)?;
+    }
+
+    #[test]
+    fn fuzz_gmi(args in gmi_line()) {
+        check(&args)?;
+    }
+
+    #[test]
+    fn fuzz_plan(args in plan_line()) {
+        check(&args)?;
+    }
+
+    #[test]
+    fn fuzz_any_words(args in prop::collection::vec(
+        prop_oneof![
+            pick(&["index", "gmi", "plan", "app", "help", "--help", "-V", "--pose", "--grid",
+                   "--limits", "--json", "--method", "ga", "--stages", "--free", "--settings"]),
+            float(),
+            count(),
+        ],
+        1..7,
+    )) {
+        // Anything but opening the app: words that would start it are
+        // filtered by `run`.
+        check(&args)?;
+    }
+}
+
+/// The inputs the first fuzz campaign (issue #13) found, kept as
+/// regressions: each hung, panicked, printed NaN or inf with exit 0, or
+/// reported a wrong number or a misleading message.
+#[test]
+fn regressions_of_the_first_campaign() {
+    let cases: &[&[&str]] = &[
+        &["index", "--pose", "0,0,0.5", "--limits", "1e308,1,1,1,1,1"],
+        &["index", "--pose", "0,0,0.5", "--limits", "-1e308:1e308,1,1,1,1,1"],
+        &["index", "--pose", "0,0,0.5", "--limits", "1e150,1,1,1,1,1", "--json"],
+        &["index", "--robot", "pu3rpr", "--pose", "0.6,0,0", "--limits", "1e308,0.5,0.5,0.25"],
+        &["index", "--robot", "pu3rpr", "--pose", "0.6,0,0", "--limits", "1e150,1e150,1e150,1e150"],
+        &["index", "--pose", "0,0,0.5", "--limits", "1e-9,1,1,1,1,1"],
+        &["index", "--pose", "0,0,0.5", "--limits", "1e9,1,1,1,1,1", "--polytope", "consistent"],
+        &["index", "--pose", "1e300,0,0.5"],
+        &["gmi", "--grid", "4294967296,4294967296,2"],
+        &["gmi", "--grid", "100000,100000,100000"],
+        &["gmi", "--grid", "3,3,3", "--limits", "1e150,1,1,1,1,1"],
+        &["gmi", "--grid", "2,2,2", "--box", "-1e308,1e308,-1,1,0.4,0.6"],
+        &["plan", "--range", "-1e308,1e308"],
+        &["plan", "--formulation", "P", "--method", "ga", "--kd-range", "-1e300,1e300"],
+        &["plan", "--stages", "1000", "--levels", "100", "--free", "alpha,beta"],
+        &["plan", "--method", "ga", "--population", "100000", "--generations", "100000"],
+        &["plan", "--seed", "-1"],
+        &["plan", "--population", "10"],
+        &["index", "--robot", "pu3rpr", "--actuation", "revolute", "--pose", "0.6,0,0"],
+    ];
+    for args in cases {
+        let args: Vec<String> = args.iter().map(|s| (*s).to_owned()).collect();
+        let out = run(&args).unwrap_or_else(|p| panic!("panic {p:?} for {args:?}"));
+        check_outcome(&args, &out).unwrap_or_else(|e| panic!("{e} for {args:?}"));
+    }
+    let long = format!("0,0,{}", "7".repeat(120_000));
+    let out = run(&["index".into(), "--pose".into(), long]).unwrap();
+    assert_eq!(out.code, 2);
+    assert!(out.stderr.len() < 600, "{} bytes echoed", out.stderr.len());
+    assert!(out.stderr.contains("characters left out"), "{}", out.stderr);
+}
+
+// ---- the app's loaders -----------------------------------------------------
+
+/// A JSON value to put somewhere in a state.
+fn json_value() -> BoxedStrategy<Value> {
+    prop_oneof![
+        3 => prop_oneof![
+            Just(1e308), Just(-1e308), Just(1e150), Just(1e-300), Just(0.0), Just(-1.0),
+            Just(1e9), Just(1e-12), Just(4.0e38), Just(2.5), (-3.0f64..3.0),
+        ]
+        .prop_map(|v| serde_json::json!(v)),
+        1 => prop_oneof![Just(u64::MAX), Just(1u64 << 53), Just(0u64), Just(100_000u64)]
+            .prop_map(|v| serde_json::json!(v)),
+        1 => Just(Value::Null),
+        1 => pick(&["Plan", "Explore", "Concepts", "pu3rpr", "", "R", "ga", "mesh"])
+            .prop_map(Value::String),
+        1 => Just(serde_json::json!([])),
+        1 => Just(serde_json::json!({})),
+        1 => Just(serde_json::json!([1e308, -1e308, 0])),
+        1 => Just(serde_json::json!({"min": 1e308, "max": -1e308})),
+    ]
+    .boxed()
+}
+
+/// Every path to a leaf (or an array, or an object) of `v`.
+fn paths(v: &Value, prefix: &mut Vec<String>, out: &mut Vec<Vec<String>>) {
+    out.push(prefix.clone());
+    match v {
+        Value::Object(o) => {
+            for (k, x) in o {
+                prefix.push(k.clone());
+                paths(x, prefix, out);
+                prefix.pop();
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                prefix.push(i.to_string());
+                paths(x, prefix, out);
+                prefix.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+fn set_at(v: &mut Value, path: &[String], new: Value) {
+    match path.split_first() {
+        None => *v = new,
+        Some((k, rest)) => match v {
+            Value::Object(o) => {
+                if let Some(x) = o.get_mut(k) {
+                    set_at(x, rest, new);
+                }
+            }
+            Value::Array(a) => {
+                if let Some(x) = k.parse::<usize>().ok().and_then(|i| a.get_mut(i)) {
+                    set_at(x, rest, new);
+                }
+            }
+            _ => {}
+        },
+    }
+}
+
+/// A state with one to four fields replaced, from a state that sets
+/// cameras and a plan (so every part of it is present to break).
+fn broken_state() -> BoxedStrategy<String> {
+    let mut state = manipulab::app::State::default();
+    state.mode = manipulab::app::Mode::Plan;
+    let mut v = serde_json::to_value(&state).unwrap();
+    // Cameras are `null` until a view is shown: give both one.
+    let camera = serde_json::json!({
+        "yaw": 0.6, "pitch": 0.4, "distance": 2.0, "fov_y": 0.7, "target": [0.0, 0.0, 0.5]
+    });
+    v["robot_camera"] = camera.clone();
+    v["velocity_camera"] = camera;
+    let mut all = Vec::new();
+    paths(&v, &mut Vec::new(), &mut all);
+    let all = std::sync::Arc::new(all);
+    let base = std::sync::Arc::new(v);
+    prop::collection::vec((any::<prop::sample::Index>(), json_value()), 1..5)
+        .prop_map(move |edits| {
+            let mut v = (*base).clone();
+            for (i, new) in edits {
+                let p = i.get(&all);
+                set_at(&mut v, p, new);
+            }
+            v.to_string()
+        })
+        .boxed()
+}
+
+/// The app from a loaded state runs two frames without a panic and shows
+/// only finite numbers (or an error message) in its status.
+fn check_app_state(state: manipulab::app::State) -> Result<(), TestCaseError> {
+    let app = manipulab::app::ManipulabApp::with_state(state);
+    let mut h = common::build(egui_kittest::Harness::builder().with_size([1280.0, 800.0]), app, None);
+    h.run_steps(2);
+    let status: Value = serde_json::from_str(&h.state_mut().status_json()).unwrap();
+    nulls_ok(&status, "$").map_err(TestCaseError::fail)?;
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(Config { cases: config().cases.min(64), ..config() })]
+
+    #[test]
+    fn fuzz_loaded_states(text in broken_state()) {
+        match manipulab::app::parse_state(&text) {
+            Err(e) => prop_assert!(!e.contains('\n') && e.chars().count() <= 400, "{e}"),
+            Ok(state) => check_app_state(state)?,
+        }
+    }
+
+    #[test]
+    fn fuzz_link_fragments(text in broken_state(), cut in 0usize..4000, noise in pick(&["%", "%G1", "%FF", "%E2%82", "#s=", "%00", ""])) {
+        // The fragment as the browser's share writes it, then damaged.
+        let mut encoded: String = text
+            .bytes()
+            .map(|b| if b.is_ascii_alphanumeric() || b"-_.!~*'()".contains(&b) {
+                (b as char).to_string()
+            } else {
+                format!("%{b:02X}")
+            })
+            .collect();
+        let at = cut.min(encoded.len());
+        encoded.insert_str(at, &noise);
+        match manipulab::app::state_from_fragment(&format!("#s={encoded}")) {
+            None => prop_assert!(false, "a #s= fragment must be read"),
+            Some(Err(e)) => prop_assert!(!e.contains('\n') && e.chars().count() <= 400, "{e}"),
+            Some(Ok(state)) => check_app_state(state)?,
+        }
+    }
+
+    #[test]
+    fn fuzz_saved_states(text in broken_state(), cut in 0usize..3000) {
+        // The saved state is RON: convert, then cut it short somewhere.
+        let v: Value = serde_json::from_str(&text).unwrap();
+        let ron = ron::to_string(&v).unwrap_or_default();
+        let ron: String = ron.chars().take(cut.max(ron.len() / 2)).collect();
+        let app = manipulab::app::ManipulabApp::with_saved(Some(&ron), None);
+        if let Some(n) = app.notice() {
+            prop_assert!(!n.contains('\n'));
+        }
+        let mut h = common::build(egui_kittest::Harness::builder().with_size([1280.0, 800.0]), app, None);
+        h.run_steps(2);
+        let status: Value = serde_json::from_str(&h.state_mut().status_json()).unwrap();
+        nulls_ok(&status, "$").map_err(TestCaseError::fail)?;
+    }
+}
+
+/// A corrupt saved state starts the app with the defaults and says so
+/// once: the notice names the problem, and the state saved next is a
+/// good one that loads without a notice.
+#[test]
+fn a_corrupt_saved_state_starts_from_defaults_and_says_so() {
+    let app = manipulab::app::ManipulabApp::with_saved(Some("(settings: (robot: Rpc3, oops"), None);
+    let defaults = manipulab::app::State::default();
+    assert_eq!(app.state.settings, defaults.settings);
+    assert_eq!((app.state.mode, &app.state.plan), (defaults.mode, &defaults.plan));
+    let n = app.notice().expect("a notice");
+    assert!(n.contains("saved state could not be read"), "{n}");
+    assert!(n.contains("started from the defaults"), "{n}");
+    let again = ron::to_string(&app.state).unwrap();
+    let app2 = manipulab::app::ManipulabApp::with_saved(Some(&again), None);
+    assert!(app2.notice().is_none(), "{:?}", app2.notice());
+    assert_eq!(app2.state, app.state);
+}
+
+/// A link with a broken setup says why; a good one loads.
+#[test]
+fn link_fragments_decode_or_say_why() {
+    assert!(manipulab::app::state_from_fragment("").is_none());
+    assert!(manipulab::app::state_from_fragment("#tour=1").is_none());
+    let e = manipulab::app::state_from_fragment("#s=%7B%22mode%22%3A%22Plan%22%7").unwrap();
+    assert!(e.unwrap_err().contains("percent-escape"));
+    let e = manipulab::app::state_from_fragment("#s=%FF").unwrap();
+    assert!(e.unwrap_err().contains("UTF-8"));
+    let ok = manipulab::app::state_from_fragment("#s=%7B%22mode%22%3A%22Plan%22%7D").unwrap();
+    assert_eq!(ok.unwrap().mode, manipulab::app::Mode::Plan);
+}
+
+/// How many generated command lines run to a result (exit 0) rather than
+/// an error: printed, so the README's figures can be checked, and bounded
+/// below so a change to the strategies cannot make the suite test only
+/// usage errors.
+#[test]
+fn generated_command_lines_reach_results() {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    for (name, strategy, at_least) in [
+        ("index", index_line(), 0.15),
+        ("gmi", gmi_line(), 0.15),
+        ("plan", plan_line(), 0.15),
+    ] {
+        let n = 300;
+        let mut ok = 0;
+        for _ in 0..n {
+            let args = strategy.new_tree(&mut runner).unwrap().current();
+            match run(&args) {
+                Ok(o) if o.code == 0 => ok += 1,
+                Ok(o) if std::env::var_os("MANIPULAB_FUZZ_VERBOSE").is_some() => {
+                    eprint!("{}", o.stderr);
+                }
+                _ => {}
+            }
+        }
+        let share = f64::from(ok) / f64::from(n);
+        eprintln!("{name}: {ok} of {n} generated command lines gave a result");
+        assert!(share >= at_least, "{name}: only {ok} of {n} gave a result");
+    }
+}
