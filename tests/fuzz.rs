@@ -259,7 +259,12 @@ fn index_line() -> BoxedStrategy<Vec<String>> {
         1 => list(float(), 2..5),
     ];
     // --pose is required: present in nine cases of ten.
-    (Just("index".to_owned()), flags(common_flags(), 0.3), pose, prop::bool::weighted(0.9))
+    (
+        Just("index".to_owned()),
+        flags(common_flags(), 0.3),
+        pose,
+        prop::bool::weighted(0.9),
+    )
         .prop_map(|(c, f, pose, with_pose)| {
             let mut v = vec![c];
             v.extend(f);
@@ -288,15 +293,24 @@ fn plan_line() -> BoxedStrategy<Vec<String>> {
         ("--n", Some(float())),
         ("--stages", Some(count())),
         ("--levels", Some(count())),
-        ("--index", Some(word(&["volume", "axial", "angular"], &["dexterity"]))),
+        (
+            "--index",
+            Some(word(&["volume", "axial", "angular"], &["dexterity"])),
+        ),
         ("--seed", Some(count())),
         (
             "--free",
-            Some(word(&["beta", "alpha", "z", "alpha,beta"], &["beta,beta", "x", ""])),
+            Some(word(
+                &["beta", "alpha", "z", "alpha,beta"],
+                &["beta,beta", "x", ""],
+            )),
         ),
         ("--range", Some(list(float(), 1..4))),
         ("--fixed-end", None),
-        ("--variant", Some(word(&["mesh", "meshgrid", "gain"], &["grid"]))),
+        (
+            "--variant",
+            Some(word(&["mesh", "meshgrid", "gain"], &["grid"])),
+        ),
         ("--per-stage", None),
         ("--xi", Some(word(&["ones", "gradient"], &["zero"]))),
         ("--kd-range", Some(list(float(), 1..4))),
@@ -354,24 +368,99 @@ proptest! {
 fn regressions_of_the_first_campaign() {
     let cases: &[&[&str]] = &[
         &["index", "--pose", "0,0,0.5", "--limits", "1e308,1,1,1,1,1"],
-        &["index", "--pose", "0,0,0.5", "--limits", "-1e308:1e308,1,1,1,1,1"],
-        &["index", "--pose", "0,0,0.5", "--limits", "1e150,1,1,1,1,1", "--json"],
-        &["index", "--robot", "pu3rpr", "--pose", "0.6,0,0", "--limits", "1e308,0.5,0.5,0.25"],
-        &["index", "--robot", "pu3rpr", "--pose", "0.6,0,0", "--limits", "1e150,1e150,1e150,1e150"],
+        &[
+            "index",
+            "--pose",
+            "0,0,0.5",
+            "--limits",
+            "-1e308:1e308,1,1,1,1,1",
+        ],
+        &[
+            "index",
+            "--pose",
+            "0,0,0.5",
+            "--limits",
+            "1e150,1,1,1,1,1",
+            "--json",
+        ],
+        &[
+            "index",
+            "--robot",
+            "pu3rpr",
+            "--pose",
+            "0.6,0,0",
+            "--limits",
+            "1e308,0.5,0.5,0.25",
+        ],
+        &[
+            "index",
+            "--robot",
+            "pu3rpr",
+            "--pose",
+            "0.6,0,0",
+            "--limits",
+            "1e150,1e150,1e150,1e150",
+        ],
         &["index", "--pose", "0,0,0.5", "--limits", "1e-9,1,1,1,1,1"],
-        &["index", "--pose", "0,0,0.5", "--limits", "1e9,1,1,1,1,1", "--polytope", "consistent"],
+        &[
+            "index",
+            "--pose",
+            "0,0,0.5",
+            "--limits",
+            "1e9,1,1,1,1,1",
+            "--polytope",
+            "consistent",
+        ],
         &["index", "--pose", "1e300,0,0.5"],
         &["gmi", "--grid", "4294967296,4294967296,2"],
         &["gmi", "--grid", "100000,100000,100000"],
         &["gmi", "--grid", "3,3,3", "--limits", "1e150,1,1,1,1,1"],
-        &["gmi", "--grid", "2,2,2", "--box", "-1e308,1e308,-1,1,0.4,0.6"],
+        &[
+            "gmi",
+            "--grid",
+            "2,2,2",
+            "--box",
+            "-1e308,1e308,-1,1,0.4,0.6",
+        ],
         &["plan", "--range", "-1e308,1e308"],
-        &["plan", "--formulation", "P", "--method", "ga", "--kd-range", "-1e300,1e300"],
-        &["plan", "--stages", "1000", "--levels", "100", "--free", "alpha,beta"],
-        &["plan", "--method", "ga", "--population", "100000", "--generations", "100000"],
+        &[
+            "plan",
+            "--formulation",
+            "P",
+            "--method",
+            "ga",
+            "--kd-range",
+            "-1e300,1e300",
+        ],
+        &[
+            "plan",
+            "--stages",
+            "1000",
+            "--levels",
+            "100",
+            "--free",
+            "alpha,beta",
+        ],
+        &[
+            "plan",
+            "--method",
+            "ga",
+            "--population",
+            "100000",
+            "--generations",
+            "100000",
+        ],
         &["plan", "--seed", "-1"],
         &["plan", "--population", "10"],
-        &["index", "--robot", "pu3rpr", "--actuation", "revolute", "--pose", "0.6,0,0"],
+        &[
+            "index",
+            "--robot",
+            "pu3rpr",
+            "--actuation",
+            "revolute",
+            "--pose",
+            "0.6,0,0",
+        ],
     ];
     for args in cases {
         let args: Vec<String> = args.iter().map(|s| (*s).to_owned()).collect();
@@ -481,7 +570,11 @@ fn broken_state() -> BoxedStrategy<String> {
 /// only finite numbers (or an error message) in its status.
 fn check_app_state(state: manipulab::app::State) -> Result<(), TestCaseError> {
     let app = manipulab::app::ManipulabApp::with_state(state);
-    let mut h = common::build(egui_kittest::Harness::builder().with_size([1280.0, 800.0]), app, None);
+    let mut h = common::build(
+        egui_kittest::Harness::builder().with_size([1280.0, 800.0]),
+        app,
+        None,
+    );
     h.run_steps(2);
     let status: Value = serde_json::from_str(&h.state_mut().status_json()).unwrap();
     nulls_ok(&status, "$").map_err(TestCaseError::fail)?;
@@ -544,7 +637,10 @@ fn a_corrupt_saved_state_starts_from_defaults_and_says_so() {
     let app = manipulab::app::ManipulabApp::with_saved(Some("(settings: (robot: Rpc3, oops"), None);
     let defaults = manipulab::app::State::default();
     assert_eq!(app.state.settings, defaults.settings);
-    assert_eq!((app.state.mode, &app.state.plan), (defaults.mode, &defaults.plan));
+    assert_eq!(
+        (app.state.mode, &app.state.plan),
+        (defaults.mode, &defaults.plan)
+    );
     let n = app.notice().expect("a notice");
     assert!(n.contains("saved state could not be read"), "{n}");
     assert!(n.contains("started from the defaults"), "{n}");

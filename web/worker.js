@@ -13,22 +13,37 @@ function post(events) {
   if (events !== "[]") self.postMessage(events);
 }
 
+// A panic in the module traps (wasm has no unwinding) and leaves it
+// unusable: say so to the page, which reports the task as failed and
+// starts a fresh worker, and end this one.
+function guarded(f) {
+  try {
+    post(f());
+  } catch (e) {
+    worker = null;
+    self.postMessage(JSON.stringify({ worker_panic: String((e && e.message) || e) }));
+    self.close();
+  }
+}
+
 // Steps for up to 20 ms, then yields so that Stop and Pause get through.
 function pump() {
   scheduled = false;
-  post(worker.pump(20));
+  if (!worker) return;
+  guarded(() => worker.pump(20));
   schedule();
 }
 
 function schedule() {
-  if (!scheduled && worker.busy()) {
+  if (worker && !scheduled && worker.busy()) {
     scheduled = true;
     setTimeout(pump, 0);
   }
 }
 
 function handle(message) {
-  post(worker.handle(message));
+  if (!worker) return;
+  guarded(() => worker.handle(message));
   schedule();
 }
 

@@ -83,8 +83,7 @@ pub fn parse_state(text: &str) -> Result<State, String> {
     if whole {
         serde_json::from_value(v).map_err(|e| one_line(&e.to_string()))
     } else {
-        let settings: Settings =
-            serde_json::from_value(v).map_err(|e| one_line(&e.to_string()))?;
+        let settings: Settings = serde_json::from_value(v).map_err(|e| one_line(&e.to_string()))?;
         Ok(State {
             settings,
             ..State::default()
@@ -102,10 +101,7 @@ pub const MAX_STATE_BYTES: usize = 1_000_000;
 /// Too long, or not a state, in one line.
 pub fn saved_state(text: &str) -> Result<State, String> {
     if text.len() > MAX_STATE_BYTES {
-        return Err(format!(
-            "{} bytes, at most {MAX_STATE_BYTES}",
-            text.len()
-        ));
+        return Err(format!("{} bytes, at most {MAX_STATE_BYTES}", text.len()));
     }
     ron::from_str(text).map_err(|e| one_line(&e.to_string()))
 }
@@ -123,7 +119,11 @@ pub fn state_from_fragment(hash: &str) -> Option<Result<State, String>> {
 /// `decodeURIComponent`: `%XX` escapes to bytes, then UTF-8.
 fn percent_decode(s: &str) -> Result<String, String> {
     if s.len() > 3 * MAX_STATE_BYTES {
-        return Err(format!("the link's setup is {} bytes, at most {}", s.len(), 3 * MAX_STATE_BYTES));
+        return Err(format!(
+            "the link's setup is {} bytes, at most {}",
+            s.len(),
+            3 * MAX_STATE_BYTES
+        ));
     }
     let b = s.as_bytes();
     let mut out = Vec::with_capacity(b.len());
@@ -147,7 +147,10 @@ fn percent_decode(s: &str) -> Result<String, String> {
 
 /// An error message as one line of at most 200 characters.
 fn one_line(s: &str) -> String {
-    let flat: String = s.chars().map(|c| if c.is_control() { ' ' } else { c }).collect();
+    let flat: String = s
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
     if flat.chars().count() <= 200 {
         flat
     } else {

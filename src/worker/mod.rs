@@ -79,6 +79,14 @@ pub enum Request {
     Resume,
     /// End the task; no further step is taken.
     Stop,
+    /// For the fault-handling tests: the running task's step after
+    /// `after_steps` more steps panics, as a bug in a solver would. The
+    /// native worker reports it as a failure and goes on; in the browser
+    /// the Web Worker's module traps, and the page restarts the worker.
+    InjectFault {
+        /// Steps to take before the one that panics.
+        after_steps: u32,
+    },
 }
 
 impl Request {
@@ -179,6 +187,17 @@ impl Event {
 pub struct WorkerCore {
     run: Option<Box<dyn TaskRun>>,
     paused: bool,
+    fault_in: Option<u32>,
+}
+
+/// The message of a task that panicked, as the UI shows it.
+fn panic_message(task: &str, payload: &(dyn std::any::Any + Send)) -> String {
+    let why = payload
+        .downcast_ref::<String>()
+        .map(String::as_str)
+        .or_else(|| payload.downcast_ref::<&str>().copied())
+        .unwrap_or("no message");
+    format!("internal error: the {task} panicked ({why}); the task was stopped, the app goes on")
 }
 
 impl WorkerCore {
@@ -205,11 +224,32 @@ impl WorkerCore {
                 let mut out = self.stop();
                 let id = task.id();
                 self.paused = false;
-                self.run = task.start(&mut out);
+                // Setting a task up runs solver code too (a plan builds its
+                // meshgrid): a panic there is the task's failure.
+                let mut started = Vec::new();
+                let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    task.start(&mut started)
+                }));
+                out.append(&mut started);
+                self.run = match run {
+                    Ok(run) => run,
+                    Err(p) => {
+                        out.push(Event::Failed {
+                            id,
+                            method: None,
+                            error: panic_message("task's start", p.as_ref()),
+                        });
+                        None
+                    }
+                };
                 if self.run.is_none() {
                     out.push(Event::Done { id });
                 }
                 out
+            }
+            Request::InjectFault { after_steps } => {
+                self.fault_in = Some(after_steps);
+                Vec::new()
             }
             Request::Pause => match &self.run {
                 Some(r) if !self.paused => {
@@ -246,9 +286,41 @@ impl WorkerCore {
             return Vec::new();
         };
         let mut out = Vec::new();
-        if run.step(&mut out) {
-            out.push(Event::Done { id: run.id() });
-            self.run = None;
+        let fault = match self.fault_in {
+            Some(0) => {
+                self.fault_in = None;
+                true
+            }
+            Some(n) => {
+                self.fault_in = Some(n - 1);
+                false
+            }
+            None => false,
+        };
+        let id = run.id();
+        // A panicking step (a bug in a solver) ends its task with a failure
+        // the panel shows; the worker and the app go on. (In the browser a
+        // panic aborts the Web Worker's module instead: the page restarts
+        // the worker, see `web/`.)
+        let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            assert!(!fault, "injected fault (Request::InjectFault)");
+            run.step(&mut out)
+        }));
+        match stepped {
+            Ok(false) => {}
+            Ok(true) => {
+                out.push(Event::Done { id });
+                self.run = None;
+            }
+            Err(p) => {
+                out.push(Event::Failed {
+                    id,
+                    method: None,
+                    error: panic_message("solver's step", p.as_ref()),
+                });
+                out.push(Event::Done { id });
+                self.run = None;
+            }
         }
         out
     }

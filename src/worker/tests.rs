@@ -269,3 +269,77 @@ fn a_failed_start_is_done_and_plans_say_why_they_ended() {
         Some(crate::planning::Termination::Converged)
     );
 }
+
+/// Issue #13: a step that panics (a bug in a solver) ends its task with a
+/// failure that says so; the worker takes the next task.
+#[test]
+fn a_panicking_step_fails_its_task_and_the_worker_goes_on() {
+    let mut core = WorkerCore::new();
+    let mut events = core.handle(job(5, small()));
+    events.extend(core.step());
+    assert!(
+        core.handle(Request::InjectFault { after_steps: 1 })
+            .is_empty()
+    );
+    events.extend(drain(&mut core));
+    assert!(!core.active());
+    let failed: Vec<&String> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Failed { id: 5, error, .. } => Some(error),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(failed.len(), 1, "{events:?}");
+    assert!(failed[0].contains("panicked") && failed[0].contains("injected fault"));
+    assert!(matches!(events.last(), Some(Event::Done { id: 5 })));
+    assert!(!events.iter().any(|e| matches!(e, Event::Finished { .. })));
+    // The next task runs to its plans.
+    let mut next = core.handle(job(6, small()));
+    next.extend(drain(&mut core));
+    assert_eq!(
+        next.iter()
+            .filter(|e| matches!(e, Event::Finished { id: 6, .. }))
+            .count(),
+        2
+    );
+}
+
+/// The same on the worker thread: the thread survives the panic.
+#[test]
+fn the_worker_thread_survives_a_panicking_step() {
+    let w = spawn(|| {}).unwrap();
+    let mut spec = small();
+    spec.ga.generations = 2000;
+    spec.ga.stall = 2000;
+    spec.solvers = Solvers::Ga;
+    w.send(job(8, spec));
+    w.send(Request::InjectFault { after_steps: 3 });
+    let mut events = Vec::new();
+    for _ in 0..2000 {
+        match w.wait(Duration::from_millis(50)) {
+            Some(e @ Event::Done { .. }) => {
+                events.push(e);
+                break;
+            }
+            Some(e) => events.push(e),
+            None => {}
+        }
+    }
+    assert!(
+        events
+            .iter()
+            .any(|e| matches!(e, Event::Failed { id: 8, error, .. } if error.contains("panicked"))),
+        "{events:?}"
+    );
+    w.send(job(9, small()));
+    let mut finished = 0;
+    for _ in 0..2000 {
+        match w.wait(Duration::from_millis(50)) {
+            Some(Event::Finished { id: 9, .. }) => finished += 1,
+            Some(Event::Done { id: 9 }) => break,
+            _ => {}
+        }
+    }
+    assert_eq!(finished, 2);
+}

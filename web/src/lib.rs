@@ -75,41 +75,63 @@ mod entry {
 
     /// The page's side of the Web Worker. If the worker cannot start (an
     /// old browser, or the page opened from `file://`), it falls back to
-    /// in-frame steps and says so.
+    /// in-frame steps and says so. If the worker's module traps (a panic in
+    /// a solver aborts it: wasm has no unwinding), the running task is
+    /// reported as failed and a fresh worker takes the next one; the job
+    /// that crashed is not replayed.
     pub struct WebWorkerBackend {
+        ctx: eframe::egui::Context,
         worker: Option<web_sys::Worker>,
         inbox: Inbox,
         failed: Rc<RefCell<Option<String>>>,
+        crashed: Rc<RefCell<Option<String>>>,
+        restarts: u32,
         fallback: Option<InlineBackend>,
         last_start: Option<Request>,
         _on_message: Option<Closure<dyn FnMut(web_sys::MessageEvent)>>,
         _on_error: Option<Closure<dyn FnMut(web_sys::Event)>>,
     }
 
+    /// Most times a crashed worker is restarted before planning falls back
+    /// to in-frame steps (a bounded loop, as every loop here).
+    const MAX_RESTARTS: u32 = 20;
+
     impl WebWorkerBackend {
         /// Start `worker.js` as a module worker.
         pub fn new(ctx: &eframe::egui::Context) -> Self {
-            let inbox: Inbox = Rc::default();
-            let failed: Rc<RefCell<Option<String>>> = Rc::default();
+            let mut b = Self {
+                ctx: ctx.clone(),
+                worker: None,
+                inbox: Rc::default(),
+                failed: Rc::default(),
+                crashed: Rc::default(),
+                restarts: 0,
+                fallback: None,
+                last_start: None,
+                _on_message: None,
+                _on_error: None,
+            };
+            b.spawn();
+            b
+        }
+
+        fn spawn(&mut self) {
             let opts = web_sys::WorkerOptions::new();
             opts.set_type(web_sys::WorkerType::Module);
             let worker = match web_sys::Worker::new_with_options("./worker.js", &opts) {
                 Ok(w) => w,
                 Err(e) => {
-                    *failed.borrow_mut() = Some(format!("{e:?}"));
-                    return Self {
-                        worker: None,
-                        inbox,
-                        failed,
-                        fallback: None,
-                        last_start: None,
-                        _on_message: None,
-                        _on_error: None,
-                    };
+                    *self.failed.borrow_mut() = Some(format!("{e:?}"));
+                    return;
                 }
             };
             let on_message = {
-                let (inbox, failed, ctx) = (Rc::clone(&inbox), Rc::clone(&failed), ctx.clone());
+                let (inbox, failed, crashed, ctx) = (
+                    Rc::clone(&self.inbox),
+                    Rc::clone(&self.failed),
+                    Rc::clone(&self.crashed),
+                    self.ctx.clone(),
+                );
                 Closure::<dyn FnMut(_)>::new(move |e: web_sys::MessageEvent| {
                     let Some(text) = e.data().as_string() else {
                         return;
@@ -117,14 +139,20 @@ mod entry {
                     match serde_json::from_str::<Vec<Event>>(&text) {
                         Ok(ev) => inbox.borrow_mut().extend(ev),
                         Err(_) => {
-                            *failed.borrow_mut() = Some(text);
+                            let v: serde_json::Value =
+                                serde_json::from_str(&text).unwrap_or_default();
+                            if let Some(why) = v.get("worker_panic").and_then(|w| w.as_str()) {
+                                *crashed.borrow_mut() = Some(why.to_owned());
+                            } else {
+                                *failed.borrow_mut() = Some(text);
+                            }
                         }
                     }
                     ctx.request_repaint();
                 })
             };
             let on_error = {
-                let (failed, ctx) = (Rc::clone(&failed), ctx.clone());
+                let (failed, ctx) = (Rc::clone(&self.failed), self.ctx.clone());
                 // A script that fails to load raises a plain Event, not an
                 // ErrorEvent.
                 Closure::<dyn FnMut(_)>::new(move |e: web_sys::Event| {
@@ -137,15 +165,39 @@ mod entry {
             };
             worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
             worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
-            Self {
-                worker: Some(worker),
-                inbox,
-                failed,
-                fallback: None,
-                last_start: None,
-                _on_message: Some(on_message),
-                _on_error: Some(on_error),
+            self.worker = Some(worker);
+            self._on_message = Some(on_message);
+            self._on_error = Some(on_error);
+        }
+
+        /// A crashed worker: the running task's failure, and a new worker.
+        fn recover(&mut self) -> Vec<Event> {
+            let Some(why) = self.crashed.borrow_mut().take() else {
+                return Vec::new();
+            };
+            log::error!("manipulab: the planner's Web Worker crashed ({why}); restarting it");
+            if let Some(w) = self.worker.take() {
+                w.terminate();
             }
+            let mut out = Vec::new();
+            if let Some(Request::Start(task)) = self.last_start.take() {
+                let id = task.id();
+                out.push(Event::Failed {
+                    id,
+                    method: None,
+                    error: format!(
+                        "internal error: the solver crashed in the Web Worker ({why}); the task was stopped, a new worker takes the next one"
+                    ),
+                });
+                out.push(Event::Done { id });
+            }
+            self.restarts += 1;
+            if self.restarts > MAX_RESTARTS {
+                *self.failed.borrow_mut() = Some(format!("crashed {} times", self.restarts));
+            } else {
+                self.spawn();
+            }
+            out
         }
 
         fn fall_back(&mut self) {
@@ -178,7 +230,7 @@ mod entry {
                 Request::Start(_) => self.last_start = Some(request.clone()),
                 // A stopped job is not replayed by the fallback.
                 Request::Stop => self.last_start = None,
-                Request::Pause | Request::Resume => {}
+                Request::Pause | Request::Resume | Request::InjectFault { .. } => {}
             }
             if let (Some(w), Ok(text)) = (&self.worker, serde_json::to_string(&request))
                 && let Err(e) = w.post_message(&JsValue::from_str(&text))
@@ -188,8 +240,9 @@ mod entry {
         }
 
         fn poll(&mut self) -> Vec<Event> {
-            self.fall_back();
             let mut out = std::mem::take(&mut *self.inbox.borrow_mut());
+            out.extend(self.recover());
+            self.fall_back();
             if let Some(f) = self.fallback.as_mut() {
                 out.extend(f.poll());
             }
@@ -322,6 +375,8 @@ mod entry {
         static STATUS: RefCell<String> = const { RefCell::new(String::new()) };
         /// A script asked since the last frame: the next frame builds the status.
         static WANTED: std::cell::Cell<bool> = const { std::cell::Cell::new(true) };
+        /// A fault to inject into the planner on the next frame.
+        static FAULT: std::cell::Cell<Option<u32>> = const { std::cell::Cell::new(None) };
         /// The app's context, to ask for that frame.
         static CONTEXT: RefCell<Option<eframe::egui::Context>> = const { RefCell::new(None) };
     }
@@ -340,6 +395,19 @@ mod entry {
             }
         });
         STATUS.with(|s| s.borrow().clone())
+    }
+
+    /// For the browser test: make the running plan's step after
+    /// `after_steps` more steps panic in the Web Worker
+    /// (`window.manipulab_inject_fault(n)`).
+    #[wasm_bindgen]
+    pub fn inject_fault(after_steps: u32) {
+        FAULT.with(|f| f.set(Some(after_steps)));
+        CONTEXT.with(|c| {
+            if let Some(ctx) = c.borrow().as_ref() {
+                ctx.request_repaint();
+            }
+        });
     }
 
     /// Runs when the module loads (on the page, and in the worker, where
@@ -376,6 +444,9 @@ mod entry {
                             None => {}
                         }
                         app.set_frame_hook(Box::new(|app| {
+                            if let Some(n) = FAULT.with(std::cell::Cell::take) {
+                                app.planning_mut().inject_fault(n);
+                            }
                             if WANTED.with(|w| w.replace(false)) {
                                 STATUS.with(|s| *s.borrow_mut() = app.status_json());
                             }

@@ -229,6 +229,53 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
   await browser.close();
 }
 
+// A solver that panics in the Web Worker: the panel reports it, the page
+// starts a fresh worker, and the next plan runs there.
+{
+  const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgl2.flags] });
+  const errors = [];
+  const page = await openPage(browser, "fault", errors);
+  await test("webgl2: a solver panic in the Web Worker is reported and the next plan runs", async () => {
+    const q0 = await load(page, planUrl("/", 2000));
+    await page.mouse.click(...centre(q0.widgets.Run));
+    const t0 = Date.now();
+    let q = await query(page);
+    while ((q.plan.ga_steps ?? 0) < 2) {
+      check(Date.now() - t0 < 60000, `the plan did not start: ${q.plan.status}`);
+      await sleep(100);
+      q = await query(page);
+    }
+    await page.evaluate(() => window.manipulab_inject_fault(1));
+    while (!(q.plan.errors.length > 0 && q.plan.status.startsWith("status: done"))) {
+      check(Date.now() - t0 < 120000, `no failure reported: ${q.plan.status} ${q.plan.errors}`);
+      await sleep(150);
+      q = await query(page);
+    }
+    check(/crashed in the Web Worker/.test(q.plan.errors[0]), `errors ${q.plan.errors}`);
+    check(q.plan.plans.length === 0, `a plan from the crashed run: ${JSON.stringify(q.plan.plans)}`);
+    check(q.plan.backend === "Web Worker", `backend ${q.plan.backend} after the crash`);
+    await page.screenshot({ path: path.join(out, "fault-reported.png") });
+    // Run again (the status a query answers is one frame old: wait for
+    // the new run to show before judging it).
+    await page.mouse.click(...centre(q.widgets.Run));
+    const t1 = Date.now();
+    let end = await query(page);
+    while (!(end.plan.plans.length > 0 && end.plan.status.startsWith("status: done"))) {
+      check(Date.now() - t1 < 120000, `the next plan did not end: ${end.plan.status} ${end.plan.errors}`);
+      await sleep(150);
+      end = await query(page);
+    }
+    check(end.plan.errors.length === 0, `errors in the next plan: ${end.plan.errors}`);
+    check(end.plan.backend === "Web Worker", `backend ${end.plan.backend}`);
+    check(end.plan.plans.some((p) => p.method === "ga"), "no GA-DP plan after the crash");
+    // The only console errors are the panic's and the restart's.
+    const other = errors.filter((e) => !/panicked|injected fault|crashed|unreachable|RuntimeError/i.test(e));
+    check(other.length === 0, `other errors: ${other.slice(0, 3).join(" | ")}`);
+    console.log(`        reported: ${q.plan.errors[0].slice(0, 90)}…`);
+  });
+  await browser.close();
+}
+
 // The fallback: without worker.js the plan runs in-frame, and says so.
 {
   const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgl2.flags] });

@@ -130,4 +130,45 @@ mod tests {
         assert!(p.start(&ctx, &spec, &s).unwrap_err().contains("stages"));
         assert_eq!(p.run.status, Status::Done);
     }
+
+    /// Issue #13: a solver step that panics shows in the panel as the
+    /// run's error; the next run plans normally.
+    #[test]
+    fn a_panicking_solver_is_reported_and_the_next_run_plans() {
+        let ctx = egui::Context::default();
+        let mut p = Planning::new();
+        let mut spec = PlanSpec {
+            stages: 6,
+            levels: 9,
+            solvers: Solvers::Ga,
+            ..PlanSpec::default()
+        };
+        spec.ga.generations = 500;
+        spec.ga.stall = 500;
+        p.set_backend(Box::new(InlineBackend::new(Duration::from_millis(1))));
+        let s = Settings::default();
+        p.start(&ctx, &spec, &s).unwrap();
+        p.poll();
+        p.inject_fault(0);
+        for _ in 0..1000 {
+            p.poll();
+            if p.run.status == Status::Done {
+                break;
+            }
+        }
+        assert_eq!(p.run.status, Status::Done);
+        assert!(p.run.plans.is_empty());
+        assert_eq!(p.run.errors.len(), 1, "{:?}", p.run.errors);
+        assert!(p.run.errors[0].contains("panicked"), "{}", p.run.errors[0]);
+        spec.ga.generations = 10;
+        p.start(&ctx, &spec, &s).unwrap();
+        for _ in 0..1000 {
+            p.poll();
+            if p.run.status == Status::Done {
+                break;
+            }
+        }
+        assert!(p.run.errors.is_empty(), "{:?}", p.run.errors);
+        assert_eq!(p.run.plans.len(), 1);
+    }
 }

@@ -282,6 +282,12 @@ impl Planning {
         Ok(())
     }
 
+    /// For the fault-handling tests: the running task's step after
+    /// `after_steps` more steps panics ([`Request::InjectFault`]).
+    pub fn inject_fault(&mut self, after_steps: u32) {
+        self.send(Request::InjectFault { after_steps });
+    }
+
     fn send(&mut self, r: Request) {
         if let Some(b) = self.backend.as_mut() {
             b.send(r);
