@@ -327,7 +327,11 @@ fn stop_ends_the_worker_within_one_step() {
         h.state().planning().stop_trace.is_some_and(|t| t.confirmed)
     });
     let trace = h.state().planning().stop_trace.unwrap();
-    assert!(trace.late_steps <= 1, "{trace:?}");
+    // Late events: the step in progress when the Stop arrives, and at most
+    // one sent before it that was still in the channel when the button was
+    // handled (seen once with the whole suite loading both cores). A
+    // worker that ignored the Stop would send all 20 stages.
+    assert!(trace.late_steps <= 2, "{trace:?}");
     h.step();
     assert!(has_text(&h, "status: stopped"), "{:?}", all_text(&h));
     assert!(h.state().planning().run.plans.is_empty());

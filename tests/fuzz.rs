@@ -419,7 +419,7 @@ fn regressions_of_the_first_campaign() {
             "gmi",
             "--grid",
             "2,2,2",
-            "--box",
+            "--workspace",
             "-1e308,1e308,-1,1,0.4,0.6",
         ],
         &["plan", "--range", "-1e308,1e308"],
@@ -541,8 +541,10 @@ fn set_at(v: &mut Value, path: &[String], new: Value) {
 /// A state with one to four fields replaced, from a state that sets
 /// cameras and a plan (so every part of it is present to break).
 fn broken_state() -> BoxedStrategy<String> {
-    let mut state = manipulab::app::State::default();
-    state.mode = manipulab::app::Mode::Plan;
+    let state = manipulab::app::State {
+        mode: manipulab::app::Mode::Plan,
+        ..manipulab::app::State::default()
+    };
     let mut v = serde_json::to_value(&state).unwrap();
     // Cameras are `null` until a view is shown: give both one.
     let camera = serde_json::json!({

@@ -51,10 +51,12 @@ pub struct PlanArgs {
     /// Weight n ≥ 0 of the manipulability term n/m.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     n: f64,
-    /// Number of stages N.
+    /// Number of stages N (1 to 1000).
     #[arg(long, default_value_t = 20, allow_negative_numbers = true)]
     stages: usize,
-    /// Levels S per free coordinate (R) or of k_d (P and --variant gain).
+    /// Levels S per free coordinate (R) or of k_d (P and --variant gain):
+    /// 2 to 65535, at most 10⁴ states per stage; DP looks at stages × states²
+    /// transitions, at most 2e9.
     #[arg(long, allow_negative_numbers = true)]
     levels: Option<usize>,
     /// Index used for m: volume, axial or angular.
@@ -66,7 +68,7 @@ pub struct PlanArgs {
     /// R: free pose coordinates, e.g. beta or alpha,beta (the others follow the path).
     #[arg(long, default_value = "beta")]
     free: Coords,
-    /// R: range of every free coordinate, rad or m.
+    /// R: range of every free coordinate, rad or m, within ±1e3.
     #[arg(
         long,
         value_name = "LO,HI",
@@ -86,7 +88,7 @@ pub struct PlanArgs {
     /// P: ξ = ones (literal reading) or gradient (∇_l m).
     #[arg(long, default_value = "ones")]
     xi: Xi,
-    /// P and gain: range of k_d.
+    /// P and gain: range of k_d, within ±1e3.
     #[arg(
         long,
         value_name = "LO,HI",
@@ -94,7 +96,8 @@ pub struct PlanArgs {
         allow_hyphen_values = true
     )]
     kd_range: Numbers<2>,
-    /// GA population.
+    /// GA population (2 to 100000; population × generations × stages at
+    /// most 2e9).
     #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
     population: usize,
     /// GA generation limit.

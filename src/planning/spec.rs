@@ -513,9 +513,11 @@ mod tests {
         s.ga.generations = 1000;
         check(s, "population × generations × stages");
         // Within the bounds: the defaults and the paper's both-free grid.
-        let mut s = PlanSpec::default();
-        s.free = [false, true, true];
-        s.solvers = Solvers::Both;
+        let s = PlanSpec {
+            free: [false, true, true],
+            solvers: Solvers::Both,
+            ..PlanSpec::default()
+        };
         assert!(s.validate(&r, &l).is_ok());
     }
 

@@ -157,7 +157,7 @@ impl Default for Workspace {
 }
 
 impl Workspace {
-    /// A box, checked: finite and `min ≤ max` on every axis.
+    /// A box, checked: finite, within ±1e3 m and `min ≤ max` on every axis.
     pub fn new(min: P3, max: P3) -> Result<Self, InputError> {
         for (a, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
             for v in [min[a], max[a]] {
@@ -165,6 +165,13 @@ impl Workspace {
                     return Err(InputError::NonFinite {
                         what: "workspace bound",
                         value: v,
+                    });
+                }
+                if v.abs() > crate::robots::MAX_POSE {
+                    return Err(InputError::OutOfRange {
+                        what: "workspace bound",
+                        value: v,
+                        range: "within ±1e3 m",
                     });
                 }
             }
