@@ -81,3 +81,43 @@ pub enum InputError {
         max: f64,
     },
 }
+
+/// `message` as one line of at most `max` characters (`max` ≥ 80): line
+/// breaks and other control characters become spaces, and a longer text
+/// keeps its start and end around "… (N characters left out) …", so an
+/// argument of 100 KB is not echoed back whole. Every error the command
+/// line prints and every loaded-state message goes through it.
+pub fn one_line(message: &str, max: usize) -> String {
+    let flat: String = message
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    let n = flat.chars().count();
+    if n <= max {
+        return flat;
+    }
+    let max = max.max(80);
+    let tail_len = max / 5;
+    let head_len = max - tail_len - 40;
+    let head: String = flat.chars().take(head_len).collect();
+    let tail: String = flat.chars().skip(n - tail_len).collect();
+    format!(
+        "{head}… ({} characters left out) …{tail}",
+        n - head_len - tail_len
+    )
+}
+
+#[cfg(test)]
+mod one_line_tests {
+    use super::one_line;
+
+    #[test]
+    fn long_messages_keep_their_ends() {
+        assert_eq!(one_line("a\nb", 300), "a b");
+        let long = format!("start{}end", "x".repeat(10_000));
+        let s = one_line(&long, 300);
+        assert!(s.starts_with("start") && s.ends_with("end"), "{s}");
+        assert!(s.contains("characters left out"));
+        assert!(s.chars().count() <= 300, "{}", s.chars().count());
+    }
+}

@@ -366,104 +366,29 @@ proptest! {
 /// reported a wrong number or a misleading message.
 #[test]
 fn regressions_of_the_first_campaign() {
-    let cases: &[&[&str]] = &[
-        &["index", "--pose", "0,0,0.5", "--limits", "1e308,1,1,1,1,1"],
-        &[
-            "index",
-            "--pose",
-            "0,0,0.5",
-            "--limits",
-            "-1e308:1e308,1,1,1,1,1",
-        ],
-        &[
-            "index",
-            "--pose",
-            "0,0,0.5",
-            "--limits",
-            "1e150,1,1,1,1,1",
-            "--json",
-        ],
-        &[
-            "index",
-            "--robot",
-            "pu3rpr",
-            "--pose",
-            "0.6,0,0",
-            "--limits",
-            "1e308,0.5,0.5,0.25",
-        ],
-        &[
-            "index",
-            "--robot",
-            "pu3rpr",
-            "--pose",
-            "0.6,0,0",
-            "--limits",
-            "1e150,1e150,1e150,1e150",
-        ],
-        &["index", "--pose", "0,0,0.5", "--limits", "1e-9,1,1,1,1,1"],
-        &[
-            "index",
-            "--pose",
-            "0,0,0.5",
-            "--limits",
-            "1e9,1,1,1,1,1",
-            "--polytope",
-            "consistent",
-        ],
-        &["index", "--pose", "1e300,0,0.5"],
-        &["gmi", "--grid", "4294967296,4294967296,2"],
-        &["gmi", "--grid", "100000,100000,100000"],
-        &["gmi", "--grid", "3,3,3", "--limits", "1e150,1,1,1,1,1"],
-        &[
-            "gmi",
-            "--grid",
-            "2,2,2",
-            "--workspace",
-            "-1e308,1e308,-1,1,0.4,0.6",
-        ],
-        &["plan", "--range", "-1e308,1e308"],
-        &[
-            "plan",
-            "--formulation",
-            "P",
-            "--method",
-            "ga",
-            "--kd-range",
-            "-1e300,1e300",
-        ],
-        &[
-            "plan",
-            "--stages",
-            "1000",
-            "--levels",
-            "100",
-            "--free",
-            "alpha,beta",
-        ],
-        &[
-            "plan",
-            "--method",
-            "ga",
-            "--population",
-            "100000",
-            "--generations",
-            "100000",
-        ],
-        &["plan", "--seed", "-1"],
-        &["plan", "--population", "10"],
-        &[
-            "index",
-            "--robot",
-            "pu3rpr",
-            "--actuation",
-            "revolute",
-            "--pose",
-            "0.6,0,0",
-        ],
+    let cases = [
+        "index --pose 0,0,0.5 --limits 1e308,1,1,1,1,1",
+        "index --pose 0,0,0.5 --limits -1e308:1e308,1,1,1,1,1",
+        "index --pose 0,0,0.5 --limits 1e150,1,1,1,1,1 --json",
+        "index --robot pu3rpr --pose 0.6,0,0 --limits 1e308,0.5,0.5,0.25",
+        "index --robot pu3rpr --pose 0.6,0,0 --limits 1e150,1e150,1e150,1e150",
+        "index --pose 0,0,0.5 --limits 1e-9,1,1,1,1,1",
+        "index --pose 0,0,0.5 --limits 1e9,1,1,1,1,1 --polytope consistent",
+        "index --pose 1e300,0,0.5",
+        "gmi --grid 4294967296,4294967296,2",
+        "gmi --grid 100000,100000,100000",
+        "gmi --grid 3,3,3 --limits 1e150,1,1,1,1,1",
+        "gmi --grid 2,2,2 --workspace -1e308,1e308,-1,1,0.4,0.6",
+        "plan --range -1e308,1e308",
+        "plan --formulation P --method ga --kd-range -1e300,1e300",
+        "plan --stages 1000 --levels 100 --free alpha,beta",
+        "plan --method ga --population 100000 --generations 100000",
+        "plan --seed -1",
+        "plan --population 10",
+        "index --robot pu3rpr --actuation revolute --pose 0.6,0,0",
     ];
-    for args in cases {
-        let args: Vec<String> = args.iter().map(|s| (*s).to_owned()).collect();
+    for line in cases {
+        let args: Vec<String> = line.split_whitespace().map(str::to_owned).collect();
         let out = run(&args).unwrap_or_else(|p| panic!("panic {p:?} for {args:?}"));
         check_outcome(&args, &out).unwrap_or_else(|e| panic!("{e} for {args:?}"));
     }
@@ -571,7 +496,10 @@ fn broken_state() -> BoxedStrategy<String> {
 /// The app from a loaded state runs two frames without a panic and shows
 /// only finite numbers (or an error message) in its status.
 fn check_app_state(state: manipulab::app::State) -> Result<(), TestCaseError> {
-    let app = manipulab::app::ManipulabApp::with_state(state);
+    check_app(manipulab::app::ManipulabApp::with_state(state))
+}
+
+fn check_app(app: manipulab::app::ManipulabApp) -> Result<(), TestCaseError> {
     let mut h = common::build(
         egui_kittest::Harness::builder().with_size([1280.0, 800.0]),
         app,
@@ -624,10 +552,7 @@ proptest! {
         if let Some(n) = app.notice() {
             prop_assert!(!n.contains('\n'));
         }
-        let mut h = common::build(egui_kittest::Harness::builder().with_size([1280.0, 800.0]), app, None);
-        h.run_steps(2);
-        let status: Value = serde_json::from_str(&h.state_mut().status_json()).unwrap();
-        nulls_ok(&status, "$").map_err(TestCaseError::fail)?;
+        check_app(app)?;
     }
 }
 

@@ -147,16 +147,7 @@ fn percent_decode(s: &str) -> Result<String, String> {
 
 /// An error message as one line of at most 200 characters.
 fn one_line(s: &str) -> String {
-    let flat: String = s
-        .chars()
-        .map(|c| if c.is_control() { ' ' } else { c })
-        .collect();
-    if flat.chars().count() <= 200 {
-        flat
-    } else {
-        let head: String = flat.chars().take(197).collect();
-        format!("{head}…")
-    }
+    crate::error::one_line(s, 200)
 }
 
 /// Key of the persisted state in eframe's storage.

@@ -17,21 +17,9 @@ pub struct Failure {
 /// not echoed whole.
 pub const MAX_MESSAGE: usize = 300;
 
-/// `message` as one line of at most [`MAX_MESSAGE`] characters: line breaks
-/// become spaces, and a longer text keeps its start and end around an
-/// ellipsis that says how much was left out.
+/// `message` as one line of at most [`MAX_MESSAGE`] characters.
 pub fn one_line(message: &str) -> String {
-    let flat: String = message
-        .chars()
-        .map(|c| if c.is_control() { ' ' } else { c })
-        .collect();
-    let n = flat.chars().count();
-    if n <= MAX_MESSAGE {
-        return flat;
-    }
-    let head: String = flat.chars().take(200).collect();
-    let tail: String = flat.chars().skip(n - 60).collect();
-    format!("{head}… ({} characters left out) …{tail}", n - 260)
+    crate::error::one_line(message, MAX_MESSAGE)
 }
 
 /// A pose, grid or plan that cannot be evaluated (exit code 1).

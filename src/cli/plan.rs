@@ -125,68 +125,37 @@ pub(super) fn check_applicable(a: &PlanArgs, given: &dyn Fn(&str) -> bool) -> Re
     let mesh = a.formulation == spec::Formulation::R && a.variant == Variant::Meshgrid;
     let gain = a.formulation == spec::Formulation::R && a.variant == Variant::Gain;
     let p = a.formulation == spec::Formulation::P;
-    let rules: [(&str, &str, bool, &str); 13] = [
-        ("free", "--free", !p, "formulation R"),
-        (
-            "range",
-            "--range",
-            mesh,
-            "formulation R's meshgrid (--variant mesh)",
-        ),
+    let rules = [
+        ("free", !p, "formulation R"),
+        ("range", mesh, "formulation R's meshgrid (--variant mesh)"),
         (
             "fixed_end",
-            "--fixed-end",
             mesh,
             "formulation R's meshgrid (--variant mesh)",
         ),
-        ("variant", "--variant", !p, "formulation R"),
-        ("per_stage", "--per-stage", p, "formulation P"),
-        ("xi", "--xi", p, "formulation P"),
-        (
-            "kd_range",
-            "--kd-range",
-            p || gain,
-            "formulation P and --variant gain",
-        ),
-        (
+        ("variant", !p, "formulation R"),
+        ("per_stage", p, "formulation P"),
+        ("xi", p, "formulation P"),
+        ("kd_range", p || gain, "formulation P and --variant gain"),
+    ]
+    .into_iter()
+    .chain(
+        [
             "population",
-            "--population",
-            a.method == Method::Ga,
-            "--method ga",
-        ),
-        (
             "generations",
-            "--generations",
-            a.method == Method::Ga,
-            "--method ga",
-        ),
-        (
             "crossover",
-            "--crossover",
-            a.method == Method::Ga,
-            "--method ga",
-        ),
-        (
             "mutation",
-            "--mutation",
-            a.method == Method::Ga,
-            "--method ga",
-        ),
-        (
             "elitism",
-            "--elitism",
-            a.method == Method::Ga,
-            "--method ga",
-        ),
-        ("stall", "--stall", a.method == Method::Ga, "--method ga"),
-    ];
-    for (id, flag, applies, when) in rules {
+            "stall",
+            "seed",
+        ]
+        .map(|id| (id, a.method == Method::Ga, "--method ga")),
+    );
+    for (id, applies, when) in rules {
         if given(id) && !applies {
+            let flag = format!("--{}", id.replace('_', "-"));
             return Err(usage(&format!("{flag} applies to {when} only")));
         }
-    }
-    if given("seed") && a.method != Method::Ga {
-        return Err(usage(&"--seed applies to --method ga only"));
     }
     Ok(())
 }

@@ -422,9 +422,11 @@ impl Zonotope {
                 self.for_each_plane(&nz, |pl| {
                     faces += 2;
                     h_min = h_min.min(pl.h_plus).min(pl.h_minus);
-                    positive = positive
-                        && self.support_positive(pl.u)
-                        && self.support_positive(scale(pl.u, -1.0));
+                    // h(±u) = hs ± u·c, whose rounding error is relative
+                    // to |u·c| + hs = max(h(u), h(−u)) (as in
+                    // `support_positive`, from the plane's own sums).
+                    let tol = REL_TOL * pl.h_plus.max(pl.h_minus);
+                    positive = positive && pl.h_plus > tol && pl.h_minus > tol;
                     let mut visit = |v: P3| {
                         let w = sub(scale(c, 2.0), v);
                         r2_max = r2_max.max(dot(v, v)).max(dot(w, w));
