@@ -12,8 +12,10 @@ use serde::{Deserialize, Serialize};
 /// Limit on |pitch|, just short of the poles so that "up" stays defined.
 const MAX_PITCH: f32 = 1.55;
 
-/// Orbit camera state.
+/// Orbit camera state. A camera read from a file or a link may leave out
+/// its `home` (a hand-written one): its own view is then its home.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "CameraFields")]
 pub struct OrbitCamera {
     /// Point looked at.
     pub target: [f32; 3],
@@ -27,6 +29,42 @@ pub struct OrbitCamera {
     pub fov_y: f32,
     /// The view that a reset returns to.
     home: Home,
+}
+
+/// What a saved camera holds, `home` optional.
+#[derive(Deserialize)]
+struct CameraFields {
+    target: [f32; 3],
+    yaw: f32,
+    pitch: f32,
+    distance: f32,
+    fov_y: f32,
+    /// Present as a plain `Home` (as it is saved, also in RON, which would
+    /// want `Some(…)` for an `Option`), or absent.
+    #[serde(default, deserialize_with = "present")]
+    home: Option<Home>,
+}
+
+fn present<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<Home>, D::Error> {
+    Home::deserialize(d).map(Some)
+}
+
+impl From<CameraFields> for OrbitCamera {
+    fn from(c: CameraFields) -> Self {
+        Self {
+            target: c.target,
+            yaw: c.yaw,
+            pitch: c.pitch,
+            distance: c.distance,
+            fov_y: c.fov_y,
+            home: c.home.unwrap_or(Home {
+                target: c.target,
+                yaw: c.yaw,
+                pitch: c.pitch,
+                distance: c.distance,
+            }),
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -247,6 +285,28 @@ impl Default for OrbitCamera {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_hand_written_camera_without_home_loads_with_its_view_as_home() {
+        let c: OrbitCamera = serde_json::from_str(
+            r#"{"yaw": 0.6, "pitch": 0.4, "distance": 2.0, "fov_y": 0.7, "target": [0, 0, 0.5]}"#,
+        )
+        .unwrap();
+        let (c, fixed) = c.repaired();
+        assert!(fixed.is_empty(), "{fixed:?}");
+        let mut moved = c;
+        moved.distance = 5.0;
+        moved.reset();
+        assert_eq!(moved, c);
+        // Saved cameras keep their home through a round trip, in JSON (a
+        // link) and in RON (eframe's saved state).
+        let text = serde_json::to_string(&moved).unwrap();
+        assert_eq!(serde_json::from_str::<OrbitCamera>(&text).unwrap(), c);
+        let mut far = c;
+        far.distance = 7.0;
+        let ron_text = ron::to_string(&far).unwrap();
+        assert_eq!(ron::from_str::<OrbitCamera>(&ron_text).unwrap(), far);
+    }
     use approx::assert_relative_eq;
 
     fn cam() -> OrbitCamera {

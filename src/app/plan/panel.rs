@@ -2,7 +2,13 @@
 //! (left), the status, the finished plans, the playback and the exports
 //! (right).
 
-use crate::planning::{COORDS, Formulation, Method, PlanSpec, Solvers, Variant, Xi};
+// The widgets' ranges are the model's own bounds, so a loaded setup is
+// shown as it is (a narrower range would clamp it silently) and the
+// validation's message names what is too large.
+use crate::planning::{
+    COORDS, Formulation, MAX_GENERATIONS, MAX_POPULATION, MAX_STAGES, Method, PlanSpec, Solvers,
+    Variant, Xi,
+};
 use crate::robots::pu3rpr::TaskPart;
 
 use super::run::{Planning, Status, method_name};
@@ -165,7 +171,7 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
             row(
                 ui,
                 "stages N",
-                egui::DragValue::new(&mut s.stages).range(0..=500),
+                egui::DragValue::new(&mut s.stages).range(0..=MAX_STAGES),
             );
             let levels = if s.is_meshgrid() {
                 "levels S"
@@ -175,7 +181,7 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
             row(
                 ui,
                 levels,
-                egui::DragValue::new(&mut s.levels).range(0..=10_000),
+                egui::DragValue::new(&mut s.levels).range(0..=usize::from(u16::MAX)),
             );
             let l = ui.label("index m");
             egui::ComboBox::from_id_salt("plan-index")
@@ -208,12 +214,12 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
                 row(
                     ui,
                     "population",
-                    egui::DragValue::new(&mut g.population).range(0..=100_000),
+                    egui::DragValue::new(&mut g.population).range(0..=MAX_POPULATION),
                 );
                 row(
                     ui,
                     "generations",
-                    egui::DragValue::new(&mut g.generations).range(0..=1_000_000),
+                    egui::DragValue::new(&mut g.generations).range(0..=MAX_GENERATIONS),
                 );
                 row(
                     ui,
@@ -232,12 +238,12 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
                 row(
                     ui,
                     "elitism",
-                    egui::DragValue::new(&mut g.elitism).range(0..=100_000),
+                    egui::DragValue::new(&mut g.elitism).range(0..=MAX_POPULATION),
                 );
                 row(
                     ui,
                     "stall generations",
-                    egui::DragValue::new(&mut g.stall).range(0..=1_000_000),
+                    egui::DragValue::new(&mut g.stall).range(0..=MAX_GENERATIONS),
                 );
                 row(ui, "seed", egui::DragValue::new(&mut g.seed));
             });
