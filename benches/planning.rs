@@ -46,6 +46,12 @@ fn planning(c: &mut Criterion) {
     g.bench_function("ga/beta/N20_S41", |b| {
         b.iter(|| solve(black_box(&one), Method::Ga));
     });
+    // Issue #14's target: α and β free on 41 levels each, N = 20, n = 5
+    // (1681 states per stage, 5.6·10⁷ transitions without pruning).
+    let two41 = problem(vec![(1, [-0.35, 0.35]), (2, [-0.35, 0.35])], 41, 5.0);
+    g.bench_function("dp/alpha_beta/N20_S41", |b| {
+        b.iter(|| solve(black_box(&two41), Method::Dp));
+    });
     let two = problem(vec![(1, [-0.1, 0.3]), (2, [-0.35, 0.35])], 15, 5.0);
     g.bench_function("dp/alpha_beta/N20_S15", |b| {
         b.iter(|| solve(black_box(&two), Method::Dp));

@@ -68,6 +68,83 @@ fn dp_equals_brute_force() {
     }
 }
 
+/// Issue #14: the genome encoding of two free coordinates against brute
+/// force (every path of a 3-stage α-β grid at 4 levels: 16³ paths).
+#[test]
+fn dp_equals_brute_force_with_two_free_coordinates() {
+    for (n, fixed_end) in [(0.0, false), (1.0, false), (5.0, true)] {
+        let sc = Scenario {
+            stages: 3,
+            n,
+            ..Scenario::default()
+        };
+        let mut m = Meshgrid::beta(sc);
+        m.levels = 4;
+        m.free = vec![(1, [-0.04, 0.04]), (2, [-0.06, 0.06])];
+        m.fixed_end = fixed_end;
+        let p = Arc::new(Problem::Meshgrid(m.grid().unwrap()));
+        let dp = solve(&p, Method::Dp, &GaParams::default());
+        let bf = solve(&p, Method::Brute, &GaParams::default());
+        assert_relative_eq!(dp.cost, bf.cost, max_relative = 1e-12);
+        assert_eq!(dp.genome, bf.genome, "n = {n}");
+        let genes = if fixed_end { 4 } else { 6 };
+        assert_eq!(bf.evaluations, 4u64.pow(genes));
+    }
+}
+
+/// Bellman's recursion as the plain double loop over every source and
+/// target ([`manipulab::planning::Grid::transition`]): the reference the
+/// pruned, parallel DP must equal.
+fn plain_dp(g: &manipulab::planning::Grid) -> f64 {
+    let states = g.meshgrid.states();
+    let mut cost = vec![f64::INFINITY; states];
+    cost[g.start] = 0.0;
+    for k in 0..g.meshgrid.scenario.stages {
+        let last = k + 1 == g.meshgrid.scenario.stages;
+        let mut next = vec![f64::INFINITY; states];
+        for (s2, slot) in next.iter_mut().enumerate() {
+            if last && g.meshgrid.fixed_end && s2 != g.start {
+                continue;
+            }
+            for (s, &c) in cost.iter().enumerate() {
+                if let Some((parts, _)) = g.transition(k, s, s2).filter(|_| c.is_finite()) {
+                    *slot = slot.min(c + parts.total());
+                }
+            }
+        }
+        cost = next;
+    }
+    cost.into_iter().fold(f64::INFINITY, f64::min)
+}
+
+/// Issue #14: the DP that skips transitions by a joint's rate window and
+/// runs on all cores gives the plain double loop's optimum (1e-12), on the
+/// paper's β grid and on α and β at 41 levels.
+#[test]
+fn pruned_dp_equals_the_plain_double_loop() {
+    for (free, levels, fixed_end) in [
+        (vec![(2, [-0.35, 0.35])], 41, false),
+        (vec![(2, [-0.35, 0.35])], 41, true),
+        (vec![(1, [-0.35, 0.35]), (2, [-0.35, 0.35])], 41, false),
+        (vec![(0, [0.45, 0.65]), (2, [-0.35, 0.35])], 15, false),
+    ] {
+        for n in [0.0, 1.0, 5.0] {
+            let mut m = Meshgrid::beta(Scenario {
+                n,
+                ..Scenario::default()
+            });
+            m.free = free.clone();
+            m.levels = levels;
+            m.fixed_end = fixed_end;
+            let g = m.grid().unwrap();
+            let want = plain_dp(&g);
+            let p = Arc::new(Problem::Meshgrid(g));
+            let dp = solve(&p, Method::Dp, &GaParams::default());
+            assert_relative_eq!(dp.cost, want, max_relative = 1e-12);
+        }
+    }
+}
+
 #[test]
 fn ga_reaches_the_dp_optimum_for_fixed_seeds() {
     let p = mesh(6, 7, 1.0);

@@ -6,6 +6,10 @@ use super::meshgrid::Grid;
 use super::problem::{Fitness, Problem};
 use super::solver::{Candidate, Method, RunState, Solver, StepReport, Termination};
 
+/// Stages with fewer source × target pairs than this are solved on one
+/// thread.
+const PARALLEL_TRANSITIONS: usize = 100_000;
+
 /// DP over the meshgrid's states (paper sec. 6.4, eq. 6.4):
 ///
 /// `J_0(s₀) = 0`, `J_{k+1}(s') = min_s [J_k(s) + c_k(s, s')]`,
@@ -17,9 +21,10 @@ use super::solver::{Candidate, Method, RunState, Solver, StepReport, Termination
 /// with a fixed end) is traced back through the predecessors.
 ///
 /// # Algorithm
-/// `N · S^(2k)` transition evaluations for `N` stages and `S` levels of `k`
-/// free coordinates at most (30 422 for the paper's β on 41 levels over
-/// 20 stages: unreachable states are skipped); memory `N · S^k`
+/// At most `N · S^(2k)` transition evaluations for `N` stages and `S`
+/// levels of `k` free coordinates; unreachable states are skipped and a
+/// window on one joint's rate limit skips the transitions that cannot be
+/// feasible (see [`DynamicProgramming::solve_stage`]). Memory `N · S^k`
 /// predecessors. The optimum is exact on the grid; ties go to the lowest
 /// state index.
 #[derive(Clone, Debug, Default)]
@@ -60,31 +65,151 @@ impl DynamicProgramming {
     }
 
     /// Solve the next stage (eq. 6.4).
+    ///
+    /// # Pruning (exact)
+    /// A transition is feasible only if every joint rate lies within its
+    /// limit, in particular one chosen joint's: `l_j(s') − l_j(s)` within
+    /// `[min_j, max_j]·Δt`. The reachable sources are sorted by `l_j` once
+    /// per stage, and each target looks only at the sources in that window
+    /// (a binary search), widened by a relative 1e-9 so that it holds every
+    /// transition the stage cost accepts; the stage cost
+    /// ([`Scenario::stage_cost`](super::Scenario::stage_cost), the same
+    /// arithmetic as [`Grid::transition`]) still decides. The joint chosen
+    /// is the one whose window is narrowest against its spread over the
+    /// sources. What depends on the source alone (its joints, index and
+    /// cost so far) is gathered once per stage beside its sort key.
+    /// Targets are independent: natively they are solved on all cores
+    /// (rayon), in the browser on one. Ties go to the lowest source index,
+    /// as in the plain double loop.
     pub fn solve_stage(&mut self, g: &Grid) -> StageReport {
+        /// A reachable source state, with what its transitions need.
+        struct Source {
+            key: f64,
+            state: usize,
+            joints: [f64; 4],
+            m: f64,
+            cost: f64,
+        }
         let k = self.stage;
         let n_states = g.meshgrid.states();
         let last = k + 1 == g.meshgrid.scenario.stages;
-        let mut next = vec![f64::INFINITY; n_states];
-        let mut p = vec![usize::MAX; n_states];
-        let mut evals = 0u64;
-        for s2 in 0..n_states {
+        let sc = &g.meshgrid.scenario;
+        let dt = sc.dt();
+        let node = |at: usize, s: usize| {
+            g.nodes
+                .get(at)
+                .and_then(|n| n.get(s))
+                .and_then(Option::as_ref)
+        };
+        let mut sources: Vec<Source> = self
+            .cost
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.is_finite())
+            .filter_map(|(s, &cost)| {
+                node(k, s).map(|n| Source {
+                    key: 0.0,
+                    state: s,
+                    joints: n.joints,
+                    m: n.m,
+                    cost,
+                })
+            })
+            .collect();
+        // The joint with the narrowest window against the sources' spread.
+        let ratio = |j: usize| {
+            let (lo, hi) = sources
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| {
+                    (lo.min(q.joints[j]), hi.max(q.joints[j]))
+                });
+            (hi - lo) / ((sc.limits[j].max - sc.limits[j].min) * dt).max(f64::MIN_POSITIVE)
+        };
+        let ratios: [f64; 4] = std::array::from_fn(ratio);
+        let sort_joint = (0..4)
+            .max_by(|&a, &b| ratios[a].total_cmp(&ratios[b]))
+            .unwrap_or(0);
+        for q in &mut sources {
+            q.key = q.joints[sort_joint];
+        }
+        sources.sort_by(|a, b| a.key.total_cmp(&b.key));
+        let lim = sc.limits[sort_joint];
+        let scale = sources
+            .iter()
+            .map(|q| q.key.abs())
+            .fold(0.0, f64::max)
+            .max(lim.max.abs().max(lim.min.abs()) * dt);
+        let slack = 1e-9 * (1.0 + scale);
+        // Every joint's admissible change `l(s') − l(s)` over the stage,
+        // widened the same way: a subtraction and two comparisons that
+        // reject most candidates before the four rates are computed.
+        let windows: [(f64, f64); 4] = std::array::from_fn(|j| {
+            let l = sc.limits[j];
+            let jscale = sources
+                .iter()
+                .map(|q| q.joints[j].abs())
+                .fold(0.0, f64::max)
+                .max(l.max.abs().max(l.min.abs()) * dt);
+            let sl = 1e-9 * (1.0 + jscale);
+            (l.min * dt - sl, l.max * dt + sl)
+        });
+        // Joints whose window can reject a candidate: not the sort joint
+        // (its window chose the candidates), not one that no transition of
+        // this stage can move out of its window (the prescribed cylinder).
+        let active: Vec<usize> = (0..4)
+            .filter(|&j| j != sort_joint && ratios[j] > 0.0)
+            .collect();
+        let solve_target = |s2: usize| -> (f64, usize, u64) {
             if last && g.meshgrid.fixed_end && s2 != g.start {
-                continue;
+                return (f64::INFINITY, usize::MAX, 0);
             }
-            for (s, &cs) in self.cost.iter().enumerate() {
-                if !cs.is_finite() {
+            let Some(b) = node(k + 1, s2).map(|n| n.joints) else {
+                return (f64::INFINITY, usize::MAX, 0);
+            };
+            // l_j(s) ∈ [l_j(s') − max·Δt, l_j(s') − min·Δt].
+            let lo = b[sort_joint] - lim.max * dt - slack;
+            let hi = b[sort_joint] - lim.min * dt + slack;
+            let from = sources.partition_point(|q| q.key < lo);
+            let to = sources.partition_point(|q| q.key <= hi);
+            let (mut best, mut arg, mut evals) = (f64::INFINITY, usize::MAX, 0u64);
+            for q in &sources[from..to] {
+                let inside = active.iter().all(|&j| {
+                    let d = b[j] - q.joints[j];
+                    d >= windows[j].0 && d <= windows[j].1
+                });
+                if !inside {
                     continue;
                 }
                 evals += 1;
-                if let Some((c, _)) = g.transition(k, s, s2) {
-                    let v = cs + c.total();
-                    if v < next[s2] {
-                        next[s2] = v;
-                        p[s2] = s;
+                let rate: [f64; 4] = std::array::from_fn(|i| (b[i] - q.joints[i]) / dt);
+                if let Some(c) = sc.stage_cost(&rate, q.m) {
+                    let v = q.cost + c.total();
+                    if v < best || (v == best && q.state < arg) {
+                        best = v;
+                        arg = q.state;
                     }
                 }
             }
-        }
+            (best, arg, evals)
+        };
+        // Threads pay off only for stages with many transitions (the
+        // paper's β alone, 41 × 41 per stage, runs faster on one).
+        let parallel = n_states.saturating_mul(sources.len()) >= PARALLEL_TRANSITIONS;
+        #[cfg(not(target_arch = "wasm32"))]
+        let solved: Vec<(f64, usize, u64)> = if parallel {
+            use rayon::prelude::*;
+            (0..n_states).into_par_iter().map(solve_target).collect()
+        } else {
+            (0..n_states).map(solve_target).collect()
+        };
+        #[cfg(target_arch = "wasm32")]
+        let solved: Vec<(f64, usize, u64)> = {
+            let _ = parallel;
+            (0..n_states).map(solve_target).collect()
+        };
+        let evals = solved.iter().map(|t| t.2).sum::<u64>();
+        let next: Vec<f64> = solved.iter().map(|t| t.0).collect();
+        let p: Vec<usize> = solved.iter().map(|t| t.1).collect();
         self.pred.push(p);
         self.cost = next;
         self.stage += 1;
