@@ -43,7 +43,22 @@ pub struct GaParams {
     pub stall: usize,
     /// Random seed; the same seed gives the same run.
     pub seed: u64,
+    /// Memetic GA-DP: whenever the GA has not improved for a quarter of
+    /// `stall` generations, exact DPs refine the best path, each over one
+    /// free coordinate's whole range with the others within `refine`
+    /// levels of the path ([`corridor_optimum`](super::dp::corridor_optimum)),
+    /// and the refined path joins the population. 0 is the paper's plain
+    /// GA (sec. 7). Meshgrid problems only (formulation R); elsewhere it
+    /// has no effect.
+    pub refine: usize,
 }
+
+/// The default corridor half-width of the memetic GA-DP.
+pub const DEFAULT_REFINE: usize = 3;
+
+/// Most corridor DPs one refinement runs (each is exact in its corridor
+/// and strictly improves, or the refinement stops).
+const REFINE_ROUNDS: usize = 50;
 
 impl Default for GaParams {
     fn default() -> Self {
@@ -58,6 +73,7 @@ impl Default for GaParams {
             tournament: 3,
             stall: 60,
             seed: 1,
+            refine: DEFAULT_REFINE,
         }
     }
 }
@@ -98,6 +114,12 @@ impl GaParams {
         }
         if self.stall == 0 {
             return bad("stall must be at least 1 generation, got 0".into());
+        }
+        if self.refine > 100 {
+            return bad(format!(
+                "refine must be at most 100 levels, got {}",
+                self.refine
+            ));
         }
         Ok(())
     }
@@ -377,6 +399,13 @@ pub struct GeneticAlgorithm {
     cache_capacity: Option<usize>,
     pop: Vec<Candidate>,
     generation: usize,
+    /// Best value seen, and generations since it last improved.
+    best_value: f64,
+    stale: usize,
+    /// The last genome the corridor DP refined (not refined twice).
+    refined: Option<Vec<u16>>,
+    /// Transitions the corridor DPs looked at.
+    corridor_transitions: u64,
 }
 
 impl GeneticAlgorithm {
@@ -389,6 +418,77 @@ impl GeneticAlgorithm {
             cache_capacity: None,
             pop: Vec::new(),
             generation: 0,
+            best_value: f64::INFINITY,
+            stale: 0,
+            refined: None,
+            corridor_transitions: 0,
+        }
+    }
+
+    /// Whether this run is the memetic GA-DP (a corridor DP refines the
+    /// best path) on `problem`, or the paper's plain GA.
+    pub fn is_memetic(&self, problem: &Problem) -> bool {
+        self.params.refine > 0 && matches!(problem, Problem::Meshgrid(_))
+    }
+
+    /// The memetic step: refine the best member by corridor DPs — each
+    /// free coordinate in turn over its whole range, the others within
+    /// `refine` levels of the path — until a round over every coordinate
+    /// does not improve, and put the result in place of the worst member.
+    /// With one free coordinate the first corridor is the whole meshgrid.
+    fn refine(&mut self, problem: &Problem, best: usize) {
+        let Problem::Meshgrid(g) = problem else {
+            return;
+        };
+        let genome = self.pop[best].genome.clone();
+        self.refined = Some(genome.clone());
+        let mut path = g.states(&genome);
+        let mut value = self.pop[best].fitness.value();
+        let nf = g.meshgrid.free.len();
+        for _ in 0..REFINE_ROUNDS {
+            let mut improved = false;
+            for f in 0..nf {
+                let widths: Vec<usize> = (0..nf)
+                    .map(|c| {
+                        if c == f {
+                            usize::MAX
+                        } else {
+                            self.params.refine
+                        }
+                    })
+                    .collect();
+                let Some((cost, better, evals)) = super::dp::corridor_optimum(g, &path, &widths)
+                else {
+                    continue;
+                };
+                self.corridor_transitions += evals;
+                if cost < value * (1.0 - 1e-15) && better != path {
+                    value = cost;
+                    path = better;
+                    improved = true;
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+        let refined = g.genome(&path);
+        if refined == genome {
+            return;
+        }
+        let fitness = self.cache.fitness(problem, &refined);
+        if fitness.better(&self.pop[best].fitness) {
+            self.refined = Some(refined.clone());
+            let worst = self
+                .pop
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.fitness.cmp_key(&b.1.fitness))
+                .map_or(0, |(i, _)| i);
+            self.pop[worst] = Candidate {
+                fitness,
+                genome: refined,
+            };
         }
     }
 
@@ -425,16 +525,43 @@ impl GeneticAlgorithm {
             self.breed(problem);
         }
         self.generation += 1;
-        let bi = self
+        let best_of = |pop: &[Candidate]| {
+            pop.iter()
+                .enumerate()
+                .min_by(|a, b| a.1.fitness.cmp_key(&b.1.fitness))
+                .map_or(0, |(i, _)| i)
+        };
+        let mut bi = best_of(&self.pop);
+        let v = self
             .pop
-            .iter()
-            .enumerate()
-            .min_by(|a, b| a.1.fitness.cmp_key(&b.1.fitness))
-            .map_or(0, |(i, _)| i);
+            .get(bi)
+            .map_or(f64::INFINITY, |c| c.fitness.value());
+        if v < self.best_value {
+            self.best_value = v;
+            self.stale = 0;
+        } else {
+            self.stale += 1;
+        }
+        let patience = (self.params.stall / 4).max(1);
+        if self.is_memetic(problem)
+            && self.stale >= patience
+            && self.pop.get(bi).is_some_and(|c| {
+                c.fitness.value().is_finite() && self.refined.as_ref() != Some(&c.genome)
+            })
+        {
+            self.refine(problem, bi);
+            bi = best_of(&self.pop);
+            let v = self.pop[bi].fitness.value();
+            if v < self.best_value {
+                self.best_value = v;
+                self.stale = 0;
+            }
+        }
         let (mean, worst) = feasible_stats(self.pop.iter().map(|p| &p.fitness));
         GenerationReport {
             generation: self.generation,
-            evaluations: self.cache.misses() - misses,
+            evaluations: self.cache.misses() - misses
+                + std::mem::take(&mut self.corridor_transitions),
             mean,
             worst,
             best: self.pop[bi].clone(),
