@@ -145,6 +145,52 @@ fn pruned_dp_equals_the_plain_double_loop() {
     }
 }
 
+/// Issue #14: GA-DP with its defaults (the memetic variant) reaches DP's
+/// optimum within 0.1 % on the paper's grids — β free, and α and β free,
+/// S = 41, N = 20, n = 0, 1, 5 — for seeds 1–5 (docs/PLANNING.md gives
+/// 20 seeds: `cargo run --release --example ga_success`). The paper's
+/// plain GA (refine 0) misses on some of them, which is why the default
+/// changed.
+#[test]
+fn default_ga_dp_reaches_the_dp_optimum() {
+    let beta = (2, [-0.35, 0.35]);
+    let alpha = (1, [-0.35, 0.35]);
+    let mut plain_misses = 0;
+    for free in [vec![beta], vec![alpha, beta]] {
+        for n in [0.0, 1.0, 5.0] {
+            let mut m = Meshgrid::beta(Scenario {
+                n,
+                ..Scenario::default()
+            });
+            m.free = free.clone();
+            let p = Arc::new(Problem::Meshgrid(m.grid().unwrap()));
+            let dp = solve(&p, Method::Dp, &GaParams::default());
+            for seed in 1..=5 {
+                let ga = GaParams {
+                    seed,
+                    ..GaParams::default()
+                };
+                let g = solve(&p, Method::Ga, &ga);
+                assert!(
+                    g.cost <= dp.cost * 1.001,
+                    "free {free:?}, n = {n}, seed {seed}: V = {} against DP's {}",
+                    g.cost,
+                    dp.cost
+                );
+                assert!(g.cost >= dp.cost * (1.0 - 1e-12), "below the optimum");
+                let plain = solve(&p, Method::Ga, &GaParams { refine: 0, ..ga });
+                if plain.cost > dp.cost * 1.001 {
+                    plain_misses += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        plain_misses > 0,
+        "the plain GA no longer misses: the test lost its contrast"
+    );
+}
+
 #[test]
 fn ga_reaches_the_dp_optimum_for_fixed_seeds() {
     let p = mesh(6, 7, 1.0);
