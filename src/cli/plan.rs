@@ -115,9 +115,18 @@ pub struct PlanArgs {
     /// GA: stop after this many generations without improvement.
     #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
     stall: usize,
+    /// GA: the memetic GA-DP's corridor half-width in levels (the default;
+    /// corridor DPs refine the best path when the GA stalls), or 0 for the
+    /// paper's plain GA (sec. 7). At most 100.
+    #[arg(long, default_value_t = manipulab_default_refine(), allow_negative_numbers = true)]
+    refine: usize,
     /// Print JSON.
     #[arg(long)]
     json: bool,
+}
+
+const fn manipulab_default_refine() -> usize {
+    crate::planning::DEFAULT_REFINE
 }
 
 /// Flags that the chosen formulation, variant or method would ignore.
@@ -148,6 +157,7 @@ pub(super) fn check_applicable(a: &PlanArgs, given: &dyn Fn(&str) -> bool) -> Re
             "elitism",
             "stall",
             "seed",
+            "refine",
         ]
         .map(|id| (id, a.method == Method::Ga, "--method ga")),
     );
@@ -199,6 +209,7 @@ fn spec(a: &PlanArgs) -> Result<PlanSpec, Failure> {
             elitism: a.elitism,
             stall: a.stall,
             seed: a.seed,
+            refine: a.refine,
             ..GaParams::default()
         },
     })
@@ -253,6 +264,9 @@ fn plan_table(a: &PlanArgs, plan: &Plan) -> String {
         a.stages, a.n, a.index
     );
     let _ = writeln!(o, "  method              {}", plan.method);
+    if let Some(v) = &plan.variant {
+        let _ = writeln!(o, "  variant             {v}");
+    }
     let _ = writeln!(o, "  V                   {}", fixed(plan.cost, 6));
     let _ = writeln!(
         o,
@@ -270,6 +284,9 @@ fn plan_table(a: &PlanArgs, plan: &Plan) -> String {
     }
     if let Some(t) = plan.termination {
         let _ = writeln!(o, "  ended               {t}");
+    }
+    for r in &plan.remarks {
+        let _ = writeln!(o, "  note                {r}");
     }
     let _ = writeln!(o, "  evaluations         {}", plan.evaluations);
     let _ = writeln!(o, "  steps               {}", plan.steps);

@@ -645,6 +645,19 @@ impl Solver for GeneticAlgorithm {
         }
     }
 
+    fn variant(&self, problem: &Problem) -> Option<String> {
+        Some(if self.is_memetic(problem) {
+            format!(
+                "memetic GA-DP: corridor DPs (one coordinate's whole range, the others ±{} levels) refine the best path when the GA stalls",
+                self.params.refine
+            )
+        } else if matches!(problem, Problem::Meshgrid(_)) {
+            "plain GA, as in the paper (sec. 7; refine 0)".to_owned()
+        } else {
+            "plain GA over k_d levels (sec. 7)".to_owned()
+        })
+    }
+
     fn terminate(&self, state: &RunState) -> Option<Termination> {
         if state.step.saturating_sub(state.best_step) >= self.params.stall {
             Some(Termination::Stalled)

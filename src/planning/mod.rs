@@ -38,7 +38,7 @@ mod spec;
 
 pub use brute::{BruteForce, ChunkReport};
 pub use dp::{DynamicProgramming, StageReport};
-pub use ga::{GaParams, GenerationReport, GeneticAlgorithm, GenomeCache, Rng};
+pub use ga::{DEFAULT_REFINE, GaParams, GenerationReport, GeneticAlgorithm, GenomeCache, Rng};
 pub use meshgrid::{Grid, MAX_GRID_BYTES, MAX_STATES, Meshgrid, NODE_BYTES, Node};
 pub use observer::{Observer, ObserverMode};
 pub use planner::{Plan, Planner, Progress};

@@ -77,6 +77,14 @@ pub struct Plan {
     /// recorded).
     #[serde(default)]
     pub termination: Option<Termination>,
+    /// Which variant of the method ran (GA-DP: memetic or plain), if it
+    /// has variants.
+    #[serde(default)]
+    pub variant: Option<String>,
+    /// What a user should know beside the result: a path on the edge of a
+    /// free range, a GA-DP run that stopped on its stall limit.
+    #[serde(default)]
+    pub remarks: Vec<String>,
 }
 
 type Observers = Vec<(Box<dyn Observer + Send>, ObserverMode)>;
@@ -270,7 +278,19 @@ impl Planner {
             return Err(infeasible());
         }
         let trajectory = self.problem.trajectory(genome).ok_or_else(infeasible)?;
+        let mut remarks = self.problem.edge_remarks(genome);
+        match termination {
+            Termination::Stalled => remarks.push(
+                "GA-DP stopped on its stall limit (no better path for that many generations): not proven optimal; DP or a longer run can check".into(),
+            ),
+            Termination::Limit => remarks.push(
+                "GA-DP stopped on its generation limit: not proven optimal; DP or a longer run can check".into(),
+            ),
+            _ => {}
+        }
         Ok(Plan {
+            variant: self.solver.variant(&self.problem),
+            remarks,
             method: self.solver.method(),
             cost: trajectory.cost.total(),
             kinetic_energy: trajectory.cost.kinetic,

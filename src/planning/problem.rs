@@ -472,6 +472,36 @@ pub enum Problem {
 }
 
 impl Problem {
+    /// Where a meshgrid path lies on the edge of a free coordinate's range
+    /// (level 0 or the last level), in words, one line per coordinate: the
+    /// optimum may lie beyond the range, so a wider one may be better.
+    /// Empty for other problems and for paths inside their ranges.
+    pub fn edge_remarks(&self, genome: &[u16]) -> Vec<String> {
+        let Self::Meshgrid(g) = self else {
+            return Vec::new();
+        };
+        let m = &g.meshgrid;
+        let nf = m.free.len();
+        let top = m.levels.saturating_sub(1);
+        (0..nf)
+            .filter_map(|f| {
+                let at_edge = genome
+                    .iter()
+                    .skip(f)
+                    .step_by(nf.max(1))
+                    .filter(|&&x| x == 0 || usize::from(x) == top)
+                    .count();
+                let (c, [lo, hi]) = m.free[f];
+                (at_edge > 0).then(|| {
+                    format!(
+                        "the path lies on the edge of the {} range [{lo}, {hi}] at {at_edge} node(s): a wider range may give a lower V",
+                        super::spec::COORDS[c]
+                    )
+                })
+            })
+            .collect()
+    }
+
     /// The common part: robot, limits, stages, `n`, index.
     pub fn scenario(&self) -> &Scenario {
         match self {

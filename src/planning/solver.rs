@@ -150,6 +150,12 @@ pub trait Solver: Send {
 
     /// Whether to stop, after the executor has applied the step's report.
     fn terminate(&self, state: &RunState) -> Option<Termination>;
+
+    /// Which variant of the method ran on `problem`, in words, when the
+    /// method has variants (GA-DP: memetic or the paper's plain GA).
+    fn variant(&self, _problem: &Problem) -> Option<String> {
+        None
+    }
 }
 
 /// Mean and worst `V` of the feasible members (+∞ when there are none).
