@@ -300,7 +300,7 @@ fn a_plan_streams_progress_and_the_cost_plot_fills() {
         .filter(|v| v.is_finite())
         .collect();
     assert!(!best.is_empty() && best.windows(2).all(|w| w[1] <= w[0]));
-    assert!(run.live_path.is_some() && run.grid.is_some());
+    assert!(run.live_path.is_some() && !run.grids.is_empty());
     assert_eq!(h.state().planning().backend_name(), Some("worker thread"));
     h.get_by_label("Stop").click();
     h.run();
@@ -643,4 +643,58 @@ fn a_shared_state_with_broken_cameras_is_repaired_and_says_so() {
     h.run();
     assert!(h.state().notice().is_none());
     assert!(!has_text(&h, "⚠ invalid in the loaded state"));
+}
+
+/// Issue #14: a finished GA-DP run says which variant ran and offers the
+/// DP check; the check runs DP beside it and shows the gap (0 for the
+/// memetic GA-DP on the paper's n = 1 grid). With α and β free the
+/// meshgrid plot lets the user pick the coordinate it shows.
+#[test]
+fn a_ga_run_offers_the_dp_check_and_the_meshgrid_picks_its_coordinate() {
+    let mut h = planning_harness();
+    h.state_mut().state.plan = PlanSpec::paper(1.0);
+    h.run();
+    h.get_by_label("Run").click();
+    h.run();
+    step_until(&mut h, |h| {
+        h.state().planning().run.status == Status::Done
+            && !h.state().planning().run.plans.is_empty()
+    });
+    h.run();
+    assert!(has_text(&h, "memetic GA-DP"), "{:?}", all_text(&h));
+    assert!(has_text(&h, "note: GA-DP stopped on its stall limit"));
+    h.get_by_label("DP: run to check").click();
+    h.run();
+    step_until(&mut h, |h| {
+        h.state().planning().run.status == Status::Done && h.state().planning().run.plans.len() == 2
+    });
+    h.run();
+    assert!(
+        has_text(&h, "GA-DP − DP = 0 (0.00 %)"),
+        "{:?}",
+        all_text(&h)
+    );
+    assert_eq!(h.state().state.plan.solvers, Solvers::Both);
+    assert!(h.query_by_label("DP: run to check").is_none());
+    // α and β free: two meshgrid views, and a choice between them.
+    h.state_mut().state.plan.free = [false, true, true];
+    h.state_mut().state.plan.levels = 11;
+    h.get_by_label("Run").click();
+    h.run();
+    step_until(&mut h, |h| h.state().planning().run.status == Status::Done);
+    h.run();
+    assert_eq!(h.state().planning().run.grids.len(), 2);
+    assert!(
+        has_text(&h, "meshgrid: m over t and α"),
+        "{:?}",
+        all_text(&h)
+    );
+    h.get_by_label("show β").click();
+    h.run();
+    assert_eq!(h.state().planning().grid_shown, 1);
+    assert!(
+        has_text(&h, "meshgrid: m over t and β"),
+        "{:?}",
+        all_text(&h)
+    );
 }

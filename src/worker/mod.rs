@@ -112,8 +112,9 @@ pub enum Event {
         genes: usize,
         /// Alleles per gene.
         alleles: usize,
-        /// The meshgrid, for formulation R's meshgrid variant.
-        grid: Option<GridView>,
+        /// Fig. 6a's meshgrid, one view per free coordinate (formulation
+        /// R's meshgrid variant; empty otherwise).
+        grids: Vec<GridView>,
     },
     /// One solver step.
     Progress {

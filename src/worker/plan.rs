@@ -72,7 +72,7 @@ pub(super) fn start(job: PlanJob, out: &mut Vec<Event>) -> Option<Box<dyn TaskRu
         methods: methods.clone(),
         genes: problem.genes(),
         alleles: problem.alleles(),
-        grid: grid_view(&problem),
+        grids: grid_views(&problem),
     });
     Some(Box::new(PlanRun {
         id,
@@ -148,25 +148,34 @@ impl TaskRun for PlanRun {
     }
 }
 
-/// Fig. 6a's meshgrid for the first free coordinate, the others at their
-/// start level.
-fn grid_view(problem: &Problem) -> Option<GridView> {
+/// Fig. 6a's meshgrid, one view per free coordinate: `m` over t and that
+/// coordinate's levels, the other free coordinates at their start level.
+fn grid_views(problem: &Problem) -> Vec<GridView> {
     let Problem::Meshgrid(g) = problem else {
-        return None;
+        return Vec::new();
     };
     let mesh = &g.meshgrid;
     let levels = mesh.levels;
-    // The start state with its first-coordinate digit cleared.
-    let base = g.start - g.start % levels;
-    Some(GridView {
-        coord: mesh.free[0].0,
-        times: (0..=mesh.scenario.stages)
-            .map(|k| mesh.scenario.time(k))
-            .collect(),
-        values: (0..levels).map(|i| mesh.value(0, i)).collect(),
-        m: g.nodes
-            .iter()
-            .map(|stage| (0..levels).map(|i| stage[base + i].map(|n| n.m)).collect())
-            .collect(),
-    })
+    (0..mesh.free.len())
+        .map(|f| {
+            let stride = levels.pow(f as u32);
+            // The start state with coordinate f's digit cleared.
+            let base = g.start - (g.start / stride % levels) * stride;
+            GridView {
+                coord: mesh.free[f].0,
+                times: (0..=mesh.scenario.stages)
+                    .map(|k| mesh.scenario.time(k))
+                    .collect(),
+                values: (0..levels).map(|i| mesh.value(f, i)).collect(),
+                m: g.nodes
+                    .iter()
+                    .map(|stage| {
+                        (0..levels)
+                            .map(|i| stage[base + i * stride].map(|n| n.m))
+                            .collect()
+                    })
+                    .collect(),
+            }
+        })
+        .collect()
 }

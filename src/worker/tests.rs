@@ -48,7 +48,7 @@ fn messages_round_trip_through_json() {
     assert!(
         events
             .iter()
-            .any(|e| matches!(e, Event::Started { grid: Some(_), .. }))
+            .any(|e| matches!(e, Event::Started { grids, .. } if grids.len() == 1))
     );
     // GA's first generations may hold an infeasible best (+∞): it
     // must survive JSON (as null) too.

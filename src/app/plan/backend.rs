@@ -120,8 +120,8 @@ mod tests {
         assert!(!p.run.ga.points.is_empty() && !p.run.dp.points.is_empty());
         assert!(
             p.run
-                .grid
-                .as_ref()
+                .grids
+                .first()
                 .is_some_and(|g| g.values.len() == 9 && g.times.len() == 7)
         );
         assert!(status_text(&p).starts_with("status: done"));

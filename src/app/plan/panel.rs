@@ -15,6 +15,8 @@ use super::run::{Planning, Status, method_name};
 use crate::app::format::num;
 
 const RED: egui::Color32 = egui::Color32::from_rgb(220, 50, 40);
+/// What to know beside a result (amber, readable on both themes).
+const NOTE: egui::Color32 = egui::Color32::from_rgb(200, 140, 30);
 
 /// The left panel in planning mode.
 pub(crate) fn controls(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
@@ -246,6 +248,16 @@ fn spec_controls(s: &mut PlanSpec, ui: &mut egui::Ui) {
                     egui::DragValue::new(&mut g.stall).range(0..=MAX_GENERATIONS),
                 );
                 row(ui, "seed", egui::DragValue::new(&mut g.seed));
+                row(
+                    ui,
+                    "refine (levels)",
+                    egui::DragValue::new(&mut g.refine).range(0..=100),
+                );
+            });
+            ui.weak(if g.refine == 0 {
+                "refine 0: the paper's plain GA (sec. 7)"
+            } else {
+                "memetic GA-DP: corridor DPs refine the best path when the GA stalls; 0 for the paper's plain GA"
             });
         });
 }
@@ -360,6 +372,28 @@ pub(crate) fn readouts(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
             "tracking error: z {:.1e} m, α {:.1e} rad, β {:.1e} rad",
             e[0], e[1], e[2]
         ));
+        if let Some(v) = &plan.variant {
+            ui.weak(v);
+        }
+        for r in &plan.remarks {
+            ui.colored_label(NOTE, format!("note: {r}"));
+        }
+    }
+    let mut check_with_dp = false;
+    // A finished GA-DP run on a meshgrid without DP beside it: offer the
+    // exact check.
+    if p.run.plan(Method::Ga).is_some()
+        && p.run.plan(Method::Dp).is_none()
+        && !p.is_active()
+        && !p.run.grids.is_empty()
+    {
+        ui.add_space(4.0);
+        check_with_dp = ui
+            .button("DP: run to check")
+            .on_hover_text(
+                "Runs DP, then GA-DP again with the same seed (the same path), and shows the gap",
+            )
+            .clicked();
     }
     if let (Some(ga), Some(dp)) = (p.run.plan(Method::Ga), p.run.plan(Method::Dp)) {
         ui.add_space(4.0);
@@ -390,6 +424,14 @@ pub(crate) fn readouts(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                     .suffix(" s"),
             );
         });
+    }
+    if check_with_dp {
+        app.state.plan.solvers = Solvers::Both;
+        let ctx = ui.ctx().clone();
+        app.planning.message = app
+            .planning
+            .start(&ctx, &app.state.plan, &app.state.settings)
+            .err();
     }
     ui.separator();
     crate::app::export_buttons::export_buttons(app, ui);

@@ -68,13 +68,16 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
         egui::Color32::from_rgb(90, 180, 90),
         egui::Color32::from_rgb(200, 70, 160),
     ];
-    if let Some(g) = &p.run.grid
-        && p.grid_texture.as_ref().is_none_or(|(id, _)| *id != p.id)
+    let shown = p.grid_shown.min(p.run.grids.len().saturating_sub(1));
+    if let Some(g) = p.run.grids.get(shown)
+        && p.grid_texture
+            .as_ref()
+            .is_none_or(|(key, _)| *key != (p.id, shown))
     {
         let t = ui
             .ctx()
             .load_texture("meshgrid", grid_image(g), egui::TextureOptions::NEAREST);
-        p.grid_texture = Some((p.id, t));
+        p.grid_texture = Some(((p.id, shown), t));
     }
     ui.horizontal(|ui| {
         cell(ui, "cost V per generation", &mut |ui| {
@@ -177,12 +180,27 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                 },
             );
         });
-        let title = match &p.run.grid {
+        let title = match p.run.grids.get(shown) {
+            Some(g) if p.run.grids.len() > 1 => {
+                format!(
+                    "meshgrid: m over t and {} (others at the start)",
+                    COORDS[g.coord]
+                )
+            }
             Some(g) => format!("meshgrid: m over t and {} (Fig. 6a)", COORDS[g.coord]),
             None => "meshgrid (R, meshgrid only)".into(),
         };
+        let mut pick = shown;
+        let coords: Vec<usize> = p.run.grids.iter().map(|g| g.coord).collect();
         cell(ui, &title, &mut |ui| {
-            let grid = p.run.grid.as_ref();
+            if coords.len() > 1 {
+                ui.horizontal(|ui| {
+                    for (i, &c) in coords.iter().enumerate() {
+                        ui.selectable_value(&mut pick, i, format!("show {}", COORDS[c]));
+                    }
+                });
+            }
+            let grid = p.run.grids.get(shown);
             fill::show_plot(
                 ui,
                 fills,
@@ -226,6 +244,7 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                 },
             );
         });
+        p.grid_shown = pick;
     });
 }
 

@@ -97,8 +97,9 @@ pub struct Run {
     pub brute: Curve,
     /// Progress events received.
     pub events: u64,
-    /// Fig. 6a's meshgrid (formulation R, mesh).
-    pub grid: Option<GridView>,
+    /// Fig. 6a's meshgrid (formulation R, mesh), one view per free
+    /// coordinate.
+    pub grids: Vec<GridView>,
     /// The best path so far (GA-DP, live), before a plan is finished.
     pub live_path: Option<Trajectory>,
     /// Finished plans, in the order they finished.
@@ -185,7 +186,10 @@ pub struct Planning {
     pub message: Option<String>,
     backend: Option<Box<dyn PlannerBackend>>,
     pub(super) id: u64,
-    pub(super) grid_texture: Option<(u64, egui::TextureHandle)>,
+    /// The meshgrid texture, for (run id, view shown).
+    pub(super) grid_texture: Option<((u64, usize), egui::TextureHandle)>,
+    /// Which free coordinate's meshgrid view the plot shows.
+    pub grid_shown: usize,
 }
 
 impl Default for Planning {
@@ -222,6 +226,7 @@ impl Planning {
             backend: None,
             id: 0,
             grid_texture: None,
+            grid_shown: 0,
         }
     }
 
@@ -359,13 +364,13 @@ impl Planning {
         }
         let run = &mut self.run;
         match e {
-            Event::Started { grid, .. } => {
+            Event::Started { grids, .. } => {
                 // A (re)start of this job: anything from an earlier start
                 // (the browser's fallback replays a job) is dropped.
                 *run = Run {
                     status: run.status,
                     job: run.job.take(),
-                    grid,
+                    grids,
                     ..Run::default()
                 };
             }
