@@ -57,6 +57,8 @@ pub fn plan_document(spec: &PlanSpec, robot: &Pu3rpr, limits: &[Limit], plan: &P
         "spec": spec,
         "formulation": spec.formulation,
         "method": plan.method,
+        "variant": plan.variant,
+        "remarks": plan.remarks,
         "n": spec.n,
         "stages": spec.stages,
         "index": spec.part,

@@ -74,6 +74,7 @@ const NULL_OK: &[&str] = &[
     "grid",
     "best_path",
     "backend",
+    "variant",
 ];
 
 /// Every null in `v` at a key that may be null; else the path of the first.
