@@ -118,15 +118,11 @@ pub struct PlanArgs {
     /// GA: the memetic GA-DP's corridor half-width in levels (the default;
     /// corridor DPs refine the best path when the GA stalls), or 0 for the
     /// paper's plain GA (sec. 7). At most 100.
-    #[arg(long, default_value_t = manipulab_default_refine(), allow_negative_numbers = true)]
+    #[arg(long, default_value_t = crate::planning::DEFAULT_REFINE, allow_negative_numbers = true)]
     refine: usize,
     /// Print JSON.
     #[arg(long)]
     json: bool,
-}
-
-const fn manipulab_default_refine() -> usize {
-    crate::planning::DEFAULT_REFINE
 }
 
 /// Flags that the chosen formulation, variant or method would ignore.

@@ -57,7 +57,9 @@ pub struct Plan {
     /// `∫ n/m dt`.
     pub manipulability_term: f64,
     /// Objective evaluations (GA-DP, brute force) or transition
-    /// evaluations (DP). GA-DP counts distinct genomes while its bounded
+    /// evaluations (DP; the transitions whose stage cost was computed).
+    /// The memetic GA-DP adds its corridor DPs' transitions. GA-DP counts
+    /// distinct genomes while its bounded
     /// cache ([`super::GenomeCache`]: at most 200 000 genomes, fewer for
     /// genomes of more than 40 genes) holds them all; beyond that a genome
     /// dropped from the cache and met again is counted again (evaluation is
