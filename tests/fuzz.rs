@@ -321,6 +321,7 @@ fn plan_line() -> BoxedStrategy<Vec<String>> {
         ("--mutation", Some(float())),
         ("--elitism", Some(count())),
         ("--stall", Some(count())),
+        ("--refine", Some(count())),
         ("--json", None),
     ];
     (Just("plan".to_owned()), flags(opts, 0.1))

@@ -468,6 +468,9 @@ mod tests {
         let mut s = PlanSpec::default();
         s.ga.generations = usize::MAX;
         check(s, "generations must be at most");
+        let mut s = PlanSpec::default();
+        s.ga.refine = 101;
+        check(s, "refine must be at most 100");
     }
 
     /// Issue #13: ranges whose width overflows, gains of 1e300 and runs
