@@ -48,8 +48,16 @@ pub enum InputError {
     /// A grid with a zero count along some axis.
     #[error("grid counts must be at least 1, got {0:?}")]
     EmptyGrid([usize; 3]),
+    /// A parameter name the model does not have.
+    #[error("unknown parameter '{name}' (expected one of {known})")]
+    UnknownParameter {
+        /// The name given (at most 40 characters of it).
+        name: String,
+        /// The names the model has.
+        known: &'static str,
+    },
     /// A value outside the range the model supports.
-    #[error("{what} {value:e} is outside the supported range: {range}")]
+    #[error("{what} {} is outside the supported range: {range}", crate::numfmt::short(*value))]
     OutOfRange {
         /// Which quantity.
         what: &'static str,

@@ -3,6 +3,7 @@
 pub mod analysis;
 #[cfg(feature = "app")]
 pub mod app;
+pub mod atlas;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod document;

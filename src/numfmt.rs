@@ -21,6 +21,18 @@ pub fn fixed(v: f64, decimals: usize) -> String {
     }
 }
 
+/// `v` in the fewest characters that read back as `v`: Rust's shortest
+/// decimal when `SMALL ≤ |v| < LARGE` (or 0), else scientific (`1e150`,
+/// `2.5e-10`). For values echoed in messages.
+pub fn short(v: f64) -> String {
+    let a = v.abs();
+    if !v.is_finite() || a == 0.0 || (SMALL..LARGE).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// [`fixed`] right-aligned in `width` characters.
 pub fn fixed_width(v: f64, decimals: usize, width: usize) -> String {
     format!("{:>width$}", fixed(v, decimals))
@@ -40,6 +52,9 @@ mod tests {
         assert_eq!(fixed(-1.5e-7, 3), "-1.500e-7");
         assert_eq!(fixed(1e-300, 2), "1.00e-300");
         assert_eq!(fixed_width(1.0, 2, 6), "  1.00");
+        assert_eq!(short(0.9), "0.9");
+        assert_eq!(short(1e150), "1e150");
+        assert_eq!(short(-2.5e-10), "-2.5e-10");
         // The widest result stays short: no 150-digit numbers.
         assert!(fixed(1e150, 6).len() < 16);
         assert!(fixed(f64::MAX, 6).len() < 16);

@@ -2,8 +2,8 @@
 
 use std::str::FromStr;
 
-use crate::robots::pu3rpr::Pu3rpr;
-use crate::robots::rpc3::{Actuation, Rpc3};
+use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry};
+use crate::robots::rpc3::{Actuation, Rpc3, Rpc3Geometry};
 use crate::{Limit, PolytopeKind};
 use clap::Args;
 
@@ -30,13 +30,19 @@ pub(super) struct Common {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub(super) json: bool,
+    /// Geometry, NAME=VALUE pairs (m, m/s) over the defaults. rpc3: r_a,
+    /// r_b, leg_min, leg_max. pu3rpr: base_radius, platform_radius,
+    /// cable_min, cable_max, cylinder_min, cylinder_max, cable_speed,
+    /// cylinder_speed. Lengths within (0, 1e3] m.
+    #[arg(long, value_name = "NAME=V,…")]
+    pub(super) geometry: Option<GeometryList>,
 }
 
 impl Common {
     pub(super) fn limits(&self) -> Result<Vec<Limit>, Failure> {
         if let Robot::Pu3rpr = self.robot {
             return match &self.limits {
-                None => Ok(Pu3rpr::default().default_limits()),
+                None => Ok(self.pu3rpr()?.default_limits()),
                 Some(LimitList(l)) if l.len() == 4 => Ok(l.clone()),
                 Some(LimitList(l)) => Err(usage(&format!(
                     "--limits needs 4 values for pu3rpr (l1, l2, l3, d), got {}",
@@ -58,9 +64,31 @@ impl Common {
 
     pub(super) fn rpc3(&self, command: &str) -> Result<Rpc3, Failure> {
         match self.robot {
-            Robot::Rpc3 => Ok(Rpc3::default()),
+            Robot::Rpc3 => {
+                Rpc3::new(self.rpc3_geometry()?).map_err(|e| usage(&format!("--geometry: {e}")))
+            }
             Robot::Pu3rpr => Err(usage(&format!("{command} supports --robot rpc3 only"))),
         }
+    }
+
+    /// The 3-RPC's geometry: the defaults with `--geometry` over them.
+    pub(super) fn rpc3_geometry(&self) -> Result<Rpc3Geometry, Failure> {
+        let mut g = Rpc3Geometry::default();
+        for (name, v) in self.geometry.iter().flat_map(|l| &l.0) {
+            g.set(name, *v)
+                .map_err(|e| usage(&format!("--geometry: {e}")))?;
+        }
+        Ok(g)
+    }
+
+    /// The PU-3RPR: the default geometry with `--geometry` over it.
+    pub(super) fn pu3rpr(&self) -> Result<Pu3rpr, Failure> {
+        let mut g = Pu3rprGeometry::default();
+        for (name, v) in self.geometry.iter().flat_map(|l| &l.0) {
+            g.set(name, *v)
+                .map_err(|e| usage(&format!("--geometry: {e}")))?;
+        }
+        Pu3rpr::new(g).map_err(|e| usage(&format!("--geometry: {e}")))
     }
 }
 
@@ -140,6 +168,26 @@ impl FromStr for Counts {
             }
         }
         Ok(Self(out))
+    }
+}
+
+/// Geometry overrides: `NAME=VALUE`, comma-separated (the names are
+/// checked against the robot's when it is built).
+#[derive(Clone, Debug)]
+pub(super) struct GeometryList(pub(super) Vec<(String, f64)>);
+
+impl FromStr for GeometryList {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        s.split(',')
+            .map(|item| {
+                let (name, v) = item
+                    .split_once('=')
+                    .ok_or_else(|| format!("'{item}' is not NAME=VALUE"))?;
+                Ok((name.trim().to_owned(), number(v)?))
+            })
+            .collect::<Result<Vec<_>, String>>()
+            .map(Self)
     }
 }
 

@@ -63,6 +63,7 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
     if c.json {
         let v = json!({
             "robot": "rpc3",
+            "geometry": c.rpc3_geometry()?,
             "actuation": c.actuation.to_string(),
             "polytope": c.polytope.to_string(),
             "limits": limits_json(&limits),

@@ -4,7 +4,6 @@ use std::fmt::Write as _;
 
 use crate::numfmt::fixed;
 use crate::polytope::PolytopeIndices;
-use crate::robots::pu3rpr::Pu3rpr;
 use crate::{Indices, Limit, PolytopeKind};
 use clap::Args;
 use serde_json::{Value, json};
@@ -50,6 +49,7 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
     if c.json {
         let mut v = json!({
             "robot": "rpc3",
+            "geometry": c.rpc3_geometry()?,
             "actuation": c.actuation.to_string(),
             "pose": pose,
             "polytope": c.polytope.to_string(),
@@ -140,12 +140,13 @@ fn summary_json(s: &PolytopeIndices) -> Value {
 }
 
 fn pu3rpr_index(c: &Common, pose: [f64; 3], limits: &[Limit]) -> Result<String, Failure> {
-    let r = Pu3rpr::default();
+    let r = c.pu3rpr()?;
     let p = r.indices(pose, limits, c.polytope).map_err(|e| fail(&e))?;
     let i = &p.indices;
     if c.json {
         let mut v = json!({
             "robot": "pu3rpr",
+            "geometry": r.geometry(),
             "pose": pose,
             "joints": r.joints(pose),
             "polytope": c.polytope.to_string(),

@@ -61,6 +61,48 @@ impl Default for Pu3rprGeometry {
     }
 }
 
+impl Pu3rprGeometry {
+    /// The parameters a design study may set by name (`--geometry`), in m
+    /// and m/s: anchor and platform radii, cable and cylinder length
+    /// limits, cable and cylinder speed limits.
+    pub const PARAMS: [&'static str; 8] = [
+        "base_radius",
+        "platform_radius",
+        "cable_min",
+        "cable_max",
+        "cylinder_min",
+        "cylinder_max",
+        "cable_speed",
+        "cylinder_speed",
+    ];
+
+    /// Set parameter `name` (one of [`Self::PARAMS`]) to `value`. The
+    /// geometry as a whole is checked by [`Pu3rpr::new`].
+    ///
+    /// # Errors
+    /// An unknown name, in words with the known ones.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), InputError> {
+        let slot = match name {
+            "base_radius" => &mut self.base_radius,
+            "platform_radius" => &mut self.platform_radius,
+            "cable_min" => &mut self.cable_length[0],
+            "cable_max" => &mut self.cable_length[1],
+            "cylinder_min" => &mut self.cylinder_length[0],
+            "cylinder_max" => &mut self.cylinder_length[1],
+            "cable_speed" => &mut self.cable_speed,
+            "cylinder_speed" => &mut self.cylinder_speed,
+            _ => {
+                return Err(InputError::UnknownParameter {
+                    name: name.chars().take(40).collect(),
+                    known: "base_radius, platform_radius, cable_min, cable_max, cylinder_min, cylinder_max, cable_speed, cylinder_speed",
+                });
+            }
+        };
+        *slot = value;
+        Ok(())
+    }
+}
+
 /// Which part of the task-velocity polytope an index uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -144,7 +186,11 @@ impl Pu3rpr {
             check_length(what, lo, true)?;
             check_length(what, hi, true)?;
             if lo > hi {
-                return Err(InputError::MinAboveMax { min: lo, max: hi });
+                return Err(InputError::OutOfRange {
+                    what,
+                    value: lo,
+                    range: "minimum ≤ maximum",
+                });
             }
         }
         for (what, v) in [

@@ -49,6 +49,35 @@ impl Default for Rpc3Geometry {
     }
 }
 
+impl Rpc3Geometry {
+    /// The parameters a design study may set by name (`--geometry`,
+    /// `atlas --vary`), in m: base radius `r_a`, platform radius `r_b`, and
+    /// the leg length limits `leg_min`, `leg_max`.
+    pub const PARAMS: [&'static str; 4] = ["r_a", "r_b", "leg_min", "leg_max"];
+
+    /// Set parameter `name` (one of [`Self::PARAMS`]) to `value`. The
+    /// geometry as a whole is checked by [`Rpc3::new`].
+    ///
+    /// # Errors
+    /// An unknown name, in words with the known ones.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), InputError> {
+        let slot = match name {
+            "r_a" => &mut self.r_a,
+            "r_b" => &mut self.r_b,
+            "leg_min" => &mut self.leg_min,
+            "leg_max" => &mut self.leg_max,
+            _ => {
+                return Err(InputError::UnknownParameter {
+                    name: name.chars().take(40).collect(),
+                    known: "r_a, r_b, leg_min, leg_max",
+                });
+            }
+        };
+        *slot = value;
+        Ok(())
+    }
+}
+
 /// Which joints are actuated.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -218,9 +247,10 @@ impl Rpc3 {
             check_angle("alpha", a)?;
         }
         if g.leg_min >= g.leg_max {
-            return Err(InputError::MinAboveMax {
-                min: g.leg_min,
-                max: g.leg_max,
+            return Err(InputError::OutOfRange {
+                what: "leg_min",
+                value: g.leg_min,
+                range: "leg_min < leg_max (the leg's stroke)",
             });
         }
         Ok(Self { geometry })

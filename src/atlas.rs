@@ -1,0 +1,458 @@
+//! The design atlas (issue #15, item 3): figures of merit of the 3-RPC's
+//! workspace over a grid of two geometry parameters, so that designs can
+//! be compared — GMI (eq. 4.6), the worst dexterity ζ over the reachable
+//! workspace (eq. 3.5), and the fraction of the workspace that is
+//! reachable and non-singular.
+//!
+//! Each cell is a [`Rpc3Geometry`] with the two parameters set, checked by
+//! [`Rpc3::new`] (an impossible design, e.g. `leg_min ≥ leg_max`, is a
+//! cell with its error, not a failed atlas), evaluated on the same
+//! workspace grid as `gmi` and with the same midpoint rule, so a cell's
+//! GMI is exactly `gmi`'s on that design (tested). Cells are computed on
+//! all cores natively (rayon), on one in the browser.
+//!
+//! No UI dependency.
+
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::{MAX_GRID_SAMPLES, midpoints};
+use crate::error::InputError;
+use crate::indices::PolytopeKind;
+use crate::limits::Limit;
+use crate::polytope::P3;
+use crate::robots::KinematicsError;
+use crate::robots::rpc3::{Actuation, Rpc3, Rpc3Geometry, Workspace};
+
+/// One varied parameter: its name ([`Rpc3Geometry::PARAMS`]) and `count`
+/// equally spaced values from `lo` to `hi` (both included).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Vary {
+    /// Parameter name.
+    pub name: String,
+    /// First value, m.
+    pub lo: f64,
+    /// Last value, m.
+    pub hi: f64,
+    /// Number of values (1 gives `lo` alone).
+    pub count: usize,
+}
+
+/// Most values along one varied parameter.
+pub const MAX_VALUES: usize = 1000;
+
+/// Most pose evaluations an atlas may take (cells × workspace samples):
+/// about a minute natively.
+pub const MAX_ATLAS_POSES: usize = 50_000_000;
+
+impl Vary {
+    /// Parse `NAME=LO:HI:COUNT` (e.g. `r_b=0.1:0.3:21`).
+    ///
+    /// # Errors
+    /// A malformed text, an unknown name, non-finite or absurd values, a
+    /// count of 0 or above [`MAX_VALUES`].
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (name, range) = text
+            .split_once('=')
+            .ok_or_else(|| format!("expected NAME=LO:HI:COUNT, got '{}'", short(text)))?;
+        let parts: Vec<&str> = range.split(':').collect();
+        let [lo, hi, count] = parts.as_slice() else {
+            return Err(format!("expected NAME=LO:HI:COUNT, got '{}'", short(text)));
+        };
+        let num = |s: &str| {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("'{}' is not a finite number", short(s)))
+        };
+        let count: usize = count
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{}' is not a count", short(count)))?;
+        let v = Self {
+            name: name.trim().to_owned(),
+            lo: num(lo)?,
+            hi: num(hi)?,
+            count,
+        };
+        v.validate().map_err(|e| e.to_string())?;
+        Ok(v)
+    }
+
+    /// Check the name, the values (within ±1e3 m) and the count.
+    ///
+    /// # Errors
+    /// As [`Vary::parse`].
+    pub fn validate(&self) -> Result<(), InputError> {
+        Rpc3Geometry::default().set(&self.name, 0.0)?;
+        for v in [self.lo, self.hi] {
+            if !v.is_finite() {
+                return Err(InputError::NonFinite {
+                    what: "varied value",
+                    value: v,
+                });
+            }
+            if v.abs() > crate::robots::MAX_POSE {
+                return Err(InputError::OutOfRange {
+                    what: "varied value",
+                    value: v,
+                    range: "within ±1e3 m",
+                });
+            }
+        }
+        if self.count == 0 || self.count > MAX_VALUES {
+            #[allow(clippy::cast_precision_loss)]
+            return Err(InputError::OutOfRange {
+                what: "value count",
+                value: self.count as f64,
+                range: "1 to 1000 values per parameter",
+            });
+        }
+        Ok(())
+    }
+
+    /// The values, `lo` to `hi`.
+    pub fn values(&self) -> Vec<f64> {
+        if self.count == 1 {
+            return vec![self.lo];
+        }
+        (0..self.count)
+            .map(|i| self.lo + (self.hi - self.lo) * i as f64 / (self.count - 1) as f64)
+            .collect()
+    }
+}
+
+fn short(s: &str) -> String {
+    crate::error::one_line(s, 80)
+}
+
+/// The figures of merit of one design.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Cell {
+    /// The two varied parameters' values, in the order given.
+    pub values: [f64; 2],
+    /// GMI, the mean of `m` over the reachable, non-singular samples
+    /// (eq. 4.6), (m/s)³; `None` when none is, or the design is invalid.
+    pub gmi: Option<f64>,
+    /// The smallest dexterity ζ = μmin/μmax over those samples (eq. 3.5).
+    pub worst_dexterity: Option<f64>,
+    /// Reachable, non-singular samples over all samples, in `[0, 1]`.
+    pub reachable: f64,
+    /// Why the design cannot be evaluated (an invalid geometry), if so.
+    pub error: Option<String>,
+}
+
+/// A finished atlas: the cells row by row (the first parameter varies
+/// fastest) and the best design by GMI.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Atlas {
+    /// The varied parameters.
+    pub vary: [Vary; 2],
+    /// `vary[0].count × vary[1].count` cells.
+    pub cells: Vec<Cell>,
+    /// Index of the cell with the largest GMI, if any has one.
+    pub best: Option<usize>,
+    /// Pose evaluations made.
+    pub poses: usize,
+}
+
+/// What an atlas evaluates at every design: the 3-RPC's actuation,
+/// limits, polytope, and the workspace grid.
+#[derive(Clone, Debug)]
+pub struct AtlasJob {
+    /// The design the two parameters are varied around.
+    pub base: Rpc3Geometry,
+    /// The two varied parameters (distinct).
+    pub vary: [Vary; 2],
+    /// Actuated joints.
+    pub actuation: Actuation,
+    /// Speed limits, one per actuator.
+    pub limits: Vec<Limit>,
+    /// Which polytope gives `m` and ζ.
+    pub polytope: PolytopeKind,
+    /// The workspace box.
+    pub workspace: Workspace,
+    /// Grid counts along x, y, z (cell midpoints).
+    pub grid: [usize; 3],
+}
+
+impl AtlasJob {
+    /// Check everything before any work: the parameters (distinct, known,
+    /// in range), the limits' count, the grid, and the total work
+    /// (cells × samples ≤ [`MAX_ATLAS_POSES`]).
+    ///
+    /// # Errors
+    /// The first bad setting, in words.
+    pub fn validate(&self) -> Result<(), InputError> {
+        for v in &self.vary {
+            v.validate()?;
+        }
+        if self.vary[0].name == self.vary[1].name {
+            return Err(InputError::UnknownParameter {
+                name: format!("{} (twice)", self.vary[0].name),
+                known: "two different parameters",
+            });
+        }
+        if self.limits.len() != self.actuation.count() {
+            return Err(InputError::WrongLength {
+                what: "limits",
+                expected: self.actuation.count(),
+                got: self.limits.len(),
+            });
+        }
+        for l in &self.limits {
+            l.validate()?;
+        }
+        if self.grid.contains(&0) {
+            return Err(InputError::EmptyGrid(self.grid));
+        }
+        #[allow(clippy::cast_precision_loss)]
+        let poses = self.grid.iter().map(|&n| n as f64).product::<f64>()
+            * (self.vary[0].count * self.vary[1].count) as f64;
+        #[allow(clippy::cast_precision_loss)]
+        let samples = self.grid.iter().map(|&n| n as f64).product::<f64>();
+        #[allow(clippy::cast_precision_loss)]
+        if samples > MAX_GRID_SAMPLES as f64 || poses > MAX_ATLAS_POSES as f64 {
+            return Err(InputError::TooLarge {
+                what: "the atlas",
+                size: poses,
+                unit: "pose evaluations (cells × grid samples)",
+                limit: MAX_ATLAS_POSES as f64,
+            });
+        }
+        Ok(())
+    }
+
+    /// The number of cells.
+    pub fn cells(&self) -> usize {
+        self.vary[0].count * self.vary[1].count
+    }
+
+    /// Evaluate cell `i` (the first parameter varies fastest).
+    pub fn cell(&self, i: usize) -> Cell {
+        let (a, b) = (self.vary[0].values(), self.vary[1].values());
+        let values = [a[i % a.len()], b[i / a.len()]];
+        let mut g = self.base.clone();
+        let robot = (|| {
+            g.set(&self.vary[0].name, values[0])?;
+            g.set(&self.vary[1].name, values[1])?;
+            Rpc3::new(g)
+        })();
+        let robot = match robot {
+            Ok(r) => r,
+            Err(e) => {
+                return Cell {
+                    values,
+                    gmi: None,
+                    worst_dexterity: None,
+                    reachable: 0.0,
+                    error: Some(e.to_string()),
+                };
+            }
+        };
+        let w = &self.workspace;
+        let xs = midpoints(w.min[0], w.max[0], self.grid[0]);
+        let ys = midpoints(w.min[1], w.max[1], self.grid[1]);
+        let zs = midpoints(w.min[2], w.max[2], self.grid[2]);
+        let (mut sum, mut ok, mut worst) = (0.0, 0usize, f64::INFINITY);
+        for &z in &zs {
+            for &y in &ys {
+                for &x in &xs {
+                    if let Ok((m, zeta)) = self.evaluate(&robot, [x, y, z]) {
+                        sum += m;
+                        ok += 1;
+                        worst = worst.min(zeta);
+                    }
+                }
+            }
+        }
+        #[allow(clippy::cast_precision_loss)]
+        let total = (xs.len() * ys.len() * zs.len()) as f64;
+        #[allow(clippy::cast_precision_loss)]
+        Cell {
+            values,
+            gmi: (ok > 0).then(|| sum / ok as f64),
+            worst_dexterity: (ok > 0).then_some(worst),
+            reachable: ok as f64 / total,
+            error: None,
+        }
+    }
+
+    /// `m` and ζ at one pose (the same `m` as `gmi`).
+    fn evaluate(&self, robot: &Rpc3, p: P3) -> Result<(f64, f64), KinematicsError> {
+        let model = robot.velocity_model(p, self.actuation, &self.limits)?;
+        let s = match self.polytope {
+            PolytopeKind::Sum => model.mixed_polytope()?.summary(),
+            PolytopeKind::Consistent => model.consistent_polytope()?.summary()?,
+        };
+        Ok((s.volume, s.dexterity))
+    }
+
+    /// The whole atlas; `progress(done, total)` after every cell, and a
+    /// `cancel` checked before every cell (a cancelled atlas returns
+    /// `None`).
+    ///
+    /// # Errors
+    /// A bad setting ([`AtlasJob::validate`]).
+    pub fn run(
+        &self,
+        cancel: &std::sync::atomic::AtomicBool,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<Option<Atlas>, InputError> {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        self.validate()?;
+        let n = self.cells();
+        let done = AtomicUsize::new(0);
+        let one = |i: usize| -> Option<Cell> {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
+            let c = self.cell(i);
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
+            Some(c)
+        };
+        #[cfg(not(target_arch = "wasm32"))]
+        let cells: Vec<Option<Cell>> = {
+            use rayon::prelude::*;
+            (0..n).into_par_iter().map(one).collect()
+        };
+        #[cfg(target_arch = "wasm32")]
+        let cells: Vec<Option<Cell>> = (0..n).map(one).collect();
+        let Some(cells) = cells.into_iter().collect::<Option<Vec<Cell>>>() else {
+            return Ok(None);
+        };
+        let best = cells
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| c.gmi.map(|g| (i, g)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i);
+        Ok(Some(Atlas {
+            vary: self.vary.clone(),
+            cells,
+            best,
+            poses: n * self.grid.iter().product::<usize>(),
+        }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn job(vary: [Vary; 2], grid: [usize; 3]) -> AtlasJob {
+        AtlasJob {
+            base: Rpc3Geometry::default(),
+            vary,
+            actuation: Actuation::Mixed,
+            limits: Actuation::Mixed.default_limits(),
+            polytope: PolytopeKind::Sum,
+            workspace: Workspace::default(),
+            grid,
+        }
+    }
+
+    #[test]
+    fn varies_parse_and_bad_ones_say_why() {
+        let v = Vary::parse("r_b=0.1:0.3:21").unwrap();
+        assert_eq!((v.name.as_str(), v.count), ("r_b", 21));
+        assert_relative_eq!(v.values()[20], 0.3, epsilon = 1e-15);
+        assert_relative_eq!(v.values()[10], 0.2, epsilon = 1e-15);
+        for (text, want) in [
+            ("r_b", "NAME=LO:HI:COUNT"),
+            ("r_x=0:1:3", "unknown parameter 'r_x'"),
+            ("r_b=0:1e300:3", "within ±1e3"),
+            ("r_b=0:nan:3", "not a finite number"),
+            ("r_b=0:1:0", "1 to 1000"),
+            ("r_b=0:1:1000000", "1 to 1000"),
+            ("r_b=0:1:-1", "not a count"),
+        ] {
+            let e = Vary::parse(text).unwrap_err();
+            assert!(e.contains(want), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn a_cell_equals_the_gmi_of_its_design_and_bad_designs_are_cells() {
+        let j = job(
+            [
+                Vary::parse("r_b=0.15:0.25:3").unwrap(),
+                Vary::parse("leg_max=0.7:0.9:3").unwrap(),
+            ],
+            [5, 5, 5],
+        );
+        let a = j
+            .run(&std::sync::atomic::AtomicBool::new(false), &|_, _| {})
+            .unwrap()
+            .unwrap();
+        assert_eq!(a.cells.len(), 9);
+        // Cell 4 is r_b = 0.2, leg_max = 0.8: the paper's design.
+        let c = &a.cells[4];
+        assert_eq!(c.values, [0.2, 0.8]);
+        let g = crate::analysis::rpc3_gmi(
+            &Rpc3::default(),
+            Actuation::Mixed,
+            &Actuation::Mixed.default_limits(),
+            PolytopeKind::Sum,
+            Workspace::default(),
+            [5, 5, 5],
+            &|_, _| {},
+        )
+        .unwrap();
+        assert_relative_eq!(c.gmi.unwrap(), g.gmi, max_relative = 1e-12);
+        #[allow(clippy::cast_precision_loss)]
+        let share = g.samples as f64 / 125.0;
+        assert_relative_eq!(c.reachable, share, epsilon = 1e-15);
+        let best = a.best.unwrap();
+        assert!(
+            a.cells
+                .iter()
+                .all(|x| x.gmi.unwrap_or(0.0) <= a.cells[best].gmi.unwrap())
+        );
+        // leg_min ≥ leg_max is a cell with its error, not a failed atlas.
+        let j = job(
+            [
+                Vary::parse("leg_min=0.4:0.9:2").unwrap(),
+                Vary::parse("r_b=0.2:0.2:1").unwrap(),
+            ],
+            [2, 2, 2],
+        );
+        let a = j
+            .run(&std::sync::atomic::AtomicBool::new(false), &|_, _| {})
+            .unwrap()
+            .unwrap();
+        assert!(a.cells[1].error.is_some() && a.cells[1].gmi.is_none());
+        assert!(a.cells[0].error.is_none());
+    }
+
+    #[test]
+    fn absurd_atlases_are_refused_before_work_and_cancel_stops() {
+        let big = job(
+            [
+                Vary::parse("r_b=0.1:0.3:1000").unwrap(),
+                Vary::parse("r_a=0.4:0.6:1000").unwrap(),
+            ],
+            [11, 11, 11],
+        );
+        let e = big.validate().unwrap_err().to_string();
+        assert!(e.contains("pose evaluations") && e.contains("5e7"), "{e}");
+        let same = job(
+            [
+                Vary::parse("r_b=0.1:0.3:2").unwrap(),
+                Vary::parse("r_b=0.1:0.3:2").unwrap(),
+            ],
+            [2, 2, 2],
+        );
+        assert!(same.validate().unwrap_err().to_string().contains("twice"));
+        let j = job(
+            [
+                Vary::parse("r_b=0.1:0.3:4").unwrap(),
+                Vary::parse("r_a=0.4:0.6:4").unwrap(),
+            ],
+            [3, 3, 3],
+        );
+        let cancel = std::sync::atomic::AtomicBool::new(true);
+        assert_eq!(j.run(&cancel, &|_, _| {}).unwrap(), None);
+    }
+}
