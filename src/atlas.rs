@@ -254,17 +254,21 @@ impl AtlasJob {
         let xs = midpoints(w.min[0], w.max[0], self.grid[0]);
         let ys = midpoints(w.min[1], w.max[1], self.grid[1]);
         let zs = midpoints(w.min[2], w.max[2], self.grid[2]);
+        // Summed per z-layer, then the layers in order: `gmi`'s order, so
+        // that a cell's GMI is `gmi`'s to the last bit.
         let (mut sum, mut ok, mut worst) = (0.0, 0usize, f64::INFINITY);
         for &z in &zs {
+            let mut layer = 0.0;
             for &y in &ys {
                 for &x in &xs {
                     if let Ok((m, zeta)) = self.evaluate(&robot, [x, y, z]) {
-                        sum += m;
+                        layer += m;
                         ok += 1;
                         worst = worst.min(zeta);
                     }
                 }
             }
+            sum += layer;
         }
         #[allow(clippy::cast_precision_loss)]
         let total = (xs.len() * ys.len() * zs.len()) as f64;
@@ -321,11 +325,15 @@ impl AtlasJob {
         let Some(cells) = cells.into_iter().collect::<Option<Vec<Cell>>>() else {
             return Ok(None);
         };
+        // The first of equal GMIs (the lowest values of the parameters).
         let best = cells
             .iter()
             .enumerate()
             .filter_map(|(i, c)| c.gmi.map(|g| (i, g)))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .fold(None, |best: Option<(usize, f64)>, (i, g)| match best {
+                Some((_, b)) if b >= g => best,
+                _ => Some((i, g)),
+            })
             .map(|(i, _)| i);
         Ok(Some(Atlas {
             vary: self.vary.clone(),

@@ -385,3 +385,81 @@ fn absurd_limits_and_grids_are_one_line_errors_not_hangs() {
     ];
     assert_one_line_errors(cases);
 }
+
+/// Issue #15: an atlas cell equals `gmi --geometry` on that design, the
+/// best cell is reported, CSV has one row per design, and bad atlases
+/// are one-line errors.
+#[test]
+fn atlas_cells_equal_gmi_on_their_design() {
+    let a = json(&[
+        "atlas",
+        "--vary",
+        "r_b=0.15:0.25:3",
+        "--vary",
+        "r_a=0.45:0.55:2",
+        "--grid",
+        "5,5,5",
+        "--json",
+    ]);
+    let cells = a["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 6);
+    for (i, cell) in cells.iter().enumerate() {
+        let v = cell["values"].as_array().unwrap();
+        let geometry = format!("r_b={},r_a={}", v[0], v[1]);
+        let g = json(&["gmi", "--grid", "5,5,5", "--geometry", &geometry, "--json"]);
+        assert_eq!(cell["gmi"], g["gmi"], "cell {i}: {geometry}");
+        assert_eq!(g["geometry"]["r_b"], v[0]);
+    }
+    let best = a["best"].as_u64().unwrap() as usize;
+    let gmis: Vec<f64> = cells.iter().map(|c| c["gmi"].as_f64().unwrap()).collect();
+    assert!(gmis.iter().all(|&g| g <= gmis[best]));
+    let csv = run(&[
+        "atlas",
+        "--vary",
+        "r_b=0.15:0.25:3",
+        "--vary",
+        "r_a=0.45:0.55:2",
+        "--grid",
+        "5,5,5",
+        "--csv",
+    ]);
+    let text = String::from_utf8(csv.stdout).unwrap();
+    assert_eq!(text.lines().count(), 7, "{text}");
+    assert!(text.starts_with("r_b,r_a,gmi,worst_dexterity,reachable,error"));
+    assert_one_line_errors(&[
+        (&["atlas", "--vary", "r_b=0.1:0.3:3"], "twice"),
+        (
+            &[
+                "atlas",
+                "--vary",
+                "r_b=0.1:0.3:1000",
+                "--vary",
+                "r_a=0.4:0.6:1000",
+            ],
+            "pose evaluations",
+        ),
+        (
+            &["atlas", "--vary", "r_z=0:1:2", "--vary", "r_a=0.4:0.6:2"],
+            "unknown parameter",
+        ),
+        (
+            &[
+                "atlas",
+                "--vary",
+                "r_b=0.1:0.3:2",
+                "--vary",
+                "r_b=0.1:0.3:2",
+            ],
+            "twice",
+        ),
+        (
+            &["index", "--pose", "0,0,0.5", "--geometry", "leg_min=0.9"],
+            "leg_min < leg_max",
+        ),
+        (
+            &["index", "--pose", "0,0,0.5", "--geometry", "r_a=1e300"],
+            "length ≤ 1e3",
+        ),
+        (&["gmi", "--geometry", "r_x=1"], "unknown parameter 'r_x'"),
+    ]);
+}

@@ -350,7 +350,7 @@ proptest! {
     #[test]
     fn fuzz_any_words(args in prop::collection::vec(
         prop_oneof![
-            pick(&["index", "gmi", "plan", "app", "help", "--help", "-V", "--pose", "--grid",
+            pick(&["index", "gmi", "plan", "atlas", "--vary", "r_b=0.1:0.3:3", "app", "help", "--help", "-V", "--pose", "--grid",
                    "--limits", "--json", "--method", "ga", "--stages", "--free", "--settings"]),
             float(),
             count(),

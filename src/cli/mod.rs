@@ -10,6 +10,7 @@
 //! evaluated.
 
 mod args;
+mod atlas;
 mod gmi;
 mod index;
 mod output;
@@ -39,6 +40,8 @@ enum Command {
     Gmi(gmi::GmiArgs),
     /// Optimal trajectory of the PU-3RPR by DP, GA-DP or brute force (sec. 6–8.3).
     Plan(plan::PlanArgs),
+    /// Design atlas: GMI, worst dexterity and reachable share of the 3-RPC over two varied geometry parameters.
+    Atlas(atlas::AtlasArgs),
     /// Open the desktop app (also what `manipulab` with no arguments does).
     App(AppArgs),
 }
@@ -159,7 +162,7 @@ fn check_applicable(cli: &Cli, m: &clap::ArgMatches) -> Result<(), Failure> {
     };
     match &cli.command {
         Some(Command::Index(a)) => index::check_applicable(a, &given),
-        Some(Command::Gmi(_)) => Ok(()),
+        Some(Command::Gmi(_) | Command::Atlas(_)) => Ok(()),
         Some(Command::Plan(a)) => plan::check_applicable(a, &given),
         None | Some(Command::App(_)) => Ok(()),
     }
@@ -190,5 +193,6 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Index(a)) => index::run(&a),
         Some(Command::Gmi(a)) => gmi::run(&a),
         Some(Command::Plan(a)) => plan::run(&a),
+        Some(Command::Atlas(a)) => atlas::run(&a),
     }
 }

@@ -1,0 +1,181 @@
+//! `manipulab atlas`: the design atlas (figures of merit over two varied
+//! geometry parameters of the 3-RPC).
+
+use std::fmt::Write as _;
+use std::sync::atomic::AtomicBool;
+
+use crate::atlas::{AtlasJob, Vary};
+use crate::numfmt::fixed;
+use crate::robots::rpc3::Workspace;
+use clap::Args;
+use serde_json::json;
+
+use super::args::{Common, Counts, Numbers};
+use super::output::{Failure, limits_json, usage};
+
+/// A varied parameter, `NAME=LO:HI:COUNT`.
+#[derive(Clone, Debug)]
+pub(super) struct VaryArg(Vary);
+
+impl std::str::FromStr for VaryArg {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Vary::parse(s).map(Self)
+    }
+}
+
+#[derive(Debug, Args)]
+pub(super) struct AtlasArgs {
+    #[command(flatten)]
+    common: Common,
+    /// A varied parameter, NAME=LO:HI:COUNT, twice (the first varies along
+    /// the rows' cells): r_a, r_b, leg_min or leg_max, in m, 1 to 1000
+    /// values each; at most 5e7 pose evaluations in all.
+    #[arg(
+        long,
+        value_name = "NAME=LO:HI:COUNT",
+        num_args = 1,
+        required = true,
+        allow_hyphen_values = true
+    )]
+    vary: Vec<VaryArg>,
+    /// Workspace grid counts along x, y, z for each design.
+    #[arg(long, value_name = "NX,NY,NZ", default_value = "11,11,11")]
+    grid: Counts,
+    /// Workspace box in metres. Default: the paper's.
+    #[arg(long, value_name = "X0,X1,Y0,Y1,Z0,Z1", allow_hyphen_values = true)]
+    workspace: Option<Numbers<6>>,
+    /// Print CSV (one row per design) instead of a table.
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
+}
+
+/// Run `atlas`.
+pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
+    let c = &a.common;
+    let [x, y] = a.vary.as_slice() else {
+        return Err(usage(&format!(
+            "--vary must be given twice (two parameters), got {}",
+            a.vary.len()
+        )));
+    };
+    c.rpc3("atlas")?;
+    let workspace = match a.workspace {
+        None => Workspace::default(),
+        Some(Numbers(w)) => {
+            Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))?
+        }
+    };
+    let job = AtlasJob {
+        base: c.rpc3_geometry()?,
+        vary: [x.0.clone(), y.0.clone()],
+        actuation: c.actuation,
+        limits: c.limits()?,
+        polytope: c.polytope,
+        workspace,
+        grid: a.grid.0,
+    };
+    job.validate().map_err(|e| usage(&e))?;
+    let bar = indicatif::ProgressBar::new(job.cells() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} designs {elapsed}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message("atlas");
+    let start = web_time::Instant::now();
+    let atlas = job
+        .run(&AtomicBool::new(false), &|done, _| {
+            bar.set_position(done as u64);
+        })
+        .map_err(|e| usage(&e))?
+        .ok_or_else(|| usage(&"the atlas was cancelled"))?;
+    bar.finish_and_clear();
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let [n0, n1] = [&atlas.vary[0].name, &atlas.vary[1].name];
+    if c.json {
+        let v = json!({
+            "robot": "rpc3",
+            "geometry": job.base,
+            "actuation": c.actuation.to_string(),
+            "polytope": c.polytope.to_string(),
+            "limits": limits_json(&job.limits),
+            "vary": atlas.vary,
+            "grid": job.grid,
+            "workspace": {"min": workspace.min, "max": workspace.max},
+            "cells": atlas.cells,
+            "best": atlas.best,
+            "poses": atlas.poses,
+            "wall_ms": wall_ms,
+            "units": {"values": "m", "gmi": "(m/s)^3"},
+        });
+        return Ok(format!("{v:#}\n"));
+    }
+    let mut o = String::new();
+    if a.csv {
+        let _ = writeln!(o, "{n0},{n1},gmi,worst_dexterity,reachable,error");
+        for cell in &atlas.cells {
+            let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
+            let _ = writeln!(
+                o,
+                "{},{},{},{},{},{}",
+                cell.values[0],
+                cell.values[1],
+                opt(cell.gmi),
+                opt(cell.worst_dexterity),
+                cell.reachable,
+                cell.error.as_deref().unwrap_or("").replace(',', ";")
+            );
+        }
+        return Ok(o);
+    }
+    let _ = writeln!(
+        o,
+        "3-RPC design atlas, {} actuation, {} polytope: {} × {} designs over a {}×{}×{} grid",
+        c.actuation,
+        c.polytope,
+        atlas.vary[0].count,
+        atlas.vary[1].count,
+        job.grid[0],
+        job.grid[1],
+        job.grid[2]
+    );
+    let _ = writeln!(
+        o,
+        "  {n0:>10} {n1:>10} {:>12} {:>10} {:>10}",
+        "GMI", "worst ζ", "reachable"
+    );
+    for cell in &atlas.cells {
+        let opt = |v: Option<f64>| v.map_or_else(|| "—".to_owned(), |x| fixed(x, 6));
+        let _ = write!(
+            o,
+            "  {:>10} {:>10} {:>12} {:>10} {:>9.1}%",
+            fixed(cell.values[0], 4),
+            fixed(cell.values[1], 4),
+            opt(cell.gmi),
+            opt(cell.worst_dexterity),
+            100.0 * cell.reachable
+        );
+        if let Some(e) = &cell.error {
+            let _ = write!(o, "  ({e})");
+        }
+        let _ = writeln!(o);
+    }
+    match atlas.best {
+        Some(b) => {
+            let cell = &atlas.cells[b];
+            let _ = writeln!(
+                o,
+                "  best GMI: {n0} = {}, {n1} = {}: {} (m/s)^3",
+                fixed(cell.values[0], 4),
+                fixed(cell.values[1], 4),
+                cell.gmi.map_or_else(String::new, |g| fixed(g, 6))
+            );
+        }
+        None => {
+            let _ = writeln!(o, "  no design reaches a pose of the grid");
+        }
+    }
+    let _ = writeln!(o, "  {} pose evaluations in {:.1} ms", atlas.poses, wall_ms);
+    Ok(o)
+}
