@@ -1,4 +1,5 @@
-//! Workspace benchmark: the GMI of the mixed 3-RPC on a 41³ grid.
+//! Workspace benchmarks: the GMI of the 3-RPC on a 41³ grid, and the
+//! design atlas (21 × 21 designs over an 11³ grid each, issue #15).
 #![allow(missing_docs, clippy::expect_used)]
 
 use std::hint::black_box;
@@ -32,5 +33,33 @@ fn gmi(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, gmi);
+fn atlas(c: &mut Criterion) {
+    use manipulab::atlas::{AtlasJob, Vary};
+    use manipulab::robots::rpc3::Rpc3Geometry;
+    let job = AtlasJob {
+        base: Rpc3Geometry::default(),
+        vary: [
+            Vary::parse("r_b=0.1:0.3:21").expect("vary"),
+            Vary::parse("r_a=0.4:0.6:21").expect("vary"),
+        ],
+        actuation: Actuation::Mixed,
+        limits: Actuation::Mixed.default_limits(),
+        polytope: PolytopeKind::Sum,
+        workspace: Workspace::default(),
+        grid: [11, 11, 11],
+    };
+    let mut g = c.benchmark_group("atlas");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    g.bench_function("rpc3_mixed/21x21_designs/11x11x11", |b| {
+        b.iter(|| {
+            job.run(
+                &std::sync::atomic::AtomicBool::new(false),
+                black_box(&|_, _| {}),
+            )
+        });
+    });
+    g.finish();
+}
+
+criterion_group!(benches, gmi, atlas);
 criterion_main!(benches);
