@@ -479,3 +479,66 @@ fn one_actuator_far_from_the_others_keeps_its_volume() {
         }
     }
 }
+
+/// Issue #15: the largest speed along a direction. The exit point lies in
+/// the zonotope (the support function, computed from the generators
+/// alone, bounds it in every direction) and on the facet it names; the
+/// actuators free there are exactly the generators in the facet's plane,
+/// the others sit at the bound their sign on the facet normal gives.
+#[test]
+fn ray_exits_agree_with_the_support_function_and_the_facet_signs() {
+    use manipulab::polytope::Bound;
+    let z = mixed_3x6();
+    let b = z.boundary();
+    let mut rng = 12345u64;
+    let mut unit = || {
+        rng = rng
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for _ in 0..200 {
+        let u = [unit(), unit(), unit()];
+        let e = b.ray_exit(u).expect("origin inside");
+        let f = &b.facets[e.facet];
+        // On the facet's plane…
+        assert_relative_eq!(
+            f.normal[0] * e.point[0] + f.normal[1] * e.point[1] + f.normal[2] * e.point[2],
+            f.offset,
+            max_relative = 1e-12
+        );
+        // …and inside the zonotope: h(v) ≥ v·x for many directions v.
+        for _ in 0..50 {
+            let v = [unit(), unit(), unit()];
+            let vx = v[0] * e.point[0] + v[1] * e.point[1] + v[2] * e.point[2];
+            assert!(z.support(v) >= vx - 1e-12 * (1.0 + z.support(v).abs()));
+        }
+        // The facet's sign vector: in-plane generators are free.
+        for (k, g) in z.generators().iter().enumerate() {
+            let p = f.normal[0] * g[0] + f.normal[1] * g[1] + f.normal[2] * g[2];
+            let norm = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+            let want = if p.abs() <= 1e-10 * norm {
+                Bound::Free
+            } else if p > 0.0 {
+                Bound::Max
+            } else {
+                Bound::Min
+            };
+            assert_eq!(e.bounds[k], want, "generator {k}");
+        }
+    }
+    // Along a coordinate axis of a unit box, the speed is 1 and the
+    // actuator along it is at its max, the others free.
+    let cube = Zonotope::from_jacobian(&DMatrix::identity(3, 3), &sym(&[1.0, 1.0, 1.0])).unwrap();
+    let e = cube.boundary().ray_exit([0.0, 0.0, 2.0]).unwrap();
+    assert_relative_eq!(e.speed, 1.0, epsilon = 1e-15);
+    assert_eq!(e.bounds, vec![Bound::Free, Bound::Free, Bound::Max]);
+    // A ray that cannot be cast reports nothing.
+    assert!(cube.boundary().ray_exit([0.0; 3]).is_none());
+    assert!(cube.boundary().ray_exit([f64::NAN, 0.0, 1.0]).is_none());
+    let shifted = Zonotope::new(3, [5.0, 0.0, 0.0], cube.generators().to_vec()).unwrap();
+    assert!(
+        shifted.boundary().ray_exit([1.0, 0.0, 0.0]).is_none(),
+        "origin outside"
+    );
+}

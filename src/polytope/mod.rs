@@ -19,7 +19,7 @@ mod zonotope;
 
 pub use halfspace::SlabPolytope;
 pub use mesh::Mesh;
-pub use zonotope::{Boundary, Facet, Vertex, Zonotope};
+pub use zonotope::{Bound, Boundary, Facet, RayExit, Vertex, Zonotope};
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

@@ -57,6 +57,87 @@ pub struct Boundary {
     pub facets: Vec<Facet>,
 }
 
+/// Where an actuator stands on a facet of a zonotope.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Bound {
+    /// At its lowest admissible speed.
+    Min,
+    /// At its highest admissible speed.
+    Max,
+    /// Free: its generator lies in the facet's plane.
+    Free,
+}
+
+/// The largest speed along a direction (issue #15: picking a point of a
+/// polytope): the ray from the origin along `û` leaves the zonotope at
+/// `speed · û`, through `facet`, where each actuator is at a bound or
+/// free.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RayExit {
+    /// The unit direction `û`.
+    pub direction: P3,
+    /// The gauge: the largest `t` with `t·û` in the zonotope, task units.
+    pub speed: f64,
+    /// The exit point `speed · û`.
+    pub point: P3,
+    /// Index of the facet it leaves through, into [`Boundary::facets`].
+    pub facet: usize,
+    /// Per actuator (generator), where it stands on that facet: free if
+    /// its generator lies in the facet's plane, else at the bound its sign
+    /// on the facet gives (the facet's sign vector).
+    pub bounds: Vec<Bound>,
+}
+
+impl Boundary {
+    /// The exit of the ray from the origin along `u` (any non-zero
+    /// length): `speed = min over facets with n·û > 0 of offset / (n·û)`
+    /// (the origin must be strictly inside). `None` for a zero or
+    /// non-finite direction, a flat polytope, or an origin outside.
+    pub fn ray_exit(&self, u: P3) -> Option<RayExit> {
+        let n = norm(u);
+        if !n.is_finite() || n == 0.0 || self.facets.is_empty() {
+            return None;
+        }
+        let u = scale(u, 1.0 / n);
+        if self.facets.iter().any(|f| f.offset <= 0.0) {
+            return None;
+        }
+        let (facet, speed) = self
+            .facets
+            .iter()
+            .enumerate()
+            .filter_map(|(i, f)| {
+                let d = dot(f.normal, u);
+                (d > 0.0).then(|| (i, f.offset / d))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let f = &self.facets[facet];
+        let count = f
+            .vertices
+            .first()
+            .map_or(0, |&v| self.vertices[v].signs.len());
+        let bounds = (0..count)
+            .map(|k| {
+                let mut signs = f.vertices.iter().map(|&v| self.vertices[v].signs[k]);
+                let first = signs.next().unwrap_or(0);
+                if first != 0 && signs.all(|s| s == first) {
+                    if first > 0 { Bound::Max } else { Bound::Min }
+                } else {
+                    Bound::Free
+                }
+            })
+            .collect();
+        Some(RayExit {
+            direction: u,
+            speed,
+            point: scale(u, speed),
+            facet,
+            bounds,
+        })
+    }
+}
+
 /// One supporting plane of a 3-D zonotope, spanned by generators `i`, `j`.
 struct Plane<'a> {
     /// Unit normal `g_i × g_j / |…|`.
