@@ -157,8 +157,9 @@ pub struct Atlas {
 }
 
 /// What an atlas evaluates at every design: the 3-RPC's actuation,
-/// limits, polytope, and the workspace grid.
-#[derive(Clone, Debug)]
+/// limits, polytope, and the workspace grid. A serde value, so it crosses
+/// the worker's protocol ([`crate::worker::Task::Atlas`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AtlasJob {
     /// The design the two parameters are varied around.
     pub base: Rpc3Geometry,
@@ -282,6 +283,33 @@ impl AtlasJob {
         }
     }
 
+    /// Cells `range` (on all cores natively, one in the browser).
+    pub fn cells_in(&self, range: std::ops::Range<usize>) -> Vec<Cell> {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            use rayon::prelude::*;
+            range.into_par_iter().map(|i| self.cell(i)).collect()
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            range.map(|i| self.cell(i)).collect()
+        }
+    }
+
+    /// The best cell by GMI: the first of equal GMIs (the lowest values of
+    /// the parameters).
+    pub fn best_of(cells: &[Cell]) -> Option<usize> {
+        cells
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| c.gmi.map(|g| (i, g)))
+            .fold(None, |best: Option<(usize, f64)>, (i, g)| match best {
+                Some((_, b)) if b >= g => best,
+                _ => Some((i, g)),
+            })
+            .map(|(i, _)| i)
+    }
+
     /// `m` and ζ at one pose (the same `m` as `gmi`).
     fn evaluate(&self, robot: &Rpc3, p: P3) -> Result<(f64, f64), KinematicsError> {
         let model = robot.velocity_model(p, self.actuation, &self.limits)?;
@@ -325,16 +353,7 @@ impl AtlasJob {
         let Some(cells) = cells.into_iter().collect::<Option<Vec<Cell>>>() else {
             return Ok(None);
         };
-        // The first of equal GMIs (the lowest values of the parameters).
-        let best = cells
-            .iter()
-            .enumerate()
-            .filter_map(|(i, c)| c.gmi.map(|g| (i, g)))
-            .fold(None, |best: Option<(usize, f64)>, (i, g)| match best {
-                Some((_, b)) if b >= g => best,
-                _ => Some((i, g)),
-            })
-            .map(|(i, _)| i);
+        let best = Self::best_of(&cells);
         Ok(Some(Atlas {
             vary: self.vary.clone(),
             cells,

@@ -18,11 +18,13 @@
 //!
 //! No UI dependency: this module imports no egui, eframe or wgpu.
 
+mod atlas;
 mod plan;
 
 use serde::{Deserialize, Serialize};
 use web_time::{Duration, Instant};
 
+pub use atlas::AtlasTask;
 pub use plan::{GridView, PlanJob};
 
 use crate::planning::{Method, Plan, Progress, Trajectory};
@@ -32,6 +34,8 @@ use crate::planning::{Method, Plan, Progress, Trajectory};
 pub enum Task {
     /// Plan a trajectory (DP, GA-DP or brute force; paper sec. 6–8.3).
     Plan(PlanJob),
+    /// A design atlas of the 3-RPC ([`crate::atlas`]).
+    Atlas(AtlasTask),
 }
 
 impl Task {
@@ -39,6 +43,7 @@ impl Task {
     pub fn id(&self) -> u64 {
         match self {
             Self::Plan(job) => job.id,
+            Self::Atlas(task) => task.id,
         }
     }
 
@@ -47,6 +52,7 @@ impl Task {
     fn start(self, out: &mut Vec<Event>) -> Option<Box<dyn TaskRun>> {
         match self {
             Self::Plan(job) => plan::start(job, out),
+            Self::Atlas(task) => atlas::start(task, out),
         }
     }
 }
@@ -54,6 +60,12 @@ impl Task {
 impl From<PlanJob> for Task {
     fn from(job: PlanJob) -> Self {
         Self::Plan(job)
+    }
+}
+
+impl From<AtlasTask> for Task {
+    fn from(task: AtlasTask) -> Self {
+        Self::Atlas(task)
     }
 }
 
@@ -98,8 +110,8 @@ impl Request {
 
 /// From the worker to the UI. Every event carries its task's id.
 ///
-/// `Paused`, `Resumed`, `Stopped` and `Done` belong to every task; the
-/// others are a plan's.
+/// `Paused`, `Resumed`, `Stopped`, `Failed` and `Done` belong to every
+/// task; `Atlas…` are an atlas's, the others a plan's.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Event {
     /// A plan's problem is built and its solvers are about to run.
@@ -159,6 +171,25 @@ pub enum Event {
         /// The task.
         id: u64,
     },
+    /// An atlas's cells done in one step (with their indices), and how
+    /// far it is.
+    AtlasProgress {
+        /// The task.
+        id: u64,
+        /// Cells done so far.
+        done: usize,
+        /// Cells in all.
+        total: usize,
+        /// The cells of this step, by index.
+        cells: Vec<(usize, crate::atlas::Cell)>,
+    },
+    /// The whole atlas.
+    AtlasFinished {
+        /// The task.
+        id: u64,
+        /// Every cell and the best.
+        atlas: Box<crate::atlas::Atlas>,
+    },
     /// The task has ended (every solver of a plan has finished or failed).
     Done {
         /// The task.
@@ -174,6 +205,8 @@ impl Event {
             | Self::Progress { id, .. }
             | Self::Finished { id, .. }
             | Self::Failed { id, .. }
+            | Self::AtlasProgress { id, .. }
+            | Self::AtlasFinished { id, .. }
             | Self::Paused { id }
             | Self::Resumed { id }
             | Self::Stopped { id }

@@ -343,3 +343,89 @@ fn the_worker_thread_survives_a_panicking_step() {
     }
     assert_eq!(finished, 2);
 }
+
+fn atlas_task(id: u64, counts: [usize; 2], grid: [usize; 3]) -> Request {
+    use crate::atlas::{AtlasJob, Vary};
+    use crate::robots::rpc3::{Actuation, Rpc3Geometry, Workspace};
+    Request::start(AtlasTask {
+        id,
+        job: AtlasJob {
+            base: Rpc3Geometry::default(),
+            vary: [
+                Vary::parse(&format!("r_b=0.15:0.25:{}", counts[0])).unwrap(),
+                Vary::parse(&format!("r_a=0.45:0.55:{}", counts[1])).unwrap(),
+            ],
+            actuation: Actuation::Mixed,
+            limits: Actuation::Mixed.default_limits(),
+            polytope: crate::PolytopeKind::Sum,
+            workspace: Workspace::default(),
+            grid,
+        },
+    })
+}
+
+/// Issue #15: the atlas runs in the worker a bounded batch per step; its
+/// streamed cells and its final atlas equal the direct computation, the
+/// events survive JSON (the Web Worker's protocol), and a Stop ends it
+/// within one step.
+#[test]
+fn the_atlas_streams_its_cells_and_stops_within_a_step() {
+    let Request::Start(task) = atlas_task(11, [3, 4], [10, 10, 10]) else {
+        unreachable!()
+    };
+    let Task::Atlas(t) = task.as_ref().clone() else {
+        unreachable!()
+    };
+    let direct = t
+        .job
+        .run(&std::sync::atomic::AtomicBool::new(false), &|_, _| {})
+        .unwrap()
+        .unwrap();
+    let mut core = WorkerCore::new();
+    let mut events = core.handle(Request::Start(task));
+    events.extend(drain(&mut core));
+    let mut streamed = vec![None; 12];
+    let mut steps = 0;
+    for e in &events {
+        let text = serde_json::to_string(e).unwrap();
+        assert_eq!(&serde_json::from_str::<Event>(&text).unwrap(), e);
+        if let Event::AtlasProgress { cells, total, .. } = e {
+            assert_eq!(*total, 12);
+            steps += usize::from(!cells.is_empty());
+            for (i, c) in cells {
+                streamed[*i] = Some(c.clone());
+            }
+        }
+    }
+    // 20 000 poses per step over 1000-sample grids: 20 cells per step, so
+    // the 12 cells come in one step.
+    assert_eq!(steps, 1);
+    let streamed: Vec<_> = streamed.into_iter().map(Option::unwrap).collect();
+    assert_eq!(streamed, direct.cells);
+    let Some(Event::AtlasFinished { atlas, .. }) = events
+        .iter()
+        .find(|e| matches!(e, Event::AtlasFinished { .. }))
+    else {
+        panic!("no AtlasFinished: {events:?}")
+    };
+    assert_eq!(**atlas, direct);
+    assert!(matches!(events.last(), Some(Event::Done { id: 11 })));
+    // A bigger atlas (one cell per step on a 30³ grid) stops within a step.
+    let mut core = WorkerCore::new();
+    core.handle(atlas_task(12, [5, 5], [30, 30, 30]));
+    let first = core.step();
+    assert!(
+        first
+            .iter()
+            .any(|e| matches!(e, Event::AtlasProgress { done: 1, .. }))
+    );
+    let stopped = core.handle(Request::Stop);
+    assert_eq!(stopped, vec![Event::Stopped { id: 12 }]);
+    assert!(core.step().is_empty());
+    // A bad atlas fails at its start.
+    let mut core = WorkerCore::new();
+    let out = core.handle(atlas_task(13, [1000, 1000], [11, 11, 11]));
+    assert!(out.iter().any(
+        |e| matches!(e, Event::Failed { id: 13, error, .. } if error.contains("pose evaluations"))
+    ));
+}

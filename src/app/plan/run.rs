@@ -400,6 +400,8 @@ impl Planning {
             Event::Resumed { .. } => run.status = Status::Running,
             Event::Stopped { .. } => run.status = Status::Stopped,
             Event::Done { .. } => run.status = Status::Done,
+            // The planning panel runs no atlas.
+            Event::AtlasProgress { .. } | Event::AtlasFinished { .. } => {}
         }
     }
 
