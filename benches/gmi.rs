@@ -47,6 +47,7 @@ fn atlas(c: &mut Criterion) {
         polytope: PolytopeKind::Sum,
         workspace: Workspace::default(),
         grid: [11, 11, 11],
+        bodies: Default::default(),
     };
     let mut g = c.benchmark_group("atlas");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
@@ -61,5 +62,39 @@ fn atlas(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, gmi, atlas);
+/// The per-pose clearance the atlas and `gmi` run at every sample, beside
+/// the per-pose velocity model and polytope volume it joins.
+fn clearance(c: &mut Criterion) {
+    use manipulab::interference::{BodySizes, check_pu3rpr, check_rpc3, rpc3_scene};
+    use manipulab::robots::pu3rpr::Pu3rpr;
+    let robot = Rpc3::default();
+    let pu = Pu3rpr::default();
+    let sizes = BodySizes::default();
+    let limits = Actuation::Mixed.default_limits();
+    let p = [0.03, -0.02, 0.5];
+    let mut g = c.benchmark_group("per_pose");
+    g.bench_function("rpc3_interference_check", |b| {
+        b.iter(|| check_rpc3(&robot, black_box(p), &sizes))
+    });
+    g.bench_function("rpc3_min_clearance", |b| {
+        b.iter(|| rpc3_scene(&robot, black_box(p), &sizes).min_clearance())
+    });
+    g.bench_function("pu3rpr_interference_check", |b| {
+        b.iter(|| check_pu3rpr(&pu, black_box([0.55, 0.1, -0.2]), &sizes))
+    });
+    g.bench_function("rpc3_mixed_volume", |b| {
+        b.iter(|| {
+            manipulab::analysis::rpc3_volume(
+                &robot,
+                black_box(p),
+                Actuation::Mixed,
+                &limits,
+                PolytopeKind::Sum,
+            )
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, gmi, atlas, clearance);
 criterion_main!(benches);

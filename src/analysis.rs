@@ -7,6 +7,7 @@ use thiserror::Error;
 
 use crate::error::InputError;
 use crate::indices::PolytopeKind;
+use crate::interference::BodySizes;
 use crate::limits::Limit;
 use crate::polytope::P3;
 use crate::robots::KinematicsError;
@@ -19,7 +20,9 @@ pub enum AnalysisError {
     #[error(transparent)]
     Input(#[from] InputError),
     /// No sample of the grid could be evaluated.
-    #[error("no pose of the {samples}-sample grid is reachable and non-singular")]
+    #[error(
+        "no pose of the {samples}-sample grid is reachable, free of interference and non-singular"
+    )]
     NothingReachable {
         /// Grid size.
         samples: usize,
@@ -36,6 +39,9 @@ pub struct Gmi {
     pub samples: usize,
     /// Samples outside the joint limits, not in the mean.
     pub excluded: usize,
+    /// Samples where two bodies interfere ([`crate::interference`]), not
+    /// in the mean: reachable by the joint limits, impossible in metal.
+    pub excluded_interference: usize,
     /// Samples at a singular pose, not in the mean.
     pub singular: usize,
     /// Grid counts along x, y, z.
@@ -90,8 +96,8 @@ fn map_layers<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T>
 
 /// The mean of `eval` over the cell midpoints of `workspace` on `grid`
 /// (eq. 4.6, midpoint rule). `eval` returns `m` at a pose or why it
-/// cannot; out-of-reach poses count as `excluded`, singular ones as
-/// `singular`. `progress(done, total)` is called after every z-layer.
+/// cannot; out-of-reach poses count as `excluded`, interfering ones as
+/// `excluded_interference`, singular ones as `singular`. `progress(done, total)` is called after every z-layer.
 pub fn gmi_with(
     workspace: Workspace,
     grid: [usize; 3],
@@ -104,7 +110,7 @@ pub fn gmi_with(
     let zs = midpoints(workspace.min[2], workspace.max[2], grid[2]);
     let done = std::sync::atomic::AtomicUsize::new(0);
     let layers = map_layers(zs.len(), |iz| {
-        let (mut sum, mut ok, mut out, mut sing) = (0.0, 0usize, 0usize, 0usize);
+        let (mut sum, mut ok, mut out, mut sing, mut hit) = (0.0, 0usize, 0usize, 0usize, 0usize);
         for &y in &ys {
             for &x in &xs {
                 match eval([x, y, zs[iz]]) {
@@ -113,17 +119,19 @@ pub fn gmi_with(
                         ok += 1;
                     }
                     Err(KinematicsError::Singular { .. }) => sing += 1,
+                    Err(KinematicsError::Interference { .. }) => hit += 1,
                     Err(_) => out += 1,
                 }
             }
         }
         let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         progress(d, zs.len());
-        (sum, ok, out, sing)
+        (sum, ok, out, sing, hit)
     });
-    let (sum, samples, excluded, singular) = layers.into_iter().fold((0.0, 0, 0, 0), |a, l| {
-        (a.0 + l.0, a.1 + l.1, a.2 + l.2, a.3 + l.3)
-    });
+    let (sum, samples, excluded, singular, excluded_interference) =
+        layers.into_iter().fold((0.0, 0, 0, 0, 0), |a, l| {
+            (a.0 + l.0, a.1 + l.1, a.2 + l.2, a.3 + l.3, a.4 + l.4)
+        });
     if samples == 0 {
         return Err(AnalysisError::NothingReachable {
             samples: grid.iter().product(),
@@ -133,6 +141,7 @@ pub fn gmi_with(
         gmi: sum / samples as f64,
         samples,
         excluded,
+        excluded_interference,
         singular,
         grid,
         workspace,
@@ -140,7 +149,8 @@ pub fn gmi_with(
 }
 
 /// The manipulability `m` of the 3-RPC at `p`: the volume of the mixed
-/// (Minkowski-sum) or the consistent polytope.
+/// (Minkowski-sum) or the consistent polytope (the paper's model: joint
+/// limits only, no interference).
 pub fn rpc3_volume(
     robot: &Rpc3,
     p: P3,
@@ -148,14 +158,78 @@ pub fn rpc3_volume(
     limits: &[Limit],
     kind: PolytopeKind,
 ) -> Result<f64, KinematicsError> {
-    let model = robot.velocity_model(p, actuation, limits)?;
-    Ok(match kind {
-        PolytopeKind::Sum => model.mixed_polytope()?.volume(),
-        PolytopeKind::Consistent => model.consistent_polytope()?.volume()?,
-    })
+    Rpc3Eval {
+        robot,
+        actuation,
+        limits,
+        kind,
+        bodies: None,
+    }
+    .volume(p)
 }
 
-/// The global manipulability index of the 3-RPC (paper Table 2).
+/// What is evaluated at each pose of a 3-RPC workspace.
+#[derive(Clone, Copy, Debug)]
+pub struct Rpc3Eval<'a> {
+    /// The mechanism.
+    pub robot: &'a Rpc3,
+    /// Actuated joints.
+    pub actuation: Actuation,
+    /// Speed limits, one per actuator.
+    pub limits: &'a [Limit],
+    /// Which polytope gives `m`.
+    pub kind: PolytopeKind,
+    /// The bodies checked for interference at every pose; `None`: the
+    /// paper's model, joint limits only.
+    pub bodies: Option<&'a BodySizes>,
+}
+
+impl Rpc3Eval<'_> {
+    /// `m` at `p`, or why not: out of reach first, then interference,
+    /// then a singular or unbounded polytope.
+    ///
+    /// # Errors
+    /// As [`Rpc3::velocity_model`], and
+    /// [`KinematicsError::Interference`].
+    pub fn volume(&self, p: P3) -> Result<f64, KinematicsError> {
+        self.robot.inverse_kinematics(p)?;
+        if let Some(b) = self.bodies {
+            crate::interference::check_rpc3(self.robot, p, b)?;
+        }
+        let model = self.robot.velocity_model(p, self.actuation, self.limits)?;
+        Ok(match self.kind {
+            PolytopeKind::Sum => model.mixed_polytope()?.volume(),
+            PolytopeKind::Consistent => model.consistent_polytope()?.volume()?,
+        })
+    }
+
+    /// The global manipulability index over `workspace` (eq. 4.6).
+    ///
+    /// # Errors
+    /// A wrong number of limits, a bad grid, or nothing reachable.
+    pub fn gmi(
+        &self,
+        workspace: Workspace,
+        grid: [usize; 3],
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<Gmi, AnalysisError> {
+        if self.limits.len() != self.actuation.count() {
+            return Err(InputError::WrongLength {
+                what: "limits",
+                expected: self.actuation.count(),
+                got: self.limits.len(),
+            }
+            .into());
+        }
+        if let Some(b) = self.bodies {
+            b.validate()?;
+        }
+        gmi_with(workspace, grid, |p| self.volume(p), progress)
+    }
+}
+
+/// The global manipulability index of the 3-RPC (paper Table 2), in the
+/// paper's model (joint limits only; [`Rpc3Eval`] adds interference).
 pub fn rpc3_gmi(
     robot: &Rpc3,
     actuation: Actuation,
@@ -165,20 +239,14 @@ pub fn rpc3_gmi(
     grid: [usize; 3],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Gmi, AnalysisError> {
-    if limits.len() != actuation.count() {
-        return Err(InputError::WrongLength {
-            what: "limits",
-            expected: actuation.count(),
-            got: limits.len(),
-        }
-        .into());
+    Rpc3Eval {
+        robot,
+        actuation,
+        limits,
+        kind,
+        bodies: None,
     }
-    gmi_with(
-        workspace,
-        grid,
-        |p| rpc3_volume(robot, p, actuation, limits, kind),
-        progress,
-    )
+    .gmi(workspace, grid, progress)
 }
 
 #[cfg(test)]

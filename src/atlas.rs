@@ -1,8 +1,9 @@
 //! The design atlas (issue #15, item 3): figures of merit of the 3-RPC's
 //! workspace over a grid of two geometry parameters, so that designs can
 //! be compared — GMI (eq. 4.6), the worst dexterity ζ over the reachable
-//! workspace (eq. 3.5), and the fraction of the workspace that is
-//! reachable and non-singular.
+//! workspace (eq. 3.5), the fraction of the workspace that is reachable,
+//! non-singular and free of interference ([`crate::interference`]), and
+//! the fraction lost to interference.
 //!
 //! Each cell is a [`Rpc3Geometry`] with the two parameters set, checked by
 //! [`Rpc3::new`] (an impossible design, e.g. `leg_min ≥ leg_max`, is a
@@ -18,6 +19,7 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::{MAX_GRID_SAMPLES, midpoints};
 use crate::error::InputError;
 use crate::indices::PolytopeKind;
+use crate::interference::BodySizes;
 use crate::limits::Limit;
 use crate::polytope::P3;
 use crate::robots::KinematicsError;
@@ -136,8 +138,13 @@ pub struct Cell {
     pub gmi: Option<f64>,
     /// The smallest dexterity ζ = μmin/μmax over those samples (eq. 3.5).
     pub worst_dexterity: Option<f64>,
-    /// Reachable, non-singular samples over all samples, in `[0, 1]`.
+    /// Reachable, non-singular, interference-free samples over all
+    /// samples, in `[0, 1]`.
     pub reachable: f64,
+    /// Samples within the joint limits whose bodies interfere, over all
+    /// samples, in `[0, 1]`.
+    #[serde(default)]
+    pub interfering: f64,
     /// Why the design cannot be evaluated (an invalid geometry), if so.
     pub error: Option<String>,
 }
@@ -175,6 +182,9 @@ pub struct AtlasJob {
     pub workspace: Workspace,
     /// Grid counts along x, y, z (cell midpoints).
     pub grid: [usize; 3],
+    /// The bodies checked for interference at every pose.
+    #[serde(default)]
+    pub bodies: BodySizes,
 }
 
 impl AtlasJob {
@@ -204,6 +214,7 @@ impl AtlasJob {
         for l in &self.limits {
             l.validate()?;
         }
+        self.bodies.validate()?;
         if self.grid.contains(&0) {
             return Err(InputError::EmptyGrid(self.grid));
         }
@@ -247,6 +258,7 @@ impl AtlasJob {
                     gmi: None,
                     worst_dexterity: None,
                     reachable: 0.0,
+                    interfering: 0.0,
                     error: Some(e.to_string()),
                 };
             }
@@ -257,15 +269,19 @@ impl AtlasJob {
         let zs = midpoints(w.min[2], w.max[2], self.grid[2]);
         // Summed per z-layer, then the layers in order: `gmi`'s order, so
         // that a cell's GMI is `gmi`'s to the last bit.
-        let (mut sum, mut ok, mut worst) = (0.0, 0usize, f64::INFINITY);
+        let (mut sum, mut ok, mut hit, mut worst) = (0.0, 0usize, 0usize, f64::INFINITY);
         for &z in &zs {
             let mut layer = 0.0;
             for &y in &ys {
                 for &x in &xs {
-                    if let Ok((m, zeta)) = self.evaluate(&robot, [x, y, z]) {
-                        layer += m;
-                        ok += 1;
-                        worst = worst.min(zeta);
+                    match self.evaluate(&robot, [x, y, z]) {
+                        Ok((m, zeta)) => {
+                            layer += m;
+                            ok += 1;
+                            worst = worst.min(zeta);
+                        }
+                        Err(KinematicsError::Interference { .. }) => hit += 1,
+                        Err(_) => {}
                     }
                 }
             }
@@ -279,6 +295,7 @@ impl AtlasJob {
             gmi: (ok > 0).then(|| sum / ok as f64),
             worst_dexterity: (ok > 0).then_some(worst),
             reachable: ok as f64 / total,
+            interfering: hit as f64 / total,
             error: None,
         }
     }
@@ -310,8 +327,11 @@ impl AtlasJob {
             .map(|(i, _)| i)
     }
 
-    /// `m` and ζ at one pose (the same `m` as `gmi`).
+    /// `m` and ζ at one pose (the same `m` and the same exclusions as
+    /// `gmi`: out of reach, then interference, then singular).
     fn evaluate(&self, robot: &Rpc3, p: P3) -> Result<(f64, f64), KinematicsError> {
+        robot.inverse_kinematics(p)?;
+        crate::interference::check_rpc3(robot, p, &self.bodies)?;
         let model = robot.velocity_model(p, self.actuation, &self.limits)?;
         let s = match self.polytope {
             PolytopeKind::Sum => model.mixed_polytope()?.summary(),
@@ -377,6 +397,7 @@ mod tests {
             polytope: PolytopeKind::Sum,
             workspace: Workspace::default(),
             grid,
+            bodies: Default::default(),
         }
     }
 
@@ -417,15 +438,14 @@ mod tests {
         // Cell 4 is r_b = 0.2, leg_max = 0.8: the paper's design.
         let c = &a.cells[4];
         assert_eq!(c.values, [0.2, 0.8]);
-        let g = crate::analysis::rpc3_gmi(
-            &Rpc3::default(),
-            Actuation::Mixed,
-            &Actuation::Mixed.default_limits(),
-            PolytopeKind::Sum,
-            Workspace::default(),
-            [5, 5, 5],
-            &|_, _| {},
-        )
+        let g = crate::analysis::Rpc3Eval {
+            robot: &Rpc3::default(),
+            actuation: Actuation::Mixed,
+            limits: &Actuation::Mixed.default_limits(),
+            kind: PolytopeKind::Sum,
+            bodies: Some(&BodySizes::default()),
+        }
+        .gmi(Workspace::default(), [5, 5, 5], &|_, _| {})
         .unwrap();
         assert_relative_eq!(c.gmi.unwrap(), g.gmi, max_relative = 1e-12);
         #[allow(clippy::cast_precision_loss)]

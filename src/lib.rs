@@ -9,6 +9,7 @@ pub mod cli;
 pub mod document;
 pub mod error;
 pub mod indices;
+pub mod interference;
 pub mod limits;
 pub mod numfmt;
 pub mod planning;

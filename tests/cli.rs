@@ -425,7 +425,7 @@ fn atlas_cells_equal_gmi_on_their_design() {
     ]);
     let text = String::from_utf8(csv.stdout).unwrap();
     assert_eq!(text.lines().count(), 7, "{text}");
-    assert!(text.starts_with("r_b,r_a,gmi,worst_dexterity,reachable,error"));
+    assert!(text.starts_with("r_b,r_a,gmi,worst_dexterity,reachable,interfering,error"));
     assert_one_line_errors(&[
         (&["atlas", "--vary", "r_b=0.1:0.3:3"], "twice"),
         (
@@ -461,5 +461,53 @@ fn atlas_cells_equal_gmi_on_their_design() {
             "length ≤ 1e3",
         ),
         (&["gmi", "--geometry", "r_x=1"], "unknown parameter 'r_x'"),
+    ]);
+}
+
+/// Issue #15: `index` reports the smallest clearance and any interference;
+/// `gmi` counts interfering samples apart; bad body sizes are one line.
+#[test]
+fn clearance_and_interference_reach_the_json() {
+    let free = json(&["index", "--pose", "0,0,0.5", "--json"]);
+    let c = free["min_clearance"].as_f64().unwrap();
+    assert!(c > 0.005 && c < 0.1, "{c}");
+    assert!(free["interference"].is_null());
+    assert_eq!(free["bodies"]["margin"], 0.005);
+    // A margin above the smallest clearance makes the same pose interfere,
+    // naming the pair.
+    let margin = format!("margin={}", c + 0.001);
+    let hit = json(&["index", "--pose", "0,0,0.5", "--bodies", &margin, "--json"]);
+    assert_eq!(hit["interference"], free["clearance_pair"]);
+    assert_eq!(hit["min_clearance"], free["min_clearance"]);
+    let pu = json(&["index", "--robot", "pu3rpr", "--pose", "0.5,0,0", "--json"]);
+    assert!(pu["min_clearance"].as_f64().unwrap() > 0.005);
+    // Short joints at the base: low poses bring the legs onto the base plate.
+    let g = json(&[
+        "gmi",
+        "--grid",
+        "3,3,8",
+        "--workspace",
+        "-0.05,0.05,-0.05,0.05,0.27,0.6",
+        "--bodies",
+        "joint_length=0.03",
+        "--json",
+    ]);
+    let n = |k: &str| g[k].as_u64().unwrap();
+    assert!(n("excluded_interference") > 0, "{g}");
+    assert!(n("samples") > 0);
+    assert_eq!(
+        n("samples") + n("excluded") + n("excluded_interference") + n("singular"),
+        72
+    );
+    assert_one_line_errors(&[
+        (
+            &["index", "--pose", "0,0,0.5", "--bodies", "width=1"],
+            "leg_radius",
+        ),
+        (
+            &["index", "--pose", "0,0,0.5", "--bodies", "margin=-1"],
+            "margin",
+        ),
+        (&["gmi", "--bodies", "margin=1e308"], "margin"),
     ]);
 }

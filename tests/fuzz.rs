@@ -75,6 +75,7 @@ const NULL_OK: &[&str] = &[
     "best_path",
     "backend",
     "variant",
+    "interference",
 ];
 
 /// Every null in `v` at a key that may be null; else the path of the first.
@@ -248,6 +249,20 @@ fn common_flags() -> Vec<(&'static str, Option<BoxedStrategy<String>>)> {
             ),
         ),
         ("--polytope", Some(word(&["sum", "consistent"], &["union"]))),
+        (
+            "--bodies",
+            Some(
+                prop_oneof![
+                    3 => (
+                        word(&["leg_radius", "margin", "joint_length", "barrel_length"], &["width"]),
+                        float(),
+                    )
+                        .prop_map(|(n, v)| format!("{n}={v}")),
+                    1 => word(&["margin=0.01,leg_radius=0.02"], &["margin", "=1", ""]),
+                ]
+                .boxed(),
+            ),
+        ),
         ("--json", None),
     ]
 }

@@ -510,3 +510,72 @@ fn planner_runs_on_a_named_worker_thread_and_progress_serialises() {
     assert_eq!(events.last().unwrap().best, cost);
     assert!(events.windows(2).all(|w| w[1].best <= w[0].best));
 }
+
+/// A node the optimal plan passes through is made interfering on purpose:
+/// with a barrel nearly as wide as the platform, the node where the tilted
+/// plate comes lowest over it; the barrel is raised until the plate meets
+/// it there. The new plan avoids that node, every node it visits is free,
+/// and it costs no less.
+#[test]
+fn the_planner_avoids_a_node_made_interfering_on_purpose() {
+    use manipulab::interference::{BodySizes, check_pu3rpr, pu3rpr_scene};
+    let mesh_with = |bodies: BodySizes| {
+        let sc = Scenario {
+            stages: 8,
+            n: 1.0,
+            bodies,
+            ..Scenario::default()
+        };
+        let mut m = Meshgrid::beta(sc);
+        m.levels = 15;
+        Arc::new(Problem::Meshgrid(m.grid().unwrap()))
+    };
+    let wide = BodySizes {
+        barrel_radius: 0.19,
+        ..BodySizes::default()
+    };
+    let before = solve(&mesh_with(wide.clone()), Method::Dp, &GaParams::default());
+    let robot = Pu3rpr::default();
+    let gap = |x: [f64; 3], b: &BodySizes| {
+        pu3rpr_scene(&robot, x, b)
+            .clearances()
+            .into_iter()
+            .find(|c| c.pair == ["platform", "barrel"])
+            .unwrap()
+            .distance
+    };
+    let poses = &before.trajectory.poses;
+    let node = *poses
+        .iter()
+        .min_by(|a, b| gap(**a, &wide).total_cmp(&gap(**b, &wide)))
+        .unwrap();
+    let start = poses[0];
+    assert!(
+        gap(start, &wide) > gap(node, &wide) + wide.margin,
+        "the tilt brings no node lower than the start: {node:?}"
+    );
+    // Raise the barrel until the plate is a quarter margin above it there.
+    let mut raised = wide.clone();
+    for _ in 0..50 {
+        let g = gap(node, &raised);
+        if g < 0.5 * wide.margin {
+            break;
+        }
+        raised.barrel_length += g - 0.25 * wide.margin;
+    }
+    assert!(check_pu3rpr(&robot, node, &raised).is_err());
+    assert!(check_pu3rpr(&robot, start, &raised).is_ok());
+    let after = solve(&mesh_with(raised.clone()), Method::Dp, &GaParams::default());
+    assert!(after.cost.is_finite());
+    assert!(after.cost >= before.cost - 1e-12 * before.cost.abs());
+    for x in &after.trajectory.poses {
+        assert!(
+            check_pu3rpr(&robot, *x, &raised).is_ok(),
+            "{x:?} interferes"
+        );
+        assert!(
+            (x[0] - node[0]).abs() > 1e-12 || (x[2] - node[2]).abs() > 1e-12,
+            "the plan still passes {node:?}"
+        );
+    }
+}

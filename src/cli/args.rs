@@ -2,6 +2,7 @@
 
 use std::str::FromStr;
 
+use crate::interference::BodySizes;
 use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry};
 use crate::robots::rpc3::{Actuation, Rpc3, Rpc3Geometry};
 use crate::{Limit, PolytopeKind};
@@ -36,6 +37,14 @@ pub(super) struct Common {
     /// cylinder_speed. Lengths within (0, 1e3] m.
     #[arg(long, value_name = "NAME=V,…")]
     pub(super) geometry: Option<GeometryList>,
+    /// Body sizes and the interference margin, NAME=VALUE pairs in m over
+    /// the defaults: leg_radius (0.015), cable_radius (0.003),
+    /// barrel_radius (0.03), barrel_length (0.2), rod_radius (0.012),
+    /// base_thickness (0.01), platform_thickness (0.01), joint_length
+    /// (0.05), margin (0.005). A pose
+    /// whose bodies come closer than the margin interferes.
+    #[arg(long, value_name = "NAME=V,…")]
+    pub(super) bodies: Option<GeometryList>,
 }
 
 impl Common {
@@ -79,6 +88,16 @@ impl Common {
                 .map_err(|e| usage(&format!("--geometry: {e}")))?;
         }
         Ok(g)
+    }
+
+    /// The body sizes: the defaults with `--bodies` over them.
+    pub(super) fn bodies(&self) -> Result<BodySizes, Failure> {
+        let mut b = BodySizes::default();
+        for (name, v) in self.bodies.iter().flat_map(|l| &l.0) {
+            b.set(name, *v)
+                .map_err(|e| usage(&format!("--bodies: {e}")))?;
+        }
+        Ok(b)
     }
 
     /// The PU-3RPR: the default geometry with `--geometry` over it.

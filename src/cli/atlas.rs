@@ -74,6 +74,7 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
         polytope: c.polytope,
         workspace,
         grid: a.grid.0,
+        bodies: c.bodies()?,
     };
     job.validate().map_err(|e| usage(&e))?;
     let bar = indicatif::ProgressBar::new(job.cells() as u64);
@@ -103,6 +104,7 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
             "vary": atlas.vary,
             "grid": job.grid,
             "workspace": {"min": workspace.min, "max": workspace.max},
+            "bodies": job.bodies,
             "cells": atlas.cells,
             "best": atlas.best,
             "poses": atlas.poses,
@@ -113,17 +115,21 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
     }
     let mut o = String::new();
     if a.csv {
-        let _ = writeln!(o, "{n0},{n1},gmi,worst_dexterity,reachable,error");
+        let _ = writeln!(
+            o,
+            "{n0},{n1},gmi,worst_dexterity,reachable,interfering,error"
+        );
         for cell in &atlas.cells {
             let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
             let _ = writeln!(
                 o,
-                "{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{}",
                 cell.values[0],
                 cell.values[1],
                 opt(cell.gmi),
                 opt(cell.worst_dexterity),
                 cell.reachable,
+                cell.interfering,
                 cell.error.as_deref().unwrap_or("").replace(',', ";")
             );
         }
@@ -142,19 +148,20 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
     );
     let _ = writeln!(
         o,
-        "  {n0:>10} {n1:>10} {:>12} {:>10} {:>10}",
-        "GMI", "worst ζ", "reachable"
+        "  {n0:>10} {n1:>10} {:>12} {:>10} {:>10} {:>11}",
+        "GMI", "worst ζ", "reachable", "interfering"
     );
     for cell in &atlas.cells {
         let opt = |v: Option<f64>| v.map_or_else(|| "—".to_owned(), |x| fixed(x, 6));
         let _ = write!(
             o,
-            "  {:>10} {:>10} {:>12} {:>10} {:>9.1}%",
+            "  {:>10} {:>10} {:>12} {:>10} {:>9.1}% {:>10.1}%",
             fixed(cell.values[0], 4),
             fixed(cell.values[1], 4),
             opt(cell.gmi),
             opt(cell.worst_dexterity),
-            100.0 * cell.reachable
+            100.0 * cell.reachable,
+            100.0 * cell.interfering
         );
         if let Some(e) = &cell.error {
             let _ = write!(o, "  ({e})");

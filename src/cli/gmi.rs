@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use crate::analysis::rpc3_gmi;
+use crate::analysis::Rpc3Eval;
 use crate::numfmt::fixed;
 use crate::robots::rpc3::Workspace;
 use clap::Args;
@@ -48,15 +48,16 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
     );
     bar.set_message("gmi");
     let start = web_time::Instant::now();
-    let g = rpc3_gmi(
-        &c.rpc3("gmi")?,
-        c.actuation,
-        &limits,
-        c.polytope,
-        workspace,
-        grid,
-        &|done, _| bar.set_position(done as u64),
-    )
+    let robot = c.rpc3("gmi")?;
+    let bodies = c.bodies()?;
+    let g = Rpc3Eval {
+        robot: &robot,
+        actuation: c.actuation,
+        limits: &limits,
+        kind: c.polytope,
+        bodies: Some(&bodies),
+    }
+    .gmi(workspace, grid, &|done, _| bar.set_position(done as u64))
     .map_err(|e| fail(&e))?;
     bar.finish_and_clear();
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -69,7 +70,9 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
             "limits": limits_json(&limits),
             "gmi": g.gmi,
             "samples": g.samples,
+            "bodies": bodies,
             "excluded": g.excluded,
+            "excluded_interference": g.excluded_interference,
             "singular": g.singular,
             "grid": g.grid,
             "workspace": {"min": g.workspace.min, "max": g.workspace.max},
@@ -94,6 +97,12 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
         o,
         "  excluded  {:>12}  (outside the leg-length limits)",
         g.excluded
+    );
+    let _ = writeln!(
+        o,
+        "  interfering {:>10}  (two bodies closer than {} m)",
+        g.excluded_interference,
+        fixed(bodies.margin, 6)
     );
     let _ = writeln!(o, "  singular  {:>12}", g.singular);
     let _ = writeln!(o, "  wall time {:>12.1}  ms", wall_ms);

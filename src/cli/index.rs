@@ -2,6 +2,7 @@
 
 use std::fmt::Write as _;
 
+use crate::interference::{self, BodySizes, Clearance};
 use crate::numfmt::fixed;
 use crate::polytope::PolytopeIndices;
 use crate::{Indices, Limit, PolytopeKind};
@@ -42,10 +43,12 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
     if let Robot::Pu3rpr = c.robot {
         return pu3rpr_index(c, pose, &limits);
     }
-    let i = c
-        .rpc3("index")?
+    let robot = c.rpc3("index")?;
+    let i = robot
         .indices(pose, c.actuation, &limits, c.polytope)
         .map_err(|e| fail(&e))?;
+    let bodies = c.bodies()?;
+    let clearance = interference::rpc3_scene(&robot, pose, &bodies).min_clearance();
     if c.json {
         let mut v = json!({
             "robot": "rpc3",
@@ -57,9 +60,42 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
             "units": {"task": "m/s", "volume": "(m/s)^3", "yoshikawa": "(m/s)^3", "mu": "m/s"},
         });
         add_indices_json(&mut v, &i);
+        add_clearance_json(&mut v, &bodies, clearance.as_ref());
         return Ok(format!("{v:#}\n"));
     }
-    Ok(index_table(c, pose, &i))
+    let mut o = index_table(c, pose, &i);
+    o.push_str(&clearance_line(&bodies, clearance.as_ref()));
+    Ok(o)
+}
+
+/// `min_clearance` (m), its pair, and `interference` (the pair closer
+/// than the margin, or null).
+fn add_clearance_json(v: &mut Value, bodies: &BodySizes, c: Option<&Clearance>) {
+    let hit = c.filter(|c| c.distance < bodies.margin);
+    v["bodies"] = json!(bodies);
+    v["min_clearance"] = json!(c.map(|c| c.distance));
+    v["clearance_pair"] = json!(c.map(|c| c.pair));
+    v["interference"] = json!(hit.map(|c| c.pair));
+}
+
+fn clearance_line(bodies: &BodySizes, c: Option<&Clearance>) -> String {
+    match c {
+        None => String::new(),
+        Some(c) if c.distance < bodies.margin => format!(
+            "  INTERFERENCE: {} and {} are {} m apart (margin {} m)\n",
+            c.pair[0],
+            c.pair[1],
+            fixed(c.distance, 6),
+            fixed(bodies.margin, 6)
+        ),
+        Some(c) => format!(
+            "  clearance {:>9} m        smallest, between {} and {} (margin {} m)\n",
+            fixed(c.distance, 6),
+            c.pair[0],
+            c.pair[1],
+            fixed(bodies.margin, 6)
+        ),
+    }
 }
 
 fn index_table(c: &Common, pose: [f64; 3], i: &Indices) -> String {
@@ -143,6 +179,8 @@ fn pu3rpr_index(c: &Common, pose: [f64; 3], limits: &[Limit]) -> Result<String, 
     let r = c.pu3rpr()?;
     let p = r.indices(pose, limits, c.polytope).map_err(|e| fail(&e))?;
     let i = &p.indices;
+    let bodies = c.bodies()?;
+    let clearance = interference::pu3rpr_scene(&r, pose, &bodies).min_clearance();
     if c.json {
         let mut v = json!({
             "robot": "pu3rpr",
@@ -161,6 +199,7 @@ fn pu3rpr_index(c: &Common, pose: [f64; 3], limits: &[Limit]) -> Result<String, 
             },
         });
         add_indices_json(&mut v, i);
+        add_clearance_json(&mut v, &bodies, clearance.as_ref());
         return Ok(format!("{v:#}\n"));
     }
     let s = &i.summary;
@@ -197,5 +236,6 @@ fn pu3rpr_index(c: &Common, pose: [f64; 3], limits: &[Limit]) -> Result<String, 
         fixed(p.angular.mu_max, 6),
         fixed(p.angular.dexterity, 6)
     );
+    o.push_str(&clearance_line(&bodies, clearance.as_ref()));
     Ok(o)
 }

@@ -14,7 +14,7 @@ use crate::planning::{
 use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
 use clap::Args;
 
-use super::args::Numbers;
+use super::args::{GeometryList, Numbers};
 use super::output::{Failure, fail, usage};
 
 #[derive(Clone, Debug)]
@@ -120,6 +120,11 @@ pub struct PlanArgs {
     /// paper's plain GA (sec. 7). At most 100.
     #[arg(long, default_value_t = crate::planning::DEFAULT_REFINE, allow_negative_numbers = true)]
     refine: usize,
+    /// Body sizes and the interference margin, NAME=VALUE pairs in m (as
+    /// `index --bodies`): a node whose bodies come closer than the margin
+    /// is infeasible.
+    #[arg(long, value_name = "NAME=V,…")]
+    bodies: Option<GeometryList>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -207,6 +212,14 @@ fn spec(a: &PlanArgs) -> Result<PlanSpec, Failure> {
             seed: a.seed,
             refine: a.refine,
             ..GaParams::default()
+        },
+        bodies: {
+            let mut b = crate::interference::BodySizes::default();
+            for (name, v) in a.bodies.iter().flat_map(|l| &l.0) {
+                b.set(name, *v)
+                    .map_err(|e| usage(&format!("--bodies: {e}")))?;
+            }
+            b
         },
     })
 }

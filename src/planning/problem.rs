@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::PlanError;
 use super::meshgrid::Grid;
 use crate::error::InputError;
+use crate::interference::BodySizes;
 use crate::limits::Limit;
 use crate::polytope::P3;
 use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
@@ -32,6 +33,10 @@ pub struct Scenario {
     pub n: f64,
     /// Which index is `m`: the whole polytope's volume, or a part.
     pub part: TaskPart,
+    /// The bodies checked for interference: a pose where two come closer
+    /// than the margin is infeasible, like one out of reach.
+    #[serde(default)]
+    pub bodies: BodySizes,
 }
 
 impl Default for Scenario {
@@ -43,6 +48,7 @@ impl Default for Scenario {
             stages: 20,
             n: 0.0,
             part: TaskPart::Volume,
+            bodies: BodySizes::default(),
         }
     }
 }
@@ -87,6 +93,7 @@ impl Scenario {
         for l in &self.limits {
             l.validate()?;
         }
+        self.bodies.validate()?;
         Ok(())
     }
 
@@ -105,8 +112,11 @@ impl Scenario {
         [0.5 + 0.1 * t, PI * t / 18.0, 0.0]
     }
 
-    /// `m` at a pose (`None` where the pose is out of reach or singular).
+    /// `m` at a pose (`None` where the pose is out of reach, interferes or
+    /// is singular).
     pub fn manipulability(&self, x: P3) -> Option<f64> {
+        self.robot.inverse_kinematics(x).ok()?;
+        crate::interference::check_pu3rpr(&self.robot, x, &self.bodies).ok()?;
         self.robot.manipulability(x, &self.limits, self.part).ok()
     }
 

@@ -8,6 +8,7 @@ use super::ga::GaParams;
 use super::meshgrid::Meshgrid;
 use super::problem::{Gain, NullSpace, Problem, Scenario, Xi};
 use super::solver::Method;
+use crate::interference::BodySizes;
 use crate::limits::Limit;
 use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
 
@@ -200,6 +201,9 @@ pub struct PlanSpec {
     pub solvers: Solvers,
     /// GA parameters.
     pub ga: GaParams,
+    /// The bodies checked for interference (an interfering node is
+    /// infeasible).
+    pub bodies: BodySizes,
 }
 
 impl Default for PlanSpec {
@@ -221,6 +225,7 @@ impl Default for PlanSpec {
             part: TaskPart::Volume,
             solvers: Solvers::Ga,
             ga: GaParams::default(),
+            bodies: BodySizes::default(),
         }
     }
 }
@@ -251,6 +256,7 @@ impl PlanSpec {
             stages: self.stages,
             n: self.n,
             part: self.part,
+            bodies: self.bodies.clone(),
         }
     }
 

@@ -32,6 +32,20 @@ pub enum KinematicsError {
         /// Determinant of the group's inverse Jacobian.
         det: f64,
     },
+    /// Two bodies of the mechanism are closer than the margin at this pose
+    /// (see [`crate::interference`]).
+    #[error(
+        "interference: {} and {} are {} m apart, below the {} m margin",
+        pair[0], pair[1], crate::numfmt::short(*clearance), crate::numfmt::short(*margin)
+    )]
+    Interference {
+        /// The two bodies.
+        pair: [&'static str; 2],
+        /// Their signed distance, m (negative: they overlap).
+        clearance: f64,
+        /// The margin, m.
+        margin: f64,
+    },
     /// An iterative solve stopped at its iteration limit.
     #[error("{what} did not converge in {iterations} iterations")]
     NoConvergence {

@@ -164,11 +164,18 @@ pub struct Pu3rpr {
 const FK_ITERATIONS: usize = 50;
 
 fn rot(alpha: f64, beta: f64) -> Matrix3<f64> {
-    let (sa, ca) = alpha.sin_cos();
-    let (sb, cb) = beta.sin_cos();
-    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
-    let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
-    ry * rx
+    Pu3rpr::rotation(alpha, beta)
+}
+
+impl Pu3rpr {
+    /// The platform's orientation `R = R_y(β) R_x(α)` (eq. 8.1).
+    pub fn rotation(alpha: f64, beta: f64) -> Matrix3<f64> {
+        let (sa, ca) = alpha.sin_cos();
+        let (sb, cb) = beta.sin_cos();
+        let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
+        let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
+        ry * rx
+    }
 }
 
 impl Pu3rpr {

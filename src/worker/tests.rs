@@ -166,10 +166,13 @@ fn bad_settings_fail_without_running() {
 #[test]
 fn thread_worker_runs_and_stops_within_a_step() {
     let w = spawn(|| {}).unwrap();
-    // DP over α and β on 41 levels: every stage is 41⁴ ≈ 2.8 M
-    // transitions, a step slow enough that no events queue up unseen.
+    // DP over α and β on 81 levels: every stage is 81⁴ ≈ 4.3e7
+    // transitions before pruning, a step slow enough that no events queue
+    // up unseen even on a loaded machine (41 levels, 2.8e6 transitions,
+    // became too quick once DP pruned its windows).
     let spec = PlanSpec {
         free: [false, true, true],
+        levels: 81,
         solvers: Solvers::Dp,
         ..PlanSpec::default()
     };
@@ -360,6 +363,7 @@ fn atlas_task(id: u64, counts: [usize; 2], grid: [usize; 3]) -> Request {
             polytope: crate::PolytopeKind::Sum,
             workspace: Workspace::default(),
             grid,
+            bodies: Default::default(),
         },
     })
 }
