@@ -74,13 +74,13 @@ fn clearance(c: &mut Criterion) {
     let p = [0.03, -0.02, 0.5];
     let mut g = c.benchmark_group("per_pose");
     g.bench_function("rpc3_interference_check", |b| {
-        b.iter(|| check_rpc3(&robot, black_box(p), &sizes))
+        b.iter(|| check_rpc3(&robot, black_box(p), &sizes));
     });
     g.bench_function("rpc3_min_clearance", |b| {
-        b.iter(|| rpc3_scene(&robot, black_box(p), &sizes).min_clearance())
+        b.iter(|| rpc3_scene(&robot, black_box(p), &sizes).min_clearance());
     });
     g.bench_function("pu3rpr_interference_check", |b| {
-        b.iter(|| check_pu3rpr(&pu, black_box([0.55, 0.1, -0.2]), &sizes))
+        b.iter(|| check_pu3rpr(&pu, black_box([0.55, 0.1, -0.2]), &sizes));
     });
     g.bench_function("rpc3_mixed_volume", |b| {
         b.iter(|| {
