@@ -91,7 +91,7 @@ fn clearance(c: &mut Criterion) {
                 &limits,
                 PolytopeKind::Sum,
             )
-        })
+        });
     });
     g.finish();
 }
