@@ -76,6 +76,15 @@ const NULL_OK: &[&str] = &[
     "backend",
     "variant",
     "interference",
+    "clearance",
+    "pinned",
+    "facet",
+    "wall_ms",
+    "best",
+    "cells",
+    "gmi",
+    "worst_dexterity",
+    "error",
 ];
 
 /// Every null in `v` at a key that may be null; else the path of the first.

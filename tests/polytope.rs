@@ -542,3 +542,57 @@ fn ray_exits_agree_with_the_support_function_and_the_facet_signs() {
         "origin outside"
     );
 }
+
+/// Issue #15: the consistent polytope's largest speed along a direction:
+/// just inside the exit point every slab holds, just beyond it the named
+/// actuator's does not, and that actuator sits exactly at the named bound.
+#[test]
+fn slab_ray_exits_stop_at_the_named_actuator() {
+    use manipulab::polytope::Bound;
+    let a = DMatrix::from_row_slice(
+        6,
+        3,
+        &[
+            1.0, 0.2, 0.0, //
+            -0.3, 1.0, 0.1, //
+            0.0, 0.4, 1.0, //
+            0.7, -0.2, 0.5, //
+            0.1, 0.9, -0.6, //
+            -0.5, 0.3, 0.8,
+        ],
+    );
+    let limits = vec![
+        Limit::new(-0.25, 0.25).unwrap(),
+        Limit::new(-0.2, 0.3).unwrap(),
+        Limit::new(-0.25, 0.25).unwrap(),
+        Limit::new(-0.5, 0.5).unwrap(),
+        Limit::new(-0.4, 0.6).unwrap(),
+        Limit::new(-0.5, 0.5).unwrap(),
+    ];
+    let p = SlabPolytope::from_inverse_jacobian(&a, &limits).unwrap();
+    let mut rng = 99u64;
+    let mut unit = || {
+        rng = rng
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for _ in 0..300 {
+        let u = [unit(), unit(), unit()];
+        let e = p.ray_exit(u).unwrap();
+        let at = |t: f64| e.point.map(|x| x * t);
+        assert!(p.contains(at(1.0 - 1e-7)));
+        assert!(!p.contains(at(1.0 + 1e-7)));
+        let row = a.row(e.actuator);
+        let v: f64 = (0..3).map(|c| row[c] * e.point[c]).sum();
+        let l = limits[e.actuator];
+        let want = match e.bound {
+            Bound::Max => l.max,
+            Bound::Min => l.min,
+            Bound::Free => panic!("a slab exit is at a bound"),
+        };
+        assert_relative_eq!(v, want, max_relative = 1e-12);
+    }
+    assert!(p.ray_exit([0.0; 3]).is_none());
+    assert!(p.ray_exit([f64::INFINITY, 0.0, 0.0]).is_none());
+}

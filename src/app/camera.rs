@@ -223,6 +223,31 @@ impl OrbitCamera {
     }
 }
 
+impl OrbitCamera {
+    /// The ray through the screen point `s` (points, origin top-left) of a
+    /// view of `size` points: its origin on the near plane and its unit
+    /// direction, in world coordinates (`None` for a degenerate view). The
+    /// inverse of [`Self::project`].
+    pub fn ray(&self, s: [f32; 2], size: [f32; 2]) -> Option<([f64; 3], [f64; 3])> {
+        if !(size[0] > 0.0 && size[1] > 0.0 && s[0].is_finite() && s[1].is_finite()) {
+            return None;
+        }
+        let inv = self
+            .view_projection(size[0] / size[1])
+            .cast::<f64>()
+            .try_inverse()?;
+        let x = f64::from(s[0] / size[0]) * 2.0 - 1.0;
+        let y = 1.0 - f64::from(s[1] / size[1]) * 2.0;
+        let at = |z: f64| {
+            let p = inv * Vector4::new(x, y, z, 1.0);
+            (p.w.abs() > 1e-300).then(|| p.xyz() / p.w)
+        };
+        let (near, far) = (at(0.0)?, at(1.0)?);
+        let d = (far - near).try_normalize(0.0)?;
+        Some(([near.x, near.y, near.z], [d.x, d.y, d.z]))
+    }
+}
+
 /// Distances (world units) and fields of view (rad) a camera may have.
 const DISTANCE: (f32, f32) = (1e-4, 1e4);
 const FOV: (f32, f32) = (0.087, 2.1);
@@ -285,6 +310,27 @@ impl Default for OrbitCamera {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The ray through a pixel passes through every world point that
+    /// projects to that pixel.
+    #[test]
+    fn a_ray_inverts_the_projection() {
+        let cam = OrbitCamera::new([0.1, -0.2, 0.3], 2.0, 0.7, 0.4);
+        let size = [640.0, 400.0];
+        for p in [[0.0f32, 0.0, 0.0], [0.3, 0.2, -0.1], [-0.4, 0.5, 0.6]] {
+            let s = cam.project(p, size).unwrap();
+            let (o, d) = cam.ray(s, size).unwrap();
+            let w = [f64::from(p[0]), f64::from(p[1]), f64::from(p[2])];
+            let v = [w[0] - o[0], w[1] - o[1], w[2] - o[2]];
+            let along = v[0] * d[0] + v[1] * d[1] + v[2] * d[2];
+            let off: f64 = (0..3)
+                .map(|k| (v[k] - along * d[k]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            assert!(along > 0.0 && off < 1e-4, "{p:?}: {off}");
+        }
+        assert!(cam.ray([1.0, 1.0], [0.0, 100.0]).is_none());
+    }
 
     #[test]
     fn a_hand_written_camera_without_home_loads_with_its_view_as_home() {

@@ -1,6 +1,9 @@
 //! Colours shared by the panels, the plots and the Concepts view: the
 //! palette as egui colours, the heat maps' colour ramp and image (a leaf
-//! module: it imports only the scene's palette).
+//! module: it imports only the scene's palette and the plots' exclusion
+//! kinds).
+
+use super::model::Excluded;
 
 /// An RGB triple (the scene's palette) as an egui colour.
 pub fn rgb((r, g, b): (u8, u8, u8)) -> egui::Color32 {
@@ -35,10 +38,18 @@ pub fn colormap(t: f64) -> egui::Color32 {
     egui::Color32::from_rgb(253, 231, 37)
 }
 
-/// A heat map of `w × h` cells, `vals[x + y·w]` (`None`: unreachable, in
-/// grey), coloured over the finite range; with that range. Row 0 of the
+/// The heat maps' colour of an interfering pose: a red-orange outside the
+/// viridis scale.
+pub const INTERFERENCE: egui::Color32 = egui::Color32::from_rgb(235, 70, 50);
+
+/// A heat map of `w × h` cells, `vals[x + y·w]` (unreachable in grey,
+/// interfering in [`INTERFERENCE`]), coloured over the finite range; with that range. Row 0 of the
 /// image is the top, the largest y.
-pub fn heat_image(w: usize, h: usize, vals: &[Option<f64>]) -> (egui::ColorImage, f64, f64) {
+pub fn heat_image(
+    w: usize,
+    h: usize,
+    vals: &[Result<f64, Excluded>],
+) -> (egui::ColorImage, f64, f64) {
     let (lo, hi) = vals
         .iter()
         .flatten()
@@ -49,9 +60,10 @@ pub fn heat_image(w: usize, h: usize, vals: &[Option<f64>]) -> (egui::ColorImage
     for (k, v) in vals.iter().enumerate().take(w * h) {
         let (ix, iy) = (k % w, k / w);
         img.pixels[ix + (h - 1 - iy) * w] = match v {
-            Some(v) if hi > lo => colormap((v - lo) / (hi - lo)),
-            Some(_) => colormap(0.5),
-            None => egui::Color32::from_gray(90).gamma_multiply(0.35),
+            Ok(v) if hi > lo => colormap((v - lo) / (hi - lo)),
+            Ok(_) => colormap(0.5),
+            Err(Excluded::Interference) => INTERFERENCE,
+            Err(Excluded::Unreachable) => egui::Color32::from_gray(90).gamma_multiply(0.35),
         };
     }
     (img, lo, hi)
@@ -64,12 +76,18 @@ mod tests {
     #[test]
     fn heat_image_puts_large_y_on_top_and_unreachable_in_grey() {
         // 2 × 2: (x, y) = (0, 0) low, (1, 1) high, (1, 0) unreachable.
-        let (img, lo, hi) = heat_image(2, 2, &[Some(1.0), None, Some(2.0), Some(3.0)]);
+        let cells = [Ok(1.0), Err(Excluded::Unreachable), Ok(2.0), Ok(3.0)];
+        let (img, lo, hi) = heat_image(2, 2, &cells);
         assert_eq!((lo, hi), (1.0, 3.0));
         assert_eq!(img.pixels[2], colormap(0.0), "(0, 0) is bottom left");
         assert_eq!(img.pixels[1], colormap(1.0), "(1, 1) is top right");
         assert_eq!(img.pixels[0], colormap(0.5));
         assert_ne!(img.pixels[3], colormap(0.0));
+        let (img, _, _) = heat_image(1, 1, &[Err(Excluded::Interference)]);
+        assert_eq!(
+            img.pixels[0], INTERFERENCE,
+            "interference has its own colour"
+        );
     }
 
     #[test]

@@ -73,6 +73,7 @@ impl Derived {
                 readout: Err("not evaluated yet".into()),
                 velocity: None,
                 actuators: Vec::new(),
+                clearance: None,
             },
             revision: 0,
             faults: Faults::default(),

@@ -1,6 +1,7 @@
 //! Scenes of the two 3D views, built from the kinematics and the
 //! evaluation: the robot view and the velocity-space view.
 
+use crate::interference::{BodyShape, BodySizes, Clearance, Scene as BodyScene};
 use crate::polytope::P3;
 use crate::robots::pu3rpr::Pu3rpr;
 use crate::robots::rpc3::{Actuation, Rpc3};
@@ -42,18 +43,63 @@ pub fn robot_scene(s: &Settings) -> (Scene, Faults) {
     scene.axes([0.0; 3], 0.15);
     let faults = match s.robot {
         RobotKind::Rpc3 => match Rpc3::new(s.rpc3_geometry.clone()) {
-            Ok(r) => rpc3(&mut scene, &r, s.rpc3_pose, s.actuation),
+            Ok(r) => rpc3(&mut scene, &r, s.rpc3_pose, s.actuation, &s.bodies),
             Err(_) => Faults::default(),
         },
         RobotKind::Pu3rpr => match Pu3rpr::new(s.pu_geometry.clone()) {
-            Ok(r) => pu3rpr(&mut scene, &r, s.pu_pose),
+            Ok(r) => pu3rpr(&mut scene, &r, s.pu_pose, &s.bodies),
             Err(_) => Faults::default(),
         },
     };
+    if let Some(bodies) = s.body_scene()
+        && let Some(hit) = bodies.interference(s.bodies.margin)
+    {
+        interference(&mut scene, &bodies, &hit);
+    }
     (scene, faults)
 }
 
-fn rpc3(scene: &mut Scene, r: &Rpc3, p: P3, act: Actuation) -> Faults {
+/// The interfering pair over the robot, in red and a little larger than
+/// the links, with its closest points and the segment between them.
+fn interference(scene: &mut Scene, bodies: &BodyScene, hit: &Clearance) {
+    let red = c(palette::FAULT, 1.0);
+    for (k, b) in bodies.bodies.iter().enumerate() {
+        // A leg or cable is drawn whole (its joint-less copies follow it).
+        let whole =
+            k < bodies.drawn || matches!(b.shape, BodyShape::Disc { .. }) || b.name == "rod";
+        if !whole || !hit.pair.contains(&b.name) {
+            continue;
+        }
+        #[allow(clippy::cast_possible_truncation)]
+        match b.shape {
+            BodyShape::Capsule { a, b, radius } => {
+                scene.cylinder(a, b, (radius * 1.15).max(0.006) as f32, red);
+            }
+            BodyShape::Disc {
+                center,
+                axis,
+                radius,
+                half_height,
+            } => {
+                let h = half_height.max(0.002) * 1.2;
+                let end = |s: f64| {
+                    [
+                        center[0] + s * h * axis[0],
+                        center[1] + s * h * axis[1],
+                        center[2] + s * h * axis[2],
+                    ]
+                };
+                scene.cylinder(end(-1.0), end(1.0), (radius * 1.02) as f32, red);
+            }
+        }
+    }
+    let mark = srgb(250, 200, 20, 1.0);
+    scene.sphere(hit.points[0], 0.01, mark);
+    scene.sphere(hit.points[1], 0.01, mark);
+    scene.cylinder(hit.points[0], hit.points[1], 0.003, mark);
+}
+
+fn rpc3(scene: &mut Scene, r: &Rpc3, p: P3, act: Actuation, bodies: &BodySizes) -> Faults {
     if p.iter().any(|v| !v.is_finite()) {
         return Faults::default();
     }
@@ -103,7 +149,9 @@ fn rpc3(scene: &mut Scene, r: &Rpc3, p: P3, act: Actuation) -> Faults {
         } else {
             link
         };
-        scene.cylinder(l.base, l.leg_end, 0.012, leg);
+        // Drawn at the size the interference check uses.
+        #[allow(clippy::cast_possible_truncation)]
+        scene.cylinder(l.base, l.leg_end, bodies.leg_radius.max(0.004) as f32, leg);
         // The cylindrical joint: a slide along e_i to the platform point.
         scene.sphere(l.leg_end, 0.016, link);
         scene.cylinder(l.leg_end, l.platform_point, 0.006, link);
@@ -114,7 +162,7 @@ fn rpc3(scene: &mut Scene, r: &Rpc3, p: P3, act: Actuation) -> Faults {
     faults
 }
 
-fn pu3rpr(scene: &mut Scene, r: &Pu3rpr, x: P3) -> Faults {
+fn pu3rpr(scene: &mut Scene, r: &Pu3rpr, x: P3, bodies: &BodySizes) -> Faults {
     if x.iter().any(|v| !v.is_finite()) {
         return Faults::default();
     }
@@ -131,10 +179,11 @@ fn pu3rpr(scene: &mut Scene, r: &Pu3rpr, x: P3) -> Faults {
         let bad = len < g.cable_length[0] || len > g.cable_length[1];
         faults.joints.push(bad);
         scene.sphere(*a, 0.02, c(palette::group(0), 1.0));
+        #[allow(clippy::cast_possible_truncation)]
         scene.cylinder(
             *a,
             *p,
-            0.004,
+            bodies.cable_radius.max(0.002) as f32,
             if bad {
                 fault
             } else {
@@ -151,10 +200,24 @@ fn pu3rpr(scene: &mut Scene, r: &Pu3rpr, x: P3) -> Faults {
     } else {
         c(palette::group(1), 1.0)
     };
-    // The cylinder: a fixed sleeve up to d_min and the moving rod above it.
-    let sleeve = g.cylinder_length[0].min(d).max(0.0);
-    scene.cylinder([0.0; 3], [0.0, 0.0, sleeve], 0.03, link);
-    scene.cylinder([0.0, 0.0, sleeve], [0.0, 0.0, d], 0.018, cyl);
+    // The cylinder: the barrel and the moving rod above it, at the sizes
+    // the interference check uses.
+    let sleeve = bodies.barrel_length.min(d).max(0.0);
+    #[allow(clippy::cast_possible_truncation)]
+    {
+        scene.cylinder(
+            [0.0; 3],
+            [0.0, 0.0, sleeve],
+            bodies.barrel_radius.max(0.004) as f32,
+            link,
+        );
+        scene.cylinder(
+            [0.0, 0.0, sleeve],
+            [0.0, 0.0, d],
+            bodies.rod_radius.max(0.003) as f32,
+            cyl,
+        );
+    }
     scene.sphere([0.0, 0.0, d], 0.025, link);
     scene.plate(&pts, c(palette::PLATE, 1.0));
     faults
@@ -273,6 +336,17 @@ pub fn velocity_scene(v: &Velocity, d: &ViewToggles, sweep_phase: f64) -> Scene 
             scene.polytope(&v.mixed_mesh, [0.0; 3], c(palette::MIXED, 0.28), dark);
         }
     }
+    // The pinned direction: an arrow from the origin to the largest speed
+    // along it.
+    if let Some(pin) = d.pinned
+        && let Some(p) = super::explore::pick::exit(v, pin.target, pin.direction)
+    {
+        let arrow = srgb(250, 200, 20, 1.0);
+        #[allow(clippy::cast_possible_truncation)]
+        let w = (0.012 * r) as f32;
+        scene.cylinder([0.0; 3], p.point, w, arrow);
+        scene.sphere(p.point, 2.2 * w, arrow);
+    }
     if d.ellipsoid {
         scene.ellipsoid(
             v.ellipsoid.center,
@@ -287,6 +361,38 @@ pub fn velocity_scene(v: &Velocity, d: &ViewToggles, sweep_phase: f64) -> Scene 
 mod tests {
     use super::*;
     use crate::polytope::Zonotope;
+
+    #[test]
+    fn crossing_legs_are_drawn_red_with_their_closest_points() {
+        let red = c(palette::FAULT, 1.0);
+        let reds = |s: &Settings| {
+            robot_scene(s)
+                .0
+                .opaque
+                .iter()
+                .filter(|v| v.color == red)
+                .count()
+        };
+        let mut s = Settings::default();
+        let free = reds(&s);
+        // Legs 1 and 2 cross on the z axis (see the interference tests).
+        s.rpc3_pose = [-0.4, -0.6 / (3f64.sqrt() / 2.0), 0.5];
+        assert!(s.interference().is_some());
+        assert!(reds(&s) > free, "the interfering pair is drawn red");
+        assert_eq!(
+            s.sample().unwrap_err(),
+            super::super::model::Excluded::Unreachable
+        );
+        // Within the joint limits but interfering: a margin above the
+        // default pose's smallest clearance.
+        let mut t = Settings::default();
+        t.bodies.margin = t.clearance().unwrap().distance + 0.001;
+        assert_eq!(
+            t.sample().unwrap_err(),
+            super::super::model::Excluded::Interference
+        );
+        assert!(Settings::default().sample().is_ok());
+    }
 
     #[test]
     fn robot_scene_flags_the_leg_out_of_reach() {

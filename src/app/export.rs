@@ -170,7 +170,7 @@ pub fn index_csv(job: &PlotJob, coords: [&str; 3]) -> String {
             csv_num(p[0]),
             csv_num(p[1]),
             csv_num(p[2]),
-            index_cells(c.as_ref())
+            index_cells(c.as_ref().ok())
         );
     }
     o
@@ -183,7 +183,7 @@ pub fn index_json(job: &PlotJob, coords: [&str; 3]) -> String {
         .poses()
         .iter()
         .zip(&job.cells)
-        .map(|(p, c)| json!({"pose": p, "indices": c}))
+        .map(|(p, c)| json!({"pose": p, "indices": c.as_ref().ok()}))
         .collect();
     format!("{:#}\n", json!({"coords": coords, "rows": rows}))
 }

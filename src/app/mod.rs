@@ -19,6 +19,7 @@
 //! * the runtime: the GPU, the planner's worker, the export platform,
 //!   frame statistics and the hooks of the page and the tests.
 
+pub mod atlas;
 pub mod camera;
 mod capture;
 pub mod color;
@@ -173,6 +174,8 @@ pub struct State {
     pub plan: PlanSpec,
     /// The Concepts view's example and its settings.
     pub concepts: concepts::ConceptSettings,
+    /// The design atlas's setup (and whether its window is open).
+    pub atlas: atlas::AtlasSetup,
 }
 
 /// The app's modes.
@@ -295,6 +298,7 @@ pub struct ManipulabApp {
     pub animation: Animation,
     derived: Derived,
     planning: plan::Planning,
+    atlas: atlas::AtlasRun,
     runtime: Runtime,
 }
 
@@ -366,6 +370,7 @@ impl ManipulabApp {
             animation: Animation::default(),
             derived: Derived::new(),
             planning: plan::Planning::default(),
+            atlas: atlas::AtlasRun::default(),
             runtime: Runtime::new(),
         };
         app.apply_state(state);
@@ -486,6 +491,16 @@ impl ManipulabApp {
         &mut self.planning
     }
 
+    /// The design atlas's run, to drive (the browser gives it a Web Worker).
+    pub fn atlas_mut(&mut self) -> &mut atlas::AtlasRun {
+        &mut self.atlas
+    }
+
+    /// The design atlas's run.
+    pub fn atlas(&self) -> &atlas::AtlasRun {
+        &self.atlas
+    }
+
     /// Where exports go from now on (the browser's downloads, a folder).
     pub fn set_platform(&mut self, platform: Box<dyn export::Platform>) {
         self.runtime.platform = platform;
@@ -565,6 +580,10 @@ impl ManipulabApp {
         {
             a.velocity_sweep.phase = (a.velocity_sweep.phase + dt / 20.0).rem_euclid(1.0);
             ctx.request_repaint();
+        }
+        self.atlas.poll();
+        if self.atlas.is_running() {
+            ctx.request_repaint_after(Duration::from_millis(50));
         }
         self.planning.poll();
         if self.planning.is_active() {
@@ -711,6 +730,9 @@ impl ManipulabApp {
                     ui.allocate_ui(half, |ui| self.view_3d(ui, View::Velocity, rs));
                 });
             });
+        if self.state.mode == Mode::Explore && self.state.settings.robot == RobotKind::Rpc3 {
+            atlas::window(self, &ctx);
+        }
 
         let submit = self
             .runtime

@@ -7,8 +7,9 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 
 use crate::indices::{Ellipsoid, Indices, PolytopeKind, SumPolytopes, VelocityModel};
+use crate::interference::{self, BodySizes, Clearance};
 use crate::limits::Limit;
-use crate::polytope::{Boundary, Mesh, P3, PolytopeIndices, Zonotope};
+use crate::polytope::{Boundary, Mesh, P3, PolytopeIndices, SlabPolytope, Zonotope};
 use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry};
 use crate::robots::rpc3::{Actuation, Rpc3, Rpc3Geometry};
 
@@ -98,6 +99,9 @@ pub struct ViewToggles {
     pub sweep: bool,
     /// Index shown in the plots.
     pub plot_index: PlotIndex,
+    /// A direction pinned by a click on a polytope (an arrow and its
+    /// readout), if any.
+    pub pinned: Option<super::explore::Pinned>,
 }
 
 impl Default for ViewToggles {
@@ -109,6 +113,7 @@ impl Default for ViewToggles {
             consistent: false,
             sweep: false,
             plot_index: PlotIndex::Volume,
+            pinned: None,
         }
     }
 }
@@ -137,6 +142,8 @@ pub struct Settings {
     pub pu_cylinder: Limit,
     /// PU-3RPR geometry.
     pub pu_geometry: Pu3rprGeometry,
+    /// Body sizes and the interference margin (both robots).
+    pub bodies: BodySizes,
     /// Velocity-view toggles.
     pub display: ViewToggles,
 }
@@ -159,6 +166,7 @@ impl Default for Settings {
             pu_cables: [sym(pu.cable_speed); 3],
             pu_cylinder: sym(pu.cylinder_speed),
             pu_geometry: pu,
+            bodies: BodySizes::default(),
             display: ViewToggles::default(),
         }
     }
@@ -297,6 +305,8 @@ pub struct Velocity {
     pub ellipsoid: Ellipsoid,
     /// The consistent polytope's mesh, when shown and bounded.
     pub consistent: Option<Mesh>,
+    /// The consistent polytope itself, when shown (for picking).
+    pub consistent_slabs: Option<SlabPolytope>,
     /// Task-row names, e.g. `ẋ`.
     pub rows: Vec<String>,
     /// The sweep's path on the first group (with two groups or more).
@@ -312,6 +322,18 @@ pub struct Evaluation {
     pub velocity: Option<Velocity>,
     /// The actuators, in order.
     pub actuators: Vec<Actuator>,
+    /// The smallest clearance between the bodies at the pose (also out of
+    /// reach), if the geometry is valid.
+    pub clearance: Option<Clearance>,
+}
+
+/// Why a plotted pose has no value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Excluded {
+    /// Out of reach, singular, or no bounded polytope.
+    Unreachable,
+    /// Within the joint limits, but two bodies interfere.
+    Interference,
 }
 
 impl Settings {
@@ -361,19 +383,60 @@ impl Settings {
             .map_err(|e| e.to_string())
     }
 
+    /// A plot's sample at the pose: the indices, or why there are none
+    /// (an interfering pose is excluded like one out of reach, and told
+    /// apart).
+    pub fn sample(&self) -> Result<Indices, Excluded> {
+        let i = self.indices().map_err(|_| Excluded::Unreachable)?;
+        if self.interference().is_some() {
+            return Err(Excluded::Interference);
+        }
+        Ok(i)
+    }
+
+    /// The bodies at the pose (drawn also out of reach), if the geometry
+    /// is valid and the pose finite.
+    pub fn body_scene(&self) -> Option<interference::Scene> {
+        let p = self.pose();
+        if p.iter().any(|v| !v.is_finite()) || self.bodies.validate().is_err() {
+            return None;
+        }
+        match self.robot {
+            RobotKind::Rpc3 => Rpc3::new(self.rpc3_geometry.clone())
+                .ok()
+                .map(|r| interference::rpc3_scene(&r, p, &self.bodies)),
+            RobotKind::Pu3rpr => Pu3rpr::new(self.pu_geometry.clone())
+                .ok()
+                .map(|r| interference::pu3rpr_scene(&r, p, &self.bodies)),
+        }
+    }
+
+    /// The smallest clearance at the pose.
+    pub fn clearance(&self) -> Option<Clearance> {
+        self.body_scene()?.min_clearance()
+    }
+
+    /// The pair closer than the margin at the pose, if any.
+    pub fn interference(&self) -> Option<Clearance> {
+        self.body_scene()?.interference(self.bodies.margin)
+    }
+
     /// Evaluate: readouts and velocity geometry, or a message.
     pub fn evaluate(&self) -> Evaluation {
         let actuators = self.actuators();
+        let clearance = self.clearance();
         match self.evaluate_inner() {
             Ok((r, v)) => Evaluation {
                 readout: Ok(r),
                 velocity: Some(v),
                 actuators,
+                clearance,
             },
             Err(e) => Evaluation {
                 readout: Err(e),
                 velocity: None,
                 actuators,
+                clearance,
             },
         }
     }
@@ -455,6 +518,7 @@ impl Settings {
             boundary,
             ellipsoid: model.ellipsoid(),
             consistent: consistent_mesh,
+            consistent_slabs: consistent_poly.clone(),
             rows: model.task_rows.iter().map(|r| r.name.clone()).collect(),
             mixed,
             sweep,

@@ -8,7 +8,7 @@ use web_time::{Duration, Instant};
 use crate::indices::Indices;
 use crate::polytope::P3;
 
-use super::model::{RobotKind, Settings, ViewToggles};
+use super::model::{Excluded, RobotKind, Settings, ViewToggles};
 
 /// Samples along z.
 pub const Z_SAMPLES: usize = 61;
@@ -20,8 +20,8 @@ pub const MAP_SIDE: usize = 41;
 pub struct PlotJob {
     key: Settings,
     poses: Vec<P3>,
-    /// One result per pose, filled in order (`None`: out of reach or singular).
-    pub cells: Vec<Option<Indices>>,
+    /// One result per pose, filled in order (or why there is none).
+    pub cells: Vec<Result<Indices, Excluded>>,
 }
 
 impl PlotJob {
@@ -54,7 +54,7 @@ impl PlotJob {
         let mut s = self.key.clone();
         while !self.is_done() {
             *s.pose_mut() = self.poses[self.cells.len()];
-            self.cells.push(s.indices().ok());
+            self.cells.push(s.sample());
             if self.cells.len().is_multiple_of(4) && Instant::now() >= deadline {
                 break;
             }
@@ -194,11 +194,12 @@ mod tests {
         for (p, c) in job.poses().iter().zip(&job.cells) {
             let mut t = s.clone();
             t.rpc3_pose = *p;
-            assert_eq!(t.indices().ok(), *c);
+            assert_eq!(t.indices().ok(), c.as_ref().ok().cloned());
+            assert_eq!(t.sample(), *c);
         }
         // The slider range reaches past the legs: some samples are out of reach.
-        assert!(job.cells.iter().any(Option::is_none));
-        assert!(job.cells.iter().any(Option::is_some));
+        assert!(job.cells.iter().any(Result::is_err));
+        assert!(job.cells.iter().any(Result::is_ok));
     }
 
     #[test]

@@ -35,6 +35,45 @@ impl ManipulabApp {
             }),
             Err(msg) => serde_json::json!({ "error": msg }),
         };
+        let margin = self.shown_settings().bodies.margin;
+        let clearance = self.evaluation().clearance.map(|c| {
+            serde_json::json!({
+                "min": c.distance,
+                "pair": c.pair,
+                "interfering": c.distance < margin,
+            })
+        });
+        let pinned = self.shown_settings().display.pinned.and_then(|pin| {
+            let v = self.evaluation().velocity.as_ref()?;
+            let p = super::explore::pick::exit(v, pin.target, pin.direction)?;
+            Some(serde_json::json!({
+                "target": pin.target,
+                "direction": p.direction,
+                "speed": p.speed,
+                "facet": p.facet,
+                "bounds": p.bounds,
+            }))
+        });
+        let a = &self.atlas;
+        let atlas = serde_json::json!({
+            "open": self.state.atlas.open,
+            "status": match &a.status {
+                super::atlas::AtlasStatus::Idle => "idle".to_owned(),
+                super::atlas::AtlasStatus::Running => "running".to_owned(),
+                super::atlas::AtlasStatus::Finished(_) => "finished".to_owned(),
+                super::atlas::AtlasStatus::Cancelled => "cancelled".to_owned(),
+                super::atlas::AtlasStatus::Failed(e) => format!("failed: {e}"),
+            },
+            "wall_ms": match a.status {
+                super::atlas::AtlasStatus::Finished(ms) => Some(ms),
+                _ => None,
+            },
+            "done": a.done,
+            "total": a.cells.len(),
+            "best": a.best,
+            // The first cells, for the browser test (a small atlas fits).
+            "cells": a.cells.iter().take(64).collect::<Vec<_>>(),
+        });
         let run = &self.planning.run;
         let plans: Vec<_> = run
             .plans
@@ -48,6 +87,9 @@ impl ManipulabApp {
             "robot": self.shown_settings().robot,
             "pose": self.shown_settings().pose(),
             "readout": readout,
+            "clearance": clearance,
+            "pinned": pinned,
+            "atlas": atlas,
             "plan": {
                 "status": plan::status_text(&self.planning),
                 "backend": self.planning.backend_name(),

@@ -4,6 +4,7 @@
 use web_time::Instant;
 
 use super::camera::OrbitCamera;
+use super::explore::{PickTarget, Pinned, pick};
 use super::format::num;
 use super::{ManipulabApp, VIEW_BACKGROUND, derive, draw, explore};
 
@@ -164,7 +165,18 @@ impl ManipulabApp {
         );
         match which {
             View::Robot => {
-                if let Err(msg) = &self.derived.evaluation().readout {
+                let e = self.derived.evaluation();
+                let margin = self.derived.shown().bodies.margin;
+                let hit = e.clearance.filter(|c| c.distance < margin).map(|c| {
+                    format!(
+                        "interference: {} and {} are {} m apart (margin {} m)",
+                        c.pair[0],
+                        c.pair[1],
+                        num(c.distance),
+                        num(margin)
+                    )
+                });
+                if let Some(msg) = e.readout.as_ref().err().or(hit.as_ref()) {
                     let color = egui::Color32::from_rgb(230, 60, 45);
                     let galley = painter.layout(
                         format!("⚠ {msg}"),
@@ -192,60 +204,122 @@ impl ManipulabApp {
                         ui.visuals().weak_text_color(),
                     );
                 }
-                self.hover_vertex(ui, &resp, rect, &cam);
+                if let Some(pin) = self.hover_vertex(ui, &resp, rect, &cam) {
+                    self.state.settings.display.pinned = pin;
+                }
+                self.pinned_readout(ui, rect);
             }
         }
     }
 
-    /// Hover on a vertex of the mixed polytope: which actuator speeds make it.
+    /// The pinned direction's readout, in the velocity view's top right.
+    fn pinned_readout(&self, ui: &egui::Ui, rect: egui::Rect) {
+        let d = &self.derived.shown().display;
+        let (Some(pin), Some(v)) = (d.pinned, &self.derived.evaluation().velocity) else {
+            return;
+        };
+        let e = self.derived.evaluation();
+        let unit = e.readout.as_ref().map_or("", |r| r.units.speed);
+        let text = match pick::exit(v, pin.target, pin.direction) {
+            Some(p) => format!(
+                "pinned (click empty space to unpin)\n{}",
+                pick::pick_text(&p, &v.rows, &e.actuators, unit)
+            ),
+            None => "pinned direction: that polytope is not shown or not bounded here".to_owned(),
+        };
+        let painter = ui.painter_at(rect);
+        let galley = painter.layout(
+            text,
+            egui::FontId::monospace(11.0),
+            ui.visuals().text_color(),
+            (rect.width() * 0.5).max(120.0),
+        );
+        let pos = rect.right_top() + egui::vec2(-8.0 - galley.size().x, 26.0);
+        painter.rect_filled(
+            egui::Rect::from_min_size(pos, galley.size()).expand(4.0),
+            4.0,
+            ui.visuals().extreme_bg_color.gamma_multiply(0.85),
+        );
+        painter.galley(pos, galley, ui.visuals().text_color());
+    }
+
+    /// Hover on the velocity view: near a vertex of the mixed polytope,
+    /// which actuator speeds make it; elsewhere on a polytope's surface,
+    /// the largest speed along the direction through that point and where
+    /// each actuator stands (a parry3d ray cast, [`pick`]). Returns the new
+    /// pinned direction on a click: `Some(None)` unpins.
     fn hover_vertex(
         &self,
         ui: &egui::Ui,
         resp: &egui::Response,
         rect: egui::Rect,
         cam: &OrbitCamera,
-    ) {
-        let Some(v) = &self.derived.evaluation().velocity else {
-            return;
-        };
+    ) -> Option<Option<Pinned>> {
+        let v = self.derived.evaluation().velocity.as_ref()?;
         let d = &self.derived.shown().display;
-        if !d.mixed && !d.sweep {
-            return;
-        }
-        let Some(pos) = resp.hover_pos() else {
-            return;
-        };
+        let pos = resp.hover_pos()?;
         let size = [rect.width(), rect.height()];
         let mut best: Option<(f32, usize, egui::Pos2)> = None;
-        for (k, vert) in v.boundary.vertices.iter().enumerate() {
-            #[allow(clippy::cast_possible_truncation)]
-            let p = vert.point.map(|x| x as f32);
-            if let Some(s) = cam.project(p, size) {
-                let sp = rect.min + egui::vec2(s[0], s[1]);
-                let d = sp.distance(pos);
-                if d < 10.0 && best.is_none_or(|b| d < b.0) {
-                    best = Some((d, k, sp));
+        if d.mixed || d.sweep {
+            for (k, vert) in v.boundary.vertices.iter().enumerate() {
+                #[allow(clippy::cast_possible_truncation)]
+                let p = vert.point.map(|x| x as f32);
+                if let Some(s) = cam.project(p, size) {
+                    let sp = rect.min + egui::vec2(s[0], s[1]);
+                    let d = sp.distance(pos);
+                    if d < 10.0 && best.is_none_or(|b| d < b.0) {
+                        best = Some((d, k, sp));
+                    }
                 }
             }
         }
-        let Some((_, k, sp)) = best else {
-            return;
-        };
-        ui.painter().circle_stroke(
-            sp,
-            5.0,
-            egui::Stroke::new(2.0, egui::Color32::from_rgb(250, 200, 20)),
-        );
         let e = self.derived.evaluation();
-        let text = explore::vertex_text(&v.boundary.vertices[k], &v.rows, &e.actuators, e);
+        let marker = egui::Stroke::new(2.0, egui::Color32::from_rgb(250, 200, 20));
+        let (text, id, pin) = if let Some((_, k, sp)) = best {
+            ui.painter().circle_stroke(sp, 5.0, marker);
+            let t = explore::vertex_text(&v.boundary.vertices[k], &v.rows, &e.actuators, e);
+            let pin = Pinned {
+                direction: v.boundary.vertices[k].point,
+                target: PickTarget::Mixed,
+            };
+            (t, "vertex", Some(pin))
+        } else {
+            let local = pos - rect.min;
+            let hit = cam
+                .ray([local.x, local.y], size)
+                .and_then(|(o, dir)| pick::pick(v, d, o, dir));
+            match hit {
+                Some((p, at)) => {
+                    #[allow(clippy::cast_possible_truncation)]
+                    if let Some(s) = cam.project(at.map(|x| x as f32), size) {
+                        ui.painter().circle_filled(
+                            rect.min + egui::vec2(s[0], s[1]),
+                            3.5,
+                            marker.color,
+                        );
+                    }
+                    let unit = e.readout.as_ref().map_or("", |r| r.units.speed);
+                    let t = pick::pick_text(&p, &v.rows, &e.actuators, unit);
+                    let pin = Pinned {
+                        direction: p.direction,
+                        target: p.target,
+                    };
+                    (t, "pick", Some(pin))
+                }
+                None => {
+                    return resp.clicked().then_some(None);
+                }
+            }
+        };
         egui::Tooltip::always_open(
             ui.ctx().clone(),
             ui.layer_id(),
-            resp.id.with("vertex"),
+            resp.id.with(id),
             egui::PopupAnchor::Pointer,
         )
         .show(|ui| {
-            ui.label(egui::RichText::new(text).monospace());
+            ui.label(egui::RichText::new(format!("{text}\nclick: pin this direction")).monospace());
         });
+        resp.clicked().then_some(pin)
     }
 }

@@ -6,6 +6,7 @@ use std::collections::HashSet;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
+use super::zonotope::Bound;
 use super::{FLAT_TOL, P3, PolytopeError, PolytopeIndices, REL_TOL, cross, dot, norm, scale, sub};
 use crate::error::InputError;
 use crate::limits::Limit;
@@ -24,6 +25,21 @@ pub struct SlabPolytope {
     dim: usize,
     rows: Vec<P3>,
     limits: Vec<Limit>,
+}
+
+/// Where the ray from the origin along `û` leaves a [`SlabPolytope`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlabExit {
+    /// The unit direction `û`.
+    pub direction: P3,
+    /// The largest speed along `û`, task units.
+    pub speed: f64,
+    /// The exit point `speed · û`.
+    pub point: P3,
+    /// The actuator (row of the inverse Jacobian) whose slab stops it.
+    pub actuator: usize,
+    /// At which of its bounds.
+    pub bound: Bound,
 }
 
 impl SlabPolytope {
@@ -107,6 +123,48 @@ impl SlabPolytope {
         let sv = m.singular_values();
         let top = sv.iter().copied().fold(0.0, f64::max);
         sv.iter().filter(|&&s| s > REL_TOL * top && s > 0.0).count()
+    }
+
+    /// The exit of the ray from the origin along `u` (issue #15, picking):
+    /// the largest `t` with `t·û` in every slab, `t = min_k bound_k / (a_k·û)`
+    /// over the rows with `a_k·û ≠ 0` (the max bound where `a_k·û > 0`, the
+    /// min where `< 0`), and the actuator whose slab stops it. Every other
+    /// actuator is within its limits there. `None` for a zero or non-finite
+    /// direction, an origin not strictly inside, or an unbounded ray.
+    pub fn ray_exit(&self, u: P3) -> Option<SlabExit> {
+        let n = norm(u);
+        if !n.is_finite() || n == 0.0 {
+            return None;
+        }
+        let u = [u[0] / n, u[1] / n, u[2] / n];
+        if self.limits.iter().any(|l| l.min >= 0.0 || l.max <= 0.0) {
+            return None;
+        }
+        let mut best: Option<(usize, f64, Bound)> = None;
+        for (k, (a, l)) in self.rows.iter().zip(&self.limits).enumerate() {
+            let au = dot(*a, u);
+            // A row at right angles to û (relative to its own length) never
+            // stops the ray.
+            if au.abs() <= 1e-12 * norm(*a) {
+                continue;
+            }
+            let (t, bound) = if au > 0.0 {
+                (l.max / au, Bound::Max)
+            } else {
+                (l.min / au, Bound::Min)
+            };
+            if best.is_none_or(|b| t < b.1) {
+                best = Some((k, t, bound));
+            }
+        }
+        let (actuator, speed, bound) = best?;
+        speed.is_finite().then(|| SlabExit {
+            direction: u,
+            speed,
+            point: [speed * u[0], speed * u[1], speed * u[2]],
+            actuator,
+            bound,
+        })
     }
 
     /// Whether `x` satisfies every slab (with a relative tolerance).

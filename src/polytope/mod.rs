@@ -17,7 +17,7 @@ mod halfspace;
 mod mesh;
 mod zonotope;
 
-pub use halfspace::SlabPolytope;
+pub use halfspace::{SlabExit, SlabPolytope};
 pub use mesh::Mesh;
 pub use zonotope::{Bound, Boundary, Facet, RayExit, Vertex, Zonotope};
 

@@ -436,6 +436,10 @@ mod entry {
                         CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
                         app.planning_mut()
                             .set_backend(Box::new(WebWorkerBackend::new(&cc.egui_ctx)));
+                        // The design atlas has a Web Worker of its own, so
+                        // that a plan and an atlas run side by side.
+                        app.atlas_mut()
+                            .set_backend(Box::new(WebWorkerBackend::new(&cc.egui_ctx)));
                         match state_from_url() {
                             Some(Ok(p)) => app.apply_state(p),
                             Some(Err(e)) => app.add_notice(&format!(

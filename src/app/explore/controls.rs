@@ -172,6 +172,49 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             });
     });
 
+    egui::CollapsingHeader::new("Bodies (interference)")
+        .id_salt("bodies")
+        .show(ui, |ui| {
+            let drag = |ui: &mut egui::Ui, label: &str, v: &mut f64| {
+                ui.label(label);
+                ui.add(
+                    egui::DragValue::new(v)
+                        .speed(0.001)
+                        .range(0.0..=1.0)
+                        .max_decimals(4),
+                );
+                ui.label("m");
+                ui.end_row();
+            };
+            let b = &mut s.bodies;
+            egui::Grid::new("bodies").num_columns(3).show(ui, |ui| {
+                match s.robot {
+                    RobotKind::Rpc3 => drag(ui, "leg radius", &mut b.leg_radius),
+                    RobotKind::Pu3rpr => {
+                        drag(ui, "cable radius", &mut b.cable_radius);
+                        drag(ui, "barrel radius", &mut b.barrel_radius);
+                        drag(ui, "barrel length", &mut b.barrel_length);
+                        drag(ui, "rod radius", &mut b.rod_radius);
+                    }
+                }
+                drag(ui, "base thickness", &mut b.base_thickness);
+                drag(ui, "platform thickness", &mut b.platform_thickness);
+                drag(ui, "joint length", &mut b.joint_length);
+                drag(ui, "margin", &mut b.margin);
+            });
+            ui.weak("A pose interferes when two bodies come closer than the margin; the maps, the GMI and the planner leave it out.");
+            if ui.button("default sizes").clicked() {
+                *b = crate::interference::BodySizes::default();
+            }
+        });
+
+    if s.robot == RobotKind::Rpc3 {
+        let open = &mut app.state.atlas.open;
+        let b = ui.toggle_value(open, "Design atlas…");
+        app.runtime.landmarks.insert("atlas button".into(), b.rect);
+        b.on_hover_text("two geometry parameters over ranges: GMI, worst ζ and the free workspace of each design, computed in the background");
+    }
+
     ui.separator();
     ui.heading("Presets (paper)");
     for p in Preset::ALL {

@@ -3,9 +3,11 @@
 //! the right, the plots along the bottom (paper Fig. 4–5).
 
 mod controls;
+pub(crate) mod pick;
 mod plots;
 mod readouts;
 
 pub(crate) use controls::controls;
+pub(crate) use pick::{PickTarget, Pinned};
 pub(crate) use plots::{MapTexture, plots};
 pub(crate) use readouts::{readouts, vertex_text};

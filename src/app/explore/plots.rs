@@ -5,7 +5,7 @@ use egui_plot::{Line, Plot, PlotImage, PlotPoint, PlotPoints, Points, VLine};
 
 use crate::app::color::{heat_image, rgb};
 use crate::app::format::num;
-use crate::app::model::PlotIndex;
+use crate::app::model::{Excluded, PlotIndex};
 use crate::app::plot_jobs::MAP_SIDE;
 use crate::app::scene::palette;
 use crate::app::{ManipulabApp, fill};
@@ -16,10 +16,10 @@ pub(crate) type MapTexture = ((u64, PlotIndex), egui::TextureHandle, (f64, f64))
 
 fn map_image(app: &ManipulabApp, index: PlotIndex) -> Option<(egui::ColorImage, f64, f64)> {
     let job = app.derived.jobs().map.as_ref()?;
-    let vals: Vec<Option<f64>> = job
+    let vals: Vec<Result<f64, Excluded>> = job
         .cells
         .iter()
-        .map(|c| c.as_ref().map(|i| index.of(i)))
+        .map(|c| c.as_ref().map(|i| index.of(i)).map_err(|e| *e))
         .collect();
     Some(heat_image(MAP_SIDE, MAP_SIDE, &vals))
 }
@@ -68,7 +68,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                         j.poses()
                             .iter()
                             .zip(&j.cells)
-                            .filter_map(|(p, c)| c.as_ref().map(|i| [p[zi], index.of(i)]))
+                            .filter_map(|(p, c)| c.as_ref().ok().map(|i| [p[zi], index.of(i)]))
                             .collect()
                     })
                     .unwrap_or_default();
@@ -141,7 +141,18 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     ),
                     _ => "no reachable pose in this slice".to_owned(),
                 };
-                ui.label(&title);
+                let interfering = app.derived.jobs().map.as_ref().is_some_and(|j| {
+                    j.cells
+                        .iter()
+                        .any(|c| matches!(c, Err(Excluded::Interference)))
+                });
+                ui.horizontal(|ui| {
+                    ui.label(&title);
+                    if interfering {
+                        ui.colored_label(crate::app::color::INTERFERENCE, "■");
+                        ui.label("interference");
+                    }
+                });
                 let shown = fill::show_plot(
                     ui,
                     app.runtime.gpu.as_ref().map(|g| &g.fills),

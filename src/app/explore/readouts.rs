@@ -94,6 +94,35 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         }
     }
     ui.separator();
+    ui.strong("Clearance");
+    let margin = app.derived.shown().bodies.margin;
+    match app.derived.evaluation().clearance {
+        Some(c) if c.distance < margin => {
+            ui.colored_label(
+                egui::Color32::from_rgb(220, 50, 40),
+                format!(
+                    "⚠ interference: {} and {} are {} m apart (margin {} m)",
+                    c.pair[0],
+                    c.pair[1],
+                    num(c.distance),
+                    num(margin)
+                ),
+            );
+        }
+        Some(c) => {
+            ui.label(format!(
+                "min clearance {} m, {} – {}",
+                num(c.distance),
+                c.pair[0],
+                c.pair[1]
+            ))
+            .on_hover_text("the smallest distance between two bodies that can touch (parry3d)");
+        }
+        None => {
+            ui.label("no bodies (invalid geometry or sizes)");
+        }
+    }
+    ui.separator();
     ui.label("Legend");
     let legend = |ui: &mut egui::Ui, c: (u8, u8, u8), t: &str| {
         ui.horizontal(|ui| {
@@ -109,7 +138,7 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     legend(ui, palette::MIXED, "mixed polytope");
     legend(ui, palette::ELLIPSOID, "2-norm ellipsoid");
     legend(ui, palette::CONSISTENT, "consistent polytope");
-    ui.weak("Hover a vertex of the mixed polytope to see the actuator speeds that make it.");
+    ui.weak("Hover a vertex of the mixed polytope to see the actuator speeds that make it, or any point of a polytope for the largest speed in that direction; click to pin it.");
     ui.separator();
     export_buttons::export_buttons(app, ui);
 }

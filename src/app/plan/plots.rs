@@ -9,6 +9,7 @@ use crate::worker::GridView;
 
 use crate::app::color::heat_image;
 use crate::app::fill;
+use crate::app::model::Excluded;
 
 /// At most about 2000 points of a long curve (every k-th and the last),
 /// finite values only: plotting 50 000 generations would cost frames.
@@ -32,12 +33,13 @@ fn line(name: &str, pts: Vec<[f64; 2]>, color: egui::Color32) -> Line<'static> {
 fn grid_image(g: &GridView) -> egui::ColorImage {
     // x: stage, y: level.
     let (w, h) = (g.times.len(), g.values.len());
-    let vals: Vec<Option<f64>> = (0..w * h)
+    let vals: Vec<Result<f64, Excluded>> = (0..w * h)
         .map(|c| {
             g.m.get(c % w)
                 .and_then(|stage| stage.get(c / w))
                 .copied()
                 .flatten()
+                .ok_or(Excluded::Unreachable)
         })
         .collect();
     heat_image(w, h, &vals).0

@@ -207,6 +207,15 @@ pub fn method_name(m: Method) -> &'static str {
     }
 }
 
+/// The setup with the app's body sizes: a plan avoids the poses where the
+/// bodies the robot view shows would interfere.
+fn with_bodies(spec: &PlanSpec, settings: &Settings) -> PlanSpec {
+    PlanSpec {
+        bodies: settings.bodies.clone(),
+        ..spec.clone()
+    }
+}
+
 /// The PU-3RPR and its limits `(l̇_1, l̇_2, l̇_3, ḋ)` from the app's settings.
 pub fn robot_of(s: &Settings) -> Result<(Pu3rpr, Vec<Limit>), String> {
     let robot = Pu3rpr::new(s.pu_geometry.clone()).map_err(|e| format!("geometry: {e}"))?;
@@ -251,7 +260,9 @@ impl Planning {
     /// The first bad setting, in words.
     pub fn validate(spec: &PlanSpec, settings: &Settings) -> Result<(), String> {
         let (robot, limits) = robot_of(settings)?;
-        spec.validate(&robot, &limits).map_err(|e| e.to_string())
+        with_bodies(spec, settings)
+            .validate(&robot, &limits)
+            .map_err(|e| e.to_string())
     }
 
     /// Start a run of the setup `spec` on the robot of `settings`. Bad
@@ -270,7 +281,7 @@ impl Planning {
         self.id += 1;
         let job = PlanJob {
             id: self.id,
-            spec: spec.clone(),
+            spec: with_bodies(spec, settings),
             robot,
             limits,
         };

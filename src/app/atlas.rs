@@ -1,0 +1,594 @@
+//! The design atlas in the app (issue #15, item 3): two geometry
+//! parameters of the 3-RPC over ranges, a figure of merit per design,
+//! computed in the background worker (a thread natively, a Web Worker in
+//! the browser) and filled in as a heat map while it runs. Clicking a cell
+//! loads that design.
+
+use serde::{Deserialize, Serialize};
+use web_time::Instant;
+
+use crate::atlas::{AtlasJob, Cell, Vary};
+use crate::indices::PolytopeKind;
+use crate::robots::rpc3::{Rpc3Geometry, Workspace};
+use crate::worker::{AtlasTask, Event, Request};
+
+use super::color::heat_image;
+use super::format::num;
+use super::model::{Excluded, Settings};
+use super::plan::{PlannerBackend, default_backend};
+
+/// Which figure of merit the heat map shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Merit {
+    /// GMI (eq. 4.6), (m/s)³.
+    #[default]
+    Gmi,
+    /// The worst dexterity ζ over the reachable workspace.
+    WorstDexterity,
+    /// The share of the workspace reachable, non-singular and free of
+    /// interference.
+    Reachable,
+    /// The share lost to interference.
+    Interfering,
+}
+
+impl Merit {
+    /// All, for the selector.
+    pub const ALL: [Self; 4] = [
+        Self::Gmi,
+        Self::WorstDexterity,
+        Self::Reachable,
+        Self::Interfering,
+    ];
+
+    /// Its name.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Gmi => "GMI (m/s)³",
+            Self::WorstDexterity => "worst ζ",
+            Self::Reachable => "reachable & free share",
+            Self::Interfering => "interfering share",
+        }
+    }
+
+    /// Its value in a cell (`None`: the design has none).
+    pub fn of(self, c: &Cell) -> Option<f64> {
+        match self {
+            Self::Gmi => c.gmi,
+            Self::WorstDexterity => c.worst_dexterity,
+            Self::Reachable => c.error.is_none().then_some(c.reachable),
+            Self::Interfering => c.error.is_none().then_some(c.interfering),
+        }
+    }
+}
+
+/// The atlas's setup: part of the persisted state (and of a shared link).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct AtlasSetup {
+    /// Whether the window is open.
+    pub open: bool,
+    /// The two varied parameters.
+    pub vary: [Vary; 2],
+    /// Workspace grid counts for each design.
+    pub grid: [usize; 3],
+    /// The figure shown.
+    pub merit: Merit,
+}
+
+impl Default for AtlasSetup {
+    fn default() -> Self {
+        let vary = |name: &str, lo, hi| Vary {
+            name: name.to_owned(),
+            lo,
+            hi,
+            count: 21,
+        };
+        Self {
+            open: false,
+            vary: [vary("r_b", 0.1, 0.3), vary("r_a", 0.4, 0.6)],
+            grid: [11, 11, 11],
+            merit: Merit::Gmi,
+        }
+    }
+}
+
+impl AtlasSetup {
+    /// The job for the app's 3-RPC settings: their geometry around which
+    /// the two parameters vary, actuation, limits and body sizes, over the
+    /// paper's workspace.
+    pub fn job(&self, s: &Settings) -> AtlasJob {
+        AtlasJob {
+            base: s.rpc3_geometry.clone(),
+            vary: self.vary.clone(),
+            actuation: s.actuation,
+            limits: s.limits(),
+            polytope: PolytopeKind::Sum,
+            workspace: Workspace::default(),
+            grid: self.grid,
+            bodies: s.bodies.clone(),
+        }
+    }
+}
+
+/// Where a run is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AtlasStatus {
+    /// Nothing run yet.
+    Idle,
+    /// Cells arriving.
+    Running,
+    /// All cells in, in this many ms.
+    Finished(f64),
+    /// Cancelled by the user.
+    Cancelled,
+    /// The worker reported an error.
+    Failed(String),
+}
+
+/// A run of the atlas and its results.
+pub struct AtlasRun {
+    backend: Option<Box<dyn PlannerBackend>>,
+    id: u64,
+    /// The job running or last run.
+    pub job: Option<AtlasJob>,
+    /// One slot per design (the first parameter varies fastest).
+    pub cells: Vec<Option<Cell>>,
+    /// Cells done.
+    pub done: usize,
+    /// The best design by GMI (when finished).
+    pub best: Option<usize>,
+    /// Where it is.
+    pub status: AtlasStatus,
+    started: Option<Instant>,
+    /// Bumped with every batch of cells (the texture follows it).
+    revision: u64,
+    texture: Option<MapTexture>,
+}
+
+/// The heat map's texture: the revision and merit it shows, and its range.
+type MapTexture = ((u64, Merit), egui::TextureHandle, (f64, f64));
+
+impl Default for AtlasRun {
+    fn default() -> Self {
+        Self {
+            backend: None,
+            id: 0,
+            job: None,
+            cells: Vec::new(),
+            done: 0,
+            best: None,
+            status: AtlasStatus::Idle,
+            started: None,
+            revision: 0,
+            texture: None,
+        }
+    }
+}
+
+impl AtlasRun {
+    /// Use `backend` for the next runs (the browser's Web Worker).
+    pub fn set_backend(&mut self, backend: Box<dyn PlannerBackend>) {
+        self.backend = Some(backend);
+    }
+
+    /// Whether cells are still arriving.
+    pub fn is_running(&self) -> bool {
+        self.status == AtlasStatus::Running
+    }
+
+    /// Start `job`, checked first; a running atlas is replaced.
+    ///
+    /// # Errors
+    /// The first bad setting, in words.
+    pub fn start(&mut self, ctx: &egui::Context, job: AtlasJob) -> Result<(), String> {
+        job.validate().map_err(|e| e.to_string())?;
+        self.id += 1;
+        self.cells = vec![None; job.cells()];
+        self.done = 0;
+        self.best = None;
+        self.status = AtlasStatus::Running;
+        self.started = Some(Instant::now());
+        self.revision += 1;
+        self.job = Some(job.clone());
+        self.backend
+            .get_or_insert_with(|| default_backend(ctx))
+            .send(Request::start(AtlasTask { id: self.id, job }));
+        Ok(())
+    }
+
+    /// Stop the run; the cells so far stay.
+    pub fn cancel(&mut self) {
+        if self.is_running() {
+            if let Some(b) = &mut self.backend {
+                b.send(Request::Stop);
+            }
+            self.status = AtlasStatus::Cancelled;
+        }
+    }
+
+    /// Take the worker's events (those of an older run are ignored).
+    pub fn poll(&mut self) {
+        let Some(b) = &mut self.backend else { return };
+        for e in b.poll() {
+            if e.id() != self.id {
+                continue;
+            }
+            match e {
+                Event::AtlasProgress { done, cells, .. } => {
+                    for (i, c) in cells {
+                        if let Some(slot) = self.cells.get_mut(i) {
+                            *slot = Some(c);
+                        }
+                    }
+                    self.done = done;
+                    self.revision += 1;
+                }
+                Event::AtlasFinished { atlas, .. } => {
+                    self.cells = atlas.cells.into_iter().map(Some).collect();
+                    self.done = self.cells.len();
+                    self.best = atlas.best;
+                    self.revision += 1;
+                    let ms = self
+                        .started
+                        .map_or(0.0, |t| t.elapsed().as_secs_f64() * 1e3);
+                    self.status = AtlasStatus::Finished(ms);
+                }
+                Event::Failed { error, .. } => self.status = AtlasStatus::Failed(error),
+                Event::Stopped { .. } => self.status = AtlasStatus::Cancelled,
+                _ => {}
+            }
+        }
+    }
+
+    /// The heat map's values for `merit`, row 0 the first value of the
+    /// second parameter.
+    fn values(&self, merit: Merit) -> Vec<Result<f64, Excluded>> {
+        self.cells
+            .iter()
+            .map(|c| {
+                c.as_ref()
+                    .and_then(|c| merit.of(c))
+                    .ok_or(Excluded::Unreachable)
+            })
+            .collect()
+    }
+}
+
+/// A cell's design: the base geometry with the two values set.
+fn design(job: &AtlasJob, cell: &Cell) -> Option<Rpc3Geometry> {
+    let mut g = job.base.clone();
+    g.set(&job.vary[0].name, cell.values[0]).ok()?;
+    g.set(&job.vary[1].name, cell.values[1]).ok()?;
+    Some(g)
+}
+
+/// A cell's numbers in words.
+fn cell_text(job: &AtlasJob, c: &Cell) -> String {
+    let mut s = format!(
+        "{} = {} m, {} = {} m\n",
+        job.vary[0].name,
+        num(c.values[0]),
+        job.vary[1].name,
+        num(c.values[1])
+    );
+    if let Some(e) = &c.error {
+        s.push_str(&format!("invalid design: {e}"));
+        return s;
+    }
+    let opt = |v: Option<f64>| v.map_or_else(|| "—".to_owned(), num);
+    s.push_str(&format!(
+        "GMI {} (m/s)³\nworst ζ {}\nreachable & free {:.1} %\ninterfering {:.1} %",
+        opt(c.gmi),
+        opt(c.worst_dexterity),
+        100.0 * c.reachable,
+        100.0 * c.interfering
+    ));
+    s
+}
+
+/// The atlas window (Explore mode, 3-RPC). Clicking a cell loads its
+/// design into `settings`.
+pub(super) fn window(app: &mut super::ManipulabApp, ctx: &egui::Context) {
+    let mut open = app.state.atlas.open;
+    if !open {
+        return;
+    }
+    egui::Window::new("Design atlas")
+        .open(&mut open)
+        .default_pos([310.0, 40.0])
+        .default_width(560.0)
+        .show(ctx, |ui| body(app, ui));
+    app.state.atlas.open = open;
+}
+
+fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
+    let running = app.atlas.is_running();
+    let setup = &mut app.state.atlas;
+    ui.label("Two geometry parameters of the 3-RPC, varied around the current design; each design's figures of merit over the workspace (the current actuation, limits and bodies).");
+    ui.add_enabled_ui(!running, |ui| {
+        egui::Grid::new("atlas-vary").num_columns(5).show(ui, |ui| {
+            for (k, v) in setup.vary.iter_mut().enumerate() {
+                egui::ComboBox::from_id_salt(("atlas-param", k))
+                    .selected_text(v.name.clone())
+                    .show_ui(ui, |ui| {
+                        for p in Rpc3Geometry::PARAMS {
+                            ui.selectable_value(&mut v.name, p.to_owned(), p);
+                        }
+                    });
+                ui.add(
+                    egui::DragValue::new(&mut v.lo)
+                        .speed(0.005)
+                        .range(0.0..=5.0)
+                        .prefix("from "),
+                );
+                ui.add(
+                    egui::DragValue::new(&mut v.hi)
+                        .speed(0.005)
+                        .range(0.0..=5.0)
+                        .prefix("to "),
+                );
+                ui.add(
+                    egui::DragValue::new(&mut v.count)
+                        .range(1..=101)
+                        .suffix(" values"),
+                );
+                ui.label("m");
+                ui.end_row();
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("workspace grid");
+            for n in &mut setup.grid {
+                ui.add(egui::DragValue::new(n).range(1..=41));
+            }
+        });
+    });
+    let job = setup.job(&app.state.settings);
+    let poses = job.cells() * job.grid.iter().product::<usize>();
+    ui.horizontal(|ui| {
+        if running {
+            if ui.button("Cancel").clicked() {
+                app.atlas.cancel();
+            }
+        } else {
+            let run = ui.button("Run atlas");
+            app.runtime.landmarks.insert("atlas run".into(), run.rect);
+            if run.clicked() {
+                let ctx = ui.ctx().clone();
+                if let Err(e) = app.atlas.start(&ctx, job.clone()) {
+                    app.atlas.status = AtlasStatus::Failed(e);
+                }
+            }
+        }
+        let total = if app.atlas.cells.is_empty() {
+            job.cells()
+        } else {
+            app.atlas.cells.len()
+        };
+        #[allow(clippy::cast_precision_loss)]
+        let f = app.atlas.done as f32 / total.max(1) as f32;
+        ui.add(
+            egui::ProgressBar::new(f)
+                .desired_width(160.0)
+                .text(format!("{}/{total} designs", app.atlas.done)),
+        );
+        ui.label(match &app.atlas.status {
+            AtlasStatus::Idle => format!("{poses} pose evaluations"),
+            AtlasStatus::Running => "running in the background worker".to_owned(),
+            AtlasStatus::Finished(ms) => format!("done in {} s", num(ms / 1e3)),
+            AtlasStatus::Cancelled => "cancelled".to_owned(),
+            AtlasStatus::Failed(e) => format!("⚠ {e}"),
+        });
+    });
+    ui.horizontal(|ui| {
+        ui.label("show");
+        egui::ComboBox::from_id_salt("atlas-merit")
+            .selected_text(app.state.atlas.merit.label())
+            .show_ui(ui, |ui| {
+                for m in Merit::ALL {
+                    ui.selectable_value(&mut app.state.atlas.merit, m, m.label());
+                }
+            });
+    });
+    let Some(job) = app.atlas.job.clone() else {
+        ui.weak("Run the atlas to see its map.");
+        return;
+    };
+    let merit = app.state.atlas.merit;
+    let key = (app.atlas.revision, merit);
+    let [n0, n1] = [job.vary[0].count, job.vary[1].count];
+    if app.atlas.texture.as_ref().is_none_or(|(k, _, _)| *k != key) {
+        let (img, lo, hi) = heat_image(n0, n1, &app.atlas.values(merit));
+        match &mut app.atlas.texture {
+            Some((k, t, r)) => {
+                t.set(img, egui::TextureOptions::NEAREST);
+                *k = key;
+                *r = (lo, hi);
+            }
+            None => {
+                let t = ui
+                    .ctx()
+                    .load_texture("atlas-map", img, egui::TextureOptions::NEAREST);
+                app.atlas.texture = Some((key, t, (lo, hi)));
+            }
+        }
+    }
+    let Some((_, tex, (lo, hi))) = &app.atlas.texture else {
+        return;
+    };
+    let (tex, lo, hi) = (tex.id(), *lo, *hi);
+    if lo.is_finite() {
+        ui.label(format!(
+            "{}: {} … {} (dark to bright)",
+            merit.label(),
+            num(lo),
+            num(hi)
+        ));
+    }
+    let span = |v: &Vary| {
+        #[allow(clippy::cast_precision_loss)]
+        let h = if v.count > 1 {
+            (v.hi - v.lo) / (v.count - 1) as f64
+        } else {
+            0.01
+        };
+        (v.lo - 0.5 * h, v.hi + 0.5 * h, h)
+    };
+    let (x0, x1, hx) = span(&job.vary[0]);
+    let (y0, y1, hy) = span(&job.vary[1]);
+    let best = app.atlas.best;
+    let plot = egui_plot::Plot::new("atlas-plot")
+        .x_axis_label(format!("{} / m", job.vary[0].name))
+        .y_axis_label(format!("{} / m", job.vary[1].name))
+        .allow_scroll(false)
+        .allow_drag(false)
+        .height(360.0)
+        .width(520.0)
+        .show(ui, |p| {
+            #[allow(clippy::cast_possible_truncation)]
+            let size = egui::vec2((x1 - x0).abs() as f32, (y1 - y0).abs() as f32);
+            p.image(egui_plot::PlotImage::new(
+                "atlas",
+                tex,
+                egui_plot::PlotPoint::new(0.5 * (x0 + x1), 0.5 * (y0 + y1)),
+                size,
+            ));
+            if let Some(b) = best
+                && let Some(Some(c)) = app.atlas.cells.get(b)
+            {
+                p.points(
+                    egui_plot::Points::new("best", vec![[c.values[0], c.values[1]]])
+                        .radius(5.0)
+                        .shape(egui_plot::MarkerShape::Diamond)
+                        .color(egui::Color32::WHITE),
+                );
+            }
+            let g = &app.state.settings.rpc3_geometry;
+            let cur = |name: &str| match name {
+                "r_a" => g.r_a,
+                "r_b" => g.r_b,
+                "leg_min" => g.leg_min,
+                _ => g.leg_max,
+            };
+            p.points(
+                egui_plot::Points::new(
+                    "current design",
+                    vec![[cur(&job.vary[0].name), cur(&job.vary[1].name)]],
+                )
+                .radius(4.0)
+                .color(egui::Color32::RED),
+            );
+        });
+    app.runtime
+        .landmarks
+        .insert("atlas map".into(), plot.response.rect);
+    // The cell under the pointer: its numbers; a click loads it.
+    let hovered = plot.response.hover_pos().and_then(|pos| {
+        let v = plot.transform.value_from_position(pos);
+        let ix = ((v.x - x0) / hx).floor();
+        let iy = ((v.y - y0) / hy).floor();
+        #[allow(clippy::cast_precision_loss)]
+        let inside = ix >= 0.0 && iy >= 0.0 && ix < n0 as f64 && iy < n1 as f64;
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        inside.then(|| ix as usize + iy as usize * n0)
+    });
+    if let Some(i) = hovered
+        && let Some(Some(c)) = app.atlas.cells.get(i)
+    {
+        let text = cell_text(&job, c);
+        plot.response
+            .clone()
+            .on_hover_text(format!("{text}\nclick: load this design"));
+        if plot.response.clicked()
+            && let Some(g) = design(&job, c)
+        {
+            app.state.settings.rpc3_geometry = g;
+        }
+    }
+    if let Some(b) = best
+        && let Some(Some(c)) = app.atlas.cells.get(b)
+    {
+        ui.horizontal(|ui| {
+            ui.label(format!(
+                "best GMI: {} = {}, {} = {}: {} (m/s)³",
+                job.vary[0].name,
+                num(c.values[0]),
+                job.vary[1].name,
+                num(c.values[1]),
+                c.gmi.map_or_else(String::new, num)
+            ));
+            if ui.button("load it").clicked()
+                && let Some(g) = design(&job, c)
+            {
+                app.state.settings.rpc3_geometry = g;
+            }
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::plan::InlineBackend;
+
+    /// A small atlas runs through the worker protocol to the end, and its
+    /// cells are those of the direct computation.
+    #[test]
+    fn the_window_s_run_fills_every_cell_as_the_direct_run() {
+        let ctx = egui::Context::default();
+        let mut setup = AtlasSetup::default();
+        setup.vary[0].count = 3;
+        setup.vary[1].count = 2;
+        setup.grid = [3, 3, 3];
+        let s = Settings::default();
+        let job = setup.job(&s);
+        let mut run = AtlasRun::default();
+        run.set_backend(Box::new(InlineBackend::new(
+            web_time::Duration::from_millis(50),
+        )));
+        run.start(&ctx, job.clone()).unwrap();
+        for _ in 0..200 {
+            run.poll();
+            if !run.is_running() {
+                break;
+            }
+        }
+        assert!(
+            matches!(run.status, AtlasStatus::Finished(_)),
+            "{:?}",
+            run.status
+        );
+        let direct = job
+            .run(&std::sync::atomic::AtomicBool::new(false), &|_, _| {})
+            .unwrap()
+            .unwrap();
+        let cells: Vec<Cell> = run.cells.iter().map(|c| c.clone().unwrap()).collect();
+        assert_eq!(cells, direct.cells);
+        assert_eq!(run.best, direct.best);
+        // A cell's design is the base with its two values.
+        let g = design(&job, &cells[5]).unwrap();
+        assert_eq!([g.r_b, g.r_a], cells[5].values);
+        assert!(cell_text(&job, &cells[0]).contains("GMI"));
+    }
+
+    #[test]
+    fn a_cancel_keeps_the_cells_so_far_and_a_bad_setup_starts_nothing() {
+        let ctx = egui::Context::default();
+        let mut run = AtlasRun::default();
+        run.set_backend(Box::new(InlineBackend::new(
+            web_time::Duration::from_millis(1),
+        )));
+        let mut setup = AtlasSetup::default();
+        setup.vary[1].name = "r_b".into();
+        assert!(run.start(&ctx, setup.job(&Settings::default())).is_err());
+        assert_eq!(run.status, AtlasStatus::Idle);
+        let job = AtlasSetup::default().job(&Settings::default());
+        run.start(&ctx, job).unwrap();
+        run.poll();
+        run.cancel();
+        run.poll();
+        assert_eq!(run.status, AtlasStatus::Cancelled);
+        assert!(run.done < run.cells.len());
+    }
+}
