@@ -37,12 +37,14 @@ fn atlas(c: &mut Criterion) {
     use manipulab::atlas::{AtlasJob, Vary};
     use manipulab::robots::rpc3::Rpc3Geometry;
     let job = AtlasJob {
-        base: Rpc3Geometry::default(),
+        design: manipulab::atlas::Design::Rpc3 {
+            geometry: Rpc3Geometry::default(),
+            actuation: Actuation::Mixed,
+        },
         vary: [
             Vary::parse("r_b=0.1:0.3:21").expect("vary"),
             Vary::parse("r_a=0.4:0.6:21").expect("vary"),
         ],
-        actuation: Actuation::Mixed,
         limits: Actuation::Mixed.default_limits(),
         polytope: PolytopeKind::Sum,
         workspace: Workspace::default(),

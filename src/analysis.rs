@@ -11,6 +11,7 @@ use crate::interference::BodySizes;
 use crate::limits::Limit;
 use crate::polytope::P3;
 use crate::robots::KinematicsError;
+use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
 use crate::robots::rpc3::{Actuation, Rpc3, Workspace};
 
 /// Errors of the workspace analyses.
@@ -226,6 +227,47 @@ impl Rpc3Eval<'_> {
         }
         gmi_with(workspace, grid, |p| self.volume(p), progress)
     }
+}
+
+/// The mean of the PU-3RPR's `m` (the whole task polytope's volume, or its
+/// axial or angular part) over a box of poses `(z, α, β)`: eq. 4.6 carried
+/// over to the cable platform, the midpoint rule as for the 3-RPC. With
+/// `bodies`, interfering poses are excluded and counted apart.
+///
+/// # Errors
+/// Four limits needed, a bad grid or body size, or nothing reachable.
+pub fn pu3rpr_gmi(
+    robot: &Pu3rpr,
+    limits: &[Limit],
+    part: TaskPart,
+    bodies: Option<&BodySizes>,
+    workspace: Workspace,
+    grid: [usize; 3],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Gmi, AnalysisError> {
+    if limits.len() != 4 {
+        return Err(InputError::WrongLength {
+            what: "limits",
+            expected: 4,
+            got: limits.len(),
+        }
+        .into());
+    }
+    if let Some(b) = bodies {
+        b.validate()?;
+    }
+    gmi_with(
+        workspace,
+        grid,
+        |x| {
+            robot.inverse_kinematics(x)?;
+            if let Some(b) = bodies {
+                crate::interference::check_pu3rpr(robot, x, b)?;
+            }
+            robot.manipulability(x, limits, part)
+        },
+        progress,
+    )
 }
 
 /// The global manipulability index of the 3-RPC (paper Table 2), in the

@@ -1,12 +1,13 @@
-//! The design atlas (issue #15, item 3): figures of merit of the 3-RPC's
-//! workspace over a grid of two geometry parameters, so that designs can
+//! The design atlas (issue #15, item 3): figures of merit of a
+//! mechanism's workspace (the 3-RPC's positions, or the PU-3RPR's poses
+//! `(z, α, β)`) over a grid of two geometry parameters, so that designs can
 //! be compared — GMI (eq. 4.6), the worst dexterity ζ over the reachable
 //! workspace (eq. 3.5), the fraction of the workspace that is reachable,
 //! non-singular and free of interference ([`crate::interference`]), and
 //! the fraction lost to interference.
 //!
-//! Each cell is a [`Rpc3Geometry`] with the two parameters set, checked by
-//! [`Rpc3::new`] (an impossible design, e.g. `leg_min ≥ leg_max`, is a
+//! Each cell is a geometry with the two parameters set, checked by
+//! [`Rpc3::new`] or [`Pu3rpr::new`] (an impossible design, e.g. `leg_min ≥ leg_max`, is a
 //! cell with its error, not a failed atlas), evaluated on the same
 //! workspace grid as `gmi` and with the same midpoint rule, so a cell's
 //! GMI is exactly `gmi`'s on that design (tested). Cells are computed on
@@ -23,10 +24,12 @@ use crate::interference::BodySizes;
 use crate::limits::Limit;
 use crate::polytope::P3;
 use crate::robots::KinematicsError;
+use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry, TaskPart};
 use crate::robots::rpc3::{Actuation, Rpc3, Rpc3Geometry, Workspace};
 
-/// One varied parameter: its name ([`Rpc3Geometry::PARAMS`]) and `count`
-/// equally spaced values from `lo` to `hi` (both included).
+/// One varied parameter: its name ([`Rpc3Geometry::PARAMS`] or
+/// [`Pu3rprGeometry::PARAMS`]) and `count` equally spaced values from `lo`
+/// to `hi` (both included).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Vary {
     /// Parameter name.
@@ -47,11 +50,12 @@ pub const MAX_VALUES: usize = 1000;
 pub const MAX_ATLAS_POSES: usize = 50_000_000;
 
 impl Vary {
-    /// Parse `NAME=LO:HI:COUNT` (e.g. `r_b=0.1:0.3:21`).
+    /// Parse `NAME=LO:HI:COUNT` (e.g. `r_b=0.1:0.3:21`); the name is
+    /// checked against the mechanism's by [`AtlasJob::validate`].
     ///
     /// # Errors
-    /// A malformed text, an unknown name, non-finite or absurd values, a
-    /// count of 0 or above [`MAX_VALUES`].
+    /// A malformed text, non-finite or absurd values, a count of 0 or
+    /// above [`MAX_VALUES`].
     pub fn parse(text: &str) -> Result<Self, String> {
         let (name, range) = text
             .split_once('=')
@@ -81,12 +85,11 @@ impl Vary {
         Ok(v)
     }
 
-    /// Check the name, the values (within ±1e3 m) and the count.
+    /// Check the values (within ±1e3 m) and the count.
     ///
     /// # Errors
     /// As [`Vary::parse`].
     pub fn validate(&self) -> Result<(), InputError> {
-        Rpc3Geometry::default().set(&self.name, 0.0)?;
         for v in [self.lo, self.hi] {
             if !v.is_finite() {
                 return Err(InputError::NonFinite {
@@ -163,24 +166,98 @@ pub struct Atlas {
     pub poses: usize,
 }
 
-/// What an atlas evaluates at every design: the 3-RPC's actuation,
-/// limits, polytope, and the workspace grid. A serde value, so it crosses
-/// the worker's protocol ([`crate::worker::Task::Atlas`]).
+/// The mechanism an atlas varies, with what it keeps fixed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Design {
+    /// The 3-RPC: the geometry the parameters vary around, and its
+    /// actuated joints. The workspace is in positions (m).
+    Rpc3 {
+        /// The base design.
+        geometry: Rpc3Geometry,
+        /// Actuated joints.
+        actuation: Actuation,
+    },
+    /// The PU-3RPR: the geometry, and which part of its polytope is `m`.
+    /// The workspace is in poses `(z, α, β)` (m, rad, rad).
+    Pu3rpr {
+        /// The base design.
+        geometry: Pu3rprGeometry,
+        /// The whole polytope's volume, or its axial or angular part.
+        part: TaskPart,
+    },
+}
+
+impl Design {
+    /// The names of the parameters it may vary.
+    pub fn params(&self) -> &'static [&'static str] {
+        match self {
+            Self::Rpc3 { .. } => &Rpc3Geometry::PARAMS,
+            Self::Pu3rpr { .. } => &Pu3rprGeometry::PARAMS,
+        }
+    }
+
+    /// Set parameter `name` of the base geometry.
+    ///
+    /// # Errors
+    /// An unknown name.
+    pub fn set(&mut self, name: &str, v: f64) -> Result<(), InputError> {
+        match self {
+            Self::Rpc3 { geometry, .. } => geometry.set(name, v),
+            Self::Pu3rpr { geometry, .. } => geometry.set(name, v),
+        }
+    }
+
+    /// The value of parameter `name` in the base geometry.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        match self {
+            Self::Rpc3 { geometry, .. } => geometry.get(name),
+            Self::Pu3rpr { geometry, .. } => geometry.get(name),
+        }
+    }
+
+    /// The mechanism's name in the CLI (`rpc3`, `pu3rpr`).
+    pub fn robot(&self) -> &'static str {
+        match self {
+            Self::Rpc3 { .. } => "rpc3",
+            Self::Pu3rpr { .. } => "pu3rpr",
+        }
+    }
+}
+
+/// The PU-3RPR's default atlas workspace: `z ∈ [0.45, 0.65]` m, α and β
+/// within ±0.35 rad (the ranges of sec. 8.3's planning meshgrid).
+pub fn pu3rpr_workspace() -> Workspace {
+    Workspace {
+        min: [0.45, -0.35, -0.35],
+        max: [0.65, 0.35, 0.35],
+    }
+}
+
+/// A cell's mechanism, built once per cell.
+enum Built {
+    Rpc3(Rpc3, Actuation),
+    Pu3rpr(Pu3rpr, TaskPart),
+}
+
+/// What an atlas evaluates at every design: the mechanism and what it
+/// keeps fixed, the limits, the polytope, and the workspace grid. A serde
+/// value, so it crosses the worker's protocol
+/// ([`crate::worker::Task::Atlas`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AtlasJob {
-    /// The design the two parameters are varied around.
-    pub base: Rpc3Geometry,
+    /// The mechanism and the design the two parameters vary around.
+    pub design: Design,
     /// The two varied parameters (distinct).
     pub vary: [Vary; 2],
-    /// Actuated joints.
-    pub actuation: Actuation,
     /// Speed limits, one per actuator.
     pub limits: Vec<Limit>,
     /// Which polytope gives `m` and ζ.
     pub polytope: PolytopeKind,
-    /// The workspace box.
+    /// The workspace box: positions (3-RPC) or poses `(z, α, β)`
+    /// (PU-3RPR).
     pub workspace: Workspace,
-    /// Grid counts along x, y, z (cell midpoints).
+    /// Grid counts along each coordinate (cell midpoints).
     pub grid: [usize; 3],
     /// The bodies checked for interference at every pose.
     #[serde(default)]
@@ -197,6 +274,10 @@ impl AtlasJob {
     pub fn validate(&self) -> Result<(), InputError> {
         for v in &self.vary {
             v.validate()?;
+            if !self.design.params().contains(&v.name.as_str()) {
+                // The robot's own error names its parameters.
+                self.design.clone().set(&v.name, 0.0)?;
+            }
         }
         if self.vary[0].name == self.vary[1].name {
             return Err(InputError::UnknownParameter {
@@ -204,11 +285,21 @@ impl AtlasJob {
                 known: "two different parameters",
             });
         }
-        if self.limits.len() != self.actuation.count() {
+        let actuators = match &self.design {
+            Design::Rpc3 { actuation, .. } => actuation.count(),
+            Design::Pu3rpr { .. } => 4,
+        };
+        if self.limits.len() != actuators {
             return Err(InputError::WrongLength {
                 what: "limits",
-                expected: self.actuation.count(),
+                expected: actuators,
                 got: self.limits.len(),
+            });
+        }
+        if matches!(self.design, Design::Pu3rpr { .. }) && self.polytope != PolytopeKind::Sum {
+            return Err(InputError::UnknownParameter {
+                name: "consistent".into(),
+                known: "the PU-3RPR atlas uses its task polytope (--polytope sum)",
             });
         }
         for l in &self.limits {
@@ -244,11 +335,17 @@ impl AtlasJob {
     pub fn cell(&self, i: usize) -> Cell {
         let (a, b) = (self.vary[0].values(), self.vary[1].values());
         let values = [a[i % a.len()], b[i / a.len()]];
-        let mut g = self.base.clone();
+        let mut d = self.design.clone();
         let robot = (|| {
-            g.set(&self.vary[0].name, values[0])?;
-            g.set(&self.vary[1].name, values[1])?;
-            Rpc3::new(g)
+            d.set(&self.vary[0].name, values[0])?;
+            d.set(&self.vary[1].name, values[1])?;
+            Ok::<_, InputError>(match d {
+                Design::Rpc3 {
+                    geometry,
+                    actuation,
+                } => Built::Rpc3(Rpc3::new(geometry)?, actuation),
+                Design::Pu3rpr { geometry, part } => Built::Pu3rpr(Pu3rpr::new(geometry)?, part),
+            })
         })();
         let robot = match robot {
             Ok(r) => r,
@@ -329,15 +426,30 @@ impl AtlasJob {
 
     /// `m` and ζ at one pose (the same `m` and the same exclusions as
     /// `gmi`: out of reach, then interference, then singular).
-    fn evaluate(&self, robot: &Rpc3, p: P3) -> Result<(f64, f64), KinematicsError> {
-        robot.inverse_kinematics(p)?;
-        crate::interference::check_rpc3(robot, p, &self.bodies)?;
-        let model = robot.velocity_model(p, self.actuation, &self.limits)?;
-        let s = match self.polytope {
-            PolytopeKind::Sum => model.mixed_polytope()?.summary(),
-            PolytopeKind::Consistent => model.consistent_polytope()?.summary()?,
-        };
-        Ok((s.volume, s.dexterity))
+    fn evaluate(&self, robot: &Built, p: P3) -> Result<(f64, f64), KinematicsError> {
+        match robot {
+            Built::Rpc3(robot, actuation) => {
+                robot.inverse_kinematics(p)?;
+                crate::interference::check_rpc3(robot, p, &self.bodies)?;
+                let model = robot.velocity_model(p, *actuation, &self.limits)?;
+                let s = match self.polytope {
+                    PolytopeKind::Sum => model.mixed_polytope()?.summary(),
+                    PolytopeKind::Consistent => model.consistent_polytope()?.summary()?,
+                };
+                Ok((s.volume, s.dexterity))
+            }
+            Built::Pu3rpr(robot, part) => {
+                robot.inverse_kinematics(p)?;
+                crate::interference::check_pu3rpr(robot, p, &self.bodies)?;
+                let z = robot.polytope(p, &self.limits)?;
+                let s = match part {
+                    TaskPart::Volume => z.summary(),
+                    TaskPart::Axial => z.project(&[0])?.summary(),
+                    TaskPart::Angular => z.project(&[1, 2])?.summary(),
+                };
+                Ok((s.volume, s.dexterity))
+            }
+        }
     }
 
     /// The whole atlas; `progress(done, total)` after every cell, and a
@@ -390,9 +502,11 @@ mod tests {
 
     fn job(vary: [Vary; 2], grid: [usize; 3]) -> AtlasJob {
         AtlasJob {
-            base: Rpc3Geometry::default(),
+            design: Design::Rpc3 {
+                geometry: Rpc3Geometry::default(),
+                actuation: Actuation::Mixed,
+            },
             vary,
-            actuation: Actuation::Mixed,
             limits: Actuation::Mixed.default_limits(),
             polytope: PolytopeKind::Sum,
             workspace: Workspace::default(),
@@ -409,7 +523,6 @@ mod tests {
         assert_relative_eq!(v.values()[10], 0.2, epsilon = 1e-15);
         for (text, want) in [
             ("r_b", "NAME=LO:HI:COUNT"),
-            ("r_x=0:1:3", "unknown parameter 'r_x'"),
             ("r_b=0:1e300:3", "within ±1e3"),
             ("r_b=0:nan:3", "not a finite number"),
             ("r_b=0:1:0", "1 to 1000"),
@@ -419,6 +532,61 @@ mod tests {
             let e = Vary::parse(text).unwrap_err();
             assert!(e.contains(want), "{text}: {e}");
         }
+        // Names are the mechanism's, checked with the job.
+        let mut j = job(
+            [
+                Vary::parse("r_x=0:1:3").unwrap(),
+                Vary::parse("r_a=0.4:0.6:3").unwrap(),
+            ],
+            [2, 2, 2],
+        );
+        let e = j.validate().unwrap_err().to_string();
+        assert!(e.contains("unknown parameter 'r_x'"), "{e}");
+        j.vary[0] = Vary::parse("r_a=0.4:0.6:3").unwrap();
+        assert!(j.validate().unwrap_err().to_string().contains("twice"));
+    }
+
+    #[test]
+    fn a_pu3rpr_cell_equals_its_gmi_over_poses() {
+        let j = AtlasJob {
+            design: Design::Pu3rpr {
+                geometry: Pu3rprGeometry::default(),
+                part: TaskPart::Angular,
+            },
+            vary: [
+                Vary::parse("platform_radius=0.15:0.25:3").unwrap(),
+                Vary::parse("cylinder_max=0.7:0.9:2").unwrap(),
+            ],
+            limits: Pu3rpr::default().default_limits(),
+            polytope: PolytopeKind::Sum,
+            workspace: pu3rpr_workspace(),
+            grid: [4, 4, 4],
+            bodies: BodySizes::default(),
+        };
+        let c = j.cell(1);
+        assert_eq!(c.values, [0.2, 0.7]);
+        let mut g = Pu3rprGeometry::default();
+        g.cylinder_length[1] = 0.7;
+        let gmi = crate::analysis::pu3rpr_gmi(
+            &Pu3rpr::new(g).unwrap(),
+            &j.limits,
+            TaskPart::Angular,
+            Some(&BodySizes::default()),
+            pu3rpr_workspace(),
+            [4, 4, 4],
+            &|_, _| {},
+        )
+        .unwrap();
+        assert_eq!(c.gmi, Some(gmi.gmi));
+        // A 3-RPC name is not the PU-3RPR's.
+        let mut bad = j.clone();
+        bad.vary[0] = Vary::parse("r_b=0.1:0.2:2").unwrap();
+        assert!(
+            bad.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("platform_radius")
+        );
     }
 
     #[test]

@@ -334,7 +334,18 @@ fn plan_bad_input() {
         (&["plan", "--method", "brute"], "brute force"),
         (&["plan", "--method", "annealing"], "annealing"),
         (&["plan", "--robot", "rpc3"], "rpc3"),
-        (&["gmi", "--robot", "pu3rpr"], "rpc3 only"),
+        (
+            &[
+                "gmi",
+                "--robot",
+                "pu3rpr",
+                "--workspace",
+                "2,3,0,0,0,0",
+                "--grid",
+                "2,1,1",
+            ],
+            "reachable",
+        ),
     ];
     assert_one_line_errors(cases);
 }
@@ -509,5 +520,62 @@ fn clearance_and_interference_reach_the_json() {
             "margin",
         ),
         (&["gmi", "--bodies", "margin=1e308"], "margin"),
+    ]);
+}
+
+/// Issue #15: the PU-3RPR's atlas over poses (z, α, β): a cell equals
+/// `gmi --robot pu3rpr --geometry` on its design; flags of the other robot
+/// are errors.
+#[test]
+fn pu3rpr_atlas_cells_equal_its_gmi() {
+    let a = json(&[
+        "atlas",
+        "--robot",
+        "pu3rpr",
+        "--vary",
+        "platform_radius=0.15:0.25:2",
+        "--vary",
+        "base_radius=0.45:0.55:2",
+        "--grid",
+        "4,4,4",
+        "--json",
+    ]);
+    assert_eq!(a["robot"], "pu3rpr");
+    let cells = a["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 4);
+    for cell in cells {
+        let v = cell["values"].as_array().unwrap();
+        let geometry = format!("platform_radius={},base_radius={}", v[0], v[1]);
+        let g = json(&[
+            "gmi",
+            "--robot",
+            "pu3rpr",
+            "--grid",
+            "4,4,4",
+            "--geometry",
+            &geometry,
+            "--json",
+        ]);
+        assert_eq!(cell["gmi"], g["gmi"], "{geometry}");
+        assert!(g["gmi"].as_f64().unwrap() > 0.0);
+    }
+    assert_one_line_errors(&[
+        (
+            &["gmi", "--robot", "pu3rpr", "--actuation", "mixed"],
+            "--actuation",
+        ),
+        (&["gmi", "--index", "axial"], "--index"),
+        (
+            &[
+                "atlas",
+                "--robot",
+                "pu3rpr",
+                "--vary",
+                "r_b=0.1:0.2:2",
+                "--vary",
+                "r_a=0.4:0.5:2",
+            ],
+            "platform_radius",
+        ),
     ]);
 }

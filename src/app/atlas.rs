@@ -7,14 +7,15 @@
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
 
-use crate::atlas::{AtlasJob, Cell, Vary};
+use crate::atlas::{AtlasJob, Cell, Design, Vary};
 use crate::indices::PolytopeKind;
+use crate::robots::pu3rpr::{Pu3rprGeometry, TaskPart};
 use crate::robots::rpc3::{Rpc3Geometry, Workspace};
 use crate::worker::{AtlasTask, Event, Request};
 
 use super::color::heat_image;
 use super::format::num;
-use super::model::{Excluded, Settings};
+use super::model::{Excluded, RobotKind, Settings};
 use super::plan::{PlannerBackend, default_backend};
 
 /// Which figure of merit the heat map shows.
@@ -44,7 +45,7 @@ impl Merit {
     /// Its name.
     pub fn label(self) -> &'static str {
         match self {
-            Self::Gmi => "GMI (m/s)³",
+            Self::Gmi => "GMI",
             Self::WorstDexterity => "worst ζ",
             Self::Reachable => "reachable & free share",
             Self::Interfering => "interfering share",
@@ -94,20 +95,55 @@ impl Default for AtlasSetup {
 }
 
 impl AtlasSetup {
-    /// The job for the app's 3-RPC settings: their geometry around which
-    /// the two parameters vary, actuation, limits and body sizes, over the
-    /// paper's workspace.
+    /// The job for the app's settings: the current robot and its geometry
+    /// around which the two parameters vary, actuation, limits and body
+    /// sizes, over the default workspace (the paper's for the 3-RPC).
     pub fn job(&self, s: &Settings) -> AtlasJob {
+        let (design, workspace) = match s.robot {
+            RobotKind::Rpc3 => (
+                Design::Rpc3 {
+                    geometry: s.rpc3_geometry.clone(),
+                    actuation: s.actuation,
+                },
+                Workspace::default(),
+            ),
+            RobotKind::Pu3rpr => (
+                Design::Pu3rpr {
+                    geometry: s.pu_geometry.clone(),
+                    part: TaskPart::Volume,
+                },
+                crate::atlas::pu3rpr_workspace(),
+            ),
+        };
         AtlasJob {
-            base: s.rpc3_geometry.clone(),
+            design,
             vary: self.vary.clone(),
-            actuation: s.actuation,
             limits: s.limits(),
             polytope: PolytopeKind::Sum,
-            workspace: Workspace::default(),
+            workspace,
             grid: self.grid,
             bodies: s.bodies.clone(),
         }
+    }
+
+    /// Parameters of the robot shown: the setup's if they are its, else
+    /// that robot's defaults (base and platform radii).
+    fn fit(&mut self, robot: RobotKind) {
+        let params: &[&str] = match robot {
+            RobotKind::Rpc3 => &Rpc3Geometry::PARAMS,
+            RobotKind::Pu3rpr => &Pu3rprGeometry::PARAMS,
+        };
+        if self.vary.iter().all(|v| params.contains(&v.name.as_str())) {
+            return;
+        }
+        let (a, b) = match robot {
+            RobotKind::Rpc3 => ("r_b", "r_a"),
+            RobotKind::Pu3rpr => ("platform_radius", "base_radius"),
+        };
+        self.vary[0].name = a.to_owned();
+        self.vary[1].name = b.to_owned();
+        [self.vary[0].lo, self.vary[0].hi] = [0.1, 0.3];
+        [self.vary[1].lo, self.vary[1].hi] = [0.4, 0.6];
     }
 }
 
@@ -256,11 +292,25 @@ impl AtlasRun {
 }
 
 /// A cell's design: the base geometry with the two values set.
-fn design(job: &AtlasJob, cell: &Cell) -> Option<Rpc3Geometry> {
-    let mut g = job.base.clone();
-    g.set(&job.vary[0].name, cell.values[0]).ok()?;
-    g.set(&job.vary[1].name, cell.values[1]).ok()?;
-    Some(g)
+fn design(job: &AtlasJob, cell: &Cell) -> Option<Design> {
+    let mut d = job.design.clone();
+    d.set(&job.vary[0].name, cell.values[0]).ok()?;
+    d.set(&job.vary[1].name, cell.values[1]).ok()?;
+    Some(d)
+}
+
+/// Load a design into the settings (its robot's geometry).
+fn load(s: &mut Settings, d: Design) {
+    match d {
+        Design::Rpc3 { geometry, .. } => {
+            s.robot = RobotKind::Rpc3;
+            s.rpc3_geometry = geometry;
+        }
+        Design::Pu3rpr { geometry, .. } => {
+            s.robot = RobotKind::Pu3rpr;
+            s.pu_geometry = geometry;
+        }
+    }
 }
 
 /// A cell's numbers in words.
@@ -278,7 +328,7 @@ fn cell_text(job: &AtlasJob, c: &Cell) -> String {
     }
     let opt = |v: Option<f64>| v.map_or_else(|| "—".to_owned(), num);
     s.push_str(&format!(
-        "GMI {} (m/s)³\nworst ζ {}\nreachable & free {:.1} %\ninterfering {:.1} %",
+        "GMI {}\nworst ζ {}\nreachable & free {:.1} %\ninterfering {:.1} %",
         opt(c.gmi),
         opt(c.worst_dexterity),
         100.0 * c.reachable,
@@ -287,8 +337,8 @@ fn cell_text(job: &AtlasJob, c: &Cell) -> String {
     s
 }
 
-/// The atlas window (Explore mode, 3-RPC). Clicking a cell loads its
-/// design into `settings`.
+/// The atlas window (Explore mode). Clicking a cell loads its design into
+/// the settings.
 pub(super) fn window(app: &mut super::ManipulabApp, ctx: &egui::Context) {
     let mut open = app.state.atlas.open;
     if !open {
@@ -304,16 +354,31 @@ pub(super) fn window(app: &mut super::ManipulabApp, ctx: &egui::Context) {
 
 fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     let running = app.atlas.is_running();
+    let robot = app.state.settings.robot;
     let setup = &mut app.state.atlas;
-    ui.label("Two geometry parameters of the 3-RPC, varied around the current design; each design's figures of merit over the workspace (the current actuation, limits and bodies).");
+    if !running {
+        setup.fit(robot);
+    }
+    let params: &[&str] = match robot {
+        RobotKind::Rpc3 => &Rpc3Geometry::PARAMS,
+        RobotKind::Pu3rpr => &Pu3rprGeometry::PARAMS,
+    };
+    ui.label(format!(
+        "Two geometry parameters of the {}, varied around the current design; each design's figures of merit over the workspace{} (the current limits and bodies).",
+        robot.label(),
+        match robot {
+            RobotKind::Rpc3 => "",
+            RobotKind::Pu3rpr => " of poses z ∈ [0.45, 0.65] m, α, β within ±0.35 rad",
+        }
+    ));
     ui.add_enabled_ui(!running, |ui| {
         egui::Grid::new("atlas-vary").num_columns(5).show(ui, |ui| {
             for (k, v) in setup.vary.iter_mut().enumerate() {
                 egui::ComboBox::from_id_salt(("atlas-param", k))
                     .selected_text(v.name.clone())
                     .show_ui(ui, |ui| {
-                        for p in Rpc3Geometry::PARAMS {
-                            ui.selectable_value(&mut v.name, p.to_owned(), p);
+                        for p in params {
+                            ui.selectable_value(&mut v.name, (*p).to_owned(), *p);
                         }
                     });
                 ui.add(
@@ -438,6 +503,7 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     let (x0, x1, hx) = span(&job.vary[0]);
     let (y0, y1, hy) = span(&job.vary[1]);
     let best = app.atlas.best;
+    let now = app.state.atlas.job(&app.state.settings).design;
     let plot = egui_plot::Plot::new("atlas-plot")
         .x_axis_label(format!("{} / m", job.vary[0].name))
         .y_axis_label(format!("{} / m", job.vary[1].name))
@@ -464,21 +530,14 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                         .color(egui::Color32::WHITE),
                 );
             }
-            let g = &app.state.settings.rpc3_geometry;
-            let cur = |name: &str| match name {
-                "r_a" => g.r_a,
-                "r_b" => g.r_b,
-                "leg_min" => g.leg_min,
-                _ => g.leg_max,
-            };
-            p.points(
-                egui_plot::Points::new(
-                    "current design",
-                    vec![[cur(&job.vary[0].name), cur(&job.vary[1].name)]],
-                )
-                .radius(4.0)
-                .color(egui::Color32::RED),
-            );
+            let cur = |name: &str| now.get(name);
+            if let (Some(a), Some(b)) = (cur(&job.vary[0].name), cur(&job.vary[1].name)) {
+                p.points(
+                    egui_plot::Points::new("current design", vec![[a, b]])
+                        .radius(4.0)
+                        .color(egui::Color32::RED),
+                );
+            }
         });
     app.runtime
         .landmarks
@@ -501,9 +560,9 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
             .clone()
             .on_hover_text(format!("{text}\nclick: load this design"));
         if plot.response.clicked()
-            && let Some(g) = design(&job, c)
+            && let Some(d) = design(&job, c)
         {
-            app.state.settings.rpc3_geometry = g;
+            load(&mut app.state.settings, d);
         }
     }
     if let Some(b) = best
@@ -511,7 +570,7 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     {
         ui.horizontal(|ui| {
             ui.label(format!(
-                "best GMI: {} = {}, {} = {}: {} (m/s)³",
+                "best GMI: {} = {}, {} = {}: {}",
                 job.vary[0].name,
                 num(c.values[0]),
                 job.vary[1].name,
@@ -519,9 +578,9 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                 c.gmi.map_or_else(String::new, num)
             ));
             if ui.button("load it").clicked()
-                && let Some(g) = design(&job, c)
+                && let Some(d) = design(&job, c)
             {
-                app.state.settings.rpc3_geometry = g;
+                load(&mut app.state.settings, d);
             }
         });
     }
@@ -567,8 +626,8 @@ mod tests {
         assert_eq!(cells, direct.cells);
         assert_eq!(run.best, direct.best);
         // A cell's design is the base with its two values.
-        let g = design(&job, &cells[5]).unwrap();
-        assert_eq!([g.r_b, g.r_a], cells[5].values);
+        let d = design(&job, &cells[5]).unwrap();
+        assert_eq!([d.get("r_b"), d.get("r_a")], cells[5].values.map(Some));
         assert!(cell_text(&job, &cells[0]).contains("GMI"));
     }
 

@@ -730,7 +730,7 @@ impl ManipulabApp {
                     ui.allocate_ui(half, |ui| self.view_3d(ui, View::Velocity, rs));
                 });
             });
-        if self.state.mode == Mode::Explore && self.state.settings.robot == RobotKind::Rpc3 {
+        if self.state.mode == Mode::Explore {
             atlas::window(self, &ctx);
         }
 

@@ -1,16 +1,17 @@
 //! `manipulab atlas`: the design atlas (figures of merit over two varied
-//! geometry parameters of the 3-RPC).
+//! geometry parameters of the 3-RPC or the PU-3RPR).
 
 use std::fmt::Write as _;
 use std::sync::atomic::AtomicBool;
 
-use crate::atlas::{AtlasJob, Vary};
+use crate::atlas::{AtlasJob, Design, Vary};
 use crate::numfmt::fixed;
+use crate::robots::pu3rpr::TaskPart;
 use crate::robots::rpc3::Workspace;
 use clap::Args;
 use serde_json::json;
 
-use super::args::{Common, Counts, Numbers};
+use super::args::{Common, Counts, Numbers, Robot};
 use super::output::{Failure, limits_json, usage};
 
 /// A varied parameter, `NAME=LO:HI:COUNT`.
@@ -29,8 +30,9 @@ pub(super) struct AtlasArgs {
     #[command(flatten)]
     common: Common,
     /// A varied parameter, NAME=LO:HI:COUNT, twice (the first varies along
-    /// the rows' cells): r_a, r_b, leg_min or leg_max, in m, 1 to 1000
-    /// values each; at most 5e7 pose evaluations in all.
+    /// the rows' cells), 1 to 1000 values each; at most 5e7 pose
+    /// evaluations in all. rpc3: r_a, r_b, leg_min, leg_max (m). pu3rpr:
+    /// the names of --geometry.
     #[arg(
         long,
         value_name = "NAME=LO:HI:COUNT",
@@ -42,12 +44,21 @@ pub(super) struct AtlasArgs {
     /// Workspace grid counts along x, y, z for each design.
     #[arg(long, value_name = "NX,NY,NZ", default_value = "11,11,11")]
     grid: Counts,
-    /// Workspace box in metres. Default: the paper's.
+    /// Workspace box, as `gmi --workspace` (rpc3: metres; pu3rpr: z in m,
+    /// α and β in rad).
     #[arg(long, value_name = "X0,X1,Y0,Y1,Z0,Z1", allow_hyphen_values = true)]
     workspace: Option<Numbers<6>>,
+    /// pu3rpr: which m: volume, axial or angular (as `gmi --index`).
+    #[arg(long)]
+    index: Option<TaskPart>,
     /// Print CSV (one row per design) instead of a table.
     #[arg(long, conflicts_with = "json")]
     csv: bool,
+}
+
+/// `--actuation` is the 3-RPC's, `--index` the PU-3RPR's.
+pub(super) fn check_applicable(a: &AtlasArgs, given: &dyn Fn(&str) -> bool) -> Result<(), Failure> {
+    super::gmi::robot_flags(&a.common, a.index.is_some(), given)
 }
 
 /// Run `atlas`.
@@ -59,17 +70,31 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
             a.vary.len()
         )));
     };
-    c.rpc3("atlas")?;
+    let (design, default_box) = match c.robot {
+        Robot::Rpc3 => (
+            Design::Rpc3 {
+                geometry: c.rpc3_geometry()?,
+                actuation: c.actuation,
+            },
+            Workspace::default(),
+        ),
+        Robot::Pu3rpr => (
+            Design::Pu3rpr {
+                geometry: c.pu3rpr()?.geometry().clone(),
+                part: a.index.unwrap_or_default(),
+            },
+            crate::atlas::pu3rpr_workspace(),
+        ),
+    };
     let workspace = match a.workspace {
-        None => Workspace::default(),
+        None => default_box,
         Some(Numbers(w)) => {
             Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))?
         }
     };
     let job = AtlasJob {
-        base: c.rpc3_geometry()?,
+        design,
         vary: [x.0.clone(), y.0.clone()],
-        actuation: c.actuation,
         limits: c.limits()?,
         polytope: c.polytope,
         workspace,
@@ -94,11 +119,25 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
     bar.finish_and_clear();
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let [n0, n1] = [&atlas.vary[0].name, &atlas.vary[1].name];
+    let (w0, w1) = (n0.chars().count().max(10), n1.chars().count().max(10));
+    let (what, gmi_unit) = match &job.design {
+        Design::Rpc3 { actuation, .. } => (
+            format!("3-RPC, {actuation} actuation, {} polytope,", c.polytope),
+            "(m/s)^3",
+        ),
+        Design::Pu3rpr { part, .. } => (
+            format!("PU-3RPR, {part} index,"),
+            match part {
+                TaskPart::Volume => "m·rad^2/s^3",
+                TaskPart::Axial => "m/s",
+                TaskPart::Angular => "rad^2/s^2",
+            },
+        ),
+    };
     if c.json {
         let v = json!({
-            "robot": "rpc3",
-            "geometry": job.base,
-            "actuation": c.actuation.to_string(),
+            "robot": job.design.robot(),
+            "design": job.design,
             "polytope": c.polytope.to_string(),
             "limits": limits_json(&job.limits),
             "vary": atlas.vary,
@@ -109,7 +148,7 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
             "best": atlas.best,
             "poses": atlas.poses,
             "wall_ms": wall_ms,
-            "units": {"values": "m", "gmi": "(m/s)^3"},
+            "units": {"values": "m", "gmi": gmi_unit},
         });
         return Ok(format!("{v:#}\n"));
     }
@@ -137,25 +176,19 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
     }
     let _ = writeln!(
         o,
-        "3-RPC design atlas, {} actuation, {} polytope: {} × {} designs over a {}×{}×{} grid",
-        c.actuation,
-        c.polytope,
-        atlas.vary[0].count,
-        atlas.vary[1].count,
-        job.grid[0],
-        job.grid[1],
-        job.grid[2]
+        "{what} design atlas: {} × {} designs over a {}×{}×{} grid",
+        atlas.vary[0].count, atlas.vary[1].count, job.grid[0], job.grid[1], job.grid[2]
     );
     let _ = writeln!(
         o,
-        "  {n0:>10} {n1:>10} {:>12} {:>10} {:>10} {:>11}",
+        "  {n0:>w0$} {n1:>w1$} {:>12} {:>10} {:>10} {:>11}",
         "GMI", "worst ζ", "reachable", "interfering"
     );
     for cell in &atlas.cells {
         let opt = |v: Option<f64>| v.map_or_else(|| "—".to_owned(), |x| fixed(x, 6));
         let _ = write!(
             o,
-            "  {:>10} {:>10} {:>12} {:>10} {:>9.1}% {:>10.1}%",
+            "  {:>w0$} {:>w1$} {:>12} {:>10} {:>9.1}% {:>10.1}%",
             fixed(cell.values[0], 4),
             fixed(cell.values[1], 4),
             opt(cell.gmi),
@@ -173,7 +206,7 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
             let cell = &atlas.cells[b];
             let _ = writeln!(
                 o,
-                "  best GMI: {n0} = {}, {n1} = {}: {} (m/s)^3",
+                "  best GMI: {n0} = {}, {n1} = {}: {} {gmi_unit}",
                 fixed(cell.values[0], 4),
                 fixed(cell.values[1], 4),
                 cell.gmi.map_or_else(String::new, |g| fixed(g, 6))

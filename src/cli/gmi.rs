@@ -4,11 +4,12 @@ use std::fmt::Write as _;
 
 use crate::analysis::Rpc3Eval;
 use crate::numfmt::fixed;
+use crate::robots::pu3rpr::TaskPart;
 use crate::robots::rpc3::Workspace;
 use clap::Args;
 use serde_json::json;
 
-use super::args::{Common, Counts, Numbers};
+use super::args::{Common, Counts, Numbers, Robot};
 use super::output::{Failure, fail, limits_json, usage};
 
 #[derive(Debug, Args)]
@@ -19,16 +20,47 @@ pub(super) struct GmiArgs {
     /// samples in all.
     #[arg(long, value_name = "NX,NY,NZ", default_value = "41,41,41")]
     grid: Counts,
-    /// Workspace box in metres. Default: the paper's, a 0.15 m square
-    /// around the axis and z ∈ [0.4, 0.6].
+    /// Workspace box: X0,X1,Y0,Y1,Z0,Z1 in metres (rpc3; default the
+    /// paper's, a 0.15 m square around the axis and z ∈ [0.4, 0.6]), or
+    /// Z0,Z1,ALPHA0,ALPHA1,BETA0,BETA1 in m and rad (pu3rpr; default
+    /// z ∈ [0.45, 0.65], α and β within ±0.35).
     #[arg(long, value_name = "X0,X1,Y0,Y1,Z0,Z1", allow_hyphen_values = true)]
     workspace: Option<Numbers<6>>,
+    /// pu3rpr: which m is averaged: volume (the whole task polytope),
+    /// axial (ż) or angular (α̇, β̇).
+    #[arg(long)]
+    index: Option<TaskPart>,
+}
+
+/// `--actuation` is the 3-RPC's, `--index` the PU-3RPR's.
+pub(super) fn check_applicable(a: &GmiArgs, given: &dyn Fn(&str) -> bool) -> Result<(), Failure> {
+    robot_flags(&a.common, a.index.is_some(), given)
+}
+
+/// The flags one robot has and the other has not.
+pub(super) fn robot_flags(
+    c: &Common,
+    index: bool,
+    given: &dyn Fn(&str) -> bool,
+) -> Result<(), Failure> {
+    match c.robot {
+        Robot::Pu3rpr if given("actuation") => Err(usage(
+            &"--actuation applies to --robot rpc3 only (the PU-3RPR has one actuation: three cables and the cylinder)",
+        )),
+        Robot::Rpc3 if index => Err(usage(
+            &"--index applies to --robot pu3rpr only (the 3-RPC's m is its polytope's volume)",
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Run `gmi`.
 pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
     let c = &a.common;
     let limits = c.limits()?;
+    if let Robot::Pu3rpr = c.robot {
+        return pu3rpr(a, &limits);
+    }
     let workspace = match a.workspace {
         None => Workspace::default(),
         Some(Numbers(w)) => {
@@ -96,6 +128,95 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
     let _ = writeln!(
         o,
         "  excluded  {:>12}  (outside the leg-length limits)",
+        g.excluded
+    );
+    let _ = writeln!(
+        o,
+        "  interfering {:>10}  (two bodies closer than {} m)",
+        g.excluded_interference,
+        fixed(bodies.margin, 6)
+    );
+    let _ = writeln!(o, "  singular  {:>12}", g.singular);
+    let _ = writeln!(o, "  wall time {:>12.1}  ms", wall_ms);
+    Ok(o)
+}
+
+fn progress_bar(grid: [usize; 3]) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(grid[2] as u64);
+    if grid.iter().product::<usize>() < 20_000 {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} layers {elapsed}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message("gmi");
+    bar
+}
+
+/// `gmi --robot pu3rpr`: the mean of m over a box of poses.
+fn pu3rpr(a: &GmiArgs, limits: &[crate::Limit]) -> Result<String, Failure> {
+    let c = &a.common;
+    let robot = c.pu3rpr()?;
+    let bodies = c.bodies()?;
+    let part = a.index.unwrap_or_default();
+    let workspace = match a.workspace {
+        None => crate::atlas::pu3rpr_workspace(),
+        Some(Numbers(w)) => {
+            Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))?
+        }
+    };
+    let grid = a.grid.0;
+    let bar = progress_bar(grid);
+    let start = web_time::Instant::now();
+    let g = crate::analysis::pu3rpr_gmi(
+        &robot,
+        limits,
+        part,
+        Some(&bodies),
+        workspace,
+        grid,
+        &|done, _| bar.set_position(done as u64),
+    )
+    .map_err(|e| fail(&e))?;
+    bar.finish_and_clear();
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let unit = match part {
+        TaskPart::Volume => "m·rad^2/s^3",
+        TaskPart::Axial => "m/s",
+        TaskPart::Angular => "rad^2/s^2",
+    };
+    if c.json {
+        let v = json!({
+            "robot": "pu3rpr",
+            "geometry": robot.geometry(),
+            "index": part.to_string(),
+            "limits": limits_json(limits),
+            "bodies": bodies,
+            "gmi": g.gmi,
+            "samples": g.samples,
+            "excluded": g.excluded,
+            "excluded_interference": g.excluded_interference,
+            "singular": g.singular,
+            "grid": g.grid,
+            "workspace": {"min": g.workspace.min, "max": g.workspace.max},
+            "wall_ms": wall_ms,
+            "units": {"gmi": unit, "workspace": ["m", "rad", "rad"]},
+        });
+        return Ok(format!("{v:#}\n"));
+    }
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "PU-3RPR, {part} index, {}×{}×{} grid over (z, α, β)",
+        grid[0], grid[1], grid[2]
+    );
+    let _ = writeln!(o, "  GMI       {:>12}  {unit}  mean of m", fixed(g.gmi, 6));
+    let _ = writeln!(o, "  samples   {:>12}", g.samples);
+    let _ = writeln!(
+        o,
+        "  excluded  {:>12}  (outside the cable or cylinder limits)",
         g.excluded
     );
     let _ = writeln!(

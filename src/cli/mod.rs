@@ -162,7 +162,8 @@ fn check_applicable(cli: &Cli, m: &clap::ArgMatches) -> Result<(), Failure> {
     };
     match &cli.command {
         Some(Command::Index(a)) => index::check_applicable(a, &given),
-        Some(Command::Gmi(_) | Command::Atlas(_)) => Ok(()),
+        Some(Command::Gmi(a)) => gmi::check_applicable(a, &given),
+        Some(Command::Atlas(a)) => atlas::check_applicable(a, &given),
         Some(Command::Plan(a)) => plan::check_applicable(a, &given),
         None | Some(Command::App(_)) => Ok(()),
     }

@@ -76,6 +76,21 @@ impl Pu3rprGeometry {
         "cylinder_speed",
     ];
 
+    /// The value of parameter `name` (one of [`Self::PARAMS`]).
+    pub fn get(&self, name: &str) -> Option<f64> {
+        match name {
+            "base_radius" => Some(self.base_radius),
+            "platform_radius" => Some(self.platform_radius),
+            "cable_min" => Some(self.cable_length[0]),
+            "cable_max" => Some(self.cable_length[1]),
+            "cylinder_min" => Some(self.cylinder_length[0]),
+            "cylinder_max" => Some(self.cylinder_length[1]),
+            "cable_speed" => Some(self.cable_speed),
+            "cylinder_speed" => Some(self.cylinder_speed),
+            _ => None,
+        }
+    }
+
     /// Set parameter `name` (one of [`Self::PARAMS`]) to `value`. The
     /// geometry as a whole is checked by [`Pu3rpr::new`].
     ///

@@ -55,6 +55,17 @@ impl Rpc3Geometry {
     /// the leg length limits `leg_min`, `leg_max`.
     pub const PARAMS: [&'static str; 4] = ["r_a", "r_b", "leg_min", "leg_max"];
 
+    /// The value of parameter `name` (one of [`Self::PARAMS`]).
+    pub fn get(&self, name: &str) -> Option<f64> {
+        match name {
+            "r_a" => Some(self.r_a),
+            "r_b" => Some(self.r_b),
+            "leg_min" => Some(self.leg_min),
+            "leg_max" => Some(self.leg_max),
+            _ => None,
+        }
+    }
+
     /// Set parameter `name` (one of [`Self::PARAMS`]) to `value`. The
     /// geometry as a whole is checked by [`Rpc3::new`].
     ///

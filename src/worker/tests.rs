@@ -353,12 +353,14 @@ fn atlas_task(id: u64, counts: [usize; 2], grid: [usize; 3]) -> Request {
     Request::start(AtlasTask {
         id,
         job: AtlasJob {
-            base: Rpc3Geometry::default(),
+            design: crate::atlas::Design::Rpc3 {
+                geometry: Rpc3Geometry::default(),
+                actuation: Actuation::Mixed,
+            },
             vary: [
                 Vary::parse(&format!("r_b=0.15:0.25:{}", counts[0])).unwrap(),
                 Vary::parse(&format!("r_a=0.45:0.55:{}", counts[1])).unwrap(),
             ],
-            actuation: Actuation::Mixed,
             limits: Actuation::Mixed.default_limits(),
             polytope: crate::PolytopeKind::Sum,
             workspace: Workspace::default(),

@@ -208,7 +208,7 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             }
         });
 
-    if s.robot == RobotKind::Rpc3 {
+    {
         let open = &mut app.state.atlas.open;
         let b = ui.toggle_value(open, "Design atlas…");
         app.runtime.landmarks.insert("atlas button".into(), b.rect);
