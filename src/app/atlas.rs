@@ -75,6 +75,8 @@ pub struct AtlasSetup {
     pub grid: [usize; 3],
     /// The figure shown.
     pub merit: Merit,
+    /// Colour by the logarithm (a GMI that spans an order of magnitude).
+    pub log_colour: bool,
 }
 
 impl Default for AtlasSetup {
@@ -90,6 +92,7 @@ impl Default for AtlasSetup {
             vary: [vary("r_b", 0.1, 0.3), vary("r_a", 0.4, 0.6)],
             grid: [11, 11, 11],
             merit: Merit::Gmi,
+            log_colour: true,
         }
     }
 }
@@ -182,8 +185,9 @@ pub struct AtlasRun {
     texture: Option<MapTexture>,
 }
 
-/// The heat map's texture: the revision and merit it shows, and its range.
-type MapTexture = ((u64, Merit), egui::TextureHandle, (f64, f64));
+/// The heat map's texture: the revision, merit and scale it shows, and
+/// its range.
+type MapTexture = ((u64, Merit, bool), egui::TextureHandle, (f64, f64));
 
 impl Default for AtlasRun {
     fn default() -> Self {
@@ -278,13 +282,17 @@ impl AtlasRun {
     }
 
     /// The heat map's values for `merit`, row 0 the first value of the
-    /// second parameter.
-    fn values(&self, merit: Merit) -> Vec<Result<f64, Excluded>> {
+    /// second parameter; their logarithms with `log` (where positive).
+    fn values(&self, merit: Merit, log: bool) -> Vec<Result<f64, Excluded>> {
         self.cells
             .iter()
             .map(|c| {
                 c.as_ref()
                     .and_then(|c| merit.of(c))
+                    .and_then(|v| match log {
+                        false => Some(v),
+                        true => (v > 0.0).then(|| v.ln()),
+                    })
                     .ok_or(Excluded::Unreachable)
             })
             .collect()
@@ -455,16 +463,18 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                     ui.selectable_value(&mut app.state.atlas.merit, m, m.label());
                 }
             });
+        ui.checkbox(&mut app.state.atlas.log_colour, "log colour scale");
     });
     let Some(job) = app.atlas.job.clone() else {
         ui.weak("Run the atlas to see its map.");
         return;
     };
     let merit = app.state.atlas.merit;
-    let key = (app.atlas.revision, merit);
+    let log = app.state.atlas.log_colour;
+    let key = (app.atlas.revision, merit, log);
     let [n0, n1] = [job.vary[0].count, job.vary[1].count];
     if app.atlas.texture.as_ref().is_none_or(|(k, _, _)| *k != key) {
-        let (img, lo, hi) = heat_image(n0, n1, &app.atlas.values(merit));
+        let (img, lo, hi) = heat_image(n0, n1, &app.atlas.values(merit, log));
         match &mut app.atlas.texture {
             Some((k, t, r)) => {
                 t.set(img, egui::TextureOptions::NEAREST);
@@ -484,11 +494,13 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     };
     let (tex, lo, hi) = (tex.id(), *lo, *hi);
     if lo.is_finite() {
+        let (lo, hi) = if log { (lo.exp(), hi.exp()) } else { (lo, hi) };
         ui.label(format!(
-            "{}: {} … {} (dark to bright)",
+            "{}: {} … {} (dark to bright{})",
             merit.label(),
             num(lo),
-            num(hi)
+            num(hi),
+            if log { ", logarithmic" } else { "" }
         ));
     }
     let span = |v: &Vary| {

@@ -222,7 +222,7 @@ impl ManipulabApp {
         let unit = e.readout.as_ref().map_or("", |r| r.units.speed);
         let text = match pick::exit(v, pin.target, pin.direction) {
             Some(p) => format!(
-                "pinned (click empty space to unpin)\n{}",
+                "pinned; click empty space to unpin\n{}",
                 pick::pick_text(&p, &v.rows, &e.actuators, unit)
             ),
             None => "pinned direction: that polytope is not shown or not bounded here".to_owned(),

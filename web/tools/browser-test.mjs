@@ -223,6 +223,62 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     check(w > 100 && h > 100 && w < 1280 && h < 800, `PNG of ${w}×${h}, want the robot view only`);
   });
 
+  if (mode === "webgl2") {
+    await test(`${mode}: a small design atlas runs in the Web Worker and equals the command line`, async () => {
+      const vary = [
+        { name: "r_b", lo: 0.15, hi: 0.25, count: 3 },
+        { name: "r_a", lo: 0.45, hi: 0.55, count: 2 },
+      ];
+      const state = { mode: "Explore", settings: { robot: "Rpc3" }, atlas: { open: true, vary, grid: [5, 5, 5] } };
+      await load(page, `${base}/?atlas#s=${encodeURIComponent(JSON.stringify(state))}`);
+      await page.waitForFunction(() => window.manipulab_query()?.widgets?.["atlas run"], null, { timeout: 60000 });
+      const q0 = await query(page);
+      await page.mouse.click(...centre(q0.widgets["atlas run"]));
+      let q;
+      const t0 = Date.now();
+      for (;;) {
+        q = await query(page);
+        if (q.atlas.status === "finished") break;
+        check(!q.atlas.status.startsWith("failed"), q.atlas.status);
+        check(Date.now() - t0 < 120000, `no end after 120 s: ${q.atlas.status} ${q.atlas.done}/${q.atlas.total}`);
+        await sleep(200);
+      }
+      check(q.atlas.total === 6 && q.atlas.cells.length === 6, `atlas of ${q.atlas.total} cells`);
+      if (fs.existsSync(cli)) {
+        const want = JSON.parse(execFileSync(cli, ["atlas", "--vary", "r_b=0.15:0.25:3", "--vary", "r_a=0.45:0.55:2",
+          "--grid", "5,5,5", "--json"]));
+        for (const k of [0, 4]) {
+          const a = q.atlas.cells[k].gmi, b = want.cells[k].gmi;
+          check(Math.abs(a - b) <= 1e-12 * Math.abs(b), `cell ${k}: GMI ${a} in the browser, ${b} on the command line`);
+        }
+        check(q.atlas.best === want.best, `best ${q.atlas.best} vs ${want.best}`);
+      }
+      await sleep(500);
+      await page.screenshot({ path: path.join(out, `${mode}-atlas.png`) });
+    });
+
+    await test(`${mode}: the 21 × 21 atlas over 11³ poses in the Web Worker (time recorded)`, async () => {
+      const state = { mode: "Explore", settings: { robot: "Rpc3" }, atlas: { open: true } };
+      await load(page, `${base}/?atlas21#s=${encodeURIComponent(JSON.stringify(state))}`);
+      await page.waitForFunction(() => window.manipulab_query()?.widgets?.["atlas run"], null, { timeout: 60000 });
+      const q0 = await query(page);
+      await page.mouse.click(...centre(q0.widgets["atlas run"]));
+      let q;
+      const t0 = Date.now();
+      for (;;) {
+        q = await query(page);
+        if (q.atlas.status === "finished") break;
+        check(!q.atlas.status.startsWith("failed"), q.atlas.status);
+        check(Date.now() - t0 < 300000, `no end after 300 s: ${q.atlas.done}/${q.atlas.total}`);
+        await sleep(250);
+      }
+      check(q.atlas.total === 441, `atlas of ${q.atlas.total} cells`);
+      fs.writeFileSync(path.join(out, "atlas-time.json"), JSON.stringify({ cells: 441, poses: 441 * 1331, wall_ms: q.atlas.wall_ms }));
+      console.log(`        the 21 × 21 atlas took ${(q.atlas.wall_ms / 1000).toFixed(2)} s in the Web Worker`);
+      await page.screenshot({ path: path.join(out, `${mode}-atlas21.png`) });
+    });
+  }
+
   await test(`${mode}: no panic and no console error`, async () => {
     check(errors.length === 0, `${errors.length} errors: ${errors.slice(0, 3).join(" | ")}`);
   });

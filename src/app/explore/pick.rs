@@ -188,17 +188,17 @@ pub fn pick_text(p: &Pick, rows: &[String], acts: &[Actuator], unit: &str) -> St
         .map(|(r, x)| format!("{r} {}", num(x)))
         .collect();
     let mut s = format!(
-        "along û = ({}): at most {} {unit}\n{name}, facet {}\n",
+        "û = ({})\nat most {} {unit}\n{name}, facet {}\n",
         dir.join(", "),
         num(p.speed),
         p.facet.map_or_else(|| "—".to_owned(), |f| f.to_string())
     );
     for (a, b) in acts.iter().zip(&p.bounds) {
         let what = match b {
-            Some(Bound::Max) => format!("at max {:+.4} {}", a.limit.max, a.unit),
-            Some(Bound::Min) => format!("at min {:+.4} {}", a.limit.min, a.unit),
-            Some(Bound::Free) => "free (within its limits)".to_owned(),
-            None => "not in this polytope".to_owned(),
+            Some(Bound::Max) => format!("max {:+.4} {}", a.limit.max, a.unit),
+            Some(Bound::Min) => format!("min {:+.4} {}", a.limit.min, a.unit),
+            Some(Bound::Free) => "free".to_owned(),
+            None => "—".to_owned(),
         };
         s.push_str(&format!("{:>4} {what}\n", a.name));
     }
@@ -325,7 +325,7 @@ mod tests {
         let v = e.velocity.as_ref().unwrap();
         let p = exit(v, PickTarget::Mixed, [0.2, 0.1, 1.0]).unwrap();
         let t = pick_text(&p, &v.rows, &e.actuators, "m/s");
-        assert_eq!(t.lines().count(), 2 + 6, "{t}");
+        assert_eq!(t.lines().count(), 3 + 6, "{t}");
         assert!(t.contains("at most") && t.contains("ḋ1") && t.contains("θ̇3"));
     }
 }

@@ -146,12 +146,12 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                         .iter()
                         .any(|c| matches!(c, Err(Excluded::Interference)))
                 });
-                ui.horizontal(|ui| {
-                    ui.label(&title);
+                ui.horizontal_wrapped(|ui| {
                     if interfering {
                         ui.colored_label(crate::app::color::INTERFERENCE, "■");
-                        ui.label("interference");
+                        ui.label("interference;");
                     }
+                    ui.label(&title);
                 });
                 let shown = fill::show_plot(
                     ui,
