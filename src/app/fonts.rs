@@ -1,4 +1,5 @@
-//! The fonts: egui's defaults with DejaVu subsets for the paper's symbols.
+//! The fonts: subsets of egui's defaults (Ubuntu Light, Hack) and of DejaVu Sans
+//! for the paper's symbols.
 
 /// Add a glyph subset of DejaVu Sans as a fallback font: egui's default
 /// fonts lack the paper's symbols (ẋ, θ̇, κ⁻¹). Also sets the style-wide
@@ -7,7 +8,32 @@ pub fn install_fonts(ctx: &egui::Context) {
     ctx.all_styles_mut(|s| {
         s.number_formatter = egui::style::NumberFormatter::new(crate::app::format::drag_number);
     });
-    let mut fonts = egui::FontDefinitions::default();
+    // egui's default fonts, Ubuntu Light and Hack, as subsets of the glyph
+    // ranges the app shows (scripts/subset-fonts), in egui's order: Hack
+    // then Ubuntu for monospace text, Ubuntu for the rest.
+    let mut fonts = egui::FontDefinitions::empty();
+    for (name, bytes) in [
+        (
+            "Ubuntu-Light",
+            &include_bytes!("../../assets/fonts/Ubuntu-Light-subset.ttf")[..],
+        ),
+        (
+            "Hack",
+            &include_bytes!("../../assets/fonts/Hack-Regular-subset.ttf")[..],
+        ),
+    ] {
+        fonts.font_data.insert(
+            name.into(),
+            std::sync::Arc::new(egui::FontData::from_static(bytes)),
+        );
+    }
+    fonts.families.insert(
+        egui::FontFamily::Monospace,
+        vec!["Hack".into(), "Ubuntu-Light".into()],
+    );
+    fonts
+        .families
+        .insert(egui::FontFamily::Proportional, vec!["Ubuntu-Light".into()]);
     fonts.font_data.insert(
         "dejavu-math".into(),
         std::sync::Arc::new(egui::FontData::from_static(include_bytes!(
