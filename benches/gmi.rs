@@ -33,6 +33,29 @@ fn gmi(c: &mut Criterion) {
     g.finish();
 }
 
+/// GMI as `manipulab gmi` computes it: with the interference check at
+/// every sample (the default bodies; the paper's workspace is free).
+fn gmi_with_interference(c: &mut Criterion) {
+    use manipulab::analysis::Rpc3Eval;
+    use manipulab::interference::BodySizes;
+    let robot = Rpc3::default();
+    let limits = Actuation::Mixed.default_limits();
+    let bodies = BodySizes::default();
+    let eval = Rpc3Eval {
+        robot: &robot,
+        actuation: Actuation::Mixed,
+        limits: &limits,
+        kind: PolytopeKind::Sum,
+        bodies: Some(&bodies),
+    };
+    let mut g = c.benchmark_group("gmi");
+    g.sample_size(20);
+    g.bench_function("rpc3_mixed_with_interference/41x41x41", |b| {
+        b.iter(|| eval.gmi(Workspace::default(), black_box([41, 41, 41]), &|_, _| {}));
+    });
+    g.finish();
+}
+
 fn atlas(c: &mut Criterion) {
     use manipulab::atlas::{AtlasJob, Vary};
     use manipulab::robots::rpc3::Rpc3Geometry;
@@ -98,5 +121,5 @@ fn clearance(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, gmi, atlas, clearance);
+criterion_group!(benches, gmi, gmi_with_interference, atlas, clearance);
 criterion_main!(benches);

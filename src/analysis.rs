@@ -193,14 +193,19 @@ impl Rpc3Eval<'_> {
     /// As [`Rpc3::velocity_model`], and
     /// [`KinematicsError::Interference`].
     pub fn volume(&self, p: P3) -> Result<f64, KinematicsError> {
-        self.robot.inverse_kinematics(p)?;
+        let legs = self.robot.inverse_kinematics(p)?;
         if let Some(b) = self.bodies {
-            crate::interference::check_rpc3(self.robot, p, b)?;
+            crate::interference::check_rpc3_legs(self.robot, &legs, p, b)?;
         }
-        let model = self.robot.velocity_model(p, self.actuation, self.limits)?;
         Ok(match self.kind {
-            PolytopeKind::Sum => model.mixed_polytope()?.volume(),
-            PolytopeKind::Consistent => model.consistent_polytope()?.volume()?,
+            PolytopeKind::Sum => {
+                Rpc3::mixed_zonotope_of(&legs, self.actuation, self.limits)?.volume()
+            }
+            PolytopeKind::Consistent => self
+                .robot
+                .velocity_model(p, self.actuation, self.limits)?
+                .consistent_polytope()?
+                .volume()?,
         })
     }
 

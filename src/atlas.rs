@@ -429,12 +429,16 @@ impl AtlasJob {
     fn evaluate(&self, robot: &Built, p: P3) -> Result<(f64, f64), KinematicsError> {
         match robot {
             Built::Rpc3(robot, actuation) => {
-                robot.inverse_kinematics(p)?;
-                crate::interference::check_rpc3(robot, p, &self.bodies)?;
-                let model = robot.velocity_model(p, *actuation, &self.limits)?;
+                let legs = robot.inverse_kinematics(p)?;
+                crate::interference::check_rpc3_legs(robot, &legs, p, &self.bodies)?;
                 let s = match self.polytope {
-                    PolytopeKind::Sum => model.mixed_polytope()?.summary(),
-                    PolytopeKind::Consistent => model.consistent_polytope()?.summary()?,
+                    PolytopeKind::Sum => {
+                        Rpc3::mixed_zonotope_of(&legs, *actuation, &self.limits)?.summary()
+                    }
+                    PolytopeKind::Consistent => robot
+                        .velocity_model(p, *actuation, &self.limits)?
+                        .consistent_polytope()?
+                        .summary()?,
                 };
                 Ok((s.volume, s.dexterity))
             }

@@ -35,7 +35,7 @@ use crate::error::InputError;
 use crate::polytope::P3;
 use crate::robots::KinematicsError;
 use crate::robots::pu3rpr::Pu3rpr;
-use crate::robots::rpc3::Rpc3;
+use crate::robots::rpc3::{Leg, Rpc3};
 
 /// Sizes of the bodies and the margin, m (defaults: README, "Interference").
 ///
@@ -295,8 +295,12 @@ fn disc(name: &'static str, center: P3, axis: P3, radius: f64, half_height: f64)
 /// out of reach): three legs from the revolute joints to the C joints,
 /// the platform plate (radius `r_b`) and the base plate (radius `r_a`).
 pub fn rpc3_scene(robot: &Rpc3, p: P3, sizes: &BodySizes) -> Scene {
+    rpc3_scene_of(robot, &robot.legs(p), p, sizes)
+}
+
+/// [`rpc3_scene`] of limbs already solved at `p`.
+pub fn rpc3_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &BodySizes) -> Scene {
     let g = robot.geometry();
-    let legs = robot.legs(p);
     let links: [[Body; 3]; 3] = std::array::from_fn(|i| {
         link(
             LEG[i],
@@ -526,6 +530,9 @@ fn capsule_capsule(x: &Capsule, y: &Capsule, prediction: f64) -> Option<(f64, P3
     Some((dist, [p1.x, p1.y, p1.z], [p2.x, p2.y, p2.z]))
 }
 
+/// Most bodies a scene has (the PU-3RPR's 13).
+const MAX_BODIES: usize = 13;
+
 /// Largest distance looked for, m: beyond any body of a model within 1e3 m.
 const FAR: f64 = 1e4;
 
@@ -535,13 +542,36 @@ impl Scene {
     /// and parry is asked only for the pairs that could beat the best so
     /// far.
     pub fn min_clearance(&self) -> Option<Clearance> {
-        self.search(FAR, false)
+        self.search(FAR)
     }
 
     /// The first pair found closer than `margin`, or `None` when the pose is
-    /// free. Pairs whose bounding boxes are `margin` apart are not asked.
+    /// free. Pairs whose bounding boxes are `margin` apart are not asked
+    /// (the per-pose path of `gmi` and the atlas: no sort, no allocation).
     pub fn interference(&self, margin: f64) -> Option<Clearance> {
-        self.search(margin, true).filter(|c| c.distance < margin)
+        let mut boxes = [([0.0; 3], [0.0; 3]); MAX_BODIES];
+        for (b, body) in boxes.iter_mut().zip(&self.bodies) {
+            *b = aabb(body);
+        }
+        for &(i, j) in self.pairs {
+            let (i, j) = (i as usize, j as usize);
+            let (Some(a), Some(b)) = (self.bodies.get(i), self.bodies.get(j)) else {
+                continue;
+            };
+            let near =
+                i >= MAX_BODIES || j >= MAX_BODIES || box_distance(&boxes[i], &boxes[j]) < margin;
+            if near
+                && let Some((d, pa, pb)) = pair_contact(a, b, margin)
+                && d < margin
+            {
+                return Some(Clearance {
+                    distance: d,
+                    pair: [a.name, b.name],
+                    points: [pa, pb],
+                });
+            }
+        }
+        None
     }
 
     /// The clearance of every checked pair, in the order of the pairs.
@@ -549,7 +579,7 @@ impl Scene {
         self.pairs
             .iter()
             .filter_map(|&(i, j)| {
-                let (a, b) = (&self.bodies[i as usize], &self.bodies[j as usize]);
+                let (a, b) = (self.bodies.get(i as usize)?, self.bodies.get(j as usize)?);
                 pair_contact(a, b, FAR).map(|(d, pa, pb)| Clearance {
                     distance: d,
                     pair: [a.name, b.name],
@@ -559,19 +589,20 @@ impl Scene {
             .collect()
     }
 
-    fn search(&self, limit: f64, first: bool) -> Option<Clearance> {
+    fn search(&self, limit: f64) -> Option<Clearance> {
         let boxes: Vec<(P3, P3)> = self.bodies.iter().map(aabb).collect();
         let mut order: Vec<(f64, usize)> = self
             .pairs
             .iter()
             .enumerate()
+            .filter(|(_, (i, j))| usize::from(*i.max(j)) < boxes.len())
             .map(|(k, &(i, j))| (box_distance(&boxes[i as usize], &boxes[j as usize]), k))
             .collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut best: Option<Clearance> = None;
         for (bound, k) in order {
             let cap = best.map_or(limit, |b| b.distance.min(limit));
-            if bound > cap || (first && bound >= limit) {
+            if bound > cap {
                 break;
             }
             let (i, j) = self.pairs[k];
@@ -585,9 +616,6 @@ impl Scene {
                     pair: [a.name, b.name],
                     points: [pa, pb],
                 });
-                if first && d < limit {
-                    break;
-                }
             }
         }
         best
@@ -601,6 +629,20 @@ impl Scene {
 /// [`KinematicsError::Interference`] naming the pair.
 pub fn check_rpc3(robot: &Rpc3, p: P3, sizes: &BodySizes) -> Result<(), KinematicsError> {
     check(&rpc3_scene(robot, p, sizes), sizes.margin)
+}
+
+/// [`check_rpc3`] of limbs already solved at `p` (the per-pose path, which
+/// has them from the inverse kinematics).
+///
+/// # Errors
+/// [`KinematicsError::Interference`] naming the pair.
+pub fn check_rpc3_legs(
+    robot: &Rpc3,
+    legs: &[Leg; 3],
+    p: P3,
+    sizes: &BodySizes,
+) -> Result<(), KinematicsError> {
+    check(&rpc3_scene_of(robot, legs, p, sizes), sizes.margin)
 }
 
 /// `Err(Interference)` when the PU-3RPR at `x` has two bodies closer than

@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
 use crate::limits::Limit;
-use crate::polytope::P3;
+use crate::polytope::{P3, Zonotope};
 use crate::robots::KinematicsError;
 
 /// Geometry of the 3-RPC (defaults: paper sec. 4.1, DESIGN §3).
@@ -356,6 +356,11 @@ impl Rpc3 {
         p: P3,
     ) -> Result<(Matrix3<f64>, Matrix3<f64>), KinematicsError> {
         let legs = self.inverse_kinematics(p)?;
+        Ok(Self::jacobians_of(&legs))
+    }
+
+    /// `(A_d, A_θ)` of limbs already solved ([`Self::inverse_kinematics`]).
+    pub fn jacobians_of(legs: &[Leg; 3]) -> (Matrix3<f64>, Matrix3<f64>) {
         let mut ad = Matrix3::zeros();
         let mut at = Matrix3::zeros();
         for (i, l) in legs.iter().enumerate() {
@@ -365,7 +370,7 @@ impl Rpc3 {
                 at[(i, c)] = r[c] / l.length;
             }
         }
-        Ok((ad, at))
+        (ad, at)
     }
 
     /// A group's forward Jacobian `J = A⁻¹` (`J_d`, `J_θ` of eq. 4.2–4.5);
@@ -425,6 +430,88 @@ impl Rpc3 {
         Ok(VelocityModel::new(rows, groups)?)
     }
 
+    /// The mixed polytope `M = Z_d ⊕ Z_θ` at `p` (eq. 3.4–3.5) straight from
+    /// the groups' 3×3 Jacobians, without building the [`VelocityModel`]
+    /// (its names, matrices and checks on the heap): the per-pose path of
+    /// `gmi` and the atlas. The same zonotope as
+    /// `velocity_model(p, actuation, limits)?.mixed_polytope()`, to the last
+    /// bit (the same operations in the same order; tested), and the same
+    /// errors where that one fails.
+    ///
+    /// # Errors
+    /// As [`Self::velocity_model`].
+    pub fn mixed_zonotope(
+        &self,
+        p: P3,
+        actuation: Actuation,
+        limits: &[Limit],
+    ) -> Result<Zonotope, KinematicsError> {
+        let legs = self.inverse_kinematics(p)?;
+        Self::mixed_zonotope_of(&legs, actuation, limits)
+    }
+
+    /// [`Self::mixed_zonotope`] of limbs already solved.
+    ///
+    /// # Errors
+    /// As [`Self::mixed_zonotope`], but for the reach.
+    pub fn mixed_zonotope_of(
+        legs: &[Leg; 3],
+        actuation: Actuation,
+        limits: &[Limit],
+    ) -> Result<Zonotope, KinematicsError> {
+        use crate::polytope::{add, scale};
+        if limits.len() != actuation.count() {
+            return Err(InputError::WrongLength {
+                what: "limits",
+                expected: actuation.count(),
+                got: limits.len(),
+            }
+            .into());
+        }
+        let (ad, at) = Self::jacobians_of(legs);
+        type Group<'a> = Option<(&'static str, &'a Matrix3<f64>, &'a [Limit])>;
+        let mut groups: [Group<'_>; 2] = [None, None];
+        match actuation {
+            Actuation::Prismatic => groups[0] = Some(("prismatic", &ad, limits)),
+            Actuation::Revolute => groups[0] = Some(("revolute", &at, limits)),
+            Actuation::Mixed => {
+                groups[0] = Some(("prismatic", &ad, &limits[..3]));
+                groups[1] = Some(("revolute", &at, &limits[3..]));
+            }
+        }
+        // The Jacobians first (a singular group fails before any polytope,
+        // as in `velocity_model`), then each group's zonotope
+        // (`Zonotope::from_jacobian`) and their sum from the origin.
+        let mut jacobians: [Option<(Matrix3<f64>, &[Limit])>; 2] = [None, None];
+        for (slot, g) in jacobians.iter_mut().zip(groups) {
+            if let Some((name, a, lim)) = g {
+                let j = Self::forward(a)
+                    .map_err(|det| KinematicsError::Singular { group: name, det })?;
+                *slot = Some((j, lim));
+            }
+        }
+        let mut center = [0.0; 3];
+        let mut generators = Vec::with_capacity(limits.len());
+        for (j, lim) in jacobians.into_iter().flatten() {
+            let mut c = [0.0; 3];
+            for (k, l) in lim.iter().enumerate() {
+                l.validate().map_err(crate::polytope::PolytopeError::from)?;
+                let col = [j[(0, k)], j[(1, k)], j[(2, k)]];
+                if let Some(&v) = col.iter().find(|v| !v.is_finite()) {
+                    return Err(crate::polytope::PolytopeError::from(InputError::NonFinite {
+                        what: "Jacobian entry",
+                        value: v,
+                    })
+                    .into());
+                }
+                c = add(c, scale(col, l.mid()));
+                generators.push(scale(col, l.half_width()));
+            }
+            center = add(center, c);
+        }
+        Ok(Zonotope::new(3, center, generators)?)
+    }
+
     /// All indices at `p`.
     pub fn indices(
         &self,
@@ -445,6 +532,50 @@ mod tests {
 
     fn robot() -> Rpc3 {
         Rpc3::default()
+    }
+
+    /// The fast per-pose path is the velocity model's mixed polytope to
+    /// the last bit, and fails where it fails, with the same kind of error.
+    #[test]
+    fn the_mixed_zonotope_is_the_models_bit_for_bit() {
+        let r = robot();
+        let mut seed = 11u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut reached = 0;
+        for _ in 0..400 {
+            let p = [0.4 * next() - 0.2, 0.4 * next() - 0.2, 0.2 + 0.8 * next()];
+            for act in Actuation::ALL {
+                let mut limits = act.default_limits();
+                limits[0] = Limit::new(-0.1, 0.3).unwrap();
+                let fast = r.mixed_zonotope(p, act, &limits);
+                let model = r
+                    .velocity_model(p, act, &limits)
+                    .and_then(|m| Ok(m.mixed_polytope()?));
+                match (fast, model) {
+                    (Ok(a), Ok(b)) => {
+                        assert_eq!(a, b, "{p:?} {act}");
+                        assert_eq!(a.volume().to_bits(), b.volume().to_bits());
+                        reached += 1;
+                    }
+                    (Err(a), Err(b)) => assert_eq!(
+                        std::mem::discriminant(&a),
+                        std::mem::discriminant(&b),
+                        "{a} / {b}"
+                    ),
+                    (a, b) => panic!("{p:?} {act}: {a:?} against {b:?}"),
+                }
+            }
+        }
+        assert!(reached > 200, "{reached}");
+        assert!(
+            r.mixed_zonotope([0.0, 0.0, 0.5], Actuation::Mixed, &[])
+                .is_err()
+        );
     }
 
     #[test]
