@@ -393,10 +393,12 @@ impl Zonotope {
     fn for_each_plane(&self, nz: &[usize], mut f: impl FnMut(Plane<'_>)) {
         let g = &self.generators;
         let mut inplane: Vec<usize> = Vec::with_capacity(nz.len());
+        // Each generator's length, once (the tests below are relative to it).
+        let lens: Vec<f64> = g.iter().map(|&v| norm(v)).collect();
         for (a, &i) in nz.iter().enumerate() {
-            let ni = norm(g[i]);
+            let ni = lens[i];
             'pairs: for &j in &nz[a + 1..] {
-                let nj = norm(g[j]);
+                let nj = lens[j];
                 let n = cross(g[i], g[j]);
                 let nn = norm(n);
                 if nn <= REL_TOL * ni * nj {
@@ -413,11 +415,11 @@ impl Zonotope {
                     }
                     let gk = g[k];
                     let p = dot(u, gk);
-                    if k == j || p.abs() <= REL_TOL * norm(gk) {
+                    if k == j || p.abs() <= REL_TOL * lens[k] {
                         // Canonical pair check: an earlier in-plane
                         // generator not parallel to g_i means this plane
                         // is visited from another pair.
-                        if k < j && (k < i || norm(cross(g[i], gk)) > REL_TOL * ni * norm(gk)) {
+                        if k < j && (k < i || norm(cross(g[i], gk)) > REL_TOL * ni * lens[k]) {
                             continue 'pairs;
                         }
                         inplane.push(k);
