@@ -698,3 +698,109 @@ fn a_ga_run_offers_the_dp_check_and_the_meshgrid_picks_its_coordinate() {
         all_text(&h)
     );
 }
+
+/// A primary click at `pos`: press and release in separate frames.
+fn click(h: &mut Harness<'_, ManipulabApp>, pos: egui::Pos2) {
+    h.hover_at(pos);
+    h.run();
+    h.drag_at(pos);
+    h.run();
+    h.event(egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.run();
+    h.run();
+}
+
+/// Issue #15: hovering a point of the mixed polytope's surface away from
+/// its vertices gives the largest speed in that direction, and a click
+/// pins it: the state keeps the direction, the status reports its speed
+/// (the gauge the core computes), and a click on empty space unpins it.
+#[test]
+fn clicking_a_polytope_pins_the_direction_and_its_speed() {
+    let mut h = harness();
+    let rect = h.state().view_rect(manipulab::app::View::Velocity).unwrap();
+    let cam = h.state().state.velocity_camera.unwrap();
+    let v = h.state().evaluation().velocity.clone().unwrap();
+    // A point on a facet, between its vertices: the middle of the face
+    // nearest the camera, pulled a little to the centre of the view.
+    let eye = cam.eye();
+    let f = v
+        .boundary
+        .facets
+        .iter()
+        .max_by(|a, b| {
+            let s = |n: [f64; 3]| (0..3).map(|k| n[k] * f64::from(eye[k])).sum::<f64>();
+            s(a.normal).total_cmp(&s(b.normal))
+        })
+        .unwrap();
+    let mid: Vec<f64> = (0..3).map(|k| f.normal[k] * f.offset).collect();
+    #[allow(clippy::cast_possible_truncation)]
+    let p = cam
+        .project(
+            [mid[0] as f32, mid[1] as f32, mid[2] as f32],
+            [rect.width(), rect.height()],
+        )
+        .unwrap();
+    let at = rect.min + egui::vec2(p[0], p[1]);
+    h.hover_at(at);
+    h.run();
+    let text = all_text(&h);
+    assert!(
+        text.iter()
+            .any(|t| t.starts_with("û = (") && t.contains("at most")),
+        "no pick readout in {text:?}"
+    );
+    click(&mut h, at);
+    let pin = h.state().state.settings.display.pinned.expect("pinned");
+    let status: serde_json::Value = serde_json::from_str(&h.state_mut().status_json()).unwrap();
+    let speed = status["pinned"]["speed"].as_f64().unwrap();
+    let want = v.boundary.ray_exit(pin.direction).unwrap().speed;
+    assert!((speed - want).abs() <= 1e-12 * want, "{speed} vs {want}");
+    // The ray through the pixel hit the face near its middle: the pinned
+    // speed is no more than the face's distance over the cosine bound.
+    assert!(speed >= f.offset * (1.0 - 1e-9));
+    // A click far off the polytope unpins.
+    click(&mut h, rect.min + egui::vec2(4.0, rect.height() - 4.0));
+    assert!(h.state().state.settings.display.pinned.is_none());
+}
+
+/// Issue #15: the atlas window runs a small atlas in the worker thread,
+/// fills its cells as the command line computes them, and loads the best
+/// design into the app.
+#[test]
+fn the_atlas_window_runs_in_the_worker_and_loads_the_best_design() {
+    let mut state = State::default();
+    state.atlas.open = true;
+    state.atlas.vary[0] = manipulab::atlas::Vary::parse("r_b=0.15:0.25:3").unwrap();
+    state.atlas.vary[1] = manipulab::atlas::Vary::parse("r_a=0.45:0.55:2").unwrap();
+    state.atlas.grid = [4, 4, 4];
+    let mut h = harness_at(state);
+    h.get_by_label("Run atlas").click();
+    h.run();
+    let t0 = Instant::now();
+    while h.state().atlas().is_running() {
+        assert!(t0.elapsed().as_secs() < 60, "the atlas did not end");
+        std::thread::sleep(Duration::from_millis(20));
+        h.run();
+    }
+    let run = h.state().atlas();
+    let job = h.state().state.atlas.job(&h.state().state.settings);
+    let direct = job
+        .run(&std::sync::atomic::AtomicBool::new(false), &|_, _| {})
+        .unwrap()
+        .unwrap();
+    let cells: Vec<_> = run.cells.iter().map(|c| c.clone().unwrap()).collect();
+    assert_eq!(cells, direct.cells);
+    let best = direct.best.unwrap();
+    h.get_by_label("load it").click();
+    h.run();
+    let g = &h.state().state.settings.rpc3_geometry;
+    assert_eq!([g.r_b, g.r_a], direct.cells[best].values);
+    let status: serde_json::Value = serde_json::from_str(&h.state_mut().status_json()).unwrap();
+    assert_eq!(status["atlas"]["status"], "finished");
+    assert_eq!(status["atlas"]["done"], 6);
+}

@@ -380,15 +380,18 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
         }
     ));
     ui.add_enabled_ui(!running, |ui| {
-        egui::Grid::new("atlas-vary").num_columns(5).show(ui, |ui| {
+        egui::Grid::new("atlas-vary").num_columns(6).show(ui, |ui| {
             for (k, v) in setup.vary.iter_mut().enumerate() {
+                let label = ui.label(if k == 0 { "x axis" } else { "y axis" });
                 egui::ComboBox::from_id_salt(("atlas-param", k))
                     .selected_text(v.name.clone())
                     .show_ui(ui, |ui| {
                         for p in params {
                             ui.selectable_value(&mut v.name, (*p).to_owned(), *p);
                         }
-                    });
+                    })
+                    .response
+                    .labelled_by(label.id);
                 ui.add(
                     egui::DragValue::new(&mut v.lo)
                         .speed(0.005)
@@ -412,8 +415,8 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
         });
         ui.horizontal(|ui| {
             ui.label("workspace grid");
-            for n in &mut setup.grid {
-                ui.add(egui::DragValue::new(n).range(1..=41));
+            for (n, axis) in setup.grid.iter_mut().zip(["n1 ", "n2 ", "n3 "]) {
+                ui.add(egui::DragValue::new(n).range(1..=41).prefix(axis));
             }
         });
     });
@@ -455,14 +458,16 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
         });
     });
     ui.horizontal(|ui| {
-        ui.label("show");
+        let label = ui.label("show");
         egui::ComboBox::from_id_salt("atlas-merit")
             .selected_text(app.state.atlas.merit.label())
             .show_ui(ui, |ui| {
                 for m in Merit::ALL {
                     ui.selectable_value(&mut app.state.atlas.merit, m, m.label());
                 }
-            });
+            })
+            .response
+            .labelled_by(label.id);
         ui.checkbox(&mut app.state.atlas.log_colour, "log colour scale");
     });
     let Some(job) = app.atlas.job.clone() else {
