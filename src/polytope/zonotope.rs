@@ -4,6 +4,7 @@ use std::collections::HashMap;
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
+use smallvec::SmallVec;
 
 use super::{P3, PolytopeError, PolytopeIndices, REL_TOL, add, cross, dot, norm, scale, sub};
 use crate::error::InputError;
@@ -317,7 +318,7 @@ impl Zonotope {
     /// slower than the rest still spans its direction); rounding noise
     /// left by a projection is removed in [`Zonotope::project`], relative
     /// to each generator's own length.
-    fn nonzero(&self) -> Vec<usize> {
+    fn nonzero(&self) -> SmallVec<[usize; 12]> {
         (0..self.generators.len())
             .filter(|&k| norm(self.generators[k]) > 0.0)
             .collect()
@@ -365,17 +366,20 @@ impl Zonotope {
                 4.0 * s
             }
             _ => {
+                // Each generator's length once (the flatness tests are
+                // relative to them; the sum itself does not use them).
+                let lens: SmallVec<[f64; 12]> = g.iter().map(|&v| norm(v)).collect();
                 let mut s = 0.0;
                 for i in 0..n {
                     for j in i + 1..n {
                         let c = cross(g[i], g[j]);
                         let nc = norm(c);
-                        if nc <= REL_TOL * norm(g[i]) * norm(g[j]) {
+                        if nc <= REL_TOL * lens[i] * lens[j] {
                             continue;
                         }
-                        for gk in &g[j + 1..] {
+                        for (gk, lk) in g[j + 1..].iter().zip(&lens[j + 1..]) {
                             let d = dot(c, *gk).abs();
-                            if d > REL_TOL * nc * norm(*gk) {
+                            if d > REL_TOL * nc * lk {
                                 s += d;
                             }
                         }
@@ -392,9 +396,9 @@ impl Zonotope {
     /// first in-plane generator not parallel to it).
     fn for_each_plane(&self, nz: &[usize], mut f: impl FnMut(Plane<'_>)) {
         let g = &self.generators;
-        let mut inplane: Vec<usize> = Vec::with_capacity(nz.len());
+        let mut inplane: SmallVec<[usize; 12]> = SmallVec::new();
         // Each generator's length, once (the tests below are relative to it).
-        let lens: Vec<f64> = g.iter().map(|&v| norm(v)).collect();
+        let lens: SmallVec<[f64; 12]> = g.iter().map(|&v| norm(v)).collect();
         for (a, &i) in nz.iter().enumerate() {
             let ni = lens[i];
             'pairs: for &j in &nz[a + 1..] {
