@@ -29,8 +29,15 @@ fn app(file: Option<&std::path::Path>) {
             std::process::exit(2);
         })
     });
+    if let Some(why) = manipulab::cli::no_display(|k| std::env::var_os(k)) {
+        eprintln!("error: {why}");
+        std::process::exit(1);
+    }
     if let Err(e) = manipulab::app::run_native(initial) {
-        eprintln!("error: could not open the app: {e}");
+        eprintln!(
+            "error: could not open the app: {}",
+            manipulab::cli::app_error(&e.to_string())
+        );
         std::process::exit(1);
     }
 }

@@ -579,3 +579,27 @@ fn pu3rpr_atlas_cells_equal_its_gmi() {
         ),
     ]);
 }
+
+/// Issue #16, item 6: without a display the app says so in one line and
+/// points to the command line and the browser build (not winit's error
+/// with a source path).
+#[test]
+fn no_display_is_one_line_with_what_to_use_instead() {
+    if !cfg!(target_os = "linux") {
+        return;
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_manipulab"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("no display") && err.contains("manipulab --help"),
+        "{err}"
+    );
+    assert!(!err.contains(".rs:"), "{err}");
+}

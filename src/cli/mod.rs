@@ -197,3 +197,88 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Some(Command::Atlas(a)) => atlas::run(&a),
     }
 }
+
+/// Why the desktop app cannot open here, asked before the windowing
+/// library is: on Linux and the BSDs a window needs a display server, named
+/// by `DISPLAY` (X11) or `WAYLAND_DISPLAY` / `WAYLAND_SOCKET`. `env` reads
+/// an environment variable. `None` where a display is named (or the
+/// platform has no such variables).
+pub fn no_display(env: impl Fn(&str) -> Option<OsString>) -> Option<String> {
+    if !cfg!(any(
+        target_os = "linux",
+        target_os = "freebsd",
+        target_os = "openbsd",
+        target_os = "netbsd",
+        target_os = "dragonfly"
+    )) {
+        return None;
+    }
+    let set = |k: &str| env(k).is_some_and(|v| !v.is_empty());
+    if set("DISPLAY") || set("WAYLAND_DISPLAY") || set("WAYLAND_SOCKET") {
+        return None;
+    }
+    Some(
+        "no display to open the app on (DISPLAY and WAYLAND_DISPLAY are not set); \
+         use the command line (manipulab --help: index, gmi, atlas, plan) \
+         or the browser build (scripts/web-build, then scripts/web-serve)"
+            .to_owned(),
+    )
+}
+
+/// A windowing library's error as one line for a user: the source paths
+/// it carries (`at /…/src/….rs:765:`) are left out.
+pub fn app_error(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(at) = rest.find(" at /") {
+        out.push_str(&rest[..at]);
+        let tail = &rest[at + 4..];
+        // Skip the path up to the first ".rs:LINE:" or ".rs:LINE".
+        match tail.find(".rs:") {
+            Some(rs) => {
+                let after = &tail[rs + 4..];
+                let digits = after.chars().take_while(char::is_ascii_digit).count();
+                let after = &after[digits..];
+                rest = after.strip_prefix(':').unwrap_or(after);
+            }
+            None => {
+                out.push_str(" at ");
+                rest = tail;
+            }
+        }
+    }
+    out.push_str(rest);
+    crate::error::one_line(out.trim(), 300)
+}
+
+#[cfg(test)]
+mod display_tests {
+    use super::*;
+
+    #[test]
+    fn no_display_is_one_line_that_says_what_to_do() {
+        let none = |_: &str| None;
+        let m = no_display(none);
+        if cfg!(target_os = "linux") {
+            let m = m.unwrap();
+            assert!(!m.contains('\n') && m.contains("manipulab --help") && m.contains("web-build"));
+        }
+        let x11 = |k: &str| (k == "DISPLAY").then(|| ":0".into());
+        assert!(no_display(x11).is_none());
+        let wayland = |k: &str| (k == "WAYLAND_DISPLAY").then(|| "wayland-0".into());
+        assert!(no_display(wayland).is_none());
+        let empty = |k: &str| (k == "DISPLAY").then(|| "".into());
+        assert_eq!(no_display(empty).is_some(), cfg!(target_os = "linux"));
+    }
+
+    #[test]
+    fn source_paths_leave_the_message() {
+        let e = "winit EventLoopError: os error at /root/.cargo/registry/src/x/winit-0.30.13/src/platform_impl/linux/mod.rs:765: neither WAYLAND_DISPLAY nor DISPLAY is set.";
+        assert_eq!(
+            app_error(e),
+            "winit EventLoopError: os error neither WAYLAND_DISPLAY nor DISPLAY is set."
+        );
+        assert_eq!(app_error("plain"), "plain");
+        assert_eq!(app_error("odd at /no/rust/here"), "odd at /no/rust/here");
+    }
+}
