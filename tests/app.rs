@@ -804,3 +804,31 @@ fn the_atlas_window_runs_in_the_worker_and_loads_the_best_design() {
     assert_eq!(status["atlas"]["status"], "finished");
     assert_eq!(status["atlas"]["done"], 6);
 }
+
+/// Issue #16, item 3 (part): the UI scale is egui's zoom, kept in the
+/// state: Ctrl + enlarges it and the state follows; a scale in a loaded
+/// state is applied; a broken one is repaired.
+#[test]
+fn the_ui_scale_follows_ctrl_plus_and_persists() {
+    let mut h = harness();
+    assert_eq!(h.state().state.ui_scale.0, 1.0);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Plus);
+    h.run();
+    h.run();
+    let z = h.state().state.ui_scale.0;
+    assert!(z > 1.0, "Ctrl + left the scale at {z}");
+    assert!((h.ctx.zoom_factor() - z).abs() < 1e-6);
+    let json = serde_json::to_string(&h.state().state).unwrap();
+    let back = manipulab::app::parse_state(&json).unwrap();
+    assert_eq!(back.ui_scale.0, z);
+    // A state with its own scale applies it; a broken one is the default.
+    let mut s = State::default();
+    s.ui_scale.0 = 1.75;
+    let h2 = harness_at(s);
+    assert!((h2.ctx.zoom_factor() - 1.75).abs() < 1e-6);
+    let mut bad = State::default();
+    bad.ui_scale.0 = f32::NAN;
+    let h3 = harness_at(bad);
+    assert_eq!(h3.state().state.ui_scale.0, 1.0);
+    assert!((h3.ctx.zoom_factor() - 1.0).abs() < 1e-6);
+}

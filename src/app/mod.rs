@@ -176,6 +176,33 @@ pub struct State {
     pub concepts: concepts::ConceptSettings,
     /// The design atlas's setup (and whether its window is open).
     pub atlas: atlas::AtlasSetup,
+    /// The UI scale (egui's zoom factor; also Ctrl +/−), for projectors.
+    pub ui_scale: UiScale,
+}
+
+/// The UI scale: egui's zoom factor, within [`UiScale::RANGE`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct UiScale(pub f32);
+
+impl Default for UiScale {
+    fn default() -> Self {
+        Self(1.0)
+    }
+}
+
+impl UiScale {
+    /// The scales offered: half to three times the default size.
+    pub const RANGE: std::ops::RangeInclusive<f32> = 0.5..=3.0;
+
+    /// In range; a non-finite scale (from a file or a link) is the default.
+    pub fn repaired(self) -> Self {
+        if self.0.is_finite() {
+            Self(self.0.clamp(*Self::RANGE.start(), *Self::RANGE.end()))
+        } else {
+            Self::default()
+        }
+    }
 }
 
 /// The app's modes.
@@ -246,6 +273,9 @@ struct Runtime {
     exit: capture::ExitPlan,
     capture: capture::Captures,
     last_time: Option<f64>,
+    /// The zoom factor last given to egui (to tell a keyboard zoom from a
+    /// new state).
+    applied_zoom: Option<f32>,
     /// Where each 3D view was drawn last frame (points).
     view_rects: [Option<egui::Rect>; 2],
     screen_width: f32,
@@ -275,6 +305,7 @@ impl Runtime {
             exit: capture::ExitPlan::default(),
             capture: capture::Captures::default(),
             last_time: None,
+            applied_zoom: None,
             view_rects: [None; 2],
             screen_width: 0.0,
             shared: String::new(),
@@ -409,6 +440,7 @@ impl ManipulabApp {
         if !framed {
             state.velocity_camera = self.state.velocity_camera;
         }
+        state.ui_scale = state.ui_scale.repaired();
         self.state = state;
         if framed {
             self.derived.forget_framing(true);
@@ -604,6 +636,32 @@ impl ManipulabApp {
     }
 }
 
+impl ManipulabApp {
+    /// Keep egui's zoom and the state's UI scale together: a scale set in
+    /// the state (the top bar, a loaded state) goes to egui; a zoom egui
+    /// made (Ctrl +/−, Ctrl 0) goes to the state, so that it persists.
+    fn sync_zoom(&mut self, ctx: &egui::Context) {
+        let want = self.state.ui_scale.repaired();
+        self.state.ui_scale = want;
+        let now = ctx.zoom_factor();
+        match self.runtime.applied_zoom {
+            Some(applied) if (now - applied).abs() > 1e-4 => {
+                let z = UiScale(now).repaired();
+                self.state.ui_scale = z;
+                self.runtime.applied_zoom = Some(z.0);
+                if (z.0 - now).abs() > 1e-4 {
+                    ctx.set_zoom_factor(z.0);
+                }
+            }
+            Some(applied) if (want.0 - applied).abs() <= 1e-4 => {}
+            _ => {
+                ctx.set_zoom_factor(want.0);
+                self.runtime.applied_zoom = Some(want.0);
+            }
+        }
+    }
+}
+
 impl eframe::App for ManipulabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.runtime.paint_background = false;
@@ -645,6 +703,7 @@ impl ManipulabApp {
             .last_time
             .map_or(0.0, |t| (now - t).clamp(0.0, 0.1));
         self.runtime.last_time = Some(now);
+        self.sync_zoom(&ctx);
         self.animate(&ctx, dt);
         self.take_screenshot(&ctx);
         self.refresh();

@@ -32,6 +32,17 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             app.reset();
         }
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            let scale = ui
+                .add(
+                    egui::DragValue::new(&mut app.state.ui_scale.0)
+                        .range(super::UiScale::RANGE)
+                        .speed(0.01)
+                        .fixed_decimals(2)
+                        .prefix("UI scale ")
+                        .suffix("×"),
+                )
+                .on_hover_text("the size of everything, for a projector (also Ctrl +, Ctrl −, Ctrl 0)");
+            app.runtime.landmarks.insert("UI scale".into(), scale.rect);
             let dark = ui.visuals().dark_mode;
             if ui
                 .button(if dark { "Light theme" } else { "Dark theme" })
