@@ -351,6 +351,43 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
   await browser.close();
 }
 
+// Under a sub-path, and offline: a page opened once reloads from the
+// service worker's copy with its server gone (issue #16, item 4).
+{
+  const own = await serveBundle(bundle);
+  const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgl2.flags] });
+  const errors = [];
+  const page = await openPage(browser, "offline", errors);
+  await test("webgl2 under a sub-path: the app loads, then reloads with the server gone (service worker)", async () => {
+    const q = await load(page, `${own.base}/course/manipulab/`);
+    check(q.readout.m > 0, `readout ${JSON.stringify(q.readout)}`);
+    // The worker controls the page from its next load; its copy is then
+    // complete.
+    await page.evaluate(() => navigator.serviceWorker.ready.then(() => true));
+    await page.reload();
+    await page.waitForFunction(
+      () => navigator.serviceWorker.controller !== null && (window.manipulab_query?.()?.frames ?? 0) >= 1,
+      null, { timeout: 120000 });
+    const kept = await page.evaluate(async () => {
+      const c = await caches.open("manipulab-bundle");
+      return (await c.keys()).map((r) => new URL(r.url).pathname);
+    });
+    check(kept.some((p) => p === "/course/manipulab/manipulab_web_bg.wasm"), `kept: ${kept.join(" ")}`);
+    own.server.closeAllConnections();
+    await new Promise((ok) => own.server.close(ok));
+    await page.reload();
+    await page.waitForFunction(() => (window.manipulab_query?.()?.frames ?? 0) >= 1, null, { timeout: 120000 });
+    const q2 = await query(page);
+    check(q2.readout.m > 0, `offline readout ${JSON.stringify(q2.readout)}`);
+    await sleep(500);
+    await page.screenshot({ path: path.join(out, "offline-subpath.png") });
+    const other = errors.filter((e) => !/net::|Failed to fetch|ERR_CONNECTION/i.test(e));
+    check(other.length === 0, `errors: ${other.slice(0, 3).join(" | ")}`);
+    console.log(`        kept ${kept.length} files; reloaded with the server closed, m = ${q2.readout.m.toFixed(4)}`);
+  });
+  await browser.close();
+}
+
 server.close();
 log.end();
 const passed = results.filter(Boolean).length;

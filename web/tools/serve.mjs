@@ -1,6 +1,7 @@
 // A static server for the web bundle on 127.0.0.1 (a free port), shared by
 // the browser test and the repaint measurement. /noworker/ serves the
-// bundle without worker.js, to test the planner's in-frame fallback.
+// bundle without worker.js, to test the planner's in-frame fallback;
+// /course/manipulab/ serves it under a sub-path.
 import http from "node:http";
 import fs from "node:fs";
 import path from "node:path";
@@ -16,6 +17,8 @@ export async function serveBundle(bundle) {
     let p = decodeURIComponent(new URL(req.url, "http://localhost").pathname);
     const noWorker = p.startsWith("/noworker/");
     if (noWorker) p = p.slice("/noworker".length);
+    // A sub-path, as on a course's web space.
+    if (p.startsWith("/course/manipulab/")) p = p.slice("/course/manipulab".length);
     if (p.endsWith("/")) p += "index.html";
     const file = path.join(bundle, path.normalize(p));
     if (!file.startsWith(bundle) || (noWorker && p === "/worker.js") || !fs.existsSync(file)) {

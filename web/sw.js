@@ -1,0 +1,36 @@
+// The service worker: keeps the bundle's files so that a page opened once
+// works with the network gone (a lecture room's Wi-Fi). Network first, so
+// a new bundle is taken whenever the server answers; the cached copy when
+// it does not. Registered by index.html relative to the page, so it works
+// at the root of a static host or under any sub-path. Copied into the
+// bundle by scripts/web-build.
+const CACHE = "manipulab-bundle";
+const FILES = ["./", "./index.html", "./manipulab_web.js", "./manipulab_web_bg.wasm",
+  "./worker.js", "./manifest.json", "./icon.svg"];
+
+self.addEventListener("install", (e) => {
+  // Each file on its own: a missing one (a bundle served without its
+  // worker) does not stop the others from being kept.
+  e.waitUntil(caches.open(CACHE)
+    .then((c) => Promise.all(FILES.map((f) => c.add(f).catch(() => undefined))))
+    .then(() => self.skipWaiting()));
+});
+
+self.addEventListener("activate", (e) => {
+  e.waitUntil(self.clients.claim());
+});
+
+self.addEventListener("fetch", (e) => {
+  const url = new URL(e.request.url);
+  if (e.request.method !== "GET" || url.origin !== self.location.origin) return;
+  e.respondWith(fetch(e.request)
+    .then((r) => {
+      if (r.ok) {
+        const copy = r.clone();
+        e.waitUntil(caches.open(CACHE).then((c) => c.put(e.request, copy)));
+      }
+      return r;
+    })
+    .catch(() => caches.match(e.request, { ignoreSearch: true })
+      .then((hit) => hit ?? Response.error())));
+});
