@@ -219,14 +219,7 @@ impl Rpc3Eval<'_> {
         grid: [usize; 3],
         progress: &(dyn Fn(usize, usize) + Sync),
     ) -> Result<Gmi, AnalysisError> {
-        if self.limits.len() != self.actuation.count() {
-            return Err(InputError::WrongLength {
-                what: "limits",
-                expected: self.actuation.count(),
-                got: self.limits.len(),
-            }
-            .into());
-        }
+        self.actuation.check_limits(self.limits)?;
         if let Some(b) = self.bodies {
             b.validate()?;
         }

@@ -421,7 +421,10 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
         });
     });
     let job = setup.job(&app.state.settings);
-    let poses = job.cells() * job.grid.iter().product::<usize>();
+    let poses = job
+        .grid
+        .iter()
+        .fold(job.cells(), |a, &n| a.saturating_mul(n));
     ui.horizontal(|ui| {
         if running {
             if ui.button("Cancel").clicked() {

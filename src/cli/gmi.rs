@@ -54,82 +54,106 @@ pub(super) fn robot_flags(
     }
 }
 
-/// Run `gmi`.
+/// Run `gmi`: the 3-RPC over positions, or the PU-3RPR over poses.
 pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
     let c = &a.common;
     let limits = c.limits()?;
-    if let Robot::Pu3rpr = c.robot {
-        return pu3rpr(a, &limits);
-    }
-    let workspace = match a.workspace {
-        None => Workspace::default(),
-        Some(Numbers(w)) => {
+    let bodies = c.bodies()?;
+    let grid = a.grid.0;
+    let workspace = match (a.workspace, c.robot) {
+        (None, Robot::Rpc3) => Workspace::default(),
+        (None, Robot::Pu3rpr) => crate::atlas::pu3rpr_workspace(),
+        (Some(Numbers(w)), _) => {
             Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))?
         }
     };
-    let grid = a.grid.0;
-    let total = grid[2] as u64;
-    let bar = indicatif::ProgressBar::new(total);
-    if grid.iter().product::<usize>() < 20_000 {
-        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} z-layers {elapsed}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    bar.set_message("gmi");
+    let bar = progress_bar(grid);
+    let progress = |done: usize, _: usize| bar.set_position(done as u64);
     let start = web_time::Instant::now();
-    let robot = c.rpc3("gmi")?;
-    let bodies = c.bodies()?;
-    let g = Rpc3Eval {
-        robot: &robot,
-        actuation: c.actuation,
-        limits: &limits,
-        kind: c.polytope,
-        bodies: Some(&bodies),
-    }
-    .gmi(workspace, grid, &|done, _| bar.set_position(done as u64))
-    .map_err(|e| fail(&e))?;
+    // What differs between the robots: the run, the JSON's head, the
+    // table's title, the unit, and what limits a pose's reach.
+    let (g, mut v, title, unit, reach) = match c.robot {
+        Robot::Rpc3 => {
+            let robot = c.rpc3("gmi")?;
+            let g = Rpc3Eval {
+                robot: &robot,
+                actuation: c.actuation,
+                limits: &limits,
+                kind: c.polytope,
+                bodies: Some(&bodies),
+            }
+            .gmi(workspace, grid, &progress)
+            .map_err(|e| fail(&e))?;
+            let head = json!({
+                "robot": "rpc3",
+                "geometry": robot.geometry(),
+                "actuation": c.actuation.to_string(),
+                "polytope": c.polytope.to_string(),
+            });
+            let title = format!(
+                "3-RPC, {} actuation, {} polytope, {}×{}×{} grid",
+                c.actuation, c.polytope, grid[0], grid[1], grid[2]
+            );
+            (g, head, title, "(m/s)^3", "the leg-length limits")
+        }
+        Robot::Pu3rpr => {
+            let robot = c.pu3rpr()?;
+            let part = a.index.unwrap_or_default();
+            let g = crate::analysis::pu3rpr_gmi(
+                &robot,
+                &limits,
+                part,
+                Some(&bodies),
+                workspace,
+                grid,
+                &progress,
+            )
+            .map_err(|e| fail(&e))?;
+            let head = json!({
+                "robot": "pu3rpr",
+                "geometry": robot.geometry(),
+                "index": part.to_string(),
+            });
+            let title = format!(
+                "PU-3RPR, {part} index, {}×{}×{} grid over (z, α, β)",
+                grid[0], grid[1], grid[2]
+            );
+            let unit = match part {
+                TaskPart::Volume => "m·rad^2/s^3",
+                TaskPart::Axial => "m/s",
+                TaskPart::Angular => "rad^2/s^2",
+            };
+            (g, head, title, unit, "the cable or cylinder limits")
+        }
+    };
     bar.finish_and_clear();
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     if c.json {
-        let v = json!({
-            "robot": "rpc3",
-            "geometry": c.rpc3_geometry()?,
-            "actuation": c.actuation.to_string(),
-            "polytope": c.polytope.to_string(),
-            "limits": limits_json(&limits),
-            "gmi": g.gmi,
-            "samples": g.samples,
-            "bodies": bodies,
-            "excluded": g.excluded,
-            "excluded_interference": g.excluded_interference,
-            "singular": g.singular,
-            "grid": g.grid,
-            "workspace": {"min": g.workspace.min, "max": g.workspace.max},
-            "wall_ms": wall_ms,
-            "units": {"gmi": "(m/s)^3"},
-        });
+        v["limits"] = limits_json(&limits);
+        v["gmi"] = json!(g.gmi);
+        v["samples"] = json!(g.samples);
+        v["bodies"] = json!(bodies);
+        v["excluded"] = json!(g.excluded);
+        v["excluded_interference"] = json!(g.excluded_interference);
+        v["singular"] = json!(g.singular);
+        v["grid"] = json!(g.grid);
+        v["workspace"] = json!({"min": g.workspace.min, "max": g.workspace.max});
+        v["wall_ms"] = json!(wall_ms);
+        v["units"] = match c.robot {
+            Robot::Rpc3 => json!({"gmi": unit}),
+            Robot::Pu3rpr => json!({"gmi": unit, "workspace": ["m", "rad", "rad"]}),
+        };
         return Ok(format!("{v:#}\n"));
     }
     let mut o = String::new();
+    let _ = writeln!(o, "{title}");
     let _ = writeln!(
         o,
-        "3-RPC, {} actuation, {} polytope, {}×{}×{} grid",
-        c.actuation, c.polytope, grid[0], grid[1], grid[2]
-    );
-    let _ = writeln!(
-        o,
-        "  GMI       {:>12}  (m/s)^3  mean of m, eq. 4.6",
+        "  GMI       {:>12}  {unit}  mean of m, eq. 4.6",
         fixed(g.gmi, 6)
     );
     let _ = writeln!(o, "  samples   {:>12}", g.samples);
-    let _ = writeln!(
-        o,
-        "  excluded  {:>12}  (outside the leg-length limits)",
-        g.excluded
-    );
+    let _ = writeln!(o, "  excluded  {:>12}  (outside {reach})", g.excluded);
     let _ = writeln!(
         o,
         "  interfering {:>10}  (two bodies closer than {} m)",
@@ -143,7 +167,7 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
 
 fn progress_bar(grid: [usize; 3]) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(grid[2] as u64);
-    if grid.iter().product::<usize>() < 20_000 {
+    if grid.iter().fold(1usize, |a, &n| a.saturating_mul(n)) < 20_000 {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     bar.set_style(
@@ -153,79 +177,4 @@ fn progress_bar(grid: [usize; 3]) -> indicatif::ProgressBar {
     );
     bar.set_message("gmi");
     bar
-}
-
-/// `gmi --robot pu3rpr`: the mean of m over a box of poses.
-fn pu3rpr(a: &GmiArgs, limits: &[crate::Limit]) -> Result<String, Failure> {
-    let c = &a.common;
-    let robot = c.pu3rpr()?;
-    let bodies = c.bodies()?;
-    let part = a.index.unwrap_or_default();
-    let workspace = match a.workspace {
-        None => crate::atlas::pu3rpr_workspace(),
-        Some(Numbers(w)) => {
-            Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))?
-        }
-    };
-    let grid = a.grid.0;
-    let bar = progress_bar(grid);
-    let start = web_time::Instant::now();
-    let g = crate::analysis::pu3rpr_gmi(
-        &robot,
-        limits,
-        part,
-        Some(&bodies),
-        workspace,
-        grid,
-        &|done, _| bar.set_position(done as u64),
-    )
-    .map_err(|e| fail(&e))?;
-    bar.finish_and_clear();
-    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    let unit = match part {
-        TaskPart::Volume => "m·rad^2/s^3",
-        TaskPart::Axial => "m/s",
-        TaskPart::Angular => "rad^2/s^2",
-    };
-    if c.json {
-        let v = json!({
-            "robot": "pu3rpr",
-            "geometry": robot.geometry(),
-            "index": part.to_string(),
-            "limits": limits_json(limits),
-            "bodies": bodies,
-            "gmi": g.gmi,
-            "samples": g.samples,
-            "excluded": g.excluded,
-            "excluded_interference": g.excluded_interference,
-            "singular": g.singular,
-            "grid": g.grid,
-            "workspace": {"min": g.workspace.min, "max": g.workspace.max},
-            "wall_ms": wall_ms,
-            "units": {"gmi": unit, "workspace": ["m", "rad", "rad"]},
-        });
-        return Ok(format!("{v:#}\n"));
-    }
-    let mut o = String::new();
-    let _ = writeln!(
-        o,
-        "PU-3RPR, {part} index, {}×{}×{} grid over (z, α, β)",
-        grid[0], grid[1], grid[2]
-    );
-    let _ = writeln!(o, "  GMI       {:>12}  {unit}  mean of m", fixed(g.gmi, 6));
-    let _ = writeln!(o, "  samples   {:>12}", g.samples);
-    let _ = writeln!(
-        o,
-        "  excluded  {:>12}  (outside the cable or cylinder limits)",
-        g.excluded
-    );
-    let _ = writeln!(
-        o,
-        "  interfering {:>10}  (two bodies closer than {} m)",
-        g.excluded_interference,
-        fixed(bodies.margin, 6)
-    );
-    let _ = writeln!(o, "  singular  {:>12}", g.singular);
-    let _ = writeln!(o, "  wall time {:>12.1}  ms", wall_ms);
-    Ok(o)
 }

@@ -114,6 +114,21 @@ impl Actuation {
         }
     }
 
+    /// One limit per actuator, or an error that says how many.
+    ///
+    /// # Errors
+    /// [`InputError::WrongLength`].
+    pub fn check_limits(self, limits: &[Limit]) -> Result<(), InputError> {
+        if limits.len() == self.count() {
+            return Ok(());
+        }
+        Err(InputError::WrongLength {
+            what: "limits",
+            expected: self.count(),
+            got: limits.len(),
+        })
+    }
+
     /// Default limits (sec. 4.1): 0.25 m/s prismatic, 0.5 rad/s revolute.
     pub fn default_limits(self) -> Vec<Limit> {
         let p = Limit {
@@ -398,14 +413,7 @@ impl Rpc3 {
         actuation: Actuation,
         limits: &[Limit],
     ) -> Result<VelocityModel, KinematicsError> {
-        if limits.len() != actuation.count() {
-            return Err(InputError::WrongLength {
-                what: "limits",
-                expected: actuation.count(),
-                got: limits.len(),
-            }
-            .into());
-        }
+        actuation.check_limits(limits)?;
         let (ad, at) = self.inverse_jacobians(p)?;
         let group = |name: &'static str, kind, a: &Matrix3<f64>, lim: &[Limit]| {
             let j =
@@ -460,14 +468,7 @@ impl Rpc3 {
         limits: &[Limit],
     ) -> Result<Zonotope, KinematicsError> {
         use crate::polytope::{add, scale};
-        if limits.len() != actuation.count() {
-            return Err(InputError::WrongLength {
-                what: "limits",
-                expected: actuation.count(),
-                got: limits.len(),
-            }
-            .into());
-        }
+        actuation.check_limits(limits)?;
         let (ad, at) = Self::jacobians_of(legs);
         type Group<'a> = Option<(&'static str, &'a Matrix3<f64>, &'a [Limit])>;
         let mut groups: [Group<'_>; 2] = [None, None];

@@ -121,6 +121,24 @@ async function runPlan(page) {
   return samples;
 }
 
+/// Open the app with the atlas window set up as `atlas`, click Run atlas
+/// and follow it to its end (at most `timeout` ms); returns the last status.
+async function runAtlas(page, query_, atlas, timeout) {
+  const state = { mode: "Explore", settings: { robot: "Rpc3" }, atlas };
+  await load(page, `${base}/${query_}#s=${encodeURIComponent(JSON.stringify(state))}`);
+  await page.waitForFunction(() => window.manipulab_query()?.widgets?.["atlas run"], null, { timeout: 60000 });
+  const q0 = await query(page);
+  await page.mouse.click(...centre(q0.widgets["atlas run"]));
+  const t0 = Date.now();
+  for (;;) {
+    const q = await query(page);
+    if (q.atlas.status === "finished") return q;
+    check(!q.atlas.status.startsWith("failed"), q.atlas.status);
+    check(Date.now() - t0 < timeout, `no end after ${timeout / 1000} s: ${q.atlas.status} ${q.atlas.done}/${q.atlas.total}`);
+    await sleep(200);
+  }
+}
+
 async function download(page, q, label, file) {
   const r = q.widgets[label];
   check(r, `no "${label}" button on screen`);
@@ -229,20 +247,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
         { name: "r_b", lo: 0.15, hi: 0.25, count: 3 },
         { name: "r_a", lo: 0.45, hi: 0.55, count: 2 },
       ];
-      const state = { mode: "Explore", settings: { robot: "Rpc3" }, atlas: { open: true, vary, grid: [5, 5, 5] } };
-      await load(page, `${base}/?atlas#s=${encodeURIComponent(JSON.stringify(state))}`);
-      await page.waitForFunction(() => window.manipulab_query()?.widgets?.["atlas run"], null, { timeout: 60000 });
-      const q0 = await query(page);
-      await page.mouse.click(...centre(q0.widgets["atlas run"]));
-      let q;
-      const t0 = Date.now();
-      for (;;) {
-        q = await query(page);
-        if (q.atlas.status === "finished") break;
-        check(!q.atlas.status.startsWith("failed"), q.atlas.status);
-        check(Date.now() - t0 < 120000, `no end after 120 s: ${q.atlas.status} ${q.atlas.done}/${q.atlas.total}`);
-        await sleep(200);
-      }
+      const q = await runAtlas(page, "?atlas", { open: true, vary, grid: [5, 5, 5] }, 120000);
       check(q.atlas.total === 6 && q.atlas.cells.length === 6, `atlas of ${q.atlas.total} cells`);
       if (fs.existsSync(cli)) {
         const want = JSON.parse(execFileSync(cli, ["atlas", "--vary", "r_b=0.15:0.25:3", "--vary", "r_a=0.45:0.55:2",
@@ -258,20 +263,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     });
 
     await test(`${mode}: the 21 × 21 atlas over 11³ poses in the Web Worker (time recorded)`, async () => {
-      const state = { mode: "Explore", settings: { robot: "Rpc3" }, atlas: { open: true } };
-      await load(page, `${base}/?atlas21#s=${encodeURIComponent(JSON.stringify(state))}`);
-      await page.waitForFunction(() => window.manipulab_query()?.widgets?.["atlas run"], null, { timeout: 60000 });
-      const q0 = await query(page);
-      await page.mouse.click(...centre(q0.widgets["atlas run"]));
-      let q;
-      const t0 = Date.now();
-      for (;;) {
-        q = await query(page);
-        if (q.atlas.status === "finished") break;
-        check(!q.atlas.status.startsWith("failed"), q.atlas.status);
-        check(Date.now() - t0 < 300000, `no end after 300 s: ${q.atlas.done}/${q.atlas.total}`);
-        await sleep(250);
-      }
+      const q = await runAtlas(page, "?atlas21", { open: true }, 300000);
       check(q.atlas.total === 441, `atlas of ${q.atlas.total} cells`);
       fs.writeFileSync(path.join(out, "atlas-time.json"), JSON.stringify({ cells: 441, poses: 441 * 1331, wall_ms: q.atlas.wall_ms }));
       console.log(`        the 21 × 21 atlas took ${(q.atlas.wall_ms / 1000).toFixed(2)} s in the Web Worker`);
