@@ -237,7 +237,9 @@ pub fn pu3rpr_workspace() -> Workspace {
 /// A cell's mechanism, built once per cell.
 enum Built {
     Rpc3(Rpc3, Actuation),
-    Pu3rpr(Pu3rpr, TaskPart),
+    /// With the cell's limits: a varied `cable_speed` or `cylinder_speed`
+    /// is that actuator's symmetric limit.
+    Pu3rpr(Pu3rpr, TaskPart, Vec<Limit>),
 }
 
 /// What an atlas evaluates at every design: the mechanism and what it
@@ -328,7 +330,9 @@ impl AtlasJob {
 
     /// The number of cells.
     pub fn cells(&self) -> usize {
-        self.vary[0].count * self.vary[1].count
+        // Saturating: a count from a hand-edited state is checked by
+        // `validate`, which may not have run yet.
+        self.vary[0].count.saturating_mul(self.vary[1].count)
     }
 
     /// Evaluate cell `i` (the first parameter varies fastest).
@@ -344,7 +348,21 @@ impl AtlasJob {
                     geometry,
                     actuation,
                 } => Built::Rpc3(Rpc3::new(geometry)?, actuation),
-                Design::Pu3rpr { geometry, part } => Built::Pu3rpr(Pu3rpr::new(geometry)?, part),
+                Design::Pu3rpr { geometry, part } => {
+                    let mut limits = self.limits.clone();
+                    for v in &self.vary {
+                        match v.name.as_str() {
+                            "cable_speed" => {
+                                limits[..3].fill(Limit::symmetric(geometry.cable_speed)?);
+                            }
+                            "cylinder_speed" => {
+                                limits[3] = Limit::symmetric(geometry.cylinder_speed)?;
+                            }
+                            _ => {}
+                        }
+                    }
+                    Built::Pu3rpr(Pu3rpr::new(geometry)?, part, limits)
+                }
             })
         })();
         let robot = match robot {
@@ -442,10 +460,10 @@ impl AtlasJob {
                 };
                 Ok((s.volume, s.dexterity))
             }
-            Built::Pu3rpr(robot, part) => {
+            Built::Pu3rpr(robot, part, limits) => {
                 robot.inverse_kinematics(p)?;
                 crate::interference::check_pu3rpr(robot, p, &self.bodies)?;
-                let z = robot.polytope(p, &self.limits)?;
+                let z = robot.polytope(p, limits)?;
                 let s = match part {
                     TaskPart::Volume => z.summary(),
                     TaskPart::Axial => z.project(&[0])?.summary(),
@@ -582,6 +600,12 @@ mod tests {
         )
         .unwrap();
         assert_eq!(c.gmi, Some(gmi.gmi));
+        // A varied speed is that actuator's limit: GMI grows with it
+        // (eq. 3.4: the cables' zonotope scales with their speed).
+        let mut speeds = j.clone();
+        speeds.vary[1] = Vary::parse("cable_speed=0.25:0.5:2").unwrap();
+        let (slow, fast) = (speeds.cell(1).gmi.unwrap(), speeds.cell(4).gmi.unwrap());
+        assert!(fast > slow * 1.5, "{slow} → {fast}");
         // A 3-RPC name is not the PU-3RPR's.
         let mut bad = j.clone();
         bad.vary[0] = Vary::parse("r_b=0.1:0.2:2").unwrap();

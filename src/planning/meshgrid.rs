@@ -205,9 +205,13 @@ impl Meshgrid {
             mul *= self.levels;
         }
         if nodes[0][start].is_none() {
-            return Err(PlanError::Infeasible(
-                "the start pose is out of reach".into(),
-            ));
+            let why = sc
+                .evaluate(self.pose(0, start))
+                .err()
+                .map_or_else(|| "out of reach".to_owned(), |e| e.to_string());
+            return Err(PlanError::Infeasible(format!(
+                "the start pose cannot be a node: {why}"
+            )));
         }
         Ok(Grid {
             meshgrid: self.clone(),

@@ -115,9 +115,18 @@ impl Scenario {
     /// `m` at a pose (`None` where the pose is out of reach, interferes or
     /// is singular).
     pub fn manipulability(&self, x: P3) -> Option<f64> {
-        self.robot.inverse_kinematics(x).ok()?;
-        crate::interference::check_pu3rpr(&self.robot, x, &self.bodies).ok()?;
-        self.robot.manipulability(x, &self.limits, self.part).ok()
+        self.evaluate(x).ok()
+    }
+
+    /// `m` at a pose, or why the pose cannot be a node: out of reach, then
+    /// interference, then a singular or unbounded polytope.
+    ///
+    /// # Errors
+    /// The first of those.
+    pub fn evaluate(&self, x: P3) -> Result<f64, crate::robots::KinematicsError> {
+        self.robot.inverse_kinematics(x)?;
+        crate::interference::check_pu3rpr(&self.robot, x, &self.bodies)?;
+        self.robot.manipulability(x, &self.limits, self.part)
     }
 
     /// The stage cost of joint rate `l̇` at a pose with index `m`, or `None`
