@@ -14,13 +14,13 @@ fn main() {
             let _ = std::io::stderr().lock().write_all(out.stderr.as_bytes());
             std::process::exit(out.code);
         }
-        Invocation::App(file) => app(file.as_deref()),
+        Invocation::App(args) => app(&args),
     }
 }
 
 #[cfg(all(not(target_arch = "wasm32"), feature = "app"))]
-fn app(file: Option<&std::path::Path>) {
-    let initial = file.map(|path| {
+fn app(args: &manipulab::cli::AppArgs) {
+    let initial = args.settings.as_deref().map(|path| {
         let parsed = std::fs::read_to_string(path)
             .map_err(|e| e.to_string())
             .and_then(|text| manipulab::app::parse_state(&text));
@@ -29,11 +29,25 @@ fn app(file: Option<&std::path::Path>) {
             std::process::exit(2);
         })
     });
+    let tour = args.tour.as_ref().map(|file| {
+        let tour = match file {
+            None => manipulab::app::tour::builtin(),
+            Some(path) => manipulab::app::tour::read(path),
+        };
+        let step = args.tour_step.map_or(0, |n| n as usize - 1);
+        match tour {
+            Ok(t) => (t, step),
+            Err(e) => {
+                eprintln!("error: {e}");
+                std::process::exit(2);
+            }
+        }
+    });
     if let Some(why) = manipulab::cli::no_display(|k| std::env::var_os(k)) {
         eprintln!("error: {why}");
         std::process::exit(1);
     }
-    if let Err(e) = manipulab::app::run_native(initial) {
+    if let Err(e) = manipulab::app::run_native(initial, tour) {
         eprintln!(
             "error: could not open the app: {}",
             manipulab::cli::app_error(&e.to_string())
@@ -43,7 +57,7 @@ fn app(file: Option<&std::path::Path>) {
 }
 
 #[cfg(all(not(target_arch = "wasm32"), not(feature = "app")))]
-fn app(_file: Option<&std::path::Path>) {
+fn app(_args: &manipulab::cli::AppArgs) {
     eprintln!("error: this build has no app (built without the `app` feature)");
     std::process::exit(2);
 }

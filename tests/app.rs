@@ -832,3 +832,251 @@ fn the_ui_scale_follows_ctrl_plus_and_persists() {
     assert_eq!(h3.state().state.ui_scale.0, 1.0);
     assert!((h3.ctx.zoom_factor() - 1.0).abs() < 1e-6);
 }
+
+/// The app in a window of `size` points, from the defaults.
+fn harness_sized(size: egui::Vec2) -> Harness<'static, ManipulabApp> {
+    let builder = Harness::builder().with_size(size).with_max_steps(64);
+    let app = ManipulabApp::with_render_state(State::default(), None);
+    let mut h = common::build(builder, app, None);
+    h.run();
+    h
+}
+
+fn tour_step(h: &Harness<'_, ManipulabApp>) -> Option<usize> {
+    h.state().tour().map(|(_, k)| k)
+}
+
+/// Whether the app shows step `k` of its tour: its state, bar the cameras
+/// and the presenter's UI scale, and its text.
+fn shows_step(h: &Harness<'_, ManipulabApp>, k: usize) {
+    assert_eq!(tour_step(h), Some(k));
+    let Some((t, _)) = h.state().tour() else {
+        return;
+    };
+    let want = &t.steps[k];
+    let s = &h.state().state;
+    assert_eq!(s.mode, want.state.mode, "step {}", k + 1);
+    assert_eq!(s.settings, want.state.settings, "step {}", k + 1);
+    assert_eq!(s.plan, want.state.plan, "step {}", k + 1);
+    assert_eq!(s.concepts, want.state.concepts, "step {}", k + 1);
+    assert!(
+        has_text(h, &want.text),
+        "step {}'s text is not shown",
+        k + 1
+    );
+    assert!(has_text(h, &format!("{} / {}", k + 1, t.steps.len())));
+}
+
+/// Issue #16, item 1: the Tour menu starts the built-in tour; Next, Back,
+/// PageDown/PageUp, the arrows, Home and End step through it; each step
+/// shows its text and its state (a plan step starts its plan in the
+/// worker); the presenter's UI scale stays; Leave keeps the view.
+#[test]
+fn the_tour_steps_with_its_buttons_and_the_presenter_keys() {
+    let mut h = harness();
+    h.state_mut().state.ui_scale.0 = 1.25;
+    h.run_steps(3);
+    h.get_by_label("Tour").click();
+    h.run_steps(3);
+    h.get_by_label("Start the guided tour").click();
+    h.run_steps(3);
+    h.run_steps(3);
+    shows_step(&h, 0);
+    assert_eq!(h.state().state.mode, manipulab::app::Mode::Concepts);
+    h.get_by_label("Next →").click();
+    h.run_steps(3);
+    h.run_steps(3);
+    shows_step(&h, 1);
+    assert!(h.state().state.concepts.sweep);
+    for (key, want) in [
+        (egui::Key::PageDown, 2),
+        (egui::Key::ArrowRight, 3),
+        (egui::Key::PageUp, 2),
+        (egui::Key::ArrowLeft, 1),
+        (egui::Key::ArrowDown, 2),
+        (egui::Key::ArrowUp, 1),
+        (egui::Key::End, 9),
+        (egui::Key::Home, 0),
+    ] {
+        h.key_press(key);
+        h.run_steps(3);
+        h.run_steps(3);
+        shows_step(&h, want);
+    }
+    // Back does nothing at the first step, Next nothing at the last.
+    h.key_press(egui::Key::PageUp);
+    h.run_steps(3);
+    assert_eq!(tour_step(&h), Some(0));
+    // Every step, in order: its state, its text, and a plan where it
+    // starts one.
+    let n = h.state().tour().unwrap().0.steps.len();
+    for k in 0..n {
+        h.state_mut().tour_go(k);
+        h.run_steps(3);
+        h.run_steps(3);
+        shows_step(&h, k);
+        let plans = h.state().tour().unwrap().0.steps[k].run_plan;
+        let started = h.state().planning().run.job.is_some();
+        assert_eq!(
+            started,
+            plans,
+            "step {}: {}",
+            k + 1,
+            manipulab::app::plan::status_text(h.state().planning())
+        );
+        assert_eq!(h.state().state.ui_scale.0, 1.25);
+    }
+    h.key_press(egui::Key::PageDown);
+    h.run_steps(3);
+    assert_eq!(tour_step(&h), Some(n - 1));
+    // The Table 3 step's readouts are the paper's conventional values.
+    let table3 = (0..n)
+        .find(|&k| {
+            h.state().tour().unwrap().0.steps[k]
+                .title
+                .starts_with("Table 3")
+        })
+        .unwrap();
+    h.state_mut().tour_go(table3);
+    h.run_steps(3);
+    h.run_steps(3);
+    assert!(readout(&h, "w = ").starts_with("w = 0.334"));
+    let status: serde_json::Value = serde_json::from_str(&h.state_mut().status_json()).unwrap();
+    assert_eq!(status["tour"]["step"], table3 + 1);
+    assert_eq!(status["tour"]["steps"], n);
+    h.get_by_label("Leave the tour").click();
+    h.run_steps(3);
+    assert_eq!(tour_step(&h), None);
+    assert!(
+        readout(&h, "w = ").starts_with("w = 0.334"),
+        "the view stays"
+    );
+}
+
+/// The presenter's arrows are a focused slider's own: they do not step
+/// the tour while one has the keyboard.
+#[test]
+fn a_focused_slider_keeps_its_arrow_keys() {
+    let mut h = harness();
+    h.state_mut()
+        .start_tour(manipulab::app::tour::builtin().unwrap(), 2);
+    h.run_steps(3);
+    h.run_steps(3);
+    shows_step(&h, 2);
+    slider(&h, "z").focus();
+    h.run_steps(3);
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(3);
+    assert_eq!(tour_step(&h), Some(2));
+    // PageDown still steps.
+    h.key_press(egui::Key::PageDown);
+    h.run_steps(3);
+    h.run_steps(3);
+    assert_eq!(tour_step(&h), Some(3));
+}
+
+/// A tour of one's own, written with *Save this view as a tour step*,
+/// loads back to the same view.
+#[test]
+fn a_saved_tour_step_loads_back_as_the_view() {
+    let dir = std::env::temp_dir().join(format!("manipulab-tour-{}", std::process::id()));
+    let mut h = harness();
+    h.get_by_label("Table 3 (prismatic, z = 0.4)").click();
+    h.run();
+    h.state_mut()
+        .set_platform(Box::new(manipulab::app::export::Files { dir: dir.clone() }));
+    h.get_by_label("Tour").click();
+    h.run();
+    h.get_by_label("Save this view as a tour step").click();
+    h.run();
+    let step = std::fs::read_to_string(dir.join("tour-step.json")).unwrap();
+    let tour = manipulab::app::tour::parse(&format!(r#"{{"steps": [{step}]}}"#)).unwrap();
+    assert_eq!(tour.steps[0].state.settings, h.state().state.settings);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue #16, item 3: below 1100 points the side panels are drawers that
+/// the top bar opens, the views and plots share the width, and nothing
+/// lies outside the window or over another main widget.
+#[test]
+fn a_narrow_window_folds_the_side_panels_into_drawers() {
+    for size in [
+        egui::vec2(1024.0, 768.0),
+        egui::vec2(768.0, 1024.0),
+        egui::vec2(390.0, 844.0),
+    ] {
+        let mut h = harness_sized(size);
+        assert!(h.state().is_narrow());
+        let marks = h.state().landmarks().clone();
+        assert!(
+            !marks.contains_key("slider z"),
+            "{size:?}: the controls are in a closed drawer"
+        );
+        let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, size);
+        let main = [
+            "Concepts",
+            "Explore",
+            "Plan trajectory",
+            "Tour",
+            "Controls drawer",
+            "Readouts drawer",
+            "UI scale",
+            "heat map",
+        ];
+        for name in main {
+            let r = marks[name];
+            assert!(screen.contains_rect(r), "{size:?}: {name} at {r:?}");
+        }
+        let views = [
+            h.state().view_rect(manipulab::app::View::Robot).unwrap(),
+            h.state().view_rect(manipulab::app::View::Velocity).unwrap(),
+        ];
+        for (k, v) in views.iter().enumerate() {
+            assert!(
+                v.width() > 0.4 * size.x.min(size.y) && v.height() > 100.0,
+                "{size:?}: view {k} {v:?}"
+            );
+            assert!(
+                screen.expand(1.0).contains_rect(*v),
+                "{size:?}: view {k} {v:?}"
+            );
+        }
+        let mut rects: Vec<(&str, egui::Rect)> = main.iter().map(|&n| (n, marks[n])).collect();
+        rects.push(("robot view", views[0]));
+        rects.push(("velocity view", views[1]));
+        for (i, a) in rects.iter().enumerate() {
+            for b in &rects[i + 1..] {
+                assert!(
+                    a.1.intersect(b.1).area() < 1.0,
+                    "{size:?}: {} {:?} overlaps {} {:?}",
+                    a.0,
+                    a.1,
+                    b.0,
+                    b.1
+                );
+            }
+        }
+        h.get_by_label("Controls").click();
+        h.run();
+        h.run();
+        let drawer = h.state().landmarks()["controls drawer"];
+        assert!(
+            screen.expand(1.0).contains_rect(drawer),
+            "{size:?}: {drawer:?}"
+        );
+        let z = h.state().landmarks()["slider z"];
+        assert!(
+            drawer.contains_rect(z),
+            "{size:?}: slider z {z:?} in {drawer:?}"
+        );
+        // The drawer's sliders work as the panel's.
+        let before = h.state().state.settings.rpc3_pose[2];
+        slider(&h, "z").focus();
+        h.key_press(egui::Key::ArrowRight);
+        h.run();
+        assert!(h.state().state.settings.rpc3_pose[2] > before);
+    }
+    let h = harness_sized(egui::vec2(1280.0, 800.0));
+    assert!(!h.state().is_narrow());
+    assert!(h.state().landmarks().contains_key("slider z"));
+}

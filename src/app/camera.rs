@@ -158,6 +158,14 @@ impl OrbitCamera {
         self.target = [t.x, t.y, t.z];
     }
 
+    /// Pinch: a `factor` above 1 (fingers apart) zooms in by that factor.
+    /// Not finite or not positive: nothing.
+    pub fn zoom_by(&mut self, factor: f32) {
+        if factor.is_finite() && factor > 0.0 && factor != 1.0 {
+            self.distance = (self.distance / factor).clamp(1e-4, 1e4);
+        }
+    }
+
     /// Wheel: positive `scroll` (points) zooms in, by 10 % per 50 points.
     pub fn zoom(&mut self, scroll: f32) {
         if !scroll.is_finite() {
@@ -438,6 +446,20 @@ mod tests {
         // The world origin moves with the cursor.
         assert_relative_eq!(after[0] - before[0], 30.0, epsilon = 1e-2);
         assert_relative_eq!(after[1] - before[1], -20.0, epsilon = 1e-2);
+    }
+
+    #[test]
+    fn a_pinch_zooms_by_its_factor_and_ignores_nonsense() {
+        let mut c = cam();
+        let d = c.distance;
+        c.zoom_by(2.0);
+        assert!((c.distance - d / 2.0).abs() < 1e-6 * d);
+        for bad in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            c.zoom_by(bad);
+            assert!((c.distance - d / 2.0).abs() < 1e-6 * d, "{bad}");
+        }
+        c.zoom_by(1e-30);
+        assert_eq!(c.distance, 1e4);
     }
 
     #[test]

@@ -42,6 +42,17 @@ pub trait Platform {
     /// Publish the current setup (JSON) for sharing; the browser puts it
     /// in the page's URL. Natively nothing.
     fn share_state(&self, _json: &str) {}
+
+    /// Publish the tour step shown (1-based) for sharing; the browser puts
+    /// `#tour=N` in the page's URL. Natively nothing.
+    fn share_tour_step(&self, _step: usize) {}
+
+    /// Enter or leave full screen. Natively the window's; the browser's
+    /// platform asks the page's document.
+    fn toggle_fullscreen(&self, ctx: &egui::Context) {
+        let now = ctx.input(|i| i.viewport().fullscreen.unwrap_or(false));
+        ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(!now));
+    }
 }
 
 /// Files in a folder: `$MANIPULAB_EXPORT_DIR`, else `manipulab-export` in

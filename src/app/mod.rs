@@ -35,11 +35,13 @@ pub mod format;
 pub mod model;
 pub mod plan;
 pub mod plot_jobs;
+mod presenter;
 pub mod render;
 pub mod scene;
 mod stats;
 mod status;
 mod top_bar;
+pub mod tour;
 mod views;
 
 use serde::{Deserialize, Serialize};
@@ -252,6 +254,35 @@ impl Default for Animation {
     }
 }
 
+/// Below this width (points) the side panels fold into drawers and the
+/// plots stack.
+pub const NARROW_WIDTH: f32 = 1100.0;
+
+/// The two side panels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Side {
+    /// The controls (left).
+    Controls = 0,
+    /// The readouts (right).
+    Readouts = 1,
+}
+
+/// Plot cells in a row, or stacked in a scrolled column (a narrow window).
+pub(crate) fn plot_row<R>(
+    ui: &mut egui::Ui,
+    stacked: bool,
+    add: impl FnOnce(&mut egui::Ui) -> R,
+) -> R {
+    if stacked {
+        egui::ScrollArea::vertical()
+            .auto_shrink(false)
+            .show(ui, |ui| ui.vertical(add).inner)
+            .inner
+    } else {
+        ui.horizontal(add).inner
+    }
+}
+
 /// Called with the app at the end of every frame.
 pub type FrameHook = Box<dyn FnMut(&mut ManipulabApp)>;
 
@@ -294,6 +325,14 @@ struct Runtime {
     /// What a loaded state had that was replaced, shown under the top bar
     /// until dismissed.
     notice: Option<String>,
+    /// The guided tour being given, if any.
+    tour: Option<presenter::TourRun>,
+    /// The tour step last published for sharing (`#tour=N`).
+    shared_tour: Option<usize>,
+    /// A narrow window's drawers, open or not: controls, readouts.
+    drawers: [bool; 2],
+    /// Where the top panels end (points), for the drawers.
+    below_top_bar: Option<f32>,
 }
 
 impl Runtime {
@@ -317,6 +356,10 @@ impl Runtime {
             playback_pose: None,
             paint_background: true,
             notice: None,
+            tour: None,
+            shared_tour: None,
+            drawers: [false; 2],
+            below_top_bar: None,
         }
     }
 }
@@ -704,6 +747,8 @@ impl ManipulabApp {
             .map_or(0.0, |t| (now - t).clamp(0.0, 0.1));
         self.runtime.last_time = Some(now);
         self.sync_zoom(&ctx);
+        self.presenter_keys(&ctx);
+        self.enter_tour_step(&ctx);
         self.animate(&ctx, dt);
         self.take_screenshot(&ctx);
         self.refresh();
@@ -717,6 +762,11 @@ impl ManipulabApp {
         egui::Panel::top("top")
             .frame(side)
             .show(ui, |ui| top_bar::top_bar(self, ui));
+        if self.runtime.tour.is_some() {
+            egui::Panel::top("tour")
+                .frame(side)
+                .show(ui, |ui| self.tour_panel(ui));
+        }
         if self.runtime.notice.is_some() {
             egui::Panel::top("notice").frame(side).show(ui, |ui| {
                 ui.horizontal_wrapped(|ui| {
@@ -729,37 +779,46 @@ impl ManipulabApp {
                 });
             });
         }
+        self.runtime.below_top_bar = Some(ui.available_rect_before_wrap().top());
+        // A narrow window's plot panels have their own ids, so that each
+        // layout keeps its own size: taller where the plots stack.
+        let narrow_plots = 0.4 * ctx.content_rect().height();
         if self.state.mode == Mode::Plan {
             // Full width: five plots side by side.
-            egui::Panel::bottom("plan-plots")
+            egui::Panel::bottom(if self.is_narrow() {
+                "plan-plots-narrow"
+            } else {
+                "plan-plots"
+            })
+            .frame(side)
+            .resizable(true)
+            .default_size(if self.is_narrow() {
+                narrow_plots
+            } else {
+                280.0
+            })
+            .show(ui, |ui| plan::plots(self, ui));
+        }
+        let narrow = self.is_narrow();
+        if !narrow {
+            egui::Panel::left("controls")
                 .frame(side)
                 .resizable(true)
-                .default_size(280.0)
-                .show(ui, |ui| plan::plots(self, ui));
+                .default_size(270.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical()
+                        .show(ui, |ui| self.side_content(ui, Side::Controls));
+                });
+            self.refresh();
+            egui::Panel::right("readouts")
+                .frame(side)
+                .resizable(true)
+                .default_size(290.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical()
+                        .show(ui, |ui| self.side_content(ui, Side::Readouts));
+                });
         }
-        egui::Panel::left("controls")
-            .frame(side)
-            .resizable(true)
-            .default_size(270.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| match self.state.mode {
-                    Mode::Concepts => concepts::controls(self, ui),
-                    Mode::Explore => explore::controls(self, ui),
-                    Mode::Plan => plan::controls(self, ui),
-                });
-            });
-        self.refresh();
-        egui::Panel::right("readouts")
-            .frame(side)
-            .resizable(true)
-            .default_size(290.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| match self.state.mode {
-                    Mode::Concepts => concepts::readouts(self, ui),
-                    Mode::Explore => explore::readouts(self, ui),
-                    Mode::Plan => plan::readouts(self, ui),
-                });
-            });
         // The index plots are hidden while planning: their jobs wait.
         let working = self.state.mode == Mode::Explore
             && self.derived.jobs_mut().advance(Duration::from_millis(3));
@@ -767,10 +826,10 @@ impl ManipulabApp {
             ctx.request_repaint();
         }
         if self.state.mode == Mode::Explore {
-            egui::Panel::bottom("plots")
+            egui::Panel::bottom(if narrow { "plots-narrow" } else { "plots" })
                 .frame(side)
                 .resizable(true)
-                .default_size(260.0)
+                .default_size(if narrow { narrow_plots } else { 260.0 })
                 .show(ui, |ui| explore::plots(self, ui));
         }
         egui::CentralPanel::default()
@@ -782,13 +841,27 @@ impl ManipulabApp {
                 }
                 let w = ui.available_width();
                 let h = ui.available_height();
-                ui.horizontal(|ui| {
-                    ui.spacing_mut().item_spacing.x = 4.0;
-                    let half = egui::vec2((w - 4.0) / 2.0, h);
-                    ui.allocate_ui(half, |ui| self.view_3d(ui, View::Robot, rs));
-                    ui.allocate_ui(half, |ui| self.view_3d(ui, View::Velocity, rs));
-                });
+                // Side by side, or one above the other where the space is
+                // taller than wide (a tablet in portrait, a phone).
+                if w >= h {
+                    ui.horizontal(|ui| {
+                        ui.spacing_mut().item_spacing.x = 4.0;
+                        let half = egui::vec2((w - 4.0) / 2.0, h);
+                        ui.allocate_ui(half, |ui| self.view_3d(ui, View::Robot, rs));
+                        ui.allocate_ui(half, |ui| self.view_3d(ui, View::Velocity, rs));
+                    });
+                } else {
+                    ui.vertical(|ui| {
+                        ui.spacing_mut().item_spacing.y = 4.0;
+                        let half = egui::vec2(w, (h - 4.0) / 2.0);
+                        ui.allocate_ui(half, |ui| self.view_3d(ui, View::Robot, rs));
+                        ui.allocate_ui(half, |ui| self.view_3d(ui, View::Velocity, rs));
+                    });
+                }
             });
+        if narrow {
+            self.drawers(&ctx);
+        }
         if self.state.mode == Mode::Explore {
             atlas::window(self, &ctx);
         }
@@ -816,10 +889,74 @@ impl ManipulabApp {
             return;
         }
         self.runtime.shared_at = now;
+        // In a tour the link names the step (`#tour=N`), so that a slide
+        // can link to it.
+        let step = self.tour().map(|(_, k)| k + 1);
+        if step.is_some() {
+            if step != self.runtime.shared_tour {
+                self.runtime.platform.share_tour_step(step.unwrap_or(1));
+                self.runtime.shared_tour = step;
+                self.runtime.shared.clear();
+            }
+            return;
+        }
+        self.runtime.shared_tour = None;
         let shared = serde_json::to_string(&self.state).unwrap_or_default();
         if shared != self.runtime.shared {
             self.runtime.platform.share_state(&shared);
             self.runtime.shared = shared;
+        }
+    }
+
+    /// Whether the window is narrower than [`NARROW_WIDTH`]: the side
+    /// panels are drawers and the plots stack.
+    pub fn is_narrow(&self) -> bool {
+        self.runtime.screen_width < NARROW_WIDTH
+    }
+
+    /// A side panel's content (in its panel, or in its drawer).
+    fn side_content(&mut self, ui: &mut egui::Ui, side: Side) {
+        match (side, self.state.mode) {
+            (Side::Controls, Mode::Concepts) => concepts::controls(self, ui),
+            (Side::Controls, Mode::Explore) => explore::controls(self, ui),
+            (Side::Controls, Mode::Plan) => plan::controls(self, ui),
+            (Side::Readouts, Mode::Concepts) => concepts::readouts(self, ui),
+            (Side::Readouts, Mode::Explore) => explore::readouts(self, ui),
+            (Side::Readouts, Mode::Plan) => plan::readouts(self, ui),
+        }
+    }
+
+    /// A narrow window's open drawers: the side panels over the views,
+    /// below the top bar, as wide as fits.
+    fn drawers(&mut self, ctx: &egui::Context) {
+        let screen = ctx.content_rect();
+        let top = self.runtime.below_top_bar.unwrap_or(screen.top());
+        for side in [Side::Controls, Side::Readouts] {
+            if !self.runtime.drawers[side as usize] {
+                continue;
+            }
+            let w = (screen.width() - 24.0).clamp(120.0, 320.0);
+            let h = (screen.bottom() - top - 12.0).max(60.0);
+            let (align, name) = match side {
+                Side::Controls => (egui::Align2::LEFT_TOP, "controls drawer"),
+                Side::Readouts => (egui::Align2::RIGHT_TOP, "readouts drawer"),
+            };
+            let shown = egui::Area::new(egui::Id::unique(name))
+                .movable(false)
+                .order(egui::Order::Foreground)
+                .anchor(align, egui::vec2(0.0, top - screen.top()))
+                .show(ctx, |ui| {
+                    egui::Frame::popup(ui.style()).show(ui, |ui| {
+                        ui.set_width(w);
+                        egui::ScrollArea::vertical()
+                            .max_height(h)
+                            .auto_shrink([false, true])
+                            .show(ui, |ui| self.side_content(ui, side));
+                    });
+                });
+            self.runtime
+                .landmarks
+                .insert(name.into(), shown.response.rect);
         }
     }
 
@@ -830,12 +967,13 @@ impl ManipulabApp {
 }
 
 /// Open the desktop app, starting from `initial` settings when given
-/// (else from the saved state).
+/// (else from the saved state), and giving `tour` from its step (0-based)
+/// when given.
 ///
 /// # Errors
 /// When no window or GPU context can be created.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn run_native(initial: Option<State>) -> eframe::Result {
+pub fn run_native(initial: Option<State>, tour: Option<(tour::Tour, usize)>) -> eframe::Result {
     let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("manipulab")
@@ -855,6 +993,9 @@ pub fn run_native(initial: Option<State>) -> eframe::Result {
             let mut app = ManipulabApp::new(cc);
             if let Some(p) = initial {
                 app.apply_state(p);
+            }
+            if let Some((t, step)) = tour {
+                app.start_tour(t, step);
             }
             Ok(Box::new(app))
         }),

@@ -54,6 +54,14 @@ impl ManipulabApp {
                 "bounds": p.bounds,
             }))
         });
+        let tour = self.tour().map(|(t, k)| {
+            serde_json::json!({
+                "title": t.title,
+                "step": k + 1,
+                "steps": t.steps.len(),
+                "step_title": t.steps[k].title,
+            })
+        });
         let a = &self.atlas;
         let atlas = serde_json::json!({
             "open": self.state.atlas.open,
@@ -90,6 +98,7 @@ impl ManipulabApp {
             "clearance": clearance,
             "pinned": pinned,
             "atlas": atlas,
+            "tour": tour,
             "plan": {
                 "status": plan::status_text(&self.planning),
                 "backend": self.planning.backend_name(),
@@ -103,6 +112,12 @@ impl ManipulabApp {
             "renderer": self.runtime.gpu.as_ref().map(|g| g.adapter.clone()),
             "export_message": self.runtime.export_message,
             "notice": self.runtime.notice,
+            "cameras": {
+                "robot": self.state.robot_camera,
+                "velocity": self.state.velocity_camera,
+            },
+            "ui_scale": self.state.ui_scale.0,
+            "narrow": self.is_narrow(),
             "widgets": self
                 .runtime
                 .landmarks

@@ -4,10 +4,25 @@ use super::model::RobotKind;
 use super::{ManipulabApp, Mode};
 
 pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
-    ui.horizontal(|ui| {
+    let narrow = app.is_narrow();
+    // A narrow window wraps the bar onto more lines, and opens the side
+    // panels as drawers from it.
+    ui.horizontal_wrapped(|ui| {
         ui.heading("manipulab");
-        ui.label("mixed prismatic/revolute velocity performance");
+        if !narrow {
+            ui.label("mixed prismatic/revolute velocity performance");
+        }
         ui.separator();
+        if narrow {
+            for (k, label, name) in [
+                (0, "Controls", "Controls drawer"),
+                (1, "Readouts", "Readouts drawer"),
+            ] {
+                let r = ui.toggle_value(&mut app.runtime.drawers[k], label);
+                app.runtime.landmarks.insert(name.into(), r.rect);
+            }
+            ui.separator();
+        }
         let concepts = ui
             .selectable_value(&mut app.state.mode, Mode::Concepts, "Concepts")
             .on_hover_text("The paper's planar examples (sec. 3, Fig. 1–2): why the ∞-norm, and the mixed polygon");
@@ -24,6 +39,7 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             app.state.settings.robot = RobotKind::Pu3rpr;
         }
         ui.separator();
+        app.tour_menu(ui);
         if ui
             .button("Reset to defaults")
             .on_hover_text("Restore all settings and both cameras")
@@ -31,7 +47,7 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         {
             app.reset();
         }
-        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+        let mut right = |ui: &mut egui::Ui| {
             let scale = ui
                 .add(
                     egui::DragValue::new(&mut app.state.ui_scale.0)
@@ -59,6 +75,12 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             {
                 ui.weak(format!("CPU {ms:.1} ms/frame (median)"));
             }
-        });
+        };
+        if narrow {
+            ui.separator();
+            right(ui);
+        } else {
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), right);
+        }
     });
 }

@@ -27,6 +27,11 @@ impl ManipulabApp {
         let size = ui.available_size();
         let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         self.runtime.view_rects[which as usize] = Some(rect);
+        let name = match which {
+            View::Robot => "robot view",
+            View::Velocity => "velocity view",
+        };
+        self.runtime.landmarks.insert(name.into(), rect);
         let cam = match which {
             View::Robot => self
                 .state
@@ -37,7 +42,20 @@ impl ManipulabApp {
                 .velocity_camera
                 .get_or_insert_with(derive::default_velocity_camera),
         };
-        if resp.dragged_by(egui::PointerButton::Primary) {
+        // Two fingers (or a trackpad's pinch) zoom and pan; one finger,
+        // as the mouse, orbits.
+        let touch = resp
+            .hovered()
+            .then(|| ui.input(egui::InputState::multi_touch))
+            .flatten()
+            .filter(|t| t.num_touches >= 2);
+        if let Some(t) = touch {
+            cam.zoom_by(t.zoom_delta);
+            cam.pan(
+                [t.translation_delta.x, t.translation_delta.y],
+                rect.height(),
+            );
+        } else if resp.dragged_by(egui::PointerButton::Primary) {
             let d = resp.drag_delta();
             cam.rotate([d.x, d.y]);
         }
@@ -52,6 +70,10 @@ impl ManipulabApp {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
             if scroll != 0.0 {
                 cam.zoom(scroll);
+            }
+            if touch.is_none() {
+                // Ctrl + wheel and a trackpad's pinch.
+                cam.zoom_by(ui.input(egui::InputState::zoom_delta));
             }
         }
         let cam = *cam;
@@ -156,13 +178,16 @@ impl ManipulabApp {
                 );
             }
         }
-        painter.text(
-            rect.left_bottom() + egui::vec2(8.0, -6.0),
-            egui::Align2::LEFT_BOTTOM,
-            "drag: rotate · right-drag: pan · wheel: zoom · double-click: reset",
+        // The hint wraps onto more lines in a narrow view.
+        let hint = painter.layout(
+            "drag: rotate · right-drag or two fingers: pan · wheel or pinch: zoom · double-click: reset"
+                .to_owned(),
             egui::FontId::proportional(11.0),
             ui.visuals().weak_text_color(),
+            (rect.width() - 16.0).max(40.0),
         );
+        let at = rect.left_bottom() + egui::vec2(8.0, -6.0 - hint.size().y);
+        painter.galley(at, hint, ui.visuals().weak_text_color());
         match which {
             View::Robot => {
                 let e = self.derived.evaluation();
@@ -257,7 +282,8 @@ impl ManipulabApp {
     ) -> Option<Option<Pinned>> {
         let v = self.derived.evaluation().velocity.as_ref()?;
         let d = &self.derived.shown().display;
-        let pos = resp.hover_pos()?;
+        // A tap on a touch screen leaves no hover position: the tap's.
+        let pos = resp.hover_pos().or(resp.interact_pointer_pos())?;
         let size = [rect.width(), rect.height()];
         let mut best: Option<(f32, usize, egui::Pos2)> = None;
         if d.mixed || d.sweep {

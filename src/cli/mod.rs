@@ -47,7 +47,7 @@ enum Command {
 }
 
 /// The flags of `manipulab app`.
-#[derive(Debug, Args)]
+#[derive(Clone, Debug, Default, Args)]
 pub struct AppArgs {
     /// Start from these settings instead of the saved state: a JSON object
     /// of the app's settings (robot, actuation, poses, limits, geometry,
@@ -55,15 +55,24 @@ pub struct AppArgs {
     /// missing fields take their defaults.
     #[arg(long, value_name = "FILE")]
     pub settings: Option<std::path::PathBuf>,
+    /// Start the guided tour: the built-in one, or the tour in FILE (JSON:
+    /// {"title": …, "steps": [{"title": …, "text": …, "preset": …,
+    /// "state": …, "run_plan": …}]}). PageDown/PageUp step through it.
+    #[arg(long, value_name = "FILE", num_args = 0..=1)]
+    pub tour: Option<Option<std::path::PathBuf>>,
+    /// The tour's step to start at (from 1).
+    #[arg(long, value_name = "N", requires = "tour",
+          value_parser = clap::value_parser!(u32).range(1..=200))]
+    pub tour_step: Option<u32>,
 }
 
 impl Cli {
     /// Whether this invocation opens the desktop app (no subcommand, or
-    /// `app`), and with which settings file.
-    pub fn app(&self) -> Option<Option<&std::path::Path>> {
+    /// `app`), and with which flags.
+    pub fn app(&self) -> Option<AppArgs> {
         match &self.command {
-            None => Some(None),
-            Some(Command::App(a)) => Some(a.settings.as_deref()),
+            None => Some(AppArgs::default()),
+            Some(Command::App(a)) => Some(a.clone()),
             Some(_) => None,
         }
     }
@@ -84,8 +93,8 @@ pub struct Outcome {
 /// How the binary goes on after parsing its arguments.
 #[derive(Debug)]
 pub enum Invocation {
-    /// Open the desktop app, from this settings file if given.
-    App(Option<std::path::PathBuf>),
+    /// Open the desktop app with these flags (a settings file, a tour).
+    App(AppArgs),
     /// A subcommand ran (or the arguments were bad, or help was asked for).
     Done(Outcome),
 }
@@ -132,8 +141,8 @@ where
             });
         }
     };
-    if let Some(file) = parsed.app() {
-        return Invocation::App(file.map(std::path::Path::to_path_buf));
+    if let Some(app) = parsed.app() {
+        return Invocation::App(app);
     }
     Invocation::Done(match run(parsed) {
         Ok(stdout) => Outcome {

@@ -357,11 +357,52 @@ mod entry {
         fn share_state(&self, json: &str) {
             let Some(w) = web_sys::window() else { return };
             let encoded: String = js_sys::encode_uri_component(json).into();
+            // The page's path without its query: a `?tour=` the page was
+            // opened with is left behind with the tour.
+            let path = w.location().pathname().unwrap_or_default();
             if let Ok(h) = w.history() {
-                let _ =
-                    h.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#s={encoded}")));
+                let _ = h.replace_state_with_url(
+                    &JsValue::NULL,
+                    "",
+                    Some(&format!("{path}#s={encoded}")),
+                );
             }
         }
+
+        fn share_tour_step(&self, step: usize) {
+            let Some(w) = web_sys::window() else { return };
+            if let Ok(h) = w.history() {
+                // Keeps the query: `?tour=URL#tour=N` names a step of that tour.
+                let _ =
+                    h.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#tour={step}")));
+            }
+        }
+
+        fn toggle_fullscreen(&self, _ctx: &eframe::egui::Context) {
+            let Some(d) = web_sys::window().and_then(|w| w.document()) else {
+                return;
+            };
+            if d.fullscreen_element().is_some() {
+                d.exit_fullscreen();
+            } else if let Some(root) = d.document_element()
+                && let Err(e) = root.request_fullscreen()
+            {
+                log::warn!("manipulab: full screen refused: {e:?}");
+            }
+        }
+    }
+
+    /// The tour the page's `#tour=N` names (the built-in one), when the
+    /// page has no `?tour=URL` (whose tour the page fetches and passes to
+    /// [`load_tour`]).
+    fn tour_from_url() -> Option<(Result<manipulab::app::tour::Tour, String>, usize)> {
+        let location = web_sys::window()?.location();
+        let search = location.search().unwrap_or_default();
+        if search.contains("tour=") {
+            return None;
+        }
+        let step = manipulab::app::tour::step_from_fragment(&location.hash().ok()?)?;
+        Some((manipulab::app::tour::builtin(), step - 1))
     }
 
     /// The setup in the page's URL, if any (`#s=<JSON, URI-encoded>`), or
@@ -377,6 +418,8 @@ mod entry {
         static WANTED: std::cell::Cell<bool> = const { std::cell::Cell::new(true) };
         /// A fault to inject into the planner on the next frame.
         static FAULT: std::cell::Cell<Option<u32>> = const { std::cell::Cell::new(None) };
+        /// A tour the page fetched (`?tour=URL`), or why it could not.
+        static TOUR: RefCell<Option<Result<String, String>>> = const { RefCell::new(None) };
         /// The app's context, to ask for that frame.
         static CONTEXT: RefCell<Option<eframe::egui::Context>> = const { RefCell::new(None) };
     }
@@ -408,6 +451,29 @@ mod entry {
                 ctx.request_repaint();
             }
         });
+    }
+
+    fn wake() {
+        CONTEXT.with(|c| {
+            if let Some(ctx) = c.borrow().as_ref() {
+                ctx.request_repaint();
+            }
+        });
+    }
+
+    /// The text of the tour the page's `?tour=URL` names: the app starts it
+    /// on the next frame, at the step of `#tour=N` (else the first).
+    #[wasm_bindgen]
+    pub fn load_tour(text: String) {
+        TOUR.with(|t| *t.borrow_mut() = Some(Ok(text)));
+        wake();
+    }
+
+    /// The page could not fetch its `?tour=URL`: said in the notice line.
+    #[wasm_bindgen]
+    pub fn tour_failed(why: String) {
+        TOUR.with(|t| *t.borrow_mut() = Some(Err(why)));
+        wake();
     }
 
     /// Runs when the module loads (on the page, and in the worker, where
@@ -447,7 +513,26 @@ mod entry {
                             )),
                             None => {}
                         }
+                        match tour_from_url() {
+                            Some((Ok(t), step)) => app.start_tour(t, step),
+                            Some((Err(e), _)) => app.add_notice(&format!("⚠ {e}")),
+                            None => {}
+                        }
                         app.set_frame_hook(Box::new(|app| {
+                            match TOUR.with(|t| t.borrow_mut().take()) {
+                                Some(Ok(text)) => match manipulab::app::tour::parse(&text) {
+                                    Ok(t) => {
+                                        let step = web_sys::window()
+                                            .and_then(|w| w.location().hash().ok())
+                                            .and_then(|h| manipulab::app::tour::step_from_fragment(&h))
+                                            .map_or(0, |n| n - 1);
+                                        app.start_tour(t, step);
+                                    }
+                                    Err(e) => app.add_notice(&format!("⚠ the tour in this link could not be used: {e}")),
+                                },
+                                Some(Err(e)) => app.add_notice(&format!("⚠ the tour in this link could not be loaded: {e}")),
+                                None => {}
+                            }
                             if let Some(n) = FAULT.with(std::cell::Cell::take) {
                                 app.planning_mut().inject_fault(n);
                             }

@@ -81,8 +81,8 @@ const cliCost = fs.existsSync(cli)
 const planUrl = (prefix, generations) =>
   `${base}${prefix}?plan#s=${encodeURIComponent(JSON.stringify(planState(generations)))}`;
 
-async function openPage(browser, mode, errors) {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+async function openPage(browser, mode, errors, options = {}) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true, ...options });
   page.on("console", (m) => {
     log.write(`[${mode} console.${m.type()}] ${m.text()}\n`);
     if (m.type() === "error") errors.push(m.text());
@@ -377,6 +377,231 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     check(other.length === 0, `errors: ${other.slice(0, 3).join(" | ")}`);
     console.log(`        kept ${kept.length} files; reloaded with the server closed, m = ${q2.readout.m.toFixed(4)}`);
   });
+  await browser.close();
+}
+
+// Presenting (issue #16): the tour and its links, the presenter's keys, a
+// touch screen, small screens, and the load time on a lecture room's
+// network.
+{
+  const tourFile = JSON.stringify({
+    title: "A tour of one's own",
+    steps: [
+      { title: "First", text: "One. Two.", preset: "Table3", state: { mode: "Explore" } },
+      { title: "Second", text: "Three. Four.", state: { mode: "Concepts" } },
+    ],
+  });
+  const own = await serveBundle(bundle, {
+    "/tours/mine.json": tourFile,
+    "/tours/bad.json": JSON.stringify({ steps: [] }),
+  });
+  const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgl2.flags] });
+  const errors = [];
+  const waitFor = (page, fn, arg, timeout = 60000) => page.waitForFunction(fn, arg, { timeout });
+  const stepIs = (page, n) => waitFor(page, (n) => window.manipulab_query()?.tour?.step === n, n);
+
+  await test("webgl2 tour on a projector (1024 × 768): #tour=N opens a step, PageDown/PageUp/arrows and Next step, the link follows", async () => {
+    const page = await openPage(browser, "tour", errors, { viewport: { width: 1024, height: 768 } });
+    await load(page, `${own.base}/#tour=4`);
+    await stepIs(page, 4);
+    let q = await query(page);
+    check(q.tour.step_title.startsWith("Table 3") && q.tour.steps >= 10, `tour ${JSON.stringify(q.tour)}`);
+    check(Math.abs(q.readout.yoshikawa - 0.334) < 5e-4, `w = ${q.readout.yoshikawa} at Table 3's step`);
+    check(q.narrow, "1024 points wide is a narrow window");
+    await sleep(800);
+    await page.screenshot({ path: path.join(out, "tour-projector.png") });
+    await page.keyboard.press("PageDown");
+    await stepIs(page, 5);
+    await waitFor(page, () => location.hash === "#tour=5");
+    await page.keyboard.press("ArrowLeft");
+    await stepIs(page, 4);
+    await page.keyboard.press("PageUp");
+    await stepIs(page, 3);
+    await page.keyboard.press("ArrowRight");
+    await stepIs(page, 4);
+    q = await query(page);
+    await page.mouse.click(...centre(q.widgets["tour next"]));
+    await stepIs(page, 5);
+    q = await query(page);
+    check(q.mode === "Explore" && q.tour.step_title.startsWith("Revolute"), `mode ${q.mode}, step ${q.tour.step_title}`);
+    // A plan step starts its plan (DP and GA-DP) in the Web Worker.
+    await page.goto("about:blank");
+    await load(page, `${own.base}/#tour=8`);
+    await stepIs(page, 8);
+    const t0 = Date.now();
+    for (;;) {
+      q = await query(page);
+      if (q.plan.plans.length === 2) break;
+      check(q.plan.errors.length === 0, `plan errors ${q.plan.errors}`);
+      check(Date.now() - t0 < 180000, `the tour's plan did not end: ${q.plan.status}`);
+      await sleep(250);
+    }
+    check(q.mode === "Plan" && q.plan.backend === "Web Worker", `mode ${q.mode}, backend ${q.plan.backend}`);
+    const methods = q.plan.plans.map((p) => p.method).sort().join(",");
+    check(methods === "dp,ga", `plans ${methods}`);
+    await page.screenshot({ path: path.join(out, "tour-plan.png") });
+    console.log(`        step 8's DP and GA-DP ended in the worker in ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+    await page.close();
+  });
+
+  await test("webgl2: ?tour=URL starts a tour of one's own at #tour=2; a bad or missing one is a notice", async () => {
+    const page = await openPage(browser, "own-tour", errors);
+    await load(page, `${own.base}/?tour=tours/mine.json#tour=2`);
+    await stepIs(page, 2);
+    let q = await query(page);
+    check(q.tour.title === "A tour of one's own" && q.tour.steps === 2 && q.mode === "Concepts", `tour ${JSON.stringify(q.tour)}, mode ${q.mode}`);
+    await page.keyboard.press("PageUp");
+    await stepIs(page, 1);
+    q = await query(page);
+    check(Math.abs(q.readout.yoshikawa - 0.334) < 5e-4, `the preset's w = ${q.readout.yoshikawa}`);
+    for (const [file, want] of [["bad.json", /1 to 200 steps/], ["none.json", /404/]]) {
+      await load(page, `${own.base}/?tour=tours/${file}`);
+      await waitFor(page, () => window.manipulab_query()?.notice);
+      q = await query(page);
+      check(want.test(q.notice) && q.tour === null, `${file}: notice ${q.notice}, tour ${JSON.stringify(q.tour)}`);
+    }
+    await page.close();
+  });
+
+  await test("webgl2: F enters and leaves full screen", async () => {
+    const page = await openPage(browser, "fullscreen", errors);
+    await load(page, `${own.base}/`);
+    await page.mouse.click(640, 400);
+    await page.keyboard.press("f");
+    await waitFor(page, () => document.fullscreenElement !== null, null, 10000);
+    await page.keyboard.press("f");
+    await waitFor(page, () => document.fullscreenElement === null, null, 10000);
+    await page.close();
+  });
+
+  await test("webgl2 on a touch screen: one finger orbits, two pinch and pan, a tap pins a readout", async () => {
+    const page = await openPage(browser, "touch", errors, { hasTouch: true });
+    await load(page, `${own.base}/`);
+    await waitFor(page, () => window.manipulab_query()?.cameras?.velocity);
+    const cdp = await page.context().newCDPSession(page);
+    const touch = (type, points) => cdp.send("Input.dispatchTouchEvent", {
+      type, touchPoints: points.map(([x, y], id) => ({ x, y, id })),
+    });
+    const gesture = async (from, to, steps = 10) => {
+      await touch("touchStart", from);
+      for (let k = 1; k <= steps; k++) {
+        await touch("touchMove", from.map(([x, y], i) => [x + (to[i][0] - x) * k / steps, y + (to[i][1] - y) * k / steps]));
+        await sleep(30);
+      }
+      await touch("touchEnd", []);
+      await sleep(300);
+    };
+    let q = await query(page);
+    const [cx, cy] = centre(q.widgets["velocity view"]);
+    const cam0 = q.cameras.velocity;
+    await gesture([[cx - 60, cy + 80]], [[cx + 60, cy + 80]]);
+    q = await query(page);
+    check(q.cameras.velocity.yaw !== cam0.yaw && q.cameras.velocity.distance === cam0.distance,
+      `one finger: yaw ${cam0.yaw} → ${q.cameras.velocity.yaw}, distance ${cam0.distance} → ${q.cameras.velocity.distance}`);
+    const cam1 = q.cameras.velocity;
+    await gesture([[cx - 30, cy + 80], [cx + 30, cy + 80]], [[cx - 90, cy + 80], [cx + 90, cy + 80]]);
+    q = await query(page);
+    check(q.cameras.velocity.distance < 0.8 * cam1.distance && q.cameras.velocity.yaw === cam1.yaw,
+      `pinch: distance ${cam1.distance} → ${q.cameras.velocity.distance}, yaw ${cam1.yaw} → ${q.cameras.velocity.yaw}`);
+    const cam2 = q.cameras.velocity;
+    await gesture([[cx - 40, cy + 80], [cx + 40, cy + 80]], [[cx - 40, cy + 20], [cx + 40, cy + 20]]);
+    q = await query(page);
+    const moved = Math.hypot(...q.cameras.velocity.target.map((t, i) => t - cam2.target[i]));
+    check(moved > 0 && Math.abs(q.cameras.velocity.distance - cam2.distance) < 0.02 * cam2.distance,
+      `two-finger pan: target moved ${moved}, distance ${cam2.distance} → ${q.cameras.velocity.distance}`);
+    check(q.pinned === null, "pinned before the tap");
+    // A tap on the polytope (the view's centre is on it) pins that
+    // direction's readout.
+    await page.touchscreen.tap(cx, cy);
+    await waitFor(page, () => window.manipulab_query()?.pinned, null, 20000);
+    q = await query(page);
+    check(q.pinned.speed > 0, `pinned ${JSON.stringify(q.pinned)}`);
+    await page.screenshot({ path: path.join(out, "touch-pinned.png") });
+    console.log(`        pinch: camera distance ${cam1.distance.toFixed(3)} → ${cam2.distance.toFixed(3)}; tap pinned ${q.pinned.speed.toFixed(3)} at facet ${JSON.stringify(q.pinned.facet)}`);
+    await page.close();
+  });
+
+  await test("webgl2 at 1024 × 768, 768 × 1024 and 390 × 844: drawers, views and plots in the window, nothing overlapping", async () => {
+    const main = ["Concepts", "Explore", "Plan trajectory", "Tour", "Controls drawer", "Readouts drawer", "UI scale",
+      "robot view", "velocity view", "heat map"];
+    for (const [w, h] of [[1024, 768], [768, 1024], [390, 844]]) {
+      const page = await openPage(browser, `layout-${w}x${h}`, errors, { viewport: { width: w, height: h } });
+      await load(page, `${own.base}/`);
+      await waitFor(page, () => window.manipulab_query()?.widgets?.["heat map"]);
+      const q = await query(page);
+      check(q.narrow, `${w}×${h} is not narrow`);
+      const inside = (r) => r[0] >= -0.5 && r[1] >= -0.5 && r[2] <= w + 0.5 && r[3] <= h + 0.5;
+      for (const name of main) {
+        const r = q.widgets[name];
+        check(r, `${w}×${h}: no ${name}`);
+        check(inside(r), `${w}×${h}: ${name} at ${r} is outside the window`);
+      }
+      for (let i = 0; i < main.length; i++) {
+        for (let j = i + 1; j < main.length; j++) {
+          const [a, b] = [q.widgets[main[i]], q.widgets[main[j]]];
+          const area = Math.max(0, Math.min(a[2], b[2]) - Math.max(a[0], b[0])) * Math.max(0, Math.min(a[3], b[3]) - Math.max(a[1], b[1]));
+          check(area < 1, `${w}×${h}: ${main[i]} ${a} overlaps ${main[j]} ${b}`);
+        }
+      }
+      await sleep(600);
+      await page.screenshot({ path: path.join(out, `layout-${w}x${h}.png`) });
+      await page.mouse.click(...centre(q.widgets["Controls drawer"]));
+      await waitFor(page, () => window.manipulab_query()?.widgets?.["slider z"]);
+      const d = await query(page);
+      check(inside(d.widgets["controls drawer"]) && inside(d.widgets["slider z"]), `${w}×${h}: drawer ${d.widgets["controls drawer"]}, slider ${d.widgets["slider z"]}`);
+      await sleep(400);
+      await page.screenshot({ path: path.join(out, `layout-${w}x${h}-drawer.png`) });
+      await page.close();
+    }
+  });
+
+  await test("webgl2 load time at 20 Mbit/s and 40 ms latency (recorded): first frame, then a slider that answers", async () => {
+    const runs = [];
+    for (let k = 0; k < 3; k++) {
+      const page = await openPage(browser, "load", errors);
+      const cdp = await page.context().newCDPSession(page);
+      await cdp.send("Network.enable");
+      await cdp.send("Network.setCacheDisabled", { cacheDisabled: true });
+      await cdp.send("Network.emulateNetworkConditions", {
+        offline: false, latency: 40, downloadThroughput: 20e6 / 8, uploadThroughput: 20e6 / 8,
+      });
+      const t0 = Date.now();
+      await page.goto(`${own.base}/`);
+      await waitFor(page, () => (window.manipulab_query?.()?.frames ?? 0) >= 1, null, 120000);
+      const first = Date.now() - t0;
+      await waitFor(page, () => window.manipulab_query()?.widgets?.["slider z"]);
+      const q0 = await query(page);
+      const r = q0.widgets["slider z"];
+      const y = (r[1] + r[3]) / 2;
+      await page.mouse.move(r[0] + 20, y);
+      await page.mouse.down();
+      await page.mouse.move(r[0] + 70, y, { steps: 4 });
+      await page.mouse.up();
+      await waitFor(page, (z) => window.manipulab_query().pose[2] !== z, q0.pose[2]);
+      const slider = Date.now() - t0;
+      const wasm = await page.evaluate(() => performance.getEntriesByType("resource")
+        .filter((e) => e.name.endsWith(".wasm")).map((e) => e.transferSize)[0]);
+      runs.push({ first_frame_ms: first, slider_ms: slider, wasm_transfer_bytes: wasm });
+      await page.close();
+    }
+    const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+    const summary = {
+      network: "20 Mbit/s, 40 ms latency (DevTools throttling), cache disabled, brotli from the server",
+      runs,
+      median_first_frame_ms: median(runs.map((r) => r.first_frame_ms)),
+      median_slider_ms: median(runs.map((r) => r.slider_ms)),
+    };
+    fs.writeFileSync(path.join(out, "load-time.json"), JSON.stringify(summary, null, 2));
+    check(runs.every((r) => r.wasm_transfer_bytes > 0 && r.wasm_transfer_bytes < 3e6), `transfers ${runs.map((r) => r.wasm_transfer_bytes)}`);
+    console.log(`        median of 3: first frame ${(summary.median_first_frame_ms / 1000).toFixed(2)} s, slider answered ${(summary.median_slider_ms / 1000).toFixed(2)} s; .wasm sent as ${(runs[0].wasm_transfer_bytes / 1e6).toFixed(2)} MB`);
+  });
+
+  await test("webgl2 presenting: no panic and no console error", async () => {
+    const other = errors.filter((e) => !/tours\/none\.json|404|Not Found/i.test(e));
+    check(other.length === 0, `${other.length} errors: ${other.slice(0, 3).join(" | ")}`);
+  });
+  own.server.closeAllConnections();
+  own.server.close();
   await browser.close();
 }
 

@@ -52,9 +52,15 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let s = app.derived.shown().clone();
     let (zi, plane) = crate::app::plot_jobs::axes(s.robot);
     let ranges = s.pose_ranges();
-    let w = (ui.available_width() - 8.0) / 2.0;
-    let h = ui.available_height();
-    ui.horizontal(|ui| {
+    // Side by side, or stacked (a narrow window), each as tall as fits.
+    let stacked = app.is_narrow();
+    let (w, h) = if stacked {
+        let fit = (ui.available_height() - 8.0) / 2.0;
+        (ui.available_width() - 12.0, fit.max(120.0))
+    } else {
+        ((ui.available_width() - 8.0) / 2.0, ui.available_height())
+    };
+    crate::app::plot_row(ui, stacked, |ui| {
         ui.allocate_ui_with_layout(
             egui::vec2(w, h),
             egui::Layout::top_down(egui::Align::LEFT),

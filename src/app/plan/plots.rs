@@ -48,10 +48,15 @@ fn grid_image(g: &GridView) -> egui::ColorImage {
 /// The bottom panel in planning mode: progress and the best path (paper
 /// Fig. 6a, 8, 9).
 pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
+    // Five side by side, or stacked (a narrow window).
+    let stacked = app.is_narrow();
     let p = &mut app.planning;
     let fills = app.runtime.gpu.as_ref().map(|g| &g.fills);
-    let w = (ui.available_width() - 16.0) / 5.0;
-    let h = ui.available_height();
+    let (w, h) = if stacked {
+        (ui.available_width() - 12.0, 200.0)
+    } else {
+        ((ui.available_width() - 16.0) / 5.0, ui.available_height())
+    };
     let cell = |ui: &mut egui::Ui, title: &str, add: &mut dyn FnMut(&mut egui::Ui)| {
         ui.allocate_ui_with_layout(
             egui::vec2(w, h),
@@ -81,7 +86,7 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
             .load_texture("meshgrid", grid_image(g), egui::TextureOptions::NEAREST);
         p.grid_texture = Some(((p.id, shown), t));
     }
-    ui.horizontal(|ui| {
+    crate::app::plot_row(ui, stacked, |ui| {
         cell(ui, "cost V per generation", &mut |ui| {
             let run = &p.run;
             fill::show_plot(
