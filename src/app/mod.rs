@@ -254,9 +254,15 @@ impl Default for Animation {
     }
 }
 
-/// Below this width (points) the side panels fold into drawers and the
-/// plots stack.
+/// Below this width (points) the side panels fold into drawers.
 pub const NARROW_WIDTH: f32 = 1100.0;
+
+/// Below this width (points) the plots stack: a tablet in portrait, a
+/// phone. Wider, two plots side by side are each wider than tall (a
+/// projector's 1024 × 768 keeps them side by side: stacked, the heat map
+/// was a strip a third of its width, seen in the browser test's
+/// screenshot).
+pub const STACK_WIDTH: f32 = 800.0;
 
 /// The two side panels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -780,23 +786,20 @@ impl ManipulabApp {
             });
         }
         self.runtime.below_top_bar = Some(ui.available_rect_before_wrap().top());
-        // A narrow window's plot panels have their own ids, so that each
-        // layout keeps its own size: taller where the plots stack.
-        let narrow_plots = 0.4 * ctx.content_rect().height();
+        // Stacked plots have panels of their own ids, so that each layout
+        // keeps its own size: taller where the plots stack.
+        let stack = self.plots_stack();
+        let stacked_height = 0.4 * ctx.content_rect().height();
         if self.state.mode == Mode::Plan {
-            // Full width: five plots side by side.
-            egui::Panel::bottom(if self.is_narrow() {
-                "plan-plots-narrow"
+            // Full width: five plots side by side, or stacked.
+            egui::Panel::bottom(if stack {
+                "plan-plots-stacked"
             } else {
                 "plan-plots"
             })
             .frame(side)
             .resizable(true)
-            .default_size(if self.is_narrow() {
-                narrow_plots
-            } else {
-                280.0
-            })
+            .default_size(if stack { stacked_height } else { 280.0 })
             .show(ui, |ui| plan::plots(self, ui));
         }
         let narrow = self.is_narrow();
@@ -826,10 +829,10 @@ impl ManipulabApp {
             ctx.request_repaint();
         }
         if self.state.mode == Mode::Explore {
-            egui::Panel::bottom(if narrow { "plots-narrow" } else { "plots" })
+            egui::Panel::bottom(if stack { "plots-stacked" } else { "plots" })
                 .frame(side)
                 .resizable(true)
-                .default_size(if narrow { narrow_plots } else { 260.0 })
+                .default_size(if stack { stacked_height } else { 260.0 })
                 .show(ui, |ui| explore::plots(self, ui));
         }
         egui::CentralPanel::default()
@@ -914,6 +917,11 @@ impl ManipulabApp {
         self.runtime.screen_width < NARROW_WIDTH
     }
 
+    /// Whether the plots stack (narrower than [`STACK_WIDTH`]).
+    pub fn plots_stack(&self) -> bool {
+        self.runtime.screen_width < STACK_WIDTH
+    }
+
     /// A side panel's content (in its panel, or in its drawer).
     fn side_content(&mut self, ui: &mut egui::Ui, side: Side) {
         match (side, self.state.mode) {
@@ -945,6 +953,8 @@ impl ManipulabApp {
                 .movable(false)
                 .order(egui::Order::Foreground)
                 .anchor(align, egui::vec2(0.0, top - screen.top()))
+                // Over the plots too, not only the central panel.
+                .constrain_to(screen)
                 .show(ctx, |ui| {
                     egui::Frame::popup(ui.style()).show(ui, |ui| {
                         ui.set_width(w);

@@ -183,6 +183,8 @@ impl ManipulabApp {
         ui.add_space(2.0);
         if let Some(by) = go {
             self.tour_step_by(by);
+            // Entered on the next frame.
+            ui.ctx().request_repaint();
         }
         if leave {
             self.leave_tour();
@@ -198,6 +200,7 @@ impl ManipulabApp {
                 .on_hover_text("the paper's argument in ten steps; PageDown/PageUp step through it");
             self.runtime.landmarks.insert("tour start".into(), start.rect);
             if start.clicked() {
+                ui.ctx().request_repaint();
                 match tour::builtin() {
                     Ok(t) => self.start_tour(t, 0),
                     Err(e) => self.add_notice(&format!("⚠ {e}")),

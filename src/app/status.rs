@@ -117,6 +117,10 @@ impl ManipulabApp {
                 "velocity": self.state.velocity_camera,
             },
             "ui_scale": self.state.ui_scale.0,
+            "plots": {
+                "along_z": self.derived.jobs().along_z.as_ref().map(super::plot_jobs::PlotJob::progress),
+                "map": self.derived.jobs().map.as_ref().map(super::plot_jobs::PlotJob::progress),
+            },
             "narrow": self.is_narrow(),
             "widgets": self
                 .runtime

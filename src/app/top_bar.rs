@@ -73,7 +73,12 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             if let Some(ms) = app.runtime.stats.median_ms()
                 && !app.runtime.stable_text
             {
-                ui.weak(format!("CPU {ms:.1} ms/frame (median)"));
+                ui.add(
+                    egui::Label::new(
+                        egui::RichText::new(format!("CPU {ms:.1} ms/frame (median)")).weak(),
+                    )
+                    .wrap_mode(egui::TextWrapMode::Extend),
+                );
             }
         };
         if narrow {

@@ -357,15 +357,11 @@ mod entry {
         fn share_state(&self, json: &str) {
             let Some(w) = web_sys::window() else { return };
             let encoded: String = js_sys::encode_uri_component(json).into();
-            // The page's path without its query: a `?tour=` the page was
-            // opened with is left behind with the tour.
-            let path = w.location().pathname().unwrap_or_default();
+            // Keeps the query: a page opened with `?tour=URL#s=…` shows the
+            // setup, not the tour (index.html).
             if let Ok(h) = w.history() {
-                let _ = h.replace_state_with_url(
-                    &JsValue::NULL,
-                    "",
-                    Some(&format!("{path}#s={encoded}")),
-                );
+                let _ =
+                    h.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#s={encoded}")));
             }
         }
 
@@ -518,15 +514,20 @@ mod entry {
                             Some((Err(e), _)) => app.add_notice(&format!("⚠ {e}")),
                             None => {}
                         }
-                        app.set_frame_hook(Box::new(|app| {
+                        // The step a `?tour=URL#tour=N` link names, read
+                        // now: the app's links rewrite the fragment before
+                        // the page has fetched the tour.
+                        let first_step = web_sys::window()
+                            .and_then(|w| w.location().hash().ok())
+                            .and_then(|h| manipulab::app::tour::step_from_fragment(&h))
+                            .map_or(0, |n| n - 1);
+                        app.set_frame_hook(Box::new(move |app| {
                             match TOUR.with(|t| t.borrow_mut().take()) {
                                 Some(Ok(text)) => match manipulab::app::tour::parse(&text) {
                                     Ok(t) => {
-                                        let step = web_sys::window()
-                                            .and_then(|w| w.location().hash().ok())
-                                            .and_then(|h| manipulab::app::tour::step_from_fragment(&h))
-                                            .map_or(0, |n| n - 1);
-                                        app.start_tour(t, step);
+                                        app.start_tour(t, first_step);
+                                        // Entered on the next frame.
+                                        wake();
                                     }
                                     Err(e) => app.add_notice(&format!("⚠ the tour in this link could not be used: {e}")),
                                 },

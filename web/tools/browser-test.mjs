@@ -30,7 +30,11 @@ const { server, base } = await serveBundle(bundle);
 // ---- the harness ----------------------------------------------------------
 const results = [];
 const log = fs.createWriteStream(path.join(out, "console.log"));
+// BROWSER_TEST_ONLY=REGEX runs only the tests whose names match (a
+// narrow loop while working on one; CI runs them all).
+const only = process.env.BROWSER_TEST_ONLY ? new RegExp(process.env.BROWSER_TEST_ONLY) : null;
 async function test(name, fn) {
+  if (only && !only.test(name)) return;
   const t0 = Date.now();
   try {
     await fn();
@@ -408,7 +412,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     check(q.tour.step_title.startsWith("Table 3") && q.tour.steps >= 10, `tour ${JSON.stringify(q.tour)}`);
     check(Math.abs(q.readout.yoshikawa - 0.334) < 5e-4, `w = ${q.readout.yoshikawa} at Table 3's step`);
     check(q.narrow, "1024 points wide is a narrow window");
-    await sleep(800);
+    await waitFor(page, () => window.manipulab_query().plots.map === 1, null, 120000);
     await page.screenshot({ path: path.join(out, "tour-projector.png") });
     await page.keyboard.press("PageDown");
     await stepIs(page, 5);
@@ -448,6 +452,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     const page = await openPage(browser, "own-tour", errors);
     await load(page, `${own.base}/?tour=tours/mine.json#tour=2`);
     await stepIs(page, 2);
+    await waitFor(page, () => window.manipulab_query().mode === "Concepts");
     let q = await query(page);
     check(q.tour.title === "A tour of one's own" && q.tour.steps === 2 && q.mode === "Concepts", `tour ${JSON.stringify(q.tour)}, mode ${q.mode}`);
     await page.keyboard.press("PageUp");
@@ -482,14 +487,22 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     const touch = (type, points) => cdp.send("Input.dispatchTouchEvent", {
       type, touchPoints: points.map(([x, y], id) => ({ x, y, id })),
     });
-    const gesture = async (from, to, steps = 10) => {
+    // One touch event per frame (a SwiftShader frame takes a while), as
+    // a finger moving on a real screen gives them.
+    const nextFrame = async () => {
+      const f = (await query(page)).frames;
+      await waitFor(page, (f) => window.manipulab_query().frames > f + 1, f, 20000);
+    };
+    const gesture = async (from, to, steps = 6) => {
       await touch("touchStart", from);
+      await nextFrame();
       for (let k = 1; k <= steps; k++) {
         await touch("touchMove", from.map(([x, y], i) => [x + (to[i][0] - x) * k / steps, y + (to[i][1] - y) * k / steps]));
-        await sleep(30);
+        await nextFrame();
       }
       await touch("touchEnd", []);
-      await sleep(300);
+      await nextFrame();
+      await nextFrame();
     };
     let q = await query(page);
     const [cx, cy] = centre(q.widgets["velocity view"]);
@@ -528,6 +541,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
       const page = await openPage(browser, `layout-${w}x${h}`, errors, { viewport: { width: w, height: h } });
       await load(page, `${own.base}/`);
       await waitFor(page, () => window.manipulab_query()?.widgets?.["heat map"]);
+      await waitFor(page, () => window.manipulab_query().plots.map === 1, null, 120000);
       const q = await query(page);
       check(q.narrow, `${w}×${h} is not narrow`);
       const inside = (r) => r[0] >= -0.5 && r[1] >= -0.5 && r[2] <= w + 0.5 && r[3] <= h + 0.5;
@@ -597,7 +611,12 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
   });
 
   await test("webgl2 presenting: no panic and no console error", async () => {
-    const other = errors.filter((e) => !/tours\/none\.json|404|Not Found/i.test(e));
+    // Chromium's intervention message for eframe's touch listeners, which
+    // eframe puts on the document (passive there by default) and which
+    // call preventDefault; the canvas's touch-action: none keeps the
+    // browser's own pinch and scroll off the page instead.
+    const passive = /Unable to preventDefault inside passive event listener/;
+    const other = errors.filter((e) => !/tours\/none\.json|404|Not Found/i.test(e) && !passive.test(e));
     check(other.length === 0, `${other.length} errors: ${other.slice(0, 3).join(" | ")}`);
   });
   own.server.closeAllConnections();

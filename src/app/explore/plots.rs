@@ -53,7 +53,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let (zi, plane) = crate::app::plot_jobs::axes(s.robot);
     let ranges = s.pose_ranges();
     // Side by side, or stacked (a narrow window), each as tall as fits.
-    let stacked = app.is_narrow();
+    let stacked = app.plots_stack();
     let (w, h) = if stacked {
         let fit = (ui.available_height() - 8.0) / 2.0;
         (ui.available_width() - 12.0, fit.max(120.0))

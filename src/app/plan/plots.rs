@@ -49,7 +49,7 @@ fn grid_image(g: &GridView) -> egui::ColorImage {
 /// Fig. 6a, 8, 9).
 pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
     // Five side by side, or stacked (a narrow window).
-    let stacked = app.is_narrow();
+    let stacked = app.plots_stack();
     let p = &mut app.planning;
     let fills = app.runtime.gpu.as_ref().map(|g| &g.fills);
     let (w, h) = if stacked {
