@@ -603,3 +603,71 @@ fn no_display_is_one_line_with_what_to_use_instead() {
     );
     assert!(!err.contains(".rs:"), "{err}");
 }
+
+/// `manipulab app --tour FILE`: a file that is not a tour is one line
+/// that names the file and the step, exit 2, before any window opens; a
+/// good one passes the check (and then finds no display here); a step
+/// number needs a tour and starts from 1.
+#[test]
+fn a_bad_tour_file_is_one_line_before_any_window() {
+    if !cfg!(target_os = "linux") {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("manipulab-cli-tour-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.json");
+    std::fs::write(
+        &bad,
+        r#"{"steps": [{"title": "a", "text": "b", "state": {"settings": {"rpc3_pse": [0, 0, 1]}}}]}"#,
+    )
+    .unwrap();
+    let good = dir.join("good.json");
+    std::fs::write(&good, r#"{"steps": [{"title": "a", "text": "b"}]}"#).unwrap();
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_manipulab"))
+            .args(args)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .env_remove("WAYLAND_SOCKET")
+            .output()
+            .unwrap()
+    };
+    let bad_s = bad.to_str().unwrap();
+    let out = run(&["app", "--tour", bad_s]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("bad.json")
+            && err.contains("step 1: the state has no field settings.rpc3_pse"),
+        "{err}"
+    );
+    let missing = dir.join("none.json");
+    let out = run(&["app", "--tour", missing.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8(out.stderr).unwrap().contains("none.json"));
+    // A good tour, and the built-in one, get as far as the display check.
+    for args in [
+        vec!["app", "--tour", good.to_str().unwrap()],
+        vec!["app", "--tour"],
+        vec!["app", "--tour", "--tour-step", "4"],
+    ] {
+        let out = run(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(
+            String::from_utf8(out.stderr)
+                .unwrap()
+                .contains("no display")
+        );
+    }
+    for args in [
+        vec!["app", "--tour-step", "2"],
+        vec!["app", "--tour", "--tour-step", "0"],
+        vec!["app", "--tour", "--tour-step", "201"],
+    ] {
+        let out = run(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(String::from_utf8(out.stderr).unwrap().lines().count(), 1);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -58,7 +58,8 @@ fn run(args: &[String]) -> Result<Outcome, String> {
     }
 }
 
-/// JSON keys whose value may be null in a correct result.
+/// JSON keys (or `parent.key`s) whose value may be null in a correct
+/// result.
 const NULL_OK: &[&str] = &[
     "rate",
     "kinetic_power",
@@ -85,6 +86,13 @@ const NULL_OK: &[&str] = &[
     "gmi",
     "worst_dexterity",
     "error",
+    // No tour given; a view not drawn yet has no camera; a plot not asked
+    // for has no job.
+    "tour",
+    "cameras.robot",
+    "cameras.velocity",
+    "plots.along_z",
+    "plots.map",
 ];
 
 /// Every null in `v` at a key that may be null; else the path of the first.
@@ -92,7 +100,11 @@ fn nulls_ok(v: &Value, path: &str) -> Result<(), String> {
     match v {
         Value::Null => {
             let key = path.rsplit('.').next().unwrap_or("");
-            if NULL_OK.contains(&key) {
+            // A plain key, or one with its parent ("cameras.robot").
+            if NULL_OK
+                .iter()
+                .any(|k| *k == key || path.ends_with(&format!(".{k}")))
+            {
                 Ok(())
             } else {
                 Err(format!("null (a NaN or inf) at {path}"))
@@ -570,15 +582,18 @@ proptest! {
 
     #[test]
     fn fuzz_saved_states(text in broken_state(), cut in 0usize..3000) {
-        // The saved state is RON: convert, then cut it short somewhere.
+        // The saved state is JSON (or an older version's RON): cut each
+        // short somewhere.
         let v: Value = serde_json::from_str(&text).unwrap();
         let ron = ron::to_string(&v).unwrap_or_default();
-        let ron: String = ron.chars().take(cut.max(ron.len() / 2)).collect();
-        let app = manipulab::app::ManipulabApp::with_saved(Some(&ron), None);
-        if let Some(n) = app.notice() {
-            prop_assert!(!n.contains('\n'));
+        for saved in [text.clone(), ron] {
+            let saved: String = saved.chars().take(cut.max(saved.len() / 2)).collect();
+            let app = manipulab::app::ManipulabApp::with_saved(Some(&saved), None);
+            if let Some(n) = app.notice() {
+                prop_assert!(!n.contains('\n'));
+            }
+            check_app(app)?;
         }
-        check_app(app)?;
     }
 }
 
@@ -597,10 +612,21 @@ fn a_corrupt_saved_state_starts_from_defaults_and_says_so() {
     let n = app.notice().expect("a notice");
     assert!(n.contains("saved state could not be read"), "{n}");
     assert!(n.contains("started from the defaults"), "{n}");
-    let again = ron::to_string(&app.state).unwrap();
-    let app2 = manipulab::app::ManipulabApp::with_saved(Some(&again), None);
-    assert!(app2.notice().is_none(), "{:?}", app2.notice());
-    assert_eq!(app2.state, app.state);
+    for again in [
+        serde_json::to_string(&app.state).unwrap(),
+        ron::to_string(&app.state).unwrap(),
+    ] {
+        let app2 = manipulab::app::ManipulabApp::with_saved(Some(&again), None);
+        assert!(app2.notice().is_none(), "{:?}", app2.notice());
+        assert_eq!(app2.state, app.state);
+    }
+    let broken =
+        manipulab::app::ManipulabApp::with_saved(Some("{\"settings\": {\"robot\": 3"), None);
+    assert!(
+        broken
+            .notice()
+            .is_some_and(|n| n.contains("saved state could not be read"))
+    );
 }
 
 /// A link with a broken setup says why; a good one loads.

@@ -98,7 +98,8 @@ pub fn parse_state(text: &str) -> Result<State, String> {
 /// (a full state is about 3 KB).
 pub const MAX_STATE_BYTES: usize = 1_000_000;
 
-/// The saved state as eframe stores it (RON), checked like a loaded one.
+/// The saved state, checked like a loaded one: JSON (what the app saves),
+/// or on the desktop the RON an older version saved.
 ///
 /// # Errors
 /// Too long, or not a state, in one line.
@@ -106,7 +107,11 @@ pub fn saved_state(text: &str) -> Result<State, String> {
     if text.len() > MAX_STATE_BYTES {
         return Err(format!("{} bytes, at most {MAX_STATE_BYTES}", text.len()));
     }
-    ron::from_str(text).map_err(|e| one_line(&e.to_string()))
+    #[cfg(not(target_arch = "wasm32"))]
+    if !text.trim_start().starts_with('{') {
+        return ron::from_str(text).map_err(|e| one_line(&e.to_string()));
+    }
+    serde_json::from_str(text).map_err(|e| one_line(&e.to_string()))
 }
 
 /// The setup in a page's URL fragment (`#s=<JSON, URI-encoded>`, what the
@@ -153,8 +158,14 @@ fn one_line(s: &str) -> String {
     crate::error::one_line(s, 200)
 }
 
-/// Key of the persisted state in eframe's storage.
-const STORAGE_KEY: &str = "manipulab-v1";
+/// Key of the persisted state (JSON): in eframe's storage on the desktop,
+/// in the page's localStorage in the browser.
+pub const STORAGE_KEY: &str = "manipulab-v2";
+
+/// Key of the state an older version saved (RON; read on the desktop when
+/// there is no newer one).
+#[cfg(not(target_arch = "wasm32"))]
+const LEGACY_STORAGE_KEY: &str = "manipulab-v1";
 
 /// The persisted state: everything the user sets, and nothing else. Saved
 /// by eframe, put in the page's URL, loaded with `--settings`, restored by
@@ -393,7 +404,12 @@ impl ManipulabApp {
     /// another version) starts the app from the defaults and says so once
     /// in the notice line; the next save replaces it.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        let saved = cc.storage.and_then(|s| s.get_string(STORAGE_KEY));
+        let saved = cc.storage.and_then(|s| {
+            let saved = s.get_string(STORAGE_KEY);
+            #[cfg(not(target_arch = "wasm32"))]
+            let saved = saved.or_else(|| s.get_string(LEGACY_STORAGE_KEY));
+            saved
+        });
         install_fonts(&cc.egui_ctx);
         Self::with_saved(saved.as_deref(), cc.wgpu_render_state.as_ref())
     }
@@ -718,7 +734,10 @@ impl eframe::App for ManipulabApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, STORAGE_KEY, &self.state);
+        // JSON, as the links: one serde format of the state in the bundle.
+        if let Ok(text) = serde_json::to_string(&self.state) {
+            storage.set_string(STORAGE_KEY, text);
+        }
     }
 
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {

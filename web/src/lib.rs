@@ -356,6 +356,11 @@ mod entry {
 
         fn share_state(&self, json: &str) {
             let Some(w) = web_sys::window() else { return };
+            // The page's own persistence: the state a reload (or the next
+            // visit) starts from when its link has none.
+            if let Ok(Some(storage)) = w.local_storage() {
+                let _ = storage.set_item(manipulab::app::STORAGE_KEY, json);
+            }
             let encoded: String = js_sys::encode_uri_component(json).into();
             // Keeps the query: a page opened with `?tour=URL#s=…` shows the
             // setup, not the tour (index.html).
@@ -493,7 +498,15 @@ mod entry {
                     canvas,
                     eframe::WebOptions::default(),
                     Box::new(|cc| {
-                        let mut app = manipulab::app::ManipulabApp::new(cc);
+                        // The state this page saved last (localStorage, JSON).
+                        let saved = web_sys::window()
+                            .and_then(|w| w.local_storage().ok().flatten())
+                            .and_then(|s| s.get_item(manipulab::app::STORAGE_KEY).ok().flatten());
+                        manipulab::app::install_fonts(&cc.egui_ctx);
+                        let mut app = manipulab::app::ManipulabApp::with_saved(
+                            saved.as_deref(),
+                            cc.wgpu_render_state.as_ref(),
+                        );
                         app.set_platform(Box::new(WebPlatform));
                         CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
                         app.planning_mut()

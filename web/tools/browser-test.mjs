@@ -571,14 +571,18 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
 
   await test("webgl2 load time at 20 Mbit/s and 40 ms latency (recorded): first frame, then a slider that answers", async () => {
     const runs = [];
-    for (let k = 0; k < 3; k++) {
+    // Three throttled loads, then one on the bare loopback for comparison.
+    for (let k = 0; k < 4; k++) {
+      const throttled = k < 3;
       const page = await openPage(browser, "load", errors);
       const cdp = await page.context().newCDPSession(page);
       await cdp.send("Network.enable");
       await cdp.send("Network.setCacheDisabled", { cacheDisabled: true });
-      await cdp.send("Network.emulateNetworkConditions", {
-        offline: false, latency: 40, downloadThroughput: 20e6 / 8, uploadThroughput: 20e6 / 8,
-      });
+      if (throttled) {
+        await cdp.send("Network.emulateNetworkConditions", {
+          offline: false, latency: 40, downloadThroughput: 20e6 / 8, uploadThroughput: 20e6 / 8,
+        });
+      }
       const t0 = Date.now();
       await page.goto(`${own.base}/`);
       await waitFor(page, () => (window.manipulab_query?.()?.frames ?? 0) >= 1, null, 120000);
@@ -593,21 +597,32 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
       await page.mouse.up();
       await waitFor(page, (z) => window.manipulab_query().pose[2] !== z, q0.pose[2]);
       const slider = Date.now() - t0;
-      const wasm = await page.evaluate(() => performance.getEntriesByType("resource")
-        .filter((e) => e.name.endsWith(".wasm")).map((e) => e.transferSize)[0]);
-      runs.push({ first_frame_ms: first, slider_ms: slider, wasm_transfer_bytes: wasm });
+      const t = await page.evaluate(() => {
+        const w = performance.getEntriesByType("resource").find((e) => e.name.endsWith(".wasm"));
+        return { bytes: w.transferSize, received: w.responseEnd, started: window.manipulab_loaded_ms };
+      });
+      runs.push({
+        throttled, first_frame_ms: first, slider_ms: slider, wasm_transfer_bytes: t.bytes,
+        wasm_received_ms: Math.round(t.received), module_started_ms: Math.round(t.started),
+      });
       await page.close();
     }
+    const bare = runs.pop();
     const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
     const summary = {
       network: "20 Mbit/s, 40 ms latency (DevTools throttling), cache disabled, brotli from the server",
       runs,
       median_first_frame_ms: median(runs.map((r) => r.first_frame_ms)),
       median_slider_ms: median(runs.map((r) => r.slider_ms)),
+      median_wasm_received_ms: median(runs.map((r) => r.wasm_received_ms)),
+      median_module_started_ms: median(runs.map((r) => r.module_started_ms)),
+      unthrottled: bare,
     };
     fs.writeFileSync(path.join(out, "load-time.json"), JSON.stringify(summary, null, 2));
     check(runs.every((r) => r.wasm_transfer_bytes > 0 && r.wasm_transfer_bytes < 3e6), `transfers ${runs.map((r) => r.wasm_transfer_bytes)}`);
-    console.log(`        median of 3: first frame ${(summary.median_first_frame_ms / 1000).toFixed(2)} s, slider answered ${(summary.median_slider_ms / 1000).toFixed(2)} s; .wasm sent as ${(runs[0].wasm_transfer_bytes / 1e6).toFixed(2)} MB`);
+    const s_ = (ms) => `${(ms / 1000).toFixed(2)} s`;
+    console.log(`        median of 3 at 20 Mbit/s: .wasm (${(runs[0].wasm_transfer_bytes / 1e6).toFixed(2)} MB sent) in at ${s_(summary.median_wasm_received_ms)}, module started ${s_(summary.median_module_started_ms)}, first frame ${s_(summary.median_first_frame_ms)}, slider answered ${s_(summary.median_slider_ms)}`);
+    console.log(`        unthrottled: .wasm in at ${s_(bare.wasm_received_ms)}, module started ${s_(bare.module_started_ms)}, first frame ${s_(bare.first_frame_ms)}, slider ${s_(bare.slider_ms)}`);
   });
 
   await test("webgl2 presenting: no panic and no console error", async () => {
