@@ -1064,6 +1064,12 @@ fn a_narrow_window_folds_the_side_panels_into_drawers() {
             screen.expand(1.0).contains_rect(drawer),
             "{size:?}: {drawer:?}"
         );
+        // Down over the plots, to the window's bottom or the controls' end
+        // (about 670 points of them): not cut at the central panel.
+        assert!(
+            drawer.bottom() > (size.y - 60.0).min(700.0),
+            "{size:?}: {drawer:?}"
+        );
         let z = h.state().landmarks()["slider z"];
         assert!(
             drawer.contains_rect(z),

@@ -979,6 +979,7 @@ impl ManipulabApp {
                         ui.set_width(w);
                         egui::ScrollArea::vertical()
                             .max_height(h)
+                            .min_scrolled_height(h)
                             .auto_shrink([false, true])
                             .show(ui, |ui| self.side_content(ui, side));
                     });

@@ -86,7 +86,7 @@ impl ManipulabApp {
         let plans: Vec<_> = run
             .plans
             .iter()
-            .map(|p| serde_json::json!({"method": p.method, "cost": p.cost, "steps": p.steps}))
+            .map(|p| serde_json::json!({"method": p.method, "cost": p.cost, "steps": p.steps, "wall_ms": p.wall_ms}))
             .collect();
         let stats = &self.runtime.stats;
         let [robot_renders, velocity_renders] = stats.renders();

@@ -97,9 +97,12 @@ mod entry {
     const MAX_RESTARTS: u32 = 20;
 
     impl WebWorkerBackend {
-        /// Start `worker.js` as a module worker.
+        /// The page's side of a worker; `worker.js` starts as a module
+        /// worker with the first request, not before: two workers loading
+        /// the module at start-up would compete with the page for the
+        /// first frame.
         pub fn new(ctx: &eframe::egui::Context) -> Self {
-            let mut b = Self {
+            Self {
                 ctx: ctx.clone(),
                 worker: None,
                 inbox: Rc::default(),
@@ -110,9 +113,7 @@ mod entry {
                 last_start: None,
                 _on_message: None,
                 _on_error: None,
-            };
-            b.spawn();
-            b
+            }
         }
 
         fn spawn(&mut self) {
@@ -221,6 +222,9 @@ mod entry {
 
     impl PlannerBackend for WebWorkerBackend {
         fn send(&mut self, request: Request) {
+            if self.worker.is_none() && self.failed.borrow().is_none() && self.fallback.is_none() {
+                self.spawn();
+            }
             self.fall_back();
             if let Some(f) = self.fallback.as_mut() {
                 f.send(request);
