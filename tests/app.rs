@@ -1086,3 +1086,29 @@ fn a_narrow_window_folds_the_side_panels_into_drawers() {
     assert!(!h.state().is_narrow());
     assert!(h.state().landmarks().contains_key("slider z"));
 }
+
+/// The theme button sets the state's theme, which persists and travels
+/// in links; a tour step that names none keeps the presenter's.
+#[test]
+fn the_theme_is_kept_in_the_state() {
+    let mut h = harness();
+    let dark = h.ctx.theme() == egui::Theme::Dark;
+    let (label, want) = if dark {
+        ("Light theme", manipulab::app::Theme::Light)
+    } else {
+        ("Dark theme", manipulab::app::Theme::Dark)
+    };
+    h.get_by_label(label).click();
+    h.run();
+    assert_eq!(h.state().state.theme, want);
+    assert_eq!((h.ctx.theme() == egui::Theme::Dark), !dark);
+    let json = serde_json::to_string(&h.state().state).unwrap();
+    let back = manipulab::app::parse_state(&json).unwrap();
+    assert_eq!(back.theme, want);
+    let h2 = harness_at(back);
+    assert_eq!((h2.ctx.theme() == egui::Theme::Dark), !dark);
+    h.state_mut()
+        .start_tour(manipulab::app::tour::builtin().unwrap(), 3);
+    h.run_steps(3);
+    assert_eq!(h.state().state.theme, want);
+}

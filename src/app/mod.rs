@@ -191,6 +191,30 @@ pub struct State {
     pub atlas: atlas::AtlasSetup,
     /// The UI scale (egui's zoom factor; also Ctrl +/−), for projectors.
     pub ui_scale: UiScale,
+    /// Light, dark, or the system's.
+    pub theme: Theme,
+}
+
+/// The colour theme: the system's until one is chosen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Theme {
+    /// Follow the system (the browser's `prefers-color-scheme`).
+    #[default]
+    System,
+    /// Light.
+    Light,
+    /// Dark.
+    Dark,
+}
+
+impl Theme {
+    fn preference(self) -> egui::ThemePreference {
+        match self {
+            Self::System => egui::ThemePreference::System,
+            Self::Light => egui::ThemePreference::Light,
+            Self::Dark => egui::ThemePreference::Dark,
+        }
+    }
 }
 
 /// The UI scale: egui's zoom factor, within [`UiScale::RANGE`].
@@ -324,6 +348,8 @@ struct Runtime {
     /// The zoom factor last given to egui (to tell a keyboard zoom from a
     /// new state).
     applied_zoom: Option<f32>,
+    /// The theme last given to egui.
+    applied_theme: Option<Theme>,
     /// Where each 3D view was drawn last frame (points).
     view_rects: [Option<egui::Rect>; 2],
     screen_width: f32,
@@ -362,6 +388,7 @@ impl Runtime {
             capture: capture::Captures::default(),
             last_time: None,
             applied_zoom: None,
+            applied_theme: None,
             view_rects: [None; 2],
             screen_width: 0.0,
             shared: String::new(),
@@ -772,6 +799,10 @@ impl ManipulabApp {
             .map_or(0.0, |t| (now - t).clamp(0.0, 0.1));
         self.runtime.last_time = Some(now);
         self.sync_zoom(&ctx);
+        if self.runtime.applied_theme != Some(self.state.theme) {
+            ctx.set_theme(self.state.theme.preference());
+            self.runtime.applied_theme = Some(self.state.theme);
+        }
         self.presenter_keys(&ctx);
         self.enter_tour_step(&ctx);
         self.animate(&ctx, dt);

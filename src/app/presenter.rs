@@ -74,6 +74,10 @@ impl ManipulabApp {
         self.derived.forget_framing(false);
         let mut state = step.state;
         state.ui_scale = self.state.ui_scale;
+        // A step that does not choose a theme keeps the presenter's.
+        if state.theme == super::Theme::System {
+            state.theme = self.state.theme;
+        }
         self.state.robot_camera = None;
         self.state.velocity_camera = None;
         self.apply_state(state);

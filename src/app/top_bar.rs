@@ -60,15 +60,16 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 .on_hover_text("the size of everything, for a projector (also Ctrl +, Ctrl −, Ctrl 0)");
             app.runtime.landmarks.insert("UI scale".into(), scale.rect);
             let dark = ui.visuals().dark_mode;
-            if ui
+            let theme = ui
                 .button(if dark { "Light theme" } else { "Dark theme" })
-                .clicked()
-            {
-                ui.ctx().set_theme(if dark {
-                    egui::Theme::Light
+                .on_hover_text("kept in the state, as the UI scale");
+            app.runtime.landmarks.insert("theme".into(), theme.rect);
+            if theme.clicked() {
+                app.state.theme = if dark {
+                    super::Theme::Light
                 } else {
-                    egui::Theme::Dark
-                });
+                    super::Theme::Dark
+                };
             }
             if let Some(ms) = app.runtime.stats.median_ms()
                 && !app.runtime.stable_text

@@ -248,11 +248,12 @@ pub fn step_from_fragment(hash: &str) -> Option<usize> {
 }
 
 /// The step file of a view (for a lecturer writing a tour): the state
-/// without the UI scale, which is the presenter's.
+/// without the UI scale and the theme, which are the presenter's.
 pub fn step_json(title: &str, text: &str, state: &State) -> String {
     let mut v = serde_json::to_value(state).unwrap_or_default();
     if let Value::Object(o) = &mut v {
         o.remove("ui_scale");
+        o.remove("theme");
     }
     let step = serde_json::json!({ "title": title, "text": text, "state": v });
     serde_json::to_string_pretty(&step).unwrap_or_default()
