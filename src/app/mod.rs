@@ -80,6 +80,9 @@ pub fn parse_state(text: &str) -> Result<State, String> {
         "robot_camera",
         "velocity_camera",
         "concepts",
+        "atlas",
+        "ui_scale",
+        "theme",
     ]
     .iter()
     .any(|k| v.get(k).is_some());
@@ -854,23 +857,22 @@ impl ManipulabApp {
         }
         let narrow = self.is_narrow();
         if !narrow {
-            egui::Panel::left("controls")
-                .frame(side)
-                .resizable(true)
-                .default_size(270.0)
-                .show(ui, |ui| {
-                    egui::ScrollArea::vertical()
-                        .show(ui, |ui| self.side_content(ui, Side::Controls));
+            // The readouts show what the controls just set.
+            for (panel, which) in [
+                (
+                    egui::Panel::left("controls").default_size(270.0),
+                    Side::Controls,
+                ),
+                (
+                    egui::Panel::right("readouts").default_size(290.0),
+                    Side::Readouts,
+                ),
+            ] {
+                panel.frame(side).resizable(true).show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| self.side_content(ui, which));
                 });
-            self.refresh();
-            egui::Panel::right("readouts")
-                .frame(side)
-                .resizable(true)
-                .default_size(290.0)
-                .show(ui, |ui| {
-                    egui::ScrollArea::vertical()
-                        .show(ui, |ui| self.side_content(ui, Side::Readouts));
-                });
+                self.refresh();
+            }
         }
         // The index plots are hidden while planning: their jobs wait.
         let working = self.state.mode == Mode::Explore
