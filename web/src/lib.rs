@@ -403,7 +403,12 @@ mod entry {
     fn tour_from_url() -> Option<(Result<manipulab::app::tour::Tour, String>, usize)> {
         let location = web_sys::window()?.location();
         let search = location.search().unwrap_or_default();
-        if search.contains("tour=") {
+        // As index.html's URLSearchParams: a `tour` parameter of its own.
+        if search
+            .trim_start_matches('?')
+            .split('&')
+            .any(|kv| kv == "tour" || kv.starts_with("tour="))
+        {
             return None;
         }
         let step = manipulab::app::tour::step_from_fragment(&location.hash().ok()?)?;
@@ -437,11 +442,7 @@ mod entry {
         // The status is built by the frame after a query, not every frame:
         // this answers with the latest one and asks for the next.
         WANTED.with(|w| w.set(true));
-        CONTEXT.with(|c| {
-            if let Some(ctx) = c.borrow().as_ref() {
-                ctx.request_repaint();
-            }
-        });
+        wake();
         STATUS.with(|s| s.borrow().clone())
     }
 
@@ -451,13 +452,10 @@ mod entry {
     #[wasm_bindgen]
     pub fn inject_fault(after_steps: u32) {
         FAULT.with(|f| f.set(Some(after_steps)));
-        CONTEXT.with(|c| {
-            if let Some(ctx) = c.borrow().as_ref() {
-                ctx.request_repaint();
-            }
-        });
+        wake();
     }
 
+    /// Ask the app for a frame (from outside one: a query, a fetched tour).
     fn wake() {
         CONTEXT.with(|c| {
             if let Some(ctx) = c.borrow().as_ref() {
