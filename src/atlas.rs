@@ -69,6 +69,8 @@ impl Vary {
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
+                // `+ 0.0`: a negative zero is zero.
+                .map(|v| v + 0.0)
                 .ok_or_else(|| format!("'{}' is not a finite number", short(s)))
         };
         let count: usize = count

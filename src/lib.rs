@@ -15,6 +15,8 @@ pub mod numfmt;
 pub mod planning;
 pub mod polytope;
 pub mod robots;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod textfile;
 pub mod worker;
 
 pub use error::InputError;

@@ -21,9 +21,10 @@ fn main() {
 #[cfg(all(not(target_arch = "wasm32"), feature = "app"))]
 fn app(args: &manipulab::cli::AppArgs) {
     let initial = args.settings.as_deref().map(|path| {
-        let parsed = std::fs::read_to_string(path)
-            .map_err(|e| e.to_string())
-            .and_then(|text| manipulab::app::parse_state(&text));
+        // Bounded (a device reports no size and never ends), and strict:
+        // a key the state has not is an error, not ignored.
+        let parsed = manipulab::textfile::read_bounded(path, manipulab::app::MAX_STATE_BYTES)
+            .and_then(|text| manipulab::app::parse_state_strict(&text));
         parsed.unwrap_or_else(|e| {
             eprintln!("error: settings file {}: {e}", path.display());
             std::process::exit(2);

@@ -59,6 +59,19 @@ pub use fonts::{MARKS, install_fonts, marked};
 pub use stats::FrameStats;
 pub use views::View;
 
+/// The keys that make a JSON object a whole state rather than settings.
+const WHOLE_STATE_KEYS: [&str; 9] = [
+    "settings",
+    "mode",
+    "plan",
+    "robot_camera",
+    "velocity_camera",
+    "concepts",
+    "atlas",
+    "ui_scale",
+    "theme",
+];
+
 /// A state from JSON: either the whole persisted state (`{"settings": …,
 /// "mode": …, "plan": …}`, what the browser puts in a shared link) or just
 /// the settings object.
@@ -73,19 +86,7 @@ pub fn parse_state(text: &str) -> Result<State, String> {
         ));
     }
     let v: serde_json::Value = serde_json::from_str(text).map_err(|e| one_line(&e.to_string()))?;
-    let whole = [
-        "settings",
-        "mode",
-        "plan",
-        "robot_camera",
-        "velocity_camera",
-        "concepts",
-        "atlas",
-        "ui_scale",
-        "theme",
-    ]
-    .iter()
-    .any(|k| v.get(k).is_some());
+    let whole = WHOLE_STATE_KEYS.iter().any(|k| v.get(k).is_some());
     if whole {
         serde_json::from_value(v).map_err(|e| one_line(&e.to_string()))
     } else {
@@ -94,6 +95,31 @@ pub fn parse_state(text: &str) -> Result<State, String> {
             settings,
             ..State::default()
         })
+    }
+}
+
+/// [`parse_state`], strictly: a key that the state does not have is an
+/// error, not ignored (a settings file given on the command line, where a
+/// misspelt or foreign key would otherwise do nothing).
+///
+/// # Errors
+/// As [`parse_state`], and the first unknown key as a dotted path.
+pub fn parse_state_strict(text: &str) -> Result<State, String> {
+    let state = parse_state(text)?;
+    let given: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| one_line(&e.to_string()))?;
+    if !given.is_object() {
+        return Err("not a JSON object".into());
+    }
+    let whole = serde_json::to_value(&state).map_err(|e| e.to_string())?;
+    let back = if WHOLE_STATE_KEYS.iter().any(|k| given.get(k).is_some()) {
+        whole
+    } else {
+        whole.get("settings").cloned().unwrap_or_default()
+    };
+    match tour::unknown_key(&given, &back, "") {
+        Some(path) => Err(format!("no such field: {path}")),
+        None => Ok(state),
     }
 }
 

@@ -190,7 +190,7 @@ fn merge(base: &mut Value, over: Value) {
 
 /// The first key of `given` that the state read from it does not write
 /// back (a field it does not have), as a dotted path.
-fn unknown_key(given: &Value, back: &Value, at: &str) -> Option<String> {
+pub(crate) fn unknown_key(given: &Value, back: &Value, at: &str) -> Option<String> {
     let (Value::Object(g), Value::Object(b)) = (given, back) else {
         return None;
     };
@@ -214,17 +214,7 @@ fn unknown_key(given: &Value, back: &Value, at: &str) -> Option<String> {
 /// that names the file.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn read(path: &std::path::Path) -> Result<Tour, String> {
-    let bytes = std::fs::metadata(path)
-        .map_err(|e| format!("tour file {}: {e}", path.display()))?
-        .len();
-    if bytes > MAX_BYTES as u64 {
-        return Err(format!(
-            "tour file {}: {bytes} bytes, at most {MAX_BYTES}",
-            path.display()
-        ));
-    }
-    std::fs::read_to_string(path)
-        .map_err(|e| e.to_string())
+    crate::textfile::read_bounded(path, MAX_BYTES)
         .and_then(|text| parse(&text))
         .map_err(|e| format!("tour file {}: {e}", path.display()))
 }

@@ -22,6 +22,9 @@ pub(super) struct Common {
     /// (m/s for prismatic, rad/s for revolute), each within ±1e9 and, unless
     /// 0 (a locked actuator), at least 1e-12 wide. Default: 0.25 m/s, 0.5 rad/s
     /// (3-RPC); cables 0.5 m/s and cylinder 0.25 m/s (PU-3RPR, l1, l2, l3, d).
+    /// pu3rpr: the geometry's cable_speed and cylinder_speed (--geometry,
+    /// or the atlas's --vary) set these same limits, so neither may be
+    /// given with --limits.
     #[arg(long, value_name = "V1,V2,…", allow_hyphen_values = true)]
     pub(super) limits: Option<LimitList>,
     /// Polytope: sum (the paper's Minkowski sum) or consistent (the
@@ -50,6 +53,16 @@ pub(super) struct Common {
 impl Common {
     pub(super) fn limits(&self) -> Result<Vec<Limit>, Failure> {
         if let Robot::Pu3rpr = self.robot {
+            if self.limits.is_some()
+                && let Some(name) = self
+                    .geometry
+                    .iter()
+                    .flat_map(|l| &l.0)
+                    .map(|(n, _)| n.as_str())
+                    .find(|n| SPEEDS.contains(n))
+            {
+                return Err(speed_conflict("--geometry", name));
+            }
             return match &self.limits {
                 None => Ok(self.pu3rpr()?.default_limits()),
                 Some(LimitList(l)) if l.len() == 4 => Ok(l.clone()),
@@ -92,12 +105,11 @@ impl Common {
 
     /// The body sizes: the defaults with `--bodies` over them.
     pub(super) fn bodies(&self) -> Result<BodySizes, Failure> {
-        let mut b = BodySizes::default();
-        for (name, v) in self.bodies.iter().flat_map(|l| &l.0) {
-            b.set(name, *v)
-                .map_err(|e| usage(&format!("--bodies: {e}")))?;
-        }
-        Ok(b)
+        let own: &[&str] = match self.robot {
+            Robot::Rpc3 => &BodySizes::RPC3,
+            Robot::Pu3rpr => &BodySizes::PU3RPR,
+        };
+        bodies(self.bodies.as_ref(), own, self.robot.title())
     }
 
     /// The PU-3RPR: the default geometry with `--geometry` over it.
@@ -117,6 +129,47 @@ pub(super) enum Robot {
     Pu3rpr,
 }
 
+impl Robot {
+    /// The robot's name in messages.
+    pub(super) fn title(self) -> &'static str {
+        match self {
+            Self::Rpc3 => "the 3-RPC",
+            Self::Pu3rpr => "the PU-3RPR",
+        }
+    }
+}
+
+/// The PU-3RPR's geometry parameters that are speed limits.
+pub(super) const SPEEDS: [&str; 2] = ["cable_speed", "cylinder_speed"];
+
+/// `--limits` beside a speed that `flag` sets: one line.
+pub(super) fn speed_conflict(flag: &str, name: &str) -> Failure {
+    usage(&format!(
+        "{flag} {name} and --limits both set the PU-3RPR's speed limits: give one of them ({name} sets its actuators to ±V when --limits is not given)"
+    ))
+}
+
+/// Body sizes: the defaults with `list` over them, each a size that `own`
+/// (the robot's) names, so that none is silently unused.
+pub(super) fn bodies(
+    list: Option<&GeometryList>,
+    own: &[&str],
+    robot: &str,
+) -> Result<BodySizes, Failure> {
+    let mut b = BodySizes::default();
+    for (name, v) in list.iter().flat_map(|l| &l.0) {
+        b.set(name, *v)
+            .map_err(|e| usage(&format!("--bodies: {e}")))?;
+        if !own.contains(&name.as_str()) {
+            return Err(usage(&format!(
+                "--bodies: {name} is not a body of {robot} (its sizes: {})",
+                own.join(", ")
+            )));
+        }
+    }
+    Ok(b)
+}
+
 impl FromStr for Robot {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -134,7 +187,9 @@ pub(super) fn number(s: &str) -> Result<f64, String> {
         .parse()
         .map_err(|_| format!("'{s}' is not a number"))?;
     if v.is_finite() {
-        Ok(v)
+        // `+ 0.0`: a negative zero is zero (it would print as -0 and
+        // fail sign checks downstream).
+        Ok(v + 0.0)
     } else {
         Err(format!("'{s}' is not a finite number"))
     }

@@ -32,7 +32,9 @@ pub(super) struct AtlasArgs {
     /// A varied parameter, NAME=LO:HI:COUNT, twice (the first varies along
     /// the rows' cells), 1 to 1000 values each; at most 5e7 pose
     /// evaluations in all. rpc3: r_a, r_b, leg_min, leg_max (m). pu3rpr:
-    /// the names of --geometry.
+    /// the names of --geometry; a varied cable_speed or cylinder_speed is
+    /// those actuators' limit (±V), so it cannot be given with --limits.
+    /// A varied parameter cannot also be set by --geometry.
     #[arg(
         long,
         value_name = "NAME=LO:HI:COUNT",
@@ -70,6 +72,22 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
             a.vary.len()
         )));
     };
+    // What --vary varies, nothing else sets: --geometry would be
+    // overridden, and a varied speed is the limit --limits sets.
+    for v in [x, y] {
+        let name = v.0.name.as_str();
+        if c.geometry.iter().flat_map(|l| &l.0).any(|(n, _)| n == name) {
+            return Err(usage(&format!(
+                "--geometry {name} and --vary {name} both set {name}: give one of them"
+            )));
+        }
+        if matches!(c.robot, Robot::Pu3rpr)
+            && c.limits.is_some()
+            && super::args::SPEEDS.contains(&name)
+        {
+            return Err(super::args::speed_conflict("--vary", name));
+        }
+    }
     let (design, default_box) = match c.robot {
         Robot::Rpc3 => (
             Design::Rpc3 {

@@ -213,14 +213,11 @@ fn spec(a: &PlanArgs) -> Result<PlanSpec, Failure> {
             refine: a.refine,
             ..GaParams::default()
         },
-        bodies: {
-            let mut b = crate::interference::BodySizes::default();
-            for (name, v) in a.bodies.iter().flat_map(|l| &l.0) {
-                b.set(name, *v)
-                    .map_err(|e| usage(&format!("--bodies: {e}")))?;
-            }
-            b
-        },
+        bodies: super::args::bodies(
+            a.bodies.as_ref(),
+            &crate::interference::BodySizes::PU3RPR,
+            "the PU-3RPR",
+        )?,
     })
 }
 

@@ -37,6 +37,8 @@ use crate::robots::KinematicsError;
 use crate::robots::pu3rpr::Pu3rpr;
 use crate::robots::rpc3::{Leg, Rpc3};
 
+mod exact;
+
 /// Sizes of the bodies and the margin, m (defaults: README, "Interference").
 ///
 /// The defaults leave the paper's workspaces free of interference (tested),
@@ -98,6 +100,27 @@ impl BodySizes {
         "margin",
     ];
 
+    /// The sizes the 3-RPC's bodies use.
+    pub const RPC3: [&'static str; 5] = [
+        "leg_radius",
+        "base_thickness",
+        "platform_thickness",
+        "joint_length",
+        "margin",
+    ];
+
+    /// The sizes the PU-3RPR's bodies use.
+    pub const PU3RPR: [&'static str; 8] = [
+        "cable_radius",
+        "barrel_radius",
+        "barrel_length",
+        "rod_radius",
+        "base_thickness",
+        "platform_thickness",
+        "joint_length",
+        "margin",
+    ];
+
     /// Set size `name` (one of [`Self::PARAMS`]) to `value`, checked.
     ///
     /// # Errors
@@ -120,7 +143,8 @@ impl BodySizes {
                 });
             }
         };
-        *slot = value;
+        // `+ 0.0`: a negative zero is zero.
+        *slot = value + 0.0;
         self.validate()
     }
 
@@ -448,8 +472,10 @@ fn parry(b: &Body) -> Parry {
                 .unwrap_or_else(|| {
                     UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
                 });
+            // `abs() + 0.0`: a negative zero (`--bodies base_thickness=-0`)
+            // is zero; parry's constructor asserts a positive sign.
             Parry::Cylinder(
-                Cylinder::new(half_height, radius),
+                Cylinder::new(half_height.abs() + 0.0, radius.abs() + 0.0),
                 Isometry::from_parts(Vector3::from(center).into(), rot),
             )
         }
@@ -483,9 +509,83 @@ fn contact_of<A: SupportMap, B: SupportMap>(
     }
 }
 
-/// Signed distance between two bodies, if below `prediction`.
+/// Signed distance between two bodies, if below `prediction`: exact for
+/// capsule pairs, for a capsule whose axis stays outside a disc, and for
+/// discs with parallel axes; discs at an angle that are apart are GJK's
+/// points refined to rounding; the rest (an axis through a disc, tilted
+/// discs that overlap) is EPA's depth (module `exact`).
 fn pair_contact(a: &Body, b: &Body, prediction: f64) -> Option<(f64, P3, P3)> {
+    use exact::Cyl;
+    let below = |c: (f64, P3, P3)| (c.0 <= prediction).then_some(c);
+    let swap = |(d, p, q): (f64, P3, P3)| (d, q, p);
+    match (a.shape, b.shape) {
+        (
+            BodyShape::Capsule {
+                a: a0,
+                b: a1,
+                radius,
+            },
+            BodyShape::Disc {
+                center,
+                axis,
+                radius: r,
+                half_height,
+            },
+        ) => match exact::capsule_cylinder(a0, a1, radius, &Cyl::new(center, axis, r, half_height))
+        {
+            Some(c) => below(c),
+            None => parry_contact(a, b, prediction),
+        },
+        (
+            BodyShape::Disc {
+                center,
+                axis,
+                radius: r,
+                half_height,
+            },
+            BodyShape::Capsule {
+                a: a0,
+                b: a1,
+                radius,
+            },
+        ) => match exact::capsule_cylinder(a0, a1, radius, &Cyl::new(center, axis, r, half_height))
+        {
+            Some(c) => below(swap(c)),
+            None => parry_contact(a, b, prediction),
+        },
+        (
+            BodyShape::Disc {
+                center: c1,
+                axis: x1,
+                radius: r1,
+                half_height: h1,
+            },
+            BodyShape::Disc {
+                center: c2,
+                axis: x2,
+                radius: r2,
+                half_height: h2,
+            },
+        ) => {
+            let (x, y) = (Cyl::new(c1, x1, r1, h1), Cyl::new(c2, x2, r2, h2));
+            if let Some(c) = exact::parallel_cylinders(&x, &y) {
+                return below(c);
+            }
+            let c = parry_contact(a, b, prediction)?;
+            if c.0 > 0.0 {
+                below(exact::refine_apart(&x, &y, c.1, c.2))
+            } else {
+                Some(c)
+            }
+        }
+        _ => parry_contact(a, b, prediction),
+    }
+}
+
+/// [`pair_contact`] by parry alone.
+fn parry_contact(a: &Body, b: &Body, prediction: f64) -> Option<(f64, P3, P3)> {
     let id = Isometry::identity();
+    let prediction = prediction.max(0.0);
     match (parry(a), parry(b)) {
         (Parry::Capsule(x), Parry::Capsule(y)) => capsule_capsule(&x, &y, prediction),
         (Parry::Capsule(x), Parry::Cylinder(y, py)) => contact_of(&id, &x, &py, &y, prediction),
@@ -559,7 +659,7 @@ impl Scene {
                 continue;
             };
             let near =
-                i >= MAX_BODIES || j >= MAX_BODIES || box_distance(&boxes[i], &boxes[j]) < margin;
+                i >= MAX_BODIES || j >= MAX_BODIES || box_distance(&boxes[i], &boxes[j]) <= margin;
             if near
                 && let Some((d, pa, pb)) = pair_contact(a, b, margin)
                 && d < margin
@@ -602,12 +702,16 @@ impl Scene {
         let mut best: Option<Clearance> = None;
         for (bound, k) in order {
             let cap = best.map_or(limit, |b| b.distance.min(limit));
-            if bound > cap {
+            // A box distance is a lower bound of a clearance that is not
+            // negative; boxes that touch (bound 0) may hold an overlap of
+            // any depth, so they are all asked, even when the best so far
+            // is an overlap.
+            if bound > 0.0 && bound > cap {
                 break;
             }
             let (i, j) = self.pairs[k];
             let (a, b) = (&self.bodies[i as usize], &self.bodies[j as usize]);
-            if let Some((d, pa, pb)) = pair_contact(a, b, cap)
+            if let Some((d, pa, pb)) = pair_contact(a, b, cap.max(0.0))
                 && d.is_finite()
                 && best.is_none_or(|c| d < c.distance)
             {
@@ -786,6 +890,273 @@ mod tests {
             let c = capsules(a, b, r).min_clearance().unwrap();
             assert!((c.distance - (analytic - 2.0 * r)).abs() < 1e-9);
         }
+    }
+
+    type V = Vector3<f64>;
+
+    /// The support function of a body, `max u·x` over it: the only
+    /// property of the shapes the independent checks below use.
+    fn support(body: &Body, u: &V) -> f64 {
+        match body.shape {
+            BodyShape::Capsule { a, b, radius } => {
+                u.dot(&V::from(a)).max(u.dot(&V::from(b))) + radius * u.norm()
+            }
+            BodyShape::Disc {
+                center,
+                axis,
+                radius,
+                half_height,
+            } => {
+                let ax = V::from(axis).normalize();
+                let along = u.dot(&ax);
+                u.dot(&V::from(center))
+                    + radius * (u - ax * along).norm()
+                    + half_height * along.abs()
+            }
+        }
+    }
+
+    /// `h(u) = h_A(u) + h_B(−u)`, the support function of `A − B`.
+    fn h(a: &Body, b: &Body, u: &V) -> f64 {
+        support(a, u) + support(b, &-u)
+    }
+
+    /// The signed distance of two convex bodies from their support
+    /// functions alone: `−min over unit u of h_A(u) + h_B(−u)` (the
+    /// distance from the origin to the boundary of `A − B`, negative
+    /// inside), by 40 000 directions on a Fibonacci sphere and a pattern
+    /// search in the tangent plane from the best 12.
+    fn sd_by_support(a: &Body, b: &Body) -> f64 {
+        let n = 40_000;
+        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        let mut starts: Vec<(f64, V)> = (0..n)
+            .map(|k| {
+                let z = 1.0 - (2.0 * k as f64 + 1.0) / n as f64;
+                let r = (1.0 - z * z).sqrt();
+                let t = golden * k as f64;
+                let u = V::new(r * t.cos(), r * t.sin(), z);
+                (h(a, b, &u), u)
+            })
+            .collect();
+        starts.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let least = starts
+            .iter()
+            .take(12)
+            .map(|&(mut best, mut u)| {
+                let mut step = 0.05;
+                while step > 1e-13 {
+                    let helper = if u.x.abs() < 0.9 { V::x() } else { V::y() };
+                    let e1 = u.cross(&helper).normalize();
+                    let e2 = u.cross(&e1);
+                    let mut moved = false;
+                    for k in 0..16 {
+                        let t = std::f64::consts::TAU * k as f64 / 16.0;
+                        let w = (u + (e1 * t.cos() + e2 * t.sin()) * step).normalize();
+                        let v = h(a, b, &w);
+                        if v < best {
+                            (best, u, moved) = (v, w, true);
+                            break;
+                        }
+                    }
+                    if !moved {
+                        step *= 0.5;
+                    }
+                }
+                best
+            })
+            .fold(f64::INFINITY, f64::min);
+        -least
+    }
+
+    /// Whether `p` lies on or in `body`, to `tol`.
+    fn holds(body: &Body, p: P3, tol: f64) -> bool {
+        let p = V::from(p);
+        match body.shape {
+            BodyShape::Capsule { a, b, radius } => {
+                let (a, b) = (V::from(a), V::from(b));
+                let d = b - a;
+                let t = if d.norm_squared() > 0.0 {
+                    ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                (p - (a + d * t)).norm() <= radius + tol
+            }
+            BodyShape::Disc {
+                center,
+                axis,
+                radius,
+                half_height,
+            } => {
+                let ax = V::from(axis).normalize();
+                let v = p - V::from(center);
+                let along = v.dot(&ax);
+                along.abs() <= half_height + tol && (v - ax * along).norm() <= radius + tol
+            }
+        }
+    }
+
+    /// A clearance of bodies that are apart, certified: its points lie on
+    /// the bodies (so it is not below the distance) and the support
+    /// functions along the line between them separate the bodies by as
+    /// much (so it is not above it), to `tol`.
+    fn certify_apart(a: &Body, b: &Body, c: &Clearance, tol: f64) {
+        assert!(holds(a, c.points[0], 1e-12), "{c:?}");
+        assert!(holds(b, c.points[1], 1e-12), "{c:?}");
+        let gap = V::from(c.points[1]) - V::from(c.points[0]);
+        assert!((gap.norm() - c.distance).abs() <= tol, "{c:?}");
+        let u = gap / gap.norm();
+        let separation = -h(a, b, &u);
+        assert!(
+            c.distance - separation <= tol,
+            "{}: {} but the bodies are only {separation} apart along the line",
+            c.pair.join("–"),
+            c.distance
+        );
+    }
+
+    /// The bound a clearance of bodies that are apart is certified to:
+    /// 1e-9 m, and 1e-8 m for two discs at an angle (GJK's points refined
+    /// by alternating projections, which converge slowly where a tilted
+    /// face meets a rim).
+    fn tolerance(a: &Body, b: &Body) -> f64 {
+        match (a.shape, b.shape) {
+            (BodyShape::Disc { axis: x, .. }, BodyShape::Disc { axis: y, .. })
+                if V::from(x).cross(&V::from(y)).norm() > 1e-15 =>
+            {
+                1e-8
+            }
+            _ => 1e-9,
+        }
+    }
+
+    /// Issue #22, item 2: the cable–platform clearance the README promised
+    /// to 1e-8 m was 4.6e-6 m too large (GJK on the disc); now exact.
+    #[test]
+    fn a_cable_against_the_platform_is_exact() {
+        let pu = Pu3rpr::default();
+        let x = [0.7175008532424585, -0.13120111124341882, 0.6052180888241643];
+        let scene = pu3rpr_scene(&pu, x, &BodySizes::default());
+        let all = scene.clearances();
+        let c = all
+            .iter()
+            .min_by(|a, b| a.distance.total_cmp(&b.distance))
+            .unwrap();
+        assert!(
+            (c.distance - 0.036_247_651_4).abs() < 1e-9,
+            "{c:?} (the distance is 0.0362476514 m)"
+        );
+        // Every pair apart at random poses is exact to 1e-9 m.
+        let mut seed = 11u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut disc_pairs, mut tilted) = (0, 0);
+        for _ in 0..300 {
+            let x = [0.3 + 0.5 * next(), 1.2 * next() - 0.6, 1.2 * next() - 0.6];
+            let scene = pu3rpr_scene(&pu, x, &BodySizes::default());
+            for (c, &(i, j)) in scene.clearances().iter().zip(scene.pairs) {
+                let (a, b) = (&scene.bodies[i as usize], &scene.bodies[j as usize]);
+                if c.distance > 0.0 {
+                    certify_apart(a, b, c, tolerance(a, b));
+                    disc_pairs += usize::from(matches!(b.shape, BodyShape::Disc { .. }));
+                    tilted += usize::from(matches!(a.shape, BodyShape::Disc { .. }));
+                }
+            }
+        }
+        assert!(disc_pairs > 1000 && tilted > 200, "{disc_pairs} {tilted}");
+    }
+
+    /// Issue #22, item 1: with two or more pairs overlapping, the smallest
+    /// clearance is the smallest, pair and all. Before, the search stopped
+    /// at the first overlap (a box distance of 0 is no lower bound of a
+    /// negative clearance).
+    #[test]
+    fn the_deepest_overlap_is_the_minimum() {
+        // The issue's two cases, with the pair the independent check names.
+        let thin = Rpc3::new(crate::robots::rpc3::Rpc3Geometry {
+            r_b: 0.0,
+            ..Default::default()
+        })
+        .unwrap();
+        let legs = rpc3_scene(&thin, [0.03, -0.02, 0.45], &BodySizes::default());
+        let c = legs.min_clearance().unwrap();
+        assert_eq!(c.pair, ["leg 2", "leg 3"], "{c:?}");
+        assert!((c.distance - sd_by_support(&legs.bodies[1], &legs.bodies[2])).abs() < 1e-9);
+        assert!(c.distance < -0.015, "{c:?}");
+        let thick = BodySizes {
+            base_thickness: 1e3,
+            platform_thickness: 1e3,
+            ..Default::default()
+        };
+        let plates = rpc3_scene(&Rpc3::default(), [0.0, 0.0, 0.5], &thick);
+        let c = plates.min_clearance().unwrap();
+        assert_eq!(c.pair, ["platform", "base"], "{c:?}");
+        assert!((c.distance + 0.7).abs() < 1e-12, "{c:?}");
+        // A margin of 0 still sees an overlap (boxes that touch are asked).
+        assert!(plates.interference(0.0).is_some());
+        // Random poses of both robots with bodies thick enough to overlap:
+        // the minimum against the independent one, pair by pair.
+        let mut seed = 5u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let fat = BodySizes {
+            leg_radius: 0.06,
+            cable_radius: 0.05,
+            barrel_radius: 0.08,
+            rod_radius: 0.04,
+            base_thickness: 0.2,
+            platform_thickness: 0.1,
+            ..Default::default()
+        };
+        let (pu, rpc) = (Pu3rpr::default(), Rpc3::default());
+        let mut overlapping = 0;
+        for k in 0..40 {
+            let scene = if k % 2 == 0 {
+                let p = [0.4 * next() - 0.2, 0.4 * next() - 0.2, 0.1 + 0.5 * next()];
+                rpc3_scene(&rpc, p, &fat)
+            } else {
+                let x = [0.15 + 0.5 * next(), 1.6 * next() - 0.8, 1.6 * next() - 0.8];
+                pu3rpr_scene(&pu, x, &fat)
+            };
+            let all = scene.clearances();
+            let overlaps = all.iter().filter(|c| c.distance < 0.0).count();
+            if overlaps < 2 {
+                continue;
+            }
+            overlapping += 1;
+            // The search finds the smallest of all pairs, pair and all.
+            let smallest = all
+                .iter()
+                .min_by(|a, b| a.distance.total_cmp(&b.distance))
+                .unwrap();
+            let c = scene.min_clearance().unwrap();
+            assert_eq!(
+                (c.distance, c.pair),
+                (smallest.distance, smallest.pair),
+                "case {k}"
+            );
+            // Each pair against the independent computation: apart,
+            // certified to 1e-9 m; overlapping, to 5e-5 m (the support
+            // search's own precision, and EPA's where it is used).
+            for (c, &(i, j)) in all.iter().zip(scene.pairs) {
+                let (a, b) = (&scene.bodies[i as usize], &scene.bodies[j as usize]);
+                if c.distance > 0.0 {
+                    certify_apart(a, b, c, tolerance(a, b));
+                } else {
+                    let d = sd_by_support(a, b);
+                    assert!((c.distance - d).abs() < 5e-5, "case {k}: {c:?} against {d}");
+                }
+            }
+        }
+        assert!(overlapping >= 10, "{overlapping} cases with two overlaps");
     }
 
     #[test]
