@@ -18,7 +18,7 @@ pub fn read_bounded(path: &std::path::Path, max: usize) -> Result<String, String
         .read_to_end(&mut bytes)
         .map_err(|e| e.to_string())?;
     if bytes.len() > max {
-        return Err(format!("longer than {max} bytes (at most {max})"));
+        return Err(format!("longer than {max} bytes, the most read"));
     }
     String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text ({e})"))
 }
@@ -33,7 +33,10 @@ mod tests {
         #[cfg(unix)]
         for dev in ["/dev/zero", "/dev/urandom"] {
             let e = read_bounded(std::path::Path::new(dev), 1000).unwrap_err();
-            assert!(e.contains("longer than 1000 bytes"), "{dev}: {e}");
+            assert!(
+                e.contains("longer than 1000 bytes, the most read"),
+                "{dev}: {e}"
+            );
         }
         let dir = std::env::temp_dir().join(format!("manipulab-textfile-{}", std::process::id()));
         std::fs::write(&dir, "x".repeat(1001)).unwrap();

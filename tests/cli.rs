@@ -671,3 +671,283 @@ fn a_bad_tour_file_is_one_line_before_any_window() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue #22, items 1, 3, 5 and 6: the overlaps the issue found, a
+/// negative zero, inputs that would do nothing, and speeds set twice.
+#[test]
+fn overlaps_negative_zeros_and_inputs_that_would_do_nothing() {
+    // The deepest of several overlaps is the one reported.
+    let v = json(&[
+        "index",
+        "--json",
+        "--pose",
+        "0.03,-0.02,0.45",
+        "--geometry",
+        "r_b=0",
+    ]);
+    assert_eq!(
+        v["clearance_pair"],
+        serde_json::json!(["leg 2", "leg 3"]),
+        "{v}"
+    );
+    assert!(v["min_clearance"].as_f64().unwrap() < -0.0154, "{v}");
+    let v = json(&[
+        "index",
+        "--json",
+        "--pose",
+        "0,0,0.5",
+        "--bodies",
+        "base_thickness=1e3,platform_thickness=1e3",
+    ]);
+    assert_eq!(
+        v["clearance_pair"],
+        serde_json::json!(["platform", "base"]),
+        "{v}"
+    );
+    assert!(
+        (v["min_clearance"].as_f64().unwrap() + 0.7).abs() < 1e-12,
+        "{v}"
+    );
+    // Exact to 1e-9 m (GJK had 0.0362522527).
+    let v = json(&[
+        "index",
+        "--json",
+        "--robot",
+        "pu3rpr",
+        "--pose",
+        "0.7175008532424585,-0.13120111124341882,0.6052180888241643",
+    ]);
+    assert!(
+        (v["min_clearance"].as_f64().unwrap() - 0.036_247_651_4).abs() < 1e-9,
+        "{v}"
+    );
+    // A negative zero is zero: a result, as for 0 (it panicked in parry).
+    for args in [
+        &[
+            "index",
+            "--pose",
+            "0,0,0.5",
+            "--bodies",
+            "base_thickness=-0",
+            "--json",
+        ][..],
+        &[
+            "index",
+            "--pose",
+            "0,0,0.5",
+            "--bodies",
+            "base_thickness=-0e-300",
+            "--json",
+        ],
+        &[
+            "index",
+            "--pose",
+            "0,0,0.5",
+            "--bodies",
+            "platform_thickness=-0.0",
+            "--json",
+        ],
+        &[
+            "index",
+            "--pose",
+            "0,0,0.5",
+            "--geometry",
+            "r_b=-0",
+            "--bodies",
+            "leg_radius=0,joint_length=0",
+            "--json",
+        ],
+        &[
+            "index",
+            "--robot",
+            "pu3rpr",
+            "--pose",
+            "0.5,0,0",
+            "--bodies",
+            "barrel_radius=-0",
+            "--json",
+        ],
+    ] {
+        let out = run(args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(
+            !text.contains("-0.0,") && !text.contains("-0,"),
+            "{args:?}: {text}"
+        );
+    }
+    assert_one_line_errors(&[
+        // Sizes of the other robot's bodies do nothing.
+        (
+            &["index", "--pose", "0,0,0.5", "--bodies", "cable_radius=0.5"],
+            "cable_radius is not a body of the 3-RPC",
+        ),
+        (
+            &["gmi", "--robot", "pu3rpr", "--bodies", "leg_radius=0.1"],
+            "leg_radius is not a body of the PU-3RPR",
+        ),
+        (
+            &["plan", "--bodies", "leg_radius=0.1"],
+            "leg_radius is not a body of the PU-3RPR",
+        ),
+        // A varied parameter overrides --geometry's.
+        (
+            &[
+                "atlas",
+                "--vary",
+                "r_b=0.1:0.2:2",
+                "--vary",
+                "r_a=0.4:0.5:2",
+                "--geometry",
+                "r_b=0.3",
+            ],
+            "--geometry r_b and --vary r_b",
+        ),
+        // A speed in the geometry and --limits set the same limits.
+        (
+            &[
+                "atlas",
+                "--robot",
+                "pu3rpr",
+                "--vary",
+                "cable_speed=0.2:1:3",
+                "--vary",
+                "base_radius=0.4:0.6:2",
+                "--grid",
+                "3,3,3",
+                "--limits",
+                "0.5,0.5,0.5,0.25",
+            ],
+            "--vary cable_speed and --limits",
+        ),
+        (
+            &[
+                "gmi",
+                "--robot",
+                "pu3rpr",
+                "--geometry",
+                "cable_speed=1.0,base_radius=0.6",
+                "--limits",
+                "0.5,0.5,0.5,0.25",
+            ],
+            "--geometry cable_speed and --limits",
+        ),
+        (
+            &[
+                "index",
+                "--robot",
+                "pu3rpr",
+                "--pose",
+                "0.5,0,0",
+                "--geometry",
+                "cylinder_speed=1",
+                "--limits",
+                "1,1,1,1",
+            ],
+            "--geometry cylinder_speed and --limits",
+        ),
+    ]);
+    // Without --limits, the atlas cell and gmi agree on a varied speed.
+    let atlas = json(&[
+        "atlas",
+        "--robot",
+        "pu3rpr",
+        "--vary",
+        "cable_speed=0.2:1:3",
+        "--vary",
+        "base_radius=0.4:0.6:2",
+        "--grid",
+        "3,3,3",
+        "--json",
+    ]);
+    let cell = atlas["cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["values"] == serde_json::json!([1.0, 0.6]))
+        .unwrap()
+        .clone();
+    let g = json(&[
+        "gmi",
+        "--robot",
+        "pu3rpr",
+        "--geometry",
+        "cable_speed=1.0,base_radius=0.6",
+        "--grid",
+        "3,3,3",
+        "--json",
+    ]);
+    assert_eq!(cell["gmi"], g["gmi"]);
+}
+
+/// Issue #22, items 4 and 5: files are read through a bounded reader (a
+/// device reports no size and never ends), and a settings file with a key
+/// the state has not is an error, not ignored.
+#[test]
+fn device_files_and_foreign_settings_are_one_line() {
+    if !cfg!(target_os = "linux") {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("manipulab-cli-files-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let tour = dir.join("tour.json");
+    std::fs::write(&tour, r#"{"steps": [{"title": "a", "text": "b"}]}"#).unwrap();
+    let typo = dir.join("typo.json");
+    std::fs::write(&typo, r#"{"robot": "Rpc3", "rpc3_pse": [0, 0, 0.5]}"#).unwrap();
+    let good = dir.join("good.json");
+    std::fs::write(
+        &good,
+        r#"{"settings": {"robot": "Pu3rpr"}, "mode": "Explore"}"#,
+    )
+    .unwrap();
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_manipulab"))
+            .args(args)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .env_remove("WAYLAND_SOCKET")
+            .output()
+            .unwrap()
+    };
+    let (tour_s, typo_s) = (tour.to_str().unwrap(), typo.to_str().unwrap());
+    for (args, says) in [
+        (
+            &["app", "--tour", "/dev/zero"][..],
+            "longer than 1000000 bytes",
+        ),
+        (
+            &["app", "--tour", "/dev/urandom"],
+            "longer than 1000000 bytes",
+        ),
+        (
+            &["app", "--settings", "/dev/zero"],
+            "longer than 1000000 bytes",
+        ),
+        (
+            &["app", "--settings", "/dev/urandom"],
+            "longer than 1000000 bytes",
+        ),
+        (&["app", "--settings", tour_s], "no such field: steps"),
+        (&["app", "--settings", typo_s], "no such field: rpc3_pse"),
+    ] {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    // A good settings file gets as far as the display check.
+    let out = run(&["app", "--settings", good.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8(out.stderr)
+            .unwrap()
+            .contains("no display")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
