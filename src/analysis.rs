@@ -85,20 +85,51 @@ fn check_grid(grid: [usize; 3]) -> Result<(), InputError> {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
-fn map_layers<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+fn map_chunks<T: Send>(
+    chunks: std::ops::Range<usize>,
+    f: impl Fn(usize) -> T + Sync + Send,
+) -> Vec<T> {
     use rayon::prelude::*;
-    (0..n).into_par_iter().map(f).collect()
+    chunks.into_par_iter().map(f).collect()
 }
 
 #[cfg(target_arch = "wasm32")]
-fn map_layers<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
-    (0..n).map(f).collect()
+fn map_chunks<T: Send>(
+    chunks: std::ops::Range<usize>,
+    f: impl Fn(usize) -> T + Sync + Send,
+) -> Vec<T> {
+    chunks.map(f).collect()
+}
+
+/// Samples in a chunk: small enough that one z-layer of a thin grid (3000
+/// × 3000 × 1) still spreads over every core.
+const CHUNK: usize = 4096;
+/// Chunks evaluated between two progress reports (and held at once: 16 MB
+/// of samples at most).
+const ROUND: usize = 256;
+
+/// What one sample gave.
+#[derive(Clone, Copy)]
+enum Sample {
+    M(f64),
+    Out,
+    Singular,
+    Interfering,
 }
 
 /// The mean of `eval` over the cell midpoints of `workspace` on `grid`
 /// (eq. 4.6, midpoint rule). `eval` returns `m` at a pose or why it
 /// cannot; out-of-reach poses count as `excluded`, interfering ones as
-/// `excluded_interference`, singular ones as `singular`. `progress(done, total)` is called after every z-layer.
+/// `excluded_interference`, singular ones as `singular`.
+/// `progress(done, total)` counts samples; it is called after every round
+/// of about 10⁶ samples, and at the end.
+///
+/// # Algorithm
+/// The samples, in grid order (x fastest, then y, then z), are cut into
+/// chunks of 4096 and evaluated on every core a round of chunks at a time;
+/// each z-layer's sum then adds its values in grid order and the layers'
+/// sums are added in z order, so the result does not depend on the number
+/// of cores, and a grid of one layer is as parallel as a cube.
 pub fn gmi_with(
     workspace: Workspace,
     grid: [usize; 3],
@@ -109,30 +140,49 @@ pub fn gmi_with(
     let xs = midpoints(workspace.min[0], workspace.max[0], grid[0]);
     let ys = midpoints(workspace.min[1], workspace.max[1], grid[1]);
     let zs = midpoints(workspace.min[2], workspace.max[2], grid[2]);
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let layers = map_layers(zs.len(), |iz| {
-        let (mut sum, mut ok, mut out, mut sing, mut hit) = (0.0, 0usize, 0usize, 0usize, 0usize);
-        for &y in &ys {
-            for &x in &xs {
-                match eval([x, y, zs[iz]]) {
-                    Ok(m) => {
-                        sum += m;
-                        ok += 1;
+    let per_layer = xs.len() * ys.len();
+    let total = per_layer * zs.len();
+    let chunk = |c: usize| {
+        let range = c * CHUNK..((c + 1) * CHUNK).min(total);
+        range
+            .map(|g| {
+                let k = g % per_layer;
+                match eval([xs[k % xs.len()], ys[k / xs.len()], zs[g / per_layer]]) {
+                    Ok(m) => Sample::M(m),
+                    Err(KinematicsError::Singular { .. }) => Sample::Singular,
+                    Err(KinematicsError::Interference { .. }) => Sample::Interfering,
+                    Err(_) => Sample::Out,
+                }
+            })
+            .collect::<Vec<_>>()
+    };
+    // The layer being summed (its sum of m), and the sum of the layers
+    // before it, added in z order as each ends.
+    let (mut layer_sum, mut sum) = (0.0, 0.0);
+    let (mut samples, mut excluded, mut singular, mut excluded_interference) = (0, 0, 0, 0);
+    let chunks = total.div_ceil(CHUNK);
+    let mut done = 0;
+    for round in (0..chunks).step_by(ROUND) {
+        for chunk_samples in map_chunks(round..(round + ROUND).min(chunks), chunk) {
+            for s in chunk_samples {
+                match s {
+                    Sample::M(m) => {
+                        layer_sum += m;
+                        samples += 1;
                     }
-                    Err(KinematicsError::Singular { .. }) => sing += 1,
-                    Err(KinematicsError::Interference { .. }) => hit += 1,
-                    Err(_) => out += 1,
+                    Sample::Out => excluded += 1,
+                    Sample::Singular => singular += 1,
+                    Sample::Interfering => excluded_interference += 1,
+                }
+                done += 1;
+                if done % per_layer == 0 {
+                    sum += layer_sum;
+                    layer_sum = 0.0;
                 }
             }
         }
-        let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-        progress(d, zs.len());
-        (sum, ok, out, sing, hit)
-    });
-    let (sum, samples, excluded, singular, excluded_interference) =
-        layers.into_iter().fold((0.0, 0, 0, 0, 0), |a, l| {
-            (a.0 + l.0, a.1 + l.1, a.2 + l.2, a.3 + l.3, a.4 + l.4)
-        });
+        progress(done, total);
+    }
     if samples == 0 {
         return Err(AnalysisError::NothingReachable {
             samples: grid.iter().product(),

@@ -482,7 +482,8 @@ fn one_actuator_far_from_the_others_keeps_its_volume() {
 
 /// Issue #15: the largest speed along a direction. The exit point lies in
 /// the zonotope (the support function, computed from the generators
-/// alone, bounds it in every direction) and on the facet it names; the
+/// alone, bounds it in every direction) and on the facet it names, whose
+/// plane supports the zonotope, so it is the farthest point along û; the
 /// actuators free there are exactly the generators in the facet's plane,
 /// the others sit at the bound their sign on the facet normal gives.
 #[test]
@@ -513,6 +514,14 @@ fn ray_exits_agree_with_the_support_function_and_the_facet_signs() {
             let vx = v[0] * e.point[0] + v[1] * e.point[1] + v[2] * e.point[2];
             assert!(z.support(v) >= vx - 1e-12 * (1.0 + z.support(v).abs()));
         }
+        // …and the farthest along û (issue #22, item 9): the facet's plane
+        // supports the zonotope (its offset is the support function along
+        // its normal), so every point beyond the exit along û is outside.
+        let h = z.support(f.normal);
+        assert_relative_eq!(h, f.offset, max_relative = 1e-12);
+        let beyond = e.point.map(|x| x * (1.0 + 1e-9));
+        let past = f.normal[0] * beyond[0] + f.normal[1] * beyond[1] + f.normal[2] * beyond[2];
+        assert!(past > h, "a point beyond the exit is still inside");
         // The facet's sign vector: in-plane generators are free.
         for (k, g) in z.generators().iter().enumerate() {
             let p = f.normal[0] * g[0] + f.normal[1] * g[1] + f.normal[2] * g[2];

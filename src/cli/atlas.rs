@@ -121,11 +121,7 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
     };
     job.validate().map_err(|e| usage(&e))?;
     let bar = indicatif::ProgressBar::new(job.cells() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} designs {elapsed}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
+    bar.set_style(super::output::bar_style("designs"));
     bar.set_message("atlas");
     let start = web_time::Instant::now();
     let atlas = job

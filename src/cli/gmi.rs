@@ -166,15 +166,12 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
 }
 
 fn progress_bar(grid: [usize; 3]) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new(grid[2] as u64);
-    if grid.iter().fold(1usize, |a, &n| a.saturating_mul(n)) < 20_000 {
+    let samples = grid.iter().fold(1usize, |a, &n| a.saturating_mul(n));
+    let bar = indicatif::ProgressBar::new(samples as u64);
+    if samples < 20_000 {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} layers {elapsed}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
+    bar.set_style(super::output::bar_style("samples"));
     bar.set_message("gmi");
     bar
 }

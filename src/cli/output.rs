@@ -71,3 +71,14 @@ pub(super) fn limits_json(l: &[Limit]) -> Value {
             .collect(),
     )
 }
+
+/// The style of every progress bar: how far, how long so far, and about
+/// how long is left (indicatif's estimate from the rate so far). A bar
+/// draws only on a terminal.
+pub(super) fn bar_style(unit: &str) -> indicatif::ProgressStyle {
+    indicatif::ProgressStyle::with_template(&format!(
+        "{{msg}} [{{bar:30}}] {{human_pos}}/{{human_len}} {unit}, {{elapsed}} so far, about {{eta}} left"
+    ))
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+    .progress_chars("=> ")
+}

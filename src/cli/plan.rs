@@ -97,7 +97,7 @@ pub struct PlanArgs {
     )]
     kd_range: Numbers<2>,
     /// GA population (2 to 100000; population × generations × stages at
-    /// most 2e9).
+    /// most 4e8, about a minute on two cores).
     #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
     population: usize,
     /// GA generation limit.
@@ -238,11 +238,7 @@ pub(super) fn run(a: &PlanArgs) -> Result<String, Failure> {
     let mut planner =
         Planner::new(Arc::clone(&problem), a.method, &spec.ga).map_err(|e| usage(&e))?;
     let bar = indicatif::ProgressBar::new(0);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
+    bar.set_style(super::output::bar_style("steps"));
     bar.set_message(format!("{} best -", a.method));
     let never = AtomicBool::new(false);
     let plan = planner

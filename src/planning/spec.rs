@@ -158,9 +158,14 @@ pub const MAX_STAGES: usize = 1000;
 pub const MAX_POPULATION: usize = 100_000;
 /// Most GA generations.
 pub const MAX_GENERATIONS: usize = 10_000_000;
-/// Most work a plan may take, in stage evaluations (DP transitions, or
-/// GA-DP genomes × stages): 2·10⁹, about half a minute of DP natively.
+/// Most transitions a DP may look at (stages × states²): 2·10⁹, 3.4–4.8 s
+/// natively on two cores (docs/PLANNING.md, *Bounds*).
 pub const MAX_WORK: f64 = 2e9;
+/// Most stage evaluations a GA-DP may make (population × generations ×
+/// stages): 4·10⁸. A GA-DP costs about 5× a DP transition per stage
+/// evaluation (2·10⁹ took 234–293 s on two cores), so this bound keeps the
+/// largest admitted run near a minute.
+pub const MAX_GA_WORK: f64 = 4e8;
 
 /// Names of the pose coordinates (z, α, β), by index.
 pub const COORDS: [&str; 3] = ["z", "α", "β"];
@@ -331,8 +336,9 @@ impl PlanSpec {
     }
 
     /// The work a run would do, estimated before it starts, against
-    /// [`MAX_WORK`]: DP looks at `N·S^(2k)` transitions; GA-DP evaluates up
-    /// to `population × generations` genomes of `N` stages each.
+    /// [`MAX_WORK`]: DP looks at `N·S^(2k)` transitions; against
+    /// [`MAX_GA_WORK`]: GA-DP evaluates up to `population × generations`
+    /// genomes of `N` stages each.
     fn check_work(&self, methods: &[Method]) -> Result<(), PlanError> {
         let stages = self.stages as f64;
         if methods.contains(&Method::Dp) {
@@ -346,9 +352,9 @@ impl PlanSpec {
         }
         if methods.contains(&Method::Ga) {
             let work = self.ga.population as f64 * self.ga.generations as f64 * stages;
-            if work > MAX_WORK {
+            if work > MAX_GA_WORK {
                 return Err(PlanError::TooLarge(format!(
-                    "GA-DP would evaluate up to {work:.1e} stages (population × generations × stages), at most {MAX_WORK:.0e}: a smaller population or fewer generations"
+                    "GA-DP would evaluate up to {work:.1e} stages (population × generations × stages), at most {MAX_GA_WORK:.0e}: a smaller population or fewer generations"
                 )));
             }
         }
@@ -520,7 +526,12 @@ mod tests {
         };
         s.ga.population = 100_000;
         s.ga.generations = 1000;
-        check(s, "population × generations × stages");
+        check(s.clone(), "population × generations × stages");
+        // Issue #22: the largest GA-DP admitted had taken four minutes.
+        s.stages = 20;
+        check(s.clone(), "at most 4e8");
+        s.ga.generations = 200;
+        assert!(s.validate(&r, &l).is_ok());
         // Within the bounds: the defaults and the paper's both-free grid.
         let s = PlanSpec {
             free: [false, true, true],
