@@ -104,9 +104,9 @@ fn map_chunks<T: Send>(
 /// Samples in a chunk: small enough that one z-layer of a thin grid (3000
 /// × 3000 × 1) still spreads over every core.
 const CHUNK: usize = 4096;
-/// Chunks evaluated between two progress reports (and held at once: 16 MB
-/// of samples at most).
-const ROUND: usize = 256;
+/// Chunks evaluated between two progress reports (and held at once: 2 MB
+/// of samples).
+const ROUND: usize = 32;
 
 /// What one sample gave.
 #[derive(Clone, Copy)]
@@ -122,7 +122,7 @@ enum Sample {
 /// cannot; out-of-reach poses count as `excluded`, interfering ones as
 /// `excluded_interference`, singular ones as `singular`.
 /// `progress(done, total)` counts samples; it is called after every round
-/// of about 10⁶ samples, and at the end.
+/// of 131 072 samples, and at the end.
 ///
 /// # Algorithm
 /// The samples, in grid order (x fastest, then y, then z), are cut into

@@ -365,8 +365,129 @@ fn plan_line() -> BoxedStrategy<Vec<String>> {
         .boxed()
 }
 
+/// A size, a geometry value or a varied range's end: every spelling of
+/// zero and of negative zero (issue #22: `-0` passed the sign checks and
+/// panicked in parry's cylinder), or any other number.
+fn zeroish() -> BoxedStrategy<String> {
+    prop_oneof![
+        2 => float(),
+        3 => pick(&["-0", "-0.0", "-0e-300", "-0.0e0", "0", "+0", "-0e0", "0e-300", "-1e-320", "-4e-324"]),
+        1 => (0.0f64..0.3).prop_map(|v| format!("{v}")),
+    ]
+    .boxed()
+}
+
+/// Every body size and geometry parameter of both robots, and a few that
+/// are neither.
+const BODY_NAMES: &[&str] = &[
+    "leg_radius",
+    "cable_radius",
+    "barrel_radius",
+    "barrel_length",
+    "rod_radius",
+    "base_thickness",
+    "platform_thickness",
+    "joint_length",
+    "margin",
+];
+const GEOMETRY_NAMES: &[&str] = &[
+    "r_a",
+    "r_b",
+    "leg_min",
+    "leg_max",
+    "base_radius",
+    "platform_radius",
+    "cable_min",
+    "cable_max",
+    "cylinder_min",
+    "cylinder_max",
+    "cable_speed",
+    "cylinder_speed",
+];
+
+fn assignments(
+    names: &'static [&'static str],
+    lens: std::ops::Range<usize>,
+) -> BoxedStrategy<String> {
+    list(
+        (word(names, &["r_x", "width", ""]), zeroish())
+            .prop_map(|(n, v)| format!("{n}={v}"))
+            .boxed(),
+        lens,
+    )
+}
+
+/// `index`, `gmi` or `atlas` with `--bodies`, `--geometry` and `--vary`
+/// full of zeros, negative zeros and names of the other robot's (issue
+/// #22): each a result or one line, never a panic.
+fn sizes_line() -> BoxedStrategy<Vec<String>> {
+    let vary = || {
+        (
+            word(GEOMETRY_NAMES, &["x"]),
+            zeroish(),
+            zeroish(),
+            1usize..4,
+        )
+            .prop_map(|(n, lo, hi, c)| format!("{n}={lo}:{hi}:{c}"))
+    };
+    (
+        0usize..3,
+        word(&["rpc3", "pu3rpr"], &["x"]),
+        prop::option::weighted(0.7, assignments(BODY_NAMES, 1..4)),
+        prop::option::weighted(0.5, assignments(GEOMETRY_NAMES, 1..3)),
+        (vary(), vary()),
+        prop::option::weighted(0.2, list(limit(), 4..5)),
+        prop::bool::ANY,
+    )
+        .prop_map(
+            |(command, robot, bodies, geometry, (v1, v2), limits, json)| {
+                let mut a: Vec<String> = match command {
+                    0 => vec![
+                        "index".into(),
+                        "--pose".into(),
+                        if robot == "pu3rpr" {
+                            "0.5,0.1,-0.1".into()
+                        } else {
+                            "0.02,-0.01,0.5".into()
+                        },
+                    ],
+                    1 => vec!["gmi".into(), "--grid".into(), "3,3,3".into()],
+                    _ => vec![
+                        "atlas".into(),
+                        "--grid".into(),
+                        "2,2,2".into(),
+                        "--vary".into(),
+                        v1,
+                        "--vary".into(),
+                        v2,
+                    ],
+                };
+                a.extend(["--robot".into(), robot]);
+                for (flag, v) in [
+                    ("--bodies", bodies),
+                    ("--geometry", geometry),
+                    ("--limits", limits),
+                ] {
+                    if let Some(v) = v {
+                        a.extend([flag.to_owned(), v]);
+                    }
+                }
+                if json {
+                    a.push("--json".into());
+                }
+                a
+            },
+        )
+        .boxed()
+}
+
 proptest! {
     #![proptest_config(config())]
+
+    #[test]
+    fn fuzz_sizes_geometry_and_vary(args in sizes_line()) {
+        check(&args)?;
+    }
 
     #[test]
     fn fuzz_index(args in index_line()) {
@@ -396,6 +517,79 @@ proptest! {
         // Anything but opening the app: words that would start it are
         // filtered by `run`.
         check(&args)?;
+    }
+}
+
+/// Files read from devices, directories, missing paths and files of
+/// random bytes, as a tour and as settings (issue #22: `/dev/zero` was read
+/// until memory ran out): each a tour or a state, or one line, after at
+/// most the bound's bytes.
+#[test]
+fn files_from_devices_are_bounded() {
+    let dir = std::env::temp_dir().join(format!("manipulab-fuzz-files-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut paths: Vec<std::path::PathBuf> = [
+        "/dev/zero",
+        "/dev/urandom",
+        "/dev/null",
+        "/dev/full",
+        "/nonexistent/x.json",
+    ]
+    .iter()
+    .map(std::path::PathBuf::from)
+    .collect();
+    paths.push(dir.clone());
+    let mut seed = 3u64;
+    for (k, len) in [0usize, 1, 7, 1000, 1_000_000, 1_000_001]
+        .into_iter()
+        .enumerate()
+    {
+        let bytes: Vec<u8> = (0..len)
+            .map(|_| {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (seed >> 56) as u8
+            })
+            .collect();
+        let p = dir.join(format!("random-{k}.json"));
+        std::fs::write(&p, bytes).unwrap();
+        paths.push(p);
+    }
+    for p in &paths {
+        if cfg!(not(target_os = "linux")) && p.starts_with("/dev") {
+            continue;
+        }
+        let one_line = |e: &str| !e.contains('\n') && e.chars().count() <= 400;
+        match manipulab::app::tour::read(p) {
+            Ok(t) => assert!(!t.steps.is_empty()),
+            Err(e) => assert!(one_line(&e), "{}: {e}", p.display()),
+        }
+        match manipulab::textfile::read_bounded(p, manipulab::app::MAX_STATE_BYTES)
+            .and_then(|t| manipulab::app::parse_state_strict(&t))
+        {
+            Ok(_) => panic!("{} read as a state", p.display()),
+            Err(e) => assert!(one_line(&e), "{}: {e}", p.display()),
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A state whose sizes and geometry are negative zeros (issue #22: through
+/// `--settings` and tour steps it panicked in parry) runs two frames of
+/// the app on both robots, the bodies drawn and checked.
+#[test]
+fn negative_zero_sizes_in_a_state_run_the_app() {
+    for robot in ["Rpc3", "Pu3rpr"] {
+        let text = format!(
+            r#"{{"settings": {{"robot": "{robot}",
+                "rpc3_geometry": {{"r_b": -0.0}},
+                "bodies": {{"leg_radius": -0.0, "cable_radius": -0.0, "barrel_radius": -0.0,
+                    "barrel_length": -0.0, "rod_radius": -0.0, "base_thickness": -0.0,
+                    "platform_thickness": -0.0, "joint_length": -0.0, "margin": -0.0}}}}}}"#
+        );
+        let state = manipulab::app::parse_state_strict(&text).unwrap();
+        check_app_state(state).unwrap();
     }
 }
 

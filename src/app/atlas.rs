@@ -217,6 +217,12 @@ impl AtlasRun {
         self.status == AtlasStatus::Running
     }
 
+    /// Drop the map's texture (made again by the next frame that shows it,
+    /// in the context of that frame).
+    pub(super) fn forget_texture(&mut self) {
+        self.texture = None;
+    }
+
     /// Start `job`, checked first; a running atlas is replaced.
     ///
     /// # Errors

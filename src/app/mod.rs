@@ -365,6 +365,18 @@ struct Gpu {
     fills: fill::Fills,
 }
 
+impl Gpu {
+    fn new(rs: &egui_wgpu::RenderState) -> Self {
+        let i = rs.adapter.get_info();
+        Self {
+            adapter: format!("{:?}: {}", i.backend, i.name),
+            renderer: Renderer3d::new(rs),
+            targets: [None, None],
+            fills: fill::Fills::new(rs),
+        }
+    }
+}
+
 /// What the app holds besides its state: handles and bookkeeping that no
 /// file or link carries.
 struct Runtime {
@@ -405,6 +417,8 @@ struct Runtime {
     drawers: [bool; 2],
     /// Where the top panels end (points), for the drawers.
     below_top_bar: Option<f32>,
+    /// Times a lost GPU was replaced ([`ManipulabApp::reattach`]).
+    gpu_restores: u32,
 }
 
 impl Runtime {
@@ -433,6 +447,7 @@ impl Runtime {
             shared_tour: None,
             drawers: [false; 2],
             below_top_bar: None,
+            gpu_restores: 0,
         }
     }
 }
@@ -502,17 +517,33 @@ impl ManipulabApp {
     /// [`ManipulabApp::new`] does both, for eframe.
     pub fn with_render_state(state: State, rs: Option<&egui_wgpu::RenderState>) -> Self {
         let mut app = Self::with_state(state);
-        app.runtime.gpu = rs.map(|rs| Gpu {
-            adapter: {
-                let i = rs.adapter.get_info();
-                format!("{:?}: {}", i.backend, i.name)
-            },
-            renderer: Renderer3d::new(rs),
-            targets: [None, None],
-            fills: fill::Fills::new(rs),
-        });
+        app.runtime.gpu = rs.map(Gpu::new);
         app.runtime.exit = capture::ExitPlan::from_env();
         app
+    }
+
+    /// Take up a new window context and GPU after the old ones were lost
+    /// (in the browser: the GPU context or device went away, and the page
+    /// started a new renderer). The state, the cameras, the tour, the
+    /// plans and atlases (finished or running) and the workers stay; the
+    /// GPU resources and every texture are made anew on the next frame.
+    /// The fonts go into the new context separately ([`install_fonts`]).
+    pub fn reattach(&mut self, rs: Option<&egui_wgpu::RenderState>) {
+        self.runtime.gpu = rs.map(Gpu::new);
+        self.derived.map_texture = None;
+        self.atlas.forget_texture();
+        self.planning.forget_texture();
+        // The new context has egui's defaults: give it the zoom and the
+        // theme again.
+        self.runtime.applied_zoom = None;
+        self.runtime.applied_theme = None;
+        self.runtime.last_time = None;
+        self.runtime.gpu_restores += 1;
+    }
+
+    /// How many times [`ManipulabApp::reattach`] took up a new GPU.
+    pub fn gpu_restores(&self) -> u32 {
+        self.runtime.gpu_restores
     }
 
     /// The app without a GPU (its 3D views show a note), from a state.
@@ -1052,6 +1083,11 @@ impl ManipulabApp {
     /// The last state published for sharing (JSON), if any.
     pub fn shared_state(&self) -> &str {
         &self.runtime.shared
+    }
+
+    /// The state now, as JSON (what is saved and shared).
+    pub fn state_json(&self) -> String {
+        serde_json::to_string(&self.state).unwrap_or_default()
     }
 }
 

@@ -110,6 +110,7 @@ impl ManipulabApp {
             },
             "concepts": concepts,
             "renderer": self.runtime.gpu.as_ref().map(|g| g.adapter.clone()),
+            "gpu_restores": self.runtime.gpu_restores,
             "export_message": self.runtime.export_message,
             "notice": self.runtime.notice,
             "cameras": {

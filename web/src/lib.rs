@@ -80,7 +80,6 @@ mod entry {
     /// reported as failed and a fresh worker takes the next one; the job
     /// that crashed is not replayed.
     pub struct WebWorkerBackend {
-        ctx: eframe::egui::Context,
         worker: Option<web_sys::Worker>,
         inbox: Inbox,
         failed: Rc<RefCell<Option<String>>>,
@@ -100,10 +99,10 @@ mod entry {
         /// The page's side of a worker; `worker.js` starts as a module
         /// worker with the first request, not before: two workers loading
         /// the module at start-up would compete with the page for the
-        /// first frame.
-        pub fn new(ctx: &eframe::egui::Context) -> Self {
+        /// first frame. Its messages wake the app through [`wake`] (the
+        /// context of the renderer running now: a lost GPU brings a new one).
+        pub fn new() -> Self {
             Self {
-                ctx: ctx.clone(),
                 worker: None,
                 inbox: Rc::default(),
                 failed: Rc::default(),
@@ -127,11 +126,10 @@ mod entry {
                 }
             };
             let on_message = {
-                let (inbox, failed, crashed, ctx) = (
+                let (inbox, failed, crashed) = (
                     Rc::clone(&self.inbox),
                     Rc::clone(&self.failed),
                     Rc::clone(&self.crashed),
-                    self.ctx.clone(),
                 );
                 Closure::<dyn FnMut(_)>::new(move |e: web_sys::MessageEvent| {
                     let Some(text) = e.data().as_string() else {
@@ -149,11 +147,11 @@ mod entry {
                             }
                         }
                     }
-                    ctx.request_repaint();
+                    wake();
                 })
             };
             let on_error = {
-                let (failed, ctx) = (Rc::clone(&self.failed), self.ctx.clone());
+                let failed = Rc::clone(&self.failed);
                 // A script that fails to load raises a plain Event, not an
                 // ErrorEvent.
                 Closure::<dyn FnMut(_)>::new(move |e: web_sys::Event| {
@@ -161,7 +159,7 @@ mod entry {
                         .dyn_ref::<web_sys::ErrorEvent>()
                         .map_or_else(|| "worker.js failed to load".to_owned(), |e| e.message());
                     *failed.borrow_mut() = Some(why);
-                    ctx.request_repaint();
+                    wake();
                 })
             };
             worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
@@ -479,6 +477,312 @@ mod entry {
         wake();
     }
 
+    /// The app, shared with the renderer running it: a renderer that loses
+    /// its GPU is dropped and a new one takes up the same app.
+    type SharedApp = Rc<RefCell<manipulab::app::ManipulabApp>>;
+
+    /// The app as eframe runs it: a handle on the [`SharedApp`].
+    struct Hosted(SharedApp);
+
+    impl eframe::App for Hosted {
+        fn ui(&mut self, ui: &mut eframe::egui::Ui, frame: &mut eframe::Frame) {
+            if let Ok(mut app) = self.0.try_borrow_mut() {
+                eframe::App::ui(&mut *app, ui, frame);
+            }
+        }
+
+        fn clear_color(&self, visuals: &eframe::egui::Visuals) -> [f32; 4] {
+            self.0
+                .try_borrow()
+                .map_or([0.0; 4], |app| eframe::App::clear_color(&*app, visuals))
+        }
+    }
+
+    /// Where the page stands with its GPU.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    enum Gpu {
+        /// A renderer runs.
+        Running,
+        /// The GPU went away; waiting for the browser to restore it (or
+        /// for the time-out that rebuilds the renderer anyway).
+        Lost,
+        /// A new renderer is starting.
+        Restoring,
+    }
+
+    thread_local! {
+        static APP: RefCell<Option<SharedApp>> = const { RefCell::new(None) };
+        static RUNNER: RefCell<Option<eframe::WebRunner>> = const { RefCell::new(None) };
+        static GPU: std::cell::Cell<Gpu> = const { std::cell::Cell::new(Gpu::Running) };
+        /// Renderers started since the loss began, for the bound below.
+        static ATTEMPTS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+    }
+
+    /// How long the page waits for the browser to restore a lost WebGL
+    /// context before it builds a new renderer on a new canvas, ms.
+    const RESTORE_WAIT_MS: i32 = 3000;
+    /// How long the page waits after a lost WebGPU device before it asks
+    /// for a new one, ms.
+    const WEBGPU_WAIT_MS: i32 = 250;
+    /// New renderers tried for one loss before the page reloads itself
+    /// from the saved state.
+    const MAX_ATTEMPTS: u32 = 3;
+
+    /// A line over the canvas while the GPU is away (read out by screen
+    /// readers: `role="status"`); `None` removes it.
+    fn gpu_notice(text: Option<&str>) {
+        let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+            return;
+        };
+        let el = document.get_element_by_id("gpu-status");
+        match (text, el) {
+            (None, Some(el)) => el.remove(),
+            (None, None) => {}
+            (Some(t), Some(el)) => el.set_text_content(Some(t)),
+            (Some(t), None) => {
+                if let (Ok(el), Some(body)) = (document.create_element("div"), document.body()) {
+                    el.set_id("gpu-status");
+                    let _ = el.set_attribute("role", "status");
+                    el.set_text_content(Some(t));
+                    let _ = body.append_child(&el);
+                }
+            }
+        }
+    }
+
+    /// The GPU went away (`webglcontextlost`, or WebGPU's `device.lost`):
+    /// stop the renderer before it draws on a dead context, say so, and
+    /// come back with the same app on a new canvas: for WebGL when the
+    /// browser restores the context or after [`RESTORE_WAIT_MS`], for
+    /// WebGPU (which asks for a new device, and has no restore event) after
+    /// [`WEBGPU_WAIT_MS`].
+    fn gpu_lost(why: &str, wait_ms: i32) {
+        if GPU.with(std::cell::Cell::get) != Gpu::Running {
+            return;
+        }
+        GPU.with(|g| g.set(Gpu::Lost));
+        log::warn!("manipulab: the GPU was lost ({why}); restoring");
+        forget_webgpu_device();
+        if let Some(runner) = RUNNER.with(|r| r.borrow_mut().take()) {
+            runner.destroy();
+        }
+        gpu_notice(Some(&format!(
+            "The browser took the GPU away ({why}). Restoring, with the same setup…"
+        )));
+        let retry = Closure::once_into_js(restore_gpu);
+        if let Some(w) = web_sys::window() {
+            let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
+                retry.unchecked_ref(),
+                wait_ms,
+            );
+        }
+    }
+
+    /// The WebGPU device the page's hook holds (index.html) is the lost
+    /// one: forget it, so that its end (also when the old renderer drops
+    /// it) is not taken for a new loss.
+    fn forget_webgpu_device() {
+        if let Some(w) = web_sys::window() {
+            let _ = js_sys::Reflect::set(&w, &"manipulab_gpu_device".into(), &JsValue::NULL);
+        }
+    }
+
+    /// Start a new renderer for the app on a fresh canvas (the lost one's
+    /// context cannot be trusted: its resources are gone even once the
+    /// browser restores it).
+    fn restore_gpu() {
+        if GPU.with(std::cell::Cell::get) != Gpu::Lost {
+            return;
+        }
+        GPU.with(|g| g.set(Gpu::Restoring));
+        let attempt = ATTEMPTS.with(|a| {
+            a.set(a.get() + 1);
+            a.get()
+        });
+        let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+            return;
+        };
+        let fresh = document
+            .create_element("canvas")
+            .ok()
+            .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok());
+        let old = document.get_element_by_id("manipulab_canvas");
+        let (Some(fresh), Some(old)) = (fresh, old) else {
+            return;
+        };
+        fresh.set_id("manipulab_canvas");
+        if old.replace_with_with_node_1(&fresh).is_err() {
+            return;
+        }
+        wasm_bindgen_futures::spawn_local(async move {
+            match launch(fresh).await {
+                Ok(()) => {
+                    GPU.with(|g| g.set(Gpu::Running));
+                    ATTEMPTS.with(|a| a.set(0));
+                    gpu_notice(None);
+                }
+                Err(e) if attempt < MAX_ATTEMPTS => {
+                    log::error!("manipulab: no new renderer yet ({e:?}); trying again");
+                    GPU.with(|g| g.set(Gpu::Running));
+                    gpu_lost("no new renderer yet", RESTORE_WAIT_MS);
+                }
+                Err(e) => {
+                    log::error!("manipulab: no new renderer ({e:?}); reloading the saved state");
+                    gpu_notice(Some(
+                        "The GPU did not come back. Reloading, with the saved setup…",
+                    ));
+                    save_now();
+                    if let Some(w) = web_sys::window() {
+                        let _ = w.location().reload();
+                    }
+                }
+            }
+        });
+    }
+
+    /// Write the app's state to the page's storage now (a reload starts
+    /// from it).
+    fn save_now() {
+        let json = APP.with(|a| {
+            a.borrow()
+                .as_ref()
+                .and_then(|app| app.try_borrow().ok().map(|app| app.state_json()))
+        });
+        if let (Some(json), Some(w)) = (json, web_sys::window())
+            && let Ok(Some(storage)) = w.local_storage()
+        {
+            let _ = storage.set_item(manipulab::app::STORAGE_KEY, &json);
+        }
+    }
+
+    /// The page's script reports that the WebGPU device it watches was lost
+    /// (`window.manipulab_gpu_device.lost`, index.html).
+    #[wasm_bindgen]
+    pub fn webgpu_lost(why: String) {
+        gpu_lost(&format!("WebGPU device lost: {why}"), WEBGPU_WAIT_MS);
+    }
+
+    /// Listen for the canvas's WebGL context going away and coming back.
+    /// The listeners live as long as the page (a canvas is replaced only
+    /// after a loss, at most [`MAX_ATTEMPTS`] times each).
+    fn watch_context(canvas: &web_sys::HtmlCanvasElement) {
+        let lost = Closure::<dyn FnMut(web_sys::Event)>::new(|e: web_sys::Event| {
+            // Without this the browser never restores the context.
+            e.prevent_default();
+            gpu_lost("WebGL context lost", RESTORE_WAIT_MS);
+        });
+        let restored = Closure::<dyn FnMut(web_sys::Event)>::new(|_: web_sys::Event| restore_gpu());
+        let _ = canvas
+            .add_event_listener_with_callback("webglcontextlost", lost.as_ref().unchecked_ref());
+        let _ = canvas.add_event_listener_with_callback(
+            "webglcontextrestored",
+            restored.as_ref().unchecked_ref(),
+        );
+        lost.forget();
+        restored.forget();
+    }
+
+    /// A new app, set up from the page: the saved state, the link's setup
+    /// and tour, the workers, and the page's hooks.
+    fn new_app(cc: &eframe::CreationContext<'_>) -> manipulab::app::ManipulabApp {
+        // The state this page saved last (localStorage, JSON).
+        let saved = web_sys::window()
+            .and_then(|w| w.local_storage().ok().flatten())
+            .and_then(|s| s.get_item(manipulab::app::STORAGE_KEY).ok().flatten());
+        let mut app = manipulab::app::ManipulabApp::with_saved(
+            saved.as_deref(),
+            cc.wgpu_render_state.as_ref(),
+        );
+        app.set_platform(Box::new(WebPlatform));
+        app.planning_mut()
+            .set_backend(Box::new(WebWorkerBackend::new()));
+        // The design atlas has a Web Worker of its own, so that a plan and
+        // an atlas run side by side.
+        app.atlas_mut()
+            .set_backend(Box::new(WebWorkerBackend::new()));
+        match state_from_url() {
+            Some(Ok(p)) => app.apply_state(p),
+            Some(Err(e)) => app.add_notice(&format!(
+                "⚠ the setup in this link could not be used ({e}); started from the defaults"
+            )),
+            None => {}
+        }
+        match tour_from_url() {
+            Some((Ok(t), step)) => app.start_tour(t, step),
+            Some((Err(e), _)) => app.add_notice(&format!("⚠ {e}")),
+            None => {}
+        }
+        // The step a `?tour=URL#tour=N` link names, read now: the app's
+        // links rewrite the fragment before the page has fetched the tour.
+        let first_step = web_sys::window()
+            .and_then(|w| w.location().hash().ok())
+            .and_then(|h| manipulab::app::tour::step_from_fragment(&h))
+            .map_or(0, |n| n - 1);
+        app.set_frame_hook(Box::new(move |app| {
+            match TOUR.with(|t| t.borrow_mut().take()) {
+                Some(Ok(text)) => match manipulab::app::tour::parse(&text) {
+                    Ok(t) => {
+                        app.start_tour(t, first_step);
+                        // Entered on the next frame.
+                        wake();
+                    }
+                    Err(e) => {
+                        app.add_notice(&format!("⚠ the tour in this link could not be used: {e}"))
+                    }
+                },
+                Some(Err(e)) => {
+                    app.add_notice(&format!("⚠ the tour in this link could not be loaded: {e}"))
+                }
+                None => {}
+            }
+            if let Some(n) = FAULT.with(std::cell::Cell::take) {
+                app.planning_mut().inject_fault(n);
+            }
+            if WANTED.with(|w| w.replace(false)) {
+                STATUS.with(|s| *s.borrow_mut() = app.status_json());
+            }
+        }));
+        app
+    }
+
+    /// Run the app on `canvas`: a new app the first time, the same one
+    /// after a lost GPU.
+    async fn launch(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+        let runner = eframe::WebRunner::new();
+        runner
+            .start(
+                canvas.clone(),
+                eframe::WebOptions::default(),
+                Box::new(|cc| {
+                    manipulab::app::install_fonts(&cc.egui_ctx);
+                    CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
+                    let app = APP.with(|a| a.borrow().clone());
+                    let app = match app {
+                        Some(app) => {
+                            if let Ok(mut a) = app.try_borrow_mut() {
+                                a.reattach(cc.wgpu_render_state.as_ref());
+                                a.add_notice(
+                                    "the browser took the GPU away and gave it back: the setup, the tour and the plans are as they were",
+                                );
+                            }
+                            app
+                        }
+                        None => {
+                            let app = Rc::new(RefCell::new(new_app(cc)));
+                            APP.with(|a| *a.borrow_mut() = Some(Rc::clone(&app)));
+                            app
+                        }
+                    };
+                    Ok(Box::new(Hosted(app)))
+                }),
+            )
+            .await?;
+        watch_context(&canvas);
+        RUNNER.with(|r| *r.borrow_mut() = Some(runner));
+        wake();
+        Ok(())
+    }
+
     /// Runs when the module loads (on the page, and in the worker, where
     /// there is no window and it does nothing).
     #[wasm_bindgen(start)]
@@ -495,72 +799,7 @@ mod entry {
                 log::error!("manipulab: no <canvas id=\"manipulab_canvas\"> on the page");
                 return;
             };
-            let started = eframe::WebRunner::new()
-                .start(
-                    canvas,
-                    eframe::WebOptions::default(),
-                    Box::new(|cc| {
-                        // The state this page saved last (localStorage, JSON).
-                        let saved = web_sys::window()
-                            .and_then(|w| w.local_storage().ok().flatten())
-                            .and_then(|s| s.get_item(manipulab::app::STORAGE_KEY).ok().flatten());
-                        manipulab::app::install_fonts(&cc.egui_ctx);
-                        let mut app = manipulab::app::ManipulabApp::with_saved(
-                            saved.as_deref(),
-                            cc.wgpu_render_state.as_ref(),
-                        );
-                        app.set_platform(Box::new(WebPlatform));
-                        CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
-                        app.planning_mut()
-                            .set_backend(Box::new(WebWorkerBackend::new(&cc.egui_ctx)));
-                        // The design atlas has a Web Worker of its own, so
-                        // that a plan and an atlas run side by side.
-                        app.atlas_mut()
-                            .set_backend(Box::new(WebWorkerBackend::new(&cc.egui_ctx)));
-                        match state_from_url() {
-                            Some(Ok(p)) => app.apply_state(p),
-                            Some(Err(e)) => app.add_notice(&format!(
-                                "⚠ the setup in this link could not be used ({e}); started from the defaults"
-                            )),
-                            None => {}
-                        }
-                        match tour_from_url() {
-                            Some((Ok(t), step)) => app.start_tour(t, step),
-                            Some((Err(e), _)) => app.add_notice(&format!("⚠ {e}")),
-                            None => {}
-                        }
-                        // The step a `?tour=URL#tour=N` link names, read
-                        // now: the app's links rewrite the fragment before
-                        // the page has fetched the tour.
-                        let first_step = web_sys::window()
-                            .and_then(|w| w.location().hash().ok())
-                            .and_then(|h| manipulab::app::tour::step_from_fragment(&h))
-                            .map_or(0, |n| n - 1);
-                        app.set_frame_hook(Box::new(move |app| {
-                            match TOUR.with(|t| t.borrow_mut().take()) {
-                                Some(Ok(text)) => match manipulab::app::tour::parse(&text) {
-                                    Ok(t) => {
-                                        app.start_tour(t, first_step);
-                                        // Entered on the next frame.
-                                        wake();
-                                    }
-                                    Err(e) => app.add_notice(&format!("⚠ the tour in this link could not be used: {e}")),
-                                },
-                                Some(Err(e)) => app.add_notice(&format!("⚠ the tour in this link could not be loaded: {e}")),
-                                None => {}
-                            }
-                            if let Some(n) = FAULT.with(std::cell::Cell::take) {
-                                app.planning_mut().inject_fault(n);
-                            }
-                            if WANTED.with(|w| w.replace(false)) {
-                                STATUS.with(|s| *s.borrow_mut() = app.status_json());
-                            }
-                        }));
-                        Ok(Box::new(app))
-                    }),
-                )
-                .await;
-            match started {
+            match launch(canvas).await {
                 Ok(()) => {
                     if let Some(el) = document.get_element_by_id("status") {
                         el.remove();

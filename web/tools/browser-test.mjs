@@ -155,6 +155,68 @@ async function download(page, q, label, file) {
   return fs.readFileSync(to);
 }
 
+/// Distinct colours (to 1/32 per channel) in a screenshot of `r`: a view
+/// that draws nothing has one or two, the robot's about a hundred.
+async function colours(page, r) {
+  const png = await page.screenshot({ clip: { x: r[0], y: r[1], width: r[2] - r[0], height: r[3] - r[1] } });
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement("canvas");
+    [c.width, c.height] = [img.width, img.height];
+    const g = c.getContext("2d");
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    const seen = new Set();
+    for (let i = 0; i < d.length; i += 4) seen.add(((d[i] >> 3) << 10) | ((d[i + 1] >> 3) << 5) | (d[i + 2] >> 3));
+    return seen.size;
+  }, png.toString("base64"));
+}
+
+/// Take the GPU away as a sleeping laptop or a GPU reset does: WebGL
+/// through WEBGL_lose_context (given back after 0.5 s when `restore`),
+/// WebGPU by destroying the app's device (index.html keeps it).
+async function loseGpu(page, mode, restore) {
+  await page.evaluate((mode) => {
+    if (mode === "webgpu") {
+      window.manipulab_gpu_device.destroy();
+    } else {
+      const gl = document.getElementById("manipulab_canvas").getContext("webgl2");
+      window.lose_context = gl.getExtension("WEBGL_lose_context");
+      window.lose_context.loseContext();
+    }
+  }, mode);
+  await page.waitForFunction(() => document.getElementById("gpu-status")?.textContent.includes("took the GPU away"), null, { timeout: 10000 });
+  if (restore && mode !== "webgpu") {
+    await sleep(500);
+    await page.evaluate(() => window.lose_context.restoreContext());
+  }
+}
+
+/// Drag the z slider from 20 % to 70 % of its rail; the pose and m move.
+async function dragZ(page) {
+  const q0 = await query(page);
+  const r = q0.widgets["slider z"];
+  check(r, "no z slider on screen");
+  const y = (r[1] + r[3]) / 2;
+  await page.mouse.move(r[0] + 20, y);
+  await page.mouse.down();
+  await page.mouse.move(r[0] + 70, y, { steps: 8 });
+  await page.mouse.up();
+  await page.waitForFunction(
+    ([z, m]) => {
+      const q = window.manipulab_query();
+      return q.pose[2] !== z && q.readout.m !== undefined && q.readout.m !== m;
+    },
+    [q0.pose[2], q0.readout.m],
+    { timeout: 60000 },
+  );
+  const q1 = await query(page);
+  check(q1.pose[2] > q0.pose[2], `z went from ${q0.pose[2]} to ${q1.pose[2]}`);
+  return q1;
+}
+
 for (const [mode, { flags, renderer }] of Object.entries(modes)) {
   const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...flags] });
   const errors = [];
@@ -274,6 +336,40 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
       await page.screenshot({ path: path.join(out, `${mode}-atlas21.png`) });
     });
   }
+
+  await test(`${mode}: the GPU goes away and comes back with the same setup, camera, tour step and plans (restored, and never restored)`, async () => {
+    const p = await openPage(browser, `${mode}-gpu`, errors);
+    await load(p, `${base}/#tour=8`);
+    await p.waitForFunction(() => window.manipulab_query()?.plan?.plans?.length === 2, null, { timeout: 180000 });
+    await sleep(500);
+    const before = await query(p);
+    const seen = await colours(p, before.widgets["robot view"]);
+    check(seen > 20, `the robot view shows ${seen} colours before the loss`);
+    const kept = (q) => JSON.stringify([q.tour?.step, q.mode, q.pose, q.cameras, q.plan.plans.map((x) => [x.method, x.cost])]);
+    const cases = mode === "webgpu" ? [[1, false], [2, false]] : [[1, true], [2, false]];
+    for (const [k, restore] of cases) {
+      await loseGpu(p, mode, restore);
+      await p.screenshot({ path: path.join(out, `${mode}-gpu-lost-${k}.png`) });
+      await p.waitForFunction((k) => window.manipulab_query()?.gpu_restores === k && !document.getElementById("gpu-status"), k, { timeout: 60000 });
+      await sleep(500);
+      const q = await query(p);
+      check(kept(q) === kept(before), `after loss ${k}: ${kept(q)}, before ${kept(before)}`);
+      check(q.renderer?.startsWith(renderer), `renderer ${q.renderer}`);
+      check(/gave it back/.test(q.notice ?? ""), `notice ${q.notice}`);
+      const now = await colours(p, q.widgets["robot view"]);
+      check(now > 20 && now > seen / 2, `the robot view shows ${now} colours after loss ${k} (${seen} before)`);
+      await p.screenshot({ path: path.join(out, `${mode}-gpu-back-${k}.png`) });
+    }
+    // The restored app takes input: leave the tour, go to Explore, drag z.
+    let q = await query(p);
+    await p.mouse.click(...centre(q.widgets["tour leave"]));
+    await p.waitForFunction(() => window.manipulab_query()?.tour === null, null, { timeout: 30000 });
+    q = await query(p);
+    await p.mouse.click(...centre(q.widgets.Explore));
+    await p.waitForFunction(() => window.manipulab_query()?.widgets?.["slider z"], null, { timeout: 30000 });
+    await dragZ(p);
+    await p.close();
+  });
 
   await test(`${mode}: no panic and no console error`, async () => {
     check(errors.length === 0, `${errors.length} errors: ${errors.slice(0, 3).join(" | ")}`);

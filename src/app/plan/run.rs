@@ -224,6 +224,12 @@ pub fn robot_of(s: &Settings) -> Result<(Pu3rpr, Vec<Limit>), String> {
 }
 
 impl Planning {
+    /// Drop the meshgrid's texture (made again by the next frame that
+    /// shows it, in the context of that frame).
+    pub(crate) fn forget_texture(&mut self) {
+        self.grid_texture = None;
+    }
+
     /// Planning with nothing run yet (the setup, a [`PlanSpec`], is part of
     /// the app's persisted state and is passed to [`Self::start`]).
     pub fn new() -> Self {
