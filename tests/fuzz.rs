@@ -377,10 +377,16 @@ fn zeroish() -> BoxedStrategy<String> {
     .boxed()
 }
 
-/// Every body size and geometry parameter of both robots, and a few that
-/// are neither.
-const BODY_NAMES: &[&str] = &[
+/// Each robot's body sizes and geometry parameters (the other robot's
+/// names, and words that are neither, come in a fifth of the picks).
+const RPC3_BODIES: &[&str] = &[
     "leg_radius",
+    "base_thickness",
+    "platform_thickness",
+    "joint_length",
+    "margin",
+];
+const PU_BODIES: &[&str] = &[
     "cable_radius",
     "barrel_radius",
     "barrel_length",
@@ -390,11 +396,8 @@ const BODY_NAMES: &[&str] = &[
     "joint_length",
     "margin",
 ];
-const GEOMETRY_NAMES: &[&str] = &[
-    "r_a",
-    "r_b",
-    "leg_min",
-    "leg_max",
+const RPC3_GEOMETRY: &[&str] = &["r_a", "r_b", "leg_min", "leg_max"];
+const PU_GEOMETRY: &[&str] = &[
     "base_radius",
     "platform_radius",
     "cable_min",
@@ -404,13 +407,23 @@ const GEOMETRY_NAMES: &[&str] = &[
     "cable_speed",
     "cylinder_speed",
 ];
+const FOREIGN: &[&str] = &[
+    "leg_radius",
+    "cable_radius",
+    "r_b",
+    "base_radius",
+    "cable_speed",
+    "r_x",
+    "width",
+    "",
+];
 
 fn assignments(
     names: &'static [&'static str],
     lens: std::ops::Range<usize>,
 ) -> BoxedStrategy<String> {
     list(
-        (word(names, &["r_x", "width", ""]), zeroish())
+        (word(names, FOREIGN), zeroish())
             .prop_map(|(n, v)| format!("{n}={v}"))
             .boxed(),
         lens,
@@ -421,26 +434,29 @@ fn assignments(
 /// full of zeros, negative zeros and names of the other robot's (issue
 /// #22): each a result or one line, never a panic.
 fn sizes_line() -> BoxedStrategy<Vec<String>> {
-    let vary = || {
-        (
-            word(GEOMETRY_NAMES, &["x"]),
-            zeroish(),
-            zeroish(),
-            1usize..4,
-        )
-            .prop_map(|(n, lo, hi, c)| format!("{n}={lo}:{hi}:{c}"))
-    };
-    (
-        0usize..3,
-        word(&["rpc3", "pu3rpr"], &["x"]),
-        prop::option::weighted(0.7, assignments(BODY_NAMES, 1..4)),
-        prop::option::weighted(0.5, assignments(GEOMETRY_NAMES, 1..3)),
-        (vary(), vary()),
-        prop::option::weighted(0.2, list(limit(), 4..5)),
-        prop::bool::ANY,
-    )
+    (word(&["rpc3", "pu3rpr"], &["x"]), 0usize..3)
+        .prop_flat_map(|(robot, command)| {
+            let pu = robot == "pu3rpr";
+            let (bodies, geometry) = if pu {
+                (PU_BODIES, PU_GEOMETRY)
+            } else {
+                (RPC3_BODIES, RPC3_GEOMETRY)
+            };
+            let vary = move || {
+                (word(geometry, FOREIGN), 0.1f64..0.9, zeroish(), 1usize..4)
+                    .prop_map(|(n, lo, hi, c)| format!("{n}={lo}:{hi}:{c}"))
+            };
+            (
+                Just((robot, command)),
+                prop::option::weighted(0.7, assignments(bodies, 1..4)),
+                prop::option::weighted(0.4, assignments(geometry, 1..2)),
+                (vary(), vary()),
+                prop::option::weighted(0.15, list(limit(), 4..5)),
+                prop::bool::ANY,
+            )
+        })
         .prop_map(
-            |(command, robot, bodies, geometry, (v1, v2), limits, json)| {
+            |((robot, command), bodies, geometry, (v1, v2), limits, json)| {
                 let mut a: Vec<String> = match command {
                     0 => vec![
                         "index".into(),
@@ -848,6 +864,7 @@ fn generated_command_lines_reach_results() {
         ("index", index_line(), 0.15),
         ("gmi", gmi_line(), 0.15),
         ("plan", plan_line(), 0.15),
+        ("sizes", sizes_line(), 0.15),
     ] {
         let n = 300;
         let mut ok = 0;

@@ -389,6 +389,62 @@ fn snapshot_workspace_heat_map() {
     );
 }
 
+/// Issue #22, item 8, natively: the app taken up by a new window context
+/// and a new wgpu device (what the browser does when its GPU context is
+/// lost) keeps its state and draws again: both 3D views, and the heat map,
+/// whose texture lived in the old context.
+#[test]
+fn a_new_gpu_and_context_take_up_the_same_app() {
+    let mut h = harness(state(Some(Preset::Sec83N0)));
+    let before = h.render().expect("render");
+    let map = |h: &Harness<'_, ManipulabApp>, img: &RgbaImage| {
+        let rect = *h
+            .state()
+            .landmarks()
+            .get("heat map")
+            .expect("the heat map is on screen");
+        let m = Px::of(rect, img);
+        let mid = Px {
+            x0: m.x0 + (m.x1 - m.x0) / 4,
+            y0: m.y0 + (m.y1 - m.y0) / 4,
+            x1: m.x1 - (m.x1 - m.x0) / 4,
+            y1: m.y1 - (m.y1 - m.y0) / 4,
+        };
+        mid.pixels(img)
+            .collect::<std::collections::HashSet<_>>()
+            .len()
+    };
+    let colours_before = map(&h, &before);
+    let state_before = h.state().state_json();
+    let mut app = h.into_state();
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    app.reattach(Some(&rs));
+    let builder = Harness::builder()
+        .with_size(egui::vec2(SIZE[0], SIZE[1]))
+        .with_pixels_per_point(1.0)
+        .with_max_steps(64)
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            rs.clone(),
+        ));
+    let mut h = common::build(builder, app, Some(rs));
+    settle(&mut h);
+    let after = h.render().expect("render");
+    assert_eq!(h.state().gpu_restores(), 1);
+    assert_eq!(h.state().state_json(), state_before);
+    assert_robot_drawn(&mut h, &after);
+    let dark = h.ctx.theme() == egui::Theme::Dark;
+    let velocity = h.state().view_rect(View::Velocity).expect("velocity view");
+    assert_view_drawn(&after, Px::of(velocity, &after), dark, "velocity view");
+    let colours_after = map(&h, &after);
+    assert!(
+        colours_after > 20 && colours_after * 2 > colours_before,
+        "the heat map has {colours_after} colours after, {colours_before} before"
+    );
+}
+
 #[test]
 fn snapshot_planning_after_a_fixed_seed_run() {
     let mut s = state(Some(Preset::Sec83N1));

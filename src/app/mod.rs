@@ -529,6 +529,8 @@ impl ManipulabApp {
     /// GPU resources and every texture are made anew on the next frame.
     /// The fonts go into the new context separately ([`install_fonts`]).
     pub fn reattach(&mut self, rs: Option<&egui_wgpu::RenderState>) {
+        // The old device's resources go with it (on WebGL the browser
+        // warns that they do not belong to the new context, once each).
         self.runtime.gpu = rs.map(Gpu::new);
         self.derived.map_texture = None;
         self.atlas.forget_texture();

@@ -566,6 +566,14 @@ mod entry {
         if let Some(runner) = RUNNER.with(|r| r.borrow_mut().take()) {
             runner.destroy();
         }
+        // A lost canvas shows the browser's broken-canvas picture: hide it
+        // behind the page's own background until the new one is in.
+        if let Some(c) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.get_element_by_id("manipulab_canvas"))
+        {
+            let _ = c.set_attribute("style", "display: none");
+        }
         gpu_notice(Some(&format!(
             "The browser took the GPU away ({why}). Restoring, with the same setup…"
         )));

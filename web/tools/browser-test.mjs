@@ -194,26 +194,28 @@ async function loseGpu(page, mode, restore) {
   }
 }
 
-/// Drag the z slider from 20 % to 70 % of its rail; the pose and m move.
+/// Drag the z slider from 20 % to 70 % of its rail: the pose's z (the
+/// 3-RPC's third coordinate, the PU-3RPR's first) grows and m moves.
 async function dragZ(page) {
   const q0 = await query(page);
   const r = q0.widgets["slider z"];
   check(r, "no z slider on screen");
+  const iz = q0.robot === "Pu3rpr" ? 0 : 2;
   const y = (r[1] + r[3]) / 2;
   await page.mouse.move(r[0] + 20, y);
   await page.mouse.down();
   await page.mouse.move(r[0] + 70, y, { steps: 8 });
   await page.mouse.up();
   await page.waitForFunction(
-    ([z, m]) => {
+    ([iz, z, m]) => {
       const q = window.manipulab_query();
-      return q.pose[2] !== z && q.readout.m !== undefined && q.readout.m !== m;
+      return q.pose[iz] !== z && q.readout.m !== undefined && q.readout.m !== m;
     },
-    [q0.pose[2], q0.readout.m],
+    [iz, q0.pose[iz], q0.readout.m],
     { timeout: 60000 },
   );
   const q1 = await query(page);
-  check(q1.pose[2] > q0.pose[2], `z went from ${q0.pose[2]} to ${q1.pose[2]}`);
+  check(q1.pose[iz] > q0.pose[iz], `z went from ${q0.pose[iz]} to ${q1.pose[iz]}`);
   return q1;
 }
 
@@ -361,12 +363,15 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
       await p.screenshot({ path: path.join(out, `${mode}-gpu-back-${k}.png`) });
     }
     // The restored app takes input: leave the tour, go to Explore, drag z.
+    const waitOr = (what, fn) => p.waitForFunction(fn, null, { timeout: 30000 }).catch(async () => {
+      throw new Error(`${what}: ${JSON.stringify(await query(p)).slice(0, 400)}`);
+    });
     let q = await query(p);
     await p.mouse.click(...centre(q.widgets["tour leave"]));
-    await p.waitForFunction(() => window.manipulab_query()?.tour === null, null, { timeout: 30000 });
+    await waitOr("the tour was not left", () => !window.manipulab_query()?.tour);
     q = await query(p);
     await p.mouse.click(...centre(q.widgets.Explore));
-    await p.waitForFunction(() => window.manipulab_query()?.widgets?.["slider z"], null, { timeout: 30000 });
+    await waitOr("no z slider in Explore", () => window.manipulab_query()?.widgets?.["slider z"]);
     await dragZ(p);
     await p.close();
   });
