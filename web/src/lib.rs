@@ -630,7 +630,7 @@ mod entry {
                     gpu_notice(None);
                 }
                 Err(e) if attempt < MAX_ATTEMPTS => {
-                    log::error!("manipulab: no new renderer yet ({e:?}); trying again");
+                    log::warn!("manipulab: no new renderer yet ({e:?}); trying again");
                     GPU.with(|g| g.set(Gpu::Running));
                     gpu_lost("no new renderer yet", RESTORE_WAIT_MS);
                 }
@@ -667,6 +667,7 @@ mod entry {
     /// (`window.manipulab_gpu_device.lost`, index.html).
     #[wasm_bindgen]
     pub fn webgpu_lost(why: String) {
+        let why = why.trim_end_matches('.');
         gpu_lost(&format!("WebGPU device lost: {why}"), WEBGPU_WAIT_MS);
     }
 

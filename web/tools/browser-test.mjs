@@ -376,6 +376,31 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     await p.close();
   });
 
+  if (mode === "webgl2") {
+    await test(`${mode}: a GPU that does not come back: the page reloads from the saved state`, async () => {
+      const own = [];
+      const p = await openPage(browser, `${mode}-gpu-gone`, own);
+      await load(p, `${base}/`);
+      const q0 = await dragZ(p);
+      await sleep(1500);
+      const want = JSON.stringify([q0.mode, q0.robot, q0.pose, q0.cameras]);
+      await loseGpu(p, mode, false);
+      // No canvas gives a GPU context any more (a 2D one still works).
+      await p.evaluate(() => {
+        const get = HTMLCanvasElement.prototype.getContext;
+        HTMLCanvasElement.prototype.getContext = function (kind, ...rest) {
+          return kind === "2d" ? get.call(this, kind, ...rest) : null;
+        };
+      });
+      await p.waitForEvent("framenavigated", { timeout: 60000 });
+      await p.waitForFunction(() => (window.manipulab_query?.()?.frames ?? 0) >= 1, null, { timeout: 120000 });
+      const q = await query(p);
+      const got = JSON.stringify([q.mode, q.robot, q.pose, q.cameras]);
+      check(got === want, `after the reload ${got}, before ${want}`);
+      await p.close();
+    });
+  }
+
   await test(`${mode}: no panic and no console error`, async () => {
     check(errors.length === 0, `${errors.length} errors: ${errors.slice(0, 3).join(" | ")}`);
   });
