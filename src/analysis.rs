@@ -101,20 +101,41 @@ fn map_chunks<T: Send>(
     chunks.map(f).collect()
 }
 
-/// Samples in a chunk: small enough that one z-layer of a thin grid (3000
-/// × 3000 × 1) still spreads over every core.
+/// Samples in a piece of work: small enough that one z-layer of a thin
+/// grid (3000 × 3000 × 1) still spreads over every core.
 const CHUNK: usize = 4096;
-/// Chunks evaluated between two progress reports (and held at once: 2 MB
-/// of samples).
-const ROUND: usize = 32;
+/// Samples evaluated between two progress reports (about).
+const ROUND: usize = 131_072;
 
-/// What one sample gave.
-#[derive(Clone, Copy)]
-enum Sample {
-    M(f64),
-    Out,
-    Singular,
-    Interfering,
+/// The sum of `m` over some samples, in grid order, and their counts.
+#[derive(Clone, Copy, Default)]
+struct Tally {
+    sum: f64,
+    ok: usize,
+    out: usize,
+    singular: usize,
+    interfering: usize,
+}
+
+impl Tally {
+    fn add(&mut self, r: &Result<f64, KinematicsError>) {
+        match r {
+            Ok(m) => {
+                self.sum += *m;
+                self.ok += 1;
+            }
+            Err(KinematicsError::Singular { .. }) => self.singular += 1,
+            Err(KinematicsError::Interference { .. }) => self.interfering += 1,
+            Err(_) => self.out += 1,
+        }
+    }
+}
+
+/// What a piece of work gives: the tallies of whole layers, or the values
+/// of a part of one layer (added to that layer's sum in order later).
+enum Piece {
+    Layers(Vec<Tally>),
+    Part(Vec<f64>, Tally),
 }
 
 /// The mean of `eval` over the cell midpoints of `workspace` on `grid`
@@ -122,14 +143,17 @@ enum Sample {
 /// cannot; out-of-reach poses count as `excluded`, interfering ones as
 /// `excluded_interference`, singular ones as `singular`.
 /// `progress(done, total)` counts samples; it is called after every round
-/// of 131 072 samples, and at the end.
+/// of about 131 072 samples, and at the end.
 ///
 /// # Algorithm
-/// The samples, in grid order (x fastest, then y, then z), are cut into
-/// chunks of 4096 and evaluated on every core a round of chunks at a time;
-/// each z-layer's sum then adds its values in grid order and the layers'
-/// sums are added in z order, so the result does not depend on the number
-/// of cores, and a grid of one layer is as parallel as a cube.
+/// Each z-layer's sum adds its values in grid order (x fastest), and the
+/// layers' sums are added in z order, so the result does not depend on the
+/// number of cores. The work is cut into pieces run on every core a round
+/// of about 131 072 samples at a time: whole layers where a layer holds at
+/// most 4096 samples (each summed where it is evaluated), parts of 4096
+/// samples where it holds more (their values summed in order afterwards),
+/// so that a grid of one layer spreads over the cores as well as a cube
+/// does.
 pub fn gmi_with(
     workspace: Workspace,
     grid: [usize; 3],
@@ -142,42 +166,93 @@ pub fn gmi_with(
     let zs = midpoints(workspace.min[2], workspace.max[2], grid[2]);
     let per_layer = xs.len() * ys.len();
     let total = per_layer * zs.len();
-    let chunk = |c: usize| {
-        let range = c * CHUNK..((c + 1) * CHUNK).min(total);
-        range
-            .map(|g| {
-                let k = g % per_layer;
-                match eval([xs[k % xs.len()], ys[k / xs.len()], zs[g / per_layer]]) {
-                    Ok(m) => Sample::M(m),
-                    Err(KinematicsError::Singular { .. }) => Sample::Singular,
-                    Err(KinematicsError::Interference { .. }) => Sample::Interfering,
-                    Err(_) => Sample::Out,
-                }
-            })
-            .collect::<Vec<_>>()
+    // Samples `start..end` of layer `iz` (flat over (y, x), x fastest).
+    let run = |iz: usize,
+               start: usize,
+               end: usize,
+               each: &mut dyn FnMut(Result<f64, KinematicsError>)| {
+        let (mut iy, mut ix) = (start / xs.len(), start % xs.len());
+        for _ in start..end {
+            each(eval([xs[ix], ys[iy], zs[iz]]));
+            ix += 1;
+            if ix == xs.len() {
+                (ix, iy) = (0, iy + 1);
+            }
+        }
     };
-    // The layer being summed (its sum of m), and the sum of the layers
-    // before it, added in z order as each ends.
-    let (mut layer_sum, mut sum) = (0.0, 0.0);
-    let (mut samples, mut excluded, mut singular, mut excluded_interference) = (0, 0, 0, 0);
-    let chunks = total.div_ceil(CHUNK);
-    let mut done = 0;
-    for round in (0..chunks).step_by(ROUND) {
-        for chunk_samples in map_chunks(round..(round + ROUND).min(chunks), chunk) {
-            for s in chunk_samples {
-                match s {
-                    Sample::M(m) => {
-                        layer_sum += m;
-                        samples += 1;
-                    }
-                    Sample::Out => excluded += 1,
-                    Sample::Singular => singular += 1,
-                    Sample::Interfering => excluded_interference += 1,
+    let whole = per_layer <= CHUNK;
+    // A piece: `layers_per` whole layers (one, unless layers are tiny:
+    // a 1 × 1 × 10⁷ grid), or part `k` of a layer.
+    let layers_per = (256 / per_layer.max(1)).max(1);
+    let parts_per = per_layer.div_ceil(CHUNK);
+    let pieces = if whole {
+        zs.len().div_ceil(layers_per)
+    } else {
+        zs.len() * parts_per
+    };
+    let piece = |k: usize| {
+        if whole {
+            let layers = k * layers_per..((k + 1) * layers_per).min(zs.len());
+            Piece::Layers(
+                layers
+                    .map(|iz| {
+                        let mut t = Tally::default();
+                        run(iz, 0, per_layer, &mut |r| t.add(&r));
+                        t
+                    })
+                    .collect(),
+            )
+        } else {
+            let (iz, part) = (k / parts_per, k % parts_per);
+            let (start, end) = (part * CHUNK, ((part + 1) * CHUNK).min(per_layer));
+            let mut values = Vec::with_capacity(end - start);
+            let mut t = Tally::default();
+            run(iz, start, end, &mut |r| match r {
+                Ok(m) => {
+                    values.push(m);
+                    t.ok += 1;
                 }
-                done += 1;
-                if done % per_layer == 0 {
-                    sum += layer_sum;
-                    layer_sum = 0.0;
+                Err(e) => t.add(&Err(e)),
+            });
+            Piece::Part(values, t)
+        }
+    };
+    // The layer being summed, and the sum of the layers before it, added
+    // in z order as each ends.
+    let (mut layer, mut sum) = (Tally::default(), 0.0);
+    let (mut samples, mut excluded, mut singular, mut excluded_interference) = (0, 0, 0, 0);
+    let mut done = 0;
+    let mut close = |t: &Tally, sum: &mut f64| {
+        *sum += t.sum;
+        samples += t.ok;
+        excluded += t.out;
+        singular += t.singular;
+        excluded_interference += t.interfering;
+    };
+    let piece_samples = if whole { layers_per * per_layer } else { CHUNK };
+    let per_round = (ROUND / piece_samples.max(1)).max(1);
+    for round in (0..pieces).step_by(per_round) {
+        for p in map_chunks(round..(round + per_round).min(pieces), piece) {
+            match p {
+                Piece::Layers(ts) => {
+                    for t in &ts {
+                        close(t, &mut sum);
+                        done += per_layer;
+                    }
+                }
+                Piece::Part(values, t) => {
+                    for m in values {
+                        layer.sum += m;
+                    }
+                    layer.ok += t.ok;
+                    layer.out += t.out;
+                    layer.singular += t.singular;
+                    layer.interfering += t.interfering;
+                    done += t.ok + t.out + t.singular + t.interfering;
+                    if done % per_layer == 0 {
+                        close(&layer, &mut sum);
+                        layer = Tally::default();
+                    }
                 }
             }
         }

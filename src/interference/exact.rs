@@ -84,9 +84,20 @@ impl Cyl {
     }
 }
 
+/// What an exact query found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Found {
+    /// The distance (or clearance) and the two points.
+    At(f64, V, V),
+    /// Surely farther apart than asked.
+    Beyond,
+    /// The segment touches or enters the cylinder: no answer here.
+    Enters,
+}
+
 /// The distance from segment `a`–`b` to the cylinder, with the nearest
-/// points (on the segment, on the cylinder), or `None` when the segment
-/// touches or enters it.
+/// points (on the segment, on the cylinder); [`Found::Beyond`] once it is
+/// sure to exceed `beyond`.
 ///
 /// # Algorithm
 /// The signed distance to a convex set is convex, so along the segment its
@@ -94,49 +105,67 @@ impl Cyl {
 /// from the nearest point of the cylinder, dotted with the segment), 64
 /// steps, which pins the nearest point to rounding (a search on the values
 /// alone, such as golden section, pins it only to the square root of the
-/// rounding, since the distance is flat at its minimum).
-pub(super) fn segment_cylinder(a: P3, b: P3, cyl: &Cyl) -> Option<(f64, V, V)> {
+/// rounding, since the distance is flat at its minimum). The tangents at
+/// the bracket's ends bound the minimum from below (convexity): once that
+/// bound exceeds `beyond`, the search stops.
+pub(super) fn segment_cylinder(a: P3, b: P3, cyl: &Cyl, beyond: f64) -> Found {
     let (a, b) = (V::from(a), V::from(b));
     let d = b - a;
     let at = |t: f64| a + d * t;
-    // The slope of the distance at t (its sign is all the bisection uses).
-    let slope = |t: f64| {
+    // The distance at t and its slope along the segment.
+    let probe = |t: f64| {
         let p = at(t);
         let (dist, q) = cyl.signed_distance(&p);
         let n = p - q;
+        let len = n.norm();
         // Inside, the distance grows toward the boundary point.
-        let n = if dist < 0.0 { -n } else { n };
-        n.dot(&d)
+        let slope = if len > 0.0 { n.dot(&d) / len } else { 0.0 };
+        (dist, if dist < 0.0 { -slope } else { slope })
     };
-    let t = if slope(0.0) >= 0.0 {
+    let (f0, s0) = probe(0.0);
+    let (f1, s1) = probe(1.0);
+    let t = if s0 >= 0.0 {
         0.0
-    } else if slope(1.0) <= 0.0 {
+    } else if s1 <= 0.0 {
         1.0
     } else {
         let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        let (mut flo, mut slo, mut fhi, mut shi) = (f0, s0, f1, s1);
         for _ in 0..64 {
+            // The two tangents meet at the lowest the distance can be.
+            let cross = (fhi - flo + slo * lo - shi * hi) / (slo - shi);
+            if cross.is_finite() && flo + slo * (cross - lo) > beyond {
+                return Found::Beyond;
+            }
             let mid = 0.5 * (lo + hi);
-            if slope(mid) < 0.0 {
-                lo = mid;
+            let (fm, sm) = probe(mid);
+            if sm < 0.0 {
+                (lo, flo, slo) = (mid, fm, sm);
             } else {
-                hi = mid;
+                (hi, fhi, shi) = (mid, fm, sm);
             }
         }
         0.5 * (lo + hi)
     };
     let p = at(t);
     let (dist, q) = cyl.signed_distance(&p);
-    (dist > 0.0 && dist.is_finite()).then_some((dist, p, q))
+    if !(dist > 0.0 && dist.is_finite()) {
+        Found::Enters
+    } else if dist > beyond {
+        Found::Beyond
+    } else {
+        Found::At(dist, p, q)
+    }
 }
 
 /// Signed distance of a capsule (axis `a`–`b`, radius `r`) and a cylinder,
-/// with the points on their surfaces; `None` when the axis enters the
-/// cylinder (left to EPA).
-pub(super) fn capsule_cylinder(a: P3, b: P3, r: f64, cyl: &Cyl) -> Option<(f64, P3, P3)> {
-    let (delta, p, q) = segment_cylinder(a, b, cyl)?;
-    let n = (q - p) / delta;
-    let on_capsule = p + n * r;
-    Some((delta - r, on_capsule.into(), q.into()))
+/// with the points on their surfaces, if at most `prediction`;
+/// [`Found::Enters`] when the axis enters the cylinder (left to EPA).
+pub(super) fn capsule_cylinder(a: P3, b: P3, r: f64, cyl: &Cyl, prediction: f64) -> Found {
+    match segment_cylinder(a, b, cyl, prediction + r) {
+        Found::At(delta, p, q) => Found::At(delta - r, p + (q - p) * (r / delta), q),
+        other => other,
+    }
 }
 
 /// The common point of intervals `[a0, a1]` and `[b0, b1]` nearest to each

@@ -515,9 +515,16 @@ fn contact_of<A: SupportMap, B: SupportMap>(
 /// points refined to rounding; the rest (an axis through a disc, tilted
 /// discs that overlap) is EPA's depth (module `exact`).
 fn pair_contact(a: &Body, b: &Body, prediction: f64) -> Option<(f64, P3, P3)> {
-    use exact::Cyl;
+    use exact::{Cyl, Found};
     let below = |c: (f64, P3, P3)| (c.0 <= prediction).then_some(c);
-    let swap = |(d, p, q): (f64, P3, P3)| (d, q, p);
+    // An exact answer (a contact within the prediction, or none), or
+    // `None` for parry's.
+    let found = |f: Found, swapped: bool| match f {
+        Found::At(d, p, q) if swapped => Some(Some((d, q.into(), p.into()))),
+        Found::At(d, p, q) => Some(Some((d, p.into(), q.into()))),
+        Found::Beyond => Some(None),
+        Found::Enters => None,
+    };
     match (a.shape, b.shape) {
         (
             BodyShape::Capsule {
@@ -531,11 +538,14 @@ fn pair_contact(a: &Body, b: &Body, prediction: f64) -> Option<(f64, P3, P3)> {
                 radius: r,
                 half_height,
             },
-        ) => match exact::capsule_cylinder(a0, a1, radius, &Cyl::new(center, axis, r, half_height))
-        {
-            Some(c) => below(c),
-            None => parry_contact(a, b, prediction),
-        },
+        ) => {
+            let cyl = Cyl::new(center, axis, r, half_height);
+            found(
+                exact::capsule_cylinder(a0, a1, radius, &cyl, prediction),
+                false,
+            )
+            .unwrap_or_else(|| parry_contact(a, b, prediction))
+        }
         (
             BodyShape::Disc {
                 center,
@@ -548,11 +558,14 @@ fn pair_contact(a: &Body, b: &Body, prediction: f64) -> Option<(f64, P3, P3)> {
                 b: a1,
                 radius,
             },
-        ) => match exact::capsule_cylinder(a0, a1, radius, &Cyl::new(center, axis, r, half_height))
-        {
-            Some(c) => below(swap(c)),
-            None => parry_contact(a, b, prediction),
-        },
+        ) => {
+            let cyl = Cyl::new(center, axis, r, half_height);
+            found(
+                exact::capsule_cylinder(a0, a1, radius, &cyl, prediction),
+                true,
+            )
+            .unwrap_or_else(|| parry_contact(a, b, prediction))
+        }
         (
             BodyShape::Disc {
                 center: c1,
