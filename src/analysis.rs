@@ -419,6 +419,79 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
+    /// Issue #22, item 7: a grid of one z layer reports its progress as
+    /// it goes (it was one step at the end, on one core), and every shape
+    /// of grid gives, to the last bit, the sum of a plain loop in grid
+    /// order (x fastest, each layer's sum added in z order).
+    #[test]
+    fn every_grid_shape_is_summed_in_grid_order_and_reports_progress() {
+        let Ok(ws) = Workspace::new([-1.0, -2.0, 0.5], [1.0, 3.0, 2.0]) else {
+            panic!("a good box");
+        };
+        // A function with no pattern the order could hide, and exclusions.
+        let eval = |p: P3| -> Result<f64, KinematicsError> {
+            let v = (p[0] * 12.9898 + p[1] * 78.233 + p[2] * 37.719).sin() * 43_758.545;
+            let f = v - v.floor();
+            if f < 0.1 {
+                Err(KinematicsError::Singular {
+                    group: "test",
+                    det: 0.0,
+                })
+            } else {
+                Ok(f * 1e3 + 1e-7 * p[0])
+            }
+        };
+        for grid in [
+            [600, 600, 1],
+            [1, 1, 20_000],
+            [41, 41, 41],
+            [5000, 1, 3],
+            [7, 3000, 2],
+            [1, 1, 1],
+        ] {
+            let calls = std::sync::Mutex::new(Vec::new());
+            let g = gmi_with(ws, grid, eval, &|done, total| {
+                if let Ok(mut c) = calls.lock() {
+                    c.push((done, total));
+                }
+            })
+            .unwrap_or_else(|e| panic!("{grid:?}: {e}"));
+            let (xs, ys, zs) = (
+                midpoints(ws.min[0], ws.max[0], grid[0]),
+                midpoints(ws.min[1], ws.max[1], grid[1]),
+                midpoints(ws.min[2], ws.max[2], grid[2]),
+            );
+            let (mut sum, mut ok, mut singular) = (0.0, 0, 0);
+            for &z in &zs {
+                let mut layer = 0.0;
+                for &y in &ys {
+                    for &x in &xs {
+                        match eval([x, y, z]) {
+                            Ok(m) => {
+                                layer += m;
+                                ok += 1;
+                            }
+                            Err(_) => singular += 1,
+                        }
+                    }
+                }
+                sum += layer;
+            }
+            assert_eq!(g.gmi.to_bits(), (sum / ok as f64).to_bits(), "{grid:?}");
+            assert_eq!((g.samples, g.singular), (ok, singular), "{grid:?}");
+            let calls = calls.into_inner().unwrap_or_default();
+            let total: usize = grid.iter().product();
+            assert_eq!(calls.last(), Some(&(total, total)), "{grid:?}");
+            assert!(
+                calls.windows(2).all(|w| w[0].0 < w[1].0),
+                "{grid:?}: {calls:?}"
+            );
+            if total >= 300_000 {
+                assert!(calls.len() >= 2, "{grid:?}: progress only {calls:?}");
+            }
+        }
+    }
+
     #[test]
     fn midpoint_rule() {
         assert_eq!(midpoints(0.0, 1.0, 2), vec![0.25, 0.75]);
