@@ -8,6 +8,10 @@ const CACHE = "manipulab-bundle";
 const FILES = ["./", "./index.html", "./manipulab_web.js", "./manipulab_web_bg.wasm",
   "./worker.js", "./manifest.json", "./icon.svg"];
 
+// The paths kept: the bundle's own files, nothing else the page fetches
+// (a tour of one's own, of any size, passes through).
+const KEPT = new Set(FILES.map((f) => new URL(f, self.location).pathname));
+
 self.addEventListener("install", (e) => {
   // Each file on its own: a missing one (a bundle served without its
   // worker) does not stop the others from being kept.
@@ -25,7 +29,7 @@ self.addEventListener("fetch", (e) => {
   if (e.request.method !== "GET" || url.origin !== self.location.origin) return;
   e.respondWith(fetch(e.request)
     .then((r) => {
-      if (r.ok) {
+      if (r.ok && KEPT.has(url.pathname)) {
         const copy = r.clone();
         e.waitUntil(caches.open(CACHE).then((c) => c.put(e.request, copy)));
       }

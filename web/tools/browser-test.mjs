@@ -524,6 +524,8 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
   const own = await serveBundle(bundle, {
     "/tours/mine.json": tourFile,
     "/tours/bad.json": JSON.stringify({ steps: [] }),
+    // 5 MB: read only to its first 1 MB + 1 byte (index.html's bounded reader).
+    "/tours/huge.json": " ".repeat(5000000),
   });
   const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgl2.flags] });
   const errors = [];
@@ -574,7 +576,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     await page.close();
   });
 
-  await test("webgl2: ?tour=URL starts a tour of one's own at #tour=2; a bad or missing one is a notice", async () => {
+  await test("webgl2: ?tour=URL starts a tour of one's own at #tour=2; a bad, missing or 5 MB one is a notice", async () => {
     const page = await openPage(browser, "own-tour", errors);
     await load(page, `${own.base}/?tour=tours/mine.json#tour=2`);
     await stepIs(page, 2);
@@ -585,7 +587,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     await stepIs(page, 1);
     q = await query(page);
     check(Math.abs(q.readout.yoshikawa - 0.334) < 5e-4, `the preset's w = ${q.readout.yoshikawa}`);
-    for (const [file, want] of [["bad.json", /1 to 200 steps/], ["none.json", /404/]]) {
+    for (const [file, want] of [["bad.json", /1 to 200 steps/], ["none.json", /404/], ["huge.json", /longer than 1000000 bytes/]]) {
       await load(page, `${own.base}/?tour=tours/${file}`);
       await waitFor(page, () => window.manipulab_query()?.notice);
       q = await query(page);
