@@ -11,6 +11,18 @@ fn run(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// Run the binary with no display (the app's start stops at its display
+/// check, after reading its files).
+fn run_without_display(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_manipulab"))
+        .args(args)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .unwrap()
+}
+
 fn json(args: &[&str]) -> serde_json::Value {
     let out = run(args);
     assert!(
@@ -623,15 +635,7 @@ fn a_bad_tour_file_is_one_line_before_any_window() {
     .unwrap();
     let good = dir.join("good.json");
     std::fs::write(&good, r#"{"steps": [{"title": "a", "text": "b"}]}"#).unwrap();
-    let run = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_manipulab"))
-            .args(args)
-            .env_remove("DISPLAY")
-            .env_remove("WAYLAND_DISPLAY")
-            .env_remove("WAYLAND_SOCKET")
-            .output()
-            .unwrap()
-    };
+    let run = run_without_display;
     let bad_s = bad.to_str().unwrap();
     let out = run(&["app", "--tour", bad_s]);
     assert_eq!(out.status.code(), Some(2));
@@ -905,15 +909,7 @@ fn device_files_and_foreign_settings_are_one_line() {
         r#"{"settings": {"robot": "Pu3rpr"}, "mode": "Explore"}"#,
     )
     .unwrap();
-    let run = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_manipulab"))
-            .args(args)
-            .env_remove("DISPLAY")
-            .env_remove("WAYLAND_DISPLAY")
-            .env_remove("WAYLAND_SOCKET")
-            .output()
-            .unwrap()
-    };
+    let run = run_without_display;
     let (tour_s, typo_s) = (tour.to_str().unwrap(), typo.to_str().unwrap());
     for (args, says) in [
         (

@@ -377,36 +377,13 @@ fn zeroish() -> BoxedStrategy<String> {
     .boxed()
 }
 
-/// Each robot's body sizes and geometry parameters (the other robot's
-/// names, and words that are neither, come in a fifth of the picks).
-const RPC3_BODIES: &[&str] = &[
-    "leg_radius",
-    "base_thickness",
-    "platform_thickness",
-    "joint_length",
-    "margin",
-];
-const PU_BODIES: &[&str] = &[
-    "cable_radius",
-    "barrel_radius",
-    "barrel_length",
-    "rod_radius",
-    "base_thickness",
-    "platform_thickness",
-    "joint_length",
-    "margin",
-];
-const RPC3_GEOMETRY: &[&str] = &["r_a", "r_b", "leg_min", "leg_max"];
-const PU_GEOMETRY: &[&str] = &[
-    "base_radius",
-    "platform_radius",
-    "cable_min",
-    "cable_max",
-    "cylinder_min",
-    "cylinder_max",
-    "cable_speed",
-    "cylinder_speed",
-];
+/// Each robot's body sizes and geometry parameters, from the library's
+/// own lists (the other robot's names, and words that are neither, come in
+/// a fifth of the picks).
+const RPC3_BODIES: &[&str] = &manipulab::interference::BodySizes::RPC3;
+const PU_BODIES: &[&str] = &manipulab::interference::BodySizes::PU3RPR;
+const RPC3_GEOMETRY: &[&str] = &manipulab::robots::rpc3::Rpc3Geometry::PARAMS;
+const PU_GEOMETRY: &[&str] = &manipulab::robots::pu3rpr::Pu3rprGeometry::PARAMS;
 const FOREIGN: &[&str] = &[
     "leg_radius",
     "cable_radius",

@@ -45,6 +45,17 @@ fn harness_animated(state: State, animation: Animation) -> Harness<'static, Mani
     app.apply_state(state);
     app.animation = animation;
     app.set_stable_text(true);
+    let mut h = on_device(app, rs);
+    assert!(
+        h.state().has_gpu(),
+        "the harness gave the app no wgpu device"
+    );
+    settle(&mut h);
+    h
+}
+
+/// `app` as the whole window of a harness that renders with `rs`.
+fn on_device(app: ManipulabApp, rs: egui_wgpu::RenderState) -> Harness<'static, ManipulabApp> {
     let builder = Harness::builder()
         .with_size(egui::vec2(SIZE[0], SIZE[1]))
         .with_pixels_per_point(1.0)
@@ -52,13 +63,7 @@ fn harness_animated(state: State, animation: Animation) -> Harness<'static, Mani
         .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
             rs.clone(),
         ));
-    let mut h = common::build(builder, app, Some(rs));
-    assert!(
-        h.state().has_gpu(),
-        "the harness gave the app no wgpu device"
-    );
-    settle(&mut h);
-    h
+    common::build(builder, app, Some(rs))
 }
 
 /// Finish the background index jobs (the plots), then let the UI settle.
@@ -422,14 +427,7 @@ fn a_new_gpu_and_context_take_up_the_same_app() {
         egui_wgpu::RendererOptions::PREDICTABLE,
     );
     app.reattach(Some(&rs));
-    let builder = Harness::builder()
-        .with_size(egui::vec2(SIZE[0], SIZE[1]))
-        .with_pixels_per_point(1.0)
-        .with_max_steps(64)
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
-            rs.clone(),
-        ));
-    let mut h = common::build(builder, app, Some(rs));
+    let mut h = on_device(app, rs);
     settle(&mut h);
     let after = h.render().expect("render");
     assert_eq!(h.state().gpu_restores(), 1);

@@ -512,59 +512,36 @@ fn contact_of<A: SupportMap, B: SupportMap>(
 /// Signed distance between two bodies, if below `prediction`: exact for
 /// capsule pairs, for a capsule whose axis stays outside a disc, and for
 /// discs with parallel axes; discs at an angle that are apart are GJK's
-/// points refined to rounding; the rest (an axis through a disc, tilted
-/// discs that overlap) is EPA's depth (module `exact`).
+/// points refined by alternating projections (within 1e-8 m, tested); the
+/// rest (an axis through a disc, tilted discs that overlap) is EPA's depth
+/// (module `exact`).
 fn pair_contact(a: &Body, b: &Body, prediction: f64) -> Option<(f64, P3, P3)> {
     use exact::{Cyl, Found};
     let below = |c: (f64, P3, P3)| (c.0 <= prediction).then_some(c);
-    // An exact answer (a contact within the prediction, or none), or
-    // `None` for parry's.
-    let found = |f: Found, swapped: bool| match f {
-        Found::At(d, p, q) if swapped => Some(Some((d, q.into(), p.into()))),
-        Found::At(d, p, q) => Some(Some((d, p.into(), q.into()))),
-        Found::Beyond => Some(None),
-        Found::Enters => None,
-    };
     match (a.shape, b.shape) {
-        (
-            BodyShape::Capsule {
-                a: a0,
-                b: a1,
-                radius,
-            },
-            BodyShape::Disc {
-                center,
-                axis,
-                radius: r,
-                half_height,
-            },
-        ) => {
-            let cyl = Cyl::new(center, axis, r, half_height);
-            found(
-                exact::capsule_cylinder(a0, a1, radius, &cyl, prediction),
-                false,
-            )
-            .unwrap_or_else(|| parry_contact(a, b, prediction))
+        (BodyShape::Disc { .. }, BodyShape::Capsule { .. }) => {
+            pair_contact(b, a, prediction).map(|(d, p, q)| (d, q, p))
         }
         (
+            BodyShape::Capsule {
+                a: a0,
+                b: a1,
+                radius,
+            },
             BodyShape::Disc {
                 center,
                 axis,
                 radius: r,
                 half_height,
             },
-            BodyShape::Capsule {
-                a: a0,
-                b: a1,
-                radius,
-            },
         ) => {
             let cyl = Cyl::new(center, axis, r, half_height);
-            found(
-                exact::capsule_cylinder(a0, a1, radius, &cyl, prediction),
-                true,
-            )
-            .unwrap_or_else(|| parry_contact(a, b, prediction))
+            match exact::capsule_cylinder(a0, a1, radius, &cyl, prediction) {
+                Found::At(d, p, q) => Some((d, p.into(), q.into())),
+                Found::Beyond => None,
+                // The axis enters the disc: EPA's depth.
+                Found::Enters => parry_contact(a, b, prediction),
+            }
         }
         (
             BodyShape::Disc {
@@ -886,13 +863,8 @@ mod tests {
             );
         }
         // Random segments against the closed form.
-        let mut seed = 7u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut u = uniform(7);
+        let mut next = || 2.0 * u() - 1.0;
         for _ in 0..500 {
             let mut p = || [next(), next(), next()];
             let (a, b) = ((p(), p()), (p(), p()));
@@ -906,6 +878,17 @@ mod tests {
     }
 
     type V = Vector3<f64>;
+
+    /// A seeded uniform stream on [0, 1) (a 64-bit LCG): repeatable random
+    /// cases.
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
 
     /// The support function of a body, `max u·x` over it: the only
     /// property of the shapes the independent checks below use.
@@ -1060,13 +1043,7 @@ mod tests {
             "{c:?} (the distance is 0.0362476514 m)"
         );
         // Every pair apart at random poses is exact to 1e-9 m.
-        let mut seed = 11u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(11);
         let (mut disc_pairs, mut tilted) = (0, 0);
         for _ in 0..300 {
             let x = [0.3 + 0.5 * next(), 1.2 * next() - 0.6, 1.2 * next() - 0.6];
@@ -1113,13 +1090,7 @@ mod tests {
         assert!(plates.interference(0.0).is_some());
         // Random poses of both robots with bodies thick enough to overlap:
         // the minimum against the independent one, pair by pair.
-        let mut seed = 5u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(5);
         let fat = BodySizes {
             leg_radius: 0.06,
             cable_radius: 0.05,

@@ -234,24 +234,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
 
   await test(`${mode}: dragging the z slider changes the pose and m`, async () => {
     const q0 = await query(page);
-    const r = q0.widgets["slider z"];
-    check(r, "no z slider on screen");
-    // The rail is the slider's first 100 points; drag from 20 % to 70 %.
-    const y = (r[1] + r[3]) / 2;
-    await page.mouse.move(r[0] + 20, y);
-    await page.mouse.down();
-    await page.mouse.move(r[0] + 70, y, { steps: 8 });
-    await page.mouse.up();
-    await page.waitForFunction(
-      ([z, m]) => {
-        const q = window.manipulab_query();
-        return q.pose[2] !== z && q.readout.m !== undefined && q.readout.m !== m;
-      },
-      [q0.pose[2], q0.readout.m],
-      { timeout: 60000 },
-    );
-    const q1 = await query(page);
-    check(q1.pose[2] > q0.pose[2], `z went from ${q0.pose[2]} to ${q1.pose[2]}`);
+    const q1 = await dragZ(page);
     check(Number.isFinite(q1.readout.m) && q1.readout.m !== q0.readout.m, `m ${q0.readout.m} → ${q1.readout.m}`);
     await page.screenshot({ path: path.join(out, `${mode}-slider.png`) });
   });
