@@ -516,6 +516,8 @@ mod entry {
         static GPU: std::cell::Cell<Gpu> = const { std::cell::Cell::new(Gpu::Running) };
         /// Renderers started since the loss began, for the bound below.
         static ATTEMPTS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+        /// The lost canvas had the keyboard focus: the new one takes it.
+        static FOCUSED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
     }
 
     /// How long the page waits for the browser to restore a lost WebGL
@@ -567,11 +569,13 @@ mod entry {
             runner.destroy();
         }
         // A lost canvas shows the browser's broken-canvas picture: hide it
-        // behind the page's own background until the new one is in.
-        if let Some(c) = web_sys::window()
-            .and_then(|w| w.document())
-            .and_then(|d| d.get_element_by_id("manipulab_canvas"))
+        // behind the page's own background until the new one is in, which
+        // takes over its keyboard focus.
+        if let Some(d) = web_sys::window().and_then(|w| w.document())
+            && let Some(c) = d.get_element_by_id("manipulab_canvas")
         {
+            let focused = d.active_element().is_some_and(|a| a == c);
+            FOCUSED.with(|f| f.set(f.get() || focused));
             let _ = c.set_attribute("style", "display: none");
         }
         gpu_notice(Some(&format!(
@@ -623,11 +627,14 @@ mod entry {
             return;
         }
         wasm_bindgen_futures::spawn_local(async move {
-            match launch(fresh).await {
+            match launch(fresh.clone()).await {
                 Ok(()) => {
                     GPU.with(|g| g.set(Gpu::Running));
                     ATTEMPTS.with(|a| a.set(0));
                     gpu_notice(None);
+                    if FOCUSED.with(|f| f.replace(false)) {
+                        let _ = fresh.focus();
+                    }
                 }
                 Err(e) if attempt < MAX_ATTEMPTS => {
                     log::warn!("manipulab: no new renderer yet ({e:?}); trying again");

@@ -194,6 +194,15 @@ async function loseGpu(page, mode, restore) {
   }
 }
 
+/// Give the app's canvas the keyboard focus, as a user's first click does,
+/// and let two frames see it: eframe takes keys only while the canvas has
+/// focus, and learns that in a frame, so a key pressed before is dropped.
+async function focusApp(page) {
+  await page.evaluate(() => document.getElementById("manipulab_canvas").focus());
+  const f = (await query(page)).frames;
+  await page.waitForFunction((f) => window.manipulab_query().frames >= f + 2, f, { timeout: 60000 });
+}
+
 /// Drag the z slider from 20 % to 70 % of its rail: the pose's z (the
 /// 3-RPC's third coordinate, the PU-3RPR's first) grows and m moves.
 async function dragZ(page) {
@@ -326,6 +335,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     const p = await openPage(browser, `${mode}-gpu`, errors);
     await load(p, `${base}/#tour=8`);
     await p.waitForFunction(() => window.manipulab_query()?.plan?.plans?.length === 2, null, { timeout: 180000 });
+    await focusApp(p);
     await sleep(500);
     const before = await query(p);
     const seen = await colours(p, before.widgets["robot view"]);
@@ -341,6 +351,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
       check(kept(q) === kept(before), `after loss ${k}: ${kept(q)}, before ${kept(before)}`);
       check(q.renderer?.startsWith(renderer), `renderer ${q.renderer}`);
       check(/gave it back/.test(q.notice ?? ""), `notice ${q.notice}`);
+      check(await p.evaluate(() => document.activeElement?.id === "manipulab_canvas"), `after loss ${k} the canvas has not the focus`);
       const now = await colours(p, q.widgets["robot view"]);
       check(now > 20 && now > seen / 2, `the robot view shows ${now} colours after loss ${k} (${seen} before)`);
       await p.screenshot({ path: path.join(out, `${mode}-gpu-back-${k}.png`) });
@@ -525,6 +536,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     check(q.narrow, "1024 points wide is a narrow window");
     await waitFor(page, () => window.manipulab_query().plots.map === 1, null, 120000);
     await page.screenshot({ path: path.join(out, "tour-projector.png") });
+    await focusApp(page);
     await page.keyboard.press("PageDown");
     await stepIs(page, 5);
     await waitFor(page, () => location.hash === "#tour=5");
@@ -566,6 +578,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     await waitFor(page, () => window.manipulab_query().mode === "Concepts");
     let q = await query(page);
     check(q.tour.title === "A tour of one's own" && q.tour.steps === 2 && q.mode === "Concepts", `tour ${JSON.stringify(q.tour)}, mode ${q.mode}`);
+    await focusApp(page);
     await page.keyboard.press("PageUp");
     await stepIs(page, 1);
     q = await query(page);
