@@ -301,7 +301,7 @@ impl VelocityModel {
     /// The limit-scaled Jacobian `J_s = [J_g diag(h_g)]`, `h` the limits'
     /// half-widths: its columns are the zonotope's generators, so the 2-norm
     /// ellipsoid `{J_s u : |u| ≤ 1}` is inscribed in the same box image.
-    /// For symmetric limits `h = q̇max`, as in DESIGN §2.
+    /// For symmetric limits `h = q̇max`, as in docs/MODEL.md, *Definitions*.
     pub fn scaled_jacobian(&self) -> DMatrix<f64> {
         let n: usize = self.groups.iter().map(|g| g.limits.len()).sum();
         let mut js = DMatrix::zeros(self.dim(), n);

@@ -2,8 +2,9 @@
 //! polytopes in 3D, the paper's indices beside the conventional ones, and
 //! plots along z and over the workspace. Native and in the browser.
 //!
-//! Layout follows DESIGN §5: controls on the left, the robot and velocity
-//! views in the centre, readouts on the right, plots below the views. The
+//! Layout as the README's *The app* describes it: controls on the left,
+//! the robot and velocity views in the centre, readouts on the right,
+//! plots below the views. The
 //! science stays in the core: this module only calls it and draws.
 //!
 //! # The app's shape

@@ -1,4 +1,4 @@
-//! The command line (DESIGN §6): `manipulab index …`, `manipulab gmi …`,
+//! The command line (README, *Command line*): `manipulab index …`, `manipulab gmi …`,
 //! `manipulab plan …` and `manipulab app`.
 //!
 //! * `args`: the value parsers and the flags `index` and `gmi` share;

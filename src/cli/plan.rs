@@ -1,4 +1,4 @@
-//! `manipulab plan`: optimal trajectories of the PU-3RPR (DESIGN §4, §6).
+//! `manipulab plan`: optimal trajectories of the PU-3RPR (docs/PLANNING.md).
 
 use std::fmt::Write as _;
 use std::str::FromStr;

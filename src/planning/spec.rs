@@ -12,7 +12,7 @@ use crate::interference::BodySizes;
 use crate::limits::Limit;
 use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
 
-/// Which redundancy the planner searches (DESIGN §4). The vocabulary:
+/// Which redundancy the planner searches (docs/PLANNING.md). The vocabulary:
 /// formulation P is the [`NullSpace`] problem; formulation R is either the
 /// [`Meshgrid`] ([`Variant::Meshgrid`], searched as a [`Grid`](super::Grid))
 /// or one [`Gain`] ([`Variant::Gain`]).

@@ -15,7 +15,7 @@ use crate::limits::Limit;
 ///
 /// Built from a Jacobian block and actuator limits by
 /// [`Zonotope::from_jacobian`]: `c = J (q̇max + q̇min)/2`,
-/// `g_k = J_k (q̇max_k − q̇min_k)/2` (DESIGN §2). Generator `k` stays tied to
+/// `g_k = J_k (q̇max_k − q̇min_k)/2` (docs/MODEL.md, *Definitions*). Generator `k` stays tied to
 /// actuator `k`, so a vertex's sign vector tells which actuator speeds make
 /// it (see [`Vertex`]). The Minkowski sum keeps that order: first the
 /// generators of `self`, then those of `other`.
@@ -336,7 +336,7 @@ impl Zonotope {
     }
 
     /// Exact volume `vol_d = 2^d Σ_{|S| = d} |det G_S|` over all d-subsets
-    /// of generators (DESIGN §2). `O(n^d)`; 20 determinants for a 3×6
+    /// of generators (docs/MODEL.md, *Definitions*). `O(n^d)`; 20 determinants for a 3×6
     /// Jacobian.
     ///
     /// A subset counts as flat (its determinant is rounding noise) when

@@ -1,4 +1,4 @@
-//! The PU-3RPR redundant cable platform (paper sec. 8, DESIGN §3).
+//! The PU-3RPR redundant cable platform (paper sec. 8, docs/MODEL.md, *Mechanisms*).
 //!
 //! A vertical cylinder on the base's z axis carries the platform centre
 //! `P_m = (0, 0, z)` through a universal joint; three cables run from base
@@ -27,7 +27,7 @@ pub type InverseJacobian = SMatrix<f64, 4, 3>;
 pub type ForwardJacobian = SMatrix<f64, 3, 4>;
 
 /// Geometry and limits of the PU-3RPR. The paper gives no dimensions; the
-/// defaults (DESIGN §3) are inspired by its ref. 31.
+/// defaults (docs/MODEL.md, *Mechanisms*) are inspired by its ref. 31.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Pu3rprGeometry {

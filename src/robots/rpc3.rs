@@ -21,7 +21,7 @@ use crate::limits::Limit;
 use crate::polytope::{P3, Zonotope};
 use crate::robots::KinematicsError;
 
-/// Geometry of the 3-RPC (defaults: paper sec. 4.1, DESIGN §3).
+/// Geometry of the 3-RPC (defaults: paper sec. 4.1, docs/MODEL.md, *Mechanisms*).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Rpc3Geometry {
@@ -193,7 +193,7 @@ pub struct Leg {
     pub angle: f64,
 }
 
-/// Workspace box (DESIGN §3: a 0.15 m square around the axis, z ∈ [0.4, 0.6] m).
+/// Workspace box (docs/MODEL.md, *Mechanisms*: a 0.15 m square around the axis, z ∈ [0.4, 0.6] m).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Workspace {
     /// Lower corner, m.
