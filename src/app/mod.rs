@@ -80,13 +80,22 @@ const WHOLE_STATE_KEYS: [&str; 9] = [
 /// # Errors
 /// Not JSON, or neither shape.
 pub fn parse_state(text: &str) -> Result<State, String> {
+    state_of(state_value(text)?)
+}
+
+/// A state's text as JSON, within [`MAX_STATE_BYTES`].
+fn state_value(text: &str) -> Result<serde_json::Value, String> {
     if text.len() > MAX_STATE_BYTES {
         return Err(format!(
             "the state is {} bytes, at most {MAX_STATE_BYTES}",
             text.len()
         ));
     }
-    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| one_line(&e.to_string()))?;
+    serde_json::from_str(text).map_err(|e| one_line(&e.to_string()))
+}
+
+/// The state a JSON value holds: a whole state, or just its settings.
+fn state_of(v: serde_json::Value) -> Result<State, String> {
     let whole = WHOLE_STATE_KEYS.iter().any(|k| v.get(k).is_some());
     if whole {
         serde_json::from_value(v).map_err(|e| one_line(&e.to_string()))
@@ -106,9 +115,8 @@ pub fn parse_state(text: &str) -> Result<State, String> {
 /// # Errors
 /// As [`parse_state`], and the first unknown key as a dotted path.
 pub fn parse_state_strict(text: &str) -> Result<State, String> {
-    let state = parse_state(text)?;
-    let given: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| one_line(&e.to_string()))?;
+    let given = state_value(text)?;
+    let state = state_of(given.clone())?;
     if !given.is_object() {
         return Err("not a JSON object".into());
     }

@@ -41,9 +41,10 @@ impl Cyl {
         Self {
             c: V::from(center),
             axis: if n > 0.0 { a / n } else { V::z() },
-            // `+ 0.0` turns a negative zero into zero.
-            r: radius.abs() + 0.0,
-            hh: half_height.abs() + 0.0,
+            // `max(0.0) + 0.0`: a negative zero is zero (sizes are checked
+            // to be non-negative before they get here).
+            r: radius.max(0.0) + 0.0,
+            hh: half_height.max(0.0) + 0.0,
         }
     }
 

@@ -472,10 +472,11 @@ fn parry(b: &Body) -> Parry {
                 .unwrap_or_else(|| {
                     UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
                 });
-            // `abs() + 0.0`: a negative zero (`--bodies base_thickness=-0`)
-            // is zero; parry's constructor asserts a positive sign.
+            // `max(0.0) + 0.0`: a negative zero (`--bodies
+            // base_thickness=-0`) is zero; parry's constructor asserts a
+            // positive sign.
             Parry::Cylinder(
-                Cylinder::new(half_height.abs() + 0.0, radius.abs() + 0.0),
+                Cylinder::new(half_height.max(0.0) + 0.0, radius.max(0.0) + 0.0),
                 Isometry::from_parts(Vector3::from(center).into(), rot),
             )
         }
