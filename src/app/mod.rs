@@ -1002,13 +1002,19 @@ impl ManipulabApp {
             hook(self);
             self.runtime.frame_hook = Some(hook);
         }
-        self.share(now);
+        self.share(now, &ctx);
     }
 
     /// Publish the state for sharing (the page's URL) when it changed, at
     /// most twice a second (browsers throttle URL updates that come faster).
-    fn share(&mut self, now: f64) {
-        if now - self.runtime.shared_at < 0.5 {
+    /// A frame too soon after the last publication asks for one when the
+    /// half second is over, so that an app gone idle still publishes its
+    /// last change (the link followed a tour step only once something else
+    /// drew a frame).
+    fn share(&mut self, now: f64, ctx: &egui::Context) {
+        let since = now - self.runtime.shared_at;
+        if since < 0.5 {
+            ctx.request_repaint_after(Duration::from_secs_f64((0.5 - since).max(0.0)));
             return;
         }
         self.runtime.shared_at = now;

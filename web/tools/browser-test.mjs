@@ -199,8 +199,9 @@ async function loseGpu(page, mode, restore) {
 /// focus, and learns that in a frame, so a key pressed before is dropped.
 async function focusApp(page) {
   await page.evaluate(() => document.getElementById("manipulab_canvas").focus());
+  // Each query asks for a frame; two of them have seen the focus.
   const f = (await query(page)).frames;
-  await page.waitForFunction((f) => window.manipulab_query().frames >= f + 2, f, { timeout: 60000 });
+  for (let i = 0; i < 100 && (await query(page)).frames < f + 2; i++) await sleep(50);
 }
 
 /// Drag the z slider from 20 % to 70 % of its rail: the pose's z (the
@@ -525,6 +526,23 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
   const errors = [];
   const waitFor = (page, fn, arg, timeout = 60000) => page.waitForFunction(fn, arg, { timeout });
   const stepIs = (page, n) => waitFor(page, (n) => window.manipulab_query()?.tour?.step === n, n);
+  // Press `key` until the tour is at step `n`: a key that eframe drops
+  // (its focus is polled once a frame, and a key before that is lost) is
+  // pressed again, at most three times, each after the canvas is focused
+  // anew; the error says where the tour and the focus were.
+  const pressFor = async (page, key, n) => {
+    for (let i = 0; i < 3; i++) {
+      await page.keyboard.press(key);
+      try {
+        await waitFor(page, (n) => window.manipulab_query()?.tour?.step === n, n, 8000);
+        return;
+      } catch {
+        await focusApp(page);
+      }
+    }
+    const [q, active] = [await query(page), await page.evaluate(() => document.activeElement?.id ?? document.activeElement?.tagName)];
+    throw new Error(`${key} did not reach step ${n}: tour ${JSON.stringify(q?.tour)}, focus on ${active}, frames ${q?.frames}`);
+  };
 
   await test("webgl2 tour on a projector (1024 × 768): #tour=N opens a step, PageDown/PageUp/arrows and Next step, the link follows", async () => {
     const page = await openPage(browser, "tour", errors, { viewport: { width: 1024, height: 768 } });
@@ -537,15 +555,13 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     await waitFor(page, () => window.manipulab_query().plots.map === 1, null, 120000);
     await page.screenshot({ path: path.join(out, "tour-projector.png") });
     await focusApp(page);
-    await page.keyboard.press("PageDown");
-    await stepIs(page, 5);
-    await waitFor(page, () => location.hash === "#tour=5");
-    await page.keyboard.press("ArrowLeft");
-    await stepIs(page, 4);
-    await page.keyboard.press("PageUp");
-    await stepIs(page, 3);
-    await page.keyboard.press("ArrowRight");
-    await stepIs(page, 4);
+    await pressFor(page, "PageDown", 5);
+    await waitFor(page, () => location.hash === "#tour=5", null, 30000).catch(async () => {
+      throw new Error(`the link did not follow step 5: ${await page.evaluate(() => location.hash)}`);
+    });
+    await pressFor(page, "ArrowLeft", 4);
+    await pressFor(page, "PageUp", 3);
+    await pressFor(page, "ArrowRight", 4);
     q = await query(page);
     await page.mouse.click(...centre(q.widgets["tour next"]));
     await stepIs(page, 5);
@@ -579,8 +595,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     let q = await query(page);
     check(q.tour.title === "A tour of one's own" && q.tour.steps === 2 && q.mode === "Concepts", `tour ${JSON.stringify(q.tour)}, mode ${q.mode}`);
     await focusApp(page);
-    await page.keyboard.press("PageUp");
-    await stepIs(page, 1);
+    await pressFor(page, "PageUp", 1);
     q = await query(page);
     check(Math.abs(q.readout.yoshikawa - 0.334) < 5e-4, `the preset's w = ${q.readout.yoshikawa}`);
     for (const [file, want] of [["bad.json", /1 to 200 steps/], ["none.json", /404/], ["huge.json", /longer than 1000000 bytes/]]) {
