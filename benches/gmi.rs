@@ -36,34 +36,36 @@ fn gmi(c: &mut Criterion) {
 /// GMI as `manipulab gmi` computes it: with the interference check at
 /// every sample (the default bodies; the paper's workspace is free).
 fn gmi_with_interference(c: &mut Criterion) {
-    use manipulab::analysis::Rpc3Eval;
     use manipulab::interference::BodySizes;
-    let robot = Rpc3::default();
+    use manipulab::mechanism::Measure;
+    use manipulab::robots::rpc3::Rpc3Mechanism;
+    let m = Rpc3Mechanism::default();
     let limits = Actuation::Mixed.default_limits();
     let bodies = BodySizes::default();
-    let eval = Rpc3Eval {
-        robot: &robot,
-        actuation: Actuation::Mixed,
-        limits: &limits,
-        kind: PolytopeKind::Sum,
-        bodies: Some(&bodies),
-    };
+    let measure =
+        Measure::new(&m, &limits, PolytopeKind::Sum, Some(&bodies)).expect("a good measure");
     let mut g = c.benchmark_group("gmi");
     g.sample_size(20);
     g.bench_function("rpc3_mixed_with_interference/41x41x41", |b| {
-        b.iter(|| eval.gmi(Workspace::default(), black_box([41, 41, 41]), &|_, _| {}));
+        b.iter(|| {
+            manipulab::analysis::gmi(
+                &m,
+                &measure,
+                Workspace::default(),
+                black_box([41, 41, 41]),
+                &|_, _| {},
+            )
+        });
     });
     g.finish();
 }
 
 fn atlas(c: &mut Criterion) {
     use manipulab::atlas::{AtlasJob, Vary};
-    use manipulab::robots::rpc3::Rpc3Geometry;
+    use manipulab::mechanism::Mechanism;
+    use manipulab::robots::rpc3::Rpc3Mechanism;
     let job = AtlasJob {
-        design: manipulab::atlas::Design::Rpc3 {
-            geometry: Rpc3Geometry::default(),
-            actuation: Actuation::Mixed,
-        },
+        design: Rpc3Mechanism::default().design(),
         vary: [
             Vary::parse("r_b=0.1:0.3:21").expect("vary"),
             Vary::parse("r_a=0.4:0.6:21").expect("vary"),
@@ -91,8 +93,11 @@ fn atlas(c: &mut Criterion) {
 /// the per-pose velocity model and polytope volume it joins.
 fn clearance(c: &mut Criterion) {
     use manipulab::interference::{BodySizes, check_pu3rpr, check_rpc3, rpc3_scene};
+    use manipulab::mechanism::{Measure, Mechanism};
     use manipulab::robots::pu3rpr::Pu3rpr;
+    use manipulab::robots::rpc3::Rpc3Mechanism;
     let robot = Rpc3::default();
+    let m = Rpc3Mechanism::default();
     let pu = Pu3rpr::default();
     let sizes = BodySizes::default();
     let limits = Actuation::Mixed.default_limits();
@@ -107,16 +112,9 @@ fn clearance(c: &mut Criterion) {
     g.bench_function("pu3rpr_interference_check", |b| {
         b.iter(|| check_pu3rpr(&pu, black_box([0.55, 0.1, -0.2]), &sizes));
     });
+    let paper = Measure::new(&m, &limits, PolytopeKind::Sum, None).expect("a good measure");
     g.bench_function("rpc3_mixed_volume", |b| {
-        b.iter(|| {
-            manipulab::analysis::rpc3_volume(
-                &robot,
-                black_box(p),
-                Actuation::Mixed,
-                &limits,
-                PolytopeKind::Sum,
-            )
-        });
+        b.iter(|| m.volume(black_box(p), &paper));
     });
     g.finish();
 }

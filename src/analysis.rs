@@ -1,18 +1,15 @@
-//! Workspace analysis: the global manipulability index (eq. 4.6) and index
-//! maps over a z-slice (paper Fig. 4). Natively the samples run on all
-//! cores (rayon); on wasm32 they run on the calling thread.
+//! Workspace analysis: the one integration over a workspace grid
+//! ([`integrate`]) behind the global manipulability index (eq. 4.6, [`gmi`])
+//! and the design atlas's cells ([`crate::atlas`]). The samples run on every
+//! core where [`crate::parallel`] spreads work.
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::error::InputError;
-use crate::indices::PolytopeKind;
-use crate::interference::BodySizes;
-use crate::limits::Limit;
+use crate::mechanism::{Measure, Mechanism, Workspace};
 use crate::polytope::P3;
 use crate::robots::KinematicsError;
-use crate::robots::pu3rpr::{Pu3rpr, TaskPart};
-use crate::robots::rpc3::{Actuation, Rpc3, Workspace};
 
 /// Errors of the workspace analyses.
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -84,45 +81,44 @@ fn check_grid(grid: [usize; 3]) -> Result<(), InputError> {
     }
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-fn map_chunks<T: Send>(
-    chunks: std::ops::Range<usize>,
-    f: impl Fn(usize) -> T + Sync + Send,
-) -> Vec<T> {
-    use rayon::prelude::*;
-    chunks.into_par_iter().map(f).collect()
-}
-
-#[cfg(target_arch = "wasm32")]
-fn map_chunks<T: Send>(
-    chunks: std::ops::Range<usize>,
-    f: impl Fn(usize) -> T + Sync + Send,
-) -> Vec<T> {
-    chunks.map(f).collect()
-}
-
 /// Samples in a piece of work: small enough that one z-layer of a thin
 /// grid (3000 × 3000 × 1) still spreads over every core.
 const CHUNK: usize = 4096;
 /// Samples evaluated between two progress reports (about).
 const ROUND: usize = 131_072;
 
-/// The sum of `m` over some samples, in grid order, and their counts.
-#[derive(Clone, Copy, Default)]
+/// The sum of `m` over some samples, in grid order, their counts, and the
+/// smallest second value (ζ).
+#[derive(Clone, Copy)]
 struct Tally {
     sum: f64,
     ok: usize,
     out: usize,
     singular: usize,
     interfering: usize,
+    worst: f64,
+}
+
+impl Default for Tally {
+    fn default() -> Self {
+        Self {
+            sum: 0.0,
+            ok: 0,
+            out: 0,
+            singular: 0,
+            interfering: 0,
+            worst: f64::INFINITY,
+        }
+    }
 }
 
 impl Tally {
-    fn add(&mut self, r: &Result<f64, KinematicsError>) {
+    fn add(&mut self, r: &Result<(f64, f64), KinematicsError>) {
         match r {
-            Ok(m) => {
+            Ok((m, z)) => {
                 self.sum += *m;
                 self.ok += 1;
+                self.worst = self.worst.min(*z);
             }
             Err(KinematicsError::Singular { .. }) => self.singular += 1,
             Err(KinematicsError::Interference { .. }) => self.interfering += 1,
@@ -138,12 +134,105 @@ enum Piece {
     Part(Vec<f64>, Tally),
 }
 
+/// The sum of the values over a workspace grid, with the counts of the
+/// samples that have none.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Integral {
+    /// The sum of `m` over the evaluated samples, in grid order.
+    pub sum: f64,
+    /// Samples evaluated.
+    pub samples: usize,
+    /// Samples out of reach (or with no bounded polytope).
+    pub excluded: usize,
+    /// Samples where two bodies interfere.
+    pub excluded_interference: usize,
+    /// Samples at a singular pose.
+    pub singular: usize,
+    /// The smallest second value (ζ) over the evaluated samples; +∞ when
+    /// none.
+    pub worst: f64,
+}
+
 /// The mean of `eval` over the cell midpoints of `workspace` on `grid`
-/// (eq. 4.6, midpoint rule). `eval` returns `m` at a pose or why it
-/// cannot; out-of-reach poses count as `excluded`, interfering ones as
-/// `excluded_interference`, singular ones as `singular`.
-/// `progress(done, total)` counts samples; it is called after every round
-/// of about 131 072 samples, and at the end.
+/// (eq. 4.6, midpoint rule); [`integrate`] with `m` alone, on every core.
+///
+/// # Errors
+/// A bad grid, or no sample evaluated.
+pub fn gmi_with(
+    workspace: Workspace,
+    grid: [usize; 3],
+    eval: impl Fn(P3) -> Result<f64, KinematicsError> + Sync + Send,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Gmi, AnalysisError> {
+    let i = integrate(
+        workspace,
+        grid,
+        true,
+        |p| eval(p).map(|m| (m, f64::INFINITY)),
+        progress,
+    )?;
+    if i.samples == 0 {
+        return Err(AnalysisError::NothingReachable {
+            samples: grid.iter().product(),
+        });
+    }
+    Ok(Gmi {
+        gmi: i.sum / i.samples as f64,
+        samples: i.samples,
+        excluded: i.excluded,
+        excluded_interference: i.excluded_interference,
+        singular: i.singular,
+        grid,
+        workspace,
+    })
+}
+
+/// The global manipulability index of `mechanism` over `workspace`
+/// (eq. 4.6): the mean of `measure`'s `m` at the grid's cell midpoints.
+///
+/// # Errors
+/// A bad grid, or nothing reachable.
+pub fn gmi(
+    mechanism: &dyn Mechanism,
+    measure: &Measure<'_>,
+    workspace: Workspace,
+    grid: [usize; 3],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Gmi, AnalysisError> {
+    gmi_with(workspace, grid, |p| mechanism.volume(p, measure), progress)
+}
+
+/// The global manipulability index of the 3-RPC (paper Table 2), in the
+/// paper's model (joint limits only): [`gmi`] of an
+/// [`crate::robots::rpc3::Rpc3Mechanism`].
+///
+/// # Errors
+/// A wrong number of limits, a bad grid, or nothing reachable.
+pub fn rpc3_gmi(
+    robot: &crate::robots::rpc3::Rpc3,
+    actuation: crate::robots::rpc3::Actuation,
+    limits: &[crate::Limit],
+    kind: crate::PolytopeKind,
+    workspace: Workspace,
+    grid: [usize; 3],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Gmi, AnalysisError> {
+    let m = crate::robots::rpc3::Rpc3Mechanism {
+        robot: robot.clone(),
+        actuation,
+    };
+    let measure = Measure::new(&m, limits, kind, None)?;
+    gmi(&m, &measure, workspace, grid, progress)
+}
+
+/// `eval` over the cell midpoints of `workspace` on `grid`: the sum of its
+/// first values (`m`) and the smallest of its second (ζ). `eval` returns
+/// them at a pose or why it cannot; out-of-reach poses count as
+/// `excluded`, interfering ones as `excluded_interference`, singular ones
+/// as `singular`. `progress(done, total)` counts samples; it is called
+/// after every round of about 131 072 samples, and at the end. `spread`:
+/// on every core ([`crate::parallel`]), else on the calling thread (an
+/// atlas spreads its cells instead).
 ///
 /// # Algorithm
 /// Each z-layer's sum adds its values in grid order (x fastest), and the
@@ -154,12 +243,16 @@ enum Piece {
 /// samples where it holds more (their values summed in order afterwards),
 /// so that a grid of one layer spreads over the cores as well as a cube
 /// does.
-pub fn gmi_with(
+///
+/// # Errors
+/// A bad grid.
+pub fn integrate(
     workspace: Workspace,
     grid: [usize; 3],
-    eval: impl Fn(P3) -> Result<f64, KinematicsError> + Sync + Send,
+    spread: bool,
+    eval: impl Fn(P3) -> Result<(f64, f64), KinematicsError> + Sync + Send,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Gmi, AnalysisError> {
+) -> Result<Integral, AnalysisError> {
     check_grid(grid)?;
     let xs = midpoints(workspace.min[0], workspace.max[0], grid[0]);
     let ys = midpoints(workspace.min[1], workspace.max[1], grid[1]);
@@ -170,7 +263,7 @@ pub fn gmi_with(
     let run = |iz: usize,
                start: usize,
                end: usize,
-               each: &mut dyn FnMut(Result<f64, KinematicsError>)| {
+               each: &mut dyn FnMut(Result<(f64, f64), KinematicsError>)| {
         let (mut iy, mut ix) = (start / xs.len(), start % xs.len());
         for _ in start..end {
             each(eval([xs[ix], ys[iy], zs[iz]]));
@@ -208,9 +301,10 @@ pub fn gmi_with(
             let mut values = Vec::with_capacity(end - start);
             let mut t = Tally::default();
             run(iz, start, end, &mut |r| match r {
-                Ok(m) => {
+                Ok((m, z)) => {
                     values.push(m);
                     t.ok += 1;
+                    t.worst = t.worst.min(z);
                 }
                 Err(e) => t.add(&Err(e)),
             });
@@ -221,6 +315,7 @@ pub fn gmi_with(
     // in z order as each ends.
     let (mut layer, mut sum) = (Tally::default(), 0.0);
     let (mut samples, mut excluded, mut singular, mut excluded_interference) = (0, 0, 0, 0);
+    let mut worst = f64::INFINITY;
     let mut done = 0;
     let mut close = |t: &Tally, sum: &mut f64| {
         *sum += t.sum;
@@ -228,11 +323,12 @@ pub fn gmi_with(
         excluded += t.out;
         singular += t.singular;
         excluded_interference += t.interfering;
+        worst = worst.min(t.worst);
     };
     let piece_samples = if whole { layers_per * per_layer } else { CHUNK };
     let per_round = (ROUND / piece_samples.max(1)).max(1);
     for round in (0..pieces).step_by(per_round) {
-        for p in map_chunks(round..(round + per_round).min(pieces), piece) {
+        for p in crate::parallel::map(round..(round + per_round).min(pieces), spread, piece) {
             match p {
                 Piece::Layers(ts) => {
                     for t in &ts {
@@ -248,6 +344,7 @@ pub fn gmi_with(
                     layer.out += t.out;
                     layer.singular += t.singular;
                     layer.interfering += t.interfering;
+                    layer.worst = layer.worst.min(t.worst);
                     done += t.ok + t.out + t.singular + t.interfering;
                     if done % per_layer == 0 {
                         close(&layer, &mut sum);
@@ -258,166 +355,33 @@ pub fn gmi_with(
         }
         progress(done, total);
     }
-    if samples == 0 {
-        return Err(AnalysisError::NothingReachable {
-            samples: grid.iter().product(),
-        });
-    }
-    Ok(Gmi {
-        gmi: sum / samples as f64,
+    Ok(Integral {
+        sum,
         samples,
         excluded,
         excluded_interference,
         singular,
-        grid,
-        workspace,
+        worst,
     })
-}
-
-/// The manipulability `m` of the 3-RPC at `p`: the volume of the mixed
-/// (Minkowski-sum) or the consistent polytope (the paper's model: joint
-/// limits only, no interference).
-pub fn rpc3_volume(
-    robot: &Rpc3,
-    p: P3,
-    actuation: Actuation,
-    limits: &[Limit],
-    kind: PolytopeKind,
-) -> Result<f64, KinematicsError> {
-    Rpc3Eval {
-        robot,
-        actuation,
-        limits,
-        kind,
-        bodies: None,
-    }
-    .volume(p)
-}
-
-/// What is evaluated at each pose of a 3-RPC workspace.
-#[derive(Clone, Copy, Debug)]
-pub struct Rpc3Eval<'a> {
-    /// The mechanism.
-    pub robot: &'a Rpc3,
-    /// Actuated joints.
-    pub actuation: Actuation,
-    /// Speed limits, one per actuator.
-    pub limits: &'a [Limit],
-    /// Which polytope gives `m`.
-    pub kind: PolytopeKind,
-    /// The bodies checked for interference at every pose; `None`: the
-    /// paper's model, joint limits only.
-    pub bodies: Option<&'a BodySizes>,
-}
-
-impl Rpc3Eval<'_> {
-    /// `m` at `p`, or why not: out of reach first, then interference,
-    /// then a singular or unbounded polytope.
-    ///
-    /// # Errors
-    /// As [`Rpc3::velocity_model`], and
-    /// [`KinematicsError::Interference`].
-    pub fn volume(&self, p: P3) -> Result<f64, KinematicsError> {
-        let legs = self.robot.inverse_kinematics(p)?;
-        if let Some(b) = self.bodies {
-            crate::interference::check_rpc3_legs(self.robot, &legs, p, b)?;
-        }
-        Ok(match self.kind {
-            PolytopeKind::Sum => {
-                Rpc3::mixed_zonotope_of(&legs, self.actuation, self.limits)?.volume()
-            }
-            PolytopeKind::Consistent => self
-                .robot
-                .velocity_model(p, self.actuation, self.limits)?
-                .consistent_polytope()?
-                .volume()?,
-        })
-    }
-
-    /// The global manipulability index over `workspace` (eq. 4.6).
-    ///
-    /// # Errors
-    /// A wrong number of limits, a bad grid, or nothing reachable.
-    pub fn gmi(
-        &self,
-        workspace: Workspace,
-        grid: [usize; 3],
-        progress: &(dyn Fn(usize, usize) + Sync),
-    ) -> Result<Gmi, AnalysisError> {
-        self.actuation.check_limits(self.limits)?;
-        if let Some(b) = self.bodies {
-            b.validate()?;
-        }
-        gmi_with(workspace, grid, |p| self.volume(p), progress)
-    }
-}
-
-/// The mean of the PU-3RPR's `m` (the whole task polytope's volume, or its
-/// axial or angular part) over a box of poses `(z, α, β)`: eq. 4.6 carried
-/// over to the cable platform, the midpoint rule as for the 3-RPC. With
-/// `bodies`, interfering poses are excluded and counted apart.
-///
-/// # Errors
-/// Four limits needed, a bad grid or body size, or nothing reachable.
-pub fn pu3rpr_gmi(
-    robot: &Pu3rpr,
-    limits: &[Limit],
-    part: TaskPart,
-    bodies: Option<&BodySizes>,
-    workspace: Workspace,
-    grid: [usize; 3],
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Gmi, AnalysisError> {
-    if limits.len() != 4 {
-        return Err(InputError::WrongLength {
-            what: "limits",
-            expected: 4,
-            got: limits.len(),
-        }
-        .into());
-    }
-    if let Some(b) = bodies {
-        b.validate()?;
-    }
-    gmi_with(
-        workspace,
-        grid,
-        |x| {
-            robot.inverse_kinematics(x)?;
-            if let Some(b) = bodies {
-                crate::interference::check_pu3rpr(robot, x, b)?;
-            }
-            robot.manipulability(x, limits, part)
-        },
-        progress,
-    )
-}
-
-/// The global manipulability index of the 3-RPC (paper Table 2), in the
-/// paper's model (joint limits only; [`Rpc3Eval`] adds interference).
-pub fn rpc3_gmi(
-    robot: &Rpc3,
-    actuation: Actuation,
-    limits: &[Limit],
-    kind: PolytopeKind,
-    workspace: Workspace,
-    grid: [usize; 3],
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Gmi, AnalysisError> {
-    Rpc3Eval {
-        robot,
-        actuation,
-        limits,
-        kind,
-        bodies: None,
-    }
-    .gmi(workspace, grid, progress)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::indices::PolytopeKind;
+    use crate::robots::rpc3::{Actuation, Rpc3Mechanism};
     use approx::assert_relative_eq;
+
+    /// The paper's 3-RPC GMI (joint limits only) of `actuation` over `ws`.
+    fn paper_gmi(a: Actuation, ws: Workspace, grid: [usize; 3]) -> Result<Gmi, AnalysisError> {
+        let m = Rpc3Mechanism {
+            actuation: a,
+            ..Default::default()
+        };
+        let limits = a.default_limits();
+        let measure = Measure::new(&m, &limits, PolytopeKind::Sum, None)?;
+        gmi(&m, &measure, ws, grid, &|_, _| {})
+    }
 
     /// Issue #22, item 7: a grid of one z layer reports its progress as
     /// it goes (it was one step at the end, on one core), and every shape
@@ -509,46 +473,17 @@ mod tests {
 
     #[test]
     fn exclusions_are_counted() {
-        let r = Rpc3::default();
         // A box reaching above the legs' 0.8 m limit.
         let ws = Workspace::new([-0.05, -0.05, 0.5], [0.05, 0.05, 1.0]).unwrap();
         let a = Actuation::Prismatic;
-        let g = rpc3_gmi(
-            &r,
-            a,
-            &a.default_limits(),
-            PolytopeKind::Sum,
-            ws,
-            [4, 4, 10],
-            &|_, _| {},
-        )
-        .unwrap();
+        let g = paper_gmi(a, ws, [4, 4, 10]).unwrap();
         assert!(g.excluded > 0 && g.samples > 0);
         assert_eq!(g.samples + g.excluded + g.singular, 160);
         let far = Workspace::new([0.0, 0.0, 2.0], [0.1, 0.1, 3.0]).unwrap();
         assert!(matches!(
-            rpc3_gmi(
-                &r,
-                a,
-                &a.default_limits(),
-                PolytopeKind::Sum,
-                far,
-                [2, 2, 2],
-                &|_, _| {}
-            ),
+            paper_gmi(a, far, [2, 2, 2]),
             Err(AnalysisError::NothingReachable { samples: 8 })
         ));
-        assert!(
-            rpc3_gmi(
-                &r,
-                a,
-                &a.default_limits(),
-                PolytopeKind::Sum,
-                ws,
-                [0, 2, 2],
-                &|_, _| {}
-            )
-            .is_err()
-        );
+        assert!(paper_gmi(a, ws, [0, 2, 2]).is_err());
     }
 }

@@ -6,30 +6,27 @@
 //! non-singular and free of interference ([`crate::interference`]), and
 //! the fraction lost to interference.
 //!
-//! Each cell is a geometry with the two parameters set, checked by
-//! [`Rpc3::new`] or [`Pu3rpr::new`] (an impossible design, e.g. `leg_min ≥ leg_max`, is a
-//! cell with its error, not a failed atlas), evaluated on the same
-//! workspace grid as `gmi` and with the same midpoint rule, so a cell's
-//! GMI is exactly `gmi`'s on that design (tested). Cells are computed on
-//! all cores natively (rayon), on one in the browser.
+//! Each cell is the mechanism with the two parameters set, checked by
+//! [`crate::mechanism::Mechanism::with_params`] (an impossible design, e.g. `leg_min ≥
+//! leg_max`, is a cell with its error, not a failed atlas), evaluated by the
+//! one per-pose evaluation and the one integration that `gmi` uses
+//! ([`crate::analysis::integrate`]), so a cell's GMI is exactly `gmi`'s on
+//! that design (tested). Cells are spread over the cores
+//! ([`crate::parallel`]).
 //!
 //! No UI dependency.
 
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::{MAX_GRID_SAMPLES, midpoints};
+use crate::analysis::{MAX_GRID_SAMPLES, integrate};
 use crate::error::InputError;
 use crate::indices::PolytopeKind;
 use crate::interference::BodySizes;
 use crate::limits::Limit;
-use crate::polytope::P3;
-use crate::robots::KinematicsError;
-use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry, TaskPart};
-use crate::robots::rpc3::{Actuation, Rpc3, Rpc3Geometry, Workspace};
+use crate::mechanism::{Design, Measure, Workspace};
 
-/// One varied parameter: its name ([`Rpc3Geometry::PARAMS`] or
-/// [`Pu3rprGeometry::PARAMS`]) and `count` equally spaced values from `lo`
-/// to `hi` (both included).
+/// One varied parameter: its name (one of [`crate::mechanism::Mechanism::params`]) and
+/// `count` equally spaced values from `lo` to `hi` (both included).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Vary {
     /// Parameter name.
@@ -168,82 +165,6 @@ pub struct Atlas {
     pub poses: usize,
 }
 
-/// The mechanism an atlas varies, with what it keeps fixed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Design {
-    /// The 3-RPC: the geometry the parameters vary around, and its
-    /// actuated joints. The workspace is in positions (m).
-    Rpc3 {
-        /// The base design.
-        geometry: Rpc3Geometry,
-        /// Actuated joints.
-        actuation: Actuation,
-    },
-    /// The PU-3RPR: the geometry, and which part of its polytope is `m`.
-    /// The workspace is in poses `(z, α, β)` (m, rad, rad).
-    Pu3rpr {
-        /// The base design.
-        geometry: Pu3rprGeometry,
-        /// The whole polytope's volume, or its axial or angular part.
-        part: TaskPart,
-    },
-}
-
-impl Design {
-    /// The names of the parameters it may vary.
-    pub fn params(&self) -> &'static [&'static str] {
-        match self {
-            Self::Rpc3 { .. } => &Rpc3Geometry::PARAMS,
-            Self::Pu3rpr { .. } => &Pu3rprGeometry::PARAMS,
-        }
-    }
-
-    /// Set parameter `name` of the base geometry.
-    ///
-    /// # Errors
-    /// An unknown name.
-    pub fn set(&mut self, name: &str, v: f64) -> Result<(), InputError> {
-        match self {
-            Self::Rpc3 { geometry, .. } => geometry.set(name, v),
-            Self::Pu3rpr { geometry, .. } => geometry.set(name, v),
-        }
-    }
-
-    /// The value of parameter `name` in the base geometry.
-    pub fn get(&self, name: &str) -> Option<f64> {
-        match self {
-            Self::Rpc3 { geometry, .. } => geometry.get(name),
-            Self::Pu3rpr { geometry, .. } => geometry.get(name),
-        }
-    }
-
-    /// The mechanism's name in the CLI (`rpc3`, `pu3rpr`).
-    pub fn robot(&self) -> &'static str {
-        match self {
-            Self::Rpc3 { .. } => "rpc3",
-            Self::Pu3rpr { .. } => "pu3rpr",
-        }
-    }
-}
-
-/// The PU-3RPR's default atlas workspace: `z ∈ [0.45, 0.65]` m, α and β
-/// within ±0.35 rad (the ranges of sec. 8.3's planning meshgrid).
-pub fn pu3rpr_workspace() -> Workspace {
-    Workspace {
-        min: [0.45, -0.35, -0.35],
-        max: [0.65, 0.35, 0.35],
-    }
-}
-
-/// A cell's mechanism, built once per cell.
-enum Built {
-    Rpc3(Rpc3, Actuation),
-    /// With the cell's limits: a varied `cable_speed` or `cylinder_speed`
-    /// is that actuator's symmetric limit.
-    Pu3rpr(Pu3rpr, TaskPart, Vec<Limit>),
-}
-
 /// What an atlas evaluates at every design: the mechanism and what it
 /// keeps fixed, the limits, the polytope, and the workspace grid. A serde
 /// value, so it crosses the worker's protocol
@@ -276,11 +197,12 @@ impl AtlasJob {
     /// # Errors
     /// The first bad setting, in words.
     pub fn validate(&self) -> Result<(), InputError> {
+        let mechanism = self.design.build()?;
         for v in &self.vary {
             v.validate()?;
-            if !self.design.params().contains(&v.name.as_str()) {
-                // The robot's own error names its parameters.
-                self.design.clone().set(&v.name, 0.0)?;
+            if !mechanism.params().contains(&v.name.as_str()) {
+                // The mechanism's own error names its parameters.
+                mechanism.with_params(&[(&v.name, 0.0)])?;
             }
         }
         if self.vary[0].name == self.vary[1].name {
@@ -289,27 +211,10 @@ impl AtlasJob {
                 known: "two different parameters",
             });
         }
-        let actuators = match &self.design {
-            Design::Rpc3 { actuation, .. } => actuation.count(),
-            Design::Pu3rpr { .. } => 4,
-        };
-        if self.limits.len() != actuators {
-            return Err(InputError::WrongLength {
-                what: "limits",
-                expected: actuators,
-                got: self.limits.len(),
-            });
-        }
-        if matches!(self.design, Design::Pu3rpr { .. }) && self.polytope != PolytopeKind::Sum {
-            return Err(InputError::UnknownParameter {
-                name: "consistent".into(),
-                known: "the PU-3RPR atlas uses its task polytope (--polytope sum)",
-            });
-        }
+        Measure::new(&*mechanism, &self.limits, self.polytope, Some(&self.bodies))?;
         for l in &self.limits {
             l.validate()?;
         }
-        self.bodies.validate()?;
         if self.grid.contains(&0) {
             return Err(InputError::EmptyGrid(self.grid));
         }
@@ -341,93 +246,62 @@ impl AtlasJob {
     pub fn cell(&self, i: usize) -> Cell {
         let (a, b) = (self.vary[0].values(), self.vary[1].values());
         let values = [a[i % a.len()], b[i / a.len()]];
-        let mut d = self.design.clone();
-        let robot = (|| {
-            d.set(&self.vary[0].name, values[0])?;
-            d.set(&self.vary[1].name, values[1])?;
-            Ok::<_, InputError>(match d {
-                Design::Rpc3 {
-                    geometry,
-                    actuation,
-                } => Built::Rpc3(Rpc3::new(geometry)?, actuation),
-                Design::Pu3rpr { geometry, part } => {
-                    let mut limits = self.limits.clone();
-                    for v in &self.vary {
-                        match v.name.as_str() {
-                            "cable_speed" => {
-                                limits[..3].fill(Limit::symmetric(geometry.cable_speed)?);
-                            }
-                            "cylinder_speed" => {
-                                limits[3] = Limit::symmetric(geometry.cylinder_speed)?;
-                            }
-                            _ => {}
-                        }
-                    }
-                    Built::Pu3rpr(Pu3rpr::new(geometry)?, part, limits)
-                }
-            })
-        })();
-        let robot = match robot {
-            Ok(r) => r,
-            Err(e) => {
-                return Cell {
-                    values,
-                    gmi: None,
-                    worst_dexterity: None,
-                    reachable: 0.0,
-                    interfering: 0.0,
-                    error: Some(e.to_string()),
-                };
-            }
+        let error = |e: String| Cell {
+            values,
+            gmi: None,
+            worst_dexterity: None,
+            reachable: 0.0,
+            interfering: 0.0,
+            error: Some(e),
         };
-        let w = &self.workspace;
-        let xs = midpoints(w.min[0], w.max[0], self.grid[0]);
-        let ys = midpoints(w.min[1], w.max[1], self.grid[1]);
-        let zs = midpoints(w.min[2], w.max[2], self.grid[2]);
-        // Summed per z-layer, then the layers in order: `gmi`'s order, so
-        // that a cell's GMI is `gmi`'s to the last bit.
-        let (mut sum, mut ok, mut hit, mut worst) = (0.0, 0usize, 0usize, f64::INFINITY);
-        for &z in &zs {
-            let mut layer = 0.0;
-            for &y in &ys {
-                for &x in &xs {
-                    match self.evaluate(&robot, [x, y, z]) {
-                        Ok((m, zeta)) => {
-                            layer += m;
-                            ok += 1;
-                            worst = worst.min(zeta);
-                        }
-                        Err(KinematicsError::Interference { .. }) => hit += 1,
-                        Err(_) => {}
-                    }
+        let built = (|| {
+            let mechanism = self.design.build()?.with_params(&[
+                (&self.vary[0].name, values[0]),
+                (&self.vary[1].name, values[1]),
+            ])?;
+            // A varied speed is its actuators' symmetric limit.
+            let mut limits = self.limits.clone();
+            for (v, value) in self.vary.iter().zip(values) {
+                if let Some(r) = mechanism.speed_param(&v.name) {
+                    limits[r].fill(Limit::symmetric(value)?);
                 }
             }
-            sum += layer;
-        }
+            Ok::<_, InputError>((mechanism, limits))
+        })();
+        let (mechanism, limits) = match built {
+            Ok(b) => b,
+            Err(e) => return error(e.to_string()),
+        };
+        let measure = Measure::new(&*mechanism, &limits, self.polytope, Some(&self.bodies));
+        let sums = measure.map_err(Into::into).and_then(|m| {
+            integrate(
+                self.workspace,
+                self.grid,
+                false,
+                |p| mechanism.summary(p, &m).map(|s| (s.volume, s.dexterity)),
+                &|_, _| {},
+            )
+        });
+        let t = match sums {
+            Ok(t) => t,
+            Err(e) => return error(e.to_string()),
+        };
         #[allow(clippy::cast_precision_loss)]
-        let total = (xs.len() * ys.len() * zs.len()) as f64;
-        #[allow(clippy::cast_precision_loss)]
+        let (total, ok) = (self.grid.iter().product::<usize>() as f64, t.samples as f64);
         Cell {
             values,
-            gmi: (ok > 0).then(|| sum / ok as f64),
-            worst_dexterity: (ok > 0).then_some(worst),
-            reachable: ok as f64 / total,
-            interfering: hit as f64 / total,
+            gmi: (t.samples > 0).then(|| t.sum / ok),
+            worst_dexterity: (t.samples > 0).then_some(t.worst),
+            reachable: ok / total,
+            #[allow(clippy::cast_precision_loss)]
+            interfering: t.excluded_interference as f64 / total,
             error: None,
         }
     }
 
-    /// Cells `range` (on all cores natively, one in the browser).
+    /// Cells `range`, spread over the cores.
     pub fn cells_in(&self, range: std::ops::Range<usize>) -> Vec<Cell> {
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            use rayon::prelude::*;
-            range.into_par_iter().map(|i| self.cell(i)).collect()
-        }
-        #[cfg(target_arch = "wasm32")]
-        {
-            range.map(|i| self.cell(i)).collect()
-        }
+        crate::parallel::map(range, true, |i| self.cell(i))
     }
 
     /// The best cell by GMI: the first of equal GMIs (the lowest values of
@@ -442,38 +316,6 @@ impl AtlasJob {
                 _ => Some((i, g)),
             })
             .map(|(i, _)| i)
-    }
-
-    /// `m` and ζ at one pose (the same `m` and the same exclusions as
-    /// `gmi`: out of reach, then interference, then singular).
-    fn evaluate(&self, robot: &Built, p: P3) -> Result<(f64, f64), KinematicsError> {
-        match robot {
-            Built::Rpc3(robot, actuation) => {
-                let legs = robot.inverse_kinematics(p)?;
-                crate::interference::check_rpc3_legs(robot, &legs, p, &self.bodies)?;
-                let s = match self.polytope {
-                    PolytopeKind::Sum => {
-                        Rpc3::mixed_zonotope_of(&legs, *actuation, &self.limits)?.summary()
-                    }
-                    PolytopeKind::Consistent => robot
-                        .velocity_model(p, *actuation, &self.limits)?
-                        .consistent_polytope()?
-                        .summary()?,
-                };
-                Ok((s.volume, s.dexterity))
-            }
-            Built::Pu3rpr(robot, part, limits) => {
-                robot.inverse_kinematics(p)?;
-                crate::interference::check_pu3rpr(robot, p, &self.bodies)?;
-                let z = robot.polytope(p, limits)?;
-                let s = match part {
-                    TaskPart::Volume => z.summary(),
-                    TaskPart::Axial => z.project(&[0])?.summary(),
-                    TaskPart::Angular => z.project(&[1, 2])?.summary(),
-                };
-                Ok((s.volume, s.dexterity))
-            }
-        }
     }
 
     /// The whole atlas; `progress(done, total)` after every cell, and a
@@ -499,13 +341,7 @@ impl AtlasJob {
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
             Some(c)
         };
-        #[cfg(not(target_arch = "wasm32"))]
-        let cells: Vec<Option<Cell>> = {
-            use rayon::prelude::*;
-            (0..n).into_par_iter().map(one).collect()
-        };
-        #[cfg(target_arch = "wasm32")]
-        let cells: Vec<Option<Cell>> = (0..n).map(one).collect();
+        let cells = crate::parallel::map(0..n, true, one);
         let Some(cells) = cells.into_iter().collect::<Option<Vec<Cell>>>() else {
             return Ok(None);
         };
@@ -522,14 +358,14 @@ impl AtlasJob {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mechanism::Mechanism;
+    use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry, Pu3rprMechanism, TaskPart};
+    use crate::robots::rpc3::{Actuation, Rpc3Mechanism};
     use approx::assert_relative_eq;
 
     fn job(vary: [Vary; 2], grid: [usize; 3]) -> AtlasJob {
         AtlasJob {
-            design: Design::Rpc3 {
-                geometry: Rpc3Geometry::default(),
-                actuation: Actuation::Mixed,
-            },
+            design: Rpc3Mechanism::default().design(),
             vary,
             limits: Actuation::Mixed.default_limits(),
             polytope: PolytopeKind::Sum,
@@ -573,17 +409,18 @@ mod tests {
     #[test]
     fn a_pu3rpr_cell_equals_its_gmi_over_poses() {
         let j = AtlasJob {
-            design: Design::Pu3rpr {
-                geometry: Pu3rprGeometry::default(),
+            design: Pu3rprMechanism {
                 part: TaskPart::Angular,
-            },
+                ..Default::default()
+            }
+            .design(),
             vary: [
                 Vary::parse("platform_radius=0.15:0.25:3").unwrap(),
                 Vary::parse("cylinder_max=0.7:0.9:2").unwrap(),
             ],
             limits: Pu3rpr::default().default_limits(),
             polytope: PolytopeKind::Sum,
-            workspace: pu3rpr_workspace(),
+            workspace: Pu3rprMechanism::default().workspace(),
             grid: [4, 4, 4],
             bodies: BodySizes::default(),
         };
@@ -591,12 +428,12 @@ mod tests {
         assert_eq!(c.values, [0.2, 0.7]);
         let mut g = Pu3rprGeometry::default();
         g.cylinder_length[1] = 0.7;
-        let gmi = crate::analysis::pu3rpr_gmi(
-            &Pu3rpr::new(g).unwrap(),
-            &j.limits,
-            TaskPart::Angular,
-            Some(&BodySizes::default()),
-            pu3rpr_workspace(),
+        let m = Pu3rprMechanism::new(g, TaskPart::Angular).unwrap();
+        let bodies = BodySizes::default();
+        let gmi = crate::analysis::gmi(
+            &m,
+            &Measure::new(&m, &j.limits, PolytopeKind::Sum, Some(&bodies)).unwrap(),
+            m.workspace(),
             [4, 4, 4],
             &|_, _| {},
         )
@@ -636,14 +473,18 @@ mod tests {
         // Cell 4 is r_b = 0.2, leg_max = 0.8: the paper's design.
         let c = &a.cells[4];
         assert_eq!(c.values, [0.2, 0.8]);
-        let g = crate::analysis::Rpc3Eval {
-            robot: &Rpc3::default(),
-            actuation: Actuation::Mixed,
-            limits: &Actuation::Mixed.default_limits(),
-            kind: PolytopeKind::Sum,
-            bodies: Some(&BodySizes::default()),
-        }
-        .gmi(Workspace::default(), [5, 5, 5], &|_, _| {})
+        let (m, limits, bodies) = (
+            Rpc3Mechanism::default(),
+            Actuation::Mixed.default_limits(),
+            BodySizes::default(),
+        );
+        let g = crate::analysis::gmi(
+            &m,
+            &Measure::new(&m, &limits, PolytopeKind::Sum, Some(&bodies)).unwrap(),
+            Workspace::default(),
+            [5, 5, 5],
+            &|_, _| {},
+        )
         .unwrap();
         assert_relative_eq!(c.gmi.unwrap(), g.gmi, max_relative = 1e-12);
         #[allow(clippy::cast_precision_loss)]

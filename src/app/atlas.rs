@@ -7,15 +7,14 @@
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
 
-use crate::atlas::{AtlasJob, Cell, Design, Vary};
+use crate::atlas::{AtlasJob, Cell, Vary};
 use crate::indices::PolytopeKind;
-use crate::robots::pu3rpr::{Pu3rprGeometry, TaskPart};
-use crate::robots::rpc3::{Rpc3Geometry, Workspace};
+use crate::mechanism::{CoordKind, Design, Mechanism};
 use crate::worker::{AtlasTask, Event, Request};
 
 use super::color::heat_image;
 use super::format::num;
-use super::model::{Excluded, RobotKind, Settings};
+use super::model::{Excluded, Settings};
 use super::plan::{PlannerBackend, default_backend};
 
 /// Which figure of merit the heat map shows.
@@ -102,52 +101,50 @@ impl AtlasSetup {
     /// around which the two parameters vary, actuation, limits and body
     /// sizes, over the default workspace (the paper's for the 3-RPC).
     pub fn job(&self, s: &Settings) -> AtlasJob {
-        let (design, workspace) = match s.robot {
-            RobotKind::Rpc3 => (
-                Design::Rpc3 {
-                    geometry: s.rpc3_geometry.clone(),
-                    actuation: s.actuation,
-                },
-                Workspace::default(),
-            ),
-            RobotKind::Pu3rpr => (
-                Design::Pu3rpr {
-                    geometry: s.pu_geometry.clone(),
-                    part: TaskPart::Volume,
-                },
-                crate::atlas::pu3rpr_workspace(),
-            ),
+        let kind = s.kind();
+        // The design unchecked as a whole: an invalid one is each cell's
+        // error.
+        let design = match s.mechanism() {
+            Ok(m) => m.design(),
+            Err(_) => kind
+                .design_with(&current_params(s, &*kind))
+                .unwrap_or_else(|_| kind.design()),
         };
         AtlasJob {
             design,
             vary: self.vary.clone(),
             limits: s.limits(),
             polytope: PolytopeKind::Sum,
-            workspace,
+            workspace: kind.workspace(),
             grid: self.grid,
             bodies: s.bodies.clone(),
         }
     }
 
     /// Parameters of the robot shown: the setup's if they are its, else
-    /// that robot's defaults (base and platform radii).
-    fn fit(&mut self, robot: RobotKind) {
-        let params: &[&str] = match robot {
-            RobotKind::Rpc3 => &Rpc3Geometry::PARAMS,
-            RobotKind::Pu3rpr => &Pu3rprGeometry::PARAMS,
-        };
+    /// that robot's second and first (the platform and base radii).
+    fn fit(&mut self, m: &dyn Mechanism) {
+        let params = m.params();
         if self.vary.iter().all(|v| params.contains(&v.name.as_str())) {
             return;
         }
-        let (a, b) = match robot {
-            RobotKind::Rpc3 => ("r_b", "r_a"),
-            RobotKind::Pu3rpr => ("platform_radius", "base_radius"),
+        let (Some(a), Some(b)) = (params.get(1), params.first()) else {
+            return;
         };
-        self.vary[0].name = a.to_owned();
-        self.vary[1].name = b.to_owned();
+        self.vary[0].name = (*a).to_owned();
+        self.vary[1].name = (*b).to_owned();
         [self.vary[0].lo, self.vary[0].hi] = [0.1, 0.3];
         [self.vary[1].lo, self.vary[1].hi] = [0.4, 0.6];
     }
+}
+
+/// The settings' values of the mechanism's parameters (from its geometry
+/// as stored, valid or not).
+fn current_params(s: &Settings, kind: &dyn Mechanism) -> Vec<(&'static str, f64)> {
+    kind.params()
+        .iter()
+        .filter_map(|&n| s.param(n).map(|v| (n, v)))
+        .collect()
 }
 
 /// Where a run is.
@@ -307,24 +304,48 @@ impl AtlasRun {
 
 /// A cell's design: the base geometry with the two values set.
 fn design(job: &AtlasJob, cell: &Cell) -> Option<Design> {
-    let mut d = job.design.clone();
-    d.set(&job.vary[0].name, cell.values[0]).ok()?;
-    d.set(&job.vary[1].name, cell.values[1]).ok()?;
-    Some(d)
+    job.design
+        .build()
+        .ok()?
+        .design_with(&[
+            (&job.vary[0].name, cell.values[0]),
+            (&job.vary[1].name, cell.values[1]),
+        ])
+        .ok()
 }
 
 /// Load a design into the settings (its robot's geometry).
-fn load(s: &mut Settings, d: Design) {
-    match d {
-        Design::Rpc3 { geometry, .. } => {
-            s.robot = RobotKind::Rpc3;
-            s.rpc3_geometry = geometry;
-        }
-        Design::Pu3rpr { geometry, .. } => {
-            s.robot = RobotKind::Pu3rpr;
-            s.pu_geometry = geometry;
+fn load(s: &mut Settings, d: &Design) {
+    s.load_design(d);
+}
+
+/// The default workspace in words where it is not in positions alone
+/// (` of poses z ∈ [0.45, 0.65] m, α, β within ±0.35 rad`); nothing for a
+/// box of positions.
+fn workspace_text(m: &dyn Mechanism) -> String {
+    if m.task().iter().all(|t| t.kind == CoordKind::Axial) {
+        return String::new();
+    }
+    let w = m.workspace();
+    // Each coordinate's range; consecutive ones with the same range share it.
+    let mut groups: Vec<(Vec<&str>, String)> = Vec::new();
+    for (k, t) in m.task().iter().enumerate() {
+        let (lo, hi) = (w.min[k], w.max[k]);
+        let range = if lo == -hi {
+            format!("within ±{hi} {}", t.unit)
+        } else {
+            format!("∈ [{lo}, {hi}] {}", t.unit)
+        };
+        match groups.last_mut() {
+            Some((names, r)) if *r == range => names.push(t.name),
+            _ => groups.push((vec![t.name], range)),
         }
     }
+    let parts: Vec<String> = groups
+        .iter()
+        .map(|(names, range)| format!("{} {range}", names.join(", ")))
+        .collect();
+    format!(" of poses {}", parts.join(", "))
 }
 
 /// A cell's numbers in words.
@@ -368,22 +389,16 @@ pub(super) fn window(app: &mut super::ManipulabApp, ctx: &egui::Context) {
 
 fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     let running = app.atlas.is_running();
-    let robot = app.state.settings.robot;
+    let kind = app.state.settings.kind();
     let setup = &mut app.state.atlas;
     if !running {
-        setup.fit(robot);
+        setup.fit(&*kind);
     }
-    let params: &[&str] = match robot {
-        RobotKind::Rpc3 => &Rpc3Geometry::PARAMS,
-        RobotKind::Pu3rpr => &Pu3rprGeometry::PARAMS,
-    };
+    let params = kind.params();
     ui.label(format!(
         "Two geometry parameters of the {}, varied around the current design; each design's figures of merit over the workspace{} (the current limits and bodies).",
-        robot.label(),
-        match robot {
-            RobotKind::Rpc3 => "",
-            RobotKind::Pu3rpr => " of poses z ∈ [0.45, 0.65] m, α, β within ±0.35 rad",
-        }
+        kind.title(),
+        workspace_text(&*kind)
     ));
     ui.add_enabled_ui(!running, |ui| {
         egui::Grid::new("atlas-vary").num_columns(6).show(ui, |ui| {
@@ -529,7 +544,6 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     let (x0, x1, hx) = span(&job.vary[0]);
     let (y0, y1, hy) = span(&job.vary[1]);
     let best = app.atlas.best;
-    let now = app.state.atlas.job(&app.state.settings).design;
     let plot = egui_plot::Plot::new("atlas-plot")
         .x_axis_label(format!("{} / m", job.vary[0].name))
         .y_axis_label(format!("{} / m", job.vary[1].name))
@@ -556,7 +570,7 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                         .color(egui::Color32::WHITE),
                 );
             }
-            let cur = |name: &str| now.get(name);
+            let cur = |name: &str| app.state.settings.param(name);
             if let (Some(a), Some(b)) = (cur(&job.vary[0].name), cur(&job.vary[1].name)) {
                 p.points(
                     egui_plot::Points::new("current design", vec![[a, b]])
@@ -588,7 +602,7 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
         if plot.response.clicked()
             && let Some(d) = design(&job, c)
         {
-            load(&mut app.state.settings, d);
+            load(&mut app.state.settings, &d);
         }
     }
     if let Some(b) = best
@@ -606,7 +620,7 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
             if ui.button("load it").clicked()
                 && let Some(d) = design(&job, c)
             {
-                load(&mut app.state.settings, d);
+                load(&mut app.state.settings, &d);
             }
         });
     }
@@ -652,8 +666,8 @@ mod tests {
         assert_eq!(cells, direct.cells);
         assert_eq!(run.best, direct.best);
         // A cell's design is the base with its two values.
-        let d = design(&job, &cells[5]).unwrap();
-        assert_eq!([d.get("r_b"), d.get("r_a")], cells[5].values.map(Some));
+        let d = design(&job, &cells[5]).unwrap().build().unwrap();
+        assert_eq!([d.param("r_b"), d.param("r_a")], cells[5].values.map(Some));
         assert!(cell_text(&job, &cells[0]).contains("GMI"));
     }
 

@@ -1,20 +1,15 @@
 //! Scenes of the two 3D views, built from the kinematics and the
 //! evaluation: the robot view and the velocity-space view.
 
-use crate::interference::{BodyShape, BodySizes, Clearance, Scene as BodyScene};
+use crate::interference::{BodyScene, BodyShape, Clearance};
+use crate::mechanism::{Drawing, Role, Stroke};
 use crate::polytope::P3;
-use crate::robots::pu3rpr::Pu3rpr;
-use crate::robots::rpc3::{Actuation, Rpc3};
 
-use super::model::{RobotKind, Settings, Velocity, ViewToggles};
+use super::model::{Settings, Velocity, ViewToggles};
 use super::scene::{Scene, palette, srgb};
 
 fn c((r, g, b): (u8, u8, u8), a: f32) -> [f32; 4] {
     srgb(r, g, b, a)
-}
-
-fn sub(a: P3, b: P3) -> P3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 fn norm(a: P3) -> f64 {
@@ -41,15 +36,9 @@ pub fn robot_scene(s: &Settings) -> (Scene, Faults) {
     let mut scene = Scene::default();
     scene.ground_grid(0.6, 0.1);
     scene.axes([0.0; 3], 0.15);
-    let faults = match s.robot {
-        RobotKind::Rpc3 => match Rpc3::new(s.rpc3_geometry.clone()) {
-            Ok(r) => rpc3(&mut scene, &r, s.rpc3_pose, s.actuation, &s.bodies),
-            Err(_) => Faults::default(),
-        },
-        RobotKind::Pu3rpr => match Pu3rpr::new(s.pu_geometry.clone()) {
-            Ok(r) => pu3rpr(&mut scene, &r, s.pu_pose, &s.bodies),
-            Err(_) => Faults::default(),
-        },
+    let faults = match s.mechanism() {
+        Ok(m) => draw(&mut scene, &m.drawing(s.pose(), &s.bodies)),
+        Err(_) => Faults::default(),
     };
     if let Some(bodies) = s.body_scene()
         && let Some(hit) = bodies.interference(s.bodies.margin)
@@ -99,128 +88,31 @@ fn interference(scene: &mut Scene, bodies: &BodyScene, hit: &Clearance) {
     scene.cylinder(hit.points[0], hit.points[1], 0.003, mark);
 }
 
-fn rpc3(scene: &mut Scene, r: &Rpc3, p: P3, act: Actuation, bodies: &BodySizes) -> Faults {
-    if p.iter().any(|v| !v.is_finite()) {
-        return Faults::default();
-    }
-    let g = r.geometry();
-    let legs = r.legs(p);
-    let prismatic = matches!(act, Actuation::Prismatic | Actuation::Mixed);
-    let revolute = matches!(act, Actuation::Revolute | Actuation::Mixed);
-    let link = c(palette::LINK, 1.0);
-    let fault = c(palette::FAULT, 1.0);
-    let base: Vec<P3> = legs
-        .iter()
-        .map(|l| [l.base[0], l.base[1], -0.004])
-        .collect();
-    scene.plate(&base, c(palette::PLATE, 1.0));
-    let mut faults = Faults::default();
-    for l in &legs {
-        let bad = l.length < g.leg_min || l.length > g.leg_max;
-        faults.joints.push(bad);
-        // Revolute joint at a_i with its axis e_i (group colour when actuated).
-        let rev = if revolute {
-            c(palette::group(usize::from(prismatic)), 1.0)
-        } else {
-            link
-        };
-        scene.sphere(l.base, 0.022, rev);
-        let e = l.axis;
-        let h = 0.06;
-        scene.cylinder(
-            [
-                l.base[0] - h * e[0],
-                l.base[1] - h * e[1],
-                l.base[2] - h * e[2],
-            ],
-            [
-                l.base[0] + h * e[0],
-                l.base[1] + h * e[1],
-                l.base[2] + h * e[2],
-            ],
-            0.008,
-            rev,
-        );
-        // The prismatic leg a_i → leg end (group colour when actuated).
-        let leg = if bad {
-            fault
-        } else if prismatic {
-            c(palette::group(0), 1.0)
-        } else {
-            link
-        };
-        // Drawn at the size the interference check uses.
-        #[allow(clippy::cast_possible_truncation)]
-        scene.cylinder(l.base, l.leg_end, bodies.leg_radius.max(0.004) as f32, leg);
-        // The cylindrical joint: a slide along e_i to the platform point.
-        scene.sphere(l.leg_end, 0.016, link);
-        scene.cylinder(l.leg_end, l.platform_point, 0.006, link);
-    }
-    let plat: Vec<P3> = legs.iter().map(|l| l.platform_point).collect();
-    scene.plate(&plat, c(palette::PLATE, 1.0));
-    scene.axes(p, 0.08);
-    faults
-}
-
-fn pu3rpr(scene: &mut Scene, r: &Pu3rpr, x: P3, bodies: &BodySizes) -> Faults {
-    if x.iter().any(|v| !v.is_finite()) {
-        return Faults::default();
-    }
-    let g = r.geometry();
-    let link = c(palette::LINK, 1.0);
-    let fault = c(palette::FAULT, 1.0);
-    let anchors: Vec<P3> = (0..3).map(|i| r.anchor(i)).collect();
-    let base: Vec<P3> = anchors.iter().map(|a| [a[0], a[1], a[2] - 0.004]).collect();
-    scene.plate(&base, c(palette::PLATE, 1.0));
-    let pts = r.platform_points(x);
-    let mut faults = Faults::default();
-    for (a, p) in anchors.iter().zip(&pts) {
-        let len = norm(sub(*p, *a));
-        let bad = len < g.cable_length[0] || len > g.cable_length[1];
-        faults.joints.push(bad);
-        scene.sphere(*a, 0.02, c(palette::group(0), 1.0));
-        #[allow(clippy::cast_possible_truncation)]
-        scene.cylinder(
-            *a,
-            *p,
-            bodies.cable_radius.max(0.002) as f32,
-            if bad {
-                fault
-            } else {
-                c(palette::group(0), 1.0)
-            },
-        );
-        scene.sphere(*p, 0.012, link);
-    }
-    let d = x[0];
-    let bad = d < g.cylinder_length[0] || d > g.cylinder_length[1];
-    faults.joints.push(bad);
-    let cyl = if bad {
-        fault
-    } else {
-        c(palette::group(1), 1.0)
+/// A mechanism's drawing in the scene, each role in its colour.
+fn draw(scene: &mut Scene, d: &Drawing) -> Faults {
+    let colour = |role: Role| match role {
+        Role::Link => c(palette::LINK, 1.0),
+        Role::Plate => c(palette::PLATE, 1.0),
+        Role::Group(k) => c(palette::group(k), 1.0),
+        Role::Fault => c(palette::FAULT, 1.0),
     };
-    // The cylinder: the barrel and the moving rod above it, at the sizes
-    // the interference check uses.
-    let sleeve = bodies.barrel_length.min(d).max(0.0);
-    #[allow(clippy::cast_possible_truncation)]
-    {
-        scene.cylinder(
-            [0.0; 3],
-            [0.0, 0.0, sleeve],
-            bodies.barrel_radius.max(0.004) as f32,
-            link,
-        );
-        scene.cylinder(
-            [0.0, 0.0, sleeve],
-            [0.0, 0.0, d],
-            bodies.rod_radius.max(0.003) as f32,
-            cyl,
-        );
+    for stroke in &d.strokes {
+        match stroke {
+            Stroke::Sphere {
+                center,
+                radius,
+                role,
+            } => scene.sphere(*center, *radius, colour(*role)),
+            Stroke::Cylinder { a, b, radius, role } => {
+                scene.cylinder(*a, *b, *radius, colour(*role));
+            }
+            Stroke::Plate { points, role } => scene.plate(points, colour(*role)),
+            Stroke::Axes { origin, length } => scene.axes(*origin, *length),
+        }
     }
-    scene.sphere([0.0, 0.0, d], 0.025, link);
-    scene.plate(&pts, c(palette::PLATE, 1.0));
-    faults
+    Faults {
+        joints: d.faults.clone(),
+    }
 }
 
 /// Point of the sweep path at `phase`: the ray from the centre of the
@@ -360,6 +252,7 @@ pub fn velocity_scene(v: &Velocity, d: &ViewToggles, sweep_phase: f64) -> Scene 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::app::model::RobotKind;
     use crate::polytope::Zonotope;
 
     #[test]

@@ -1,7 +1,6 @@
 //! The export buttons of the right panel: the index tables and the plans
 //! (CSV, JSON), the 3D views (PNG). Each text is built only on a click.
 
-use super::model::RobotKind;
 use super::{ManipulabApp, Mode, View, export};
 
 /// Export buttons: the index tables, the plans, the 3D views.
@@ -9,14 +8,14 @@ pub(crate) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new("Export")
         .default_open(true)
         .show(ui, |ui| {
-            let coords = match app.derived.shown().robot {
-                RobotKind::Rpc3 => ["x_m", "y_m", "z_m"],
-                RobotKind::Pu3rpr => ["z_m", "alpha_rad", "beta_rad"],
-            };
-            let robot = match app.derived.shown().robot {
-                RobotKind::Rpc3 => "rpc3",
-                RobotKind::Pu3rpr => "pu3rpr",
-            };
+            let kind = app.derived.shown().kind();
+            let coords: Vec<String> = kind
+                .task()
+                .iter()
+                .map(|t| format!("{}_{}", ascii_name(t.name), t.unit))
+                .collect();
+            let coords: [&str; 3] = [&coords[0], &coords[1], &coords[2]];
+            let robot = kind.id();
             // What can be saved; the text is only built on a click.
             #[derive(Clone, Copy)]
             enum Table {
@@ -116,4 +115,19 @@ pub(crate) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 ui.weak(msg);
             }
         });
+}
+
+/// A coordinate's name in ASCII, for a CSV header (`α` → `alpha`).
+fn ascii_name(name: &str) -> String {
+    name.chars()
+        .map(|c| match c {
+            'α' => "alpha".to_owned(),
+            'β' => "beta".to_owned(),
+            'γ' => "gamma".to_owned(),
+            'θ' => "theta".to_owned(),
+            'φ' => "phi".to_owned(),
+            'ψ' => "psi".to_owned(),
+            c => c.to_string(),
+        })
+        .collect()
 }

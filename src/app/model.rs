@@ -2,18 +2,19 @@
 //! limits, geometry, display), the paper's presets, and the evaluation of a
 //! setting (indices, polytopes, meshes) by the science core.
 
-use std::f64::consts::PI;
-
 use serde::{Deserialize, Serialize};
 
+use crate::error::InputError;
 use crate::indices::{Ellipsoid, Indices, PolytopeKind, SumPolytopes, VelocityModel};
 use crate::interference::{self, BodySizes, Clearance};
 use crate::limits::Limit;
+use crate::mechanism::{Builtin, Design, Mechanism};
 use crate::polytope::{Boundary, Mesh, P3, PolytopeIndices, SlabPolytope, Zonotope};
-use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry};
-use crate::robots::rpc3::{Actuation, Rpc3, Rpc3Geometry};
+use crate::robots::pu3rpr::{Pu3rprGeometry, Pu3rprMechanism, TaskPart};
+use crate::robots::rpc3::{Actuation, Rpc3Geometry, Rpc3Mechanism};
 
-/// Which mechanism.
+/// Which built-in mechanism the settings show (the persisted name; the
+/// order of [`crate::robots::BUILTINS`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum RobotKind {
     /// The 3-RPC translational platform (paper sec. 4–5).
@@ -24,12 +25,17 @@ pub enum RobotKind {
 }
 
 impl RobotKind {
+    /// All, in the registry's order (menus).
+    pub const ALL: [Self; 2] = [Self::Rpc3, Self::Pu3rpr];
+
+    /// Its entry in the registry.
+    pub fn builtin(self) -> &'static Builtin {
+        &crate::robots::BUILTINS[self as usize]
+    }
+
     /// Display name.
     pub fn label(self) -> &'static str {
-        match self {
-            Self::Rpc3 => "3-RPC",
-            Self::Pu3rpr => "PU-3RPR",
-        }
+        (self.builtin().default)().title()
     }
 }
 
@@ -243,12 +249,38 @@ pub struct Actuator {
 }
 
 /// Units of the readouts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Units {
     /// Of `m`.
-    pub volume: &'static str,
+    pub volume: String,
     /// Of `μmin`, `μmax` (and of the task rows).
-    pub speed: &'static str,
+    pub speed: String,
+}
+
+impl Units {
+    /// A mechanism's: `m³/s³` and `m/s` where its task coordinates share
+    /// a unit, else its volume's unit and the list of its speeds' units.
+    pub fn of(m: &dyn Mechanism) -> Self {
+        let mut units: Vec<&str> = m.task().iter().map(|t| t.unit).collect();
+        units.dedup();
+        match units.as_slice() {
+            [u] => Self {
+                volume: format!("{u}³/s³"),
+                speed: format!("{u}/s"),
+            },
+            _ => Self {
+                volume: m.volume_unit().replace("^2", "²").replace("^3", "³"),
+                speed: format!(
+                    "({})",
+                    units
+                        .iter()
+                        .map(|u| format!("{u}/s"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            },
+        }
+    }
 }
 
 /// Readouts at a reachable, non-singular pose.
@@ -258,12 +290,24 @@ pub struct Readout {
     pub indices: Indices,
     /// Indices of the consistent polytope (computed when shown).
     pub consistent: Option<PolytopeIndices>,
-    /// PU-3RPR: the ż projection.
-    pub axial: Option<PolytopeIndices>,
-    /// PU-3RPR: the (α̇, β̇) projection.
-    pub angular: Option<PolytopeIndices>,
+    /// The parts of a task space whose rows mix units (the PU-3RPR's
+    /// axial and angular projections).
+    pub parts: Vec<PartReadout>,
     /// Units.
     pub units: Units,
+}
+
+/// A part's polytope at the pose ([`crate::mechanism::Part`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PartReadout {
+    /// Its name, e.g. `axial`.
+    pub name: &'static str,
+    /// Its task rows' names, e.g. `α̇, β̇`.
+    pub rows: String,
+    /// The unit of its measure, e.g. `rad²/s²`.
+    pub unit: String,
+    /// Its indices.
+    pub indices: PolytopeIndices,
 }
 
 /// One actuator group's polytope in the velocity view.
@@ -337,43 +381,136 @@ pub enum Excluded {
 }
 
 impl Settings {
-    /// The actuators of the current robot and variant.
-    pub fn actuators(&self) -> Vec<Actuator> {
-        let mk = |name: String, unit, limit| Actuator { name, unit, limit };
+    /// The mechanism the settings show: the robot with its geometry
+    /// (checked) and variant. The one place the settings' fields become a
+    /// [`Mechanism`].
+    ///
+    /// # Errors
+    /// A geometry the model cannot take.
+    pub fn mechanism(&self) -> Result<Box<dyn Mechanism>, InputError> {
+        Ok(match self.robot {
+            RobotKind::Rpc3 => Box::new(Rpc3Mechanism::new(
+                self.rpc3_geometry.clone(),
+                self.actuation,
+            )?),
+            RobotKind::Pu3rpr => Box::new(Pu3rprMechanism::new(
+                self.pu_geometry.clone(),
+                TaskPart::Volume,
+            )?),
+        })
+    }
+
+    /// The mechanism's kind at its default geometry, with the settings'
+    /// variant: its names, units and actuators, whatever the geometry.
+    pub fn kind(&self) -> Box<dyn Mechanism> {
+        let b = self.robot.builtin();
+        Design {
+            id: b.id.to_owned(),
+            value: serde_json::json!({ "actuation": self.actuation }),
+        }
+        .build()
+        .unwrap_or_else(|_| (b.default)())
+    }
+
+    /// Load `design` (a mechanism's serialised form, e.g. an atlas cell's)
+    /// into the settings: its robot and geometry. False when it is not a
+    /// built-in the app shows.
+    pub fn load_design(&mut self, d: &Design) -> bool {
+        let Some(robot) = RobotKind::ALL.into_iter().find(|r| r.builtin().id == d.id) else {
+            return false;
+        };
+        let Some(g) = d.value.get("geometry") else {
+            return false;
+        };
+        let ok = match robot {
+            RobotKind::Rpc3 => Rpc3Geometry::deserialize(g).map(|g| self.rpc3_geometry = g),
+            RobotKind::Pu3rpr => Pu3rprGeometry::deserialize(g).map(|g| self.pu_geometry = g),
+        };
+        if ok.is_ok() {
+            self.robot = robot;
+        }
+        ok.is_ok()
+    }
+
+    /// The value of geometry parameter `name` of the current robot.
+    pub fn param(&self, name: &str) -> Option<f64> {
+        match self.robot {
+            RobotKind::Rpc3 => self.rpc3_geometry.get(name),
+            RobotKind::Pu3rpr => self.pu_geometry.get(name),
+        }
+    }
+
+    /// Set geometry parameter `name` of the current robot (unchecked: the
+    /// evaluation says what is wrong with a geometry).
+    pub fn set_param(&mut self, name: &str, value: f64) {
+        let _ = match self.robot {
+            RobotKind::Rpc3 => self.rpc3_geometry.set(name, value),
+            RobotKind::Pu3rpr => self.pu_geometry.set(name, value),
+        };
+    }
+
+    /// The limits of the current actuators, in order, to edit in place.
+    pub fn limits_mut(&mut self) -> Vec<&mut Limit> {
         match self.robot {
             RobotKind::Rpc3 => {
-                let p = (0..3).map(|i| mk(format!("ḋ{}", i + 1), "m/s", self.rpc3_prismatic[i]));
-                let r = (0..3).map(|i| mk(format!("θ̇{}", i + 1), "rad/s", self.rpc3_revolute[i]));
+                let (p, r) = (
+                    self.rpc3_prismatic.iter_mut(),
+                    self.rpc3_revolute.iter_mut(),
+                );
                 match self.actuation {
                     Actuation::Prismatic => p.collect(),
                     Actuation::Revolute => r.collect(),
                     Actuation::Mixed => p.chain(r).collect(),
                 }
             }
-            RobotKind::Pu3rpr => (0..3)
-                .map(|i| mk(format!("l̇{}", i + 1), "m/s", self.pu_cables[i]))
-                .chain(std::iter::once(mk("ḋ".into(), "m/s", self.pu_cylinder)))
+            RobotKind::Pu3rpr => self
+                .pu_cables
+                .iter_mut()
+                .chain(std::iter::once(&mut self.pu_cylinder))
                 .collect(),
         }
     }
 
+    /// The actuators of the current robot and variant, with the settings'
+    /// limits.
+    pub fn actuators(&self) -> Vec<Actuator> {
+        self.kind()
+            .actuators()
+            .into_iter()
+            .zip(self.limits())
+            .map(|(a, limit)| Actuator {
+                name: a.name,
+                unit: a.kind.unit(),
+                limit,
+            })
+            .collect()
+    }
+
     /// Limits of the current actuators, in order.
     pub fn limits(&self) -> Vec<Limit> {
-        self.actuators().into_iter().map(|a| a.limit).collect()
+        match self.robot {
+            RobotKind::Rpc3 => {
+                let (p, r) = (self.rpc3_prismatic.iter(), self.rpc3_revolute.iter());
+                match self.actuation {
+                    Actuation::Prismatic => p.copied().collect(),
+                    Actuation::Revolute => r.copied().collect(),
+                    Actuation::Mixed => p.chain(r).copied().collect(),
+                }
+            }
+            RobotKind::Pu3rpr => self
+                .pu_cables
+                .iter()
+                .chain(std::iter::once(&self.pu_cylinder))
+                .copied()
+                .collect(),
+        }
     }
 
     fn model(&self) -> Result<VelocityModel, String> {
-        let limits = self.limits();
-        match self.robot {
-            RobotKind::Rpc3 => Rpc3::new(self.rpc3_geometry.clone())
-                .map_err(|e| format!("geometry: {e}"))?
-                .velocity_model(self.rpc3_pose, self.actuation, &limits)
-                .map_err(|e| e.to_string()),
-            RobotKind::Pu3rpr => Pu3rpr::new(self.pu_geometry.clone())
-                .map_err(|e| format!("geometry: {e}"))?
-                .velocity_model(self.pu_pose, &limits)
-                .map_err(|e| e.to_string()),
-        }
+        self.mechanism()
+            .map_err(|e| format!("geometry: {e}"))?
+            .velocity_model(self.pose(), &self.limits())
+            .map_err(|e| e.to_string())
     }
 
     /// The indices used by the plots (cheap: no meshes).
@@ -396,19 +533,12 @@ impl Settings {
 
     /// The bodies at the pose (drawn also out of reach), if the geometry
     /// is valid and the pose finite.
-    pub fn body_scene(&self) -> Option<interference::Scene> {
+    pub fn body_scene(&self) -> Option<interference::BodyScene> {
         let p = self.pose();
         if p.iter().any(|v| !v.is_finite()) || self.bodies.validate().is_err() {
             return None;
         }
-        match self.robot {
-            RobotKind::Rpc3 => Rpc3::new(self.rpc3_geometry.clone())
-                .ok()
-                .map(|r| interference::rpc3_scene(&r, p, &self.bodies)),
-            RobotKind::Pu3rpr => Pu3rpr::new(self.pu_geometry.clone())
-                .ok()
-                .map(|r| interference::pu3rpr_scene(&r, p, &self.bodies)),
-        }
+        Some(self.mechanism().ok()?.bodies(p, &self.bodies))
     }
 
     /// The smallest clearance at the pose.
@@ -495,23 +625,26 @@ impl Settings {
         };
         let consistent = consistent_poly.as_ref().and_then(|p| p.summary().ok());
         let consistent_mesh = consistent_poly.as_ref().and_then(|p| p.mesh().ok());
-        let (axial, angular) = match self.robot {
-            RobotKind::Pu3rpr => (
-                mixed.project(&[0]).ok().map(|z| z.summary()),
-                mixed.project(&[1, 2]).ok().map(|z| z.summary()),
-            ),
-            RobotKind::Rpc3 => (None, None),
-        };
-        let units = match self.robot {
-            RobotKind::Rpc3 => Units {
-                volume: "m³/s³",
-                speed: "m/s",
-            },
-            RobotKind::Pu3rpr => Units {
-                volume: "m·rad²/s³",
-                speed: "(m/s, rad/s)",
-            },
-        };
+        let kind = self.kind();
+        let parts = kind
+            .parts()
+            .iter()
+            .filter_map(|p| {
+                let s = mixed.project(p.rows).ok()?.summary();
+                let rows: Vec<&str> = p
+                    .rows
+                    .iter()
+                    .filter_map(|&r| model.task_rows.get(r).map(|t| t.name.as_str()))
+                    .collect();
+                Some(PartReadout {
+                    name: p.name,
+                    rows: rows.join(", "),
+                    unit: p.unit.replace("^2", "²").replace("^3", "³"),
+                    indices: s,
+                })
+            })
+            .collect();
+        let units = Units::of(&*kind);
         let velocity = Velocity {
             groups,
             mixed_mesh: mixed.mesh_of(&boundary),
@@ -527,28 +660,16 @@ impl Settings {
             Readout {
                 indices,
                 consistent,
-                axial,
-                angular,
+                parts,
                 units,
             },
             velocity,
         ))
     }
 
-    /// Pose sliders: (label, unit, range, value) for the current robot.
+    /// Pose sliders: (label, unit, range) for the current robot.
     pub fn pose_ranges(&self) -> [(&'static str, &'static str, (f64, f64)); 3] {
-        match self.robot {
-            RobotKind::Rpc3 => [
-                ("x", "m", (-0.15, 0.15)),
-                ("y", "m", (-0.15, 0.15)),
-                ("z", "m", (0.3, 0.8)),
-            ],
-            RobotKind::Pu3rpr => [
-                ("z", "m", (0.25, 0.85)),
-                ("α", "rad", (-PI / 4.0, PI / 4.0)),
-                ("β", "rad", (-PI / 4.0, PI / 4.0)),
-            ],
-        }
+        self.kind().task().map(|t| (t.name, t.unit, t.range))
     }
 
     /// The current pose.

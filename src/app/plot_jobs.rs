@@ -8,7 +8,7 @@ use web_time::{Duration, Instant};
 use crate::indices::Indices;
 use crate::polytope::P3;
 
-use super::model::{Excluded, RobotKind, Settings, ViewToggles};
+use super::model::{Excluded, Settings, ViewToggles};
 
 /// Samples along z.
 pub const Z_SAMPLES: usize = 61;
@@ -73,11 +73,15 @@ fn key(s: &Settings, vary: &[usize]) -> Settings {
     k
 }
 
-/// Index of z in the pose, and of the two coordinates of the map.
-pub fn axes(robot: RobotKind) -> (usize, [usize; 2]) {
-    match robot {
-        RobotKind::Rpc3 => (2, [0, 1]),
-        RobotKind::Pu3rpr => (0, [1, 2]),
+/// Index of z in the pose (the plot along z), and of the two other
+/// coordinates (the map's plane): z is the coordinate named `z`, else the
+/// last.
+pub fn axes(s: &Settings) -> (usize, [usize; 2]) {
+    let task = s.kind().task().map(|t| t.name);
+    match task.iter().position(|&n| n == "z").unwrap_or(2) {
+        0 => (0, [1, 2]),
+        1 => (1, [0, 2]),
+        _ => (2, [0, 1]),
     }
 }
 
@@ -95,7 +99,7 @@ pub struct PlotJobs {
 impl PlotJobs {
     /// Restart the jobs whose inputs changed.
     pub fn sync(&mut self, s: &Settings) {
-        let (z, plane) = axes(s.robot);
+        let (z, plane) = axes(s);
         let kz = key(s, &[z]);
         if self.along_z.as_ref().is_none_or(|j| j.key != kz) {
             let (lo, hi) = s.pose_ranges()[z].2;
@@ -156,6 +160,7 @@ impl PlotJobs {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::app::model::RobotKind;
 
     #[test]
     fn jobs_restart_only_when_their_inputs_change() {

@@ -244,7 +244,7 @@ impl ManipulabApp {
             return;
         };
         let e = self.derived.evaluation();
-        let unit = e.readout.as_ref().map_or("", |r| r.units.speed);
+        let unit = e.readout.as_ref().map_or("", |r| r.units.speed.as_str());
         let text = match pick::exit(v, pin.target, pin.direction) {
             Some(p) => format!(
                 "pinned; click empty space to unpin\n{}",
@@ -324,7 +324,7 @@ impl ManipulabApp {
                             marker.color,
                         );
                     }
-                    let unit = e.readout.as_ref().map_or("", |r| r.units.speed);
+                    let unit = e.readout.as_ref().map_or("", |r| r.units.speed.as_str());
                     let t = pick::pick_text(&p, &v.rows, &e.actuators, unit);
                     let pin = Pinned {
                         direction: p.direction,

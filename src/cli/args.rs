@@ -3,8 +3,9 @@
 use std::str::FromStr;
 
 use crate::interference::BodySizes;
-use crate::robots::pu3rpr::{Pu3rpr, Pu3rprGeometry};
-use crate::robots::rpc3::{Actuation, Rpc3, Rpc3Geometry};
+use crate::mechanism::{Builtin, Design, Mechanism};
+use crate::robots::pu3rpr::TaskPart;
+use crate::robots::rpc3::Actuation;
 use crate::{Limit, PolytopeKind};
 use clap::Args;
 
@@ -51,101 +52,95 @@ pub(super) struct Common {
 }
 
 impl Common {
-    pub(super) fn limits(&self) -> Result<Vec<Limit>, Failure> {
-        if let Robot::Pu3rpr = self.robot {
-            if self.limits.is_some()
-                && let Some(name) = self
-                    .geometry
-                    .iter()
-                    .flat_map(|l| &l.0)
-                    .map(|(n, _)| n.as_str())
-                    .find(|n| SPEEDS.contains(n))
-            {
-                return Err(speed_conflict("--geometry", name));
-            }
-            return match &self.limits {
-                None => Ok(self.pu3rpr()?.default_limits()),
-                Some(LimitList(l)) if l.len() == 4 => Ok(l.clone()),
-                Some(LimitList(l)) => Err(usage(&format!(
-                    "--limits needs 4 values for pu3rpr (l1, l2, l3, d), got {}",
-                    l.len()
-                ))),
-            };
+    /// The mechanism `--robot` names with the variant the flags choose
+    /// (`--actuation`, and `index` for a part of the task space), at its
+    /// default geometry.
+    pub(super) fn base(&self, index: Option<TaskPart>) -> Result<Box<dyn Mechanism>, Failure> {
+        let mut value = serde_json::json!({ "actuation": self.actuation });
+        if let Some(part) = index {
+            value["part"] = serde_json::json!(part);
         }
+        Design {
+            id: self.robot.0.id.to_owned(),
+            value,
+        }
+        .build()
+        .map_err(|e| usage(&format!("--robot: {e}")))
+    }
+
+    /// The geometry `--geometry` sets, over the defaults of `base`.
+    pub(super) fn mechanism(&self, base: &dyn Mechanism) -> Result<Box<dyn Mechanism>, Failure> {
+        base.with_params(&self.params())
+            .map_err(|e| usage(&format!("--geometry: {e}")))
+    }
+
+    /// The parameters `--geometry` sets.
+    pub(super) fn params(&self) -> Vec<(&str, f64)> {
+        self.geometry
+            .iter()
+            .flat_map(|l| &l.0)
+            .map(|(n, v)| (n.as_str(), *v))
+            .collect()
+    }
+
+    /// The speed limits: `--limits`, one per actuator of `base`, or the
+    /// defaults of the mechanism `--geometry` makes (its speeds may be
+    /// parameters).
+    pub(super) fn limits(&self, base: &dyn Mechanism) -> Result<Vec<Limit>, Failure> {
+        let speed = |n: &&str| base.speed_param(n).is_some();
+        if self.limits.is_some()
+            && let Some(name) = self
+                .geometry
+                .iter()
+                .flat_map(|l| &l.0)
+                .map(|(n, _)| n.as_str())
+                .find(speed)
+        {
+            return Err(speed_conflict("--geometry", name, base));
+        }
+        let n = base.actuators().len();
         match &self.limits {
-            None => Ok(self.actuation.default_limits()),
-            Some(LimitList(l)) if l.len() == self.actuation.count() => Ok(l.clone()),
+            // The defaults depend on the geometry where a speed is one of
+            // its parameters.
+            None if base.params().iter().any(|p| base.speed_param(p).is_some()) => {
+                Ok(self.mechanism(base)?.default_limits())
+            }
+            None => Ok(base.default_limits()),
+            Some(LimitList(l)) if l.len() == n => Ok(l.clone()),
             Some(LimitList(l)) => Err(usage(&format!(
-                "--limits needs {} values for {} actuation (prismatic first), got {}",
-                self.actuation.count(),
-                self.actuation,
+                "--limits needs {n} values for {}, got {}",
+                base.limits_order(),
                 l.len()
             ))),
         }
     }
 
-    pub(super) fn rpc3(&self, command: &str) -> Result<Rpc3, Failure> {
-        match self.robot {
-            Robot::Rpc3 => {
-                Rpc3::new(self.rpc3_geometry()?).map_err(|e| usage(&format!("--geometry: {e}")))
-            }
-            Robot::Pu3rpr => Err(usage(&format!("{command} supports --robot rpc3 only"))),
-        }
-    }
-
-    /// The 3-RPC's geometry: the defaults with `--geometry` over them.
-    pub(super) fn rpc3_geometry(&self) -> Result<Rpc3Geometry, Failure> {
-        let mut g = Rpc3Geometry::default();
-        for (name, v) in self.geometry.iter().flat_map(|l| &l.0) {
-            g.set(name, *v)
-                .map_err(|e| usage(&format!("--geometry: {e}")))?;
-        }
-        Ok(g)
-    }
-
-    /// The body sizes: the defaults with `--bodies` over them.
-    pub(super) fn bodies(&self) -> Result<BodySizes, Failure> {
-        let own: &[&str] = match self.robot {
-            Robot::Rpc3 => &BodySizes::RPC3,
-            Robot::Pu3rpr => &BodySizes::PU3RPR,
-        };
-        bodies(self.bodies.as_ref(), own, self.robot.title())
-    }
-
-    /// The PU-3RPR: the default geometry with `--geometry` over it.
-    pub(super) fn pu3rpr(&self) -> Result<Pu3rpr, Failure> {
-        let mut g = Pu3rprGeometry::default();
-        for (name, v) in self.geometry.iter().flat_map(|l| &l.0) {
-            g.set(name, *v)
-                .map_err(|e| usage(&format!("--geometry: {e}")))?;
-        }
-        Pu3rpr::new(g).map_err(|e| usage(&format!("--geometry: {e}")))
+    /// The body sizes: the defaults with `--bodies` over them, each one
+    /// the mechanism's bodies use.
+    pub(super) fn bodies(&self, base: &dyn Mechanism) -> Result<BodySizes, Failure> {
+        bodies(
+            self.bodies.as_ref(),
+            base.body_sizes(),
+            &format!("the {}", base.title()),
+        )
     }
 }
 
-#[derive(Clone, Copy, Debug)]
-pub(super) enum Robot {
-    Rpc3,
-    Pu3rpr,
-}
+/// A built-in mechanism, by its name (`rpc3`, `pu3rpr`).
+#[derive(Clone, Copy)]
+pub(super) struct Robot(pub(super) &'static Builtin);
 
-impl Robot {
-    /// The robot's name in messages.
-    pub(super) fn title(self) -> &'static str {
-        match self {
-            Self::Rpc3 => "the 3-RPC",
-            Self::Pu3rpr => "the PU-3RPR",
-        }
+impl std::fmt::Debug for Robot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.0.id)
     }
 }
-
-/// The PU-3RPR's geometry parameters that are speed limits.
-pub(super) const SPEEDS: [&str; 2] = ["cable_speed", "cylinder_speed"];
 
 /// `--limits` beside a speed that `flag` sets: one line.
-pub(super) fn speed_conflict(flag: &str, name: &str) -> Failure {
+pub(super) fn speed_conflict(flag: &str, name: &str, m: &dyn Mechanism) -> Failure {
     usage(&format!(
-        "{flag} {name} and --limits both set the PU-3RPR's speed limits: give one of them ({name} sets its actuators to ±V when --limits is not given)"
+        "{flag} {name} and --limits both set the {}'s speed limits: give one of them ({name} sets its actuators to ±V when --limits is not given)",
+        m.title()
     ))
 }
 
@@ -173,11 +168,14 @@ pub(super) fn bodies(
 impl FromStr for Robot {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "rpc3" => Ok(Self::Rpc3),
-            "pu3rpr" => Ok(Self::Pu3rpr),
-            _ => Err(format!("unknown robot '{s}' (expected rpc3 or pu3rpr)")),
-        }
+        crate::mechanism::builtin(s).map(Self).map_err(|_| {
+            let ids: Vec<&str> = crate::robots::BUILTINS.iter().map(|b| b.id).collect();
+            let (last, rest) = ids.split_last().unwrap_or((&"", &[]));
+            format!(
+                "unknown robot '{s}' (expected {} or {last})",
+                rest.join(", ")
+            )
+        })
     }
 }
 

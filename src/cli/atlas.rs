@@ -4,14 +4,13 @@
 use std::fmt::Write as _;
 use std::sync::atomic::AtomicBool;
 
-use crate::atlas::{AtlasJob, Design, Vary};
+use crate::atlas::{AtlasJob, Vary};
 use crate::numfmt::fixed;
 use crate::robots::pu3rpr::TaskPart;
-use crate::robots::rpc3::Workspace;
 use clap::Args;
 use serde_json::json;
 
-use super::args::{Common, Counts, Numbers, Robot};
+use super::args::{Common, Counts, Numbers};
 use super::output::{Failure, limits_json, usage};
 
 /// A varied parameter, `NAME=LO:HI:COUNT`.
@@ -72,6 +71,7 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
             a.vary.len()
         )));
     };
+    let base = c.base(a.index)?;
     // What --vary varies, nothing else sets: --geometry would be
     // overridden, and a varied speed is the limit --limits sets.
     for v in [x, y] {
@@ -81,43 +81,22 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
                 "--geometry {name} and --vary {name} both set {name}: give one of them"
             )));
         }
-        if matches!(c.robot, Robot::Pu3rpr)
-            && c.limits.is_some()
-            && super::args::SPEEDS.contains(&name)
-        {
-            return Err(super::args::speed_conflict("--vary", name));
+        if c.limits.is_some() && base.speed_param(name).is_some() {
+            return Err(super::args::speed_conflict("--vary", name, &*base));
         }
     }
-    let (design, default_box) = match c.robot {
-        Robot::Rpc3 => (
-            Design::Rpc3 {
-                geometry: c.rpc3_geometry()?,
-                actuation: c.actuation,
-            },
-            Workspace::default(),
-        ),
-        Robot::Pu3rpr => (
-            Design::Pu3rpr {
-                geometry: c.pu3rpr()?.geometry().clone(),
-                part: a.index.unwrap_or_default(),
-            },
-            crate::atlas::pu3rpr_workspace(),
-        ),
-    };
-    let workspace = match a.workspace {
-        None => default_box,
-        Some(Numbers(w)) => {
-            Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))?
-        }
-    };
+    let design = base
+        .design_with(&c.params())
+        .map_err(|e| usage(&format!("--geometry: {e}")))?;
+    let workspace = super::gmi::workspace(a.workspace, &*base)?;
     let job = AtlasJob {
         design,
         vary: [x.0.clone(), y.0.clone()],
-        limits: c.limits()?,
+        limits: c.limits(&*base)?,
         polytope: c.polytope,
         workspace,
         grid: a.grid.0,
-        bodies: c.bodies()?,
+        bodies: c.bodies(&*base)?,
     };
     job.validate().map_err(|e| usage(&e))?;
     let bar = indicatif::ProgressBar::new(job.cells() as u64);
@@ -134,23 +113,11 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let [n0, n1] = [&atlas.vary[0].name, &atlas.vary[1].name];
     let (w0, w1) = (n0.chars().count().max(10), n1.chars().count().max(10));
-    let (what, gmi_unit) = match &job.design {
-        Design::Rpc3 { actuation, .. } => (
-            format!("3-RPC, {actuation} actuation, {} polytope,", c.polytope),
-            "(m/s)^3",
-        ),
-        Design::Pu3rpr { part, .. } => (
-            format!("PU-3RPR, {part} index,"),
-            match part {
-                TaskPart::Volume => "m·rad^2/s^3",
-                TaskPart::Axial => "m/s",
-                TaskPart::Angular => "rad^2/s^2",
-            },
-        ),
-    };
+    let what = format!("{},", base.describe(c.polytope));
+    let gmi_unit = super::gmi::m_unit(&*base);
     if c.json {
         let v = json!({
-            "robot": job.design.robot(),
+            "robot": base.id(),
             "design": job.design,
             "polytope": c.polytope.to_string(),
             "limits": limits_json(&job.limits),

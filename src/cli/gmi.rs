@@ -2,14 +2,14 @@
 
 use std::fmt::Write as _;
 
-use crate::analysis::Rpc3Eval;
+use crate::PolytopeKind;
+use crate::mechanism::{CoordKind, Measure, Mechanism, Workspace};
 use crate::numfmt::fixed;
 use crate::robots::pu3rpr::TaskPart;
-use crate::robots::rpc3::Workspace;
 use clap::Args;
 use serde_json::json;
 
-use super::args::{Common, Counts, Numbers, Robot};
+use super::args::{Common, Counts, Numbers};
 use super::output::{Failure, fail, limits_json, usage};
 
 #[derive(Debug, Args)]
@@ -37,95 +37,103 @@ pub(super) fn check_applicable(a: &GmiArgs, given: &dyn Fn(&str) -> bool) -> Res
     robot_flags(&a.common, a.index.is_some(), given)
 }
 
-/// The flags one robot has and the other has not.
+/// The flags one robot has and the other has not: a variant flag applies
+/// to the mechanisms whose design has that field.
 pub(super) fn robot_flags(
     c: &Common,
     index: bool,
     given: &dyn Fn(&str) -> bool,
 ) -> Result<(), Failure> {
-    match c.robot {
-        Robot::Pu3rpr if given("actuation") => Err(usage(
+    let design = c.base(None)?.design().value;
+    if given("actuation") && design.get("actuation").is_none() {
+        return Err(usage(
             &"--actuation applies to --robot rpc3 only (the PU-3RPR has one actuation: three cables and the cylinder)",
-        )),
-        Robot::Rpc3 if index => Err(usage(
+        ));
+    }
+    if index && design.get("part").is_none() {
+        return Err(usage(
             &"--index applies to --robot pu3rpr only (the 3-RPC's m is its polytope's volume)",
-        )),
-        _ => Ok(()),
+        ));
+    }
+    Ok(())
+}
+
+/// The workspace `--workspace` gives, else the mechanism's default.
+pub(super) fn workspace(
+    given: Option<Numbers<6>>,
+    m: &dyn Mechanism,
+) -> Result<Workspace, Failure> {
+    match given {
+        None => Ok(m.workspace()),
+        Some(Numbers(w)) => {
+            Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))
+        }
     }
 }
 
-/// Run `gmi`: the 3-RPC over positions, or the PU-3RPR over poses.
+/// The unit of `m` over the mechanism's measured part.
+pub(super) fn m_unit(m: &dyn Mechanism) -> &'static str {
+    m.measured_part().map_or(m.volume_unit(), |p| p.unit)
+}
+
+/// The JSON's head: the mechanism, its geometry and what `m` is. A
+/// mechanism whose task rows mix units names the part `m` measures; one
+/// with one unit names its variant and the polytope.
+fn head(m: &dyn Mechanism, polytope: PolytopeKind) -> serde_json::Value {
+    let mut v = json!({ "robot": m.id(), "geometry": m.geometry_json() });
+    if m.parts().is_empty() {
+        design_fields(&mut v, m);
+        v["polytope"] = json!(polytope.to_string());
+    } else {
+        v["index"] = json!(m.measured_part().map_or("volume", |p| p.name));
+        if polytope != PolytopeKind::Sum {
+            v["polytope"] = json!(polytope.to_string());
+        }
+    }
+    v
+}
+
+/// The design's fields but its geometry (its variant), into `v`.
+pub(super) fn design_fields(v: &mut serde_json::Value, m: &dyn Mechanism) {
+    if let serde_json::Value::Object(fields) = m.design().value {
+        for (k, f) in fields {
+            if k != "geometry" {
+                v[k] = f;
+            }
+        }
+    }
+}
+
+/// Run `gmi` over the mechanism's poses.
 pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
     let c = &a.common;
-    let limits = c.limits()?;
-    let bodies = c.bodies()?;
+    let base = c.base(a.index)?;
+    let limits = c.limits(&*base)?;
+    let bodies = c.bodies(&*base)?;
     let grid = a.grid.0;
-    let workspace = match (a.workspace, c.robot) {
-        (None, Robot::Rpc3) => Workspace::default(),
-        (None, Robot::Pu3rpr) => crate::atlas::pu3rpr_workspace(),
-        (Some(Numbers(w)), _) => {
-            Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))?
-        }
-    };
+    let workspace = workspace(a.workspace, &*base)?;
     let bar = progress_bar(grid);
     let progress = |done: usize, _: usize| bar.set_position(done as u64);
     let start = web_time::Instant::now();
-    // What differs between the robots: the run, the JSON's head, the
-    // table's title, the unit, and what limits a pose's reach.
-    let (g, mut v, title, unit, reach) = match c.robot {
-        Robot::Rpc3 => {
-            let robot = c.rpc3("gmi")?;
-            let g = Rpc3Eval {
-                robot: &robot,
-                actuation: c.actuation,
-                limits: &limits,
-                kind: c.polytope,
-                bodies: Some(&bodies),
-            }
-            .gmi(workspace, grid, &progress)
-            .map_err(|e| fail(&e))?;
-            let head = json!({
-                "robot": "rpc3",
-                "geometry": robot.geometry(),
-                "actuation": c.actuation.to_string(),
-                "polytope": c.polytope.to_string(),
-            });
-            let title = format!(
-                "3-RPC, {} actuation, {} polytope, {}×{}×{} grid",
-                c.actuation, c.polytope, grid[0], grid[1], grid[2]
-            );
-            (g, head, title, "(m/s)^3", "the leg-length limits")
-        }
-        Robot::Pu3rpr => {
-            let robot = c.pu3rpr()?;
-            let part = a.index.unwrap_or_default();
-            let g = crate::analysis::pu3rpr_gmi(
-                &robot,
-                &limits,
-                part,
-                Some(&bodies),
-                workspace,
-                grid,
-                &progress,
-            )
-            .map_err(|e| fail(&e))?;
-            let head = json!({
-                "robot": "pu3rpr",
-                "geometry": robot.geometry(),
-                "index": part.to_string(),
-            });
-            let title = format!(
-                "PU-3RPR, {part} index, {}×{}×{} grid over (z, α, β)",
-                grid[0], grid[1], grid[2]
-            );
-            let unit = match part {
-                TaskPart::Volume => "m·rad^2/s^3",
-                TaskPart::Axial => "m/s",
-                TaskPart::Angular => "rad^2/s^2",
-            };
-            (g, head, title, unit, "the cable or cylinder limits")
-        }
+    let m = c.mechanism(&*base)?;
+    let measure = Measure::new(&*m, &limits, c.polytope, Some(&bodies)).map_err(|e| usage(&e))?;
+    let g =
+        crate::analysis::gmi(&*m, &measure, workspace, grid, &progress).map_err(|e| fail(&e))?;
+    let mut v = head(&*m, c.polytope);
+    let names: Vec<&str> = m.task().iter().map(|t| t.name).collect();
+    let over = if names == ["x", "y", "z"] {
+        String::new()
+    } else {
+        format!(" over ({})", names.join(", "))
     };
+    let title = format!(
+        "{}, {}×{}×{} grid{over}",
+        m.describe(c.polytope),
+        grid[0],
+        grid[1],
+        grid[2]
+    );
+    let unit = m_unit(&*m);
     bar.finish_and_clear();
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     if c.json {
@@ -139,10 +147,10 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
         v["grid"] = json!(g.grid);
         v["workspace"] = json!({"min": g.workspace.min, "max": g.workspace.max});
         v["wall_ms"] = json!(wall_ms);
-        v["units"] = match c.robot {
-            Robot::Rpc3 => json!({"gmi": unit}),
-            Robot::Pu3rpr => json!({"gmi": unit, "workspace": ["m", "rad", "rad"]}),
-        };
+        v["units"] = json!({ "gmi": unit });
+        if m.task().iter().any(|t| t.kind == CoordKind::Angular) {
+            v["units"]["workspace"] = json!(m.task().map(|t| t.unit));
+        }
         return Ok(format!("{v:#}\n"));
     }
     let mut o = String::new();
@@ -153,7 +161,7 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
         fixed(g.gmi, 6)
     );
     let _ = writeln!(o, "  samples   {:>12}", g.samples);
-    let _ = writeln!(o, "  excluded  {:>12}  (outside {reach})", g.excluded);
+    let _ = writeln!(o, "  excluded  {:>12}  (outside {})", g.excluded, m.reach());
     let _ = writeln!(
         o,
         "  interfering {:>10}  (two bodies closer than {} m)",

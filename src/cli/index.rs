@@ -2,15 +2,16 @@
 
 use std::fmt::Write as _;
 
-use crate::interference::{self, BodySizes, Clearance};
+use crate::interference::{BodySizes, Clearance};
+use crate::mechanism::Mechanism;
 use crate::numfmt::fixed;
 use crate::polytope::PolytopeIndices;
 use crate::{Indices, Limit, PolytopeKind};
 use clap::Args;
 use serde_json::{Value, json};
 
-use super::args::{Common, Numbers, Robot};
-use super::output::{Failure, add_indices_json, fail, limits_json, usage};
+use super::args::{Common, Numbers};
+use super::output::{Failure, add_indices_json, fail, limits_json};
 
 #[derive(Debug, Args)]
 pub(super) struct IndexArgs {
@@ -25,45 +26,57 @@ pub(super) struct IndexArgs {
 /// `--actuation` chooses among the 3-RPC's joints; the PU-3RPR has one
 /// actuation.
 pub(super) fn check_applicable(a: &IndexArgs, given: &dyn Fn(&str) -> bool) -> Result<(), Failure> {
-    if let Robot::Pu3rpr = a.common.robot
-        && given("actuation")
-    {
-        return Err(usage(
-            &"--actuation applies to --robot rpc3 only (the PU-3RPR has one actuation: three cables and the cylinder)",
-        ));
-    }
-    Ok(())
+    super::gmi::robot_flags(&a.common, false, given)
 }
 
-/// Run `index`.
+/// Run `index`: a mechanism whose task rows have one unit gets one table;
+/// one whose rows mix units gets its parts' too.
 pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
     let c = &a.common;
-    let limits = c.limits()?;
+    let base = c.base(None)?;
+    let limits = c.limits(&*base)?;
     let pose = a.pose.0;
-    if let Robot::Pu3rpr = c.robot {
-        return pu3rpr_index(c, pose, &limits);
+    let m = c.mechanism(&*base)?;
+    let model = m.velocity_model(pose, &limits).map_err(|e| fail(&e))?;
+    let i = model.indices(c.polytope).map_err(|e| fail(&e))?;
+    let parts = if m.parts().is_empty() {
+        Vec::new()
+    } else {
+        let z = model.mixed_polytope().map_err(|e| fail(&e))?;
+        m.parts()
+            .iter()
+            .map(|p| Ok((p, z.project(p.rows)?.summary())))
+            .collect::<Result<Vec<_>, crate::polytope::PolytopeError>>()
+            .map_err(|e| fail(&e))?
+    };
+    let bodies = c.bodies(&*base)?;
+    let clearance = m.bodies(pose, &bodies).min_clearance();
+    if !parts.is_empty() {
+        return Ok(mixed_units(
+            c,
+            &*m,
+            pose,
+            &limits,
+            &model,
+            &i,
+            &parts,
+            &bodies,
+            clearance.as_ref(),
+        ));
     }
-    let robot = c.rpc3("index")?;
-    let i = robot
-        .indices(pose, c.actuation, &limits, c.polytope)
-        .map_err(|e| fail(&e))?;
-    let bodies = c.bodies()?;
-    let clearance = interference::rpc3_scene(&robot, pose, &bodies).min_clearance();
     if c.json {
-        let mut v = json!({
-            "robot": "rpc3",
-            "geometry": c.rpc3_geometry()?,
-            "actuation": c.actuation.to_string(),
-            "pose": pose,
-            "polytope": c.polytope.to_string(),
-            "limits": limits_json(&limits),
-            "units": {"task": "m/s", "volume": "(m/s)^3", "yoshikawa": "(m/s)^3", "mu": "m/s"},
-        });
+        let mut v = json!({ "robot": m.id(), "geometry": m.geometry_json() });
+        super::gmi::design_fields(&mut v, &*m);
+        v["pose"] = json!(pose);
+        v["polytope"] = json!(c.polytope.to_string());
+        v["limits"] = limits_json(&limits);
+        let (task, volume) = (m.task()[0].unit, super::gmi::m_unit(&*m));
+        v["units"] = json!({"task": format!("{task}/s"), "volume": volume, "yoshikawa": volume, "mu": format!("{task}/s")});
         add_indices_json(&mut v, &i);
         add_clearance_json(&mut v, &bodies, clearance.as_ref());
         return Ok(format!("{v:#}\n"));
     }
-    let mut o = index_table(c, pose, &i);
+    let mut o = index_table(c, &*m, pose, &i);
     o.push_str(&clearance_line(&bodies, clearance.as_ref()));
     Ok(o)
 }
@@ -98,7 +111,7 @@ fn clearance_line(bodies: &BodySizes, c: Option<&Clearance>) -> String {
     }
 }
 
-fn index_table(c: &Common, pose: [f64; 3], i: &Indices) -> String {
+fn index_table(c: &Common, m: &dyn Mechanism, pose: [f64; 3], i: &Indices) -> String {
     let s = &i.summary;
     let poly = match c.polytope {
         PolytopeKind::Sum => "Minkowski-sum polytope",
@@ -110,11 +123,8 @@ fn index_table(c: &Common, pose: [f64; 3], i: &Indices) -> String {
         "ι"
     };
     let mut o = String::new();
-    let _ = writeln!(
-        o,
-        "3-RPC, {} actuation, p = ({}, {}, {}) m, {poly}",
-        c.actuation, pose[0], pose[1], pose[2]
-    );
+    let variant = m.variant().map_or(String::new(), |v| format!("{v}, "));
+    let _ = writeln!(o, "{}, {variant}{}, {poly}", m.title(), m.pose_text(pose));
     let _ = writeln!(o, "  conventional (limit-scaled Jacobian)");
     let _ = writeln!(
         o,
@@ -175,67 +185,100 @@ fn summary_json(s: &PolytopeIndices) -> Value {
     })
 }
 
-fn pu3rpr_index(c: &Common, pose: [f64; 3], limits: &[Limit]) -> Result<String, Failure> {
-    let r = c.pu3rpr()?;
-    let p = r.indices(pose, limits, c.polytope).map_err(|e| fail(&e))?;
-    let i = &p.indices;
-    let bodies = c.bodies()?;
-    let clearance = interference::pu3rpr_scene(&r, pose, &bodies).min_clearance();
+/// `index` of a mechanism whose task rows mix units: the whole polytope
+/// and its parts'.
+#[allow(clippy::too_many_arguments)]
+fn mixed_units(
+    c: &Common,
+    m: &dyn Mechanism,
+    pose: [f64; 3],
+    limits: &[Limit],
+    model: &crate::VelocityModel,
+    i: &Indices,
+    parts: &[(&crate::mechanism::Part, PolytopeIndices)],
+    bodies: &BodySizes,
+    clearance: Option<&Clearance>,
+) -> String {
     if c.json {
         let mut v = json!({
-            "robot": "pu3rpr",
-            "geometry": r.geometry(),
+            "robot": m.id(),
+            "geometry": m.geometry_json(),
             "pose": pose,
-            "joints": r.joints(pose),
+            "joints": m.joints(pose),
             "polytope": c.polytope.to_string(),
             "limits": limits_json(limits),
-            "axial": summary_json(&p.axial),
-            "angular": summary_json(&p.angular),
-            "units": {
-                "task": ["m/s", "rad/s", "rad/s"],
-                "volume": "m·rad^2/s^3",
-                "axial": "m/s",
-                "angular": "rad^2/s^2",
-            },
         });
+        for (p, s) in parts {
+            v[p.name] = summary_json(s);
+        }
+        let task: Vec<String> = m.task().iter().map(|t| format!("{}/s", t.unit)).collect();
+        v["units"] = json!({ "task": task, "volume": m.volume_unit() });
+        for (p, _) in parts {
+            v["units"][p.name] = json!(p.unit);
+        }
         add_indices_json(&mut v, i);
-        add_clearance_json(&mut v, &bodies, clearance.as_ref());
-        return Ok(format!("{v:#}\n"));
+        add_clearance_json(&mut v, bodies, clearance);
+        return format!("{v:#}\n");
     }
+    let rows: Vec<&str> = model.task_rows.iter().map(|r| r.name.as_str()).collect();
     let s = &i.summary;
-    let l = r.joints(pose);
     let mut o = String::new();
-    let _ = writeln!(
-        o,
-        "PU-3RPR, pose z = {} m, α = {} rad, β = {} rad; joints l = ({:.4}, {:.4}, {:.4}) m, d = {:.4} m",
-        pose[0], pose[1], pose[2], l[0], l[1], l[2], l[3]
-    );
+    let _ = writeln!(o, "{}, {}", m.title(), m.pose_text(pose));
     let _ = writeln!(o, "  conventional (limit-scaled J_f = J⁺; mixed units)");
     let _ = writeln!(o, "    w     {:>12}", fixed(i.yoshikawa, 6));
     let _ = writeln!(o, "    κ⁻¹   {:>12}", fixed(i.inv_condition, 6));
-    let _ = writeln!(o, "  task-velocity polytope J_f · box(l̇) in (ż, α̇, β̇)");
-    let _ = writeln!(o, "    m     {:>12}  m·rad²/s³", fixed(s.volume, 6));
+    let _ = writeln!(
+        o,
+        "  task-velocity polytope J_f · box(l̇) in ({})",
+        rows.join(", ")
+    );
+    let _ = writeln!(
+        o,
+        "    m     {:>12}  {}",
+        fixed(s.volume, 6),
+        pretty(m.volume_unit())
+    );
     let _ = writeln!(
         o,
         "    ι     {:>12}  (mixed units: read the parts below)",
         fixed(s.dexterity, 6)
     );
-    let _ = writeln!(
-        o,
-        "  axial (ż)       length {:>10} m/s      μmin {} m/s    μmax {} m/s    ι {}",
-        fixed(p.axial.volume, 6),
-        fixed(p.axial.mu_min, 6),
-        fixed(p.axial.mu_max, 6),
-        fixed(p.axial.dexterity, 6)
-    );
-    let _ = writeln!(
-        o,
-        "  angular (α̇, β̇)  area   {:>10} rad²/s²  μmin {} rad/s  μmax {} rad/s  ι {}",
-        fixed(p.angular.volume, 6),
-        fixed(p.angular.mu_min, 6),
-        fixed(p.angular.mu_max, 6),
-        fixed(p.angular.dexterity, 6)
-    );
-    o.push_str(&clearance_line(&bodies, clearance.as_ref()));
-    Ok(o)
+    for (p, s) in parts {
+        let names: Vec<&str> = p
+            .rows
+            .iter()
+            .filter_map(|&r| rows.get(r).copied())
+            .collect();
+        let label = format!("{} ({})", p.name, names.join(", "));
+        let measure = ["length", "area", "volume"][p.rows.len().clamp(1, 3) - 1];
+        let mu = m.task()[p.rows[0]].unit;
+        let _ = writeln!(
+            o,
+            "  {}{measure:<6} {:>10} {}μmin {} {}μmax {} {}ι {}",
+            pad(&label, 16),
+            fixed(s.volume, 6),
+            pad(&pretty(p.unit), 9),
+            fixed(s.mu_min, 6),
+            pad(&format!("{mu}/s"), 7),
+            fixed(s.mu_max, 6),
+            pad(&format!("{mu}/s"), 7),
+            fixed(s.dexterity, 6)
+        );
+    }
+    o.push_str(&clearance_line(bodies, clearance));
+    o
+}
+
+/// A unit with its powers as superscripts (`rad^2/s^2` → `rad²/s²`).
+fn pretty(unit: &str) -> String {
+    unit.replace("^2", "²").replace("^3", "³")
+}
+
+/// `s` padded with spaces to `width` columns (combining marks take none).
+fn pad(s: &str, width: usize) -> String {
+    let columns = s
+        .chars()
+        .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+        .count();
+    format!("{s}{}", " ".repeat(width.saturating_sub(columns)))
 }

@@ -121,12 +121,9 @@ impl BodySizes {
         "margin",
     ];
 
-    /// Set size `name` (one of [`Self::PARAMS`]) to `value`, checked.
-    ///
-    /// # Errors
-    /// An unknown name, or a value that is not a length in `[0, 1e3]` m.
-    pub fn set(&mut self, name: &str, value: f64) -> Result<(), InputError> {
-        let slot = match name {
+    /// The size `name` (one of [`Self::PARAMS`]), to edit in place.
+    pub fn slot(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
             "leg_radius" => &mut self.leg_radius,
             "cable_radius" => &mut self.cable_radius,
             "barrel_radius" => &mut self.barrel_radius,
@@ -136,12 +133,20 @@ impl BodySizes {
             "platform_thickness" => &mut self.platform_thickness,
             "joint_length" => &mut self.joint_length,
             "margin" => &mut self.margin,
-            _ => {
-                return Err(InputError::UnknownParameter {
-                    name: name.chars().take(40).collect(),
-                    known: "leg_radius, cable_radius, barrel_radius, barrel_length, rod_radius, base_thickness, platform_thickness, joint_length, margin",
-                });
-            }
+            _ => return None,
+        })
+    }
+
+    /// Set size `name` (one of [`Self::PARAMS`]) to `value`, checked.
+    ///
+    /// # Errors
+    /// An unknown name, or a value that is not a length in `[0, 1e3]` m.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), InputError> {
+        let Some(slot) = self.slot(name) else {
+            return Err(InputError::UnknownParameter {
+                name: name.chars().take(40).collect(),
+                known: "leg_radius, cable_radius, barrel_radius, barrel_length, rod_radius, base_thickness, platform_thickness, joint_length, margin",
+            });
         };
         // `+ 0.0`: a negative zero is zero.
         *slot = value + 0.0;
@@ -214,7 +219,7 @@ pub struct Clearance {
 
 /// The bodies of a mechanism at one pose, and the pairs that can touch.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Scene {
+pub struct BodyScene {
     /// Every body; a leg or cable appears once whole and once without each
     /// of its joint ends.
     pub bodies: Vec<Body>,
@@ -318,12 +323,12 @@ fn disc(name: &'static str, center: P3, axis: P3, radius: f64, half_height: f64)
 /// The 3-RPC's bodies at platform position `p` (drawn as it stands, also
 /// out of reach): three legs from the revolute joints to the C joints,
 /// the platform plate (radius `r_b`) and the base plate (radius `r_a`).
-pub fn rpc3_scene(robot: &Rpc3, p: P3, sizes: &BodySizes) -> Scene {
+pub fn rpc3_scene(robot: &Rpc3, p: P3, sizes: &BodySizes) -> BodyScene {
     rpc3_scene_of(robot, &robot.legs(p), p, sizes)
 }
 
 /// [`rpc3_scene`] of limbs already solved at `p`.
-pub fn rpc3_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &BodySizes) -> Scene {
+pub fn rpc3_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &BodySizes) -> BodyScene {
     let g = robot.geometry();
     let links: [[Body; 3]; 3] = std::array::from_fn(|i| {
         link(
@@ -352,7 +357,7 @@ pub fn rpc3_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &BodySizes) ->
         g.r_a,
         0.5 * sizes.base_thickness,
     ));
-    Scene {
+    BodyScene {
         bodies,
         pairs: &RPC3_PAIRS,
         drawn: 3,
@@ -363,7 +368,7 @@ pub fn rpc3_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &BodySizes) ->
 /// cylinder's barrel (from the base to `barrel_length`) and its rod (from
 /// the barrel's top to the platform centre), the platform plate and the
 /// base plate.
-pub fn pu3rpr_scene(robot: &Pu3rpr, x: P3, sizes: &BodySizes) -> Scene {
+pub fn pu3rpr_scene(robot: &Pu3rpr, x: P3, sizes: &BodySizes) -> BodyScene {
     let g = robot.geometry();
     let pts = robot.platform_points(x);
     let links: [[Body; 3]; 3] = std::array::from_fn(|i| {
@@ -409,7 +414,7 @@ pub fn pu3rpr_scene(robot: &Pu3rpr, x: P3, sizes: &BodySizes) -> Scene {
         g.base_radius,
         0.5 * sizes.base_thickness,
     ));
-    Scene {
+    BodyScene {
         bodies,
         pairs: &PU_PAIRS,
         drawn: 3,
@@ -627,7 +632,7 @@ const MAX_BODIES: usize = 13;
 /// Largest distance looked for, m: beyond any body of a model within 1e3 m.
 const FAR: f64 = 1e4;
 
-impl Scene {
+impl BodyScene {
     /// The smallest clearance over the checked pairs, exactly: the pairs
     /// are visited by the distance of their bounding boxes (a lower bound),
     /// and parry is asked only for the pairs that could beat the best so
@@ -749,7 +754,7 @@ pub fn check_pu3rpr(robot: &Pu3rpr, x: P3, sizes: &BodySizes) -> Result<(), Kine
     check(&pu3rpr_scene(robot, x, sizes), sizes.margin)
 }
 
-fn check(scene: &Scene, margin: f64) -> Result<(), KinematicsError> {
+fn check(scene: &BodyScene, margin: f64) -> Result<(), KinematicsError> {
     match scene.interference(margin) {
         Some(c) => Err(KinematicsError::Interference {
             pair: c.pair,
@@ -791,12 +796,12 @@ mod tests {
         norm(sub(add(p1, d1, s), add(p2, d2, t)))
     }
 
-    fn capsules(a: (P3, P3), b: (P3, P3), r: f64) -> Scene {
+    fn capsules(a: (P3, P3), b: (P3, P3), r: f64) -> BodyScene {
         let cap = |name, (a, b): (P3, P3)| Body {
             name,
             shape: BodyShape::Capsule { a, b, radius: r },
         };
-        Scene {
+        BodyScene {
             bodies: vec![cap("a", a), cap("b", b)],
             pairs: &[(0, 1)],
             drawn: 2,

@@ -315,13 +315,7 @@ pub fn relax(
         (best, arg, evals)
     };
     let parallel = targets.len().saturating_mul(list.len()) >= PARALLEL_TRANSITIONS;
-    #[cfg(not(target_arch = "wasm32"))]
-    if parallel {
-        use rayon::prelude::*;
-        return targets.par_iter().map(|&s2| solve_target(s2)).collect();
-    }
-    let _ = parallel;
-    targets.iter().map(|&s2| solve_target(s2)).collect()
+    crate::parallel::map_slice(targets, parallel, |&s2| solve_target(s2))
 }
 
 /// The optimum of Bellman's recursion (eq. 6.4) restricted to a corridor:

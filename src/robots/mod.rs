@@ -6,6 +6,13 @@ pub mod rpc3;
 
 pub use error::KinematicsError;
 
+/// The built-in mechanisms, in the order menus list them. A new built-in
+/// is its own file in this folder and one line here.
+pub const BUILTINS: [crate::mechanism::Builtin; 2] = [rpc3::BUILTIN, pu3rpr::BUILTIN];
+
+/// The built-ins' names, for messages.
+pub const BUILTIN_NAMES: &str = "rpc3, pu3rpr";
+
 /// Largest |coordinate| of a pose (m for positions, rad for angles): far
 /// outside either mechanism's reach, small enough that its squares stay
 /// finite (a pose of 1e300 m reported a leg length of `inf`).

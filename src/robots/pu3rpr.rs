@@ -17,7 +17,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
+use crate::interference::{BodyScene, BodySizes};
 use crate::limits::Limit;
+use crate::mechanism::{
+    Actuator, Builtin, CoordKind, Design, Drawing, Kinematics, Measure, Mechanism, Part, Role,
+    TaskCoord, Workspace, design_field,
+};
 use crate::polytope::{P3, PolytopeIndices, Zonotope};
 use crate::robots::KinematicsError;
 
@@ -524,6 +529,285 @@ impl Pu3rpr {
             axial: z.project(&[0])?.summary(),
             angular: z.project(&[1, 2])?.summary(),
         })
+    }
+}
+
+/// The PU-3RPR as a [`Mechanism`]: the platform and the part of its task
+/// polytope that `m` measures.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Pu3rprMechanism {
+    /// The platform.
+    pub robot: Pu3rpr,
+    /// The whole polytope, or its axial or angular part.
+    pub part: TaskPart,
+}
+
+impl Pu3rprMechanism {
+    /// The PU-3RPR with `geometry`, checked, measuring `part`.
+    ///
+    /// # Errors
+    /// As [`Pu3rpr::new`].
+    pub fn new(geometry: Pu3rprGeometry, part: TaskPart) -> Result<Self, InputError> {
+        Ok(Self {
+            robot: Pu3rpr::new(geometry)?,
+            part,
+        })
+    }
+
+    fn from_design(v: &serde_json::Value) -> Result<Box<dyn Mechanism>, InputError> {
+        Ok(Box::new(Self::new(
+            design_field(v, "geometry")?,
+            design_field(v, "part")?,
+        )?))
+    }
+}
+
+/// The registry's entry ([`crate::robots::BUILTINS`]).
+pub const BUILTIN: Builtin = Builtin {
+    id: "pu3rpr",
+    default: || Box::new(Pu3rprMechanism::default()),
+    from_design: Pu3rprMechanism::from_design,
+};
+
+const TASK: [TaskCoord; 3] = [
+    TaskCoord {
+        name: "z",
+        unit: "m",
+        kind: CoordKind::Axial,
+        range: (0.25, 0.85),
+    },
+    TaskCoord {
+        name: "α",
+        unit: "rad",
+        kind: CoordKind::Angular,
+        range: (-std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_4),
+    },
+    TaskCoord {
+        name: "β",
+        unit: "rad",
+        kind: CoordKind::Angular,
+        range: (-std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_4),
+    },
+];
+
+/// The axial (ż) and angular (α̇, β̇) parts (sec. 3.3).
+const PARTS: [Part; 2] = [
+    Part {
+        name: "axial",
+        rows: &[0],
+        unit: "m/s",
+    },
+    Part {
+        name: "angular",
+        rows: &[1, 2],
+        unit: "rad^2/s^2",
+    },
+];
+
+impl Kinematics for Pu3rprMechanism {
+    type Solved = ();
+    fn solve(&self, pose: P3) -> Result<(), KinematicsError> {
+        self.robot.inverse_kinematics(pose).map(|_| ())
+    }
+    fn check_bodies(&self, _: &(), pose: P3, sizes: &BodySizes) -> Result<(), KinematicsError> {
+        crate::interference::check_pu3rpr(&self.robot, pose, sizes)
+    }
+    fn mixed(&self, _: &(), pose: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
+        self.robot.polytope(pose, limits)
+    }
+    fn model(&self, _: &(), pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+        self.robot.velocity_model(pose, limits)
+    }
+}
+
+impl Mechanism for Pu3rprMechanism {
+    fn id(&self) -> &'static str {
+        "pu3rpr"
+    }
+    fn title(&self) -> &'static str {
+        "PU-3RPR"
+    }
+    fn describe(&self, _: PolytopeKind) -> String {
+        format!("PU-3RPR, {} index", self.part)
+    }
+    fn task(&self) -> &'static [TaskCoord; 3] {
+        &TASK
+    }
+    fn volume_unit(&self) -> &'static str {
+        "m·rad^2/s^3"
+    }
+    fn reach(&self) -> &'static str {
+        "the cable or cylinder limits"
+    }
+    fn pose_text(&self, pose: P3) -> String {
+        let l = self.robot.joints(pose);
+        format!(
+            "pose z = {} m, α = {} rad, β = {} rad; joints l = ({:.4}, {:.4}, {:.4}) m, d = {:.4} m",
+            pose[0], pose[1], pose[2], l[0], l[1], l[2], l[3]
+        )
+    }
+    fn limits_order(&self) -> String {
+        "pu3rpr (l1, l2, l3, d)".to_owned()
+    }
+    /// `z ∈ [0.45, 0.65]` m, α and β within ±0.35 rad (the ranges of sec.
+    /// 8.3's planning meshgrid).
+    fn workspace(&self) -> Workspace {
+        Workspace {
+            min: [0.45, -0.35, -0.35],
+            max: [0.65, 0.35, 0.35],
+        }
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &Pu3rprGeometry::PARAMS
+    }
+    fn param_label(&self, name: &str) -> (&'static str, &'static str) {
+        match name {
+            "base_radius" => ("anchor radius", "m"),
+            "platform_radius" => ("platform radius", "m"),
+            "cable_min" => ("cable min", "m"),
+            "cable_max" => ("cable max", "m"),
+            "cylinder_min" => ("cylinder min", "m"),
+            "cylinder_max" => ("cylinder max", "m"),
+            "cable_speed" => ("cable speed", "m/s"),
+            "cylinder_speed" => ("cylinder speed", "m/s"),
+            _ => ("", ""),
+        }
+    }
+    fn param(&self, name: &str) -> Option<f64> {
+        self.robot.geometry.get(name)
+    }
+    fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError> {
+        let mut g = self.robot.geometry.clone();
+        for &(name, v) in values {
+            g.set(name, v)?;
+        }
+        Ok(Box::new(Self::new(g, self.part)?))
+    }
+    fn speed_param(&self, name: &str) -> Option<std::ops::Range<usize>> {
+        match name {
+            "cable_speed" => Some(0..3),
+            "cylinder_speed" => Some(3..4),
+            _ => None,
+        }
+    }
+    fn design_with(&self, values: &[(&str, f64)]) -> Result<Design, InputError> {
+        let mut g = self.robot.geometry.clone();
+        for &(name, v) in values {
+            g.set(name, v)?;
+        }
+        Ok(Design {
+            id: self.id().into(),
+            value: serde_json::json!({ "geometry": g, "part": self.part, }),
+        })
+    }
+    fn geometry_json(&self) -> serde_json::Value {
+        serde_json::to_value(&self.robot.geometry).unwrap_or_default()
+    }
+    fn design(&self) -> Design {
+        Design {
+            id: "pu3rpr".into(),
+            value: serde_json::json!({
+                "geometry": self.geometry_json(),
+                "part": self.part,
+            }),
+        }
+    }
+    fn actuators(&self) -> Vec<Actuator> {
+        let limits = self.robot.default_limits();
+        (0..3)
+            .map(|i| (format!("l̇{}", i + 1), "cables"))
+            .chain(std::iter::once(("ḋ".to_owned(), "cylinder")))
+            .zip(limits)
+            .map(|((name, group), limit)| Actuator {
+                name,
+                group,
+                kind: ActuatorKind::Prismatic,
+                limit,
+            })
+            .collect()
+    }
+    fn parts(&self) -> &'static [Part] {
+        &PARTS
+    }
+    fn measured_part(&self) -> Option<&'static Part> {
+        match self.part {
+            TaskPart::Volume => None,
+            TaskPart::Axial => Some(&PARTS[0]),
+            TaskPart::Angular => Some(&PARTS[1]),
+        }
+    }
+    fn body_sizes(&self) -> &'static [&'static str] {
+        &BodySizes::PU3RPR
+    }
+    fn joints(&self, pose: P3) -> Vec<f64> {
+        self.robot.joints(pose).to_vec()
+    }
+    fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+        self.robot.velocity_model(pose, limits)
+    }
+    fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene {
+        crate::interference::pu3rpr_scene(&self.robot, pose, sizes)
+    }
+    fn drawing(&self, x: P3, bodies: &BodySizes) -> Drawing {
+        let mut d = Drawing::default();
+        if x.iter().any(|v| !v.is_finite()) {
+            return d;
+        }
+        let (r, g) = (&self.robot, self.robot.geometry());
+        let anchors: Vec<P3> = (0..3).map(|i| r.anchor(i)).collect();
+        d.plate(
+            anchors.iter().map(|a| [a[0], a[1], a[2] - 0.004]).collect(),
+            Role::Plate,
+        );
+        let pts = r.platform_points(x);
+        for (a, p) in anchors.iter().zip(&pts) {
+            let v = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
+            let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let bad = len < g.cable_length[0] || len > g.cable_length[1];
+            d.faults.push(bad);
+            d.sphere(*a, 0.02, Role::Group(0));
+            #[allow(clippy::cast_possible_truncation)]
+            d.cylinder(
+                *a,
+                *p,
+                bodies.cable_radius.max(0.002) as f32,
+                if bad { Role::Fault } else { Role::Group(0) },
+            );
+            d.sphere(*p, 0.012, Role::Link);
+        }
+        let z = x[0];
+        let bad = z < g.cylinder_length[0] || z > g.cylinder_length[1];
+        d.faults.push(bad);
+        // The cylinder: the barrel and the moving rod above it, at the
+        // sizes the interference check uses.
+        let sleeve = bodies.barrel_length.min(z).max(0.0);
+        #[allow(clippy::cast_possible_truncation)]
+        {
+            d.cylinder(
+                [0.0; 3],
+                [0.0, 0.0, sleeve],
+                bodies.barrel_radius.max(0.004) as f32,
+                Role::Link,
+            );
+            d.cylinder(
+                [0.0, 0.0, sleeve],
+                [0.0, 0.0, z],
+                bodies.rod_radius.max(0.003) as f32,
+                if bad { Role::Fault } else { Role::Group(1) },
+            );
+        }
+        d.sphere([0.0, 0.0, z], 0.025, Role::Link);
+        d.plate(pts.to_vec(), Role::Plate);
+        d
+    }
+    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError> {
+        crate::mechanism::measure(self, pose, m)
+    }
+    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
+        crate::mechanism::measure_summary(self, pose, m)
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }
 

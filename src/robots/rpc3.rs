@@ -17,8 +17,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
+use crate::interference::{BodyScene, BodySizes};
 use crate::limits::Limit;
-use crate::polytope::{P3, Zonotope};
+use crate::mechanism::{
+    Actuator, Builtin, CoordKind, Design, Drawing, Kinematics, Measure, Mechanism, Role, Stroke,
+    TaskCoord, design_field,
+};
+use crate::polytope::{P3, PolytopeIndices, Zonotope};
 use crate::robots::KinematicsError;
 
 /// Geometry of the 3-RPC (defaults: paper sec. 4.1, docs/MODEL.md, *Mechanisms*).
@@ -193,54 +198,7 @@ pub struct Leg {
     pub angle: f64,
 }
 
-/// Workspace box (docs/MODEL.md, *Mechanisms*: a 0.15 m square around the axis, z ∈ [0.4, 0.6] m).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Workspace {
-    /// Lower corner, m.
-    pub min: P3,
-    /// Upper corner, m.
-    pub max: P3,
-}
-
-impl Default for Workspace {
-    fn default() -> Self {
-        Self {
-            min: [-0.075, -0.075, 0.4],
-            max: [0.075, 0.075, 0.6],
-        }
-    }
-}
-
-impl Workspace {
-    /// A box, checked: finite, within ±1e3 m and `min ≤ max` on every axis.
-    pub fn new(min: P3, max: P3) -> Result<Self, InputError> {
-        for (a, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
-            for v in [min[a], max[a]] {
-                if !v.is_finite() {
-                    return Err(InputError::NonFinite {
-                        what: "workspace bound",
-                        value: v,
-                    });
-                }
-                if v.abs() > crate::robots::MAX_POSE {
-                    return Err(InputError::OutOfRange {
-                        what: "workspace bound",
-                        value: v,
-                        range: "within ±1e3 m",
-                    });
-                }
-            }
-            if min[a] > max[a] {
-                return Err(InputError::Workspace {
-                    axis,
-                    min: min[a],
-                    max: max[a],
-                });
-            }
-        }
-        Ok(Self { min, max })
-    }
-}
+pub use crate::mechanism::Workspace;
 
 /// The 3-RPC manipulator.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -523,6 +481,276 @@ impl Rpc3 {
     ) -> Result<Indices, KinematicsError> {
         let model = self.velocity_model(p, actuation, limits)?;
         Ok(model.indices(kind)?)
+    }
+}
+
+/// The 3-RPC as a [`Mechanism`]: the manipulator and its actuated joints.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Rpc3Mechanism {
+    /// The manipulator.
+    pub robot: Rpc3,
+    /// Its actuated joints.
+    pub actuation: Actuation,
+}
+
+impl Rpc3Mechanism {
+    /// The 3-RPC with `geometry`, checked, and `actuation`.
+    ///
+    /// # Errors
+    /// As [`Rpc3::new`].
+    pub fn new(geometry: Rpc3Geometry, actuation: Actuation) -> Result<Self, InputError> {
+        Ok(Self {
+            robot: Rpc3::new(geometry)?,
+            actuation,
+        })
+    }
+
+    fn from_design(v: &serde_json::Value) -> Result<Box<dyn Mechanism>, InputError> {
+        Ok(Box::new(Self::new(
+            design_field(v, "geometry")?,
+            design_field(v, "actuation")?,
+        )?))
+    }
+}
+
+/// The registry's entry ([`crate::robots::BUILTINS`]).
+pub const BUILTIN: Builtin = Builtin {
+    id: "rpc3",
+    default: || Box::new(Rpc3Mechanism::default()),
+    from_design: Rpc3Mechanism::from_design,
+};
+
+const TASK: [TaskCoord; 3] = [
+    TaskCoord {
+        name: "x",
+        unit: "m",
+        kind: CoordKind::Axial,
+        range: (-0.15, 0.15),
+    },
+    TaskCoord {
+        name: "y",
+        unit: "m",
+        kind: CoordKind::Axial,
+        range: (-0.15, 0.15),
+    },
+    TaskCoord {
+        name: "z",
+        unit: "m",
+        kind: CoordKind::Axial,
+        range: (0.3, 0.8),
+    },
+];
+
+impl Kinematics for Rpc3Mechanism {
+    type Solved = [Leg; 3];
+    fn solve(&self, pose: P3) -> Result<[Leg; 3], KinematicsError> {
+        self.robot.inverse_kinematics(pose)
+    }
+    fn check_bodies(
+        &self,
+        legs: &[Leg; 3],
+        pose: P3,
+        sizes: &BodySizes,
+    ) -> Result<(), KinematicsError> {
+        crate::interference::check_rpc3_legs(&self.robot, legs, pose, sizes)
+    }
+    fn mixed(&self, legs: &[Leg; 3], _: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
+        Rpc3::mixed_zonotope_of(legs, self.actuation, limits)
+    }
+    fn model(
+        &self,
+        _: &[Leg; 3],
+        pose: P3,
+        limits: &[Limit],
+    ) -> Result<VelocityModel, KinematicsError> {
+        self.robot.velocity_model(pose, self.actuation, limits)
+    }
+}
+
+impl Mechanism for Rpc3Mechanism {
+    fn id(&self) -> &'static str {
+        "rpc3"
+    }
+    fn title(&self) -> &'static str {
+        "3-RPC"
+    }
+    fn describe(&self, polytope: PolytopeKind) -> String {
+        format!("3-RPC, {} actuation, {polytope} polytope", self.actuation)
+    }
+    fn task(&self) -> &'static [TaskCoord; 3] {
+        &TASK
+    }
+    fn volume_unit(&self) -> &'static str {
+        "(m/s)^3"
+    }
+    fn reach(&self) -> &'static str {
+        "the leg-length limits"
+    }
+    fn variant(&self) -> Option<String> {
+        Some(format!("{} actuation", self.actuation))
+    }
+    fn pose_text(&self, p: P3) -> String {
+        format!("p = ({}, {}, {}) m", p[0], p[1], p[2])
+    }
+    fn limits_order(&self) -> String {
+        format!("{} actuation (prismatic first)", self.actuation)
+    }
+    fn workspace(&self) -> Workspace {
+        Workspace::default()
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &Rpc3Geometry::PARAMS
+    }
+    fn param_label(&self, name: &str) -> (&'static str, &'static str) {
+        let label = match name {
+            "r_a" => "base radius r_a",
+            "r_b" => "platform radius r_b",
+            "leg_min" => "leg min",
+            "leg_max" => "leg max",
+            _ => "",
+        };
+        (label, "m")
+    }
+    fn param(&self, name: &str) -> Option<f64> {
+        self.robot.geometry.get(name)
+    }
+    fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError> {
+        let mut g = self.robot.geometry.clone();
+        for &(name, v) in values {
+            g.set(name, v)?;
+        }
+        Ok(Box::new(Self::new(g, self.actuation)?))
+    }
+    fn design_with(&self, values: &[(&str, f64)]) -> Result<Design, InputError> {
+        let mut g = self.robot.geometry.clone();
+        for &(name, v) in values {
+            g.set(name, v)?;
+        }
+        Ok(Design {
+            id: self.id().into(),
+            value: serde_json::json!({ "geometry": g, "actuation": self.actuation, }),
+        })
+    }
+    fn geometry_json(&self) -> serde_json::Value {
+        serde_json::to_value(&self.robot.geometry).unwrap_or_default()
+    }
+    fn design(&self) -> Design {
+        Design {
+            id: "rpc3".into(),
+            value: serde_json::json!({
+                "geometry": self.geometry_json(),
+                "actuation": self.actuation,
+            }),
+        }
+    }
+    fn actuators(&self) -> Vec<Actuator> {
+        let limits = self.actuation.default_limits();
+        let p = (0..3).map(|i| (format!("ḋ{}", i + 1), "prismatic", ActuatorKind::Prismatic));
+        let r = (0..3).map(|i| (format!("θ̇{}", i + 1), "revolute", ActuatorKind::Revolute));
+        let names: Vec<_> = match self.actuation {
+            Actuation::Prismatic => p.collect(),
+            Actuation::Revolute => r.collect(),
+            Actuation::Mixed => p.chain(r).collect(),
+        };
+        names
+            .into_iter()
+            .zip(limits)
+            .map(|((name, group, kind), limit)| Actuator {
+                name,
+                group,
+                kind,
+                limit,
+            })
+            .collect()
+    }
+    fn body_sizes(&self) -> &'static [&'static str] {
+        &BodySizes::RPC3
+    }
+    fn joints(&self, pose: P3) -> Vec<f64> {
+        let legs = self.robot.legs(pose);
+        let (d, t) = (legs.map(|l| l.length), legs.map(|l| l.angle));
+        match self.actuation {
+            Actuation::Prismatic => d.to_vec(),
+            Actuation::Revolute => t.to_vec(),
+            Actuation::Mixed => d.into_iter().chain(t).collect(),
+        }
+    }
+    fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+        self.robot.velocity_model(pose, self.actuation, limits)
+    }
+    fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene {
+        crate::interference::rpc3_scene(&self.robot, pose, sizes)
+    }
+    fn drawing(&self, p: P3, bodies: &BodySizes) -> Drawing {
+        let mut d = Drawing::default();
+        if p.iter().any(|v| !v.is_finite()) {
+            return d;
+        }
+        let g = self.robot.geometry();
+        let legs = self.robot.legs(p);
+        let prismatic = matches!(self.actuation, Actuation::Prismatic | Actuation::Mixed);
+        let revolute = matches!(self.actuation, Actuation::Revolute | Actuation::Mixed);
+        let base: Vec<P3> = legs
+            .iter()
+            .map(|l| [l.base[0], l.base[1], -0.004])
+            .collect();
+        d.plate(base, Role::Plate);
+        for l in &legs {
+            let bad = l.length < g.leg_min || l.length > g.leg_max;
+            d.faults.push(bad);
+            // Revolute joint at a_i with its axis e_i (group colour when actuated).
+            let rev = if revolute {
+                Role::Group(usize::from(prismatic))
+            } else {
+                Role::Link
+            };
+            d.sphere(l.base, 0.022, rev);
+            let e = l.axis;
+            let h = 0.06;
+            d.cylinder(
+                [
+                    l.base[0] - h * e[0],
+                    l.base[1] - h * e[1],
+                    l.base[2] - h * e[2],
+                ],
+                [
+                    l.base[0] + h * e[0],
+                    l.base[1] + h * e[1],
+                    l.base[2] + h * e[2],
+                ],
+                0.008,
+                rev,
+            );
+            // The prismatic leg a_i → leg end (group colour when actuated).
+            let leg = if bad {
+                Role::Fault
+            } else if prismatic {
+                Role::Group(0)
+            } else {
+                Role::Link
+            };
+            // Drawn at the size the interference check uses.
+            #[allow(clippy::cast_possible_truncation)]
+            d.cylinder(l.base, l.leg_end, bodies.leg_radius.max(0.004) as f32, leg);
+            // The cylindrical joint: a slide along e_i to the platform point.
+            d.sphere(l.leg_end, 0.016, Role::Link);
+            d.cylinder(l.leg_end, l.platform_point, 0.006, Role::Link);
+        }
+        d.plate(legs.iter().map(|l| l.platform_point).collect(), Role::Plate);
+        d.strokes.push(Stroke::Axes {
+            origin: p,
+            length: 0.08,
+        });
+        d
+    }
+    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError> {
+        crate::mechanism::measure(self, pose, m)
+    }
+    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
+        crate::mechanism::measure_summary(self, pose, m)
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }
 

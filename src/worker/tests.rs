@@ -349,14 +349,12 @@ fn the_worker_thread_survives_a_panicking_step() {
 
 fn atlas_task(id: u64, counts: [usize; 2], grid: [usize; 3]) -> Request {
     use crate::atlas::{AtlasJob, Vary};
-    use crate::robots::rpc3::{Actuation, Rpc3Geometry, Workspace};
+    use crate::mechanism::Mechanism;
+    use crate::robots::rpc3::{Actuation, Rpc3Mechanism, Workspace};
     Request::start(AtlasTask {
         id,
         job: AtlasJob {
-            design: crate::atlas::Design::Rpc3 {
-                geometry: Rpc3Geometry::default(),
-                actuation: Actuation::Mixed,
-            },
+            design: Rpc3Mechanism::default().design(),
             vary: [
                 Vary::parse(&format!("r_b=0.15:0.25:{}", counts[0])).unwrap(),
                 Vary::parse(&format!("r_a=0.45:0.55:{}", counts[1])).unwrap(),

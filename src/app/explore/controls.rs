@@ -2,6 +2,7 @@
 //! and per actuator), geometry, the paper's presets, the velocity view.
 
 use crate::limits::Limit;
+use crate::mechanism::Actuator;
 use crate::robots::rpc3::Actuation;
 
 use crate::app::ManipulabApp;
@@ -39,9 +40,9 @@ fn group_limits(
     group: &str,
     names: &[String],
     unit: &str,
-    lims: &mut [Limit],
+    lims: &mut [&mut Limit],
 ) {
-    let Some(first) = lims.first().copied() else {
+    let Some(first) = lims.first().map(|l| **l) else {
         return;
     };
     egui::Grid::new(format!("{id}-group"))
@@ -50,7 +51,7 @@ fn group_limits(
             let mut g = first;
             if limit_row(ui, group, unit, &mut g) {
                 for l in lims.iter_mut() {
-                    *l = g;
+                    **l = g;
                 }
             }
         });
@@ -70,14 +71,30 @@ fn group_limits(
     });
 }
 
+/// The contiguous groups of `actuators`: (name, first, end).
+fn groups_of(actuators: &[Actuator]) -> Vec<(&'static str, usize, usize)> {
+    let mut groups: Vec<(&'static str, usize, usize)> = Vec::new();
+    for (i, a) in actuators.iter().enumerate() {
+        match groups.last_mut() {
+            Some((g, _, end)) if *g == a.group => *end = i + 1,
+            _ => groups.push((a.group, i, i + 1)),
+        }
+    }
+    groups
+}
+
 pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let s = &mut app.state.settings;
     ui.heading("Robot");
     ui.horizontal(|ui| {
-        ui.selectable_value(&mut s.robot, RobotKind::Rpc3, RobotKind::Rpc3.label());
-        ui.selectable_value(&mut s.robot, RobotKind::Pu3rpr, RobotKind::Pu3rpr.label());
+        for r in RobotKind::ALL {
+            ui.selectable_value(&mut s.robot, r, r.label());
+        }
     });
-    if s.robot == RobotKind::Rpc3 {
+    let kind = s.kind();
+    let actuators = kind.actuators();
+    let groups = groups_of(&actuators);
+    if kind.design().value.get("actuation").is_some() {
         ui.horizontal(|ui| {
             ui.label("Actuation");
             for a in Actuation::ALL {
@@ -85,7 +102,16 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             }
         });
     } else {
-        ui.label("Actuation: 3 cables + 1 cylinder (redundant)");
+        let each: Vec<String> = groups
+            .iter()
+            .map(|(g, a, b)| format!("{} {g}", b - a))
+            .collect();
+        let redundant = if actuators.len() > kind.task().len() {
+            " (redundant)"
+        } else {
+            ""
+        };
+        ui.label(format!("Actuation: {}{redundant}", each.join(" + ")));
     }
 
     ui.separator();
@@ -107,39 +133,28 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
 
     ui.separator();
     ui.heading("Joint speed limits");
-    match s.robot {
-        RobotKind::Rpc3 => {
-            let prismatic = matches!(s.actuation, Actuation::Prismatic | Actuation::Mixed);
-            let revolute = matches!(s.actuation, Actuation::Revolute | Actuation::Mixed);
-            if prismatic {
-                let names: Vec<String> = (1..=3).map(|i| format!("ḋ{i}")).collect();
-                group_limits(
-                    ui,
-                    "rpc3-p",
-                    "prismatic (all)",
-                    &names,
-                    "m/s",
-                    &mut s.rpc3_prismatic,
-                );
+    {
+        // The actuation may have changed above.
+        let kind = s.kind();
+        let actuators = kind.actuators();
+        let mut limits = s.limits_mut();
+        for (group, first, end) in groups_of(&actuators) {
+            let names: Vec<String> = actuators[first..end]
+                .iter()
+                .map(|a| a.name.clone())
+                .collect();
+            let unit = actuators[first].kind.unit();
+            let id = format!("{}-{group}", kind.id());
+            if end - first > 1 {
+                let label = format!("{group} (all)");
+                if let Some(group) = limits.get_mut(first..end) {
+                    group_limits(ui, &id, &label, &names, unit, group);
+                }
+            } else if let Some(l) = limits.get_mut(first) {
+                egui::Grid::new(id).num_columns(4).show(ui, |ui| {
+                    limit_row(ui, &format!("{group} {}", names[0]), unit, l);
+                });
             }
-            if revolute {
-                let names: Vec<String> = (1..=3).map(|i| format!("θ̇{i}")).collect();
-                group_limits(
-                    ui,
-                    "rpc3-r",
-                    "revolute (all)",
-                    &names,
-                    "rad/s",
-                    &mut s.rpc3_revolute,
-                );
-            }
-        }
-        RobotKind::Pu3rpr => {
-            let names: Vec<String> = (1..=3).map(|i| format!("l̇{i}")).collect();
-            group_limits(ui, "pu-c", "cables (all)", &names, "m/s", &mut s.pu_cables);
-            egui::Grid::new("pu-cyl").num_columns(4).show(ui, |ui| {
-                limit_row(ui, "cylinder ḋ", "m/s", &mut s.pu_cylinder);
-            });
         }
     }
 
@@ -150,26 +165,22 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             ui.label(unit);
             ui.end_row();
         };
-        egui::Grid::new("geometry")
-            .num_columns(3)
-            .show(ui, |ui| match s.robot {
-                RobotKind::Rpc3 => {
-                    let g = &mut s.rpc3_geometry;
-                    drag(ui, "base radius r_a", &mut g.r_a, "m");
-                    drag(ui, "platform radius r_b", &mut g.r_b, "m");
-                    drag(ui, "leg min", &mut g.leg_min, "m");
-                    drag(ui, "leg max", &mut g.leg_max, "m");
+        egui::Grid::new("geometry").num_columns(3).show(ui, |ui| {
+            // The speeds that are parameters are the limits above.
+            for &name in kind.params() {
+                if kind.speed_param(name).is_some() {
+                    continue;
                 }
-                RobotKind::Pu3rpr => {
-                    let g = &mut s.pu_geometry;
-                    drag(ui, "anchor radius", &mut g.base_radius, "m");
-                    drag(ui, "platform radius", &mut g.platform_radius, "m");
-                    drag(ui, "cable min", &mut g.cable_length[0], "m");
-                    drag(ui, "cable max", &mut g.cable_length[1], "m");
-                    drag(ui, "cylinder min", &mut g.cylinder_length[0], "m");
-                    drag(ui, "cylinder max", &mut g.cylinder_length[1], "m");
+                let (label, unit) = kind.param_label(name);
+                let Some(mut v) = s.param(name) else {
+                    continue;
+                };
+                drag(ui, label, &mut v, unit);
+                if s.param(name) != Some(v) {
+                    s.set_param(name, v);
                 }
-            });
+            }
+        });
     });
 
     egui::CollapsingHeader::new("Bodies (interference)")
@@ -188,19 +199,11 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             };
             let b = &mut s.bodies;
             egui::Grid::new("bodies").num_columns(3).show(ui, |ui| {
-                match s.robot {
-                    RobotKind::Rpc3 => drag(ui, "leg radius", &mut b.leg_radius),
-                    RobotKind::Pu3rpr => {
-                        drag(ui, "cable radius", &mut b.cable_radius);
-                        drag(ui, "barrel radius", &mut b.barrel_radius);
-                        drag(ui, "barrel length", &mut b.barrel_length);
-                        drag(ui, "rod radius", &mut b.rod_radius);
+                for &name in kind.body_sizes() {
+                    if let Some(v) = b.slot(name) {
+                        drag(ui, &name.replace('_', " "), v);
                     }
                 }
-                drag(ui, "base thickness", &mut b.base_thickness);
-                drag(ui, "platform thickness", &mut b.platform_thickness);
-                drag(ui, "joint length", &mut b.joint_length);
-                drag(ui, "margin", &mut b.margin);
             });
             ui.weak("A pose interferes when two bodies come closer than the margin; the maps, the GMI and the planner leave it out.");
             if ui.button("default sizes").clicked() {

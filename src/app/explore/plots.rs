@@ -50,7 +50,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         }
     });
     let s = app.derived.shown().clone();
-    let (zi, plane) = crate::app::plot_jobs::axes(s.robot);
+    let (zi, plane) = crate::app::plot_jobs::axes(&s);
     let ranges = s.pose_ranges();
     // Side by side, or stacked (a narrow window), each as tall as fits.
     let stacked = app.plots_stack();

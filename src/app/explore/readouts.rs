@@ -47,8 +47,8 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 "m",
                 if multi { "ζ" } else { "ι" },
                 &r.indices.summary,
-                r.units.volume,
-                r.units.speed,
+                &r.units.volume,
+                &r.units.speed,
             );
             ui.label(format!(
                 "{} vertices, {} facets",
@@ -69,7 +69,7 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                         "{}: m = {} {}",
                         g.name,
                         num(g.volume),
-                        r.units.volume
+                        &r.units.volume
                     ));
                 });
             }
@@ -79,17 +79,28 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     ui.colored_label(rgb(palette::CONSISTENT), "■");
                     ui.strong("Consistent polytope");
                 });
-                summary_rows(ui, "m_c", "ι_c", c, r.units.volume, r.units.speed);
+                summary_rows(ui, "m_c", "ι_c", c, &r.units.volume, &r.units.speed);
             } else if app.derived.shown().display.consistent {
                 ui.label("Consistent polytope: unbounded or empty here");
             }
-            if let (Some(ax), Some(an)) = (&r.axial, &r.angular) {
+            if !r.parts.is_empty() {
                 ui.add_space(4.0);
-                ui.strong("Axial (ż)");
-                ui.label(format!("m_axial = {} m/s", num(ax.volume)));
-                ui.strong("Angular (α̇, β̇)");
-                ui.label(format!("m_angular = {} rad²/s²", num(an.volume)));
-                ui.label(format!("ζ_angular = {}", num(an.dexterity)));
+            }
+            for p in &r.parts {
+                let mut title = p.name.to_owned();
+                if let Some(first) = title.get_mut(..1) {
+                    first.make_ascii_uppercase();
+                }
+                ui.strong(format!("{title} ({})", p.rows));
+                ui.label(format!(
+                    "m_{} = {} {}",
+                    p.name,
+                    num(p.indices.volume),
+                    p.unit
+                ));
+                if p.indices.dim > 1 {
+                    ui.label(format!("ζ_{} = {}", p.name, num(p.indices.dexterity)));
+                }
             }
         }
     }
@@ -150,7 +161,7 @@ pub(crate) fn vertex_text(
     acts: &[Actuator],
     e: &Evaluation,
 ) -> String {
-    let unit = e.readout.as_ref().map_or("", |r| r.units.speed);
+    let unit = e.readout.as_ref().map_or("", |r| r.units.speed.as_str());
     let coords: Vec<String> = rows
         .iter()
         .zip(v.point)
