@@ -92,10 +92,12 @@ fn atlas(c: &mut Criterion) {
 /// The per-pose clearance the atlas and `gmi` run at every sample, beside
 /// the per-pose velocity model and polytope volume it joins.
 fn clearance(c: &mut Criterion) {
-    use manipulab::interference::{BodySizes, check_pu3rpr, check_rpc3, rpc3_scene};
+    use manipulab::interference::BodySizes;
     use manipulab::mechanism::{Measure, Mechanism};
     use manipulab::robots::pu3rpr::Pu3rpr;
+    use manipulab::robots::pu3rpr::check_interference as check_pu3rpr;
     use manipulab::robots::rpc3::Rpc3Mechanism;
+    use manipulab::robots::rpc3::{body_scene as rpc3_scene, check_interference as check_rpc3};
     let robot = Rpc3::default();
     let m = Rpc3Mechanism::default();
     let pu = Pu3rpr::default();

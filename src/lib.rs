@@ -1,27 +1,16 @@
-#![doc = include_str!("../README.md")]
+//! manipulab's interactive app (egui, eframe, wgpu) over its science core,
+//! [`manipulab_core`], whose modules it re-exports so that one path names
+//! each thing (`manipulab::polytope::Zonotope`). The command line is the
+//! `manipulab-cli` crate; the browser entry is `manipulab-web`. The
+//! repository's docs/ARCHITECTURE.md describes the layers.
 
-pub mod analysis;
+#[cfg(not(target_arch = "wasm32"))]
+pub use manipulab_core::textfile;
+pub use manipulab_core::{
+    ActuatorGroup, ActuatorKind, Indices, InputError, KinematicsError, Limit, PolytopeKind,
+    TaskRow, VelocityModel, analysis, atlas, document, error, indices, interference, limits,
+    mechanism, numfmt, parallel, planning, polytope, robots, worker,
+};
+
 #[cfg(feature = "app")]
 pub mod app;
-pub mod atlas;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod cli;
-pub mod document;
-pub mod error;
-pub mod indices;
-pub mod interference;
-pub mod limits;
-pub mod mechanism;
-pub mod numfmt;
-pub mod parallel;
-pub mod planning;
-pub mod polytope;
-pub mod robots;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod textfile;
-pub mod worker;
-
-pub use error::InputError;
-pub use indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
-pub use limits::Limit;
-pub use robots::KinematicsError;

@@ -1,10 +1,10 @@
 //! The `manipulab` binary: the desktop app (no arguments, or `app`) and the
-//! command line (`index`, `gmi`, `plan`), whose whole logic is
-//! [`manipulab::cli::execute`].
+//! command line (`index`, `gmi`, `atlas`, `plan`), whose whole logic is
+//! [`manipulab_cli::execute`].
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {
-    use manipulab::cli::{Invocation, execute};
+    use manipulab_cli::{Invocation, execute};
     use std::io::Write as _;
 
     match execute(std::env::args_os()) {
@@ -19,7 +19,7 @@ fn main() {
 }
 
 #[cfg(all(not(target_arch = "wasm32"), feature = "app"))]
-fn app(args: &manipulab::cli::AppArgs) {
+fn app(args: &manipulab_cli::AppArgs) {
     let initial = args.settings.as_deref().map(|path| {
         // Bounded (a device reports no size and never ends), and strict:
         // a key the state has not is an error, not ignored.
@@ -44,21 +44,21 @@ fn app(args: &manipulab::cli::AppArgs) {
             }
         }
     });
-    if let Some(why) = manipulab::cli::no_display(|k| std::env::var_os(k)) {
+    if let Some(why) = manipulab_cli::no_display(|k| std::env::var_os(k)) {
         eprintln!("error: {why}");
         std::process::exit(1);
     }
     if let Err(e) = manipulab::app::run_native(initial, tour) {
         eprintln!(
             "error: could not open the app: {}",
-            manipulab::cli::app_error(&e.to_string())
+            manipulab_cli::app_error(&e.to_string())
         );
         std::process::exit(1);
     }
 }
 
 #[cfg(all(not(target_arch = "wasm32"), not(feature = "app")))]
-fn app(_args: &manipulab::cli::AppArgs) {
+fn app(_args: &manipulab_cli::AppArgs) {
     eprintln!("error: this build has no app (built without the `app` feature)");
     std::process::exit(2);
 }

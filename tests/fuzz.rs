@@ -1,5 +1,5 @@
 //! The fuzz suite (issue #13): generated command lines through the CLI's
-//! own entry point ([`manipulab::cli::execute`], in this process), and
+//! own entry point ([`manipulab_cli::execute`], in this process), and
 //! generated states through the app's loaders (a settings file or shared
 //! state, a link's URL fragment, the saved state), then two frames of the
 //! app. Each must give a result with only finite numbers or one error
@@ -19,7 +19,7 @@
 
 mod common;
 
-use manipulab::cli::{Invocation, Outcome, execute};
+use manipulab_cli::{Invocation, Outcome, execute};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence};
 use serde_json::Value;

@@ -412,8 +412,7 @@ fn gain_variant_runs() {
 }
 
 #[test]
-fn review_regressions() {
-    // A feasible plan with V far above any fixed penalty is still a plan.
+fn a_plan_whose_cost_is_far_above_any_fixed_penalty_is_still_a_plan() {
     let sc = Scenario {
         stages: 5,
         n: 1000.0,
@@ -427,7 +426,10 @@ fn review_regressions() {
     assert!(dp.cost > 1000.0, "{}", dp.cost);
     let bf = solve(&p, Method::Brute, &GaParams::default());
     assert_relative_eq!(dp.cost, bf.cost, max_relative = 1e-12);
-    // A fixed end carries no genes, and DP, brute force and the GA agree.
+}
+
+/// A fixed end carries no genes, and DP, brute force and the GA agree.
+fn fixed_end() -> Arc<Problem> {
     let mut m = Meshgrid::beta(Scenario {
         stages: 5,
         n: 1.0,
@@ -436,7 +438,12 @@ fn review_regressions() {
     m.levels = 7;
     m.free = vec![(2, [-0.1, 0.1])];
     m.fixed_end = true;
-    let p = Arc::new(Problem::Meshgrid(m.grid().unwrap()));
+    Arc::new(Problem::Meshgrid(m.grid().unwrap()))
+}
+
+#[test]
+fn a_fixed_end_carries_no_genes_and_dp_brute_force_and_the_ga_agree() {
+    let p = fixed_end();
     assert_eq!(p.genes(), 4);
     let dp = solve(&p, Method::Dp, &GaParams::default());
     let bf = solve(&p, Method::Brute, &GaParams::default());
@@ -450,10 +457,17 @@ fn review_regressions() {
         last[2].abs() < 1e-12,
         "the end is pinned to the start level β = 0"
     );
-    // Short or out-of-range genomes map to a path instead of panicking.
+}
+
+#[test]
+fn short_or_out_of_range_genomes_map_to_a_path_instead_of_panicking() {
+    let p = fixed_end();
     let _ = p.evaluate(&[]);
     let _ = p.evaluate(&[u16::MAX; 9]);
-    // Too many k_d levels and stall = 0 are refused.
+}
+
+#[test]
+fn too_many_kd_levels_and_a_stall_of_zero_are_refused() {
     let np = NullSpace {
         scenario: Scenario::default(),
         xi: Xi::Ones,
@@ -464,7 +478,7 @@ fn review_regressions() {
     assert!(np.validate().is_err());
     assert!(
         Planner::new(
-            p,
+            fixed_end(),
             Method::Ga,
             &GaParams {
                 stall: 0,
@@ -518,7 +532,10 @@ fn planner_runs_on_a_named_worker_thread_and_progress_serialises() {
 /// and it costs no less.
 #[test]
 fn the_planner_avoids_a_node_made_interfering_on_purpose() {
-    use manipulab::interference::{BodySizes, check_pu3rpr, pu3rpr_scene};
+    use manipulab::interference::BodySizes;
+    use manipulab::robots::pu3rpr::{
+        body_scene as pu3rpr_scene, check_interference as check_pu3rpr,
+    };
     let mesh_with = |bodies: BodySizes| {
         let sc = Scenario {
             stages: 8,

@@ -306,12 +306,32 @@ mod tests {
 
     #[test]
     fn the_gmi_the_tour_cites_is_the_models() {
-        // The GMI step quotes the model's Table 2 values (tests/paper_tables.rs
-        // computes them on the 41³ grid) beside the printed ones.
+        // The GMI step quotes the paper's Table 2 beside this model's GMIs,
+        // each rounded as the text writes it: the model's are computed here
+        // (the paper's model, joint limits only, on the 41³ grid of `gmi`).
         let t = builtin().unwrap();
         let s = t.steps.iter().find(|s| s.text.contains("GMI")).unwrap();
-        for printed in ["0.241", "0.238", "0.954", "0.217", "0.211", "3.09"] {
+        for printed in ["0.241", "0.238", "0.954"] {
             assert!(s.text.contains(printed), "{printed} in {:?}", s.text);
+        }
+        let robot = crate::robots::rpc3::Rpc3::default();
+        for (a, digits) in [
+            (Actuation::Prismatic, 3),
+            (Actuation::Revolute, 3),
+            (Actuation::Mixed, 2),
+        ] {
+            let g = crate::analysis::rpc3_gmi(
+                &robot,
+                a,
+                &a.default_limits(),
+                crate::PolytopeKind::Sum,
+                crate::mechanism::Workspace::default(),
+                [41, 41, 41],
+                &|_, _| {},
+            )
+            .unwrap();
+            let model = format!("{:.*}", digits, g.gmi);
+            assert!(s.text.contains(&model), "{a}: {model} in {:?}", s.text);
         }
     }
 

@@ -155,9 +155,10 @@ mod entry {
                 // A script that fails to load raises a plain Event, not an
                 // ErrorEvent.
                 Closure::<dyn FnMut(_)>::new(move |e: web_sys::Event| {
-                    let why = e
-                        .dyn_ref::<web_sys::ErrorEvent>()
-                        .map_or_else(|| "worker.js failed to load".to_owned(), |e| e.message());
+                    let why = e.dyn_ref::<web_sys::ErrorEvent>().map_or_else(
+                        || "worker.js failed to load".to_owned(),
+                        web_sys::ErrorEvent::message,
+                    );
                     *failed.borrow_mut() = Some(why);
                     wake();
                 })
@@ -673,7 +674,7 @@ mod entry {
     /// The page's script reports that the WebGPU device it watches was lost
     /// (`window.manipulab_gpu_device.lost`, index.html).
     #[wasm_bindgen]
-    pub fn webgpu_lost(why: String) {
+    pub fn webgpu_lost(why: &str) {
         let why = why.trim_end_matches('.');
         gpu_lost(&format!("WebGPU device lost: {why}"), WEBGPU_WAIT_MS);
     }
@@ -743,11 +744,11 @@ mod entry {
                         wake();
                     }
                     Err(e) => {
-                        app.add_notice(&format!("⚠ the tour in this link could not be used: {e}"))
+                        app.add_notice(&format!("⚠ the tour in this link could not be used: {e}"));
                     }
                 },
                 Some(Err(e)) => {
-                    app.add_notice(&format!("⚠ the tour in this link could not be loaded: {e}"))
+                    app.add_notice(&format!("⚠ the tour in this link could not be loaded: {e}"));
                 }
                 None => {}
             }

@@ -1,0 +1,295 @@
+//! Value parsers for the flags, and the flags `index` and `gmi` share.
+
+use std::str::FromStr;
+
+use clap::Args;
+use manipulab_core::interference::BodySizes;
+use manipulab_core::mechanism::{Builtin, Design, Mechanism};
+use manipulab_core::robots::pu3rpr::TaskPart;
+use manipulab_core::robots::rpc3::Actuation;
+use manipulab_core::{Limit, PolytopeKind};
+
+use super::output::{Failure, usage};
+
+#[derive(Debug, Args)]
+pub(super) struct Common {
+    /// Mechanism: rpc3 (the 3-RPC of sec. 4) or pu3rpr (the cable platform of sec. 8).
+    #[arg(long, default_value = "rpc3")]
+    pub(super) robot: Robot,
+    /// Actuated joints of the 3-RPC: prismatic, revolute or mixed (all six).
+    #[arg(long, default_value = "mixed")]
+    pub(super) actuation: Actuation,
+    /// Speed limits, one per actuator, prismatic first: V for ±V, or MIN:MAX
+    /// (m/s for prismatic, rad/s for revolute), each within ±1e9 and, unless
+    /// 0 (a locked actuator), at least 1e-12 wide. Default: 0.25 m/s, 0.5 rad/s
+    /// (3-RPC); cables 0.5 m/s and cylinder 0.25 m/s (PU-3RPR, l1, l2, l3, d).
+    /// pu3rpr: the geometry's cable_speed and cylinder_speed (--geometry,
+    /// or the atlas's --vary) set these same limits, so neither may be
+    /// given with --limits.
+    #[arg(long, value_name = "V1,V2,…", allow_hyphen_values = true)]
+    pub(super) limits: Option<LimitList>,
+    /// Polytope: sum (the paper's Minkowski sum) or consistent (the
+    /// intersection every actuator can follow; beyond the paper).
+    #[arg(long, default_value = "sum")]
+    pub(super) polytope: PolytopeKind,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub(super) json: bool,
+    /// Geometry, NAME=VALUE pairs (m, m/s) over the defaults. rpc3: r_a,
+    /// r_b, leg_min, leg_max. pu3rpr: base_radius, platform_radius,
+    /// cable_min, cable_max, cylinder_min, cylinder_max, cable_speed,
+    /// cylinder_speed. Lengths within (0, 1e3] m.
+    #[arg(long, value_name = "NAME=V,…")]
+    pub(super) geometry: Option<GeometryList>,
+    /// Body sizes and the interference margin, NAME=VALUE pairs in m over
+    /// the defaults: leg_radius (0.015), cable_radius (0.003),
+    /// barrel_radius (0.03), barrel_length (0.2), rod_radius (0.012),
+    /// base_thickness (0.01), platform_thickness (0.01), joint_length
+    /// (0.05), margin (0.005). A pose
+    /// whose bodies come closer than the margin interferes.
+    #[arg(long, value_name = "NAME=V,…")]
+    pub(super) bodies: Option<GeometryList>,
+}
+
+impl Common {
+    /// The mechanism `--robot` names with the variant the flags choose
+    /// (`--actuation`, and `index` for a part of the task space), at its
+    /// default geometry.
+    pub(super) fn base(&self, index: Option<TaskPart>) -> Result<Box<dyn Mechanism>, Failure> {
+        let mut value = serde_json::json!({ "actuation": self.actuation });
+        if let Some(part) = index {
+            value["part"] = serde_json::json!(part);
+        }
+        Design {
+            id: self.robot.0.id.to_owned(),
+            value,
+        }
+        .build()
+        .map_err(|e| usage(&format!("--robot: {e}")))
+    }
+
+    /// The geometry `--geometry` sets, over the defaults of `base`.
+    pub(super) fn mechanism(&self, base: &dyn Mechanism) -> Result<Box<dyn Mechanism>, Failure> {
+        base.with_params(&self.params())
+            .map_err(|e| usage(&format!("--geometry: {e}")))
+    }
+
+    /// The parameters `--geometry` sets.
+    pub(super) fn params(&self) -> Vec<(&str, f64)> {
+        self.geometry
+            .iter()
+            .flat_map(|l| &l.0)
+            .map(|(n, v)| (n.as_str(), *v))
+            .collect()
+    }
+
+    /// The speed limits: `--limits`, one per actuator of `base`, or the
+    /// defaults of the mechanism `--geometry` makes (its speeds may be
+    /// parameters).
+    pub(super) fn limits(&self, base: &dyn Mechanism) -> Result<Vec<Limit>, Failure> {
+        let speed = |n: &&str| base.speed_param(n).is_some();
+        if self.limits.is_some()
+            && let Some(name) = self
+                .geometry
+                .iter()
+                .flat_map(|l| &l.0)
+                .map(|(n, _)| n.as_str())
+                .find(speed)
+        {
+            return Err(speed_conflict("--geometry", name, base));
+        }
+        let n = base.actuators().len();
+        match &self.limits {
+            // The defaults depend on the geometry where a speed is one of
+            // its parameters.
+            None if base.params().iter().any(|p| base.speed_param(p).is_some()) => {
+                Ok(self.mechanism(base)?.default_limits())
+            }
+            None => Ok(base.default_limits()),
+            Some(LimitList(l)) if l.len() == n => Ok(l.clone()),
+            Some(LimitList(l)) => Err(usage(&format!(
+                "--limits needs {n} values for {}, got {}",
+                base.limits_order(),
+                l.len()
+            ))),
+        }
+    }
+
+    /// The body sizes: the defaults with `--bodies` over them, each one
+    /// the mechanism's bodies use.
+    pub(super) fn bodies(&self, base: &dyn Mechanism) -> Result<BodySizes, Failure> {
+        bodies(
+            self.bodies.as_ref(),
+            base.body_sizes(),
+            &format!("the {}", base.title()),
+        )
+    }
+}
+
+/// A built-in mechanism, by its name (`rpc3`, `pu3rpr`).
+#[derive(Clone, Copy)]
+pub(super) struct Robot(pub(super) &'static Builtin);
+
+impl std::fmt::Debug for Robot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.0.id)
+    }
+}
+
+/// `--limits` beside a speed that `flag` sets: one line.
+pub(super) fn speed_conflict(flag: &str, name: &str, m: &dyn Mechanism) -> Failure {
+    usage(&format!(
+        "{flag} {name} and --limits both set the {}'s speed limits: give one of them ({name} sets its actuators to ±V when --limits is not given)",
+        m.title()
+    ))
+}
+
+/// Body sizes: the defaults with `list` over them, each a size that `own`
+/// (the robot's) names, so that none is silently unused.
+pub(super) fn bodies(
+    list: Option<&GeometryList>,
+    own: &[&str],
+    robot: &str,
+) -> Result<BodySizes, Failure> {
+    let mut b = BodySizes::default();
+    for (name, v) in list.iter().flat_map(|l| &l.0) {
+        b.set(name, *v)
+            .map_err(|e| usage(&format!("--bodies: {e}")))?;
+        if !own.contains(&name.as_str()) {
+            return Err(usage(&format!(
+                "--bodies: {name} is not a body of {robot} (its sizes: {})",
+                own.join(", ")
+            )));
+        }
+    }
+    Ok(b)
+}
+
+impl FromStr for Robot {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        manipulab_core::robots::builtin(s).map(Self).map_err(|_| {
+            let ids: Vec<&str> = manipulab_core::robots::BUILTINS
+                .iter()
+                .map(|b| b.id)
+                .collect();
+            let (last, rest) = ids.split_last().unwrap_or((&"", &[]));
+            format!(
+                "unknown robot '{s}' (expected {} or {last})",
+                rest.join(", ")
+            )
+        })
+    }
+}
+
+pub(super) fn number(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    if v.is_finite() {
+        // `+ 0.0`: a negative zero is zero (it would print as -0 and
+        // fail sign checks downstream).
+        Ok(v + 0.0)
+    } else {
+        Err(format!("'{s}' is not a finite number"))
+    }
+}
+
+/// Exactly `N` comma-separated finite numbers.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Numbers<const N: usize>(pub(super) [f64; N]);
+
+impl<const N: usize> FromStr for Numbers<N> {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(',').collect();
+        if parts.len() != N {
+            return Err(format!(
+                "needs {N} comma-separated numbers, got {}",
+                parts.len()
+            ));
+        }
+        let mut out = [0.0; N];
+        for (o, p) in out.iter_mut().zip(parts) {
+            *o = number(p)?;
+        }
+        Ok(Self(out))
+    }
+}
+
+/// Three positive integers.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Counts(pub(super) [usize; 3]);
+
+impl FromStr for Counts {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(',').collect();
+        if parts.len() != 3 {
+            return Err(format!(
+                "needs 3 comma-separated counts, got {}",
+                parts.len()
+            ));
+        }
+        let mut out = [0; 3];
+        for (o, p) in out.iter_mut().zip(parts) {
+            *o = p
+                .trim()
+                .parse()
+                .map_err(|_| format!("'{p}' is not a whole number"))?;
+            if *o == 0 {
+                return Err("grid counts must be at least 1, got 0".to_owned());
+            }
+        }
+        Ok(Self(out))
+    }
+}
+
+/// Geometry overrides: `NAME=VALUE`, comma-separated (the names are
+/// checked against the robot's when it is built).
+#[derive(Clone, Debug)]
+pub(super) struct GeometryList(pub(super) Vec<(String, f64)>);
+
+impl FromStr for GeometryList {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        s.split(',')
+            .map(|item| {
+                let (name, v) = item
+                    .split_once('=')
+                    .ok_or_else(|| format!("'{item}' is not NAME=VALUE"))?;
+                Ok((name.trim().to_owned(), number(v)?))
+            })
+            .collect::<Result<Vec<_>, String>>()
+            .map(Self)
+    }
+}
+
+/// Limits: `V` (symmetric ±V) or `MIN:MAX`, comma-separated.
+#[derive(Clone, Debug)]
+pub(super) struct LimitList(pub(super) Vec<Limit>);
+
+impl FromStr for LimitList {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        s.split(',')
+            .map(|item| {
+                let lim = match item.split_once(':') {
+                    Some((lo, hi)) => Limit::new(number(lo)?, number(hi)?),
+                    None => {
+                        let v = number(item)?;
+                        if v < 0.0 {
+                            return Err(format!(
+                                "limit '{item}' is negative (give V for ±V, or MIN:MAX)"
+                            ));
+                        }
+                        Limit::symmetric(v)
+                    }
+                };
+                lim.map_err(|e| format!("limit '{item}': {e}"))
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Self)
+    }
+}

@@ -1,0 +1,185 @@
+//! `manipulab gmi`: the global manipulability index (eq. 4.6).
+
+use std::fmt::Write as _;
+
+use clap::Args;
+use manipulab_core::PolytopeKind;
+use manipulab_core::mechanism::{CoordKind, Measure, Mechanism, Workspace};
+use manipulab_core::numfmt::fixed;
+use manipulab_core::robots::pu3rpr::TaskPart;
+use serde_json::json;
+
+use super::args::{Common, Counts, Numbers};
+use super::output::{Failure, fail, limits_json, usage};
+
+#[derive(Debug, Args)]
+pub(super) struct GmiArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Grid counts along x, y, z (cell midpoints are sampled); at most 1e7
+    /// samples in all.
+    #[arg(long, value_name = "NX,NY,NZ", default_value = "41,41,41")]
+    grid: Counts,
+    /// Workspace box: X0,X1,Y0,Y1,Z0,Z1 in metres (rpc3; default the
+    /// paper's, a 0.15 m square around the axis and z ∈ [0.4, 0.6]), or
+    /// Z0,Z1,ALPHA0,ALPHA1,BETA0,BETA1 in m and rad (pu3rpr; default
+    /// z ∈ [0.45, 0.65], α and β within ±0.35).
+    #[arg(long, value_name = "X0,X1,Y0,Y1,Z0,Z1", allow_hyphen_values = true)]
+    workspace: Option<Numbers<6>>,
+    /// pu3rpr: which m is averaged: volume (the whole task polytope),
+    /// axial (ż) or angular (α̇, β̇).
+    #[arg(long)]
+    index: Option<TaskPart>,
+}
+
+/// `--actuation` is the 3-RPC's, `--index` the PU-3RPR's.
+pub(super) fn check_applicable(a: &GmiArgs, given: &dyn Fn(&str) -> bool) -> Result<(), Failure> {
+    robot_flags(&a.common, a.index.is_some(), given)
+}
+
+/// The flags one robot has and the other has not: a variant flag applies
+/// to the mechanisms whose design has that field.
+pub(super) fn robot_flags(
+    c: &Common,
+    index: bool,
+    given: &dyn Fn(&str) -> bool,
+) -> Result<(), Failure> {
+    let design = c.base(None)?.design().value;
+    if given("actuation") && design.get("actuation").is_none() {
+        return Err(usage(
+            &"--actuation applies to --robot rpc3 only (the PU-3RPR has one actuation: three cables and the cylinder)",
+        ));
+    }
+    if index && design.get("part").is_none() {
+        return Err(usage(
+            &"--index applies to --robot pu3rpr only (the 3-RPC's m is its polytope's volume)",
+        ));
+    }
+    Ok(())
+}
+
+/// The workspace `--workspace` gives, else the mechanism's default.
+pub(super) fn workspace(
+    given: Option<Numbers<6>>,
+    m: &dyn Mechanism,
+) -> Result<Workspace, Failure> {
+    match given {
+        None => Ok(m.workspace()),
+        Some(Numbers(w)) => {
+            Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))
+        }
+    }
+}
+
+/// The unit of `m` over the mechanism's measured part.
+pub(super) fn m_unit(m: &dyn Mechanism) -> &'static str {
+    m.measured_part().map_or(m.volume_unit(), |p| p.unit)
+}
+
+/// The JSON's head: the mechanism, its geometry and what `m` is. A
+/// mechanism whose task rows mix units names the part `m` measures; one
+/// with one unit names its variant and the polytope.
+fn head(m: &dyn Mechanism, polytope: PolytopeKind) -> serde_json::Value {
+    let mut v = json!({ "robot": m.id(), "geometry": m.geometry_json() });
+    if m.parts().is_empty() {
+        design_fields(&mut v, m);
+        v["polytope"] = json!(polytope.to_string());
+    } else {
+        v["index"] = json!(m.measured_part().map_or("volume", |p| p.name));
+        if polytope != PolytopeKind::Sum {
+            v["polytope"] = json!(polytope.to_string());
+        }
+    }
+    v
+}
+
+/// The design's fields but its geometry (its variant), into `v`.
+pub(super) fn design_fields(v: &mut serde_json::Value, m: &dyn Mechanism) {
+    if let serde_json::Value::Object(fields) = m.design().value {
+        for (k, f) in fields {
+            if k != "geometry" {
+                v[k] = f;
+            }
+        }
+    }
+}
+
+/// Run `gmi` over the mechanism's poses.
+pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
+    let c = &a.common;
+    let base = c.base(a.index)?;
+    let limits = c.limits(&*base)?;
+    let bodies = c.bodies(&*base)?;
+    let grid = a.grid.0;
+    let workspace = workspace(a.workspace, &*base)?;
+    let bar = progress_bar(grid);
+    let progress = |done: usize, _: usize| bar.set_position(done as u64);
+    let start = web_time::Instant::now();
+    let m = c.mechanism(&*base)?;
+    let measure = Measure::new(&*m, &limits, c.polytope, Some(&bodies)).map_err(|e| usage(&e))?;
+    let g = manipulab_core::analysis::gmi(&*m, &measure, workspace, grid, &progress)
+        .map_err(|e| fail(&e))?;
+    let mut v = head(&*m, c.polytope);
+    let names: Vec<&str> = m.task().iter().map(|t| t.name).collect();
+    let over = if names == ["x", "y", "z"] {
+        String::new()
+    } else {
+        format!(" over ({})", names.join(", "))
+    };
+    let title = format!(
+        "{}, {}×{}×{} grid{over}",
+        m.describe(c.polytope),
+        grid[0],
+        grid[1],
+        grid[2]
+    );
+    let unit = m_unit(&*m);
+    bar.finish_and_clear();
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    if c.json {
+        v["limits"] = limits_json(&limits);
+        v["gmi"] = json!(g.gmi);
+        v["samples"] = json!(g.samples);
+        v["bodies"] = json!(bodies);
+        v["excluded"] = json!(g.excluded);
+        v["excluded_interference"] = json!(g.excluded_interference);
+        v["singular"] = json!(g.singular);
+        v["grid"] = json!(g.grid);
+        v["workspace"] = json!({"min": g.workspace.min, "max": g.workspace.max});
+        v["wall_ms"] = json!(wall_ms);
+        v["units"] = json!({ "gmi": unit });
+        if m.task().iter().any(|t| t.kind == CoordKind::Angular) {
+            v["units"]["workspace"] = json!(m.task().map(|t| t.unit));
+        }
+        return Ok(format!("{v:#}\n"));
+    }
+    let mut o = String::new();
+    let _ = writeln!(o, "{title}");
+    let _ = writeln!(
+        o,
+        "  GMI       {:>12}  {unit}  mean of m, eq. 4.6",
+        fixed(g.gmi, 6)
+    );
+    let _ = writeln!(o, "  samples   {:>12}", g.samples);
+    let _ = writeln!(o, "  excluded  {:>12}  (outside {})", g.excluded, m.reach());
+    let _ = writeln!(
+        o,
+        "  interfering {:>10}  (two bodies closer than {} m)",
+        g.excluded_interference,
+        fixed(bodies.margin, 6)
+    );
+    let _ = writeln!(o, "  singular  {:>12}", g.singular);
+    let _ = writeln!(o, "  wall time {:>12.1}  ms", wall_ms);
+    Ok(o)
+}
+
+fn progress_bar(grid: [usize; 3]) -> indicatif::ProgressBar {
+    let samples = grid.iter().fold(1usize, |a, &n| a.saturating_mul(n));
+    let bar = indicatif::ProgressBar::new(samples as u64);
+    if samples < 20_000 {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(super::output::bar_style("samples"));
+    bar.set_message("gmi");
+    bar
+}

@@ -1,0 +1,284 @@
+//! `manipulab index`: the indices at one pose.
+
+use std::fmt::Write as _;
+
+use clap::Args;
+use manipulab_core::interference::{BodySizes, Clearance};
+use manipulab_core::mechanism::Mechanism;
+use manipulab_core::numfmt::fixed;
+use manipulab_core::polytope::PolytopeIndices;
+use manipulab_core::{Indices, Limit, PolytopeKind};
+use serde_json::{Value, json};
+
+use super::args::{Common, Numbers};
+use super::output::{Failure, add_indices_json, fail, limits_json};
+
+#[derive(Debug, Args)]
+pub(super) struct IndexArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Pose: platform position X,Y,Z in metres (rpc3), or Z,ALPHA,BETA in
+    /// metres and radians (pu3rpr).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pose: Numbers<3>,
+}
+
+/// `--actuation` chooses among the 3-RPC's joints; the PU-3RPR has one
+/// actuation.
+pub(super) fn check_applicable(a: &IndexArgs, given: &dyn Fn(&str) -> bool) -> Result<(), Failure> {
+    super::gmi::robot_flags(&a.common, false, given)
+}
+
+/// Run `index`: a mechanism whose task rows have one unit gets one table;
+/// one whose rows mix units gets its parts' too.
+pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
+    let c = &a.common;
+    let base = c.base(None)?;
+    let limits = c.limits(&*base)?;
+    let pose = a.pose.0;
+    let m = c.mechanism(&*base)?;
+    let model = m.velocity_model(pose, &limits).map_err(|e| fail(&e))?;
+    let i = model.indices(c.polytope).map_err(|e| fail(&e))?;
+    let parts = if m.parts().is_empty() {
+        Vec::new()
+    } else {
+        let z = model.mixed_polytope().map_err(|e| fail(&e))?;
+        m.parts()
+            .iter()
+            .map(|p| Ok((p, z.project(p.rows)?.summary())))
+            .collect::<Result<Vec<_>, manipulab_core::polytope::PolytopeError>>()
+            .map_err(|e| fail(&e))?
+    };
+    let bodies = c.bodies(&*base)?;
+    let clearance = m.bodies(pose, &bodies).min_clearance();
+    if !parts.is_empty() {
+        return Ok(mixed_units(
+            c,
+            &*m,
+            pose,
+            &limits,
+            &model,
+            &i,
+            &parts,
+            &bodies,
+            clearance.as_ref(),
+        ));
+    }
+    if c.json {
+        let mut v = json!({ "robot": m.id(), "geometry": m.geometry_json() });
+        super::gmi::design_fields(&mut v, &*m);
+        v["pose"] = json!(pose);
+        v["polytope"] = json!(c.polytope.to_string());
+        v["limits"] = limits_json(&limits);
+        let (task, volume) = (m.task()[0].unit, super::gmi::m_unit(&*m));
+        v["units"] = json!({"task": format!("{task}/s"), "volume": volume, "yoshikawa": volume, "mu": format!("{task}/s")});
+        add_indices_json(&mut v, &i);
+        add_clearance_json(&mut v, &bodies, clearance.as_ref());
+        return Ok(format!("{v:#}\n"));
+    }
+    let mut o = index_table(c, &*m, pose, &i);
+    o.push_str(&clearance_line(&bodies, clearance.as_ref()));
+    Ok(o)
+}
+
+/// `min_clearance` (m), its pair, and `interference` (the pair closer
+/// than the margin, or null).
+fn add_clearance_json(v: &mut Value, bodies: &BodySizes, c: Option<&Clearance>) {
+    let hit = c.filter(|c| c.distance < bodies.margin);
+    v["bodies"] = json!(bodies);
+    v["min_clearance"] = json!(c.map(|c| c.distance));
+    v["clearance_pair"] = json!(c.map(|c| c.pair));
+    v["interference"] = json!(hit.map(|c| c.pair));
+}
+
+fn clearance_line(bodies: &BodySizes, c: Option<&Clearance>) -> String {
+    match c {
+        None => String::new(),
+        Some(c) if c.distance < bodies.margin => format!(
+            "  INTERFERENCE: {} and {} are {} m apart (margin {} m)\n",
+            c.pair[0],
+            c.pair[1],
+            fixed(c.distance, 6),
+            fixed(bodies.margin, 6)
+        ),
+        Some(c) => format!(
+            "  clearance {:>9} m        smallest, between {} and {} (margin {} m)\n",
+            fixed(c.distance, 6),
+            c.pair[0],
+            c.pair[1],
+            fixed(bodies.margin, 6)
+        ),
+    }
+}
+
+fn index_table(c: &Common, m: &dyn Mechanism, pose: [f64; 3], i: &Indices) -> String {
+    let s = &i.summary;
+    let poly = match c.polytope {
+        PolytopeKind::Sum => "Minkowski-sum polytope",
+        PolytopeKind::Consistent => "consistent (intersection) polytope",
+    };
+    let dex = if i.group_volumes.len() > 1 {
+        "ζ"
+    } else {
+        "ι"
+    };
+    let mut o = String::new();
+    let variant = m.variant().map_or(String::new(), |v| format!("{v}, "));
+    let _ = writeln!(o, "{}, {variant}{}, {poly}", m.title(), m.pose_text(pose));
+    let _ = writeln!(o, "  conventional (limit-scaled Jacobian)");
+    let _ = writeln!(
+        o,
+        "    w     {:>12}  (m/s)^3  Yoshikawa, eq. 2.1",
+        fixed(i.yoshikawa, 6)
+    );
+    let _ = writeln!(
+        o,
+        "    κ⁻¹   {:>12}           inverse condition number, eq. 2.3",
+        fixed(i.inv_condition, 6)
+    );
+    let _ = writeln!(o, "  new (∞-norm polytope)");
+    let _ = writeln!(
+        o,
+        "    m     {:>12}  (m/s)^3  volume, eq. 3.5",
+        fixed(s.volume, 6)
+    );
+    let _ = writeln!(
+        o,
+        "    μmin  {:>12}  m/s      distance to the boundary, eq. 3.1",
+        fixed(s.mu_min, 6)
+    );
+    let _ = writeln!(
+        o,
+        "    μmax  {:>12}  m/s      farthest vertex, eq. 3.2",
+        fixed(s.mu_max, 6)
+    );
+    let _ = writeln!(
+        o,
+        "    {dex}     {:>12}           dexterity μmin/μmax, eq. 3.3/3.5",
+        fixed(s.dexterity, 6)
+    );
+    let _ = writeln!(
+        o,
+        "    origin {} inside; {} vertices, {} facets",
+        if s.origin_inside {
+            "strictly"
+        } else {
+            "NOT strictly"
+        },
+        s.vertices,
+        s.facets
+    );
+    let _ = writeln!(o, "  per group (own zonotope)");
+    for g in &i.group_volumes {
+        let _ = writeln!(o, "    {:<10}{:>12}  (m/s)^3", g.name, fixed(g.volume, 6));
+    }
+    o
+}
+
+fn summary_json(s: &PolytopeIndices) -> Value {
+    json!({
+        "volume": s.volume,
+        "mu_min": s.mu_min,
+        "mu_max": s.mu_max,
+        "dexterity": s.dexterity,
+        "origin_inside": s.origin_inside,
+    })
+}
+
+/// `index` of a mechanism whose task rows mix units: the whole polytope
+/// and its parts'.
+#[allow(clippy::too_many_arguments)]
+fn mixed_units(
+    c: &Common,
+    m: &dyn Mechanism,
+    pose: [f64; 3],
+    limits: &[Limit],
+    model: &manipulab_core::VelocityModel,
+    i: &Indices,
+    parts: &[(&manipulab_core::mechanism::Part, PolytopeIndices)],
+    bodies: &BodySizes,
+    clearance: Option<&Clearance>,
+) -> String {
+    if c.json {
+        let mut v = json!({
+            "robot": m.id(),
+            "geometry": m.geometry_json(),
+            "pose": pose,
+            "joints": m.joints(pose),
+            "polytope": c.polytope.to_string(),
+            "limits": limits_json(limits),
+        });
+        for (p, s) in parts {
+            v[p.name] = summary_json(s);
+        }
+        let task: Vec<String> = m.task().iter().map(|t| format!("{}/s", t.unit)).collect();
+        v["units"] = json!({ "task": task, "volume": m.volume_unit() });
+        for (p, _) in parts {
+            v["units"][p.name] = json!(p.unit);
+        }
+        add_indices_json(&mut v, i);
+        add_clearance_json(&mut v, bodies, clearance);
+        return format!("{v:#}\n");
+    }
+    let rows: Vec<&str> = model.task_rows.iter().map(|r| r.name.as_str()).collect();
+    let s = &i.summary;
+    let mut o = String::new();
+    let _ = writeln!(o, "{}, {}", m.title(), m.pose_text(pose));
+    let _ = writeln!(o, "  conventional (limit-scaled J_f = J⁺; mixed units)");
+    let _ = writeln!(o, "    w     {:>12}", fixed(i.yoshikawa, 6));
+    let _ = writeln!(o, "    κ⁻¹   {:>12}", fixed(i.inv_condition, 6));
+    let _ = writeln!(
+        o,
+        "  task-velocity polytope J_f · box(l̇) in ({})",
+        rows.join(", ")
+    );
+    let _ = writeln!(
+        o,
+        "    m     {:>12}  {}",
+        fixed(s.volume, 6),
+        pretty(m.volume_unit())
+    );
+    let _ = writeln!(
+        o,
+        "    ι     {:>12}  (mixed units: read the parts below)",
+        fixed(s.dexterity, 6)
+    );
+    for (p, s) in parts {
+        let names: Vec<&str> = p
+            .rows
+            .iter()
+            .filter_map(|&r| rows.get(r).copied())
+            .collect();
+        let label = format!("{} ({})", p.name, names.join(", "));
+        let measure = ["length", "area", "volume"][p.rows.len().clamp(1, 3) - 1];
+        let mu = m.task()[p.rows[0]].unit;
+        let _ = writeln!(
+            o,
+            "  {}{measure:<6} {:>10} {}μmin {} {}μmax {} {}ι {}",
+            pad(&label, 16),
+            fixed(s.volume, 6),
+            pad(&pretty(p.unit), 9),
+            fixed(s.mu_min, 6),
+            pad(&format!("{mu}/s"), 7),
+            fixed(s.mu_max, 6),
+            pad(&format!("{mu}/s"), 7),
+            fixed(s.dexterity, 6)
+        );
+    }
+    o.push_str(&clearance_line(bodies, clearance));
+    o
+}
+
+/// A unit with its powers as superscripts (`rad^2/s^2` → `rad²/s²`).
+fn pretty(unit: &str) -> String {
+    unit.replace("^2", "²").replace("^3", "³")
+}
+
+/// `s` padded with spaces to `width` columns (combining marks take none).
+fn pad(s: &str, width: usize) -> String {
+    let columns = s
+        .chars()
+        .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+        .count();
+    format!("{s}{}", " ".repeat(width.saturating_sub(columns)))
+}

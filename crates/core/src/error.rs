@@ -1,0 +1,172 @@
+//! The leaf error of the science core: malformed numeric input. Every
+//! message names the offending value. Each layer above has its own error
+//! type that wraps this one (`PolytopeError`, `KinematicsError`,
+//! `AnalysisError`, `PlanError`).
+
+use thiserror::Error;
+
+/// Malformed numeric input: limits, Jacobians, grids.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum InputError {
+    /// A value that must be finite is NaN or infinite.
+    #[error("{what} must be finite, got {value}")]
+    NonFinite {
+        /// Which quantity.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A limit whose lower bound exceeds its upper bound.
+    #[error("limit min {min} is greater than max {max}")]
+    MinAboveMax {
+        /// Lower bound given.
+        min: f64,
+        /// Upper bound given.
+        max: f64,
+    },
+    /// A list of the wrong length.
+    #[error("{what} needs {expected} values, got {got}")]
+    WrongLength {
+        /// Which list.
+        what: &'static str,
+        /// Required length.
+        expected: usize,
+        /// Length given.
+        got: usize,
+    },
+    /// Task-space dimension outside 1..=3.
+    #[error("task dimension must be 1, 2 or 3, got {0}")]
+    Dimension(usize),
+    /// A task row index that does not exist.
+    #[error("task row {row} does not exist in a {dim}-dimensional polytope")]
+    Row {
+        /// Row asked for.
+        row: usize,
+        /// Dimension of the polytope.
+        dim: usize,
+    },
+    /// A grid with a zero count along some axis.
+    #[error("grid counts must be at least 1, got {0:?}")]
+    EmptyGrid([usize; 3]),
+    /// A parameter name the model does not have.
+    #[error("unknown parameter '{name}' (expected one of {known})")]
+    UnknownParameter {
+        /// The name given (at most 40 characters of it).
+        name: String,
+        /// The names the model has.
+        known: &'static str,
+    },
+    /// A value outside the range the model supports.
+    #[error("{what} {} is outside the supported range: {range}", crate::numfmt::short(*value))]
+    OutOfRange {
+        /// Which quantity.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+        /// The range, in words (with its unit).
+        range: &'static str,
+    },
+    /// A job whose size exceeds its bound.
+    #[error("{what} would be {size:e} {unit}, at most {limit:e}")]
+    TooLarge {
+        /// Which job.
+        what: &'static str,
+        /// Its size.
+        size: f64,
+        /// The unit of the size.
+        unit: &'static str,
+        /// The bound.
+        limit: f64,
+    },
+    /// A workspace box with min > max on some axis.
+    #[error("workspace axis {axis}: min {min} is greater than max {max}")]
+    Workspace {
+        /// Axis name.
+        axis: char,
+        /// Lower bound given.
+        min: f64,
+        /// Upper bound given.
+        max: f64,
+    },
+}
+
+/// `message` as one line of at most `max` characters (`max` ≥ 80): line
+/// breaks and other control characters become spaces, and a longer text
+/// keeps its start and end around "… (N characters left out) …", so an
+/// argument of 100 KB is not echoed back whole. Every error the command
+/// line prints and every loaded-state message goes through it.
+pub fn one_line(message: &str, max: usize) -> String {
+    let flat: String = message
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    let n = flat.chars().count();
+    if n <= max {
+        return flat;
+    }
+    let max = max.max(80);
+    let tail_len = max / 5;
+    let head_len = max - tail_len - 40;
+    let head: String = flat.chars().take(head_len).collect();
+    let tail: String = flat.chars().skip(n - tail_len).collect();
+    format!(
+        "{head}… ({} characters left out) …{tail}",
+        n - head_len - tail_len
+    )
+}
+
+/// Largest |coordinate| of a pose (m for positions, rad for angles): far
+/// outside either mechanism's reach, small enough that its squares stay
+/// finite (a pose of 1e300 m reported a leg length of `inf`).
+pub const MAX_POSE: f64 = 1e3;
+
+/// A geometry length (m) checked for the range the model supports:
+/// finite, within `(0, MAX_POSE]` (or `[0, MAX_POSE]` when `zero_ok`).
+pub fn check_length(what: &'static str, v: f64, zero_ok: bool) -> Result<(), InputError> {
+    if !v.is_finite() {
+        return Err(InputError::NonFinite { what, value: v });
+    }
+    let ok = if zero_ok { v >= 0.0 } else { v > 0.0 };
+    if !ok || v > MAX_POSE {
+        return Err(InputError::OutOfRange {
+            what,
+            value: v,
+            range: if zero_ok {
+                "0 ≤ length ≤ 1e3 m"
+            } else {
+                "0 < length ≤ 1e3 m"
+            },
+        });
+    }
+    Ok(())
+}
+
+/// A geometry angle (rad): finite and within ±`MAX_POSE`.
+pub fn check_angle(what: &'static str, v: f64) -> Result<(), InputError> {
+    if !v.is_finite() {
+        return Err(InputError::NonFinite { what, value: v });
+    }
+    if v.abs() > MAX_POSE {
+        return Err(InputError::OutOfRange {
+            what,
+            value: v,
+            range: "|angle| ≤ 1e3 rad",
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod one_line_tests {
+    use super::one_line;
+
+    #[test]
+    fn long_messages_keep_their_ends() {
+        assert_eq!(one_line("a\nb", 300), "a b");
+        let long = format!("start{}end", "x".repeat(10_000));
+        let s = one_line(&long, 300);
+        assert!(s.starts_with("start") && s.ends_with("end"), "{s}");
+        assert!(s.contains("characters left out"));
+        assert!(s.chars().count() <= 300, "{}", s.chars().count());
+    }
+}

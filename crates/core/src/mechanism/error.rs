@@ -1,0 +1,64 @@
+//! Why a pose cannot be evaluated: the error of every mechanism's per-pose
+//! evaluation.
+
+use thiserror::Error;
+
+use crate::error::InputError;
+use crate::polytope::PolytopeError;
+
+/// Why a pose cannot be evaluated.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum KinematicsError {
+    /// A leg or cable would need a length outside its limits.
+    #[error("pose out of reach: {joint} length {length:.4} m is outside [{min}, {max}] m")]
+    OutOfReach {
+        /// Which joint, e.g. "leg 2".
+        joint: String,
+        /// Length the pose needs, m.
+        length: f64,
+        /// Lower limit, m.
+        min: f64,
+        /// Upper limit, m.
+        max: f64,
+    },
+    /// The inverse Jacobian of an actuator group is singular: the platform
+    /// would gain an uncontrolled motion (parallel singularity), so no
+    /// bounded velocity polytope exists.
+    #[error(
+        "singular pose: the {group} inverse Jacobian has |det| = {det:.3e}, the platform is not controllable by that group"
+    )]
+    Singular {
+        /// Actuator group.
+        group: &'static str,
+        /// Determinant of the group's inverse Jacobian.
+        det: f64,
+    },
+    /// Two bodies of the mechanism are closer than the margin at this pose
+    /// (see [`crate::interference`]).
+    #[error(
+        "interference: {} and {} are {} m apart, below the {} m margin",
+        pair[0], pair[1], crate::numfmt::short(*clearance), crate::numfmt::short(*margin)
+    )]
+    Interference {
+        /// The two bodies.
+        pair: [&'static str; 2],
+        /// Their signed distance, m (negative: they overlap).
+        clearance: f64,
+        /// The margin, m.
+        margin: f64,
+    },
+    /// An iterative solve stopped at its iteration limit.
+    #[error("{what} did not converge in {iterations} iterations")]
+    NoConvergence {
+        /// What was being solved.
+        what: &'static str,
+        /// The iteration limit.
+        iterations: usize,
+    },
+    /// Bad numbers in the pose or geometry.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The polytope at this pose cannot be built.
+    #[error(transparent)]
+    Polytope(#[from] PolytopeError),
+}

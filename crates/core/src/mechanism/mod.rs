@@ -1,0 +1,556 @@
+//! The unit everything above the polytope layer takes: a [`Mechanism`].
+//!
+//! A mechanism says what it is (its task coordinates, geometry parameters,
+//! actuators and their groups, default workspace and limits) and what it
+//! does at a pose: its inverse kinematics with the per-group Jacobians as
+//! a [`VelocityModel`], or the reason the pose is out of reach; its bodies,
+//! for the interference check and the 3D view. One per-pose evaluation
+//! ([`Measure`], out of reach → interference → singular or unbounded, in
+//! that order) and one integration over a workspace grid
+//! ([`crate::analysis::integrate`]) serve `index`, `gmi`, the atlas, the
+//! app's readouts, maps and plots, and the worker's tasks.
+//!
+//! The built-ins are listed once, in [`crate::robots::BUILTINS`]; a
+//! mechanism is built from its serialised [`Design`] by that list. The
+//! fast per-pose path is the generic [`measure`], which a mechanism's
+//! [`Kinematics`] feeds (the limbs solved once, then the bodies and the
+//! Jacobians of the same solution).
+
+use std::fmt;
+
+mod error;
+pub use error::KinematicsError;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::InputError;
+use crate::indices::{ActuatorKind, PolytopeKind, VelocityModel};
+use crate::interference::{BodyScene, BodySizes};
+use crate::limits::Limit;
+use crate::polytope::{P3, PolytopeIndices, SlabPolytope, Zonotope};
+
+/// Whether a task coordinate is a position or an angle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CoordKind {
+    /// A position, m.
+    Axial,
+    /// An angle, rad.
+    Angular,
+}
+
+/// One task coordinate of a pose.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaskCoord {
+    /// Its symbol, e.g. `x` or `α`.
+    pub name: &'static str,
+    /// Its unit, `m` or `rad`.
+    pub unit: &'static str,
+    /// Axial or angular.
+    pub kind: CoordKind,
+    /// The range a pose slider spans.
+    pub range: (f64, f64),
+}
+
+/// One actuator.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Actuator {
+    /// Its speed's symbol, e.g. `ḋ1`.
+    pub name: String,
+    /// The group it belongs to, e.g. `prismatic`.
+    pub group: &'static str,
+    /// Prismatic (m/s) or revolute (rad/s).
+    pub kind: ActuatorKind,
+    /// Its default speed limit.
+    pub limit: Limit,
+}
+
+/// A part of the task space whose own polytope an index may use (its
+/// projection on some task rows), for mechanisms whose rows mix units.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Part {
+    /// Its name, e.g. `axial`.
+    pub name: &'static str,
+    /// The task rows it keeps.
+    pub rows: &'static [usize],
+    /// The unit of its polytope's measure, e.g. `m/s`.
+    pub unit: &'static str,
+}
+
+/// A workspace box over a mechanism's three task coordinates.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Workspace {
+    /// Lower corner (m or rad per coordinate).
+    pub min: P3,
+    /// Upper corner.
+    pub max: P3,
+}
+
+impl Default for Workspace {
+    /// The 3-RPC's (docs/MODEL.md, *Mechanisms*: a 0.15 m square around
+    /// the axis, z ∈ [0.4, 0.6] m).
+    fn default() -> Self {
+        Self {
+            min: [-0.075, -0.075, 0.4],
+            max: [0.075, 0.075, 0.6],
+        }
+    }
+}
+
+impl Workspace {
+    /// A box, checked: finite, within ±1e3 and `min ≤ max` on every axis.
+    ///
+    /// # Errors
+    /// The first bad bound, in words.
+    pub fn new(min: P3, max: P3) -> Result<Self, InputError> {
+        for (a, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
+            for v in [min[a], max[a]] {
+                if !v.is_finite() {
+                    return Err(InputError::NonFinite {
+                        what: "workspace bound",
+                        value: v,
+                    });
+                }
+                if v.abs() > crate::error::MAX_POSE {
+                    return Err(InputError::OutOfRange {
+                        what: "workspace bound",
+                        value: v,
+                        range: "within ±1e3 m",
+                    });
+                }
+            }
+            if min[a] > max[a] {
+                return Err(InputError::Workspace {
+                    axis,
+                    min: min[a],
+                    max: max[a],
+                });
+            }
+        }
+        Ok(Self { min, max })
+    }
+}
+
+/// What a 3D view draws: the role of a shape picks its colour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// A passive link or joint.
+    Link,
+    /// The base or the platform plate.
+    Plate,
+    /// An actuator of group `k` (the group's colour).
+    Group(usize),
+    /// A joint beyond its limits.
+    Fault,
+}
+
+/// One shape of a drawing (m; radii as the renderer takes them).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stroke {
+    /// A ball.
+    Sphere {
+        /// Centre.
+        center: P3,
+        /// Radius.
+        radius: f32,
+        /// Colour role.
+        role: Role,
+    },
+    /// A cylinder from `a` to `b`.
+    Cylinder {
+        /// One end.
+        a: P3,
+        /// The other end.
+        b: P3,
+        /// Radius.
+        radius: f32,
+        /// Colour role.
+        role: Role,
+    },
+    /// A flat convex plate through `points`.
+    Plate {
+        /// Its corners, in order.
+        points: Vec<P3>,
+        /// Colour role.
+        role: Role,
+    },
+    /// A frame's three axes at `origin`.
+    Axes {
+        /// Where.
+        origin: P3,
+        /// Their length.
+        length: f64,
+    },
+}
+
+/// What the 3D view draws of a mechanism at a pose, in drawing order, and
+/// which joints are beyond their limits.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Drawing {
+    /// The shapes.
+    pub strokes: Vec<Stroke>,
+    /// One flag per actuated joint: beyond its limits.
+    pub faults: Vec<bool>,
+}
+
+impl Drawing {
+    /// A ball.
+    pub fn sphere(&mut self, center: P3, radius: f32, role: Role) {
+        self.strokes.push(Stroke::Sphere {
+            center,
+            radius,
+            role,
+        });
+    }
+    /// A cylinder.
+    pub fn cylinder(&mut self, a: P3, b: P3, radius: f32, role: Role) {
+        self.strokes.push(Stroke::Cylinder { a, b, radius, role });
+    }
+    /// A plate.
+    pub fn plate(&mut self, points: Vec<P3>, role: Role) {
+        self.strokes.push(Stroke::Plate { points, role });
+    }
+}
+
+/// A mechanism: what it is and what it does at a pose. Object safe; the
+/// built-ins are in [`crate::robots`].
+pub trait Mechanism: Send + Sync + fmt::Debug {
+    /// Its name in the command line and in files, e.g. `rpc3`.
+    fn id(&self) -> &'static str;
+    /// Its name for people, e.g. `3-RPC`.
+    fn title(&self) -> &'static str;
+    /// What it is in a report's first words, e.g. `3-RPC, mixed
+    /// actuation, sum polytope` (the polytope is named when it matters).
+    fn describe(&self, polytope: PolytopeKind) -> String;
+    /// Its variant in words (`mixed actuation`), if it has variants.
+    fn variant(&self) -> Option<String> {
+        None
+    }
+    /// A pose in words for a report's first line, with what it sets (`p =
+    /// (0, 0, 0.5) m`).
+    fn pose_text(&self, pose: P3) -> String;
+    /// Its three task coordinates.
+    fn task(&self) -> &'static [TaskCoord; 3];
+    /// The unit of `m`, the whole task polytope's volume.
+    fn volume_unit(&self) -> &'static str;
+    /// What bounds its reach, in words (`the leg-length limits`).
+    fn reach(&self) -> &'static str;
+    /// Its limits' order, in words for messages (`mixed actuation
+    /// (prismatic first)`).
+    fn limits_order(&self) -> String;
+    /// The default workspace box of `gmi` and the atlas.
+    fn workspace(&self) -> Workspace;
+
+    /// The geometry parameters a design study may set by name.
+    fn params(&self) -> &'static [&'static str];
+    /// A parameter's label for people (`base radius r_a`) and its unit.
+    fn param_label(&self, name: &str) -> (&'static str, &'static str);
+    /// The value of parameter `name`.
+    fn param(&self, name: &str) -> Option<f64>;
+    /// A copy with parameters set, the result checked as a whole.
+    ///
+    /// # Errors
+    /// An unknown name (in words, with the known ones) or a geometry the
+    /// model cannot take.
+    fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError>;
+    /// Its design with parameters set, each name checked but not the
+    /// geometry as a whole (an atlas checks each of its cells).
+    ///
+    /// # Errors
+    /// An unknown name, in words with the known ones.
+    fn design_with(&self, values: &[(&str, f64)]) -> Result<Design, InputError>;
+    /// For a parameter that is a speed limit: the actuators it sets (each
+    /// to ±value), else `None`.
+    fn speed_param(&self, _name: &str) -> Option<std::ops::Range<usize>> {
+        None
+    }
+    /// Its geometry as a serde value (the `geometry` of the JSON reports).
+    fn geometry_json(&self) -> serde_json::Value;
+    /// Its design: the serialised form the registry rebuilds it from.
+    fn design(&self) -> Design;
+
+    /// The actuators, in order (groups contiguous).
+    fn actuators(&self) -> Vec<Actuator>;
+    /// The default limits, one per actuator.
+    fn default_limits(&self) -> Vec<Limit> {
+        self.actuators().into_iter().map(|a| a.limit).collect()
+    }
+    /// The parts of the task space whose projections are reported apart
+    /// (none when every task row has one unit).
+    fn parts(&self) -> &'static [Part] {
+        &[]
+    }
+    /// The part `m` is measured over, if not the whole polytope.
+    fn measured_part(&self) -> Option<&'static Part> {
+        None
+    }
+    /// The body sizes its bodies use.
+    fn body_sizes(&self) -> &'static [&'static str];
+
+    /// The actuator coordinates at `pose`, whether or not within their
+    /// limits (m or rad).
+    fn joints(&self, pose: P3) -> Vec<f64>;
+    /// The velocity model at `pose` with `limits`.
+    ///
+    /// # Errors
+    /// Out of reach, a wrong number of limits, or a singular group.
+    fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError>;
+    /// The bodies at `pose`, as they stand (also out of reach).
+    fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene;
+    /// What the 3D view draws at `pose` (as it stands, also out of
+    /// reach: the joints beyond their limits are faults); nothing at a
+    /// pose that is not finite.
+    fn drawing(&self, pose: P3, sizes: &BodySizes) -> Drawing;
+    /// `m` at `pose` ([`measure`]).
+    ///
+    /// # Errors
+    /// Why the pose has no `m`.
+    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError>;
+    /// `m`, μ and ζ at `pose` ([`measure`]).
+    ///
+    /// # Errors
+    /// Why the pose has none.
+    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError>;
+    /// The mechanism itself, for what only it knows (the PU-3RPR's
+    /// planning, the 3D view's joints).
+    fn as_any(&self) -> &dyn std::any::Any;
+}
+
+/// What a mechanism's kinematics gives the one per-pose evaluation
+/// ([`measure`]): its limbs solved once, then the bodies and the polytope
+/// from that solution.
+pub trait Kinematics {
+    /// The limbs at a pose.
+    type Solved;
+    /// Solve the pose, within the joint limits.
+    ///
+    /// # Errors
+    /// Out of reach, or a bad pose.
+    fn solve(&self, pose: P3) -> Result<Self::Solved, KinematicsError>;
+    /// `Err(Interference)` when two bodies are closer than the margin.
+    ///
+    /// # Errors
+    /// [`KinematicsError::Interference`].
+    fn check_bodies(
+        &self,
+        solved: &Self::Solved,
+        pose: P3,
+        sizes: &BodySizes,
+    ) -> Result<(), KinematicsError>;
+    /// The mixed polytope (Minkowski sum of the groups' zonotopes, eq.
+    /// 3.4–3.5).
+    ///
+    /// # Errors
+    /// Wrong limits, or a singular group.
+    fn mixed(
+        &self,
+        solved: &Self::Solved,
+        pose: P3,
+        limits: &[Limit],
+    ) -> Result<Zonotope, KinematicsError>;
+    /// The velocity model (for the consistent polytope).
+    ///
+    /// # Errors
+    /// As [`Mechanism::velocity_model`].
+    fn model(
+        &self,
+        solved: &Self::Solved,
+        pose: P3,
+        limits: &[Limit],
+    ) -> Result<VelocityModel, KinematicsError>;
+}
+
+/// `Err(Interference)` when two bodies of `scene` are closer than
+/// `margin`.
+///
+/// # Errors
+/// [`KinematicsError::Interference`] naming the pair.
+pub fn check_scene(scene: &BodyScene, margin: f64) -> Result<(), KinematicsError> {
+    match scene.interference(margin) {
+        Some(c) => Err(KinematicsError::Interference {
+            pair: c.pair,
+            clearance: c.distance,
+            margin,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// What `m` is at every pose: the limits, the polytope, the part of the
+/// task space, and the bodies checked for interference.
+#[derive(Clone, Copy, Debug)]
+pub struct Measure<'a> {
+    /// Speed limits, one per actuator.
+    pub limits: &'a [Limit],
+    /// Which polytope gives `m`.
+    pub polytope: PolytopeKind,
+    /// The task rows kept (a [`Part`]'s), or all.
+    pub rows: Option<&'static [usize]>,
+    /// The bodies checked for interference; `None`: the paper's model,
+    /// joint limits only.
+    pub bodies: Option<&'a BodySizes>,
+}
+
+impl<'a> Measure<'a> {
+    /// The measure of `mechanism` (over its measured part), checked: one
+    /// limit per actuator, valid limits and body sizes, and a polytope the
+    /// part can take.
+    ///
+    /// # Errors
+    /// The first bad setting.
+    pub fn new(
+        mechanism: &dyn Mechanism,
+        limits: &'a [Limit],
+        polytope: PolytopeKind,
+        bodies: Option<&'a BodySizes>,
+    ) -> Result<Self, InputError> {
+        let n = mechanism.actuators().len();
+        if limits.len() != n {
+            return Err(InputError::WrongLength {
+                what: "limits",
+                expected: n,
+                got: limits.len(),
+            });
+        }
+        if let Some(b) = bodies {
+            b.validate()?;
+        }
+        let rows = mechanism.measured_part().map(|p| p.rows);
+        if rows.is_some() && polytope == PolytopeKind::Consistent {
+            return Err(InputError::UnknownParameter {
+                name: "consistent".into(),
+                known: "a part of the task space is measured on the sum polytope (--polytope sum)",
+            });
+        }
+        Ok(Self {
+            limits,
+            polytope,
+            rows,
+            bodies,
+        })
+    }
+}
+
+/// The polytope `m` is measured on.
+enum Measured {
+    Zonotope(Zonotope),
+    Slabs(SlabPolytope),
+}
+
+/// The one per-pose evaluation: solve, then interference, then the
+/// polytope (eq. 3.4–3.5, or the consistent one), projected on the part.
+fn polytope<K: Kinematics + ?Sized>(
+    k: &K,
+    pose: P3,
+    m: &Measure<'_>,
+) -> Result<Measured, KinematicsError> {
+    let solved = k.solve(pose)?;
+    if let Some(b) = m.bodies {
+        k.check_bodies(&solved, pose, b)?;
+    }
+    Ok(match m.polytope {
+        PolytopeKind::Sum => {
+            let z = k.mixed(&solved, pose, m.limits)?;
+            Measured::Zonotope(match m.rows {
+                Some(rows) => z.project(rows)?,
+                None => z,
+            })
+        }
+        PolytopeKind::Consistent => {
+            Measured::Slabs(k.model(&solved, pose, m.limits)?.consistent_polytope()?)
+        }
+    })
+}
+
+/// `m` at `pose`: the volume of the measured polytope (eq. 3.5), or why
+/// the pose has none.
+///
+/// # Errors
+/// Out of reach first, then interference, then singular or unbounded.
+pub fn measure<K: Kinematics + ?Sized>(
+    k: &K,
+    pose: P3,
+    m: &Measure<'_>,
+) -> Result<f64, KinematicsError> {
+    Ok(match polytope(k, pose, m)? {
+        Measured::Zonotope(z) => z.volume(),
+        Measured::Slabs(s) => s.volume()?,
+    })
+}
+
+/// `m`, μmin, μmax and ζ at `pose` (eq. 3.1–3.5), as [`measure`].
+///
+/// # Errors
+/// As [`measure`].
+pub fn measure_summary<K: Kinematics + ?Sized>(
+    k: &K,
+    pose: P3,
+    m: &Measure<'_>,
+) -> Result<PolytopeIndices, KinematicsError> {
+    Ok(match polytope(k, pose, m)? {
+        Measured::Zonotope(z) => z.summary(),
+        Measured::Slabs(s) => s.summary()?,
+    })
+}
+
+/// A mechanism in its serialised form: its name and its design, as
+/// `{"rpc3": {...}}`. Built by `Design::build` through the registry
+/// ([`crate::robots::BUILTINS`]; an unknown name is an error there).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Design {
+    /// The mechanism's name ([`Mechanism::id`]).
+    pub id: String,
+    /// Its design (geometry and variant), as the mechanism writes it.
+    pub value: serde_json::Value,
+}
+
+/// One built-in mechanism: its name and how to build it.
+#[derive(Clone, Copy)]
+pub struct Builtin {
+    /// [`Mechanism::id`].
+    pub id: &'static str,
+    /// The default design.
+    pub default: fn() -> Box<dyn Mechanism>,
+    /// From a design's value.
+    pub from_design: fn(&serde_json::Value) -> Result<Box<dyn Mechanism>, InputError>,
+}
+
+impl Serialize for Design {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(1))?;
+        m.serialize_entry(&self.id, &self.value)?;
+        m.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Design {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let map = serde_json::Map::<String, serde_json::Value>::deserialize(d)?;
+        let mut it = map.into_iter();
+        match (it.next(), it.next()) {
+            (Some((id, value)), None) => Ok(Self { id, value }),
+            _ => Err(D::Error::custom(
+                "a design is one mechanism's name with its design",
+            )),
+        }
+    }
+}
+
+/// A design value's field `name`, deserialised (its default when absent).
+///
+/// # Errors
+/// A field of the wrong shape.
+pub fn design_field<T: serde::de::DeserializeOwned + Default>(
+    value: &serde_json::Value,
+    name: &str,
+) -> Result<T, InputError> {
+    match value.get(name) {
+        None => Ok(T::default()),
+        Some(v) => T::deserialize(v).map_err(|e| InputError::UnknownParameter {
+            name: format!("{name}: {}", crate::error::one_line(&e.to_string(), 80)),
+            known: "the design's fields",
+        }),
+    }
+}

@@ -1,0 +1,41 @@
+//! The built-in mechanisms (geometry, inverse kinematics, Jacobians,
+//! velocity models, bodies, drawings) and their registry.
+
+pub mod pu3rpr;
+pub mod rpc3;
+
+use crate::error::InputError;
+pub use crate::error::MAX_POSE;
+pub use crate::mechanism::KinematicsError;
+use crate::mechanism::{Builtin, Design, Mechanism};
+
+/// The built-in mechanisms, in the order menus list them. A new built-in
+/// is its own file in this folder and one line here.
+pub const BUILTINS: [Builtin; 2] = [rpc3::BUILTIN, pu3rpr::BUILTIN];
+
+/// The built-ins' names, for messages.
+pub const BUILTIN_NAMES: &str = "rpc3, pu3rpr";
+
+/// The built-in mechanism named `id`.
+///
+/// # Errors
+/// An unknown name, with the known ones.
+pub fn builtin(id: &str) -> Result<&'static Builtin, InputError> {
+    BUILTINS
+        .iter()
+        .find(|b| b.id == id)
+        .ok_or_else(|| InputError::UnknownParameter {
+            name: id.chars().take(40).collect(),
+            known: BUILTIN_NAMES,
+        })
+}
+
+impl Design {
+    /// The mechanism this design describes, by the registry.
+    ///
+    /// # Errors
+    /// An unknown mechanism or a bad design.
+    pub fn build(&self) -> Result<Box<dyn Mechanism>, InputError> {
+        (builtin(&self.id)?.from_design)(&self.value)
+    }
+}

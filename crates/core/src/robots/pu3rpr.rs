@@ -1,0 +1,991 @@
+//! The PU-3RPR redundant cable platform (paper sec. 8, docs/MODEL.md, *Mechanisms*).
+//!
+//! A vertical cylinder on the base's z axis carries the platform centre
+//! `P_m = (0, 0, z)` through a universal joint; three cables run from base
+//! anchors `S_i` to platform points `P_i`. Pose `x = (z, α, β)` with
+//! `R = R_y(β) R_x(α)`; joints `l = (l_1, l_2, l_3, d)`, `d = z`,
+//! `l_i = |P_m + R P_i − S_i|` (eq. 8.1–8.2). Metres and radians.
+//!
+//! Four actuators drive three degrees of freedom: the inverse Jacobian
+//! `l̇ = J ẋ` is 4×3, and the forward map is its pseudo-inverse
+//! `J_f = J⁺` (3×4). The task rows mix units — `ż` in m/s, `α̇`, `β̇` in
+//! rad/s — so the polytope's volume is in m·rad²/s³ and its axial (`ż`)
+//! and angular (`α̇, β̇`) projections are reported apart (sec. 3.3).
+
+use nalgebra::{DMatrix, Matrix2, Matrix3, SMatrix, Vector2};
+use serde::{Deserialize, Serialize};
+
+use crate::error::InputError;
+use crate::indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
+use crate::interference::{Body, BodyScene, BodyShape, BodySizes, disc, link};
+use crate::limits::Limit;
+use crate::mechanism::{
+    Actuator, Builtin, CoordKind, Design, Drawing, Kinematics, Measure, Mechanism, Part, Role,
+    TaskCoord, Workspace, check_scene, design_field,
+};
+use crate::polytope::{P3, PolytopeIndices, Zonotope};
+use crate::robots::KinematicsError;
+
+/// The 4×3 inverse Jacobian `l̇ = J ẋ`.
+pub type InverseJacobian = SMatrix<f64, 4, 3>;
+/// The 3×4 forward map `ẋ = J_f l̇`, `J_f = J⁺`.
+pub type ForwardJacobian = SMatrix<f64, 3, 4>;
+
+/// Geometry and limits of the PU-3RPR. The paper gives no dimensions; the
+/// defaults (docs/MODEL.md, *Mechanisms*) are inspired by its ref. 31.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Pu3rprGeometry {
+    /// Base anchor radius, m.
+    pub base_radius: f64,
+    /// Platform point radius, m.
+    pub platform_radius: f64,
+    /// Anchor angles `γ_i`, rad.
+    pub gamma: [f64; 3],
+    /// Cable length limits `[l_min, l_max]`, m.
+    pub cable_length: [f64; 2],
+    /// Cylinder stroke limits `[d_min, d_max]`, m.
+    pub cylinder_length: [f64; 2],
+    /// Cable speed limit (symmetric), m/s.
+    pub cable_speed: f64,
+    /// Cylinder speed limit (symmetric), m/s.
+    pub cylinder_speed: f64,
+}
+
+impl Default for Pu3rprGeometry {
+    fn default() -> Self {
+        Self {
+            base_radius: 0.5,
+            platform_radius: 0.2,
+            gamma: [90f64.to_radians(), 210f64.to_radians(), 330f64.to_radians()],
+            cable_length: [0.2, 1.2],
+            cylinder_length: [0.3, 0.8],
+            cable_speed: 0.5,
+            cylinder_speed: 0.25,
+        }
+    }
+}
+
+impl Pu3rprGeometry {
+    /// The parameters a design study may set by name (`--geometry`), in m
+    /// and m/s: anchor and platform radii, cable and cylinder length
+    /// limits, cable and cylinder speed limits.
+    pub const PARAMS: [&'static str; 8] = [
+        "base_radius",
+        "platform_radius",
+        "cable_min",
+        "cable_max",
+        "cylinder_min",
+        "cylinder_max",
+        "cable_speed",
+        "cylinder_speed",
+    ];
+
+    /// The value of parameter `name` (one of [`Self::PARAMS`]).
+    pub fn get(&self, name: &str) -> Option<f64> {
+        match name {
+            "base_radius" => Some(self.base_radius),
+            "platform_radius" => Some(self.platform_radius),
+            "cable_min" => Some(self.cable_length[0]),
+            "cable_max" => Some(self.cable_length[1]),
+            "cylinder_min" => Some(self.cylinder_length[0]),
+            "cylinder_max" => Some(self.cylinder_length[1]),
+            "cable_speed" => Some(self.cable_speed),
+            "cylinder_speed" => Some(self.cylinder_speed),
+            _ => None,
+        }
+    }
+
+    /// Set parameter `name` (one of [`Self::PARAMS`]) to `value`. The
+    /// geometry as a whole is checked by [`Pu3rpr::new`].
+    ///
+    /// # Errors
+    /// An unknown name, in words with the known ones.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), InputError> {
+        let slot = match name {
+            "base_radius" => &mut self.base_radius,
+            "platform_radius" => &mut self.platform_radius,
+            "cable_min" => &mut self.cable_length[0],
+            "cable_max" => &mut self.cable_length[1],
+            "cylinder_min" => &mut self.cylinder_length[0],
+            "cylinder_max" => &mut self.cylinder_length[1],
+            "cable_speed" => &mut self.cable_speed,
+            "cylinder_speed" => &mut self.cylinder_speed,
+            _ => {
+                return Err(InputError::UnknownParameter {
+                    name: name.chars().take(40).collect(),
+                    known: "base_radius, platform_radius, cable_min, cable_max, cylinder_min, cylinder_max, cable_speed, cylinder_speed",
+                });
+            }
+        };
+        *slot = value;
+        Ok(())
+    }
+}
+
+/// Which part of the task-velocity polytope an index uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TaskPart {
+    /// The whole polytope in (ż, α̇, β̇): volume in m·rad²/s³. The default.
+    #[default]
+    Volume,
+    /// The projection on ż: a length in m/s.
+    Axial,
+    /// The projection on (α̇, β̇): an area in rad²/s².
+    Angular,
+}
+
+impl std::str::FromStr for TaskPart {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "volume" => Ok(Self::Volume),
+            "axial" => Ok(Self::Axial),
+            "angular" => Ok(Self::Angular),
+            _ => Err(format!(
+                "unknown index '{s}' (expected volume, axial or angular)"
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for TaskPart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Volume => "volume",
+            Self::Axial => "axial",
+            Self::Angular => "angular",
+        })
+    }
+}
+
+/// Indices of the PU-3RPR at a pose: the whole polytope and its parts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Pu3rprIndices {
+    /// Conventional and new indices of the whole (ż, α̇, β̇) polytope
+    /// (volume in m·rad²/s³).
+    #[serde(flatten)]
+    pub indices: Indices,
+    /// The ż projection (length m/s, μ in m/s).
+    pub axial: PolytopeIndices,
+    /// The (α̇, β̇) projection (area rad²/s², μ in rad/s).
+    pub angular: PolytopeIndices,
+}
+
+/// The PU-3RPR platform.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Pu3rpr {
+    geometry: Pu3rprGeometry,
+}
+
+/// Iteration limit of the forward kinematics' Gauss–Newton solve (it
+/// converges in 3–6 from a nearby guess).
+const FK_ITERATIONS: usize = 50;
+
+fn rot(alpha: f64, beta: f64) -> Matrix3<f64> {
+    Pu3rpr::rotation(alpha, beta)
+}
+
+impl Pu3rpr {
+    /// The platform's orientation `R = R_y(β) R_x(α)` (eq. 8.1).
+    pub fn rotation(alpha: f64, beta: f64) -> Matrix3<f64> {
+        let (sa, ca) = alpha.sin_cos();
+        let (sb, cb) = beta.sin_cos();
+        let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
+        let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
+        ry * rx
+    }
+}
+
+impl Pu3rpr {
+    /// A platform, checked: radii in `(0, 1e3]` m, ordered joint ranges in
+    /// `[0, 1e3]` m, speeds in `(0, 1e9]` m/s, angles within ±1e3 rad.
+    pub fn new(geometry: Pu3rprGeometry) -> Result<Self, InputError> {
+        use crate::error::{check_angle, check_length};
+        let g = &geometry;
+        check_length("base radius", g.base_radius, false)?;
+        check_length("platform radius", g.platform_radius, false)?;
+        for (what, [lo, hi]) in [
+            ("cable length", g.cable_length),
+            ("cylinder length", g.cylinder_length),
+        ] {
+            check_length(what, lo, true)?;
+            check_length(what, hi, true)?;
+            if lo > hi {
+                return Err(InputError::OutOfRange {
+                    what,
+                    value: lo,
+                    range: "minimum ≤ maximum",
+                });
+            }
+        }
+        for (what, v) in [
+            ("cable speed limit", g.cable_speed),
+            ("cylinder speed limit", g.cylinder_speed),
+        ] {
+            Limit::symmetric(v)?;
+            if v <= 0.0 {
+                return Err(InputError::OutOfRange {
+                    what,
+                    value: v,
+                    range: "0 < speed ≤ 1e9 m/s",
+                });
+            }
+        }
+        for &a in &g.gamma {
+            check_angle("anchor angle gamma", a)?;
+        }
+        Ok(Self { geometry })
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &Pu3rprGeometry {
+        &self.geometry
+    }
+
+    /// Base anchor `S_i`, m.
+    pub fn anchor(&self, i: usize) -> P3 {
+        let (s, c) = self.geometry.gamma[i].sin_cos();
+        [
+            self.geometry.base_radius * c,
+            self.geometry.base_radius * s,
+            0.0,
+        ]
+    }
+
+    /// Platform point `P_i` in the platform frame, m.
+    pub fn platform_point(&self, i: usize) -> P3 {
+        let (s, c) = self.geometry.gamma[i].sin_cos();
+        [
+            self.geometry.platform_radius * c,
+            self.geometry.platform_radius * s,
+            0.0,
+        ]
+    }
+
+    /// World positions of the platform points `P_m + R P_i` at pose `x`.
+    pub fn platform_points(&self, x: P3) -> [P3; 3] {
+        let r = rot(x[1], x[2]);
+        std::array::from_fn(|i| {
+            let p = self.platform_point(i);
+            let e = r * nalgebra::Vector3::new(p[0], p[1], p[2]);
+            [e.x, e.y, x[0] + e.z]
+        })
+    }
+
+    /// Cable vectors `c_i = P_m + R P_i − S_i`.
+    fn cables(&self, x: P3) -> [nalgebra::Vector3<f64>; 3] {
+        let pts = self.platform_points(x);
+        std::array::from_fn(|i| {
+            let s = self.anchor(i);
+            nalgebra::Vector3::new(pts[i][0] - s[0], pts[i][1] - s[1], pts[i][2] - s[2])
+        })
+    }
+
+    /// Joint values `(l_1, l_2, l_3, d)` at pose `x = (z, α, β)`, without
+    /// limit checks (eq. 8.2).
+    pub fn joints(&self, x: P3) -> [f64; 4] {
+        let c = self.cables(x);
+        [c[0].norm(), c[1].norm(), c[2].norm(), x[0]]
+    }
+
+    /// Inverse kinematics checked against the joint limits.
+    ///
+    /// # Errors
+    /// A non-finite coordinate, or [`KinematicsError::OutOfReach`] naming
+    /// the first joint outside its limits.
+    pub fn inverse_kinematics(&self, x: P3) -> Result<[f64; 4], KinematicsError> {
+        for v in x {
+            if !v.is_finite() {
+                return Err(InputError::NonFinite {
+                    what: "pose coordinate",
+                    value: v,
+                }
+                .into());
+            }
+            if v.abs() > crate::robots::MAX_POSE {
+                return Err(InputError::OutOfRange {
+                    what: "pose coordinate",
+                    value: v,
+                    range: "|coordinate| ≤ 1e3 (m or rad)",
+                }
+                .into());
+            }
+        }
+        let l = self.joints(x);
+        self.check_joints(&l)?;
+        Ok(l)
+    }
+
+    /// Whether joint values are inside their limits.
+    pub fn check_joints(&self, l: &[f64; 4]) -> Result<(), KinematicsError> {
+        let g = &self.geometry;
+        for (i, &v) in l.iter().enumerate() {
+            let ([lo, hi], name) = if i < 3 {
+                (g.cable_length, format!("cable {}", i + 1))
+            } else {
+                (g.cylinder_length, "cylinder".to_owned())
+            };
+            if !(lo..=hi).contains(&v) {
+                return Err(KinematicsError::OutOfReach {
+                    joint: name,
+                    length: v,
+                    min: lo,
+                    max: hi,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The exact inverse Jacobian `l̇ = J ẋ` (4×3) at any `(z, α, β)`:
+    /// cable row `[K·s_i, (ω_α × E_i)·s_i, (ω_β × E_i)·s_i]` with
+    /// `E_i = R P_i`, `s_i` the unit cable vector, `ω_α = R_y(β) I` and
+    /// `ω_β = J` the angular-velocity directions of `α̇` and `β̇` for
+    /// `R = R_y(β) R_x(α)` (eq. 8.12 is the case β = 0); row 4 is `[1, 0, 0]`.
+    pub fn inverse_jacobian(&self, x: P3) -> InverseJacobian {
+        let r = rot(x[1], x[2]);
+        let (sb, cb) = x[2].sin_cos();
+        let w_alpha = nalgebra::Vector3::new(cb, 0.0, -sb);
+        let w_beta = nalgebra::Vector3::new(0.0, 1.0, 0.0);
+        let cables = self.cables(x);
+        let mut j = InverseJacobian::zeros();
+        for i in 0..3 {
+            let p = self.platform_point(i);
+            let e = r * nalgebra::Vector3::new(p[0], p[1], p[2]);
+            let n = cables[i].norm();
+            let s = if n > 0.0 {
+                cables[i] / n
+            } else {
+                nalgebra::Vector3::zeros()
+            };
+            j[(i, 0)] = s.z;
+            j[(i, 1)] = w_alpha.cross(&e).dot(&s);
+            j[(i, 2)] = w_beta.cross(&e).dot(&s);
+        }
+        j[(3, 0)] = 1.0;
+        j
+    }
+
+    /// The forward map `J_f = J⁺ = (JᵀJ)⁻¹Jᵀ` (3×4).
+    ///
+    /// # Errors
+    /// [`KinematicsError::Singular`] when `J` loses rank.
+    pub fn forward_jacobian(&self, x: P3) -> Result<ForwardJacobian, KinematicsError> {
+        let j = self.inverse_jacobian(x);
+        let jtj = j.transpose() * j;
+        let det = jtj.determinant();
+        let scale: f64 = (0..3).map(|c| jtj[(c, c)]).product();
+        if det.is_nan() || det.abs() <= 1e-12 * scale {
+            return Err(KinematicsError::Singular {
+                group: "cable",
+                det,
+            });
+        }
+        let inv = jtj.try_inverse().ok_or(KinematicsError::Singular {
+            group: "cable",
+            det,
+        })?;
+        Ok(inv * j.transpose())
+    }
+
+    /// Forward kinematics: `z = d`; `(α, β)` by Gauss–Newton least squares
+    /// on the three cable lengths, warm-started at `guess = (α, β)`.
+    /// Consistent joints are matched exactly; inconsistent ones (e.g. after
+    /// a null-space step) give the least-squares pose.
+    ///
+    /// # Errors
+    /// Non-finite input or no convergence in 50 iterations.
+    pub fn forward_kinematics(&self, l: &[f64; 4], guess: [f64; 2]) -> Result<P3, KinematicsError> {
+        for &v in l.iter().chain(&guess) {
+            if !v.is_finite() {
+                return Err(InputError::NonFinite {
+                    what: "joint value",
+                    value: v,
+                }
+                .into());
+            }
+        }
+        let z = l[3];
+        let mut ab = Vector2::new(guess[0], guess[1]);
+        for _ in 0..FK_ITERATIONS {
+            let x = [z, ab.x, ab.y];
+            let q = self.joints(x);
+            let j = self.inverse_jacobian(x);
+            let mut jtj = Matrix2::zeros();
+            let mut jtr = Vector2::zeros();
+            for i in 0..3 {
+                let row = Vector2::new(j[(i, 1)], j[(i, 2)]);
+                let r = q[i] - l[i];
+                jtj += row * row.transpose();
+                jtr += row * r;
+            }
+            let step = jtj.lu().solve(&jtr).ok_or(KinematicsError::Singular {
+                group: "cable",
+                det: 0.0,
+            })?;
+            ab -= step;
+            if step.norm() < 1e-14 {
+                return Ok([z, ab.x, ab.y]);
+            }
+        }
+        Err(KinematicsError::NoConvergence {
+            what: "the PU-3RPR's forward kinematics (Gauss–Newton on α, β)",
+            iterations: FK_ITERATIONS,
+        })
+    }
+
+    /// Joint speed limits, cables first then the cylinder.
+    pub fn default_limits(&self) -> Vec<Limit> {
+        let g = &self.geometry;
+        let c = Limit {
+            min: -g.cable_speed,
+            max: g.cable_speed,
+        };
+        let d = Limit {
+            min: -g.cylinder_speed,
+            max: g.cylinder_speed,
+        };
+        vec![c, c, c, d]
+    }
+
+    /// The velocity model at `x`: task rows `(ż, α̇, β̇)`; groups "cables"
+    /// (3, m/s) and "cylinder" (1, m/s) with forward blocks of `J_f` and
+    /// inverse rows of `J` (for the consistent polytope).
+    pub fn velocity_model(
+        &self,
+        x: P3,
+        limits: &[Limit],
+    ) -> Result<VelocityModel, KinematicsError> {
+        if limits.len() != 4 {
+            return Err(InputError::WrongLength {
+                what: "limits",
+                expected: 4,
+                got: limits.len(),
+            }
+            .into());
+        }
+        self.inverse_kinematics(x)?;
+        let j = self.inverse_jacobian(x);
+        let jf = self.forward_jacobian(x)?;
+        let rows = vec![
+            TaskRow::new("ż", "m/s"),
+            TaskRow::new("α̇", "rad/s"),
+            TaskRow::new("β̇", "rad/s"),
+        ];
+        let groups = vec![
+            ActuatorGroup {
+                name: "cables".into(),
+                kind: ActuatorKind::Prismatic,
+                jacobian: DMatrix::from_fn(3, 3, |r, c| jf[(r, c)]),
+                inverse: Some(DMatrix::from_fn(3, 3, |r, c| j[(r, c)])),
+                limits: limits[..3].to_vec(),
+            },
+            ActuatorGroup {
+                name: "cylinder".into(),
+                kind: ActuatorKind::Prismatic,
+                jacobian: DMatrix::from_fn(3, 1, |r, _| jf[(r, 3)]),
+                inverse: Some(DMatrix::from_fn(1, 3, |_, c| j[(3, c)])),
+                limits: limits[3..].to_vec(),
+            },
+        ];
+        Ok(VelocityModel::new(rows, groups)?)
+    }
+
+    /// The task-velocity polytope `J_f · box(l̇)`: 4 generators in (ż, α̇, β̇).
+    pub fn polytope(&self, x: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
+        Ok(self.velocity_model(x, limits)?.mixed_polytope()?)
+    }
+
+    /// The manipulability `m` used by the planners: volume of the whole
+    /// polytope, or of its axial or angular projection.
+    pub fn manipulability(
+        &self,
+        x: P3,
+        limits: &[Limit],
+        part: TaskPart,
+    ) -> Result<f64, KinematicsError> {
+        let z = self.polytope(x, limits)?;
+        Ok(match part {
+            TaskPart::Volume => z.volume(),
+            TaskPart::Axial => z.project(&[0])?.volume(),
+            TaskPart::Angular => z.project(&[1, 2])?.volume(),
+        })
+    }
+
+    /// All indices at `x`, with the axial and angular parts.
+    pub fn indices(
+        &self,
+        x: P3,
+        limits: &[Limit],
+        kind: PolytopeKind,
+    ) -> Result<Pu3rprIndices, KinematicsError> {
+        let model = self.velocity_model(x, limits)?;
+        let indices = model.indices(kind)?;
+        let z = model.mixed_polytope()?;
+        Ok(Pu3rprIndices {
+            indices,
+            axial: z.project(&[0])?.summary(),
+            angular: z.project(&[1, 2])?.summary(),
+        })
+    }
+}
+
+const CABLE: [&str; 3] = ["cable 1", "cable 2", "cable 3"];
+
+/// The pairs checked: 0–2 cables, 3–5 without the platform joint, 6–8
+/// without the base joint, 9 barrel, 10 rod, 11 platform, 12 base.
+pub(crate) const PAIRS: [(u8, u8); 17] = [
+    (0, 1),
+    (0, 2),
+    (1, 2),
+    (0, 9),
+    (1, 9),
+    (2, 9),
+    (0, 10),
+    (1, 10),
+    (2, 10),
+    (3, 11),
+    (4, 11),
+    (5, 11),
+    (6, 12),
+    (7, 12),
+    (8, 12),
+    (11, 9),
+    (11, 12),
+];
+
+/// The PU-3RPR's bodies at pose `x = (z, α, β)`: three cables, the
+/// cylinder's barrel (from the base to `barrel_length`) and its rod (from
+/// the barrel's top to the platform centre), the platform plate and the
+/// base plate.
+pub fn body_scene(robot: &Pu3rpr, x: P3, sizes: &BodySizes) -> BodyScene {
+    let g = robot.geometry();
+    let pts = robot.platform_points(x);
+    let links: [[Body; 3]; 3] = std::array::from_fn(|i| {
+        link(
+            CABLE[i],
+            robot.anchor(i),
+            pts[i],
+            sizes.cable_radius,
+            sizes.joint_length,
+        )
+    });
+    let mut bodies: Vec<Body> = (0..3)
+        .flat_map(|k| links.iter().map(move |l| l[k]))
+        .collect();
+    let top = sizes.barrel_length;
+    bodies.push(disc(
+        "barrel",
+        [0.0, 0.0, 0.5 * top],
+        [0.0, 0.0, 1.0],
+        sizes.barrel_radius,
+        0.5 * top,
+    ));
+    bodies.push(Body {
+        name: "rod",
+        shape: BodyShape::Capsule {
+            a: [0.0, 0.0, top.min(x[0])],
+            b: [0.0, 0.0, x[0]],
+            radius: sizes.rod_radius,
+        },
+    });
+    let n = Pu3rpr::rotation(x[1], x[2]) * nalgebra::Vector3::z();
+    bodies.push(disc(
+        "platform",
+        [0.0, 0.0, x[0]],
+        [n.x, n.y, n.z],
+        g.platform_radius,
+        0.5 * sizes.platform_thickness,
+    ));
+    bodies.push(disc(
+        "base",
+        [0.0; 3],
+        [0.0, 0.0, 1.0],
+        g.base_radius,
+        0.5 * sizes.base_thickness,
+    ));
+    BodyScene {
+        bodies,
+        pairs: &PAIRS,
+        drawn: 3,
+    }
+}
+
+/// `Err(Interference)` when the PU-3RPR at `x` has two bodies closer than
+/// the margin.
+///
+/// # Errors
+/// [`KinematicsError::Interference`] naming the pair.
+pub fn check_interference(robot: &Pu3rpr, x: P3, sizes: &BodySizes) -> Result<(), KinematicsError> {
+    check_scene(&body_scene(robot, x, sizes), sizes.margin)
+}
+
+/// The PU-3RPR as a [`Mechanism`]: the platform and the part of its task
+/// polytope that `m` measures.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Pu3rprMechanism {
+    /// The platform.
+    pub robot: Pu3rpr,
+    /// The whole polytope, or its axial or angular part.
+    pub part: TaskPart,
+}
+
+impl Pu3rprMechanism {
+    /// The PU-3RPR with `geometry`, checked, measuring `part`.
+    ///
+    /// # Errors
+    /// As [`Pu3rpr::new`].
+    pub fn new(geometry: Pu3rprGeometry, part: TaskPart) -> Result<Self, InputError> {
+        Ok(Self {
+            robot: Pu3rpr::new(geometry)?,
+            part,
+        })
+    }
+
+    fn from_design(v: &serde_json::Value) -> Result<Box<dyn Mechanism>, InputError> {
+        Ok(Box::new(Self::new(
+            design_field(v, "geometry")?,
+            design_field(v, "part")?,
+        )?))
+    }
+}
+
+/// The registry's entry ([`crate::robots::BUILTINS`]).
+pub const BUILTIN: Builtin = Builtin {
+    id: "pu3rpr",
+    default: || Box::new(Pu3rprMechanism::default()),
+    from_design: Pu3rprMechanism::from_design,
+};
+
+const TASK: [TaskCoord; 3] = [
+    TaskCoord {
+        name: "z",
+        unit: "m",
+        kind: CoordKind::Axial,
+        range: (0.25, 0.85),
+    },
+    TaskCoord {
+        name: "α",
+        unit: "rad",
+        kind: CoordKind::Angular,
+        range: (-std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_4),
+    },
+    TaskCoord {
+        name: "β",
+        unit: "rad",
+        kind: CoordKind::Angular,
+        range: (-std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_4),
+    },
+];
+
+/// The axial (ż) and angular (α̇, β̇) parts (sec. 3.3).
+const PARTS: [Part; 2] = [
+    Part {
+        name: "axial",
+        rows: &[0],
+        unit: "m/s",
+    },
+    Part {
+        name: "angular",
+        rows: &[1, 2],
+        unit: "rad^2/s^2",
+    },
+];
+
+impl Kinematics for Pu3rprMechanism {
+    type Solved = ();
+    fn solve(&self, pose: P3) -> Result<(), KinematicsError> {
+        self.robot.inverse_kinematics(pose).map(|_| ())
+    }
+    fn check_bodies(&self, _: &(), pose: P3, sizes: &BodySizes) -> Result<(), KinematicsError> {
+        check_interference(&self.robot, pose, sizes)
+    }
+    fn mixed(&self, _: &(), pose: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
+        self.robot.polytope(pose, limits)
+    }
+    fn model(&self, _: &(), pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+        self.robot.velocity_model(pose, limits)
+    }
+}
+
+impl Mechanism for Pu3rprMechanism {
+    fn id(&self) -> &'static str {
+        "pu3rpr"
+    }
+    fn title(&self) -> &'static str {
+        "PU-3RPR"
+    }
+    fn describe(&self, _: PolytopeKind) -> String {
+        format!("PU-3RPR, {} index", self.part)
+    }
+    fn task(&self) -> &'static [TaskCoord; 3] {
+        &TASK
+    }
+    fn volume_unit(&self) -> &'static str {
+        "m·rad^2/s^3"
+    }
+    fn reach(&self) -> &'static str {
+        "the cable or cylinder limits"
+    }
+    fn pose_text(&self, pose: P3) -> String {
+        let l = self.robot.joints(pose);
+        format!(
+            "pose z = {} m, α = {} rad, β = {} rad; joints l = ({:.4}, {:.4}, {:.4}) m, d = {:.4} m",
+            pose[0], pose[1], pose[2], l[0], l[1], l[2], l[3]
+        )
+    }
+    fn limits_order(&self) -> String {
+        "pu3rpr (l1, l2, l3, d)".to_owned()
+    }
+    /// `z ∈ [0.45, 0.65]` m, α and β within ±0.35 rad (the ranges of sec.
+    /// 8.3's planning meshgrid).
+    fn workspace(&self) -> Workspace {
+        Workspace {
+            min: [0.45, -0.35, -0.35],
+            max: [0.65, 0.35, 0.35],
+        }
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &Pu3rprGeometry::PARAMS
+    }
+    fn param_label(&self, name: &str) -> (&'static str, &'static str) {
+        match name {
+            "base_radius" => ("anchor radius", "m"),
+            "platform_radius" => ("platform radius", "m"),
+            "cable_min" => ("cable min", "m"),
+            "cable_max" => ("cable max", "m"),
+            "cylinder_min" => ("cylinder min", "m"),
+            "cylinder_max" => ("cylinder max", "m"),
+            "cable_speed" => ("cable speed", "m/s"),
+            "cylinder_speed" => ("cylinder speed", "m/s"),
+            _ => ("", ""),
+        }
+    }
+    fn param(&self, name: &str) -> Option<f64> {
+        self.robot.geometry.get(name)
+    }
+    fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError> {
+        let mut g = self.robot.geometry.clone();
+        for &(name, v) in values {
+            g.set(name, v)?;
+        }
+        Ok(Box::new(Self::new(g, self.part)?))
+    }
+    fn speed_param(&self, name: &str) -> Option<std::ops::Range<usize>> {
+        match name {
+            "cable_speed" => Some(0..3),
+            "cylinder_speed" => Some(3..4),
+            _ => None,
+        }
+    }
+    fn design_with(&self, values: &[(&str, f64)]) -> Result<Design, InputError> {
+        let mut g = self.robot.geometry.clone();
+        for &(name, v) in values {
+            g.set(name, v)?;
+        }
+        Ok(Design {
+            id: self.id().into(),
+            value: serde_json::json!({ "geometry": g, "part": self.part, }),
+        })
+    }
+    fn geometry_json(&self) -> serde_json::Value {
+        serde_json::to_value(&self.robot.geometry).unwrap_or_default()
+    }
+    fn design(&self) -> Design {
+        Design {
+            id: "pu3rpr".into(),
+            value: serde_json::json!({
+                "geometry": self.geometry_json(),
+                "part": self.part,
+            }),
+        }
+    }
+    fn actuators(&self) -> Vec<Actuator> {
+        let limits = self.robot.default_limits();
+        (0..3)
+            .map(|i| (format!("l̇{}", i + 1), "cables"))
+            .chain(std::iter::once(("ḋ".to_owned(), "cylinder")))
+            .zip(limits)
+            .map(|((name, group), limit)| Actuator {
+                name,
+                group,
+                kind: ActuatorKind::Prismatic,
+                limit,
+            })
+            .collect()
+    }
+    fn parts(&self) -> &'static [Part] {
+        &PARTS
+    }
+    fn measured_part(&self) -> Option<&'static Part> {
+        match self.part {
+            TaskPart::Volume => None,
+            TaskPart::Axial => Some(&PARTS[0]),
+            TaskPart::Angular => Some(&PARTS[1]),
+        }
+    }
+    fn body_sizes(&self) -> &'static [&'static str] {
+        &BodySizes::PU3RPR
+    }
+    fn joints(&self, pose: P3) -> Vec<f64> {
+        self.robot.joints(pose).to_vec()
+    }
+    fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+        self.robot.velocity_model(pose, limits)
+    }
+    fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene {
+        body_scene(&self.robot, pose, sizes)
+    }
+    fn drawing(&self, x: P3, bodies: &BodySizes) -> Drawing {
+        let mut d = Drawing::default();
+        if x.iter().any(|v| !v.is_finite()) {
+            return d;
+        }
+        let (r, g) = (&self.robot, self.robot.geometry());
+        let anchors: Vec<P3> = (0..3).map(|i| r.anchor(i)).collect();
+        d.plate(
+            anchors.iter().map(|a| [a[0], a[1], a[2] - 0.004]).collect(),
+            Role::Plate,
+        );
+        let pts = r.platform_points(x);
+        for (a, p) in anchors.iter().zip(&pts) {
+            let v = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
+            let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let bad = len < g.cable_length[0] || len > g.cable_length[1];
+            d.faults.push(bad);
+            d.sphere(*a, 0.02, Role::Group(0));
+            #[allow(clippy::cast_possible_truncation)]
+            d.cylinder(
+                *a,
+                *p,
+                bodies.cable_radius.max(0.002) as f32,
+                if bad { Role::Fault } else { Role::Group(0) },
+            );
+            d.sphere(*p, 0.012, Role::Link);
+        }
+        let z = x[0];
+        let bad = z < g.cylinder_length[0] || z > g.cylinder_length[1];
+        d.faults.push(bad);
+        // The cylinder: the barrel and the moving rod above it, at the
+        // sizes the interference check uses.
+        let sleeve = bodies.barrel_length.min(z).max(0.0);
+        #[allow(clippy::cast_possible_truncation)]
+        {
+            d.cylinder(
+                [0.0; 3],
+                [0.0, 0.0, sleeve],
+                bodies.barrel_radius.max(0.004) as f32,
+                Role::Link,
+            );
+            d.cylinder(
+                [0.0, 0.0, sleeve],
+                [0.0, 0.0, z],
+                bodies.rod_radius.max(0.003) as f32,
+                if bad { Role::Fault } else { Role::Group(1) },
+            );
+        }
+        d.sphere([0.0, 0.0, z], 0.025, Role::Link);
+        d.plate(pts.to_vec(), Role::Plate);
+        d
+    }
+    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError> {
+        crate::mechanism::measure(self, pose, m)
+    }
+    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
+        crate::mechanism::measure_summary(self, pose, m)
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn jacobian_matches_finite_differences_with_beta() {
+        let r = Pu3rpr::default();
+        let h = 1e-6;
+        for x in [
+            [0.5, 0.0, 0.0],
+            [0.55, 0.12, -0.2],
+            [0.62, -0.3, 0.25],
+            [0.45, 0.17, 0.33],
+        ] {
+            let j = r.inverse_jacobian(x);
+            for c in 0..3 {
+                let (mut xp, mut xm) = (x, x);
+                xp[c] += h;
+                xm[c] -= h;
+                let (lp, lm) = (r.joints(xp), r.joints(xm));
+                for i in 0..4 {
+                    assert_relative_eq!(j[(i, c)], (lp[i] - lm[i]) / (2.0 * h), epsilon = 1e-8);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn forward_of_inverse_is_identity() {
+        let r = Pu3rpr::default();
+        for x in [
+            [0.5, 0.0, 0.0],
+            [0.55, 0.12, -0.2],
+            [0.62, -0.3, 0.25],
+            [0.7, 0.2, 0.1],
+        ] {
+            let l = r.inverse_kinematics(x).unwrap();
+            let y = r.forward_kinematics(&l, [0.0, 0.0]).unwrap();
+            for k in 0..3 {
+                assert_relative_eq!(y[k], x[k], epsilon = 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn pseudo_inverse_is_a_left_inverse() {
+        let r = Pu3rpr::default();
+        let x = [0.55, 0.1, -0.15];
+        let jf = r.forward_jacobian(x).unwrap();
+        let j = r.inverse_jacobian(x);
+        assert_relative_eq!(jf * j, Matrix3::identity(), epsilon = 1e-12);
+    }
+
+    #[test]
+    fn parts_and_units() {
+        let r = Pu3rpr::default();
+        let lim = r.default_limits();
+        let x = [0.5, 0.0, 0.0];
+        let i = r.indices(x, &lim, PolytopeKind::Sum).unwrap();
+        assert!(i.indices.summary.volume > 0.0);
+        assert!(i.axial.volume > 0.0 && i.angular.volume > 0.0);
+        assert_eq!((i.axial.dim, i.angular.dim), (1, 2));
+        assert_relative_eq!(
+            r.manipulability(x, &lim, TaskPart::Angular).unwrap(),
+            i.angular.volume,
+            max_relative = 1e-12
+        );
+        // The consistent polytope {ẋ : J ẋ ∈ box} lies inside J⁺ · box.
+        let c = r.indices(x, &lim, PolytopeKind::Consistent).unwrap();
+        assert!(c.indices.summary.volume <= i.indices.summary.volume);
+    }
+
+    #[test]
+    fn limits_and_bad_input() {
+        let r = Pu3rpr::default();
+        assert!(matches!(
+            r.inverse_kinematics([0.9, 0.0, 0.0]),
+            Err(KinematicsError::OutOfReach { .. })
+        ));
+        assert!(r.inverse_kinematics([0.5, f64::NAN, 0.0]).is_err());
+        assert!(r.velocity_model([0.5, 0.0, 0.0], &[]).is_err());
+        assert!(
+            r.forward_kinematics(&[0.5, 0.5, f64::INFINITY, 0.5], [0.0; 2])
+                .is_err()
+        );
+    }
+}
