@@ -420,7 +420,7 @@ fn a_finished_plan_plays_back_and_exports() {
     let mut h = planning_harness();
     let dir = std::env::temp_dir().join(format!("manipulab-export-test-{}", std::process::id()));
     h.state_mut()
-        .set_platform(Box::new(manipulab::app::export::Files { dir: dir.clone() }));
+        .set_host(Box::new(manipulab::app::export::Files { dir: dir.clone() }));
     h.state_mut().state.plan.solvers = Solvers::Both;
     h.get_by_label("Run").click();
     h.run();
@@ -984,7 +984,7 @@ fn a_saved_tour_step_loads_back_as_the_view() {
     h.get_by_label("Table 3 (prismatic, z = 0.4)").click();
     h.run();
     h.state_mut()
-        .set_platform(Box::new(manipulab::app::export::Files { dir: dir.clone() }));
+        .set_host(Box::new(manipulab::app::export::Files { dir: dir.clone() }));
     h.get_by_label("Tour").click();
     h.run();
     h.get_by_label("Save this view as a tour step").click();

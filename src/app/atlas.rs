@@ -12,10 +12,10 @@ use crate::indices::PolytopeKind;
 use crate::mechanism::{CoordKind, Design, Mechanism};
 use crate::worker::{AtlasTask, Event, Request};
 
-use super::color::heat_image;
+use super::color::{HeatTexture, heat_image};
 use super::format::num;
 use super::model::{Excluded, Settings};
-use super::plan::{PlannerBackend, default_backend};
+use super::worker_client::{SharedClient, TaskHandle};
 
 /// Which figure of merit the heat map shows.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -164,8 +164,8 @@ pub enum AtlasStatus {
 
 /// A run of the atlas and its results.
 pub struct AtlasRun {
-    backend: Option<Box<dyn PlannerBackend>>,
-    id: u64,
+    client: SharedClient,
+    task: Option<TaskHandle>,
     /// The job running or last run.
     pub job: Option<AtlasJob>,
     /// One slot per design (the first parameter varies fastest).
@@ -179,18 +179,14 @@ pub struct AtlasRun {
     started: Option<Instant>,
     /// Bumped with every batch of cells (the texture follows it).
     revision: u64,
-    texture: Option<MapTexture>,
+    texture: Option<HeatTexture<(u64, Merit, bool)>>,
 }
-
-/// The heat map's texture: the revision, merit and scale it shows, and
-/// its range.
-type MapTexture = ((u64, Merit, bool), egui::TextureHandle, (f64, f64));
 
 impl Default for AtlasRun {
     fn default() -> Self {
         Self {
-            backend: None,
-            id: 0,
+            client: SharedClient::default(),
+            task: None,
             job: None,
             cells: Vec::new(),
             done: 0,
@@ -204,9 +200,9 @@ impl Default for AtlasRun {
 }
 
 impl AtlasRun {
-    /// Use `backend` for the next runs (the browser's Web Worker).
-    pub fn set_backend(&mut self, backend: Box<dyn PlannerBackend>) {
-        self.backend = Some(backend);
+    /// Start the runs through `client` from now on (the app's one).
+    pub fn use_client(&mut self, client: SharedClient) {
+        self.client = client;
     }
 
     /// Whether cells are still arriving.
@@ -226,7 +222,6 @@ impl AtlasRun {
     /// The first bad setting, in words.
     pub fn start(&mut self, ctx: &egui::Context, job: AtlasJob) -> Result<(), String> {
         job.validate().map_err(|e| e.to_string())?;
-        self.id += 1;
         self.cells = vec![None; job.cells()];
         self.done = 0;
         self.best = None;
@@ -234,17 +229,19 @@ impl AtlasRun {
         self.started = Some(Instant::now());
         self.revision += 1;
         self.job = Some(job.clone());
-        self.backend
-            .get_or_insert_with(|| default_backend(ctx))
-            .send(Request::start(AtlasTask { id: self.id, job }));
+        let task = self
+            .client
+            .borrow_mut()
+            .start(ctx, self.task, |id| AtlasTask { id, job }.into());
+        self.task = Some(task);
         Ok(())
     }
 
     /// Stop the run; the cells so far stay.
     pub fn cancel(&mut self) {
         if self.is_running() {
-            if let Some(b) = &mut self.backend {
-                b.send(Request::Stop);
+            if let Some(t) = self.task {
+                self.client.borrow_mut().send(t, Request::Stop);
             }
             self.status = AtlasStatus::Cancelled;
         }
@@ -252,9 +249,10 @@ impl AtlasRun {
 
     /// Take the worker's events (those of an older run are ignored).
     pub fn poll(&mut self) {
-        let Some(b) = &mut self.backend else { return };
-        for e in b.poll() {
-            if e.id() != self.id {
+        let Some(t) = self.task else { return };
+        let events = self.client.borrow_mut().events(t);
+        for e in events {
+            if e.id() != t.id() {
                 continue;
             }
             match e {
@@ -502,26 +500,14 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     let log = app.state.atlas.log_colour;
     let key = (app.atlas.revision, merit, log);
     let [n0, n1] = [job.vary[0].count, job.vary[1].count];
-    if app.atlas.texture.as_ref().is_none_or(|(k, _, _)| *k != key) {
-        let (img, lo, hi) = heat_image(n0, n1, &app.atlas.values(merit, log));
-        match &mut app.atlas.texture {
-            Some((k, t, r)) => {
-                t.set(img, egui::TextureOptions::NEAREST);
-                *k = key;
-                *r = (lo, hi);
-            }
-            None => {
-                let t = ui
-                    .ctx()
-                    .load_texture("atlas-map", img, egui::TextureOptions::NEAREST);
-                app.atlas.texture = Some((key, t, (lo, hi)));
-            }
-        }
+    if HeatTexture::stale(app.atlas.texture.as_ref(), &key) {
+        let image = heat_image(n0, n1, &app.atlas.values(merit, log));
+        HeatTexture::show(&mut app.atlas.texture, ui.ctx(), "atlas-map", key, image);
     }
-    let Some((_, tex, (lo, hi))) = &app.atlas.texture else {
+    let Some(t) = &app.atlas.texture else {
         return;
     };
-    let (tex, lo, hi) = (tex.id(), *lo, *hi);
+    let (tex, (lo, hi)) = (t.texture.id(), t.range);
     if lo.is_finite() {
         let (lo, hi) = if log { (lo.exp(), hi.exp()) } else { (lo, hi) };
         ui.label(format!(
@@ -629,7 +615,7 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::app::plan::InlineBackend;
+    use crate::app::worker_client::InlineBackend;
 
     /// A small atlas runs through the worker protocol to the end, and its
     /// cells are those of the direct computation.
@@ -643,9 +629,9 @@ mod tests {
         let s = Settings::default();
         let job = setup.job(&s);
         let mut run = AtlasRun::default();
-        run.set_backend(Box::new(InlineBackend::new(
-            web_time::Duration::from_millis(50),
-        )));
+        run.client
+            .borrow_mut()
+            .set_factory(|_| Box::new(InlineBackend::new(web_time::Duration::from_millis(50))));
         run.start(&ctx, job.clone()).unwrap();
         for _ in 0..200 {
             run.poll();
@@ -675,9 +661,9 @@ mod tests {
     fn a_cancel_keeps_the_cells_so_far_and_a_bad_setup_starts_nothing() {
         let ctx = egui::Context::default();
         let mut run = AtlasRun::default();
-        run.set_backend(Box::new(InlineBackend::new(
-            web_time::Duration::from_millis(1),
-        )));
+        run.client
+            .borrow_mut()
+            .set_factory(|_| Box::new(InlineBackend::new(web_time::Duration::from_millis(1))));
         let mut setup = AtlasSetup::default();
         setup.vary[1].name = "r_b".into();
         assert!(run.start(&ctx, setup.job(&Settings::default())).is_err());

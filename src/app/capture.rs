@@ -130,7 +130,7 @@ impl ManipulabApp {
         );
         let rect = rect.intersect(bounds);
         let outcome = if rect.is_positive() {
-            rt.platform
+            rt.host
                 .save_png(which.file_name(), &img.region(&rect, Some(ppp)))
         } else {
             Err("the view is not on screen".into())
@@ -192,7 +192,7 @@ impl View {
     }
 }
 
-/// Save a screenshot as a PNG file, through the export's file platform.
+/// Save a screenshot as a PNG file, through the export's file host.
 fn write_png(path: &std::path::Path, img: &egui::ColorImage) -> Result<String, String> {
     #[cfg(not(target_arch = "wasm32"))]
     {
@@ -204,7 +204,7 @@ fn write_png(path: &std::path::Path, img: &egui::ColorImage) -> Result<String, S
             .file_name()
             .and_then(|n| n.to_str())
             .ok_or_else(|| format!("{} is not a file name", path.display()))?;
-        super::export::Platform::save_png(&super::export::Files { dir }, name, img)
+        super::export::Host::save_png(&super::export::Files { dir }, name, img)
     }
     #[cfg(target_arch = "wasm32")]
     {

@@ -4,16 +4,13 @@
 use crate::interference::{BodyScene, BodyShape, Clearance};
 use crate::mechanism::{Drawing, Role, Stroke};
 use crate::polytope::P3;
+use crate::vec3::norm;
 
 use super::model::{Settings, Velocity, ViewToggles};
 use super::scene::{Scene, palette, srgb};
 
 fn c((r, g, b): (u8, u8, u8), a: f32) -> [f32; 4] {
     srgb(r, g, b, a)
-}
-
-fn norm(a: P3) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
 /// Which joints of the drawn pose are beyond their limits (true = fault).

@@ -2,7 +2,7 @@
 //!
 //! The text builders are pure and tested. Where the bytes go depends on
 //! the platform: natively a file in the export folder, in the browser a
-//! download (the web crate provides that [`Platform`]).
+//! download (the web crate provides that [`Host`]).
 
 use std::fmt::Write as _;
 
@@ -14,7 +14,7 @@ use crate::planning::Plan;
 use super::plot_jobs::PlotJob;
 
 /// Where exported bytes go, and where the shareable state is written.
-pub trait Platform {
+pub trait Host {
     /// Save `bytes` as `name`; returns where they went, in words.
     ///
     /// # Errors
@@ -22,7 +22,7 @@ pub trait Platform {
     fn save(&self, name: &str, mime: &str, bytes: &[u8]) -> Result<String, String>;
 
     /// Save an image as PNG; returns where it went, in words. Natively
-    /// the `png` crate encodes it; the browser's platform lets its canvas
+    /// the `png` crate encodes it; the browser's host lets its canvas
     /// encode (which keeps an encoder out of the bundle).
     ///
     /// # Errors
@@ -48,7 +48,7 @@ pub trait Platform {
     fn share_tour_step(&self, _step: usize) {}
 
     /// Enter or leave full screen. Natively the window's; the browser's
-    /// platform asks the page's document.
+    /// host asks the page's document.
     fn toggle_fullscreen(&self, ctx: &egui::Context) {
         let now = ctx.input(|i| i.viewport().fullscreen.unwrap_or(false));
         ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(!now));
@@ -74,7 +74,7 @@ impl Default for Files {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
-impl Platform for Files {
+impl Host for Files {
     fn save(&self, name: &str, _mime: &str, bytes: &[u8]) -> Result<String, String> {
         std::fs::create_dir_all(&self.dir)
             .map_err(|e| format!("cannot create {}: {e}", self.dir.display()))?;
@@ -85,17 +85,17 @@ impl Platform for Files {
     }
 }
 
-/// No place to save (a browser page without the web crate's platform).
+/// No place to save (a browser page without the web crate's host).
 pub struct Nowhere;
 
-impl Platform for Nowhere {
+impl Host for Nowhere {
     fn save(&self, name: &str, _mime: &str, _bytes: &[u8]) -> Result<String, String> {
         Err(format!("cannot save {name}: no file system here"))
     }
 }
 
-/// The platform's default.
-pub fn default_platform() -> Box<dyn Platform> {
+/// The host's default: files natively, nowhere in a bare browser page.
+pub fn default_host() -> Box<dyn Host> {
     #[cfg(not(target_arch = "wasm32"))]
     {
         Box::new(Files::default())

@@ -17,7 +17,7 @@
 //!   3D views, the Concepts figure and the plot jobs, each cached and keyed
 //!   on the inputs it comes from, rebuilt only when they change, each 3D
 //!   scene with its own monotonic generation;
-//! * the runtime: the GPU, the planner's worker, the export platform,
+//! * the runtime: the GPU, the planner's worker, the host (exports, links, full screen),
 //!   frame statistics and the hooks of the page and the tests.
 
 pub mod atlas;
@@ -44,6 +44,7 @@ mod status;
 mod top_bar;
 pub mod tour;
 mod views;
+pub mod worker_client;
 
 use serde::{Deserialize, Serialize};
 use web_time::{Duration, Instant};
@@ -390,7 +391,7 @@ impl Gpu {
 /// file or link carries.
 struct Runtime {
     gpu: Option<Gpu>,
-    platform: Box<dyn export::Platform>,
+    host: Box<dyn export::Host>,
     stats: FrameStats,
     exit: capture::ExitPlan,
     capture: capture::Captures,
@@ -434,7 +435,7 @@ impl Runtime {
     fn new() -> Self {
         Self {
             gpu: None,
-            platform: export::default_platform(),
+            host: export::default_host(),
             stats: FrameStats::default(),
             exit: capture::ExitPlan::default(),
             capture: capture::Captures::default(),
@@ -468,6 +469,8 @@ pub struct ManipulabApp {
     /// The sweeps' phases.
     pub animation: Animation,
     derived: Derived,
+    /// The one client of the worker, shared by the plans and the atlas.
+    worker: worker_client::SharedClient,
     planning: plan::Planning,
     atlas: atlas::AtlasRun,
     runtime: Runtime,
@@ -559,14 +562,18 @@ impl ManipulabApp {
 
     /// The app without a GPU (its 3D views show a note), from a state.
     pub fn with_state(state: State) -> Self {
+        let worker = worker_client::SharedClient::default();
         let mut app = Self {
             state: State::default(),
             animation: Animation::default(),
             derived: Derived::new(),
             planning: plan::Planning::default(),
             atlas: atlas::AtlasRun::default(),
+            worker: worker.clone(),
             runtime: Runtime::new(),
         };
+        app.planning.use_client(worker.clone());
+        app.atlas.use_client(worker);
         app.apply_state(state);
         app
     }
@@ -686,7 +693,13 @@ impl ManipulabApp {
         &mut self.planning
     }
 
-    /// The design atlas's run, to drive (the browser gives it a Web Worker).
+    /// The worker client the plans and the atlas start their tasks
+    /// through (the browser gives it Web Workers).
+    pub fn worker(&self) -> &worker_client::SharedClient {
+        &self.worker
+    }
+
+    /// The design atlas's run, to drive.
     pub fn atlas_mut(&mut self) -> &mut atlas::AtlasRun {
         &mut self.atlas
     }
@@ -697,8 +710,8 @@ impl ManipulabApp {
     }
 
     /// Where exports go from now on (the browser's downloads, a folder).
-    pub fn set_platform(&mut self, platform: Box<dyn export::Platform>) {
-        self.runtime.platform = platform;
+    pub fn set_host(&mut self, host: Box<dyn export::Host>) {
+        self.runtime.host = host;
     }
 
     /// Called at the end of every frame (the web crate answers the page's
@@ -753,7 +766,7 @@ impl ManipulabApp {
 
     /// Save text through the platform and remember the outcome.
     pub fn save_text(&mut self, name: &str, mime: &str, text: &str) {
-        let outcome = self.runtime.platform.save(name, mime, text.as_bytes());
+        let outcome = self.runtime.host.save(name, mime, text.as_bytes());
         self.runtime.export_message = Some(outcome.unwrap_or_else(|e| format!("⚠ {e}")));
     }
 
@@ -1023,7 +1036,7 @@ impl ManipulabApp {
         let step = self.tour().map(|(_, k)| k + 1);
         if step.is_some() {
             if step != self.runtime.shared_tour {
-                self.runtime.platform.share_tour_step(step.unwrap_or(1));
+                self.runtime.host.share_tour_step(step.unwrap_or(1));
                 self.runtime.shared_tour = step;
                 self.runtime.shared.clear();
             }
@@ -1032,7 +1045,7 @@ impl ManipulabApp {
         self.runtime.shared_tour = None;
         let shared = serde_json::to_string(&self.state).unwrap_or_default();
         if shared != self.runtime.shared {
-            self.runtime.platform.share_state(&shared);
+            self.runtime.host.share_state(&shared);
             self.runtime.shared = shared;
         }
     }

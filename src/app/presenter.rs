@@ -114,7 +114,7 @@ impl ManipulabApp {
             })
         };
         if pressed(&[Key::F]) {
-            self.runtime.platform.toggle_fullscreen(ctx);
+            self.runtime.host.toggle_fullscreen(ctx);
         }
         if self.runtime.tour.is_none() {
             return;

@@ -14,8 +14,8 @@ mod entry {
     use std::cell::RefCell;
     use std::rc::Rc;
 
-    use manipulab::app::export::Platform;
-    use manipulab::app::plan::{InlineBackend, PlannerBackend};
+    use manipulab::app::export::Host;
+    use manipulab::app::worker_client::{InlineBackend, WorkerBackend};
     use manipulab::worker::{Event, Request, WorkerCore};
     use wasm_bindgen::JsCast as _;
     use wasm_bindgen::prelude::{Closure, JsValue, wasm_bindgen};
@@ -219,7 +219,7 @@ mod entry {
         }
     }
 
-    impl PlannerBackend for WebWorkerBackend {
+    impl WorkerBackend for WebWorkerBackend {
         fn send(&mut self, request: Request) {
             if self.worker.is_none() && self.failed.borrow().is_none() && self.fallback.is_none() {
                 self.spawn();
@@ -290,9 +290,9 @@ mod entry {
     }
 
     /// Downloads, and the setup in the URL.
-    struct WebPlatform;
+    struct WebHost;
 
-    impl Platform for WebPlatform {
+    impl Host for WebHost {
         fn save(&self, name: &str, mime: &str, bytes: &[u8]) -> Result<String, String> {
             let err = |e: JsValue| format!("cannot download {name}: {e:?}");
             let document = web_sys::window()
@@ -710,13 +710,12 @@ mod entry {
             saved.as_deref(),
             cc.wgpu_render_state.as_ref(),
         );
-        app.set_platform(Box::new(WebPlatform));
-        app.planning_mut()
-            .set_backend(Box::new(WebWorkerBackend::new()));
-        // The design atlas has a Web Worker of its own, so that a plan and
-        // an atlas run side by side.
-        app.atlas_mut()
-            .set_backend(Box::new(WebWorkerBackend::new()));
+        app.set_host(Box::new(WebHost));
+        // Each backend of the worker client is a Web Worker: a plan and an
+        // atlas run side by side, each in its own.
+        app.worker()
+            .borrow_mut()
+            .set_factory(|_| Box::new(WebWorkerBackend::new()));
         match state_from_url() {
             Some(Ok(p)) => app.apply_state(p),
             Some(Err(e)) => app.add_notice(&format!(

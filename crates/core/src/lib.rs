@@ -51,6 +51,7 @@ pub mod polytope;
 pub mod robots;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod textfile;
+pub mod vec3;
 pub mod worker;
 
 pub use error::InputError;

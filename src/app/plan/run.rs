@@ -9,8 +9,8 @@ use crate::polytope::P3;
 use crate::robots::pu3rpr::Pu3rpr;
 use crate::worker::{Event, GridView, PlanJob, Request};
 
-use super::backend::{PlannerBackend, default_backend};
 use crate::app::model::Settings;
+use crate::app::worker_client::{SharedClient, TaskHandle};
 
 /// The state of the current run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -184,7 +184,9 @@ pub struct Planning {
     pub playback: Playback,
     /// The last export's outcome, in words.
     pub message: Option<String>,
-    backend: Option<Box<dyn PlannerBackend>>,
+    client: SharedClient,
+    task: Option<TaskHandle>,
+    /// The id of the task whose events apply (0: none, after a Stop).
     pub(super) id: u64,
     /// The meshgrid texture, for (run id, view shown).
     pub(super) grid_texture: Option<((u64, usize), egui::TextureHandle)>,
@@ -238,21 +240,27 @@ impl Planning {
             playback: Playback::default(),
             message: None,
             stop_trace: None,
-            backend: None,
+            client: SharedClient::default(),
+            task: None,
             id: 0,
             grid_texture: None,
             grid_shown: 0,
         }
     }
 
-    /// Use this backend from now on (the web crate's Web Worker).
-    pub fn set_backend(&mut self, backend: Box<dyn PlannerBackend>) {
-        self.backend = Some(backend);
+    /// Start the runs through `client` from now on (the app's one).
+    pub fn use_client(&mut self, client: SharedClient) {
+        self.client = client;
     }
 
-    /// What runs the solver (once a backend exists).
+    /// The worker client the runs start through.
+    pub fn client(&self) -> &SharedClient {
+        &self.client
+    }
+
+    /// What runs the solver (once a run has started).
     pub fn backend_name(&self) -> Option<&'static str> {
-        self.backend.as_ref().map(|b| b.name())
+        self.task.map(TaskHandle::backend_name)
     }
 
     /// Whether a run is going (running or paused).
@@ -284,9 +292,8 @@ impl Planning {
     ) -> Result<(), String> {
         Self::validate(spec, settings)?;
         let (robot, limits) = robot_of(settings)?;
-        self.id += 1;
-        let job = PlanJob {
-            id: self.id,
+        let mut job = PlanJob {
+            id: 0,
             spec: with_bodies(spec, settings),
             robot,
             limits,
@@ -298,9 +305,19 @@ impl Planning {
         };
         self.playback = Playback::default();
         self.grid_texture = None;
-        self.backend
-            .get_or_insert_with(|| default_backend(ctx))
-            .send(Request::start(job));
+        let started = job.clone();
+        let task = self.client.borrow_mut().start(ctx, self.task, move |id| {
+            job.id = id;
+            job.into()
+        });
+        self.id = task.id();
+        self.task = Some(task);
+        if let Some(j) = self.run.job.as_mut() {
+            *j = PlanJob {
+                id: task.id(),
+                ..started
+            };
+        }
         Ok(())
     }
 
@@ -311,8 +328,8 @@ impl Planning {
     }
 
     fn send(&mut self, r: Request) {
-        if let Some(b) = self.backend.as_mut() {
-            b.send(r);
+        if let Some(t) = self.task {
+            self.client.borrow_mut().send(t, r);
         }
     }
 
@@ -342,7 +359,7 @@ impl Planning {
                 ..StopTrace::default()
             });
             // Ignore whatever the old job still sends.
-            self.id += 1;
+            self.id = 0;
         }
     }
 
@@ -356,10 +373,10 @@ impl Planning {
 
     /// Take the worker's events; whether anything arrived.
     pub fn poll(&mut self) -> bool {
-        let Some(b) = self.backend.as_mut() else {
+        let Some(t) = self.task else {
             return false;
         };
-        let events = b.poll();
+        let events = self.client.borrow_mut().events(t);
         let any = !events.is_empty();
         for e in events {
             self.apply(e);

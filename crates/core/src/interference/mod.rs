@@ -33,6 +33,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::polytope::P3;
+use crate::vec3::{add_scaled, norm, sub};
 
 mod exact;
 
@@ -226,18 +227,6 @@ pub struct BodyScene {
     pub drawn: usize,
 }
 
-fn add(a: P3, b: P3, s: f64) -> P3 {
-    [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]]
-}
-
-fn sub(a: P3, b: P3) -> P3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn norm(a: P3) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
-}
-
 /// A link from `a` (base joint) to `b` (platform joint): whole, without
 /// its platform end, without its base end.
 pub(crate) fn link(name: &'static str, a: P3, b: P3, radius: f64, joint: f64) -> [Body; 3] {
@@ -260,8 +249,8 @@ pub(crate) fn link(name: &'static str, a: P3, b: P3, radius: f64, joint: f64) ->
     };
     [
         capsule(a, b),
-        capsule(a, add(b, dir, -cut)),
-        capsule(add(a, dir, cut), b),
+        capsule(a, add_scaled(b, dir, -cut)),
+        capsule(add_scaled(a, dir, cut), b),
     ]
 }
 
@@ -619,7 +608,7 @@ mod tests {
             t = 1.0;
             s = ((b - c) / a).clamp(0.0, 1.0);
         }
-        norm(sub(add(p1, d1, s), add(p2, d2, t)))
+        norm(sub(add_scaled(p1, d1, s), add_scaled(p2, d2, t)))
     }
 
     fn capsules(a: (P3, P3), b: (P3, P3), r: f64) -> BodyScene {

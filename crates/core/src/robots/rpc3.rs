@@ -25,6 +25,7 @@ use crate::mechanism::{
 };
 use crate::polytope::{P3, PolytopeIndices, Zonotope};
 use crate::robots::KinematicsError;
+use crate::vec3::{cross, dot};
 
 /// Geometry of the 3-RPC (defaults: paper sec. 4.1, docs/MODEL.md, *Mechanisms*).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -204,17 +205,6 @@ pub use crate::mechanism::Workspace;
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Rpc3 {
     geometry: Rpc3Geometry,
-}
-
-fn dot(a: P3, b: P3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: P3, b: P3) -> P3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 impl Rpc3 {

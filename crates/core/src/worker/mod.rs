@@ -373,7 +373,7 @@ impl WorkerCore {
     }
 }
 
-/// The worker on a named thread (`manipulab-planner`): requests in, events
+/// The worker on a named thread (`manipulab-worker`): requests in, events
 /// out.
 #[cfg(not(target_arch = "wasm32"))]
 pub struct ThreadWorker {
@@ -383,7 +383,7 @@ pub struct ThreadWorker {
     thread: Option<std::thread::JoinHandle<()>>,
 }
 
-/// Start the worker thread, named `manipulab-planner`. `notify` is called
+/// Start the worker thread, named `manipulab-worker`. `notify` is called
 /// after every batch of events (the app passes `request_repaint`).
 ///
 /// # Errors
@@ -398,7 +398,7 @@ pub fn spawn(notify: impl Fn() + Send + 'static) -> std::io::Result<ThreadWorker
     let stop = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&stop);
     let thread = std::thread::Builder::new()
-        .name("manipulab-planner".into())
+        .name("manipulab-worker".into())
         .spawn(move || {
             let mut core = WorkerCore::new();
             let send = |events: Vec<Event>| -> bool {

@@ -1,0 +1,330 @@
+//! The app's one client of the worker ([`crate::worker`]): the plans and
+//! the design atlas start their tasks through it and get a [`TaskHandle`]
+//! each. Requests go to, and events come from, a [`WorkerBackend`]: the
+//! worker on a named thread natively, a Web Worker in the browser
+//! (installed by the web crate), or the worker's steps inside the frame as
+//! the fallback. The client holds a pool of backends, each running one
+//! task at a time: a task that replaces another (a new plan) runs where the
+//! old one ran, a new one on a free backend, else on a new one, so a plan
+//! and an atlas run side by side.
+
+use web_time::Duration;
+
+use crate::worker::{Event, Request, Task, WorkerCore};
+
+/// Where requests go and events come from.
+pub trait WorkerBackend {
+    /// Send a request.
+    fn send(&mut self, request: Request);
+    /// Events that have arrived since the last poll, in order.
+    fn poll(&mut self) -> Vec<Event>;
+    /// What runs the solver, for the status line.
+    fn name(&self) -> &'static str;
+}
+
+/// The fallback: the worker's steps inside the frame, a few milliseconds
+/// per frame.
+pub struct InlineBackend {
+    core: WorkerCore,
+    queued: Vec<Event>,
+    budget: Duration,
+}
+
+impl InlineBackend {
+    /// A backend that works for `budget` per poll.
+    pub fn new(budget: Duration) -> Self {
+        Self {
+            core: WorkerCore::new(),
+            queued: Vec::new(),
+            budget,
+        }
+    }
+}
+
+impl WorkerBackend for InlineBackend {
+    fn send(&mut self, request: Request) {
+        let ev = self.core.handle(request);
+        self.queued.extend(ev);
+    }
+    fn poll(&mut self) -> Vec<Event> {
+        let mut out = std::mem::take(&mut self.queued);
+        out.extend(self.core.pump(self.budget));
+        out
+    }
+    fn name(&self) -> &'static str {
+        "in-frame steps"
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+struct ThreadBackend(crate::worker::ThreadWorker);
+
+#[cfg(not(target_arch = "wasm32"))]
+impl WorkerBackend for ThreadBackend {
+    fn send(&mut self, request: Request) {
+        self.0.send(request);
+    }
+    fn poll(&mut self) -> Vec<Event> {
+        self.0.poll()
+    }
+    fn name(&self) -> &'static str {
+        "worker thread"
+    }
+}
+
+/// A task started through the [`WorkerClient`]: its id and the backend
+/// that runs it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TaskHandle {
+    backend: usize,
+    id: u64,
+    name: &'static str,
+}
+
+impl TaskHandle {
+    /// The task's id (its events carry it).
+    pub fn id(self) -> u64 {
+        self.id
+    }
+
+    /// What runs it, for the status line.
+    pub fn backend_name(self) -> &'static str {
+        self.name
+    }
+}
+
+/// The client as its users hold it: the plans and the atlas share the
+/// app's one.
+pub type SharedClient = std::rc::Rc<std::cell::RefCell<WorkerClient>>;
+
+/// Makes a backend (the web crate's: a Web Worker).
+type Factory = Box<dyn FnMut(&egui::Context) -> Box<dyn WorkerBackend>>;
+
+/// One backend of the pool: the task it runs and the events polled from it.
+struct Slot {
+    backend: Box<dyn WorkerBackend>,
+    task: Option<u64>,
+    inbox: Vec<Event>,
+}
+
+/// The app's one client of the worker: one id counter, a pool of
+/// backends made by one factory, and the events of each backend kept for
+/// the task that reads them.
+#[derive(Default)]
+pub struct WorkerClient {
+    factory: Option<Factory>,
+    slots: Vec<Slot>,
+    last_id: u64,
+}
+
+impl WorkerClient {
+    /// A client with no backend yet (the first task makes one).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Make the backends with `factory` from now on (the browser's Web
+    /// Workers); natively a thread each ([`default_backend`]).
+    pub fn set_factory(
+        &mut self,
+        factory: impl FnMut(&egui::Context) -> Box<dyn WorkerBackend> + 'static,
+    ) {
+        self.factory = Some(Box::new(factory));
+    }
+
+    /// Start the task `make` builds from its id: where `replacing` runs
+    /// (it is stopped: a backend runs one task), else on a free backend,
+    /// else on a new one.
+    pub fn start(
+        &mut self,
+        ctx: &egui::Context,
+        replacing: Option<TaskHandle>,
+        make: impl FnOnce(u64) -> Task,
+    ) -> TaskHandle {
+        self.last_id += 1;
+        let id = self.last_id;
+        let k = match replacing.filter(|h| self.runs(*h)) {
+            Some(h) => h.backend,
+            None => match self.slots.iter().position(|s| s.task.is_none()) {
+                Some(k) => k,
+                None => {
+                    let backend = match self.factory.as_mut() {
+                        Some(f) => f(ctx),
+                        None => default_backend(ctx),
+                    };
+                    self.slots.push(Slot {
+                        backend,
+                        task: None,
+                        inbox: Vec::new(),
+                    });
+                    self.slots.len() - 1
+                }
+            },
+        };
+        let slot = &mut self.slots[k];
+        slot.task = Some(id);
+        slot.backend.send(Request::Start(Box::new(make(id))));
+        TaskHandle {
+            backend: k,
+            id,
+            name: slot.backend.name(),
+        }
+    }
+
+    /// Whether the backend of `h` still runs it.
+    fn runs(&self, h: TaskHandle) -> bool {
+        self.slots
+            .get(h.backend)
+            .is_some_and(|s| s.task == Some(h.id))
+    }
+
+    /// Send `request` (pause, resume, stop, a fault) to the task of `h`, if
+    /// its backend still runs it.
+    pub fn send(&mut self, h: TaskHandle, request: Request) {
+        if self.runs(h)
+            && let Some(s) = self.slots.get_mut(h.backend)
+        {
+            s.backend.send(request);
+        }
+    }
+
+    /// The events that arrived from the backend of `h` for its task and
+    /// the tasks that backend ran before it, in order (the caller tells
+    /// them apart by id); those of a later task on the same backend wait
+    /// for that task's handle. A backend is free again once its task is
+    /// done or stopped.
+    pub fn events(&mut self, h: TaskHandle) -> Vec<Event> {
+        let Some(s) = self.slots.get_mut(h.backend) else {
+            return Vec::new();
+        };
+        let polled = s.backend.poll();
+        for e in &polled {
+            if let Event::Done { id } | Event::Stopped { id } = e
+                && s.task == Some(*id)
+            {
+                s.task = None;
+            }
+        }
+        s.inbox.extend(polled);
+        let (mine, later): (Vec<Event>, Vec<Event>) = std::mem::take(&mut s.inbox)
+            .into_iter()
+            .partition(|e| e.id() <= h.id);
+        s.inbox = later;
+        mine
+    }
+}
+
+/// The platform's backend: a named thread natively (in-frame steps if the
+/// thread cannot start); in-frame steps in the browser unless the web crate
+/// installs its Web Worker.
+pub fn default_backend(ctx: &egui::Context) -> Box<dyn WorkerBackend> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let ctx = ctx.clone();
+        match crate::worker::spawn(move || ctx.request_repaint()) {
+            Ok(w) => Box::new(ThreadBackend(w)),
+            Err(e) => {
+                log::warn!("worker thread failed to start ({e}); working in-frame");
+                Box::new(InlineBackend::new(Duration::from_millis(6)))
+            }
+        }
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = ctx;
+        Box::new(InlineBackend::new(Duration::from_millis(6)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::model::Settings;
+    use crate::app::plan::{Planning, Status, status_text};
+
+    /// Planning on a client whose backends step inside the poll for
+    /// `ms` milliseconds.
+    fn inline(ms: u64) -> Planning {
+        let p = Planning::new();
+        p.client()
+            .borrow_mut()
+            .set_factory(move |_| Box::new(InlineBackend::new(Duration::from_millis(ms))));
+        p
+    }
+    use crate::planning::{PlanSpec, Solvers};
+
+    #[test]
+    fn inline_backend_plans_and_ignores_old_jobs() {
+        let ctx = egui::Context::default();
+        let mut p = inline(50);
+        let mut spec = PlanSpec {
+            stages: 6,
+            levels: 9,
+            solvers: Solvers::Both,
+            ..PlanSpec::default()
+        };
+        spec.ga.generations = 10;
+        let s = Settings::default();
+        p.start(&ctx, &spec, &s).unwrap();
+        for _ in 0..1000 {
+            p.poll();
+            if p.run.status == Status::Done {
+                break;
+            }
+        }
+        assert_eq!(p.run.status, Status::Done);
+        assert_eq!(p.run.plans.len(), 2);
+        assert!(!p.run.ga.points.is_empty() && !p.run.dp.points.is_empty());
+        assert!(
+            p.run
+                .grids
+                .first()
+                .is_some_and(|g| g.values.len() == 9 && g.times.len() == 7)
+        );
+        assert!(status_text(&p).starts_with("status: done"));
+        // Bad settings start nothing.
+        spec.stages = 0;
+        assert!(p.start(&ctx, &spec, &s).unwrap_err().contains("stages"));
+        assert_eq!(p.run.status, Status::Done);
+    }
+
+    /// Issue #13: a solver step that panics shows in the panel as the
+    /// run's error; the next run plans normally.
+    #[test]
+    fn a_panicking_solver_is_reported_and_the_next_run_plans() {
+        let ctx = egui::Context::default();
+        let mut p = inline(1);
+        let mut spec = PlanSpec {
+            stages: 6,
+            levels: 9,
+            solvers: Solvers::Ga,
+            ..PlanSpec::default()
+        };
+        spec.ga.generations = 500;
+        spec.ga.stall = 500;
+        let s = Settings::default();
+        p.start(&ctx, &spec, &s).unwrap();
+        p.poll();
+        p.inject_fault(0);
+        for _ in 0..1000 {
+            p.poll();
+            if p.run.status == Status::Done {
+                break;
+            }
+        }
+        assert_eq!(p.run.status, Status::Done);
+        assert!(p.run.plans.is_empty());
+        assert_eq!(p.run.errors.len(), 1, "{:?}", p.run.errors);
+        assert!(p.run.errors[0].contains("panicked"), "{}", p.run.errors[0]);
+        spec.ga.generations = 10;
+        p.start(&ctx, &spec, &s).unwrap();
+        for _ in 0..1000 {
+            p.poll();
+            if p.run.status == Status::Done {
+                break;
+            }
+        }
+        assert!(p.run.errors.is_empty(), "{:?}", p.run.errors);
+        assert_eq!(p.run.plans.len(), 1);
+    }
+}
