@@ -9,7 +9,7 @@
 //! DISPLAY=:97 MANIPULAB_EXIT_AFTER_FRAMES=300 cargo run --release --example bare_window
 //! DISPLAY=:97 MANIPULAB_EXIT_AFTER_FRAMES=300 cargo run --release
 //! ```
-//! The ratio of the two medians is what the README reports per mode.
+//! The ratio of the two medians is what docs/PERFORMANCE.md reports per mode.
 //!
 //! More baselines, to tell egui's cost from the rasteriser's:
 //! `BARE_PANEL=1` adds one `CentralPanel` (one window-sized layer of egui

@@ -830,7 +830,7 @@ fn link_fragments_decode_or_say_why() {
 }
 
 /// How many generated command lines run to a result (exit 0) rather than
-/// an error: printed, so the README's figures can be checked, and bounded
+/// an error: printed, so the figures of docs/RELIABILITY.md can be checked, and bounded
 /// below so a change to the strategies cannot make the suite test only
 /// usage errors.
 #[test]

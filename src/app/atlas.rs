@@ -451,7 +451,10 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
             }
         } else {
             let run = ui.button("Run atlas");
-            app.runtime.landmarks.insert("atlas run".into(), run.rect);
+            app.runtime
+                .harness
+                .landmarks
+                .insert("atlas run".into(), run.rect);
             if run.clicked() {
                 let ctx = ui.ctx().clone();
                 if let Err(e) = app.atlas.start(&ctx, job.clone()) {
@@ -566,6 +569,7 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
             }
         });
     app.runtime
+        .harness
         .landmarks
         .insert("atlas map".into(), plot.response.rect);
     // The cell under the pointer: its numbers; a click loads it.

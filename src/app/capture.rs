@@ -1,7 +1,7 @@
 //! Pictures of the window: a 3D view's PNG export, and the whole window
 //! before the app closes itself after a set number of frames
 //! (`MANIPULAB_EXIT_AFTER_FRAMES`, `MANIPULAB_SCREENSHOT`; CI and the
-//! README's figures use them).
+//! figures in docs/images/ use them).
 
 use std::sync::{Arc, Mutex};
 
@@ -77,7 +77,7 @@ impl ManipulabApp {
     }
 
     fn request_capture(&mut self, ctx: &egui::Context, which: Capture) {
-        let slot = Arc::clone(&self.runtime.capture.shot);
+        let slot = Arc::clone(&self.runtime.harness.capture.shot);
         let repaint = ctx.clone();
         ctx.request_screenshot(move |img| {
             if let Ok(mut s) = slot.lock() {
@@ -85,44 +85,51 @@ impl ManipulabApp {
             }
             repaint.request_repaint();
         });
-        self.runtime.capture.requested = Some(ctx.input(|i| i.time));
+        self.runtime.harness.capture.requested = Some(ctx.input(|i| i.time));
     }
 
     pub(super) fn take_screenshot(&mut self, ctx: &egui::Context) {
         let rt = &mut self.runtime;
-        let arrived = rt.capture.shot.lock().ok().and_then(|mut s| s.take());
+        let arrived = rt
+            .harness
+            .capture
+            .shot
+            .lock()
+            .ok()
+            .and_then(|mut s| s.take());
         let Some((which, img)) = arrived else {
             // Keep frames coming while the picture is on its way (reading
             // it back may need a few); give up after 10 s with a message.
-            if let Some(t0) = rt.capture.requested {
+            if let Some(t0) = rt.harness.capture.requested {
                 if ctx.input(|i| i.time) - t0 > 10.0 {
-                    rt.capture.requested = None;
-                    rt.exit.screenshot = None;
-                    rt.export_message = Some("⚠ the screenshot for the PNG did not arrive".into());
+                    rt.harness.capture.requested = None;
+                    rt.harness.exit.screenshot = None;
+                    rt.share.export_message =
+                        Some("⚠ the screenshot for the PNG did not arrive".into());
                 } else {
                     ctx.request_repaint_after(Duration::from_millis(50));
                 }
             }
             return;
         };
-        rt.capture.requested = None;
+        rt.harness.capture.requested = None;
         let which = match which {
             Capture::View(v) => v,
             Capture::Window => {
-                let Some(path) = rt.exit.screenshot.take() else {
+                let Some(path) = rt.harness.exit.screenshot.take() else {
                     return;
                 };
                 let outcome = write_png(&path, &img);
-                rt.export_message = Some(outcome.unwrap_or_else(|e| format!("⚠ {e}")));
+                rt.share.export_message = Some(outcome.unwrap_or_else(|e| format!("⚠ {e}")));
                 return;
             }
         };
-        let Some(rect) = rt.view_rects[which as usize] else {
+        let Some(rect) = rt.layout.view_rects[which as usize] else {
             return;
         };
         // The screenshot is in pixels; the rect in points.
         #[allow(clippy::cast_precision_loss)]
-        let ppp = img.size[0] as f32 / rt.screen_width.max(1.0);
+        let ppp = img.size[0] as f32 / rt.layout.screen_width.max(1.0);
         #[allow(clippy::cast_precision_loss)]
         let bounds = egui::Rect::from_min_size(
             egui::Pos2::ZERO,
@@ -130,38 +137,39 @@ impl ManipulabApp {
         );
         let rect = rect.intersect(bounds);
         let outcome = if rect.is_positive() {
-            rt.host
+            rt.share
+                .host
                 .save_png(which.file_name(), &img.region(&rect, Some(ppp)))
         } else {
             Err("the view is not on screen".into())
         };
-        rt.export_message = Some(outcome.unwrap_or_else(|e| format!("⚠ {e}")));
+        rt.share.export_message = Some(outcome.unwrap_or_else(|e| format!("⚠ {e}")));
     }
 
     /// `MANIPULAB_EXIT_AFTER_FRAMES`: after that many frames, take the
     /// window's picture if asked, print the frame statistics and close.
     pub(super) fn exit_when_measured(&mut self, ctx: &egui::Context) {
-        let Some(n) = self.runtime.exit.after else {
+        let Some(n) = self.runtime.harness.exit.after else {
             return;
         };
         ctx.request_repaint();
-        if self.runtime.stats.frames() < n || self.runtime.exit.announced {
+        if self.runtime.harness.stats.frames() < n || self.runtime.harness.exit.announced {
             return;
         }
-        if self.runtime.exit.screenshot.is_some() {
+        if self.runtime.harness.exit.screenshot.is_some() {
             // Take the picture of the window first; close once it is saved.
-            if self.runtime.capture.requested.is_none() {
+            if self.runtime.harness.capture.requested.is_none() {
                 self.request_capture(ctx, Capture::Window);
             }
             return;
         }
-        self.runtime.exit.announced = true;
+        self.runtime.harness.exit.announced = true;
         #[cfg(not(target_arch = "wasm32"))]
         {
-            if let Some(msg) = &self.runtime.export_message {
+            if let Some(msg) = &self.runtime.share.export_message {
                 println!("manipulab: {msg}");
             }
-            let s = &self.runtime.stats;
+            let s = &self.runtime.harness.stats;
             let [robot, velocity] = s.renders();
             println!(
                 "manipulab: {} frames; median per frame: {:.2} ms between frames, {:.2} ms in ui(), of which 3D views {:.2} ms, queue.submit {:.2} ms; app's own CPU time {:.2} ms; 3D renders: robot {robot}, velocity {velocity}; plan: {}; 3D views {}",

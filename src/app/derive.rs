@@ -15,7 +15,6 @@
 //! *Reset*; the renderer uploads a scene again only when its generation
 //! changes.
 
-use super::State;
 use super::concepts::{ConceptSettings, Figure};
 use super::draw::{self, Faults};
 use super::model::{Evaluation, RobotKind, Settings, ViewToggles};
@@ -105,9 +104,16 @@ impl Derived {
     }
 
     /// Bring everything up to date with `shown` (the settings the views
-    /// show) and the animation; frame the state's velocity camera when the
-    /// robot changed or the polytope outgrew the view.
-    pub(super) fn refresh(&mut self, state: &mut State, shown: Settings, animation: &Animation) {
+    /// show) and the animation. Returns the radius to frame the velocity
+    /// camera to when the robot changed or the polytope outgrew the view
+    /// (the caller owns the camera, a part of the persisted state);
+    /// `has_camera`: the state has a velocity camera.
+    pub(super) fn refresh(
+        &mut self,
+        has_camera: bool,
+        shown: Settings,
+        animation: &Animation,
+    ) -> Option<f32> {
         let mut key = shown.clone();
         key.display = ViewToggles {
             consistent: shown.display.consistent,
@@ -144,7 +150,7 @@ impl Derived {
         // Frame the velocity view when the robot changes or the polytope
         // outgrows (or shrinks well inside) the view.
         let r = self.velocity_radius();
-        if self.trust_camera && state.velocity_camera.is_some() {
+        if self.trust_camera && has_camera {
             self.framed = Some((self.shown.robot, r));
         }
         self.trust_camera = false;
@@ -152,17 +158,10 @@ impl Derived {
             None => true,
             Some((robot, r0)) => robot != self.shown.robot || !(0.55..=1.8).contains(&(r / r0)),
         };
-        if refit && self.evaluation.velocity.is_some() {
-            state
-                .velocity_camera
-                .get_or_insert_with(default_velocity_camera)
-                .frame([0.0; 3], r);
+        (refit && self.evaluation.velocity.is_some()).then(|| {
             self.framed = Some((self.shown.robot, r));
-        }
-        state
-            .velocity_camera
-            .get_or_insert_with(default_velocity_camera);
-        state.robot_camera.get_or_insert_with(OrbitCamera::default);
+            r
+        })
     }
 
     pub(super) fn shown(&self) -> &Settings {

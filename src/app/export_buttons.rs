@@ -61,7 +61,10 @@ pub(crate) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 for (name, table) in &tables {
                     let short = name.trim_start_matches("manipulab-");
                     let b = ui.small_button(short).on_hover_text(format!("Save {name}"));
-                    app.runtime.landmarks.insert(short.to_owned(), b.rect);
+                    app.runtime
+                        .harness
+                        .landmarks
+                        .insert(short.to_owned(), b.rect);
                     if b.clicked() {
                         save = Some((name.clone(), *table));
                     }
@@ -105,13 +108,16 @@ pub(crate) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     ("velocity view PNG", View::Velocity),
                 ] {
                     let b = ui.small_button(label);
-                    app.runtime.landmarks.insert(label.to_owned(), b.rect);
+                    app.runtime
+                        .harness
+                        .landmarks
+                        .insert(label.to_owned(), b.rect);
                     if b.clicked() {
                         app.request_png(ui.ctx(), view);
                     }
                 }
             });
-            if let Some(msg) = &app.runtime.export_message {
+            if let Some(msg) = &app.runtime.share.export_message {
                 ui.weak(msg);
             }
         });

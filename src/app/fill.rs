@@ -1,7 +1,7 @@
 //! Solid fills drawn by a minimal pipeline (`shaders/fill.wgsl`) instead of
 //! egui's mesh shader: the plots' backgrounds. On a software rasteriser
 //! (lavapipe, SwiftShader) egui's textured, blended fill of a rect costs
-//! many times a plain one (README, *Frame cost*); the plots' backgrounds
+//! many times a plain one (docs/PERFORMANCE.md, *Frame cost on a software rasteriser*); the plots' backgrounds
 //! are the largest rects egui would fill.
 
 use egui_plot::{Plot, PlotResponse, PlotUi};

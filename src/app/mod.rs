@@ -2,7 +2,7 @@
 //! polytopes in 3D, the paper's indices beside the conventional ones, and
 //! plots along z and over the workspace. Native and in the browser.
 //!
-//! Layout as the README's *The app* describes it: controls on the left,
+//! Layout as docs/APP.md describes it: controls on the left,
 //! the robot and velocity views in the centre, readouts on the right,
 //! plots below the views. The
 //! science stays in the core: this module only calls it and draws.
@@ -10,15 +10,20 @@
 //! # The app's shape
 //! [`ManipulabApp`] holds four parts, as eframe_template and egui's demo
 //! app do:
-//! * [`State`], the persisted state: one serde value that is saved, loaded
-//!   from a settings file or a shared link, reset and compared as a whole;
+//! * [`State`], the persisted state (`state.rs`): one serde value that is
+//!   saved, loaded from a settings file, a shared link or a tour step by
+//!   one reader (strict or lenient), reset and compared as a whole;
 //! * [`Animation`]: the sweeps' phases, transient, never persisted;
 //! * the derived state (`derive.rs`): the evaluation, the scenes of both
 //!   3D views, the Concepts figure and the plot jobs, each cached and keyed
 //!   on the inputs it comes from, rebuilt only when they change, each 3D
 //!   scene with its own monotonic generation;
-//! * the runtime: the GPU, the planner's worker, the host (exports, links, full screen),
-//!   frame statistics and the hooks of the page and the tests.
+//! * the runtime, by what each part is: the device (the GPU), the share
+//!   (the host: exports, links, full screen), the layout the last frame
+//!   measured, the harness (frame statistics and the hooks of the page and
+//!   the tests) and the presenter's transient state (the tour, the notice);
+//! * the worker client (`worker_client.rs`), through which the plans and the
+//!   atlas run their tasks.
 
 pub mod atlas;
 pub mod camera;
@@ -39,6 +44,7 @@ pub mod plot_jobs;
 mod presenter;
 pub mod render;
 pub mod scene;
+mod state;
 mod stats;
 mod status;
 mod top_bar;
@@ -46,10 +52,8 @@ pub mod tour;
 mod views;
 pub mod worker_client;
 
-use serde::{Deserialize, Serialize};
 use web_time::{Duration, Instant};
 
-use crate::planning::PlanSpec;
 use crate::polytope::P3;
 use camera::OrbitCamera;
 use derive::Derived;
@@ -58,240 +62,14 @@ use model::{Evaluation, RobotKind, Settings};
 use render::{Renderer3d, ViewTarget};
 
 pub use fonts::{MARKS, install_fonts, marked};
+#[cfg(not(target_arch = "wasm32"))]
+use state::LEGACY_STORAGE_KEY;
+pub use state::{
+    MAX_STATE_BYTES, Mode, STORAGE_KEY, State, Theme, UiScale, parse_state, parse_state_strict,
+    saved_state, state_from_fragment,
+};
 pub use stats::FrameStats;
 pub use views::View;
-
-/// The keys that make a JSON object a whole state rather than settings.
-const WHOLE_STATE_KEYS: [&str; 9] = [
-    "settings",
-    "mode",
-    "plan",
-    "robot_camera",
-    "velocity_camera",
-    "concepts",
-    "atlas",
-    "ui_scale",
-    "theme",
-];
-
-/// A state from JSON: either the whole persisted state (`{"settings": …,
-/// "mode": …, "plan": …}`, what the browser puts in a shared link) or just
-/// the settings object.
-///
-/// # Errors
-/// Not JSON, or neither shape.
-pub fn parse_state(text: &str) -> Result<State, String> {
-    state_of(state_value(text)?)
-}
-
-/// A state's text as JSON, within [`MAX_STATE_BYTES`].
-fn state_value(text: &str) -> Result<serde_json::Value, String> {
-    if text.len() > MAX_STATE_BYTES {
-        return Err(format!(
-            "the state is {} bytes, at most {MAX_STATE_BYTES}",
-            text.len()
-        ));
-    }
-    serde_json::from_str(text).map_err(|e| one_line(&e.to_string()))
-}
-
-/// The state a JSON value holds: a whole state, or just its settings.
-fn state_of(v: serde_json::Value) -> Result<State, String> {
-    let whole = WHOLE_STATE_KEYS.iter().any(|k| v.get(k).is_some());
-    if whole {
-        serde_json::from_value(v).map_err(|e| one_line(&e.to_string()))
-    } else {
-        let settings: Settings = serde_json::from_value(v).map_err(|e| one_line(&e.to_string()))?;
-        Ok(State {
-            settings,
-            ..State::default()
-        })
-    }
-}
-
-/// [`parse_state`], strictly: a key that the state does not have is an
-/// error, not ignored (a settings file given on the command line, where a
-/// misspelt or foreign key would otherwise do nothing).
-///
-/// # Errors
-/// As [`parse_state`], and the first unknown key as a dotted path.
-pub fn parse_state_strict(text: &str) -> Result<State, String> {
-    let given = state_value(text)?;
-    let state = state_of(given.clone())?;
-    if !given.is_object() {
-        return Err("not a JSON object".into());
-    }
-    let whole = serde_json::to_value(&state).map_err(|e| e.to_string())?;
-    let back = if WHOLE_STATE_KEYS.iter().any(|k| given.get(k).is_some()) {
-        whole
-    } else {
-        whole.get("settings").cloned().unwrap_or_default()
-    };
-    match tour::unknown_key(&given, &back, "") {
-        Some(path) => Err(format!("no such field: {path}")),
-        None => Ok(state),
-    }
-}
-
-/// Longest state text read from a file, a link or the saved state: 1 MB
-/// (a full state is about 3 KB).
-pub const MAX_STATE_BYTES: usize = 1_000_000;
-
-/// The saved state, checked like a loaded one: JSON (what the app saves),
-/// or on the desktop the RON an older version saved.
-///
-/// # Errors
-/// Too long, or not a state, in one line.
-pub fn saved_state(text: &str) -> Result<State, String> {
-    if text.len() > MAX_STATE_BYTES {
-        return Err(format!("{} bytes, at most {MAX_STATE_BYTES}", text.len()));
-    }
-    #[cfg(not(target_arch = "wasm32"))]
-    if !text.trim_start().starts_with('{') {
-        return ron::from_str(text).map_err(|e| one_line(&e.to_string()));
-    }
-    serde_json::from_str(text).map_err(|e| one_line(&e.to_string()))
-}
-
-/// The setup in a page's URL fragment (`#s=<JSON, URI-encoded>`, what the
-/// browser's share writes): `None` when the fragment holds none.
-///
-/// # Errors
-/// Bad percent-encoding, text that is not UTF-8, too long, or not a state.
-pub fn state_from_fragment(hash: &str) -> Option<Result<State, String>> {
-    let encoded = hash.strip_prefix('#').unwrap_or(hash).strip_prefix("s=")?;
-    Some(percent_decode(encoded).and_then(|json| parse_state(&json)))
-}
-
-/// `decodeURIComponent`: `%XX` escapes to bytes, then UTF-8.
-fn percent_decode(s: &str) -> Result<String, String> {
-    if s.len() > 3 * MAX_STATE_BYTES {
-        return Err(format!(
-            "the link's setup is {} bytes, at most {}",
-            s.len(),
-            3 * MAX_STATE_BYTES
-        ));
-    }
-    let b = s.as_bytes();
-    let mut out = Vec::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        if b[i] == b'%' {
-            let hex = b
-                .get(i + 1..i + 3)
-                .and_then(|h| std::str::from_utf8(h).ok())
-                .and_then(|h| u8::from_str_radix(h, 16).ok())
-                .ok_or_else(|| format!("bad percent-escape at byte {i} of the link's setup"))?;
-            out.push(hex);
-            i += 3;
-        } else {
-            out.push(b[i]);
-            i += 1;
-        }
-    }
-    String::from_utf8(out).map_err(|_| "the link's setup is not UTF-8".to_owned())
-}
-
-/// An error message as one line of at most 200 characters.
-fn one_line(s: &str) -> String {
-    crate::error::one_line(s, 200)
-}
-
-/// Key of the persisted state (JSON): in eframe's storage on the desktop,
-/// in the page's localStorage in the browser.
-pub const STORAGE_KEY: &str = "manipulab-v2";
-
-/// Key of the state an older version saved (RON; read on the desktop when
-/// there is no newer one).
-#[cfg(not(target_arch = "wasm32"))]
-const LEGACY_STORAGE_KEY: &str = "manipulab-v1";
-
-/// The persisted state: everything the user sets, and nothing else. Saved
-/// by eframe, put in the page's URL, loaded with `--settings`, restored by
-/// *Reset to defaults* — always as one value. Missing fields take their
-/// defaults (`#[serde(default)]`), so older files still load.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct State {
-    /// Robot, pose, limits, geometry and the velocity view's toggles.
-    pub settings: Settings,
-    /// Robot-view camera (`None`: the default view).
-    pub robot_camera: Option<OrbitCamera>,
-    /// Velocity-view camera (`None`: framed to the polytope on the first
-    /// frame).
-    pub velocity_camera: Option<OrbitCamera>,
-    /// Concepts, Explore or Plan.
-    pub mode: Mode,
-    /// The planning setup.
-    pub plan: PlanSpec,
-    /// The Concepts view's example and its settings.
-    pub concepts: concepts::ConceptSettings,
-    /// The design atlas's setup (and whether its window is open).
-    pub atlas: atlas::AtlasSetup,
-    /// The UI scale (egui's zoom factor; also Ctrl +/−), for projectors.
-    pub ui_scale: UiScale,
-    /// Light, dark, or the system's.
-    pub theme: Theme,
-}
-
-/// The colour theme: the system's until one is chosen.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Theme {
-    /// Follow the system (the browser's `prefers-color-scheme`).
-    #[default]
-    System,
-    /// Light.
-    Light,
-    /// Dark.
-    Dark,
-}
-
-impl Theme {
-    fn preference(self) -> egui::ThemePreference {
-        match self {
-            Self::System => egui::ThemePreference::System,
-            Self::Light => egui::ThemePreference::Light,
-            Self::Dark => egui::ThemePreference::Dark,
-        }
-    }
-}
-
-/// The UI scale: egui's zoom factor, within [`UiScale::RANGE`].
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(transparent)]
-pub struct UiScale(pub f32);
-
-impl Default for UiScale {
-    fn default() -> Self {
-        Self(1.0)
-    }
-}
-
-impl UiScale {
-    /// The scales offered: half to three times the default size.
-    pub const RANGE: std::ops::RangeInclusive<f32> = 0.5..=3.0;
-
-    /// In range; a non-finite scale (from a file or a link) is the default.
-    pub fn repaired(self) -> Self {
-        if self.0.is_finite() {
-            Self(self.0.clamp(*Self::RANGE.start(), *Self::RANGE.end()))
-        } else {
-            Self::default()
-        }
-    }
-}
-
-/// The app's modes.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Mode {
-    /// The planar examples of the paper's sec. 3 (Fig. 1–2).
-    Concepts,
-    /// Both mechanisms, their polytopes and indices.
-    #[default]
-    Explore,
-    /// The PU-3RPR's trajectory planning (DP, GA-DP).
-    Plan,
-}
 
 /// One sweep animation: where it is and whether it moves.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -387,77 +165,100 @@ impl Gpu {
     }
 }
 
-/// What the app holds besides its state: handles and bookkeeping that no
-/// file or link carries.
-struct Runtime {
+/// The GPU the 3D views draw with, and how often a lost one was replaced.
+#[derive(Default)]
+struct Device {
     gpu: Option<Gpu>,
+    /// Times a lost GPU was replaced ([`ManipulabApp::reattach`]).
+    restores: u32,
+}
+
+/// Where the app meets its host: exports, the shared link, full screen.
+struct Share {
     host: Box<dyn export::Host>,
+    /// The last shared state (JSON) and when it was published.
+    shared: String,
+    shared_at: f64,
+    /// The tour step last published for sharing (`#tour=N`).
+    shared_tour: Option<usize>,
+    export_message: Option<String>,
+}
+
+/// What the last frame's layout measured.
+struct Layout {
+    /// Where each 3D view was drawn last frame (points).
+    view_rects: [Option<egui::Rect>; 2],
+    screen_width: f32,
+    /// A narrow window's drawers, open or not: controls, readouts.
+    drawers: [bool; 2],
+    /// Where the top panels end (points), for the drawers.
+    below_top_bar: Option<f32>,
+    /// Paint the panels' background: true unless eframe's clear colour
+    /// does it (the tests' harness clears to transparent).
+    paint_background: bool,
+}
+
+/// What the tests and the page hook into: frame statistics, timed exits
+/// and captures, the per-frame hook, the landmarks of the widgets.
+#[derive(Default)]
+struct Harness {
     stats: FrameStats,
     exit: capture::ExitPlan,
     capture: capture::Captures,
-    last_time: Option<f64>,
+    frame_hook: Option<FrameHook>,
+    landmarks: std::collections::BTreeMap<String, egui::Rect>,
+    stable_text: bool,
+}
+
+/// The presentation's transient state: the tour, the notice line, what was
+/// last given to egui, the clock and the plan's playback.
+#[derive(Default)]
+struct Presenter {
+    /// The guided tour being given, if any.
+    tour: Option<presenter::TourRun>,
+    /// What a loaded state had that was replaced, shown under the top bar
+    /// until dismissed.
+    notice: Option<String>,
     /// The zoom factor last given to egui (to tell a keyboard zoom from a
     /// new state).
     applied_zoom: Option<f32>,
     /// The theme last given to egui.
     applied_theme: Option<Theme>,
-    /// Where each 3D view was drawn last frame (points).
-    view_rects: [Option<egui::Rect>; 2],
-    screen_width: f32,
-    /// The last shared state (JSON) and when it was published.
-    shared: String,
-    shared_at: f64,
-    export_message: Option<String>,
-    frame_hook: Option<FrameHook>,
-    landmarks: std::collections::BTreeMap<String, egui::Rect>,
-    stable_text: bool,
+    last_time: Option<f64>,
     /// The pose the plan playback shows (Plan mode), over the settings'.
     playback_pose: Option<P3>,
-    /// Paint the panels' background: true unless eframe's clear colour
-    /// does it (the tests' harness clears to transparent).
-    paint_background: bool,
-    /// What a loaded state had that was replaced, shown under the top bar
-    /// until dismissed.
-    notice: Option<String>,
-    /// The guided tour being given, if any.
-    tour: Option<presenter::TourRun>,
-    /// The tour step last published for sharing (`#tour=N`).
-    shared_tour: Option<usize>,
-    /// A narrow window's drawers, open or not: controls, readouts.
-    drawers: [bool; 2],
-    /// Where the top panels end (points), for the drawers.
-    below_top_bar: Option<f32>,
-    /// Times a lost GPU was replaced ([`ManipulabApp::reattach`]).
-    gpu_restores: u32,
+}
+
+/// The runtime: what is neither persisted nor derived, by what each part
+/// is.
+struct Runtime {
+    device: Device,
+    share: Share,
+    layout: Layout,
+    harness: Harness,
+    presenter: Presenter,
 }
 
 impl Runtime {
     fn new() -> Self {
         Self {
-            gpu: None,
-            host: export::default_host(),
-            stats: FrameStats::default(),
-            exit: capture::ExitPlan::default(),
-            capture: capture::Captures::default(),
-            last_time: None,
-            applied_zoom: None,
-            applied_theme: None,
-            view_rects: [None; 2],
-            screen_width: 0.0,
-            shared: String::new(),
-            shared_at: f64::NEG_INFINITY,
-            export_message: None,
-            frame_hook: None,
-            landmarks: std::collections::BTreeMap::new(),
-            stable_text: false,
-            playback_pose: None,
-            paint_background: true,
-            notice: None,
-            tour: None,
-            shared_tour: None,
-            drawers: [false; 2],
-            below_top_bar: None,
-            gpu_restores: 0,
+            device: Device::default(),
+            share: Share {
+                host: export::default_host(),
+                shared: String::new(),
+                shared_at: f64::NEG_INFINITY,
+                shared_tour: None,
+                export_message: None,
+            },
+            layout: Layout {
+                view_rects: [None; 2],
+                screen_width: 0.0,
+                drawers: [false; 2],
+                below_top_bar: None,
+                paint_background: true,
+            },
+            harness: Harness::default(),
+            presenter: Presenter::default(),
         }
     }
 }
@@ -518,7 +319,7 @@ impl ManipulabApp {
     /// Add a line to the notice under the top bar (a loaded state's
     /// problems, said once until dismissed).
     pub fn add_notice(&mut self, line: &str) {
-        self.runtime.notice = Some(match self.runtime.notice.take() {
+        self.runtime.presenter.notice = Some(match self.runtime.presenter.notice.take() {
             Some(n) => format!("{n} · {line}"),
             None => line.to_owned(),
         });
@@ -529,8 +330,8 @@ impl ManipulabApp {
     /// [`ManipulabApp::new`] does both, for eframe.
     pub fn with_render_state(state: State, rs: Option<&egui_wgpu::RenderState>) -> Self {
         let mut app = Self::with_state(state);
-        app.runtime.gpu = rs.map(Gpu::new);
-        app.runtime.exit = capture::ExitPlan::from_env();
+        app.runtime.device.gpu = rs.map(Gpu::new);
+        app.runtime.harness.exit = capture::ExitPlan::from_env();
         app
     }
 
@@ -543,21 +344,21 @@ impl ManipulabApp {
     pub fn reattach(&mut self, rs: Option<&egui_wgpu::RenderState>) {
         // The old device's resources go with it (on WebGL the browser
         // warns that they do not belong to the new context, once each).
-        self.runtime.gpu = rs.map(Gpu::new);
+        self.runtime.device.gpu = rs.map(Gpu::new);
         self.derived.map_texture = None;
         self.atlas.forget_texture();
         self.planning.forget_texture();
         // The new context has egui's defaults: give it the zoom and the
         // theme again.
-        self.runtime.applied_zoom = None;
-        self.runtime.applied_theme = None;
-        self.runtime.last_time = None;
-        self.runtime.gpu_restores += 1;
+        self.runtime.presenter.applied_zoom = None;
+        self.runtime.presenter.applied_theme = None;
+        self.runtime.presenter.last_time = None;
+        self.runtime.device.restores += 1;
     }
 
     /// How many times [`ManipulabApp::reattach`] took up a new GPU.
     pub fn gpu_restores(&self) -> u32 {
-        self.runtime.gpu_restores
+        self.runtime.device.restores
     }
 
     /// The app without a GPU (its 3D views show a note), from a state.
@@ -597,7 +398,7 @@ impl ManipulabApp {
                 *slot = Some(camera);
             }
         }
-        self.runtime.notice = (!replaced.is_empty()).then(|| {
+        self.runtime.presenter.notice = (!replaced.is_empty()).then(|| {
             format!(
                 "⚠ invalid in the loaded state, replaced by the default camera's: {}",
                 replaced.join("; ")
@@ -625,7 +426,7 @@ impl ManipulabApp {
         self.planning.reset_run();
         self.state = State::default();
         self.animation = Animation::default();
-        self.runtime.playback_pose = None;
+        self.runtime.presenter.playback_pose = None;
         self.derived.forget_framing(false);
         self.refresh();
     }
@@ -634,8 +435,18 @@ impl ManipulabApp {
     /// nothing did.
     pub fn refresh(&mut self) {
         let shown = self.shown_settings_of_state();
-        self.derived
-            .refresh(&mut self.state, shown, &self.animation);
+        let has_camera = self.state.velocity_camera.is_some();
+        let frame = self.derived.refresh(has_camera, shown, &self.animation);
+        let camera = self
+            .state
+            .velocity_camera
+            .get_or_insert_with(derive::default_velocity_camera);
+        if let Some(r) = frame {
+            camera.frame([0.0; 3], r);
+        }
+        self.state
+            .robot_camera
+            .get_or_insert_with(OrbitCamera::default);
     }
 
     /// The settings the views show: the persisted ones, with the plan
@@ -644,7 +455,7 @@ impl ManipulabApp {
         let mut s = self.state.settings.clone();
         if self.state.mode == Mode::Plan {
             s.robot = RobotKind::Pu3rpr;
-            if let Some(p) = self.runtime.playback_pose {
+            if let Some(p) = self.runtime.presenter.playback_pose {
                 s.pu_pose = p;
             }
         }
@@ -711,24 +522,24 @@ impl ManipulabApp {
 
     /// Where exports go from now on (the browser's downloads, a folder).
     pub fn set_host(&mut self, host: Box<dyn export::Host>) {
-        self.runtime.host = host;
+        self.runtime.share.host = host;
     }
 
     /// Called at the end of every frame (the web crate answers the page's
     /// status queries from it).
     pub fn set_frame_hook(&mut self, hook: FrameHook) {
-        self.runtime.frame_hook = Some(hook);
+        self.runtime.harness.frame_hook = Some(hook);
     }
 
     /// Print no wall-clock times (frame time, a plan's run time), so that
     /// two renders of the same state are the same picture (snapshot tests).
     pub fn set_stable_text(&mut self, stable: bool) {
-        self.runtime.stable_text = stable;
+        self.runtime.harness.stable_text = stable;
     }
 
     /// Whether wall-clock times are left out of the text.
     pub fn stable_text(&self) -> bool {
-        self.runtime.stable_text
+        self.runtime.harness.stable_text
     }
 
     /// Screen rectangles (points) of widgets that scripts and tests look
@@ -736,38 +547,38 @@ impl ManipulabApp {
     /// Refilled as the widgets are drawn; published by
     /// [`status_json`](Self::status_json).
     pub fn landmarks(&self) -> &std::collections::BTreeMap<String, egui::Rect> {
-        &self.runtime.landmarks
+        &self.runtime.harness.landmarks
     }
 
     /// What a loaded state had that was replaced (its cameras), in words.
     pub fn notice(&self) -> Option<&str> {
-        self.runtime.notice.as_deref()
+        self.runtime.presenter.notice.as_deref()
     }
 
     /// The last export's outcome, in words.
     pub fn export_message(&self) -> Option<&str> {
-        self.runtime.export_message.as_deref()
+        self.runtime.share.export_message.as_deref()
     }
 
     /// Frame statistics.
     pub fn stats(&self) -> &FrameStats {
-        &self.runtime.stats
+        &self.runtime.harness.stats
     }
 
     /// Where a 3D view was last drawn (points).
     pub fn view_rect(&self, which: View) -> Option<egui::Rect> {
-        self.runtime.view_rects[which as usize]
+        self.runtime.layout.view_rects[which as usize]
     }
 
     /// Whether the 3D views render (a wgpu device is present).
     pub fn has_gpu(&self) -> bool {
-        self.runtime.gpu.is_some()
+        self.runtime.device.gpu.is_some()
     }
 
     /// Save text through the platform and remember the outcome.
     pub fn save_text(&mut self, name: &str, mime: &str, text: &str) {
-        let outcome = self.runtime.host.save(name, mime, text.as_bytes());
-        self.runtime.export_message = Some(outcome.unwrap_or_else(|e| format!("⚠ {e}")));
+        let outcome = self.runtime.share.host.save(name, mime, text.as_bytes());
+        self.runtime.share.export_message = Some(outcome.unwrap_or_else(|e| format!("⚠ {e}")));
     }
 
     /// Advance the animations by `dt` seconds; repaint while one plays.
@@ -799,7 +610,7 @@ impl ManipulabApp {
             // in-frame fallback going too.
             ctx.request_repaint_after(Duration::from_millis(30));
         }
-        self.runtime.playback_pose = None;
+        self.runtime.presenter.playback_pose = None;
         if self.state.mode == Mode::Plan {
             if self.state.settings.robot != RobotKind::Pu3rpr {
                 self.state.settings.robot = RobotKind::Pu3rpr;
@@ -807,7 +618,7 @@ impl ManipulabApp {
             if self.planning.playback.playing {
                 ctx.request_repaint();
             }
-            self.runtime.playback_pose = self.planning.advance(dt);
+            self.runtime.presenter.playback_pose = self.planning.advance(dt);
         }
     }
 }
@@ -820,11 +631,11 @@ impl ManipulabApp {
         let want = self.state.ui_scale.repaired();
         self.state.ui_scale = want;
         let now = ctx.zoom_factor();
-        match self.runtime.applied_zoom {
+        match self.runtime.presenter.applied_zoom {
             Some(applied) if (now - applied).abs() > 1e-4 => {
                 let z = UiScale(now).repaired();
                 self.state.ui_scale = z;
-                self.runtime.applied_zoom = Some(z.0);
+                self.runtime.presenter.applied_zoom = Some(z.0);
                 if (z.0 - now).abs() > 1e-4 {
                     ctx.set_zoom_factor(z.0);
                 }
@@ -832,7 +643,7 @@ impl ManipulabApp {
             Some(applied) if (want.0 - applied).abs() <= 1e-4 => {}
             _ => {
                 ctx.set_zoom_factor(want.0);
-                self.runtime.applied_zoom = Some(want.0);
+                self.runtime.presenter.applied_zoom = Some(want.0);
             }
         }
     }
@@ -840,7 +651,7 @@ impl ManipulabApp {
 
 impl eframe::App for ManipulabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        self.runtime.paint_background = false;
+        self.runtime.layout.paint_background = false;
         self.show(ui, frame.wgpu_render_state());
     }
 
@@ -861,7 +672,8 @@ impl eframe::App for ManipulabApp {
 /// The panels' frame without its fill: the window's clear colour (the
 /// same `panel_fill`, [`eframe::App::clear_color`]) is their background, so
 /// no pixel of it is painted twice. On a software rasteriser each layer of
-/// fill costs as much as the rest of a frame (README, *Frame cost*).
+/// fill costs as much as the rest of a frame (docs/PERFORMANCE.md, *Frame
+/// cost on a software rasteriser*).
 fn unfilled(frame: egui::Frame) -> egui::Frame {
     frame.fill(egui::Color32::TRANSPARENT)
 }
@@ -872,20 +684,21 @@ impl ManipulabApp {
     /// through [`eframe::App::ui`]; the UI tests call it directly.
     pub fn show(&mut self, ui: &mut egui::Ui, rs: Option<&egui_wgpu::RenderState>) {
         let start = Instant::now();
-        self.runtime.stats.start(start);
+        self.runtime.harness.stats.start(start);
         let ctx = ui.ctx().clone();
-        self.runtime.screen_width = ctx.content_rect().width();
-        self.runtime.landmarks.clear();
+        self.runtime.layout.screen_width = ctx.content_rect().width();
+        self.runtime.harness.landmarks.clear();
         let now = ui.input(|i| i.time);
         let dt = self
             .runtime
+            .presenter
             .last_time
             .map_or(0.0, |t| (now - t).clamp(0.0, 0.1));
-        self.runtime.last_time = Some(now);
+        self.runtime.presenter.last_time = Some(now);
         self.sync_zoom(&ctx);
-        if self.runtime.applied_theme != Some(self.state.theme) {
+        if self.runtime.presenter.applied_theme != Some(self.state.theme) {
             ctx.set_theme(self.state.theme.preference());
-            self.runtime.applied_theme = Some(self.state.theme);
+            self.runtime.presenter.applied_theme = Some(self.state.theme);
         }
         self.presenter_keys(&ctx);
         self.enter_tour_step(&ctx);
@@ -894,7 +707,7 @@ impl ManipulabApp {
         self.refresh();
 
         let style = ui.style().clone();
-        if self.runtime.paint_background {
+        if self.runtime.layout.paint_background {
             ui.painter()
                 .rect_filled(ctx.content_rect(), 0.0, style.visuals.panel_fill);
         }
@@ -902,24 +715,24 @@ impl ManipulabApp {
         egui::Panel::top("top")
             .frame(side)
             .show(ui, |ui| top_bar::top_bar(self, ui));
-        if self.runtime.tour.is_some() {
+        if self.runtime.presenter.tour.is_some() {
             egui::Panel::top("tour")
                 .frame(side)
                 .show(ui, |ui| self.tour_panel(ui));
         }
-        if self.runtime.notice.is_some() {
+        if self.runtime.presenter.notice.is_some() {
             egui::Panel::top("notice").frame(side).show(ui, |ui| {
                 ui.horizontal_wrapped(|ui| {
-                    if let Some(n) = &self.runtime.notice {
+                    if let Some(n) = &self.runtime.presenter.notice {
                         ui.colored_label(egui::Color32::from_rgb(220, 50, 40), n);
                     }
                     if ui.small_button("Dismiss").clicked() {
-                        self.runtime.notice = None;
+                        self.runtime.presenter.notice = None;
                     }
                 });
             });
         }
-        self.runtime.below_top_bar = Some(ui.available_rect_before_wrap().top());
+        self.runtime.layout.below_top_bar = Some(ui.available_rect_before_wrap().top());
         // Stacked plots have panels of their own ids, so that each layout
         // keeps its own size: taller where the plots stack.
         let stack = self.plots_stack();
@@ -1004,16 +817,18 @@ impl ManipulabApp {
 
         let submit = self
             .runtime
+            .device
             .gpu
             .as_ref()
             .map_or(0.0, |g| g.renderer.take_submit_ms());
         self.runtime
+            .harness
             .stats
             .push(start.elapsed().as_secs_f64() * 1e3, submit);
         self.exit_when_measured(&ctx);
-        if let Some(mut hook) = self.runtime.frame_hook.take() {
+        if let Some(mut hook) = self.runtime.harness.frame_hook.take() {
             hook(self);
-            self.runtime.frame_hook = Some(hook);
+            self.runtime.harness.frame_hook = Some(hook);
         }
         self.share(now, &ctx);
     }
@@ -1025,40 +840,40 @@ impl ManipulabApp {
     /// last change (the link followed a tour step only once something else
     /// drew a frame).
     fn share(&mut self, now: f64, ctx: &egui::Context) {
-        let since = now - self.runtime.shared_at;
+        let since = now - self.runtime.share.shared_at;
         if since < 0.5 {
             ctx.request_repaint_after(Duration::from_secs_f64((0.5 - since).max(0.0)));
             return;
         }
-        self.runtime.shared_at = now;
+        self.runtime.share.shared_at = now;
         // In a tour the link names the step (`#tour=N`), so that a slide
         // can link to it.
         let step = self.tour().map(|(_, k)| k + 1);
         if step.is_some() {
-            if step != self.runtime.shared_tour {
-                self.runtime.host.share_tour_step(step.unwrap_or(1));
-                self.runtime.shared_tour = step;
-                self.runtime.shared.clear();
+            if step != self.runtime.share.shared_tour {
+                self.runtime.share.host.share_tour_step(step.unwrap_or(1));
+                self.runtime.share.shared_tour = step;
+                self.runtime.share.shared.clear();
             }
             return;
         }
-        self.runtime.shared_tour = None;
+        self.runtime.share.shared_tour = None;
         let shared = serde_json::to_string(&self.state).unwrap_or_default();
-        if shared != self.runtime.shared {
-            self.runtime.host.share_state(&shared);
-            self.runtime.shared = shared;
+        if shared != self.runtime.share.shared {
+            self.runtime.share.host.share_state(&shared);
+            self.runtime.share.shared = shared;
         }
     }
 
     /// Whether the window is narrower than [`NARROW_WIDTH`]: the side
     /// panels are drawers and the plots stack.
     pub fn is_narrow(&self) -> bool {
-        self.runtime.screen_width < NARROW_WIDTH
+        self.runtime.layout.screen_width < NARROW_WIDTH
     }
 
     /// Whether the plots stack (narrower than [`STACK_WIDTH`]).
     pub fn plots_stack(&self) -> bool {
-        self.runtime.screen_width < STACK_WIDTH
+        self.runtime.layout.screen_width < STACK_WIDTH
     }
 
     /// A side panel's content (in its panel, or in its drawer).
@@ -1077,9 +892,9 @@ impl ManipulabApp {
     /// below the top bar, as wide as fits.
     fn drawers(&mut self, ctx: &egui::Context) {
         let screen = ctx.content_rect();
-        let top = self.runtime.below_top_bar.unwrap_or(screen.top());
+        let top = self.runtime.layout.below_top_bar.unwrap_or(screen.top());
         for side in [Side::Controls, Side::Readouts] {
-            if !self.runtime.drawers[side as usize] {
+            if !self.runtime.layout.drawers[side as usize] {
                 continue;
             }
             let w = (screen.width() - 24.0).clamp(120.0, 320.0);
@@ -1105,6 +920,7 @@ impl ManipulabApp {
                     });
                 });
             self.runtime
+                .harness
                 .landmarks
                 .insert(name.into(), shown.response.rect);
         }
@@ -1112,7 +928,7 @@ impl ManipulabApp {
 
     /// The last state published for sharing (JSON), if any.
     pub fn shared_state(&self) -> &str {
-        &self.runtime.shared
+        &self.runtime.share.shared
     }
 
     /// The state now, as JSON (what is saved and shared).

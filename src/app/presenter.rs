@@ -20,7 +20,7 @@ impl ManipulabApp {
     /// The step is entered on the next frame.
     pub fn start_tour(&mut self, tour: Tour, step: usize) {
         let step = step.min(tour.steps.len().saturating_sub(1));
-        self.runtime.tour = Some(TourRun {
+        self.runtime.presenter.tour = Some(TourRun {
             tour,
             step,
             pending: true,
@@ -29,13 +29,17 @@ impl ManipulabApp {
 
     /// The tour being given and its step (0-based), if any.
     pub fn tour(&self) -> Option<(&Tour, usize)> {
-        self.runtime.tour.as_ref().map(|r| (&r.tour, r.step))
+        self.runtime
+            .presenter
+            .tour
+            .as_ref()
+            .map(|r| (&r.tour, r.step))
     }
 
     /// Go to step `step` of the tour (0-based, clamped); nothing without
     /// a tour.
     pub fn tour_go(&mut self, step: usize) {
-        if let Some(r) = &mut self.runtime.tour {
+        if let Some(r) = &mut self.runtime.presenter.tour {
             let step = step.min(r.tour.steps.len().saturating_sub(1));
             if step != r.step {
                 r.step = step;
@@ -53,7 +57,7 @@ impl ManipulabApp {
 
     /// End the tour; the app stays as the last step left it.
     pub fn leave_tour(&mut self) {
-        self.runtime.tour = None;
+        self.runtime.presenter.tour = None;
     }
 
     /// Enter the tour's step if it is pending: the step's state over the
@@ -61,7 +65,7 @@ impl ManipulabApp {
     /// to their defaults unless the step sets them), the animations from
     /// the start, and the step's plan started in the worker.
     pub(super) fn enter_tour_step(&mut self, ctx: &egui::Context) {
-        let Some(run) = &mut self.runtime.tour else {
+        let Some(run) = &mut self.runtime.presenter.tour else {
             return;
         };
         if !std::mem::take(&mut run.pending) {
@@ -70,7 +74,7 @@ impl ManipulabApp {
         let step = run.tour.steps[run.step].clone();
         self.planning.reset_run();
         self.animation = Animation::default();
-        self.runtime.playback_pose = None;
+        self.runtime.presenter.playback_pose = None;
         self.derived.forget_framing(false);
         let mut state = step.state;
         state.ui_scale = self.state.ui_scale;
@@ -84,7 +88,7 @@ impl ManipulabApp {
         if step.run_plan {
             let (spec, settings) = (self.state.plan.clone(), self.state.settings.clone());
             if let Err(e) = self.planning.start(ctx, &spec, &settings) {
-                self.planning.message = Some(format!("⚠ {e}"));
+                self.planning.message = Some(e);
             }
         }
     }
@@ -114,9 +118,9 @@ impl ManipulabApp {
             })
         };
         if pressed(&[Key::F]) {
-            self.runtime.host.toggle_fullscreen(ctx);
+            self.runtime.share.host.toggle_fullscreen(ctx);
         }
-        if self.runtime.tour.is_none() {
+        if self.runtime.presenter.tour.is_none() {
             return;
         }
         if pressed(&[Key::PageDown, Key::ArrowRight, Key::ArrowDown]) {
@@ -136,7 +140,7 @@ impl ManipulabApp {
     /// The tour's panel: the step's number, title and text, Back, Next
     /// and Leave.
     pub(super) fn tour_panel(&mut self, ui: &mut egui::Ui) {
-        let Some(run) = &self.runtime.tour else {
+        let Some(run) = &self.runtime.presenter.tour else {
             return;
         };
         let (n, k) = (run.tour.steps.len(), run.step);
@@ -159,7 +163,7 @@ impl ManipulabApp {
                 ("tour counter", &counter),
                 ("tour next", &next),
             ] {
-                self.runtime.landmarks.insert(name.into(), r.rect);
+                self.runtime.harness.landmarks.insert(name.into(), r.rect);
             }
             if back.clicked() {
                 back.surrender_focus();
@@ -176,11 +180,17 @@ impl ManipulabApp {
             let end = ui
                 .button("Leave the tour")
                 .on_hover_text("keep this view and end the tour");
-            self.runtime.landmarks.insert("tour leave".into(), end.rect);
+            self.runtime
+                .harness
+                .landmarks
+                .insert("tour leave".into(), end.rect);
             leave = end.clicked();
         });
         let body = ui.label(egui::RichText::new(text).size(15.0));
-        self.runtime.landmarks.insert("tour text".into(), body.rect);
+        self.runtime
+            .harness
+            .landmarks
+            .insert("tour text".into(), body.rect);
         ui.weak(
             "PageDown or → next · PageUp or ← back · F full screen · each step has its own link",
         );
@@ -202,7 +212,7 @@ impl ManipulabApp {
             let start = ui
                 .button("Start the guided tour")
                 .on_hover_text("the paper's argument in ten steps; PageDown/PageUp step through it");
-            self.runtime.landmarks.insert("tour start".into(), start.rect);
+            self.runtime.harness.landmarks.insert("tour start".into(), start.rect);
             if start.clicked() {
                 ui.ctx().request_repaint();
                 match tour::builtin() {
@@ -221,6 +231,7 @@ impl ManipulabApp {
             }
         });
         self.runtime
+            .harness
             .landmarks
             .insert("Tour".into(), menu.response.rect);
     }

@@ -88,7 +88,7 @@ impl ManipulabApp {
             .iter()
             .map(|p| serde_json::json!({"method": p.method, "cost": p.cost, "steps": p.steps, "wall_ms": p.wall_ms}))
             .collect();
-        let stats = &self.runtime.stats;
+        let stats = &self.runtime.harness.stats;
         let [robot_renders, velocity_renders] = stats.renders();
         serde_json::json!({
             "mode": self.state.mode,
@@ -109,10 +109,10 @@ impl ManipulabApp {
                 "errors": run.errors,
             },
             "concepts": concepts,
-            "renderer": self.runtime.gpu.as_ref().map(|g| g.adapter.clone()),
-            "gpu_restores": self.runtime.gpu_restores,
-            "export_message": self.runtime.export_message,
-            "notice": self.runtime.notice,
+            "renderer": self.runtime.device.gpu.as_ref().map(|g| g.adapter.clone()),
+            "gpu_restores": self.runtime.device.restores,
+            "export_message": self.runtime.share.export_message,
+            "notice": self.runtime.presenter.notice,
             "cameras": {
                 "robot": self.state.robot_camera,
                 "velocity": self.state.velocity_camera,
@@ -125,7 +125,7 @@ impl ManipulabApp {
             "narrow": self.is_narrow(),
             "widgets": self
                 .runtime
-                .landmarks
+                .harness.landmarks
                 .iter()
                 .map(|(k, r)| (k.clone(), serde_json::json!([r.min.x, r.min.y, r.max.x, r.max.y])))
                 .collect::<serde_json::Map<_, _>>(),

@@ -18,23 +18,23 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 (0, "Controls", "Controls drawer"),
                 (1, "Readouts", "Readouts drawer"),
             ] {
-                let r = ui.toggle_value(&mut app.runtime.drawers[k], label);
-                app.runtime.landmarks.insert(name.into(), r.rect);
+                let r = ui.toggle_value(&mut app.runtime.layout.drawers[k], label);
+                app.runtime.harness.landmarks.insert(name.into(), r.rect);
             }
             ui.separator();
         }
         let concepts = ui
             .selectable_value(&mut app.state.mode, Mode::Concepts, "Concepts")
             .on_hover_text("The paper's planar examples (sec. 3, Fig. 1–2): why the ∞-norm, and the mixed polygon");
-        app.runtime.landmarks.insert("Concepts".into(), concepts.rect);
+        app.runtime.harness.landmarks.insert("Concepts".into(), concepts.rect);
         let explore = ui
             .selectable_value(&mut app.state.mode, Mode::Explore, "Explore")
             .on_hover_text("Both mechanisms, their velocity polytopes and indices");
-        app.runtime.landmarks.insert("Explore".into(), explore.rect);
+        app.runtime.harness.landmarks.insert("Explore".into(), explore.rect);
         let plan = ui
             .selectable_value(&mut app.state.mode, Mode::Plan, "Plan trajectory")
             .on_hover_text("The PU-3RPR's optimal path by DP and GA-DP (sec. 8.3)");
-        app.runtime.landmarks.insert("Plan trajectory".into(), plan.rect);
+        app.runtime.harness.landmarks.insert("Plan trajectory".into(), plan.rect);
         if plan.clicked() {
             app.state.settings.robot = RobotKind::Pu3rpr;
         }
@@ -58,12 +58,12 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                         .suffix("×"),
                 )
                 .on_hover_text("the size of everything, for a projector (also Ctrl +, Ctrl −, Ctrl 0)");
-            app.runtime.landmarks.insert("UI scale".into(), scale.rect);
+            app.runtime.harness.landmarks.insert("UI scale".into(), scale.rect);
             let dark = ui.visuals().dark_mode;
             let theme = ui
                 .button(if dark { "Light theme" } else { "Dark theme" })
                 .on_hover_text("kept in the state, as the UI scale");
-            app.runtime.landmarks.insert("theme".into(), theme.rect);
+            app.runtime.harness.landmarks.insert("theme".into(), theme.rect);
             if theme.clicked() {
                 app.state.theme = if dark {
                     super::Theme::Light
@@ -71,8 +71,8 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     super::Theme::Dark
                 };
             }
-            if let Some(ms) = app.runtime.stats.median_ms()
-                && !app.runtime.stable_text
+            if let Some(ms) = app.runtime.harness.stats.median_ms()
+                && !app.runtime.harness.stable_text
             {
                 ui.add(
                     egui::Label::new(

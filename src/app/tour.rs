@@ -157,11 +157,11 @@ fn step(s: StepFile) -> Result<Step, String> {
         Value::Object(_) => merge(&mut merged, s.state),
         _ => return Err("its state is not a JSON object".into()),
     }
-    let state: State = serde_json::from_value(merged.clone()).map_err(|e| e.to_string())?;
-    let back = serde_json::to_value(&state).map_err(|e| e.to_string())?;
-    if let Some(path) = unknown_key(&merged, &back, "") {
-        return Err(format!("the state has no field {path}"));
-    }
+    let state =
+        super::state::read_value(&merged, super::state::Keys::Refuse).map_err(|e| match e {
+            super::state::ReadError::Invalid(e) => e,
+            super::state::ReadError::UnknownKey(path) => format!("the state has no field {path}"),
+        })?;
     Ok(Step {
         title: s.title,
         text: s.text,
@@ -186,25 +186,6 @@ fn merge(base: &mut Value, over: Value) {
         }
         (slot, v) => *slot = v,
     }
-}
-
-/// The first key of `given` that the state read from it does not write
-/// back (a field it does not have), as a dotted path.
-pub(crate) fn unknown_key(given: &Value, back: &Value, at: &str) -> Option<String> {
-    let (Value::Object(g), Value::Object(b)) = (given, back) else {
-        return None;
-    };
-    g.iter().find_map(|(k, v)| {
-        let path = if at.is_empty() {
-            k.clone()
-        } else {
-            format!("{at}.{k}")
-        };
-        match b.get(k) {
-            None => Some(path),
-            Some(w) => unknown_key(v, w, &path),
-        }
-    })
 }
 
 /// Read a tour file.

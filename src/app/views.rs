@@ -26,12 +26,12 @@ impl ManipulabApp {
     ) {
         let size = ui.available_size();
         let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
-        self.runtime.view_rects[which as usize] = Some(rect);
+        self.runtime.layout.view_rects[which as usize] = Some(rect);
         let name = match which {
             View::Robot => "robot view",
             View::Velocity => "velocity view",
         };
-        self.runtime.landmarks.insert(name.into(), rect);
+        self.runtime.harness.landmarks.insert(name.into(), rect);
         let cam = match which {
             View::Robot => self
                 .state
@@ -90,7 +90,7 @@ impl ManipulabApp {
             View::Robot => &self.derived.robot,
             View::Velocity => &self.derived.velocity,
         };
-        match (&mut self.runtime.gpu, rs) {
+        match (&mut self.runtime.device.gpu, rs) {
             (Some(gpu), Some(rs)) if rect.width() >= 1.0 && rect.height() >= 1.0 => {
                 let slot = &mut gpu.targets[which as usize];
                 let t0 = Instant::now();
@@ -98,9 +98,9 @@ impl ManipulabApp {
                     gpu.renderer
                         .render(rs, slot, px, &cam, &scene.scene, scene.generation, bg);
                 if rendered {
-                    self.runtime.stats.rendered(which as usize);
+                    self.runtime.harness.stats.rendered(which as usize);
                 }
-                self.runtime.stats.render_this_frame += t0.elapsed().as_secs_f64() * 1e3;
+                self.runtime.harness.stats.render_this_frame += t0.elapsed().as_secs_f64() * 1e3;
                 if let Some(target) = slot.as_mut() {
                     let origin = [(rect.min.x * ppp).round(), (rect.min.y * ppp).round()];
                     let composite = gpu.renderer.composite(rs, target, origin);

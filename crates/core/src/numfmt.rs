@@ -1,4 +1,5 @@
-//! Number formatting shared by the command line and the app: fixed-point
+//! Number formatting of the command line's tables (the app has its own,
+//! `app/format.rs`, for widgets): fixed-point
 //! for ordinary magnitudes, scientific notation for very large or very
 //! small ones, so a volume of 1e27 (m/s)³ or a κ⁻¹ of 1e-12 is printed
 //! as a number a reader can see, not as 28 digits or as `0.000000`.

@@ -195,7 +195,7 @@ pub(crate) fn view(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
     let fg = ui.visuals().strong_text_color();
     let shown = fill::show_plot(
         ui,
-        app.runtime.gpu.as_ref().map(|g| &g.fills),
+        app.runtime.device.gpu.as_ref().map(|g| &g.fills),
         Plot::new("concepts")
             .data_aspect(1.0)
             .legend(Legend::default())
@@ -270,6 +270,7 @@ pub(crate) fn view(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
         },
     );
     app.runtime
+        .harness
         .landmarks
         .insert("concepts plot".into(), shown.response.rect);
 }

@@ -127,6 +127,7 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 .clamping(egui::SliderClamping::Never),
         );
         app.runtime
+            .harness
             .landmarks
             .insert(format!("slider {name}"), r.rect);
     }
@@ -214,7 +215,10 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     {
         let open = &mut app.state.atlas.open;
         let b = ui.toggle_value(open, "Design atlas…");
-        app.runtime.landmarks.insert("atlas button".into(), b.rect);
+        app.runtime
+            .harness
+            .landmarks
+            .insert("atlas button".into(), b.rect);
         b.on_hover_text("two geometry parameters over ranges: GMI, worst ζ and the free workspace of each design, computed in the background");
     }
 

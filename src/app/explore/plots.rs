@@ -91,7 +91,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 ));
                 fill::show_plot(
                     ui,
-                    app.runtime.gpu.as_ref().map(|g| &g.fills),
+                    app.runtime.device.gpu.as_ref().map(|g| &g.fills),
                     Plot::new("along-z")
                         .x_axis_label(format!("{} / {}", ranges[zi].0, ranges[zi].1))
                         .y_axis_label(index.label())
@@ -145,7 +145,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 });
                 let shown = fill::show_plot(
                     ui,
-                    app.runtime.gpu.as_ref().map(|g| &g.fills),
+                    app.runtime.device.gpu.as_ref().map(|g| &g.fills),
                     Plot::new("map")
                         .data_aspect(1.0)
                         .x_axis_label(format!("{} / {}", ax.0, ax.1))
@@ -169,6 +169,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     },
                 );
                 app.runtime
+                    .harness
                     .landmarks
                     .insert("heat map".into(), shown.response.rect);
             },

@@ -43,7 +43,7 @@ pub(crate) fn controls(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
     ui.horizontal_wrapped(|ui| {
         let status = app.planning.run.status;
         let run = ui.add_enabled(check.is_ok() && !active, egui::Button::new("Run"));
-        app.runtime.landmarks.insert("Run".into(), run.rect);
+        app.runtime.harness.landmarks.insert("Run".into(), run.rect);
         if run.clicked() {
             let ctx = ui.ctx().clone();
             app.planning.message = app
@@ -325,7 +325,7 @@ pub fn status_text(p: &Planning) -> String {
 
 /// The right panel in planning mode: status, results, playback, export.
 pub(crate) fn readouts(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
-    let stable_text = app.runtime.stable_text;
+    let stable_text = app.runtime.harness.stable_text;
     let p = &mut app.planning;
     ui.heading("Plan");
     ui.label(status_text(p));

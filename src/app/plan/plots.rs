@@ -51,7 +51,7 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
     // Five side by side, or stacked (a narrow window).
     let stacked = app.plots_stack();
     let p = &mut app.planning;
-    let fills = app.runtime.gpu.as_ref().map(|g| &g.fills);
+    let fills = app.runtime.device.gpu.as_ref().map(|g| &g.fills);
     let (w, h) = if stacked {
         (ui.available_width() - 12.0, 200.0)
     } else {

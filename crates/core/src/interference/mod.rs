@@ -37,7 +37,7 @@ use crate::vec3::{add_scaled, norm, sub};
 
 mod exact;
 
-/// Sizes of the bodies and the margin, m (defaults: README, "Interference").
+/// Sizes of the bodies and the margin, m (defaults: docs/MODEL.md, *Interference*).
 ///
 /// The defaults leave the paper's workspaces free of interference (tested),
 /// so that the paper's GMI values (Table 2) are unchanged.
@@ -847,7 +847,7 @@ mod tests {
         }
     }
 
-    /// Issue #22, item 2: the cable–platform clearance the README promised
+    /// Issue #22, item 2: the cable–platform clearance docs/MODEL.md (*Interference*) promised
     /// to 1e-8 m was 4.6e-6 m too large (GJK on the disc); now exact.
     #[test]
     fn a_cable_against_the_platform_is_exact() {

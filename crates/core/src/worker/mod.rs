@@ -4,14 +4,15 @@
 //!
 //! The UI sends [`Request`]s and receives [`Event`]s; both are plain serde
 //! values, so they cross a channel natively and `postMessage` (as JSON) in
-//! the browser. A [`Request::Start`] carries a [`Task`] — today only
-//! [`Task::Plan`], a trajectory plan ([`PlanJob`]). [`WorkerCore`] is the
+//! the browser. A [`Request::Start`] carries a [`Task`]: a trajectory plan
+//! ([`Task::Plan`], a [`PlanJob`]) or a design atlas ([`Task::Atlas`], an
+//! [`AtlasTask`]). [`WorkerCore`] is the
 //! state machine behind every backend: it starts the task, then does one
 //! bounded piece of work per [`step`](WorkerCore::step) through the
 //! task's [`TaskRun`], so a Stop or Pause takes effect within one step.
 //! [`spawn`] runs it on a named thread.
 //!
-//! Adding a computation (a workspace or design sweep): a [`Task`] variant
+//! Adding a computation: a [`Task`] variant
 //! with its job, a [`TaskRun`] that does one bounded piece per step, and
 //! the [`Event`] variants it reports; Pause, Resume, Stop and Done and
 //! every backend stay as they are.
