@@ -78,18 +78,12 @@ impl WorkerBackend for ThreadBackend {
 pub struct TaskHandle {
     backend: usize,
     id: u64,
-    name: &'static str,
 }
 
 impl TaskHandle {
     /// The task's id (its events carry it).
     pub fn id(self) -> u64 {
         self.id
-    }
-
-    /// What runs it, for the status line.
-    pub fn backend_name(self) -> &'static str {
-        self.name
     }
 }
 
@@ -164,11 +158,13 @@ impl WorkerClient {
         let slot = &mut self.slots[k];
         slot.task = Some(id);
         slot.backend.send(Request::Start(Box::new(make(id))));
-        TaskHandle {
-            backend: k,
-            id,
-            name: slot.backend.name(),
-        }
+        TaskHandle { backend: k, id }
+    }
+
+    /// What runs the task of `h` now, for the status line (a Web Worker
+    /// that failed falls back to in-frame steps).
+    pub fn backend_name(&self, h: TaskHandle) -> Option<&'static str> {
+        self.slots.get(h.backend).map(|s| s.backend.name())
     }
 
     /// Whether the backend of `h` still runs it.

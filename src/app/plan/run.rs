@@ -260,7 +260,7 @@ impl Planning {
 
     /// What runs the solver (once a run has started).
     pub fn backend_name(&self) -> Option<&'static str> {
-        self.task.map(TaskHandle::backend_name)
+        self.task.and_then(|t| self.client.borrow().backend_name(t))
     }
 
     /// Whether a run is going (running or paused).

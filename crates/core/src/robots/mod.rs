@@ -1,6 +1,8 @@
 //! The built-in mechanisms (geometry, inverse kinematics, Jacobians,
 //! velocity models, bodies, drawings) and their registry.
 
+#[cfg(test)]
+mod cartesian;
 pub mod pu3rpr;
 pub mod rpc3;
 
@@ -11,7 +13,11 @@ use crate::mechanism::{Builtin, Design, Mechanism};
 
 /// The built-in mechanisms, in the order menus list them. A new built-in
 /// is its own file in this folder and one line here.
-pub const BUILTINS: [Builtin; 2] = [rpc3::BUILTIN, pu3rpr::BUILTIN];
+#[cfg(not(test))]
+pub const BUILTINS: &[Builtin] = &[rpc3::BUILTIN, pu3rpr::BUILTIN];
+/// The built-ins of the tests: a third one beside the paper's.
+#[cfg(test)]
+pub const BUILTINS: &[Builtin] = &[rpc3::BUILTIN, pu3rpr::BUILTIN, cartesian::BUILTIN];
 
 /// The built-ins' names, for messages.
 pub const BUILTIN_NAMES: &str = "rpc3, pu3rpr";
