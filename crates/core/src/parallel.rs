@@ -1,6 +1,7 @@
-//! How work spreads over cores, chosen in one place: on every core
-//! (rayon) in native builds, on the calling thread in the browser (a Web
-//! Worker has one thread; the worker client spreads jobs instead).
+//! How work spreads over cores, chosen in one place: on every core (rayon)
+//! with the `parallel` feature (native builds), on the calling thread
+//! without it (the browser: a Web Worker has one thread; the worker client
+//! spreads jobs instead).
 
 /// `f` over `range`, in order: on every core when `spread`, else on the
 /// calling thread.
@@ -9,7 +10,7 @@ pub fn map<T: Send>(
     spread: bool,
     f: impl Fn(usize) -> T + Sync + Send,
 ) -> Vec<T> {
-    #[cfg(not(target_arch = "wasm32"))]
+    #[cfg(feature = "parallel")]
     if spread {
         use rayon::prelude::*;
         return range.into_par_iter().map(f).collect();

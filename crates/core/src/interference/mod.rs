@@ -229,6 +229,7 @@ pub struct BodyScene {
 
 /// A link from `a` (base joint) to `b` (platform joint): whole, without
 /// its platform end, without its base end.
+#[inline]
 pub(crate) fn link(name: &'static str, a: P3, b: P3, radius: f64, joint: f64) -> [Body; 3] {
     let len = norm(sub(b, a));
     let (dir, cut) = if len > 0.0 {
@@ -254,6 +255,7 @@ pub(crate) fn link(name: &'static str, a: P3, b: P3, radius: f64, joint: f64) ->
     ]
 }
 
+#[inline]
 pub(crate) fn disc(
     name: &'static str,
     center: P3,
