@@ -12,7 +12,8 @@ use crate::indices::PolytopeKind;
 use crate::mechanism::{CoordKind, Design, Mechanism};
 use crate::worker::{AtlasTask, Event, Request};
 
-use super::color::{HeatTexture, heat_image};
+use super::cache::show_heat;
+use super::color::heat_image;
 use super::format::num;
 use super::model::{Excluded, Settings};
 use super::worker_client::{SharedClient, TaskHandle};
@@ -179,7 +180,6 @@ pub struct AtlasRun {
     started: Option<Instant>,
     /// Bumped with every batch of cells (the texture follows it).
     revision: u64,
-    texture: Option<HeatTexture<(u64, Merit, bool)>>,
 }
 
 impl Default for AtlasRun {
@@ -194,7 +194,6 @@ impl Default for AtlasRun {
             status: AtlasStatus::Idle,
             started: None,
             revision: 0,
-            texture: None,
         }
     }
 }
@@ -208,12 +207,6 @@ impl AtlasRun {
     /// Whether cells are still arriving.
     pub fn is_running(&self) -> bool {
         self.status == AtlasStatus::Running
-    }
-
-    /// Drop the map's texture (made again by the next frame that shows it,
-    /// in the context of that frame).
-    pub(super) fn forget_texture(&mut self) {
-        self.texture = None;
     }
 
     /// Start `job`, checked first; a running atlas is replaced.
@@ -503,11 +496,17 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     let log = app.state.atlas.log_colour;
     let key = (app.atlas.revision, merit, log);
     let [n0, n1] = [job.vary[0].count, job.vary[1].count];
-    if HeatTexture::stale(app.atlas.texture.as_ref(), &key) {
+    if !app.derived.atlas_map.holds(&key) {
         let image = heat_image(n0, n1, &app.atlas.values(merit, log));
-        HeatTexture::show(&mut app.atlas.texture, ui.ctx(), "atlas-map", key, image);
+        show_heat(
+            &mut app.derived.atlas_map,
+            ui.ctx(),
+            "atlas-map",
+            key,
+            image,
+        );
     }
-    let Some(t) = &app.atlas.texture else {
+    let Some(t) = app.derived.atlas_map.get() else {
         return;
     };
     let (tex, (lo, hi)) = (t.texture.id(), t.range);

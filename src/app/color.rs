@@ -69,51 +69,6 @@ pub fn heat_image(
     (img, lo, hi)
 }
 
-/// A heat map's texture with the key it was made for (what it shows) and
-/// the range of its values: the one texture cache of the index map and the
-/// atlas map.
-pub struct HeatTexture<K> {
-    /// What it shows.
-    pub key: K,
-    /// The texture.
-    pub texture: egui::TextureHandle,
-    /// The range of the values its colours span.
-    pub range: (f64, f64),
-}
-
-impl<K: PartialEq> HeatTexture<K> {
-    /// Whether `slot` shows something else than `key` (or nothing).
-    pub fn stale(slot: Option<&Self>, key: &K) -> bool {
-        slot.is_none_or(|t| t.key != *key)
-    }
-
-    /// Show `image` (its pixels and value range) in `slot` for `key`: the
-    /// texture's pixels replaced, or a texture named `name` made.
-    pub fn show(
-        slot: &mut Option<Self>,
-        ctx: &egui::Context,
-        name: &str,
-        key: K,
-        (image, lo, hi): (egui::ColorImage, f64, f64),
-    ) {
-        match slot {
-            Some(t) => {
-                t.texture.set(image, egui::TextureOptions::NEAREST);
-                t.key = key;
-                t.range = (lo, hi);
-            }
-            None => {
-                let texture = ctx.load_texture(name, image, egui::TextureOptions::NEAREST);
-                *slot = Some(Self {
-                    key,
-                    texture,
-                    range: (lo, hi),
-                });
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -15,6 +15,7 @@
 //! *Reset*; the renderer uploads a scene again only when its generation
 //! changes.
 
+use super::cache::{Heat, Keyed};
 use super::concepts::{ConceptSettings, Figure};
 use super::draw::{self, Faults};
 use super::model::{Evaluation, RobotKind, Settings, ViewToggles};
@@ -56,10 +57,14 @@ pub(super) struct Derived {
     /// Take the state's velocity camera as framed on the next refresh (it
     /// came with a loaded state).
     trust_camera: bool,
-    figure: Option<((ConceptSettings, u64), Result<Figure, String>)>,
+    figure: Keyed<(ConceptSettings, u64), Result<Figure, String>>,
     jobs: PlotJobs,
     /// The heat map's texture, with the job revision and index it shows.
-    pub(super) map_texture: Option<super::explore::MapTexture>,
+    pub(super) map_texture: super::explore::MapTexture,
+    /// The design atlas's map: for (its cells' revision, merit, log scale).
+    pub(super) atlas_map: Keyed<(u64, super::atlas::Merit, bool), Heat>,
+    /// The plan's meshgrid: for (run id, view shown).
+    pub(super) plan_grid: Keyed<(u64, usize), egui::TextureHandle>,
 }
 
 impl Derived {
@@ -81,9 +86,11 @@ impl Derived {
             velocity: Versioned::default(),
             framed: None,
             trust_camera: false,
-            figure: None,
+            figure: Keyed::default(),
             jobs: PlotJobs::default(),
-            map_texture: None,
+            map_texture: Keyed::default(),
+            atlas_map: Keyed::default(),
+            plan_grid: Keyed::default(),
         }
     }
 
@@ -181,14 +188,15 @@ impl Derived {
     pub(super) fn figure(&mut self, c: &ConceptSettings, phase: f64) -> &Result<Figure, String> {
         let shows_sweep = c.sweep && c.example == super::concepts::Example::Mixed;
         let key = (c.clone(), if shows_sweep { phase.to_bits() } else { 0 });
-        if self.figure.as_ref().is_none_or(|(k, _)| *k != key) {
-            let f = c.figure(phase);
-            self.figure = Some((key, f));
-        }
-        match &self.figure {
-            Some((_, f)) => f,
-            None => unreachable!("the figure was just computed"),
-        }
+        self.figure.get_or_update(key, |_| c.figure(phase))
+    }
+
+    /// Drop the textures (made again by the next frame that shows them, in
+    /// the context of that frame: a new GPU).
+    pub(super) fn forget_textures(&mut self) {
+        self.map_texture.clear();
+        self.atlas_map.clear();
+        self.plan_grid.clear();
     }
 
     pub(super) fn jobs(&self) -> &PlotJobs {

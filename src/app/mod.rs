@@ -26,6 +26,7 @@
 //!   atlas run their tasks.
 
 pub mod atlas;
+mod cache;
 pub mod camera;
 mod capture;
 pub mod color;
@@ -345,9 +346,7 @@ impl ManipulabApp {
         // The old device's resources go with it (on WebGL the browser
         // warns that they do not belong to the new context, once each).
         self.runtime.device.gpu = rs.map(Gpu::new);
-        self.derived.map_texture = None;
-        self.atlas.forget_texture();
-        self.planning.forget_texture();
+        self.derived.forget_textures();
         // The new context has egui's defaults: give it the zoom and the
         // theme again.
         self.runtime.presenter.applied_zoom = None;

@@ -3,7 +3,8 @@
 
 use egui_plot::{Line, Plot, PlotImage, PlotPoint, PlotPoints, Points, VLine};
 
-use crate::app::color::{HeatTexture, heat_image, rgb};
+use crate::app::cache::{Heat, Keyed, show_heat};
+use crate::app::color::{heat_image, rgb};
 use crate::app::format::num;
 use crate::app::model::{Excluded, PlotIndex};
 use crate::app::plot_jobs::MAP_SIDE;
@@ -13,7 +14,7 @@ use crate::app::{ManipulabApp, fill};
 /// The heat map's texture: the job revision and index it shows, and the
 /// value range of its colour scale.
 /// The index map's texture: the map's revision and the index it shows.
-pub(crate) type MapTexture = HeatTexture<(u64, PlotIndex)>;
+pub(crate) type MapTexture = Keyed<(u64, PlotIndex), Heat>;
 
 fn map_image(app: &ManipulabApp, index: PlotIndex) -> Option<(egui::ColorImage, f64, f64)> {
     let job = app.derived.jobs().map.as_ref()?;
@@ -112,13 +113,13 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             egui::Layout::top_down(egui::Align::LEFT),
             |ui| {
                 let key = (app.derived.jobs().map_revision, index);
-                if HeatTexture::stale(app.derived.map_texture.as_ref(), &key)
+                if !app.derived.map_texture.holds(&key)
                     && let Some(image) = map_image(app, index)
                 {
                     let slot = &mut app.derived.map_texture;
-                    HeatTexture::show(slot, ui.ctx(), "index-map", key, image);
+                    show_heat(slot, ui.ctx(), "index-map", key, image);
                 }
-                let range = app.derived.map_texture.as_ref().map(|t| t.range);
+                let range = app.derived.map_texture.get().map(|h| h.range);
                 let (ax, ay) = (ranges[plane[0]], ranges[plane[1]]);
                 let title = match range {
                     Some((lo, hi)) if lo.is_finite() => format!(
@@ -152,7 +153,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                         .y_axis_label(format!("{} / {}", ay.0, ay.1))
                         .allow_scroll(false),
                     |p| {
-                        if let Some(HeatTexture { texture: t, .. }) = &app.derived.map_texture {
+                        if let Some(Heat { texture: t, .. }) = app.derived.map_texture.get() {
                             let c =
                                 PlotPoint::new(0.5 * (ax.2.0 + ax.2.1), 0.5 * (ay.2.0 + ay.2.1));
                             #[allow(clippy::cast_possible_truncation)]

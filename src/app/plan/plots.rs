@@ -51,6 +51,7 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
     // Five side by side, or stacked (a narrow window).
     let stacked = app.plots_stack();
     let p = &mut app.planning;
+    let grid_texture = &mut app.derived.plan_grid;
     let fills = app.runtime.device.gpu.as_ref().map(|g| &g.fills);
     let (w, h) = if stacked {
         (ui.available_width() - 12.0, 200.0)
@@ -76,15 +77,11 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
         egui::Color32::from_rgb(200, 70, 160),
     ];
     let shown = p.grid_shown.min(p.run.grids.len().saturating_sub(1));
-    if let Some(g) = p.run.grids.get(shown)
-        && p.grid_texture
-            .as_ref()
-            .is_none_or(|(key, _)| *key != (p.id, shown))
-    {
-        let t = ui
-            .ctx()
-            .load_texture("meshgrid", grid_image(g), egui::TextureOptions::NEAREST);
-        p.grid_texture = Some(((p.id, shown), t));
+    if let Some(g) = p.run.grids.get(shown) {
+        let ctx = ui.ctx();
+        grid_texture.get_or_update((p.id, shown), |_| {
+            ctx.load_texture("meshgrid", grid_image(g), egui::TextureOptions::NEAREST)
+        });
     }
     crate::app::plot_row(ui, stacked, |ui| {
         cell(ui, "cost V per generation", &mut |ui| {
@@ -217,8 +214,8 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                     .allow_scroll(false),
                 |pl| {
                     let Some(g) = grid else { return };
-                    if let (Some((_, tex)), Some(&t1), Some(&v0), Some(&v1)) = (
-                        &p.grid_texture,
+                    if let (Some(tex), Some(&t1), Some(&v0), Some(&v1)) = (
+                        grid_texture.get(),
                         g.times.last(),
                         g.values.first(),
                         g.values.last(),

@@ -188,8 +188,6 @@ pub struct Planning {
     task: Option<TaskHandle>,
     /// The id of the task whose events apply (0: none, after a Stop).
     pub(super) id: u64,
-    /// The meshgrid texture, for (run id, view shown).
-    pub(super) grid_texture: Option<((u64, usize), egui::TextureHandle)>,
     /// Which free coordinate's meshgrid view the plot shows.
     pub grid_shown: usize,
 }
@@ -226,12 +224,6 @@ pub fn robot_of(s: &Settings) -> Result<(Pu3rpr, Vec<Limit>), String> {
 }
 
 impl Planning {
-    /// Drop the meshgrid's texture (made again by the next frame that
-    /// shows it, in the context of that frame).
-    pub(crate) fn forget_texture(&mut self) {
-        self.grid_texture = None;
-    }
-
     /// Planning with nothing run yet (the setup, a [`PlanSpec`], is part of
     /// the app's persisted state and is passed to [`Self::start`]).
     pub fn new() -> Self {
@@ -243,7 +235,6 @@ impl Planning {
             client: SharedClient::default(),
             task: None,
             id: 0,
-            grid_texture: None,
             grid_shown: 0,
         }
     }
@@ -304,7 +295,6 @@ impl Planning {
             ..Run::default()
         };
         self.playback = Playback::default();
-        self.grid_texture = None;
         let started = job.clone();
         let task = self.client.borrow_mut().start(ctx, self.task, move |id| {
             job.id = id;
@@ -368,7 +358,6 @@ impl Planning {
         self.stop();
         self.run = Run::default();
         self.playback = Playback::default();
-        self.grid_texture = None;
     }
 
     /// Take the worker's events; whether anything arrived.

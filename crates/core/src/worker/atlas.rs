@@ -19,7 +19,7 @@ pub struct AtlasTask {
 /// takes effect within that.
 const POSES_PER_STEP: usize = 20_000;
 
-struct AtlasRun {
+struct AtlasSteps {
     id: u64,
     job: AtlasJob,
     cells: Vec<Cell>,
@@ -45,7 +45,7 @@ pub(super) fn start(task: AtlasTask, out: &mut Vec<Event>) -> Option<Box<dyn Tas
         total: job.cells(),
         cells: Vec::new(),
     });
-    Some(Box::new(AtlasRun {
+    Some(Box::new(AtlasSteps {
         id,
         cells: Vec::with_capacity(job.cells()),
         job,
@@ -53,7 +53,7 @@ pub(super) fn start(task: AtlasTask, out: &mut Vec<Event>) -> Option<Box<dyn Tas
     }))
 }
 
-impl TaskRun for AtlasRun {
+impl TaskRun for AtlasSteps {
     fn id(&self) -> u64 {
         self.id
     }

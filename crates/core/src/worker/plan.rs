@@ -42,7 +42,7 @@ pub struct GridView {
 
 /// A plan under way: the problem, the solvers still to run, the one
 /// running.
-struct PlanRun {
+struct PlanSteps {
     id: u64,
     problem: Arc<Problem>,
     ga: GaParams,
@@ -74,7 +74,7 @@ pub(super) fn start(job: PlanJob, out: &mut Vec<Event>) -> Option<Box<dyn TaskRu
         alleles: problem.alleles(),
         grids: grid_views(&problem),
     });
-    Some(Box::new(PlanRun {
+    Some(Box::new(PlanSteps {
         id,
         problem,
         ga: job.spec.ga,
@@ -84,7 +84,7 @@ pub(super) fn start(job: PlanJob, out: &mut Vec<Event>) -> Option<Box<dyn TaskRu
     }))
 }
 
-impl TaskRun for PlanRun {
+impl TaskRun for PlanSteps {
     fn id(&self) -> u64 {
         self.id
     }
