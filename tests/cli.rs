@@ -947,3 +947,28 @@ fn device_files_and_foreign_settings_are_one_line() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue #23: `gmi --robot pu3rpr --polytope consistent` averaged the sum
+/// polytope's volume and said nothing; through the one per-pose path it
+/// averages the consistent polytope's, which lies inside the sum's at every
+/// pose, and names it. A part of the task space has no consistent
+/// polytope: one line, exit 2.
+#[test]
+fn the_pu3rpr_gmi_takes_the_polytope_it_is_given() {
+    let base = ["gmi", "--robot", "pu3rpr", "--grid", "5,5,5", "--json"];
+    let sum = json(&base);
+    let consistent = json(&[&base[..], &["--polytope", "consistent"]].concat());
+    assert_eq!(consistent["polytope"], "consistent");
+    assert!(sum.get("polytope").is_none(), "{sum}");
+    let (s, c) = (
+        sum["gmi"].as_f64().unwrap(),
+        consistent["gmi"].as_f64().unwrap(),
+    );
+    assert!(c > 0.0 && c < s, "consistent {c}, sum {s}");
+    assert_eq!(consistent["samples"], sum["samples"]);
+    let out = run(&[&base[..], &["--polytope", "consistent", "--index", "axial"]].concat());
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("no axial or angular part"), "{err}");
+}

@@ -48,6 +48,9 @@ pub enum InputError {
     /// A grid with a zero count along some axis.
     #[error("grid counts must be at least 1, got {0:?}")]
     EmptyGrid([usize; 3]),
+    /// A combination of settings the model does not have, in words.
+    #[error("{0}")]
+    Unsupported(&'static str),
     /// A parameter name the model does not have.
     #[error("unknown parameter '{name}' (expected one of {known})")]
     UnknownParameter {

@@ -417,10 +417,9 @@ impl<'a> Measure<'a> {
         }
         let rows = mechanism.measured_part().map(|p| p.rows);
         if rows.is_some() && polytope == PolytopeKind::Consistent {
-            return Err(InputError::UnknownParameter {
-                name: "consistent".into(),
-                known: "a part of the task space is measured on the sum polytope (--polytope sum)",
-            });
+            return Err(InputError::Unsupported(
+                "the consistent polytope has no axial or angular part: measure a part on the sum polytope (--polytope sum), or the consistent polytope's volume (--index volume)",
+            ));
         }
         Ok(Self {
             limits,

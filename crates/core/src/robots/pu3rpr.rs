@@ -717,8 +717,13 @@ impl Mechanism for Pu3rprMechanism {
     fn title(&self) -> &'static str {
         "PU-3RPR"
     }
-    fn describe(&self, _: PolytopeKind) -> String {
-        format!("PU-3RPR, {} index", self.part)
+    fn describe(&self, polytope: PolytopeKind) -> String {
+        match polytope {
+            PolytopeKind::Sum => format!("PU-3RPR, {} index", self.part),
+            PolytopeKind::Consistent => {
+                format!("PU-3RPR, {} index, consistent polytope", self.part)
+            }
+        }
     }
     fn task(&self) -> &'static [TaskCoord; 3] {
         &TASK
