@@ -323,4 +323,81 @@ mod tests {
         assert!(p.run.errors.is_empty(), "{:?}", p.run.errors);
         assert_eq!(p.run.plans.len(), 1);
     }
+
+    /// A small atlas task (the client does not care what a task is).
+    fn atlas_task(id: u64) -> Task {
+        let mut setup = crate::app::atlas::AtlasSetup::default();
+        setup.vary[0].count = 2;
+        setup.vary[1].count = 2;
+        setup.grid = [2, 2, 2];
+        crate::worker::AtlasTask {
+            id,
+            job: setup.job(&Settings::default()),
+        }
+        .into()
+    }
+
+    /// Events of `h` until its task is done (bounded).
+    fn drain(c: &mut WorkerClient, h: TaskHandle) -> Vec<Event> {
+        let mut all = Vec::new();
+        for _ in 0..1000 {
+            let e = c.events(h);
+            let done = e
+                .iter()
+                .any(|e| matches!(e, Event::Done { id } | Event::Stopped { id } if *id == h.id()));
+            all.extend(e);
+            if done {
+                break;
+            }
+        }
+        all
+    }
+
+    /// The pool: two tasks at once run on two backends; a task that
+    /// replaces a running one runs where it ran; a new task takes a free
+    /// backend before making one; each handle gets its own task's events,
+    /// none of another's.
+    #[test]
+    fn the_client_keeps_one_task_per_backend_and_routes_events_by_task() {
+        let ctx = egui::Context::default();
+        let made = std::rc::Rc::new(std::cell::Cell::new(0));
+        let mut c = WorkerClient::new();
+        let counter = made.clone();
+        c.set_factory(move |_| {
+            counter.set(counter.get() + 1);
+            Box::new(InlineBackend::new(Duration::from_millis(20)))
+        });
+        let a = c.start(&ctx, None, atlas_task);
+        let b = c.start(&ctx, None, atlas_task);
+        assert_eq!(made.get(), 2, "two tasks at once take two backends");
+        assert_ne!((a.backend, a.id()), (b.backend, b.id()));
+        let a2 = c.start(&ctx, Some(a), atlas_task);
+        assert_eq!(
+            (a2.backend, made.get()),
+            (a.backend, 2),
+            "a replacement runs where its task ran"
+        );
+        let events_b = drain(&mut c, b);
+        assert!(events_b.iter().all(|e| e.id() <= b.id()), "{events_b:?}");
+        assert!(
+            events_b
+                .iter()
+                .any(|e| matches!(e, Event::AtlasFinished { .. }))
+        );
+        let events_a2 = drain(&mut c, a2);
+        assert!(
+            events_a2
+                .iter()
+                .any(|e| matches!(e, Event::AtlasFinished { id, .. } if *id == a2.id()))
+        );
+        // Both backends are free again: a new task takes one, makes none.
+        let d = c.start(&ctx, None, atlas_task);
+        assert_eq!(made.get(), 2);
+        assert!(d.backend == a.backend || d.backend == b.backend);
+        assert_eq!(c.backend_name(d), Some("in-frame steps"));
+        // A request for a task that no longer runs goes nowhere.
+        c.send(b, Request::Stop);
+        let events_d = drain(&mut c, d);
+        assert!(!events_d.iter().any(|e| matches!(e, Event::Stopped { .. })));
+    }
 }
