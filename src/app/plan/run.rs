@@ -283,31 +283,27 @@ impl Planning {
     ) -> Result<(), String> {
         Self::validate(spec, settings)?;
         let (robot, limits) = robot_of(settings)?;
-        let mut job = PlanJob {
+        let job = PlanJob {
             id: 0,
             spec: with_bodies(spec, settings),
             robot,
             limits,
         };
+        let task = self
+            .client
+            .borrow_mut()
+            .start(ctx, self.task, |id| PlanJob { id, ..job.clone() }.into());
+        self.id = task.id();
+        self.task = Some(task);
         self.run = Run {
             status: Status::Running,
-            job: Some(job.clone()),
+            job: Some(PlanJob {
+                id: task.id(),
+                ..job
+            }),
             ..Run::default()
         };
         self.playback = Playback::default();
-        let started = job.clone();
-        let task = self.client.borrow_mut().start(ctx, self.task, move |id| {
-            job.id = id;
-            job.into()
-        });
-        self.id = task.id();
-        self.task = Some(task);
-        if let Some(j) = self.run.job.as_mut() {
-            *j = PlanJob {
-                id: task.id(),
-                ..started
-            };
-        }
         Ok(())
     }
 

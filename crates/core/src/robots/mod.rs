@@ -45,3 +45,39 @@ impl Design {
         (builtin(&self.id)?.from_design)(&self.value)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A design from a worker message or a hand-edited file: one
+    /// mechanism's name with its design, each fault a named error, never a
+    /// panic.
+    #[test]
+    fn bad_designs_are_named_errors() {
+        let read = |text: &str| serde_json::from_str::<Design>(text);
+        for text in ["{}", r#"{"rpc3": {}, "pu3rpr": {}}"#, "[1]", "null"] {
+            assert!(read(text).is_err(), "{text}");
+        }
+        let build = |text: &str| read(text).unwrap().build().map(|m| m.id());
+        assert_eq!(build(r#"{"rpc3": {}}"#).unwrap(), "rpc3");
+        assert_eq!(
+            build(r#"{"pu3rpr": {"part": "angular"}}"#).unwrap(),
+            "pu3rpr"
+        );
+        for (text, want) in [
+            (r#"{"delta": {}}"#, "unknown parameter 'delta'"),
+            (r#"{"rpc3": {"geometry": {"r_a": "wide"}}}"#, "geometry"),
+            (r#"{"rpc3": {"actuation": "hydraulic"}}"#, "actuation"),
+            (r#"{"rpc3": {"geometry": {"r_a": 1e308}}}"#, "r_a"),
+            (r#"{"rpc3": {"geometry": {"leg_min": 0.9}}}"#, "leg_min"),
+            (
+                r#"{"pu3rpr": {"geometry": {"cable_speed": -0.0}}}"#,
+                "cable",
+            ),
+        ] {
+            let e = build(text).unwrap_err().to_string();
+            assert!(e.contains(want), "{text}: {e}");
+        }
+    }
+}

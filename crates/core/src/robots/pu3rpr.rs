@@ -644,6 +644,15 @@ impl Pu3rprMechanism {
         })
     }
 
+    /// The geometry with parameters set by name (not checked as a whole).
+    fn geometry_with(&self, values: &[(&str, f64)]) -> Result<Pu3rprGeometry, InputError> {
+        let mut g = self.robot.geometry.clone();
+        for &(name, v) in values {
+            g.set(name, v)?;
+        }
+        Ok(g)
+    }
+
     fn from_design(v: &serde_json::Value) -> Result<Box<dyn Mechanism>, InputError> {
         Ok(Box::new(Self::new(
             design_field(v, "geometry")?,
@@ -772,11 +781,7 @@ impl Mechanism for Pu3rprMechanism {
         self.robot.geometry.get(name)
     }
     fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError> {
-        let mut g = self.robot.geometry.clone();
-        for &(name, v) in values {
-            g.set(name, v)?;
-        }
-        Ok(Box::new(Self::new(g, self.part)?))
+        Ok(Box::new(Self::new(self.geometry_with(values)?, self.part)?))
     }
     fn speed_param(&self, name: &str) -> Option<std::ops::Range<usize>> {
         match name {
@@ -786,10 +791,7 @@ impl Mechanism for Pu3rprMechanism {
         }
     }
     fn design_with(&self, values: &[(&str, f64)]) -> Result<Design, InputError> {
-        let mut g = self.robot.geometry.clone();
-        for &(name, v) in values {
-            g.set(name, v)?;
-        }
+        let g = self.geometry_with(values)?;
         Ok(Design {
             id: self.id().into(),
             value: serde_json::json!({ "geometry": g, "part": self.part, }),

@@ -579,6 +579,15 @@ impl Rpc3Mechanism {
         })
     }
 
+    /// The geometry with parameters set by name (not checked as a whole).
+    fn geometry_with(&self, values: &[(&str, f64)]) -> Result<Rpc3Geometry, InputError> {
+        let mut g = self.robot.geometry.clone();
+        for &(name, v) in values {
+            g.set(name, v)?;
+        }
+        Ok(g)
+    }
+
     fn from_design(v: &serde_json::Value) -> Result<Box<dyn Mechanism>, InputError> {
         Ok(Box::new(Self::new(
             design_field(v, "geometry")?,
@@ -689,17 +698,13 @@ impl Mechanism for Rpc3Mechanism {
         self.robot.geometry.get(name)
     }
     fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError> {
-        let mut g = self.robot.geometry.clone();
-        for &(name, v) in values {
-            g.set(name, v)?;
-        }
-        Ok(Box::new(Self::new(g, self.actuation)?))
+        Ok(Box::new(Self::new(
+            self.geometry_with(values)?,
+            self.actuation,
+        )?))
     }
     fn design_with(&self, values: &[(&str, f64)]) -> Result<Design, InputError> {
-        let mut g = self.robot.geometry.clone();
-        for &(name, v) in values {
-            g.set(name, v)?;
-        }
+        let g = self.geometry_with(values)?;
         Ok(Design {
             id: self.id().into(),
             value: serde_json::json!({ "geometry": g, "actuation": self.actuation, }),
