@@ -51,6 +51,10 @@ pub enum InputError {
     /// A combination of settings the model does not have, in words.
     #[error("{0}")]
     Unsupported(&'static str),
+    /// A mechanism file that cannot be read, in one line (the file, the
+    /// line and column or the field, and what is wrong).
+    #[error("{0}")]
+    File(String),
     /// A parameter name the model does not have.
     #[error("unknown parameter '{name}' (expected one of {known})")]
     UnknownParameter {

@@ -38,6 +38,7 @@
 
 pub mod analysis;
 pub mod atlas;
+pub mod described;
 pub mod document;
 pub mod error;
 pub mod indices;

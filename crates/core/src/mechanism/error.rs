@@ -21,6 +21,32 @@ pub enum KinematicsError {
         /// Upper limit, m.
         max: f64,
     },
+    /// A joint of a described mechanism beyond its limits (a coordinate
+    /// in its own unit, m or rad).
+    #[error("pose out of reach: {joint} at {} {unit} is outside [{}, {}] {unit}", crate::numfmt::short(*value), crate::numfmt::short(*min), crate::numfmt::short(*max))]
+    Beyond {
+        /// Which joint, e.g. "leg 2".
+        joint: String,
+        /// The value the pose needs.
+        value: f64,
+        /// Lower limit.
+        min: f64,
+        /// Upper limit.
+        max: f64,
+        /// `m` or `rad`.
+        unit: &'static str,
+    },
+    /// An expression of a described mechanism has no finite value (or
+    /// derivative) at this pose: the pose is out of its reach.
+    #[error("pose out of reach: {reason} in '{quantity}' (line {line})")]
+    Undefined {
+        /// Why, e.g. "sqrt of a negative number (-0.02)".
+        reason: String,
+        /// The quantity, actuator or body whose expression it is.
+        quantity: String,
+        /// Its line in the file.
+        line: usize,
+    },
     /// The inverse Jacobian of an actuator group is singular: the platform
     /// would gain an uncontrolled motion (parallel singularity), so no
     /// bounded velocity polytope exists.

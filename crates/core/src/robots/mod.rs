@@ -42,6 +42,9 @@ impl Design {
     /// # Errors
     /// An unknown mechanism or a bad design.
     pub fn build(&self) -> Result<Box<dyn Mechanism>, InputError> {
+        if self.id == crate::described::DESIGN_ID {
+            return crate::described::from_design(&self.value);
+        }
         (builtin(&self.id)?.from_design)(&self.value)
     }
 }

@@ -338,7 +338,7 @@ impl Rpc3 {
 
     /// A group's forward Jacobian `J = A⁻¹` (`J_d`, `J_θ` of eq. 4.2–4.5);
     /// `Err(det)` when `A` is singular relative to its row norms.
-    fn forward(a: &Matrix3<f64>) -> Result<Matrix3<f64>, f64> {
+    pub(crate) fn forward(a: &Matrix3<f64>) -> Result<Matrix3<f64>, f64> {
         let det = a.determinant();
         let scale: f64 = (0..3).map(|r| a.row(r).norm()).product();
         if det.is_nan() || det.abs() <= 1e-9 * scale {

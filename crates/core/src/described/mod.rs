@@ -1,0 +1,1377 @@
+//! A mechanism described in a file: its task coordinates, parameters,
+//! inverse kinematics (actuator coordinates as expressions in the pose),
+//! actuator groups and bodies, read from TOML (docs/MECHANISM-FILES.md)
+//! and compiled once into a [`tape`] whose dual-number pass gives the
+//! exact inverse Jacobians `A_g = ∂q_g/∂x`. A [`Described`] is a
+//! [`Mechanism`] like the built-ins: `index`, `gmi`, the atlas, the app
+//! and the worker take it through the same per-pose evaluation
+//! ([`crate::mechanism::measure`]).
+//!
+//! The forward map of each group is formed as the paper's (eq. 4.2–4.5):
+//! `J_g = A_g⁻¹` per group ([`file::ForwardSpec::PerGroup`]), or the
+//! pseudo-inverse of all the rows stacked ([`file::ForwardSpec::Stacked`],
+//! the PU-3RPR's of sec. 8). The zonotopes and their sum are then eq.
+//! 3.4–3.5.
+//!
+//! An expression without a finite value at a pose (a square root of a
+//! negative number, a division by zero, `acos` beyond ±1) makes that pose
+//! out of reach, with the reason and the line
+//! ([`KinematicsError::Undefined`]); it never reaches a readout as NaN.
+
+use std::fmt;
+use std::ops::Range;
+use std::sync::Arc;
+
+use nalgebra::{DMatrix, Matrix3};
+
+pub mod compile;
+pub mod expr;
+pub mod file;
+mod intern;
+pub mod tape;
+
+use compile::{Compiler, clip, line_col};
+use file::{BodySpec, File, ForwardSpec, SpeedSpec};
+use tape::{D3, Tape};
+
+use crate::error::InputError;
+use crate::indices::{ActuatorGroup, ActuatorKind, PolytopeKind, TaskRow, VelocityModel};
+use crate::interference::{BodyScene, BodySizes, disc, link};
+use crate::limits::Limit;
+use crate::mechanism::{
+    Actuator, CoordKind, Design, Drawing, Kinematics, KinematicsError, Measure, Mechanism, Part,
+    Role, Stroke, TaskCoord, Workspace, check_scene,
+};
+use crate::polytope::{P3, PolytopeIndices, Zonotope};
+
+/// The name of a described mechanism's [`Design`]: `{"file": {"text":
+/// …, "name": …, "params": {…}}}`.
+pub const DESIGN_ID: &str = "file";
+/// The largest mechanism file, in bytes.
+pub const MAX_FILE: usize = 1 << 20;
+/// The most bodies a file may have.
+pub const MAX_BODIES: usize = 64;
+/// The most actuators a file may have.
+pub const MAX_ACTUATORS: usize = 64;
+
+/// A mechanism file that cannot be read: one line with the file, the line
+/// and column or the field, and what is wrong.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FileError {
+    /// The file's name.
+    pub file: String,
+    /// The line (1-based), if known.
+    pub line: Option<usize>,
+    /// The column (1-based, in characters), if known.
+    pub column: Option<usize>,
+    /// The field, when there is no line.
+    pub field: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for FileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        match (self.line, self.column, &self.field) {
+            (Some(l), Some(c), _) => write!(f, ":{l}:{c}")?,
+            (Some(l), None, _) => write!(f, ":{l}")?,
+            (None, _, Some(field)) => write!(f, ": {field}")?,
+            _ => {}
+        }
+        write!(f, ": {}", crate::error::one_line(&self.message, 300))
+    }
+}
+
+impl std::error::Error for FileError {}
+
+impl From<FileError> for InputError {
+    fn from(e: FileError) -> Self {
+        Self::File(e.to_string())
+    }
+}
+
+/// What a described mechanism's names are, kept for the program's life
+/// (the [`Mechanism`] trait hands out `'static` names): each distinct set
+/// is kept once ([`intern`]), so rebuilding a mechanism (a new parameter
+/// value, an atlas cell, the editor's next keystroke with the same names)
+/// keeps nothing new.
+#[derive(Debug, PartialEq)]
+struct Meta {
+    id: &'static str,
+    title: &'static str,
+    task: &'static [TaskCoord; 3],
+    params: &'static [&'static str],
+    labels: &'static [(&'static str, &'static str)],
+    known: &'static str,
+    parts: &'static [Part],
+    sizes: &'static [&'static str],
+    pairs: &'static [(u8, u8)],
+    groups: &'static [&'static str],
+    bodies: &'static [&'static str],
+    volume_unit: &'static str,
+}
+
+#[derive(Clone, Debug)]
+struct Act {
+    name: String,
+    joint: String,
+    coord: u32,
+    range: Option<(f64, f64)>,
+    limit: Limit,
+    group: usize,
+    unit: &'static str,
+    origin: u32,
+}
+
+#[derive(Clone, Debug)]
+struct Grp {
+    kind: ActuatorKind,
+    members: Range<usize>,
+}
+
+#[derive(Clone, Debug)]
+struct Constraint {
+    name: String,
+    value: u32,
+    range: (f64, f64),
+    unit: &'static str,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Shape {
+    Capsule {
+        a: [u32; 3],
+        b: [u32; 3],
+        trim: Option<u32>,
+    },
+    Disc {
+        center: [u32; 3],
+        axis: [u32; 3],
+        thickness: u32,
+    },
+}
+
+#[derive(Clone, Debug)]
+struct BodyC {
+    shape: Shape,
+    radius: u32,
+    role: Role,
+    actuator: Option<usize>,
+    drawn: bool,
+}
+
+#[derive(Clone, Debug)]
+struct DrawItem {
+    shape: DrawC,
+    role: Role,
+    actuator: Option<usize>,
+}
+
+#[derive(Clone, Debug)]
+enum DrawC {
+    Sphere([u32; 3], f32),
+    Cylinder([u32; 3], [u32; 3], f32),
+    Plate(Vec<[u32; 3]>),
+    Axes([u32; 3], f64),
+}
+
+/// A mechanism described in a file, compiled.
+#[derive(Clone, Debug)]
+pub struct Described {
+    meta: &'static Meta,
+    text: Arc<str>,
+    file_name: Arc<str>,
+    values: Vec<f64>,
+    speed_params: Vec<Option<Range<usize>>>,
+    workspace: Workspace,
+    tape: Arc<Tape>,
+    origins: Arc<Vec<compile::Origin>>,
+    template: Arc<Vec<f64>>,
+    kin: Arc<Vec<u32>>,
+    kin_dual: Arc<Vec<u32>>,
+    dual_leaves: Arc<Vec<u32>>,
+    body_prog: Arc<Vec<u32>>,
+    closure_prog: Arc<Vec<u32>>,
+    actuators: Vec<Act>,
+    groups: Vec<Grp>,
+    forward: ForwardSpec,
+    constraints: Vec<Constraint>,
+    closure: Vec<u32>,
+    bodies: Vec<BodyC>,
+    draws: Vec<DrawItem>,
+}
+
+/// Read a mechanism file from disk, at most [`MAX_FILE`] bytes (a device
+/// file included), and compile it.
+///
+/// # Errors
+/// One line naming the file: unreadable, too long, or any error of
+/// [`Described::from_text`].
+#[cfg(not(target_arch = "wasm32"))]
+pub fn load(path: &std::path::Path) -> Result<Described, FileError> {
+    let name = path.display().to_string();
+    let text = crate::textfile::read_bounded(path, MAX_FILE).map_err(|e| FileError {
+        file: name.clone(),
+        line: None,
+        column: None,
+        field: None,
+        message: e,
+    })?;
+    Described::from_text(&text, &name)
+}
+
+impl Described {
+    /// Compile a mechanism file's text with its default parameters.
+    /// `file_name` is what messages call it.
+    ///
+    /// # Errors
+    /// A syntax error (line and column), a field of the wrong shape, an
+    /// unknown name, a cycle between quantities, a group of the wrong
+    /// size, a body naming a missing body or actuator, a parameter out of
+    /// its bounds: one line each.
+    pub fn from_text(text: &str, file_name: &str) -> Result<Self, FileError> {
+        Self::with_values(text, file_name, &[])
+    }
+
+    /// As [`Self::from_text`] with some parameters set by name.
+    ///
+    /// # Errors
+    /// As [`Self::from_text`], or an unknown parameter.
+    pub fn with_values(text: &str, file_name: &str, values: &[(&str, f64)]) -> Result<Self, FileError> {
+        let err = |message: String| FileError {
+            file: file_name.to_owned(),
+            line: None,
+            column: None,
+            field: None,
+            message,
+        };
+        if text.len() > MAX_FILE {
+            return Err(err(format!("the file is {} bytes, at most {MAX_FILE}", text.len())));
+        }
+        let file: File = toml::from_str(text).map_err(|e| {
+            let (line, column) = e
+                .span()
+                .map(|s| line_col(text, s.start))
+                .map_or((None, None), |(l, c)| (Some(l), Some(c)));
+            FileError {
+                file: file_name.to_owned(),
+                line,
+                column,
+                field: None,
+                message: e.message().trim().to_owned(),
+            }
+        })?;
+        build(&file, text, file_name, values)
+    }
+
+    /// The file's text.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The file's name, as messages call it.
+    pub fn file_name(&self) -> &str {
+        &self.file_name
+    }
+
+    /// The loop-closure residuals at `pose` (the file's `closure`
+    /// expressions), `None` where one has no finite value.
+    pub fn closure_residuals(&self, pose: P3) -> Option<Vec<f64>> {
+        let mut slots = self.slots(pose);
+        self.tape
+            .eval(&self.closure_prog, &mut slots)
+            .then(|| self.closure.iter().map(|&k| slots[k as usize]).collect())
+    }
+
+    /// The exact inverse Jacobian `∂q/∂x` at `pose`: one row per
+    /// actuator, in order (solved, within the limits).
+    ///
+    /// # Errors
+    /// As [`Kinematics::solve`], or a derivative without a finite value.
+    pub fn inverse_jacobian(&self, pose: P3) -> Result<Vec<[f64; 3]>, KinematicsError> {
+        let solved = self.solve(pose)?;
+        self.rows(&solved)
+    }
+
+    /// The actuator coordinates at `pose` (solved or not), `None` where
+    /// one has no finite value.
+    pub fn coordinates(&self, pose: P3) -> Option<Vec<f64>> {
+        let mut slots = self.slots(pose);
+        self.tape
+            .eval(&self.kin, &mut slots)
+            .then(|| self.actuators.iter().map(|a| slots[a.coord as usize]).collect())
+    }
+
+    fn slots(&self, pose: P3) -> Vec<f64> {
+        let mut slots = (*self.template).clone();
+        slots[..3].copy_from_slice(&pose);
+        slots
+    }
+
+    fn undefined(&self, program: &[u32], slots: &[f64]) -> KinematicsError {
+        let (k, reason) = self
+            .tape
+            .first_undefined(program, slots)
+            .unwrap_or((0, "a value that is not finite".to_owned()));
+        let o = &self.origins[self.tape.origin[k as usize] as usize];
+        KinematicsError::Undefined {
+            reason,
+            quantity: o.what.clone(),
+            line: o.line,
+        }
+    }
+
+    /// The rows `∂q_i/∂x` of every actuator, from a dual pass.
+    fn rows(&self, slots: &[f64]) -> Result<Vec<[f64; 3]>, KinematicsError> {
+        DUAL.with(|cell| {
+            let mut d = cell.borrow_mut();
+            if d.len() < slots.len() {
+                d.resize(slots.len(), D3::from_re(0.0));
+            }
+            for &k in self.dual_leaves.iter() {
+                d[k as usize] = D3::from_re(slots[k as usize]);
+            }
+            for (k, v) in d.iter_mut().take(3).enumerate() {
+                *v = D3::from_re(slots[k]).derivative(k);
+            }
+            self.tape.eval_dual(&self.kin_dual, &mut d);
+            let mut rows = Vec::with_capacity(self.actuators.len());
+            for a in &self.actuators {
+                let g = tape::gradient(&d[a.coord as usize]);
+                if !g.iter().all(|v| v.is_finite()) {
+                    let o = &self.origins[a.origin as usize];
+                    return Err(KinematicsError::Undefined {
+                        reason: "a derivative without a finite value".to_owned(),
+                        quantity: o.what.clone(),
+                        line: o.line,
+                    });
+                }
+                rows.push(g);
+            }
+            Ok(rows)
+        })
+    }
+
+    /// Each group's forward Jacobian columns, from the rows `A`.
+    fn forward_columns(&self, rows: &[[f64; 3]]) -> Result<Vec<P3>, KinematicsError> {
+        let mut cols = vec![[0.0; 3]; rows.len()];
+        match self.forward {
+            ForwardSpec::PerGroup => {
+                for (g, grp) in self.groups.iter().enumerate() {
+                    let r = &rows[grp.members.clone()];
+                    let a = Matrix3::from_fn(|i, j| r[i][j]);
+                    let j = crate::robots::rpc3::Rpc3::forward(&a).map_err(|det| KinematicsError::Singular {
+                        group: self.meta.groups[g],
+                        det,
+                    })?;
+                    for (k, c) in grp.members.clone().enumerate() {
+                        cols[c] = [j[(0, k)], j[(1, k)], j[(2, k)]];
+                    }
+                }
+            }
+            ForwardSpec::Stacked => {
+                // J⁺ = (AᵀA)⁻¹Aᵀ, singular when AᵀA loses rank (relative
+                // to its diagonal), as the PU-3RPR's.
+                let mut ata = Matrix3::<f64>::zeros();
+                for r in rows {
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            ata[(i, j)] += r[i] * r[j];
+                        }
+                    }
+                }
+                let det = ata.determinant();
+                let scale: f64 = (0..3).map(|c| ata[(c, c)]).product();
+                let group = self.meta.groups.first().copied().unwrap_or("actuator");
+                if det.is_nan() || det.abs() <= 1e-12 * scale {
+                    return Err(KinematicsError::Singular { group, det });
+                }
+                let inv = ata.try_inverse().ok_or(KinematicsError::Singular { group, det })?;
+                for (c, r) in rows.iter().enumerate() {
+                    let v = inv * nalgebra::Vector3::new(r[0], r[1], r[2]);
+                    cols[c] = [v.x, v.y, v.z];
+                }
+            }
+        }
+        Ok(cols)
+    }
+
+    fn check_limits(&self, limits: &[Limit]) -> Result<(), KinematicsError> {
+        if limits.len() == self.actuators.len() {
+            return Ok(());
+        }
+        Err(InputError::WrongLength {
+            what: "limits",
+            expected: self.actuators.len(),
+            got: limits.len(),
+        }
+        .into())
+    }
+
+    fn size_inputs(sizes: &BodySizes) -> [f64; 9] {
+        let mut s = sizes.clone();
+        BodySizes::PARAMS.map(|n| s.slot(n).map_or(0.0, |v| *v))
+    }
+
+    /// The body and drawing slots at `pose` with `sizes`, or `None` where
+    /// one has no finite value.
+    fn body_slots(&self, pose: P3, sizes: &BodySizes) -> Option<Vec<f64>> {
+        if !pose.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let mut slots = self.slots(pose);
+        let sz = Self::size_inputs(sizes);
+        self.tape.set_inputs(&mut slots, &[pose[0], pose[1], pose[2], sz[0], sz[1], sz[2], sz[3], sz[4], sz[5], sz[6], sz[7], sz[8]]);
+        (self.tape.eval(&self.kin, &mut slots) && self.tape.eval(&self.body_prog, &mut slots)).then_some(slots)
+    }
+
+    fn scene_of(&self, slots: &[f64]) -> BodyScene {
+        let p = |v: [u32; 3]| v.map(|k| slots[k as usize]);
+        let names = self.meta.bodies;
+        let mut whole = Vec::with_capacity(self.bodies.len());
+        let mut cut_b = Vec::new();
+        let mut cut_a = Vec::new();
+        for (i, b) in self.bodies.iter().enumerate() {
+            let radius = slots[b.radius as usize].max(0.0);
+            match b.shape {
+                Shape::Capsule { a, b: end, trim } => {
+                    let joint = trim.map_or(0.0, |t| slots[t as usize].max(0.0));
+                    let [w, nb, na] = link(names[i], p(a), p(end), radius, joint);
+                    whole.push(w);
+                    cut_b.push(nb);
+                    cut_a.push(na);
+                }
+                Shape::Disc { center, axis, thickness } => {
+                    let ax = p(axis);
+                    let n = crate::vec3::norm(ax);
+                    let ax = if n > 0.0 { ax.map(|v| v / n) } else { [0.0, 0.0, 1.0] };
+                    whole.push(disc(names[i], p(center), ax, radius, 0.5 * slots[thickness as usize].max(0.0)));
+                }
+            }
+        }
+        let drawn = whole.len();
+        whole.extend(cut_b);
+        whole.extend(cut_a);
+        BodyScene {
+            bodies: whole,
+            pairs: self.meta.pairs,
+            drawn,
+        }
+    }
+
+    fn beyond(&self, slots: &[f64]) -> Result<(), KinematicsError> {
+        for a in &self.actuators {
+            let v = slots[a.coord as usize];
+            if let Some((lo, hi)) = a.range
+                && (v < lo || v > hi)
+            {
+                return Err(if a.unit == "m" {
+                    KinematicsError::OutOfReach {
+                        joint: a.joint.clone(),
+                        length: v,
+                        min: lo,
+                        max: hi,
+                    }
+                } else {
+                    KinematicsError::Beyond {
+                        joint: a.joint.clone(),
+                        value: v,
+                        min: lo,
+                        max: hi,
+                        unit: a.unit,
+                    }
+                });
+            }
+        }
+        for c in &self.constraints {
+            let v = slots[c.value as usize];
+            if v < c.range.0 || v > c.range.1 {
+                return Err(KinematicsError::Beyond {
+                    joint: c.name.clone(),
+                    value: v,
+                    min: c.range.0,
+                    max: c.range.1,
+                    unit: c.unit,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+thread_local! {
+    static DUAL: std::cell::RefCell<Vec<D3>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+fn unit_of(kind: CoordKind) -> &'static str {
+    match kind {
+        CoordKind::Axial => "m",
+        CoordKind::Angular => "rad",
+    }
+}
+
+fn volume_unit(task: &[TaskCoord; 3]) -> String {
+    let mut units: Vec<(&str, usize)> = Vec::new();
+    for t in task {
+        match units.iter_mut().find(|(u, _)| *u == t.unit) {
+            Some((_, n)) => *n += 1,
+            None => units.push((t.unit, 1)),
+        }
+    }
+    if units.len() == 1 {
+        return format!("({}/s)^3", units[0].0);
+    }
+    let parts: Vec<String> = units
+        .iter()
+        .map(|(u, n)| if *n == 1 { (*u).to_owned() } else { format!("{u}^{n}") })
+        .collect();
+    format!("{}/s^3", parts.join("·"))
+}
+
+#[allow(clippy::too_many_lines)]
+fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Result<Described, FileError> {
+    let field = |field: &str, message: String| FileError {
+        file: file_name.to_owned(),
+        line: None,
+        column: None,
+        field: Some(field.to_owned()),
+        message,
+    };
+    if file.id.is_empty() || file.id.len() > 40 || !file.id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+        return Err(field("id", format!("'{}' is not a short name (1–40 letters, digits, - or _)", clip(&file.id))));
+    }
+    if file.id == DESIGN_ID || crate::robots::BUILTINS.iter().any(|b| b.id == file.id) {
+        return Err(field("id", format!("'{}' is a built-in's name", file.id)));
+    }
+    if file.source.trim().is_empty() {
+        return Err(field("source", "say where the mechanism comes from (a reference)".into()));
+    }
+    if file.task.len() != 3 {
+        return Err(field("task", format!("a mechanism has 3 task coordinates, the file gives {}", file.task.len())));
+    }
+    let mut task = [TaskCoord {
+        name: "",
+        unit: "",
+        kind: CoordKind::Axial,
+        range: (0.0, 0.0),
+    }; 3];
+    let mut pose_names: [String; 3] = Default::default();
+    for (k, t) in file.task.iter().enumerate() {
+        let [lo, hi] = t.range;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi && lo.abs() <= crate::error::MAX_POSE && hi.abs() <= crate::error::MAX_POSE) {
+            return Err(field(&format!("task '{}'.range", clip(&t.name)), format!("[{lo}, {hi}] is not a range within ±1e3 with min < max")));
+        }
+        if t.unit != unit_of(t.kind) {
+            return Err(field(&format!("task '{}'.unit", clip(&t.name)), format!("an {} coordinate is in {}, not '{}'", match t.kind { CoordKind::Axial => "axial", CoordKind::Angular => "angular" }, unit_of(t.kind), clip(&t.unit))));
+        }
+        task[k] = TaskCoord {
+            name: intern::str(t.symbol.as_deref().unwrap_or(&t.name)),
+            unit: unit_of(t.kind),
+            kind: t.kind,
+            range: (lo, hi),
+        };
+        pose_names[k].clone_from(&t.name);
+    }
+    let workspace = match &file.workspace {
+        Some(w) => Workspace::new(w.min, w.max).map_err(|e| field("workspace", e.to_string()))?,
+        None => Workspace {
+            min: task.map(|t| t.range.0),
+            max: task.map(|t| t.range.1),
+        },
+    };
+    // Parameters: defaults, then the values given, each in its bounds.
+    let mut params: Vec<(String, f64)> = Vec::with_capacity(file.parameter.len());
+    for p in &file.parameter {
+        params.push((p.name.clone(), p.default));
+    }
+    for &(name, v) in values {
+        let Some(slot) = params.iter_mut().find(|(n, _)| n == name) else {
+            let known: Vec<&str> = file.parameter.iter().map(|p| p.name.as_str()).collect();
+            return Err(field("parameter", format!("unknown parameter '{}' (expected one of {})", clip(name), known.join(", "))));
+        };
+        slot.1 = v + 0.0;
+    }
+    for (p, (_, v)) in file.parameter.iter().zip(&params) {
+        let [lo, hi] = p.bounds.unwrap_or([-crate::error::MAX_POSE, crate::error::MAX_POSE]);
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+            return Err(field(&format!("parameter '{}'.bounds", clip(&p.name)), format!("[{lo}, {hi}] is not a range")));
+        }
+        if !v.is_finite() || *v < lo || *v > hi {
+            return Err(field(&format!("parameter '{}'", clip(&p.name)), format!("{} is outside its bounds [{}, {}]", crate::numfmt::short(*v), crate::numfmt::short(lo), crate::numfmt::short(hi))));
+        }
+    }
+    let mut c = Compiler::new(text, file_name, &pose_names, &params, &file.quantities)?;
+    c.lower_all()?;
+
+    // Actuators, by group.
+    if file.group.is_empty() {
+        return Err(field("group", "a mechanism has at least one actuator group".into()));
+    }
+    let mut actuators = Vec::new();
+    let mut groups = Vec::new();
+    let mut group_names = Vec::new();
+    for (g, spec) in file.group.iter().enumerate() {
+        let at = format!("group '{}'", clip(&spec.name));
+        if spec.actuator.is_empty() {
+            return Err(field(&at, "a group has at least one actuator".into()));
+        }
+        if group_names.contains(&spec.name) {
+            return Err(field(&at, "two groups have this name".into()));
+        }
+        group_names.push(spec.name.clone());
+        let start = actuators.len();
+        for a in &spec.actuator {
+            let what = format!("actuator '{}'", clip(&a.name));
+            let coord = c.scalar(&a.coordinate, &what)?;
+            let origin = u32::try_from(c.origins.len() - 1).unwrap_or(0);
+            let range = match &a.range {
+                Some([lo, hi]) => {
+                    let lo = c.constant(lo, &format!("{what}'s lower limit"))?;
+                    let hi = c.constant(hi, &format!("{what}'s upper limit"))?;
+                    if lo > hi {
+                        return Err(field(&format!("{what}.range"), format!("[{lo}, {hi}]: the lower limit is above the upper")));
+                    }
+                    Some((lo, hi))
+                }
+                None => None,
+            };
+            let limit = match &a.speed {
+                SpeedSpec::Symmetric(v) => Limit::symmetric(*v),
+                SpeedSpec::Range([lo, hi]) => Limit::new(*lo, *hi),
+                SpeedSpec::Param(p) => match params.iter().find(|(n, _)| n == p) {
+                    Some((_, v)) => Limit::symmetric(*v),
+                    None => return Err(field(&format!("{what}.speed"), format!("unknown parameter '{}'", clip(p)))),
+                },
+            }
+            .map_err(|e| field(&format!("{what}.speed"), e.to_string()))?;
+            limit.validate().map_err(|e| field(&format!("{what}.speed"), e.to_string()))?;
+            if actuators.iter().any(|x: &Act| x.name == a.name) {
+                return Err(field(&what, "two actuators have this name".into()));
+            }
+            actuators.push(Act {
+                name: a.name.clone(),
+                joint: a.joint.clone().unwrap_or_else(|| a.name.clone()),
+                coord,
+                range,
+                limit,
+                group: g,
+                unit: match spec.kind {
+                    ActuatorKind::Prismatic => "m",
+                    ActuatorKind::Revolute => "rad",
+                },
+                origin,
+            });
+            if actuators.len() > MAX_ACTUATORS {
+                return Err(field("group", format!("at most {MAX_ACTUATORS} actuators")));
+            }
+        }
+        groups.push(Grp {
+            kind: spec.kind,
+            members: start..actuators.len(),
+        });
+    }
+    let forward = match file.forward {
+        Some(f) => f,
+        None if groups.iter().all(|g| g.members.len() == 3) => ForwardSpec::PerGroup,
+        None => ForwardSpec::Stacked,
+    };
+    match forward {
+        ForwardSpec::PerGroup => {
+            for (g, grp) in groups.iter().enumerate() {
+                if grp.members.len() != 3 {
+                    return Err(field(&format!("group '{}'", clip(&group_names[g])), format!(
+                        "has {} actuators: with forward = \"per-group\" each group needs 3, one per task coordinate (or forward = \"stacked\")",
+                        grp.members.len()
+                    )));
+                }
+            }
+        }
+        ForwardSpec::Stacked => {
+            if actuators.len() < 3 {
+                return Err(field("group", format!("{} actuators cannot drive 3 task coordinates", actuators.len())));
+            }
+        }
+    }
+    let mut speed_params = vec![None; params.len()];
+    for (k, (name, _)) in params.iter().enumerate() {
+        let members: Vec<usize> = file
+            .group
+            .iter()
+            .flat_map(|g| &g.actuator)
+            .enumerate()
+            .filter(|(_, a)| matches!(&a.speed, SpeedSpec::Param(p) if p == name))
+            .map(|(i, _)| i)
+            .collect();
+        if let (Some(&lo), Some(&hi)) = (members.first(), members.last())
+            && members.len() == hi - lo + 1
+        {
+            speed_params[k] = Some(lo..hi + 1);
+        }
+    }
+
+    let mut constraints = Vec::new();
+    for s in &file.constraint {
+        let what = format!("constraint '{}'", clip(&s.name));
+        let value = c.scalar(&s.value, &what)?;
+        let lo = c.constant(&s.range[0], &format!("{what}'s lower limit"))?;
+        let hi = c.constant(&s.range[1], &format!("{what}'s upper limit"))?;
+        constraints.push(Constraint {
+            name: s.name.clone(),
+            value,
+            range: (lo, hi),
+            unit: "",
+        });
+    }
+    let mut closure = Vec::new();
+    for (k, ex) in file.closure.residuals.iter().enumerate() {
+        closure.push(c.scalar(ex, &format!("closure {}", k + 1))?);
+    }
+
+    // Parts.
+    let mut parts = Vec::new();
+    for p in &file.part {
+        let mut rows = Vec::new();
+        for r in &p.rows {
+            let Some(k) = file.task.iter().position(|t| &t.name == r) else {
+                return Err(field(&format!("part '{}'", clip(&p.name)), format!("'{}' is not a task coordinate", clip(r))));
+            };
+            rows.push(k);
+        }
+        if rows.is_empty() {
+            return Err(field(&format!("part '{}'", clip(&p.name)), "a part keeps at least one row".into()));
+        }
+        let units: Vec<&str> = rows.iter().map(|&k| task[k].unit).collect();
+        let unit = if units.iter().all(|u| *u == units[0]) {
+            if rows.len() == 1 { format!("{}/s", units[0]) } else { format!("({}/s)^{}", units[0], rows.len()) }
+        } else {
+            return Err(field(&format!("part '{}'", clip(&p.name)), "a part's rows share one unit".into()));
+        };
+        parts.push(Part {
+            name: intern::str(&p.name),
+            rows: intern::slice(rows),
+            unit: intern::str(&unit),
+        });
+    }
+
+    // Bodies.
+    if file.body.len() > MAX_BODIES {
+        return Err(field("body", format!("{} bodies, at most {MAX_BODIES}", file.body.len())));
+    }
+    c.sizes_allowed = true;
+    let body_names: Vec<&str> = file.body.iter().map(|b| b.name.as_str()).collect();
+    let mut bodies = Vec::new();
+    let mut sizes_used: Vec<&'static str> = vec!["margin"];
+    for b in &file.body {
+        bodies.push(body(&mut c, b, &body_names, &actuators, &mut sizes_used)?);
+    }
+    let mut draws = Vec::new();
+    for (k, d) in file.draw.iter().enumerate() {
+        let what = format!("draw {}", k + 1);
+        let size = if d.size.is_finite() && (0.0..=crate::error::MAX_POSE).contains(&d.size) {
+            d.size
+        } else {
+            return Err(field(&format!("{what}.size"), format!("{} is not a size in [0, 1e3] m", d.size)));
+        };
+        #[allow(clippy::cast_possible_truncation)]
+        let item = match (&d.sphere, &d.cylinder, &d.plate, &d.axes) {
+            (Some(p), None, None, None) => DrawC::Sphere(c.vector(p, &what)?, size as f32),
+            (None, Some([a, b]), None, None) => DrawC::Cylinder(c.vector(a, &what)?, c.vector(b, &what)?, size as f32),
+            (None, None, Some(ps), None) => {
+                if ps.len() < 3 || ps.len() > 64 {
+                    return Err(field(&what, "a plate has 3 to 64 corners".into()));
+                }
+                DrawC::Plate(ps.iter().map(|p| c.vector(p, &what)).collect::<Result<_, _>>()?)
+            }
+            (None, None, None, Some(p)) => DrawC::Axes(c.vector(p, &what)?, size),
+            _ => return Err(field(&what, "give one of sphere, cylinder, plate or axes".into())),
+        };
+        let role = role_of(d.role.as_deref(), &group_names).map_err(|m| field(&format!("{what}.role"), m))?;
+        let act = match &d.actuator {
+            Some(n) => Some(actuators.iter().position(|a| &a.name == n).ok_or_else(|| field(&format!("{what}.actuator"), format!("no actuator '{}'", clip(n))))?),
+            None => None,
+        };
+        draws.push(DrawItem { shape: item, role, actuator: act });
+    }
+
+    // Pairs, by name (a name ending in `*` is a prefix).
+    let mut pairs: Vec<(u8, u8)> = Vec::new();
+    let n_whole = bodies.len();
+    let n_caps = bodies.iter().filter(|b| matches!(b.shape, Shape::Capsule { .. })).count();
+    let cap_index: Vec<Option<usize>> = {
+        let mut k = 0;
+        bodies
+            .iter()
+            .map(|b| {
+                matches!(b.shape, Shape::Capsule { .. }).then(|| {
+                    k += 1;
+                    k - 1
+                })
+            })
+            .collect()
+    };
+    let mounts: Vec<[Option<usize>; 2]> = file
+        .body
+        .iter()
+        .map(|b| b.mount.as_ref().map_or([None, None], |m| m.each_ref().map(|n| body_names.iter().position(|x| x == n))))
+        .collect();
+    // The entry of body `i` in a pair with body `j`: whole, or without the
+    // end it has mounted on `j`.
+    let entry = |i: usize, j: usize| -> u8 {
+        let k = match (cap_index[i], mounts[i]) {
+            (Some(ci), [_, Some(m)]) if m == j => n_whole + ci,
+            (Some(ci), [Some(m), _]) if m == j => n_whole + n_caps + ci,
+            _ => i,
+        };
+        u8::try_from(k).unwrap_or(u8::MAX)
+    };
+    let matches = |pat: &str| -> Vec<usize> {
+        match pat.strip_suffix('*') {
+            Some(prefix) => (0..body_names.len()).filter(|&i| body_names[i].starts_with(prefix)).collect(),
+            None => body_names.iter().position(|n| *n == pat).into_iter().collect(),
+        }
+    };
+    for (k, [a, b]) in file.interference.pairs.iter().enumerate() {
+        let (ia, ib) = (matches(a), matches(b));
+        for (pat, found) in [(a, &ia), (b, &ib)] {
+            if found.is_empty() {
+                return Err(field(&format!("interference.pairs[{k}]"), format!("no body is named '{}'", clip(pat))));
+            }
+        }
+        for &i in &ia {
+            for &j in &ib {
+                if i == j {
+                    continue;
+                }
+                let (x, y) = (entry(i, j), entry(j, i));
+                if !pairs.iter().any(|&(p, q)| (p, q) == (x, y) || (q, p) == (x, y)) {
+                    pairs.push((x, y));
+                }
+            }
+        }
+    }
+    sizes_used.sort_unstable();
+    sizes_used.dedup();
+    let sizes: Vec<&'static str> = BodySizes::PARAMS.iter().copied().filter(|s| sizes_used.contains(s)).collect();
+
+    let outputs: Vec<u32> = actuators.iter().map(|a| a.coord).chain(constraints.iter().map(|c| c.value)).collect();
+    let tape = std::mem::take(&mut c.tape);
+    let kin = tape.program(&outputs);
+    let kin_dual = tape.program(&actuators.iter().map(|a| a.coord).collect::<Vec<_>>());
+    let mut body_out = Vec::new();
+    for b in &bodies {
+        body_out.push(b.radius);
+        match b.shape {
+            Shape::Capsule { a, b, trim } => {
+                body_out.extend(a);
+                body_out.extend(b);
+                body_out.extend(trim);
+            }
+            Shape::Disc { center, axis, thickness } => {
+                body_out.extend(center);
+                body_out.extend(axis);
+                body_out.push(thickness);
+            }
+        }
+    }
+    for d in &draws {
+        match &d.shape {
+            DrawC::Sphere(p, _) | DrawC::Axes(p, _) => body_out.extend(p),
+            DrawC::Cylinder(a, b, _) => {
+                body_out.extend(a);
+                body_out.extend(b);
+            }
+            DrawC::Plate(ps) => ps.iter().for_each(|p| body_out.extend(p)),
+        }
+    }
+    let in_kin: std::collections::HashSet<u32> = kin.iter().copied().collect();
+    let body_prog: Vec<u32> = tape.program(&body_out).into_iter().filter(|k| !in_kin.contains(k)).collect();
+    let closure_prog = tape.program(&closure);
+    let mut dual_leaves: Vec<u32> = Vec::new();
+    let in_dual: std::collections::HashSet<u32> = kin_dual.iter().copied().collect();
+    for &k in &kin_dual {
+        let args: &[u32] = &match tape.ops[k as usize] {
+            tape::Op::Un(_, a) | tape::Op::PowI(a, _) => vec![a],
+            tape::Op::Bin(_, a, b) => vec![a, b],
+            _ => vec![],
+        };
+        for &a in args {
+            if !in_dual.contains(&a) && a >= 3 && !dual_leaves.contains(&a) {
+                dual_leaves.push(a);
+            }
+        }
+    }
+    // Outputs that are leaves themselves (a constant coordinate, or one
+    // that is a pose coordinate).
+    for a in &actuators {
+        if !in_dual.contains(&a.coord) && a.coord >= 3 && !dual_leaves.contains(&a.coord) {
+            dual_leaves.push(a.coord);
+        }
+    }
+    let template = tape.template();
+
+    let labels: Vec<(&'static str, &'static str)> = file
+        .parameter
+        .iter()
+        .map(|p| (intern::str(if p.label.is_empty() { &p.name } else { &p.label }), intern::str(&p.unit)))
+        .collect();
+    let param_names: Vec<&'static str> = file.parameter.iter().map(|p| intern::str(&p.name)).collect();
+    let known = intern::str(&param_names.join(", "));
+    let meta = intern::meta(Meta {
+        id: intern::str(&file.id),
+        title: intern::str(&file.name),
+        task: intern::task(task),
+        params: intern::slice(param_names),
+        labels: intern::slice(labels),
+        known,
+        parts: intern::slice(parts),
+        sizes: intern::slice(sizes),
+        pairs: intern::slice(pairs),
+        groups: intern::slice(group_names.iter().map(|g| intern::str(g)).collect()),
+        bodies: intern::slice(body_names.iter().map(|b| intern::str(b)).collect()),
+        volume_unit: intern::str(&volume_unit(&task)),
+    });
+    let origins = std::mem::take(&mut c.origins);
+    let described = Described {
+        meta,
+        text: Arc::from(text),
+        file_name: Arc::from(file_name),
+        values: params.iter().map(|(_, v)| *v).collect(),
+        speed_params,
+        workspace,
+        tape: Arc::new(tape),
+        origins: Arc::new(origins),
+        template: Arc::new(template),
+        kin: Arc::new(kin),
+        kin_dual: Arc::new(kin_dual),
+        dual_leaves: Arc::new(dual_leaves),
+        body_prog: Arc::new(body_prog),
+        closure_prog: Arc::new(closure_prog),
+        actuators,
+        groups,
+        forward,
+        constraints,
+        closure,
+        bodies,
+        draws,
+    };
+    Ok(described)
+}
+
+fn role_of(role: Option<&str>, groups: &[String]) -> Result<Role, String> {
+    Ok(match role {
+        None | Some("link") => Role::Link,
+        Some("plate") => Role::Plate,
+        Some(g) => Role::Group(
+            groups
+                .iter()
+                .position(|x| x == g)
+                .ok_or_else(|| format!("'{}' is not link, plate or a group's name", clip(g)))?,
+        ),
+    })
+}
+
+fn body(
+    c: &mut Compiler<'_>,
+    b: &BodySpec,
+    names: &[&str],
+    actuators: &[Act],
+    sizes_used: &mut Vec<&'static str>,
+) -> Result<BodyC, FileError> {
+    let what = format!("body '{}'", clip(&b.name));
+    if names.iter().filter(|n| **n == b.name).count() > 1 {
+        return Err(c.field_error(&what, "two bodies have this name"));
+    }
+    for ex in [Some(&b.radius), b.thickness.as_ref(), b.trim.as_ref()].into_iter().flatten() {
+        if let file::ExprText::Text(t) = ex.get_ref()
+            && let Ok(node) = expr::parse(t)
+        {
+            let mut used = Vec::new();
+            expr::names(&node, &mut used);
+            for (n, _) in used {
+                if let Some(s) = BodySizes::PARAMS.iter().find(|s| **s == n) {
+                    sizes_used.push(s);
+                }
+            }
+        }
+    }
+    let radius = c.scalar(&b.radius, &what)?;
+    let shape = match (&b.capsule, &b.center, &b.axis, &b.thickness) {
+        (Some([a, e]), None, None, None) => Shape::Capsule {
+            a: c.vector(a, &what)?,
+            b: c.vector(e, &what)?,
+            trim: match &b.trim {
+                Some(t) => Some(c.scalar(t, &what)?),
+                None => None,
+            },
+        },
+        (None, Some(center), Some(axis), Some(t)) => Shape::Disc {
+            center: c.vector(center, &what)?,
+            axis: c.vector(axis, &what)?,
+            thickness: c.scalar(t, &what)?,
+        },
+        _ => {
+            return Err(c.field_error(&what, "a body is a capsule = [a, b], or a disc with center, axis and thickness"));
+        }
+    };
+    if let Some(m) = &b.mount {
+        if !matches!(shape, Shape::Capsule { .. }) {
+            return Err(c.field_error(&format!("{what}.mount"), "only a capsule is mounted"));
+        }
+        for n in m {
+            if !n.is_empty() && !names.contains(&n.as_str()) {
+                return Err(c.field_error(&format!("{what}.mount"), &format!("no body is named '{}'", clip(n))));
+            }
+        }
+    }
+    let actuator = match &b.actuator {
+        Some(n) => Some(
+            actuators
+                .iter()
+                .position(|a| &a.name == n)
+                .ok_or_else(|| c.field_error(&format!("{what}.actuator"), &format!("no actuator '{}'", clip(n))))?,
+        ),
+        None => None,
+    };
+    let role = match (actuator, &shape) {
+        (Some(a), _) => Role::Group(actuators[a].group),
+        (None, Shape::Disc { .. }) => Role::Plate,
+        _ => Role::Link,
+    };
+    Ok(BodyC {
+        shape,
+        radius,
+        role,
+        actuator,
+        drawn: b.draw.unwrap_or(true),
+    })
+}
+
+impl Kinematics for Described {
+    type Solved = Vec<f64>;
+    fn solve(&self, pose: P3) -> Result<Vec<f64>, KinematicsError> {
+        for v in pose {
+            if !v.is_finite() {
+                return Err(InputError::NonFinite {
+                    what: "pose coordinate",
+                    value: v,
+                }
+                .into());
+            }
+            if v.abs() > crate::error::MAX_POSE {
+                return Err(InputError::OutOfRange {
+                    what: "pose coordinate",
+                    value: v,
+                    range: "|coordinate| ≤ 1e3 (m or rad)",
+                }
+                .into());
+            }
+        }
+        let mut slots = self.slots(pose);
+        if !self.tape.eval(&self.kin, &mut slots) {
+            return Err(self.undefined(&self.kin, &slots));
+        }
+        self.beyond(&slots)?;
+        Ok(slots)
+    }
+    fn check_bodies(&self, solved: &Vec<f64>, pose: P3, sizes: &BodySizes) -> Result<(), KinematicsError> {
+        if self.bodies.is_empty() || self.meta.pairs.is_empty() {
+            return Ok(());
+        }
+        let mut slots = solved.clone();
+        let sz = Self::size_inputs(sizes);
+        self.tape.set_inputs(&mut slots, &[pose[0], pose[1], pose[2], sz[0], sz[1], sz[2], sz[3], sz[4], sz[5], sz[6], sz[7], sz[8]]);
+        if !self.tape.eval(&self.body_prog, &mut slots) {
+            return Err(self.undefined(&self.body_prog, &slots));
+        }
+        check_scene(&self.scene_of(&slots), sizes.margin)
+    }
+    fn mixed(&self, solved: &Vec<f64>, _: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
+        use crate::polytope::{add, scale};
+        self.check_limits(limits)?;
+        let rows = self.rows(solved)?;
+        let cols = self.forward_columns(&rows)?;
+        let mut center = [0.0; 3];
+        let mut generators = Vec::with_capacity(cols.len());
+        for grp in &self.groups {
+            let mut c = [0.0; 3];
+            for k in grp.members.clone() {
+                let l = limits[k];
+                l.validate().map_err(crate::polytope::PolytopeError::from)?;
+                let col = cols[k];
+                if let Some(&v) = col.iter().find(|v| !v.is_finite()) {
+                    return Err(crate::polytope::PolytopeError::from(InputError::NonFinite {
+                        what: "Jacobian entry",
+                        value: v,
+                    })
+                    .into());
+                }
+                c = add(c, scale(col, l.mid()));
+                generators.push(scale(col, l.half_width()));
+            }
+            center = add(center, c);
+        }
+        Ok(Zonotope::new(3, center, generators)?)
+    }
+    fn model(&self, solved: &Vec<f64>, _: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+        self.check_limits(limits)?;
+        let rows = self.rows(solved)?;
+        let cols = self.forward_columns(&rows)?;
+        let groups = self
+            .groups
+            .iter()
+            .enumerate()
+            .map(|(g, grp)| {
+                let m = grp.members.clone();
+                ActuatorGroup {
+                    name: self.meta.groups[g].to_owned(),
+                    kind: grp.kind,
+                    jacobian: DMatrix::from_fn(3, m.len(), |r, c| cols[m.start + c][r]),
+                    inverse: Some(DMatrix::from_fn(m.len(), 3, |r, c| rows[m.start + r][c])),
+                    limits: limits[m.clone()].to_vec(),
+                }
+            })
+            .collect();
+        let task_rows = self
+            .meta
+            .task
+            .iter()
+            .map(|t| TaskRow::new(&format!("{}\u{307}", t.name), &format!("{}/s", t.unit)))
+            .collect();
+        Ok(VelocityModel::new(task_rows, groups)?)
+    }
+}
+
+impl Mechanism for Described {
+    fn id(&self) -> &'static str {
+        self.meta.id
+    }
+    fn title(&self) -> &'static str {
+        self.meta.title
+    }
+    fn describe(&self, polytope: PolytopeKind) -> String {
+        format!("{}, {polytope} polytope", self.meta.title)
+    }
+    fn pose_text(&self, pose: P3) -> String {
+        let coords: Vec<String> = self
+            .meta
+            .task
+            .iter()
+            .zip(pose)
+            .map(|(t, v)| format!("{} = {v} {}", t.name, t.unit))
+            .collect();
+        format!("pose {}", coords.join(", "))
+    }
+    fn task(&self) -> &'static [TaskCoord; 3] {
+        self.meta.task
+    }
+    fn volume_unit(&self) -> &'static str {
+        self.meta.volume_unit
+    }
+    fn reach(&self) -> &'static str {
+        "the limits of its joints"
+    }
+    fn limits_order(&self) -> String {
+        let names: Vec<&str> = self.actuators.iter().map(|a| a.name.as_str()).collect();
+        format!("{} ({})", self.meta.id, names.join(", "))
+    }
+    fn workspace(&self) -> Workspace {
+        self.workspace
+    }
+    fn params(&self) -> &'static [&'static str] {
+        self.meta.params
+    }
+    fn param_label(&self, name: &str) -> (&'static str, &'static str) {
+        self.meta
+            .params
+            .iter()
+            .position(|p| *p == name)
+            .map_or(("", ""), |k| self.meta.labels[k])
+    }
+    fn param(&self, name: &str) -> Option<f64> {
+        self.meta.params.iter().position(|p| *p == name).map(|k| self.values[k])
+    }
+    fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError> {
+        self.design_with(values)?.build()
+    }
+    fn design_with(&self, values: &[(&str, f64)]) -> Result<Design, InputError> {
+        let mut v = self.values.clone();
+        for &(name, x) in values {
+            let Some(k) = self.meta.params.iter().position(|p| *p == name) else {
+                return Err(InputError::UnknownParameter {
+                    name: clip(name),
+                    known: self.meta.known,
+                });
+            };
+            v[k] = x;
+        }
+        Ok(self.design_of(&v))
+    }
+    fn speed_param(&self, name: &str) -> Option<Range<usize>> {
+        let k = self.meta.params.iter().position(|p| *p == name)?;
+        self.speed_params[k].clone()
+    }
+    fn geometry_json(&self) -> serde_json::Value {
+        let mut m = serde_json::Map::new();
+        for (n, v) in self.meta.params.iter().zip(&self.values) {
+            m.insert((*n).to_owned(), serde_json::json!(v));
+        }
+        serde_json::Value::Object(m)
+    }
+    fn design(&self) -> Design {
+        self.design_of(&self.values)
+    }
+    fn actuators(&self) -> Vec<Actuator> {
+        self.actuators
+            .iter()
+            .map(|a| Actuator {
+                name: a.name.clone(),
+                group: self.meta.groups[a.group],
+                kind: self.groups[a.group].kind,
+                limit: a.limit,
+            })
+            .collect()
+    }
+    fn parts(&self) -> &'static [Part] {
+        self.meta.parts
+    }
+    fn body_sizes(&self) -> &'static [&'static str] {
+        self.meta.sizes
+    }
+    fn joints(&self, pose: P3) -> Vec<f64> {
+        self.coordinates(pose).unwrap_or_default()
+    }
+    fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+        let s = self.solve(pose)?;
+        self.model(&s, pose, limits)
+    }
+    fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene {
+        match self.body_slots(pose, sizes) {
+            Some(slots) => self.scene_of(&slots),
+            None => BodyScene {
+                bodies: Vec::new(),
+                pairs: &[],
+                drawn: 0,
+            },
+        }
+    }
+    fn drawing(&self, pose: P3, sizes: &BodySizes) -> Drawing {
+        let mut d = Drawing::default();
+        let Some(slots) = self.body_slots(pose, sizes) else {
+            return d;
+        };
+        let faults: Vec<bool> = self
+            .actuators
+            .iter()
+            .map(|a| {
+                let v = slots[a.coord as usize];
+                a.range.is_some_and(|(lo, hi)| v < lo || v > hi)
+            })
+            .collect();
+        let p = |v: [u32; 3]| v.map(|k| slots[k as usize]);
+        for b in self.bodies.iter().filter(|b| b.drawn) {
+            let role = match b.actuator {
+                Some(a) if faults[a] => Role::Fault,
+                _ => b.role,
+            };
+            #[allow(clippy::cast_possible_truncation)]
+            let r = slots[b.radius as usize].max(0.004) as f32;
+            match b.shape {
+                Shape::Capsule { a, b: e, .. } => d.cylinder(p(a), p(e), r, role),
+                Shape::Disc { center, axis, .. } => {
+                    let c = p(center);
+                    let n = p(axis);
+                    let len = crate::vec3::norm(n);
+                    let n = if len > 0.0 { n.map(|v| v / len) } else { [0.0, 0.0, 1.0] };
+                    // Two directions in the disc's plane.
+                    let t = if n[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+                    let u = crate::vec3::cross(n, t);
+                    let ul = crate::vec3::norm(u);
+                    let u = u.map(|v| v / ul);
+                    let w = crate::vec3::cross(n, u);
+                    let radius = slots[b.radius as usize].max(0.0);
+                    let points = (0..24)
+                        .map(|k| {
+                            let a = f64::from(k) * std::f64::consts::TAU / 24.0;
+                            let (s, co) = a.sin_cos();
+                            std::array::from_fn(|i| c[i] + radius * (co * u[i] + s * w[i]))
+                        })
+                        .collect();
+                    d.plate(points, role);
+                }
+            }
+        }
+        for item in &self.draws {
+            let role = match item.actuator {
+                Some(a) if faults[a] => Role::Fault,
+                _ => item.role,
+            };
+            match &item.shape {
+                DrawC::Sphere(c, r) => d.sphere(p(*c), *r, role),
+                DrawC::Cylinder(a, b, r) => d.cylinder(p(*a), p(*b), *r, role),
+                DrawC::Plate(ps) => d.plate(ps.iter().map(|q| p(*q)).collect(), role),
+                DrawC::Axes(o, length) => d.strokes.push(Stroke::Axes {
+                    origin: p(*o),
+                    length: *length,
+                }),
+            }
+        }
+        d.faults = faults;
+        d
+    }
+    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError> {
+        crate::mechanism::measure(self, pose, m)
+    }
+    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
+        crate::mechanism::measure_summary(self, pose, m)
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
+impl Described {
+    fn design_of(&self, values: &[f64]) -> Design {
+        let mut params = serde_json::Map::new();
+        for (n, v) in self.meta.params.iter().zip(values) {
+            params.insert((*n).to_owned(), serde_json::json!(v));
+        }
+        Design {
+            id: DESIGN_ID.to_owned(),
+            value: serde_json::json!({
+                "name": &*self.file_name,
+                "text": &*self.text,
+                "params": params,
+            }),
+        }
+    }
+}
+
+/// The described mechanism of a design's value (`{"name", "text",
+/// "params"}`).
+///
+/// # Errors
+/// A value of the wrong shape, or any error of the file.
+pub fn from_design(value: &serde_json::Value) -> Result<Box<dyn Mechanism>, InputError> {
+    let text = value
+        .get("text")
+        .and_then(serde_json::Value::as_str)
+        .ok_or(InputError::Unsupported("a mechanism file's design needs its text"))?;
+    let name = value.get("name").and_then(serde_json::Value::as_str).unwrap_or("mechanism file");
+    let mut values = Vec::new();
+    if let Some(p) = value.get("params") {
+        let map = p
+            .as_object()
+            .ok_or(InputError::Unsupported("a mechanism file's params are a map of names to numbers"))?;
+        for (k, v) in map {
+            let x = v
+                .as_f64()
+                .ok_or(InputError::Unsupported("a mechanism file's params are a map of names to numbers"))?;
+            values.push((k.as_str(), x));
+        }
+    }
+    Ok(Box::new(Described::with_values(text, name, &values)?))
+}
+
+#[cfg(test)]
+mod tests;

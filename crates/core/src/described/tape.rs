@@ -1,0 +1,456 @@
+//! A mechanism file compiled once into a tape: a list of scalar operations
+//! in dependency order, each writing one slot. What depends only on the
+//! parameters is folded into constants when the tape is built (a
+//! mechanism is rebuilt when a parameter changes), repeated
+//! subexpressions are written once (hash-consing), and a pose is then a
+//! single pass over the operations it needs: in `f64` for values, or in
+//! forward-mode dual numbers (num-dual's `DualSVec64<3>`: a value and its
+//! three partial derivatives with respect to the pose) for the exact
+//! Jacobians.
+
+use std::collections::HashMap;
+
+use nalgebra::{U1, U3};
+use num_dual::{DualNum, DualSVec64};
+
+/// A value with its gradient over the three pose coordinates.
+pub type D3 = DualSVec64<3>;
+
+/// A one-argument operation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Un {
+    /// `-a`.
+    Neg,
+    /// `sqrt(a)`.
+    Sqrt,
+    /// `sin(a)`.
+    Sin,
+    /// `cos(a)`.
+    Cos,
+    /// `tan(a)`.
+    Tan,
+    /// `asin(a)`.
+    Asin,
+    /// `acos(a)`.
+    Acos,
+    /// `atan(a)`.
+    Atan,
+    /// `exp(a)`.
+    Exp,
+    /// `ln(a)`.
+    Ln,
+    /// `abs(a)`.
+    Abs,
+}
+
+/// A two-argument operation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Bin {
+    /// `a + b`.
+    Add,
+    /// `a - b`.
+    Sub,
+    /// `a * b`.
+    Mul,
+    /// `a / b`.
+    Div,
+    /// `a ^ b`.
+    Pow,
+    /// `atan2(a, b)`.
+    Atan2,
+    /// `hypot(a, b)`.
+    Hypot,
+    /// `min(a, b)`.
+    Min,
+    /// `max(a, b)`.
+    Max,
+}
+
+/// One operation; its result is the slot of its index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Op {
+    /// A constant (its bits, for hashing).
+    Const(u64),
+    /// Input `k`: a pose coordinate (0–2) or a body size (3…).
+    Input(u8),
+    /// `f(a)`.
+    Un(Un, u32),
+    /// `f(a, b)`.
+    Bin(Bin, u32, u32),
+    /// `a ^ n` for a whole `n`.
+    PowI(u32, i32),
+}
+
+/// The tape and what built it.
+#[derive(Clone, Debug, Default)]
+pub struct Tape {
+    /// The operations, in dependency order.
+    pub ops: Vec<Op>,
+    /// Which named quantity each operation comes from (an index into the
+    /// compiler's list of origins), for the reason of an undefined value.
+    pub origin: Vec<u32>,
+    /// The slots of the inputs, with their input numbers.
+    inputs: Vec<(u32, u8)>,
+    dedup: HashMap<Op, u32>,
+}
+
+/// The largest number of operations a tape may hold.
+pub const MAX_OPS: usize = 1 << 20;
+
+fn un_f64(f: Un, a: f64) -> f64 {
+    match f {
+        Un::Neg => -a,
+        Un::Sqrt => a.sqrt(),
+        Un::Sin => a.sin(),
+        Un::Cos => a.cos(),
+        Un::Tan => a.tan(),
+        Un::Asin => a.asin(),
+        Un::Acos => a.acos(),
+        Un::Atan => a.atan(),
+        Un::Exp => a.exp(),
+        Un::Ln => a.ln(),
+        Un::Abs => a.abs(),
+    }
+}
+
+fn bin_f64(f: Bin, a: f64, b: f64) -> f64 {
+    match f {
+        Bin::Add => a + b,
+        Bin::Sub => a - b,
+        Bin::Mul => a * b,
+        Bin::Div => a / b,
+        Bin::Pow => a.powf(b),
+        Bin::Atan2 => a.atan2(b),
+        Bin::Hypot => a.hypot(b),
+        // NaN-propagating, unlike f64::min and f64::max.
+        Bin::Min => {
+            if a.is_nan() || b.is_nan() {
+                f64::NAN
+            } else {
+                a.min(b)
+            }
+        }
+        Bin::Max => {
+            if a.is_nan() || b.is_nan() {
+                f64::NAN
+            } else {
+                a.max(b)
+            }
+        }
+    }
+}
+
+fn un_d3(f: Un, a: &D3) -> D3 {
+    match f {
+        Un::Neg => -*a,
+        Un::Sqrt => a.sqrt(),
+        Un::Sin => a.sin(),
+        Un::Cos => a.cos(),
+        Un::Tan => a.tan(),
+        Un::Asin => a.asin(),
+        Un::Acos => a.acos(),
+        Un::Atan => a.atan(),
+        Un::Exp => a.exp(),
+        Un::Ln => a.ln(),
+        // A selection, not a rule: the branch's own derivative (+ at 0).
+        Un::Abs => {
+            if a.re < 0.0 {
+                -*a
+            } else {
+                *a
+            }
+        }
+    }
+}
+
+fn bin_d3(f: Bin, a: &D3, b: &D3) -> D3 {
+    match f {
+        Bin::Add => *a + *b,
+        Bin::Sub => *a - *b,
+        Bin::Mul => *a * *b,
+        Bin::Div => *a / *b,
+        Bin::Pow => a.powd(*b),
+        // d atan2(a, b) = (b da − a db) / (a² + b²), which num-dual's
+        // atan2 (the derivative of atan(a/b)) loses where b = 0.
+        Bin::Atan2 => {
+            let r2 = a.re * a.re + b.re * b.re;
+            let mut d = (*a * b.re - *b * a.re) / r2;
+            d.re = a.re.atan2(b.re);
+            d
+        }
+        // d hypot(a, b) = (a da + b db) / hypot(a, b), without overflow in
+        // the value.
+        Bin::Hypot => {
+            let h = a.re.hypot(b.re);
+            let mut d = (*a * a.re + *b * b.re) / h;
+            d.re = h;
+            d
+        }
+        Bin::Min => {
+            if a.re.is_nan() || b.re.is_nan() {
+                D3::from_re(f64::NAN)
+            } else if a.re <= b.re {
+                *a
+            } else {
+                *b
+            }
+        }
+        Bin::Max => {
+            if a.re.is_nan() || b.re.is_nan() {
+                D3::from_re(f64::NAN)
+            } else if a.re >= b.re {
+                *a
+            } else {
+                *b
+            }
+        }
+    }
+}
+
+/// The gradient of a dual value.
+pub fn gradient(d: &D3) -> [f64; 3] {
+    let g = d.eps.unwrap_generic(U3, U1);
+    [g[0], g[1], g[2]]
+}
+
+/// Why an operation has no finite value at its arguments, in words.
+pub fn reason(op: Op, a: f64, b: f64) -> String {
+    use crate::numfmt::short;
+    match op {
+        Op::Un(Un::Sqrt, _) => format!("sqrt of a negative number ({})", short(a)),
+        Op::Un(Un::Ln, _) => format!("ln of a number that is not positive ({})", short(a)),
+        Op::Un(Un::Asin, _) => format!("asin of {}, beyond ±1", short(a)),
+        Op::Un(Un::Acos, _) => format!("acos of {}, beyond ±1", short(a)),
+        Op::Un(Un::Tan, _) => format!("tan at a pole ({})", short(a)),
+        Op::Bin(Bin::Div, ..) if b == 0.0 => "a division by zero".to_owned(),
+        Op::Bin(Bin::Pow, ..) | Op::PowI(..) => {
+            format!("{} to the power {} is undefined or too large", short(a), short(b))
+        }
+        _ => "a number too large for f64".to_owned(),
+    }
+}
+
+impl Tape {
+    /// Append `op` (or find it), folding it when its arguments are
+    /// constants. `Err` when the tape is full.
+    pub fn push(&mut self, op: Op, origin: u32) -> Result<u32, ()> {
+        let op = self.simplify(op);
+        if let Op::Const(_) | Op::Input(_) = op {
+        } else if let Some(v) = self.fold(op) {
+            return self.push_raw(Op::Const(v.to_bits()), origin);
+        }
+        match op {
+            // Identities that keep the value exactly: x+0, x-0, x*1, x/1.
+            Op::Bin(Bin::Add, a, b) if self.is(b, 0.0) => return Ok(a),
+            Op::Bin(Bin::Add, a, b) if self.is(a, 0.0) => return Ok(b),
+            Op::Bin(Bin::Sub, a, b) if self.is(b, 0.0) => return Ok(a),
+            Op::Bin(Bin::Mul | Bin::Div, a, b) if self.is(b, 1.0) => return Ok(a),
+            Op::Bin(Bin::Mul, a, b) if self.is(a, 1.0) => return Ok(b),
+            _ => {}
+        }
+        self.push_raw(op, origin)
+    }
+
+    fn simplify(&self, op: Op) -> Op {
+        match op {
+            // 0 − x is −x (the same bits but for the sign of zero).
+            Op::Bin(Bin::Sub, a, b) if self.is(a, 0.0) => Op::Un(Un::Neg, b),
+            // x · 0 and 0 · x are 0: what is multiplied by a zero does not
+            // reach the result.
+            Op::Bin(Bin::Mul, a, b) if self.is(a, 0.0) || self.is(b, 0.0) => Op::Const(0f64.to_bits()),
+            _ => op,
+        }
+    }
+
+    fn push_raw(&mut self, op: Op, origin: u32) -> Result<u32, ()> {
+        if let Some(&k) = self.dedup.get(&op) {
+            return Ok(k);
+        }
+        if self.ops.len() >= MAX_OPS {
+            return Err(());
+        }
+        let k = u32::try_from(self.ops.len()).map_err(|_| ())?;
+        self.ops.push(op);
+        self.origin.push(origin);
+        if let Op::Input(i) = op {
+            self.inputs.push((k, i));
+        }
+        self.dedup.insert(op, k);
+        Ok(k)
+    }
+
+    /// The constant in slot `k`, if it is one.
+    pub fn constant(&self, k: u32) -> Option<f64> {
+        match self.ops[k as usize] {
+            Op::Const(bits) => Some(f64::from_bits(bits)),
+            _ => None,
+        }
+    }
+
+    fn is(&self, k: u32, v: f64) -> bool {
+        self.constant(k) == Some(v)
+    }
+
+    fn fold(&self, op: Op) -> Option<f64> {
+        match op {
+            Op::Un(f, a) => Some(un_f64(f, self.constant(a)?)),
+            Op::Bin(f, a, b) => Some(bin_f64(f, self.constant(a)?, self.constant(b)?)),
+            Op::PowI(a, n) => Some(self.constant(a)?.powi(n)),
+            _ => None,
+        }
+    }
+
+    /// The operations needed for `outputs`, in order, without the
+    /// constants and inputs (which a slot template holds).
+    pub fn program(&self, outputs: &[u32]) -> Vec<u32> {
+        let mut need = vec![false; self.ops.len()];
+        let mut stack: Vec<u32> = outputs.to_vec();
+        while let Some(k) = stack.pop() {
+            if std::mem::replace(&mut need[k as usize], true) {
+                continue;
+            }
+            match self.ops[k as usize] {
+                Op::Un(_, a) | Op::PowI(a, _) => stack.push(a),
+                Op::Bin(_, a, b) => stack.extend([a, b]),
+                Op::Const(_) | Op::Input(_) => {}
+            }
+        }
+        (0..self.ops.len())
+            .filter(|&k| need[k] && !matches!(self.ops[k], Op::Const(_) | Op::Input(_)))
+            .map(|k| k as u32)
+            .collect()
+    }
+
+    /// The slots with the constants written and the inputs at zero.
+    pub fn template(&self) -> Vec<f64> {
+        self.ops
+            .iter()
+            .map(|op| match op {
+                Op::Const(b) => f64::from_bits(*b),
+                _ => 0.0,
+            })
+            .collect()
+    }
+
+    /// Write `inputs` into their slots.
+    pub fn set_inputs(&self, slots: &mut [f64], inputs: &[f64]) {
+        for &(k, i) in &self.inputs {
+            slots[k as usize] = inputs.get(usize::from(i)).copied().unwrap_or(0.0);
+        }
+    }
+
+    /// Run `program` in `f64`; `false` when some result is not finite.
+    #[inline]
+    pub fn eval(&self, program: &[u32], slots: &mut [f64]) -> bool {
+        let mut finite = true;
+        for &k in program {
+            let v = match self.ops[k as usize] {
+                Op::Un(f, a) => un_f64(f, slots[a as usize]),
+                Op::Bin(f, a, b) => bin_f64(f, slots[a as usize], slots[b as usize]),
+                Op::PowI(a, n) => slots[a as usize].powi(n),
+                Op::Const(b) => f64::from_bits(b),
+                Op::Input(_) => slots[k as usize],
+            };
+            finite &= v.is_finite();
+            slots[k as usize] = v;
+        }
+        finite
+    }
+
+    /// Run `program` in dual numbers; the slots of constants and inputs
+    /// must hold their values (inputs 0–2 seeded with the unit
+    /// derivatives).
+    #[inline]
+    pub fn eval_dual(&self, program: &[u32], slots: &mut [D3]) {
+        for &k in program {
+            let v = match self.ops[k as usize] {
+                Op::Un(f, a) => un_d3(f, &slots[a as usize]),
+                Op::Bin(f, a, b) => bin_d3(f, &slots[a as usize], &slots[b as usize]),
+                Op::PowI(a, n) => slots[a as usize].powi(n),
+                Op::Const(b) => D3::from_re(f64::from_bits(b)),
+                Op::Input(_) => slots[k as usize],
+            };
+            slots[k as usize] = v;
+        }
+    }
+
+    /// The first operation of `program` whose value is not finite while
+    /// its arguments are, with the reason (after a failed [`Self::eval`]).
+    pub fn first_undefined(&self, program: &[u32], slots: &[f64]) -> Option<(u32, String)> {
+        for &k in program {
+            if slots[k as usize].is_finite() {
+                continue;
+            }
+            let op = self.ops[k as usize];
+            let (a, b) = match op {
+                Op::Un(_, a) => (slots[a as usize], 0.0),
+                Op::Bin(_, a, b) => (slots[a as usize], slots[b as usize]),
+                Op::PowI(a, n) => (slots[a as usize], f64::from(n)),
+                _ => (0.0, 0.0),
+            };
+            if a.is_finite() && b.is_finite() {
+                return Some((k, reason(op, a, b)));
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn folding_and_sharing() {
+        let mut t = Tape::default();
+        let x = t.push(Op::Input(0), 0).unwrap();
+        let two = t.push(Op::Const(2f64.to_bits()), 0).unwrap();
+        let three = t.push(Op::Const(3f64.to_bits()), 0).unwrap();
+        let six = t.push(Op::Bin(Bin::Mul, two, three), 0).unwrap();
+        assert_eq!(t.constant(six), Some(6.0));
+        let a = t.push(Op::Bin(Bin::Mul, x, six), 0).unwrap();
+        let b = t.push(Op::Bin(Bin::Mul, x, six), 0).unwrap();
+        assert_eq!(a, b, "one slot for a repeated subexpression");
+        let zero = t.push(Op::Const(0f64.to_bits()), 0).unwrap();
+        assert_eq!(t.push(Op::Bin(Bin::Add, a, zero), 0).unwrap(), a);
+        let prog = t.program(&[a]);
+        assert_eq!(prog, vec![a]);
+    }
+
+    /// The rules that are not num-dual's own: atan2 where its second
+    /// argument is zero, hypot, and the selections.
+    #[test]
+    fn atan2_and_hypot_derivatives() {
+        let y = D3::from_re(1.0).derivative(0);
+        let x = D3::from_re(0.0).derivative(1);
+        let d = bin_d3(Bin::Atan2, &y, &x);
+        assert_eq!(d.re, std::f64::consts::FRAC_PI_2);
+        // ∂/∂y atan2(y, x) = x/(x²+y²) = 0, ∂/∂x = −y/(x²+y²) = −1.
+        assert_eq!(gradient(&d), [0.0, -1.0, 0.0]);
+        let h = bin_d3(Bin::Hypot, &D3::from_re(3.0).derivative(0), &D3::from_re(4.0).derivative(1));
+        assert_eq!(h.re, 5.0);
+        assert_eq!(gradient(&h), [0.6, 0.8, 0.0]);
+        let big = bin_d3(Bin::Hypot, &D3::from_re(1e200), &D3::from_re(1e200));
+        assert!(big.re.is_finite());
+        assert!(bin_f64(Bin::Min, f64::NAN, 1.0).is_nan());
+    }
+
+    #[test]
+    fn undefined_values_name_their_reason() {
+        let mut t = Tape::default();
+        let x = t.push(Op::Input(0), 0).unwrap();
+        let s = t.push(Op::Un(Un::Sqrt, x), 7).unwrap();
+        let one = t.push(Op::Const(1f64.to_bits()), 0).unwrap();
+        let r = t.push(Op::Bin(Bin::Add, s, one), 7).unwrap();
+        let prog = t.program(&[r]);
+        let mut slots = t.template();
+        t.set_inputs(&mut slots, &[-4.0]);
+        assert!(!t.eval(&prog, &mut slots));
+        let (k, why) = t.first_undefined(&prog, &slots).unwrap();
+        assert_eq!(k, s);
+        assert!(why.contains("sqrt of a negative number (-4)"), "{why}");
+        t.set_inputs(&mut slots, &[4.0]);
+        assert!(t.eval(&prog, &mut slots));
+        assert_eq!(slots[r as usize], 3.0);
+    }
+}
