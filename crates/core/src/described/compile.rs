@@ -115,7 +115,10 @@ impl<'f> Compiler<'f> {
             if !is_identifier(name) {
                 return Err(c.field_error(
                     field,
-                    &format!("'{}' is not a name (letters, digits and _, not starting with a digit)", clip(name)),
+                    &format!(
+                        "'{}' is not a name (letters, digits and _, not starting with a digit)",
+                        clip(name)
+                    ),
                 ));
             }
             if FUNCTIONS.contains(&name) {
@@ -139,7 +142,12 @@ impl<'f> Compiler<'f> {
             define(&mut c, name, Name::Param(*v), "parameter")?;
         }
         for (name, ex) in quantities {
-            define(&mut c, name, Name::Quantity, &format!("quantities.{}", clip(name)))?;
+            define(
+                &mut c,
+                name,
+                Name::Quantity,
+                &format!("quantities.{}", clip(name)),
+            )?;
             let p = c.parse(ex, &format!("quantity '{}'", clip(name)))?;
             c.quantities.insert(name.clone(), p);
         }
@@ -175,7 +183,10 @@ impl<'f> Compiler<'f> {
     fn too_big(&self) -> FileError {
         self.field_error(
             "quantities",
-            &format!("the mechanism needs more than {} operations", super::tape::MAX_OPS),
+            &format!(
+                "the mechanism needs more than {} operations",
+                super::tape::MAX_OPS
+            ),
         )
     }
 
@@ -208,7 +219,8 @@ impl<'f> Compiler<'f> {
                     1
                 };
                 let base = span.start + quote;
-                let node = expr::parse(t).map_err(|e| self.at(base + e.span.0, &format!("in {what}: {}", e.message)))?;
+                let node = expr::parse(t)
+                    .map_err(|e| self.at(base + e.span.0, &format!("in {what}: {}", e.message)))?;
                 Ok(Parsed { node, base, origin })
             }
         }
@@ -231,7 +243,10 @@ impl<'f> Compiler<'f> {
         let p = self.parse(ex, what)?;
         match self.lower(&p.node, p.base, p.origin)? {
             Val::S(k) => Ok(k),
-            Val::V(_) => Err(self.at(p.base + p.node.span.0, &format!("{what} must be a number, not a vector"))),
+            Val::V(_) => Err(self.at(
+                p.base + p.node.span.0,
+                &format!("{what} must be a number, not a vector"),
+            )),
         }
     }
 
@@ -243,7 +258,10 @@ impl<'f> Compiler<'f> {
         let p = self.parse(ex, what)?;
         match self.lower(&p.node, p.base, p.origin)? {
             Val::V(v) => Ok(v),
-            Val::S(_) => Err(self.at(p.base + p.node.span.0, &format!("{what} must be a vector [x, y, z], not a number"))),
+            Val::S(_) => Err(self.at(
+                p.base + p.node.span.0,
+                &format!("{what} must be a vector [x, y, z], not a number"),
+            )),
         }
     }
 
@@ -259,8 +277,14 @@ impl<'f> Compiler<'f> {
         let k = r?;
         match self.tape.constant(k) {
             Some(v) if v.is_finite() => Ok(v),
-            Some(v) => Err(self.at(ex.span().start, &format!("{what} is {v} for these parameters"))),
-            None => Err(self.at(ex.span().start, &format!("{what} must not depend on the pose"))),
+            Some(v) => Err(self.at(
+                ex.span().start,
+                &format!("{what} is {v} for these parameters"),
+            )),
+            None => Err(self.at(
+                ex.span().start,
+                &format!("{what} must not depend on the pose"),
+            )),
         }
     }
 
@@ -334,7 +358,9 @@ impl<'f> Compiler<'f> {
                     match self.lower(p, base, o)? {
                         Val::S(k) => *slot = k,
                         Val::V(_) => {
-                            return Err(self.at(base + p.span.0, "a vector's component must be a number"));
+                            return Err(
+                                self.at(base + p.span.0, "a vector's component must be a number")
+                            );
                         }
                     }
                 }
@@ -365,16 +391,26 @@ impl<'f> Compiler<'f> {
         o: u32,
     ) -> Result<Val, FileError> {
         use Val::{S, V};
-        let elementwise = |c: &mut Self, f: Bin, a: [u32; 3], b: [u32; 3]| -> Result<Val, FileError> {
-            Ok(V([c.bin(f, a[0], b[0], o)?, c.bin(f, a[1], b[1], o)?, c.bin(f, a[2], b[2], o)?]))
-        };
-        let scaled = |c: &mut Self, f: Bin, v: [u32; 3], s: u32, s_first: bool| -> Result<Val, FileError> {
-            let mut out = [0; 3];
-            for (slot, &x) in out.iter_mut().zip(&v) {
-                *slot = if s_first { c.bin(f, s, x, o)? } else { c.bin(f, x, s, o)? };
-            }
-            Ok(V(out))
-        };
+        let elementwise =
+            |c: &mut Self, f: Bin, a: [u32; 3], b: [u32; 3]| -> Result<Val, FileError> {
+                Ok(V([
+                    c.bin(f, a[0], b[0], o)?,
+                    c.bin(f, a[1], b[1], o)?,
+                    c.bin(f, a[2], b[2], o)?,
+                ]))
+            };
+        let scaled =
+            |c: &mut Self, f: Bin, v: [u32; 3], s: u32, s_first: bool| -> Result<Val, FileError> {
+                let mut out = [0; 3];
+                for (slot, &x) in out.iter_mut().zip(&v) {
+                    *slot = if s_first {
+                        c.bin(f, s, x, o)?
+                    } else {
+                        c.bin(f, x, s, o)?
+                    };
+                }
+                Ok(V(out))
+            };
         match (op, a, b) {
             (BinOp::Add, S(a), S(b)) => Ok(S(self.bin(Bin::Add, a, b, o)?)),
             (BinOp::Sub, S(a), S(b)) => Ok(S(self.bin(Bin::Sub, a, b, o)?)),
@@ -389,7 +425,8 @@ impl<'f> Compiler<'f> {
                 let exp = self.tape.constant(b);
                 Ok(S(match exp {
                     Some(2.0) => self.bin(Bin::Mul, a, a, o)?,
-                    Some(n) if n.fract() == 0.0 && n.abs() <= 64.0 => {
+                    Some(n) if n.fract() == 0.0 && n.abs() <= 64.0 =>
+                    {
                         #[allow(clippy::cast_possible_truncation)]
                         self.push(Op::PowI(a, n as i32), o)?
                     }
@@ -397,19 +434,35 @@ impl<'f> Compiler<'f> {
                 }))
             }
             (op, a, b) => {
-                let kind = |v: Val| if matches!(v, S(_)) { "a number" } else { "a vector" };
+                let kind = |v: Val| {
+                    if matches!(v, S(_)) {
+                        "a number"
+                    } else {
+                        "a vector"
+                    }
+                };
                 let hint = match op {
                     BinOp::Mul => " (dot(a, b) or cross(a, b) for two vectors)",
                     _ => "",
                 };
                 let _ = b_node;
                 let _ = base;
-                Err(self.at(here, &format!("'{op}' of {} and {}{hint}", kind(a), kind(b))))
+                Err(self.at(
+                    here,
+                    &format!("'{op}' of {} and {}{hint}", kind(a), kind(b)),
+                ))
             }
         }
     }
 
-    fn call(&mut self, f: &str, args: &[Node], base: usize, here: usize, o: u32) -> Result<Val, FileError> {
+    fn call(
+        &mut self,
+        f: &str,
+        args: &[Node],
+        base: usize,
+        here: usize,
+        o: u32,
+    ) -> Result<Val, FileError> {
         let unary = match f {
             "sqrt" => Some(Un::Sqrt),
             "sin" => Some(Un::Sin),
@@ -440,13 +493,24 @@ impl<'f> Compiler<'f> {
                 let known = if self.names.contains_key(f) {
                     format!("'{f}' is not a function")
                 } else {
-                    format!("unknown function '{}' (expected one of {})", clip(f), FUNCTIONS.join(", "))
+                    format!(
+                        "unknown function '{}' (expected one of {})",
+                        clip(f),
+                        FUNCTIONS.join(", ")
+                    )
                 };
                 return Err(self.at(here, &known));
             }
         };
         if args.len() != arity {
-            return Err(self.at(here, &format!("{f} takes {arity} argument{}, got {}", if arity == 1 { "" } else { "s" }, args.len())));
+            return Err(self.at(
+                here,
+                &format!(
+                    "{f} takes {arity} argument{}, got {}",
+                    if arity == 1 { "" } else { "s" },
+                    args.len()
+                ),
+            ));
         }
         let mut vals = Vec::with_capacity(2);
         for a in args {
@@ -458,7 +522,10 @@ impl<'f> Compiler<'f> {
         };
         let vector = |c: &Self, k: usize| match vals[k].0 {
             Val::V(v) => Ok(v),
-            Val::S(_) => Err(c.at(vals[k].1, &format!("{f} takes a vector [x, y, z] here, not a number"))),
+            Val::S(_) => Err(c.at(
+                vals[k].1,
+                &format!("{f} takes a vector [x, y, z] here, not a number"),
+            )),
         };
         if let Some(u) = unary {
             let a = scalar(self, 0)?;
@@ -544,21 +611,34 @@ impl<'f> Compiler<'f> {
             }
             Name::Size(k) => {
                 if !self.sizes_allowed {
-                    return Err(self.at(here, &format!("'{n}' is a body size: only a body or a drawing may name it")));
+                    return Err(self.at(
+                        here,
+                        &format!("'{n}' is a body size: only a body or a drawing may name it"),
+                    ));
                 }
                 Ok(Val::S(self.push(Op::Input(k), o)?))
             }
             Name::Quantity => {
                 if let Some(&v) = self.lowered.get(n) {
                     if !self.pose_allowed && !self.is_constant(v) {
-                        return Err(self.at(here, &format!("'{n}' depends on the pose: a range or bound must not")));
+                        return Err(self.at(
+                            here,
+                            &format!("'{n}' depends on the pose: a range or bound must not"),
+                        ));
                     }
                     return Ok(v);
                 }
                 if let Some(at) = self.in_progress.iter().position(|q| q == n) {
-                    let mut cycle: Vec<&str> = self.in_progress[at..].iter().map(String::as_str).collect();
+                    let mut cycle: Vec<&str> =
+                        self.in_progress[at..].iter().map(String::as_str).collect();
                     cycle.push(n);
-                    return Err(self.at(here, &format!("the quantities depend on each other in a cycle: {}", cycle.join(" → "))));
+                    return Err(self.at(
+                        here,
+                        &format!(
+                            "the quantities depend on each other in a cycle: {}",
+                            cycle.join(" → ")
+                        ),
+                    ));
                 }
                 let p = self.quantities[n].clone();
                 // A quantity is lowered once, in the pose's context (body
@@ -573,7 +653,10 @@ impl<'f> Compiler<'f> {
                 self.pose_allowed = pose;
                 let v = r?;
                 if !self.pose_allowed && !self.is_constant(v) {
-                    return Err(self.at(here, &format!("'{n}' depends on the pose: a range or bound must not")));
+                    return Err(self.at(
+                        here,
+                        &format!("'{n}' depends on the pose: a range or bound must not"),
+                    ));
                 }
                 self.lowered.insert(n.to_owned(), v);
                 Ok(v)

@@ -114,7 +114,10 @@ struct Parser<'a> {
 pub fn parse(text: &str) -> Result<Node, ParseError> {
     if text.len() > MAX_LEN {
         return Err(ParseError {
-            message: format!("the expression is {} bytes long, at most {MAX_LEN}", text.len()),
+            message: format!(
+                "the expression is {} bytes long, at most {MAX_LEN}",
+                text.len()
+            ),
             span: (0, 0),
         });
     }
@@ -151,7 +154,9 @@ impl Parser<'_> {
             self.tok_span = (start, start);
             return Ok(());
         };
-        if c.is_ascii_digit() || (c == '.' && self.text[start + 1..].starts_with(|d: char| d.is_ascii_digit())) {
+        if c.is_ascii_digit()
+            || (c == '.' && self.text[start + 1..].starts_with(|d: char| d.is_ascii_digit()))
+        {
             let mut end = start;
             let mut seen_exp = false;
             while end < bytes.len() {
@@ -163,7 +168,9 @@ impl Parser<'_> {
                     // `2e` is 2 times the constant e's neighbour, an error.
                     let rest = &self.text[end + 1..];
                     let digits = rest.trim_start_matches(['+', '-']);
-                    if digits.starts_with(|d: char| d.is_ascii_digit()) && rest.len() - digits.len() <= 1 {
+                    if digits.starts_with(|d: char| d.is_ascii_digit())
+                        && rest.len() - digits.len() <= 1
+                    {
                         seen_exp = true;
                         end += 1 + (rest.len() - digits.len());
                     } else {
@@ -217,7 +224,9 @@ impl Parser<'_> {
 
     fn unexpected(&self, wanted: &str) -> ParseError {
         let got = match &self.tok {
-            Tok::Num(_) | Tok::Name(_) => format!("'{}'", &self.text[self.tok_span.0..self.tok_span.1]),
+            Tok::Num(_) | Tok::Name(_) => {
+                format!("'{}'", &self.text[self.tok_span.0..self.tok_span.1])
+            }
             Tok::Sym(c) => format!("'{c}'"),
             Tok::End => "the end".to_owned(),
         };
@@ -421,7 +430,10 @@ mod tests {
             Kind::Neg(a) => format!("(-{})", show(a)),
             Kind::Binary(op, a, b) => format!("({} {op} {})", show(a), show(b)),
             Kind::Call(f, args) => {
-                format!("{f}({})", args.iter().map(show).collect::<Vec<_>>().join(", "))
+                format!(
+                    "{f}({})",
+                    args.iter().map(show).collect::<Vec<_>>().join(", ")
+                )
             }
             Kind::Vector(v) => format!("[{}, {}, {}]", show(&v[0]), show(&v[1]), show(&v[2])),
             Kind::Component(a, k) => format!("{}.{}", show(a), ["x", "y", "z"][*k]),
@@ -464,7 +476,12 @@ mod tests {
         assert!(parse(&deep).unwrap_err().message.contains("nested"));
         let neg = format!("{}1", "-".repeat(100));
         assert!(parse(&neg).unwrap_err().message.contains("nested"));
-        assert!(parse(&"1+".repeat(3000)).unwrap_err().message.contains("bytes"));
+        assert!(
+            parse(&"1+".repeat(3000))
+                .unwrap_err()
+                .message
+                .contains("bytes")
+        );
         assert!(parse("1e999").unwrap_err().message.contains("too large"));
     }
 }

@@ -36,13 +36,14 @@ use tape::{D3, Tape};
 
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, PolytopeKind, TaskRow, VelocityModel};
-use crate::interference::{BodyScene, BodySizes, disc, link};
+use crate::interference::{Body, BodyScene, BodySizes, disc, link};
 use crate::limits::Limit;
 use crate::mechanism::{
     Actuator, CoordKind, Design, Drawing, Kinematics, KinematicsError, Measure, Mechanism, Part,
     Role, Stroke, TaskCoord, Workspace, check_scene,
 };
 use crate::polytope::{P3, PolytopeIndices, Zonotope};
+use smallvec::SmallVec;
 
 /// The name of a described mechanism's [`Design`]: `{"file": {"text":
 /// …, "name": …, "params": {…}}}`.
@@ -179,6 +180,8 @@ enum DrawC {
 /// A mechanism described in a file, compiled.
 #[derive(Clone, Debug)]
 pub struct Described {
+    /// This compilation's number ([`TAPES`]).
+    id: u64,
     meta: &'static Meta,
     text: Arc<str>,
     file_name: Arc<str>,
@@ -188,9 +191,11 @@ pub struct Described {
     tape: Arc<Tape>,
     origins: Arc<Vec<compile::Origin>>,
     template: Arc<Vec<f64>>,
+    /// What the reach needs: the limited coordinates and constraints.
     kin: Arc<Vec<u32>>,
-    kin_dual: Arc<Vec<u32>>,
-    dual_leaves: Arc<Vec<u32>>,
+    /// Every coordinate.
+    full: Arc<Vec<u32>>,
+    kin_dual: Arc<tape::DualProgram>,
     body_prog: Arc<Vec<u32>>,
     closure_prog: Arc<Vec<u32>>,
     actuators: Vec<Act>,
@@ -238,7 +243,11 @@ impl Described {
     ///
     /// # Errors
     /// As [`Self::from_text`], or an unknown parameter.
-    pub fn with_values(text: &str, file_name: &str, values: &[(&str, f64)]) -> Result<Self, FileError> {
+    pub fn with_values(
+        text: &str,
+        file_name: &str,
+        values: &[(&str, f64)],
+    ) -> Result<Self, FileError> {
         let err = |message: String| FileError {
             file: file_name.to_owned(),
             line: None,
@@ -247,7 +256,10 @@ impl Described {
             message,
         };
         if text.len() > MAX_FILE {
-            return Err(err(format!("the file is {} bytes, at most {MAX_FILE}", text.len())));
+            return Err(err(format!(
+                "the file is {} bytes, at most {MAX_FILE}",
+                text.len()
+            )));
         }
         let file: File = toml::from_str(text).map_err(|e| {
             let (line, column) = e
@@ -298,9 +310,12 @@ impl Described {
     /// one has no finite value.
     pub fn coordinates(&self, pose: P3) -> Option<Vec<f64>> {
         let mut slots = self.slots(pose);
-        self.tape
-            .eval(&self.kin, &mut slots)
-            .then(|| self.actuators.iter().map(|a| slots[a.coord as usize]).collect())
+        self.tape.eval(&self.full, &mut slots).then(|| {
+            self.actuators
+                .iter()
+                .map(|a| slots[a.coord as usize])
+                .collect()
+        })
     }
 
     fn slots(&self, pose: P3) -> Vec<f64> {
@@ -329,16 +344,23 @@ impl Described {
             if d.len() < slots.len() {
                 d.resize(slots.len(), D3::from_re(0.0));
             }
-            for &k in self.dual_leaves.iter() {
+            for &k in &self.kin_dual.leaves {
                 d[k as usize] = D3::from_re(slots[k as usize]);
             }
             for (k, v) in d.iter_mut().take(3).enumerate() {
                 *v = D3::from_re(slots[k]).derivative(k);
             }
-            self.tape.eval_dual(&self.kin_dual, &mut d);
+            self.tape.eval_dual_program(&self.kin_dual, &mut d);
             let mut rows = Vec::with_capacity(self.actuators.len());
             for a in &self.actuators {
                 let g = tape::gradient(&d[a.coord as usize]);
+                if !d[a.coord as usize].re.is_finite() {
+                    // A coordinate without limits, not evaluated by the
+                    // reach: its reason from the values.
+                    let mut f = slots.to_vec();
+                    self.tape.eval(&self.full, &mut f);
+                    return Err(self.undefined(&self.full, &f));
+                }
                 if !g.iter().all(|v| v.is_finite()) {
                     let o = &self.origins[a.origin as usize];
                     return Err(KinematicsError::Undefined {
@@ -361,9 +383,11 @@ impl Described {
                 for (g, grp) in self.groups.iter().enumerate() {
                     let r = &rows[grp.members.clone()];
                     let a = Matrix3::from_fn(|i, j| r[i][j]);
-                    let j = crate::robots::rpc3::Rpc3::forward(&a).map_err(|det| KinematicsError::Singular {
-                        group: self.meta.groups[g],
-                        det,
+                    let j = crate::robots::rpc3::Rpc3::forward(&a).map_err(|det| {
+                        KinematicsError::Singular {
+                            group: self.meta.groups[g],
+                            det,
+                        }
                     })?;
                     for (k, c) in grp.members.clone().enumerate() {
                         cols[c] = [j[(0, k)], j[(1, k)], j[(2, k)]];
@@ -387,7 +411,9 @@ impl Described {
                 if det.is_nan() || det.abs() <= 1e-12 * scale {
                     return Err(KinematicsError::Singular { group, det });
                 }
-                let inv = ata.try_inverse().ok_or(KinematicsError::Singular { group, det })?;
+                let inv = ata
+                    .try_inverse()
+                    .ok_or(KinematicsError::Singular { group, det })?;
                 for (c, r) in rows.iter().enumerate() {
                     let v = inv * nalgebra::Vector3::new(r[0], r[1], r[2]);
                     cols[c] = [v.x, v.y, v.z];
@@ -409,9 +435,11 @@ impl Described {
         .into())
     }
 
-    fn size_inputs(sizes: &BodySizes) -> [f64; 9] {
-        let mut s = sizes.clone();
-        BodySizes::PARAMS.map(|n| s.slot(n).map_or(0.0, |v| *v))
+    fn size_inputs(pose: P3, sizes: &BodySizes) -> [f64; 12] {
+        let s = sizes.values();
+        [
+            pose[0], pose[1], pose[2], s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8],
+        ]
     }
 
     /// The body and drawing slots at `pose` with `sizes`, or `None` where
@@ -421,17 +449,23 @@ impl Described {
             return None;
         }
         let mut slots = self.slots(pose);
-        let sz = Self::size_inputs(sizes);
-        self.tape.set_inputs(&mut slots, &[pose[0], pose[1], pose[2], sz[0], sz[1], sz[2], sz[3], sz[4], sz[5], sz[6], sz[7], sz[8]]);
-        (self.tape.eval(&self.kin, &mut slots) && self.tape.eval(&self.body_prog, &mut slots)).then_some(slots)
+        self.tape
+            .set_inputs(&mut slots, &Self::size_inputs(pose, sizes));
+        (self.tape.eval(&self.kin, &mut slots) && self.tape.eval(&self.body_prog, &mut slots))
+            .then_some(slots)
     }
 
     fn scene_of(&self, slots: &[f64]) -> BodyScene {
         let p = |v: [u32; 3]| v.map(|k| slots[k as usize]);
         let names = self.meta.bodies;
-        let mut whole = Vec::with_capacity(self.bodies.len());
-        let mut cut_b = Vec::new();
-        let mut cut_a = Vec::new();
+        let caps = self
+            .bodies
+            .iter()
+            .filter(|b| matches!(b.shape, Shape::Capsule { .. }))
+            .count();
+        let mut whole = Vec::with_capacity(self.bodies.len() + 2 * caps);
+        let mut cut_b = SmallVec::<[Body; 16]>::new();
+        let mut cut_a = SmallVec::<[Body; 16]>::new();
         for (i, b) in self.bodies.iter().enumerate() {
             let radius = slots[b.radius as usize].max(0.0);
             match b.shape {
@@ -442,11 +476,25 @@ impl Described {
                     cut_b.push(nb);
                     cut_a.push(na);
                 }
-                Shape::Disc { center, axis, thickness } => {
+                Shape::Disc {
+                    center,
+                    axis,
+                    thickness,
+                } => {
                     let ax = p(axis);
                     let n = crate::vec3::norm(ax);
-                    let ax = if n > 0.0 { ax.map(|v| v / n) } else { [0.0, 0.0, 1.0] };
-                    whole.push(disc(names[i], p(center), ax, radius, 0.5 * slots[thickness as usize].max(0.0)));
+                    let ax = if n > 0.0 {
+                        ax.map(|v| v / n)
+                    } else {
+                        [0.0, 0.0, 1.0]
+                    };
+                    whole.push(disc(
+                        names[i],
+                        p(center),
+                        ax,
+                        radius,
+                        0.5 * slots[thickness as usize].max(0.0),
+                    ));
                 }
             }
         }
@@ -500,7 +548,13 @@ impl Described {
     }
 }
 
+/// A number for each compiled tape, for the buffers that keep its
+/// constants.
+static TAPES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
 thread_local! {
+    static KIN: std::cell::RefCell<(u64, Vec<f64>)> = const { std::cell::RefCell::new((0, Vec::new())) };
+    static SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
     static DUAL: std::cell::RefCell<Vec<D3>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
@@ -524,13 +578,24 @@ fn volume_unit(task: &[TaskCoord; 3]) -> String {
     }
     let parts: Vec<String> = units
         .iter()
-        .map(|(u, n)| if *n == 1 { (*u).to_owned() } else { format!("{u}^{n}") })
+        .map(|(u, n)| {
+            if *n == 1 {
+                (*u).to_owned()
+            } else {
+                format!("{u}^{n}")
+            }
+        })
         .collect();
     format!("{}/s^3", parts.join("·"))
 }
 
 #[allow(clippy::too_many_lines)]
-fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Result<Described, FileError> {
+fn build(
+    file: &File,
+    text: &str,
+    file_name: &str,
+    values: &[(&str, f64)],
+) -> Result<Described, FileError> {
     let field = |field: &str, message: String| FileError {
         file: file_name.to_owned(),
         line: None,
@@ -538,17 +603,38 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
         field: Some(field.to_owned()),
         message,
     };
-    if file.id.is_empty() || file.id.len() > 40 || !file.id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
-        return Err(field("id", format!("'{}' is not a short name (1–40 letters, digits, - or _)", clip(&file.id))));
+    if file.id.is_empty()
+        || file.id.len() > 40
+        || !file
+            .id
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(field(
+            "id",
+            format!(
+                "'{}' is not a short name (1–40 letters, digits, - or _)",
+                clip(&file.id)
+            ),
+        ));
     }
     if file.id == DESIGN_ID || crate::robots::BUILTINS.iter().any(|b| b.id == file.id) {
         return Err(field("id", format!("'{}' is a built-in's name", file.id)));
     }
     if file.source.trim().is_empty() {
-        return Err(field("source", "say where the mechanism comes from (a reference)".into()));
+        return Err(field(
+            "source",
+            "say where the mechanism comes from (a reference)".into(),
+        ));
     }
     if file.task.len() != 3 {
-        return Err(field("task", format!("a mechanism has 3 task coordinates, the file gives {}", file.task.len())));
+        return Err(field(
+            "task",
+            format!(
+                "a mechanism has 3 task coordinates, the file gives {}",
+                file.task.len()
+            ),
+        ));
     }
     let mut task = [TaskCoord {
         name: "",
@@ -559,11 +645,30 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
     let mut pose_names: [String; 3] = Default::default();
     for (k, t) in file.task.iter().enumerate() {
         let [lo, hi] = t.range;
-        if !(lo.is_finite() && hi.is_finite() && lo < hi && lo.abs() <= crate::error::MAX_POSE && hi.abs() <= crate::error::MAX_POSE) {
-            return Err(field(&format!("task '{}'.range", clip(&t.name)), format!("[{lo}, {hi}] is not a range within ±1e3 with min < max")));
+        if !(lo.is_finite()
+            && hi.is_finite()
+            && lo < hi
+            && lo.abs() <= crate::error::MAX_POSE
+            && hi.abs() <= crate::error::MAX_POSE)
+        {
+            return Err(field(
+                &format!("task '{}'.range", clip(&t.name)),
+                format!("[{lo}, {hi}] is not a range within ±1e3 with min < max"),
+            ));
         }
         if t.unit != unit_of(t.kind) {
-            return Err(field(&format!("task '{}'.unit", clip(&t.name)), format!("an {} coordinate is in {}, not '{}'", match t.kind { CoordKind::Axial => "axial", CoordKind::Angular => "angular" }, unit_of(t.kind), clip(&t.unit))));
+            return Err(field(
+                &format!("task '{}'.unit", clip(&t.name)),
+                format!(
+                    "an {} coordinate is in {}, not '{}'",
+                    match t.kind {
+                        CoordKind::Axial => "axial",
+                        CoordKind::Angular => "angular",
+                    },
+                    unit_of(t.kind),
+                    clip(&t.unit)
+                ),
+            ));
         }
         task[k] = TaskCoord {
             name: intern::str(t.symbol.as_deref().unwrap_or(&t.name)),
@@ -588,17 +693,37 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
     for &(name, v) in values {
         let Some(slot) = params.iter_mut().find(|(n, _)| n == name) else {
             let known: Vec<&str> = file.parameter.iter().map(|p| p.name.as_str()).collect();
-            return Err(field("parameter", format!("unknown parameter '{}' (expected one of {})", clip(name), known.join(", "))));
+            return Err(field(
+                "parameter",
+                format!(
+                    "unknown parameter '{}' (expected one of {})",
+                    clip(name),
+                    known.join(", ")
+                ),
+            ));
         };
         slot.1 = v + 0.0;
     }
     for (p, (_, v)) in file.parameter.iter().zip(&params) {
-        let [lo, hi] = p.bounds.unwrap_or([-crate::error::MAX_POSE, crate::error::MAX_POSE]);
+        let [lo, hi] = p
+            .bounds
+            .unwrap_or([-crate::error::MAX_POSE, crate::error::MAX_POSE]);
         if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-            return Err(field(&format!("parameter '{}'.bounds", clip(&p.name)), format!("[{lo}, {hi}] is not a range")));
+            return Err(field(
+                &format!("parameter '{}'.bounds", clip(&p.name)),
+                format!("[{lo}, {hi}] is not a range"),
+            ));
         }
         if !v.is_finite() || *v < lo || *v > hi {
-            return Err(field(&format!("parameter '{}'", clip(&p.name)), format!("{} is outside its bounds [{}, {}]", crate::numfmt::short(*v), crate::numfmt::short(lo), crate::numfmt::short(hi))));
+            return Err(field(
+                &format!("parameter '{}'", clip(&p.name)),
+                format!(
+                    "{} is outside its bounds [{}, {}]",
+                    crate::numfmt::short(*v),
+                    crate::numfmt::short(lo),
+                    crate::numfmt::short(hi)
+                ),
+            ));
         }
     }
     let mut c = Compiler::new(text, file_name, &pose_names, &params, &file.quantities)?;
@@ -606,7 +731,10 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
 
     // Actuators, by group.
     if file.group.is_empty() {
-        return Err(field("group", "a mechanism has at least one actuator group".into()));
+        return Err(field(
+            "group",
+            "a mechanism has at least one actuator group".into(),
+        ));
     }
     let mut actuators = Vec::new();
     let mut groups = Vec::new();
@@ -630,7 +758,10 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
                     let lo = c.constant(lo, &format!("{what}'s lower limit"))?;
                     let hi = c.constant(hi, &format!("{what}'s upper limit"))?;
                     if lo > hi {
-                        return Err(field(&format!("{what}.range"), format!("[{lo}, {hi}]: the lower limit is above the upper")));
+                        return Err(field(
+                            &format!("{what}.range"),
+                            format!("[{lo}, {hi}]: the lower limit is above the upper"),
+                        ));
                     }
                     Some((lo, hi))
                 }
@@ -641,11 +772,18 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
                 SpeedSpec::Range([lo, hi]) => Limit::new(*lo, *hi),
                 SpeedSpec::Param(p) => match params.iter().find(|(n, _)| n == p) {
                     Some((_, v)) => Limit::symmetric(*v),
-                    None => return Err(field(&format!("{what}.speed"), format!("unknown parameter '{}'", clip(p)))),
+                    None => {
+                        return Err(field(
+                            &format!("{what}.speed"),
+                            format!("unknown parameter '{}'", clip(p)),
+                        ));
+                    }
                 },
             }
             .map_err(|e| field(&format!("{what}.speed"), e.to_string()))?;
-            limit.validate().map_err(|e| field(&format!("{what}.speed"), e.to_string()))?;
+            limit
+                .validate()
+                .map_err(|e| field(&format!("{what}.speed"), e.to_string()))?;
             if actuators.iter().any(|x: &Act| x.name == a.name) {
                 return Err(field(&what, "two actuators have this name".into()));
             }
@@ -680,16 +818,25 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
         ForwardSpec::PerGroup => {
             for (g, grp) in groups.iter().enumerate() {
                 if grp.members.len() != 3 {
-                    return Err(field(&format!("group '{}'", clip(&group_names[g])), format!(
-                        "has {} actuators: with forward = \"per-group\" each group needs 3, one per task coordinate (or forward = \"stacked\")",
-                        grp.members.len()
-                    )));
+                    return Err(field(
+                        &format!("group '{}'", clip(&group_names[g])),
+                        format!(
+                            "has {} actuators: with forward = \"per-group\" each group needs 3, one per task coordinate (or forward = \"stacked\")",
+                            grp.members.len()
+                        ),
+                    ));
                 }
             }
         }
         ForwardSpec::Stacked => {
             if actuators.len() < 3 {
-                return Err(field("group", format!("{} actuators cannot drive 3 task coordinates", actuators.len())));
+                return Err(field(
+                    "group",
+                    format!(
+                        "{} actuators cannot drive 3 task coordinates",
+                        actuators.len()
+                    ),
+                ));
             }
         }
     }
@@ -734,18 +881,31 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
         let mut rows = Vec::new();
         for r in &p.rows {
             let Some(k) = file.task.iter().position(|t| &t.name == r) else {
-                return Err(field(&format!("part '{}'", clip(&p.name)), format!("'{}' is not a task coordinate", clip(r))));
+                return Err(field(
+                    &format!("part '{}'", clip(&p.name)),
+                    format!("'{}' is not a task coordinate", clip(r)),
+                ));
             };
             rows.push(k);
         }
         if rows.is_empty() {
-            return Err(field(&format!("part '{}'", clip(&p.name)), "a part keeps at least one row".into()));
+            return Err(field(
+                &format!("part '{}'", clip(&p.name)),
+                "a part keeps at least one row".into(),
+            ));
         }
         let units: Vec<&str> = rows.iter().map(|&k| task[k].unit).collect();
         let unit = if units.iter().all(|u| *u == units[0]) {
-            if rows.len() == 1 { format!("{}/s", units[0]) } else { format!("({}/s)^{}", units[0], rows.len()) }
+            if rows.len() == 1 {
+                format!("{}/s", units[0])
+            } else {
+                format!("({}/s)^{}", units[0], rows.len())
+            }
         } else {
-            return Err(field(&format!("part '{}'", clip(&p.name)), "a part's rows share one unit".into()));
+            return Err(field(
+                &format!("part '{}'", clip(&p.name)),
+                "a part's rows share one unit".into(),
+            ));
         };
         parts.push(Part {
             name: intern::str(&p.name),
@@ -756,7 +916,10 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
 
     // Bodies.
     if file.body.len() > MAX_BODIES {
-        return Err(field("body", format!("{} bodies, at most {MAX_BODIES}", file.body.len())));
+        return Err(field(
+            "body",
+            format!("{} bodies, at most {MAX_BODIES}", file.body.len()),
+        ));
     }
     c.sizes_allowed = true;
     let body_names: Vec<&str> = file.body.iter().map(|b| b.name.as_str()).collect();
@@ -771,33 +934,60 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
         let size = if d.size.is_finite() && (0.0..=crate::error::MAX_POSE).contains(&d.size) {
             d.size
         } else {
-            return Err(field(&format!("{what}.size"), format!("{} is not a size in [0, 1e3] m", d.size)));
+            return Err(field(
+                &format!("{what}.size"),
+                format!("{} is not a size in [0, 1e3] m", d.size),
+            ));
         };
         #[allow(clippy::cast_possible_truncation)]
         let item = match (&d.sphere, &d.cylinder, &d.plate, &d.axes) {
             (Some(p), None, None, None) => DrawC::Sphere(c.vector(p, &what)?, size as f32),
-            (None, Some([a, b]), None, None) => DrawC::Cylinder(c.vector(a, &what)?, c.vector(b, &what)?, size as f32),
+            (None, Some([a, b]), None, None) => {
+                DrawC::Cylinder(c.vector(a, &what)?, c.vector(b, &what)?, size as f32)
+            }
             (None, None, Some(ps), None) => {
                 if ps.len() < 3 || ps.len() > 64 {
                     return Err(field(&what, "a plate has 3 to 64 corners".into()));
                 }
-                DrawC::Plate(ps.iter().map(|p| c.vector(p, &what)).collect::<Result<_, _>>()?)
+                DrawC::Plate(
+                    ps.iter()
+                        .map(|p| c.vector(p, &what))
+                        .collect::<Result<_, _>>()?,
+                )
             }
             (None, None, None, Some(p)) => DrawC::Axes(c.vector(p, &what)?, size),
-            _ => return Err(field(&what, "give one of sphere, cylinder, plate or axes".into())),
+            _ => {
+                return Err(field(
+                    &what,
+                    "give one of sphere, cylinder, plate or axes".into(),
+                ));
+            }
         };
-        let role = role_of(d.role.as_deref(), &group_names).map_err(|m| field(&format!("{what}.role"), m))?;
+        let role = role_of(d.role.as_deref(), &group_names)
+            .map_err(|m| field(&format!("{what}.role"), m))?;
         let act = match &d.actuator {
-            Some(n) => Some(actuators.iter().position(|a| &a.name == n).ok_or_else(|| field(&format!("{what}.actuator"), format!("no actuator '{}'", clip(n))))?),
+            Some(n) => Some(actuators.iter().position(|a| &a.name == n).ok_or_else(|| {
+                field(
+                    &format!("{what}.actuator"),
+                    format!("no actuator '{}'", clip(n)),
+                )
+            })?),
             None => None,
         };
-        draws.push(DrawItem { shape: item, role, actuator: act });
+        draws.push(DrawItem {
+            shape: item,
+            role,
+            actuator: act,
+        });
     }
 
     // Pairs, by name (a name ending in `*` is a prefix).
     let mut pairs: Vec<(u8, u8)> = Vec::new();
     let n_whole = bodies.len();
-    let n_caps = bodies.iter().filter(|b| matches!(b.shape, Shape::Capsule { .. })).count();
+    let n_caps = bodies
+        .iter()
+        .filter(|b| matches!(b.shape, Shape::Capsule { .. }))
+        .count();
     let cap_index: Vec<Option<usize>> = {
         let mut k = 0;
         bodies
@@ -813,7 +1003,11 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
     let mounts: Vec<[Option<usize>; 2]> = file
         .body
         .iter()
-        .map(|b| b.mount.as_ref().map_or([None, None], |m| m.each_ref().map(|n| body_names.iter().position(|x| x == n))))
+        .map(|b| {
+            b.mount.as_ref().map_or([None, None], |m| {
+                m.each_ref().map(|n| body_names.iter().position(|x| x == n))
+            })
+        })
         .collect();
     // The entry of body `i` in a pair with body `j`: whole, or without the
     // end it has mounted on `j`.
@@ -827,15 +1021,24 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
     };
     let matches = |pat: &str| -> Vec<usize> {
         match pat.strip_suffix('*') {
-            Some(prefix) => (0..body_names.len()).filter(|&i| body_names[i].starts_with(prefix)).collect(),
-            None => body_names.iter().position(|n| *n == pat).into_iter().collect(),
+            Some(prefix) => (0..body_names.len())
+                .filter(|&i| body_names[i].starts_with(prefix))
+                .collect(),
+            None => body_names
+                .iter()
+                .position(|n| *n == pat)
+                .into_iter()
+                .collect(),
         }
     };
     for (k, [a, b]) in file.interference.pairs.iter().enumerate() {
         let (ia, ib) = (matches(a), matches(b));
         for (pat, found) in [(a, &ia), (b, &ib)] {
             if found.is_empty() {
-                return Err(field(&format!("interference.pairs[{k}]"), format!("no body is named '{}'", clip(pat))));
+                return Err(field(
+                    &format!("interference.pairs[{k}]"),
+                    format!("no body is named '{}'", clip(pat)),
+                ));
             }
         }
         for &i in &ia {
@@ -844,7 +1047,10 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
                     continue;
                 }
                 let (x, y) = (entry(i, j), entry(j, i));
-                if !pairs.iter().any(|&(p, q)| (p, q) == (x, y) || (q, p) == (x, y)) {
+                if !pairs
+                    .iter()
+                    .any(|&(p, q)| (p, q) == (x, y) || (q, p) == (x, y))
+                {
                     pairs.push((x, y));
                 }
             }
@@ -852,11 +1058,26 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
     }
     sizes_used.sort_unstable();
     sizes_used.dedup();
-    let sizes: Vec<&'static str> = BodySizes::PARAMS.iter().copied().filter(|s| sizes_used.contains(s)).collect();
+    let sizes: Vec<&'static str> = BodySizes::PARAMS
+        .iter()
+        .copied()
+        .filter(|s| sizes_used.contains(s))
+        .collect();
 
-    let outputs: Vec<u32> = actuators.iter().map(|a| a.coord).chain(constraints.iter().map(|c| c.value)).collect();
+    let outputs: Vec<u32> = actuators
+        .iter()
+        .map(|a| a.coord)
+        .chain(constraints.iter().map(|c| c.value))
+        .collect();
     let tape = std::mem::take(&mut c.tape);
-    let kin = tape.program(&outputs);
+    let full = tape.program(&outputs);
+    let limited: Vec<u32> = actuators
+        .iter()
+        .filter(|a| a.range.is_some())
+        .map(|a| a.coord)
+        .chain(constraints.iter().map(|c| c.value))
+        .collect();
+    let kin = tape.program(&limited);
     let kin_dual = tape.program(&actuators.iter().map(|a| a.coord).collect::<Vec<_>>());
     let mut body_out = Vec::new();
     for b in &bodies {
@@ -867,7 +1088,11 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
                 body_out.extend(b);
                 body_out.extend(trim);
             }
-            Shape::Disc { center, axis, thickness } => {
+            Shape::Disc {
+                center,
+                axis,
+                thickness,
+            } => {
                 body_out.extend(center);
                 body_out.extend(axis);
                 body_out.push(thickness);
@@ -885,27 +1110,17 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
         }
     }
     let in_kin: std::collections::HashSet<u32> = kin.iter().copied().collect();
-    let body_prog: Vec<u32> = tape.program(&body_out).into_iter().filter(|k| !in_kin.contains(k)).collect();
+    let body_prog: Vec<u32> = tape
+        .program(&body_out)
+        .into_iter()
+        .filter(|k| !in_kin.contains(k))
+        .collect();
     let closure_prog = tape.program(&closure);
-    let mut dual_leaves: Vec<u32> = Vec::new();
-    let in_dual: std::collections::HashSet<u32> = kin_dual.iter().copied().collect();
-    for &k in &kin_dual {
-        let args: &[u32] = &match tape.ops[k as usize] {
-            tape::Op::Un(_, a) | tape::Op::PowI(a, _) => vec![a],
-            tape::Op::Bin(_, a, b) => vec![a, b],
-            _ => vec![],
-        };
-        for &a in args {
-            if !in_dual.contains(&a) && a >= 3 && !dual_leaves.contains(&a) {
-                dual_leaves.push(a);
-            }
-        }
-    }
-    // Outputs that are leaves themselves (a constant coordinate, or one
-    // that is a pose coordinate).
+    let mut kin_dual = tape.dual_program(&kin_dual);
+    // Outputs that are leaves themselves (a constant coordinate).
     for a in &actuators {
-        if !in_dual.contains(&a.coord) && a.coord >= 3 && !dual_leaves.contains(&a.coord) {
-            dual_leaves.push(a.coord);
+        if tape.constant(a.coord).is_some() {
+            kin_dual.leaves.push(a.coord);
         }
     }
     let template = tape.template();
@@ -913,9 +1128,22 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
     let labels: Vec<(&'static str, &'static str)> = file
         .parameter
         .iter()
-        .map(|p| (intern::str(if p.label.is_empty() { &p.name } else { &p.label }), intern::str(&p.unit)))
+        .map(|p| {
+            (
+                intern::str(if p.label.is_empty() {
+                    &p.name
+                } else {
+                    &p.label
+                }),
+                intern::str(&p.unit),
+            )
+        })
         .collect();
-    let param_names: Vec<&'static str> = file.parameter.iter().map(|p| intern::str(&p.name)).collect();
+    let param_names: Vec<&'static str> = file
+        .parameter
+        .iter()
+        .map(|p| intern::str(&p.name))
+        .collect();
     let known = intern::str(&param_names.join(", "));
     let meta = intern::meta(Meta {
         id: intern::str(&file.id),
@@ -933,6 +1161,7 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
     });
     let origins = std::mem::take(&mut c.origins);
     let described = Described {
+        id: TAPES.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         meta,
         text: Arc::from(text),
         file_name: Arc::from(file_name),
@@ -943,8 +1172,8 @@ fn build(file: &File, text: &str, file_name: &str, values: &[(&str, f64)]) -> Re
         origins: Arc::new(origins),
         template: Arc::new(template),
         kin: Arc::new(kin),
+        full: Arc::new(full),
         kin_dual: Arc::new(kin_dual),
-        dual_leaves: Arc::new(dual_leaves),
         body_prog: Arc::new(body_prog),
         closure_prog: Arc::new(closure_prog),
         actuators,
@@ -982,7 +1211,10 @@ fn body(
     if names.iter().filter(|n| **n == b.name).count() > 1 {
         return Err(c.field_error(&what, "two bodies have this name"));
     }
-    for ex in [Some(&b.radius), b.thickness.as_ref(), b.trim.as_ref()].into_iter().flatten() {
+    for ex in [Some(&b.radius), b.thickness.as_ref(), b.trim.as_ref()]
+        .into_iter()
+        .flatten()
+    {
         if let file::ExprText::Text(t) = ex.get_ref()
             && let Ok(node) = expr::parse(t)
         {
@@ -1011,7 +1243,10 @@ fn body(
             thickness: c.scalar(t, &what)?,
         },
         _ => {
-            return Err(c.field_error(&what, "a body is a capsule = [a, b], or a disc with center, axis and thickness"));
+            return Err(c.field_error(
+                &what,
+                "a body is a capsule = [a, b], or a disc with center, axis and thickness",
+            ));
         }
     };
     if let Some(m) = &b.mount {
@@ -1020,17 +1255,20 @@ fn body(
         }
         for n in m {
             if !n.is_empty() && !names.contains(&n.as_str()) {
-                return Err(c.field_error(&format!("{what}.mount"), &format!("no body is named '{}'", clip(n))));
+                return Err(c.field_error(
+                    &format!("{what}.mount"),
+                    &format!("no body is named '{}'", clip(n)),
+                ));
             }
         }
     }
     let actuator = match &b.actuator {
-        Some(n) => Some(
-            actuators
-                .iter()
-                .position(|a| &a.name == n)
-                .ok_or_else(|| c.field_error(&format!("{what}.actuator"), &format!("no actuator '{}'", clip(n))))?,
-        ),
+        Some(n) => Some(actuators.iter().position(|a| &a.name == n).ok_or_else(|| {
+            c.field_error(
+                &format!("{what}.actuator"),
+                &format!("no actuator '{}'", clip(n)),
+            )
+        })?),
         None => None,
     };
     let role = match (actuator, &shape) {
@@ -1067,26 +1305,51 @@ impl Kinematics for Described {
                 .into());
             }
         }
-        let mut slots = self.slots(pose);
-        if !self.tape.eval(&self.kin, &mut slots) {
-            return Err(self.undefined(&self.kin, &slots));
-        }
-        self.beyond(&slots)?;
-        Ok(slots)
+        // In this thread's buffer, which keeps this tape's constants from
+        // one pose to the next: a pose out of reach costs no allocation.
+        KIN.with(|cell| {
+            let mut buf = cell.borrow_mut();
+            let (id, slots) = &mut *buf;
+            if *id != self.id {
+                slots.clear();
+                slots.extend_from_slice(&self.template);
+                *id = self.id;
+            }
+            slots[..3].copy_from_slice(&pose);
+            if !self.tape.eval(&self.kin, slots) {
+                return Err(self.undefined(&self.kin, slots));
+            }
+            self.beyond(slots)?;
+            Ok(slots.clone())
+        })
     }
-    fn check_bodies(&self, solved: &Vec<f64>, pose: P3, sizes: &BodySizes) -> Result<(), KinematicsError> {
+    fn check_bodies(
+        &self,
+        solved: &Vec<f64>,
+        pose: P3,
+        sizes: &BodySizes,
+    ) -> Result<(), KinematicsError> {
         if self.bodies.is_empty() || self.meta.pairs.is_empty() {
             return Ok(());
         }
-        let mut slots = solved.clone();
-        let sz = Self::size_inputs(sizes);
-        self.tape.set_inputs(&mut slots, &[pose[0], pose[1], pose[2], sz[0], sz[1], sz[2], sz[3], sz[4], sz[5], sz[6], sz[7], sz[8]]);
-        if !self.tape.eval(&self.body_prog, &mut slots) {
-            return Err(self.undefined(&self.body_prog, &slots));
-        }
-        check_scene(&self.scene_of(&slots), sizes.margin)
+        SCRATCH.with(|cell| {
+            let mut slots = cell.borrow_mut();
+            slots.clear();
+            slots.extend_from_slice(solved);
+            self.tape
+                .set_inputs(&mut slots, &Self::size_inputs(pose, sizes));
+            if !self.tape.eval(&self.body_prog, &mut slots) {
+                return Err(self.undefined(&self.body_prog, &slots));
+            }
+            check_scene(&self.scene_of(&slots), sizes.margin)
+        })
     }
-    fn mixed(&self, solved: &Vec<f64>, _: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
+    fn mixed(
+        &self,
+        solved: &Vec<f64>,
+        _: P3,
+        limits: &[Limit],
+    ) -> Result<Zonotope, KinematicsError> {
         use crate::polytope::{add, scale};
         self.check_limits(limits)?;
         let rows = self.rows(solved)?;
@@ -1113,7 +1376,12 @@ impl Kinematics for Described {
         }
         Ok(Zonotope::new(3, center, generators)?)
     }
-    fn model(&self, solved: &Vec<f64>, _: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+    fn model(
+        &self,
+        solved: &Vec<f64>,
+        _: P3,
+        limits: &[Limit],
+    ) -> Result<VelocityModel, KinematicsError> {
         self.check_limits(limits)?;
         let rows = self.rows(solved)?;
         let cols = self.forward_columns(&rows)?;
@@ -1189,7 +1457,11 @@ impl Mechanism for Described {
             .map_or(("", ""), |k| self.meta.labels[k])
     }
     fn param(&self, name: &str) -> Option<f64> {
-        self.meta.params.iter().position(|p| *p == name).map(|k| self.values[k])
+        self.meta
+            .params
+            .iter()
+            .position(|p| *p == name)
+            .map(|k| self.values[k])
     }
     fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError> {
         self.design_with(values)?.build()
@@ -1282,9 +1554,17 @@ impl Mechanism for Described {
                     let c = p(center);
                     let n = p(axis);
                     let len = crate::vec3::norm(n);
-                    let n = if len > 0.0 { n.map(|v| v / len) } else { [0.0, 0.0, 1.0] };
+                    let n = if len > 0.0 {
+                        n.map(|v| v / len)
+                    } else {
+                        [0.0, 0.0, 1.0]
+                    };
                     // Two directions in the disc's plane.
-                    let t = if n[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+                    let t = if n[0].abs() < 0.9 {
+                        [1.0, 0.0, 0.0]
+                    } else {
+                        [0.0, 1.0, 0.0]
+                    };
                     let u = crate::vec3::cross(n, t);
                     let ul = crate::vec3::norm(u);
                     let u = u.map(|v| v / ul);
@@ -1356,17 +1636,22 @@ pub fn from_design(value: &serde_json::Value) -> Result<Box<dyn Mechanism>, Inpu
     let text = value
         .get("text")
         .and_then(serde_json::Value::as_str)
-        .ok_or(InputError::Unsupported("a mechanism file's design needs its text"))?;
-    let name = value.get("name").and_then(serde_json::Value::as_str).unwrap_or("mechanism file");
+        .ok_or(InputError::Unsupported(
+            "a mechanism file's design needs its text",
+        ))?;
+    let name = value
+        .get("name")
+        .and_then(serde_json::Value::as_str)
+        .unwrap_or("mechanism file");
     let mut values = Vec::new();
     if let Some(p) = value.get("params") {
-        let map = p
-            .as_object()
-            .ok_or(InputError::Unsupported("a mechanism file's params are a map of names to numbers"))?;
+        let map = p.as_object().ok_or(InputError::Unsupported(
+            "a mechanism file's params are a map of names to numbers",
+        ))?;
         for (k, v) in map {
-            let x = v
-                .as_f64()
-                .ok_or(InputError::Unsupported("a mechanism file's params are a map of names to numbers"))?;
+            let x = v.as_f64().ok_or(InputError::Unsupported(
+                "a mechanism file's params are a map of names to numbers",
+            ))?;
             values.push((k.as_str(), x));
         }
     }

@@ -81,6 +81,30 @@ pub enum Op {
     PowI(u32, i32),
 }
 
+/// A step of a [`DualProgram`].
+#[derive(Clone, Copy, Debug)]
+pub enum DOp {
+    /// `a + c`.
+    AddC(u32, f64),
+    /// `c − a`.
+    CSub(f64, u32),
+    /// `a · c`.
+    MulC(u32, f64),
+    /// `a / c`.
+    DivC(u32, f64),
+    /// Any other operation.
+    Op(Op),
+}
+
+/// A program for dual numbers ([`Tape::dual_program`]).
+#[derive(Clone, Debug, Default)]
+pub struct DualProgram {
+    /// The steps: the slot written and how.
+    pub steps: Vec<(u32, DOp)>,
+    /// The constant slots the steps read.
+    pub leaves: Vec<u32>,
+}
+
 /// The tape and what built it.
 #[derive(Clone, Debug, Default)]
 pub struct Tape {
@@ -224,7 +248,11 @@ pub fn reason(op: Op, a: f64, b: f64) -> String {
         Op::Un(Un::Tan, _) => format!("tan at a pole ({})", short(a)),
         Op::Bin(Bin::Div, ..) if b == 0.0 => "a division by zero".to_owned(),
         Op::Bin(Bin::Pow, ..) | Op::PowI(..) => {
-            format!("{} to the power {} is undefined or too large", short(a), short(b))
+            format!(
+                "{} to the power {} is undefined or too large",
+                short(a),
+                short(b)
+            )
         }
         _ => "a number too large for f64".to_owned(),
     }
@@ -257,7 +285,9 @@ impl Tape {
             Op::Bin(Bin::Sub, a, b) if self.is(a, 0.0) => Op::Un(Un::Neg, b),
             // x · 0 and 0 · x are 0: what is multiplied by a zero does not
             // reach the result.
-            Op::Bin(Bin::Mul, a, b) if self.is(a, 0.0) || self.is(b, 0.0) => Op::Const(0f64.to_bits()),
+            Op::Bin(Bin::Mul, a, b) if self.is(a, 0.0) || self.is(b, 0.0) => {
+                Op::Const(0f64.to_bits())
+            }
             _ => op,
         }
     }
@@ -357,6 +387,57 @@ impl Tape {
         finite
     }
 
+    /// `program` for dual numbers: each step with a constant argument
+    /// takes it as an `f64` (no derivative to carry), and the constants
+    /// the other steps read are listed to be written first.
+    pub fn dual_program(&self, program: &[u32]) -> DualProgram {
+        let mut steps = Vec::with_capacity(program.len());
+        let mut leaves = Vec::new();
+        for &k in program {
+            let op = match self.ops[k as usize] {
+                Op::Bin(f, a, b) => match (f, self.constant(a), self.constant(b)) {
+                    (Bin::Add, None, Some(c)) => DOp::AddC(a, c),
+                    (Bin::Add, Some(c), None) => DOp::AddC(b, c),
+                    (Bin::Sub, None, Some(c)) => DOp::AddC(a, -c),
+                    (Bin::Sub, Some(c), None) => DOp::CSub(c, b),
+                    (Bin::Mul, None, Some(c)) => DOp::MulC(a, c),
+                    (Bin::Mul, Some(c), None) => DOp::MulC(b, c),
+                    (Bin::Div, None, Some(c)) => DOp::DivC(a, c),
+                    _ => {
+                        leaves.extend([a, b].into_iter().filter(|&x| self.constant(x).is_some()));
+                        DOp::Op(self.ops[k as usize])
+                    }
+                },
+                op => DOp::Op(op),
+            };
+            steps.push((k, op));
+        }
+        leaves.sort_unstable();
+        leaves.dedup();
+        DualProgram { steps, leaves }
+    }
+
+    /// Run a [`DualProgram`]; the slots of its leaves and of the inputs
+    /// must hold their values (inputs 0–2 seeded with the unit
+    /// derivatives).
+    #[inline]
+    pub fn eval_dual_program(&self, program: &DualProgram, slots: &mut [D3]) {
+        for &(k, op) in &program.steps {
+            let v = match op {
+                DOp::AddC(a, c) => slots[a as usize] + c,
+                DOp::CSub(c, a) => -slots[a as usize] + c,
+                DOp::MulC(a, c) => slots[a as usize] * c,
+                DOp::DivC(a, c) => slots[a as usize] / c,
+                DOp::Op(Op::Un(f, a)) => un_d3(f, &slots[a as usize]),
+                DOp::Op(Op::Bin(f, a, b)) => bin_d3(f, &slots[a as usize], &slots[b as usize]),
+                DOp::Op(Op::PowI(a, n)) => slots[a as usize].powi(n),
+                DOp::Op(Op::Const(b)) => D3::from_re(f64::from_bits(b)),
+                DOp::Op(Op::Input(_)) => slots[k as usize],
+            };
+            slots[k as usize] = v;
+        }
+    }
+
     /// Run `program` in dual numbers; the slots of constants and inputs
     /// must hold their values (inputs 0–2 seeded with the unit
     /// derivatives).
@@ -427,7 +508,11 @@ mod tests {
         assert_eq!(d.re, std::f64::consts::FRAC_PI_2);
         // ∂/∂y atan2(y, x) = x/(x²+y²) = 0, ∂/∂x = −y/(x²+y²) = −1.
         assert_eq!(gradient(&d), [0.0, -1.0, 0.0]);
-        let h = bin_d3(Bin::Hypot, &D3::from_re(3.0).derivative(0), &D3::from_re(4.0).derivative(1));
+        let h = bin_d3(
+            Bin::Hypot,
+            &D3::from_re(3.0).derivative(0),
+            &D3::from_re(4.0).derivative(1),
+        );
         assert_eq!(h.re, 5.0);
         assert_eq!(gradient(&h), [0.6, 0.8, 0.0]);
         let big = bin_d3(Bin::Hypot, &D3::from_re(1e200), &D3::from_re(1e200));

@@ -7,9 +7,27 @@ use crate::robots::pu3rpr::Pu3rprMechanism;
 use crate::robots::rpc3::Rpc3Mechanism;
 
 /// Every file of assets/mechanisms/, by name.
-pub(crate) const ASSETS: [(&str, &str); 2] = [
-    ("rpc3.toml", include_str!("../../../../assets/mechanisms/rpc3.toml")),
-    ("pu3rpr.toml", include_str!("../../../../assets/mechanisms/pu3rpr.toml")),
+pub(crate) const ASSETS: [(&str, &str); 5] = [
+    (
+        "rpc3.toml",
+        include_str!("../../../../assets/mechanisms/rpc3.toml"),
+    ),
+    (
+        "pu3rpr.toml",
+        include_str!("../../../../assets/mechanisms/pu3rpr.toml"),
+    ),
+    (
+        "3rpr.toml",
+        include_str!("../../../../assets/mechanisms/3rpr.toml"),
+    ),
+    (
+        "3rps.toml",
+        include_str!("../../../../assets/mechanisms/3rps.toml"),
+    ),
+    (
+        "3prs.toml",
+        include_str!("../../../../assets/mechanisms/3prs.toml"),
+    ),
 ];
 
 fn asset(name: &str) -> Described {
@@ -46,7 +64,10 @@ fn same_indices(file: &dyn Mechanism, builtin: &dyn Mechanism, poses: usize, see
         tries += 1;
         assert!(tries < 100 * poses, "too few reachable poses");
         let p = rng.pose(builtin.workspace());
-        let (a, b) = (file.velocity_model(p, &limits), builtin.velocity_model(p, &limits));
+        let (a, b) = (
+            file.velocity_model(p, &limits),
+            builtin.velocity_model(p, &limits),
+        );
         let (a, b) = match (a, b) {
             (Ok(a), Ok(b)) => (a, b),
             (Err(_), Err(_)) => continue,
@@ -66,7 +87,13 @@ fn same_indices(file: &dyn Mechanism, builtin: &dyn Mechanism, poses: usize, see
                 assert!(close(u, v, 1e-12), "{p:?} {kind} {what}: {u} vs {v}");
             }
             for (g, h) in x.group_volumes.iter().zip(&y.group_volumes) {
-                assert!(close(g.volume, h.volume, 1e-12), "{p:?} {}: {} vs {}", g.name, g.volume, h.volume);
+                assert!(
+                    close(g.volume, h.volume, 1e-12),
+                    "{p:?} {}: {} vs {}",
+                    g.name,
+                    g.volume,
+                    h.volume
+                );
             }
         }
     }
@@ -89,16 +116,37 @@ fn the_pu3rpr_file_is_the_built_in() {
 fn the_files_gmi_equal_the_built_ins() {
     let sizes = BodySizes::default();
     for (file, builtin) in [
-        (asset("rpc3.toml"), Box::new(Rpc3Mechanism::default()) as Box<dyn Mechanism>),
+        (
+            asset("rpc3.toml"),
+            Box::new(Rpc3Mechanism::default()) as Box<dyn Mechanism>,
+        ),
         (asset("pu3rpr.toml"), Box::new(Pu3rprMechanism::default())),
     ] {
         let limits = builtin.default_limits();
         let ma = Measure::new(&file, &limits, PolytopeKind::Sum, Some(&sizes)).unwrap();
         let mb = Measure::new(builtin.as_ref(), &limits, PolytopeKind::Sum, Some(&sizes)).unwrap();
         let a = gmi(&file, &ma, builtin.workspace(), [21; 3], &|_, _| {}).unwrap();
-        let b = gmi(builtin.as_ref(), &mb, builtin.workspace(), [21; 3], &|_, _| {}).unwrap();
-        assert_eq!((a.samples, a.excluded, a.singular, a.excluded_interference), (b.samples, b.excluded, b.singular, b.excluded_interference), "{}", file.id());
-        assert!(close(a.gmi, b.gmi, 1e-9), "{}: {} vs {}", file.id(), a.gmi, b.gmi);
+        let b = gmi(
+            builtin.as_ref(),
+            &mb,
+            builtin.workspace(),
+            [21; 3],
+            &|_, _| {},
+        )
+        .unwrap();
+        assert_eq!(
+            (a.samples, a.excluded, a.singular, a.excluded_interference),
+            (b.samples, b.excluded, b.singular, b.excluded_interference),
+            "{}",
+            file.id()
+        );
+        assert!(
+            close(a.gmi, b.gmi, 1e-9),
+            "{}: {} vs {}",
+            file.id(),
+            a.gmi,
+            b.gmi
+        );
         assert!(a.samples > 0);
     }
 }
@@ -113,18 +161,26 @@ fn derivatives_agree_with_central_differences() {
         let mut checked = 0;
         for _ in 0..2000 {
             let p = rng.pose(m.workspace());
-            let Ok(rows) = m.inverse_jacobian(p) else { continue };
+            let Ok(rows) = m.inverse_jacobian(p) else {
+                continue;
+            };
             let h = 1e-6;
             for k in 0..3 {
                 let mut hi = p;
                 let mut lo = p;
                 hi[k] += h;
                 lo[k] -= h;
-                let (Some(a), Some(b)) = (m.coordinates(hi), m.coordinates(lo)) else { continue };
+                let (Some(a), Some(b)) = (m.coordinates(hi), m.coordinates(lo)) else {
+                    continue;
+                };
                 for (i, row) in rows.iter().enumerate() {
                     let fd = (a[i] - b[i]) / (2.0 * h);
                     let scale = row.iter().fold(1e-3f64, |s, v| s.max(v.abs()));
-                    assert!((fd - row[k]).abs() <= 1e-7 * scale, "{name} {p:?} ∂q{i}/∂x{k}: {} vs {fd}", row[k]);
+                    assert!(
+                        (fd - row[k]).abs() <= 1e-7 * scale,
+                        "{name} {p:?} ∂q{i}/∂x{k}: {} vs {fd}",
+                        row[k]
+                    );
                 }
             }
             checked += 1;
@@ -156,5 +212,311 @@ fn closure_residuals_vanish() {
             checked += 1;
         }
         assert!(checked > 100, "{name}: {checked}");
+    }
+}
+
+/// Each file's GMI over its workspace is a finite mean over many reached
+/// poses (and says what it excluded).
+#[test]
+fn every_asset_has_a_workspace_it_reaches() {
+    let sizes = BodySizes::default();
+    for (name, _) in ASSETS {
+        let m = asset(name);
+        let limits = m.default_limits();
+        let measure = Measure::new(&m, &limits, PolytopeKind::Sum, Some(&sizes)).unwrap();
+        let g = gmi(&m, &measure, m.workspace(), [11; 3], &|_, _| {}).unwrap();
+        eprintln!(
+            "{name}: gmi {} over {} samples ({} out, {} singular, {} interfering)",
+            g.gmi, g.samples, g.excluded, g.singular, g.excluded_interference
+        );
+        assert!(g.gmi.is_finite() && g.gmi > 0.0, "{name}");
+        assert!(
+            g.samples * 2 > 1331,
+            "{name}: {} of 1331 reached",
+            g.samples
+        );
+    }
+}
+
+/// A small file to break in the tests below.
+const SMALL: &str = r#"
+name = "Cartesian"
+id = "cartesian-file"
+source = "a test"
+
+[[task]]
+name = "x"
+unit = "m"
+kind = "axial"
+range = [0, 1]
+
+[[task]]
+name = "y"
+unit = "m"
+kind = "axial"
+range = [0, 1]
+
+[[task]]
+name = "z"
+unit = "m"
+kind = "axial"
+range = [0, 1]
+
+[[parameter]]
+name = "k"
+default = 1.0
+bounds = [0.5, 2]
+
+[quantities]
+q = "k * [x, y, z]"
+
+[[group]]
+name = "axes"
+kind = "prismatic"
+actuator = [
+    { name = "a", coordinate = "q.x", speed = 0.5 },
+    { name = "b", coordinate = "q.y", speed = 0.5 },
+    { name = "c", coordinate = "q.z", range = [0, 1], speed = 0.5 },
+]
+"#;
+
+fn error(text: &str) -> String {
+    match Described::from_text(text, "m.toml") {
+        Ok(_) => panic!("no error for:\n{text}"),
+        Err(e) => {
+            let s = e.to_string();
+            assert!(!s.contains('\n'), "one line: {s}");
+            assert!(s.starts_with("m.toml"), "names the file: {s}");
+            s
+        }
+    }
+}
+
+/// The Cartesian robot's closed form: `J = k I`, so m = (2 · 0.5 / k)³.
+#[test]
+fn a_small_file_has_its_closed_form() {
+    let m = Described::from_text(SMALL, "m.toml").unwrap();
+    let limits = m.default_limits();
+    let measure = Measure::new(&m, &limits, PolytopeKind::Sum, None).unwrap();
+    assert!(close(
+        m.volume([0.2, 0.3, 0.4], &measure).unwrap(),
+        1.0,
+        1e-15
+    ));
+    let m2 = m.with_params(&[("k", 2.0)]).unwrap();
+    assert!(close(
+        m2.volume([0.2, 0.3, 0.4], &measure).unwrap(),
+        1.0 / 8.0,
+        1e-15
+    ));
+    // z beyond its range: out of reach, with its name and limits.
+    let e = m.volume([0.2, 0.3, 1.5], &measure).unwrap_err().to_string();
+    assert!(e.contains("out of reach") && e.contains('c'), "{e}");
+    // Its design rebuilds it, with the parameter.
+    let d = m2.design();
+    assert_eq!(d.id, DESIGN_ID);
+    let back = serde_json::from_str::<Design>(&serde_json::to_string(&d).unwrap())
+        .unwrap()
+        .build()
+        .unwrap();
+    assert_eq!(back.param("k"), Some(2.0));
+    assert!(
+        m.with_params(&[("k", 9.0)])
+            .unwrap_err()
+            .to_string()
+            .contains("outside its bounds")
+    );
+    assert!(
+        m.with_params(&[("kk", 1.0)])
+            .unwrap_err()
+            .to_string()
+            .contains("unknown parameter")
+    );
+}
+
+#[test]
+fn bad_files_are_one_named_line() {
+    let cases: Vec<(String, &str)> = vec![
+        // Malformed TOML: the line and column.
+        (
+            SMALL.replace(
+                "range = [0, 1]\n\n[[task]]\nname = \"y\"",
+                "range = [0, 1\n\n[[task]]\nname = \"y\"",
+            ),
+            "m.toml:",
+        ),
+        ("name = 3".into(), "m.toml:1:"),
+        (
+            SMALL.replace(
+                "kind = \"axial\"\nrange = [0, 1]\n\n[[task]]\nname = \"y\"",
+                "kind = \"sideways\"\nrange = [0, 1]\n\n[[task]]\nname = \"y\"",
+            ),
+            "sideways",
+        ),
+        (
+            SMALL.replace("source = \"a test\"", "source = \"a test\"\ncolour = 1"),
+            "colour",
+        ),
+        // An unknown name, at its place.
+        (
+            SMALL.replace("k * [x, y, z]", "k * [x, y, w]"),
+            "unknown name 'w'",
+        ),
+        (
+            SMALL.replace("k * [x, y, z]", "kk(x)"),
+            "unknown function 'kk'",
+        ),
+        (SMALL.replace("k * [x, y, z]", "k * [x, y, z"), "expected"),
+        // A cycle.
+        (
+            SMALL.replace(
+                "q = \"k * [x, y, z]\"",
+                "q = \"k * r\"\nr = \"q + [x, y, z]\"",
+            ),
+            "cycle: q → r → q",
+        ),
+        // Types.
+        (
+            SMALL.replace("coordinate = \"q.x\"", "coordinate = \"q\""),
+            "must be a number",
+        ),
+        (
+            SMALL.replace("k * [x, y, z]", "[x, y, z] * [x, y, z]"),
+            "'*' of a vector and a vector",
+        ),
+        (
+            SMALL.replace("k * [x, y, z]", "sqrt([x, y, z])"),
+            "takes a number",
+        ),
+        // A group of the wrong size for its forward map.
+        (
+            SMALL
+                .replace(
+                    "    { name = \"c\", coordinate = \"q.z\", range = [0, 1], speed = 0.5 },\n",
+                    "",
+                )
+                .replace(
+                    "name = \"Cartesian\"",
+                    "forward = \"per-group\"\nname = \"Cartesian\"",
+                ),
+            "forward",
+        ),
+        (
+            SMALL.replace(
+                "    { name = \"c\", coordinate = \"q.z\", range = [0, 1], speed = 0.5 },\n",
+                "",
+            ),
+            "2 actuators cannot drive 3",
+        ),
+        // A body naming a missing point, and a pair naming a missing body.
+        (
+            format!(
+                "{SMALL}\n[[body]]\nname = \"rod\"\ncapsule = [\"q\", \"tip\"]\nradius = 0.01\n"
+            ),
+            "unknown name 'tip'",
+        ),
+        (
+            format!(
+                "{SMALL}\n[[body]]\nname = \"rod\"\ncapsule = [\"q\", \"q * 2\"]\nradius = 0.01\n[interference]\npairs = [[\"rod\", \"arm\"]]\n"
+            ),
+            "no body is named 'arm'",
+        ),
+        (
+            format!(
+                "{SMALL}\n[[body]]\nname = \"rod\"\ncapsule = [\"q\", \"q * 2\"]\nradius = 0.01\nmount = [\"base\", \"\"]\n"
+            ),
+            "no body is named 'base'",
+        ),
+        // Body sizes only in bodies; the pose not in a range.
+        (
+            SMALL.replace("k * [x, y, z]", "leg_radius * [x, y, z]"),
+            "body size",
+        ),
+        (
+            SMALL.replace("range = [0, 1], speed", "range = [0, \"x\"], speed"),
+            "pose coordinate",
+        ),
+        // Parameters: out of bounds, undefined for these values.
+        (
+            SMALL.replace("default = 1.0", "default = 1e308"),
+            "outside its bounds",
+        ),
+        (
+            SMALL.replace("k * [x, y, z]", "sqrt(0 - k) * [x, y, z]"),
+            "no finite value for these parameters (sqrt of a negative number (-1))",
+        ),
+        (
+            SMALL.replace("name = \"k\"", "name = \"x\""),
+            "'x' is already defined",
+        ),
+        (
+            SMALL.replace("name = \"k\"", "name = \"sqrt\""),
+            "function's name",
+        ),
+        (SMALL.replace("name = \"k\"", "name = \"pi\""), "constant"),
+        // Three task coordinates, in their units.
+        (
+            SMALL.replace(
+                "[[task]]\nname = \"z\"\nunit = \"m\"\nkind = \"axial\"\nrange = [0, 1]\n",
+                "",
+            ),
+            "3 task coordinates",
+        ),
+        (
+            SMALL.replace(
+                "unit = \"m\"\nkind = \"axial\"\nrange = [0, 1]\n\n[[task]]\nname = \"y\"",
+                "unit = \"rad\"\nkind = \"axial\"\nrange = [0, 1]\n\n[[task]]\nname = \"y\"",
+            ),
+            "axial coordinate is in m",
+        ),
+        // Bounds on size and nesting.
+        (
+            SMALL.replace(
+                "k * [x, y, z]",
+                &format!("{}k{} * [x, y, z]", "(".repeat(200), ")".repeat(200)),
+            ),
+            "nested more than 64",
+        ),
+        (
+            format!("{SMALL}\n# {}\n", "x".repeat(MAX_FILE)),
+            "at most 1048576",
+        ),
+    ];
+    for (text, want) in cases {
+        let e = error(&text);
+        assert!(e.contains(want), "want {want:?}, got: {e}");
+    }
+}
+
+/// An expression without a value at a pose makes that pose out of reach,
+/// with the reason and the line; the GMI counts it as excluded and its
+/// numbers stay finite.
+#[test]
+fn undefined_poses_are_out_of_reach_with_their_reason() {
+    for (expr, reason, x) in [
+        ("sqrt(x - 0.5)", "sqrt of a negative number", 0.25),
+        ("1 / (x - 0.5)", "division by zero", 0.5),
+        ("acos(2 * x)", "acos of", 0.75),
+        ("ln(x - 0.5)", "ln of", 0.25),
+    ] {
+        let text = SMALL.replace("coordinate = \"q.x\"", &format!("coordinate = \"{expr}\""));
+        let m = Described::from_text(&text, "m.toml").unwrap();
+        let limits = m.default_limits();
+        let measure = Measure::new(&m, &limits, PolytopeKind::Sum, None).unwrap();
+        let at = [x, 0.5, 0.5];
+        let e = m.volume(at, &measure).unwrap_err();
+        let s = e.to_string();
+        assert!(
+            matches!(e, KinematicsError::Undefined { .. }),
+            "{expr}: {s}"
+        );
+        assert!(
+            s.contains(reason) && s.contains("actuator 'a'") && s.contains("line"),
+            "{expr}: {s}"
+        );
+        let g = gmi(&m, &measure, m.workspace(), [5, 5, 5], &|_, _| {}).unwrap();
+        assert!(g.gmi.is_finite() && g.excluded > 0, "{expr}: {g:?}");
+        // The readouts of such a pose: no NaN.
+        assert!(m.joints(at).iter().all(|v| v.is_finite()));
     }
 }

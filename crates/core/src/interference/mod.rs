@@ -119,6 +119,21 @@ impl BodySizes {
         "margin",
     ];
 
+    /// Every size, in the order of [`Self::PARAMS`].
+    pub fn values(&self) -> [f64; 9] {
+        [
+            self.leg_radius,
+            self.cable_radius,
+            self.barrel_radius,
+            self.barrel_length,
+            self.rod_radius,
+            self.base_thickness,
+            self.platform_thickness,
+            self.joint_length,
+            self.margin,
+        ]
+    }
+
     /// The size `name` (one of [`Self::PARAMS`]), to edit in place.
     pub fn slot(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {

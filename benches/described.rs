@@ -1,0 +1,73 @@
+//! A described mechanism against the built-in it describes, in one run:
+//! the 3-RPC written in the format (assets/mechanisms/rpc3.toml) and the
+//! built-in `rpc3`, per pose (`m`, μ and ζ with the interference check)
+//! and over the GMI's 41³ grid; and what compiling the file costs.
+#![allow(missing_docs, clippy::expect_used)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use manipulab::PolytopeKind;
+use manipulab::described::Described;
+use manipulab::interference::BodySizes;
+use manipulab::mechanism::{Measure, Mechanism};
+use manipulab::robots::rpc3::Rpc3Mechanism;
+
+const RPC3: &str = include_str!("../assets/mechanisms/rpc3.toml");
+
+fn pair() -> [(&'static str, Box<dyn Mechanism>); 2] {
+    [
+        ("builtin", Box::new(Rpc3Mechanism::default())),
+        (
+            "file",
+            Box::new(Described::from_text(RPC3, "rpc3.toml").expect("the asset compiles")),
+        ),
+    ]
+}
+
+fn per_pose(c: &mut Criterion) {
+    let bodies = BodySizes::default();
+    let mut g = c.benchmark_group("described/rpc3_mixed_per_pose");
+    for (name, m) in pair() {
+        let limits = m.default_limits();
+        let measure = Measure::new(m.as_ref(), &limits, PolytopeKind::Sum, Some(&bodies))
+            .expect("a good measure");
+        g.bench_function(name, |b| {
+            b.iter(|| m.summary(black_box([0.02, -0.03, 0.5]), &measure));
+        });
+    }
+    g.finish();
+}
+
+fn gmi(c: &mut Criterion) {
+    let bodies = BodySizes::default();
+    let mut g = c.benchmark_group("described/rpc3_mixed_gmi");
+    g.sample_size(20).measurement_time(Duration::from_secs(8));
+    for (name, m) in pair() {
+        let limits = m.default_limits();
+        let measure = Measure::new(m.as_ref(), &limits, PolytopeKind::Sum, Some(&bodies))
+            .expect("a good measure");
+        g.bench_function(format!("{name}/41x41x41"), |b| {
+            b.iter(|| {
+                manipulab::analysis::gmi(
+                    m.as_ref(),
+                    &measure,
+                    m.workspace(),
+                    black_box([41, 41, 41]),
+                    &|_, _| {},
+                )
+            });
+        });
+    }
+    g.finish();
+}
+
+fn compile(c: &mut Criterion) {
+    c.bench_function("described/compile_rpc3", |b| {
+        b.iter(|| Described::from_text(black_box(RPC3), "rpc3.toml"));
+    });
+}
+
+criterion_group!(benches, per_pose, gmi, compile);
+criterion_main!(benches);
