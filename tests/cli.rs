@@ -972,3 +972,119 @@ fn the_pu3rpr_gmi_takes_the_polytope_it_is_given() {
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("no axial or angular part"), "{err}");
 }
+
+/// A mechanism file through `index`, `gmi` and `atlas`: the paper's 3-RPC
+/// written in the format gives the built-in's numbers, and its atlas
+/// varies the file's own parameters.
+#[test]
+fn a_mechanism_file_runs_through_index_gmi_and_the_atlas() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/mechanisms/rpc3.toml");
+    let pose = ["--pose", "0.02,-0.03,0.5", "--json"];
+    let a = json(&[&["index", "--mechanism", file][..], &pose].concat());
+    let b = json(&[&["index", "--robot", "rpc3"][..], &pose].concat());
+    assert_eq!(a["robot"], "rpc3-file");
+    for k in [
+        "volume",
+        "mu_min",
+        "mu_max",
+        "dexterity",
+        "yoshikawa",
+        "inv_condition",
+    ] {
+        let (x, y) = (a[k].as_f64().unwrap(), b[k].as_f64().unwrap());
+        assert!((x - y).abs() <= 1e-12 * y.abs(), "{k}: {x} vs {y}");
+    }
+    let g = json(&["gmi", "--mechanism", file, "--grid", "5,5,5", "--json"]);
+    let h = json(&["gmi", "--robot", "rpc3", "--grid", "5,5,5", "--json"]);
+    let (x, y) = (g["gmi"].as_f64().unwrap(), h["gmi"].as_f64().unwrap());
+    assert!((x - y).abs() <= 1e-9 * y, "{x} vs {y}");
+    let at = json(&[
+        "atlas",
+        "--mechanism",
+        file,
+        "--vary",
+        "r_b=0.1:0.3:3",
+        "--vary",
+        "leg_max=0.7:0.9:2",
+        "--grid",
+        "3,3,3",
+        "--json",
+    ]);
+    assert_eq!(at["cells"].as_array().map(Vec::len), Some(6), "{at:#}");
+    // A file from the literature, with mixed units: its parts.
+    let rpr = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/mechanisms/3rpr.toml");
+    let v = json(&[
+        "index",
+        "--mechanism",
+        rpr,
+        "--pose",
+        "0.05,0,0.2",
+        "--json",
+    ]);
+    assert!(v["axial"]["volume"].as_f64().unwrap() > 0.0, "{v:#}");
+    assert_eq!(v["units"]["volume"], "m^2·rad/s^3");
+}
+
+#[test]
+fn bad_mechanism_files_are_one_line() {
+    let dir = std::env::temp_dir().join(format!("manipulab-cli-mech-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = include_str!("../assets/mechanisms/rpc3.toml");
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.display().to_string()
+    };
+    let syntax = write(
+        "syntax.toml",
+        &good.replacen("range = [-0.15, 0.15]", "range = [-0.15, 0.15", 1),
+    );
+    let unknown = write("unknown.toml", &good.replace("norm(leg1)", "norm(leg9)"));
+    let cycle = write(
+        "cycle.toml",
+        &good.replace("p = \"[x, y, z]\"", "p = \"end1\""),
+    );
+    let big = write("big.toml", &"#".repeat(2 << 20));
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/mechanisms/rpc3.toml");
+    assert_one_line_errors(&[
+        (
+            &["index", "--mechanism", &syntax, "--pose", "0,0,0.5"],
+            "syntax.toml:17:1: missing comma",
+        ),
+        (
+            &["index", "--mechanism", &unknown, "--pose", "0,0,0.5"],
+            "unknown name 'leg9'",
+        ),
+        (&["gmi", "--mechanism", &cycle], "cycle"),
+        (&["gmi", "--mechanism", &big], "longer than 1048576 bytes"),
+        (
+            &["gmi", "--mechanism", "/dev/zero"],
+            "longer than 1048576 bytes",
+        ),
+        (
+            &["gmi", "--mechanism", "/no/such/file.toml"],
+            "/no/such/file.toml",
+        ),
+        (
+            &["gmi", "--mechanism", file, "--robot", "pu3rpr"],
+            "--robot",
+        ),
+        (
+            &["gmi", "--mechanism", file, "--actuation", "prismatic"],
+            "--actuation",
+        ),
+        (
+            &["gmi", "--mechanism", file, "--geometry", "r_c=1"],
+            "unknown parameter 'r_c'",
+        ),
+        (
+            &["gmi", "--mechanism", file, "--geometry", "r_a=1e308"],
+            "outside its bounds",
+        ),
+        (
+            &["index", "--mechanism", file, "--pose", "0,0,5"],
+            "out of reach",
+        ),
+    ]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -78,6 +78,9 @@ const NULL_OK: &[&str] = &[
     "variant",
     "interference",
     "clearance",
+    // A mechanism file without bodies has no clearance.
+    "min_clearance",
+    "clearance_pair",
     "pinned",
     "facet",
     "wall_ms",
@@ -474,8 +477,233 @@ fn sizes_line() -> BoxedStrategy<Vec<String>> {
         .boxed()
 }
 
+/// The mechanism files a mutation starts from.
+const MECHANISM_FILES: [&str; 5] = [
+    include_str!("../assets/mechanisms/rpc3.toml"),
+    include_str!("../assets/mechanisms/pu3rpr.toml"),
+    include_str!("../assets/mechanisms/3rpr.toml"),
+    include_str!("../assets/mechanisms/3rps.toml"),
+    include_str!("../assets/mechanisms/3prs.toml"),
+];
+
+/// One change to a mechanism file.
+#[derive(Clone, Debug)]
+enum Mutation {
+    /// Remove line `k` (modulo the count).
+    DropLine(usize),
+    /// Repeat line `k`.
+    RepeatLine(usize),
+    /// Replace the `k`-th number with `v`.
+    Number(usize, String),
+    /// Replace the `k`-th name-like word with `w`.
+    Word(usize, String),
+    /// Insert `s` at byte `k` (on a character boundary).
+    Insert(usize, String),
+    /// Cut the file at byte `k`.
+    Truncate(usize),
+}
+
+fn mutation() -> BoxedStrategy<Mutation> {
+    prop_oneof![
+        any::<usize>().prop_map(Mutation::DropLine),
+        any::<usize>().prop_map(Mutation::RepeatLine),
+        (
+            any::<usize>(),
+            pick(&[
+                "1e308", "-1e308", "1e-300", "0", "-0", "nan", "inf", "1e999", "-1", "3.5e2",
+                "\"x\""
+            ])
+        )
+            .prop_map(|(k, v)| Mutation::Number(k, v)),
+        (
+            any::<usize>(),
+            pick(&[
+                "x",
+                "z",
+                "leg1",
+                "r_a",
+                "sqrt",
+                "pi",
+                "cycle",
+                "p",
+                "q1",
+                "norm",
+                "nope",
+                "leg_radius",
+                "[0, 0]"
+            ])
+        )
+            .prop_map(|(k, w)| Mutation::Word(k, w)),
+        (
+            any::<usize>(),
+            pick(&[
+                "(",
+                ")",
+                "[",
+                "]",
+                "\"",
+                "\n",
+                "=",
+                ",",
+                "*",
+                "^",
+                "^-",
+                "/0",
+                "..",
+                "]]",
+                "[[body]]\n",
+                "\u{1F600}"
+            ])
+        )
+            .prop_map(|(k, s)| Mutation::Insert(k, s)),
+        any::<usize>().prop_map(Mutation::Truncate),
+    ]
+    .boxed()
+}
+
+fn mutate(text: &str, m: &Mutation) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    if lines.is_empty() {
+        return text.to_owned();
+    }
+    let boundary = |k: usize| {
+        let mut k = k % (text.len() + 1);
+        while !text.is_char_boundary(k) {
+            k -= 1;
+        }
+        k
+    };
+    // The byte ranges of the numbers and of the name-like words.
+    let tokens = |number: bool| -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        let b = text.as_bytes();
+        let mut i = 0;
+        while i < b.len() {
+            let start = i;
+            let is = |c: u8| {
+                if number {
+                    c.is_ascii_digit() || c == b'.'
+                } else {
+                    c.is_ascii_alphanumeric() || c == b'_'
+                }
+            };
+            while i < b.len() && is(b[i]) {
+                i += 1;
+            }
+            // A number in a value's place (after `=`, `[`, `,` or an
+            // operator), not a digit of a name such as "leg 3" (whose
+            // "inf" the checker would take for a printed infinity).
+            let value_place = b[..start]
+                .iter()
+                .rev()
+                .find(|c| !c.is_ascii_whitespace())
+                .is_none_or(|c| b"=[,(*/+-".contains(c));
+            if i > start
+                && (if number {
+                    value_place
+                } else {
+                    !b[start].is_ascii_digit()
+                })
+            {
+                out.push((start, i));
+            }
+            i = i.max(start + 1);
+        }
+        out
+    };
+    let replace = |spans: Vec<(usize, usize)>, k: usize, with: &str| match spans
+        .get(k % spans.len().max(1))
+    {
+        Some(&(a, b)) => format!("{}{with}{}", &text[..a], &text[b..]),
+        None => text.to_owned(),
+    };
+    match m {
+        Mutation::DropLine(k) => {
+            let k = k % lines.len();
+            lines
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != k)
+                .map(|(_, l)| *l)
+                .collect::<Vec<_>>()
+                .join("\n")
+        }
+        Mutation::RepeatLine(k) => {
+            let k = k % lines.len();
+            let mut v = lines.clone();
+            v.insert(k, lines[k]);
+            v.join("\n")
+        }
+        Mutation::Number(k, v) => replace(tokens(true), *k, v),
+        Mutation::Word(k, w) => replace(tokens(false), *k, w),
+        Mutation::Insert(k, s) => {
+            let k = boundary(*k);
+            format!("{}{s}{}", &text[..k], &text[k..])
+        }
+        Mutation::Truncate(k) => text[..boundary(*k)].to_owned(),
+    }
+}
+
+/// A mechanism file with up to three mutations, and a command over it.
+fn mechanism_line() -> BoxedStrategy<(String, Vec<String>)> {
+    (
+        0..MECHANISM_FILES.len(),
+        prop::collection::vec(mutation(), 1..4),
+        prop_oneof![
+            Just(vec![
+                "index".to_owned(),
+                "--pose".to_owned(),
+                "0.01,0.02,0.5".to_owned()
+            ]),
+            Just(vec![
+                "index".to_owned(),
+                "--pose".to_owned(),
+                "0.5,0.1,-0.1".to_owned(),
+                "--json".to_owned()
+            ]),
+            Just(vec![
+                "gmi".to_owned(),
+                "--grid".to_owned(),
+                "3,3,3".to_owned(),
+                "--json".to_owned()
+            ]),
+            Just(vec![
+                "gmi".to_owned(),
+                "--grid".to_owned(),
+                "2,2,2".to_owned(),
+                "--polytope".to_owned(),
+                "consistent".to_owned()
+            ]),
+        ],
+    )
+        .prop_map(|(f, muts, cmd)| {
+            let text = muts
+                .iter()
+                .fold(MECHANISM_FILES[f].to_owned(), |t, m| mutate(&t, m));
+            (text, cmd)
+        })
+        .boxed()
+}
+
+static MECHANISM_CASE: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 proptest! {
     #![proptest_config(config())]
+
+    /// Mutated mechanism files through `index` and `gmi`: a result with
+    /// finite numbers, or one line naming the file.
+    #[test]
+    fn fuzz_mechanism_files((text, cmd) in mechanism_line()) {
+        let n = MECHANISM_CASE.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let path = std::env::temp_dir().join(format!("manipulab-fuzz-mech-{}-{n}.toml", std::process::id()));
+        std::fs::write(&path, &text).unwrap();
+        let mut args = cmd.clone();
+        args.insert(1, "--mechanism".to_owned());
+        args.insert(2, path.display().to_string());
+        let r = check(&args);
+        let _ = std::fs::remove_file(&path);
+        r?;
+    }
 
     #[test]
     fn fuzz_sizes_geometry_and_vary(args in sizes_line()) {

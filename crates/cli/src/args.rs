@@ -16,6 +16,11 @@ pub(super) struct Common {
     /// Mechanism: rpc3 (the 3-RPC of sec. 4) or pu3rpr (the cable platform of sec. 8).
     #[arg(long, default_value = "rpc3")]
     pub(super) robot: Robot,
+    /// A mechanism described in a file (TOML: docs/MECHANISM-FILES.md;
+    /// assets/mechanisms/ has examples), instead of --robot. Its
+    /// parameters are set by --geometry and varied by the atlas's --vary.
+    #[arg(long, value_name = "FILE", conflicts_with = "robot")]
+    pub(super) mechanism: Option<std::path::PathBuf>,
     /// Actuated joints of the 3-RPC: prismatic, revolute or mixed (all six).
     #[arg(long, default_value = "mixed")]
     pub(super) actuation: Actuation,
@@ -56,6 +61,11 @@ impl Common {
     /// (`--actuation`, and `index` for a part of the task space), at its
     /// default geometry.
     pub(super) fn base(&self, index: Option<TaskPart>) -> Result<Box<dyn Mechanism>, Failure> {
+        if let Some(path) = &self.mechanism {
+            let m = manipulab_core::described::load(path)
+                .map_err(|e| usage(&format!("--mechanism: {e}")))?;
+            return Ok(Box::new(m));
+        }
         let mut value = serde_json::json!({ "actuation": self.actuation });
         if let Some(part) = index {
             value["part"] = serde_json::json!(part);

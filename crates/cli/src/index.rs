@@ -224,12 +224,15 @@ fn mixed_units(
     let s = &i.summary;
     let mut o = String::new();
     let _ = writeln!(o, "{}, {}", m.title(), m.pose_text(pose));
-    let _ = writeln!(o, "  conventional (limit-scaled J_f = J⁺; mixed units)");
+    let _ = writeln!(
+        o,
+        "  conventional (limit-scaled forward Jacobian J_f; mixed units)"
+    );
     let _ = writeln!(o, "    w     {:>12}", fixed(i.yoshikawa, 6));
     let _ = writeln!(o, "    κ⁻¹   {:>12}", fixed(i.inv_condition, 6));
     let _ = writeln!(
         o,
-        "  task-velocity polytope J_f · box(l̇) in ({})",
+        "  task-velocity polytope J_f · box(q̇) in ({})",
         rows.join(", ")
     );
     let _ = writeln!(

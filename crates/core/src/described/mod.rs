@@ -20,7 +20,7 @@
 
 use std::fmt;
 use std::ops::Range;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, PoisonError};
 
 use nalgebra::{DMatrix, Matrix3};
 
@@ -261,6 +261,29 @@ impl Described {
                 text.len()
             )));
         }
+        let file = parse_cached(text, file_name)?;
+        build(&file, text, file_name, values)
+    }
+}
+
+/// The last file parsed, kept: an atlas builds every cell from the same
+/// text with other parameters, and the TOML is then read once.
+static PARSED: Mutex<Option<(Arc<str>, Arc<File>)>> = Mutex::new(None);
+
+fn parse_cached(text: &str, file_name: &str) -> Result<Arc<File>, FileError> {
+    if let Some((t, f)) = &*PARSED.lock().unwrap_or_else(PoisonError::into_inner)
+        && **t == *text
+    {
+        return Ok(Arc::clone(f));
+    }
+    let file = Arc::new(parse(text, file_name)?);
+    *PARSED.lock().unwrap_or_else(PoisonError::into_inner) =
+        Some((Arc::from(text), Arc::clone(&file)));
+    Ok(file)
+}
+
+fn parse(text: &str, file_name: &str) -> Result<File, FileError> {
+    {
         let file: File = toml::from_str(text).map_err(|e| {
             let (line, column) = e
                 .span()
@@ -274,9 +297,11 @@ impl Described {
                 message: e.message().trim().to_owned(),
             }
         })?;
-        build(&file, text, file_name, values)
+        Ok(file)
     }
+}
 
+impl Described {
     /// The file's text.
     pub fn text(&self) -> &str {
         &self.text
