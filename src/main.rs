@@ -44,11 +44,30 @@ fn app(args: &manipulab_cli::AppArgs) {
             }
         }
     });
+    // A mechanism file, checked before any window: one line naming the
+    // file and the line when it cannot be used.
+    let mechanism = args.mechanism.as_deref().map(|path| {
+        let name = path.display().to_string();
+        let text = manipulab::textfile::read_bounded(path, manipulab::described::MAX_FILE)
+            .map_err(|e| format!("{name}: {e}"))
+            .and_then(|text| {
+                manipulab::described::Described::from_text(&text, &name)
+                    .map(|_| text)
+                    .map_err(|e| e.to_string())
+            });
+        match text {
+            Ok(t) => (name, t),
+            Err(e) => {
+                eprintln!("error: --mechanism: {e}");
+                std::process::exit(2);
+            }
+        }
+    });
     if let Some(why) = manipulab_cli::no_display(|k| std::env::var_os(k)) {
         eprintln!("error: {why}");
         std::process::exit(1);
     }
-    if let Err(e) = manipulab::app::run_native(initial, tour) {
+    if let Err(e) = manipulab::app::run_native(initial, tour, mechanism) {
         eprintln!(
             "error: could not open the app: {}",
             manipulab_cli::app_error(&e.to_string())

@@ -1112,3 +1112,96 @@ fn the_theme_is_kept_in_the_state() {
     h.run_steps(3);
     assert_eq!(h.state().state.theme, want);
 }
+
+/// A mechanism file opened in the app: the selector lists it beside the
+/// built-ins, the readouts show its indices (the core's, through the same
+/// evaluation), its sliders move it, and the editor marks an error's line
+/// and re-evaluates as the text changes.
+#[test]
+fn a_mechanism_file_opens_shows_its_indices_and_edits() {
+    let mut h = harness();
+    let (name, text) = manipulab::app::mechanism_file::EXAMPLES[0];
+    h.state_mut().open_mechanism(name, text).unwrap();
+    h.run();
+    let s = &h.state().state.settings;
+    assert_eq!(s.robot, RobotKind::File(0));
+    // Its title in the selector, its pose sliders, its indices.
+    assert!(
+        h.query_by_label("Planar 3-RPR, legs and base joints actuated")
+            .is_some()
+    );
+    let file = manipulab::described::Described::from_text(text, name).unwrap();
+    let limits = manipulab::mechanism::Mechanism::default_limits(&file);
+    let pose = s.pose();
+    let want = manipulab::mechanism::Mechanism::velocity_model(&file, pose, &limits)
+        .unwrap()
+        .indices(manipulab::PolytopeKind::Sum)
+        .unwrap();
+    assert_eq!(volume(&h), want.summary.volume);
+    let m = readout(&h, "m = ");
+    assert!(
+        m.contains(&manipulab::app::format::num(want.summary.volume)),
+        "{m}"
+    );
+    slider(&h, "φ").set_value_accesskit(0.3);
+    h.run();
+    assert!((h.state().state.settings.pose()[2] - 0.3).abs() < 1e-12);
+    assert_ne!(readout(&h, "m = "), m);
+    // The editor: a typo is marked with its line, the views keep the last
+    // text that compiled; fixing it applies it.
+    h.get_by_label("Edit the file").click();
+    h.run();
+    let editor = h.get_by_role(Role::MultilineTextInput);
+    editor.focus();
+    h.run();
+    let before = h
+        .state()
+        .state
+        .settings
+        .current_file()
+        .unwrap()
+        .text
+        .clone();
+    // Typed into the editor: the error and its line, over the text.
+    h.get_by_role(Role::MultilineTextInput).type_text("x = [");
+    h.run();
+    let shown = all_text(&h);
+    let at = format!("⚠ 3rpr.toml:{}:", before.matches('\n').count() + 1);
+    assert!(shown.iter().any(|t| t.starts_with(&at)), "{at}");
+    assert_eq!(
+        h.state().state.settings.current_file().unwrap().text,
+        before
+    );
+    let typo = before.replace("rho1 = \"norm(w1)\"", "rho1 = \"norm(w9)\"");
+    let e = h.state_mut().state.settings.edit_file(&typo).unwrap_err();
+    assert!(
+        e.starts_with("3rpr.toml:") && e.contains("unknown name 'w9'"),
+        "{e}"
+    );
+    assert_eq!(
+        h.state().state.settings.current_file().unwrap().text,
+        before
+    );
+    let bigger = before.replace(
+        "default = 0.15\nbounds = [0, 1e3]\n\n[[parameter]]\nname = \"rho_min\"",
+        "default = 0.18\nbounds = [0, 1e3]\n\n[[parameter]]\nname = \"rho_min\"",
+    );
+    assert_ne!(bigger, before);
+    h.state_mut().state.settings.edit_file(&bigger).unwrap();
+    h.run();
+    assert_eq!(h.state().state.settings.param("r_b"), Some(0.18));
+    // The state (and so the link) carries the file; a broken file in a
+    // state is left out with a notice.
+    let json = serde_json::to_string(&h.state().state).unwrap();
+    let back: State = serde_json::from_str(&json).unwrap();
+    assert_eq!(back.settings.files.len(), 1);
+    let mut broken = back.clone();
+    broken.settings.files[0].text.push_str("\n[[[");
+    let h2 = harness_at(broken);
+    assert_eq!(h2.state().state.settings.robot, RobotKind::Rpc3);
+    assert!(
+        all_text(&h2).iter().any(|t| t.contains("does not compile")),
+        "{:?}",
+        all_text(&h2)
+    );
+}

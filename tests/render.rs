@@ -313,6 +313,8 @@ fn assert_robot_drawn(h: &mut Harness<'_, ManipulabApp>, img: &RgbaImage) {
             let p = r.platform_points(s.pu_pose);
             [0, 1, 2].map(|k| (p[0][k] + p[1][k] + p[2][k]) / 3.0)
         }
+        // A mechanism file: its first task coordinates are a position.
+        RobotKind::File(_) => s.pose(),
     };
     #[allow(clippy::cast_possible_truncation)]
     let p = app

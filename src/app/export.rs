@@ -47,6 +47,16 @@ pub trait Host {
     /// `#tour=N` in the page's URL. Natively nothing.
     fn share_tour_step(&self, _step: usize) {}
 
+    /// Whether the host has a file picker for mechanism files (the
+    /// browser's); natively the app offers a path field instead.
+    fn has_file_picker(&self) -> bool {
+        false
+    }
+
+    /// Open the file picker; the file chosen reaches the app through
+    /// [`super::ManipulabApp::open_mechanism`].
+    fn open_file_picker(&self) {}
+
     /// Enter or leave full screen. Natively the window's; the browser's
     /// host asks the page's document.
     fn toggle_fullscreen(&self, ctx: &egui::Context) {

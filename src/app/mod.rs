@@ -39,6 +39,7 @@ mod export_buttons;
 mod fill;
 mod fonts;
 pub mod format;
+pub mod mechanism_file;
 pub mod model;
 pub mod plan;
 pub mod plot_jobs;
@@ -233,6 +234,7 @@ struct Presenter {
 /// The runtime: what is neither persisted nor derived, by what each part
 /// is.
 struct Runtime {
+    editor: mechanism_file::Editor,
     device: Device,
     share: Share,
     layout: Layout,
@@ -243,6 +245,7 @@ struct Runtime {
 impl Runtime {
     fn new() -> Self {
         Self {
+            editor: mechanism_file::Editor::default(),
             device: Device::default(),
             share: Share {
                 host: export::default_host(),
@@ -411,6 +414,14 @@ impl ManipulabApp {
             state.velocity_camera = self.state.velocity_camera;
         }
         state.ui_scale = state.ui_scale.repaired();
+        for e in state.settings.check_files() {
+            replaced.push(format!(
+                "a mechanism file that does not compile was left out ({e})"
+            ));
+        }
+        if !replaced.is_empty() && self.runtime.presenter.notice.is_none() {
+            self.runtime.presenter.notice = Some(format!("⚠ {}", replaced.join("; ")));
+        }
         self.state = state;
         if framed {
             self.derived.forget_framing(true);
@@ -699,6 +710,7 @@ impl ManipulabApp {
             ctx.set_theme(self.state.theme.preference());
             self.runtime.presenter.applied_theme = Some(self.state.theme);
         }
+        self.take_dropped_files(&ctx);
         self.presenter_keys(&ctx);
         self.enter_tour_step(&ctx);
         self.animate(&ctx, dt);
@@ -812,6 +824,7 @@ impl ManipulabApp {
         }
         if self.state.mode == Mode::Explore {
             atlas::window(self, &ctx);
+            mechanism_file::editor(self, &ctx);
         }
 
         let submit = self
@@ -943,7 +956,11 @@ impl ManipulabApp {
 /// # Errors
 /// When no window or GPU context can be created.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn run_native(initial: Option<State>, tour: Option<(tour::Tour, usize)>) -> eframe::Result {
+pub fn run_native(
+    initial: Option<State>,
+    tour: Option<(tour::Tour, usize)>,
+    mechanism: Option<(String, String)>,
+) -> eframe::Result {
     let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("manipulab")
@@ -963,6 +980,9 @@ pub fn run_native(initial: Option<State>, tour: Option<(tour::Tour, usize)>) -> 
             let mut app = ManipulabApp::new(cc);
             if let Some(p) = initial {
                 app.apply_state(p);
+            }
+            if let Some((name, text)) = mechanism {
+                let _ = app.open_mechanism(&name, &text);
             }
             if let Some((t, step)) = tour {
                 app.start_tour(t, step);

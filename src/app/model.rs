@@ -13,8 +13,9 @@ use crate::polytope::{Boundary, Mesh, P3, PolytopeIndices, SlabPolytope, Zonotop
 use crate::robots::pu3rpr::{Pu3rprGeometry, Pu3rprMechanism, TaskPart};
 use crate::robots::rpc3::{Actuation, Rpc3Geometry, Rpc3Mechanism};
 
-/// Which built-in mechanism the settings show (the persisted name; the
-/// order of [`crate::robots::BUILTINS`]).
+/// Which mechanism the settings show: a built-in (the persisted name; the
+/// order of [`crate::robots::BUILTINS`]) or a loaded mechanism file
+/// ([`Settings::files`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum RobotKind {
     /// The 3-RPC translational platform (paper sec. 4–5).
@@ -22,20 +23,84 @@ pub enum RobotKind {
     Rpc3,
     /// The PU-3RPR cable platform with a central cylinder (paper sec. 8).
     Pu3rpr,
+    /// The `k`-th loaded mechanism file.
+    File(u8),
 }
 
 impl RobotKind {
-    /// All, in the registry's order (menus).
+    /// The built-ins, in the registry's order (menus).
     pub const ALL: [Self; 2] = [Self::Rpc3, Self::Pu3rpr];
 
-    /// Its entry in the registry.
-    pub fn builtin(self) -> &'static Builtin {
-        &crate::robots::BUILTINS[self as usize]
+    /// Its entry in the registry, for a built-in.
+    pub fn builtin(self) -> Option<&'static Builtin> {
+        match self {
+            Self::Rpc3 => Some(&crate::robots::BUILTINS[0]),
+            Self::Pu3rpr => Some(&crate::robots::BUILTINS[1]),
+            Self::File(_) => None,
+        }
     }
 
-    /// Display name.
+    /// Display name of a built-in.
     pub fn label(self) -> &'static str {
-        (self.builtin().default)().title()
+        self.builtin()
+            .map_or("mechanism file", |b| (b.default)().title())
+    }
+}
+
+/// The most mechanism files the settings hold.
+pub const MAX_FILES: usize = 16;
+
+/// A mechanism described in a file (docs/MECHANISM-FILES.md), with what
+/// the user set for it. Its text always compiles: the editor applies a
+/// text only when it does.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MechanismFile {
+    /// The file's name (messages, the menu's tooltip).
+    pub name: String,
+    /// Its text (TOML).
+    pub text: String,
+    /// The pose, in its task coordinates.
+    pub pose: P3,
+    /// Its speed limits, one per actuator (its defaults when the count is
+    /// not the actuators').
+    pub limits: Vec<Limit>,
+    /// Its parameters set by name (over the file's defaults).
+    pub params: Vec<(String, f64)>,
+}
+
+impl MechanismFile {
+    /// A file's text, checked: its mechanism, at the middle of its
+    /// workspace.
+    ///
+    /// # Errors
+    /// The file's error, in one line.
+    pub fn new(name: &str, text: &str) -> Result<Self, String> {
+        let m = crate::described::Described::cached(text, name, &[]).map_err(|e| e.to_string())?;
+        let w = m.workspace();
+        Ok(Self {
+            name: name.to_owned(),
+            text: text.to_owned(),
+            pose: std::array::from_fn(|k| 0.5 * (w.min[k] + w.max[k])),
+            limits: m.default_limits(),
+            params: Vec::new(),
+        })
+    }
+
+    /// Its mechanism with its parameters.
+    ///
+    /// # Errors
+    /// The file's error, or a parameter out of its bounds.
+    pub fn mechanism(&self) -> Result<crate::described::Described, InputError> {
+        let values: Vec<(&str, f64)> = self.params.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+        Ok(crate::described::Described::cached(
+            &self.text, &self.name, &values,
+        )?)
+    }
+
+    /// Its mechanism at the file's defaults.
+    fn kind(&self) -> Option<crate::described::Described> {
+        crate::described::Described::cached(&self.text, &self.name, &[]).ok()
     }
 }
 
@@ -148,8 +213,10 @@ pub struct Settings {
     pub pu_cylinder: Limit,
     /// PU-3RPR geometry.
     pub pu_geometry: Pu3rprGeometry,
-    /// Body sizes and the interference margin (both robots).
+    /// Body sizes and the interference margin (every mechanism).
     pub bodies: BodySizes,
+    /// Loaded mechanism files (`RobotKind::File(k)` shows the `k`-th).
+    pub files: Vec<MechanismFile>,
     /// Velocity-view toggles.
     pub display: ViewToggles,
 }
@@ -173,6 +240,7 @@ impl Default for Settings {
             pu_cylinder: sym(pu.cylinder_speed),
             pu_geometry: pu,
             bodies: BodySizes::default(),
+            files: Vec::new(),
             display: ViewToggles::default(),
         }
     }
@@ -397,13 +465,136 @@ impl Settings {
                 self.pu_geometry.clone(),
                 TaskPart::Volume,
             )?),
+            RobotKind::File(k) => Box::new(
+                self.file(k)
+                    .ok_or(InputError::Unsupported("no such mechanism file"))?
+                    .mechanism()?,
+            ),
         })
+    }
+
+    /// The `k`-th mechanism file.
+    pub fn file(&self, k: u8) -> Option<&MechanismFile> {
+        self.files.get(usize::from(k))
+    }
+
+    /// The mechanism file shown, if one is.
+    pub fn current_file(&self) -> Option<&MechanismFile> {
+        match self.robot {
+            RobotKind::File(k) => self.file(k),
+            _ => None,
+        }
+    }
+
+    fn current_file_mut(&mut self) -> Option<&mut MechanismFile> {
+        match self.robot {
+            RobotKind::File(k) => self.files.get_mut(usize::from(k)),
+            _ => None,
+        }
+    }
+
+    /// Add a mechanism file (or replace the one of the same name) and
+    /// show it.
+    ///
+    /// # Errors
+    /// The file's error, or too many files.
+    pub fn add_file(&mut self, name: &str, text: &str) -> Result<(), String> {
+        let f = MechanismFile::new(name, text)?;
+        let k = match self.files.iter().position(|x| x.name == name) {
+            Some(k) => {
+                self.files[k] = f;
+                k
+            }
+            None if self.files.len() >= MAX_FILES => {
+                return Err(format!(
+                    "at most {MAX_FILES} mechanism files: remove one first"
+                ));
+            }
+            None => {
+                self.files.push(f);
+                self.files.len() - 1
+            }
+        };
+        self.robot = RobotKind::File(u8::try_from(k).unwrap_or(0));
+        Ok(())
+    }
+
+    /// Apply an edited text to the mechanism file shown, when it compiles
+    /// (its pose, limits and parameters kept where they still fit).
+    ///
+    /// # Errors
+    /// The text's error, in one line; the file keeps its last good text.
+    pub fn edit_file(&mut self, text: &str) -> Result<(), String> {
+        let Some(f) = self.current_file_mut() else {
+            return Err("no mechanism file is shown".into());
+        };
+        let fresh = MechanismFile::new(&f.name, text)?;
+        let params: Vec<(String, f64)> = f
+            .params
+            .iter()
+            .filter(|(n, _)| fresh.kind().is_some_and(|m| m.param(n).is_some()))
+            .cloned()
+            .collect();
+        let keep_limits = f.limits.len() == fresh.limits.len();
+        let limits = if keep_limits {
+            f.limits.clone()
+        } else {
+            fresh.limits.clone()
+        };
+        let pose = f.pose;
+        *f = MechanismFile {
+            params,
+            limits,
+            pose,
+            ..fresh
+        };
+        if f.mechanism().is_err() {
+            f.params.clear();
+        }
+        Ok(())
+    }
+
+    /// Drop the files whose text does not compile (a hand-edited state or
+    /// link), and a robot that names a file that is not there. What was
+    /// dropped, in words.
+    pub fn check_files(&mut self) -> Vec<String> {
+        let mut dropped = Vec::new();
+        let mut k = 0;
+        while k < self.files.len() {
+            if let Err(e) = MechanismFile::new(&self.files[k].name, &self.files[k].text) {
+                dropped.push(e);
+                self.files.remove(k);
+                if let RobotKind::File(j) = self.robot
+                    && usize::from(j) >= k
+                {
+                    self.robot = if usize::from(j) == k {
+                        RobotKind::Rpc3
+                    } else {
+                        RobotKind::File(j - 1)
+                    };
+                }
+            } else {
+                k += 1;
+            }
+        }
+        self.files.truncate(MAX_FILES);
+        if let RobotKind::File(j) = self.robot
+            && usize::from(j) >= self.files.len()
+        {
+            self.robot = RobotKind::Rpc3;
+        }
+        dropped
     }
 
     /// The mechanism's kind at its default geometry, with the settings'
     /// variant: its names, units and actuators, whatever the geometry.
     pub fn kind(&self) -> Box<dyn Mechanism> {
-        let b = self.robot.builtin();
+        let Some(b) = self.robot.builtin() else {
+            return match self.current_file().and_then(MechanismFile::kind) {
+                Some(m) => Box::new(m),
+                None => (crate::robots::BUILTINS[0].default)(),
+            };
+        };
         Design {
             id: b.id.to_owned(),
             value: serde_json::json!({ "actuation": self.actuation }),
@@ -416,7 +607,45 @@ impl Settings {
     /// into the settings: its robot and geometry. False when it is not a
     /// built-in the app shows.
     pub fn load_design(&mut self, d: &Design) -> bool {
-        let Some(robot) = RobotKind::ALL.into_iter().find(|r| r.builtin().id == d.id) else {
+        if d.id == crate::described::DESIGN_ID {
+            let (Some(name), Some(text)) = (
+                d.value.get("name").and_then(|v| v.as_str()),
+                d.value.get("text").and_then(|v| v.as_str()),
+            ) else {
+                return false;
+            };
+            let params: Vec<(String, f64)> = d
+                .value
+                .get("params")
+                .and_then(|p| p.as_object())
+                .map(|m| {
+                    m.iter()
+                        .filter_map(|(k, v)| Some((k.clone(), v.as_f64()?)))
+                        .collect()
+                })
+                .unwrap_or_default();
+            let keep = self
+                .files
+                .iter()
+                .find(|f| f.name == name && f.text == text)
+                .cloned();
+            if keep.is_none() && self.add_file(name, text).is_err() {
+                return false;
+            }
+            if let Some(k) = self
+                .files
+                .iter()
+                .position(|f| f.name == name && f.text == text)
+            {
+                self.robot = RobotKind::File(u8::try_from(k).unwrap_or(0));
+                self.files[k].params = params;
+            }
+            return true;
+        }
+        let Some(robot) = RobotKind::ALL
+            .into_iter()
+            .find(|r| r.builtin().is_some_and(|b| b.id == d.id))
+        else {
             return false;
         };
         let Some(g) = d.value.get("geometry") else {
@@ -424,7 +653,9 @@ impl Settings {
         };
         let ok = match robot {
             RobotKind::Rpc3 => Rpc3Geometry::deserialize(g).map(|g| self.rpc3_geometry = g),
-            RobotKind::Pu3rpr => Pu3rprGeometry::deserialize(g).map(|g| self.pu_geometry = g),
+            RobotKind::Pu3rpr | RobotKind::File(_) => {
+                Pu3rprGeometry::deserialize(g).map(|g| self.pu_geometry = g)
+            }
         };
         if ok.is_ok() {
             self.robot = robot;
@@ -437,6 +668,14 @@ impl Settings {
         match self.robot {
             RobotKind::Rpc3 => self.rpc3_geometry.get(name),
             RobotKind::Pu3rpr => self.pu_geometry.get(name),
+            RobotKind::File(_) => {
+                let f = self.current_file()?;
+                f.params
+                    .iter()
+                    .find(|(n, _)| n == name)
+                    .map(|(_, v)| *v)
+                    .or_else(|| f.kind()?.param(name))
+            }
         }
     }
 
@@ -446,6 +685,15 @@ impl Settings {
         let _ = match self.robot {
             RobotKind::Rpc3 => self.rpc3_geometry.set(name, value),
             RobotKind::Pu3rpr => self.pu_geometry.set(name, value),
+            RobotKind::File(_) => {
+                if let Some(f) = self.current_file_mut() {
+                    match f.params.iter_mut().find(|(n, _)| n == name) {
+                        Some(p) => p.1 = value,
+                        None => f.params.push((name.to_owned(), value)),
+                    }
+                }
+                Ok(())
+            }
         };
     }
 
@@ -468,6 +716,19 @@ impl Settings {
                 .iter_mut()
                 .chain(std::iter::once(&mut self.pu_cylinder))
                 .collect(),
+            RobotKind::File(_) => {
+                let n = self.kind().actuators().len();
+                let defaults = self.kind().default_limits();
+                match self.current_file_mut() {
+                    Some(f) => {
+                        if f.limits.len() != n {
+                            f.limits = defaults;
+                        }
+                        f.limits.iter_mut().collect()
+                    }
+                    None => Vec::new(),
+                }
+            }
         }
     }
 
@@ -503,6 +764,13 @@ impl Settings {
                 .chain(std::iter::once(&self.pu_cylinder))
                 .copied()
                 .collect(),
+            RobotKind::File(_) => {
+                let kind = self.kind();
+                match self.current_file() {
+                    Some(f) if f.limits.len() == kind.actuators().len() => f.limits.clone(),
+                    _ => kind.default_limits(),
+                }
+            }
         }
     }
 
@@ -677,14 +945,20 @@ impl Settings {
         match self.robot {
             RobotKind::Rpc3 => self.rpc3_pose,
             RobotKind::Pu3rpr => self.pu_pose,
+            RobotKind::File(_) => self.current_file().map_or([0.0; 3], |f| f.pose),
         }
     }
 
     /// Mutable pose of the current robot.
     pub fn pose_mut(&mut self) -> &mut P3 {
+        if let RobotKind::File(k) = self.robot
+            && usize::from(k) < self.files.len()
+        {
+            return &mut self.files[usize::from(k)].pose;
+        }
         match self.robot {
-            RobotKind::Rpc3 => &mut self.rpc3_pose,
             RobotKind::Pu3rpr => &mut self.pu_pose,
+            _ => &mut self.rpc3_pose,
         }
     }
 }

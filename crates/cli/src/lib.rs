@@ -62,6 +62,10 @@ pub struct AppArgs {
     /// "state": …, "run_plan": …}]}). PageDown/PageUp step through it.
     #[arg(long, value_name = "FILE", num_args = 0..=1)]
     pub tour: Option<Option<std::path::PathBuf>>,
+    /// Open a mechanism described in FILE (TOML: docs/MECHANISM-FILES.md;
+    /// assets/mechanisms/ has examples) and show it.
+    #[arg(long, value_name = "FILE")]
+    pub mechanism: Option<std::path::PathBuf>,
     /// The tour's step to start at (from 1).
     #[arg(long, value_name = "N", requires = "tour",
           value_parser = clap::value_parser!(u32).range(1..=200))]

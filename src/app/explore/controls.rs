@@ -6,7 +6,7 @@ use crate::mechanism::Actuator;
 use crate::robots::rpc3::Actuation;
 
 use crate::app::ManipulabApp;
-use crate::app::model::{Preset, RobotKind};
+use crate::app::model::Preset;
 
 fn limit_row(ui: &mut egui::Ui, label: &str, unit: &str, lim: &mut Limit) -> bool {
     let mut changed = false;
@@ -84,13 +84,9 @@ fn groups_of(actuators: &[Actuator]) -> Vec<(&'static str, usize, usize)> {
 }
 
 pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
-    let s = &mut app.state.settings;
     ui.heading("Robot");
-    ui.horizontal(|ui| {
-        for r in RobotKind::ALL {
-            ui.selectable_value(&mut s.robot, r, r.label());
-        }
-    });
+    crate::app::mechanism_file::selector(app, ui);
+    let s = &mut app.state.settings;
     let kind = s.kind();
     let actuators = kind.actuators();
     let groups = groups_of(&actuators);

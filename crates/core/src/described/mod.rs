@@ -266,6 +266,52 @@ impl Described {
     }
 }
 
+/// The mechanisms compiled last, kept: the app asks for its mechanism many
+/// times a frame and for every sample of its plots.
+type Compiled = (Arc<str>, Arc<str>, Vec<(String, u64)>, Described);
+static COMPILED: Mutex<Vec<Compiled>> = Mutex::new(Vec::new());
+/// How many compiled mechanisms are kept.
+const KEPT: usize = 8;
+
+impl Described {
+    /// As [`Self::with_values`], from a small cache of the last
+    /// mechanisms compiled (the same text, name and values give a clone,
+    /// which shares the tape).
+    ///
+    /// # Errors
+    /// As [`Self::with_values`] (errors are not kept).
+    pub fn cached(text: &str, file_name: &str, values: &[(&str, f64)]) -> Result<Self, FileError> {
+        let key: Vec<(String, u64)> = values
+            .iter()
+            .map(|(n, v)| ((*n).to_owned(), v.to_bits()))
+            .collect();
+        {
+            let mut all = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
+            if let Some(k) = all
+                .iter()
+                .position(|(t, n, v, _)| **t == *text && **n == *file_name && *v == key)
+            {
+                let hit = all.remove(k);
+                let m = hit.3.clone();
+                all.push(hit);
+                return Ok(m);
+            }
+        }
+        let m = Self::with_values(text, file_name, values)?;
+        let mut all = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
+        if all.len() >= KEPT {
+            all.remove(0);
+        }
+        all.push((
+            Arc::clone(&m.text),
+            Arc::clone(&m.file_name),
+            key,
+            m.clone(),
+        ));
+        Ok(m)
+    }
+}
+
 /// The last file parsed, kept: an atlas builds every cell from the same
 /// text with other parameters, and the TOML is then read once.
 static PARSED: Mutex<Option<(Arc<str>, Arc<File>)>> = Mutex::new(None);

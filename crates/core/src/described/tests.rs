@@ -118,7 +118,7 @@ fn the_files_gmi_equal_the_built_ins() {
     for (file, builtin) in [
         (
             asset("rpc3.toml"),
-            Box::new(Rpc3Mechanism::default()) as Box<dyn Mechanism>,
+            Box::<dyn Mechanism>::from(Box::new(Rpc3Mechanism::default())),
         ),
         (asset("pu3rpr.toml"), Box::new(Pu3rprMechanism::default())),
     ] {

@@ -1,0 +1,293 @@
+//! Mechanism files in the app: opening one (a file picker in the
+//! browser, a path natively, a file dropped on the window, the bundled
+//! examples, `manipulab app --mechanism FILE`, `?mechanism=URL`), the
+//! robot selector that lists them beside the built-ins, and the editor
+//! that shows a file's text, marks the line of its error and re-evaluates
+//! as the text changes (docs/MECHANISM-FILES.md).
+
+use super::ManipulabApp;
+use super::model::RobotKind;
+
+/// The mechanisms of assets/mechanisms/, bundled: (file name, text).
+pub const EXAMPLES: [(&str, &str); 5] = [
+    (
+        "3rpr.toml",
+        include_str!("../../assets/mechanisms/3rpr.toml"),
+    ),
+    (
+        "3rps.toml",
+        include_str!("../../assets/mechanisms/3rps.toml"),
+    ),
+    (
+        "3prs.toml",
+        include_str!("../../assets/mechanisms/3prs.toml"),
+    ),
+    (
+        "rpc3.toml",
+        include_str!("../../assets/mechanisms/rpc3.toml"),
+    ),
+    (
+        "pu3rpr.toml",
+        include_str!("../../assets/mechanisms/pu3rpr.toml"),
+    ),
+];
+
+/// The editor's state: the text being typed, and its error.
+#[derive(Default)]
+pub(crate) struct Editor {
+    /// Shown.
+    pub open: bool,
+    /// The text as typed (applied to the mechanism when it compiles).
+    draft: String,
+    /// Which file the draft is of (its name), to start anew on another.
+    of: Option<String>,
+    /// The draft's error, in one line, and its line in the text.
+    error: Option<(String, Option<usize>)>,
+    /// A path typed in the native "Open" field.
+    path: String,
+}
+
+/// The line an error of file `name` names (`name:LINE:COL: …`).
+fn error_line(message: &str, name: &str) -> Option<usize> {
+    let rest = message.strip_prefix(name)?.strip_prefix(':')?;
+    rest.split(':').next()?.trim().parse().ok()
+}
+
+impl ManipulabApp {
+    /// Open a mechanism file's text and show it (Explore mode); its error,
+    /// in one line, when it cannot be read.
+    ///
+    /// # Errors
+    /// The file's error.
+    pub fn open_mechanism(&mut self, name: &str, text: &str) -> Result<(), String> {
+        match self.state.settings.add_file(name, text) {
+            Ok(()) => {
+                self.state.mode = super::state::Mode::Explore;
+                self.runtime.editor.of = None;
+                self.derived.forget_framing(false);
+                self.refresh();
+                Ok(())
+            }
+            Err(e) => {
+                self.add_notice(&format!("⚠ {e}"));
+                Err(e)
+            }
+        }
+    }
+
+    /// Files dropped on the window, natively: each opened as a mechanism
+    /// file, read through the bounded reader. (In the browser the page
+    /// takes the drop and hands the file to [`Self::open_mechanism`].)
+    pub(crate) fn take_dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped = ctx.input_mut(|i| std::mem::take(&mut i.raw.dropped_files));
+        #[cfg(not(target_arch = "wasm32"))]
+        for f in dropped {
+            let path = f.path().to_path_buf();
+            let name = path.display().to_string();
+            match crate::textfile::read_bounded(&path, crate::described::MAX_FILE) {
+                Ok(t) => {
+                    let _ = self.open_mechanism(&name, &t);
+                }
+                Err(e) => self.add_notice(&format!("⚠ {name}: {e}")),
+            }
+        }
+        #[cfg(target_arch = "wasm32")]
+        drop(dropped);
+    }
+}
+
+/// The robot selector: the built-ins, the loaded files, the bundled
+/// examples and a way to open a file.
+pub(crate) fn selector(app: &mut ManipulabApp, ui: &mut egui::Ui) {
+    let s = &mut app.state.settings;
+    ui.horizontal_wrapped(|ui| {
+        for r in RobotKind::ALL {
+            ui.selectable_value(&mut s.robot, r, r.label());
+        }
+        let titles: Vec<(u8, String, String)> = s
+            .files
+            .iter()
+            .enumerate()
+            .filter_map(|(k, f)| {
+                let m = crate::described::Described::cached(&f.text, &f.name, &[]).ok()?;
+                Some((
+                    u8::try_from(k).ok()?,
+                    crate::mechanism::Mechanism::title(&m).to_owned(),
+                    f.name.clone(),
+                ))
+            })
+            .collect();
+        for (k, title, name) in titles {
+            ui.selectable_value(&mut s.robot, RobotKind::File(k), title)
+                .on_hover_text(format!("mechanism file {name}"));
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        let mut open: Option<(&str, &str)> = None;
+        ui.menu_button("Examples", |ui| {
+            for (name, text) in EXAMPLES {
+                let title = text
+                    .lines()
+                    .find_map(|l| l.strip_prefix("name = \""))
+                    .map_or(name, |t| t.trim_end_matches('"'));
+                if ui.button(title).clicked() {
+                    open = Some((name, text));
+                    ui.close();
+                }
+            }
+        })
+        .response
+        .on_hover_text(
+            "mechanisms from the literature written as mechanism files (assets/mechanisms/)",
+        );
+        if let Some((name, text)) = open {
+            let _ = app.open_mechanism(name, text);
+        }
+        if app.runtime.share.host.has_file_picker() {
+            // The browser's file picker: the page reads the file and
+            // hands it to the app (web/index.html).
+            if ui
+                .button("Open file…")
+                .on_hover_text("a mechanism file (TOML); or drop one on the window")
+                .clicked()
+            {
+                app.runtime.share.host.open_file_picker();
+            }
+        }
+        if app.state.settings.current_file().is_some() {
+            let label = if app.runtime.editor.open {
+                "Hide the file"
+            } else {
+                "Edit the file"
+            };
+            if ui.button(label).clicked() {
+                app.runtime.editor.open = !app.runtime.editor.open;
+            }
+        }
+    });
+    #[cfg(not(target_arch = "wasm32"))]
+    ui.horizontal(|ui| {
+        let label = ui.label("File");
+        let r = ui
+            .add(
+                egui::TextEdit::singleline(&mut app.runtime.editor.path)
+                    .hint_text("path to a mechanism file")
+                    .desired_width(150.0),
+            )
+            .labelled_by(label.id);
+        let go = ui.button("Open").clicked()
+            || (r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)));
+        if go && !app.runtime.editor.path.trim().is_empty() {
+            let path = std::path::PathBuf::from(app.runtime.editor.path.trim());
+            match crate::textfile::read_bounded(&path, crate::described::MAX_FILE) {
+                Ok(text) => {
+                    let _ = app.open_mechanism(&path.display().to_string(), &text);
+                }
+                Err(e) => app.add_notice(&format!("⚠ {}: {e}", path.display())),
+            }
+        }
+    });
+}
+
+/// The editor window of the mechanism file shown: its text, the line of
+/// its error marked, re-evaluated as the text changes.
+pub(crate) fn editor(app: &mut ManipulabApp, ctx: &egui::Context) {
+    if !app.runtime.editor.open {
+        return;
+    }
+    let Some(file) = app.state.settings.current_file().cloned() else {
+        app.runtime.editor.open = false;
+        return;
+    };
+    let ed = &mut app.runtime.editor;
+    if ed.of.as_deref() != Some(file.name.as_str()) {
+        ed.of = Some(file.name.clone());
+        ed.draft.clone_from(&file.text);
+        ed.error = None;
+    }
+    let mut open = true;
+    let mut changed = false;
+    let error_at = ed.error.as_ref().and_then(|(_, l)| *l);
+    egui::Window::new(format!("Mechanism file: {}", file.name))
+        .open(&mut open)
+        .default_size([520.0, 560.0])
+        .vscroll(false)
+        .show(ctx, |ui| {
+            let ed = &mut app.runtime.editor;
+            match &ed.error {
+                Some((e, _)) => {
+                    ui.colored_label(egui::Color32::from_rgb(220, 50, 40), format!("⚠ {e}"));
+                    ui.label("The views show the file's last text that compiled.");
+                }
+                None => {
+                    ui.label(
+                        "Compiled: the views show this text. The format: docs/MECHANISM-FILES.md.",
+                    );
+                }
+            }
+            ui.separator();
+            let mut layouter = |ui: &egui::Ui, text: &dyn egui::TextBuffer, wrap: f32| {
+                let mut job = egui::text::LayoutJob::default();
+                let font = egui::TextStyle::Monospace.resolve(ui.style());
+                let color = ui.visuals().text_color();
+                let mark = egui::Color32::from_rgba_unmultiplied(220, 50, 40, 70);
+                for (k, line) in text.as_str().split_inclusive('\n').enumerate() {
+                    let mut format = egui::TextFormat::simple(font.clone(), color);
+                    if error_at == Some(k + 1) {
+                        format.background = mark;
+                    }
+                    job.append(line, 0.0, format);
+                }
+                job.wrap.max_width = wrap;
+                ui.fonts_mut(|f| f.layout_job(job))
+            };
+            let label = ui.label("The file's text (TOML):");
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                let r = ui
+                    .add(
+                        egui::TextEdit::multiline(&mut ed.draft)
+                            .code_editor()
+                            .desired_width(f32::INFINITY)
+                            .desired_rows(30)
+                            .layouter(&mut layouter),
+                    )
+                    .labelled_by(label.id);
+                app.runtime
+                    .harness
+                    .landmarks
+                    .insert("mechanism editor".into(), r.rect);
+                changed = r.changed();
+            });
+        });
+    if changed {
+        let draft = app.runtime.editor.draft.clone();
+        app.runtime.editor.error = match app.state.settings.edit_file(&draft) {
+            Ok(()) => None,
+            Err(e) => {
+                let line = error_line(&e, &file.name);
+                Some((e, line))
+            }
+        };
+        app.refresh();
+    }
+    if !open {
+        app.runtime.editor.open = false;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_examples_compile_and_errors_name_their_line() {
+        for (name, text) in EXAMPLES {
+            assert!(
+                crate::described::Described::from_text(text, name).is_ok(),
+                "{name}"
+            );
+        }
+        assert_eq!(error_line("m.toml:12:3: unknown name", "m.toml"), Some(12));
+        assert_eq!(error_line("m.toml: group: wrong", "m.toml"), None);
+    }
+}
