@@ -44,6 +44,7 @@ pub(crate) struct Editor {
     /// The draft's error, in one line, and its line in the text.
     error: Option<(String, Option<usize>)>,
     /// A path typed in the native "Open" field.
+    #[cfg(not(target_arch = "wasm32"))]
     path: String,
 }
 

@@ -125,7 +125,7 @@ impl ManipulabApp {
                 let p = s.pose();
                 format!(
                     "{} at ({a}, {b}, {c}) = ({}, {}, {})",
-                    s.robot.label(),
+                    s.kind().title(),
                     num(p[0]),
                     num(p[1]),
                     num(p[2])

@@ -30,7 +30,7 @@ pub mod file;
 mod intern;
 pub mod tape;
 
-use compile::{Compiler, clip, line_col};
+use compile::{Compiler, clip};
 use file::{BodySpec, File, ForwardSpec, SpeedSpec};
 use tape::{D3, Tape};
 
@@ -329,22 +329,7 @@ fn parse_cached(text: &str, file_name: &str) -> Result<Arc<File>, FileError> {
 }
 
 fn parse(text: &str, file_name: &str) -> Result<File, FileError> {
-    {
-        let file: File = toml::from_str(text).map_err(|e| {
-            let (line, column) = e
-                .span()
-                .map(|s| line_col(text, s.start))
-                .map_or((None, None), |(l, c)| (Some(l), Some(c)));
-            FileError {
-                file: file_name.to_owned(),
-                line,
-                column,
-                field: None,
-                message: e.message().trim().to_owned(),
-            }
-        })?;
-        Ok(file)
-    }
+    file::read(text, file_name)
 }
 
 impl Described {

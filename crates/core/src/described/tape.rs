@@ -237,9 +237,29 @@ pub fn gradient(d: &D3) -> [f64; 3] {
     [g[0], g[1], g[2]]
 }
 
+/// `v` to four significant digits (a reason's number, not its last bit).
+fn sig4(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    #[allow(clippy::cast_possible_truncation)]
+    let e = v.abs().log10().floor() as i32;
+    if (-3..5).contains(&e) {
+        let decimals = usize::try_from((3 - e).max(0)).unwrap_or(0);
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        }
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
 /// Why an operation has no finite value at its arguments, in words.
 pub fn reason(op: Op, a: f64, b: f64) -> String {
-    use crate::numfmt::short;
+    let short = sig4;
     match op {
         Op::Un(Un::Sqrt, _) => format!("sqrt of a negative number ({})", short(a)),
         Op::Un(Un::Ln, _) => format!("ln of a number that is not positive ({})", short(a)),

@@ -38,11 +38,12 @@ pub enum KinematicsError {
     },
     /// An expression of a described mechanism has no finite value (or
     /// derivative) at this pose: the pose is out of its reach.
-    #[error("pose out of reach: {reason} in '{quantity}' (line {line})")]
+    #[error("pose out of reach: {reason} in {quantity} (line {line})")]
     Undefined {
         /// Why, e.g. "sqrt of a negative number (-0.02)".
         reason: String,
-        /// The quantity, actuator or body whose expression it is.
+        /// The quantity, actuator or body whose expression it is, e.g.
+        /// `quantity 'q1'`.
         quantity: String,
         /// Its line in the file.
         line: usize,
