@@ -93,6 +93,7 @@ impl ManipulabApp {
         serde_json::json!({
             "mode": self.state.mode,
             "robot": self.shown_settings().robot,
+            "mechanism": self.shown_settings().kind().title(),
             "pose": self.shown_settings().pose(),
             "readout": readout,
             "clearance": clearance,

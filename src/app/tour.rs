@@ -9,6 +9,7 @@
 //! { "title": "…",
 //!   "steps": [ { "title": "…", "text": "…",
 //!                "preset": "Table3",
+//!                "mechanism": "3rpr.toml",
 //!                "state": { "mode": "Explore", "settings": { … } },
 //!                "run_plan": false } ] }
 //! ```
@@ -17,7 +18,10 @@
 //! link holds), with any field left out: each step starts from the
 //! defaults (the `preset`'s settings, when it names one) and takes what
 //! the step gives over them, so a step looks the same whichever step came
-//! before. The UI scale is the presenter's and is never taken from a step.
+//! before. `mechanism` opens one of the bundled mechanism files
+//! (assets/mechanisms/, by file name) before the step's state; a state may
+//! also carry a file's whole text in `settings.files`. The UI scale is the
+//! presenter's and is never taken from a step.
 //! `run_plan` starts the step's plan in the background worker when the
 //! step is entered. A misspelt field is an error that names it, not a
 //! silently ignored key.
@@ -77,6 +81,8 @@ struct StepFile {
     text: String,
     #[serde(default)]
     preset: Option<String>,
+    #[serde(default)]
+    mechanism: Option<String>,
     #[serde(default)]
     state: Value,
     #[serde(default)]
@@ -150,6 +156,14 @@ fn step(s: StepFile) -> Result<Step, String> {
         let mut settings = Settings::default();
         p.apply(&mut settings);
         base.settings = settings;
+    }
+    if let Some(name) = &s.mechanism {
+        let examples = super::mechanism_file::EXAMPLES;
+        let (file, text) = examples.iter().find(|(n, _)| n == name).ok_or_else(|| {
+            let names: Vec<&str> = examples.iter().map(|(n, _)| *n).collect();
+            format!("unknown mechanism {name:?} (one of {})", names.join(", "))
+        })?;
+        base.settings.add_file(file, text)?;
     }
     let mut merged = serde_json::to_value(&base).map_err(|e| e.to_string())?;
     match s.state {
@@ -314,6 +328,21 @@ mod tests {
             let model = format!("{:.*}", digits, g.gmi);
             assert!(s.text.contains(&model), "{a}: {model} in {:?}", s.text);
         }
+    }
+
+    #[test]
+    fn a_step_may_open_a_bundled_mechanism_file() {
+        let t = parse(
+            r#"{"steps": [{"title": "a", "text": "x", "mechanism": "3rps.toml", "state": {"settings": {"files": [{"pose": [0.5, 0.1, 0]}]}}}]}"#,
+        )
+        .unwrap();
+        let s = &t.steps[0].state.settings;
+        assert_eq!(s.robot, super::super::model::RobotKind::File(0));
+        assert_eq!(s.pose(), [0.5, 0.1, 0.0]);
+        assert!(s.mechanism().is_ok());
+        let e = parse(r#"{"steps": [{"title": "a", "text": "x", "mechanism": "delta.toml"}]}"#)
+            .unwrap_err();
+        assert!(e.contains("unknown mechanism \"delta.toml\""), "{e}");
     }
 
     #[test]

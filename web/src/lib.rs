@@ -382,6 +382,22 @@ mod entry {
             }
         }
 
+        fn has_file_picker(&self) -> bool {
+            true
+        }
+
+        fn open_file_picker(&self) {
+            // The page's hidden file input (index.html) reads the file and
+            // hands it to `load_mechanism`.
+            if let Some(el) = web_sys::window()
+                .and_then(|w| w.document())
+                .and_then(|d| d.get_element_by_id("mechanism-file"))
+                && let Ok(input) = el.dyn_into::<web_sys::HtmlElement>()
+            {
+                input.click();
+            }
+        }
+
         fn toggle_fullscreen(&self, _ctx: &eframe::egui::Context) {
             let Some(d) = web_sys::window().and_then(|w| w.document()) else {
                 return;
@@ -429,6 +445,9 @@ mod entry {
         static FAULT: std::cell::Cell<Option<u32>> = const { std::cell::Cell::new(None) };
         /// A tour the page fetched (`?tour=URL`), or why it could not.
         static TOUR: RefCell<Option<Result<String, String>>> = const { RefCell::new(None) };
+        /// Mechanism files the page read (a file picked or dropped, or
+        /// `?mechanism=URL`), or why one could not be read.
+        static MECHANISMS: RefCell<Vec<Result<(String, String), String>>> = const { RefCell::new(Vec::new()) };
         /// The app's context, to ask for that frame.
         static CONTEXT: RefCell<Option<eframe::egui::Context>> = const { RefCell::new(None) };
     }
@@ -468,6 +487,21 @@ mod entry {
     #[wasm_bindgen]
     pub fn load_tour(text: String) {
         TOUR.with(|t| *t.borrow_mut() = Some(Ok(text)));
+        wake();
+    }
+
+    /// A mechanism file the page read (its name and text): the app opens
+    /// it on the next frame (docs/MECHANISM-FILES.md).
+    #[wasm_bindgen]
+    pub fn load_mechanism(name: String, text: String) {
+        MECHANISMS.with(|m| m.borrow_mut().push(Ok((name, text))));
+        wake();
+    }
+
+    /// The page could not read a mechanism file: said in the notice line.
+    #[wasm_bindgen]
+    pub fn mechanism_failed(why: String) {
+        MECHANISMS.with(|m| m.borrow_mut().push(Err(why)));
         wake();
     }
 
@@ -750,6 +784,17 @@ mod entry {
                     app.add_notice(&format!("⚠ the tour in this link could not be loaded: {e}"));
                 }
                 None => {}
+            }
+            for m in MECHANISMS.with(|m| std::mem::take(&mut *m.borrow_mut())) {
+                match m {
+                    // A file that cannot be used is said in the notice line.
+                    Ok((name, text)) => {
+                        let _ = app.open_mechanism(&name, &text);
+                    }
+                    Err(e) => {
+                        app.add_notice(&format!("⚠ the mechanism file could not be read: {e}"))
+                    }
+                }
             }
             if let Some(n) = FAULT.with(std::cell::Cell::take) {
                 app.planning_mut().inject_fault(n);

@@ -521,6 +521,7 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     "/tours/bad.json": JSON.stringify({ steps: [] }),
     // 5 MB: read only to its first 1 MB + 1 byte (index.html's bounded reader).
     "/tours/huge.json": " ".repeat(5000000),
+    "/mechanisms/broken.toml": "name = [",
   });
   const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgl2.flags] });
   const errors = [];
@@ -604,6 +605,48 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
       q = await query(page);
       check(want.test(q.notice) && q.tour === null, `${file}: notice ${q.notice}, tour ${JSON.stringify(q.tour)}`);
     }
+    await page.close();
+  });
+
+  // Mechanism files (issue #24): by ?mechanism=URL, the file picker and a
+  // drop; the readouts are the command line's at the same pose; the link
+  // carries the file; a missing or broken one is a notice.
+  await test("webgl2: a mechanism file opens by ?mechanism=URL, the file picker and a drop, with the command line's indices; the link carries it", async () => {
+    const page = await openPage(browser, "mechanism", errors);
+    await load(page, `${own.base}/?mechanism=mechanisms/3rpr.toml`);
+    await waitFor(page, () => window.manipulab_query()?.mechanism?.startsWith("Planar 3-RPR"));
+    let q = await query(page);
+    check(typeof q.readout.m === "number" && q.readout.m > 0, `readout ${JSON.stringify(q.readout)}`);
+    if (fs.existsSync(cli)) {
+      const want = JSON.parse(execFileSync(cli, ["index", "--mechanism", "assets/mechanisms/3rpr.toml", `--pose=${q.pose.join(",")}`, "--json"]));
+      for (const [k, w] of [["m", want.volume], ["mu_min", want.mu_min], ["yoshikawa", want.yoshikawa]]) {
+        check(Math.abs(q.readout[k] - w) <= 1e-12 * Math.abs(w), `${k}: the page's ${q.readout[k]}, the command line's ${w}`);
+      }
+    }
+    // The link the page wrote (#s=…) shows the file without the query.
+    await waitFor(page, () => location.hash.startsWith("#s="));
+    const link = page.url().replace(/\?[^#]*/, "");
+    await load(page, link);
+    await waitFor(page, () => window.manipulab_query()?.mechanism?.startsWith("Planar 3-RPR"));
+    // The file picker.
+    await page.setInputFiles("#mechanism-file", { name: "3rps.toml", mimeType: "text/plain", buffer: fs.readFileSync("assets/mechanisms/3rps.toml") });
+    await waitFor(page, () => window.manipulab_query()?.mechanism?.startsWith("3-RPS"));
+    // A drop on the page.
+    await page.evaluate((text) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([text], "3prs.toml", { type: "text/plain" }));
+      window.dispatchEvent(new DragEvent("drop", { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, fs.readFileSync("assets/mechanisms/3prs.toml", "utf8"));
+    await waitFor(page, () => window.manipulab_query()?.mechanism?.startsWith("3-PRS"));
+    q = await query(page);
+    check(q.readout.m > 0 && Number.isFinite(q.readout.dexterity), `3-PRS readout ${JSON.stringify(q.readout)}`);
+    for (const [file, want] of [["none.toml", /404/], ["broken.toml", /broken.toml:1:/]]) {
+      await load(page, `${own.base}/?mechanism=mechanisms/${file}`);
+      await waitFor(page, () => window.manipulab_query()?.notice);
+      q = await query(page);
+      check(want.test(q.notice), `${file}: notice ${q.notice}`);
+    }
+    await page.screenshot({ path: path.join(out, "mechanism-file.png") });
     await page.close();
   });
 

@@ -178,7 +178,7 @@ enum DrawC {
 }
 
 /// A mechanism described in a file, compiled.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct Described {
     /// This compilation's number ([`TAPES`]).
     id: u64,
@@ -205,6 +205,17 @@ pub struct Described {
     closure: Vec<u32>,
     bodies: Vec<BodyC>,
     draws: Vec<DrawItem>,
+}
+
+impl fmt::Debug for Described {
+    /// Its names, not its tape (which a message has no use for).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Described")
+            .field("id", &self.meta.id)
+            .field("file", &&*self.file_name)
+            .field("params", &self.values)
+            .finish_non_exhaustive()
+    }
 }
 
 /// Read a mechanism file from disk, at most [`MAX_FILE`] bytes (a device
