@@ -337,7 +337,7 @@ mod tests {
         )
         .unwrap();
         let s = &t.steps[0].state.settings;
-        assert_eq!(s.robot, super::super::model::RobotKind::File(0));
+        assert_eq!(s.robot, RobotKind::File(0));
         assert_eq!(s.pose(), [0.5, 0.1, 0.0]);
         assert!(s.mechanism().is_ok());
         let e = parse(r#"{"steps": [{"title": "a", "text": "x", "mechanism": "delta.toml"}]}"#)

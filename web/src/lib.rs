@@ -792,7 +792,7 @@ mod entry {
                         let _ = app.open_mechanism(&name, &text);
                     }
                     Err(e) => {
-                        app.add_notice(&format!("⚠ the mechanism file could not be read: {e}"))
+                        app.add_notice(&format!("⚠ the mechanism file could not be read: {e}"));
                     }
                 }
             }

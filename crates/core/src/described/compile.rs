@@ -152,7 +152,7 @@ impl<'f> Compiler<'f> {
             c.quantities.insert(name.clone(), p);
         }
         for k in 0..3u8 {
-            c.tape.push(Op::Input(k), 0).map_err(|()| c.too_big())?;
+            c.tape.push(Op::Input(k), 0).map_err(|_| c.too_big())?;
         }
         Ok(c)
     }
@@ -289,7 +289,7 @@ impl<'f> Compiler<'f> {
     }
 
     fn push(&mut self, op: Op, origin: u32) -> Result<u32, FileError> {
-        let k = self.tape.push(op, origin).map_err(|()| self.too_big())?;
+        let k = self.tape.push(op, origin).map_err(|_| self.too_big())?;
         if let Some(v) = self.tape.constant(k)
             && !v.is_finite()
         {

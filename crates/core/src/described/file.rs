@@ -289,7 +289,7 @@ impl Reader<'_> {
                 format!("{what} must be a table, not {}", node.get_ref().type_str()),
             ));
         };
-        for (k, _) in map.iter() {
+        for (k, _) in map {
             let key: &str = k.get_ref().as_ref();
             if !known.contains(&key) {
                 return Err(self.at(
@@ -555,7 +555,7 @@ impl Reader<'_> {
             let DeValue::Table(map) = node.get_ref() else {
                 return Err(self.at(&node.span(), "[quantities] must be a table".into()));
             };
-            for (k, v) in map.iter() {
+            for (k, v) in map {
                 let key: &str = k.get_ref().as_ref();
                 quantities.insert(
                     key.to_owned(),

@@ -118,6 +118,10 @@ pub struct Tape {
     dedup: HashMap<Op, u32>,
 }
 
+/// A tape that holds [`MAX_OPS`] operations takes no more.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Full;
+
 /// The largest number of operations a tape may hold.
 pub const MAX_OPS: usize = 1 << 20;
 
@@ -280,8 +284,8 @@ pub fn reason(op: Op, a: f64, b: f64) -> String {
 
 impl Tape {
     /// Append `op` (or find it), folding it when its arguments are
-    /// constants. `Err` when the tape is full.
-    pub fn push(&mut self, op: Op, origin: u32) -> Result<u32, ()> {
+    /// constants. [`Full`] when the tape is.
+    pub fn push(&mut self, op: Op, origin: u32) -> Result<u32, Full> {
         let op = self.simplify(op);
         if let Op::Const(_) | Op::Input(_) = op {
         } else if let Some(v) = self.fold(op) {
@@ -312,14 +316,14 @@ impl Tape {
         }
     }
 
-    fn push_raw(&mut self, op: Op, origin: u32) -> Result<u32, ()> {
+    fn push_raw(&mut self, op: Op, origin: u32) -> Result<u32, Full> {
         if let Some(&k) = self.dedup.get(&op) {
             return Ok(k);
         }
         if self.ops.len() >= MAX_OPS {
-            return Err(());
+            return Err(Full);
         }
-        let k = u32::try_from(self.ops.len()).map_err(|_| ())?;
+        let k = u32::try_from(self.ops.len()).map_err(|_| Full)?;
         self.ops.push(op);
         self.origin.push(origin);
         if let Op::Input(i) = op {
