@@ -184,8 +184,8 @@ fn step(s: StepFile) -> Result<Step, String> {
     })
 }
 
-/// `over` merged into `base`: objects field by field, anything else
-/// replaced.
+/// `over` merged into `base`: objects field by field, arrays of objects
+/// item by item, anything else replaced.
 fn merge(base: &mut Value, over: Value) {
     match (base, over) {
         (Value::Object(b), Value::Object(o)) => {
@@ -195,6 +195,18 @@ fn merge(base: &mut Value, over: Value) {
                     None => {
                         b.insert(k, v);
                     }
+                }
+            }
+        }
+        // Arrays of objects item by item (a step sets the pose of the
+        // mechanism file its `mechanism` opened, and keeps its text).
+        (Value::Array(b), Value::Array(o))
+            if b.iter().chain(&o).all(Value::is_object) && o.len() >= b.len() =>
+        {
+            for (k, v) in o.into_iter().enumerate() {
+                match b.get_mut(k) {
+                    Some(slot) => merge(slot, v),
+                    None => b.push(v),
                 }
             }
         }
