@@ -148,6 +148,29 @@ pub fn check_length(what: &'static str, v: f64, zero_ok: bool) -> Result<(), Inp
     Ok(())
 }
 
+/// A pose: each coordinate finite and within ±[`MAX_POSE`] (m or rad).
+///
+/// # Errors
+/// The first coordinate that is not.
+pub fn check_pose(pose: [f64; 3]) -> Result<(), InputError> {
+    for v in pose {
+        if !v.is_finite() {
+            return Err(InputError::NonFinite {
+                what: "pose coordinate",
+                value: v,
+            });
+        }
+        if v.abs() > MAX_POSE {
+            return Err(InputError::OutOfRange {
+                what: "pose coordinate",
+                value: v,
+                range: "|coordinate| ≤ 1e3 (m or rad)",
+            });
+        }
+    }
+    Ok(())
+}
+
 /// A geometry angle (rad): finite and within ±`MAX_POSE`.
 pub fn check_angle(what: &'static str, v: f64) -> Result<(), InputError> {
     if !v.is_finite() {

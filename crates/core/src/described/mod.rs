@@ -370,7 +370,7 @@ impl Described {
     /// As [`Kinematics::solve`], or a derivative without a finite value.
     pub fn inverse_jacobian(&self, pose: P3) -> Result<Vec<[f64; 3]>, KinematicsError> {
         let solved = self.solve(pose)?;
-        self.rows(&solved)
+        Ok(self.rows(&solved)?.to_vec())
     }
 
     /// The actuator coordinates at `pose` (solved or not), `None` where
@@ -405,7 +405,7 @@ impl Described {
     }
 
     /// The rows `∂q_i/∂x` of every actuator, from a dual pass.
-    fn rows(&self, slots: &[f64]) -> Result<Vec<[f64; 3]>, KinematicsError> {
+    fn rows(&self, slots: &[f64]) -> Result<Rows, KinematicsError> {
         DUAL.with(|cell| {
             let mut d = cell.borrow_mut();
             if d.len() < slots.len() {
@@ -418,7 +418,7 @@ impl Described {
                 *v = D3::from_re(slots[k]).derivative(k);
             }
             self.tape.eval_dual_program(&self.kin_dual, &mut d);
-            let mut rows = Vec::with_capacity(self.actuators.len());
+            let mut rows = Rows::new();
             for a in &self.actuators {
                 let g = tape::gradient(&d[a.coord as usize]);
                 if !d[a.coord as usize].re.is_finite() {
@@ -443,8 +443,8 @@ impl Described {
     }
 
     /// Each group's forward Jacobian columns, from the rows `A`.
-    fn forward_columns(&self, rows: &[[f64; 3]]) -> Result<Vec<P3>, KinematicsError> {
-        let mut cols = vec![[0.0; 3]; rows.len()];
+    fn forward_columns(&self, rows: &[[f64; 3]]) -> Result<Rows, KinematicsError> {
+        let mut cols: Rows = smallvec::smallvec![[0.0; 3]; rows.len()];
         match self.forward {
             ForwardSpec::PerGroup => {
                 for (g, grp) in self.groups.iter().enumerate() {
@@ -618,6 +618,9 @@ impl Described {
 /// A number for each compiled tape, for the buffers that keep its
 /// constants.
 static TAPES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
+/// One row (or column) per actuator, on the stack for up to eight.
+type Rows = SmallVec<[[f64; 3]; 8]>;
 
 thread_local! {
     static KIN: std::cell::RefCell<(u64, Vec<f64>)> = const { std::cell::RefCell::new((0, Vec::new())) };
@@ -1355,23 +1358,7 @@ fn body(
 impl Kinematics for Described {
     type Solved = Vec<f64>;
     fn solve(&self, pose: P3) -> Result<Vec<f64>, KinematicsError> {
-        for v in pose {
-            if !v.is_finite() {
-                return Err(InputError::NonFinite {
-                    what: "pose coordinate",
-                    value: v,
-                }
-                .into());
-            }
-            if v.abs() > crate::error::MAX_POSE {
-                return Err(InputError::OutOfRange {
-                    what: "pose coordinate",
-                    value: v,
-                    range: "|coordinate| ≤ 1e3 (m or rad)",
-                }
-                .into());
-            }
-        }
+        crate::error::check_pose(pose)?;
         // In this thread's buffer, which keeps this tape's constants from
         // one pose to the next: a pose out of reach costs no allocation.
         KIN.with(|cell| {

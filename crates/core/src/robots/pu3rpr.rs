@@ -296,23 +296,7 @@ impl Pu3rpr {
     /// A non-finite coordinate, or [`KinematicsError::OutOfReach`] naming
     /// the first joint outside its limits.
     pub fn inverse_kinematics(&self, x: P3) -> Result<[f64; 4], KinematicsError> {
-        for v in x {
-            if !v.is_finite() {
-                return Err(InputError::NonFinite {
-                    what: "pose coordinate",
-                    value: v,
-                }
-                .into());
-            }
-            if v.abs() > crate::robots::MAX_POSE {
-                return Err(InputError::OutOfRange {
-                    what: "pose coordinate",
-                    value: v,
-                    range: "|coordinate| ≤ 1e3 (m or rad)",
-                }
-                .into());
-            }
-        }
+        crate::error::check_pose(x)?;
         let l = self.joints(x);
         self.check_joints(&l)?;
         Ok(l)

@@ -280,23 +280,7 @@ impl Rpc3 {
     /// A non-finite coordinate, or [`KinematicsError::OutOfReach`] naming the
     /// first leg outside `[d_min, d_max]`.
     pub fn inverse_kinematics(&self, p: P3) -> Result<[Leg; 3], KinematicsError> {
-        for v in p {
-            if !v.is_finite() {
-                return Err(InputError::NonFinite {
-                    what: "pose coordinate",
-                    value: v,
-                }
-                .into());
-            }
-            if v.abs() > crate::robots::MAX_POSE {
-                return Err(InputError::OutOfRange {
-                    what: "pose coordinate",
-                    value: v,
-                    range: "|coordinate| ≤ 1e3 (m or rad)",
-                }
-                .into());
-            }
-        }
+        crate::error::check_pose(p)?;
         let legs = self.legs(p);
         let g = &self.geometry;
         for (i, l) in legs.iter().enumerate() {
