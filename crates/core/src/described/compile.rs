@@ -6,7 +6,7 @@ use std::collections::HashMap;
 
 use super::FileError;
 use super::expr::{self, BinOp, Kind, Node};
-use super::file::{Ex, ExprText};
+use super::file::{Ex, ExprText, clip, line_col};
 use super::tape::{Bin, Op, Tape, Un};
 use crate::interference::BodySizes;
 
@@ -696,22 +696,4 @@ pub fn is_identifier(s: &str) -> bool {
     matches!(chars.next(), Some(c) if c.is_alphabetic() || c == '_')
         && chars.all(|c| c.is_alphanumeric() || c == '_')
         && s.len() <= 64
-}
-
-/// At most 40 characters of `s`, for messages.
-pub fn clip(s: &str) -> String {
-    s.chars().take(40).collect()
-}
-
-/// The 1-based line and column (in characters) of byte `offset`.
-pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let mut start = offset;
-    while start > 0 && !text.is_char_boundary(start) {
-        start -= 1;
-    }
-    let before = &text[..start];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, col)
 }

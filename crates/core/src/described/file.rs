@@ -238,7 +238,8 @@ pub struct DrawSpec {
 /// A value of the tree with its place.
 type Node<'i> = Spanned<DeValue<'i>>;
 
-fn clip(s: &str) -> String {
+/// At most 40 characters of `s`, for messages.
+pub fn clip(s: &str) -> String {
     s.chars().take(40).collect()
 }
 
@@ -266,7 +267,7 @@ impl<'t, 'i> Table<'t, 'i> {
 
 impl Reader<'_> {
     fn at(&self, span: &Range<usize>, message: String) -> FileError {
-        let (line, column) = super::compile::line_col(self.text, span.start);
+        let (line, column) = line_col(self.text, span.start);
         FileError {
             file: self.name.to_owned(),
             line: Some(line),
@@ -772,7 +773,7 @@ pub fn read(text: &str, name: &str) -> Result<File, FileError> {
     let root = DeTable::parse(text).map_err(|e| {
         let (line, column) = e
             .span()
-            .map(|s| super::compile::line_col(text, s.start))
+            .map(|s| line_col(text, s.start))
             .map_or((None, None), |(l, c)| (Some(l), Some(c)));
         FileError {
             file: name.to_owned(),
@@ -785,4 +786,17 @@ pub fn read(text: &str, name: &str) -> Result<File, FileError> {
     let span = root.span();
     let node = Spanned::new(span, DeValue::Table(root.into_inner()));
     Reader { text, name }.file(&node)
+}
+
+/// The 1-based line and column (in characters) of byte `offset`.
+pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let mut start = offset;
+    while start > 0 && !text.is_char_boundary(start) {
+        start -= 1;
+    }
+    let before = &text[..start];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
 }

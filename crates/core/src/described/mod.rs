@@ -30,7 +30,8 @@ pub mod file;
 mod intern;
 pub mod tape;
 
-use compile::{Compiler, clip};
+use compile::Compiler;
+use file::clip;
 use file::{BodySpec, File, ForwardSpec, SpeedSpec};
 use tape::{D3, Tape};
 
