@@ -613,8 +613,17 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
   // carries the file; a missing or broken one is a notice.
   await test("webgl2: a mechanism file opens by ?mechanism=URL, the file picker and a drop, with the command line's indices; the link carries it", async () => {
     const page = await openPage(browser, "mechanism", errors);
+    // A wait that says where the page stood when it timed out.
+    const until = async (what, fn) => {
+      try {
+        await waitFor(page, fn, undefined, 30000);
+      } catch {
+        const q = await query(page);
+        throw new Error(`${what}: mode ${q?.mode}, mechanism ${q?.mechanism}, notice ${q?.notice}, tour ${JSON.stringify(q?.tour)}, url ${page.url().slice(0, 120)}`);
+      }
+    };
     await load(page, `${own.base}/?mechanism=mechanisms/3rpr.toml`);
-    await waitFor(page, () => window.manipulab_query()?.mechanism?.startsWith("Planar 3-RPR"));
+    await until("?mechanism=", () => window.manipulab_query()?.mechanism?.startsWith("Planar 3-RPR"));
     let q = await query(page);
     check(typeof q.readout.m === "number" && q.readout.m > 0, `readout ${JSON.stringify(q.readout)}`);
     if (fs.existsSync(cli)) {
@@ -624,20 +633,22 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
       }
     }
     // The link the page wrote (#s=…) shows the file without the query.
-    await waitFor(page, () => location.hash.startsWith("#s="));
+    // The link is rewritten a moment after a change: wait for the one
+    // that holds the file.
+    await until("the link", () => location.hash.startsWith("#s=") && decodeURIComponent(location.hash).includes("3rpr.toml"));
     const link = page.url().replace(/\?[^#]*/, "");
     await load(page, link);
-    await waitFor(page, () => window.manipulab_query()?.mechanism?.startsWith("Planar 3-RPR"));
+    await until("the link's state", () => window.manipulab_query()?.mechanism?.startsWith("Planar 3-RPR"));
     // The file picker.
     await page.setInputFiles("#mechanism-file", { name: "3rps.toml", mimeType: "text/plain", buffer: fs.readFileSync("assets/mechanisms/3rps.toml") });
-    await waitFor(page, () => window.manipulab_query()?.mechanism?.startsWith("3-RPS"));
+    await until("the file picker", () => window.manipulab_query()?.mechanism?.startsWith("3-RPS"));
     // A drop on the page.
     await page.evaluate((text) => {
       const dt = new DataTransfer();
       dt.items.add(new File([text], "3prs.toml", { type: "text/plain" }));
       window.dispatchEvent(new DragEvent("drop", { dataTransfer: dt, bubbles: true, cancelable: true }));
     }, fs.readFileSync("assets/mechanisms/3prs.toml", "utf8"));
-    await waitFor(page, () => window.manipulab_query()?.mechanism?.startsWith("3-PRS"));
+    await until("the drop", () => window.manipulab_query()?.mechanism?.startsWith("3-PRS"));
     q = await query(page);
     check(q.readout.m > 0 && Number.isFinite(q.readout.dexterity), `3-PRS readout ${JSON.stringify(q.readout)}`);
     for (const [file, want] of [["none.toml", /404/], ["broken.toml", /broken.toml:1:/]]) {
