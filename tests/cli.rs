@@ -1025,6 +1025,61 @@ fn a_mechanism_file_runs_through_index_gmi_and_the_atlas() {
     assert_eq!(v["units"]["volume"], "m^2·rad/s^3");
 }
 
+/// A file whose task rows mix units measures a part with `--index`, as
+/// the PU-3RPR does: a one-sample GMI is that part's measure at the pose,
+/// and the atlas takes it too.
+#[test]
+fn a_mechanism_files_part_is_measured_with_index() {
+    let rpr = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/mechanisms/3rpr.toml");
+    let at = json(&[
+        "index",
+        "--mechanism",
+        rpr,
+        "--pose",
+        "0.05,0,0.2",
+        "--json",
+    ]);
+    for (part, want) in [
+        ("axial", &at["axial"]["volume"]),
+        ("angular", &at["angular"]["volume"]),
+        ("volume", &at["volume"]),
+    ] {
+        let g = json(&[
+            "gmi",
+            "--mechanism",
+            rpr,
+            "--index",
+            part,
+            "--workspace=0.05,0.05,0,0,0.2,0.2",
+            "--grid",
+            "1,1,1",
+            "--json",
+        ]);
+        let (x, y) = (g["gmi"].as_f64().unwrap(), want.as_f64().unwrap());
+        assert!((x - y).abs() <= 1e-12 * y, "{part}: {x} vs {y}");
+    }
+    let a = json(&[
+        "atlas",
+        "--mechanism",
+        rpr,
+        "--index",
+        "axial",
+        "--vary",
+        "r_b=0.1:0.2:2",
+        "--vary",
+        "rho_max=0.7:0.8:2",
+        "--grid",
+        "2,2,2",
+        "--json",
+    ]);
+    assert_eq!(a["cells"].as_array().map(Vec::len), Some(4), "{a:#}");
+    let plain = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/mechanisms/rpc3.toml");
+    assert_one_line_errors(&[(
+        &["gmi", "--mechanism", plain, "--index", "axial"],
+        "--index applies to mechanisms whose task rows mix units",
+    )]);
+}
+
 #[test]
 fn bad_mechanism_files_are_one_line() {
     let dir = std::env::temp_dir().join(format!("manipulab-cli-mech-{}", std::process::id()));

@@ -64,7 +64,12 @@ impl Common {
         if let Some(path) = &self.mechanism {
             let m = manipulab_core::described::load(path)
                 .map_err(|e| usage(&format!("--mechanism: {e}")))?;
-            return Ok(Box::new(m));
+            return Ok(Box::new(match index {
+                Some(part) => m
+                    .with_part(&part.to_string())
+                    .map_err(|e| usage(&format!("--index: {e}")))?,
+                None => m,
+            }));
         }
         let mut value = serde_json::json!({ "actuation": self.actuation });
         if let Some(part) = index {

@@ -52,7 +52,7 @@ pub(super) fn robot_flags(
     }
     if index && design.get("part").is_none() {
         return Err(usage(
-            &"--index applies to --robot pu3rpr only (the 3-RPC's m is its polytope's volume)",
+            &"--index applies to mechanisms whose task rows mix units (--robot pu3rpr, or a mechanism file with [[part]]s); the 3-RPC's m is its polytope's volume",
         ));
     }
     Ok(())

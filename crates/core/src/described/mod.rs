@@ -107,6 +107,8 @@ struct Meta {
     labels: &'static [(&'static str, &'static str)],
     known: &'static str,
     parts: &'static [Part],
+    /// `volume` and the parts' names, for messages.
+    part_names: &'static str,
     sizes: &'static [&'static str],
     pairs: &'static [(u8, u8)],
     groups: &'static [&'static str],
@@ -187,6 +189,9 @@ pub struct Described {
     text: Arc<str>,
     file_name: Arc<str>,
     values: Vec<f64>,
+    /// The part `m` measures (an index into its parts), or the whole
+    /// polytope.
+    measured: Option<usize>,
     speed_params: Vec<Option<Range<usize>>>,
     workspace: Workspace,
     tape: Arc<Tape>,
@@ -345,6 +350,28 @@ fn parse(text: &str, file_name: &str) -> Result<File, FileError> {
 }
 
 impl Described {
+    /// The same mechanism measuring its part `name` (`volume`: the whole
+    /// polytope), as the PU-3RPR's `--index` (sec. 3.3).
+    ///
+    /// # Errors
+    /// A mechanism without that part, in words with its parts.
+    pub fn with_part(mut self, name: &str) -> Result<Self, InputError> {
+        if name == "volume" {
+            self.measured = None;
+            return Ok(self);
+        }
+        match self.meta.parts.iter().position(|p| p.name == name) {
+            Some(k) => {
+                self.measured = Some(k);
+                Ok(self)
+            }
+            None => Err(InputError::UnknownParameter {
+                name: clip(name),
+                known: self.meta.part_names,
+            }),
+        }
+    }
+
     /// The file's text.
     pub fn text(&self) -> &str {
         &self.text
@@ -1223,6 +1250,12 @@ fn build(
         params: intern::slice(param_names),
         labels: intern::slice(labels),
         known,
+        part_names: intern::str(
+            &std::iter::once("volume")
+                .chain(parts.iter().map(|p| p.name))
+                .collect::<Vec<_>>()
+                .join(", "),
+        ),
         parts: intern::slice(parts),
         sizes: intern::slice(sizes),
         pairs: intern::slice(pairs),
@@ -1237,6 +1270,7 @@ fn build(
         text: Arc::from(text),
         file_name: Arc::from(file_name),
         values: params.iter().map(|(_, v)| *v).collect(),
+        measured: None,
         speed_params,
         workspace,
         tape: Arc::new(tape),
@@ -1473,7 +1507,10 @@ impl Mechanism for Described {
         self.meta.title
     }
     fn describe(&self, polytope: PolytopeKind) -> String {
-        format!("{}, {polytope} polytope", self.meta.title)
+        match self.measured_part() {
+            Some(p) => format!("{}, {} index, {polytope} polytope", self.meta.title, p.name),
+            None => format!("{}, {polytope} polytope", self.meta.title),
+        }
     }
     fn pose_text(&self, pose: P3) -> String {
         let coords: Vec<String> = self
@@ -1561,6 +1598,12 @@ impl Mechanism for Described {
     }
     fn parts(&self) -> &'static [Part] {
         self.meta.parts
+    }
+    fn measured_part(&self) -> Option<&'static Part> {
+        self.measured.and_then(|k| self.meta.parts.get(k))
+    }
+    fn variant(&self) -> Option<String> {
+        self.measured_part().map(|p| format!("{} index", p.name))
     }
     fn body_sizes(&self) -> &'static [&'static str] {
         self.meta.sizes
@@ -1671,13 +1714,19 @@ impl Described {
         for (n, v) in self.meta.params.iter().zip(values) {
             params.insert((*n).to_owned(), serde_json::json!(v));
         }
+        let mut value = serde_json::json!({
+            "name": &*self.file_name,
+            "text": &*self.text,
+            "params": params,
+        });
+        // A mechanism with parts names the one `m` measures (as the
+        // PU-3RPR's design does).
+        if !self.meta.parts.is_empty() {
+            value["part"] = serde_json::json!(self.measured_part().map_or("volume", |p| p.name));
+        }
         Design {
             id: DESIGN_ID.to_owned(),
-            value: serde_json::json!({
-                "name": &*self.file_name,
-                "text": &*self.text,
-                "params": params,
-            }),
+            value,
         }
     }
 }
@@ -1710,7 +1759,14 @@ pub fn from_design(value: &serde_json::Value) -> Result<Box<dyn Mechanism>, Inpu
             values.push((k.as_str(), x));
         }
     }
-    Ok(Box::new(Described::with_values(text, name, &values)?))
+    let m = Described::with_values(text, name, &values)?;
+    Ok(Box::new(match value.get("part") {
+        None => m,
+        Some(p) => m.with_part(
+            p.as_str()
+                .ok_or(InputError::Unsupported("a mechanism file's part is a name"))?,
+        )?,
+    }))
 }
 
 #[cfg(test)]

@@ -520,3 +520,22 @@ fn undefined_poses_are_out_of_reach_with_their_reason() {
         assert!(m.joints(at).iter().all(|v| v.is_finite()));
     }
 }
+
+/// A part of a file's task space measured, as the PU-3RPR's `--index`:
+/// its design carries it, and an unknown part names the known ones.
+#[test]
+fn a_part_is_measured_and_carried_by_the_design() {
+    let m = asset("3rpr.toml").with_part("axial").unwrap();
+    assert_eq!(m.measured_part().map(|p| p.name), Some("axial"));
+    let d = m.design();
+    assert_eq!(d.value["part"], "axial");
+    let back = d.build().unwrap();
+    assert_eq!(back.measured_part().map(|p| p.rows), Some(&[0usize, 1][..]));
+    let e = asset("3rpr.toml")
+        .with_part("radial")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("volume, axial, angular"), "{e}");
+    // Without parts, the design names none.
+    assert!(asset("rpc3.toml").design().value.get("part").is_none());
+}
