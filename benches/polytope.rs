@@ -1,11 +1,14 @@
 //! Polytope benchmarks: the full mixed polytope of a 3×6 Jacobian.
+//!
+//! `scripts/bench-kernels` runs these beside pycapacity on the same
+//! Jacobian (written to `$MANIPULAB_BENCH_JACOBIAN` when it is set).
 #![allow(missing_docs, clippy::expect_used)]
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use manipulab::PolytopeKind;
-use manipulab::polytope::Zonotope;
+use manipulab::polytope::{Boundary, Zonotope};
 use manipulab::robots::rpc3::{Actuation, Rpc3};
 use nalgebra::DMatrix;
 
@@ -19,20 +22,46 @@ fn mixed_jacobian() -> (DMatrix<f64>, Vec<manipulab::Limit>) {
     (j, a.default_limits())
 }
 
+/// The Jacobian and limits as JSON, for the comparison with pycapacity.
+fn write_jacobian(j: &DMatrix<f64>, lim: &[manipulab::Limit]) {
+    let Some(path) = std::env::var_os("MANIPULAB_BENCH_JACOBIAN") else {
+        return;
+    };
+    let rows: Vec<Vec<f64>> = (0..j.nrows())
+        .map(|r| (0..j.ncols()).map(|c| j[(r, c)]).collect())
+        .collect();
+    let z = Zonotope::from_jacobian(j, lim).expect("valid");
+    let s = z.summary();
+    let text = serde_json::json!({
+        "jacobian": rows,
+        "dq_min": lim.iter().map(|l| l.min).collect::<Vec<_>>(),
+        "dq_max": lim.iter().map(|l| l.max).collect::<Vec<_>>(),
+        "volume": s.volume,
+        "vertices": s.vertices,
+        "facets": s.facets,
+    });
+    std::fs::write(path, text.to_string()).expect("write the Jacobian");
+}
+
 fn polytope(c: &mut Criterion) {
     let (j, lim) = mixed_jacobian();
-    c.bench_function("mixed_3x6/summary (volume, facets, μmin, μmax)", |b| {
+    write_jacobian(&j, &lim);
+    let mut g = c.benchmark_group("mixed_3x6");
+    // From the Jacobian: the zonotope built, then volume, facets, μmin, μmax.
+    g.bench_function("summary", |b| {
         b.iter(|| Zonotope::from_jacobian(black_box(&j), black_box(&lim)).map(|z| z.summary()));
     });
     let z = Zonotope::from_jacobian(&j, &lim).expect("valid");
-    c.bench_function("mixed_3x6/volume", |b| b.iter(|| black_box(&z).volume()));
-    c.bench_function(
-        "mixed_3x6/boundary (vertices with signs, facet polygons)",
-        |b| {
-            b.iter(|| black_box(&z).boundary());
-        },
-    );
-    c.bench_function("mixed_3x6/mesh", |b| b.iter(|| black_box(&z).mesh()));
+    g.bench_function("volume", |b| b.iter(|| black_box(&z).volume()));
+    // Vertices with their actuator signs and facet polygons, a new boundary.
+    g.bench_function("boundary", |b| b.iter(|| black_box(&z).boundary()));
+    // The same into the caller's buffers (the renderer's and a sweep's way).
+    let mut out = Boundary::default();
+    g.bench_function("boundary_into", |b| {
+        b.iter(|| black_box(&z).boundary_into(black_box(&mut out)));
+    });
+    g.bench_function("mesh", |b| b.iter(|| black_box(&z).mesh()));
+    g.finish();
     let r = Rpc3::default();
     let a = Actuation::Mixed;
     let l = a.default_limits();

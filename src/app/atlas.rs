@@ -163,10 +163,22 @@ pub enum AtlasStatus {
     Failed(String),
 }
 
+/// One worker task of a run: its handle, the cells it computes, how many
+/// it has done, and whether it has finished.
+struct Shard {
+    handle: TaskHandle,
+    range: [usize; 2],
+    done: usize,
+    finished: bool,
+}
+
 /// A run of the atlas and its results.
 pub struct AtlasRun {
     client: SharedClient,
-    task: Option<TaskHandle>,
+    /// One task per shard of the cells: one natively (the worker thread
+    /// spreads the cells over the cores), one per core in the browser
+    /// (Web Workers share no memory, so each takes a range of cells).
+    shards: Vec<Shard>,
     /// The job running or last run.
     pub job: Option<AtlasJob>,
     /// One slot per design (the first parameter varies fastest).
@@ -186,7 +198,7 @@ impl Default for AtlasRun {
     fn default() -> Self {
         Self {
             client: SharedClient::default(),
-            task: None,
+            shards: Vec::new(),
             job: None,
             cells: Vec::new(),
             done: 0,
@@ -221,57 +233,107 @@ impl AtlasRun {
         self.status = AtlasStatus::Running;
         self.started = Some(Instant::now());
         self.revision += 1;
-        self.job = Some(job.clone());
-        let task = self
-            .client
-            .borrow_mut()
-            .start(ctx, self.task, |id| AtlasTask { id, job }.into());
-        self.task = Some(task);
+        let cells = job.cells();
+        let mut client = self.client.borrow_mut();
+        let n = client.parallelism().clamp(1, cells.max(1));
+        let old = std::mem::take(&mut self.shards);
+        for k in 0..n {
+            let range = AtlasTask::shard_range(cells, k, n);
+            let mut task = AtlasTask::new(0, job.clone());
+            task.shard = (n > 1).then_some(range);
+            let replacing = old.get(k).map(|s| s.handle);
+            let handle = client.start(ctx, replacing, |id| {
+                task.id = id;
+                task.into()
+            });
+            self.shards.push(Shard {
+                handle,
+                range,
+                done: 0,
+                finished: false,
+            });
+        }
+        for s in old.iter().skip(n) {
+            client.send(s.handle, Request::Stop);
+        }
+        self.job = Some(job);
         Ok(())
     }
 
     /// Stop the run; the cells so far stay.
     pub fn cancel(&mut self) {
         if self.is_running() {
-            if let Some(t) = self.task {
-                self.client.borrow_mut().send(t, Request::Stop);
+            let mut client = self.client.borrow_mut();
+            for s in &self.shards {
+                client.send(s.handle, Request::Stop);
             }
             self.status = AtlasStatus::Cancelled;
         }
     }
 
-    /// Take the worker's events (those of an older run are ignored).
+    /// How many workers share the run (for the status line).
+    pub fn workers(&self) -> usize {
+        self.shards.len()
+    }
+
+    /// Take the workers' events (those of an older run are ignored). The
+    /// run is finished when every shard is; a shard that fails stops the
+    /// others.
     pub fn poll(&mut self) {
-        let Some(t) = self.task else { return };
-        let events = self.client.borrow_mut().events(t);
-        for e in events {
-            if e.id() != t.id() {
-                continue;
-            }
-            match e {
-                Event::AtlasProgress { done, cells, .. } => {
-                    for (i, c) in cells {
-                        if let Some(slot) = self.cells.get_mut(i) {
-                            *slot = Some(c);
+        let mut failed = None;
+        for k in 0..self.shards.len() {
+            let h = self.shards[k].handle;
+            let events = self.client.borrow_mut().events(h);
+            for e in events {
+                if e.id() != h.id() {
+                    continue;
+                }
+                let shard = &mut self.shards[k];
+                match e {
+                    Event::AtlasProgress { done, cells, .. } => {
+                        for (i, c) in cells {
+                            if let Some(slot) = self.cells.get_mut(i) {
+                                *slot = Some(c);
+                            }
                         }
+                        shard.done = done;
+                        self.revision += 1;
                     }
-                    self.done = done;
-                    self.revision += 1;
+                    Event::AtlasFinished { atlas, .. } => {
+                        for (i, c) in (shard.range[0]..).zip(atlas.cells) {
+                            if let Some(slot) = self.cells.get_mut(i) {
+                                *slot = Some(c);
+                            }
+                        }
+                        shard.done = shard.range[1] - shard.range[0];
+                        shard.finished = true;
+                        self.revision += 1;
+                    }
+                    Event::Failed { error, .. } => failed = Some(error),
+                    Event::Stopped { .. } if self.status == AtlasStatus::Running => {
+                        self.status = AtlasStatus::Cancelled;
+                    }
+                    _ => {}
                 }
-                Event::AtlasFinished { atlas, .. } => {
-                    self.cells = atlas.cells.into_iter().map(Some).collect();
-                    self.done = self.cells.len();
-                    self.best = atlas.best;
-                    self.revision += 1;
-                    let ms = self
-                        .started
-                        .map_or(0.0, |t| t.elapsed().as_secs_f64() * 1e3);
-                    self.status = AtlasStatus::Finished(ms);
-                }
-                Event::Failed { error, .. } => self.status = AtlasStatus::Failed(error),
-                Event::Stopped { .. } => self.status = AtlasStatus::Cancelled,
-                _ => {}
             }
+        }
+        self.done = self.shards.iter().map(|s| s.done).sum();
+        if let Some(error) = failed {
+            let mut client = self.client.borrow_mut();
+            for s in self.shards.iter().filter(|s| !s.finished) {
+                client.send(s.handle, Request::Stop);
+            }
+            self.status = AtlasStatus::Failed(error);
+            return;
+        }
+        let all_in = !self.shards.is_empty() && self.shards.iter().all(|s| s.finished);
+        if all_in && self.status == AtlasStatus::Running {
+            let cells: Option<Vec<Cell>> = self.cells.iter().cloned().collect();
+            self.best = cells.as_deref().and_then(AtlasJob::best_of);
+            let ms = self
+                .started
+                .map_or(0.0, |t| t.elapsed().as_secs_f64() * 1e3);
+            self.status = AtlasStatus::Finished(ms);
         }
     }
 
@@ -469,7 +531,10 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
         );
         ui.label(match &app.atlas.status {
             AtlasStatus::Idle => format!("{poses} pose evaluations"),
-            AtlasStatus::Running => "running in the background worker".to_owned(),
+            AtlasStatus::Running => match app.atlas.workers() {
+                0 | 1 => "running in the background worker".to_owned(),
+                n => format!("running in {n} background workers"),
+            },
             AtlasStatus::Finished(ms) => format!("done in {} s", num(ms / 1e3)),
             AtlasStatus::Cancelled => "cancelled".to_owned(),
             AtlasStatus::Failed(e) => format!("⚠ {e}"),

@@ -78,6 +78,8 @@ impl ManipulabApp {
             },
             "done": a.done,
             "total": a.cells.len(),
+            // Workers sharing the run (one per core in the browser).
+            "workers": a.workers(),
             "best": a.best,
             // The first cells, for the browser test (a small atlas fits).
             "cells": a.cells.iter().take(64).collect::<Vec<_>>(),

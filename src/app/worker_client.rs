@@ -109,6 +109,7 @@ pub struct WorkerClient {
     factory: Option<Factory>,
     slots: Vec<Slot>,
     last_id: u64,
+    parallelism: usize,
 }
 
 impl WorkerClient {
@@ -124,6 +125,19 @@ impl WorkerClient {
         factory: impl FnMut(&egui::Context) -> Box<dyn WorkerBackend> + 'static,
     ) {
         self.factory = Some(Box::new(factory));
+    }
+
+    /// How many backends one divisible job (an atlas) should be shared
+    /// among: 1 unless set (a native worker thread spreads its work over
+    /// the cores itself; the browser's Web Workers each run on one).
+    pub fn parallelism(&self) -> usize {
+        self.parallelism.max(1)
+    }
+
+    /// Share divisible jobs among `n` backends from now on (the web
+    /// crate: the browser's core count, bounded).
+    pub fn set_parallelism(&mut self, n: usize) {
+        self.parallelism = n.max(1);
     }
 
     /// Start the task `make` builds from its id: where `replacing` runs
@@ -330,11 +344,7 @@ mod tests {
         setup.vary[0].count = 2;
         setup.vary[1].count = 2;
         setup.grid = [2, 2, 2];
-        crate::worker::AtlasTask {
-            id,
-            job: setup.job(&Settings::default()),
-        }
-        .into()
+        crate::worker::AtlasTask::new(id, setup.job(&Settings::default())).into()
     }
 
     /// Events of `h` until its task is done (bounded).

@@ -746,10 +746,16 @@ mod entry {
         );
         app.set_host(Box::new(WebHost));
         // Each backend of the worker client is a Web Worker: a plan and an
-        // atlas run side by side, each in its own.
-        app.worker()
-            .borrow_mut()
-            .set_factory(|_| Box::new(WebWorkerBackend::new()));
+        // atlas run side by side, each in its own, and an atlas's cells
+        // are shared among one Web Worker per core (at most 8).
+        let cores = web_sys::window()
+            .map(|w| w.navigator().hardware_concurrency())
+            .filter(|n| n.is_finite() && *n >= 1.0)
+            .map_or(1, |n| n.min(8.0) as usize);
+        let mut client = app.worker().borrow_mut();
+        client.set_factory(|_| Box::new(WebWorkerBackend::new()));
+        client.set_parallelism(cores);
+        drop(client);
         match state_from_url() {
             Some(Ok(p)) => app.apply_state(p),
             Some(Err(e)) => app.add_notice(&format!(

@@ -313,11 +313,15 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
       if (fs.existsSync(cli)) {
         const want = JSON.parse(execFileSync(cli, ["atlas", "--vary", "r_b=0.15:0.25:3", "--vary", "r_a=0.45:0.55:2",
           "--grid", "5,5,5", "--json"]));
-        for (const k of [0, 4]) {
+        // Every cell, whichever Web Worker of the pool computed it.
+        let same = 0;
+        for (let k = 0; k < 6; k++) {
           const a = q.atlas.cells[k].gmi, b = want.cells[k].gmi;
           check(Math.abs(a - b) <= 1e-12 * Math.abs(b), `cell ${k}: GMI ${a} in the browser, ${b} on the command line`);
+          same += a === b ? 1 : 0;
         }
         check(q.atlas.best === want.best, `best ${q.atlas.best} vs ${want.best}`);
+        console.log(`        ${q.atlas.workers} Web Workers; ${same} of 6 cells equal to the last bit`);
       }
       await sleep(500);
       await page.screenshot({ path: path.join(out, `${mode}-atlas.png`) });
@@ -326,8 +330,10 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     await test(`${mode}: the 21 × 21 atlas over 11³ poses in the Web Worker (time recorded)`, async () => {
       const q = await runAtlas(page, "?atlas21", { open: true }, 300000);
       check(q.atlas.total === 441, `atlas of ${q.atlas.total} cells`);
-      fs.writeFileSync(path.join(out, "atlas-time.json"), JSON.stringify({ cells: 441, poses: 441 * 1331, wall_ms: q.atlas.wall_ms }));
-      console.log(`        the 21 × 21 atlas took ${(q.atlas.wall_ms / 1000).toFixed(2)} s in the Web Worker`);
+      const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+      check(q.atlas.workers === Math.min(8, cores), `${q.atlas.workers} Web Workers for ${cores} cores`);
+      fs.writeFileSync(path.join(out, "atlas-time.json"), JSON.stringify({ cells: 441, poses: 441 * 1331, workers: q.atlas.workers, wall_ms: q.atlas.wall_ms }));
+      console.log(`        the 21 × 21 atlas took ${(q.atlas.wall_ms / 1000).toFixed(2)} s in ${q.atlas.workers} Web Workers`);
       await page.screenshot({ path: path.join(out, `${mode}-atlas21.png`) });
     });
   }

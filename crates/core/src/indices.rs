@@ -233,7 +233,7 @@ impl VelocityModel {
     /// The groups' zonotopes and their sum, each built once.
     pub fn sum_polytopes(&self) -> Result<SumPolytopes, PolytopeError> {
         let groups = self.group_zonotopes()?;
-        let mut mixed = Zonotope::new(self.dim(), [0.0; 3], Vec::new())?;
+        let mut mixed = Zonotope::new(self.dim(), [0.0; 3], crate::polytope::Generators::new())?;
         for z in &groups {
             mixed = mixed.minkowski_sum(z)?;
         }

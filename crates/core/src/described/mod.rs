@@ -1444,7 +1444,7 @@ impl Kinematics for Described {
         let rows = self.rows(solved)?;
         let cols = self.forward_columns(&rows)?;
         let mut center = [0.0; 3];
-        let mut generators = Vec::with_capacity(cols.len());
+        let mut generators = crate::polytope::Generators::with_capacity(cols.len());
         for grp in &self.groups {
             let mut c = [0.0; 3];
             for k in grp.members.clone() {

@@ -431,6 +431,9 @@ impl<'a> Measure<'a> {
 }
 
 /// The polytope `m` is measured on.
+// Made and taken apart at every pose, on the stack: a box would be an
+// allocation per pose (the zonotope holds its generators inline).
+#[allow(clippy::large_enum_variant)]
 enum Measured {
     Zonotope(Zonotope),
     Slabs(SlabPolytope),

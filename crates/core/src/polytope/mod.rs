@@ -13,13 +13,17 @@
 //! Points are `[f64; 3]`; in 1-D and 2-D the unused trailing coordinates are
 //! zero. Task units are those of the Jacobian's rows (m/s for the 3-RPC).
 
+#[cfg(test)]
+mod golden;
 mod halfspace;
 mod mesh;
 mod zonotope;
 
 pub use halfspace::{SlabExit, SlabPolytope};
 pub use mesh::Mesh;
-pub use zonotope::{Bound, Boundary, Facet, RayExit, Vertex, Zonotope};
+pub use zonotope::{
+    Bound, Boundary, Facet, FacetLoop, Generators, RayExit, Signs, Vertex, Zonotope,
+};
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

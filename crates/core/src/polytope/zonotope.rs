@@ -1,7 +1,5 @@
 //! Zonotopes: `Z = { c + Σ_k t_k g_k : t_k ∈ [−1, 1] }`.
 
-use std::collections::HashMap;
-
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use smallvec::SmallVec;
@@ -9,6 +7,21 @@ use smallvec::SmallVec;
 use super::{P3, PolytopeError, PolytopeIndices, REL_TOL, add, cross, dot, norm, scale, sub};
 use crate::error::InputError;
 use crate::limits::Limit;
+
+/// How many generators (actuators) live on the stack before the heap: the
+/// built-ins have at most 6, the example files at most 7.
+const INLINE: usize = 12;
+
+/// A zonotope's generators: on the stack up to 12, so that building and
+/// measuring a polytope per pose allocates nothing.
+pub type Generators = SmallVec<[P3; INLINE]>;
+
+/// A vertex's sign vector, one entry per generator: on the stack up to 12.
+pub type Signs = SmallVec<[i8; INLINE]>;
+
+/// A facet's vertex indices: on the stack up to 8 (a 3-D zonotope's facets
+/// are parallelograms unless three or more generators share a plane).
+pub type FacetLoop = SmallVec<[usize; 8]>;
 
 /// A zonotope in 1-, 2- or 3-D task space: centre `c` and segment
 /// generators `g_k` (half-extent vectors), `Z = c + Σ_k [−1, 1] g_k`.
@@ -23,7 +36,7 @@ use crate::limits::Limit;
 pub struct Zonotope {
     dim: usize,
     center: P3,
-    generators: Vec<P3>,
+    generators: Generators,
 }
 
 /// A vertex `c + Σ_k s_k g_k` of a zonotope.
@@ -33,7 +46,7 @@ pub struct Vertex {
     pub point: P3,
     /// `s_k ∈ {−1, +1}` per generator (0 for a zero generator): actuator
     /// `k` runs at its max speed for +1 and its min speed for −1.
-    pub signs: Vec<i8>,
+    pub signs: Signs,
 }
 
 /// A facet: the supporting half-space `normal · x ≤ offset` and the
@@ -46,7 +59,7 @@ pub struct Facet {
     /// Support value `h(normal)`: the plane is `normal · x = offset`.
     pub offset: f64,
     /// Indices into [`Boundary::vertices`].
-    pub vertices: Vec<usize>,
+    pub vertices: FacetLoop,
 }
 
 /// Vertices and facets of a polytope.
@@ -155,14 +168,18 @@ struct Plane<'a> {
 impl Zonotope {
     /// A zonotope from its centre and generators, checked: `dim ∈ 1..=3`,
     /// finite values. Coordinates beyond `dim` are ignored (set to zero).
-    pub fn new(dim: usize, center: P3, generators: Vec<P3>) -> Result<Self, PolytopeError> {
+    pub fn new(
+        dim: usize,
+        center: P3,
+        generators: impl Into<Generators>,
+    ) -> Result<Self, PolytopeError> {
         if !(1..=3).contains(&dim) {
             return Err(InputError::Dimension(dim).into());
         }
         let mut z = Self {
             dim,
             center,
-            generators,
+            generators: generators.into(),
         };
         for p in std::iter::once(&mut z.center).chain(z.generators.iter_mut()) {
             for (r, v) in p.iter_mut().enumerate() {
@@ -200,7 +217,7 @@ impl Zonotope {
             .into());
         }
         let mut center = [0.0; 3];
-        let mut generators = Vec::with_capacity(limits.len());
+        let mut generators = Generators::with_capacity(limits.len());
         for (k, lim) in limits.iter().enumerate() {
             lim.validate()?;
             let mut col = [0.0; 3];
@@ -319,9 +336,23 @@ impl Zonotope {
     /// left by a projection is removed in [`Zonotope::project`], relative
     /// to each generator's own length.
     fn nonzero(&self) -> SmallVec<[usize; 12]> {
+        // `|g| > 0` exactly when `g·g > 0` (the square root is monotone
+        // and keeps 0), without the root.
         (0..self.generators.len())
-            .filter(|&k| norm(self.generators[k]) > 0.0)
+            .filter(|&k| dot(self.generators[k], self.generators[k]) > 0.0)
             .collect()
+    }
+
+    /// The planar walk around the zonogon of the generators `nz` (their
+    /// first two coordinates), as [`zonogon_into`] makes it.
+    fn zonogon(&self, nz: &[usize]) -> Walk {
+        let coords: SmallVec<[[f64; 2]; INLINE]> = nz
+            .iter()
+            .map(|&k| [self.generators[k][0], self.generators[k][1]])
+            .collect();
+        let mut walk = Walk::new();
+        zonogon_into(&coords, &mut walk);
+        walk
     }
 
     /// Whether the support `h(u) = u·c + Σ|u·g_k|` is positive beyond its
@@ -368,7 +399,7 @@ impl Zonotope {
             _ => {
                 // Each generator's length once (the flatness tests are
                 // relative to them; the sum itself does not use them).
-                let lens: SmallVec<[f64; 12]> = g.iter().map(|&v| norm(v)).collect();
+                let lens: SmallVec<[f64; INLINE]> = g.iter().map(|&v| norm(v)).collect();
                 let mut s = 0.0;
                 for i in 0..n {
                     for j in i + 1..n {
@@ -394,39 +425,55 @@ impl Zonotope {
     /// spanned by a non-parallel generator pair `(i, j)`; it is visited
     /// for its canonical pair only (the first in-plane generator, then the
     /// first in-plane generator not parallel to it).
-    fn for_each_plane(&self, nz: &[usize], mut f: impl FnMut(Plane<'_>)) {
+    ///
+    /// With `volume`, it also sums the volume on the way (the pairs'
+    /// cross products are the volume's, [`Self::volume`]; its terms are
+    /// added in the same order, so the sum is the same to the last bit)
+    /// and returns it; else it returns 0.
+    fn for_each_plane(&self, nz: &[usize], volume: bool, mut f: impl FnMut(Plane<'_>)) -> f64 {
         let g = &self.generators;
-        let mut inplane: SmallVec<[usize; 12]> = SmallVec::new();
-        // Each generator's length, once (the tests below are relative to it).
-        let lens: SmallVec<[f64; 12]> = g.iter().map(|&v| norm(v)).collect();
-        for (a, &i) in nz.iter().enumerate() {
-            let ni = lens[i];
-            'pairs: for &j in &nz[a + 1..] {
-                let nj = lens[j];
-                let n = cross(g[i], g[j]);
+        let mut inplane: SmallVec<[usize; INLINE]> = SmallVec::new();
+        // The non-zero generators in order, each with its length (the
+        // tests below are relative to it), side by side so that the loops
+        // run over one slice. Positions in it compare as the generators'
+        // indices do.
+        let gs: SmallVec<[(P3, f64); INLINE]> = nz.iter().map(|&k| (g[k], norm(g[k]))).collect();
+        // The volume's terms of zero generators are zero and skipped, so
+        // its sum over the non-zero ones is its sum over all.
+        let mut vol = 0.0;
+        for (a, &(gi, ni)) in gs.iter().enumerate() {
+            'pairs: for (b, &(gj, nj)) in gs.iter().enumerate().skip(a + 1) {
+                let n = cross(gi, gj);
                 let nn = norm(n);
                 if nn <= REL_TOL * ni * nj {
                     continue;
                 }
+                if volume {
+                    for &(gk, lk) in &gs[b + 1..] {
+                        let d = dot(n, gk).abs();
+                        if d > REL_TOL * nn * lk {
+                            vol += d;
+                        }
+                    }
+                }
                 let u = scale(n, 1.0 / nn);
                 inplane.clear();
-                inplane.push(i);
+                inplane.push(nz[a]);
                 let mut fc = self.center;
                 let mut hs = 0.0;
-                for &k in nz {
-                    if k == i {
+                for (c, &(gk, lk)) in gs.iter().enumerate() {
+                    if c == a {
                         continue;
                     }
-                    let gk = g[k];
                     let p = dot(u, gk);
-                    if k == j || p.abs() <= REL_TOL * lens[k] {
+                    if c == b || p.abs() <= REL_TOL * lk {
                         // Canonical pair check: an earlier in-plane
                         // generator not parallel to g_i means this plane
                         // is visited from another pair.
-                        if k < j && (k < i || norm(cross(g[i], gk)) > REL_TOL * ni * lens[k]) {
+                        if c < b && (c < a || norm(cross(gi, gk)) > REL_TOL * ni * lk) {
                             continue 'pairs;
                         }
-                        inplane.push(k);
+                        inplane.push(nz[c]);
                     } else {
                         hs += p.abs();
                         fc = if p > 0.0 { add(fc, gk) } else { sub(fc, gk) };
@@ -442,6 +489,7 @@ impl Zonotope {
                 });
             }
         }
+        8.0 * vol
     }
 
     /// The scalar indices: volume, μmin, μmax, dexterity, vertex and facet
@@ -456,11 +504,11 @@ impl Zonotope {
     /// vertex norm. Vertex counts follow from Euler's formula
     /// `V = 2 − F + E`. `O(n^3)` in 3-D.
     pub fn summary(&self) -> PolytopeIndices {
-        let volume = self.volume();
         let nz = self.nonzero();
-        let l = self.extent();
         match self.dim {
             1 => {
+                let volume = self.volume();
+                let l = self.extent();
                 let lo = self.center[0] - l;
                 let hi = self.center[0] + l;
                 let inside = volume > 0.0
@@ -478,25 +526,28 @@ impl Zonotope {
                 )
             }
             2 => {
-                let b = self.boundary();
-                let mu_min = b
-                    .facets
-                    .iter()
-                    .map(|f| f.offset)
-                    .fold(f64::INFINITY, f64::min);
-                let mu_max = b.vertices.iter().map(|v| norm(v.point)).fold(0.0, f64::max);
-                let inside = volume > 0.0
-                    && mu_min > 0.0
-                    && b.facets.iter().all(|f| self.support_positive(f.normal));
-                PolytopeIndices::new(
-                    2,
-                    volume,
-                    mu_min,
-                    mu_max,
-                    inside,
-                    b.vertices.len(),
-                    b.facets.len(),
-                )
+                let volume = self.volume();
+                if nz.is_empty() {
+                    // A point: one vertex, no facets.
+                    return PolytopeIndices::new(2, volume, 0.0, norm(self.center), false, 1, 0);
+                }
+                // The polygon's edges as `boundary` makes them (the same
+                // operations in the same order), without building it.
+                let walk = self.zonogon(&nz);
+                let c = self.center;
+                let point = |a: usize| [c[0] + walk[a].0[0], c[1] + walk[a].0[1], 0.0];
+                let m = walk.len();
+                let mut mu_min = f64::INFINITY;
+                let mut mu_max: f64 = 0.0;
+                let mut positive = true;
+                for a in 0..m {
+                    let (normal, offset) = edge_2d(point(a), point((a + 1) % m));
+                    mu_min = mu_min.min(offset);
+                    mu_max = mu_max.max(norm(point(a)));
+                    positive = positive && self.support_positive(normal);
+                }
+                let inside = volume > 0.0 && mu_min > 0.0 && positive;
+                PolytopeIndices::new(2, volume, mu_min, mu_max, inside, m, m)
             }
             _ => {
                 let mut faces = 0usize;
@@ -505,34 +556,60 @@ impl Zonotope {
                 let mut positive = true;
                 let mut r2_max: f64 = 0.0;
                 let c = self.center;
-                let mut scratch: Vec<[f64; 2]> = Vec::new();
-                self.for_each_plane(&nz, |pl| {
+                let mut scratch: SmallVec<[[f64; 2]; INLINE]> = SmallVec::new();
+                let mut walk = Walk::new();
+                // 2c, for the reflections w = 2c − v of the +u faces'
+                // vertices v.
+                let c2 = scale(c, 2.0);
+                let centred = c == [0.0; 3];
+                let volume = self.for_each_plane(&nz, true, |pl| {
                     faces += 2;
-                    h_min = h_min.min(pl.h_plus).min(pl.h_minus);
+                    // Plain comparisons in place of `min` (as for μmax below;
+                    // a ±0 here is not inside, and μmin is then 0).
+                    for h in [pl.h_plus, pl.h_minus] {
+                        if h < h_min {
+                            h_min = h;
+                        }
+                    }
                     // h(±u) = hs ± u·c, whose rounding error is relative
                     // to |u·c| + hs = max(h(u), h(−u)) (as in
                     // `support_positive`, from the plane's own sums).
                     let tol = REL_TOL * pl.h_plus.max(pl.h_minus);
                     positive = positive && pl.h_plus > tol && pl.h_minus > tol;
+                    // Plain comparisons in place of `max`: the values are
+                    // squares (never −0), and a NaN (∞ − ∞ from absurd
+                    // inputs) is skipped by both, so the result is the same.
                     let mut visit = |v: P3| {
-                        let w = sub(scale(c, 2.0), v);
-                        r2_max = r2_max.max(dot(v, v)).max(dot(w, w));
+                        let rv = dot(v, v);
+                        if rv > r2_max {
+                            r2_max = rv;
+                        }
+                        // With c = 0 (symmetric limits), w = 0 − v = −v to
+                        // the last bit, and |w|² = |v|².
+                        if !centred {
+                            let w = sub(c2, v);
+                            let rw = dot(w, w);
+                            if rw > r2_max {
+                                r2_max = rw;
+                            }
+                        }
                     };
                     let g = &self.generators;
                     if pl.inplane.len() == 2 {
                         let (gi, gj) = (g[pl.inplane[0]], g[pl.inplane[1]]);
                         // Two parallelograms (the ±u faces), four edges each.
                         edges += 8;
-                        for a in [-1.0, 1.0] {
-                            for b in [-1.0, 1.0] {
-                                visit(add(pl.fc, add(scale(gi, a), scale(gj, b))));
-                            }
+                        // The corners fc ± g_i ± g_j: a negated sum is the
+                        // sum of the negations to the last bit.
+                        let (sp, sm) = (add(gi, gj), sub(gi, gj));
+                        for off in [scale(sp, -1.0), scale(sm, -1.0), sm, sp] {
+                            visit(add(pl.fc, off));
                         }
                     } else {
                         let (e1, e2) = plane_basis(pl.u, g[pl.inplane[0]]);
                         scratch.clear();
                         scratch.extend(pl.inplane.iter().map(|&k| [dot(g[k], e1), dot(g[k], e2)]));
-                        let walk = zonogon(&scratch);
+                        zonogon_into(&scratch, &mut walk);
                         edges += 2 * walk.len();
                         for (xy, _) in &walk {
                             visit(add(pl.fc, add(scale(e1, xy[0]), scale(e2, xy[1]))));
@@ -562,23 +639,36 @@ impl Zonotope {
     /// sides as faces. A zonotope of rank ≤ 1 is a segment (two vertices,
     /// no facets) or a point.
     pub fn boundary(&self) -> Boundary {
+        let mut out = Boundary::default();
+        self.boundary_into(&mut out);
+        out
+    }
+
+    /// [`Self::boundary`] written into a caller's buffers: `out` is cleared
+    /// and refilled, and keeps its capacity, so a caller that measures
+    /// many polytopes (the renderer at every frame, a sweep) allocates
+    /// nothing once `out` has grown to size (up to 12 generators and
+    /// facets of up to 8 vertices; beyond that a vertex's signs or a
+    /// facet's loop go to the heap).
+    pub fn boundary_into(&self, out: &mut Boundary) {
+        out.vertices.clear();
+        out.facets.clear();
         let nz = self.nonzero();
         let n = self.generators.len();
-        let mut out = Boundary::default();
         match self.dim {
             1 => {
                 let l = self.extent();
-                let mut signs_hi = vec![0i8; n];
+                let mut signs_hi = Signs::from_elem(0, n);
                 for &k in &nz {
                     signs_hi[k] = if self.generators[k][0] > 0.0 { 1 } else { -1 };
                 }
-                let signs_lo: Vec<i8> = signs_hi.iter().map(|s| -s).collect();
+                let signs_lo: Signs = signs_hi.iter().map(|s| -s).collect();
                 if nz.is_empty() {
                     out.vertices.push(Vertex {
                         point: self.center,
                         signs: signs_hi,
                     });
-                    return out;
+                    return;
                 }
                 let c = self.center[0];
                 out.vertices.push(Vertex {
@@ -592,28 +682,27 @@ impl Zonotope {
                 out.facets.push(Facet {
                     normal: [-1.0, 0.0, 0.0],
                     offset: l - c,
-                    vertices: vec![0],
+                    vertices: smallvec::smallvec![0],
                 });
                 out.facets.push(Facet {
                     normal: [1.0, 0.0, 0.0],
                     offset: l + c,
-                    vertices: vec![1],
+                    vertices: smallvec::smallvec![1],
                 });
             }
             2 => {
-                let coords: Vec<[f64; 2]> = nz
-                    .iter()
-                    .map(|&k| [self.generators[k][0], self.generators[k][1]])
-                    .collect();
                 if nz.is_empty() {
                     out.vertices.push(Vertex {
                         point: self.center,
-                        signs: vec![0; n],
+                        signs: Signs::from_elem(0, n),
                     });
-                    return out;
+                    return;
                 }
-                for (xy, s) in zonogon(&coords) {
-                    let mut signs = vec![0i8; n];
+                let walk = self.zonogon(&nz);
+                out.vertices.reserve(walk.len());
+                out.facets.reserve(walk.len());
+                for (xy, s) in &walk {
+                    let mut signs = Signs::from_elem(0, n);
                     for (a, &k) in nz.iter().enumerate() {
                         signs[k] = s[a];
                     }
@@ -625,97 +714,191 @@ impl Zonotope {
                 let m = out.vertices.len();
                 for a in 0..m {
                     let b = (a + 1) % m;
-                    let p = out.vertices[a].point;
-                    let t = sub(out.vertices[b].point, p);
-                    let tn = norm(t);
-                    let normal = [t[1] / tn, -t[0] / tn, 0.0];
+                    let (normal, offset) = edge_2d(out.vertices[a].point, out.vertices[b].point);
                     out.facets.push(Facet {
                         normal,
-                        offset: dot(normal, p),
-                        vertices: vec![a, b],
+                        offset,
+                        vertices: smallvec::smallvec![a, b],
                     });
                 }
             }
-            _ => {
-                let mut index: HashMap<Vec<i8>, usize> = HashMap::new();
-                let mut intern = |out: &mut Boundary, point: P3, signs: Vec<i8>| -> usize {
-                    if let Some(&i) = index.get(&signs) {
-                        return i;
-                    }
-                    let i = out.vertices.len();
-                    index.insert(signs.clone(), i);
-                    out.vertices.push(Vertex { point, signs });
-                    i
-                };
-                let g = &self.generators;
-                let c = self.center;
-                let mut planes = 0usize;
-                self.for_each_plane(&nz, |pl| {
-                    planes += 1;
-                    let (e1, e2) = plane_basis(pl.u, g[pl.inplane[0]]);
-                    let coords: Vec<[f64; 2]> = pl
-                        .inplane
-                        .iter()
-                        .map(|&k| [dot(g[k], e1), dot(g[k], e2)])
-                        .collect();
-                    let mut base = vec![0i8; n];
-                    for &k in &nz {
-                        if !pl.inplane.contains(&k) {
-                            base[k] = if dot(pl.u, g[k]) > 0.0 { 1 } else { -1 };
-                        }
-                    }
-                    let walk = zonogon(&coords);
-                    let mut plus = Vec::with_capacity(walk.len());
-                    let mut minus = Vec::with_capacity(walk.len());
-                    for (xy, s) in &walk {
-                        let p = add(pl.fc, add(scale(e1, xy[0]), scale(e2, xy[1])));
-                        let mut signs = base.clone();
-                        for (a, &k) in pl.inplane.iter().enumerate() {
-                            signs[k] = s[a];
-                        }
-                        let neg: Vec<i8> = signs.iter().map(|v| -v).collect();
-                        plus.push(intern(&mut out, p, signs));
-                        minus.push(intern(&mut out, sub(scale(c, 2.0), p), neg));
-                    }
-                    // The −u facet is the point reflection of the +u facet
-                    // through c, which reverses its orientation.
-                    minus.reverse();
-                    out.facets.push(Facet {
-                        normal: pl.u,
-                        offset: pl.h_plus,
-                        vertices: plus,
-                    });
-                    out.facets.push(Facet {
-                        normal: scale(pl.u, -1.0),
-                        offset: pl.h_minus,
-                        vertices: minus,
-                    });
-                });
-                if planes == 0 {
-                    // Rank ≤ 1: segment along the first generator, or a point.
-                    let mut signs = vec![0i8; n];
-                    let mut half = [0.0; 3];
-                    if let Some(&k0) = nz.first() {
-                        let d0 = g[k0];
-                        for &k in &nz {
-                            let s: i8 = if dot(g[k], d0) >= 0.0 { 1 } else { -1 };
-                            signs[k] = s;
-                            half = add(half, scale(g[k], f64::from(s)));
-                        }
-                        let neg: Vec<i8> = signs.iter().map(|v| -v).collect();
-                        out.vertices.push(Vertex {
-                            point: sub(c, half),
-                            signs: neg,
-                        });
-                    }
-                    out.vertices.push(Vertex {
-                        point: add(c, half),
-                        signs,
-                    });
+            _ => self.boundary_3d(&nz, out),
+        }
+    }
+
+    /// The 3-D case of [`Self::boundary_into`].
+    fn boundary_3d(&self, nz: &[usize], out: &mut Boundary) {
+        let n = self.generators.len();
+        // At most m(m − 1) facets and m(m − 1) + 2 vertices for m
+        // generators in general position.
+        let m = nz.len();
+        let faces = m * m.saturating_sub(1);
+        out.vertices.reserve(faces + 2);
+        out.facets.reserve(faces);
+        let mut index = Interner::new(faces + 2, n);
+        let c2 = scale(self.center, 2.0);
+        // One vertex's signs and their negation, reused.
+        let mut signs = Signs::from_elem(0, n);
+        let mut neg = Signs::from_elem(0, n);
+        let g = &self.generators;
+        let c = self.center;
+        let mut planes = 0usize;
+        let mut coords: SmallVec<[[f64; 2]; INLINE]> = SmallVec::new();
+        let mut walk = Walk::new();
+        self.for_each_plane(nz, false, |pl| {
+            planes += 1;
+            let (e1, e2) = plane_basis(pl.u, g[pl.inplane[0]]);
+            coords.clear();
+            coords.extend(pl.inplane.iter().map(|&k| [dot(g[k], e1), dot(g[k], e2)]));
+            let mut base = Signs::from_elem(0, n);
+            for &k in nz {
+                if !pl.inplane.contains(&k) {
+                    base[k] = if dot(pl.u, g[k]) > 0.0 { 1 } else { -1 };
                 }
+            }
+            zonogon_into(&coords, &mut walk);
+            let mut plus = FacetLoop::with_capacity(walk.len());
+            let mut minus = FacetLoop::with_capacity(walk.len());
+            for (xy, s) in &walk {
+                let p = add(pl.fc, add(scale(e1, xy[0]), scale(e2, xy[1])));
+                signs.copy_from_slice(&base);
+                for (a, &k) in pl.inplane.iter().enumerate() {
+                    signs[k] = s[a];
+                }
+                for (n, &v) in neg.iter_mut().zip(&signs) {
+                    *n = -v;
+                }
+                plus.push(index.intern(&mut out.vertices, p, &signs));
+                minus.push(index.intern(&mut out.vertices, sub(c2, p), &neg));
+            }
+            // The −u facet is the point reflection of the +u facet
+            // through c, which reverses its orientation.
+            minus.reverse();
+            out.facets.push(Facet {
+                normal: pl.u,
+                offset: pl.h_plus,
+                vertices: plus,
+            });
+            out.facets.push(Facet {
+                normal: scale(pl.u, -1.0),
+                offset: pl.h_minus,
+                vertices: minus,
+            });
+        });
+        if planes == 0 {
+            // Rank ≤ 1: segment along the first generator, or a point.
+            let mut signs = Signs::from_elem(0, n);
+            let mut half = [0.0; 3];
+            if let Some(&k0) = nz.first() {
+                let d0 = g[k0];
+                for &k in nz {
+                    let s: i8 = if dot(g[k], d0) >= 0.0 { 1 } else { -1 };
+                    signs[k] = s;
+                    half = add(half, scale(g[k], f64::from(s)));
+                }
+                let neg: Signs = signs.iter().map(|v| -v).collect();
+                out.vertices.push(Vertex {
+                    point: sub(c, half),
+                    signs: neg,
+                });
+            }
+            out.vertices.push(Vertex {
+                point: add(c, half),
+                signs,
+            });
+        }
+    }
+}
+
+/// The outward unit normal and offset of the edge `p → q` of a
+/// counter-clockwise polygon in the plane z = 0.
+fn edge_2d(p: P3, q: P3) -> (P3, f64) {
+    let t = sub(q, p);
+    let tn = norm(t);
+    let normal = [t[1] / tn, -t[0] / tn, 0.0];
+    (normal, dot(normal, p))
+}
+
+/// Vertex indices by sign vector: open addressing over the vertices
+/// already found (a sign vector names a vertex), keyed by the signs packed
+/// two bits each (exact up to 32 generators, folded beyond, where the
+/// signs themselves are compared), on the stack for the built-ins' sizes,
+/// grown before it is half full, so a probe always ends.
+struct Interner {
+    slots: SmallVec<[(u64, usize); 128]>,
+    exact: bool,
+}
+
+impl Interner {
+    const EMPTY: usize = usize::MAX;
+
+    fn new(expected: usize, generators: usize) -> Self {
+        Self {
+            slots: SmallVec::from_elem((0, Self::EMPTY), Self::capacity(expected)),
+            exact: generators <= 32,
+        }
+    }
+
+    /// A power of two above twice `vertices`.
+    fn capacity(vertices: usize) -> usize {
+        (2 * vertices + 2).next_power_of_two().max(8)
+    }
+
+    /// The signs packed two bits each (−1 → 3, 0 → 0, +1 → 1), folded
+    /// into 64 bits beyond 32 signs.
+    fn key(signs: &[i8]) -> u64 {
+        signs.iter().enumerate().fold(0u64, |h, (k, &s)| {
+            h ^ (u64::from(s as u8 & 3) << (2 * (k % 32)))
+        })
+    }
+
+    fn start(&self, key: u64) -> usize {
+        let bits = self.slots.len().trailing_zeros();
+        (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize
+    }
+
+    /// The slot of `signs` (with `key`): where it is, or the empty slot
+    /// where it goes.
+    fn slot(&self, vertices: &[Vertex], key: u64, signs: &[i8]) -> usize {
+        let mask = self.slots.len() - 1;
+        let mut h = self.start(key);
+        // The table is never more than half full: an empty slot is met.
+        loop {
+            let (k, i) = self.slots[h];
+            if i == Self::EMPTY
+                || (k == key && (self.exact || vertices[i].signs.as_slice() == signs))
+            {
+                return h;
+            }
+            h = (h + 1) & mask;
+        }
+    }
+
+    /// The index of the vertex with `signs`, pushed onto `vertices` at
+    /// `point` if it is new.
+    fn intern(&mut self, vertices: &mut Vec<Vertex>, point: P3, signs: &[i8]) -> usize {
+        let key = Self::key(signs);
+        let h = self.slot(vertices, key, signs);
+        let found = self.slots[h].1;
+        if found != Self::EMPTY {
+            return found;
+        }
+        let i = vertices.len();
+        vertices.push(Vertex {
+            point,
+            signs: Signs::from_slice(signs),
+        });
+        self.slots[h] = (key, i);
+        if 2 * vertices.len() >= self.slots.len() {
+            let cap = 2 * self.slots.len();
+            self.slots = SmallVec::from_elem((0, Self::EMPTY), cap);
+            for (i, v) in vertices.iter().enumerate() {
+                let key = Self::key(&v.signs);
+                let h = self.slot(&vertices[..i], key, &v.signs);
+                self.slots[h] = (key, i);
             }
         }
-        out
+        i
     }
 }
 
@@ -731,18 +914,86 @@ fn plane_basis(u: P3, g: P3) -> (P3, P3) {
     (e1, cross(u, e1))
 }
 
+/// [`zonogon_into`] of two generators in general position (a facet of a
+/// zonotope in general position): the same walk to the last bit, without
+/// the lengths (a `hypot` each) or the angles (an `atan2` each), where
+/// both are certain without them; `false` (and nothing written) where
+/// they are not.
+///
+/// Certain are: a generator's half-plane when `|y|` exceeds twice the
+/// tolerance times `|x| + |y|` (at least its length) or is below half the
+/// tolerance times `|x|` (at most its length), and the angle order
+/// of two directions more than 1e-6 rad apart, from the sign of their
+/// cross product (the angles' rounding is a few 1e-16 rad), which also
+/// makes them far from parallel.
+fn parallelogram(a: [f64; 2], b: [f64; 2], out: &mut Walk) -> bool {
+    let l1 = |g: [f64; 2]| g[0].abs() + g[1].abs();
+    let up = |g: [f64; 2]| {
+        if g[1].abs() > 2.0 * REL_TOL * l1(g) {
+            Some(g[1] > 0.0)
+        } else if g[1].abs() < 0.5 * REL_TOL * g[0].abs() {
+            // On the x axis within the tolerance (the plane's first
+            // generator is its basis vector e1).
+            Some(g[0] > 0.0)
+        } else {
+            None
+        }
+    };
+    let (Some(ua), Some(ub)) = (up(a), up(b)) else {
+        return false;
+    };
+    let sigma = [if ua { 1i8 } else { -1 }, if ub { 1 } else { -1 }];
+    let s = sigma.map(f64::from);
+    let (oa, ob) = ([s[0] * a[0], s[0] * a[1]], [s[1] * b[0], s[1] * b[1]]);
+    let cr = oa[0] * ob[1] - oa[1] * ob[0];
+    if cr.abs() <= 1e-6 * l1(a) * l1(b) {
+        return false;
+    }
+    // The groups in angle order: `first` turns counter-clockwise to the
+    // other.
+    let first = usize::from(cr < 0.0);
+    let v = [a, b];
+    let mut p = [0.0, 0.0];
+    for k in 0..2 {
+        p[0] -= s[k] * v[k][0];
+        p[1] -= s[k] * v[k][1];
+    }
+    let mut signs = [-sigma[0], -sigma[1]];
+    out.push((p, Signs::from_slice(&signs)));
+    // The lower chain (both groups), then the upper one but for the last.
+    for (k, dir) in [(first, 2.0), (1 - first, 2.0), (first, -2.0)] {
+        p[0] += dir * s[k] * v[k][0];
+        p[1] += dir * s[k] * v[k][1];
+        signs[k] = if dir > 0.0 { sigma[k] } else { -sigma[k] };
+        out.push((p, Signs::from_slice(&signs)));
+    }
+    true
+}
+
+/// A zonogon's walk: its vertices with their sign vectors.
+type Walk = SmallVec<[([f64; 2], Signs); 16]>;
+
 /// Vertices of the 2-D zonogon `Σ_k [−1, 1] v_k`, counter-clockwise from
-/// the lowest point, each with its sign vector aligned with `v`.
+/// the lowest point, each with its sign vector aligned with `v`, written
+/// into `out` (cleared first).
 ///
 /// # Algorithm
 /// Orient every generator into the upper half-plane, sort by angle, merge
 /// parallel ones, then walk: start at `−Σ v`, add `2v` group by group (the
 /// lower chain), then subtract them in the same order (the upper chain).
 /// `2m` vertices for `m` distinct directions; `O(n log n)`.
-fn zonogon(v: &[[f64; 2]]) -> Vec<([f64; 2], Vec<i8>)> {
+fn zonogon_into(v: &[[f64; 2]], out: &mut Walk) {
+    out.clear();
+    if let [a, b] = v
+        && parallelogram(*a, *b, out)
+    {
+        return;
+    }
     let n = v.len();
-    let mut sigma = vec![1i8; n];
-    let mut oriented = Vec::with_capacity(n);
+    let mut sigma = Signs::from_elem(1, n);
+    // (angle, oriented generator, index, length).
+    type Oriented = (f64, [f64; 2], usize, f64);
+    let mut oriented: SmallVec<[Oriented; INLINE]> = SmallVec::with_capacity(n);
     for (k, g) in v.iter().enumerate() {
         let len = g[0].hypot(g[1]);
         let up = g[1] > REL_TOL * len || (g[1].abs() <= REL_TOL * len && g[0] > 0.0);
@@ -750,50 +1001,55 @@ fn zonogon(v: &[[f64; 2]]) -> Vec<([f64; 2], Vec<i8>)> {
         sigma[k] = if up { 1 } else { -1 };
         let o = [s * g[0], s * g[1]];
         // Angles in [0, π); a direction numerically on the negative x axis
-        // was flipped to the positive one above.
-        let ang = o[1].atan2(o[0]).max(0.0);
-        oriented.push((ang, o, k));
+        // was flipped to the positive one above. A direction on the axis
+        // flipped from the negative side has the angle −0, which is +0
+        // here: `max(0.0)` may return either zero (it did differently in
+        // debug and release builds), and the sort below tells them apart.
+        let a = o[1].atan2(o[0]);
+        oriented.push((if a > 0.0 { a } else { 0.0 }, o, k, len));
     }
+    // Stable: parallel generators keep their order.
     oriented.sort_by(|a, b| a.0.total_cmp(&b.0));
-    // Groups of parallel generators.
-    let mut groups: Vec<Vec<usize>> = Vec::new();
-    let mut last: Option<[f64; 2]> = None;
-    for (_, o, k) in &oriented {
-        let parallel = last.is_some_and(|l| {
+    // Groups of parallel generators: runs of `oriented`, by where each ends.
+    let mut ends: SmallVec<[usize; INLINE]> = SmallVec::new();
+    let mut last: Option<([f64; 2], f64)> = None;
+    for (i, &(_, o, _, lo)) in oriented.iter().enumerate() {
+        let parallel = last.is_some_and(|(l, ll)| {
             let cr = l[0] * o[1] - l[1] * o[0];
-            cr.abs() <= REL_TOL * l[0].hypot(l[1]) * o[0].hypot(o[1])
+            cr.abs() <= REL_TOL * ll * lo
         });
-        match groups.last_mut() {
-            Some(g) if parallel => g.push(*k),
-            _ => groups.push(vec![*k]),
+        match ends.last_mut() {
+            Some(e) if parallel => *e = i + 1,
+            _ => ends.push(i + 1),
         }
-        last = Some(*o);
+        last = Some((o, lo));
     }
     let mut p = [0.0, 0.0];
-    let mut signs: Vec<i8> = sigma.iter().map(|s| -s).collect();
+    let mut signs: Signs = sigma.iter().map(|s| -s).collect();
     for (k, g) in v.iter().enumerate() {
         let s = f64::from(sigma[k]);
         p[0] -= s * g[0];
         p[1] -= s * g[1];
     }
-    let mut out = Vec::with_capacity(2 * groups.len());
-    out.push((p, signs.clone()));
+    out.reserve(2 * ends.len());
+    out.push((p, Signs::from_slice(&signs)));
     for pass in 0..2 {
-        for (gi, grp) in groups.iter().enumerate() {
-            if pass == 1 && gi == groups.len() - 1 {
+        let mut start = 0;
+        for (gi, &end) in ends.iter().enumerate() {
+            if pass == 1 && gi == ends.len() - 1 {
                 break; // back at the start
             }
             let dir = if pass == 0 { 2.0 } else { -2.0 };
-            for &k in grp {
+            for &(_, _, k, _) in &oriented[start..end] {
                 let s = f64::from(sigma[k]);
                 p[0] += dir * s * v[k][0];
                 p[1] += dir * s * v[k][1];
                 signs[k] = if pass == 0 { sigma[k] } else { -sigma[k] };
             }
-            out.push((p, signs.clone()));
+            start = end;
+            out.push((p, Signs::from_slice(&signs)));
         }
     }
-    out
 }
 
 #[cfg(test)]

@@ -194,17 +194,56 @@ pub struct Leg {
     pub direction: P3,
     /// C-joint slide `s_i` along `e_i`, m.
     pub slide: f64,
+    /// The limb's outward radial direction `u_i = (cos α_i, sin α_i, 0)`.
+    pub radial: P3,
+}
+
+impl Leg {
     /// Revolute joint angle `θ_i`, rad: the leg's elevation from the base
     /// plane, measured about `e_i` from the inward horizontal `−u_i`.
-    pub angle: f64,
+    /// Computed when asked (an `atan2`), since the velocity model and the
+    /// bodies do not need it.
+    pub fn angle(&self) -> f64 {
+        self.direction[2].atan2(-dot(self.direction, self.radial))
+    }
 }
 
 pub use crate::mechanism::Workspace;
 
 /// The 3-RPC manipulator.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "Rpc3Fields", into = "Rpc3Fields")]
 pub struct Rpc3 {
     geometry: Rpc3Geometry,
+    /// `(sin α_i, cos α_i)` per limb, computed once with the geometry
+    /// rather than at every pose.
+    frames: [(f64, f64); 3],
+}
+
+/// The 3-RPC as it is serialised: its geometry.
+#[derive(Serialize, Deserialize)]
+struct Rpc3Fields {
+    geometry: Rpc3Geometry,
+}
+
+impl From<Rpc3Fields> for Rpc3 {
+    fn from(f: Rpc3Fields) -> Self {
+        Self::with_frames(f.geometry)
+    }
+}
+
+impl From<Rpc3> for Rpc3Fields {
+    fn from(r: Rpc3) -> Self {
+        Self {
+            geometry: r.geometry,
+        }
+    }
+}
+
+impl Default for Rpc3 {
+    fn default() -> Self {
+        Self::with_frames(Rpc3Geometry::default())
+    }
 }
 
 impl Rpc3 {
@@ -227,7 +266,13 @@ impl Rpc3 {
                 range: "leg_min < leg_max (the leg's stroke)",
             });
         }
-        Ok(Self { geometry })
+        Ok(Self::with_frames(geometry))
+    }
+
+    /// The geometry with its limbs' frames, unchecked.
+    fn with_frames(geometry: Rpc3Geometry) -> Self {
+        let frames = geometry.alpha.map(f64::sin_cos);
+        Self { geometry, frames }
     }
 
     /// The geometry.
@@ -241,7 +286,7 @@ impl Rpc3 {
     pub fn legs(&self, p: P3) -> [Leg; 3] {
         let g = &self.geometry;
         std::array::from_fn(|i| {
-            let (s, c) = g.alpha[i].sin_cos();
+            let (s, c) = self.frames[i];
             let u = [c, s, 0.0];
             let e = [-s, c, 0.0];
             let base = [g.r_a * c, g.r_a * s, 0.0];
@@ -259,7 +304,6 @@ impl Rpc3 {
             } else {
                 [0.0, 0.0, 1.0]
             };
-            let angle = direction[2].atan2(-dot(direction, u));
             Leg {
                 base,
                 axis: e,
@@ -268,7 +312,7 @@ impl Rpc3 {
                 length,
                 direction,
                 slide: -ew,
-                angle,
+                radial: u,
             }
         })
     }
@@ -424,7 +468,7 @@ impl Rpc3 {
             }
         }
         let mut center = [0.0; 3];
-        let mut generators = Vec::with_capacity(limits.len());
+        let mut generators = crate::polytope::Generators::with_capacity(limits.len());
         for (j, lim) in jacobians.into_iter().flatten() {
             let mut c = [0.0; 3];
             for (k, l) in lim.iter().enumerate() {
@@ -731,7 +775,7 @@ impl Mechanism for Rpc3Mechanism {
     }
     fn joints(&self, pose: P3) -> Vec<f64> {
         let legs = self.robot.legs(pose);
-        let (d, t) = (legs.map(|l| l.length), legs.map(|l| l.angle));
+        let (d, t) = (legs.map(|l| l.length), legs.map(|l| l.angle()));
         match self.actuation {
             Actuation::Prismatic => d.to_vec(),
             Actuation::Revolute => t.to_vec(),
@@ -876,7 +920,7 @@ mod tests {
         for l in &legs {
             assert_relative_eq!(l.length, 0.5, epsilon = 1e-15);
             assert_relative_eq!(l.slide, 0.0, epsilon = 1e-15);
-            assert_relative_eq!(l.angle, 0.8f64.atan2(0.6), epsilon = 1e-15);
+            assert_relative_eq!(l.angle(), 0.8f64.atan2(0.6), epsilon = 1e-15);
             // The leg ends at the platform point when the slide is zero.
             for c in 0..3 {
                 assert_relative_eq!(l.leg_end[c], l.platform_point[c], epsilon = 1e-15);
@@ -913,7 +957,7 @@ mod tests {
                 let (lp, lm) = (r.legs(pp), r.legs(pm));
                 for i in 0..3 {
                     let dd = (lp[i].length - lm[i].length) / (2.0 * h);
-                    let dt = (lp[i].angle - lm[i].angle) / (2.0 * h);
+                    let dt = (lp[i].angle() - lm[i].angle()) / (2.0 * h);
                     assert_relative_eq!(ad[(i, c)], dd, epsilon = 1e-8);
                     assert_relative_eq!(at[(i, c)], dt, epsilon = 1e-8);
                 }

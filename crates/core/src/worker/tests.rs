@@ -351,9 +351,9 @@ fn atlas_task(id: u64, counts: [usize; 2], grid: [usize; 3]) -> Request {
     use crate::atlas::{AtlasJob, Vary};
     use crate::mechanism::Mechanism;
     use crate::robots::rpc3::{Actuation, Rpc3Mechanism, Workspace};
-    Request::start(AtlasTask {
+    Request::start(AtlasTask::new(
         id,
-        job: AtlasJob {
+        AtlasJob {
             design: Rpc3Mechanism::default().design(),
             vary: [
                 Vary::parse(&format!("r_b=0.15:0.25:{}", counts[0])).unwrap(),
@@ -365,16 +365,17 @@ fn atlas_task(id: u64, counts: [usize; 2], grid: [usize; 3]) -> Request {
             grid,
             bodies: Default::default(),
         },
-    })
+    ))
 }
 
-/// Issue #15: the atlas runs in the worker a bounded batch per step; its
-/// streamed cells and its final atlas equal the direct computation, the
-/// events survive JSON (the Web Worker's protocol), and a Stop ends it
-/// within one step.
-#[test]
-fn the_atlas_streams_its_cells_and_stops_within_a_step() {
-    let Request::Start(task) = atlas_task(11, [3, 4], [10, 10, 10]) else {
+/// An atlas task (`atlas_task`), its `AtlasTask`, and its atlas computed
+/// directly, not through the worker.
+fn atlas_and_direct(
+    id: u64,
+    counts: [usize; 2],
+    grid: [usize; 3],
+) -> (Box<Task>, AtlasTask, crate::atlas::Atlas) {
+    let Request::Start(task) = atlas_task(id, counts, grid) else {
         unreachable!()
     };
     let Task::Atlas(t) = task.as_ref().clone() else {
@@ -385,6 +386,16 @@ fn the_atlas_streams_its_cells_and_stops_within_a_step() {
         .run(&std::sync::atomic::AtomicBool::new(false), &|_, _| {})
         .unwrap()
         .unwrap();
+    (task, t, direct)
+}
+
+/// Issue #15: the atlas runs in the worker a bounded batch per step; its
+/// streamed cells and its final atlas equal the direct computation, the
+/// events survive JSON (the Web Worker's protocol), and a Stop ends it
+/// within one step.
+#[test]
+fn the_atlas_streams_its_cells_and_stops_within_a_step() {
+    let (task, t, direct) = atlas_and_direct(11, [3, 4], [10, 10, 10]);
     let mut core = WorkerCore::new();
     let mut events = core.handle(Request::Start(task));
     events.extend(drain(&mut core));
@@ -431,5 +442,55 @@ fn the_atlas_streams_its_cells_and_stops_within_a_step() {
     let out = core.handle(atlas_task(13, [1000, 1000], [11, 11, 11]));
     assert!(out.iter().any(
         |e| matches!(e, Event::Failed { id: 13, error, .. } if error.contains("pose evaluations"))
+    ));
+}
+
+/// Issue #25: an atlas cut into shards (the browser's pool of Web
+/// Workers) gives the whole run's cells, to the last bit, and its best; a
+/// shard outside the job fails at its start.
+#[test]
+fn an_atlas_in_shards_is_the_whole_atlas() {
+    let (task, t, direct) = atlas_and_direct(20, [5, 3], [6, 6, 6]);
+    for n in [1, 2, 4, 7, 15, 16] {
+        let mut cells = vec![None; 15];
+        let mut covered = 0;
+        for k in 0..n {
+            let shard = AtlasTask::shard_range(15, k, n);
+            covered += shard[1] - shard[0];
+            let mut core = WorkerCore::new();
+            let mut part = t.clone();
+            part.id = 30 + k as u64;
+            part.shard = Some(shard);
+            let mut events = core.handle(Request::start(part));
+            events.extend(drain(&mut core));
+            let finished = events.iter().find_map(|e| match e {
+                Event::AtlasFinished { atlas, .. } => Some(atlas.clone()),
+                _ => None,
+            });
+            let finished = finished.unwrap();
+            assert_eq!(finished.cells.len(), shard[1] - shard[0]);
+            for e in &events {
+                if let Event::AtlasProgress {
+                    cells: c, total, ..
+                } = e
+                {
+                    assert_eq!(*total, shard[1] - shard[0]);
+                    for (i, cell) in c {
+                        assert!((shard[0]..shard[1]).contains(i));
+                        cells[*i] = Some(cell.clone());
+                    }
+                }
+            }
+        }
+        assert_eq!(covered, 15, "{n} shards");
+        let cells: Vec<_> = cells.into_iter().map(Option::unwrap).collect();
+        assert_eq!(cells, direct.cells, "{n} shards");
+        assert_eq!(crate::atlas::AtlasJob::best_of(&cells), direct.best);
+    }
+    let mut bad = t.clone();
+    bad.shard = Some([10, 16]);
+    let out = WorkerCore::new().handle(Request::start(bad));
+    assert!(out.iter().any(
+        |e| matches!(e, Event::Failed { error, .. } if error.contains("not within its 15 cells"))
     ));
 }
