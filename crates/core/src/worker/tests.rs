@@ -395,7 +395,7 @@ fn atlas_and_direct(
 /// within one step.
 #[test]
 fn the_atlas_streams_its_cells_and_stops_within_a_step() {
-    let (task, t, direct) = atlas_and_direct(11, [3, 4], [10, 10, 10]);
+    let (task, _, direct) = atlas_and_direct(11, [3, 4], [10, 10, 10]);
     let mut core = WorkerCore::new();
     let mut events = core.handle(Request::Start(task));
     events.extend(drain(&mut core));
@@ -450,7 +450,7 @@ fn the_atlas_streams_its_cells_and_stops_within_a_step() {
 /// shard outside the job fails at its start.
 #[test]
 fn an_atlas_in_shards_is_the_whole_atlas() {
-    let (task, t, direct) = atlas_and_direct(20, [5, 3], [6, 6, 6]);
+    let (_, t, direct) = atlas_and_direct(20, [5, 3], [6, 6, 6]);
     for n in [1, 2, 4, 7, 15, 16] {
         let mut cells = vec![None; 15];
         let mut covered = 0;
