@@ -686,7 +686,8 @@ mod tests {
     use crate::app::worker_client::InlineBackend;
 
     /// A small atlas runs through the worker protocol to the end, and its
-    /// cells are those of the direct computation.
+    /// cells are those of the direct computation, to the last bit, in one
+    /// backend and shared among four (the browser's pool of Web Workers).
     #[test]
     fn the_window_s_run_fills_every_cell_as_the_direct_run() {
         let ctx = egui::Context::default();
@@ -696,33 +697,44 @@ mod tests {
         setup.grid = [3, 3, 3];
         let s = Settings::default();
         let job = setup.job(&s);
-        let mut run = AtlasRun::default();
-        run.client
-            .borrow_mut()
-            .set_factory(|_| Box::new(InlineBackend::new(web_time::Duration::from_millis(50))));
-        run.start(&ctx, job.clone()).unwrap();
-        for _ in 0..200 {
-            run.poll();
-            if !run.is_running() {
-                break;
-            }
-        }
-        assert!(
-            matches!(run.status, AtlasStatus::Finished(_)),
-            "{:?}",
-            run.status
-        );
         let direct = job
             .run(&std::sync::atomic::AtomicBool::new(false), &|_, _| {})
             .unwrap()
             .unwrap();
-        let cells: Vec<Cell> = run.cells.iter().map(|c| c.clone().unwrap()).collect();
-        assert_eq!(cells, direct.cells);
-        assert_eq!(run.best, direct.best);
+        for workers in [1, 4] {
+            let mut run = AtlasRun::default();
+            {
+                let mut client = run.client.borrow_mut();
+                client.set_factory(|_| {
+                    Box::new(InlineBackend::new(web_time::Duration::from_millis(50)))
+                });
+                client.set_parallelism(workers);
+            }
+            run.start(&ctx, job.clone()).unwrap();
+            assert_eq!(run.workers(), workers);
+            for _ in 0..200 {
+                run.poll();
+                if !run.is_running() {
+                    break;
+                }
+            }
+            assert!(
+                matches!(run.status, AtlasStatus::Finished(_)),
+                "{workers} workers: {:?}",
+                run.status
+            );
+            assert_eq!(run.done, direct.cells.len());
+            let cells: Vec<Cell> = run.cells.iter().map(|c| c.clone().unwrap()).collect();
+            assert_eq!(cells, direct.cells, "{workers} workers");
+            assert_eq!(run.best, direct.best, "{workers} workers");
+        }
         // A cell's design is the base with its two values.
-        let d = design(&job, &cells[5]).unwrap().build().unwrap();
-        assert_eq!([d.param("r_b"), d.param("r_a")], cells[5].values.map(Some));
-        assert!(cell_text(&job, &cells[0]).contains("GMI"));
+        let d = design(&job, &direct.cells[5]).unwrap().build().unwrap();
+        assert_eq!(
+            [d.param("r_b"), d.param("r_a")],
+            direct.cells[5].values.map(Some)
+        );
+        assert!(cell_text(&job, &direct.cells[0]).contains("GMI"));
     }
 
     #[test]
