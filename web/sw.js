@@ -5,19 +5,31 @@
 // at the root of a static host or under any sub-path. Copied into the
 // bundle by scripts/web-build.
 const CACHE = "manipulab-bundle";
-const FILES = ["./", "./index.html", "./manipulab_web.js", "./manipulab_web_bg.wasm",
-  "./worker.js", "./manifest.json", "./icon.svg"];
+// The files both builds share, kept when the worker installs.
+const SHARED = ["./", "./index.html", "./manifest.json", "./icon.svg"];
+// Each build's own (index.html: "./" speaks WebGPU, "./gl/" WebGL2 as
+// well): the page names the one it runs (a message { keep: folder }), and
+// only that one is kept, so a browser never downloads the other.
+const BUILDS = ["./", "./gl/"];
+const OWN = ["manipulab_web.js", "manipulab_web_bg.wasm", "worker.js"];
+const own = (folder) => OWN.map((f) => folder + f);
 
 // The paths kept: the bundle's own files, nothing else the page fetches
 // (a tour of one's own, of any size, passes through).
-const KEPT = new Set(FILES.map((f) => new URL(f, self.location).pathname));
+const KEPT = new Set([...SHARED, ...BUILDS.flatMap(own)].map((f) => new URL(f, self.location).pathname));
+
+// Each file on its own: a missing one (a bundle served without its
+// worker) does not stop the others from being kept.
+const keep = (files) => caches.open(CACHE)
+  .then((c) => Promise.all(files.map((f) => c.add(f).catch(() => undefined))));
 
 self.addEventListener("install", (e) => {
-  // Each file on its own: a missing one (a bundle served without its
-  // worker) does not stop the others from being kept.
-  e.waitUntil(caches.open(CACHE)
-    .then((c) => Promise.all(FILES.map((f) => c.add(f).catch(() => undefined))))
-    .then(() => self.skipWaiting()));
+  e.waitUntil(keep(SHARED).then(() => self.skipWaiting()));
+});
+
+self.addEventListener("message", (e) => {
+  const folder = e.data && e.data.keep;
+  if (BUILDS.includes(folder)) e.waitUntil(keep(own(folder)));
 });
 
 self.addEventListener("activate", (e) => {

@@ -1,10 +1,13 @@
 //! Browser entry point of manipulab: starts the app on the page's canvas
-//! (`#manipulab_canvas`), with eframe's wgpu renderer (WebGPU where the
-//! browser has it, WebGL2 otherwise). Built by `scripts/web-build`.
+//! (`#manipulab_canvas`), with eframe's wgpu renderer. Built twice by
+//! `scripts/web-build`: for WebGPU alone (the bundle's folder; no
+//! wgpu-core, wgpu-hal or naga, since the browser takes the WGSL as it is)
+//! and, with the `webgl` feature, for WebGL2 as well (`gl/`), which
+//! index.html loads where the browser gives no WebGPU adapter.
 //!
 //! Beside the app it provides what only a browser has:
 //! * the Web Worker for long computations (today: the planner):
-//!   `worker.js` loads this same module and drives [`TaskWorker`]; the
+//!   `worker.js` (in this build's folder) loads this same module and drives [`TaskWorker`]; the
 //!   page talks to it through [`WebWorkerBackend`];
 //! * downloads for exports, and the current setup in the URL (`#s=…`), so
 //!   a shared link restores it.
@@ -95,6 +98,15 @@ mod entry {
     /// to in-frame steps (a bounded loop, as every loop here).
     const MAX_RESTARTS: u32 = 20;
 
+    /// The worker's script, in this build's folder of the bundle (relative
+    /// to the page, index.html): it loads the module the page runs, which
+    /// the browser already holds.
+    const WORKER_SCRIPT: &str = if cfg!(feature = "webgl") {
+        "./gl/worker.js"
+    } else {
+        "./worker.js"
+    };
+
     impl WebWorkerBackend {
         /// The page's side of a worker; `worker.js` starts as a module
         /// worker with the first request, not before: two workers loading
@@ -118,7 +130,7 @@ mod entry {
         fn spawn(&mut self) {
             let opts = web_sys::WorkerOptions::new();
             opts.set_type(web_sys::WorkerType::Module);
-            let worker = match web_sys::Worker::new_with_options("./worker.js", &opts) {
+            let worker = match web_sys::Worker::new_with_options(WORKER_SCRIPT, &opts) {
                 Ok(w) => w,
                 Err(e) => {
                     *self.failed.borrow_mut() = Some(format!("{e:?}"));
@@ -678,6 +690,7 @@ mod entry {
                 }
                 Err(e) => {
                     log::error!("manipulab: no new renderer ({e:?}); reloading the saved state");
+                    ask_for_webgl();
                     gpu_notice(Some(
                         "The GPU did not come back. Reloading, with the saved setup…",
                     ));
@@ -688,6 +701,19 @@ mod entry {
                 }
             }
         });
+    }
+
+    /// In the WebGPU build, leave the page's script a word that the next
+    /// load should take the fallback build, which has WebGL2 as well
+    /// (index.html reads it from sessionStorage); true if it did. The
+    /// fallback build has nowhere further to go.
+    fn ask_for_webgl() -> bool {
+        if cfg!(feature = "webgl") {
+            return false;
+        }
+        web_sys::window()
+            .and_then(|w| w.session_storage().ok().flatten())
+            .is_some_and(|s| s.set_item("manipulab-webgl", "1").is_ok())
     }
 
     /// Write the app's state to the page's storage now (a reload starts
@@ -870,6 +896,15 @@ mod entry {
                 Ok(()) => {
                     if let Some(el) = document.get_element_by_id("status") {
                         el.remove();
+                    }
+                }
+                // A browser that gave a WebGPU adapter but no device, or
+                // a surface the app cannot use: the WebGL2 build, once.
+                Err(e) if ask_for_webgl() => {
+                    log::warn!("manipulab: WebGPU did not start ({e:?}); loading the WebGL2 build");
+                    show_status(&document, "WebGPU did not start: loading the WebGL2 build…");
+                    if let Some(w) = web_sys::window() {
+                        let _ = w.location().reload();
                     }
                 }
                 Err(e) => {

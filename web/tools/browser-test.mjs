@@ -57,11 +57,12 @@ const baseFlags = [
   "--disable-component-update", "--disable-sync",
 ];
 const modes = {
-  webgl2: { flags: ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"], renderer: "Gl" },
+  webgl2: { flags: ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"], renderer: "Gl", build: "./gl/" },
   webgpu: {
     flags: ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-angle=vulkan",
       "--use-vulkan=swiftshader", "--use-webgpu-adapter=swiftshader", "--enable-unsafe-swiftshader"],
     renderer: "BrowserWebGpu",
+    build: "./",
   },
 };
 
@@ -229,7 +230,7 @@ async function dragZ(page) {
   return q1;
 }
 
-for (const [mode, { flags, renderer }] of Object.entries(modes)) {
+for (const [mode, { flags, renderer, build }] of Object.entries(modes)) {
   const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...flags] });
   const errors = [];
   const page = await openPage(browser, mode, errors);
@@ -237,6 +238,10 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
   await test(`${mode}: the app loads and draws its first frame`, async () => {
     const q = await load(page, `${base}/`);
     check(q.renderer?.startsWith(renderer), `renderer ${q.renderer}, want ${renderer}`);
+    // The WebGPU build where the browser gives an adapter, the WebGL2 one
+    // (gl/) where it does not (index.html).
+    const took = await page.evaluate(() => window.manipulab_bundle);
+    check(took === build, `the page took the build in ${took}, want ${build}`);
     check(q.readout.m > 0, `readout ${JSON.stringify(q.readout)}`);
     await sleep(1000);
     await page.screenshot({ path: path.join(out, `${mode}-explore.png`) });
@@ -408,6 +413,43 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
   await browser.close();
 }
 
+// A browser whose WebGPU adapter gives no device to the WebGPU build: that
+// build leaves the page a word and reloads, and the fallback build (gl/)
+// starts, here on WebGPU itself, since its adapter is not refused.
+{
+  const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgpu.flags] });
+  const errors = [];
+  const page = await openPage(browser, "fallback", errors);
+  await test("webgpu: the WebGPU build cannot start (no device), the page takes the fallback build and runs", async () => {
+    await page.addInitScript(() => {
+      const real = GPUAdapter.prototype.requestDevice;
+      GPUAdapter.prototype.requestDevice = function (...args) {
+        return window.manipulab_bundle === "./"
+          ? Promise.reject(new Error("no device for this test"))
+          : real.apply(this, args);
+      };
+    });
+    await page.goto(`${base}/`);
+    // The page reloads once on its way: its context goes away under a poll.
+    const t0 = Date.now();
+    let seen = null;
+    for (;;) {
+      seen = await page.evaluate(() => [window.manipulab_bundle, window.manipulab_query?.()?.frames ?? 0,
+        sessionStorage.getItem("manipulab-webgl")]).catch(() => null);
+      if (seen && seen[0] === "./gl/" && seen[1] >= 1) break;
+      check(Date.now() - t0 < 120000, `no first frame of the fallback after 120 s: ${JSON.stringify(seen)}`);
+      await sleep(200);
+    }
+    check(seen[2] === "1", `the WebGPU build left no word: ${JSON.stringify(seen)}`);
+    const q = await query(page);
+    check(q.renderer?.startsWith("BrowserWebGpu"), `renderer ${q.renderer}`);
+    check(q.readout.m > 0, `readout ${JSON.stringify(q.readout)}`);
+    await page.screenshot({ path: path.join(out, "webgpu-fallback.png") });
+    console.log(`        the fallback build runs on ${q.renderer}, m = ${q.readout.m.toFixed(4)}`);
+  });
+  await browser.close();
+}
+
 // A solver that panics in the Web Worker: the panel reports it, the page
 // starts a fresh worker, and the next plan runs there.
 {
@@ -495,7 +537,9 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
       const c = await caches.open("manipulab-bundle");
       return (await c.keys()).map((r) => new URL(r.url).pathname);
     });
-    check(kept.some((p) => p === "/course/manipulab/manipulab_web_bg.wasm"), `kept: ${kept.join(" ")}`);
+    // The build this browser runs (WebGL2: gl/), and not the other one.
+    check(kept.some((p) => p === "/course/manipulab/gl/manipulab_web_bg.wasm"), `kept: ${kept.join(" ")}`);
+    check(!kept.some((p) => p === "/course/manipulab/manipulab_web_bg.wasm"), `kept the WebGPU build too: ${kept.join(" ")}`);
     own.server.closeAllConnections();
     await new Promise((ok) => own.server.close(ok));
     await page.reload();
@@ -509,6 +553,70 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
     console.log(`        kept ${kept.length} files; reloaded with the server closed, m = ${q2.readout.m.toFixed(4)}`);
   });
   await browser.close();
+}
+
+/// The load time at 20 Mbit/s and 40 ms latency in a browser launched for
+/// `mode`, whose page must take the build in folder `want` (index.html),
+/// sent in fewer than `budget` bytes: three throttled loads and one on the
+/// bare loopback; recorded in target/browser/load-time*.json.
+async function measureLoad(browser, own, mode, want, budget, errors) {
+  const waitFor = (page, fn, arg, timeout = 60000) => page.waitForFunction(fn, arg, { timeout });
+  const runs = [];
+  // Three throttled loads, then one on the bare loopback for comparison.
+  for (let k = 0; k < 4; k++) {
+    const throttled = k < 3;
+    const page = await openPage(browser, `load-${mode}`, errors);
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send("Network.enable");
+    await cdp.send("Network.setCacheDisabled", { cacheDisabled: true });
+    if (throttled) {
+      await cdp.send("Network.emulateNetworkConditions", {
+        offline: false, latency: 40, downloadThroughput: 20e6 / 8, uploadThroughput: 20e6 / 8,
+      });
+    }
+    const t0 = Date.now();
+    await page.goto(`${own.base}/`);
+    await waitFor(page, () => (window.manipulab_query?.()?.frames ?? 0) >= 1, null, 120000);
+    const first = Date.now() - t0;
+    await waitFor(page, () => window.manipulab_query()?.widgets?.["slider z"]);
+    const q0 = await query(page);
+    const r = q0.widgets["slider z"];
+    const y = (r[1] + r[3]) / 2;
+    await page.mouse.move(r[0] + 20, y);
+    await page.mouse.down();
+    await page.mouse.move(r[0] + 70, y, { steps: 4 });
+    await page.mouse.up();
+    await waitFor(page, (z) => window.manipulab_query().pose[2] !== z, q0.pose[2]);
+    const slider = Date.now() - t0;
+    const t = await page.evaluate(() => {
+      const w = performance.getEntriesByType("resource").find((e) => e.name.endsWith(".wasm"));
+      return { bytes: w.transferSize, received: w.responseEnd, started: window.manipulab_loaded_ms,
+        bundle: window.manipulab_bundle, wasm: new URL(w.name).pathname };
+    });
+    check(t.bundle === want, `the page took the build in ${t.bundle}, want ${want}`);
+    runs.push({
+      throttled, first_frame_ms: first, slider_ms: slider, wasm_transfer_bytes: t.bytes, wasm: t.wasm,
+      wasm_received_ms: Math.round(t.received), module_started_ms: Math.round(t.started),
+    });
+    await page.close();
+  }
+  const bare = runs.pop();
+  const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+  const summary = {
+    build: want,
+    network: "20 Mbit/s, 40 ms latency (DevTools throttling), cache disabled, brotli from the server",
+    runs,
+    median_first_frame_ms: median(runs.map((r) => r.first_frame_ms)),
+    median_slider_ms: median(runs.map((r) => r.slider_ms)),
+    median_wasm_received_ms: median(runs.map((r) => r.wasm_received_ms)),
+    median_module_started_ms: median(runs.map((r) => r.module_started_ms)),
+    unthrottled: bare,
+  };
+  fs.writeFileSync(path.join(out, mode === "webgl2" ? "load-time.json" : `load-time-${mode}.json`), JSON.stringify(summary, null, 2));
+  check(runs.every((r) => r.wasm_transfer_bytes > 0 && r.wasm_transfer_bytes < budget), `transfers ${runs.map((r) => r.wasm_transfer_bytes)}`);
+  const s_ = (ms) => `${(ms / 1000).toFixed(2)} s`;
+  console.log(`        median of 3 at 20 Mbit/s: .wasm (${(runs[0].wasm_transfer_bytes / 1e6).toFixed(2)} MB sent) in at ${s_(summary.median_wasm_received_ms)}, module started ${s_(summary.median_module_started_ms)}, first frame ${s_(summary.median_first_frame_ms)}, slider answered ${s_(summary.median_slider_ms)}`);
+  console.log(`        unthrottled: .wasm in at ${s_(bare.wasm_received_ms)}, module started ${s_(bare.module_started_ms)}, first frame ${s_(bare.first_frame_ms)}, slider ${s_(bare.slider_ms)}`);
 }
 
 // Presenting (issue #16): the tour and its links, the presenter's keys, a
@@ -769,59 +877,16 @@ for (const [mode, { flags, renderer }] of Object.entries(modes)) {
   });
 
   await test("webgl2 load time at 20 Mbit/s and 40 ms latency (recorded): first frame, then a slider that answers", async () => {
-    const runs = [];
-    // Three throttled loads, then one on the bare loopback for comparison.
-    for (let k = 0; k < 4; k++) {
-      const throttled = k < 3;
-      const page = await openPage(browser, "load", errors);
-      const cdp = await page.context().newCDPSession(page);
-      await cdp.send("Network.enable");
-      await cdp.send("Network.setCacheDisabled", { cacheDisabled: true });
-      if (throttled) {
-        await cdp.send("Network.emulateNetworkConditions", {
-          offline: false, latency: 40, downloadThroughput: 20e6 / 8, uploadThroughput: 20e6 / 8,
-        });
-      }
-      const t0 = Date.now();
-      await page.goto(`${own.base}/`);
-      await waitFor(page, () => (window.manipulab_query?.()?.frames ?? 0) >= 1, null, 120000);
-      const first = Date.now() - t0;
-      await waitFor(page, () => window.manipulab_query()?.widgets?.["slider z"]);
-      const q0 = await query(page);
-      const r = q0.widgets["slider z"];
-      const y = (r[1] + r[3]) / 2;
-      await page.mouse.move(r[0] + 20, y);
-      await page.mouse.down();
-      await page.mouse.move(r[0] + 70, y, { steps: 4 });
-      await page.mouse.up();
-      await waitFor(page, (z) => window.manipulab_query().pose[2] !== z, q0.pose[2]);
-      const slider = Date.now() - t0;
-      const t = await page.evaluate(() => {
-        const w = performance.getEntriesByType("resource").find((e) => e.name.endsWith(".wasm"));
-        return { bytes: w.transferSize, received: w.responseEnd, started: window.manipulab_loaded_ms };
-      });
-      runs.push({
-        throttled, first_frame_ms: first, slider_ms: slider, wasm_transfer_bytes: t.bytes,
-        wasm_received_ms: Math.round(t.received), module_started_ms: Math.round(t.started),
-      });
-      await page.close();
+    await measureLoad(browser, own, "webgl2", "./gl/", 3e6, errors);
+  });
+
+  await test("webgpu load time at 20 Mbit/s and 40 ms latency (recorded): the WebGPU build, first frame, then a slider", async () => {
+    const gpu = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgpu.flags] });
+    try {
+      await measureLoad(gpu, own, "webgpu", "./", 2.5e6, errors);
+    } finally {
+      await gpu.close();
     }
-    const bare = runs.pop();
-    const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
-    const summary = {
-      network: "20 Mbit/s, 40 ms latency (DevTools throttling), cache disabled, brotli from the server",
-      runs,
-      median_first_frame_ms: median(runs.map((r) => r.first_frame_ms)),
-      median_slider_ms: median(runs.map((r) => r.slider_ms)),
-      median_wasm_received_ms: median(runs.map((r) => r.wasm_received_ms)),
-      median_module_started_ms: median(runs.map((r) => r.module_started_ms)),
-      unthrottled: bare,
-    };
-    fs.writeFileSync(path.join(out, "load-time.json"), JSON.stringify(summary, null, 2));
-    check(runs.every((r) => r.wasm_transfer_bytes > 0 && r.wasm_transfer_bytes < 3e6), `transfers ${runs.map((r) => r.wasm_transfer_bytes)}`);
-    const s_ = (ms) => `${(ms / 1000).toFixed(2)} s`;
-    console.log(`        median of 3 at 20 Mbit/s: .wasm (${(runs[0].wasm_transfer_bytes / 1e6).toFixed(2)} MB sent) in at ${s_(summary.median_wasm_received_ms)}, module started ${s_(summary.median_module_started_ms)}, first frame ${s_(summary.median_first_frame_ms)}, slider answered ${s_(summary.median_slider_ms)}`);
-    console.log(`        unthrottled: .wasm in at ${s_(bare.wasm_received_ms)}, module started ${s_(bare.module_started_ms)}, first frame ${s_(bare.first_frame_ms)}, slider ${s_(bare.slider_ms)}`);
   });
 
   await test("webgl2 presenting: no panic and no console error", async () => {

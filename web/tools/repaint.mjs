@@ -1,7 +1,9 @@
-// The app's repaint interval in headless Chromium on SwiftShader (WebGL2),
-// the software rasteriser of lecture-room PCs and blocklisted GPUs.
+// The app's repaint interval in headless Chromium on SwiftShader, the
+// software rasteriser of lecture-room PCs and blocklisted GPUs: on WebGL2
+// (Chromium without WebGPU, so the page takes the gl/ build) or on WebGPU
+// (SwiftShader's Vulkan; the WebGPU build).
 //
-//   node web/tools/repaint.mjs BUNDLE_DIR [SECONDS]
+//   node web/tools/repaint.mjs BUNDLE_DIR [SECONDS] [webgl2|webgpu]
 //
 // Loads the bundle once per scene, each a state that repaints every frame
 // (a sweep playing), lets it run SECONDS (default 20) and prints the app's
@@ -16,6 +18,16 @@ import path from "node:path";
 
 const bundle = path.resolve(process.argv[2] ?? "target/web-bundle");
 const seconds = Number(process.argv[3] ?? 20);
+const mode = process.argv[4] ?? "webgl2";
+const flags = {
+  webgl2: ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
+  webgpu: ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-angle=vulkan",
+    "--use-vulkan=swiftshader", "--use-webgpu-adapter=swiftshader", "--enable-unsafe-swiftshader"],
+}[mode];
+if (!flags) {
+  console.error(`mode ${mode}: webgl2 or webgpu`);
+  process.exit(2);
+}
 const chromiumPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
 if (!fs.existsSync(path.join(bundle, "index.html"))) {
   console.error(`no bundle in ${bundle}: run scripts/web-build first`);
@@ -30,8 +42,7 @@ const scenes = {
 const browser = await chromium.launch({
   executablePath: chromiumPath,
   args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync", "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader"],
+    "--disable-component-update", "--disable-sync", ...flags],
 });
 try {
   for (const [name, state] of Object.entries(scenes)) {
@@ -45,7 +56,7 @@ try {
     await page.waitForTimeout(3000);
     const q = await page.evaluate(() => window.manipulab_query());
     console.log(`${name}: median ${q.median_interval_ms?.toFixed(0)} ms between frames, ` +
-      `${q.frames} frames, renderer ${q.renderer}`);
+      `${q.frames} frames, renderer ${q.renderer}, build ${await page.evaluate(() => window.manipulab_bundle)}`);
     await page.close();
   }
 } finally {

@@ -28,7 +28,7 @@ export async function serveBundle(bundle, extra = {}) {
     if (p.startsWith("/course/manipulab/")) p = p.slice("/course/manipulab".length);
     if (p.endsWith("/")) p += "index.html";
     const file = path.join(bundle, path.normalize(p));
-    if (!file.startsWith(bundle) || (noWorker && p === "/worker.js") || !fs.existsSync(file)) {
+    if (!file.startsWith(bundle) || (noWorker && p.endsWith("/worker.js")) || !fs.existsSync(file)) {
       res.writeHead(404).end("not found");
       return;
     }
