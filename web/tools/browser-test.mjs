@@ -590,12 +590,13 @@ async function measureLoad(browser, own, mode, want, budget, errors) {
     const slider = Date.now() - t0;
     const t = await page.evaluate(() => {
       const w = performance.getEntriesByType("resource").find((e) => e.name.endsWith(".wasm"));
-      return { bytes: w.transferSize, received: w.responseEnd, started: window.manipulab_loaded_ms,
-        bundle: window.manipulab_bundle, wasm: new URL(w.name).pathname };
+      return { bytes: w.transferSize, requested: w.startTime, received: w.responseEnd, started: window.manipulab_loaded_ms,
+        chosen: window.manipulab_chosen_ms, bundle: window.manipulab_bundle, wasm: new URL(w.name).pathname };
     });
     check(t.bundle === want, `the page took the build in ${t.bundle}, want ${want}`);
     runs.push({
       throttled, first_frame_ms: first, slider_ms: slider, wasm_transfer_bytes: t.bytes, wasm: t.wasm,
+      build_chosen_ms: Math.round(t.chosen), wasm_requested_ms: Math.round(t.requested),
       wasm_received_ms: Math.round(t.received), module_started_ms: Math.round(t.started),
     });
     await page.close();
@@ -608,6 +609,8 @@ async function measureLoad(browser, own, mode, want, budget, errors) {
     runs,
     median_first_frame_ms: median(runs.map((r) => r.first_frame_ms)),
     median_slider_ms: median(runs.map((r) => r.slider_ms)),
+    median_build_chosen_ms: median(runs.map((r) => r.build_chosen_ms)),
+    median_wasm_requested_ms: median(runs.map((r) => r.wasm_requested_ms)),
     median_wasm_received_ms: median(runs.map((r) => r.wasm_received_ms)),
     median_module_started_ms: median(runs.map((r) => r.module_started_ms)),
     unthrottled: bare,
@@ -615,7 +618,7 @@ async function measureLoad(browser, own, mode, want, budget, errors) {
   fs.writeFileSync(path.join(out, mode === "webgl2" ? "load-time.json" : `load-time-${mode}.json`), JSON.stringify(summary, null, 2));
   check(runs.every((r) => r.wasm_transfer_bytes > 0 && r.wasm_transfer_bytes < budget), `transfers ${runs.map((r) => r.wasm_transfer_bytes)}`);
   const s_ = (ms) => `${(ms / 1000).toFixed(2)} s`;
-  console.log(`        median of 3 at 20 Mbit/s: .wasm (${(runs[0].wasm_transfer_bytes / 1e6).toFixed(2)} MB sent) in at ${s_(summary.median_wasm_received_ms)}, module started ${s_(summary.median_module_started_ms)}, first frame ${s_(summary.median_first_frame_ms)}, slider answered ${s_(summary.median_slider_ms)}`);
+  console.log(`        median of 3 at 20 Mbit/s: build chosen at ${s_(summary.median_build_chosen_ms)}, .wasm requested at ${s_(summary.median_wasm_requested_ms)}, (${(runs[0].wasm_transfer_bytes / 1e6).toFixed(2)} MB sent) in at ${s_(summary.median_wasm_received_ms)}, module started ${s_(summary.median_module_started_ms)}, first frame ${s_(summary.median_first_frame_ms)}, slider answered ${s_(summary.median_slider_ms)}`);
   console.log(`        unthrottled: .wasm in at ${s_(bare.wasm_received_ms)}, module started ${s_(bare.module_started_ms)}, first frame ${s_(bare.first_frame_ms)}, slider ${s_(bare.slider_ms)}`);
 }
 
