@@ -19,9 +19,12 @@ const own = (folder) => OWN.map((f) => folder + f);
 const KEPT = new Set([...SHARED, ...BUILDS.flatMap(own)].map((f) => new URL(f, self.location).pathname));
 
 // Each file on its own: a missing one (a bundle served without its
-// worker) does not stop the others from being kept.
+// worker) does not stop the others from being kept. A file already kept is
+// not fetched again (the fetch handler below keeps it up to date).
 const keep = (files) => caches.open(CACHE)
-  .then((c) => Promise.all(files.map((f) => c.add(f).catch(() => undefined))));
+  .then((c) => Promise.all(files.map((f) => c.match(f)
+    .then((hit) => hit ?? c.add(f))
+    .catch(() => undefined))));
 
 self.addEventListener("install", (e) => {
   e.waitUntil(keep(SHARED).then(() => self.skipWaiting()));

@@ -690,31 +690,45 @@ mod entry {
                 }
                 Err(e) => {
                     log::error!("manipulab: no new renderer ({e:?}); reloading the saved state");
-                    ask_for_webgl();
                     gpu_notice(Some(
                         "The GPU did not come back. Reloading, with the saved setup…",
                     ));
                     save_now();
-                    if let Some(w) = web_sys::window() {
-                        let _ = w.location().reload();
-                    }
+                    reload_into_webgl();
                 }
             }
         });
     }
 
-    /// In the WebGPU build, leave the page's script a word that the next
-    /// load should take the fallback build, which has WebGL2 as well
-    /// (index.html reads it from sessionStorage); true if it did. The
-    /// fallback build has nowhere further to go.
-    fn ask_for_webgl() -> bool {
-        if cfg!(feature = "webgl") {
-            return false;
+    /// Reload the page; from the WebGPU build into the fallback build,
+    /// which has WebGL2 as well (the fallback itself just reloads: it has
+    /// nowhere further to go). index.html reads a word in sessionStorage
+    /// or, where storage is refused, `?gl=1` in the address.
+    fn reload_into_webgl() {
+        let Some(w) = web_sys::window() else {
+            return;
+        };
+        if !cfg!(feature = "webgl") {
+            let stored = w
+                .session_storage()
+                .ok()
+                .flatten()
+                .is_some_and(|s| s.set_item(WEBGL_WORD, "1").is_ok());
+            if !stored {
+                let search = w.location().search().unwrap_or_default();
+                let search = match search.trim_start_matches('?') {
+                    "" => "gl=1".to_owned(),
+                    q => format!("{q}&gl=1"),
+                };
+                let _ = w.location().set_search(&search);
+                return;
+            }
         }
-        web_sys::window()
-            .and_then(|w| w.session_storage().ok().flatten())
-            .is_some_and(|s| s.set_item("manipulab-webgl", "1").is_ok())
+        let _ = w.location().reload();
     }
+
+    /// The sessionStorage key of that word (index.html's `FALLBACK`).
+    const WEBGL_WORD: &str = "manipulab-webgl";
 
     /// Write the app's state to the page's storage now (a reload starts
     /// from it).
@@ -900,12 +914,10 @@ mod entry {
                 }
                 // A browser that gave a WebGPU adapter but no device, or
                 // a surface the app cannot use: the WebGL2 build, once.
-                Err(e) if ask_for_webgl() => {
+                Err(e) if !cfg!(feature = "webgl") => {
                     log::warn!("manipulab: WebGPU did not start ({e:?}); loading the WebGL2 build");
                     show_status(&document, "WebGPU did not start: loading the WebGL2 build…");
-                    if let Some(w) = web_sys::window() {
-                        let _ = w.location().reload();
-                    }
+                    reload_into_webgl();
                 }
                 Err(e) => {
                     show_status(&document, "manipulab could not start: see the console.");

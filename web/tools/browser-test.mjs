@@ -447,6 +447,35 @@ for (const [mode, { flags, renderer, build }] of Object.entries(modes)) {
     await page.screenshot({ path: path.join(out, "webgpu-fallback.png") });
     console.log(`        the fallback build runs on ${q.renderer}, m = ${q.readout.m.toFixed(4)}`);
   });
+  await test("webgpu: the same with storage refused: the page takes the fallback by ?gl=1, the link's setup kept", async () => {
+    const p = await openPage(browser, "fallback-nostorage", errors);
+    await p.addInitScript(() => {
+      const real = GPUAdapter.prototype.requestDevice;
+      GPUAdapter.prototype.requestDevice = function (...args) {
+        return window.manipulab_bundle === "./"
+          ? Promise.reject(new Error("no device for this test"))
+          : real.apply(this, args);
+      };
+      const refuse = () => {
+        throw new DOMException("storage refused for this test", "SecurityError");
+      };
+      Object.defineProperty(window, "sessionStorage", { get: refuse });
+    });
+    const state = { mode: "Concepts" };
+    await p.goto(`${base}/#s=${encodeURIComponent(JSON.stringify(state))}`);
+    const t0 = Date.now();
+    let seen = null;
+    for (;;) {
+      seen = await p.evaluate(() => [window.manipulab_bundle, window.manipulab_query?.()?.frames ?? 0,
+        location.search, window.manipulab_query?.()?.mode]).catch(() => null);
+      if (seen && seen[0] === "./gl/" && seen[1] >= 1) break;
+      check(Date.now() - t0 < 120000, `no first frame of the fallback after 120 s: ${JSON.stringify(seen)}`);
+      await sleep(200);
+    }
+    check(seen[2] === "?gl=1", `address ${seen[2]}`);
+    check(seen[3] === "Concepts", `mode ${seen[3]} after the fallback`);
+    await p.close();
+  });
   await browser.close();
 }
 
