@@ -25,7 +25,11 @@ fn main() -> eframe::Result {
         .ok()
         .and_then(|v| v.parse().ok());
     let panel = std::env::var_os("BARE_PANEL").is_some();
-    let quad = std::env::var_os("BARE_QUAD").is_some();
+    // `BARE_QUAD=blend` blends it (premultiplied alpha, as egui does),
+    // `BARE_QUAD=tex` samples a texture (bilinear, as egui does) and
+    // `BARE_QUAD=texblend` does both: which of egui's two steps costs.
+    let quad_kind = std::env::var("BARE_QUAD").ok();
+    let quad = quad_kind.is_some();
     let widgets: usize = std::env::var("BARE_WIDGETS")
         .ok()
         .and_then(|v| v.parse().ok())
@@ -37,12 +41,16 @@ fn main() -> eframe::Result {
         ..Default::default()
     };
     options.wgpu_options.surface.present_mode = egui_wgpu::wgpu::PresentMode::AutoNoVsync;
+    if std::env::var_os("BARE_NODITHER").is_some() {
+        options.dithering = false;
+    }
     eframe::run_native(
         "bare window",
         options,
         Box::new(move |cc| {
             if quad && let Some(rs) = &cc.wgpu_render_state {
-                let pipeline = quad_pipeline(rs);
+                let kind = quad_kind.as_deref().unwrap_or("");
+                let pipeline = quad_pipeline(rs, kind.contains("blend"), kind.contains("tex"));
                 rs.renderer.write().callback_resources.insert(pipeline);
             }
             Ok(Box::new(Bare {
@@ -122,32 +130,109 @@ impl eframe::App for Bare {
 
 /// The minimal pipeline of `BARE_QUAD`: one triangle over the viewport.
 #[cfg(not(target_arch = "wasm32"))]
-struct QuadPipeline(egui_wgpu::wgpu::RenderPipeline);
+struct QuadPipeline(
+    egui_wgpu::wgpu::RenderPipeline,
+    Option<egui_wgpu::wgpu::BindGroup>,
+);
 
 #[cfg(not(target_arch = "wasm32"))]
-fn quad_pipeline(rs: &egui_wgpu::RenderState) -> QuadPipeline {
+fn quad_pipeline(rs: &egui_wgpu::RenderState, blend: bool, tex: bool) -> QuadPipeline {
     use egui_wgpu::wgpu;
+    let fs = if tex {
+        "@group(0) @binding(0) var t: texture_2d<f32>;
+         @group(0) @binding(1) var s: sampler;
+         @fragment fn fs(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> {
+             return vec4<f32>(0.1, 0.1, 0.12, 1.0) * textureSample(t, s, p.xy / 2048.0);
+         }"
+    } else {
+        "@fragment fn fs() -> @location(0) vec4<f32> {
+             return vec4<f32>(0.1, 0.1, 0.12, 1.0);
+         }"
+    };
     let shader = rs
         .device
         .create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("bare quad"),
             source: wgpu::ShaderSource::Wgsl(
-                "@vertex fn vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
-                     let x = f32(i32(i & 1u) * 4 - 1);
-                     let y = f32(i32(i >> 1u) * 4 - 1);
-                     return vec4<f32>(x, y, 0.0, 1.0);
-                 }
-                 @fragment fn fs() -> @location(0) vec4<f32> {
-                     return vec4<f32>(0.1, 0.1, 0.12, 1.0);
-                 }"
+                format!(
+                    "@vertex fn vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {{
+                         let x = f32(i32(i & 1u) * 4 - 1);
+                         let y = f32(i32(i >> 1u) * 4 - 1);
+                         return vec4<f32>(x, y, 0.0, 1.0);
+                     }}
+                     {fs}"
+                )
                 .into(),
             ),
         });
+    let (bind_layout, bind) = if tex {
+        let bl = rs
+            .device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("bare quad"),
+                entries: &[
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 0,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Texture {
+                            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                            view_dimension: wgpu::TextureViewDimension::D2,
+                            multisampled: false,
+                        },
+                        count: None,
+                    },
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 1,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                        count: None,
+                    },
+                ],
+            });
+        let texture = rs.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("bare quad"),
+            size: wgpu::Extent3d {
+                width: 64,
+                height: 64,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let sampler = rs.device.create_sampler(&wgpu::SamplerDescriptor {
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let bg = rs.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("bare quad"),
+            layout: &bl,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+            ],
+        });
+        (Some(bl), Some(bg))
+    } else {
+        (None, None)
+    };
+    let layouts: Vec<Option<&wgpu::BindGroupLayout>> = bind_layout.iter().map(Some).collect();
     let layout = rs
         .device
         .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("bare quad"),
-            bind_group_layouts: &[],
+            bind_group_layouts: &layouts,
             immediate_size: 0,
         });
     QuadPipeline(
@@ -170,13 +255,14 @@ fn quad_pipeline(rs: &egui_wgpu::RenderState) -> QuadPipeline {
                     compilation_options: wgpu::PipelineCompilationOptions::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: rs.target_format,
-                        blend: None,
+                        blend: blend.then_some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
                 multiview_mask: None,
                 cache: None,
             }),
+        bind,
     )
 }
 
@@ -191,8 +277,11 @@ impl egui_wgpu::CallbackTrait for Quad {
         pass: &mut egui_wgpu::wgpu::RenderPass<'static>,
         resources: &egui_wgpu::CallbackResources,
     ) {
-        if let Some(QuadPipeline(p)) = resources.get::<QuadPipeline>() {
+        if let Some(QuadPipeline(p, bind)) = resources.get::<QuadPipeline>() {
             pass.set_pipeline(p);
+            if let Some(b) = bind {
+                pass.set_bind_group(0, b, &[]);
+            }
             pass.draw(0..3, 0..1);
         }
     }
