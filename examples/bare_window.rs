@@ -17,7 +17,8 @@
 //! one window-sized quad through a paint callback with a minimal pipeline
 //! (a constant colour, no texture, no blending). `BARE_WIDGETS=N` adds N
 //! small rounded rects with a word in each (50 × 20 points), the size of a
-//! button: what a shape costs apart from its pixels.
+//! button: what a shape costs apart from its pixels. `BARE_NODITHER=1`
+//! turns off egui-wgpu's dithering (it made no difference on lavapipe).
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {

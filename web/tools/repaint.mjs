@@ -10,8 +10,14 @@
 // own median interval between frames (the status JSON's
 // median_interval_ms, over its last 120 frames) and the frames drawn.
 // Scenes: Explore with the velocity view's sweep, Concepts with eq. 3.4's
-// sweep. Prints one line per scene.
+// sweep. Beside them, measured the same way, two bare pages of the same size
+// that repaint every frame with nothing of the project's (bare-page.mjs):
+// the rasteriser's own floor. Headless Chromium paces frames at 60 Hz, so
+// the floor shows as 16.7 ms when it is lower. ROUNDS=N (default 1)
+// repeats the four, interleaved, and prints per scene the median over the
+// rounds and its ratio to the bare page that clears.
 import { chromium } from "playwright-core";
+import { bareHtml } from "./bare-page.mjs";
 import fs from "node:fs";
 import { serveBundle } from "./serve.mjs";
 import path from "node:path";
@@ -35,29 +41,59 @@ if (!fs.existsSync(path.join(bundle, "index.html"))) {
 }
 const { server, base } = await serveBundle(bundle);
 
+const api = mode === "webgpu" ? "webgpu" : "webgl2";
 const scenes = {
+  "bare page, clear": { bare: false },
+  "bare page, textured blended quad": { bare: true },
   "Explore, sweep playing": { mode: "Explore", settings: { display: { sweep: true } } },
   "Concepts, eq. 3.4 sweep": { mode: "Concepts", concepts: { example: "Mixed", sweep: true } },
 };
+const rounds = Number(process.env.ROUNDS ?? 1);
+const results = Object.fromEntries(Object.keys(scenes).map((k) => [k, []]));
 const browser = await chromium.launch({
   executablePath: chromiumPath,
   args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
     "--disable-component-update", "--disable-sync", ...flags],
 });
 try {
-  for (const [name, state] of Object.entries(scenes)) {
-    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-    await page.goto(`${base}/#s=${encodeURIComponent(JSON.stringify(state))}`);
-    await page.waitForFunction(() => (window.manipulab_query?.()?.frames ?? 0) >= 1, null,
-      { timeout: 120000 });
-    await new Promise((ok) => setTimeout(ok, seconds * 1000));
-    // Ask twice: the status is built by the frame after a query.
-    await page.evaluate(() => window.manipulab_query());
-    await page.waitForTimeout(3000);
-    const q = await page.evaluate(() => window.manipulab_query());
-    console.log(`${name}: median ${q.median_interval_ms?.toFixed(0)} ms between frames, ` +
-      `${q.frames} frames, renderer ${q.renderer}, build ${await page.evaluate(() => window.manipulab_bundle)}`);
-    await page.close();
+  for (let r = 0; r < rounds; r++) {
+    for (const [name, state] of Object.entries(scenes)) {
+      const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+      let q;
+      let build = "bare";
+      if ("bare" in state) {
+        await page.route(`${base}/__bare.html`, (route) =>
+          route.fulfill({ contentType: "text/html", body: bareHtml(api, state.bare) }));
+        await page.goto(`${base}/__bare.html`);
+        await page.waitForFunction(() => (window.bare_median?.()?.frames ?? 0) >= 1, null,
+          { timeout: 120000 });
+        await new Promise((ok) => setTimeout(ok, seconds * 1000));
+        q = await page.evaluate(() => window.bare_median());
+        q.renderer = api;
+      } else {
+        await page.goto(`${base}/#s=${encodeURIComponent(JSON.stringify(state))}`);
+        await page.waitForFunction(() => (window.manipulab_query?.()?.frames ?? 0) >= 1, null,
+          { timeout: 120000 });
+        await new Promise((ok) => setTimeout(ok, seconds * 1000));
+        // Ask twice: the status is built by the frame after a query.
+        await page.evaluate(() => window.manipulab_query());
+        await page.waitForTimeout(3000);
+        q = await page.evaluate(() => window.manipulab_query());
+        build = await page.evaluate(() => window.manipulab_bundle);
+      }
+      results[name].push(q.median_interval_ms);
+      console.log(`${name}: median ${q.median_interval_ms?.toFixed(1)} ms between frames, ` +
+        `${q.frames} frames, renderer ${q.renderer}, build ${build}`);
+      await page.close();
+    }
+  }
+  const median = (a) => [...a].sort((x, y) => x - y)[Math.floor((a.length - 1) / 2)];
+  const base0 = median(results["bare page, clear"]);
+  if (rounds > 1) {
+    for (const [name, runs] of Object.entries(results)) {
+      console.log(`${name}: runs ${runs.map((x) => x.toFixed(1)).join(" ")} ms, median ` +
+        `${median(runs).toFixed(1)} ms, ${(median(runs) / base0).toFixed(1)}x the bare page`);
+    }
   }
 } finally {
   await browser.close();
