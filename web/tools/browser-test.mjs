@@ -332,13 +332,24 @@ for (const [mode, { flags, renderer, build }] of Object.entries(modes)) {
       await page.screenshot({ path: path.join(out, `${mode}-atlas.png`) });
     });
 
-    await test(`${mode}: the 21 × 21 atlas over 11³ poses in the Web Worker (time recorded)`, async () => {
+    await test(`${mode}: the 21 × 21 atlas over 11³ poses in a pool of Web Workers and in one (times recorded; the same cells to the last bit)`, async () => {
       const q = await runAtlas(page, "?atlas21", { open: true }, 300000);
       check(q.atlas.total === 441, `atlas of ${q.atlas.total} cells`);
       const cores = await page.evaluate(() => navigator.hardwareConcurrency);
       check(q.atlas.workers === Math.min(8, cores), `${q.atlas.workers} Web Workers for ${cores} cores`);
-      fs.writeFileSync(path.join(out, "atlas-time.json"), JSON.stringify({ cells: 441, poses: 441 * 1331, workers: q.atlas.workers, wall_ms: q.atlas.wall_ms }));
-      console.log(`        the 21 × 21 atlas took ${(q.atlas.wall_ms / 1000).toFixed(2)} s in ${q.atlas.workers} Web Workers`);
+      // The baseline beside it: the same atlas in one Web Worker, in a page
+      // told it has one core.
+      const one = await openPage(browser, `${mode}-one-core`, errors);
+      const cdp = await one.context().newCDPSession(one);
+      await cdp.send("Emulation.setHardwareConcurrencyOverride", { hardwareConcurrency: 1 });
+      const q1 = await runAtlas(one, "?atlas21one", { open: true }, 300000);
+      check(q1.atlas.workers === 1, `${q1.atlas.workers} Web Workers on one core`);
+      const diff = q.atlas.cells.findIndex((c, k) => JSON.stringify(c) !== JSON.stringify(q1.atlas.cells[k]));
+      check(q1.atlas.cells.length === 64 && diff < 0, `cell ${diff} differs between ${q.atlas.workers} Web Workers and one`);
+      await one.close();
+      fs.writeFileSync(path.join(out, "atlas-time.json"), JSON.stringify({ cells: 441, poses: 441 * 1331, workers: q.atlas.workers, wall_ms: q.atlas.wall_ms, one_worker_wall_ms: q1.atlas.wall_ms }));
+      console.log(`        the 21 × 21 atlas took ${(q.atlas.wall_ms / 1000).toFixed(2)} s in ${q.atlas.workers} Web Workers, ` +
+        `${(q1.atlas.wall_ms / 1000).toFixed(2)} s in one (${(q1.atlas.wall_ms / q.atlas.wall_ms).toFixed(2)}×); the first 64 cells equal to the last bit`);
       await page.screenshot({ path: path.join(out, `${mode}-atlas21.png`) });
     });
   }
