@@ -441,6 +441,15 @@ enum Measured {
 
 /// The one per-pose evaluation: solve, then interference, then the
 /// polytope (eq. 3.4–3.5, or the consistent one), projected on the part.
+///
+/// Inlined into its callers, as are the 3-RPC's `mixed` and
+/// `Zonotope::new` on its way: the zonotope (its generators inline, about
+/// 330 bytes) otherwise went through several returns and enum wrappings,
+/// each copy a `memcpy`, which a profile of the GMI put at a quarter of
+/// its time; with
+/// them inlined the copies go, and the GMI 41³ of the mixed 3-RPC took
+/// 9.2 ms against 12.3 ms (criterion, back to back), the same to the bit.
+#[inline(always)]
 fn polytope<K: Kinematics + ?Sized>(
     k: &K,
     pose: P3,

@@ -168,6 +168,9 @@ struct Plane<'a> {
 impl Zonotope {
     /// A zonotope from its centre and generators, checked: `dim ∈ 1..=3`,
     /// finite values. Coordinates beyond `dim` are ignored (set to zero).
+    // Inlined, so that the zonotope is built where its caller keeps it
+    // (the per-pose path, `mechanism::polytope`), not copied there.
+    #[inline(always)]
     pub fn new(
         dim: usize,
         center: P3,

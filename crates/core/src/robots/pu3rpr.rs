@@ -556,9 +556,10 @@ pub fn body_scene(robot: &Pu3rpr, x: P3, sizes: &BodySizes) -> BodyScene {
             sizes.joint_length,
         )
     });
-    let mut bodies: Vec<Body> = (0..3)
-        .flat_map(|k| links.iter().map(move |l| l[k]))
-        .collect();
+    // Nine cable bodies, the barrel, the rod, the platform and the base:
+    // one allocation.
+    let mut bodies: Vec<Body> = Vec::with_capacity(13);
+    bodies.extend((0..3).flat_map(|k| links.iter().map(move |l| l[k])));
     let top = sizes.barrel_length;
     bodies.push(disc(
         "barrel",

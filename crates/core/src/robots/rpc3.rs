@@ -438,6 +438,8 @@ impl Rpc3 {
     ///
     /// # Errors
     /// As [`Self::mixed_zonotope`], but for the reach.
+    // Inlined: see `mechanism::polytope` (a returned zonotope is a copy).
+    #[inline(always)]
     pub fn mixed_zonotope_of(
         legs: &[Leg; 3],
         actuation: Actuation,
@@ -538,9 +540,9 @@ pub fn body_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &BodySizes) ->
             sizes.joint_length,
         )
     });
-    let mut bodies: Vec<Body> = (0..3)
-        .flat_map(|k| links.iter().map(move |l| l[k]))
-        .collect();
+    // Nine link bodies, the platform and the base: one allocation.
+    let mut bodies: Vec<Body> = Vec::with_capacity(11);
+    bodies.extend((0..3).flat_map(|k| links.iter().map(move |l| l[k])));
     let up = [0.0, 0.0, 1.0];
     bodies.push(disc(
         "platform",
@@ -665,6 +667,8 @@ impl Kinematics for Rpc3Mechanism {
     ) -> Result<(), KinematicsError> {
         check_interference_of(&self.robot, legs, pose, sizes)
     }
+    // Inlined: see `mechanism::polytope` (a returned zonotope is a copy).
+    #[inline(always)]
     fn mixed(&self, legs: &[Leg; 3], _: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
         Rpc3::mixed_zonotope_of(legs, self.actuation, limits)
     }
