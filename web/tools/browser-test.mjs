@@ -427,19 +427,23 @@ for (const [mode, { flags, renderer, build }] of Object.entries(modes)) {
 // A browser whose WebGPU adapter gives no device to the WebGPU build: that
 // build leaves the page a word and reloads, and the fallback build (gl/)
 // starts, here on WebGPU itself, since its adapter is not refused.
+/// A page script: the WebGPU build's `requestDevice` rejects (the fallback's
+/// goes through), as on a browser whose adapter gives no device.
+function noDeviceForWebGpuBuild() {
+  const real = GPUAdapter.prototype.requestDevice;
+  GPUAdapter.prototype.requestDevice = function (...args) {
+    return window.manipulab_bundle === "./"
+      ? Promise.reject(new Error("no device for this test"))
+      : real.apply(this, args);
+  };
+}
+
 {
   const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgpu.flags] });
   const errors = [];
   const page = await openPage(browser, "fallback", errors);
   await test("webgpu: the WebGPU build cannot start (no device), the page takes the fallback build and runs", async () => {
-    await page.addInitScript(() => {
-      const real = GPUAdapter.prototype.requestDevice;
-      GPUAdapter.prototype.requestDevice = function (...args) {
-        return window.manipulab_bundle === "./"
-          ? Promise.reject(new Error("no device for this test"))
-          : real.apply(this, args);
-      };
-    });
+    await page.addInitScript(noDeviceForWebGpuBuild);
     await page.goto(`${base}/`);
     // The page reloads once on its way: its context goes away under a poll.
     const t0 = Date.now();
@@ -460,13 +464,8 @@ for (const [mode, { flags, renderer, build }] of Object.entries(modes)) {
   });
   await test("webgpu: the same with storage refused: the page takes the fallback by ?gl=1, the link's setup kept", async () => {
     const p = await openPage(browser, "fallback-nostorage", errors);
+    await p.addInitScript(noDeviceForWebGpuBuild);
     await p.addInitScript(() => {
-      const real = GPUAdapter.prototype.requestDevice;
-      GPUAdapter.prototype.requestDevice = function (...args) {
-        return window.manipulab_bundle === "./"
-          ? Promise.reject(new Error("no device for this test"))
-          : real.apply(this, args);
-      };
       const refuse = () => {
         throw new DOMException("storage refused for this test", "SecurityError");
       };

@@ -24,6 +24,10 @@ import path from "node:path";
 
 const bundle = path.resolve(process.argv[2] ?? "target/web-bundle");
 const seconds = Number(process.argv[3] ?? 20);
+if (!(seconds > 0 && seconds <= 600)) {
+  console.error(`SECONDS ${process.argv[3]}: a number of seconds from 0 to 600`);
+  process.exit(2);
+}
 const mode = process.argv[4] ?? "webgl2";
 const flags = {
   webgl2: ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
@@ -49,6 +53,10 @@ const scenes = {
   "Concepts, eq. 3.4 sweep": { mode: "Concepts", concepts: { example: "Mixed", sweep: true } },
 };
 const rounds = Number(process.env.ROUNDS ?? 1);
+if (!Number.isInteger(rounds) || rounds < 1 || rounds > 100) {
+  console.error(`ROUNDS=${process.env.ROUNDS}: a whole number from 1 to 100`);
+  process.exit(2);
+}
 const results = Object.fromEntries(Object.keys(scenes).map((k) => [k, []]));
 const browser = await chromium.launch({
   executablePath: chromiumPath,
