@@ -206,6 +206,9 @@ impl Zonotope {
     /// # Errors
     /// Wrong dimension, a limit count different from the column count, or a
     /// non-finite Jacobian entry.
+    // Inlined, so that the zonotope is built where its caller keeps it
+    // (as `new`).
+    #[inline(always)]
     pub fn from_jacobian(j: &DMatrix<f64>, limits: &[Limit]) -> Result<Self, PolytopeError> {
         let dim = j.nrows();
         if !(1..=3).contains(&dim) {
@@ -219,22 +222,24 @@ impl Zonotope {
             }
             .into());
         }
-        let mut center = [0.0; 3];
-        let mut generators = Generators::with_capacity(limits.len());
-        for (k, lim) in limits.iter().enumerate() {
+        // The checks first, each over its whole slice (the matrix is
+        // stored column by column), then the arithmetic without them.
+        for lim in limits {
             lim.validate()?;
-            let mut col = [0.0; 3];
-            for (r, c) in col.iter_mut().enumerate().take(dim) {
-                let v = j[(r, k)];
-                if !v.is_finite() {
-                    return Err(InputError::NonFinite {
-                        what: "Jacobian entry",
-                        value: v,
-                    }
-                    .into());
-                }
-                *c = v;
+        }
+        let entries = j.as_slice();
+        if let Some(&v) = entries.iter().find(|v| !v.is_finite()) {
+            return Err(InputError::NonFinite {
+                what: "Jacobian entry",
+                value: v,
             }
+            .into());
+        }
+        let mut center = [0.0; 3];
+        let mut generators = Generators::new();
+        for (column, lim) in entries.chunks_exact(dim).zip(limits) {
+            let mut col = [0.0; 3];
+            col[..dim].copy_from_slice(column);
             center = add(center, scale(col, lim.mid()));
             generators.push(scale(col, lim.half_width()));
         }
@@ -434,20 +439,96 @@ impl Zonotope {
     /// added in the same order, so the sum is the same to the last bit)
     /// and returns it; else it returns 0.
     fn for_each_plane(&self, nz: &[usize], volume: bool, mut f: impl FnMut(Plane<'_>)) -> f64 {
+        /// Pairs measured together: each stage below runs over a chunk's
+        /// pairs before the next, so that the pairs' square roots,
+        /// divisions and sums, which depend on nothing of the other pairs,
+        /// overlap in the processor (pair after pair, each plane's chain
+        /// from cross product to support value waited on the one before).
+        const CHUNK: usize = 8;
         let g = &self.generators;
-        let mut inplane: SmallVec<[usize; INLINE]> = SmallVec::new();
         // The non-zero generators in order, each with its length (the
         // tests below are relative to it), side by side so that the loops
         // run over one slice. Positions in it compare as the generators'
         // indices do.
         let gs: SmallVec<[(P3, f64); INLINE]> = nz.iter().map(|&k| (g[k], norm(g[k]))).collect();
+        let gs = gs.as_slice();
+        let m = gs.len();
+        let mut inplane: SmallVec<[usize; INLINE]> = SmallVec::new();
         // The volume's terms of zero generators are zero and skipped, so
         // its sum over the non-zero ones is its sum over all.
         let mut vol = 0.0;
-        for (a, &(gi, ni)) in gs.iter().enumerate() {
-            'pairs: for (b, &(gj, nj)) in gs.iter().enumerate().skip(a + 1) {
-                let n = cross(gi, gj);
-                let nn = norm(n);
+        // The pairs (a, b), a < b, in order, CHUNK at a time.
+        let (mut a0, mut b0) = (0, 1);
+        while b0 < m {
+            let mut ab = [(0usize, 0usize); CHUNK];
+            let mut len = 0;
+            while len < CHUNK && b0 < m {
+                ab[len] = (a0, b0);
+                len += 1;
+                b0 += 1;
+                if b0 == m {
+                    a0 += 1;
+                    b0 = a0 + 1;
+                }
+            }
+            // Stage 1: the normals, a coordinate at a time over the whole
+            // chunk (the lanes past `len` repeat the first pair), which
+            // the compiler turns into vector instructions; each lane does
+            // the operations of `cross`, `norm` and `scale` in their order.
+            let (mut ga, mut gb) = ([[0.0; CHUNK]; 3], [[0.0; CHUNK]; 3]);
+            for l in 0..CHUNK {
+                let (a, b) = ab[if l < len { l } else { 0 }];
+                for r in 0..3 {
+                    ga[r][l] = gs[a].0[r];
+                    gb[r][l] = gs[b].0[r];
+                }
+            }
+            let mut nv = [[0.0; CHUNK]; 3];
+            let mut nn = [0.0; CHUNK];
+            let mut uv = [[0.0; CHUNK]; 3];
+            for l in 0..CHUNK {
+                nv[0][l] = ga[1][l] * gb[2][l] - ga[2][l] * gb[1][l];
+                nv[1][l] = ga[2][l] * gb[0][l] - ga[0][l] * gb[2][l];
+                nv[2][l] = ga[0][l] * gb[1][l] - ga[1][l] * gb[0][l];
+            }
+            for l in 0..CHUNK {
+                nn[l] = (nv[0][l] * nv[0][l] + nv[1][l] * nv[1][l] + nv[2][l] * nv[2][l]).sqrt();
+            }
+            for l in 0..CHUNK {
+                let inv = 1.0 / nn[l];
+                for r in 0..3 {
+                    uv[r][l] = nv[r][l] * inv;
+                }
+            }
+            let ab = &ab[..len];
+            let n: [P3; CHUNK] = std::array::from_fn(|l| [nv[0][l], nv[1][l], nv[2][l]]);
+            let u: [P3; CHUNK] = std::array::from_fn(|l| [uv[0][l], uv[1][l], uv[2][l]]);
+            // Stage 2: the common case, no generator but g_a and g_b in
+            // the plane (so the pair is the plane's canonical one): the
+            // support's sum and the facet's centre over the other
+            // generators, in order.
+            let mut hs = [0.0; CHUNK];
+            let mut fc = [self.center; CHUNK];
+            let mut alone = [true; CHUNK];
+            for (l, &(a, b)) in ab.iter().enumerate() {
+                let (u, hs, fc) = (u[l], &mut hs[l], &mut fc[l]);
+                // The generators before a, between a and b, after b.
+                alone[l] = [&gs[..a], &gs[a + 1..b], &gs[b + 1..]].iter().all(|part| {
+                    part.iter().all(|&(gk, lk)| {
+                        let p = dot(u, gk);
+                        if p.abs() <= REL_TOL * lk {
+                            return false;
+                        }
+                        *hs += p.abs();
+                        *fc = if p > 0.0 { add(*fc, gk) } else { sub(*fc, gk) };
+                        true
+                    })
+                });
+            }
+            // Stage 3: the planes in order.
+            for (l, &(a, b)) in ab.iter().enumerate() {
+                let ((gi, ni), (_, nj)) = (gs[a], gs[b]);
+                let (n, nn, u) = (n[l], nn[l], u[l]);
                 if nn <= REL_TOL * ni * nj {
                     continue;
                 }
@@ -459,36 +540,46 @@ impl Zonotope {
                         }
                     }
                 }
-                let u = scale(n, 1.0 / nn);
-                inplane.clear();
-                inplane.push(nz[a]);
-                let mut fc = self.center;
-                let mut hs = 0.0;
-                for (c, &(gk, lk)) in gs.iter().enumerate() {
-                    if c == a {
-                        continue;
-                    }
-                    let p = dot(u, gk);
-                    if c == b || p.abs() <= REL_TOL * lk {
-                        // Canonical pair check: an earlier in-plane
-                        // generator not parallel to g_i means this plane
-                        // is visited from another pair.
-                        if c < b && (c < a || norm(cross(gi, gk)) > REL_TOL * ni * lk) {
-                            continue 'pairs;
+                let (mut hs, mut fc) = (hs[l], fc[l]);
+                if !alone[l] {
+                    // A third generator in the plane: start again, with
+                    // the plane's generators gathered.
+                    inplane.clear();
+                    inplane.push(nz[a]);
+                    fc = self.center;
+                    hs = 0.0;
+                    let mut canonical = true;
+                    for (c, &(gk, lk)) in gs.iter().enumerate() {
+                        if c == a {
+                            continue;
                         }
-                        inplane.push(nz[c]);
-                    } else {
-                        hs += p.abs();
-                        fc = if p > 0.0 { add(fc, gk) } else { sub(fc, gk) };
+                        let p = dot(u, gk);
+                        if c == b || p.abs() <= REL_TOL * lk {
+                            // Canonical pair check: an earlier in-plane
+                            // generator not parallel to g_a means this
+                            // plane is visited from another pair.
+                            if c < b && (c < a || norm(cross(gi, gk)) > REL_TOL * ni * lk) {
+                                canonical = false;
+                                break;
+                            }
+                            inplane.push(nz[c]);
+                        } else {
+                            hs += p.abs();
+                            fc = if p > 0.0 { add(fc, gk) } else { sub(fc, gk) };
+                        }
+                    }
+                    if !canonical {
+                        continue;
                     }
                 }
                 let uc = dot(u, self.center);
+                let both = [nz[a], nz[b]];
                 f(Plane {
                     u,
                     h_plus: uc + hs,
                     h_minus: -uc + hs,
                     fc,
-                    inplane: &inplane,
+                    inplane: if alone[l] { &both } else { &inplane },
                 });
             }
         }
@@ -740,39 +831,57 @@ impl Zonotope {
         out.facets.reserve(faces);
         let mut index = Interner::new(faces + 2, n);
         let c2 = scale(self.center, 2.0);
-        // One vertex's signs and their negation, reused.
-        let mut signs = Signs::from_elem(0, n);
-        let mut neg = Signs::from_elem(0, n);
         let g = &self.generators;
         let c = self.center;
         let mut planes = 0usize;
         let mut coords: SmallVec<[[f64; 2]; INLINE]> = SmallVec::new();
         let mut walk = Walk::new();
+        // The +u facet's signs off its plane, and their negation (the −u
+        // facet's), reused.
+        let mut base = Signs::from_elem(0, n);
+        let mut neg = Signs::from_elem(0, n);
+        let (base, neg) = (base.as_mut_slice(), neg.as_mut_slice());
         self.for_each_plane(nz, false, |pl| {
             planes += 1;
             let (e1, e2) = plane_basis(pl.u, g[pl.inplane[0]]);
             coords.clear();
             coords.extend(pl.inplane.iter().map(|&k| [dot(g[k], e1), dot(g[k], e2)]));
-            let mut base = Signs::from_elem(0, n);
+            // The facets' keys, of the signs off the plane: a corner's key
+            // is its facet's with the in-plane signs' fields added (a key
+            // is the sum of one field per sign, `Interner::key`).
+            let (mut key_plus, mut key_minus) = (0, 0);
             for &k in nz {
-                if !pl.inplane.contains(&k) {
-                    base[k] = if dot(pl.u, g[k]) > 0.0 { 1 } else { -1 };
-                }
+                base[k] = if pl.inplane.contains(&k) {
+                    0
+                } else if dot(pl.u, g[k]) > 0.0 {
+                    1
+                } else {
+                    -1
+                };
+                neg[k] = -base[k];
+                key_plus ^= Interner::field(k, base[k]);
+                key_minus ^= Interner::field(k, neg[k]);
             }
             zonogon_into(&coords, &mut walk);
             let mut plus = FacetLoop::with_capacity(walk.len());
             let mut minus = FacetLoop::with_capacity(walk.len());
             for (xy, s) in &walk {
                 let p = add(pl.fc, add(scale(e1, xy[0]), scale(e2, xy[1])));
-                signs.copy_from_slice(&base);
+                let (mut kp, mut km) = (key_plus, key_minus);
                 for (a, &k) in pl.inplane.iter().enumerate() {
-                    signs[k] = s[a];
+                    kp ^= Interner::field(k, s[a]);
+                    km ^= Interner::field(k, -s[a]);
                 }
-                for (n, &v) in neg.iter_mut().zip(&signs) {
-                    *n = -v;
-                }
-                plus.push(index.intern(&mut out.vertices, p, &signs));
-                minus.push(index.intern(&mut out.vertices, sub(c2, p), &neg));
+                // The signs themselves are written only for a new vertex.
+                let signs_of = |off: &[i8], flip: i8| {
+                    let mut v = Signs::from_slice(off);
+                    for (a, &k) in pl.inplane.iter().enumerate() {
+                        v[k] = flip * s[a];
+                    }
+                    v
+                };
+                plus.push(index.intern(&mut out.vertices, kp, p, || signs_of(base, 1)));
+                minus.push(index.intern(&mut out.vertices, km, sub(c2, p), || signs_of(neg, -1)));
             }
             // The −u facet is the point reflection of the +u facet
             // through c, which reverses its orientation.
@@ -848,11 +957,18 @@ impl Interner {
     }
 
     /// The signs packed two bits each (−1 → 3, 0 → 0, +1 → 1), folded
-    /// into 64 bits beyond 32 signs.
+    /// into 64 bits beyond 32 signs: the XOR of every sign's
+    /// [`Self::field`].
     fn key(signs: &[i8]) -> u64 {
-        signs.iter().enumerate().fold(0u64, |h, (k, &s)| {
-            h ^ (u64::from(s as u8 & 3) << (2 * (k % 32)))
-        })
+        signs
+            .iter()
+            .enumerate()
+            .fold(0u64, |h, (k, &s)| h ^ Self::field(k, s))
+    }
+
+    /// Sign `s` of generator `k` in its place in a key.
+    fn field(k: usize, s: i8) -> u64 {
+        u64::from(s as u8 & 3) << (2 * (k % 32))
     }
 
     fn start(&self, key: u64) -> usize {
@@ -861,7 +977,8 @@ impl Interner {
     }
 
     /// The slot of `signs` (with `key`): where it is, or the empty slot
-    /// where it goes.
+    /// where it goes. Up to 32 generators the key alone names the vertex
+    /// and `signs` is not read.
     fn slot(&self, vertices: &[Vertex], key: u64, signs: &[i8]) -> usize {
         let mask = self.slots.len() - 1;
         let mut h = self.start(key);
@@ -877,11 +994,22 @@ impl Interner {
         }
     }
 
-    /// The index of the vertex with `signs`, pushed onto `vertices` at
-    /// `point` if it is new.
-    fn intern(&mut self, vertices: &mut Vec<Vertex>, point: P3, signs: &[i8]) -> usize {
-        let key = Self::key(signs);
-        let h = self.slot(vertices, key, signs);
+    /// The index of the vertex with `key` and the signs `signs()` makes,
+    /// pushed onto `vertices` at `point` if it is new (`signs` is called
+    /// only then, or to tell apart keys folded beyond 32 generators).
+    fn intern(
+        &mut self,
+        vertices: &mut Vec<Vertex>,
+        key: u64,
+        point: P3,
+        signs: impl FnOnce() -> Signs,
+    ) -> usize {
+        let (h, signs) = if self.exact {
+            (self.slot(vertices, key, &[]), Err(signs))
+        } else {
+            let s = signs();
+            (self.slot(vertices, key, &s), Ok(s))
+        };
         let found = self.slots[h].1;
         if found != Self::EMPTY {
             return found;
@@ -889,7 +1017,7 @@ impl Interner {
         let i = vertices.len();
         vertices.push(Vertex {
             point,
-            signs: Signs::from_slice(signs),
+            signs: signs.unwrap_or_else(|make| make()),
         });
         self.slots[h] = (key, i);
         if 2 * vertices.len() >= self.slots.len() {
@@ -920,8 +1048,8 @@ fn plane_basis(u: P3, g: P3) -> (P3, P3) {
 /// [`zonogon_into`] of two generators in general position (a facet of a
 /// zonotope in general position): the same walk to the last bit, without
 /// the lengths (a `hypot` each) or the angles (an `atan2` each), where
-/// both are certain without them; `false` (and nothing written) where
-/// they are not.
+/// both are certain without them (its four corners with their signs);
+/// `None` where they are not.
 ///
 /// Certain are: a generator's half-plane when `|y|` exceeds twice the
 /// tolerance times `|x| + |y|` (at least its length) or is below half the
@@ -929,7 +1057,7 @@ fn plane_basis(u: P3, g: P3) -> (P3, P3) {
 /// of two directions more than 1e-6 rad apart, from the sign of their
 /// cross product (the angles' rounding is a few 1e-16 rad), which also
 /// makes them far from parallel.
-fn parallelogram(a: [f64; 2], b: [f64; 2], out: &mut Walk) -> bool {
+fn parallelogram(a: [f64; 2], b: [f64; 2]) -> Option<[([f64; 2], [i8; 2]); 4]> {
     let l1 = |g: [f64; 2]| g[0].abs() + g[1].abs();
     let up = |g: [f64; 2]| {
         if g[1].abs() > 2.0 * REL_TOL * l1(g) {
@@ -942,15 +1070,13 @@ fn parallelogram(a: [f64; 2], b: [f64; 2], out: &mut Walk) -> bool {
             None
         }
     };
-    let (Some(ua), Some(ub)) = (up(a), up(b)) else {
-        return false;
-    };
+    let (ua, ub) = (up(a)?, up(b)?);
     let sigma = [if ua { 1i8 } else { -1 }, if ub { 1 } else { -1 }];
     let s = sigma.map(f64::from);
     let (oa, ob) = ([s[0] * a[0], s[0] * a[1]], [s[1] * b[0], s[1] * b[1]]);
     let cr = oa[0] * ob[1] - oa[1] * ob[0];
     if cr.abs() <= 1e-6 * l1(a) * l1(b) {
-        return false;
+        return None;
     }
     // The groups in angle order: `first` turns counter-clockwise to the
     // other.
@@ -962,15 +1088,18 @@ fn parallelogram(a: [f64; 2], b: [f64; 2], out: &mut Walk) -> bool {
         p[1] -= s[k] * v[k][1];
     }
     let mut signs = [-sigma[0], -sigma[1]];
-    out.push((p, Signs::from_slice(&signs)));
+    let mut out = [(p, signs); 4];
     // The lower chain (both groups), then the upper one but for the last.
-    for (k, dir) in [(first, 2.0), (1 - first, 2.0), (first, -2.0)] {
+    for (i, (k, dir)) in [(first, 2.0), (1 - first, 2.0), (first, -2.0)]
+        .into_iter()
+        .enumerate()
+    {
         p[0] += dir * s[k] * v[k][0];
         p[1] += dir * s[k] * v[k][1];
         signs[k] = if dir > 0.0 { sigma[k] } else { -sigma[k] };
-        out.push((p, Signs::from_slice(&signs)));
+        out[i + 1] = (p, signs);
     }
-    true
+    Some(out)
 }
 
 /// A zonogon's walk: its vertices with their sign vectors.
@@ -988,8 +1117,9 @@ type Walk = SmallVec<[([f64; 2], Signs); 16]>;
 fn zonogon_into(v: &[[f64; 2]], out: &mut Walk) {
     out.clear();
     if let [a, b] = v
-        && parallelogram(*a, *b, out)
+        && let Some(corners) = parallelogram(*a, *b)
     {
+        out.extend(corners.iter().map(|(p, s)| (*p, Signs::from_slice(s))));
         return;
     }
     let n = v.len();
@@ -1067,6 +1197,47 @@ mod tests {
             vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
         )
         .unwrap()
+    }
+
+    /// Beyond 32 generators the vertex keys fold and the interner tells
+    /// vertices apart by their signs; below, by the key alone. Both give
+    /// every vertex once, at `c + Σ s_k g_k`, as many as a zonotope in
+    /// general position has: `2 (1 + (n − 1) + (n − 1)(n − 2)/2)`.
+    #[test]
+    fn vertices_are_found_once_with_and_without_folded_keys() {
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let mut unit = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in [6, 32, 33, 40] {
+            let g: Vec<P3> = (0..n).map(|_| [unit(), unit(), unit()]).collect();
+            let c = [0.1 * unit(), 0.1 * unit(), 0.1 * unit()];
+            let z = Zonotope::new(3, c, g.clone()).unwrap();
+            let b = z.boundary();
+            let expected = 2 * (1 + (n - 1) + (n - 1) * (n - 2) / 2);
+            assert_eq!(b.vertices.len(), expected, "n = {n}");
+            assert_eq!(z.summary().vertices, expected);
+            let distinct: std::collections::HashSet<&[i8]> =
+                b.vertices.iter().map(|v| v.signs.as_slice()).collect();
+            assert_eq!(distinct.len(), expected);
+            let l = z.extent();
+            for v in &b.vertices {
+                let mut p = c;
+                for (gk, &sk) in g.iter().zip(&v.signs) {
+                    p = add(p, scale(*gk, f64::from(sk)));
+                }
+                assert!(norm(sub(p, v.point)) <= 1e-12 * l, "n = {n}");
+            }
+            for f in &b.facets {
+                for &i in &f.vertices {
+                    let h = dot(f.normal, b.vertices[i].point);
+                    assert!((h - f.offset).abs() <= 1e-12 * l, "n = {n}");
+                }
+            }
+        }
     }
 
     #[test]
