@@ -18,10 +18,16 @@ import { execFileSync } from "node:child_process";
 
 const bundle = path.resolve(process.argv[2] ?? "target/web-bundle");
 const out = path.resolve(process.argv[3] ?? "target/browser");
+// The bare eframe page, the load time's baseline (scripts/web-build).
+const bareBundle = path.resolve(process.argv[4] ?? `${bundle}-bare`);
 const chromiumPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
 fs.mkdirSync(out, { recursive: true });
 if (!fs.existsSync(path.join(bundle, "index.html"))) {
   console.error(`no bundle in ${bundle}: run scripts/web-build first`);
+  process.exit(2);
+}
+if (!fs.existsSync(path.join(bareBundle, "index.html"))) {
+  console.error(`no bare eframe page in ${bareBundle}: run scripts/web-build first`);
   process.exit(2);
 }
 
@@ -597,14 +603,15 @@ function noDeviceForWebGpuBuild() {
 /// The load time at 20 Mbit/s and 40 ms latency in a browser launched for
 /// `mode`, whose page must take the build in folder `want` (index.html),
 /// sent in fewer than `budget` bytes: three throttled loads and one on the
-/// bare loopback; recorded in target/browser/load-time*.json.
-async function measureLoad(browser, own, mode, want, budget, errors) {
+/// bare loopback, each beside a load of the bare eframe page
+/// (web/bare, served by `bare`) the same way, alternated; recorded in
+/// target/browser/load-time*.json.
+async function measureLoad(browser, own, bare, mode, want, budget, errors) {
   const waitFor = (page, fn, arg, timeout = 60000) => page.waitForFunction(fn, arg, { timeout });
-  const runs = [];
-  // Three throttled loads, then one on the bare loopback for comparison.
-  for (let k = 0; k < 4; k++) {
-    const throttled = k < 3;
-    const page = await openPage(browser, `load-${mode}`, errors);
+  // One load of `server`'s page: its first frame, then (for the app) a
+  // drag on the z slider that changes the pose.
+  const loadOnce = async (server, throttled, app) => {
+    const page = await openPage(browser, `load-${mode}${app ? "" : "-bare"}`, errors);
     const cdp = await page.context().newCDPSession(page);
     await cdp.send("Network.enable");
     await cdp.send("Network.setCacheDisabled", { cacheDisabled: true });
@@ -614,51 +621,73 @@ async function measureLoad(browser, own, mode, want, budget, errors) {
       });
     }
     const t0 = Date.now();
-    await page.goto(`${own.base}/`);
+    await page.goto(`${server.base}/`);
     await waitFor(page, () => (window.manipulab_query?.()?.frames ?? 0) >= 1, null, 120000);
     const first = Date.now() - t0;
-    await waitFor(page, () => window.manipulab_query()?.widgets?.["slider z"]);
-    const q0 = await query(page);
-    const r = q0.widgets["slider z"];
-    const y = (r[1] + r[3]) / 2;
-    await page.mouse.move(r[0] + 20, y);
-    await page.mouse.down();
-    await page.mouse.move(r[0] + 70, y, { steps: 4 });
-    await page.mouse.up();
-    await waitFor(page, (z) => window.manipulab_query().pose[2] !== z, q0.pose[2]);
-    const slider = Date.now() - t0;
+    let slider = null;
+    if (app) {
+      await waitFor(page, () => window.manipulab_query()?.widgets?.["slider z"]);
+      const q0 = await query(page);
+      const r = q0.widgets["slider z"];
+      const y = (r[1] + r[3]) / 2;
+      await page.mouse.move(r[0] + 20, y);
+      await page.mouse.down();
+      await page.mouse.move(r[0] + 70, y, { steps: 4 });
+      await page.mouse.up();
+      await waitFor(page, (z) => window.manipulab_query().pose[2] !== z, q0.pose[2]);
+      slider = Date.now() - t0;
+    }
     const t = await page.evaluate(() => {
       const w = performance.getEntriesByType("resource").find((e) => e.name.endsWith(".wasm"));
       return { bytes: w.transferSize, requested: w.startTime, received: w.responseEnd, started: window.manipulab_loaded_ms,
         chosen: window.manipulab_chosen_ms, bundle: window.manipulab_bundle, wasm: new URL(w.name).pathname };
     });
-    check(t.bundle === want, `the page took the build in ${t.bundle}, want ${want}`);
-    runs.push({
+    check(t.bundle === want, `the ${app ? "app" : "bare page"} took the build in ${t.bundle}, want ${want}`);
+    await page.close();
+    return {
       throttled, first_frame_ms: first, slider_ms: slider, wasm_transfer_bytes: t.bytes, wasm: t.wasm,
       build_chosen_ms: Math.round(t.chosen), wasm_requested_ms: Math.round(t.requested),
       wasm_received_ms: Math.round(t.received), module_started_ms: Math.round(t.started),
-    });
-    await page.close();
+    };
+  };
+  const runs = [];
+  const bareRuns = [];
+  // Three throttled loads, then one on the bare loopback for comparison;
+  // the app and the bare page in turn.
+  for (let k = 0; k < 4; k++) {
+    const throttled = k < 3;
+    runs.push(await loadOnce(own, throttled, true));
+    bareRuns.push(await loadOnce(bare, throttled, false));
   }
-  const bare = runs.pop();
   const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+  const summarise = (rs) => {
+    const last = rs.pop();
+    return {
+      runs: rs,
+      median_first_frame_ms: median(rs.map((r) => r.first_frame_ms)),
+      median_build_chosen_ms: median(rs.map((r) => r.build_chosen_ms)),
+      median_wasm_requested_ms: median(rs.map((r) => r.wasm_requested_ms)),
+      median_wasm_received_ms: median(rs.map((r) => r.wasm_received_ms)),
+      median_module_started_ms: median(rs.map((r) => r.module_started_ms)),
+      unthrottled: last,
+    };
+  };
+  const app = summarise(runs);
+  const base = summarise(bareRuns);
   const summary = {
     build: want,
     network: "20 Mbit/s, 40 ms latency (DevTools throttling), cache disabled, brotli from the server",
-    runs,
-    median_first_frame_ms: median(runs.map((r) => r.first_frame_ms)),
-    median_slider_ms: median(runs.map((r) => r.slider_ms)),
-    median_build_chosen_ms: median(runs.map((r) => r.build_chosen_ms)),
-    median_wasm_requested_ms: median(runs.map((r) => r.wasm_requested_ms)),
-    median_wasm_received_ms: median(runs.map((r) => r.wasm_received_ms)),
-    median_module_started_ms: median(runs.map((r) => r.module_started_ms)),
-    unthrottled: bare,
+    ...app,
+    median_slider_ms: median(app.runs.map((r) => r.slider_ms)),
+    bare_eframe: base,
   };
   fs.writeFileSync(path.join(out, mode === "webgl2" ? "load-time.json" : `load-time-${mode}.json`), JSON.stringify(summary, null, 2));
-  check(runs.every((r) => r.wasm_transfer_bytes > 0 && r.wasm_transfer_bytes < budget), `transfers ${runs.map((r) => r.wasm_transfer_bytes)}`);
+  check(app.runs.every((r) => r.wasm_transfer_bytes > 0 && r.wasm_transfer_bytes < budget), `transfers ${app.runs.map((r) => r.wasm_transfer_bytes)}`);
   const s_ = (ms) => `${(ms / 1000).toFixed(2)} s`;
-  console.log(`        median of 3 at 20 Mbit/s: build chosen at ${s_(summary.median_build_chosen_ms)}, .wasm requested at ${s_(summary.median_wasm_requested_ms)}, (${(runs[0].wasm_transfer_bytes / 1e6).toFixed(2)} MB sent) in at ${s_(summary.median_wasm_received_ms)}, module started ${s_(summary.median_module_started_ms)}, first frame ${s_(summary.median_first_frame_ms)}, slider answered ${s_(summary.median_slider_ms)}`);
-  console.log(`        unthrottled: .wasm in at ${s_(bare.wasm_received_ms)}, module started ${s_(bare.module_started_ms)}, first frame ${s_(bare.first_frame_ms)}, slider ${s_(bare.slider_ms)}`);
+  const steps = (x) => `build chosen at ${s_(x.median_build_chosen_ms)}, .wasm requested at ${s_(x.median_wasm_requested_ms)}, (${(x.runs[0].wasm_transfer_bytes / 1e6).toFixed(2)} MB sent) in at ${s_(x.median_wasm_received_ms)}, module started ${s_(x.median_module_started_ms)}, first frame ${s_(x.median_first_frame_ms)}`;
+  console.log(`        median of 3 at 20 Mbit/s: ${steps(app)}, slider answered ${s_(summary.median_slider_ms)}`);
+  console.log(`        bare eframe page beside it: ${steps(base)}`);
+  console.log(`        unthrottled: .wasm in at ${s_(app.unthrottled.wasm_received_ms)}, module started ${s_(app.unthrottled.module_started_ms)}, first frame ${s_(app.unthrottled.first_frame_ms)} (bare ${s_(base.unthrottled.first_frame_ms)}), slider ${s_(app.unthrottled.slider_ms)}`);
 }
 
 // Presenting (issue #16): the tour and its links, the presenter's keys, a
@@ -679,6 +708,7 @@ async function measureLoad(browser, own, mode, want, budget, errors) {
     "/tours/huge.json": " ".repeat(5000000),
     "/mechanisms/broken.toml": "name = [",
   });
+  const bare = await serveBundle(bareBundle);
   const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgl2.flags] });
   const errors = [];
   const waitFor = (page, fn, arg, timeout = 60000) => page.waitForFunction(fn, arg, { timeout });
@@ -919,13 +949,13 @@ async function measureLoad(browser, own, mode, want, budget, errors) {
   });
 
   await test("webgl2 load time at 20 Mbit/s and 40 ms latency (recorded): first frame, then a slider that answers", async () => {
-    await measureLoad(browser, own, "webgl2", "./gl/", 3e6, errors);
+    await measureLoad(browser, own, bare, "webgl2", "./gl/", 3e6, errors);
   });
 
   await test("webgpu load time at 20 Mbit/s and 40 ms latency (recorded): the WebGPU build, first frame, then a slider", async () => {
     const gpu = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgpu.flags] });
     try {
-      await measureLoad(gpu, own, "webgpu", "./", 2.5e6, errors);
+      await measureLoad(gpu, own, bare, "webgpu", "./", 2.5e6, errors);
     } finally {
       await gpu.close();
     }
@@ -942,6 +972,8 @@ async function measureLoad(browser, own, mode, want, budget, errors) {
   });
   own.server.closeAllConnections();
   own.server.close();
+  bare.server.closeAllConnections();
+  bare.server.close();
   await browser.close();
 }
 

@@ -206,9 +206,6 @@ impl Zonotope {
     /// # Errors
     /// Wrong dimension, a limit count different from the column count, or a
     /// non-finite Jacobian entry.
-    // Inlined, so that the zonotope is built where its caller keeps it
-    // (as `new`).
-    #[inline(always)]
     pub fn from_jacobian(j: &DMatrix<f64>, limits: &[Limit]) -> Result<Self, PolytopeError> {
         let dim = j.nrows();
         if !(1..=3).contains(&dim) {
@@ -471,38 +468,16 @@ impl Zonotope {
                     b0 = a0 + 1;
                 }
             }
-            // Stage 1: the normals, a coordinate at a time over the whole
-            // chunk (the lanes past `len` repeat the first pair), which
-            // the compiler turns into vector instructions; each lane does
-            // the operations of `cross`, `norm` and `scale` in their order.
-            let (mut ga, mut gb) = ([[0.0; CHUNK]; 3], [[0.0; CHUNK]; 3]);
-            for l in 0..CHUNK {
-                let (a, b) = ab[if l < len { l } else { 0 }];
-                for r in 0..3 {
-                    ga[r][l] = gs[a].0[r];
-                    gb[r][l] = gs[b].0[r];
-                }
-            }
-            let mut nv = [[0.0; CHUNK]; 3];
-            let mut nn = [0.0; CHUNK];
-            let mut uv = [[0.0; CHUNK]; 3];
-            for l in 0..CHUNK {
-                nv[0][l] = ga[1][l] * gb[2][l] - ga[2][l] * gb[1][l];
-                nv[1][l] = ga[2][l] * gb[0][l] - ga[0][l] * gb[2][l];
-                nv[2][l] = ga[0][l] * gb[1][l] - ga[1][l] * gb[0][l];
-            }
-            for l in 0..CHUNK {
-                nn[l] = (nv[0][l] * nv[0][l] + nv[1][l] * nv[1][l] + nv[2][l] * nv[2][l]).sqrt();
-            }
-            for l in 0..CHUNK {
-                let inv = 1.0 / nn[l];
-                for r in 0..3 {
-                    uv[r][l] = nv[r][l] * inv;
-                }
-            }
             let ab = &ab[..len];
-            let n: [P3; CHUNK] = std::array::from_fn(|l| [nv[0][l], nv[1][l], nv[2][l]]);
-            let u: [P3; CHUNK] = std::array::from_fn(|l| [uv[0][l], uv[1][l], uv[2][l]]);
+            // Stage 1: the normals.
+            let mut n = [[0.0; 3]; CHUNK];
+            let mut nn = [0.0; CHUNK];
+            let mut u = [[0.0; 3]; CHUNK];
+            for (l, &(a, b)) in ab.iter().enumerate() {
+                n[l] = cross(gs[a].0, gs[b].0);
+                nn[l] = norm(n[l]);
+                u[l] = scale(n[l], 1.0 / nn[l]);
+            }
             // Stage 2: the common case, no generator but g_a and g_b in
             // the plane (so the pair is the plane's canonical one): the
             // support's sum and the facet's centre over the other
