@@ -221,6 +221,17 @@ impl AtlasRun {
         self.status == AtlasStatus::Running
     }
 
+    /// Whether a running shard steps inside the app's frames (no worker
+    /// thread or Web Worker), so that it goes on only while frames come.
+    pub fn steps_in_frame(&self) -> bool {
+        self.is_running() && {
+            let client = self.client.borrow();
+            self.shards
+                .iter()
+                .any(|s| !s.finished && client.in_frame(s.handle))
+        }
+    }
+
     /// Start `job`, checked first; a running atlas is replaced.
     ///
     /// # Errors

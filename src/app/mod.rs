@@ -611,8 +611,13 @@ impl ManipulabApp {
             ctx.request_repaint();
         }
         self.atlas.poll();
-        if self.atlas.is_running() {
+        // Steps in the frame need frames; a worker calls for a frame with
+        // its news (the page, for progress, at most four a second:
+        // web/src/lib.rs), and this is only a safety net for it.
+        if self.atlas.steps_in_frame() {
             ctx.request_repaint_after(Duration::from_millis(50));
+        } else if self.atlas.is_running() {
+            ctx.request_repaint_after(Duration::from_millis(250));
         }
         self.planning.poll();
         if self.planning.is_active() {

@@ -20,6 +20,12 @@ pub trait WorkerBackend {
     fn poll(&mut self) -> Vec<Event>;
     /// What runs the solver, for the status line.
     fn name(&self) -> &'static str;
+    /// Whether its steps run inside the app's frames (so that the app
+    /// must keep drawing frames for them to go on), rather than on their
+    /// own and calling for a frame when there is news.
+    fn in_frame(&self) -> bool {
+        false
+    }
 }
 
 /// The fallback: the worker's steps inside the frame, a few milliseconds
@@ -53,6 +59,9 @@ impl WorkerBackend for InlineBackend {
     }
     fn name(&self) -> &'static str {
         "in-frame steps"
+    }
+    fn in_frame(&self) -> bool {
+        true
     }
 }
 
@@ -179,6 +188,14 @@ impl WorkerClient {
     /// that failed falls back to in-frame steps).
     pub fn backend_name(&self, h: TaskHandle) -> Option<&'static str> {
         self.slots.get(h.backend).map(|s| s.backend.name())
+    }
+
+    /// Whether the task of `h` runs inside the app's frames
+    /// ([`WorkerBackend::in_frame`]).
+    pub fn in_frame(&self, h: TaskHandle) -> bool {
+        self.slots
+            .get(h.backend)
+            .is_some_and(|s| s.backend.in_frame())
     }
 
     /// Whether the backend of `h` still runs it.

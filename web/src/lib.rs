@@ -148,7 +148,21 @@ mod entry {
                         return;
                     };
                     match serde_json::from_str::<Vec<Event>>(&text) {
-                        Ok(ev) => inbox.borrow_mut().extend(ev),
+                        Ok(ev) => {
+                            // Progress alone: one frame for the messages of
+                            // the next WORKER_FRAME, not one each; an end, a
+                            // start or a failure at once.
+                            let progress = ev.iter().all(|e| {
+                                matches!(e, Event::Progress { .. } | Event::AtlasProgress { .. })
+                            });
+                            inbox.borrow_mut().extend(ev);
+                            wake_after(if progress {
+                                WORKER_FRAME
+                            } else {
+                                Duration::ZERO
+                            });
+                            return;
+                        }
                         Err(_) => {
                             let v: serde_json::Value =
                                 serde_json::from_str(&text).unwrap_or_default();
@@ -279,6 +293,10 @@ mod entry {
             } else {
                 "Web Worker"
             }
+        }
+
+        fn in_frame(&self) -> bool {
+            self.fallback.is_some()
         }
     }
 
@@ -487,12 +505,25 @@ mod entry {
 
     /// Ask the app for a frame (from outside one: a query, a fetched tour).
     fn wake() {
+        wake_after(Duration::ZERO);
+    }
+
+    /// Ask the app for a frame within `d` (several asks in that time make
+    /// one frame).
+    fn wake_after(d: Duration) {
         CONTEXT.with(|c| {
             if let Some(ctx) = c.borrow().as_ref() {
-                ctx.request_repaint();
+                ctx.request_repaint_after(d);
             }
         });
     }
+
+    /// How long the Web Workers' progress waits for its frame: each frame
+    /// costs the page's painting, which on a CPU rasteriser (SwiftShader)
+    /// took as much CPU as the workers' own work during an atlas run, at
+    /// the twenty frames a second a frame per message gave
+    /// (docs/PERFORMANCE.md, *The browser's pool*).
+    const WORKER_FRAME: Duration = Duration::from_millis(250);
 
     /// The text of the tour the page's `?tour=URL` names: the app starts it
     /// on the next frame, at the step of `#tour=N` (else the first).
