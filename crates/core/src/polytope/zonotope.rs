@@ -1023,8 +1023,8 @@ fn plane_basis(u: P3, g: P3) -> (P3, P3) {
 /// [`zonogon_into`] of two generators in general position (a facet of a
 /// zonotope in general position): the same walk to the last bit, without
 /// the lengths (a `hypot` each) or the angles (an `atan2` each), where
-/// both are certain without them (its four corners with their signs);
-/// `None` where they are not.
+/// both are certain without them; `false` (and nothing written) where
+/// they are not.
 ///
 /// Certain are: a generator's half-plane when `|y|` exceeds twice the
 /// tolerance times `|x| + |y|` (at least its length) or is below half the
@@ -1032,7 +1032,7 @@ fn plane_basis(u: P3, g: P3) -> (P3, P3) {
 /// of two directions more than 1e-6 rad apart, from the sign of their
 /// cross product (the angles' rounding is a few 1e-16 rad), which also
 /// makes them far from parallel.
-fn parallelogram(a: [f64; 2], b: [f64; 2]) -> Option<[([f64; 2], [i8; 2]); 4]> {
+fn parallelogram(a: [f64; 2], b: [f64; 2], out: &mut Walk) -> bool {
     let l1 = |g: [f64; 2]| g[0].abs() + g[1].abs();
     let up = |g: [f64; 2]| {
         if g[1].abs() > 2.0 * REL_TOL * l1(g) {
@@ -1045,13 +1045,15 @@ fn parallelogram(a: [f64; 2], b: [f64; 2]) -> Option<[([f64; 2], [i8; 2]); 4]> {
             None
         }
     };
-    let (ua, ub) = (up(a)?, up(b)?);
+    let (Some(ua), Some(ub)) = (up(a), up(b)) else {
+        return false;
+    };
     let sigma = [if ua { 1i8 } else { -1 }, if ub { 1 } else { -1 }];
     let s = sigma.map(f64::from);
     let (oa, ob) = ([s[0] * a[0], s[0] * a[1]], [s[1] * b[0], s[1] * b[1]]);
     let cr = oa[0] * ob[1] - oa[1] * ob[0];
     if cr.abs() <= 1e-6 * l1(a) * l1(b) {
-        return None;
+        return false;
     }
     // The groups in angle order: `first` turns counter-clockwise to the
     // other.
@@ -1063,18 +1065,15 @@ fn parallelogram(a: [f64; 2], b: [f64; 2]) -> Option<[([f64; 2], [i8; 2]); 4]> {
         p[1] -= s[k] * v[k][1];
     }
     let mut signs = [-sigma[0], -sigma[1]];
-    let mut out = [(p, signs); 4];
+    out.push((p, Signs::from_slice(&signs)));
     // The lower chain (both groups), then the upper one but for the last.
-    for (i, (k, dir)) in [(first, 2.0), (1 - first, 2.0), (first, -2.0)]
-        .into_iter()
-        .enumerate()
-    {
+    for (k, dir) in [(first, 2.0), (1 - first, 2.0), (first, -2.0)] {
         p[0] += dir * s[k] * v[k][0];
         p[1] += dir * s[k] * v[k][1];
         signs[k] = if dir > 0.0 { sigma[k] } else { -sigma[k] };
-        out[i + 1] = (p, signs);
+        out.push((p, Signs::from_slice(&signs)));
     }
-    Some(out)
+    true
 }
 
 /// A zonogon's walk: its vertices with their sign vectors.
@@ -1092,9 +1091,8 @@ type Walk = SmallVec<[([f64; 2], Signs); 16]>;
 fn zonogon_into(v: &[[f64; 2]], out: &mut Walk) {
     out.clear();
     if let [a, b] = v
-        && let Some(corners) = parallelogram(*a, *b)
+        && parallelogram(*a, *b, out)
     {
-        out.extend(corners.iter().map(|(p, s)| (*p, Signs::from_slice(s))));
         return;
     }
     let n = v.len();
