@@ -1205,3 +1205,30 @@ fn a_mechanism_file_opens_shows_its_indices_and_edits() {
         all_text(&h2)
     );
 }
+
+/// WCAG 2.1 AA: every text colour of both themes against what it is drawn
+/// on, at 4.5:1 or more; the focus ring at 3:1 (src/app/a11y.rs,
+/// `text_pairs`). Read from the style the app installed.
+#[test]
+fn every_text_colour_meets_wcag_aa_on_both_themes() {
+    use manipulab::app::a11y;
+    let h = harness();
+    let mut fails = Vec::new();
+    let mut n = 0;
+    for (theme, dark) in [(egui::Theme::Dark, true), (egui::Theme::Light, false)] {
+        let v = h.ctx.style_of(theme).visuals.clone();
+        assert_eq!(v.dark_mode, dark);
+        let [r, g, b] = manipulab::app::VIEW_BACKGROUND[usize::from(!dark)];
+        #[allow(clippy::cast_possible_truncation)]
+        let view = egui::Color32::from(egui::Rgba::from_rgb(r as f32, g as f32, b as f32));
+        for (name, fg, ground, min) in a11y::text_pairs(&v, view) {
+            n += 1;
+            let c = a11y::contrast(fg, ground);
+            if c < min {
+                fails.push(format!("{theme:?}: {name}: {c:.2}:1, under {min}:1"));
+            }
+        }
+    }
+    assert!(n >= 60, "only {n} pairs measured");
+    assert!(fails.is_empty(), "below WCAG AA:\n{}", fails.join("\n"));
+}

@@ -6,7 +6,7 @@
 // bundle by scripts/web-build.
 const CACHE = "manipulab-bundle";
 // The files both builds share, kept when the worker installs.
-const SHARED = ["./", "./index.html", "./manifest.json", "./icon.svg"];
+const SHARED = ["./", "./index.html", "./a11y.js", "./manifest.json", "./icon.svg"];
 // Each build's own (index.html: "./" speaks WebGPU, "./gl/" WebGL2 as
 // well): the page names the one it runs (a message { keep: folder }), and
 // only that one is kept, so a browser never downloads the other.

@@ -38,9 +38,106 @@ pub fn colormap(t: f64) -> egui::Color32 {
     egui::Color32::from_rgb(253, 231, 37)
 }
 
-/// The heat maps' colour of an interfering pose: a red-orange outside the
-/// viridis scale.
-pub const INTERFERENCE: egui::Color32 = egui::Color32::from_rgb(235, 70, 50);
+/// The heat maps' colour of an interfering pose: vermillion, outside the
+/// viridis scale under every simulated colour-vision deficiency (the test
+/// below); each such cell also carries a cross ([`INTERFERENCE_MARK`]).
+pub const INTERFERENCE: egui::Color32 = egui::Color32::from_rgb(213, 94, 0);
+
+/// The cross over an interfering cell of a heat map: interference's cue
+/// beside its colour.
+pub const INTERFERENCE_MARK: egui::Color32 = egui::Color32::from_rgb(20, 20, 20);
+
+/// A colour-vision deficiency, at full severity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cvd {
+    /// No red cones.
+    Protanopia,
+    /// No green cones (the commonest: about 1 man in 16 has some form).
+    Deuteranopia,
+    /// No blue cones.
+    Tritanopia,
+}
+
+impl Cvd {
+    /// All three.
+    pub const ALL: [Self; 3] = [Self::Protanopia, Self::Deuteranopia, Self::Tritanopia];
+
+    /// Machado, Oliveira and Fernandes (2009), severity 1: the matrix on
+    /// linear RGB.
+    fn matrix(self) -> [[f64; 3]; 3] {
+        match self {
+            Self::Protanopia => [
+                [0.152_286, 1.052_583, -0.204_868],
+                [0.114_503, 0.786_281, 0.099_216],
+                [-0.003_882, -0.048_116, 1.051_998],
+            ],
+            Self::Deuteranopia => [
+                [0.367_322, 0.860_646, -0.227_968],
+                [0.280_085, 0.672_501, 0.047_413],
+                [-0.011_820, 0.042_940, 0.968_881],
+            ],
+            Self::Tritanopia => [
+                [1.255_528, -0.076_749, -0.178_779],
+                [-0.078_411, 0.930_809, 0.147_602],
+                [0.004_733, 0.691_367, 0.303_900],
+            ],
+        }
+    }
+}
+
+fn linear(v: u8) -> f64 {
+    let s = f64::from(v) / 255.0;
+    if s <= 0.040_45 {
+        s / 12.92
+    } else {
+        ((s + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn encode(l: f64) -> u8 {
+    let l = l.clamp(0.0, 1.0);
+    let s = if l <= 0.003_130_8 {
+        12.92 * l
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    };
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let v = (s * 255.0).round() as u8;
+    v
+}
+
+/// `c` as seen with `cvd` (alpha kept): for the palette's test and the
+/// simulated screenshots (`examples/cvd.rs`).
+pub fn simulate(c: egui::Color32, cvd: Cvd) -> egui::Color32 {
+    let l = [linear(c.r()), linear(c.g()), linear(c.b())];
+    let m = cvd.matrix();
+    let o = m.map(|row| row[0] * l[0] + row[1] * l[1] + row[2] * l[2]);
+    egui::Color32::from_rgba_premultiplied(encode(o[0]), encode(o[1]), encode(o[2]), c.a())
+}
+
+/// CIELAB (D65) of an sRGB colour.
+fn lab(c: egui::Color32) -> [f64; 3] {
+    let [r, g, b] = [linear(c.r()), linear(c.g()), linear(c.b())];
+    let x = (0.412_4 * r + 0.357_6 * g + 0.180_5 * b) / 0.950_47;
+    let y = 0.212_6 * r + 0.715_2 * g + 0.072_2 * b;
+    let z = (0.019_3 * r + 0.119_2 * g + 0.950_5 * b) / 1.088_83;
+    let f = |t: f64| {
+        if t > 0.008_856 {
+            t.cbrt()
+        } else {
+            7.787 * t + 16.0 / 116.0
+        }
+    };
+    let (fx, fy, fz) = (f(x), f(y), f(z));
+    [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
+}
+
+/// The CIE 1976 colour difference ΔE*ab of two sRGB colours (about 2.3 is
+/// just noticeable; 15 and more reads as another colour at a glance).
+pub fn delta_e(a: egui::Color32, b: egui::Color32) -> f64 {
+    let (p, q) = (lab(a), lab(b));
+    ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+}
 
 /// A heat map of `w × h` cells, `vals[x + y·w]` (unreachable in grey,
 /// interfering in [`INTERFERENCE`]), coloured over the finite range; with that range. Row 0 of the
@@ -88,6 +185,76 @@ mod tests {
             img.pixels[0], INTERFERENCE,
             "interference has its own colour"
         );
+    }
+
+    /// Every pair of colours that must be told apart, at least 15 ΔE
+    /// apart with normal vision and under each simulated deficiency: the
+    /// groups among themselves and against the polytopes, the mixed, the
+    /// consistent polytope and a fault, interference against the mixed
+    /// polytope and every step of the heat maps' ramp.
+    #[test]
+    fn the_palette_stays_distinct_under_colour_blindness() {
+        use crate::app::scene::palette;
+        let mut named: Vec<(String, egui::Color32)> = (0..4)
+            .map(|k| (format!("group {k}"), rgb(palette::group(k))))
+            .collect();
+        named.push(("mixed".into(), rgb(palette::MIXED)));
+        named.push(("consistent".into(), rgb(palette::CONSISTENT)));
+        named.push(("fault".into(), rgb(palette::FAULT)));
+        let mut pairs = Vec::new();
+        for i in 0..named.len() {
+            for j in i + 1..named.len() {
+                pairs.push((named[i].clone(), named[j].clone()));
+            }
+        }
+        for k in 0..=20 {
+            let t = f64::from(k) / 20.0;
+            pairs.push((
+                ("interference".into(), INTERFERENCE),
+                (format!("ramp at {t}"), colormap(t)),
+            ));
+        }
+        pairs.push((("interference".into(), INTERFERENCE), named[4].clone()));
+        let mut worst = f64::INFINITY;
+        for ((an, a), (bn, b)) in &pairs {
+            let normal = delta_e(*a, *b);
+            worst = worst.min(normal);
+            assert!(normal >= 15.0, "{an} and {bn}: ΔE {normal:.1}");
+            for cvd in Cvd::ALL {
+                let d = delta_e(simulate(*a, cvd), simulate(*b, cvd));
+                worst = worst.min(d);
+                assert!(d >= 15.0, "{an} and {bn} under {cvd:?}: ΔE {d:.1}");
+            }
+        }
+        assert!(worst < 40.0, "the test measures something: worst {worst}");
+    }
+
+    #[test]
+    fn simulation_and_delta_e_match_known_values() {
+        // Grey stays grey under every deficiency (the matrices' rows sum
+        // to one), white and black stay put.
+        for cvd in Cvd::ALL {
+            for g in [0, 128, 255] {
+                let c = egui::Color32::from_gray(g);
+                let s = simulate(c, cvd);
+                assert!(delta_e(c, s) < 1.0, "{cvd:?} moved grey {g} to {s:?}");
+            }
+        }
+        // Pure red and green, told apart easily, nearly merge for a
+        // deuteranope (in brightness they stay apart).
+        let (r, g) = (
+            egui::Color32::from_rgb(200, 40, 40),
+            egui::Color32::from_rgb(60, 150, 40),
+        );
+        assert!(delta_e(r, g) > 70.0);
+        let d = delta_e(
+            simulate(r, Cvd::Deuteranopia),
+            simulate(g, Cvd::Deuteranopia),
+        );
+        assert!(d < 25.0, "{d}");
+        // Lab of white is L = 100.
+        assert!((lab(egui::Color32::WHITE)[0] - 100.0).abs() < 0.01);
+        assert!(lab(egui::Color32::BLACK)[0].abs() < 1e-9);
     }
 
     #[test]

@@ -57,6 +57,13 @@ pub trait Host {
     /// [`super::ManipulabApp::open_mechanism`].
     fn open_file_picker(&self) {}
 
+    /// Whether the system asks for reduced motion (the browser's
+    /// `prefers-reduced-motion: reduce`); natively there is no portable
+    /// query, and the answer is no.
+    fn prefers_reduced_motion(&self) -> bool {
+        false
+    }
+
     /// Enter or leave full screen. Natively the window's; the browser's
     /// host asks the page's document.
     fn toggle_fullscreen(&self, ctx: &egui::Context) {

@@ -217,7 +217,7 @@ pub(crate) fn editor(app: &mut ManipulabApp, ctx: &egui::Context) {
             let ed = &mut app.runtime.editor;
             match &ed.error {
                 Some((e, _)) => {
-                    ui.colored_label(egui::Color32::from_rgb(220, 50, 40), format!("⚠ {e}"));
+                    ui.colored_label(ui.visuals().error_fg_color, format!("⚠ {e}"));
                     ui.label("The views show the file's last text that compiled.");
                 }
                 None => {

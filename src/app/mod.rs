@@ -25,6 +25,7 @@
 //! * the worker client (`worker_client.rs`), through which the plans and the
 //!   atlas run their tasks.
 
+pub mod a11y;
 pub mod atlas;
 mod cache;
 pub mod camera;
@@ -39,6 +40,7 @@ mod export_buttons;
 mod fill;
 mod fonts;
 pub mod format;
+mod help;
 pub mod mechanism_file;
 pub mod model;
 pub mod plan;
@@ -67,8 +69,8 @@ pub use fonts::{MARKS, install_fonts, marked};
 #[cfg(not(target_arch = "wasm32"))]
 use state::LEGACY_STORAGE_KEY;
 pub use state::{
-    MAX_STATE_BYTES, Mode, STORAGE_KEY, State, Theme, UiScale, parse_state, parse_state_strict,
-    saved_state, state_from_fragment,
+    MAX_STATE_BYTES, Mode, Motion, STORAGE_KEY, State, Theme, UiScale, parse_state,
+    parse_state_strict, saved_state, state_from_fragment,
 };
 pub use stats::FrameStats;
 pub use views::View;
@@ -226,6 +228,10 @@ struct Presenter {
     applied_zoom: Option<f32>,
     /// The theme last given to egui.
     applied_theme: Option<Theme>,
+    /// Whether reduced motion was in force at the last frame.
+    applied_motion: Option<bool>,
+    /// The window of keys and motion (F1) is open.
+    help_open: bool,
     last_time: Option<f64>,
     /// The pose the plan playback shows (Plan mode), over the settings'.
     playback_pose: Option<P3>,
@@ -429,13 +435,31 @@ impl ManipulabApp {
         self.refresh();
     }
 
+    /// Whether nothing is to move on its own ([`Motion`]).
+    pub fn reduced_motion(&self) -> bool {
+        match self.state.motion {
+            Motion::Reduced => true,
+            Motion::Full => false,
+            Motion::System => self.runtime.share.host.prefers_reduced_motion(),
+        }
+    }
+
+    /// The animations from their start: playing unless motion is reduced.
+    pub(super) fn fresh_animation(&self) -> Animation {
+        let mut a = Animation::default();
+        let play = !self.reduced_motion();
+        a.velocity_sweep.playing = play;
+        a.concepts_sweep.playing = play;
+        a
+    }
+
     /// Restore every default: settings, cameras, mode, plan setup,
     /// animation; the planner's run is stopped and forgotten. The 3D views
     /// redraw: their scenes take new generations.
     pub fn reset(&mut self) {
         self.planning.reset_run();
         self.state = State::default();
-        self.animation = Animation::default();
+        self.animation = self.fresh_animation();
         self.runtime.presenter.playback_pose = None;
         self.derived.forget_framing(false);
         self.refresh();
@@ -713,7 +737,16 @@ impl ManipulabApp {
         self.sync_zoom(&ctx);
         if self.runtime.presenter.applied_theme != Some(self.state.theme) {
             ctx.set_theme(self.state.theme.preference());
+            a11y::install_style(&ctx);
             self.runtime.presenter.applied_theme = Some(self.state.theme);
+        }
+        let reduced = self.reduced_motion();
+        if self.runtime.presenter.applied_motion != Some(reduced) {
+            if reduced {
+                self.animation.velocity_sweep.playing = false;
+                self.animation.concepts_sweep.playing = false;
+            }
+            self.runtime.presenter.applied_motion = Some(reduced);
         }
         self.take_dropped_files(&ctx);
         self.presenter_keys(&ctx);
@@ -740,7 +773,7 @@ impl ManipulabApp {
             egui::Panel::top("notice").frame(side).show(ui, |ui| {
                 ui.horizontal_wrapped(|ui| {
                     if let Some(n) = &self.runtime.presenter.notice {
-                        ui.colored_label(egui::Color32::from_rgb(220, 50, 40), n);
+                        ui.colored_label(ui.visuals().error_fg_color, n);
                     }
                     if ui.small_button("Dismiss").clicked() {
                         self.runtime.presenter.notice = None;
@@ -827,6 +860,7 @@ impl ManipulabApp {
         if narrow {
             self.drawers(&ctx);
         }
+        help::window(self, &ctx);
         if self.state.mode == Mode::Explore {
             atlas::window(self, &ctx);
             mechanism_file::editor(self, &ctx);
@@ -842,6 +876,7 @@ impl ManipulabApp {
             .harness
             .stats
             .push(start.elapsed().as_secs_f64() * 1e3, submit);
+        a11y::focus_ring(&ctx);
         self.exit_when_measured(&ctx);
         if let Some(mut hook) = self.runtime.harness.frame_hook.take() {
             hook(self);

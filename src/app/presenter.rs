@@ -2,8 +2,8 @@
 //! presenter's clicker and keyboard send (PageDown/PageUp and the arrows
 //! step the tour, `F` toggles full screen).
 
+use super::ManipulabApp;
 use super::tour::{self, Tour};
-use super::{Animation, ManipulabApp};
 
 /// A tour being given: the tour and where it stands.
 pub(super) struct TourRun {
@@ -73,7 +73,7 @@ impl ManipulabApp {
         }
         let step = run.tour.steps[run.step].clone();
         self.planning.reset_run();
-        self.animation = Animation::default();
+        self.animation = self.fresh_animation();
         self.runtime.presenter.playback_pose = None;
         self.derived.forget_framing(false);
         let mut state = step.state;
@@ -119,6 +119,20 @@ impl ManipulabApp {
         };
         if pressed(&[Key::F]) {
             self.runtime.share.host.toggle_fullscreen(ctx);
+        }
+        if pressed(&[Key::F1]) {
+            self.runtime.presenter.help_open = !self.runtime.presenter.help_open;
+        }
+        // Escape leaves what is over the app, the topmost first: the key
+        // map, then the drawers, then the tour.
+        if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::Escape)) {
+            if self.runtime.presenter.help_open {
+                self.runtime.presenter.help_open = false;
+            } else if self.runtime.layout.drawers.iter().any(|d| *d) {
+                self.runtime.layout.drawers = [false; 2];
+            } else if self.runtime.presenter.tour.is_some() {
+                self.leave_tour();
+            }
         }
         if self.runtime.presenter.tour.is_none() {
             return;

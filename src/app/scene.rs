@@ -56,26 +56,28 @@ pub fn srgb(r: u8, g: u8, b: u8, a: f32) -> [f32; 4] {
 
 /// Palette shared by the views and the legend.
 pub mod palette {
-    /// Colour of actuator group `k` (prismatic first): orange, blue, then more.
+    //! Okabe and Ito's colour-blind-safe set: every pair that must be
+    //! told apart stays at least 15 ΔE (CIE 1976) apart for normal vision
+    //! and under simulated protanopia, deuteranopia and tritanopia
+    //! (Machado et al. 2009, full severity): `src/app/color.rs`'s test.
+
+    /// Colour of actuator group `k` (prismatic first): orange, blue, then
+    /// sky blue and yellow.
     pub fn group(k: usize) -> (u8, u8, u8) {
-        const C: [(u8, u8, u8); 4] = [
-            (232, 140, 40),
-            (58, 120, 222),
-            (200, 70, 160),
-            (90, 180, 190),
-        ];
+        const C: [(u8, u8, u8); 4] = [(230, 159, 0), (0, 114, 178), (86, 180, 233), (240, 228, 66)];
         C[k % C.len()]
     }
-    /// The mixed polytope.
-    pub const MIXED: (u8, u8, u8) = (46, 170, 90);
-    /// The kinematically consistent polytope.
-    pub const CONSISTENT: (u8, u8, u8) = (150, 80, 205);
-    /// The 2-norm ellipsoid.
-    pub const ELLIPSOID: (u8, u8, u8) = (200, 40, 40);
+    /// The mixed polytope: bluish green.
+    pub const MIXED: (u8, u8, u8) = (0, 158, 115);
+    /// The kinematically consistent polytope: reddish purple.
+    pub const CONSISTENT: (u8, u8, u8) = (204, 121, 167);
+    /// The 2-norm ellipsoid: vermillion.
+    pub const ELLIPSOID: (u8, u8, u8) = (213, 94, 0);
     /// Joints and links within their limits.
     pub const LINK: (u8, u8, u8) = (150, 155, 165);
-    /// Joints beyond their limits.
-    pub const FAULT: (u8, u8, u8) = (230, 30, 30);
+    /// Joints beyond their limits, and interfering bodies: vermillion (and
+    /// a warning in words over the view).
+    pub const FAULT: (u8, u8, u8) = (213, 94, 0);
     /// Base and platform plates.
     pub const PLATE: (u8, u8, u8) = (95, 100, 112);
 }

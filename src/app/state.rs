@@ -236,6 +236,23 @@ pub struct State {
     pub ui_scale: UiScale,
     /// Light, dark, or the system's.
     pub theme: Theme,
+    /// Whether the sweeps play on their own: the system's wish (the
+    /// browser's `prefers-reduced-motion`), or chosen.
+    pub motion: Motion,
+}
+
+/// Motion: the sweeps' autoplay (and a tour step's) follows the system's
+/// `prefers-reduced-motion` until one is chosen. Natively there is no
+/// portable query of that wish: `System` plays.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Motion {
+    /// Follow the system (the browser's `prefers-reduced-motion`).
+    #[default]
+    System,
+    /// Nothing moves on its own: a sweep plays when its "play" is checked.
+    Reduced,
+    /// The sweeps play when shown.
+    Full,
 }
 
 /// The colour theme: the system's until one is chosen.

@@ -47,6 +47,13 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         {
             app.reset();
         }
+        let keys = ui
+            .button("Keys")
+            .on_hover_text("the keyboard's keys, and motion (F1)");
+        app.runtime.harness.landmarks.insert("Keys".into(), keys.rect);
+        if keys.clicked() {
+            app.runtime.presenter.help_open = !app.runtime.presenter.help_open;
+        }
         let mut right = |ui: &mut egui::Ui| {
             let scale = ui
                 .add(

@@ -66,6 +66,21 @@ impl ManipulabApp {
         if resp.double_clicked() {
             cam.reset();
         }
+        // The keyboard: a focused view keeps the arrows (egui would move
+        // the focus with them) and turns, pans and zooms by them.
+        if resp.has_focus() {
+            ui.memory_mut(|m| {
+                m.set_focus_lock_filter(
+                    resp.id,
+                    egui::EventFilter {
+                        horizontal_arrows: true,
+                        vertical_arrows: true,
+                        ..Default::default()
+                    },
+                );
+            });
+            keys_move(ui, cam, rect.height());
+        }
         if resp.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
             if scroll != 0.0 {
@@ -133,6 +148,8 @@ impl ManipulabApp {
             }
             View::Velocity => "Velocity space".to_owned(),
         };
+        let summary = self.view_summary(which);
+        super::a11y::describe(ui.ctx(), &resp, &title, &summary);
         painter.text(
             rect.left_top() + egui::vec2(8.0, 6.0),
             egui::Align2::LEFT_TOP,
@@ -180,7 +197,7 @@ impl ManipulabApp {
         }
         // The hint wraps onto more lines in a narrow view.
         let hint = painter.layout(
-            "drag: rotate · right-drag or two fingers: pan · wheel or pinch: zoom · double-click: reset"
+            "drag or arrows: rotate · right-drag, two fingers or Shift+arrows: pan · wheel, pinch or +/−: zoom · double-click or Home: reset"
                 .to_owned(),
             egui::FontId::proportional(11.0),
             ui.visuals().weak_text_color(),
@@ -202,7 +219,7 @@ impl ManipulabApp {
                     )
                 });
                 if let Some(msg) = e.readout.as_ref().err().or(hit.as_ref()) {
-                    let color = egui::Color32::from_rgb(230, 60, 45);
+                    let color = ui.visuals().error_fg_color;
                     let galley = painter.layout(
                         format!("⚠ {msg}"),
                         egui::FontId::proportional(14.0),
@@ -234,6 +251,50 @@ impl ManipulabApp {
                 }
                 self.pinned_readout(ui, rect);
             }
+        }
+    }
+
+    /// What a 3D view shows, in words, for the accessibility tree: the
+    /// mechanism's state and clearance, or the polytopes and their key
+    /// numbers.
+    fn view_summary(&self, which: View) -> String {
+        let e = self.derived.evaluation();
+        match which {
+            View::Robot => {
+                let margin = self.derived.shown().bodies.margin;
+                let clearance = match e.clearance {
+                    Some(c) if c.distance < margin => format!(
+                        "Interference: {} and {} are {} m apart.",
+                        c.pair[0],
+                        c.pair[1],
+                        num(c.distance)
+                    ),
+                    Some(c) => format!(
+                        "No interference: the closest bodies are {} m apart.",
+                        num(c.distance)
+                    ),
+                    None => String::new(),
+                };
+                match &e.readout {
+                    Ok(_) => format!(
+                        "The mechanism at this pose, every joint within its limits. {clearance}"
+                    ),
+                    Err(m) => format!("The mechanism at this pose: {m}. {clearance}"),
+                }
+            }
+            View::Velocity => match (&e.velocity, &e.readout) {
+                (Some(v), Ok(r)) => format!(
+                    "The velocity polytopes over {}: the mixed polytope has {} vertices and {} facets, volume m = {} {}, mu min = {} {}.",
+                    v.rows.join(", "),
+                    r.indices.summary.vertices,
+                    r.indices.summary.facets,
+                    num(r.indices.summary.volume),
+                    r.units.volume,
+                    num(r.indices.summary.mu_min),
+                    r.units.speed
+                ),
+                _ => "No velocity polytope at this pose.".to_owned(),
+            },
         }
     }
 
@@ -348,4 +409,41 @@ impl ManipulabApp {
         });
         resp.clicked().then_some(pin)
     }
+}
+
+/// The keys of a focused 3D view: arrows turn it (Shift: pan), + and −
+/// or PageUp and PageDown zoom, Home resets the camera.
+fn keys_move(ui: &egui::Ui, cam: &mut OrbitCamera, height: f32) {
+    use egui::Key;
+    const STEP: f32 = 12.0;
+    ui.input(|i| {
+        let shift = i.modifiers.shift;
+        let mut d = [0.0_f32; 2];
+        for (k, v) in [
+            (Key::ArrowLeft, [-STEP, 0.0]),
+            (Key::ArrowRight, [STEP, 0.0]),
+            (Key::ArrowUp, [0.0, -STEP]),
+            (Key::ArrowDown, [0.0, STEP]),
+        ] {
+            if i.key_pressed(k) {
+                d = [d[0] + v[0], d[1] + v[1]];
+            }
+        }
+        if d != [0.0, 0.0] {
+            if shift {
+                cam.pan(d, height);
+            } else {
+                cam.rotate(d);
+            }
+        }
+        if i.key_pressed(Key::Plus) || i.key_pressed(Key::Equals) || i.key_pressed(Key::PageUp) {
+            cam.zoom_by(1.15);
+        }
+        if i.key_pressed(Key::Minus) || i.key_pressed(Key::PageDown) {
+            cam.zoom_by(1.0 / 1.15);
+        }
+        if i.key_pressed(Key::Home) {
+            cam.reset();
+        }
+    });
 }

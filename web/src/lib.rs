@@ -555,6 +555,84 @@ mod entry {
         wake();
     }
 
+    thread_local! {
+        /// The actions the page's accessibility mirror asked for since the
+        /// last frame (web/a11y.js), for the next frame's input.
+        static A11Y_ACTIONS: RefCell<Vec<eframe::egui::Event>> = const { RefCell::new(Vec::new()) };
+        /// The last tree handed to the page's mirror, to hand a tree only
+        /// when it changed.
+        static A11Y_TREE: RefCell<String> = const { RefCell::new(String::new()) };
+    }
+
+    /// An action of assistive technology on the page's mirror of node
+    /// `target` (`click`, `focus`, `inc`, `dec`, or `set` to `value`):
+    /// the app takes it on the next frame. Unknown targets and actions
+    /// are dropped (src/app/a11y.rs, `action_event`).
+    #[wasm_bindgen]
+    pub fn a11y_action(target: String, action: String, value: f64) {
+        if let Some(e) = manipulab::app::a11y::action_event(&target, &action, value) {
+            A11Y_ACTIONS.with(|a| {
+                let mut a = a.borrow_mut();
+                // Bounded: a page that floods actions loses the oldest.
+                if a.len() >= 256 {
+                    a.remove(0);
+                }
+                a.push(e);
+            });
+            wake();
+        }
+    }
+
+    /// egui's AccessKit tree into the page: the plugin turns AccessKit on,
+    /// hands each changed tree to `window.manipulab_a11y` (web/a11y.js)
+    /// and feeds the mirror's actions to egui.
+    struct DomMirror;
+
+    impl eframe::egui::Plugin for DomMirror {
+        fn debug_name(&self) -> &'static str {
+            "manipulab DOM mirror"
+        }
+
+        fn setup(&mut self, ctx: &eframe::egui::Context) {
+            ctx.enable_accesskit();
+        }
+
+        fn input_hook(&mut self, _ctx: &eframe::egui::Context, input: &mut eframe::egui::RawInput) {
+            A11Y_ACTIONS.with(|a| input.events.append(&mut a.borrow_mut()));
+        }
+
+        fn output_hook(
+            &mut self,
+            ctx: &eframe::egui::Context,
+            output: &mut eframe::egui::FullOutput,
+        ) {
+            let Some(update) = output.platform_output.accesskit_update.take() else {
+                return;
+            };
+            let json = manipulab::app::a11y::tree_json(&update, ctx.zoom_factor());
+            let changed = A11Y_TREE.with(|t| {
+                let mut t = t.borrow_mut();
+                let changed = *t != json;
+                if changed {
+                    t.clone_from(&json);
+                }
+                changed
+            });
+            if !changed {
+                return;
+            }
+            let Some(window) = web_sys::window() else {
+                return;
+            };
+            if let Ok(f) = js_sys::Reflect::get(&window, &JsValue::from_str("manipulab_a11y"))
+                && let Some(f) = f.dyn_ref::<js_sys::Function>()
+                && let Err(e) = f.call1(&JsValue::NULL, &JsValue::from_str(&json))
+            {
+                log::warn!("manipulab: the accessibility mirror failed: {e:?}");
+            }
+        }
+    }
+
     /// The app, shared with the renderer running it: a renderer that loses
     /// its GPU is dropped and a new one takes up the same app.
     type SharedApp = Rc<RefCell<manipulab::app::ManipulabApp>>;
@@ -893,6 +971,7 @@ mod entry {
                 eframe::WebOptions::default(),
                 Box::new(|cc| {
                     manipulab::app::install_fonts(&cc.egui_ctx);
+                    cc.egui_ctx.add_plugin(DomMirror);
                     CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
                     let app = APP.with(|a| a.borrow().clone());
                     let app = match app {

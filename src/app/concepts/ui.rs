@@ -111,7 +111,7 @@ pub(crate) fn readouts(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
     let f = match app.derived.figure(s, app.animation.concepts_sweep.phase) {
         Ok(f) => f,
         Err(e) => {
-            ui.colored_label(egui::Color32::from_rgb(230, 60, 60), format!("⚠ {e}"));
+            ui.colored_label(ui.visuals().error_fg_color, format!("⚠ {e}"));
             return;
         }
     };

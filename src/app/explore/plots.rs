@@ -90,7 +90,8 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     ranges[zi].0,
                     others.join(", ")
                 ));
-                fill::show_plot(
+                let summary = crate::app::a11y::curve_summary(ranges[zi].0, index.label(), &pts);
+                let shown = fill::show_plot(
                     ui,
                     app.runtime.device.gpu.as_ref().map(|g| &g.fills),
                     Plot::new("along-z")
@@ -105,6 +106,12 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                         );
                         p.vline(VLine::new("current", s.pose()[zi]).color(egui::Color32::GRAY));
                     },
+                );
+                crate::app::a11y::describe(
+                    ui.ctx(),
+                    &shown.response,
+                    &format!("plot of {} along {}", index.label(), ranges[zi].0),
+                    &summary,
                 );
             },
         );
@@ -140,7 +147,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 ui.horizontal_wrapped(|ui| {
                     if interfering {
                         ui.colored_label(crate::app::color::INTERFERENCE, "■");
-                        ui.label("interference;");
+                        ui.label("× interference;");
                     }
                     ui.label(&title);
                 });
@@ -161,6 +168,25 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                                 egui::vec2((ax.2.1 - ax.2.0) as f32, (ay.2.1 - ay.2.0) as f32);
                             p.image(PlotImage::new(index.label(), t.id(), c, size));
                         }
+                        // Interference's second cue, beside its colour: a
+                        // cross on each such cell.
+                        if let Some(j) = app.derived.jobs().map.as_ref() {
+                            let crosses: Vec<[f64; 2]> = j
+                                .poses()
+                                .iter()
+                                .zip(&j.cells)
+                                .filter(|(_, c)| matches!(c, Err(Excluded::Interference)))
+                                .map(|(q, _)| [q[plane[0]], q[plane[1]]])
+                                .collect();
+                            if !crosses.is_empty() {
+                                p.points(
+                                    Points::new("interference", crosses)
+                                        .shape(egui_plot::MarkerShape::Cross)
+                                        .radius(3.0)
+                                        .color(crate::app::color::INTERFERENCE_MARK),
+                                );
+                            }
+                        }
                         let cur = s.pose();
                         p.points(
                             Points::new("pose", vec![[cur[plane[0]], cur[plane[1]]]])
@@ -168,6 +194,18 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                                 .color(egui::Color32::RED),
                         );
                     },
+                );
+                let (n_int, n_out, n) = app.derived.jobs().map.as_ref().map_or((0, 0, 0), |j| {
+                    let count = |e: Excluded| j.cells.iter().filter(|c| matches!(c, Err(x) if *x == e)).count();
+                    (count(Excluded::Interference), count(Excluded::Unreachable), j.cells.len())
+                });
+                crate::app::a11y::describe(
+                    ui.ctx(),
+                    &shown.response,
+                    &format!("heat map of {} over {} and {}", index.label(), ax.0, ay.0),
+                    &format!(
+                        "{title}. Of {n} poses, {n_int} interfere (marked with a cross) and {n_out} are out of reach."
+                    ),
                 );
                 app.runtime
                     .harness

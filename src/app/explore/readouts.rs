@@ -32,7 +32,7 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     ui.heading("Indices");
     match &app.derived.evaluation().readout {
         Err(msg) => {
-            ui.colored_label(egui::Color32::from_rgb(220, 50, 40), format!("⚠ {msg}"));
+            ui.colored_label(ui.visuals().error_fg_color, format!("⚠ {msg}"));
             ui.label("No indices at this pose.");
         }
         Ok(r) => {
@@ -110,7 +110,7 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     match app.derived.evaluation().clearance {
         Some(c) if c.distance < margin => {
             ui.colored_label(
-                egui::Color32::from_rgb(220, 50, 40),
+                ui.visuals().error_fg_color,
                 format!(
                     "⚠ interference: {} and {} are {} m apart (margin {} m)",
                     c.pair[0],

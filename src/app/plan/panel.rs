@@ -14,10 +14,6 @@ use crate::robots::pu3rpr::TaskPart;
 use super::run::{Planning, Status, method_name};
 use crate::app::format::num;
 
-const RED: egui::Color32 = egui::Color32::from_rgb(220, 50, 40);
-/// What to know beside a result (amber, readable on both themes).
-const NOTE: egui::Color32 = egui::Color32::from_rgb(200, 140, 30);
-
 /// The left panel in planning mode.
 pub(crate) fn controls(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
     let active = app.planning.is_active();
@@ -38,7 +34,7 @@ pub(crate) fn controls(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
     });
     let check = Planning::validate(&app.state.plan, &app.state.settings);
     if let Err(msg) = &check {
-        ui.colored_label(RED, format!("⚠ {msg}"));
+        ui.colored_label(ui.visuals().error_fg_color, format!("⚠ {msg}"));
     }
     ui.horizontal_wrapped(|ui| {
         let status = app.planning.run.status;
@@ -69,7 +65,7 @@ pub(crate) fn controls(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
         }
     });
     if let Some(m) = &app.planning.message {
-        ui.colored_label(RED, format!("⚠ {m}"));
+        ui.colored_label(ui.visuals().error_fg_color, format!("⚠ {m}"));
     }
     ui.separator();
     ui.add_enabled_ui(!active, |ui| spec_controls(&mut app.state.plan, ui));
@@ -343,7 +339,7 @@ pub(crate) fn readouts(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
         ui.add(egui::ProgressBar::new(f.min(1.0)).text(method_name(m)));
     }
     for e in &p.run.errors {
-        ui.colored_label(RED, format!("⚠ {e}"));
+        ui.colored_label(ui.visuals().error_fg_color, format!("⚠ {e}"));
     }
     for plan in &p.run.plans {
         ui.add_space(4.0);
@@ -376,7 +372,7 @@ pub(crate) fn readouts(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
             ui.weak(v);
         }
         for r in &plan.remarks {
-            ui.colored_label(NOTE, format!("note: {r}"));
+            ui.colored_label(ui.visuals().warn_fg_color, format!("note: {r}"));
         }
     }
     let mut check_with_dp = false;
