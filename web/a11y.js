@@ -33,8 +33,7 @@ function make(role) {
     el.type = role;
   } else if (role === "slider" || role === "spinbutton") {
     el = document.createElement("input");
-    el.type = "range";
-    if (role === "spinbutton") el.setAttribute("role", "spinbutton");
+    el.type = role === "slider" ? "range" : "number";
   } else if (role === "") {
     el = document.createElement("span");
   } else {
@@ -66,8 +65,13 @@ function write(el, n, parentBox) {
     if (el.textContent !== text) el.textContent = text;
   } else if (role === "slider" || role === "spinbutton") {
     const [v, lo, hi, step] = n.num ?? [0, null, null, null];
-    el.min = lo ?? Math.min(v, 0);
-    el.max = hi ?? Math.max(v, 1);
+    if (role === "slider") {
+      el.min = lo ?? Math.min(v, 0);
+      el.max = hi ?? Math.max(v, 1);
+    } else {
+      attr(el, "min", lo);
+      attr(el, "max", hi);
+    }
     el.step = step ?? "any";
     if (document.activeElement !== el || Number(el.value) !== v) el.value = v;
     attr(el, "aria-label", n.name);

@@ -65,12 +65,26 @@ pub fn tree_json(update: &ak::TreeUpdate, zoom: f32) -> String {
         order.sort_by_key(|(id, _)| *id != r);
     }
     let zoom = f64::from(zoom);
+    let index: std::collections::HashMap<ak::NodeId, &ak::Node> =
+        update.nodes.iter().map(|(id, n)| (*id, n)).collect();
     for (id, node) in order {
         let mut o = serde_json::Map::new();
         o.insert("id".into(), id_text(*id).into());
         o.insert("role".into(), aria_role(node.role()).into());
         if let Some(name) = node.label() {
             o.insert("name".into(), name.into());
+        } else if !node.labelled_by().is_empty() {
+            // Named by other nodes (a slider by its text beside it): their
+            // names, as `aria-labelledby` would read them.
+            let name: Vec<&str> = node
+                .labelled_by()
+                .iter()
+                .filter_map(|l| index.get(l))
+                .filter_map(|l| l.label().or_else(|| l.value()))
+                .collect();
+            if !name.is_empty() {
+                o.insert("name".into(), name.join(" ").into());
+            }
         }
         if let Some(v) = node.value() {
             o.insert("value".into(), v.into());

@@ -609,12 +609,20 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
     let (y0, y1, hy) = span(&job.vary[1]);
     let best = app.atlas.best;
     let plot = egui_plot::Plot::new("atlas-plot")
-        .x_axis_label(format!("{} / m", job.vary[0].name))
-        .y_axis_label(format!("{} / m", job.vary[1].name))
+        .custom_x_axes(vec![crate::app::fill::x_axis(format!(
+            "{} / m",
+            job.vary[0].name
+        ))])
+        .custom_y_axes(vec![crate::app::fill::y_axis(format!(
+            "{} / m",
+            job.vary[1].name
+        ))])
         .allow_scroll(false)
         .allow_drag(false)
         .height(360.0)
         .width(520.0)
+        .x_grid_spacer(crate::app::fill::nice_grid)
+        .y_grid_spacer(crate::app::fill::nice_grid)
         .show(ui, |p| {
             #[allow(clippy::cast_possible_truncation)]
             let size = egui::vec2((x1 - x0).abs() as f32, (y1 - y0).abs() as f32);

@@ -4,7 +4,7 @@
 //! many times a plain one (docs/PERFORMANCE.md, *Frame cost on a software rasteriser*); the plots' backgrounds
 //! are the largest rects egui would fill.
 
-use egui_plot::{Plot, PlotResponse, PlotUi};
+use egui_plot::{AxisHints, GridInput, GridMark, Plot, PlotResponse, PlotUi};
 use egui_wgpu::RenderState;
 use egui_wgpu::wgpu;
 
@@ -90,6 +90,7 @@ pub fn show_plot<R>(
     plot: Plot<'_>,
     content: impl FnOnce(&mut PlotUi<'_>) -> R,
 ) -> PlotResponse<R> {
+    let plot = plot.x_grid_spacer(nice_grid).y_grid_spacer(nice_grid);
     let Some(fills) = fills else {
         return plot.show(ui, content);
     };
@@ -116,4 +117,122 @@ pub fn show_plot<R>(
         ),
     );
     response
+}
+
+/// An x axis whose tick labels show wherever they fit: labels from 32
+/// points apart (egui_plot's 60 left a 300-point axis over a range of 0.5
+/// without any), the fit check of egui_plot keeping them from overlapping.
+pub fn x_axis<'a>(label: impl Into<egui::WidgetText>) -> AxisHints<'a> {
+    AxisHints::new_x().label(label).label_spacing(32.0..=40.0)
+}
+
+/// A y axis as [`x_axis`]: labels from 16 points apart.
+pub fn y_axis<'a>(label: impl Into<egui::WidgetText>) -> AxisHints<'a> {
+    AxisHints::new_y().label(label).label_spacing(16.0..=22.0)
+}
+
+/// Grid marks at 1, 2 and 5 × 10ᵏ, three levels from the smallest step
+/// egui_plot asks for: its default has powers of ten alone, so a short
+/// axis (0.35 to 0.8) had one labelled mark or none. Each value carries
+/// the largest step it is a multiple of. At most 2 000 marks (a degenerate
+/// range gives none).
+#[allow(clippy::needless_pass_by_value)] // egui_plot's spacer takes its input by value
+pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
+    let (lo, hi) = input.bounds;
+    let base = input.base_step_size.abs();
+    if !(lo.is_finite() && hi.is_finite() && base.is_finite() && base > 0.0 && hi > lo) {
+        return Vec::new();
+    }
+    let p = 10f64.powf(base.log10().floor());
+    let ladder = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0].map(|m| m * p);
+    let Some(k) = ladder.iter().position(|s| *s >= base * (1.0 - 1e-9)) else {
+        return Vec::new();
+    };
+    let steps = [ladder[k], ladder[k + 1], ladder[k + 2]];
+    let (first, last) = ((lo / steps[0]).ceil(), (hi / steps[0]).floor());
+    if !(last - first < 2000.0) {
+        return Vec::new();
+    }
+    let multiple = |v: f64, s: f64| ((v / s) - (v / s).round()).abs() < 1e-6;
+    let mut marks = Vec::new();
+    let mut i = first;
+    while i <= last {
+        let value = i * steps[0];
+        let step_size = if multiple(value, steps[2]) {
+            steps[2]
+        } else if multiple(value, steps[1]) {
+            steps[1]
+        } else {
+            steps[0]
+        };
+        marks.push(GridMark { value, step_size });
+        i += 1.0;
+    }
+    marks
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nice_grid_marks_one_two_five() {
+        let m = nice_grid(GridInput {
+            bounds: (0.35, 0.8),
+            base_step_size: 0.013,
+        });
+        // Steps 0.02, 0.05, 0.1: 0.36 … 0.8.
+        assert_eq!(m.len(), 23);
+        let at = |v: f64| {
+            m.iter()
+                .find(|g| (g.value - v).abs() < 1e-9)
+                .map(|g| g.step_size)
+        };
+        assert!((at(0.5).unwrap() - 0.1).abs() < 1e-12);
+        assert!((at(0.4).unwrap() - 0.1).abs() < 1e-12);
+        assert!((at(0.7).unwrap() - 0.1).abs() < 1e-12);
+        assert!((at(0.36).unwrap() - 0.02).abs() < 1e-12);
+        // Five labelled marks of the top level in range, not one.
+        assert_eq!(
+            m.iter()
+                .filter(|g| (g.step_size - 0.1).abs() < 1e-12)
+                .count(),
+            5
+        );
+        for bad in [
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (f64::NAN, 1.0),
+            (0.0, f64::INFINITY),
+        ] {
+            assert!(
+                nice_grid(GridInput {
+                    bounds: bad,
+                    base_step_size: 0.1
+                })
+                .is_empty()
+            );
+        }
+        assert!(
+            nice_grid(GridInput {
+                bounds: (0.0, 1.0),
+                base_step_size: 0.0
+            })
+            .is_empty()
+        );
+        assert!(
+            nice_grid(GridInput {
+                bounds: (-1e308, 1e308),
+                base_step_size: 1e-300
+            })
+            .is_empty()
+        );
+        assert!(
+            nice_grid(GridInput {
+                bounds: (0.0, 1e6),
+                base_step_size: 1e-3
+            })
+            .is_empty()
+        );
+    }
 }

@@ -120,6 +120,12 @@ pub const NARROW_WIDTH: f32 = 1100.0;
 /// screenshot).
 pub const STACK_WIDTH: f32 = 800.0;
 
+/// Below this height (points) the window is short (a phone held sideways,
+/// 844 × 390; 1280 × 800 at 200 %): the plots leave their panel under the
+/// views, which left the views some 60 points tall, and take the views'
+/// place when the top bar's *Plots* is on.
+pub const SHORT_HEIGHT: f32 = 520.0;
+
 /// The two side panels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Side {
@@ -193,8 +199,13 @@ struct Layout {
     /// Where each 3D view was drawn last frame (points).
     view_rects: [Option<egui::Rect>; 2],
     screen_width: f32,
+    screen_height: f32,
     /// A narrow window's drawers, open or not: controls, readouts.
     drawers: [bool; 2],
+    /// A short window shows the plots in the views' place.
+    plots_shown: bool,
+    /// The top bar's right-hand group's width at the last frame.
+    right_width: f32,
     /// Where the top panels end (points), for the drawers.
     below_top_bar: Option<f32>,
     /// Paint the panels' background: true unless eframe's clear colour
@@ -264,6 +275,9 @@ impl Runtime {
                 view_rects: [None; 2],
                 screen_width: 0.0,
                 drawers: [false; 2],
+                plots_shown: false,
+                right_width: 0.0,
+                screen_height: 0.0,
                 below_top_bar: None,
                 paint_background: true,
             },
@@ -726,6 +740,7 @@ impl ManipulabApp {
         self.runtime.harness.stats.start(start);
         let ctx = ui.ctx().clone();
         self.runtime.layout.screen_width = ctx.content_rect().width();
+        self.runtime.layout.screen_height = ctx.content_rect().height();
         self.runtime.harness.landmarks.clear();
         let now = ui.input(|i| i.time);
         let dt = self
@@ -786,7 +801,9 @@ impl ManipulabApp {
         // keeps its own size: taller where the plots stack.
         let stack = self.plots_stack();
         let stacked_height = 0.4 * ctx.content_rect().height();
-        if self.state.mode == Mode::Plan {
+        let short = self.is_short();
+        let plots_central = short && self.runtime.layout.plots_shown;
+        if self.state.mode == Mode::Plan && !short {
             // Full width: five plots side by side, or stacked.
             egui::Panel::bottom(if stack {
                 "plan-plots-stacked"
@@ -823,7 +840,7 @@ impl ManipulabApp {
         if working {
             ctx.request_repaint();
         }
-        if self.state.mode == Mode::Explore {
+        if self.state.mode == Mode::Explore && !short {
             egui::Panel::bottom(if stack { "plots-stacked" } else { "plots" })
                 .frame(side)
                 .resizable(true)
@@ -835,6 +852,13 @@ impl ManipulabApp {
             .show(ui, |ui| {
                 if self.state.mode == Mode::Concepts {
                     concepts::view(self, ui);
+                    return;
+                }
+                if plots_central {
+                    match self.state.mode {
+                        Mode::Plan => plan::plots(self, ui),
+                        _ => explore::plots(self, ui),
+                    }
                     return;
                 }
                 let w = ui.available_width();
@@ -921,6 +945,12 @@ impl ManipulabApp {
     /// panels are drawers and the plots stack.
     pub fn is_narrow(&self) -> bool {
         self.runtime.layout.screen_width < NARROW_WIDTH
+    }
+
+    /// Whether the window is shorter than [`SHORT_HEIGHT`]: the plots
+    /// take the views' place on demand.
+    pub fn is_short(&self) -> bool {
+        self.runtime.layout.screen_height > 0.0 && self.runtime.layout.screen_height < SHORT_HEIGHT
     }
 
     /// Whether the plots stack (narrower than [`STACK_WIDTH`]).

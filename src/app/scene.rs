@@ -54,13 +54,12 @@ pub fn srgb(r: u8, g: u8, b: u8, a: f32) -> [f32; 4] {
     [lin(r), lin(g), lin(b), a]
 }
 
-/// Palette shared by the views and the legend.
+/// Palette shared by the views and the legend: Okabe and Ito's
+/// colour-blind-safe set. Every pair that must be told apart stays at
+/// least 15 ΔE (CIE 1976) apart for normal vision and under simulated
+/// protanopia, deuteranopia and tritanopia (Machado et al. 2009, full
+/// severity): `src/app/color.rs`'s test.
 pub mod palette {
-    //! Okabe and Ito's colour-blind-safe set: every pair that must be
-    //! told apart stays at least 15 ΔE (CIE 1976) apart for normal vision
-    //! and under simulated protanopia, deuteranopia and tritanopia
-    //! (Machado et al. 2009, full severity): `src/app/color.rs`'s test.
-
     /// Colour of actuator group `k` (prismatic first): orange, blue, then
     /// sky blue and yellow.
     pub fn group(k: usize) -> (u8, u8, u8) {

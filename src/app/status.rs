@@ -121,11 +121,16 @@ impl ManipulabApp {
                 "velocity": self.state.velocity_camera,
             },
             "ui_scale": self.state.ui_scale.0,
+            "reduced_motion": self.reduced_motion(),
+            "sweeps_playing": [self.animation.velocity_sweep.playing, self.animation.concepts_sweep.playing],
+            "keys_open": self.runtime.presenter.help_open,
             "plots": {
                 "along_z": self.derived.jobs().along_z.as_ref().map(super::plot_jobs::PlotJob::progress),
                 "map": self.derived.jobs().map.as_ref().map(super::plot_jobs::PlotJob::progress),
             },
             "narrow": self.is_narrow(),
+            "short": self.is_short(),
+            "plots_shown": self.runtime.layout.plots_shown,
             "widgets": self
                 .runtime
                 .harness.landmarks

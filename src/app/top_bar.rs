@@ -13,6 +13,12 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             ui.label("mixed prismatic/revolute velocity performance");
         }
         ui.separator();
+        if app.is_short() && app.state.mode != Mode::Concepts {
+            let r = ui
+                .toggle_value(&mut app.runtime.layout.plots_shown, "Plots")
+                .on_hover_text("the plots in the views' place (a short window)");
+            app.runtime.harness.landmarks.insert("Plots toggle".into(), r.rect);
+        }
         if narrow {
             for (k, label, name) in [
                 (0, "Controls", "Controls drawer"),
@@ -93,7 +99,22 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             ui.separator();
             right(ui);
         } else {
-            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), right);
+            // At the right edge, laid out left to right so that Tab goes
+            // through it in reading order (a right-to-left layout made
+            // egui's focus order right to left): the space before it is
+            // what is left of the row after its width at the last frame.
+            let room = ui.available_width() - app.runtime.layout.right_width;
+            if room > 0.0 {
+                ui.add_space(room);
+            }
+            let w = ui.horizontal(right).response.rect.width();
+            // A change of a few points (the frame time's digits) waits for the
+            // next frame, so that the digits never keep the app painting.
+            let off = (w - app.runtime.layout.right_width).abs();
+            app.runtime.layout.right_width = w;
+            if off > 8.0 {
+                ui.ctx().request_repaint();
+            }
         }
     });
 }

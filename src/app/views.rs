@@ -195,7 +195,8 @@ impl ManipulabApp {
                 );
             }
         }
-        // The hint wraps onto more lines in a narrow view.
+        // The hint wraps onto more lines in a narrow view; a short view
+        // leaves it out (the key map, F1, says it too).
         let hint = painter.layout(
             "drag or arrows: rotate · right-drag, two fingers or Shift+arrows: pan · wheel, pinch or +/−: zoom · double-click or Home: reset"
                 .to_owned(),
@@ -203,8 +204,10 @@ impl ManipulabApp {
             ui.visuals().weak_text_color(),
             (rect.width() - 16.0).max(40.0),
         );
-        let at = rect.left_bottom() + egui::vec2(8.0, -6.0 - hint.size().y);
-        painter.galley(at, hint, ui.visuals().weak_text_color());
+        if hint.size().y < 0.25 * rect.height() {
+            let at = rect.left_bottom() + egui::vec2(8.0, -6.0 - hint.size().y);
+            painter.galley(at, hint, ui.visuals().weak_text_color());
+        }
         match which {
             View::Robot => {
                 let e = self.derived.evaluation();

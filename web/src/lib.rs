@@ -412,6 +412,16 @@ mod entry {
             }
         }
 
+        fn prefers_reduced_motion(&self) -> bool {
+            web_sys::window()
+                .and_then(|w| {
+                    w.match_media("(prefers-reduced-motion: reduce)")
+                        .ok()
+                        .flatten()
+                })
+                .is_some_and(|m| m.matches())
+        }
+
         fn has_file_picker(&self) -> bool {
             true
         }
@@ -569,8 +579,8 @@ mod entry {
     /// the app takes it on the next frame. Unknown targets and actions
     /// are dropped (src/app/a11y.rs, `action_event`).
     #[wasm_bindgen]
-    pub fn a11y_action(target: String, action: String, value: f64) {
-        if let Some(e) = manipulab::app::a11y::action_event(&target, &action, value) {
+    pub fn a11y_action(target: &str, action: &str, value: f64) {
+        if let Some(e) = manipulab::app::a11y::action_event(target, action, value) {
             A11Y_ACTIONS.with(|a| {
                 let mut a = a.borrow_mut();
                 // Bounded: a page that floods actions loses the oldest.

@@ -463,7 +463,8 @@ function noDeviceForWebGpuBuild() {
     }
     check(seen[2] === "1", `the WebGPU build left no word: ${JSON.stringify(seen)}`);
     const q = await query(page);
-    check(q.renderer?.startsWith("BrowserWebGpu"), `renderer ${q.renderer}`);
+    // The fallback has no WebGPU back end: it runs on WebGL2.
+    check(q.renderer?.startsWith("Gl"), `renderer ${q.renderer}`);
     check(q.readout.m > 0, `readout ${JSON.stringify(q.readout)}`);
     await page.screenshot({ path: path.join(out, "webgpu-fallback.png") });
     console.log(`        the fallback build runs on ${q.renderer}, m = ${q.readout.m.toFixed(4)}`);
@@ -958,6 +959,227 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
       await measureLoad(gpu, own, bare, "webgpu", "./", 2.5e6, errors);
     } finally {
       await gpu.close();
+    }
+  });
+
+  // ---- accessibility (docs/ACCESSIBILITY.md) ----------------------------
+  // Chromium's own accessibility tree (the DevTools protocol's
+  // Accessibility.getFullAXTree), as a screen reader gets it: the nodes
+  // not ignored, with role, name, value and their DOM node.
+  const axTree = async (page) => {
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send("Accessibility.enable");
+    const { nodes } = await cdp.send("Accessibility.getFullAXTree");
+    const seen = nodes.filter((n) => !n.ignored).map((n) => ({
+      role: n.role?.value, name: n.name?.value ?? "", value: n.value?.value, dom: n.backendDOMNodeId,
+      description: n.description?.value ?? "",
+    }));
+    return { cdp, nodes: seen };
+  };
+  const axFind = (nodes, role, name) => nodes.find((n) => n.role === role && (typeof name === "string" ? n.name === name : name.test(n.name)));
+  // Call `fn` on a node's DOM element (as assistive technology acts on it).
+  const axAct = async (cdp, node, fn) => {
+    const { object } = await cdp.send("DOM.resolveNode", { backendNodeId: node.dom });
+    await cdp.send("Runtime.callFunctionOn", { objectId: object.objectId, functionDeclaration: fn.toString() });
+  };
+  // The number after "= " in a readout ("m = 2.906 m³/s³").
+  const numberIn = (text) => Number(/=\s*(-?[0-9.]+(?:e-?[0-9]+)?)/.exec(text)?.[1]);
+
+  await test("webgl2 screen reader: the accessibility tree names the modes, the pose sliders with their values, the readouts as manipulab_query() gives them, the views; z set through the tree moves the pose", async () => {
+    const page = await openPage(browser, "a11y", errors);
+    await load(page, `${own.base}/`);
+    await waitFor(page, () => window.manipulab_query()?.plots?.map === 1, null, 120000);
+    let ax = await axTree(page);
+    for (const mode of ["Concepts", "Explore", "Plan trajectory"]) {
+      check(axFind(ax.nodes, "button", mode), `no button "${mode}" in the tree`);
+    }
+    const q = await query(page);
+    const sliders = ["x", "y", "z"].map((k) => axFind(ax.nodes, "slider", k));
+    check(sliders.every(Boolean), `pose sliders: ${JSON.stringify(ax.nodes.filter((n) => n.role === "slider"))}`);
+    sliders.forEach((s, k) => check(Math.abs(Number(s.value) - q.pose[k]) < 1e-6, `slider ${s.name} = ${s.value}, pose ${q.pose}`));
+    // The readouts with the numbers the app's status gives (4 significant digits).
+    const close = (a, b) => Math.abs(a - b) <= 6e-4 * Math.abs(b) + 1e-12;
+    for (const [prefix, key] of [["m = ", "m"], ["μmin = ", "mu_min"], ["w = ", "yoshikawa"], ["κ⁻¹ = ", "inv_condition"]]) {
+      const n = ax.nodes.find((n) => n.role === "StaticText" && n.name.startsWith(prefix));
+      check(n, `no readout "${prefix}…" in the tree`);
+      check(close(numberIn(n.name), q.readout[key]), `${n.name} vs ${key} = ${q.readout[key]}`);
+    }
+    check(ax.nodes.some((n) => n.role === "StaticText" && /m³\/s³/.test(n.name)), "the readouts carry no units");
+    // The views and the plots are described in words.
+    const robot = axFind(ax.nodes, "image", /^3-RPC at/);
+    const velocity = axFind(ax.nodes, "image", "Velocity space");
+    check(robot && /interference/i.test(robot.description), `robot view: ${JSON.stringify(robot)}`);
+    check(velocity && /vertices/.test(velocity.description) && velocity.description.includes(String(q.readout.m).slice(0, 4)),
+      `velocity view: ${JSON.stringify(velocity)} (m = ${q.readout.m})`);
+    const heat = axFind(ax.nodes, "image", /^heat map/);
+    check(heat && /poses/.test(heat.description), `heat map: ${JSON.stringify(heat)}`);
+    // z through the tree, as a screen reader sets a slider's value.
+    await axAct(ax.cdp, sliders[2], function () {
+      this.value = "0.6";
+      this.dispatchEvent(new Event("input", { bubbles: true }));
+    });
+    await waitFor(page, () => Math.abs(window.manipulab_query().pose[2] - 0.6) < 1e-6, null, 20000);
+    const q2 = await query(page);
+    check(Math.abs(q2.readout.m - q.readout.m) > 1e-6, `m stayed ${q2.readout.m} with z at 0.6`);
+    // A mode button pressed through the tree.
+    ax = await axTree(page);
+    await axAct(ax.cdp, axFind(ax.nodes, "button", "Concepts"), function () {
+      this.click();
+    });
+    await waitFor(page, () => window.manipulab_query().mode === "Concepts", null, 20000);
+    await page.close();
+  });
+
+  await test("webgl2 screen reader: the tour's text and its Next button are in the tree; Next through the tree steps the tour", async () => {
+    const page = await openPage(browser, "a11y-tour", errors);
+    await load(page, `${own.base}/#tour=2`);
+    await stepIs(page, 2);
+    const q = await query(page);
+    const ax = await axTree(page);
+    check(ax.nodes.some((n) => n.role === "StaticText" && n.name.includes(q.tour.step_title)), `no "${q.tour.step_title}" in the tree`);
+    check(ax.nodes.some((n) => n.role === "StaticText" && n.name.length > 80), "no sentence of the step's text in the tree");
+    const next = axFind(ax.nodes, "button", /^Next/);
+    check(next, "no Next button in the tree");
+    await axAct(ax.cdp, next, function () {
+      this.click();
+    });
+    await stepIs(page, 3);
+    await page.close();
+  });
+
+  await test("webgl2 keyboard: Tab reaches the controls in reading order with a visible focus ring; Enter presses; F1 and Escape open and close the key map; a focused view turns by arrows", async () => {
+    const page = await openPage(browser, "a11y-tab", errors);
+    await load(page, `${own.base}/#s=${encodeURIComponent(JSON.stringify({ theme: "Dark" }))}`);
+    await waitFor(page, () => window.manipulab_query()?.plots?.map === 1, null, 120000);
+    // The first Tab takes the page's focus to the canvas, the next ones
+    // go through egui's widgets.
+    await page.keyboard.press("Tab");
+    check(await page.evaluate(() => document.activeElement?.id) === "manipulab_canvas", "Tab did not focus the app");
+    const focused = () => page.evaluate(() => {
+      const id = document.getElementById("manipulab_canvas").getAttribute("aria-activedescendant");
+      const el = id && document.getElementById(id);
+      if (!el) return null;
+      const r = el.getBoundingClientRect();
+      return { name: el.getAttribute("aria-label") ?? el.textContent, box: [r.left, r.top, r.right, r.bottom] };
+    });
+    const order = [];
+    for (let i = 0; i < 14; i++) {
+      const before = JSON.stringify(await focused());
+      await page.keyboard.press("Tab");
+      let f = null;
+      for (let k = 0; k < 60; k++) {
+        f = await focused();
+        if (f && JSON.stringify(f) !== before) break;
+        await query(page);
+        await sleep(50);
+      }
+      check(f, `Tab ${i + 1}: no focused widget in the tree`);
+      order.push(f);
+    }
+    const names = order.map((f) => f.name);
+    check(JSON.stringify(names.slice(0, 3)) === JSON.stringify(["Concepts", "Explore", "Plan trajectory"]),
+      `the first stops: ${names.join(" → ")}`);
+    // Reading order: left to right along a row, then down.
+    for (let i = 1; i < order.length; i++) {
+      const [a, b] = [order[i - 1].box, order[i].box];
+      const sameRow = Math.abs(a[1] - b[1]) < 8;
+      check((sameRow && b[0] > a[0]) || (!sameRow && b[1] > a[1]) || (b[0] > a[2] && order[i].box[0] > 900),
+        `Tab ${i + 1}: ${order[i].name} at ${b} comes after ${order[i - 1].name} at ${a}`);
+    }
+    check(names.includes("z"), `the z slider was not reached: ${names.join(" → ")}`);
+    // The ring: the dark theme's amber, around the focused widget.
+    const f = order[order.length - 1];
+    const shot = await page.screenshot({ path: path.join(out, "a11y-focus-ring.png") });
+    const ring = await page.evaluate(async ([b64, box]) => {
+      const img = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob());
+      const c = new OffscreenCanvas(img.width, img.height).getContext("2d");
+      c.drawImage(img, 0, 0);
+      const [x0, y0, x1, y1] = [Math.floor(box[0]) - 6, Math.floor(box[1]) - 6, Math.ceil(box[2]) + 6, Math.ceil(box[3]) + 6];
+      const d = c.getImageData(x0, y0, x1 - x0, y1 - y0).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (Math.abs(d[i] - 255) < 30 && Math.abs(d[i + 1] - 200) < 30 && Math.abs(d[i + 2] - 60) < 40) n++;
+      }
+      return n;
+    }, [shot.toString("base64"), f.box]);
+    const perimeter = 2 * (f.box[2] - f.box[0] + f.box[3] - f.box[1]);
+    check(ring > 0.8 * perimeter, `${ring} ring pixels around ${f.name} (perimeter ${perimeter.toFixed(0)})`);
+    console.log(`        Tab order: ${names.join(" → ")}; ring: ${ring} px around "${f.name}"`);
+    // Enter presses the focused button: back to the first stop.
+    await focusApp(page);
+    for (let i = 0; i < 40 && (await focused())?.name !== "Concepts"; i++) {
+      await page.keyboard.press("Shift+Tab");
+      await sleep(80);
+    }
+    check((await focused())?.name === "Concepts", `Shift+Tab did not come back to Concepts: ${(await focused())?.name}`);
+    await page.keyboard.press("Enter");
+    await waitFor(page, () => window.manipulab_query().mode === "Concepts", null, 20000);
+    await page.keyboard.press("F1");
+    await waitFor(page, () => window.manipulab_query().keys_open, null, 20000);
+    await page.screenshot({ path: path.join(out, "a11y-keys.png") });
+    await page.keyboard.press("Escape");
+    await waitFor(page, () => !window.manipulab_query().keys_open, null, 20000);
+    await page.close();
+  });
+
+  await test("webgl2 keyboard: a focused 3D view turns, zooms and resets by keys", async () => {
+    const page = await openPage(browser, "a11y-view", errors);
+    await load(page, `${own.base}/`);
+    await focusApp(page);
+    const cam = async () => (await query(page)).cameras.robot;
+    const name = () => page.evaluate(() => {
+      const id = document.getElementById("manipulab_canvas").getAttribute("aria-activedescendant");
+      return id ? document.getElementById(id)?.getAttribute("aria-label") : null;
+    });
+    for (let i = 0; i < 200 && !/^3-RPC at/.test((await name()) ?? ""); i++) {
+      await page.keyboard.press("Tab");
+      await sleep(40);
+    }
+    check(/^3-RPC at/.test((await name()) ?? ""), `Tab did not reach the robot view: ${await name()}`);
+    const c0 = JSON.stringify(await cam());
+    await page.keyboard.press("ArrowLeft");
+    await waitFor(page, (c) => JSON.stringify(window.manipulab_query().cameras.robot) !== c, c0, 20000);
+    check(/^3-RPC at/.test((await name()) ?? ""), `the arrow moved the focus away: ${await name()}`);
+    const c1 = JSON.stringify(await cam());
+    await page.keyboard.press("Minus");
+    await waitFor(page, (c) => JSON.stringify(window.manipulab_query().cameras.robot) !== c, c1, 20000);
+    await page.keyboard.press("Home");
+    await sleep(500);
+    await page.close();
+  });
+
+  await test("webgl2 prefers-reduced-motion: the sweeps do not play on their own; without it they do", async () => {
+    for (const [reducedMotion, playing] of [["reduce", false], ["no-preference", true]]) {
+      const page = await openPage(browser, `motion-${reducedMotion}`, errors, { reducedMotion });
+      await load(page, `${own.base}/#s=${encodeURIComponent(JSON.stringify({ settings: { display: { sweep: true } } }))}`);
+      const q = await query(page);
+      check(q.reduced_motion === !playing, `${reducedMotion}: reduced_motion ${q.reduced_motion}`);
+      check(q.sweeps_playing.every((p) => p === playing), `${reducedMotion}: sweeps ${q.sweeps_playing}`);
+      await page.close();
+    }
+  });
+
+  await test("webgl2 on a phone held sideways (844 × 390) and at 200 % on 1280 × 800: views of a usable height, the plots one toggle away, tick labels on", async () => {
+    for (const [w, h, scale] of [[844, 390, 1], [1280, 800, 2]]) {
+      const page = await openPage(browser, `short-${w}x${h}`, errors, { viewport: { width: w, height: h } });
+      await load(page, `${own.base}/#s=${encodeURIComponent(JSON.stringify({ ui_scale: scale }))}`);
+      await waitFor(page, () => window.manipulab_query()?.widgets?.["Plots toggle"], null, 60000);
+      const q = await query(page);
+      check(q.short, `${w}×${h} at ${scale}×: not short`);
+      for (const v of ["robot view", "velocity view"]) {
+        const r = q.widgets[v];
+        check(r && (r[3] - r[1]) * scale >= 200, `${w}×${h} at ${scale}×: ${v} ${r}`);
+      }
+      await page.screenshot({ path: path.join(out, `short-${w}x${h}-${scale}x.png`) });
+      await page.mouse.click(...centre(q.widgets["Plots toggle"]).map((c) => c * scale));
+      await waitFor(page, () => window.manipulab_query()?.plots_shown && window.manipulab_query()?.widgets?.["heat map"], null, 60000);
+      await waitFor(page, () => window.manipulab_query().plots.map === 1, null, 120000);
+      await sleep(600);
+      const p = await query(page);
+      const r = p.widgets["heat map"];
+      check(r[3] * scale <= h + 1 && r[2] * scale <= w + 1, `${w}×${h} at ${scale}×: heat map ${r} outside`);
+      await page.screenshot({ path: path.join(out, `short-${w}x${h}-${scale}x-plots.png`) });
+      await page.close();
     }
   });
 

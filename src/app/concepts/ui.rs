@@ -199,8 +199,8 @@ pub(crate) fn view(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
         Plot::new("concepts")
             .data_aspect(1.0)
             .legend(Legend::default())
-            .x_axis_label("ẋ1 / (m/s)")
-            .y_axis_label("ẋ2 / (m/s)")
+            .custom_x_axes(vec![fill::x_axis("ẋ1 / (m/s)")])
+            .custom_y_axes(vec![fill::y_axis("ẋ2 / (m/s)")])
             .allow_scroll(false),
         |p| {
             let whole = match s.example {

@@ -95,8 +95,11 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     ui,
                     app.runtime.device.gpu.as_ref().map(|g| &g.fills),
                     Plot::new("along-z")
-                        .x_axis_label(format!("{} / {}", ranges[zi].0, ranges[zi].1))
-                        .y_axis_label(index.label())
+                        .custom_x_axes(vec![fill::x_axis(format!(
+                            "{} / {}",
+                            ranges[zi].0, ranges[zi].1
+                        ))])
+                        .custom_y_axes(vec![fill::y_axis(index.label())])
                         .allow_scroll(false),
                     |p| {
                         p.line(
@@ -156,8 +159,8 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     app.runtime.device.gpu.as_ref().map(|g| &g.fills),
                     Plot::new("map")
                         .data_aspect(1.0)
-                        .x_axis_label(format!("{} / {}", ax.0, ax.1))
-                        .y_axis_label(format!("{} / {}", ay.0, ay.1))
+                        .custom_x_axes(vec![fill::x_axis(format!("{} / {}", ax.0, ax.1))])
+                        .custom_y_axes(vec![fill::y_axis(format!("{} / {}", ay.0, ay.1))])
                         .allow_scroll(false),
                     |p| {
                         if let Some(Heat { texture: t, .. }) = app.derived.map_texture.get() {

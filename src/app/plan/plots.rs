@@ -91,8 +91,8 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                 fills,
                 Plot::new("plan-cost")
                     .legend(Legend::default())
-                    .x_axis_label("generation")
-                    .y_axis_label("V")
+                    .custom_x_axes(vec![fill::x_axis("generation")])
+                    .custom_y_axes(vec![fill::y_axis("V")])
                     .allow_scroll(false),
                 |pl| {
                     let ga: Vec<[f64; 3]> = run.ga.all_points().copied().collect();
@@ -118,8 +118,8 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                 fills,
                 Plot::new("plan-joints")
                     .legend(Legend::default())
-                    .x_axis_label("t / s")
-                    .y_axis_label("m")
+                    .custom_x_axes(vec![fill::x_axis("t / s")])
+                    .custom_y_axes(vec![fill::y_axis("m")])
                     .allow_scroll(false),
                 |pl| {
                     if let Some(tr) = &path {
@@ -142,7 +142,7 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                 fills,
                 Plot::new("plan-energy")
                     .legend(Legend::default())
-                    .x_axis_label("t / s")
+                    .custom_x_axes(vec![fill::x_axis("t / s")])
                     .allow_scroll(false),
                 |pl| {
                     if let Some(tr) = &path {
@@ -168,8 +168,8 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                 ui,
                 fills,
                 Plot::new("plan-m")
-                    .x_axis_label("t / s")
-                    .y_axis_label("m")
+                    .custom_x_axes(vec![fill::x_axis("t / s")])
+                    .custom_y_axes(vec![fill::y_axis("m")])
                     .allow_scroll(false),
                 |pl| {
                     if let Some(tr) = &path {
@@ -209,8 +209,8 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                 ui,
                 fills,
                 Plot::new("plan-grid")
-                    .x_axis_label("t / s")
-                    .y_axis_label(grid.map_or("", |g| COORDS[g.coord]))
+                    .custom_x_axes(vec![fill::x_axis("t / s")])
+                    .custom_y_axes(vec![fill::y_axis(grid.map_or("", |g| COORDS[g.coord]))])
                     .allow_scroll(false),
                 |pl| {
                     let Some(g) = grid else { return };

@@ -1,0 +1,17 @@
+import { chromium } from "playwright-core";
+import { serveBundle } from "/work/main/web/tools/serve.mjs";
+const { server, base } = await serveBundle("/work/main/target/web-bundle");
+const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", args: ["--no-sandbox","--use-angle=swiftshader","--enable-unsafe-swiftshader"] });
+const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+page.on("console", (m) => console.log("console", m.type(), m.text()));
+await page.goto(`${base}/?gl=1`);
+await page.waitForFunction(() => (window.manipulab_query?.()?.frames ?? 0) >= 3, null, { timeout: 120000 });
+await new Promise(r=>setTimeout(r,3000));
+const cdp = await page.context().newCDPSession(page);
+await cdp.send("Accessibility.enable");
+const { nodes } = await cdp.send("Accessibility.getFullAXTree");
+console.log("nodes", nodes.length);
+const show = nodes.filter(n=>!n.ignored).map(n => `${n.role?.value} | ${n.name?.value} | ${n.value?.value ?? ""}`);
+console.log(show.slice(0,400).join("\n"));
+await page.screenshot({ path: "/tmp/ax.png" });
+await browser.close(); server.close();
