@@ -1232,3 +1232,29 @@ fn every_text_colour_meets_wcag_aa_on_both_themes() {
     assert!(n >= 60, "only {n} pairs measured");
     assert!(fails.is_empty(), "below WCAG AA:\n{}", fails.join("\n"));
 }
+
+/// The top bar's right-hand group (UI scale, theme, the frame time) sits
+/// at the window's right edge, inside it, and Tab reaches it after the modes (its widgets
+/// are laid out left to right: egui's focus order is the order of layout).
+#[test]
+fn the_top_bars_right_group_is_at_the_right_edge_in_reading_order() {
+    let mut h = harness();
+    for _ in 0..3 {
+        h.run();
+    }
+    let marks = h.state().landmarks().clone();
+    let (scale, theme, keys) = (marks["UI scale"], marks["theme"], marks["Keys"]);
+    // After the theme only the frame time's label (about 170 points).
+    assert!(
+        theme.max.x <= 1400.0 && theme.max.x > 1400.0 - 200.0,
+        "theme at {theme:?}"
+    );
+    assert!(
+        scale.max.x < theme.min.x,
+        "UI scale {scale:?} left of the theme {theme:?}"
+    );
+    assert!(
+        keys.max.x < scale.min.x,
+        "Keys {keys:?} left of UI scale {scale:?}"
+    );
+}

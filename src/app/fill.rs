@@ -150,7 +150,8 @@ pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
     };
     let steps = [ladder[k], ladder[k + 1], ladder[k + 2]];
     let (first, last) = ((lo / steps[0]).ceil(), (hi / steps[0]).floor());
-    if !(last - first < 2000.0) {
+    let count = last - first;
+    if count.is_nan() || count >= 2000.0 {
         return Vec::new();
     }
     let multiple = |v: f64, s: f64| ((v / s) - (v / s).round()).abs() < 1e-6;

@@ -204,8 +204,8 @@ struct Layout {
     drawers: [bool; 2],
     /// A short window shows the plots in the views' place.
     plots_shown: bool,
-    /// The top bar's right-hand group's width at the last frame.
-    right_width: f32,
+    /// The space before the top bar's right-hand group (points).
+    right_room: f32,
     /// Where the top panels end (points), for the drawers.
     below_top_bar: Option<f32>,
     /// Paint the panels' background: true unless eframe's clear colour
@@ -276,7 +276,7 @@ impl Runtime {
                 screen_width: 0.0,
                 drawers: [false; 2],
                 plots_shown: false,
-                right_width: 0.0,
+                right_room: 0.0,
                 screen_height: 0.0,
                 below_top_bar: None,
                 paint_background: true,

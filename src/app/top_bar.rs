@@ -102,17 +102,27 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             // At the right edge, laid out left to right so that Tab goes
             // through it in reading order (a right-to-left layout made
             // egui's focus order right to left): the space before it is
-            // what is left of the row after its width at the last frame.
-            let room = ui.available_width() - app.runtime.layout.right_width;
+            // corrected each frame by how far its last widget ended from
+            // the row's end, and dropped when the group wrapped.
+            let room = app.runtime.layout.right_room;
+            let row_top = ui.cursor().min.y;
+            let target = ui.max_rect().right();
             if room > 0.0 {
                 ui.add_space(room);
             }
-            let w = ui.horizontal(right).response.rect.width();
-            // A change of a few points (the frame time's digits) waits for the
-            // next frame, so that the digits never keep the app painting.
-            let off = (w - app.runtime.layout.right_width).abs();
-            app.runtime.layout.right_width = w;
-            if off > 8.0 {
+            let group = ui.horizontal(|ui| {
+                right(ui);
+                ui.cursor().min.x - ui.spacing().item_spacing.x
+            });
+            let next = if group.response.rect.min.y > row_top + 1.0 {
+                0.0
+            } else {
+                (room + target - group.inner).max(0.0)
+            };
+            app.runtime.layout.right_room = next;
+            // A change of a few points (the frame time's digits) waits for
+            // the next frame, so that the digits never keep the app painting.
+            if (next - room).abs() > 8.0 {
                 ui.ctx().request_repaint();
             }
         }

@@ -1063,7 +1063,7 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
       return { name: el.getAttribute("aria-label") ?? el.textContent, box: [r.left, r.top, r.right, r.bottom] };
     });
     const order = [];
-    for (let i = 0; i < 14; i++) {
+    for (let i = 0; i < 20; i++) {
       const before = JSON.stringify(await focused());
       await page.keyboard.press("Tab");
       let f = null;
