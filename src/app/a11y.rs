@@ -383,7 +383,7 @@ mod tests {
         );
         assert_eq!(
             s,
-            "m against z: 3 points, z from 0.3 to 0.6; m from 1 (at z = 0.3) to 3 (at z = 0.4)."
+            "m against z: 3 points, z from 0.3000 to 0.6000; m from 1.000 (at z = 0.3000) to 3.000 (at z = 0.4000)."
         );
         assert_eq!(curve_summary("z", "m", &[]), "m against z: no points yet.");
     }
