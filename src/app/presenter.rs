@@ -99,6 +99,10 @@ impl ManipulabApp {
     /// the field's; the arrows are a focused slider's.
     pub(super) fn presenter_keys(&mut self, ctx: &egui::Context) {
         use egui::{Key, Modifiers};
+        // F1 types nothing: it opens the key map from a text field too.
+        if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::F1)) {
+            self.runtime.presenter.help_open = !self.runtime.presenter.help_open;
+        }
         if ctx.text_edit_focused() {
             return;
         }
@@ -119,9 +123,6 @@ impl ManipulabApp {
         };
         if pressed(&[Key::F]) {
             self.runtime.share.host.toggle_fullscreen(ctx);
-        }
-        if pressed(&[Key::F1]) {
-            self.runtime.presenter.help_open = !self.runtime.presenter.help_open;
         }
         // Escape leaves what is over the app, the topmost first: the key
         // map, then the drawers, then the tour.

@@ -572,7 +572,13 @@ mod entry {
         /// The last tree handed to the page's mirror, to hand a tree only
         /// when it changed.
         static A11Y_TREE: RefCell<String> = const { RefCell::new(String::new()) };
+        /// When the last tree was built.
+        static A11Y_AT: std::cell::Cell<Option<web_time::Instant>> = const { std::cell::Cell::new(None) };
     }
+
+    /// How often, at most, the page's mirror gets a new tree without
+    /// input (docs/ACCESSIBILITY.md, *What it costs*).
+    const MIRROR_EVERY: Duration = Duration::from_millis(100);
 
     /// An action of assistive technology on the page's mirror of node
     /// `target` (`click`, `focus`, `inc`, `dec`, or `set` to `value`):
@@ -607,8 +613,25 @@ mod entry {
             ctx.enable_accesskit();
         }
 
-        fn input_hook(&mut self, _ctx: &eframe::egui::Context, input: &mut eframe::egui::RawInput) {
+        fn input_hook(&mut self, ctx: &eframe::egui::Context, input: &mut eframe::egui::RawInput) {
             A11Y_ACTIONS.with(|a| input.events.append(&mut a.borrow_mut()));
+            // The tree at most every MIRROR_EVERY, and at once after
+            // input (a key, a pointer, an action): a sweep's frames
+            // need not rebuild it each (egui builds it only while
+            // AccessKit is on). A skipped frame asks for the frame that
+            // mirrors its tree.
+            let now = web_time::Instant::now();
+            let since = A11Y_AT
+                .with(std::cell::Cell::get)
+                .map(|t| now.duration_since(t));
+            let due = since.is_none_or(|d| d >= MIRROR_EVERY) || !input.events.is_empty();
+            if due {
+                ctx.enable_accesskit();
+                A11Y_AT.with(|t| t.set(Some(now)));
+            } else {
+                ctx.disable_accesskit();
+                ctx.request_repaint_after(MIRROR_EVERY.saturating_sub(since.unwrap_or_default()));
+            }
         }
 
         fn output_hook(
