@@ -70,6 +70,13 @@ const modes = {
     renderer: "BrowserWebGpu",
     build: "./",
   },
+  // WebGPU and WebGL2 both (ANGLE on SwiftShader's GL beside WebGPU on its
+  // Vulkan), as a real browser has them: the fallback's test, where the
+  // WebGPU build gets no device and the WebGL2 build must run.
+  both: {
+    flags: ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-angle=swiftshader", "--use-vulkan=swiftshader",
+      "--use-webgpu-adapter=swiftshader", "--enable-unsafe-swiftshader"],
+  },
 };
 
 // A plan long enough to watch (14 to 21 s in the worker here, about 20
@@ -445,7 +452,7 @@ function noDeviceForWebGpuBuild() {
 }
 
 {
-  const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.webgpu.flags] });
+  const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.both.flags] });
   const errors = [];
   const page = await openPage(browser, "fallback", errors);
   await test("webgpu: the WebGPU build cannot start (no device), the page takes the fallback build and runs", async () => {
@@ -1107,18 +1114,32 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
     console.log(`        Tab order: ${names.join(" → ")}; ring: ${ring} px around "${f.name}"`);
     // Enter presses the focused button: back to the first stop.
     await focusApp(page);
+    // Each Shift+Tab waits for the focus to move (a key pressed before the
+    // frame that takes the last one would overshoot, and wrap around).
     for (let i = 0; i < 40 && (await focused())?.name !== "Concepts"; i++) {
+      const before = JSON.stringify(await focused());
       await page.keyboard.press("Shift+Tab");
-      await sleep(80);
+      for (let k = 0; k < 60 && JSON.stringify(await focused()) === before; k++) {
+        await query(page);
+        await sleep(50);
+      }
     }
     check((await focused())?.name === "Concepts", `Shift+Tab did not come back to Concepts: ${(await focused())?.name}`);
+    const step = async (what, fn) => {
+      try {
+        await waitFor(page, fn, null, 20000);
+      } catch {
+        const q = await query(page);
+        throw new Error(`${what}: mode ${q.mode}, keys ${q.keys_open}, focus ${(await focused())?.name}`);
+      }
+    };
     await page.keyboard.press("Enter");
-    await waitFor(page, () => window.manipulab_query().mode === "Concepts", null, 20000);
+    await step("Enter on Concepts", () => window.manipulab_query().mode === "Concepts");
     await page.keyboard.press("F1");
-    await waitFor(page, () => window.manipulab_query().keys_open, null, 20000);
+    await step("F1", () => window.manipulab_query().keys_open);
     await page.screenshot({ path: path.join(out, "a11y-keys.png") });
     await page.keyboard.press("Escape");
-    await waitFor(page, () => !window.manipulab_query().keys_open, null, 20000);
+    await step("Escape", () => !window.manipulab_query().keys_open);
     await page.close();
   });
 
@@ -1136,6 +1157,10 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
       await sleep(40);
     }
     check(/^3-RPC at/.test((await name()) ?? ""), `Tab did not reach the robot view: ${await name()}`);
+    // Two frames with the focus: egui's focus lock (the view keeps the
+    // arrows) holds from the frame after the focus came, as for a text field.
+    const f0 = (await query(page)).frames;
+    await waitFor(page, (f) => window.manipulab_query().frames >= f + 2, f0, 20000);
     const c0 = JSON.stringify(await cam());
     await page.keyboard.press("ArrowLeft");
     await waitFor(page, (c) => JSON.stringify(window.manipulab_query().cameras.robot) !== c, c0, 20000);
