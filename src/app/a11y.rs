@@ -229,22 +229,39 @@ pub fn describe(ctx: &egui::Context, resp: &egui::Response, name: &str, summary:
 /// egui's own weak text (its text at 60 % alpha) is 2.7:1 on the dark
 /// panels, and its light theme's links and error red are under 3:1.
 pub fn install_style(ctx: &egui::Context) {
-    ctx.style_mut_of(egui::Theme::Dark, |s| {
-        let v = &mut s.visuals;
-        v.widgets.noninteractive.fg_stroke.color = egui::Color32::from_gray(190);
-        v.weak_text_color = Some(egui::Color32::from_gray(150));
-        v.error_fg_color = egui::Color32::from_rgb(255, 110, 100);
-        v.warn_fg_color = egui::Color32::from_rgb(255, 160, 40);
-        v.hyperlink_color = egui::Color32::from_rgb(110, 180, 255);
-    });
-    ctx.style_mut_of(egui::Theme::Light, |s| {
-        let v = &mut s.visuals;
-        v.widgets.noninteractive.fg_stroke.color = egui::Color32::from_gray(60);
-        v.weak_text_color = Some(egui::Color32::from_gray(100));
-        v.error_fg_color = egui::Color32::from_rgb(190, 20, 20);
-        v.warn_fg_color = egui::Color32::from_rgb(150, 75, 0);
-        v.hyperlink_color = egui::Color32::from_rgb(0, 90, 190);
-    });
+    use egui::Color32 as C;
+    // Text, weak text, error, warning, link.
+    for (theme, [text, weak, error, warn, link]) in [
+        (
+            egui::Theme::Dark,
+            [
+                C::from_gray(190),
+                C::from_gray(150),
+                C::from_rgb(255, 110, 100),
+                C::from_rgb(255, 160, 40),
+                C::from_rgb(110, 180, 255),
+            ],
+        ),
+        (
+            egui::Theme::Light,
+            [
+                C::from_gray(60),
+                C::from_gray(100),
+                C::from_rgb(190, 20, 20),
+                C::from_rgb(150, 75, 0),
+                C::from_rgb(0, 90, 190),
+            ],
+        ),
+    ] {
+        ctx.style_mut_of(theme, |s| {
+            let v = &mut s.visuals;
+            v.widgets.noninteractive.fg_stroke.color = text;
+            v.weak_text_color = Some(weak);
+            v.error_fg_color = error;
+            v.warn_fg_color = warn;
+            v.hyperlink_color = link;
+        });
+    }
 }
 
 /// Every pair of a text colour and a colour it is drawn on, on theme
@@ -355,17 +372,9 @@ pub fn curve_summary(x_name: &str, y_name: &str, pts: &[[f64; 2]]) -> String {
 /// WCAG 2.1's contrast ratio of two sRGB colours (1 to 21), from their
 /// relative luminances.
 pub fn contrast(a: egui::Color32, b: egui::Color32) -> f64 {
-    fn lum(c: egui::Color32) -> f64 {
-        let ch = |v: u8| {
-            let s = f64::from(v) / 255.0;
-            if s <= 0.040_45 {
-                s / 12.92
-            } else {
-                ((s + 0.055) / 1.055).powf(2.4)
-            }
-        };
-        0.2126 * ch(c.r()) + 0.7152 * ch(c.g()) + 0.0722 * ch(c.b())
-    }
+    use super::color::linear;
+    let lum =
+        |c: egui::Color32| 0.2126 * linear(c.r()) + 0.7152 * linear(c.g()) + 0.0722 * linear(c.b());
     let (la, lb) = (lum(a), lum(b));
     (la.max(lb) + 0.05) / (la.min(lb) + 0.05)
 }

@@ -85,7 +85,8 @@ impl Cvd {
     }
 }
 
-fn linear(v: u8) -> f64 {
+/// An sRGB channel as linear light in `[0, 1]`.
+pub(crate) fn linear(v: u8) -> f64 {
     let s = f64::from(v) / 255.0;
     if s <= 0.040_45 {
         s / 12.92

@@ -123,12 +123,43 @@ pub fn show_plot<R>(
 /// points apart (egui_plot's 60 left a 300-point axis over a range of 0.5
 /// without any), the fit check of egui_plot keeping them from overlapping.
 pub fn x_axis<'a>(label: impl Into<egui::WidgetText>) -> AxisHints<'a> {
-    AxisHints::new_x().label(label).label_spacing(32.0..=40.0)
+    AxisHints::new_x()
+        .label(label)
+        .label_spacing(32.0..=40.0)
+        .formatter(tick_text)
 }
 
 /// A y axis as [`x_axis`]: labels from 16 points apart.
 pub fn y_axis<'a>(label: impl Into<egui::WidgetText>) -> AxisHints<'a> {
-    AxisHints::new_y().label(label).label_spacing(16.0..=22.0)
+    AxisHints::new_y()
+        .label(label)
+        .label_spacing(16.0..=22.0)
+        .formatter(tick_text)
+}
+
+/// A tick's label with as many decimals as its step needs (0.55 at a step
+/// of 0.05: egui_plot's own formatter chose its decimals by the range,
+/// which printed 0.55 and 0.65 as 0.6 and 0.7).
+#[allow(clippy::needless_pass_by_value)] // egui_plot's formatter takes the mark by value
+pub fn tick_text(mark: GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+    let step = mark.step_size.abs();
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let decimals = if step.is_finite() && step > 0.0 {
+        (-step.log10() - 1e-9).ceil().clamp(0.0, 12.0) as usize
+    } else {
+        3
+    };
+    let text = format!("{:.*}", decimals, mark.value);
+    // No "-0.00".
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        text.trim_start_matches('-').to_owned()
+    } else {
+        text
+    }
 }
 
 /// Grid marks at 1, 2 and 5 × 10ᵏ, three levels from the smallest step
@@ -175,6 +206,18 @@ pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tick_labels_have_the_decimals_of_their_step() {
+        let t = |value: f64, step_size: f64| tick_text(GridMark { value, step_size }, &(0.0..=1.0));
+        assert_eq!(t(0.55, 0.05), "0.55");
+        assert_eq!(t(0.6, 0.1), "0.6");
+        assert_eq!(t(0.6, 0.02), "0.60");
+        assert_eq!(t(20.0, 5.0), "20");
+        assert_eq!(t(-1e-17, 0.1), "0.0");
+        assert_eq!(t(0.001, 0.001), "0.001");
+        assert_eq!(t(1.0, f64::NAN), "1.000");
+    }
 
     #[test]
     fn nice_grid_marks_one_two_five() {

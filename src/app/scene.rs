@@ -68,8 +68,11 @@ pub mod palette {
     }
     /// The mixed polytope: bluish green.
     pub const MIXED: (u8, u8, u8) = (0, 158, 115);
-    /// The kinematically consistent polytope: reddish purple.
-    pub const CONSISTENT: (u8, u8, u8) = (204, 121, 167);
+    /// The kinematically consistent polytope: violet, which stays far
+    /// from the mixed polytope it sits in under every deficiency (34 ΔE
+    /// at least; Okabe and Ito's reddish purple came to 18 under
+    /// deuteranopia, two greys in the simulated screenshot).
+    pub const CONSISTENT: (u8, u8, u8) = (120, 94, 240);
     /// The 2-norm ellipsoid: vermillion.
     pub const ELLIPSOID: (u8, u8, u8) = (213, 94, 0);
     /// Joints and links within their limits.

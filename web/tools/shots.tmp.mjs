@@ -10,13 +10,14 @@ async function open(state, w = 1280, h = 800) {
   await sleep(1500);
   return page;
 }
-let p = await open({ theme: "Dark", settings: { bodies: { margin: 0.03 }, display: { consistent: true } } });
+let p = await open({ theme: "Dark", settings: { bodies: { margin: 0.0235 }, display: { consistent: true } } });
 await p.screenshot({ path: "/tmp/a11y-dark.png" }); await p.close();
 p = await open({ theme: "Light" });
 await p.keyboard.press("Tab");
 for (let i = 0; i < 20; i++) { await p.keyboard.press("Tab"); await sleep(150); await p.evaluate(() => window.manipulab_query()); }
 await sleep(800);
 await p.screenshot({ path: "/tmp/a11y-light-focus.png" });
+await p.keyboard.press("Escape"); await sleep(500);
 await p.keyboard.press("F1"); await sleep(1500);
 await p.screenshot({ path: "/tmp/a11y-keys.png" }); await p.close();
 await browser.close(); server.close();
