@@ -14,7 +14,7 @@ pub const KEYS: [(&str, &str); 13] = [
         "press the focused button, tick the focused box",
     ),
     (
-        "← → (slider, value)",
+        "← → (slider), ↓ ↑ (value)",
         "the focused slider or value down, up",
     ),
     ("← → ↑ ↓ (3D view)", "turn the focused 3D view"),
