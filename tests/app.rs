@@ -1258,3 +1258,46 @@ fn the_top_bars_right_group_is_at_the_right_edge_in_reading_order() {
         "Keys {keys:?} left of UI scale {scale:?}"
     );
 }
+
+/// A screen reader's view of the pictures: each 3D view and plot is an
+/// image in the accessibility tree with a name and a description in words
+/// (src/app/a11y.rs, `describe`), in Explore, Concepts and Plan.
+#[test]
+fn the_views_and_plots_are_described_in_words() {
+    let mut h = harness();
+    for _ in 0..20 {
+        h.run();
+    }
+    let described = |h: &Harness<'_, ManipulabApp>, label: &str| {
+        let n = h.get_by_role_and_label(Role::Image, label);
+        n.accesskit_node()
+            .description()
+            .map(|d| d.to_string())
+            .unwrap_or_default()
+    };
+    let v = described(&h, "Velocity space");
+    assert!(v.contains("vertices") && v.contains("m = "), "{v}");
+    let r = described(&h, "3-RPC at (x, y, z) = (0, 0, 0.5000)");
+    assert!(r.contains("interference"), "{r}");
+    let z = described(&h, "plot of m (manipulability) along z");
+    assert!(z.contains("points") && z.contains("from"), "{z}");
+    let m = described(&h, "heat map of m (manipulability) over x and y");
+    assert!(m.contains("poses"), "{m}");
+    h.get_by_label("Concepts").click();
+    h.run();
+    let c = described(&h, "plot of the planar velocity polygon");
+    assert!(c.contains("μmin"), "{c}");
+    h.get_by_label("Plan trajectory").click();
+    h.run();
+    for label in [
+        "plot of the cost V per generation",
+        "plot of the joints along the best path",
+        "plot of the cumulative cost V along the path",
+        "plot of m along the best path",
+    ] {
+        assert!(
+            !described(&h, label).is_empty(),
+            "{label} has no description"
+        );
+    }
+}

@@ -269,6 +269,21 @@ pub(crate) fn view(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
             }
         },
     );
+    crate::app::a11y::describe(
+        ui.ctx(),
+        &shown.response,
+        "plot of the planar velocity polygon",
+        &format!(
+            "The {} in the plane of (ẋ1, ẋ2): area m = {}, μmin = {}, μmax = {} (m/s).",
+            match s.example {
+                Example::Cartesian => "∞-norm polygon of J = I",
+                Example::Mixed => "mixed polygon of the two groups",
+            },
+            num(sm.volume),
+            num(sm.mu_min),
+            num(sm.mu_max)
+        ),
+    );
     app.runtime
         .harness
         .landmarks

@@ -8,8 +8,9 @@ use crate::planning::{COORDS, Method};
 use crate::worker::GridView;
 
 use crate::app::color::heat_image;
-use crate::app::fill;
+use crate::app::format::num;
 use crate::app::model::Excluded;
+use crate::app::{a11y, fill};
 
 /// At most about 2000 points of a long curve (every k-th and the last),
 /// finite values only: plotting 50 000 generations would cost frames.
@@ -86,7 +87,12 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
     crate::app::plot_row(ui, stacked, |ui| {
         cell(ui, "cost V per generation", &mut |ui| {
             let run = &p.run;
-            fill::show_plot(
+            let best: Vec<[f64; 2]> = run.ga.all_points().map(|q| [q[0], q[1]]).collect();
+            let mut summary = a11y::curve_summary("generation", "GA-DP's best V", &best);
+            if let Some(dp) = run.plan(Method::Dp) {
+                summary.push_str(&format!(" DP's optimum: V = {}.", num(dp.cost)));
+            }
+            let shown = fill::show_plot(
                 ui,
                 fills,
                 Plot::new("plan-cost")
@@ -110,10 +116,30 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                     }
                 },
             );
+            a11y::describe(
+                ui.ctx(),
+                &shown.response,
+                "plot of the cost V per generation",
+                &summary,
+            );
         });
         let times = path.as_ref().map(|t| t.t.clone()).unwrap_or_default();
         cell(ui, "joints along the best path", &mut |ui| {
-            fill::show_plot(
+            let joints: Vec<String> = path.as_ref().map_or_else(Vec::new, |tr| {
+                ["l1", "l2", "l3", "d"]
+                    .iter()
+                    .enumerate()
+                    .map(|(j, name)| {
+                        let pts: Vec<[f64; 2]> = times
+                            .iter()
+                            .zip(&tr.joints)
+                            .map(|(&t, l)| [t, l[j]])
+                            .collect();
+                        a11y::curve_summary("t", name, &pts)
+                    })
+                    .collect()
+            });
+            let shown = fill::show_plot(
                 ui,
                 fills,
                 Plot::new("plan-joints")
@@ -135,9 +161,27 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                     }
                 },
             );
+            let summary = if joints.is_empty() {
+                "No plan yet.".to_owned()
+            } else {
+                joints.join(" ")
+            };
+            a11y::describe(
+                ui.ctx(),
+                &shown.response,
+                "plot of the joints along the best path",
+                &summary,
+            );
         });
         cell(ui, "V and ½|l̇|² along the path", &mut |ui| {
-            fill::show_plot(
+            let v_pts: Vec<[f64; 2]> = path.as_ref().map_or_else(Vec::new, |tr| {
+                times
+                    .iter()
+                    .zip(&tr.cumulative_cost)
+                    .map(|(&t, &c)| [t, c])
+                    .collect()
+            });
+            let shown = fill::show_plot(
                 ui,
                 fills,
                 Plot::new("plan-energy")
@@ -162,9 +206,22 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                     }
                 },
             );
+            a11y::describe(
+                ui.ctx(),
+                &shown.response,
+                "plot of the cumulative cost V along the path",
+                &a11y::curve_summary("t", "V", &v_pts),
+            );
         });
         cell(ui, "m along the path", &mut |ui| {
-            fill::show_plot(
+            let m_pts: Vec<[f64; 2]> = path.as_ref().map_or_else(Vec::new, |tr| {
+                times
+                    .iter()
+                    .zip(&tr.manipulability)
+                    .map(|(&t, &m)| [t, m])
+                    .collect()
+            });
+            let shown = fill::show_plot(
                 ui,
                 fills,
                 Plot::new("plan-m")
@@ -182,6 +239,12 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                         pl.vline(VLine::new("", t_now).color(egui::Color32::GRAY));
                     }
                 },
+            );
+            a11y::describe(
+                ui.ctx(),
+                &shown.response,
+                "plot of m along the best path",
+                &a11y::curve_summary("t", "m", &m_pts),
             );
         });
         let title = match p.run.grids.get(shown) {
