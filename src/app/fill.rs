@@ -162,8 +162,8 @@ pub fn tick_text(mark: GridMark, _range: &std::ops::RangeInclusive<f64>) -> Stri
     }
 }
 
-/// Grid marks at 1, 2 and 5 × 10ᵏ, three levels from the smallest step
-/// egui_plot asks for: its default has powers of ten alone, so a short
+/// Grid marks at 1, 2 or 5 × 10ᵏ, three nested levels from the smallest
+/// step egui_plot asks for: its default has powers of ten alone, so a short
 /// axis (0.35 to 0.8) had one labelled mark or none. Each value carries
 /// the largest step it is a multiple of. At most 2 000 marks (a degenerate
 /// range gives none).
@@ -179,7 +179,14 @@ pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
     let Some(k) = ladder.iter().position(|s| *s >= base * (1.0 - 1e-9)) else {
         return Vec::new();
     };
-    let steps = [ladder[k], ladder[k + 1], ladder[k + 2]];
+    // Nested levels, each a multiple of the one below, so that labels of
+    // two levels never mix (2, 4, 5, 6, 8): 1 → 5 → 10, 2 → 10 → 20,
+    // 5 → 10 → 50.
+    let s0 = ladder[k];
+    let steps = match k % 3 {
+        2 => [s0, 2.0 * s0, 10.0 * s0],
+        _ => [s0, 5.0 * s0, 10.0 * s0],
+    };
     let (first, last) = ((lo / steps[0]).ceil(), (hi / steps[0]).floor());
     let count = last - first;
     if count.is_nan() || count >= 2000.0 {
@@ -225,7 +232,7 @@ mod tests {
             bounds: (0.35, 0.8),
             base_step_size: 0.013,
         });
-        // Steps 0.02, 0.05, 0.1: 0.36 … 0.8.
+        // Steps 0.02, 0.1, 0.2: 0.36 … 0.8.
         assert_eq!(m.len(), 23);
         let at = |v: f64| {
             m.iter()
@@ -233,16 +240,27 @@ mod tests {
                 .map(|g| g.step_size)
         };
         assert!((at(0.5).unwrap() - 0.1).abs() < 1e-12);
-        assert!((at(0.4).unwrap() - 0.1).abs() < 1e-12);
+        assert!((at(0.4).unwrap() - 0.2).abs() < 1e-12);
         assert!((at(0.7).unwrap() - 0.1).abs() < 1e-12);
         assert!((at(0.36).unwrap() - 0.02).abs() < 1e-12);
-        // Five labelled marks of the top level in range, not one.
-        assert_eq!(
-            m.iter()
-                .filter(|g| (g.step_size - 0.1).abs() < 1e-12)
-                .count(),
-            5
-        );
+        // Five marks at 0.1 or coarser in range, not one.
+        assert_eq!(m.iter().filter(|g| g.step_size > 0.099).count(), 5);
+        // The levels nest: every mark of a level is one of the level below.
+        for k in [0.013, 0.04, 0.07, 3.0, 700.0] {
+            let m = nice_grid(GridInput {
+                bounds: (-1.0, 1000.0),
+                base_step_size: k,
+            });
+            let small = m.iter().map(|g| g.step_size).fold(f64::INFINITY, f64::min);
+            for g in &m {
+                let r = g.step_size / small;
+                assert!(
+                    (r - r.round()).abs() < 1e-9,
+                    "step {} over {small}",
+                    g.step_size
+                );
+            }
+        }
         for bad in [
             (0.0, 0.0),
             (1.0, 0.0),
