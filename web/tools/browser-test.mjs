@@ -70,14 +70,13 @@ const modes = {
     renderer: "BrowserWebGpu",
     build: "./",
   },
-  // WebGPU and WebGL2 both (ANGLE on SwiftShader's GL beside WebGPU on its
-  // Vulkan), as a real browser has them: the fallback's test, where the
-  // WebGPU build gets no device and the WebGL2 build must run.
-  both: {
-    flags: ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-angle=swiftshader", "--use-vulkan=swiftshader",
-      "--use-webgpu-adapter=swiftshader", "--enable-unsafe-swiftshader"],
-  },
 };
+// WebGPU and WebGL2 both (ANGLE on SwiftShader's GL beside WebGPU on its
+// Vulkan), as a real browser has them: the fallback's test, where the
+// WebGPU build gets no device and the WebGL2 build must run. Not one of
+// `modes` (the tests that run once per mode).
+const bothFlags = ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-angle=swiftshader", "--use-vulkan=swiftshader",
+  "--use-webgpu-adapter=swiftshader", "--enable-unsafe-swiftshader"];
 
 // A plan long enough to watch (14 to 21 s in the worker here, about 20
 // SwiftShader frames): sec. 8.3, n = 1, β free, 10 000 generations without
@@ -452,7 +451,7 @@ function noDeviceForWebGpuBuild() {
 }
 
 {
-  const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...modes.both.flags] });
+  const browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...baseFlags, ...bothFlags] });
   const errors = [];
   const page = await openPage(browser, "fallback", errors);
   await test("webgpu: the WebGPU build cannot start (no device), the page takes the fallback build and runs", async () => {
