@@ -54,6 +54,10 @@ pub(super) struct Common {
     /// whose bodies come closer than the margin interferes.
     #[arg(long, value_name = "NAME=V,…")]
     pub(super) bodies: Option<GeometryList>,
+    /// The file of `--mechanism`, read and compiled once per invocation:
+    /// a FIFO or a pipe (`/dev/stdin`, `<(…)`) can be read only once.
+    #[arg(skip)]
+    pub(super) loaded: std::sync::OnceLock<Result<manipulab_core::described::Described, String>>,
 }
 
 impl Common {
@@ -62,7 +66,10 @@ impl Common {
     /// default geometry.
     pub(super) fn base(&self, index: Option<TaskPart>) -> Result<Box<dyn Mechanism>, Failure> {
         if let Some(path) = &self.mechanism {
-            let m = manipulab_core::described::load(path)
+            let m = self
+                .loaded
+                .get_or_init(|| manipulab_core::described::load(path).map_err(|e| e.to_string()))
+                .clone()
                 .map_err(|e| usage(&format!("--mechanism: {e}")))?;
             return Ok(Box::new(match index {
                 Some(part) => m

@@ -4,14 +4,14 @@ use std::fmt::Write as _;
 
 use clap::Args;
 use manipulab_core::interference::{BodySizes, Clearance};
-use manipulab_core::mechanism::Mechanism;
+use manipulab_core::mechanism::{KinematicsError, Measure, Mechanism};
 use manipulab_core::numfmt::fixed;
-use manipulab_core::polytope::PolytopeIndices;
+use manipulab_core::polytope::{PolytopeError, PolytopeIndices};
 use manipulab_core::{Indices, Limit, PolytopeKind};
 use serde_json::{Value, json};
 
 use super::args::{Common, Numbers};
-use super::output::{Failure, add_indices_json, fail, limits_json};
+use super::output::{Failure, add_indices_json, fail, limits_json, usage};
 
 #[derive(Debug, Args)]
 pub(super) struct IndexArgs {
@@ -37,19 +37,42 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
     let limits = c.limits(&*base)?;
     let pose = a.pose.0;
     let m = c.mechanism(&*base)?;
-    let model = m.velocity_model(pose, &limits).map_err(|e| fail(&e))?;
-    let i = model.indices(c.polytope).map_err(|e| fail(&e))?;
+    let bodies = c.bodies(&*base)?;
+    // The pose's class by the one per-pose evaluation `gmi` and the atlas
+    // count with (out of reach, then interference, then singular), so
+    // that `index` and `gmi` never disagree on a pose. An interfering pose
+    // still gets its indices, with the pair named below them.
+    let measure = Measure::new(&*m, &limits, c.polytope, Some(&bodies)).map_err(|e| usage(&e))?;
+    let interference = match m.summary(pose, &measure) {
+        Ok(_) => None,
+        Err(e @ KinematicsError::Interference { .. }) => Some(e),
+        Err(e) => return Err(fail(&e)),
+    };
+    let or_interference = |e: &dyn std::fmt::Display| match &interference {
+        Some(i) => fail(i),
+        None => fail(&e.to_string()),
+    };
+    let model = m
+        .velocity_model(pose, &limits)
+        .map_err(|e| or_interference(&e))?;
+    let i = model.indices(c.polytope).map_err(|e| or_interference(&e))?;
+    // Each part of the polytope `index` reports on: its own projection
+    // (the consistent polytope's projected exactly, not the sum's).
     let parts = if m.parts().is_empty() {
         Vec::new()
     } else {
-        let z = model.mixed_polytope().map_err(|e| fail(&e))?;
+        let project = |rows: &[usize]| -> Result<PolytopeIndices, PolytopeError> {
+            Ok(match c.polytope {
+                PolytopeKind::Sum => model.mixed_polytope()?.project(rows)?.summary(),
+                PolytopeKind::Consistent => model.consistent_polytope()?.project_summary(rows)?,
+            })
+        };
         m.parts()
             .iter()
-            .map(|p| Ok((p, z.project(p.rows)?.summary())))
-            .collect::<Result<Vec<_>, manipulab_core::polytope::PolytopeError>>()
-            .map_err(|e| fail(&e))?
+            .map(|p| Ok((p, project(p.rows)?)))
+            .collect::<Result<Vec<_>, PolytopeError>>()
+            .map_err(|e| or_interference(&e))?
     };
-    let bodies = c.bodies(&*base)?;
     let clearance = m.bodies(pose, &bodies).min_clearance();
     if !parts.is_empty() {
         return Ok(mixed_units(

@@ -120,7 +120,9 @@ impl Tally {
                 self.ok += 1;
                 self.worst = self.worst.min(*z);
             }
-            Err(KinematicsError::Singular { .. }) => self.singular += 1,
+            Err(KinematicsError::Singular { .. } | KinematicsError::IllConditioned { .. }) => {
+                self.singular += 1;
+            }
             Err(KinematicsError::Interference { .. }) => self.interfering += 1,
             Err(_) => self.out += 1,
         }

@@ -98,15 +98,13 @@ pub enum InputError {
 }
 
 /// `message` as one line of at most `max` characters (`max` ≥ 80): line
-/// breaks and other control characters become spaces, and a longer text
+/// breaks and tabs become spaces, other control and bidirectional
+/// characters are escaped ([`escaped`]), and a longer text
 /// keeps its start and end around "… (N characters left out) …", so an
 /// argument of 100 KB is not echoed back whole. Every error the command
 /// line prints and every loaded-state message goes through it.
 pub fn one_line(message: &str, max: usize) -> String {
-    let flat: String = message
-        .chars()
-        .map(|c| if c.is_control() { ' ' } else { c })
-        .collect();
+    let flat = escaped(message);
     let n = flat.chars().count();
     if n <= max {
         return flat;
@@ -120,6 +118,37 @@ pub fn one_line(message: &str, max: usize) -> String {
         "{head}… ({} characters left out) …{tail}",
         n - head_len - tail_len
     )
+}
+
+/// Whether `c` must not reach a terminal or a label as it is: a control
+/// character (C0, DEL, C1: `ESC[2J` clears a screen), a bidirectional
+/// override, embedding, isolate or mark (U+202E turns the rest of a line
+/// around), a line or paragraph separator (U+2028, U+2029), or a byte
+/// order mark / zero-width no-break space.
+pub fn is_unprintable(c: char) -> bool {
+    c.is_control()
+        || matches!(
+            c,
+            '\u{200e}' | '\u{200f}' | '\u{061c}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' | '\u{2028}' | '\u{2029}' | '\u{feff}'
+        )
+}
+
+/// `text` with line breaks and tabs as spaces and every other
+/// [`is_unprintable`] character escaped as Rust writes it (`\u{1b}`), so
+/// that what a file or an argument holds is shown, never obeyed.
+pub fn escaped(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '\n' | '\r' | '\t' => out.push(' '),
+            c if is_unprintable(c) => {
+                let _ =
+                    std::fmt::Write::write_fmt(&mut out, format_args!("\\u{{{:x}}}", u32::from(c)));
+            }
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// Largest |coordinate| of a pose (m for positions, rad for angles): far

@@ -44,3 +44,16 @@ pub fn norm(a: V3) -> f64 {
 pub fn add_scaled(a: V3, b: V3, s: f64) -> V3 {
     [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]]
 }
+
+/// `a` scaled to length 1 without overflow or underflow (`[1e200, 1e200,
+/// 0]` and `[1e-200, 0, 0]` have directions), `None` for a zero or
+/// non-finite vector.
+pub fn unit_scaled(a: V3) -> Option<V3> {
+    let m = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if m == 0.0 || !m.is_finite() {
+        return None;
+    }
+    let w = a.map(|v| v / m);
+    let n = norm(w);
+    Some(w.map(|v| v / n))
+}

@@ -10,6 +10,12 @@ use super::file::{Ex, ExprText, clip, line_col};
 use super::tape::{Bin, Op, Tape, Un};
 use crate::interference::BodySizes;
 
+/// How deep quantities may rest on each other (`a = "b"`, `b = "c"`, …):
+/// the compiler lowers a chain by recursion, each level of which may nest
+/// [`expr::MAX_DEPTH`] deep, so the chain is bounded to keep the stack
+/// within a worker thread's (2 MB).
+pub const MAX_CHAIN: usize = 100;
+
 /// A value: one slot, or three.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Val {
@@ -55,6 +61,10 @@ pub struct Compiler<'f> {
     quantities: HashMap<String, Parsed>,
     lowered: HashMap<String, Val>,
     in_progress: Vec<String>,
+    /// The byte offset of every newline of `text`: an expression's line
+    /// by a binary search (scanning the text for each of 10⁵ quantities
+    /// made the compile quadratic in the file's size).
+    newlines: Vec<usize>,
     /// Whether body sizes may be named (bodies and drawings only).
     pub sizes_allowed: bool,
     /// Whether the pose may be named (not in a range or a bound).
@@ -97,6 +107,7 @@ impl<'f> Compiler<'f> {
             quantities: HashMap::new(),
             lowered: HashMap::new(),
             in_progress: Vec::new(),
+            newlines: text.match_indices('\n').map(|(k, _)| k).collect(),
             sizes_allowed: false,
             pose_allowed: true,
         };
@@ -180,6 +191,11 @@ impl<'f> Compiler<'f> {
         }
     }
 
+    /// The 1-based line of byte `offset`.
+    pub fn line_of(&self, offset: usize) -> usize {
+        self.newlines.partition_point(|&k| k < offset) + 1
+    }
+
     fn too_big(&self) -> FileError {
         self.field_error(
             "quantities",
@@ -196,7 +212,7 @@ impl<'f> Compiler<'f> {
     /// A syntax error, at its line and column.
     pub fn parse(&mut self, ex: &Ex, what: &str) -> Result<Parsed, FileError> {
         let span = ex.span();
-        let (line, _) = line_col(self.text, span.start);
+        let line = self.line_of(span.start);
         let origin = u32::try_from(self.origins.len()).unwrap_or(u32::MAX);
         self.origins.push(Origin {
             what: what.to_owned(),
@@ -637,6 +653,14 @@ impl<'f> Compiler<'f> {
                         &format!(
                             "the quantities depend on each other in a cycle: {}",
                             cycle.join(" → ")
+                        ),
+                    ));
+                }
+                if self.in_progress.len() >= MAX_CHAIN {
+                    return Err(self.at(
+                        here,
+                        &format!(
+                            "'{n}' rests on more than {MAX_CHAIN} quantities in a chain (each naming the next): at most {MAX_CHAIN}"
                         ),
                     ));
                 }

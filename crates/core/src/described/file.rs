@@ -314,13 +314,27 @@ impl Reader<'_> {
         self.at(&t.span, format!("missing field `{key}` in {}", t.what))
     }
 
+    /// A string (a name, a label, a reference) without a control or
+    /// bidirectional character: what a file names is printed in the
+    /// command line's tables, the app's labels and the browser's
+    /// accessibility tree, where such a character would be obeyed.
     fn string(&self, node: &Node<'_>, what: &str) -> Result<String, FileError> {
-        node.get_ref().as_str().map(str::to_owned).ok_or_else(|| {
+        let s = node.get_ref().as_str().ok_or_else(|| {
             self.at(
                 &node.span(),
                 format!("{what} must be a string, not {}", node.get_ref().type_str()),
             )
-        })
+        })?;
+        if let Some(c) = s.chars().find(|&c| crate::error::is_unprintable(c)) {
+            return Err(self.at(
+                &node.span(),
+                format!(
+                    "{what} holds the control or bidirectional character \\u{{{:x}}}: names and labels must be printable",
+                    u32::from(c)
+                ),
+            ));
+        }
+        Ok(s.to_owned())
     }
 
     fn req_string(&self, t: &Table<'_, '_>, key: &str) -> Result<String, FileError> {

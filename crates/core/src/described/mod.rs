@@ -163,7 +163,20 @@ struct BodyC {
     role: Role,
     actuator: Option<usize>,
     drawn: bool,
+    /// What messages call it (`body 'leg 1'`) and the lines of its
+    /// radius and of its shape's expressions.
+    what: String,
+    radius_line: usize,
+    shape_line: usize,
 }
+
+/// How far from the origin a body may reach (m), per coordinate: a
+/// thousand times a pose's bound. A capsule's end, a disc's centre or a
+/// radius beyond it makes the pose out of reach (an error of the file
+/// where it does not depend on the pose): a capsule from `[1e300, 0, 0]`
+/// has a squared length that overflows, and its line near the other
+/// bodies is known only to about 1e284 m.
+pub const BODY_REACH: f64 = 1e6;
 
 #[derive(Clone, Debug)]
 struct DrawItem {
@@ -471,7 +484,11 @@ impl Described {
     }
 
     /// Each group's forward Jacobian columns, from the rows `A`.
-    fn forward_columns(&self, rows: &[[f64; 3]]) -> Result<Rows, KinematicsError> {
+    fn forward_columns(
+        &self,
+        rows: &[[f64; 3]],
+        limits: &[Limit],
+    ) -> Result<Rows, KinematicsError> {
         let mut cols: Rows = smallvec::smallvec![[0.0; 3]; rows.len()];
         match self.forward {
             ForwardSpec::PerGroup => {
@@ -490,13 +507,20 @@ impl Described {
                 }
             }
             ForwardSpec::Stacked => {
-                // J⁺ = (AᵀA)⁻¹Aᵀ, singular when AᵀA loses rank (relative
-                // to its diagonal), as the PU-3RPR's.
+                // J⁺ = (AᵀWA)⁻¹AᵀW, singular when AᵀWA loses rank
+                // (relative to its diagonal), as the PU-3RPR's. W = I
+                // where every actuator is of one kind (the paper's A⁺,
+                // sec. 8: one unit, and a change of it scales J and the
+                // box inversely); where kinds mix, W = diag(1/s_i²) with
+                // s_i the scale of actuator i's speed limit, so that a
+                // change of one actuator's unit (q_i → c·q_i, its limit
+                // with it) leaves the polytope as it is.
+                let w = self.stacked_weights(limits);
                 let mut ata = Matrix3::<f64>::zeros();
-                for r in rows {
+                for (r, w) in rows.iter().zip(&w) {
                     for i in 0..3 {
                         for j in 0..3 {
-                            ata[(i, j)] += r[i] * r[j];
+                            ata[(i, j)] += w * r[i] * r[j];
                         }
                     }
                 }
@@ -509,13 +533,55 @@ impl Described {
                 let inv = ata
                     .try_inverse()
                     .ok_or(KinematicsError::Singular { group, det })?;
-                for (c, r) in rows.iter().enumerate() {
-                    let v = inv * nalgebra::Vector3::new(r[0], r[1], r[2]);
+                for (c, (r, w)) in rows.iter().zip(&w).enumerate() {
+                    let v = inv * (*w * nalgebra::Vector3::new(r[0], r[1], r[2]));
                     cols[c] = [v.x, v.y, v.z];
                 }
             }
         }
         Ok(cols)
+    }
+
+    /// The stacked map's row weights: 1 where every group is of one kind,
+    /// else `1/s²` with `s` the largest magnitude of the actuator's limit
+    /// (of its default limit where the given one is locked at 0, else 1).
+    fn stacked_weights(&self, limits: &[Limit]) -> SmallVec<[f64; 8]> {
+        let one_kind = self.groups.windows(2).all(|g| g[0].kind == g[1].kind);
+        self.actuators
+            .iter()
+            .zip(limits)
+            .map(|(a, l)| {
+                if one_kind {
+                    return 1.0;
+                }
+                let scale = |l: &Limit| l.min.abs().max(l.max.abs());
+                let s = [scale(l), scale(&a.limit), 1.0]
+                    .into_iter()
+                    .find(|s| *s > 0.0)
+                    .unwrap_or(1.0);
+                // 1/s², in two steps: s² underflows below 1e-154.
+                (1.0 / s) / s
+            })
+            .collect()
+    }
+
+    /// Each group's columns scaled by its speed limits within
+    /// [`crate::mechanism::MAX_TASK_SPEED`] (the limits are valid).
+    fn check_span(&self, cols: &[[f64; 3]], limits: &[Limit]) -> Result<(), KinematicsError> {
+        for (g, grp) in self.groups.iter().enumerate() {
+            for k in grp.members.clone() {
+                let l = limits[k];
+                let v = l.min.abs().max(l.max.abs());
+                let speed = cols[k].iter().fold(0.0_f64, |m, c| m.max(c.abs())) * v;
+                if speed.is_nan() || speed > crate::mechanism::MAX_TASK_SPEED {
+                    return Err(KinematicsError::IllConditioned {
+                        group: self.meta.groups[g],
+                        speed,
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     fn check_limits(&self, limits: &[Limit]) -> Result<(), KinematicsError> {
@@ -550,6 +616,15 @@ impl Described {
             .then_some(slots)
     }
 
+    /// Every body's shape at these slots ([`BodyC::check`]).
+    fn check_shapes(&self, slots: &[f64]) -> Result<(), KinematicsError> {
+        for b in &self.bodies {
+            b.check(|k| Some(slots[k as usize]))?;
+        }
+        Ok(())
+    }
+
+    /// The bodies at these slots, checked by [`Self::check_shapes`].
     fn scene_of(&self, slots: &[f64]) -> BodyScene {
         let p = |v: [u32; 3]| v.map(|k| slots[k as usize]);
         let names = self.meta.bodies;
@@ -576,13 +651,7 @@ impl Described {
                     axis,
                     thickness,
                 } => {
-                    let ax = p(axis);
-                    let n = crate::vec3::norm(ax);
-                    let ax = if n > 0.0 {
-                        ax.map(|v| v / n)
-                    } else {
-                        [0.0, 0.0, 1.0]
-                    };
+                    let ax = crate::vec3::unit_scaled(p(axis)).unwrap_or([0.0, 0.0, 1.0]);
                     whole.push(disc(
                         names[i],
                         p(center),
@@ -1333,6 +1402,13 @@ fn body(
         }
     }
     let radius = c.scalar(&b.radius, &what)?;
+    let radius_line = c.line_of(b.radius.span().start);
+    let shape_line = b
+        .capsule
+        .as_ref()
+        .map(|[a, _]| a)
+        .or(b.axis.as_ref())
+        .map_or(radius_line, |e| c.line_of(e.span().start));
     let shape = match (&b.capsule, &b.center, &b.axis, &b.thickness) {
         (Some([a, e]), None, None, None) => Shape::Capsule {
             a: c.vector(a, &what)?,
@@ -1381,13 +1457,111 @@ fn body(
         (None, Shape::Disc { .. }) => Role::Plate,
         _ => Role::Link,
     };
-    Ok(BodyC {
+    let body = BodyC {
         shape,
         radius,
         role,
         actuator,
         drawn: b.draw.unwrap_or(true),
-    })
+        what,
+        radius_line,
+        shape_line,
+    };
+    // What does not depend on the pose is checked here, at its line; the
+    // rest at each pose.
+    if let Err(KinematicsError::Undefined { reason, line, .. }) = body.check(|k| c.tape.constant(k))
+    {
+        return Err(FileError {
+            file: c.file_name.to_owned(),
+            line: Some(line),
+            column: None,
+            field: None,
+            message: format!("{} has {reason}", body.what),
+        });
+    }
+    Ok(body)
+}
+
+impl BodyC {
+    /// A negative radius, trim or thickness, a disc axis of length zero,
+    /// or a body beyond [`BODY_REACH`]: the reason, at the body's line.
+    /// `get` gives a slot's value, `None` where it is not known (the file
+    /// is checked with its constants, each pose with all its values).
+    fn check(&self, get: impl Fn(u32) -> Option<f64>) -> Result<(), KinematicsError> {
+        let at = |reason: String, line: usize| KinematicsError::Undefined {
+            reason,
+            quantity: self.what.clone(),
+            line,
+        };
+        let p = |v: [u32; 3]| -> Option<P3> { Some([get(v[0])?, get(v[1])?, get(v[2])?]) };
+        let short = crate::numfmt::short;
+        if let Some(r) = get(self.radius) {
+            if r < 0.0 {
+                return Err(at(
+                    format!("a negative radius ({})", short(r)),
+                    self.radius_line,
+                ));
+            }
+            if r > BODY_REACH {
+                return Err(at(
+                    format!("a radius of {} m, above {} m", short(r), short(BODY_REACH)),
+                    self.radius_line,
+                ));
+            }
+        }
+        match self.shape {
+            Shape::Capsule { a, b, trim } => {
+                if let Some(t) = trim.and_then(&get)
+                    && t < 0.0
+                {
+                    return Err(at(
+                        format!("a negative trim ({})", short(t)),
+                        self.shape_line,
+                    ));
+                }
+                for end in [p(a), p(b)].into_iter().flatten() {
+                    if let Some(v) = end.iter().find(|v| v.abs() > BODY_REACH) {
+                        return Err(at(
+                            format!("an end at {} m, beyond ±{} m", short(*v), short(BODY_REACH)),
+                            self.shape_line,
+                        ));
+                    }
+                }
+            }
+            Shape::Disc {
+                center,
+                axis,
+                thickness,
+            } => {
+                if let Some(t) = get(thickness)
+                    && t < 0.0
+                {
+                    return Err(at(
+                        format!("a negative thickness ({})", short(t)),
+                        self.shape_line,
+                    ));
+                }
+                if let Some(n) = p(axis)
+                    && crate::vec3::unit_scaled(n).is_none()
+                {
+                    return Err(at("a disc axis of length zero".to_owned(), self.shape_line));
+                }
+                if let Some(c) = p(center)
+                    && let Some(v) = c.iter().find(|v| v.abs() > BODY_REACH)
+                {
+                    return Err(at(
+                        format!(
+                            "a centre at {} m, beyond ±{} m",
+                            short(*v),
+                            short(BODY_REACH)
+                        ),
+                        self.shape_line,
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Kinematics for Described {
@@ -1430,6 +1604,7 @@ impl Kinematics for Described {
             if !self.tape.eval(&self.body_prog, &mut slots) {
                 return Err(self.undefined(&self.body_prog, &slots));
             }
+            self.check_shapes(&slots)?;
             check_scene(&self.scene_of(&slots), sizes.margin)
         })
     }
@@ -1442,7 +1617,11 @@ impl Kinematics for Described {
         use crate::polytope::{add, scale};
         self.check_limits(limits)?;
         let rows = self.rows(solved)?;
-        let cols = self.forward_columns(&rows)?;
+        for l in limits {
+            l.validate().map_err(crate::polytope::PolytopeError::from)?;
+        }
+        let cols = self.forward_columns(&rows, limits)?;
+        self.check_span(&cols, limits)?;
         let mut center = [0.0; 3];
         let mut generators = crate::polytope::Generators::with_capacity(cols.len());
         for grp in &self.groups {
@@ -1473,7 +1652,11 @@ impl Kinematics for Described {
     ) -> Result<VelocityModel, KinematicsError> {
         self.check_limits(limits)?;
         let rows = self.rows(solved)?;
-        let cols = self.forward_columns(&rows)?;
+        for l in limits {
+            l.validate().map_err(crate::polytope::PolytopeError::from)?;
+        }
+        let cols = self.forward_columns(&rows, limits)?;
+        self.check_span(&cols, limits)?;
         let groups = self
             .groups
             .iter()
@@ -1556,6 +1739,11 @@ impl Mechanism for Described {
             .map(|k| self.values[k])
     }
     fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError> {
+        if values.is_empty() {
+            // Itself: a second compile of a 1 MB file would double its
+            // cost for nothing.
+            return Ok(Box::new(self.clone()));
+        }
         self.design_with(values)?.build()
     }
     fn design_with(&self, values: &[(&str, f64)]) -> Result<Design, InputError> {
@@ -1616,7 +1804,10 @@ impl Mechanism for Described {
         self.model(&s, pose, limits)
     }
     fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene {
-        match self.body_slots(pose, sizes) {
+        match self
+            .body_slots(pose, sizes)
+            .filter(|s| self.check_shapes(s).is_ok())
+        {
             Some(slots) => self.scene_of(&slots),
             None => BodyScene {
                 bodies: Vec::new(),
@@ -1650,13 +1841,7 @@ impl Mechanism for Described {
                 Shape::Capsule { a, b: e, .. } => d.cylinder(p(a), p(e), r, role),
                 Shape::Disc { center, axis, .. } => {
                     let c = p(center);
-                    let n = p(axis);
-                    let len = crate::vec3::norm(n);
-                    let n = if len > 0.0 {
-                        n.map(|v| v / len)
-                    } else {
-                        [0.0, 0.0, 1.0]
-                    };
+                    let n = crate::vec3::unit_scaled(p(axis)).unwrap_or([0.0, 0.0, 1.0]);
                     // Two directions in the disc's plane.
                     let t = if n[0].abs() < 0.9 {
                         [1.0, 0.0, 0.0]

@@ -6,6 +6,10 @@ use thiserror::Error;
 use crate::error::InputError;
 use crate::polytope::PolytopeError;
 
+/// The largest task speed (m/s or rad/s) a polytope's vertex may have:
+/// its cube and the sums of the volume stay finite for 64 generators.
+pub const MAX_TASK_SPEED: f64 = 1e100;
+
 /// Why a pose cannot be evaluated.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum KinematicsError {
@@ -59,6 +63,20 @@ pub enum KinematicsError {
         group: &'static str,
         /// Determinant of the group's inverse Jacobian.
         det: f64,
+    },
+    /// A group's forward Jacobian times its speed limits gives task
+    /// speeds beyond [`MAX_TASK_SPEED`]: its inverse Jacobian is so
+    /// ill-conditioned (rows of 1e-300 beside rows of 1e300, say) that the
+    /// polytope's squares and volumes would overflow. Counted as singular.
+    #[error(
+        "singular pose: the {group} group would move the platform at {} per second, beyond {}: its inverse Jacobian is ill-conditioned",
+        crate::numfmt::short(*speed), crate::numfmt::short(MAX_TASK_SPEED)
+    )]
+    IllConditioned {
+        /// Actuator group.
+        group: &'static str,
+        /// The largest task speed, m/s or rad/s.
+        speed: f64,
     },
     /// Two bodies of the mechanism are closer than the margin at this pose
     /// (see [`crate::interference`]).

@@ -19,7 +19,7 @@
 use std::fmt;
 
 mod error;
-pub use error::KinematicsError;
+pub use error::{KinematicsError, MAX_TASK_SPEED};
 
 use serde::{Deserialize, Serialize};
 
@@ -416,11 +416,6 @@ impl<'a> Measure<'a> {
             b.validate()?;
         }
         let rows = mechanism.measured_part().map(|p| p.rows);
-        if rows.is_some() && polytope == PolytopeKind::Consistent {
-            return Err(InputError::Unsupported(
-                "the consistent polytope has no axial or angular part: measure a part on the sum polytope (--polytope sum), or the consistent polytope's volume (--index volume)",
-            ));
-        }
         Ok(Self {
             limits,
             polytope,
@@ -437,6 +432,8 @@ impl<'a> Measure<'a> {
 enum Measured {
     Zonotope(Zonotope),
     Slabs(SlabPolytope),
+    /// The consistent polytope's projection on a part, measured.
+    Projected(PolytopeIndices),
 }
 
 /// The one per-pose evaluation: solve, then interference, then the
@@ -468,7 +465,11 @@ fn polytope<K: Kinematics + ?Sized>(
             })
         }
         PolytopeKind::Consistent => {
-            Measured::Slabs(k.model(&solved, pose, m.limits)?.consistent_polytope()?)
+            let s = k.model(&solved, pose, m.limits)?.consistent_polytope()?;
+            match m.rows {
+                Some(rows) => Measured::Projected(s.project_summary(rows)?),
+                None => Measured::Slabs(s),
+            }
         }
     })
 }
@@ -486,6 +487,7 @@ pub fn measure<K: Kinematics + ?Sized>(
     Ok(match polytope(k, pose, m)? {
         Measured::Zonotope(z) => z.volume(),
         Measured::Slabs(s) => s.volume()?,
+        Measured::Projected(p) => p.volume,
     })
 }
 
@@ -501,6 +503,7 @@ pub fn measure_summary<K: Kinematics + ?Sized>(
     Ok(match polytope(k, pose, m)? {
         Measured::Zonotope(z) => z.summary(),
         Measured::Slabs(s) => s.summary()?,
+        Measured::Projected(p) => p,
     })
 }
 

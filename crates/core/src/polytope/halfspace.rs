@@ -336,6 +336,130 @@ impl SlabPolytope {
     }
 }
 
+impl SlabPolytope {
+    /// The indices of the polytope's projection on task `rows` (a part of
+    /// the task space, sec. 3.3): exact, from its vertices projected and
+    /// their convex hull (an interval in 1-D, a polygon in 2-D). The
+    /// whole polytope's [`Self::summary`] when `rows` are all its rows.
+    ///
+    /// `μmin` is the distance from the origin to the projection's
+    /// boundary (its nearest end or edge), `μmax` its farthest vertex.
+    ///
+    /// # Errors
+    /// Rows out of range or repeated, or as [`Self::vertices`].
+    pub fn project_summary(&self, rows: &[usize]) -> Result<PolytopeIndices, PolytopeError> {
+        if rows.is_empty() || rows.len() > self.dim {
+            return Err(InputError::Dimension(rows.len()).into());
+        }
+        if let Some(&row) = rows.iter().find(|&&r| r >= self.dim) {
+            return Err(InputError::Row { row, dim: self.dim }.into());
+        }
+        if rows.len() == self.dim {
+            return self.summary();
+        }
+        let verts = self.vertices()?;
+        let ext = verts.iter().map(|p| norm(*p)).fold(0.0, f64::max);
+        let tol = 1e-12 * ext;
+        if rows.len() == 1 {
+            let r = rows[0];
+            let (lo, hi) = verts
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                    (l.min(p[r]), h.max(p[r]))
+                });
+            if verts.is_empty() {
+                return Ok(PolytopeIndices::new(1, 0.0, 0.0, 0.0, false, 0, 0));
+            }
+            let length = hi - lo;
+            let inside = lo < -tol && hi > tol;
+            let ends = if length > tol { 2 } else { 1 };
+            return Ok(PolytopeIndices::new(
+                1,
+                length.max(0.0),
+                (-lo).min(hi),
+                lo.abs().max(hi.abs()),
+                inside,
+                ends,
+                if ends == 2 { 2 } else { 0 },
+            ));
+        }
+        let pts: Vec<[f64; 2]> = verts.iter().map(|p| [p[rows[0]], p[rows[1]]]).collect();
+        let hull = hull_2d(pts, tol);
+        let n = hull.len();
+        let area = if n < 3 {
+            0.0
+        } else {
+            0.5 * (0..n)
+                .map(|i| {
+                    let (a, b) = (hull[i], hull[(i + 1) % n]);
+                    a[0] * b[1] - a[1] * b[0]
+                })
+                .sum::<f64>()
+        };
+        let mu_max = hull.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
+        // The origin's distance to each edge's line, positive inside (the
+        // hull is counter-clockwise).
+        let mut mu_min = f64::INFINITY;
+        let mut inside = n >= 3 && area > 0.0;
+        for i in 0..n {
+            let (a, b) = (hull[i], hull[(i + 1) % n]);
+            let e = [b[0] - a[0], b[1] - a[1]];
+            let len = e[0].hypot(e[1]);
+            if len == 0.0 {
+                continue;
+            }
+            let d = (e[0] * a[1] - e[1] * a[0]) / len * -1.0;
+            if d <= tol {
+                inside = false;
+            }
+            mu_min = mu_min.min(d);
+        }
+        Ok(PolytopeIndices::new(
+            2,
+            area.max(0.0),
+            mu_min,
+            mu_max,
+            inside,
+            n,
+            if n >= 3 { n } else { 0 },
+        ))
+    }
+}
+
+/// The convex hull of points in the plane, counter-clockwise without
+/// collinear points (Andrew's monotone chain); points closer than `tol`
+/// count as one.
+fn hull_2d(mut pts: Vec<[f64; 2]>, tol: f64) -> Vec<[f64; 2]> {
+    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    pts.dedup_by(|a, b| (a[0] - b[0]).hypot(a[1] - b[1]) <= tol);
+    if pts.len() < 3 {
+        return pts;
+    }
+    let turn = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        let c = (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+        // Relative to the lengths: nearly collinear points are dropped.
+        let s = (a[0] - o[0]).hypot(a[1] - o[1]) * (b[0] - o[0]).hypot(b[1] - o[1]);
+        c > 1e-12 * s
+    };
+    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(2 * pts.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let it: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for &p in it {
+            while hull.len() >= start + 2 && !turn(hull[hull.len() - 2], hull[hull.len() - 1], p) {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
 /// Facet polygons of a 3-D polytope from its half-spaces and vertices.
 fn facets_of(dim: usize, hs: &[(P3, f64)], verts: &[P3]) -> Vec<(P3, f64, Vec<P3>)> {
     if dim != 3 || verts.len() < 4 {
