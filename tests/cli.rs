@@ -951,8 +951,7 @@ fn device_files_and_foreign_settings_are_one_line() {
 /// Issue #23: `gmi --robot pu3rpr --polytope consistent` averaged the sum
 /// polytope's volume and said nothing; through the one per-pose path it
 /// averages the consistent polytope's, which lies inside the sum's at every
-/// pose, and names it. A part of the task space has no consistent
-/// polytope: one line, exit 2.
+/// pose, and names it; so do a part's.
 #[test]
 fn the_pu3rpr_gmi_takes_the_polytope_it_is_given() {
     let base = ["gmi", "--robot", "pu3rpr", "--grid", "5,5,5", "--json"];
@@ -966,11 +965,15 @@ fn the_pu3rpr_gmi_takes_the_polytope_it_is_given() {
     );
     assert!(c > 0.0 && c < s, "consistent {c}, sum {s}");
     assert_eq!(consistent["samples"], sum["samples"]);
-    let out = run(&[&base[..], &["--polytope", "consistent", "--index", "axial"]].concat());
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    assert!(err.contains("no axial or angular part"), "{err}");
+    // A part of the consistent polytope is its own projection (issue #34,
+    // item 11), which lies inside the sum polytope's projection.
+    for part in ["axial", "angular"] {
+        let sum = json(&[&base[..], &["--index", part]].concat());
+        let cons = json(&[&base[..], &["--polytope", "consistent", "--index", part]].concat());
+        let (s, c) = (sum["gmi"].as_f64().unwrap(), cons["gmi"].as_f64().unwrap());
+        assert!(c > 0.0 && c <= s * (1.0 + 1e-12), "{part}: consistent {c}, sum {s}");
+        assert_eq!(cons["polytope"], "consistent");
+    }
 }
 
 /// A mechanism file through `index`, `gmi` and `atlas`: the paper's 3-RPC
