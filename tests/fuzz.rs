@@ -126,6 +126,17 @@ fn nulls_ok(v: &Value, path: &str) -> Result<(), String> {
 
 /// The property every command line must have.
 fn check_outcome(args: &[String], out: &Outcome) -> Result<(), String> {
+    // Nothing a file or an argument holds is obeyed by the terminal
+    // (issue #34, item 6): no control character but a line break, no
+    // bidirectional or separator character, on either stream.
+    for (stream, text) in [("stdout", &out.stdout), ("stderr", &out.stderr)] {
+        if let Some(c) = text
+            .chars()
+            .find(|&c| c != '\n' && manipulab::error::is_unprintable(c))
+        {
+            return Err(format!("{stream} holds the raw character {c:?}"));
+        }
+    }
     if out.code == 0 {
         if !out.stderr.is_empty() {
             return Err(format!("exit 0 with stderr {:?}", out.stderr));
@@ -552,7 +563,17 @@ fn mutation() -> BoxedStrategy<Mutation> {
                 "..",
                 "]]",
                 "[[body]]\n",
-                "\u{1F600}"
+                "\u{1F600}",
+                // Control and bidirectional characters, raw and as TOML
+                // escapes (issue #34, item 6).
+                "\u{1b}[2J",
+                "\u{202e}",
+                "\u{2028}",
+                "\u{85}",
+                "\\u001b[2J",
+                "\\u202E",
+                "\\u2066",
+                "\\u0007"
             ])
         )
             .prop_map(|(k, s)| Mutation::Insert(k, s)),
@@ -1086,5 +1107,208 @@ fn generated_command_lines_reach_results() {
         let share = f64::from(ok) / f64::from(n);
         eprintln!("{name}: {ok} of {n} generated command lines gave a result");
         assert!(share >= at_least, "{name}: only {ok} of {n} gave a result");
+    }
+}
+
+// ---- issue #34: files you can trust ---------------------------------------
+
+/// A pose's class as `index` prints it (in this process).
+fn index_class(args: &[String]) -> Result<&'static str, TestCaseError> {
+    let out = run(args).map_err(|p| TestCaseError::fail(format!("panic {p:?} for {args:?}")))?;
+    check_outcome(args, &out).map_err(|e| TestCaseError::fail(format!("{e} for {args:?}")))?;
+    if out.code == 0 {
+        let v: Value = serde_json::from_str(&out.stdout).unwrap();
+        return Ok(if v["interference"].is_null() {
+            "ok"
+        } else {
+            "interfering"
+        });
+    }
+    let e = out.stderr.trim_start_matches("error: ");
+    Ok(if e.starts_with("singular pose") {
+        "singular"
+    } else if e.starts_with("interference:") {
+        "interfering"
+    } else {
+        // Everything else a pose can fail with `gmi` counts as excluded.
+        "out"
+    })
+}
+
+/// The same pose's class as `gmi` and the atlas count it: a one-sample
+/// grid through the one integration, with the same measure.
+fn gmi_class(
+    m: &dyn manipulab::mechanism::Mechanism,
+    kind: manipulab::PolytopeKind,
+    pose: [f64; 3],
+) -> &'static str {
+    let limits = m.default_limits();
+    let bodies = manipulab::interference::BodySizes::default();
+    let measure = manipulab::mechanism::Measure::new(m, &limits, kind, Some(&bodies)).unwrap();
+    let w = manipulab::mechanism::Workspace {
+        min: pose,
+        max: pose,
+    };
+    let i = manipulab::analysis::integrate(
+        w,
+        [1, 1, 1],
+        false,
+        |p| m.summary(p, &measure).map(|s| (s.volume, s.dexterity)),
+        &|_, _| {},
+    )
+    .unwrap();
+    match (i.samples, i.excluded_interference, i.singular) {
+        (1, _, _) => "ok",
+        (_, 1, _) => "interfering",
+        (_, _, 1) => "singular",
+        _ => "out",
+    }
+}
+
+/// A pose in the mechanism's workspace widened by half its size on each
+/// side (so that some are out of reach), from three unit numbers.
+fn pose_in(w: manipulab::mechanism::Workspace, u: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|k| {
+        let (lo, hi) = (w.min[k], w.max[k]);
+        lo - 0.5 * (hi - lo) + 2.0 * (hi - lo) * u[k]
+    })
+}
+
+fn write_case(tag: &str, text: &str) -> std::path::PathBuf {
+    let n = MECHANISM_CASE.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let path = std::env::temp_dir().join(format!(
+        "manipulab-fuzz-{tag}-{}-{n}.toml",
+        std::process::id()
+    ));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// A Cartesian file whose actuators are `a·x`, `b·y`, `c·z`.
+fn scaled_cartesian(e: [i32; 3], forward: &str) -> String {
+    let mut s = String::from("name = \"Scaled\"\nid = \"scaled\"\nsource = \"a test\"\n");
+    s += &format!("forward = \"{forward}\"\n");
+    for t in ["x", "y", "z"] {
+        s +=
+            &format!("[[task]]\nname = \"{t}\"\nunit = \"m\"\nkind = \"axial\"\nrange = [-1, 1]\n");
+    }
+    s += "[[group]]\nname = \"sliders\"\nkind = \"prismatic\"\nactuator = [\n";
+    for (k, t) in ["x", "y", "z"].iter().enumerate() {
+        s += &format!(
+            "  {{ name = \"a{k}\", coordinate = \"1e{}*{t}\", speed = 0.25 }},\n",
+            e[k]
+        );
+    }
+    s + "]\n"
+}
+
+fn exponent() -> BoxedStrategy<i32> {
+    prop_oneof![
+        2 => -20i32..20,
+        1 => prop::sample::select(vec![-308, -300, -200, -150, -100, -62, -61, -60, -59, -50, 50, 59, 60, 61, 62, 100, 150, 200, 300, 308]),
+    ]
+    .boxed()
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// `index` and `gmi` (and the atlas, which counts as `gmi`) agree on
+    /// every pose's class, for every bundled file and both polytopes.
+    #[test]
+    fn index_and_gmi_agree_on_every_pose_class(
+        f in 0..MECHANISM_FILES.len(),
+        u in prop::array::uniform3(0.0f64..1.0),
+        consistent in prop::bool::ANY,
+    ) {
+        let m = manipulab::described::Described::from_text(MECHANISM_FILES[f], "bundled").unwrap();
+        let kind = if consistent { manipulab::PolytopeKind::Consistent } else { manipulab::PolytopeKind::Sum };
+        let pose = pose_in(manipulab::mechanism::Mechanism::workspace(&m), u);
+        let path = write_case("class", MECHANISM_FILES[f]);
+        let args: Vec<String> = [
+            "index", "--mechanism", path.to_str().unwrap(),
+            "--pose", &format!("{},{},{}", pose[0], pose[1], pose[2]),
+            "--polytope", if consistent { "consistent" } else { "sum" },
+            "--json",
+        ].map(str::to_owned).to_vec();
+        let a = index_class(&args);
+        let _ = std::fs::remove_file(&path);
+        let a = a?;
+        let b = gmi_class(&m, kind, pose);
+        prop_assert_eq!(a, b, "file {} at {:?} ({})", f, pose, kind);
+    }
+
+    /// A forward map at extreme scales (issue #34, item 3): one line or
+    /// the closed form (2·0.25)³/(a·b·c), and `index` and `gmi` agree on
+    /// the class; per group and stacked alike.
+    #[test]
+    fn extreme_scales_in_the_forward_map(
+        e in prop::array::uniform3(exponent()),
+        stacked in prop::bool::ANY,
+    ) {
+        let forward = if stacked { "stacked" } else { "per-group" };
+        let text = scaled_cartesian(e, forward);
+        let m = manipulab::described::Described::from_text(&text, "scaled").unwrap();
+        let path = write_case("scale", &text);
+        let args: Vec<String> = ["index", "--mechanism", path.to_str().unwrap(), "--pose", "0.1,-0.2,0.3", "--json"]
+            .map(str::to_owned).to_vec();
+        let out = run(&args);
+        let _ = std::fs::remove_file(&path);
+        let out = out.map_err(|p| TestCaseError::fail(format!("panic {p:?}")))?;
+        check_outcome(&args, &out).map_err(TestCaseError::fail)?;
+        let class = gmi_class(&m, manipulab::PolytopeKind::Sum, [0.1, -0.2, 0.3]);
+        // Each row reaches 0.25·10^-e m/s, to be within 1e-60…1e60.
+        let reach = |e: i32| 0.25 * 10f64.powi(-e);
+        let within = e.iter().all(|&e| reach(e) > 1.01e-60 && reach(e) < 0.99e60);
+        let beyond = e.iter().any(|&e| reach(e) < 0.99e-60 || reach(e) > 1.01e60);
+        if out.code == 0 {
+            prop_assert_eq!(class, "ok");
+            prop_assert!(!beyond, "{:?} beyond the range, not refused", e);
+            let v: Value = serde_json::from_str(&out.stdout).unwrap();
+            let want = 0.125 * 10f64.powi(-e[0]) * 10f64.powi(-e[1]) * 10f64.powi(-e[2]);
+            let got = v["volume"].as_f64().unwrap();
+            prop_assert!((got - want).abs() <= 1e-12 * want, "{:?}: {} vs {}", e, got, want);
+        } else {
+            prop_assert!(!within, "{:?}: {}", e, out.stderr);
+            prop_assert!(out.stderr.contains("singular pose"), "{}", out.stderr);
+            prop_assert_eq!(class, "singular");
+        }
+    }
+
+    /// `--vary` of every parameter of every mechanism, with ordinary and
+    /// absurd ranges (issue #34, item 7): an atlas or one line.
+    #[test]
+    fn vary_every_parameter_kind(
+        which in 0..(2 + MECHANISM_FILES.len()),
+        p1 in any::<prop::sample::Index>(),
+        p2 in any::<prop::sample::Index>(),
+        lo in float(),
+        hi in float(),
+        count in prop_oneof![3 => 1usize..4, 1 => Just(1001usize)],
+    ) {
+        let (m, mut args, path): (Box<dyn manipulab::mechanism::Mechanism>, Vec<String>, Option<std::path::PathBuf>) = match which {
+            0 => (Box::new(manipulab::robots::rpc3::Rpc3Mechanism::default()), vec!["--robot".into(), "rpc3".into()], None),
+            1 => (Box::new(manipulab::robots::pu3rpr::Pu3rprMechanism::default()), vec!["--robot".into(), "pu3rpr".into()], None),
+            k => {
+                let text = MECHANISM_FILES[k - 2];
+                let path = write_case("vary", text);
+                (
+                    Box::new(manipulab::described::Described::from_text(text, "bundled").unwrap()),
+                    vec!["--mechanism".into(), path.display().to_string()],
+                    Some(path),
+                )
+            }
+        };
+        let params = m.params();
+        let (a, b) = (p1.get(params), p2.get(params));
+        let mut line: Vec<String> = vec!["atlas".into(), "--grid".into(), "2,2,1".into(), "--json".into()];
+        line.append(&mut args);
+        line.extend(["--vary".into(), format!("{a}={lo}:{hi}:{count}")]);
+        line.extend(["--vary".into(), format!("{b}={hi}:{lo}:2")]);
+        let r = check(&line);
+        if let Some(p) = path {
+            let _ = std::fs::remove_file(p);
+        }
+        r?;
     }
 }

@@ -201,6 +201,10 @@ pub fn gmi(
     grid: [usize; 3],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Gmi, AnalysisError> {
+    check_grid(grid)?;
+    mechanism
+        .cost(measure.polytope)
+        .check("the GMI", 1, grid.iter().product())?;
     gmi_with(workspace, grid, |p| mechanism.volume(p, measure), progress)
 }
 

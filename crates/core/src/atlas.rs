@@ -84,7 +84,12 @@ impl Vary {
         Ok(v)
     }
 
-    /// Check the values (within ±1e3 m) and the count.
+    /// Check the values (finite) and the count. What a parameter may be
+    /// is the mechanism's to say: each cell is built by
+    /// [`crate::mechanism::Mechanism::with_params`], which checks its
+    /// value against that parameter's own bounds (a length's, a speed's,
+    /// a file's `bounds`), and a cell out of them is a cell with its
+    /// error.
     ///
     /// # Errors
     /// As [`Vary::parse`].
@@ -94,13 +99,6 @@ impl Vary {
                 return Err(InputError::NonFinite {
                     what: "varied value",
                     value: v,
-                });
-            }
-            if v.abs() > crate::robots::MAX_POSE {
-                return Err(InputError::OutOfRange {
-                    what: "varied value",
-                    value: v,
-                    range: "within ±1e3 m",
                 });
             }
         }
@@ -120,8 +118,22 @@ impl Vary {
         if self.count == 1 {
             return vec![self.lo];
         }
+        let last = (self.count - 1) as f64;
+        let width = self.hi - self.lo;
         (0..self.count)
-            .map(|i| self.lo + (self.hi - self.lo) * i as f64 / (self.count - 1) as f64)
+            .map(|i| {
+                let step = width * i as f64;
+                if step.is_finite() {
+                    self.lo + step / last
+                } else if width.is_finite() {
+                    self.lo + width * (i as f64 / last)
+                } else {
+                    // A range wider than the largest float (-1e308 to
+                    // 1e308): the same points without the width.
+                    let t = i as f64 / last;
+                    self.lo * (1.0 - t) + self.hi * t
+                }
+            })
             .collect()
     }
 }
@@ -232,6 +244,13 @@ impl AtlasJob {
                 limit: MAX_ATLAS_POSES as f64,
             });
         }
+        // What this mechanism's designs and poses cost: a file compiles
+        // once per design.
+        mechanism.cost(self.polytope).check(
+            "the atlas",
+            self.cells(),
+            self.grid.iter().product(),
+        )?;
         Ok(())
     }
 

@@ -85,6 +85,24 @@ pub enum InputError {
         /// The bound.
         limit: f64,
     },
+    /// A job that would run longer than its bound on the reference
+    /// machine ([`crate::mechanism::Cost`]).
+    #[error(
+        "{what} would take about {} s here ({detail}), at most {limit:.0} s: {hint}",
+        crate::numfmt::fixed(*seconds, 1)
+    )]
+    TooSlow {
+        /// Which job.
+        what: &'static str,
+        /// Its estimated wall time, s.
+        seconds: f64,
+        /// The bound, s.
+        limit: f64,
+        /// The estimate's parts, in words.
+        detail: String,
+        /// What to change, in words.
+        hint: &'static str,
+    },
     /// A workspace box with min > max on some axis.
     #[error("workspace axis {axis}: min {min} is greater than max {max}")]
     Workspace {

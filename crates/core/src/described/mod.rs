@@ -565,20 +565,30 @@ impl Described {
             .collect()
     }
 
-    /// Each group's columns scaled by its speed limits within
-    /// [`crate::mechanism::MAX_TASK_SPEED`] (the limits are valid).
+    /// Each group's reach along every task row, `Σ_k |J_rk| · max|limit_k|`,
+    /// zero or within [`crate::mechanism::TASK_SPEED_RANGE`] (the limits
+    /// are valid): beyond it the polytope's squares and volumes would
+    /// overflow or underflow (rows of 1e-300 beside rows of 1e300 printed
+    /// m 0 and μmax inf).
     fn check_span(&self, cols: &[[f64; 3]], limits: &[Limit]) -> Result<(), KinematicsError> {
+        let (lo, hi) = crate::mechanism::TASK_SPEED_RANGE;
         for (g, grp) in self.groups.iter().enumerate() {
+            let mut reach = [0.0_f64; 3];
             for k in grp.members.clone() {
                 let l = limits[k];
                 let v = l.min.abs().max(l.max.abs());
-                let speed = cols[k].iter().fold(0.0_f64, |m, c| m.max(c.abs())) * v;
-                if speed.is_nan() || speed > crate::mechanism::MAX_TASK_SPEED {
-                    return Err(KinematicsError::IllConditioned {
-                        group: self.meta.groups[g],
-                        speed,
-                    });
+                for (r, c) in reach.iter_mut().zip(cols[k]) {
+                    *r += c.abs() * v;
                 }
+            }
+            if let Some(&speed) = reach
+                .iter()
+                .find(|&&r| r.is_nan() || r > hi || (r > 0.0 && r < lo))
+            {
+                return Err(KinematicsError::IllConditioned {
+                    group: self.meta.groups[g],
+                    speed,
+                });
             }
         }
         Ok(())
@@ -1887,6 +1897,26 @@ impl Mechanism for Described {
     }
     fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
         crate::mechanism::measure_summary(self, pose, m)
+    }
+    fn cost(&self, polytope: PolytopeKind) -> crate::mechanism::Cost {
+        // The tape's operations at a pose (the dual pass about three times
+        // a value's), each pair's distance, the polytope; a design is
+        // compiled from its text. Fitted to the bundled files (1.4–2.6 µs
+        // a pose for the sum polytope) and a 1 MB file (0.5 s a design,
+        // both cores busy).
+        #[allow(clippy::cast_precision_loss)]
+        let ops = (self.kin.len() + 3 * self.kin_dual.steps.len() + self.body_prog.len()) as f64;
+        #[allow(clippy::cast_precision_loss)]
+        let pairs = self.meta.pairs.len() as f64;
+        #[allow(clippy::cast_precision_loss)]
+        let bytes = self.text.len() as f64;
+        crate::mechanism::Cost {
+            pose_ns: 500.0
+                + 3.0 * ops
+                + 150.0 * pairs
+                + crate::mechanism::Cost::polytope_ns(self.actuators.len(), polytope),
+            build_ns: 100_000.0 + 600.0 * bytes,
+        }
     }
     fn as_any(&self) -> &dyn std::any::Any {
         self

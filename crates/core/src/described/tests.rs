@@ -690,7 +690,6 @@ fn the_files_agree_with_the_built_ins_within_their_conditioning() {
                         .collect();
                     DMatrix::from_columns(&cols)
                 };
-                let kj = cond(&js);
                 let kappa = ka * kappa.max(cond(&js));
                 let bound = 1e-12_f64.max(2.0 * kappa * f64::EPSILON);
                 for (what, a, b) in [

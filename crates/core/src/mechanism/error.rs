@@ -6,9 +6,12 @@ use thiserror::Error;
 use crate::error::InputError;
 use crate::polytope::PolytopeError;
 
-/// The largest task speed (m/s or rad/s) a polytope's vertex may have:
-/// its cube and the sums of the volume stay finite for 64 generators.
-pub const MAX_TASK_SPEED: f64 = 1e100;
+/// The task speeds (m/s or rad/s) a group of a described mechanism may
+/// reach along a task row: the squared lengths of cross products of
+/// generators and the volume's products of three stay normal numbers for
+/// 64 generators. The built-ins' geometry and limits keep them well
+/// inside.
+pub const TASK_SPEED_RANGE: (f64, f64) = (1e-60, 1e60);
 
 /// Why a pose cannot be evaluated.
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -64,18 +67,19 @@ pub enum KinematicsError {
         /// Determinant of the group's inverse Jacobian.
         det: f64,
     },
-    /// A group's forward Jacobian times its speed limits gives task
-    /// speeds beyond [`MAX_TASK_SPEED`]: its inverse Jacobian is so
-    /// ill-conditioned (rows of 1e-300 beside rows of 1e300, say) that the
-    /// polytope's squares and volumes would overflow. Counted as singular.
+    /// A group's forward Jacobian times its speed limits reaches task
+    /// speeds outside [`TASK_SPEED_RANGE`] along some task row: its
+    /// inverse Jacobian is so ill-conditioned or so scaled (rows of 1e-300
+    /// beside rows of 1e300, say) that the polytope's squares and volumes
+    /// would overflow or underflow. Counted as singular.
     #[error(
-        "singular pose: the {group} group would move the platform at {} per second, beyond {}: its inverse Jacobian is ill-conditioned",
-        crate::numfmt::short(*speed), crate::numfmt::short(MAX_TASK_SPEED)
+        "singular pose: the {group} group reaches {} per second along a task row, outside {}…{}: its inverse Jacobian is too ill-conditioned or too scaled for the polytope's arithmetic",
+        crate::numfmt::short(*speed), crate::numfmt::short(TASK_SPEED_RANGE.0), crate::numfmt::short(TASK_SPEED_RANGE.1)
     )]
     IllConditioned {
         /// Actuator group.
         group: &'static str,
-        /// The largest task speed, m/s or rad/s.
+        /// The task speed, m/s or rad/s.
         speed: f64,
     },
     /// Two bodies of the mechanism are closer than the margin at this pose

@@ -19,7 +19,7 @@
 use std::fmt;
 
 mod error;
-pub use error::{KinematicsError, MAX_TASK_SPEED};
+pub use error::{KinematicsError, TASK_SPEED_RANGE};
 
 use serde::{Deserialize, Serialize};
 
@@ -212,6 +212,87 @@ impl Drawing {
     }
 }
 
+/// What evaluating a mechanism costs, in nanoseconds of wall time on the
+/// reference machine (2 cores, every core busy; docs/RELIABILITY.md,
+/// *Long jobs*): one pose of `gmi` or the atlas, with its interference
+/// check, and one design of an atlas (a file compiles once per design).
+/// An estimate from the work's size, set at or above what was measured
+/// for the bundled mechanisms, so that `gmi` and the atlas refuse before
+/// they start a job that would run past [`MAX_WORK_NS`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cost {
+    /// One pose, ns.
+    pub pose_ns: f64,
+    /// Building one design, ns.
+    pub build_ns: f64,
+}
+
+/// The largest job `gmi` and the atlas admit: about a minute of wall time
+/// on the reference machine.
+pub const MAX_WORK_NS: f64 = 60e9;
+
+impl Cost {
+    /// The polytope's part of a pose with `n` actuators in 3-D: the
+    /// zonotope's facets visit pairs of generators against every
+    /// generator (`n³`); the consistent polytope's vertex enumeration
+    /// visits triples of its `2n` planes against every plane
+    /// (`(2n)⁴/6`). Fitted to the mixed 3-RPC (6 actuators: 0.46 µs sum,
+    /// 9.3 µs consistent) and the PU-3RPR (4: 6.5 µs consistent).
+    #[allow(clippy::cast_precision_loss)]
+    pub fn polytope_ns(n: usize, polytope: PolytopeKind) -> f64 {
+        let n = n as f64;
+        match polytope {
+            PolytopeKind::Sum => 300.0 + n.powi(3),
+            PolytopeKind::Consistent => 6000.0 + 0.25 * (2.0 * n).powi(4),
+        }
+    }
+
+    /// A job of `designs` designs over `samples` poses each, ns.
+    #[allow(clippy::cast_precision_loss)]
+    pub fn job_ns(&self, designs: usize, samples: usize) -> f64 {
+        designs as f64 * (self.build_ns + samples as f64 * self.pose_ns)
+    }
+
+    /// `Err` when a job of `designs` × `samples` would run past
+    /// [`MAX_WORK_NS`]: one line with the estimate and its parts.
+    ///
+    /// # Errors
+    /// [`InputError::TooSlow`].
+    pub fn check(
+        &self,
+        what: &'static str,
+        designs: usize,
+        samples: usize,
+    ) -> Result<(), InputError> {
+        let ns = self.job_ns(designs, samples);
+        if ns.is_nan() || ns > MAX_WORK_NS {
+            return Err(InputError::TooSlow {
+                what,
+                seconds: ns * 1e-9,
+                limit: MAX_WORK_NS * 1e-9,
+                hint: if designs > 1 {
+                    "fewer designs or a coarser grid"
+                } else {
+                    "a coarser grid, or the sum polytope"
+                },
+                detail: if designs > 1 {
+                    format!(
+                        "{designs} designs × ({} s to build + {samples} poses × {} µs)",
+                        crate::numfmt::fixed(self.build_ns * 1e-9, 3),
+                        crate::numfmt::fixed(self.pose_ns * 1e-3, 2)
+                    )
+                } else {
+                    format!(
+                        "{samples} poses × {} µs",
+                        crate::numfmt::fixed(self.pose_ns * 1e-3, 2)
+                    )
+                },
+            });
+        }
+        Ok(())
+    }
+}
+
 /// A mechanism: what it is and what it does at a pose. Object safe; the
 /// built-ins are in [`crate::robots`].
 pub trait Mechanism: Send + Sync + fmt::Debug {
@@ -311,6 +392,15 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     /// # Errors
     /// Why the pose has none.
     fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError>;
+    /// What a pose and a design of it cost ([`Cost`]). The default: a
+    /// closed-form kinematics of about 1 µs with its bodies, and the
+    /// polytope's [`Cost::polytope_ns`].
+    fn cost(&self, polytope: PolytopeKind) -> Cost {
+        Cost {
+            pose_ns: 1000.0 + Cost::polytope_ns(self.actuators().len(), polytope),
+            build_ns: 0.0,
+        }
+    }
     /// The mechanism itself, for what only it knows (the PU-3RPR's
     /// planning, the 3D view's joints).
     fn as_any(&self) -> &dyn std::any::Any;
