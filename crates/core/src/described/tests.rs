@@ -573,7 +573,8 @@ fn the_files_agree_with_the_built_ins_within_their_conditioning() {
         &[("r_a", 1e-9), ("r_b", 1e-9)],
         &[("leg_min", 0.0), ("leg_max", 1e3)],
     ];
-    let cases: [(Described, Box<dyn Mechanism>, &[&[(&str, f64)]]); 2] = [
+    type Case<'a> = (Described, Box<dyn Mechanism>, &'a [&'a [(&'a str, f64)]]);
+    let cases: [Case<'_>; 2] = [
         (
             asset("rpc3.toml"),
             Box::new(Rpc3Mechanism::default()),
@@ -635,7 +636,7 @@ fn the_files_agree_with_the_built_ins_within_their_conditioning() {
                     .map(|g| {
                         let hw = nalgebra::DVector::from_iterator(
                             g.limits.len(),
-                            g.limits.iter().map(|l| l.half_width()),
+                            g.limits.iter().map(Limit::half_width),
                         );
                         cond(&(&g.jacobian * DMatrix::from_diagonal(&hw)))
                     })

@@ -408,7 +408,7 @@ impl SlabPolytope {
             if len == 0.0 {
                 continue;
             }
-            let d = (e[0] * a[1] - e[1] * a[0]) / len * -1.0;
+            let d = (e[1] * a[0] - e[0] * a[1]) / len;
             if d <= tol {
                 inside = false;
             }
