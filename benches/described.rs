@@ -67,6 +67,18 @@ fn compile(c: &mut Criterion) {
     c.bench_function("described/compile_rpc3", |b| {
         b.iter(|| Described::from_text(black_box(RPC3), "rpc3.toml"));
     });
+    // The file grown by one-line quantities to about 0.25 and 1 MB (issue
+    // #34: the compile was quadratic in the size, minutes for 1 MB).
+    let mut g = c.benchmark_group("described/compile_grown");
+    g.sample_size(10);
+    for n in [22_000, 90_000] {
+        let extra: String = (0..n).map(|i| format!("k{i}=\"x\"\n")).collect();
+        let text = RPC3.replacen("[quantities]\n", &format!("[quantities]\n{extra}"), 1);
+        g.bench_function(format!("{} KB", text.len() / 1000), |b| {
+            b.iter(|| Described::from_text(black_box(&text), "grown.toml"));
+        });
+    }
+    g.finish();
 }
 
 criterion_group!(benches, per_pose, gmi, compile);
