@@ -237,13 +237,13 @@ impl Cost {
     /// generator (`n³`); the consistent polytope's vertex enumeration
     /// visits triples of its `2n` planes against every plane
     /// (`(2n)⁴/6`). Fitted to the mixed 3-RPC (6 actuators: 0.46 µs sum,
-    /// 9.3 µs consistent) and the PU-3RPR (4: 6.5 µs consistent).
+    /// 11.4 µs consistent) and the PU-3RPR (4: 6.5 µs consistent).
     #[allow(clippy::cast_precision_loss)]
     pub fn polytope_ns(n: usize, polytope: PolytopeKind) -> f64 {
         let n = n as f64;
         match polytope {
             PolytopeKind::Sum => 300.0 + n.powi(3),
-            PolytopeKind::Consistent => 6000.0 + 0.25 * (2.0 * n).powi(4),
+            PolytopeKind::Consistent => 6500.0 + 0.25 * (2.0 * n).powi(4),
         }
     }
 
@@ -398,7 +398,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     fn cost(&self, polytope: PolytopeKind) -> Cost {
         Cost {
             pose_ns: 1000.0 + Cost::polytope_ns(self.actuators().len(), polytope),
-            build_ns: 0.0,
+            build_ns: 1000.0,
         }
     }
     /// The mechanism itself, for what only it knows (the PU-3RPR's

@@ -893,7 +893,7 @@ impl Mechanism for Pu3rprMechanism {
         // bodies: 2.1 µs a pose for the sum polytope, measured.
         crate::mechanism::Cost {
             pose_ns: 2500.0 + crate::mechanism::Cost::polytope_ns(4, polytope),
-            build_ns: 0.0,
+            build_ns: 1000.0,
         }
     }
     fn as_any(&self) -> &dyn std::any::Any {

@@ -860,6 +860,14 @@ impl Mechanism for Rpc3Mechanism {
     fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
         crate::mechanism::measure_summary(self, pose, m)
     }
+    fn cost(&self, polytope: PolytopeKind) -> crate::mechanism::Cost {
+        // Closed-form legs and their capsules: the polytope is most of a
+        // pose (0.46–0.52 µs for the mixed sum polytope, measured).
+        crate::mechanism::Cost {
+            pose_ns: 150.0 + crate::mechanism::Cost::polytope_ns(self.actuators().len(), polytope),
+            build_ns: 1000.0,
+        }
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
