@@ -202,7 +202,8 @@ actuator = [
 /// Item 3: coordinates of 1e-300·x beside 1e300·y: index and gmi both call
 /// the pose singular (it printed m 0, "μmax inf" and a null μmax, gmi
 /// 0.125), per group and stacked alike; scales the polytope can carry
-/// give the closed form, (2·0.25)³/(a·b·c).
+/// (task speeds within 1e-60…1e60 a row) give the closed form,
+/// (2·0.25)³/(a·b·c).
 #[test]
 fn an_overflowing_forward_map_is_singular_in_index_and_gmi() {
     let dir = Dir::new("scale");
@@ -217,7 +218,7 @@ fn an_overflowing_forward_map_is_singular_in_index_and_gmi() {
         assert!(stderr(&out).contains("no pose"), "{}", stderr(&out));
         for (a, b, c) in [
             ("1e-30", "1e30", "1"),
-            ("1e-90", "1", "1e90"),
+            ("1e-50", "1", "1e50"),
             ("2", "4", "8"),
         ] {
             let path = dir.write("t.toml", &cartesian(a, b, c, forward));

@@ -402,7 +402,7 @@ mod tests {
         assert_relative_eq!(v.values()[10], 0.2, epsilon = 1e-15);
         for (text, want) in [
             ("r_b", "NAME=LO:HI:COUNT"),
-            ("r_b=0:1e300:3", "within ±1e3"),
+            ("r_b=0:inf:3", "not a finite number"),
             ("r_b=0:nan:3", "not a finite number"),
             ("r_b=0:1:0", "1 to 1000"),
             ("r_b=0:1:1000000", "1 to 1000"),
@@ -411,6 +411,12 @@ mod tests {
             let e = Vary::parse(text).unwrap_err();
             assert!(e.contains(want), "{text}: {e}");
         }
+        // What a value may be is the parameter's (each cell is checked by
+        // the mechanism, issue #34): an absurd range parses, with finite
+        // values even wider than the largest float.
+        let v = Vary::parse("r_b=-1e308:1e308:5").unwrap();
+        assert!(v.values().iter().all(|x| x.is_finite()), "{:?}", v.values());
+        assert_eq!(v.values()[2], 0.0);
         // Names are the mechanism's, checked with the job.
         let mut j = job(
             [
