@@ -116,11 +116,15 @@ fn a_fifo_and_a_pipe_are_read_once() {
     let text = read("3rpr.toml");
     let writer = {
         let (fifo, text) = (fifo.clone(), text.clone());
-        std::thread::spawn(move || {
-            // Blocks until the reader opens it, then writes the file once.
-            let mut f = std::fs::OpenOptions::new().write(true).open(&fifo).unwrap();
-            f.write_all(text.as_bytes()).unwrap();
-        })
+        std::thread::Builder::new()
+            .name("fifo writer".into())
+            .spawn(move || {
+                // Blocks until the reader opens it, then writes the file
+                // once.
+                let mut f = std::fs::OpenOptions::new().write(true).open(&fifo).unwrap();
+                f.write_all(text.as_bytes()).unwrap();
+            })
+            .unwrap()
     };
     let got = run(&args(fifo.to_str().unwrap()).each_ref().map(String::as_str));
     writer.join().unwrap();
