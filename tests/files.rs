@@ -390,6 +390,23 @@ fn control_characters_never_reach_the_terminal() {
         let e = one_line(&[&["index", "--mechanism", &p][..], &pose].concat(), needle);
         assert!(printable(&e), "{e:?}");
     }
+    // A comment may hold anything; a JSON report that carries the file's
+    // text escapes it (serde_json leaves U+202E raw), and reads back as
+    // the same text.
+    let text = format!(
+        "# {} a comment {} {}\n{}",
+        '\u{202e}',
+        '\u{85}',
+        '\u{2028}',
+        read("rpc3.toml")
+    );
+    let p = dir.write("comment.toml", &text);
+    let out = run(&["gmi", "--mechanism", &p, "--grid", "2,2,2", "--json"]);
+    let report = stdout(&out);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(printable(&report), "{report:?}");
+    let v: serde_json::Value = serde_json::from_str(&report).unwrap();
+    assert_eq!(v["text"].as_str().unwrap(), text);
     // A path with an escape in it, and arguments that echo.
     let p = dir.write("a\u{1b}[2Jb.toml", "name = 1");
     let e = one_line(&["index", "--mechanism", &p, "--pose", "0,0,0"], "\\u{1b}");

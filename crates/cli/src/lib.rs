@@ -153,7 +153,7 @@ where
     Invocation::Done(match run(parsed) {
         Ok(stdout) => Outcome {
             code: 0,
-            stdout,
+            stdout: output::printable(stdout),
             stderr: String::new(),
         },
         Err(f) => Outcome {

@@ -3,6 +3,7 @@
 
 use manipulab_core::{Indices, Limit};
 use serde_json::{Value, json};
+use std::fmt::Write as _;
 
 /// A failure to report: its one-line message and exit code.
 #[derive(Debug)]
@@ -20,6 +21,33 @@ pub const MAX_MESSAGE: usize = 300;
 /// `message` as one line of at most [`MAX_MESSAGE`] characters.
 pub fn one_line(message: &str) -> String {
     manipulab_core::error::one_line(message, MAX_MESSAGE)
+}
+
+/// A report with every character a terminal would obey escaped but its
+/// line breaks (issue #34): a mechanism's name is checked when its file
+/// is read, but a JSON report carries what else a file holds (its text,
+/// whose comments may hold U+202E) and serde_json leaves DEL, C1 controls
+/// and the bidirectional characters as they are. In JSON (a report that
+/// starts with `{`) as `\u202e`, which reads back as the same string;
+/// in a table as `\u{202e}`.
+pub(super) fn printable(report: String) -> String {
+    use manipulab_core::error::is_unprintable;
+    if !report.chars().any(|c| c != '\n' && is_unprintable(c)) {
+        return report;
+    }
+    let json = report.trim_start().starts_with('{');
+    let mut out = String::with_capacity(report.len() + 16);
+    for c in report.chars() {
+        if c == '\n' || !is_unprintable(c) {
+            out.push(c);
+        } else if json {
+            // Only inside strings: JSON has no other place for them.
+            let _ = write!(out, "\\u{:04x}", u32::from(c));
+        } else {
+            let _ = write!(out, "\\u{{{:x}}}", u32::from(c));
+        }
+    }
+    out
 }
 
 /// A pose, grid or plan that cannot be evaluated (exit code 1).
