@@ -7,7 +7,7 @@
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 const BIN: &str = env!("CARGO_BIN_EXE_manipulab");
 const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/mechanisms");
@@ -32,15 +32,23 @@ fn run_with(args: &[&str], stdin: Option<&[u8]>) -> Output {
     if let Some(bytes) = stdin {
         child.stdin.take().unwrap().write_all(bytes).unwrap();
     }
-    let start = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > Duration::from_secs(60) {
-            let _ = child.kill();
+    // Its output read while it runs (a report beyond the pipe's buffer
+    // would otherwise block it), within a minute.
+    let pid = child.id();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::Builder::new()
+        .name("child output".into())
+        .spawn(move || {
+            let _ = tx.send(child.wait_with_output());
+        })
+        .unwrap();
+    match rx.recv_timeout(Duration::from_secs(60)) {
+        Ok(out) => out.unwrap(),
+        Err(_) => {
+            let _ = Command::new("kill").arg("-9").arg(pid.to_string()).status();
             panic!("{args:?} still runs after 60 s");
         }
-        std::thread::sleep(Duration::from_millis(20));
     }
-    child.wait_with_output().unwrap()
 }
 
 fn run(args: &[&str]) -> Output {
@@ -613,4 +621,135 @@ pub fn bundled() -> Vec<PathBuf> {
         .collect();
     v.sort();
     v
+}
+
+mod properties {
+    //! The fuzz suite's properties of issue #34 that need the binary: a
+    //! file through a pipe, and a file grown by quantities it does not use.
+
+    use super::*;
+    use proptest::prelude::*;
+
+    fn config() -> ProptestConfig {
+        let cases = std::env::var("MANIPULAB_FUZZ_CASES")
+            .ok()
+            .and_then(|v| v.parse::<u32>().ok())
+            .map_or(12, |n| n.clamp(1, 1000));
+        ProptestConfig {
+            cases,
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        }
+    }
+
+    /// A command over a bundled file, from two indices.
+    fn command(file: &str, k: usize) -> Vec<String> {
+        let pose = if file.contains("rpc3") {
+            "0.02,-0.01,0.5"
+        } else if file.contains("3rpr") {
+            "0.05,0,0.2"
+        } else {
+            "0.5,0.1,-0.1"
+        };
+        match k % 3 {
+            0 => vec!["index".into(), "--pose".into(), pose.into()],
+            1 => vec![
+                "index".into(),
+                "--pose".into(),
+                pose.into(),
+                "--json".into(),
+            ],
+            _ => vec![
+                "gmi".into(),
+                "--grid".into(),
+                "3,3,3".into(),
+                "--json".into(),
+            ],
+        }
+    }
+
+    fn without_wall_time(s: &str) -> String {
+        s.lines()
+            .filter(|l| !l.contains("wall"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
+    proptest! {
+        #![proptest_config(config())]
+
+        /// A bundled file through standard input (a pipe, read once) gives
+        /// what the file gives.
+        #[test]
+        fn a_file_through_a_pipe_is_the_file(f in any::<prop::sample::Index>(), k in 0usize..3) {
+            let files = bundled();
+            let file = f.get(&files);
+            let text = std::fs::read(file).unwrap();
+            let cmd = command(&file.display().to_string(), k);
+            let with = |m: &str| {
+                let mut a: Vec<&str> = vec![cmd[0].as_str(), "--mechanism", m];
+                a.extend(cmd[1..].iter().map(String::as_str));
+                a.iter().map(|s| (*s).to_owned()).collect::<Vec<String>>()
+            };
+            let a = with(file.to_str().unwrap());
+            let b = with("/dev/stdin");
+            let x = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+            let y = run_with(&b.iter().map(String::as_str).collect::<Vec<_>>(), Some(&text));
+            prop_assert_eq!(x.status.code(), y.status.code());
+            // The file's name is in a JSON report's design.
+            let name = file.display().to_string();
+            prop_assert_eq!(
+                without_wall_time(&stdout(&x).replace(&name, "F")),
+                without_wall_time(&stdout(&y).replace("/dev/stdin", "F"))
+            );
+        }
+
+        /// Quantities a file does not use change none of its numbers,
+        /// however many (to the 1 MB bound) and however they chain (to
+        /// the bound of 100).
+        #[test]
+        fn unused_quantities_change_nothing(
+            f in any::<prop::sample::Index>(),
+            n in 0usize..60_000,
+            chain in 0usize..100,
+            k in 0usize..3,
+        ) {
+            let files = bundled();
+            let file = f.get(&files);
+            let base = std::fs::read_to_string(file).unwrap();
+            let mut extra: String = (0..n).map(|i| format!("k{i}=\"x0 + {i}\"\n")).collect();
+            extra.push_str("x0 = \"1\"\n");
+            for i in 0..chain {
+                extra.push_str(&format!("ch{i} = \"ch{} * 2\"\n", i + 1));
+            }
+            extra.push_str(&format!("ch{chain} = \"1\"\n"));
+            let grown = base.replacen("[quantities]\n", &format!("[quantities]\n{extra}"), 1);
+            prop_assume!(grown != base && grown.len() <= 1 << 20);
+            let dir = Dir::new(&format!("grow-{n}-{chain}"));
+            let path = dir.write("g.toml", &grown);
+            let cmd = command(&file.display().to_string(), k);
+            let args = |m: &str| {
+                let mut a: Vec<String> = vec![cmd[0].clone(), "--mechanism".into(), m.to_owned()];
+                a.extend(cmd[1..].iter().cloned());
+                a
+            };
+            let (a, b) = (args(file.to_str().unwrap()), args(&path));
+            let x = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+            let y = run(&b.iter().map(String::as_str).collect::<Vec<_>>());
+            prop_assert_eq!(x.status.code(), y.status.code(), "{}", stderr(&y));
+            if !x.status.success() {
+                // The same reason (its line is another in the grown file).
+                let head = |o: &Output| stderr(o).chars().take(24).collect::<String>();
+                prop_assert_eq!(head(&x), head(&y));
+            } else if k == 1 {
+                let (u, v): (serde_json::Value, serde_json::Value) = (
+                    serde_json::from_slice(&x.stdout).unwrap(),
+                    serde_json::from_slice(&y.stdout).unwrap(),
+                );
+                for key in ["volume", "mu_min", "mu_max", "yoshikawa", "min_clearance"] {
+                    prop_assert_eq!(&u[key], &v[key], "{}", key);
+                }
+            }
+        }
+    }
 }
