@@ -1079,7 +1079,7 @@ fn a_mechanism_files_part_is_measured_with_index() {
     let plain = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/mechanisms/rpc3.toml");
     assert_one_line_errors(&[(
         &["gmi", "--mechanism", plain, "--index", "axial"],
-        "--index applies to mechanisms whose task rows mix units",
+        "--part (--index) applies to mechanisms whose task rows mix units",
     )]);
 }
 

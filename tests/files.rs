@@ -612,6 +612,105 @@ fn the_stacked_map_is_invariant_to_an_actuators_unit() {
     }
 }
 
+/// A part is the mechanism's: any name it declares is measured by
+/// `--part` (`--index` its alias), another is refused with the parts it
+/// has; a name that is a report's key, two parts of one name and a row
+/// kept twice are errors of the file at their line (issue #36, item 3).
+#[test]
+fn parts_are_named_by_the_mechanism() {
+    let dir = Dir::new("parts");
+    let base = read("3rpr.toml");
+    let plane = dir.write(
+        "plane.toml",
+        &base.replacen("name = \"axial\"", "name = \"plane\"", 1),
+    );
+    for flag in ["--part", "--index"] {
+        let v = json(&[
+            "gmi",
+            "--mechanism",
+            &plane,
+            flag,
+            "plane",
+            "--grid",
+            "3,3,3",
+            "--json",
+        ]);
+        assert_eq!(v["index"], "plane", "{v}");
+    }
+    let a = json(&[
+        "gmi",
+        "--mechanism",
+        &plane,
+        "--part",
+        "plane",
+        "--grid",
+        "3,3,3",
+        "--json",
+    ]);
+    let b = json(&[
+        "gmi",
+        "--mechanism",
+        &asset("3rpr.toml"),
+        "--part",
+        "axial",
+        "--grid",
+        "3,3,3",
+        "--json",
+    ]);
+    assert_eq!(a["gmi"], b["gmi"]);
+    one_line(
+        &[
+            "gmi",
+            "--mechanism",
+            &plane,
+            "--part",
+            "axial",
+            "--grid",
+            "3,3,3",
+        ],
+        "--part axial: not a part of Planar 3-RPR, legs and base joints actuated (its parts: volume, plane, angular)",
+    );
+    one_line(
+        &["gmi", "--mechanism", &asset("rpc3.toml"), "--part", "axial"],
+        "3-RPC (file) has none",
+    );
+    one_line(
+        &[
+            "gmi",
+            "--mechanism",
+            &asset("rpc3.toml"),
+            "--actuation",
+            "prismatic",
+        ],
+        "3-RPC (file) has one actuation",
+    );
+    for (from, to, needle) in [
+        (
+            "name = \"axial\"",
+            "name = \"pose\"",
+            ":104:8: a part may not be named 'pose'",
+        ),
+        (
+            "name = \"axial\"",
+            "name = \"volume\"",
+            ":104:8: a part may not be named 'volume'",
+        ),
+        (
+            "name = \"angular\"",
+            "name = \"axial\"",
+            ":108:8: two parts are named 'axial'",
+        ),
+        (
+            "rows = [\"x\", \"y\"]",
+            "rows = [\"x\", \"x\"]",
+            ":105:8: part 'axial' keeps row 'x' twice",
+        ),
+    ] {
+        let p = dir.write("bad.toml", &base.replacen(from, to, 1));
+        one_line(&["index", "--mechanism", &p, "--pose", "0,0,0"], needle);
+    }
+}
+
 /// The bundled files, for the properties.
 pub fn bundled() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(Path::new(ASSETS))

@@ -5,7 +5,6 @@ use std::str::FromStr;
 use clap::Args;
 use manipulab_core::interference::BodySizes;
 use manipulab_core::mechanism::{Builtin, Design, Mechanism};
-use manipulab_core::robots::pu3rpr::TaskPart;
 use manipulab_core::robots::rpc3::Actuation;
 use manipulab_core::{Limit, PolytopeKind};
 
@@ -64,30 +63,49 @@ impl Common {
     /// The mechanism `--robot` names with the variant the flags choose
     /// (`--actuation`, and `index` for a part of the task space), at its
     /// default geometry.
-    pub(super) fn base(&self, index: Option<TaskPart>) -> Result<Box<dyn Mechanism>, Failure> {
-        if let Some(path) = &self.mechanism {
-            let m = self
+    pub(super) fn base(&self, part: Option<&str>) -> Result<Box<dyn Mechanism>, Failure> {
+        let mut file = None;
+        let m: Box<dyn Mechanism> = if let Some(path) = &self.mechanism {
+            let d = self
                 .loaded
                 .get_or_init(|| manipulab_core::described::load(path).map_err(|e| e.to_string()))
                 .clone()
                 .map_err(|e| usage(&format!("--mechanism: {e}")))?;
-            return Ok(Box::new(match index {
-                Some(part) => m
-                    .with_part(&part.to_string())
-                    .map_err(|e| usage(&format!("--index: {e}")))?,
-                None => m,
-            }));
+            file = Some(d.clone());
+            Box::new(d)
+        } else {
+            Design {
+                id: self.robot.0.id.to_owned(),
+                value: serde_json::json!({ "actuation": self.actuation }),
+            }
+            .build()
+            .map_err(|e| usage(&format!("--robot: {e}")))?
+        };
+        let Some(part) = part else {
+            return Ok(m);
+        };
+        // A part the mechanism declares, or the whole polytope.
+        let names: Vec<&str> = std::iter::once("volume")
+            .chain(m.parts().iter().map(|p| p.name))
+            .collect();
+        if !names.contains(&part) {
+            return Err(usage(&format!(
+                "--part {}: not a part of {} (its parts: {})",
+                manipulab_core::error::one_line(part, 60),
+                m.title(),
+                names.join(", ")
+            )));
         }
-        let mut value = serde_json::json!({ "actuation": self.actuation });
-        if let Some(part) = index {
-            value["part"] = serde_json::json!(part);
+        if let Some(d) = file {
+            // The same compiled file, measuring its part.
+            return Ok(Box::new(
+                d.with_part(part)
+                    .map_err(|e| usage(&format!("--part: {e}")))?,
+            ));
         }
-        Design {
-            id: self.robot.0.id.to_owned(),
-            value,
-        }
-        .build()
-        .map_err(|e| usage(&format!("--robot: {e}")))
+        let mut design = m.design();
+        design.value["part"] = serde_json::json!(part);
+        design.build().map_err(|e| usage(&format!("--part: {e}")))
     }
 
     /// The geometry `--geometry` sets, over the defaults of `base`.

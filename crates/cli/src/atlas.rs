@@ -7,7 +7,6 @@ use std::sync::atomic::AtomicBool;
 use clap::Args;
 use manipulab_core::atlas::{AtlasJob, Vary};
 use manipulab_core::numfmt::fixed;
-use manipulab_core::robots::pu3rpr::TaskPart;
 use serde_json::json;
 
 use super::args::{Common, Counts, Numbers};
@@ -49,9 +48,10 @@ pub(super) struct AtlasArgs {
     /// α and β in rad).
     #[arg(long, value_name = "X0,X1,Y0,Y1,Z0,Z1", allow_hyphen_values = true)]
     workspace: Option<Numbers<6>>,
-    /// pu3rpr: which m: volume, axial or angular (as `gmi --index`).
-    #[arg(long)]
-    index: Option<TaskPart>,
+    /// Which m, for a mechanism whose task rows mix units: a part it
+    /// declares, or volume (as `gmi --part`).
+    #[arg(long = "part", visible_alias = "index", value_name = "PART")]
+    index: Option<String>,
     /// Print CSV (one row per design) instead of a table.
     #[arg(long, conflicts_with = "json")]
     csv: bool,
@@ -71,7 +71,7 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
             a.vary.len()
         )));
     };
-    let base = c.base(a.index)?;
+    let base = c.base(a.index.as_deref())?;
     // What --vary varies, nothing else sets: --geometry would be
     // overridden, and a varied speed is the limit --limits sets.
     for v in [x, y] {

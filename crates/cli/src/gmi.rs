@@ -6,7 +6,6 @@ use clap::Args;
 use manipulab_core::PolytopeKind;
 use manipulab_core::mechanism::{CoordKind, Measure, Mechanism, Workspace};
 use manipulab_core::numfmt::fixed;
-use manipulab_core::robots::pu3rpr::TaskPart;
 use serde_json::json;
 
 use super::args::{Common, Counts, Numbers};
@@ -26,10 +25,11 @@ pub(super) struct GmiArgs {
     /// z ∈ [0.45, 0.65], α and β within ±0.35).
     #[arg(long, value_name = "X0,X1,Y0,Y1,Z0,Z1", allow_hyphen_values = true)]
     workspace: Option<Numbers<6>>,
-    /// pu3rpr: which m is averaged: volume (the whole task polytope),
-    /// axial (ż) or angular (α̇, β̇).
-    #[arg(long)]
-    index: Option<TaskPart>,
+    /// Which m is averaged, for a mechanism whose task rows mix units: a
+    /// part it declares (pu3rpr: axial, ż, or angular, α̇ and β̇; a file:
+    /// its [[part]]s), or volume (the whole task polytope).
+    #[arg(long = "part", visible_alias = "index", value_name = "PART")]
+    index: Option<String>,
 }
 
 /// `--actuation` is the 3-RPC's, `--index` the PU-3RPR's.
@@ -44,16 +44,19 @@ pub(super) fn robot_flags(
     index: bool,
     given: &dyn Fn(&str) -> bool,
 ) -> Result<(), Failure> {
-    let design = c.base(None)?.design().value;
+    let m = c.base(None)?;
+    let design = m.design().value;
     if given("actuation") && design.get("actuation").is_none() {
-        return Err(usage(
-            &"--actuation applies to --robot rpc3 only (the PU-3RPR has one actuation: three cables and the cylinder)",
-        ));
+        return Err(usage(&format!(
+            "--actuation applies to --robot rpc3 only: {} has one actuation",
+            m.title()
+        )));
     }
-    if index && design.get("part").is_none() {
-        return Err(usage(
-            &"--index applies to mechanisms whose task rows mix units (--robot pu3rpr, or a mechanism file with [[part]]s); the 3-RPC's m is its polytope's volume",
-        ));
+    if index && m.parts().is_empty() {
+        return Err(usage(&format!(
+            "--part (--index) applies to mechanisms whose task rows mix units and that name their parts (--robot pu3rpr, or a mechanism file with [[part]]s); {} has none: its m is its polytope's volume",
+            m.title()
+        )));
     }
     Ok(())
 }
@@ -107,7 +110,7 @@ pub(super) fn design_fields(v: &mut serde_json::Value, m: &dyn Mechanism) {
 /// Run `gmi` over the mechanism's poses.
 pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
     let c = &a.common;
-    let base = c.base(a.index)?;
+    let base = c.base(a.index.as_deref())?;
     let limits = c.limits(&*base)?;
     let bodies = c.bodies(&*base)?;
     let grid = a.grid.0;

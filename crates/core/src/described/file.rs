@@ -179,6 +179,32 @@ pub struct ConstraintSpec {
     pub range: [Ex; 2],
 }
 
+/// The keys of `index --json` that a part's name (a key beside them)
+/// may not take.
+pub const REPORT_KEYS: [&str; 21] = [
+    "robot",
+    "geometry",
+    "pose",
+    "joints",
+    "polytope",
+    "limits",
+    "units",
+    "bodies",
+    "min_clearance",
+    "clearance_pair",
+    "interference",
+    "volume",
+    "yoshikawa",
+    "inv_condition",
+    "mu_min",
+    "mu_max",
+    "dexterity",
+    "origin_inside",
+    "vertices",
+    "facets",
+    "group_volumes",
+];
+
 /// A part of the task space.
 #[derive(Clone, Debug)]
 pub struct PartSpec {
@@ -655,15 +681,41 @@ impl Reader<'_> {
         for node in self.tables(&t, "part")? {
             let p = self.table(node, "a [[part]]", &["name", "rows"])?;
             let rows_node = p.get("rows").ok_or_else(|| self.missing(&p, "rows"))?;
-            let rows = self
+            let rows: Vec<String> = self
                 .array(rows_node, "`rows`")?
                 .iter()
                 .map(|r| self.string(r, "a row"))
                 .collect::<Result<_, _>>()?;
-            part.push(PartSpec {
-                name: self.req_string(&p, "name")?,
-                rows,
-            });
+            let name_node = p.get("name").ok_or_else(|| self.missing(&p, "name"))?;
+            let name = self.string(name_node, "`name` in a [[part]]")?;
+            // A part is a key of `index --json`, beside the report's own
+            // keys and the other parts: a name that is one of them would
+            // replace it.
+            if REPORT_KEYS.contains(&name.as_str()) {
+                return Err(self.at(
+                    &name_node.span(),
+                    format!(
+                        "a part may not be named '{name}': it is a key of the reports (`index --json`); name it otherwise"
+                    ),
+                ));
+            }
+            if part.iter().any(|q: &PartSpec| q.name == name) {
+                return Err(self.at(
+                    &name_node.span(),
+                    format!("two parts are named '{}'", clip(&name)),
+                ));
+            }
+            if let Some(r) = rows
+                .iter()
+                .enumerate()
+                .find_map(|(i, r)| rows[..i].contains(r).then_some(r))
+            {
+                return Err(self.at(
+                    &rows_node.span(),
+                    format!("part '{}' keeps row '{}' twice", clip(&name), clip(r)),
+                ));
+            }
+            part.push(PartSpec { name, rows });
         }
         let mut body = Vec::new();
         for node in self.tables(&t, "body")? {
