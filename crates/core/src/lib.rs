@@ -49,6 +49,7 @@ pub mod numfmt;
 pub mod parallel;
 pub mod planning;
 pub mod polytope;
+pub mod registry;
 pub mod robots;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod textfile;

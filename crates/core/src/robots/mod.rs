@@ -8,8 +8,10 @@ pub mod rpc3;
 
 use crate::error::InputError;
 pub use crate::error::MAX_POSE;
+use crate::mechanism::Builtin;
 pub use crate::mechanism::KinematicsError;
-use crate::mechanism::{Builtin, Design, Mechanism};
+#[cfg(test)]
+use crate::mechanism::Design;
 
 /// The built-in mechanisms, in the order menus list them. A new built-in
 /// is its own file in this folder and one line here.
@@ -34,19 +36,6 @@ pub fn builtin(id: &str) -> Result<&'static Builtin, InputError> {
             name: id.chars().take(40).collect(),
             known: BUILTIN_NAMES,
         })
-}
-
-impl Design {
-    /// The mechanism this design describes, by the registry.
-    ///
-    /// # Errors
-    /// An unknown mechanism or a bad design.
-    pub fn build(&self) -> Result<Box<dyn Mechanism>, InputError> {
-        if self.id == crate::described::DESIGN_ID {
-            return crate::described::from_design(&self.value);
-        }
-        (builtin(&self.id)?.from_design)(&self.value)
-    }
 }
 
 #[cfg(test)]
