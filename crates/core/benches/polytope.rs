@@ -7,13 +7,13 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use manipulab::PolytopeKind;
-use manipulab::polytope::{Boundary, Zonotope};
-use manipulab::robots::rpc3::{Actuation, Rpc3};
+use manipulab_core::PolytopeKind;
+use manipulab_core::polytope::{Boundary, Zonotope};
+use manipulab_core::robots::rpc3::{Actuation, Rpc3};
 use nalgebra::DMatrix;
 
 /// The mixed 3-RPC's [J_d | J_θ] at an off-axis pose, and its limits.
-fn mixed_jacobian() -> (DMatrix<f64>, Vec<manipulab::Limit>) {
+fn mixed_jacobian() -> (DMatrix<f64>, Vec<manipulab_core::Limit>) {
     let a = Actuation::Mixed;
     let m = Rpc3::default()
         .velocity_model([0.03, -0.02, 0.47], a, &a.default_limits())
@@ -23,7 +23,7 @@ fn mixed_jacobian() -> (DMatrix<f64>, Vec<manipulab::Limit>) {
 }
 
 /// The Jacobian and limits as JSON, for the comparison with pycapacity.
-fn write_jacobian(j: &DMatrix<f64>, lim: &[manipulab::Limit]) {
+fn write_jacobian(j: &DMatrix<f64>, lim: &[manipulab_core::Limit]) {
     let Some(path) = std::env::var_os("MANIPULAB_BENCH_JACOBIAN") else {
         return;
     };

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use manipulab::planning::{GaParams, Meshgrid, Method, Planner, Problem, Scenario};
+use manipulab_core::planning::{GaParams, Meshgrid, Method, Planner, Problem, Scenario};
 
 fn problem(free: Vec<(usize, [f64; 2])>, levels: usize, n: f64) -> Arc<Problem> {
     let mut m = Meshgrid::beta(Scenario {

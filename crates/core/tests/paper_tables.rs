@@ -11,9 +11,9 @@
 use std::f64::consts::PI;
 
 use approx::assert_relative_eq;
-use manipulab::analysis::{gmi_with, rpc3_gmi};
-use manipulab::robots::rpc3::{Actuation, Rpc3, Workspace};
-use manipulab::{Limit, PolytopeKind};
+use manipulab_core::analysis::{gmi_with, rpc3_gmi};
+use manipulab_core::robots::rpc3::{Actuation, Rpc3, Workspace};
+use manipulab_core::{Limit, PolytopeKind};
 
 const Z: [f64; 6] = [0.4, 0.44, 0.48, 0.52, 0.56, 0.6];
 const CONVENTIONAL_MANIPULABILITY: [f64; 6] = [0.334, 0.367, 0.404, 0.444, 0.489, 0.537];
@@ -45,7 +45,7 @@ fn det_ad_on_axis(z: f64) -> f64 {
     k * k * h * 1.5 * 3f64.sqrt()
 }
 
-fn table3(z: f64) -> manipulab::Indices {
+fn table3(z: f64) -> manipulab_core::Indices {
     Rpc3::default()
         .indices(
             [0.0, 0.0, z],

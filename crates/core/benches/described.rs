@@ -8,13 +8,13 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use manipulab::PolytopeKind;
-use manipulab::described::Described;
-use manipulab::interference::BodySizes;
-use manipulab::mechanism::{Measure, Mechanism};
-use manipulab::robots::rpc3::Rpc3Mechanism;
+use manipulab_core::PolytopeKind;
+use manipulab_core::described::Described;
+use manipulab_core::interference::BodySizes;
+use manipulab_core::mechanism::{Measure, Mechanism};
+use manipulab_core::robots::rpc3::Rpc3Mechanism;
 
-const RPC3: &str = include_str!("../assets/mechanisms/rpc3.toml");
+const RPC3: &str = include_str!("../../../assets/mechanisms/rpc3.toml");
 
 fn pair() -> [(&'static str, Box<dyn Mechanism>); 2] {
     [
@@ -50,7 +50,7 @@ fn gmi(c: &mut Criterion) {
             .expect("a good measure");
         g.bench_function(format!("{name}/41x41x41"), |b| {
             b.iter(|| {
-                manipulab::analysis::gmi(
+                manipulab_core::analysis::gmi(
                     m.as_ref(),
                     &measure,
                     m.workspace(),

@@ -6,10 +6,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use approx::assert_relative_eq;
-use manipulab::planning::{
+use manipulab_core::planning::{
     GaParams, Gain, Meshgrid, Method, NullSpace, PlanError, Planner, Problem, Scenario, Xi,
 };
-use manipulab::robots::pu3rpr::Pu3rpr;
+use manipulab_core::robots::pu3rpr::Pu3rpr;
 use nalgebra::{SMatrix, SVector};
 
 fn mesh(stages: usize, levels: usize, n: f64) -> Arc<Problem> {
@@ -24,7 +24,7 @@ fn mesh(stages: usize, levels: usize, n: f64) -> Arc<Problem> {
     Arc::new(Problem::Meshgrid(m.grid().unwrap()))
 }
 
-fn solve(p: &Arc<Problem>, method: Method, ga: &GaParams) -> manipulab::planning::Plan {
+fn solve(p: &Arc<Problem>, method: Method, ga: &GaParams) -> manipulab_core::planning::Plan {
     Planner::new(Arc::clone(p), method, ga)
         .unwrap()
         .run(&AtomicBool::new(false), |_| {})
@@ -93,9 +93,9 @@ fn dp_equals_brute_force_with_two_free_coordinates() {
 }
 
 /// Bellman's recursion as the plain double loop over every source and
-/// target ([`manipulab::planning::Grid::transition`]): the reference the
+/// target ([`manipulab_core::planning::Grid::transition`]): the reference the
 /// pruned, parallel DP must equal.
-fn plain_dp(g: &manipulab::planning::Grid) -> f64 {
+fn plain_dp(g: &manipulab_core::planning::Grid) -> f64 {
     let states = g.meshgrid.states();
     let mut cost = vec![f64::INFINITY; states];
     cost[g.start] = 0.0;
@@ -416,7 +416,7 @@ fn a_plan_whose_cost_is_far_above_any_fixed_penalty_is_still_a_plan() {
     let sc = Scenario {
         stages: 5,
         n: 1000.0,
-        part: manipulab::robots::pu3rpr::TaskPart::Axial,
+        part: manipulab_core::robots::pu3rpr::TaskPart::Axial,
         ..Scenario::default()
     };
     let mut m = Meshgrid::beta(sc);
@@ -461,9 +461,18 @@ fn a_fixed_end_carries_no_genes_and_dp_brute_force_and_the_ga_agree() {
 
 #[test]
 fn short_or_out_of_range_genomes_map_to_a_path_instead_of_panicking() {
+    // Missing genes read as level 0, levels beyond the grid are clamped
+    // and genes beyond the path are ignored: each genome is the path of a
+    // complete one, with its fitness.
     let p = fixed_end();
-    let _ = p.evaluate(&[]);
-    let _ = p.evaluate(&[u16::MAX; 9]);
+    assert_eq!(p.genes(), 4);
+    assert_eq!(p.evaluate(&[]), p.evaluate(&[0; 4]));
+    assert_eq!(p.evaluate(&[u16::MAX; 9]), p.evaluate(&[6; 4]));
+    assert_eq!(p.evaluate(&[3]), p.evaluate(&[3, 0, 0, 0]));
+    for g in [&[][..], &[u16::MAX; 9], &[3]] {
+        assert!(p.evaluate(g).cost.is_finite(), "{g:?}");
+    }
+    assert_ne!(p.evaluate(&[0; 4]), p.evaluate(&[6; 4]));
 }
 
 #[test]
@@ -516,7 +525,7 @@ fn planner_runs_on_a_named_worker_thread_and_progress_serialises() {
         })
         .unwrap();
     let cost = worker.join().unwrap();
-    let events: Vec<manipulab::planning::Progress> = rx
+    let events: Vec<manipulab_core::planning::Progress> = rx
         .iter()
         .map(|s| serde_json::from_str(&s).unwrap())
         .collect();
@@ -532,8 +541,8 @@ fn planner_runs_on_a_named_worker_thread_and_progress_serialises() {
 /// and it costs no less.
 #[test]
 fn the_planner_avoids_a_node_made_interfering_on_purpose() {
-    use manipulab::interference::BodySizes;
-    use manipulab::robots::pu3rpr::{
+    use manipulab_core::interference::BodySizes;
+    use manipulab_core::robots::pu3rpr::{
         body_scene as pu3rpr_scene, check_interference as check_pu3rpr,
     };
     let mesh_with = |bodies: BodySizes| {

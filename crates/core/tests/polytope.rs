@@ -5,8 +5,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use approx::assert_relative_eq;
-use manipulab::polytope::{P3, SlabPolytope, Zonotope};
-use manipulab::{Limit, PolytopeKind};
+use manipulab_core::polytope::{P3, SlabPolytope, Zonotope};
+use manipulab_core::{Limit, PolytopeKind};
 use nalgebra::{DMatrix, Point3};
 use proptest::prelude::*;
 
@@ -52,8 +52,8 @@ fn jac(d: usize, n: usize, v: &[f64]) -> DMatrix<f64> {
 
 /// A mixed 3×6 Jacobian of the 3-RPC kind at the workspace centre.
 fn mixed_3x6() -> Zonotope {
-    let r = manipulab::robots::rpc3::Rpc3::default();
-    let a = manipulab::robots::rpc3::Actuation::Mixed;
+    let r = manipulab_core::robots::rpc3::Rpc3::default();
+    let a = manipulab_core::robots::rpc3::Actuation::Mixed;
     r.velocity_model([0.01, -0.02, 0.5], a, &a.default_limits())
         .unwrap()
         .mixed_polytope()
@@ -158,8 +158,8 @@ fn scaling_limits_scales_volume_by_c_to_the_d() {
 
 #[test]
 fn minkowski_sum_commutes_and_grows() {
-    let r = manipulab::robots::rpc3::Rpc3::default();
-    let a = manipulab::robots::rpc3::Actuation::Mixed;
+    let r = manipulab_core::robots::rpc3::Rpc3::default();
+    let a = manipulab_core::robots::rpc3::Actuation::Mixed;
     let m = r
         .velocity_model([0.03, 0.02, 0.45], a, &a.default_limits())
         .unwrap();
@@ -215,13 +215,13 @@ fn singular_and_rank_deficient_jacobians() {
         assert_eq!(s.mu_min, 0.0);
         assert!(!s.origin_inside);
         assert!(s.mu_max.is_finite());
-        let model = manipulab::VelocityModel::new(
+        let model = manipulab_core::VelocityModel::new(
             (0..j.nrows())
-                .map(|_| manipulab::TaskRow::new("v", "m/s"))
+                .map(|_| manipulab_core::TaskRow::new("v", "m/s"))
                 .collect(),
-            vec![manipulab::ActuatorGroup {
+            vec![manipulab_core::ActuatorGroup {
                 name: "g".into(),
-                kind: manipulab::ActuatorKind::Prismatic,
+                kind: manipulab_core::ActuatorKind::Prismatic,
                 jacobian: j.clone(),
                 inverse: None,
                 limits: lim,
@@ -364,9 +364,9 @@ proptest! {
 }
 
 /// Both robots' velocity models at a regular pose, with their default limits.
-fn robot_models(scale: &[f64]) -> Vec<(&'static str, manipulab::VelocityModel)> {
-    use manipulab::robots::pu3rpr::Pu3rpr;
-    use manipulab::robots::rpc3::{Actuation, Rpc3};
+fn robot_models(scale: &[f64]) -> Vec<(&'static str, manipulab_core::VelocityModel)> {
+    use manipulab_core::robots::pu3rpr::Pu3rpr;
+    use manipulab_core::robots::rpc3::{Actuation, Rpc3};
     let scaled = |lims: Vec<Limit>| -> Vec<Limit> {
         lims.iter()
             .zip(scale.iter().cycle())
@@ -388,7 +388,7 @@ fn robot_models(scale: &[f64]) -> Vec<(&'static str, manipulab::VelocityModel)> 
 
 /// Volumes of each group's zonotope, the mixed polytope and the consistent
 /// polytope, with μmin and whether the origin is inside.
-fn volumes(m: &manipulab::VelocityModel) -> Vec<(f64, f64, bool)> {
+fn volumes(m: &manipulab_core::VelocityModel) -> Vec<(f64, f64, bool)> {
     let sums = m.sum_polytopes().unwrap();
     let mut out: Vec<(f64, f64, bool)> = sums
         .groups
@@ -488,7 +488,7 @@ fn one_actuator_far_from_the_others_keeps_its_volume() {
 /// the others sit at the bound their sign on the facet normal gives.
 #[test]
 fn ray_exits_agree_with_the_support_function_and_the_facet_signs() {
-    use manipulab::polytope::Bound;
+    use manipulab_core::polytope::Bound;
     let z = mixed_3x6();
     let b = z.boundary();
     let mut rng = 12345u64;
@@ -557,7 +557,7 @@ fn ray_exits_agree_with_the_support_function_and_the_facet_signs() {
 /// actuator's does not, and that actuator sits exactly at the named bound.
 #[test]
 fn slab_ray_exits_stop_at_the_named_actuator() {
-    use manipulab::polytope::Bound;
+    use manipulab_core::polytope::Bound;
     let a = DMatrix::from_row_slice(
         6,
         3,

@@ -6,9 +6,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use manipulab::PolytopeKind;
-use manipulab::analysis::rpc3_gmi;
-use manipulab::robots::rpc3::{Actuation, Rpc3, Workspace};
+use manipulab_core::PolytopeKind;
+use manipulab_core::analysis::rpc3_gmi;
+use manipulab_core::robots::rpc3::{Actuation, Rpc3, Workspace};
 
 fn gmi(c: &mut Criterion) {
     let r = Rpc3::default();
@@ -36,9 +36,9 @@ fn gmi(c: &mut Criterion) {
 /// GMI as `manipulab gmi` computes it: with the interference check at
 /// every sample (the default bodies; the paper's workspace is free).
 fn gmi_with_interference(c: &mut Criterion) {
-    use manipulab::interference::BodySizes;
-    use manipulab::mechanism::Measure;
-    use manipulab::robots::rpc3::Rpc3Mechanism;
+    use manipulab_core::interference::BodySizes;
+    use manipulab_core::mechanism::Measure;
+    use manipulab_core::robots::rpc3::Rpc3Mechanism;
     let m = Rpc3Mechanism::default();
     let limits = Actuation::Mixed.default_limits();
     let bodies = BodySizes::default();
@@ -48,7 +48,7 @@ fn gmi_with_interference(c: &mut Criterion) {
     g.sample_size(20);
     g.bench_function("rpc3_mixed_with_interference/41x41x41", |b| {
         b.iter(|| {
-            manipulab::analysis::gmi(
+            manipulab_core::analysis::gmi(
                 &m,
                 &measure,
                 Workspace::default(),
@@ -61,9 +61,9 @@ fn gmi_with_interference(c: &mut Criterion) {
 }
 
 fn atlas(c: &mut Criterion) {
-    use manipulab::atlas::{AtlasJob, Vary};
-    use manipulab::mechanism::Mechanism;
-    use manipulab::robots::rpc3::Rpc3Mechanism;
+    use manipulab_core::atlas::{AtlasJob, Vary};
+    use manipulab_core::mechanism::Mechanism;
+    use manipulab_core::robots::rpc3::Rpc3Mechanism;
     let job = AtlasJob {
         design: Rpc3Mechanism::default().design(),
         vary: [
@@ -92,12 +92,14 @@ fn atlas(c: &mut Criterion) {
 /// The per-pose clearance the atlas and `gmi` run at every sample, beside
 /// the per-pose velocity model and polytope volume it joins.
 fn clearance(c: &mut Criterion) {
-    use manipulab::interference::BodySizes;
-    use manipulab::mechanism::{Measure, Mechanism};
-    use manipulab::robots::pu3rpr::Pu3rpr;
-    use manipulab::robots::pu3rpr::check_interference as check_pu3rpr;
-    use manipulab::robots::rpc3::Rpc3Mechanism;
-    use manipulab::robots::rpc3::{body_scene as rpc3_scene, check_interference as check_rpc3};
+    use manipulab_core::interference::BodySizes;
+    use manipulab_core::mechanism::{Measure, Mechanism};
+    use manipulab_core::robots::pu3rpr::Pu3rpr;
+    use manipulab_core::robots::pu3rpr::check_interference as check_pu3rpr;
+    use manipulab_core::robots::rpc3::Rpc3Mechanism;
+    use manipulab_core::robots::rpc3::{
+        body_scene as rpc3_scene, check_interference as check_rpc3,
+    };
     let robot = Rpc3::default();
     let m = Rpc3Mechanism::default();
     let pu = Pu3rpr::default();
