@@ -1161,7 +1161,7 @@ fn a_mechanism_file_opens_shows_its_indices_and_edits() {
         .current_file()
         .unwrap()
         .text
-        .clone();
+        .to_string();
     // Typed into the editor: the error and its line, over the text.
     h.get_by_role(Role::MultilineTextInput).type_text("x = [");
     h.run();
@@ -1196,7 +1196,7 @@ fn a_mechanism_file_opens_shows_its_indices_and_edits() {
     let back: State = serde_json::from_str(&json).unwrap();
     assert_eq!(back.settings.files.len(), 1);
     let mut broken = back.clone();
-    broken.settings.files[0].text.push_str("\n[[[");
+    broken.settings.files[0].text = format!("{}\n[[[", broken.settings.files[0].text).into();
     let h2 = harness_at(broken);
     assert_eq!(h2.state().state.settings.robot, RobotKind::Rpc3);
     assert!(
@@ -1298,6 +1298,333 @@ fn the_views_and_plots_are_described_in_words() {
         assert!(
             !described(&h, label).is_empty(),
             "{label} has no description"
+        );
+    }
+}
+
+/// A bundled mechanism file padded with comment lines to about 900 KB (a
+/// valid file of that size, as one written by a generator would be).
+fn big_file(k: usize) -> (String, String) {
+    let (name, text) = manipulab::app::mechanism_file::EXAMPLES[k];
+    let mut t = text.to_owned();
+    let mut n = 0;
+    while t.len() < 900_000 {
+        t.push_str(&format!("# padding line {n:06}: {}\n", "x".repeat(60)));
+        n += 1;
+    }
+    (format!("big-{name}"), t)
+}
+
+/// The app with the mechanism file `(name, text)` open, its plots done.
+fn harness_with_file(name: &str, text: &str) -> Harness<'static, ManipulabApp> {
+    let mut h = harness();
+    let opened = h.state_mut().open_mechanism(name, text);
+    assert!(opened.is_ok(), "{opened:?}");
+    h.state_mut().finish_plot_jobs();
+    for _ in 0..5 {
+        h.step();
+    }
+    h
+}
+
+/// An eframe storage in memory.
+#[derive(Default)]
+struct Memory(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for Memory {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+/// The app with two 900 KB files opened (a pose set in each), the dark
+/// theme, its files' texts kept in `store`.
+fn app_with_two_big_files(store: Option<Box<dyn TextStore>>) -> ManipulabApp {
+    let mut app = ManipulabApp::with_saved_in(None, store, None);
+    app.state.theme = manipulab::app::Theme::Dark;
+    let (n1, t1) = big_file(0);
+    let (n2, t2) = big_file(3);
+    for (name, text, z) in [(n1, t1, 0.3), (n2, t2, 0.42)] {
+        let opened = app.open_mechanism(&name, &text);
+        assert!(opened.is_ok(), "{opened:?}");
+        app.state.settings.pose_mut()[2] = z;
+    }
+    app
+}
+
+use manipulab::app::persist::{DirStore, TextStore};
+
+/// Issue #34, item 9: two 900 KB files opened, the app closed and started
+/// again from what it saved: the state, the pose, the theme and both
+/// files are back, without a notice. (Before, the saved state was 1.8 MB,
+/// over its 1 MB bound, and the app started from the defaults.) Without a
+/// store the saved state carries the texts, within its bound for that.
+#[test]
+fn two_big_files_survive_a_restart() {
+    let mut app = app_with_two_big_files(None);
+    let mut storage = Memory::default();
+    eframe::App::save(&mut app, &mut storage);
+    let saved = eframe::Storage::get_string(&storage, manipulab::app::STORAGE_KEY);
+    let back = ManipulabApp::with_saved(saved.as_deref(), None);
+    assert_eq!(back.notice(), None);
+    assert_eq!(back.state, app.state);
+    assert_eq!(back.state.settings.files.len(), 2);
+    assert_eq!(back.state.settings.robot, RobotKind::File(1));
+    assert_eq!(back.state.settings.files[0].pose[2], 0.3);
+}
+
+/// Issue #34, item 9, with the desktop's store: the saved state is small
+/// and names the texts, stored once each beside it (saving again writes
+/// no new file); a start with the store brings everything back, one
+/// without it leaves the files out and says so.
+#[test]
+fn a_saved_state_names_its_files_stored_once_beside_it() {
+    let dir = std::env::temp_dir().join(format!("manipulab-store-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let mut app = app_with_two_big_files(Some(Box::new(DirStore::new(&dir))));
+    let mut storage = Memory::default();
+    eframe::App::save(&mut app, &mut storage);
+    eframe::App::save(&mut app, &mut storage);
+    let saved = eframe::Storage::get_string(&storage, manipulab::app::STORAGE_KEY).unwrap();
+    assert!(
+        saved.len() < 20_000,
+        "the saved state is {} bytes",
+        saved.len()
+    );
+    let stored: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+    assert_eq!(stored.len(), 2, "{stored:?}");
+    let back = ManipulabApp::with_saved_in(Some(&saved), Some(Box::new(DirStore::new(&dir))), None);
+    assert_eq!(back.notice(), None);
+    assert_eq!(back.state, app.state);
+    // A stored text changed on disk no longer matches its id: that file
+    // is left out, the other comes back.
+    let id = app.state.settings.files[0].text.id();
+    std::fs::write(dir.join(format!("{id}.toml")), "name = \"x\"\n").unwrap();
+    let changed =
+        ManipulabApp::with_saved_in(Some(&saved), Some(Box::new(DirStore::new(&dir))), None);
+    assert_eq!(changed.state.settings.files.len(), 1);
+    assert_eq!(changed.state.settings.robot, RobotKind::File(0));
+    let n = changed.notice().unwrap_or_default();
+    assert!(
+        n.contains("big-3rpr.toml was left out") && n.contains(&id),
+        "{n}"
+    );
+    let without = ManipulabApp::with_saved(Some(&saved), None);
+    assert!(without.state.settings.files.is_empty());
+    assert_eq!(without.state.settings.robot, RobotKind::Rpc3);
+    assert_eq!(without.state.theme, manipulab::app::Theme::Dark);
+    assert!(
+        without
+            .notice()
+            .is_some_and(|n| n.contains("open the file again"))
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Issue #34, item 9: a saved state that cannot be read is renamed aside
+/// before eframe reads it, and the notice says where; one that reads (an
+/// older version's, with 1.8 MB of files in it) stays where it is.
+#[test]
+fn an_unreadable_saved_state_is_renamed_aside() {
+    use manipulab::app::persist::keep_unreadable_aside;
+    let dir = std::env::temp_dir().join(format!("manipulab-aside-app-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let ron_file = dir.join("app.ron");
+    assert_eq!(keep_unreadable_aside(&ron_file), None);
+    let kv = |state: &str| {
+        let kv: std::collections::HashMap<&str, &str> =
+            [(manipulab::app::STORAGE_KEY, state)].into();
+        ron::to_string(&kv).unwrap()
+    };
+    let legacy = serde_json::to_string(&app_with_two_big_files(None).state).unwrap();
+    assert!(legacy.len() > 1_800_000);
+    for (text, readable) in [
+        (kv(&legacy), true),
+        (kv("{\"settings\": {\"robot\": 3}}"), false),
+        ("{ \"manipulab-v2\": ".to_owned(), false),
+        (
+            kv(&format!("{{\"x\": \"{}\"}}", "y".repeat(40_000_000))),
+            false,
+        ),
+    ] {
+        std::fs::write(&ron_file, &text).unwrap();
+        let notice = keep_unreadable_aside(&ron_file);
+        assert_eq!(ron_file.exists(), readable);
+        if readable {
+            assert_eq!(notice, None);
+            continue;
+        }
+        let notice = notice.unwrap();
+        let aside = notice
+            .split("it is kept as ")
+            .nth(1)
+            .and_then(|r| r.split("; ").next())
+            .unwrap_or_else(|| panic!("{notice}"));
+        assert_eq!(std::fs::read_to_string(aside).unwrap(), text, "{notice}");
+        assert!(notice.len() < 400, "{notice}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Issue #34, item 9, the browser's link: a file too big for an address is
+/// named by its id in the link, not carried, and the app lists it to be
+/// offered; a small one is carried. The browser that stored it opens the
+/// link with both files.
+#[test]
+fn a_link_names_a_big_file_and_carries_a_small_one() {
+    let mut h = harness_with_file("small.toml", manipulab::app::mechanism_file::EXAMPLES[0].1);
+    let (name, big) = big_file(3);
+    h.state_mut().open_mechanism(&name, &big).unwrap();
+    h.run();
+    let link = h.state().shared_state().to_owned();
+    assert!(
+        link.len() < manipulab::app::persist::MAX_LINK_CHARS,
+        "{}",
+        link.len()
+    );
+    assert_eq!(h.state().link_leaves_out().len(), 1);
+    assert_eq!(h.state().link_leaves_out()[0].0, 1);
+    let state = manipulab::app::parse_state(&link).unwrap();
+    assert_eq!(
+        state.settings.files[0].text,
+        h.state().state.settings.files[0].text
+    );
+    assert!(state.settings.files[1].text.is_empty());
+    let mut store = manipulab::app::persist::MemoryStore::default();
+    let file = &h.state().state.settings.files[1];
+    store.put(&file.text.id(), &file.text).unwrap();
+    let mut app = ManipulabApp::with_saved_in(None, Some(Box::new(store)), None);
+    app.apply_state(state);
+    assert_eq!(app.state.settings, h.state().state.settings);
+    // Where the host puts the setup in a link (the browser), the robot
+    // panel says so and offers the file itself.
+    let saved = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
+    h.state_mut().set_host(Box::new(LinkHost(saved.clone())));
+    h.run();
+    let offer = format!("Save {name}");
+    assert!(
+        all_text(&h)
+            .iter()
+            .any(|t| t.contains("names big-rpc3.toml without its text")),
+        "{:?}",
+        all_text(&h)
+    );
+    h.get_by_label(&offer).click();
+    h.run();
+    assert_eq!(*saved.borrow(), vec![(name.clone(), big.len())]);
+}
+
+/// A host that puts the setup in a link, as the browser's, and keeps what
+/// it was given to save (name, bytes).
+struct LinkHost(std::rc::Rc<std::cell::RefCell<Vec<(String, usize)>>>);
+
+impl manipulab::app::export::Host for LinkHost {
+    fn save(&self, name: &str, _mime: &str, bytes: &[u8]) -> Result<String, String> {
+        self.0.borrow_mut().push((name.to_owned(), bytes.len()));
+        Ok(format!("downloaded {name}"))
+    }
+    fn shares_links(&self) -> bool {
+        true
+    }
+}
+
+/// Issue #34, item 10: with a 900 KB file open, a drag of z (each frame a
+/// new pose, a new evaluation, the plots restarted and sampled), the
+/// plots' samples and idle frames read no text at all: the settings, the
+/// derived state and the plot jobs share the one text, and the compiled
+/// mechanism is looked up by its identity, not by comparing contents. So
+/// the file's size costs nothing per frame or per sample.
+#[test]
+fn a_big_files_frames_and_samples_read_no_text() {
+    let (name, big) = big_file(0);
+    let mut h = harness_with_file(&name, &big);
+    // The link's measure of the text, once.
+    for _ in 0..3 {
+        h.step();
+    }
+    let reads = manipulab::app::model::FileText::reads_on_this_thread();
+    let z0 = h.state().state.settings.pose()[2];
+    for k in 0..10 {
+        h.state_mut().state.settings.pose_mut()[2] = z0 + 0.01 * f64::from(k);
+        h.step();
+    }
+    h.state_mut().finish_plot_jobs();
+    for _ in 0..10 {
+        h.step();
+    }
+    assert_eq!(
+        manipulab::app::model::FileText::reads_on_this_thread(),
+        reads,
+        "reads of a whole text during the frames and the samples"
+    );
+    // The saved state, with the text in the store already: named, not
+    // read (the browser makes it twice a second while the state changes).
+    let mut store = manipulab::app::persist::MemoryStore::default();
+    let text = h.state().state.settings.files[0].text.clone();
+    store.put(&text.id(), "").unwrap();
+    let mut app = ManipulabApp::with_saved_in(None, Some(Box::new(store)), None);
+    let reads = manipulab::app::model::FileText::reads_on_this_thread();
+    app.apply_state(h.state().state.clone());
+    let saved = app.saved_state_json();
+    assert!(saved.len() < 20_000 && saved.contains(&text.id()));
+    assert_eq!(
+        manipulab::app::model::FileText::reads_on_this_thread(),
+        reads,
+        "reads of a whole text for the saved state"
+    );
+    let shown = &h.state().shown_settings().files[0].text;
+    assert!(shown.same(&h.state().state.settings.files[0].text));
+    let job = h.state().plot_jobs().map.as_ref().unwrap();
+    assert!(job.is_done() && job.cells.iter().any(Result::is_ok));
+}
+
+/// Not a test: frame times with a 900 KB file against a small one and the
+/// built-in 3-RPC (`cargo test --release --test app -- --ignored
+/// --nocapture frame_times`), for docs/PERFORMANCE.md and issue #34.
+#[test]
+#[ignore = "a measurement, not a test"]
+fn frame_times_with_a_big_file() {
+    let time = |h: &mut Harness<'static, ManipulabApp>, drag: bool| {
+        let z0 = h.state().state.settings.pose()[2];
+        let mut t = Vec::new();
+        for k in 0..60 {
+            if drag {
+                #[allow(clippy::cast_precision_loss)]
+                let dz = 1e-3 * (k % 20 + 1) as f64;
+                h.state_mut().state.settings.pose_mut()[2] = z0 + dz;
+            }
+            let t0 = Instant::now();
+            h.step();
+            t.push(t0.elapsed().as_secs_f64() * 1e3);
+        }
+        t.sort_by(f64::total_cmp);
+        (t[t.len() / 2], t.iter().sum::<f64>() / t.len() as f64)
+    };
+    let (name, small) = manipulab::app::mechanism_file::EXAMPLES[0];
+    let (big_name, big) = big_file(0);
+    let (big2_name, big2) = big_file(3);
+    let mut cases: Vec<(&str, Harness<'static, ManipulabApp>)> = vec![
+        ("3-RPC built-in", harness()),
+        ("3rpr.toml (4 KB)", harness_with_file(name, small)),
+        ("big 3rpr.toml (900 KB)", harness_with_file(&big_name, &big)),
+    ];
+    let mut two = harness_with_file(&big2_name, &big2);
+    two.state_mut().open_mechanism(&big_name, &big).unwrap();
+    cases.push(("two 900 KB files", two));
+    for (label, h) in &mut cases {
+        h.state_mut().finish_plot_jobs();
+        let (idle_med, _) = time(h, false);
+        let (drag_med, drag_mean) = time(h, true);
+        println!(
+            "{label}: idle frame median {idle_med:.2} ms; dragging z: median {drag_med:.2} ms, mean {drag_mean:.2} ms"
         );
     }
 }

@@ -692,3 +692,189 @@ fn reset_after_a_restored_state_redraws_both_views() {
         );
     }
 }
+
+/// A virtual display of its own (`Xvfb -displayfd`): the server and its
+/// display name, or `None` (said) where Xvfb cannot start and it is not
+/// required (`MANIPULAB_REQUIRE_XVFB`).
+fn start_xvfb() -> Option<(std::process::Child, String)> {
+    let required = std::env::var_os("MANIPULAB_REQUIRE_XVFB").is_some();
+    let spawned = std::process::Command::new("Xvfb")
+        .args(["-displayfd", "1", "-screen", "0", "1280x800x24"])
+        .args(["-nolisten", "tcp"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn();
+    let mut xvfb = match spawned {
+        Ok(x) => x,
+        Err(e) => {
+            assert!(!required, "cannot start Xvfb: {e}");
+            eprintln!("skipped: cannot start Xvfb ({e}); install the apt package xvfb");
+            return None;
+        }
+    };
+    let mut display = String::new();
+    {
+        use std::io::BufRead as _;
+        let out = xvfb.stdout.take().expect("Xvfb's stdout");
+        std::io::BufReader::new(out)
+            .read_line(&mut display)
+            .expect("Xvfb's display number");
+    }
+    Some((xvfb, format!(":{}", display.trim())))
+}
+
+/// `manipulab app ARGS` on `display` for 5 frames, with its storage in
+/// `dir` (`XDG_DATA_HOME`): its standard output, after checking that it
+/// closed cleanly within 120 s.
+fn run_app_in(display: &str, dir: &std::path::Path, args: &[&std::ffi::OsStr]) -> String {
+    let mut app = std::process::Command::new(env!("CARGO_BIN_EXE_manipulab"))
+        .arg("app")
+        .args(args)
+        .env("DISPLAY", display)
+        .env("MANIPULAB_EXIT_AFTER_FRAMES", "5")
+        .env("XDG_DATA_HOME", dir.join("data"))
+        .env("HOME", dir)
+        .env_remove("WAYLAND_DISPLAY")
+        .current_dir(dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(s) = app.try_wait().unwrap() {
+            break Some(s);
+        }
+        if t0.elapsed() > Duration::from_secs(120) {
+            app.kill().ok();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let out = app.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        status.is_some_and(|s| s.success()),
+        "exit status {status:?} (none: it did not exit within 120 s)\n{stdout}\n{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    stdout
+}
+
+/// A bundled mechanism file padded with comment lines to about 900 KB.
+fn big_file(k: usize) -> (String, String) {
+    let (name, text) = manipulab::app::mechanism_file::EXAMPLES[k];
+    let mut t = text.to_owned();
+    let mut n = 0;
+    while t.len() < 900_000 {
+        t.push_str(&format!("# padding line {n:06}: {}\n", "x".repeat(60)));
+        n += 1;
+    }
+    (format!("big-{name}"), t)
+}
+
+/// Issue #34, item 9, as a user meets it: `manipulab app --mechanism
+/// big1.toml`, closed; the same with a second 900 KB file; then
+/// `manipulab`: what it saves at its close (eframe's `app.ron`) still has
+/// the theme, the pose and both files, whose texts are where the state
+/// says (in it, or stored beside it by their id), each as it was.
+#[test]
+fn two_big_files_and_the_state_survive_restarts_under_xvfb() {
+    let Some((mut xvfb, display)) = start_xvfb() else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("manipulab-big-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let files = [big_file(0), big_file(3)];
+    for (name, text) in &files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    let settings = dir.join("settings.json");
+    std::fs::write(
+        &settings,
+        r#"{"theme": "Dark", "settings": {"rpc3_pose": [0.01, 0.02, 0.45]}}"#,
+    )
+    .unwrap();
+    let os = |s: &str| std::ffi::OsString::from(s);
+    run_app_in(
+        &display,
+        &dir,
+        &[
+            &os("--settings"),
+            settings.as_os_str(),
+            &os("--mechanism"),
+            dir.join(&files[0].0).as_os_str(),
+        ],
+    );
+    run_app_in(
+        &display,
+        &dir,
+        &[&os("--mechanism"), dir.join(&files[1].0).as_os_str()],
+    );
+    let third = run_app_in(&display, &dir, &[]);
+    xvfb.kill().ok();
+    xvfb.wait().ok();
+    assert!(!third.contains("notice"), "{third}");
+    let store = dir.join("data").join("manipulab");
+    let ron_text = std::fs::read_to_string(store.join("app.ron")).unwrap();
+    let kv: std::collections::HashMap<String, String> = ron::from_str(&ron_text).unwrap();
+    let state: serde_json::Value = serde_json::from_str(&kv[manipulab::app::STORAGE_KEY]).unwrap();
+    assert_eq!(state["theme"], "Dark", "app.ron: {} bytes", ron_text.len());
+    assert_eq!(
+        state["settings"]["rpc3_pose"],
+        serde_json::json!([0.01, 0.02, 0.45])
+    );
+    assert_eq!(state["settings"]["robot"], serde_json::json!({"File": 1}));
+    let saved = state["settings"]["files"].as_array().unwrap();
+    assert_eq!(saved.len(), 2);
+    for (f, (name, text)) in saved.iter().zip(&files) {
+        assert!(f["name"].as_str().unwrap().ends_with(name.as_str()));
+        let back = match (f["text"].as_str(), f["text_id"].as_str()) {
+            (Some(t), _) => t.to_owned(),
+            (None, Some(id)) => {
+                std::fs::read_to_string(store.join("mechanism-files").join(format!("{id}.toml")))
+                    .unwrap()
+            }
+            _ => panic!("{name}: neither a text nor an id in the state"),
+        };
+        assert!(back == *text, "{name}: the text came back changed");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Issue #34, item 9: a saved state that cannot be read is kept, renamed
+/// beside it, and the notice says where; the app starts from the defaults
+/// and its next save does not overwrite it.
+#[test]
+fn an_unreadable_saved_state_is_kept_aside_under_xvfb() {
+    let Some((mut xvfb, display)) = start_xvfb() else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("manipulab-aside-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let store = dir.join("data").join("manipulab");
+    std::fs::create_dir_all(&store).unwrap();
+    let broken = "{\n    \"manipulab-v2\": \"{\\\"settings\\\": {\\\"robot\\\": \n";
+    std::fs::write(store.join("app.ron"), broken).unwrap();
+    let out = run_app_in(&display, &dir, &[]);
+    xvfb.kill().ok();
+    xvfb.wait().ok();
+    let aside: Vec<std::path::PathBuf> = std::fs::read_dir(&store)
+        .unwrap()
+        .filter_map(|e| Some(e.ok()?.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("app.ron.unreadable-"))
+        })
+        .collect();
+    assert_eq!(aside.len(), 1, "{aside:?}\n{out}");
+    assert_eq!(std::fs::read_to_string(&aside[0]).unwrap(), broken);
+    assert!(
+        out.contains("could not be read") && out.contains(&aside[0].display().to_string()),
+        "{out}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -505,11 +505,10 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
             }
         });
     });
-    let job = setup.job(&app.state.settings);
-    let poses = job
-        .grid
-        .iter()
-        .fold(job.cells(), |a, &n| a.saturating_mul(n));
+    // The job (whose design carries a file's whole text) is made only
+    // when it runs, not in every frame the window shows.
+    let cells = setup.vary[0].count.saturating_mul(setup.vary[1].count);
+    let poses = setup.grid.iter().fold(cells, |a, &n| a.saturating_mul(n));
     ui.horizontal(|ui| {
         if running {
             if ui.button("Cancel").clicked() {
@@ -523,13 +522,14 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                 .insert("atlas run".into(), run.rect);
             if run.clicked() {
                 let ctx = ui.ctx().clone();
-                if let Err(e) = app.atlas.start(&ctx, job.clone()) {
+                let job = app.state.atlas.job(&app.state.settings);
+                if let Err(e) = app.atlas.start(&ctx, job) {
                     app.atlas.status = AtlasStatus::Failed(e);
                 }
             }
         }
         let total = if app.atlas.cells.is_empty() {
-            job.cells()
+            cells
         } else {
             app.atlas.cells.len()
         };

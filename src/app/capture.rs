@@ -169,6 +169,9 @@ impl ManipulabApp {
             if let Some(msg) = &self.runtime.share.export_message {
                 println!("manipulab: {msg}");
             }
+            if let Some(n) = &self.runtime.presenter.notice {
+                println!("manipulab: notice: {n}");
+            }
             let s = &self.runtime.harness.stats;
             let [robot, velocity] = s.renders();
             println!(

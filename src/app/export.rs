@@ -39,9 +39,17 @@ pub trait Host {
         }
     }
 
-    /// Publish the current setup (JSON) for sharing; the browser puts it
-    /// in the page's URL. Natively nothing.
-    fn share_state(&self, _json: &str) {}
+    /// Publish the current setup for sharing: `link`, the link's JSON
+    /// (the browser puts it in the page's URL), and `saved`, the saved
+    /// state's (the browser keeps it in localStorage; empty where the host
+    /// does not share links). Natively nothing.
+    fn share_state(&self, _link: &str, _saved: &str) {}
+
+    /// Whether the host puts the setup in a link (the browser's address):
+    /// then the app says which files the link leaves out and offers them.
+    fn shares_links(&self) -> bool {
+        false
+    }
 
     /// Publish the tour step shown (1-based) for sharing; the browser puts
     /// `#tour=N` in the page's URL. Natively nothing.

@@ -31,9 +31,30 @@ pub fn drag_number(v: f64, decimals: std::ops::RangeInclusive<usize>) -> String 
     }
 }
 
+/// A count with its thousands apart: `65 536`.
+pub fn count(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::with_capacity(digits.len() + digits.len() / 3);
+    for (k, c) in digits.chars().enumerate() {
+        if k > 0 && (digits.len() - k).is_multiple_of(3) {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_keep_their_thousands_apart() {
+        assert_eq!(count(0), "0");
+        assert_eq!(count(999), "999");
+        assert_eq!(count(65_536), "65 536");
+        assert_eq!(count(1_822_457), "1 822 457");
+    }
 
     #[test]
     fn drag_values_of_absurd_size_stay_short() {

@@ -110,7 +110,7 @@ pub(crate) fn selector(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             .iter()
             .enumerate()
             .filter_map(|(k, f)| {
-                let m = crate::described::Described::cached(&f.text, &f.name, &[]).ok()?;
+                let m = f.kind()?;
                 Some((
                     u8::try_from(k).ok()?,
                     crate::mechanism::Mechanism::title(&m).to_owned(),
@@ -166,6 +166,9 @@ pub(crate) fn selector(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             }
         }
     });
+    if app.runtime.share.host.shares_links() {
+        left_out(app, ui);
+    }
     #[cfg(not(target_arch = "wasm32"))]
     ui.horizontal(|ui| {
         let label = ui.label("File");
@@ -190,6 +193,39 @@ pub(crate) fn selector(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     });
 }
 
+/// The files the page's link leaves out (too big for an address): said,
+/// and each offered as a download to send with the link.
+fn left_out(app: &mut ManipulabApp, ui: &mut egui::Ui) {
+    let files: Vec<(String, usize, super::model::FileText)> = app
+        .link_leaves_out()
+        .iter()
+        .filter_map(|&(k, chars)| {
+            let f = app.state.settings.files.get(k)?;
+            Some((f.name.clone(), chars, f.text.clone()))
+        })
+        .collect();
+    for (name, chars, text) in files {
+        let short = name.rsplit(['/', '\\']).next().unwrap_or(&name).to_owned();
+        ui.horizontal_wrapped(|ui| {
+            ui.colored_label(
+                ui.visuals().warn_fg_color,
+                format!(
+                    "⚠ The link names {short} without its text: {} characters, and a link carries at most {}.",
+                    super::format::count(chars),
+                    super::format::count(super::persist::MAX_LINK_CHARS),
+                ),
+            );
+            if ui
+                .button(format!("Save {short}"))
+                .on_hover_text("the file itself, to send with the link")
+                .clicked()
+            {
+                app.save_text(&short, "application/toml", &text);
+            }
+        });
+    }
+}
+
 /// The editor window of the mechanism file shown: its text, the line of
 /// its error marked, re-evaluated as the text changes.
 pub(crate) fn editor(app: &mut ManipulabApp, ctx: &egui::Context) {
@@ -203,7 +239,7 @@ pub(crate) fn editor(app: &mut ManipulabApp, ctx: &egui::Context) {
     let ed = &mut app.runtime.editor;
     if ed.of.as_deref() != Some(file.name.as_str()) {
         ed.of = Some(file.name.clone());
-        ed.draft.clone_from(&file.text);
+        ed.draft = file.text.to_string();
         ed.error = None;
     }
     let mut open = true;

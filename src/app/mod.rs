@@ -37,12 +37,14 @@ pub mod draw;
 mod explore;
 pub mod export;
 mod export_buttons;
+mod file_text;
 mod fill;
 mod fonts;
 pub mod format;
 mod help;
 pub mod mechanism_file;
 pub mod model;
+pub mod persist;
 pub mod plan;
 pub mod plot_jobs;
 mod presenter;
@@ -51,6 +53,7 @@ pub mod scene;
 mod state;
 mod stats;
 mod status;
+mod store;
 mod top_bar;
 pub mod tour;
 mod views;
@@ -69,8 +72,8 @@ pub use fonts::{MARKS, install_fonts, marked};
 #[cfg(not(target_arch = "wasm32"))]
 use state::LEGACY_STORAGE_KEY;
 pub use state::{
-    MAX_STATE_BYTES, Mode, Motion, STORAGE_KEY, State, Theme, UiScale, parse_state,
-    parse_state_strict, saved_state, state_from_fragment,
+    MAX_SAVED_STATE_BYTES, MAX_STATE_BYTES, Mode, Motion, STORAGE_KEY, State, Theme, UiScale,
+    parse_state, parse_state_strict, saved_state, state_from_fragment,
 };
 pub use stats::FrameStats;
 pub use views::View;
@@ -183,12 +186,28 @@ struct Device {
     restores: u32,
 }
 
-/// Where the app meets its host: exports, the shared link, full screen.
+/// Where the app meets its host: exports, the shared link, full screen,
+/// and the store of the saved state's file texts.
 struct Share {
     host: Box<dyn export::Host>,
-    /// The last shared state (JSON) and when it was published.
+    /// Where the saved state's file texts are kept (natively a folder
+    /// beside eframe's storage, in the browser localStorage); without one
+    /// the saved state carries them.
+    store: Option<Box<dyn persist::TextStore>>,
+    /// The texts known to be in the store (their ids; forgotten beyond
+    /// [`persist::MAX_STORED`], to be asked again), and the ones it
+    /// refused, which the saved state carries (said once).
+    stored: Vec<String>,
+    refused: Vec<String>,
+    /// The last shared link (JSON) and when it was published.
     shared: String,
     shared_at: f64,
+    /// The last saved state published with it (JSON; the browser's
+    /// localStorage).
+    saved: String,
+    /// The files the link leaves out: their index and the characters
+    /// their text would take.
+    left_out: Vec<(usize, usize)>,
     /// The tour step last published for sharing (`#tour=N`).
     shared_tour: Option<usize>,
     export_message: Option<String>,
@@ -266,8 +285,13 @@ impl Runtime {
             device: Device::default(),
             share: Share {
                 host: export::default_host(),
+                store: None,
+                stored: Vec::new(),
+                refused: Vec::new(),
                 shared: String::new(),
                 shared_at: f64::NEG_INFINITY,
+                saved: String::new(),
+                left_out: Vec::new(),
                 shared_tour: None,
                 export_message: None,
             },
@@ -306,12 +330,17 @@ pub struct ManipulabApp {
 pub const VIEW_BACKGROUND: [[f64; 3]; 2] = [[0.02, 0.022, 0.03], [0.93, 0.94, 0.96]];
 
 impl ManipulabApp {
-    /// Create the app, restoring the persisted state when there is one.
+    /// Create the app, restoring the persisted state when there is one
+    /// (its files' texts from `store`).
     ///
     /// A saved state that cannot be read (a corrupt file, a format from
     /// another version) starts the app from the defaults and says so once
-    /// in the notice line; the next save replaces it.
-    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+    /// in the notice line; natively [`run_native`] has kept it aside first
+    /// ([`persist::keep_unreadable_aside`]).
+    pub fn new(
+        cc: &eframe::CreationContext<'_>,
+        store: Option<Box<dyn persist::TextStore>>,
+    ) -> Self {
         let saved = cc.storage.and_then(|s| {
             let saved = s.get_string(STORAGE_KEY);
             #[cfg(not(target_arch = "wasm32"))]
@@ -319,23 +348,32 @@ impl ManipulabApp {
             saved
         });
         install_fonts(&cc.egui_ctx);
-        Self::with_saved(saved.as_deref(), cc.wgpu_render_state.as_ref())
+        Self::with_saved_in(saved.as_deref(), store, cc.wgpu_render_state.as_ref())
     }
 
-    /// The app from the text of a saved state (eframe's RON), as
-    /// [`ManipulabApp::new`] starts it: the defaults, and a notice, when
-    /// the text cannot be read.
+    /// The app from the text of a saved state, as [`ManipulabApp::new`]
+    /// starts it: the defaults, and a notice, when the text cannot be
+    /// read. Without a store, files named by their id are left out (said
+    /// in the notice).
     pub fn with_saved(saved: Option<&str>, rs: Option<&egui_wgpu::RenderState>) -> Self {
-        let (state, problem) = match saved.map(saved_state) {
-            None => (State::default(), None),
-            Some(Ok(state)) => (state, None),
-            Some(Err(e)) => (State::default(), Some(e)),
-        };
-        let mut app = Self::with_render_state(state, rs);
-        if let Some(e) = problem {
-            app.add_notice(&format!(
+        Self::with_saved_in(saved, None, rs)
+    }
+
+    /// [`Self::with_saved`] with the store of the saved state's file texts
+    /// (which the app then saves them to).
+    pub fn with_saved_in(
+        saved: Option<&str>,
+        store: Option<Box<dyn persist::TextStore>>,
+        rs: Option<&egui_wgpu::RenderState>,
+    ) -> Self {
+        let mut app = Self::with_render_state(State::default(), rs);
+        app.runtime.share.store = store;
+        match saved.map(saved_state) {
+            None => {}
+            Some(Ok(state)) => app.apply_state(state),
+            Some(Err(e)) => app.add_notice(&format!(
                 "⚠ the saved state could not be read ({e}); started from the defaults"
-            ));
+            )),
         }
         app
     }
@@ -434,6 +472,12 @@ impl ManipulabApp {
             state.velocity_camera = self.state.velocity_camera;
         }
         state.ui_scale = state.ui_scale.repaired();
+        for e in state
+            .settings
+            .resolve_files(self.runtime.share.store.as_deref())
+        {
+            replaced.push(format!("a mechanism file {e}"));
+        }
         for e in state.settings.check_files() {
             replaced.push(format!(
                 "a mechanism file that does not compile was left out ({e})"
@@ -709,10 +753,9 @@ impl eframe::App for ManipulabApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        // JSON, as the links: one serde format of the state in the bundle.
-        if let Ok(text) = serde_json::to_string(&self.state) {
-            storage.set_string(STORAGE_KEY, text);
-        }
+        // JSON, as the links: one serde format of the state in the bundle;
+        // the files' texts in the store beside it.
+        storage.set_string(STORAGE_KEY, self.saved_state_json());
     }
 
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
@@ -934,11 +977,72 @@ impl ManipulabApp {
             return;
         }
         self.runtime.share.shared_tour = None;
-        let shared = serde_json::to_string(&self.state).unwrap_or_default();
-        if shared != self.runtime.share.shared {
-            self.runtime.share.host.share_state(&shared);
-            self.runtime.share.shared = shared;
+        // The link (small files carried, the others named) and, where the
+        // host keeps it (the browser's localStorage), the saved state: both
+        // small whatever the files' sizes, and reading no text but the
+        // carried ones.
+        let (link, left_out) = persist::link_json(&self.state);
+        self.runtime.share.left_out = left_out;
+        let saved = if self.runtime.share.host.shares_links() {
+            self.saved_state_json()
+        } else {
+            String::new()
+        };
+        if link != self.runtime.share.shared || saved != self.runtime.share.saved {
+            self.runtime.share.host.share_state(&link, &saved);
+            self.runtime.share.shared = link;
+            self.runtime.share.saved = saved;
         }
+    }
+
+    /// The state as it is saved: each file's text in the store (written
+    /// once) and named by its id; carried where there is no store or the
+    /// store refused it (said once in the notice).
+    pub fn saved_state_json(&mut self) -> String {
+        let share = &mut self.runtime.share;
+        let Some(store) = share.store.as_deref_mut() else {
+            return persist::state_json(&self.state, |_, _| true);
+        };
+        let fresh: Vec<&model::FileText> = self
+            .state
+            .settings
+            .files
+            .iter()
+            .map(|f| &f.text)
+            .filter(|t| !share.stored.contains(&t.id()) && !share.refused.contains(&t.id()))
+            .collect();
+        let mut lines = Vec::new();
+        if !fresh.is_empty() {
+            let (kept, failed) = persist::keep_texts(store, &fresh);
+            if share.stored.len() + kept.len() > persist::MAX_STORED {
+                share.stored.clear();
+            }
+            share.stored.extend(kept);
+            for (id, e) in failed {
+                if let Some(f) = self.state.settings.files.iter().find(|f| f.text.id() == id) {
+                    lines.push(format!(
+                        "⚠ {} could not be stored ({e}); the saved state carries its text",
+                        f.name
+                    ));
+                }
+                if share.refused.len() >= persist::MAX_STORED {
+                    share.refused.remove(0);
+                }
+                share.refused.push(id);
+            }
+        }
+        let refused = &share.refused;
+        let json = persist::state_json(&self.state, |_, t| refused.contains(&t.id()));
+        for l in lines {
+            self.add_notice(&l);
+        }
+        json
+    }
+
+    /// The files the link leaves out (too big for it), with the characters
+    /// each would take.
+    pub fn link_leaves_out(&self) -> &[(usize, usize)] {
+        &self.runtime.share.left_out
     }
 
     /// Whether the window is narrower than [`NARROW_WIDTH`]: the side
@@ -1008,12 +1112,13 @@ impl ManipulabApp {
         }
     }
 
-    /// The last state published for sharing (JSON), if any.
+    /// The last link published for sharing (JSON), if any.
     pub fn shared_state(&self) -> &str {
         &self.runtime.share.shared
     }
 
-    /// The state now, as JSON (what is saved and shared).
+    /// The state now, as JSON, every file's text carried (a settings
+    /// file's form).
     pub fn state_json(&self) -> String {
         serde_json::to_string(&self.state).unwrap_or_default()
     }
@@ -1043,13 +1148,31 @@ pub fn run_native(
         // display's (or Xvfb's emulated) refresh.
         options.wgpu_options.surface.present_mode = egui_wgpu::wgpu::PresentMode::AutoNoVsync;
     }
+    // eframe's own storage (`app.ron`, where it would put it), with the
+    // files' texts beside it; a saved state that cannot be read is kept
+    // aside before eframe reads it, so that the next save does not
+    // overwrite it.
+    let storage = eframe::storage_dir("manipulab");
+    let mut kept_aside = None;
+    if let Some(dir) = &storage {
+        let ron = dir.join("app.ron");
+        kept_aside = persist::keep_unreadable_aside(&ron);
+        options.persistence_path = Some(ron);
+    }
     eframe::run_native(
         "manipulab",
         options,
         Box::new(|cc| {
-            let mut app = ManipulabApp::new(cc);
+            let store: Option<Box<dyn persist::TextStore>> = match storage {
+                Some(d) => Some(Box::new(persist::DirStore::beside(&d))),
+                None => None,
+            };
+            let mut app = ManipulabApp::new(cc, store);
             if let Some(p) = initial {
                 app.apply_state(p);
+            }
+            if let Some(n) = kept_aside {
+                app.add_notice(&n);
             }
             if let Some((name, text)) = mechanism {
                 let _ = app.open_mechanism(&name, &text);

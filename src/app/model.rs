@@ -13,6 +13,8 @@ use crate::polytope::{Boundary, Mesh, P3, PolytopeIndices, SlabPolytope, Zonotop
 use crate::robots::pu3rpr::{Pu3rprGeometry, Pu3rprMechanism, TaskPart};
 use crate::robots::rpc3::{Actuation, Rpc3Geometry, Rpc3Mechanism};
 
+pub use super::file_text::FileText;
+
 /// Which mechanism the settings show: a built-in (the persisted name; the
 /// order of [`crate::robots::BUILTINS`]) or a loaded mechanism file
 /// ([`Settings::files`]).
@@ -58,8 +60,15 @@ pub const MAX_FILES: usize = 16;
 pub struct MechanismFile {
     /// The file's name (messages, the menu's tooltip).
     pub name: String,
-    /// Its text (TOML).
-    pub text: String,
+    /// Its text (TOML), shared and known by its id ([`FileText`]). Left
+    /// out of a saved state, which names it by [`Self::text_id`] instead.
+    #[serde(skip_serializing_if = "FileText::is_empty")]
+    pub text: FileText,
+    /// In a saved state or a link that does not carry the text: the id of
+    /// the text in the store beside the state ([`FileText::id`]; read by
+    /// [`Settings::resolve_files`]). Empty in the app.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub text_id: String,
     /// The pose, in its task coordinates.
     pub pose: P3,
     /// Its speed limits, one per actuator (its defaults when the count is
@@ -69,18 +78,78 @@ pub struct MechanismFile {
     pub params: Vec<(String, f64)>,
 }
 
+/// A compiled mechanism: the text (its identity is the key), the file's
+/// name, the parameters (name, bits) and what compiling gave.
+type Compiled = (
+    FileText,
+    String,
+    Vec<(String, u64)>,
+    Result<crate::described::Described, crate::described::FileError>,
+);
+
+/// The mechanisms compiled from the files' texts, most recently used
+/// last. A lookup compares the text's identity ([`FileText::same`]), the
+/// name and the parameters: it reads no text, whatever its size (the
+/// plots look the mechanism up several times per sample).
+static COMPILED: std::sync::Mutex<Vec<Compiled>> = std::sync::Mutex::new(Vec::new());
+
+/// How many compiled mechanisms are kept: every file's at its defaults
+/// (the robot selector lists their titles each frame) and as many again
+/// with parameters set.
+const KEPT: usize = 2 * MAX_FILES + 8;
+
+/// The mechanism of `text` with `values`, compiled once.
+fn compiled(
+    text: &FileText,
+    name: &str,
+    values: &[(&str, f64)],
+) -> Result<crate::described::Described, crate::described::FileError> {
+    use std::sync::PoisonError;
+    let same_values = |v: &[(String, u64)]| {
+        v.len() == values.len()
+            && v.iter()
+                .zip(values)
+                .all(|((n, b), (m, x))| n == m && *b == x.to_bits())
+    };
+    {
+        let mut all = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(k) = all
+            .iter()
+            .position(|(t, n, v, _)| t.same(text) && n == name && same_values(v))
+        {
+            let hit = all.remove(k);
+            let m = hit.3.clone();
+            all.push(hit);
+            return m;
+        }
+    }
+    let m = crate::described::Described::with_values(text, name, values);
+    let mut all = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
+    if all.len() >= KEPT {
+        drop(all.remove(0));
+    }
+    let key = values
+        .iter()
+        .map(|(n, v)| ((*n).to_owned(), v.to_bits()))
+        .collect();
+    all.push((text.clone(), name.to_owned(), key, m.clone()));
+    m
+}
+
 impl MechanismFile {
     /// A file's text, checked: its mechanism, at the middle of its
     /// workspace.
     ///
     /// # Errors
     /// The file's error, in one line.
-    pub fn new(name: &str, text: &str) -> Result<Self, String> {
-        let m = crate::described::Described::cached(text, name, &[]).map_err(|e| e.to_string())?;
+    pub fn new(name: &str, text: impl Into<FileText>) -> Result<Self, String> {
+        let text = text.into();
+        let m = compiled(&text, name, &[]).map_err(|e| e.to_string())?;
         let w = m.workspace();
         Ok(Self {
             name: name.to_owned(),
-            text: text.to_owned(),
+            text,
+            text_id: String::new(),
             pose: std::array::from_fn(|k| 0.5 * (w.min[k] + w.max[k])),
             limits: m.default_limits(),
             params: Vec::new(),
@@ -93,14 +162,19 @@ impl MechanismFile {
     /// The file's error, or a parameter out of its bounds.
     pub fn mechanism(&self) -> Result<crate::described::Described, InputError> {
         let values: Vec<(&str, f64)> = self.params.iter().map(|(n, v)| (n.as_str(), *v)).collect();
-        Ok(crate::described::Described::cached(
-            &self.text, &self.name, &values,
-        )?)
+        Ok(compiled(&self.text, &self.name, &values)?)
     }
 
     /// Its mechanism at the file's defaults.
-    fn kind(&self) -> Option<crate::described::Described> {
-        crate::described::Described::cached(&self.text, &self.name, &[]).ok()
+    pub fn kind(&self) -> Option<crate::described::Described> {
+        compiled(&self.text, &self.name, &[]).ok()
+    }
+
+    /// Whether its text compiles: its error, in one line.
+    fn check(&self) -> Result<(), String> {
+        compiled(&self.text, &self.name, &[])
+            .map(|_| ())
+            .map_err(|e| e.to_string())
     }
 }
 
@@ -561,18 +635,9 @@ impl Settings {
         let mut dropped = Vec::new();
         let mut k = 0;
         while k < self.files.len() {
-            if let Err(e) = MechanismFile::new(&self.files[k].name, &self.files[k].text) {
+            if let Err(e) = self.files[k].check() {
                 dropped.push(e);
-                self.files.remove(k);
-                if let RobotKind::File(j) = self.robot
-                    && usize::from(j) >= k
-                {
-                    self.robot = if usize::from(j) == k {
-                        RobotKind::Rpc3
-                    } else {
-                        RobotKind::File(j - 1)
-                    };
-                }
+                self.remove_file(k);
             } else {
                 k += 1;
             }
@@ -584,6 +649,56 @@ impl Settings {
             self.robot = RobotKind::Rpc3;
         }
         dropped
+    }
+
+    /// Take the texts that a saved state or a link names by their id
+    /// ([`MechanismFile::text_id`]) from `store`, checking each against its
+    /// id; a file whose text is not there is left out, with the robot that
+    /// shows it. What was left out, in words.
+    pub fn resolve_files(&mut self, store: Option<&dyn super::store::TextStore>) -> Vec<String> {
+        let mut left = Vec::new();
+        let mut k = 0;
+        while k < self.files.len() {
+            let f = &mut self.files[k];
+            let id = std::mem::take(&mut f.text_id);
+            // A text given with it is the one (a hand-written state).
+            if id.is_empty() || !f.text.is_empty() {
+                k += 1;
+                continue;
+            }
+            let why = match store.map(|s| (s.get(&id), s.place())) {
+                Some((Ok(Some(t)), _)) if FileText::has_id(&t, &id) => {
+                    f.text = FileText::new(t);
+                    k += 1;
+                    continue;
+                }
+                Some((Ok(Some(_)), place)) => format!("{place} holds another text under its id"),
+                Some((Ok(None), place)) => format!("{place} has not got it"),
+                Some((Err(e), _)) => e,
+                None => "no text is stored here".to_owned(),
+            };
+            left.push(format!(
+                "{} was left out: the state names its text ({id}), and {why}; open the file again",
+                f.name
+            ));
+            self.remove_file(k);
+        }
+        left
+    }
+
+    /// Remove the `k`-th file; the robot that shows it becomes the 3-RPC,
+    /// one that shows a later file follows it.
+    fn remove_file(&mut self, k: usize) {
+        self.files.remove(k);
+        if let RobotKind::File(j) = self.robot
+            && usize::from(j) >= k
+        {
+            self.robot = if usize::from(j) == k {
+                RobotKind::Rpc3
+            } else {
+                RobotKind::File(j - 1)
+            };
+        }
     }
 
     /// The mechanism's kind at its default geometry, with the settings'
@@ -995,7 +1110,7 @@ mod tests {
         let mut s = Settings::default();
         Preset::Table3.apply(&mut s);
         let i = s.indices().unwrap();
-        // Table 3 at z = 0.4: w = 0.334, m = 8.018 / 3 (see tests/paper_tables.rs).
+        // Table 3 at z = 0.4: w = 0.334, m = 8.018 / 3 (see crates/core/tests/paper_tables.rs).
         assert!((i.yoshikawa - 0.334).abs() < 1e-3);
         assert!((3.0 * i.summary.volume - 8.018).abs() < 1e-3);
         Preset::Sec83N1.apply(&mut s);

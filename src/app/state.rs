@@ -82,7 +82,12 @@ pub fn read_value(given: &serde_json::Value, keys: Keys) -> Result<State, ReadEr
 /// # Errors
 /// Too long, not JSON, or as [`read_value`], in one line.
 pub fn read(text: &str, keys: Keys) -> Result<State, String> {
-    read_value(&state_value(text)?, keys).map_err(|e| match e {
+    read_within(text, MAX_STATE_BYTES, keys)
+}
+
+/// [`read`] within `bound` bytes.
+fn read_within(text: &str, bound: usize, keys: Keys) -> Result<State, String> {
+    read_value(&state_value(text, bound)?, keys).map_err(|e| match e {
         ReadError::Invalid(e) => e,
         ReadError::UnknownKey(path) => format!("no such field: {path}"),
     })
@@ -97,11 +102,11 @@ pub fn parse_state(text: &str) -> Result<State, String> {
     read(text, Keys::Ignore)
 }
 
-/// A state's text as JSON, within [`MAX_STATE_BYTES`].
-fn state_value(text: &str) -> Result<serde_json::Value, String> {
-    if text.len() > MAX_STATE_BYTES {
+/// A state's text as JSON, within `bound` bytes.
+fn state_value(text: &str, bound: usize) -> Result<serde_json::Value, String> {
+    if text.len() > bound {
         return Err(format!(
-            "the state is {} bytes, at most {MAX_STATE_BYTES}",
+            "the state is {} bytes, at most {bound}",
             text.len()
         ));
     }
@@ -137,24 +142,33 @@ fn unknown_key(given: &serde_json::Value, back: &serde_json::Value, at: &str) ->
     })
 }
 
-/// Longest state text read from a file, a link or the saved state: 1 MB
-/// (a full state is about 3 KB).
+/// Longest state text read from a file or a link: 1 MB. A full state
+/// without mechanism files is about 7 KB; a saved state names its files'
+/// texts by their id (app/persist.rs), a link carries them within
+/// [`super::persist::MAX_LINK_CHARS`].
 pub const MAX_STATE_BYTES: usize = 1_000_000;
 
-/// The saved state, checked like a loaded one: JSON (what the app saves),
-/// or on the desktop the RON an older version saved.
+/// Longest saved state read: one that carries its files' texts (an older
+/// version saved them in it, and a store that refuses a text leaves it
+/// there) fits: [`MAX_STATE_BYTES`] and [`super::model::MAX_FILES`] files
+/// of [`crate::described::MAX_FILE`] bytes, each at most twice as long
+/// as a JSON string.
+pub const MAX_SAVED_STATE_BYTES: usize =
+    MAX_STATE_BYTES + 2 * super::model::MAX_FILES * crate::described::MAX_FILE;
+
+/// The saved state, checked like a loaded one but within
+/// [`MAX_SAVED_STATE_BYTES`]: JSON (what the app saves), or on the desktop
+/// the RON an older version saved. Its files' texts named by their id
+/// are taken from the store by [`super::model::Settings::resolve_files`].
 ///
 /// # Errors
 /// Too long, or not a state, in one line.
 pub fn saved_state(text: &str) -> Result<State, String> {
-    if text.len() > MAX_STATE_BYTES {
-        return Err(format!("{} bytes, at most {MAX_STATE_BYTES}", text.len()));
-    }
     #[cfg(not(target_arch = "wasm32"))]
-    if !text.trim_start().starts_with('{') {
+    if text.len() <= MAX_SAVED_STATE_BYTES && !text.trim_start().starts_with('{') {
         return ron::from_str(text).map_err(|e| one_line(&e.to_string()));
     }
-    parse_state(text)
+    read_within(text, MAX_SAVED_STATE_BYTES, Keys::Ignore)
 }
 
 /// The setup in a page's URL fragment (`#s=<JSON, URI-encoded>`, what the

@@ -121,6 +121,11 @@ impl ManipulabApp {
                 "velocity": self.state.velocity_camera,
             },
             "ui_scale": self.state.ui_scale.0,
+            "theme": self.state.theme,
+            "files": self.state.settings.files.iter().map(|f| f.name.as_str()).collect::<Vec<_>>(),
+            "link_leaves_out": self.runtime.share.left_out.iter().filter_map(|(k, _)| {
+                self.state.settings.files.get(*k).map(|f| f.name.as_str())
+            }).collect::<Vec<_>>(),
             "reduced_motion": self.reduced_motion(),
             "sweeps_playing": [self.animation.velocity_sweep.playing, self.animation.concepts_sweep.playing],
             "keys_open": self.runtime.presenter.help_open,

@@ -387,14 +387,20 @@ mod entry {
             download(&document, &url, name)
         }
 
-        fn share_state(&self, json: &str) {
+        fn share_state(&self, link: &str, saved: &str) {
             let Some(w) = web_sys::window() else { return };
             // The page's own persistence: the state a reload (or the next
-            // visit) starts from when its link has none.
-            if let Ok(Some(storage)) = w.local_storage() {
-                let _ = storage.set_item(manipulab::app::STORAGE_KEY, json);
+            // visit) starts from when its link has none. Small: it names
+            // the files' texts, which are in localStorage once each
+            // (`LocalStore`).
+            if !saved.is_empty()
+                && let Ok(Some(storage)) = w.local_storage()
+            {
+                let _ = storage.set_item(manipulab::app::STORAGE_KEY, saved);
             }
-            let encoded: String = js_sys::encode_uri_component(json).into();
+            // The link carries the files that fit an address, and names
+            // the others (the app says so and offers them).
+            let encoded: String = js_sys::encode_uri_component(link).into();
             // Keeps the query: a page opened with `?tour=URL#s=…` shows the
             // setup, not the tour (index.html).
             if let Ok(h) = w.history() {
@@ -426,6 +432,10 @@ mod entry {
             true
         }
 
+        fn shares_links(&self) -> bool {
+            true
+        }
+
         fn open_file_picker(&self) {
             // The page's hidden file input (index.html) reads the file and
             // hands it to `load_mechanism`.
@@ -450,6 +460,182 @@ mod entry {
                 log::warn!("manipulab: full screen refused: {e:?}");
             }
         }
+    }
+
+    /// The texts of the saved state's mechanism files in the page's
+    /// localStorage, one item each (`manipulab-text-<id>`), with an index
+    /// of their sizes and last use (`manipulab-texts`), shared by the
+    /// page's tabs. The browser's quota (about 5 million characters in
+    /// Chromium) bounds it besides the store's own bounds.
+    struct LocalStore;
+
+    /// The prefix of a text's item.
+    const TEXT_KEY: &str = "manipulab-text-";
+    /// The index: a line `<id> <characters> <last use in ms>` per text.
+    const INDEX_KEY: &str = "manipulab-texts";
+
+    impl LocalStore {
+        fn storage() -> Option<web_sys::Storage> {
+            web_sys::window()?.local_storage().ok().flatten()
+        }
+
+        /// The index, read within its bounds (a line per text, at most
+        /// four times the store's bound of texts).
+        fn index() -> Vec<manipulab::app::persist::Stored> {
+            let text = Self::storage().and_then(|s| s.get_item(INDEX_KEY).ok().flatten());
+            let text = text.filter(|t| t.len() <= 64 * 1024).unwrap_or_default();
+            text.lines()
+                .filter_map(|l| {
+                    let mut w = l.split(' ');
+                    let id = w.next()?;
+                    let bytes = w.next()?.parse().ok()?;
+                    let used = w.next()?.parse().ok()?;
+                    manipulab::app::persist::is_id(id).then(|| manipulab::app::persist::Stored {
+                        id: id.to_owned(),
+                        bytes,
+                        used,
+                    })
+                })
+                .take(4 * manipulab::app::persist::MAX_STORED)
+                .collect()
+        }
+
+        fn write_index(index: &[manipulab::app::persist::Stored]) {
+            let text: String = index
+                .iter()
+                .map(|s| format!("{} {} {}\n", s.id, s.bytes, s.used))
+                .collect();
+            if let Some(s) = Self::storage() {
+                let _ = s.set_item(INDEX_KEY, &text);
+            }
+        }
+
+        fn now() -> u64 {
+            let ms = js_sys::Date::now();
+            if ms.is_finite() && ms > 0.0 {
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let ms = ms as u64;
+                ms
+            } else {
+                0
+            }
+        }
+    }
+
+    impl manipulab::app::persist::TextStore for LocalStore {
+        fn place(&self) -> String {
+            "this browser's storage".into()
+        }
+
+        fn get(&self, id: &str) -> Result<Option<String>, String> {
+            if !manipulab::app::persist::is_id(id) {
+                return Err("the state names a text by something that is not an id".into());
+            }
+            let storage = Self::storage().ok_or("this page has no localStorage")?;
+            let text = storage
+                .get_item(&format!("{TEXT_KEY}{id}"))
+                .map_err(|_| "localStorage refused to be read".to_owned())?;
+            match text {
+                Some(t) if t.len() > manipulab::described::MAX_FILE => Err(format!(
+                    "its stored text is {} bytes, at most {}",
+                    t.len(),
+                    manipulab::described::MAX_FILE
+                )),
+                t => Ok(t),
+            }
+        }
+
+        fn has(&self, id: &str) -> bool {
+            Self::index().iter().any(|s| s.id == id)
+                && Self::storage()
+                    .and_then(|s| s.get_item(&format!("{TEXT_KEY}{id}")).ok().flatten())
+                    .is_some()
+        }
+
+        fn put(&mut self, id: &str, text: &str) -> Result<(), String> {
+            let storage = Self::storage().ok_or("this page has no localStorage")?;
+            storage
+                .set_item(&format!("{TEXT_KEY}{id}"), text)
+                .map_err(|_| {
+                    "this browser's storage is full (its quota, about 5 million characters in Chromium)"
+                        .to_owned()
+                })?;
+            let mut index = Self::index();
+            index.retain(|s| s.id != id);
+            index.push(manipulab::app::persist::Stored {
+                id: id.to_owned(),
+                bytes: text.len() as u64,
+                used: Self::now(),
+            });
+            Self::write_index(&index);
+            Ok(())
+        }
+
+        fn touch(&mut self, id: &str) {
+            let mut index = Self::index();
+            if let Some(s) = index.iter_mut().find(|s| s.id == id) {
+                s.used = Self::now();
+                Self::write_index(&index);
+            }
+        }
+
+        fn remove(&mut self, id: &str) {
+            if let Some(s) = Self::storage() {
+                let _ = s.remove_item(&format!("{TEXT_KEY}{id}"));
+            }
+            let mut index = Self::index();
+            let n = index.len();
+            index.retain(|s| s.id != id);
+            if index.len() != n {
+                Self::write_index(&index);
+            }
+        }
+
+        fn list(&self) -> Vec<manipulab::app::persist::Stored> {
+            Self::index()
+        }
+    }
+
+    /// The saved state in localStorage, or `None`; one that cannot be read
+    /// is kept under a key of its own (`manipulab-v2.unreadable-<ms>`, the
+    /// newest [`manipulab::app::persist::MAX_ASIDE`]), and the notice says
+    /// where.
+    fn saved_state_text() -> (Option<String>, Option<String>) {
+        let Some(storage) = LocalStore::storage() else {
+            return (None, None);
+        };
+        let key = manipulab::app::STORAGE_KEY;
+        let Some(text) = storage.get_item(key).ok().flatten() else {
+            return (None, None);
+        };
+        let Err(why) = manipulab::app::saved_state(&text) else {
+            return (Some(text), None);
+        };
+        let prefix = format!("{key}.unreadable-");
+        let aside = format!("{prefix}{}", LocalStore::now());
+        let notice = match storage.set_item(&aside, &text) {
+            Ok(()) => {
+                // The newest few, by their time.
+                let n = storage.length().unwrap_or(0);
+                let mut kept: Vec<(u64, String)> = (0..n)
+                    .filter_map(|i| storage.key(i).ok().flatten())
+                    .filter_map(|k| Some((k.strip_prefix(&prefix)?.parse().ok()?, k)))
+                    .collect();
+                while kept.len() > manipulab::app::persist::MAX_ASIDE {
+                    let Some(k) = (0..kept.len()).min_by_key(|&k| kept[k].0) else {
+                        break;
+                    };
+                    let _ = storage.remove_item(&kept.swap_remove(k).1);
+                }
+                format!(
+                    "⚠ the saved state could not be read ({why}); it is kept in this browser's localStorage as {aside}; started from the defaults"
+                )
+            }
+            Err(_) => format!(
+                "⚠ the saved state could not be read ({why}) nor kept aside (the browser's storage is full); started from the defaults"
+            ),
+        };
+        (None, Some(notice))
     }
 
     /// The tour the page's `#tour=N` names (the built-in one), when the
@@ -873,12 +1059,14 @@ mod entry {
     const WEBGL_WORD: &str = "manipulab-webgl";
 
     /// Write the app's state to the page's storage now (a reload starts
-    /// from it).
+    /// from it; its files' texts are in the store already).
     fn save_now() {
         let json = APP.with(|a| {
-            a.borrow()
-                .as_ref()
-                .and_then(|app| app.try_borrow().ok().map(|app| app.state_json()))
+            a.borrow().as_ref().and_then(|app| {
+                app.try_borrow_mut()
+                    .ok()
+                    .map(|mut app| app.saved_state_json())
+            })
         });
         if let (Some(json), Some(w)) = (json, web_sys::window())
             && let Ok(Some(storage)) = w.local_storage()
@@ -918,12 +1106,12 @@ mod entry {
     /// A new app, set up from the page: the saved state, the link's setup
     /// and tour, the workers, and the page's hooks.
     fn new_app(cc: &eframe::CreationContext<'_>) -> manipulab::app::ManipulabApp {
-        // The state this page saved last (localStorage, JSON).
-        let saved = web_sys::window()
-            .and_then(|w| w.local_storage().ok().flatten())
-            .and_then(|s| s.get_item(manipulab::app::STORAGE_KEY).ok().flatten());
-        let mut app = manipulab::app::ManipulabApp::with_saved(
+        // The state this page saved last (localStorage, JSON), its files'
+        // texts beside it in localStorage.
+        let (saved, kept_aside) = saved_state_text();
+        let mut app = manipulab::app::ManipulabApp::with_saved_in(
             saved.as_deref(),
+            Some(Box::new(LocalStore)),
             cc.wgpu_render_state.as_ref(),
         );
         app.set_host(Box::new(WebHost));
@@ -949,6 +1137,9 @@ mod entry {
             Some((Ok(t), step)) => app.start_tour(t, step),
             Some((Err(e), _)) => app.add_notice(&format!("⚠ {e}")),
             None => {}
+        }
+        if let Some(n) = kept_aside {
+            app.add_notice(&n);
         }
         // The step a `?tour=URL#tour=N` link names, read now: the app's
         // links rewrite the fragment before the page has fetched the tour.

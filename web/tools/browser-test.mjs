@@ -854,6 +854,90 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
     await page.close();
   });
 
+  // Big mechanism files (issue #34): two 900 KB files opened in one tab
+  // come back in a new tab and after a reload, with the state; the link
+  // names them (an address does not hold them) and the page offers them;
+  // a drag of z answers as with a small file (timed, not checked).
+  await test("webgl2: two 900 KB files come back in a new tab and after a reload; the link names them; a drag answers as with a small file", async () => {
+    const pad = (file) => {
+      let t = fs.readFileSync(`assets/mechanisms/${file}`, "utf8");
+      for (let n = 0; t.length < 900000; n++) t += `# padding line ${String(n).padStart(6, "0")}: ${"x".repeat(60)}\n`;
+      return t;
+    };
+    const big = [["big-3rps.toml", pad("3rps.toml")], ["big-rpc3.toml", pad("rpc3.toml")]];
+    const setup = encodeURIComponent(JSON.stringify({ theme: "Dark", settings: { rpc3_pose: [0.01, 0.02, 0.45] } }));
+    // One browser context: its tabs share localStorage.
+    const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+    const page = await openPage(context, "big-files", errors);
+    await load(page, `${own.base}/#s=${setup}`);
+    // Timed drags: the 3-RPC, its file as it is, the same file at 900 KB.
+    // As dragZ, timed to the first frame whose pose has moved up the
+    // rail (a pose below the mouse's start may show first).
+    const timedDrag = async () => {
+      const q0 = await query(page);
+      const r = q0.widgets["slider z"];
+      check(r, "no z slider on screen");
+      const y = (r[1] + r[3]) / 2;
+      const t0 = Date.now();
+      await page.mouse.move(r[0] + 20, y);
+      await page.mouse.down();
+      await page.mouse.move(r[0] + 70, y, { steps: 8 });
+      await page.mouse.up();
+      await page.waitForFunction(
+        ([z, m]) => {
+          const q = window.manipulab_query();
+          return q.pose[2] > z && q.readout.m !== undefined && q.readout.m !== m;
+        },
+        [q0.pose[2], q0.readout.m],
+        { timeout: 60000 },
+      );
+      const ms = Date.now() - t0;
+      const q = await query(page);
+      return `${ms} ms (frames ${q.median_frame_ms?.toFixed(1)} ms, of which the app's ${q.median_app_ms?.toFixed(1)} ms)`;
+    };
+    await waitFor(page, () => window.manipulab_query().plots.map === 1, null, 120000);
+    const times = { "3-RPC": await timedDrag() };
+    const open = async (name, text, title) => {
+      await page.setInputFiles("#mechanism-file", { name, mimeType: "text/plain", buffer: Buffer.from(text) });
+      await waitFor(page, (t) => window.manipulab_query()?.mechanism?.startsWith(t), title);
+      await waitFor(page, () => window.manipulab_query().plots.map === 1, null, 120000);
+    };
+    await open("rpc3.toml", fs.readFileSync("assets/mechanisms/rpc3.toml", "utf8"), "3-RPC (file)");
+    times["rpc3.toml (5 KB)"] = await timedDrag();
+    for (const [name, text] of big) await open(name, text, name.includes("rpc3") ? "3-RPC (file)" : "3-RPS");
+    times["big-rpc3.toml (900 KB)"] = await timedDrag();
+    console.log(`        a drag of z answered in ${Object.entries(times).map(([k, v]) => `${v} with ${k}`).join("; ")}`);
+    await waitFor(page, () => location.hash.startsWith("#s=") && decodeURIComponent(location.hash).includes("big-rpc3.toml"), null, 30000);
+    let q = await query(page);
+    const want = (q) => q?.files?.length === 3 && q.theme === "Dark" && q.robot?.File === 2 && q.notice === null;
+    const seen = (q) => `files ${q?.files}, theme ${q?.theme}, robot ${JSON.stringify(q?.robot)}, pose ${q?.pose}, notice ${q?.notice}`;
+    const pose = q.pose;
+    // A new tab of the same browser: the saved state.
+    const tab = await openPage(context, "big-files-tab", errors);
+    await load(tab, `${own.base}/`);
+    await tab.waitForFunction(() => window.manipulab_query()?.mechanism?.startsWith("3-RPC (file)"), null, { timeout: 60000 }).catch(() => {});
+    let t = await query(tab);
+    check(want(t) && t.pose.join() === pose.join(), `a new tab: ${seen(t)}`);
+    await tab.close();
+    // A reload of the tab: its link.
+    await page.reload();
+    await page.waitForFunction(() => (window.manipulab_query?.()?.frames ?? 0) >= 1, null, { timeout: 120000 });
+    await page.waitForFunction(() => window.manipulab_query()?.mechanism?.startsWith("3-RPC (file)"), null, { timeout: 60000 }).catch(() => {});
+    t = await query(page);
+    check(want(t) && t.pose.join() === pose.join(), `a reload: ${seen(t)}`);
+    // The link names both big files, carries the small one, and is
+    // short; so is the saved state.
+    await waitFor(page, () => window.manipulab_query().link_leaves_out?.length === 2, null, 30000);
+    q = await query(page);
+    check(q.link_leaves_out.join() === big.map(([n]) => n).join(), `the link leaves out ${q.link_leaves_out}`);
+    const url = page.url();
+    check(url.length < 70000, `the address is ${url.length} characters`);
+    const stored = await page.evaluate(() => localStorage.getItem("manipulab-v2").length);
+    check(stored < 30000, `the saved state is ${stored} characters`);
+    await page.screenshot({ path: path.join(out, "big-files.png") });
+    await context.close();
+  });
+
   await test("webgl2: F enters and leaves full screen", async () => {
     const page = await openPage(browser, "fullscreen", errors);
     await load(page, `${own.base}/`);

@@ -90,7 +90,8 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let kind = s.kind();
     let actuators = kind.actuators();
     let groups = groups_of(&actuators);
-    if kind.design().value.get("actuation").is_some() {
+    // A file's design carries its whole text: only a built-in's is asked.
+    if s.robot.builtin().is_some() && kind.design().value.get("actuation").is_some() {
         ui.horizontal(|ui| {
             ui.label("Actuation");
             for a in Actuation::ALL {
