@@ -971,7 +971,10 @@ fn the_pu3rpr_gmi_takes_the_polytope_it_is_given() {
         let sum = json(&[&base[..], &["--index", part]].concat());
         let cons = json(&[&base[..], &["--polytope", "consistent", "--index", part]].concat());
         let (s, c) = (sum["gmi"].as_f64().unwrap(), cons["gmi"].as_f64().unwrap());
-        assert!(c > 0.0 && c <= s * (1.0 + 1e-12), "{part}: consistent {c}, sum {s}");
+        assert!(
+            c > 0.0 && c <= s * (1.0 + 1e-12),
+            "{part}: consistent {c}, sum {s}"
+        );
         assert_eq!(cons["polytope"], "consistent");
     }
 }

@@ -9,9 +9,9 @@ pub mod rpc3;
 use crate::error::InputError;
 pub use crate::error::MAX_POSE;
 use crate::mechanism::Builtin;
-pub use crate::mechanism::KinematicsError;
 #[cfg(test)]
 use crate::mechanism::Design;
+pub use crate::mechanism::KinematicsError;
 
 /// The built-in mechanisms, in the order menus list them. A new built-in
 /// is its own file in this folder and one line here.
