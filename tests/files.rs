@@ -852,3 +852,47 @@ mod properties {
         }
     }
 }
+
+/// Item 11 against a closed form: the consistent polytope of a square of
+/// side 0.6 (x, y within ±0.3) and a diamond |x ± y| ≤ 0.5 is the square
+/// with its corners cut, an octagon of area 0.36 − 4·0.005 = 0.34, μmin
+/// 0.3 (the square's sides are nearer than the diamond's, 0.5/√2), μmax
+/// |(0.3, 0.2)|; its angle φ within ±0.25 (2φ within ±0.5), a length 0.5.
+#[test]
+fn the_consistent_polytopes_parts_have_their_closed_form() {
+    let dir = Dir::new("octagon");
+    let mut text = String::from("name = \"Octagon\"\nid = \"octagon\"\nsource = \"a test\"\n");
+    for (t, unit, kind) in [
+        ("x", "m", "axial"),
+        ("y", "m", "axial"),
+        ("phi", "rad", "angular"),
+    ] {
+        text += &format!(
+            "[[task]]\nname = \"{t}\"\nunit = \"{unit}\"\nkind = \"{kind}\"\nrange = [-1, 1]\n"
+        );
+    }
+    text += "[[group]]\nname = \"square\"\nkind = \"prismatic\"\nactuator = [\n  { name = \"a\", coordinate = \"x\", speed = 0.3 },\n  { name = \"b\", coordinate = \"y\", speed = 0.3 },\n  { name = \"c\", coordinate = \"phi\", speed = 0.3 },\n]\n";
+    text += "[[group]]\nname = \"diamond\"\nkind = \"revolute\"\nactuator = [\n  { name = \"d\", coordinate = \"x + y\", speed = 0.5 },\n  { name = \"e\", coordinate = \"x - y\", speed = 0.5 },\n  { name = \"f\", coordinate = \"2*phi\", speed = 0.5 },\n]\n";
+    text += "[[part]]\nname = \"axial\"\nrows = [\"x\", \"y\"]\n[[part]]\nname = \"angular\"\nrows = [\"phi\"]\n";
+    let path = dir.write("octagon.toml", &text);
+    let v = json(&[
+        "index",
+        "--mechanism",
+        &path,
+        "--pose",
+        "0,0,0",
+        "--polytope",
+        "consistent",
+        "--json",
+    ]);
+    let close = |got: &serde_json::Value, want: f64| {
+        let g = got.as_f64().unwrap();
+        assert!((g - want).abs() <= 1e-12 * want, "{g} vs {want}");
+    };
+    close(&v["axial"]["volume"], 0.34);
+    close(&v["axial"]["mu_min"], 0.3);
+    close(&v["axial"]["mu_max"], 0.3_f64.hypot(0.2));
+    close(&v["angular"]["volume"], 0.5);
+    close(&v["angular"]["mu_min"], 0.25);
+    close(&v["volume"], 0.34 * 0.5);
+}
