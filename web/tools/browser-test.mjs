@@ -1199,7 +1199,16 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
     await focusApp(page);
     // Each Shift+Tab waits for the focus to move (a key pressed before the
     // frame that takes the last one would overshoot, and wrap around).
-    for (let i = 0; i < 40 && (await focused())?.name !== "Concepts"; i++) {
+    // The mirror may lag the app's focus by a frame and its 100 ms rebuild
+    // (a loaded machine): "Concepts" counts once it holds for two more
+    // frames and 250 ms.
+    const settled = async () => {
+      const f0 = (await query(page)).frames;
+      const t0 = Date.now();
+      for (let k = 0; k < 100 && ((await query(page)).frames < f0 + 2 || Date.now() - t0 < 250); k++) await sleep(50);
+      return (await focused())?.name;
+    };
+    for (let i = 0; i < 40 && (await settled()) !== "Concepts"; i++) {
       const before = JSON.stringify(await focused());
       await page.keyboard.press("Shift+Tab");
       for (let k = 0; k < 60 && JSON.stringify(await focused()) === before; k++) {
