@@ -1628,3 +1628,133 @@ fn frame_times_with_a_big_file() {
         );
     }
 }
+
+/// The numbers painted beside each plot's frame: (value, text, its rect),
+/// the y axis's (left of the frame, within its height) and the x axis's
+/// (below it, within its width), read from the frame's shapes.
+fn tick_labels(
+    h: &Harness<'_, ManipulabApp>,
+    frame: egui::Rect,
+) -> [Vec<(f64, String, egui::Rect)>; 2] {
+    let mut axes = [Vec::new(), Vec::new()];
+    let mut visit = |shape: &egui::Shape| {
+        let egui::Shape::Text(t) = shape else {
+            return;
+        };
+        let text = t.galley.text().trim().to_owned();
+        let Ok(value) = text.replace('−', "-").parse::<f64>() else {
+            return;
+        };
+        let r = t.visual_bounding_rect();
+        let c = r.center();
+        if r.right() <= frame.left() + 2.0
+            && r.right() > frame.left() - 90.0
+            && c.y >= frame.top() - 2.0
+            && c.y <= frame.bottom() + 2.0
+        {
+            axes[0].push((value, text, r));
+        } else if r.top() >= frame.bottom() - 2.0
+            && r.top() < frame.bottom() + 30.0
+            && c.x >= frame.left() - 2.0
+            && c.x <= frame.right() + 2.0
+        {
+            axes[1].push((value, text, r));
+        }
+    };
+    for clipped in &h.output().shapes {
+        match &clipped.shape {
+            egui::Shape::Vec(v) => v.iter().for_each(&mut visit),
+            s => visit(s),
+        }
+    }
+    axes
+}
+
+/// Issue #35, item 1: on every plot shown, each axis's tick labels are
+/// distinct numbers in the order of their places and where the grid puts
+/// them: a straight line through the first and the last label meets every
+/// other at its value (to a tenth of a step). "0.1" on the 0.05 line, "0"
+/// and "-0" for ±0.5, "0.01" three times each break it.
+fn assert_ticks_match_their_grid(h: &Harness<'_, ManipulabApp>, when: &str) -> usize {
+    let plots: Vec<(String, egui::Rect)> = h
+        .query_all_by_role(Role::Image)
+        .filter_map(|n| {
+            let label = n.accesskit_node().label()?;
+            (label.starts_with("plot of") || label.starts_with("heat map"))
+                .then(|| (label, n.rect()))
+        })
+        .collect();
+    assert!(!plots.is_empty(), "{when}: no plot");
+    let mut checked = 0;
+    for (label, frame) in plots {
+        for (axis, mut ticks) in tick_labels(h, frame).into_iter().enumerate() {
+            let at = |r: &egui::Rect| f64::from(if axis == 0 { r.center().y } else { r.center().x });
+            ticks.sort_by(|a, b| at(&a.2).total_cmp(&at(&b.2)));
+            let texts: Vec<&str> = ticks.iter().map(|t| t.1.as_str()).collect();
+            assert!(
+                !texts.iter().any(|t| t.starts_with('-') && t[1..].chars().all(|c| c == '0' || c == '.')),
+                "{when}, {label}: a negative zero among {texts:?}"
+            );
+            if ticks.len() < 2 {
+                continue;
+            }
+            let (first, last) = (&ticks[0], &ticks[ticks.len() - 1]);
+            let (p0, p1) = (at(&first.2), at(&last.2));
+            assert!(
+                first.0 != last.0 && p1 > p0,
+                "{when}, {label}: the axis's ends read the same: {texts:?}"
+            );
+            let slope = (last.0 - first.0) / (p1 - p0);
+            let step = ticks
+                .windows(2)
+                .map(|w| (w[1].0 - w[0].0).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(step > 0.0, "{when}, {label}: a label repeats: {texts:?}");
+            for t in &ticks {
+                let want = first.0 + slope * (at(&t.2) - p0);
+                assert!(
+                    (t.0 - want).abs() <= 0.1 * step + 1e-12,
+                    "{when}, {label}: \"{}\" stands where the grid has {want:.4}: {texts:?}",
+                    t.1
+                );
+            }
+            checked += 1;
+        }
+    }
+    checked
+}
+
+#[test]
+fn every_plots_tick_labels_match_their_grid() {
+    let mut checked = 0;
+    for size in [egui::vec2(1400.0, 900.0), egui::vec2(1280.0, 720.0)] {
+        let mut h = harness_sized(size);
+        h.run_steps(20);
+        checked += assert_ticks_match_their_grid(&h, "Explore");
+        h.get_by_label("Concepts").click();
+        h.run_steps(3);
+        checked += assert_ticks_match_their_grid(&h, "Concepts");
+        h.get_by_label("Plan trajectory").click();
+        h.run_steps(3);
+        checked += assert_ticks_match_their_grid(&h, "an empty Plan");
+        // The tour's plan steps, their plans run to the end.
+        let tour = manipulab::app::tour::builtin().unwrap();
+        let plans: Vec<usize> = (0..tour.steps.len())
+            .filter(|&k| tour.steps[k].run_plan)
+            .collect();
+        assert!(!plans.is_empty());
+        h.state_mut().start_tour(tour, 0);
+        for k in plans {
+            h.state_mut().tour_go(k);
+            h.run_steps(3);
+            step_until(&mut h, |h| {
+                h.state().planning().run.status == manipulab::app::plan::Status::Done
+            });
+            h.run_steps(3);
+            assert!(!h.state().planning().run.plans.is_empty(), "step {}", k + 1);
+            checked += assert_ticks_match_their_grid(&h, &format!("tour step {}", k + 1));
+        }
+    }
+    eprintln!("{checked} axes checked");
+    assert!(checked >= 20, "only {checked} axes with two labels or more");
+}

@@ -187,6 +187,10 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                 Plot::new("plan-energy")
                     .legend(Legend::default())
                     .custom_x_axes(vec![fill::x_axis("t / s")])
+                    // Two quantities, named by the legend; the ticks as
+                    // every other plot's (egui_plot's own chose decimals by
+                    // the range: "0.1" on the 0.05 line, "-0").
+                    .custom_y_axes(vec![fill::y_axis("")])
                     .allow_scroll(false),
                 |pl| {
                     if let Some(tr) = &path {
