@@ -1688,11 +1688,19 @@ fn assert_ticks_match_their_grid(h: &Harness<'_, ManipulabApp>, when: &str) -> u
     let mut checked = 0;
     for (label, frame) in plots {
         for (axis, mut ticks) in tick_labels(h, frame).into_iter().enumerate() {
-            let at = |r: &egui::Rect| f64::from(if axis == 0 { r.center().y } else { r.center().x });
+            let at = |r: &egui::Rect| {
+                f64::from(if axis == 0 {
+                    r.center().y
+                } else {
+                    r.center().x
+                })
+            };
             ticks.sort_by(|a, b| at(&a.2).total_cmp(&at(&b.2)));
             let texts: Vec<&str> = ticks.iter().map(|t| t.1.as_str()).collect();
             assert!(
-                !texts.iter().any(|t| t.starts_with('-') && t[1..].chars().all(|c| c == '0' || c == '.')),
+                !texts
+                    .iter()
+                    .any(|t| t.starts_with('-') && t[1..].chars().all(|c| c == '0' || c == '.')),
                 "{when}, {label}: a negative zero among {texts:?}"
             );
             if ticks.len() < 2 {
@@ -1757,4 +1765,50 @@ fn every_plots_tick_labels_match_their_grid() {
     }
     eprintln!("{checked} axes checked");
     assert!(checked >= 20, "only {checked} axes with two labels or more");
+}
+
+/// Issue #35, item 5: Plan mode's five plots, with their frames and their
+/// tick labels, inside the window at the common laptop and desktop sizes,
+/// with a finished plan and its meshgrid shown.
+#[test]
+fn the_plan_plots_fit_the_window() {
+    for size in [
+        egui::vec2(1280.0, 720.0),
+        egui::vec2(1366.0, 768.0),
+        egui::vec2(1920.0, 1080.0),
+    ] {
+        let mut h = harness_sized(size);
+        let tour = manipulab::app::tour::builtin().unwrap();
+        let k = (0..tour.steps.len())
+            .rev()
+            .find(|&k| tour.steps[k].run_plan)
+            .unwrap();
+        h.state_mut().start_tour(tour, k);
+        h.run_steps(3);
+        step_until(&mut h, |h| {
+            h.state().planning().run.status == manipulab::app::plan::Status::Done
+        });
+        h.run_steps(3);
+        let plots: Vec<(String, egui::Rect)> = h
+            .query_all_by_role(Role::Image)
+            .filter_map(|n| {
+                let label = n.accesskit_node().label()?;
+                label.starts_with("plot of").then(|| (label, n.rect()))
+            })
+            .collect();
+        assert!(plots.len() >= 5, "{size:?}: {plots:?}");
+        let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, size);
+        for (label, frame) in &plots {
+            assert!(
+                screen.contains_rect(*frame),
+                "{size:?}: {label} at {frame:?} is not inside the window"
+            );
+            for (_, text, r) in tick_labels(&h, *frame).iter().flatten() {
+                assert!(
+                    screen.contains_rect(*r),
+                    "{size:?}: {label}'s tick \"{text}\" at {r:?} is not inside the window"
+                );
+            }
+        }
+    }
 }

@@ -54,17 +54,26 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
     let p = &mut app.planning;
     let grid_texture = &mut app.derived.plan_grid;
     let fills = app.runtime.device.gpu.as_ref().map(|g| &g.fills);
+    // Five cells and the four gaps between them in the width there is (a
+    // fifth of the width less a fixed margin overran it by the gaps).
+    let gap = ui.spacing().item_spacing.x;
     let (w, h) = if stacked {
         (ui.available_width() - 12.0, 200.0)
     } else {
-        ((ui.available_width() - 16.0) / 5.0, ui.available_height())
+        (
+            ((ui.available_width() - 4.0 * gap) / 5.0).floor().max(1.0),
+            ui.available_height(),
+        )
     };
     let cell = |ui: &mut egui::Ui, title: &str, add: &mut dyn FnMut(&mut egui::Ui)| {
         ui.allocate_ui_with_layout(
             egui::vec2(w, h),
             egui::Layout::top_down(egui::Align::LEFT),
             |ui| {
-                ui.label(title);
+                // A long title or the meshgrid's buttons wrap or are cut
+                // at the cell's edge: they do not widen it.
+                ui.set_max_width(w);
+                ui.add(egui::Label::new(title).truncate());
                 add(ui);
             },
         );
@@ -265,14 +274,34 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
         let coords: Vec<usize> = p.run.grids.iter().map(|g| g.coord).collect();
         cell(ui, &title, &mut |ui| {
             if coords.len() > 1 {
-                ui.horizontal(|ui| {
+                ui.horizontal_wrapped(|ui| {
                     for (i, &c) in coords.iter().enumerate() {
                         ui.selectable_value(&mut pick, i, format!("show {}", COORDS[c]));
                     }
                 });
             }
             let grid = p.run.grids.get(shown);
-            fill::show_plot(
+            let summary = grid.map_or_else(
+                || "No meshgrid: it is kept by the R and meshgrid-only runs.".to_owned(),
+                |g| {
+                    let m: Vec<f64> = g.m.iter().flatten().flatten().copied().collect();
+                    let (lo, hi) = m
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+                    let range = if m.is_empty() {
+                        "no reachable node".to_owned()
+                    } else {
+                        format!("m from {} to {} at its {} reachable nodes", num(lo), num(hi), m.len())
+                    };
+                    format!(
+                        "m over {} stages in t and {} levels of {}: {range}; the best path drawn over it.",
+                        g.times.len(),
+                        g.values.len(),
+                        COORDS[g.coord]
+                    )
+                },
+            );
+            let shown = fill::show_plot(
                 ui,
                 fills,
                 Plot::new("plan-grid")
@@ -314,6 +343,7 @@ pub(crate) fn plots(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
                     }
                 },
             );
+            a11y::describe(ui.ctx(), &shown.response, "plot of the meshgrid", &summary);
         });
         p.grid_shown = pick;
     });
