@@ -1277,7 +1277,7 @@ fn the_views_and_plots_are_described_in_words() {
     };
     let v = described(&h, "Velocity space");
     assert!(v.contains("vertices") && v.contains("m = "), "{v}");
-    let r = described(&h, "3-RPC at (x, y, z) = (0, 0, 0.5000)");
+    let r = described(&h, "3-RPC at (x, y, z) = (0.0, 0.0, 0.5)");
     assert!(r.contains("interference"), "{r}");
     let z = described(&h, "plot of m (manipulability) along z");
     assert!(z.contains("points") && z.contains("from"), "{z}");
@@ -1811,4 +1811,59 @@ fn the_plan_plots_fit_the_window() {
             }
         }
     }
+}
+
+/// The focused widget's role, name and value, as a screen reader reads it.
+fn focused_node(h: &Harness<'_, ManipulabApp>) -> Option<(Role, String, String)> {
+    let n = h.query_by(|n| n.is_focused())?;
+    let a = n.accesskit_node();
+    Some((
+        a.role(),
+        a.label().unwrap_or_default(),
+        a.value().unwrap_or_default(),
+    ))
+}
+
+/// Issue #35, item 3: every Tab stop of Explore's controls has a name, a
+/// number field its value with its unit, and no two fields the same name
+/// (the limits were "min" and "max", twice each; UI scale, the pose values
+/// and the limits "textbox ''" while edited).
+#[test]
+fn every_tab_stop_is_named_and_numbers_carry_their_units() {
+    let mut h = harness();
+    h.run_steps(5);
+    let mut stops = Vec::new();
+    for _ in 0..40 {
+        h.key_press(egui::Key::Tab);
+        h.run_steps(2);
+        stops.push(focused_node(&h).expect("a Tab stop has the focus"));
+    }
+    let numeric = |r: Role| matches!(r, Role::Slider | Role::SpinButton | Role::TextInput);
+    for (role, name, value) in &stops {
+        assert!(!name.trim().is_empty(), "an unnamed stop: {stops:#?}");
+        if *role == Role::Slider {
+            assert!(value.ends_with(" m"), "slider {name} reads {value:?}");
+        }
+    }
+    for want in ["x (m)", "y (m)", "z (m)"] {
+        assert!(
+            stops
+                .iter()
+                .any(|(r, n, _)| *r == Role::SpinButton && n == want),
+            "no field {want:?}: {stops:#?}"
+        );
+    }
+    assert!(
+        stops.iter().any(|(_, n, _)| n.ends_with("min (m/s)")),
+        "the prismatic limits' unit: {stops:#?}"
+    );
+    let mut names: Vec<&str> = stops
+        .iter()
+        .filter(|s| numeric(s.0))
+        .map(|s| s.1.as_str())
+        .collect();
+    let n = names.len();
+    names.sort_unstable();
+    names.dedup();
+    assert_eq!(names.len(), n, "two number fields share a name: {stops:#?}");
 }

@@ -224,6 +224,20 @@ pub fn describe(ctx: &egui::Context, resp: &egui::Response, name: &str, summary:
     });
 }
 
+/// Names a widget for assistive technology: `name` (a number field's with
+/// its unit, "x (m)", "prismatic (all) min (m/s)": a field edited by the
+/// keyboard is a text box whose value is its text alone), and `value`
+/// when given (a slider's value with its unit, "0.500 m"). Replaces the
+/// name egui gave it (a prefix such as "min", or the label beside it).
+pub fn name(ctx: &egui::Context, resp: &egui::Response, name: &str, value: Option<&str>) {
+    ctx.accesskit_node_builder(resp.id, |b| {
+        b.set_label(name);
+        if let Some(v) = value {
+            b.set_value(v);
+        }
+    });
+}
+
 /// The app's colours of text, on both themes, at WCAG 2.1 AA: every text
 /// colour at 4.5:1 or more against what it is drawn on ([`text_pairs`]).
 /// egui's own weak text (its text at 60 % alpha) is 2.7:1 on the dark

@@ -139,11 +139,9 @@ impl ManipulabApp {
                 let [a, b, c] = s.pose_ranges().map(|r| r.0);
                 let p = s.pose();
                 format!(
-                    "{} at ({a}, {b}, {c}) = ({}, {}, {})",
+                    "{} at ({a}, {b}, {c}) = {}",
                     s.kind().title(),
-                    num(p[0]),
-                    num(p[1]),
-                    num(p[2])
+                    crate::app::format::coords(&p)
                 )
             }
             View::Velocity => "Velocity space".to_owned(),

@@ -11,22 +11,18 @@ use crate::app::model::Preset;
 fn limit_row(ui: &mut egui::Ui, label: &str, unit: &str, lim: &mut Limit) -> bool {
     let mut changed = false;
     ui.label(crate::app::marked(label));
-    changed |= ui
-        .add(
-            egui::DragValue::new(&mut lim.min)
+    let ctx = ui.ctx().clone();
+    for (end, v) in [("min", &mut lim.min), ("max", &mut lim.max)] {
+        let r = ui.add(
+            egui::DragValue::new(v)
                 .speed(0.01)
                 .max_decimals(4)
-                .prefix("min "),
-        )
-        .changed();
-    changed |= ui
-        .add(
-            egui::DragValue::new(&mut lim.max)
-                .speed(0.01)
-                .max_decimals(4)
-                .prefix("max "),
-        )
-        .changed();
+                .prefix(format!("{end} ")),
+        );
+        // "prismatic (all) min (m/s)", not "min" for every row.
+        crate::app::a11y::name(&ctx, &r, &format!("{label} {end} ({unit})"), None);
+        changed |= r.changed();
+    }
     ui.label(unit);
     ui.end_row();
     changed
@@ -116,13 +112,30 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let ranges = s.pose_ranges();
     let pose = s.pose_mut();
     for (k, (name, unit, (lo, hi))) in ranges.iter().enumerate() {
-        let r = ui.add(
-            egui::Slider::new(&mut pose[k], *lo..=*hi)
-                .text(*name)
-                .suffix(format!(" {unit}"))
-                .max_decimals(4)
-                .clamping(egui::SliderClamping::Never),
-        );
+        // The rail, its number field and the label, as egui's slider lays
+        // them out, each named with its unit (egui's own field is not
+        // reachable to name).
+        let r = ui
+            .horizontal(|ui| {
+                let r = ui.add(
+                    egui::Slider::new(&mut pose[k], *lo..=*hi)
+                        .show_value(false)
+                        .clamping(egui::SliderClamping::Never),
+                );
+                let v = pose[k];
+                let value = format!("{} {unit}", crate::app::format::num(v));
+                crate::app::a11y::name(ui.ctx(), &r, name, Some(&value));
+                let speed = (hi - lo).abs() / f64::from(r.rect.width().max(1.0));
+                let f = ui.add(
+                    egui::DragValue::new(&mut pose[k])
+                        .speed(speed)
+                        .max_decimals(4)
+                        .suffix(format!(" {unit}")),
+                );
+                crate::app::a11y::name(ui.ctx(), &f, &format!("{name} ({unit})"), None);
+                ui.label(*name);
+            })
+            .response;
         app.runtime
             .harness
             .landmarks
@@ -159,7 +172,8 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new("Geometry").show(ui, |ui| {
         let drag = |ui: &mut egui::Ui, label: &str, v: &mut f64, unit: &str| {
             ui.label(label);
-            ui.add(egui::DragValue::new(v).speed(0.005).max_decimals(4));
+            let r = ui.add(egui::DragValue::new(v).speed(0.005).max_decimals(4));
+            crate::app::a11y::name(ui.ctx(), &r, &format!("{label} ({unit})"), None);
             ui.label(unit);
             ui.end_row();
         };
@@ -186,12 +200,13 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         .show(ui, |ui| {
             let drag = |ui: &mut egui::Ui, label: &str, v: &mut f64| {
                 ui.label(label);
-                ui.add(
+                let r = ui.add(
                     egui::DragValue::new(v)
                         .speed(0.001)
                         .range(0.0..=1.0)
                         .max_decimals(4),
                 );
+                crate::app::a11y::name(ui.ctx(), &r, &format!("{label} (m)"), None);
                 ui.label("m");
                 ui.end_row();
             };

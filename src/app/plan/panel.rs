@@ -13,6 +13,7 @@ use crate::robots::pu3rpr::TaskPart;
 
 use super::run::{Planning, Status, method_name};
 use crate::app::format::num;
+use crate::app::format::small;
 
 /// The left panel in planning mode.
 pub(crate) fn controls(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
@@ -365,8 +366,10 @@ pub(crate) fn readouts(app: &mut crate::app::ManipulabApp, ui: &mut egui::Ui) {
         ));
         let e = plan.trajectory.tracking_error;
         ui.weak(format!(
-            "tracking error: z {:.1e} m, α {:.1e} rad, β {:.1e} rad",
-            e[0], e[1], e[2]
+            "tracking error: z {} m, α {} rad, β {} rad",
+            small(e[0]),
+            small(e[1]),
+            small(e[2])
         ));
         if let Some(v) = &plan.variant {
             ui.weak(v);
