@@ -826,6 +826,27 @@ fn the_ui_scale_follows_ctrl_plus_and_persists() {
     s.ui_scale.0 = 1.75;
     let h2 = harness_at(s);
     assert!((h2.ctx.zoom_factor() - 1.75).abs() < 1e-6);
+    // As in the browser, where eframe leaves the keys to the page (issue
+    // #35, item 4): the app takes Ctrl =, Ctrl − and Ctrl 0 itself.
+    let mut hb = harness();
+    hb.ctx.options_mut(|o| o.zoom_with_keyboard = false);
+    for (key, grows) in [
+        (egui::Key::Equals, true),
+        (egui::Key::Minus, false),
+        (egui::Key::Num0, false),
+    ] {
+        let z0 = hb.state().state.ui_scale.0;
+        hb.key_press_modifiers(egui::Modifiers::COMMAND, key);
+        hb.run();
+        hb.run();
+        let z = hb.state().state.ui_scale.0;
+        if key == egui::Key::Num0 {
+            assert_eq!(z, 1.0, "Ctrl 0");
+        } else {
+            assert_eq!(z > z0, grows, "{key:?}: {z0} → {z}");
+            assert_ne!(z, z0, "{key:?}");
+        }
+    }
     let mut bad = State::default();
     bad.ui_scale.0 = f32::NAN;
     let h3 = harness_at(bad);
@@ -1755,9 +1776,7 @@ fn every_plots_tick_labels_match_their_grid() {
         for k in plans {
             h.state_mut().tour_go(k);
             h.run_steps(3);
-            step_until(&mut h, |h| {
-                h.state().planning().run.status == manipulab::app::plan::Status::Done
-            });
+            step_until(&mut h, |h| h.state().planning().run.status == Status::Done);
             h.run_steps(3);
             assert!(!h.state().planning().run.plans.is_empty(), "step {}", k + 1);
             checked += assert_ticks_match_their_grid(&h, &format!("tour step {}", k + 1));
@@ -1785,9 +1804,7 @@ fn the_plan_plots_fit_the_window() {
             .unwrap();
         h.state_mut().start_tour(tour, k);
         h.run_steps(3);
-        step_until(&mut h, |h| {
-            h.state().planning().run.status == manipulab::app::plan::Status::Done
-        });
+        step_until(&mut h, |h| h.state().planning().run.status == Status::Done);
         h.run_steps(3);
         let plots: Vec<(String, egui::Rect)> = h
             .query_all_by_role(Role::Image)
@@ -1866,4 +1883,129 @@ fn every_tab_stop_is_named_and_numbers_carry_their_units() {
     names.sort_unstable();
     names.dedup();
     assert_eq!(names.len(), n, "two number fields share a name: {stops:#?}");
+}
+
+/// Issue #35, item 6: a notice (as a lost GPU's) moves no control from
+/// under the pointer, a drag aimed at the z slider right after it moves z,
+/// and the same line twice is one line.
+#[test]
+fn a_notice_moves_nothing_and_says_a_line_once() {
+    let mut h = harness();
+    h.run_steps(5);
+    let z_slider = |h: &Harness<'_, ManipulabApp>| slider(h, "z").rect();
+    let before = z_slider(&h);
+    let line = "the browser took the GPU away and gave it back: the setup, the tour and the plans are as they were";
+    h.state_mut().add_notice(line);
+    h.run_steps(3);
+    assert!(
+        has_text(&h, "the browser took the GPU away"),
+        "no notice shown"
+    );
+    assert_eq!(z_slider(&h), before, "the notice moved the z slider");
+    h.state_mut().add_notice(line);
+    h.run_steps(2);
+    assert_eq!(h.state().notice(), Some(line), "a line said twice");
+    // A drag along the z slider's rail, where it was drawn before.
+    let (z0, y0) = (
+        h.state().state.settings.pose()[2],
+        h.state().state.settings.pose()[1],
+    );
+    let r = before;
+    let (from, to) = (
+        egui::pos2(r.left() + 0.2 * r.width(), r.center().y),
+        egui::pos2(r.left() + 0.5 * r.width(), r.center().y),
+    );
+    h.hover_at(from);
+    h.run();
+    h.drag_at(from);
+    h.run();
+    h.hover_at(to);
+    h.run();
+    h.drop_at(to);
+    h.run_steps(3);
+    let pose = h.state().state.settings.pose();
+    assert!(pose[2] != z0, "the drag did not move z: {pose:?}");
+    assert_eq!(pose[1], y0, "the drag moved y");
+}
+
+/// A file of one group and no bodies, whose m spans e⁸ over x and y
+/// (`q = exp(4x), exp(4y), z`).
+const NO_BODIES: &str = r#"
+name = "Exponential axes"
+id = "exp-axes"
+source = "a test"
+
+[[task]]
+name = "x"
+unit = "m"
+kind = "axial"
+range = [0, 1]
+
+[[task]]
+name = "y"
+unit = "m"
+kind = "axial"
+range = [0, 1]
+
+[[task]]
+name = "z"
+unit = "m"
+kind = "axial"
+range = [0, 1]
+
+[quantities]
+p = "[exp(4 * x), exp(4 * y), z]"
+
+[[group]]
+name = "axes"
+kind = "prismatic"
+actuator = [
+    { name = "a", coordinate = "p.x", speed = 1 },
+    { name = "b", coordinate = "p.y", speed = 1 },
+    { name = "c", coordinate = "p.z", speed = 1 },
+]
+"#;
+
+/// Issue #35, item 7: a file without bodies says so plainly (not as an
+/// error), its heat map of a span of e⁸ is on a log colour scale, and its
+/// one group's dexterity is ι, as the command line prints it.
+#[test]
+fn a_file_without_bodies_reads_plainly_with_a_log_map_and_its_iota() {
+    let mut h = harness_with_file("exp.toml", NO_BODIES);
+    *h.state_mut().state.settings.pose_mut() = [0.5, 0.5, 0.5];
+    h.state_mut().finish_plot_jobs();
+    h.run_steps(5);
+    assert!(
+        has_text(&h, "this mechanism declares no bodies"),
+        "{:?}",
+        all_text(&h)
+            .into_iter()
+            .filter(|t| t.contains("bodies"))
+            .collect::<Vec<_>>()
+    );
+    assert!(!has_text(&h, "no bodies at this pose"));
+    let map = h
+        .query_all_by_role(Role::Image)
+        .find(|n| {
+            n.accesskit_node()
+                .label()
+                .is_some_and(|l| l.starts_with("heat map"))
+        })
+        .expect("a heat map");
+    let d = map
+        .accesskit_node()
+        .description()
+        .unwrap_or_default()
+        .to_string();
+    assert!(d.contains("(log colour scale)"), "{d}");
+    h.state_mut().state.settings.display.plot_index = manipulab::app::model::PlotIndex::Dexterity;
+    h.state_mut().finish_plot_jobs();
+    h.run_steps(5);
+    assert!(
+        h.query_all_by_role(Role::Image).any(|n| n
+            .accesskit_node()
+            .label()
+            .is_some_and(|l| l.starts_with("heat map of ι (dexterity)"))),
+        "no heat map of ι"
+    );
 }

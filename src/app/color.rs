@@ -140,6 +140,17 @@ pub fn delta_e(a: egui::Color32, b: egui::Color32) -> f64 {
     ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
 }
 
+/// Whether a heat map over `lo … hi` is coloured on a log scale: where
+/// both are positive and `hi` is more than [`LOG_SPAN`] times `lo` (a
+/// five-bar's m over 0.1989 … 1228 was one colour on a linear scale but
+/// for its largest cells).
+pub fn log_scale(lo: f64, hi: f64) -> bool {
+    lo > 0.0 && hi.is_finite() && hi > LOG_SPAN * lo
+}
+
+/// The span beyond which a heat map's colours are logarithmic.
+pub const LOG_SPAN: f64 = 100.0;
+
 /// A heat map of `w × h` cells, `vals[x + y·w]` (unreachable in grey,
 /// interfering in [`INTERFERENCE`]), coloured over the finite range; with that range. Row 0 of the
 /// image is the top, the largest y.
@@ -154,10 +165,13 @@ pub fn heat_image(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
+    let log = log_scale(lo, hi);
+    let (l0, l1) = (lo.ln(), hi.ln());
     let mut img = egui::ColorImage::filled([w, h], egui::Color32::TRANSPARENT);
     for (k, v) in vals.iter().enumerate().take(w * h) {
         let (ix, iy) = (k % w, k / w);
         img.pixels[ix + (h - 1 - iy) * w] = match v {
+            Ok(v) if log => colormap((v.ln() - l0) / (l1 - l0)),
             Ok(v) if hi > lo => colormap((v - lo) / (hi - lo)),
             Ok(_) => colormap(0.5),
             Err(Excluded::Interference) => INTERFERENCE,
@@ -186,6 +200,24 @@ mod tests {
             img.pixels[0], INTERFERENCE,
             "interference has its own colour"
         );
+    }
+
+    /// Issue #35, item 7: a span of 6 000 (0.1989 … 1228) is coloured on
+    /// a log scale, so that the geometric middle is the map's middle
+    /// colour; a span of 10 stays linear.
+    #[test]
+    fn a_wide_span_is_coloured_on_a_log_scale() {
+        let mid = (0.1989_f64 * 1228.0).sqrt();
+        let cells = [Ok(0.1989), Ok(mid), Ok(1228.0)];
+        let (img, lo, hi) = heat_image(3, 1, &cells);
+        assert!(log_scale(lo, hi));
+        assert_eq!(img.pixels[0], colormap(0.0));
+        assert_eq!(img.pixels[1], colormap(0.5));
+        assert_eq!(img.pixels[2], colormap(1.0));
+        let (img, lo, hi) = heat_image(3, 1, &[Ok(1.0), Ok(5.5), Ok(10.0)]);
+        assert!(!log_scale(lo, hi));
+        assert_eq!(img.pixels[1], colormap(0.5));
+        assert!(!log_scale(0.0, 1e9) && !log_scale(-1.0, 1e9));
     }
 
     /// Every pair of colours that must be told apart, at least 15 ΔE

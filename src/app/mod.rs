@@ -129,6 +129,9 @@ pub const STACK_WIDTH: f32 = 800.0;
 /// place when the top bar's *Plots* is on.
 pub const SHORT_HEIGHT: f32 = 520.0;
 
+/// Between two lines of the notice.
+const NOTICE_SEPARATOR: &str = " · ";
+
 /// The two side panels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Side {
@@ -380,9 +383,12 @@ impl ManipulabApp {
 
     /// Add a line to the notice under the top bar (a loaded state's
     /// problems, said once until dismissed).
+    /// A line already in the notice is not added again (a second lost
+    /// GPU, a link followed twice).
     pub fn add_notice(&mut self, line: &str) {
         self.runtime.presenter.notice = Some(match self.runtime.presenter.notice.take() {
-            Some(n) => format!("{n} · {line}"),
+            Some(n) if n.split(NOTICE_SEPARATOR).any(|l| l == line) => n,
+            Some(n) => format!("{n}{NOTICE_SEPARATOR}{line}"),
             None => line.to_owned(),
         });
     }
@@ -725,6 +731,24 @@ impl ManipulabApp {
     /// the state (the top bar, a loaded state) goes to egui; a zoom egui
     /// made (Ctrl +/−, Ctrl 0) goes to the state, so that it persists.
     fn sync_zoom(&mut self, ctx: &egui::Context) {
+        // In the browser eframe leaves Ctrl +/−/0 to the page's own zoom
+        // (`zoom_with_keyboard` off), which scales the page, not the app's
+        // UI scale the key map and the tooltip promise: the app takes them
+        // (the page keeps the browser from zooming as well, index.html).
+        if !ctx.options(|o| o.zoom_with_keyboard) {
+            use egui::gui_zoom::kb_shortcuts as kb;
+            if ctx.input_mut(|i| i.consume_shortcut(&kb::ZOOM_RESET)) {
+                ctx.set_zoom_factor(1.0);
+            }
+            if ctx.input_mut(|i| {
+                i.consume_shortcut(&kb::ZOOM_IN) || i.consume_shortcut(&kb::ZOOM_IN_SECONDARY)
+            }) {
+                egui::gui_zoom::zoom_in(ctx);
+            }
+            if ctx.input_mut(|i| i.consume_shortcut(&kb::ZOOM_OUT)) {
+                egui::gui_zoom::zoom_out(ctx);
+            }
+        }
         let want = self.state.ui_scale.repaired();
         self.state.ui_scale = want;
         let now = ctx.zoom_factor();
@@ -827,19 +851,33 @@ impl ManipulabApp {
                 .frame(side)
                 .show(ui, |ui| self.tour_panel(ui));
         }
+        let below = ui.available_rect_before_wrap();
+        self.runtime.layout.below_top_bar = Some(below.top());
+        // The notice floats over the views, under the bars: a notice that
+        // comes (a lost GPU, a link) moves no control from under the
+        // pointer, as a panel pushing the layout down did.
         if self.runtime.presenter.notice.is_some() {
-            egui::Panel::top("notice").frame(side).show(ui, |ui| {
-                ui.horizontal_wrapped(|ui| {
-                    if let Some(n) = &self.runtime.presenter.notice {
-                        ui.colored_label(ui.visuals().error_fg_color, n);
-                    }
-                    if ui.small_button("Dismiss").clicked() {
-                        self.runtime.presenter.notice = None;
-                    }
+            let width = (below.width() - 24.0).clamp(120.0, 900.0);
+            egui::Area::new(egui::Id::unique("notice"))
+                .order(egui::Order::Foreground)
+                .fixed_pos(egui::pos2(
+                    below.center().x - 0.5 * width,
+                    below.top() + 6.0,
+                ))
+                .show(&ctx, |ui| {
+                    ui.set_width(width);
+                    egui::Frame::popup(&style).show(ui, |ui| {
+                        ui.horizontal_wrapped(|ui| {
+                            if let Some(n) = &self.runtime.presenter.notice {
+                                ui.colored_label(ui.visuals().error_fg_color, n);
+                            }
+                            if ui.small_button("Dismiss").clicked() {
+                                self.runtime.presenter.notice = None;
+                            }
+                        });
+                    });
                 });
-            });
         }
-        self.runtime.layout.below_top_bar = Some(ui.available_rect_before_wrap().top());
         // Stacked plots have panels of their own ids, so that each layout
         // keeps its own size: taller where the plots stack.
         let stack = self.plots_stack();

@@ -204,7 +204,17 @@ impl PlotIndex {
         Self::InvCondition,
     ];
 
-    /// Symbol and name.
+    /// Symbol and name, for a mechanism of `groups` actuator groups: the
+    /// dexterity is ζ of a mixed polytope (eq. 3.5), ι of one zonotope
+    /// (eq. 3.3), as the readouts and the command line say.
+    pub fn label_for(self, groups: usize) -> &'static str {
+        match self {
+            Self::Dexterity if groups <= 1 => "ι (dexterity)",
+            _ => self.label(),
+        }
+    }
+
+    /// Symbol and name (the dexterity as ζ, the mixed polytope's).
     pub fn label(self) -> &'static str {
         match self {
             Self::Volume => "m (manipulability)",

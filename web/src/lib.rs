@@ -656,6 +656,74 @@ mod entry {
         Some((manipulab::app::tour::builtin(), step - 1))
     }
 
+    /// The page's own background and the GPU line's colours follow the
+    /// app's theme (its panels' fill and text), so that a lost canvas,
+    /// hidden until the new one is in, does not flash the dark page
+    /// behind a light app. Set when the colour changes.
+    fn page_background() {
+        thread_local! {
+            static SHOWN: std::cell::Cell<Option<[u8; 4]>> = const { std::cell::Cell::new(None) };
+        }
+        let Some((fill, text)) = CONTEXT.with(|c| {
+            c.borrow().as_ref().map(|ctx| {
+                let v = &ctx.global_style().visuals;
+                (v.panel_fill.to_array(), v.text_color().to_array())
+            })
+        }) else {
+            return;
+        };
+        if SHOWN.with(|s| s.get()) == Some(fill) {
+            return;
+        }
+        let Some(root) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.document_element())
+        else {
+            return;
+        };
+        let css = |c: [u8; 4]| format!("rgb({}, {}, {})", c[0], c[1], c[2]);
+        let style = format!(
+            "--manipulab-bg: {}; --manipulab-fg: {}; background: {}",
+            css(fill),
+            css(text),
+            css(fill)
+        );
+        if root.set_attribute("style", &style).is_ok() {
+            SHOWN.with(|s| s.set(Some(fill)));
+        }
+    }
+
+    /// A fragment that changed while the app runs, followed as a load
+    /// follows it: `#s=…` applies the setup (or says why it cannot), and
+    /// `#tour=N` goes to step N of the tour that runs (the page's own
+    /// `?tour=URL` one, once loaded), else starts the built-in one there.
+    fn follow_fragment(app: &mut manipulab::app::ManipulabApp) {
+        let Some(hash) = web_sys::window().and_then(|w| w.location().hash().ok()) else {
+            return;
+        };
+        if let Some(state) = manipulab::app::state_from_fragment(&hash) {
+            match state {
+                Ok(p) => app.apply_state(p),
+                Err(e) => app.add_notice(&format!(
+                    "⚠ the setup in this link could not be used ({e}); the view is unchanged"
+                )),
+            }
+            return;
+        }
+        let Some(step) = manipulab::app::tour::step_from_fragment(&hash) else {
+            return;
+        };
+        let running = app.tour().map(|(t, _)| t.steps.len());
+        match running {
+            Some(n) => app.tour_go((step - 1).min(n.saturating_sub(1))),
+            None => match tour_from_url() {
+                Some((Ok(t), k)) => app.start_tour(t, k),
+                Some((Err(e), _)) => app.add_notice(&format!("⚠ {e}")),
+                None => {}
+            },
+        }
+    }
+
     /// The setup in the page's URL, if any (`#s=<JSON, URI-encoded>`), or
     /// why it cannot be used.
     fn state_from_url() -> Option<Result<manipulab::app::State, String>> {
@@ -674,6 +742,8 @@ mod entry {
         /// Mechanism files the page read (a file picked or dropped, or
         /// `?mechanism=URL`), or why one could not be read.
         static MECHANISMS: RefCell<Vec<Result<(String, String), String>>> = const { RefCell::new(Vec::new()) };
+        /// The page's fragment changed since the last frame.
+        static HASH_CHANGED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
         /// The app's context, to ask for that frame.
         static CONTEXT: RefCell<Option<eframe::egui::Context>> = const { RefCell::new(None) };
     }
@@ -741,6 +811,16 @@ mod entry {
     #[wasm_bindgen]
     pub fn mechanism_failed(why: String) {
         MECHANISMS.with(|m| m.borrow_mut().push(Err(why)));
+        wake();
+    }
+
+    /// The page's fragment changed (`hashchange`: a step or setup link
+    /// opened in the tab that shows the app, or `location.hash` set by a
+    /// script): the next frame follows it as a load would. The app's own
+    /// rewrites of the fragment (`history.replaceState`) fire no event.
+    #[wasm_bindgen]
+    pub fn hash_changed() {
+        HASH_CHANGED.with(|h| h.set(true));
         wake();
     }
 
@@ -828,7 +908,9 @@ mod entry {
             let Some(update) = output.platform_output.accesskit_update.take() else {
                 return;
             };
+            let t0 = now_ms();
             let json = manipulab::app::a11y::tree_json(&update, ctx.zoom_factor());
+            startup_mark("a11y tree", t0, now_ms());
             let changed = A11Y_TREE.with(|t| {
                 let mut t = t.borrow_mut();
                 let changed = *t != json;
@@ -859,11 +941,42 @@ mod entry {
     /// The app as eframe runs it: a handle on the [`SharedApp`].
     struct Hosted(SharedApp);
 
+    /// Milliseconds since the page's navigation began.
+    fn now_ms() -> f64 {
+        web_sys::window()
+            .and_then(|w| w.performance())
+            .map_or(0.0, |p| p.now())
+    }
+
+    thread_local! {
+        /// What the start cost, for the load-time figures: (what, from, to)
+        /// in ms since navigation, the app's creation and its first frames.
+        static STARTUP: RefCell<Vec<(&'static str, f64, f64)>> = const { RefCell::new(Vec::new()) };
+    }
+
+    /// Note a step of the start, and hand the steps so far to the page
+    /// (`window.manipulab_startup`, JSON), up to the first frames.
+    fn startup_mark(what: &'static str, from: f64, to: f64) {
+        let json = STARTUP.with(|s| {
+            let mut s = s.borrow_mut();
+            if s.len() >= 24 {
+                return None;
+            }
+            s.push((what, from, to));
+            Some(serde_json::to_string(&*s).unwrap_or_default())
+        });
+        if let (Some(json), Some(w)) = (json, web_sys::window()) {
+            let _ = js_sys::Reflect::set(&w, &"manipulab_startup".into(), &json.into());
+        }
+    }
+
     impl eframe::App for Hosted {
         fn ui(&mut self, ui: &mut eframe::egui::Ui, frame: &mut eframe::Frame) {
+            let t0 = now_ms();
             if let Ok(mut app) = self.0.try_borrow_mut() {
                 eframe::App::ui(&mut *app, ui, frame);
             }
+            startup_mark("frame", t0, now_ms());
         }
 
         fn clear_color(&self, visuals: &eframe::egui::Visuals) -> [f32; 4] {
@@ -1164,6 +1277,10 @@ mod entry {
                 }
                 None => {}
             }
+            if HASH_CHANGED.with(std::cell::Cell::take) {
+                follow_fragment(app);
+            }
+            page_background();
             for m in MECHANISMS.with(|m| std::mem::take(&mut *m.borrow_mut())) {
                 match m {
                     // A file that cannot be used is said in the notice line.
@@ -1188,13 +1305,17 @@ mod entry {
     /// Run the app on `canvas`: a new app the first time, the same one
     /// after a lost GPU.
     async fn launch(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+        let t0 = now_ms();
+        startup_mark("launch", t0, t0);
         let runner = eframe::WebRunner::new();
         runner
             .start(
                 canvas.clone(),
                 eframe::WebOptions::default(),
                 Box::new(|cc| {
+                    let t0 = now_ms();
                     manipulab::app::install_fonts(&cc.egui_ctx);
+                    startup_mark("fonts", t0, now_ms());
                     cc.egui_ctx.add_plugin(DomMirror);
                     CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
                     let app = APP.with(|a| a.borrow().clone());
@@ -1209,7 +1330,9 @@ mod entry {
                             app
                         }
                         None => {
+                            let t0 = now_ms();
                             let app = Rc::new(RefCell::new(new_app(cc)));
+                            startup_mark("app created", t0, now_ms());
                             APP.with(|a| *a.borrow_mut() = Some(Rc::clone(&app)));
                             app
                         }

@@ -239,6 +239,7 @@ async function dragZ(page) {
   );
   const q1 = await query(page);
   check(q1.pose[iz] > q0.pose[iz], `z went from ${q0.pose[iz]} to ${q1.pose[iz]}`);
+  check(q1.pose.every((v, k) => k === iz || v === q0.pose[k]), `the drag at z moved ${q0.pose} to ${q1.pose}`);
   return q1;
 }
 
@@ -392,15 +393,40 @@ for (const [mode, { flags, renderer, build }] of Object.entries(modes)) {
       await p.screenshot({ path: path.join(out, `${mode}-gpu-back-${k}.png`) });
     }
     // The restored app takes input: leave the tour, go to Explore, drag z.
-    const waitOr = (what, fn) => p.waitForFunction(fn, null, { timeout: 30000 }).catch(async () => {
+    const waitOr = (what, fn, arg = null) => p.waitForFunction(fn, arg, { timeout: 30000 }).catch(async () => {
       throw new Error(`${what}: ${JSON.stringify(await query(p)).slice(0, 400)}`);
     });
     let q = await query(p);
     await p.mouse.click(...centre(q.widgets["tour leave"]));
     await waitOr("the tour was not left", () => !window.manipulab_query()?.tour);
     q = await query(p);
+    check((q.notice.match(/gave it back/g) ?? []).length === 1, `after two losses the notice says it ${(q.notice.match(/gave it back/g) ?? []).length} times: ${q.notice}`);
     await p.mouse.click(...centre(q.widgets.Explore));
     await waitOr("no z slider in Explore", () => window.manipulab_query()?.widgets?.["slider z"]);
+    // In the light theme a loss shows the app's light background, and a
+    // drag aimed at z right after the GPU is back moves z (the notice
+    // floats: it moves nothing from under the pointer).
+    // The button names the other theme (the system's may be light: then
+    // the first click makes it dark, the second light).
+    for (let i = 0; i < 2 && (await query(p)).theme !== "Light"; i++) {
+      const t = (await query(p)).theme;
+      await p.mouse.click(...centre((await query(p)).widgets.theme));
+      await waitOr(`the theme button left ${t}`, (t) => window.manipulab_query()?.theme !== t, t);
+    }
+    await waitOr("no light theme", () => window.manipulab_query()?.theme === "Light");
+    await sleep(300);
+    await loseGpu(p, mode, false);
+    check(await p.evaluate(() => document.getElementById("manipulab_canvas").style.display === "none"), "the lost canvas is not hidden");
+    const lost = await p.screenshot({ path: path.join(out, `${mode}-gpu-lost-light.png`) });
+    if (mode !== "webgpu") await p.evaluate(() => window.lose_context.restoreContext());
+    const bg = await p.evaluate(async (b64) => {
+      const img = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob());
+      const c = new OffscreenCanvas(img.width, img.height).getContext("2d");
+      c.drawImage(img, 0, 0);
+      return Array.from(c.getImageData(8, img.height - 8, 1, 1).data.slice(0, 3));
+    }, lost.toString("base64"));
+    check(bg.every((v) => v > 180), `the page behind a lost canvas is rgb(${bg}) in the light theme`);
+    await p.waitForFunction(() => window.manipulab_query()?.gpu_restores === 3 && !document.getElementById("gpu-status"), null, { timeout: 60000 });
     await dragZ(p);
     await p.close();
   });
@@ -650,8 +676,12 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
         chosen: window.manipulab_chosen_ms, bundle: window.manipulab_bundle, wasm: new URL(w.name).pathname };
     });
     check(t.bundle === want, `the ${app ? "app" : "bare page"} took the build in ${t.bundle}, want ${want}`);
+    // The app's own account of its start (web/src/lib.rs): when it was
+    // launched, what creating it and its first frames cost.
+    const startup = app ? JSON.parse((await page.evaluate(() => window.manipulab_startup)) ?? "[]") : [];
     await page.close();
     return {
+      startup,
       throttled, first_frame_ms: first, slider_ms: slider, wasm_transfer_bytes: t.bytes, wasm: t.wasm,
       build_chosen_ms: Math.round(t.chosen), wasm_requested_ms: Math.round(t.requested),
       wasm_received_ms: Math.round(t.received), module_started_ms: Math.round(t.started),
@@ -694,6 +724,8 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
   const steps = (x) => `build chosen at ${s_(x.median_build_chosen_ms)}, .wasm requested at ${s_(x.median_wasm_requested_ms)}, (${(x.runs[0].wasm_transfer_bytes / 1e6).toFixed(2)} MB sent) in at ${s_(x.median_wasm_received_ms)}, module started ${s_(x.median_module_started_ms)}, first frame ${s_(x.median_first_frame_ms)}`;
   console.log(`        median of 3 at 20 Mbit/s: ${steps(app)}, slider answered ${s_(summary.median_slider_ms)}`);
   console.log(`        bare eframe page beside it: ${steps(base)}`);
+  const account = (st) => st.slice(0, 8).map(([what, a, b]) => `${what} ${Math.round(a)}–${Math.round(b)}`).join(", ");
+  console.log(`        the app's start, unthrottled (ms since navigation): ${account(app.unthrottled.startup)}`);
   console.log(`        unthrottled: .wasm in at ${s_(app.unthrottled.wasm_received_ms)}, module started ${s_(app.unthrottled.module_started_ms)}, first frame ${s_(app.unthrottled.first_frame_ms)} (bare ${s_(base.unthrottled.first_frame_ms)}), slider ${s_(app.unthrottled.slider_ms)}`);
 }
 
@@ -778,6 +810,53 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
     check(methods === "dp,ga", `plans ${methods}`);
     await page.screenshot({ path: path.join(out, "tour-plan.png") });
     console.log(`        step 8's DP and GA-DP ended in the worker in ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+    await page.close();
+  });
+
+  await test("webgl2 links in an open tab: #tour=4, location.hash and #s=… are followed without a reload; Ctrl = / − / 0 set the UI scale", async () => {
+    const page = await openPage(browser, "hashchange", errors);
+    await load(page, `${own.base}/`);
+    // A mark on the page's window: a reload would lose it.
+    await page.evaluate(() => { window.manipulab_same_page = true; });
+    check((await query(page)).tour === null, "a tour before any link");
+    // A step link typed into the address bar of this tab (a same-document
+    // navigation: hashchange, no reload).
+    await page.goto(`${own.base}/#tour=4`);
+    await stepIs(page, 4);
+    check((await query(page)).tour.step_title.startsWith("Table 3"), "step 4 is Table 3's");
+    await page.evaluate(() => { location.hash = "#tour=7"; });
+    await stepIs(page, 7);
+    // A setup link: Concepts mode, out of the tour's step.
+    await page.evaluate(() => { location.hash = "#s=" + encodeURIComponent(JSON.stringify({ mode: "Concepts" })); });
+    await waitFor(page, () => window.manipulab_query().mode === "Concepts", null, 20000).catch(async () => {
+      throw new Error(`#s= not followed: mode ${(await query(page)).mode}`);
+    });
+    // A broken one is a notice, the view stays.
+    await page.evaluate(() => { location.hash = "#s=%7Bnot%20json"; });
+    await waitFor(page, () => /could not be used/.test(window.manipulab_query().notice ?? ""), null, 20000);
+    check((await query(page)).mode === "Concepts", "a broken link changed the view");
+    check(await page.evaluate(() => window.manipulab_same_page === true), "the page reloaded");
+    // Ctrl = grows the UI scale, Ctrl − shrinks it, Ctrl 0 resets it (the
+    // page's zoom stays: the app takes the keys).
+    await focusApp(page);
+    const scale = async () => (await query(page)).ui_scale;
+    const dpr = await page.evaluate(() => window.devicePixelRatio);
+    await page.keyboard.press("Control+Equal");
+    await waitFor(page, () => window.manipulab_query().ui_scale > 1.0, null, 20000).catch(async () => {
+      throw new Error(`Ctrl = left the UI scale at ${await scale()}`);
+    });
+    const up = await scale();
+    await page.keyboard.press("Control+Minus");
+    await waitFor(page, (z) => window.manipulab_query().ui_scale < z, up, 20000);
+    await page.keyboard.press("Control+Equal");
+    await page.keyboard.press("Control+Equal");
+    await waitFor(page, () => window.manipulab_query().ui_scale > 1.0, null, 20000);
+    await page.keyboard.press("Control+Digit0");
+    await waitFor(page, () => window.manipulab_query().ui_scale === 1.0, null, 20000).catch(async () => {
+      throw new Error(`Ctrl 0 left the UI scale at ${await scale()}`);
+    });
+    check(await page.evaluate(() => window.devicePixelRatio) === dpr, "the page zoomed");
+    console.log(`        #tour=4, location.hash = #tour=7, #s=… followed in the open tab; Ctrl = → ${up.toFixed(2)}, Ctrl 0 → 1`);
     await page.close();
   });
 

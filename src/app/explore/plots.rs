@@ -28,12 +28,24 @@ fn map_image(app: &ManipulabApp, index: PlotIndex) -> Option<(egui::ColorImage, 
 
 pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let index = app.state.settings.display.plot_index;
+    // ζ for a mixed polytope (several groups), ι for one, as the readouts
+    // and the command line name it.
+    let groups = {
+        let actuators = app.derived.shown().kind().actuators();
+        let mut g: Vec<&str> = actuators.iter().map(|a| a.group).collect();
+        g.dedup();
+        g.len()
+    };
     ui.horizontal(|ui| {
         egui::ComboBox::from_label("plotted")
-            .selected_text(index.label())
+            .selected_text(index.label_for(groups))
             .show_ui(ui, |ui| {
                 for i in PlotIndex::ALL {
-                    ui.selectable_value(&mut app.state.settings.display.plot_index, i, i.label());
+                    ui.selectable_value(
+                        &mut app.state.settings.display.plot_index,
+                        i,
+                        i.label_for(groups),
+                    );
                 }
             });
         for (name, job) in [
@@ -86,11 +98,12 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     .collect();
                 ui.label(format!(
                     "{} along {} at {}",
-                    index.label(),
+                    index.label_for(groups),
                     ranges[zi].0,
                     others.join(", ")
                 ));
-                let summary = crate::app::a11y::curve_summary(ranges[zi].0, index.label(), &pts);
+                let summary =
+                    crate::app::a11y::curve_summary(ranges[zi].0, index.label_for(groups), &pts);
                 let shown = fill::show_plot(
                     ui,
                     app.runtime.device.gpu.as_ref().map(|g| &g.fills),
@@ -99,11 +112,11 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                             "{} / {}",
                             ranges[zi].0, ranges[zi].1
                         ))])
-                        .custom_y_axes(vec![fill::y_axis(index.label())])
+                        .custom_y_axes(vec![fill::y_axis(index.label_for(groups))])
                         .allow_scroll(false),
                     |p| {
                         p.line(
-                            Line::new(index.label(), PlotPoints::from(pts))
+                            Line::new(index.label_for(groups), PlotPoints::from(pts))
                                 .color(rgb(palette::MIXED))
                                 .width(2.0),
                         );
@@ -113,7 +126,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 crate::app::a11y::describe(
                     ui.ctx(),
                     &shown.response,
-                    &format!("plot of {} along {}", index.label(), ranges[zi].0),
+                    &format!("plot of {} along {}", index.label_for(groups), ranges[zi].0),
                     &summary,
                 );
             },
@@ -133,12 +146,17 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 let (ax, ay) = (ranges[plane[0]], ranges[plane[1]]);
                 let title = match range {
                     Some((lo, hi)) if lo.is_finite() => format!(
-                        "{} at {} = {}: {} … {}",
-                        index.label(),
+                        "{} at {} = {}: {} … {}{}",
+                        index.label_for(groups),
                         ranges[zi].0,
                         num(s.pose()[zi]),
                         num(lo),
-                        num(hi)
+                        num(hi),
+                        if crate::app::color::log_scale(lo, hi) {
+                            " (log colour scale)"
+                        } else {
+                            ""
+                        }
                     ),
                     _ => "no reachable pose in this slice".to_owned(),
                 };
@@ -169,7 +187,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                             #[allow(clippy::cast_possible_truncation)]
                             let size =
                                 egui::vec2((ax.2.1 - ax.2.0) as f32, (ay.2.1 - ay.2.0) as f32);
-                            p.image(PlotImage::new(index.label(), t.id(), c, size));
+                            p.image(PlotImage::new(index.label_for(groups), t.id(), c, size));
                         }
                         // Interference's second cue, beside its colour: a
                         // cross on each such cell.
@@ -205,7 +223,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 crate::app::a11y::describe(
                     ui.ctx(),
                     &shown.response,
-                    &format!("heat map of {} over {} and {}", index.label(), ax.0, ay.0),
+                    &format!("heat map of {} over {} and {}", index.label_for(groups), ax.0, ay.0),
                     &format!(
                         "{title}. Of {n} poses, {n_int} interfere (marked with a cross) and {n_out} are out of reach."
                     ),

@@ -129,8 +129,11 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             ))
             .on_hover_text("the smallest distance between two bodies that can touch (parry3d)");
         }
+        None if !app.derived.shown().kind().declares_bodies() => {
+            ui.label("this mechanism declares no bodies: nothing to check for interference");
+        }
         None => {
-            ui.label("no bodies (invalid geometry or sizes)");
+            ui.label("no bodies at this pose (invalid geometry or sizes)");
         }
     }
     ui.separator();

@@ -695,6 +695,21 @@ impl<'f> Compiler<'f> {
         }
     }
 
+    /// The vector quantities, in the order of the file (the points a
+    /// file without bodies or `[[draw]]` is drawn by).
+    pub fn vectors(&self) -> Vec<[u32; 3]> {
+        let mut v: Vec<(usize, [u32; 3])> = self
+            .lowered
+            .iter()
+            .filter_map(|(n, val)| match val {
+                Val::V(v) => Some((self.quantities.get(n).map_or(usize::MAX, |p| p.base), *v)),
+                Val::S(_) => None,
+            })
+            .collect();
+        v.sort_unstable();
+        v.into_iter().map(|(_, v)| v).collect()
+    }
+
     /// Lower every quantity (so that an error in one that nothing uses is
     /// still reported).
     ///

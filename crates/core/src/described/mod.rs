@@ -185,6 +185,9 @@ struct DrawItem {
     actuator: Option<usize>,
 }
 
+/// The most points drawn for a file that draws nothing of its own.
+const MAX_POINTS_DRAWN: usize = 64;
+
 #[derive(Clone, Debug)]
 enum DrawC {
     Sphere([u32; 3], f32),
@@ -1158,6 +1161,33 @@ fn build(
         });
     }
 
+    // A file that draws nothing of its own (no body, no `[[draw]]`) is
+    // drawn by its points: a ball at each vector quantity, at most
+    // MAX_POINTS_DRAWN of them, so that its robot view is not empty.
+    if file.body.is_empty() && draws.is_empty() {
+        // A ball of 2 % of the widest axial task range (a 0.4 m range
+        // gives 8 mm), 1 cm where no task is axial.
+        let reach = task
+            .iter()
+            .filter(|t| t.kind == CoordKind::Axial)
+            .map(|t| t.range.1 - t.range.0)
+            .filter(|w| w.is_finite() && *w > 0.0)
+            .fold(0.0_f64, f64::max);
+        #[allow(clippy::cast_possible_truncation)]
+        let radius = if reach > 0.0 {
+            (0.02 * reach).clamp(1e-4, 1e3) as f32
+        } else {
+            0.01
+        };
+        for p in c.vectors().into_iter().take(MAX_POINTS_DRAWN) {
+            draws.push(DrawItem {
+                shape: DrawC::Sphere(p, radius),
+                role: Role::Link,
+                actuator: None,
+            });
+        }
+    }
+
     // Pairs, by name (a name ending in `*` is a prefix).
     let mut pairs: Vec<(u8, u8)> = Vec::new();
     let n_whole = bodies.len();
@@ -1825,6 +1855,9 @@ impl Mechanism for Described {
                 drawn: 0,
             },
         }
+    }
+    fn declares_bodies(&self) -> bool {
+        !self.bodies.is_empty()
     }
     fn drawing(&self, pose: P3, sizes: &BodySizes) -> Drawing {
         let mut d = Drawing::default();

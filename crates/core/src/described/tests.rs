@@ -292,6 +292,40 @@ fn error(text: &str) -> String {
     }
 }
 
+/// Issue #35, item 7: a file without bodies or `[[draw]]` is drawn by its
+/// points, a ball at each vector quantity where it stands at the pose (2 %
+/// of the widest axial range); a file that draws is drawn as it says.
+#[test]
+fn a_file_that_draws_nothing_is_drawn_by_its_points() {
+    use crate::mechanism::Stroke;
+    let m = Described::from_text(SMALL, "m.toml").unwrap();
+    let d = m.drawing([0.2, 0.3, 0.4], &crate::interference::BodySizes::default());
+    assert_eq!(d.strokes.len(), 1, "{:?}", d.strokes);
+    let Stroke::Sphere { center, radius, .. } = &d.strokes[0] else {
+        panic!("{:?}", d.strokes[0]);
+    };
+    // q = k · (x, y, z), k = 1.
+    assert!(
+        center
+            .iter()
+            .zip([0.2, 0.3, 0.4])
+            .all(|(a, b)| (a - b).abs() < 1e-15),
+        "{center:?}"
+    );
+    assert!((radius - 0.02).abs() < 1e-6, "{radius}");
+    let m2 = m.with_params(&[("k", 2.0)]).unwrap();
+    let d2 = m2.drawing([0.2, 0.3, 0.4], &crate::interference::BodySizes::default());
+    assert!(
+        matches!(&d2.strokes[0], Stroke::Sphere { center, .. } if (center[2] - 0.8).abs() < 1e-15)
+    );
+    // One that draws: its own shapes only.
+    let own = format!("{SMALL}\n[[draw]]\nsphere = \"[0, 0, 0]\"\nsize = 0.05\n");
+    let m3 = Described::from_text(&own, "m.toml").unwrap();
+    let d3 = m3.drawing([0.2, 0.3, 0.4], &crate::interference::BodySizes::default());
+    assert_eq!(d3.strokes.len(), 1);
+    assert!(matches!(&d3.strokes[0], Stroke::Sphere { center, .. } if *center == [0.0; 3]));
+}
+
 /// The Cartesian robot's closed form: `J = k I`, so m = (2 · 0.5 / k)³.
 #[test]
 fn a_small_file_has_its_closed_form() {

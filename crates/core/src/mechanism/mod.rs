@@ -378,6 +378,11 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError>;
     /// The bodies at `pose`, as they stand (also out of reach).
     fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene;
+    /// Whether it has bodies at all (a file may declare none: then nothing
+    /// is checked for interference, which is not an error of the pose).
+    fn declares_bodies(&self) -> bool {
+        true
+    }
     /// What the 3D view draws at `pose` (as it stands, also out of
     /// reach: the joints beyond their limits are faults); nothing at a
     /// pose that is not finite.
