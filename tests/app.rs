@@ -2009,3 +2009,96 @@ fn a_file_without_bodies_reads_plainly_with_a_log_map_and_its_iota() {
         "no heat map of ι"
     );
 }
+
+/// Issue #35, item 8: at 200 % every plot's y-axis label stays beside its
+/// frame, below the plot's title (the rotated label of a short plot ran up
+/// into the title).
+#[test]
+fn at_200_percent_the_y_labels_stay_beside_their_plots() {
+    for mode in ["Explore", "Plan trajectory", "Concepts"] {
+        // 1280 × 800 at 200 %: 640 × 400 points.
+        let mut h = harness_sized(egui::vec2(640.0, 400.0));
+        h.run_steps(5);
+        if mode != "Explore" {
+            h.get_by_label(mode).click();
+            h.run_steps(5);
+        }
+        // Short windows show the plots in the views' place, one toggle away.
+        if let Some(n) = h.query_by_label("Plots") {
+            n.click();
+            h.run_steps(5);
+        }
+        let frames: Vec<(String, egui::Rect)> = h
+            .query_all_by_role(Role::Image)
+            .filter_map(|n| {
+                let label = n.accesskit_node().label()?;
+                label.starts_with("plot of").then(|| (label, n.rect()))
+            })
+            .collect();
+        for clipped in &h.output().shapes {
+            let mut check = |shape: &egui::Shape| {
+                let egui::Shape::Text(t) = shape else { return };
+                if t.angle.abs() < 1.0 {
+                    return;
+                }
+                let r = t.visual_bounding_rect();
+                // The frame this label stands beside: left of it, overlapping it.
+                if let Some((label, f)) = frames.iter().find(|(_, f)| {
+                    r.right() <= f.left() + 2.0
+                        && r.right() > f.left() - 80.0
+                        && r.bottom() > f.top()
+                        && r.top() < f.bottom()
+                }) {
+                    assert!(
+                        r.top() >= f.top() && r.bottom() <= f.bottom(),
+                        "{mode}: {label}'s y label \"{}\" at {r:?} runs past its frame {f:?}",
+                        t.galley.text()
+                    );
+                }
+            };
+            match &clipped.shape {
+                egui::Shape::Vec(v) => v.iter().for_each(&mut check),
+                s => check(s),
+            }
+        }
+    }
+}
+
+/// Issue #35, item 8: the editor's error names its line and a button
+/// brings that line into view (an error at the end of a long file, the
+/// view at its top).
+#[test]
+fn the_editor_scrolls_to_its_errors_line() {
+    let (name, text) = manipulab::app::mechanism_file::EXAMPLES[0];
+    let mut long = text.to_owned();
+    for n in 0..300 {
+        long.push_str(&format!("# comment line {n}\n"));
+    }
+    let last = long.matches('\n').count() + 1;
+    let mut h = harness_with_file(name, &long);
+    h.get_by_label("Edit the file").click();
+    h.run();
+    h.get_by_role(Role::MultilineTextInput).focus();
+    h.run();
+    let editor_top = |h: &mut Harness<'_, ManipulabApp>| {
+        let q: serde_json::Value = serde_json::from_str(&h.state_mut().status_json()).unwrap();
+        q["widgets"]["mechanism editor"][1].as_f64().unwrap()
+    };
+    // A typo at the end, where the cursor is.
+    h.get_by_role(Role::MultilineTextInput).type_text("x = [");
+    h.run_steps(2);
+    assert!(
+        has_text(&h, &format!("⚠ {name}:{last}:")),
+        "no error at line {last}"
+    );
+    // The view stays at the text's top (the line typed at is 300 lines
+    // below it).
+    let at_top = editor_top(&mut h);
+    h.get_by_label(&format!("Go to line {last}")).click();
+    h.run_steps(3);
+    let shown = editor_top(&mut h);
+    assert!(
+        shown < at_top - 1000.0,
+        "the text's top went from {at_top} to {shown}: line {last} not brought into view"
+    );
+}

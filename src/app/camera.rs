@@ -146,13 +146,14 @@ impl OrbitCamera {
     }
 
     /// Drag with the secondary button: the target point follows the cursor
-    /// in the view plane. `view_height` is the view's height in points.
-    pub fn pan(&mut self, delta: [f32; 2], view_height: f32) {
-        if !(delta[0].is_finite() && delta[1].is_finite()) || view_height <= 0.0 {
+    /// in the view plane. `view_side` is the view's smaller side in points
+    /// (the one the field of view spans, [`Self::projection`]).
+    pub fn pan(&mut self, delta: [f32; 2], view_side: f32) {
+        if !(delta[0].is_finite() && delta[1].is_finite()) || view_side <= 0.0 {
             return;
         }
         let (right, up) = self.basis();
-        let per_point = 2.0 * self.distance * (0.5 * self.fov_y).tan() / view_height;
+        let per_point = 2.0 * self.distance * (0.5 * self.fov_y).tan() / view_side;
         let t = Vector3::from(self.target) - right * (delta[0] * per_point)
             + up * (delta[1] * per_point);
         self.target = [t.x, t.y, t.z];
@@ -191,7 +192,11 @@ impl OrbitCamera {
         Matrix4::look_at_rh(&eye, &target, &up)
     }
 
-    /// Perspective projection with depth in `[0, 1]`.
+    /// Perspective projection with depth in `[0, 1]`. The field of view
+    /// spans the view's smaller side: vertically in a wide view, across in
+    /// a tall one, so that what fills a wide view still fits a tall one
+    /// (the 3-RPC's right leg was cut off in the robot view 335 points
+    /// wide and 500 high).
     pub fn projection(&self, aspect: f32) -> Matrix4<f32> {
         let aspect = if aspect.is_finite() && aspect > 0.0 {
             aspect
@@ -200,7 +205,7 @@ impl OrbitCamera {
         };
         let near = self.distance * 0.01;
         let far = self.distance * 100.0;
-        let f = 1.0 / (0.5 * self.fov_y).tan();
+        let f = aspect.min(1.0) / (0.5 * self.fov_y).tan();
         let mut m = Matrix4::zeros();
         m[(0, 0)] = f / aspect;
         m[(1, 1)] = f;
@@ -321,6 +326,26 @@ mod tests {
 
     /// The ray through a pixel passes through every world point that
     /// projects to that pixel.
+    /// A sphere framed by [`OrbitCamera::frame`] lies inside a wide view
+    /// and inside a tall one (its outline's extreme points project within
+    /// the view's bounds).
+    #[test]
+    fn a_framed_sphere_fits_wide_and_tall_views() {
+        let mut c = OrbitCamera::new([0.0; 3], 1.0, 0.5, 0.35);
+        c.frame([0.0, 0.0, 0.3], 0.4);
+        for size in [[800.0, 400.0], [335.0, 500.0], [200.0, 900.0]] {
+            let (right, up) = c.basis();
+            for dir in [right, -right, up, -up] {
+                let p = Vector3::new(0.0, 0.0, 0.3) + dir * 0.4;
+                let s = c.project([p.x, p.y, p.z], size).unwrap();
+                assert!(
+                    (0.0..=size[0]).contains(&s[0]) && (0.0..=size[1]).contains(&s[1]),
+                    "{size:?}: {s:?}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn a_ray_inverts_the_projection() {
         let cam = OrbitCamera::new([0.1, -0.2, 0.3], 2.0, 0.7, 0.4);
@@ -444,6 +469,14 @@ mod tests {
         c.pan([30.0, -20.0], 600.0);
         let after = c.project([0.0, 0.0, 0.0], size).unwrap();
         // The world origin moves with the cursor.
+        assert_relative_eq!(after[0] - before[0], 30.0, epsilon = 1e-2);
+        assert_relative_eq!(after[1] - before[1], -20.0, epsilon = 1e-2);
+        // A tall view: its width is the side the field of view spans.
+        let mut c = cam();
+        let size = [300.0, 600.0];
+        let before = c.project([0.0, 0.0, 0.0], size).unwrap();
+        c.pan([30.0, -20.0], 300.0);
+        let after = c.project([0.0, 0.0, 0.0], size).unwrap();
         assert_relative_eq!(after[0] - before[0], 30.0, epsilon = 1e-2);
         assert_relative_eq!(after[1] - before[1], -20.0, epsilon = 1e-2);
     }

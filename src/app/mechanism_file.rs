@@ -43,6 +43,9 @@ pub(crate) struct Editor {
     of: Option<String>,
     /// The draft's error, in one line, and its line in the text.
     error: Option<(String, Option<usize>)>,
+    /// A line to bring into view at the next frame (the error's, asked by
+    /// its "Go to line" button).
+    scroll_to: Option<usize>,
     /// A path typed in the native "Open" field.
     #[cfg(not(target_arch = "wasm32"))]
     path: String,
@@ -252,9 +255,16 @@ pub(crate) fn editor(app: &mut ManipulabApp, ctx: &egui::Context) {
         .show(ctx, |ui| {
             let ed = &mut app.runtime.editor;
             match &ed.error {
-                Some((e, _)) => {
+                Some((e, line)) => {
                     ui.colored_label(ui.visuals().error_fg_color, format!("⚠ {e}"));
-                    ui.label("The views show the file's last text that compiled.");
+                    ui.horizontal_wrapped(|ui| {
+                        ui.label("The views show the file's last text that compiled.");
+                        if let Some(n) = *line
+                            && ui.button(format!("Go to line {n}")).clicked()
+                        {
+                            ed.scroll_to = Some(n);
+                        }
+                    });
                 }
                 None => {
                     ui.label(
@@ -280,15 +290,31 @@ pub(crate) fn editor(app: &mut ManipulabApp, ctx: &egui::Context) {
             };
             let label = ui.label("The file's text (TOML):");
             egui::ScrollArea::vertical().show(ui, |ui| {
-                let r = ui
-                    .add(
-                        egui::TextEdit::multiline(&mut ed.draft)
-                            .code_editor()
-                            .desired_width(f32::INFINITY)
-                            .desired_rows(30)
-                            .layouter(&mut layouter),
-                    )
-                    .labelled_by(label.id);
+                let out = egui::TextEdit::multiline(&mut ed.draft)
+                    .code_editor()
+                    .desired_width(f32::INFINITY)
+                    .desired_rows(30)
+                    .layouter(&mut layouter)
+                    .show(ui);
+                if let Some(n) = ed.scroll_to.take() {
+                    // The first character of line n, where the galley has it.
+                    let at: usize = ed
+                        .draft
+                        .split_inclusive('\n')
+                        .take(n.saturating_sub(1))
+                        .map(|l| l.chars().count())
+                        .sum();
+                    let rect = out
+                        .galley
+                        .pos_from_cursor(egui::text::CCursor::new(at))
+                        .translate(out.galley_pos.to_vec2());
+                    ui.scroll_to_rect(rect, Some(egui::Align::Center));
+                    app.runtime
+                        .harness
+                        .landmarks
+                        .insert("editor line shown".into(), rect);
+                }
+                let r = out.response.response.clone().labelled_by(label.id);
                 app.runtime
                     .harness
                     .landmarks

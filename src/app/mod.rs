@@ -245,6 +245,38 @@ struct Harness {
     frame_hook: Option<FrameHook>,
     landmarks: std::collections::BTreeMap<String, egui::Rect>,
     stable_text: bool,
+    /// What each of the first [`FIRST_FRAMES`] frames spent where (ms,
+    /// by section), for the start's account (`status_json`'s
+    /// `first_frames`).
+    first_frames: Vec<Vec<(&'static str, f64)>>,
+}
+
+/// The frames whose sections are timed.
+const FIRST_FRAMES: usize = 3;
+
+/// The sections of a frame, timed in the first frames.
+struct Sections {
+    on: bool,
+    at: Instant,
+    spent: Vec<(&'static str, f64)>,
+}
+
+impl Sections {
+    fn new(on: bool, at: Instant) -> Self {
+        Self {
+            on,
+            at,
+            spent: Vec::new(),
+        }
+    }
+    /// The time since the last mark goes to `what`.
+    fn mark(&mut self, what: &'static str) {
+        if self.on {
+            let now = Instant::now();
+            self.spent.push((what, (now - self.at).as_secs_f64() * 1e3));
+            self.at = now;
+        }
+    }
 }
 
 /// The presentation's transient state: the tour, the notice line, what was
@@ -805,6 +837,10 @@ impl ManipulabApp {
     pub fn show(&mut self, ui: &mut egui::Ui, rs: Option<&egui_wgpu::RenderState>) {
         let start = Instant::now();
         self.runtime.harness.stats.start(start);
+        let mut sections = Sections::new(
+            self.runtime.harness.first_frames.len() < FIRST_FRAMES,
+            start,
+        );
         let ctx = ui.ctx().clone();
         self.runtime.layout.screen_width = ctx.content_rect().width();
         self.runtime.layout.screen_height = ctx.content_rect().height();
@@ -835,7 +871,9 @@ impl ManipulabApp {
         self.enter_tour_step(&ctx);
         self.animate(&ctx, dt);
         self.take_screenshot(&ctx);
+        sections.mark("input");
         self.refresh();
+        sections.mark("evaluation");
 
         let style = ui.style().clone();
         if self.runtime.layout.paint_background {
@@ -846,6 +884,7 @@ impl ManipulabApp {
         egui::Panel::top("top")
             .frame(side)
             .show(ui, |ui| top_bar::top_bar(self, ui));
+        sections.mark("top bar");
         if self.runtime.presenter.tour.is_some() {
             egui::Panel::top("tour")
                 .frame(side)
@@ -915,6 +954,7 @@ impl ManipulabApp {
                 self.refresh();
             }
         }
+        sections.mark("side panels");
         // The index plots are hidden while planning: their jobs wait.
         let working = self.state.mode == Mode::Explore
             && self.derived.jobs_mut().advance(Duration::from_millis(3));
@@ -928,6 +968,7 @@ impl ManipulabApp {
                 .default_size(if stack { stacked_height } else { 260.0 })
                 .show(ui, |ui| explore::plots(self, ui));
         }
+        sections.mark("plots");
         egui::CentralPanel::default()
             .frame(unfilled(egui::Frame::central_panel(&style)))
             .show(ui, |ui| {
@@ -962,6 +1003,7 @@ impl ManipulabApp {
                     });
                 }
             });
+        sections.mark("views");
         if narrow {
             self.drawers(&ctx);
         }
@@ -982,6 +1024,10 @@ impl ManipulabApp {
             .stats
             .push(start.elapsed().as_secs_f64() * 1e3, submit);
         a11y::focus_ring(&ctx);
+        sections.mark("windows");
+        if sections.on {
+            self.runtime.harness.first_frames.push(sections.spent);
+        }
         self.exit_when_measured(&ctx);
         if let Some(mut hook) = self.runtime.harness.frame_hook.take() {
             hook(self);

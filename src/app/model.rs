@@ -214,6 +214,18 @@ impl PlotIndex {
         }
     }
 
+    /// The symbol alone (an axis's label, where the title names it).
+    pub fn symbol_for(self, groups: usize) -> &'static str {
+        match self {
+            Self::Volume => "m",
+            Self::Dexterity if groups <= 1 => "ι",
+            Self::Dexterity => "ζ",
+            Self::MuMin => "μmin",
+            Self::Yoshikawa => "w",
+            Self::InvCondition => "κ⁻¹",
+        }
+    }
+
     /// Symbol and name (the dexterity as ζ, the mixed polytope's).
     pub fn label(self) -> &'static str {
         match self {

@@ -143,6 +143,7 @@ impl ManipulabApp {
                 .map(|(k, r)| (k.clone(), serde_json::json!([r.min.x, r.min.y, r.max.x, r.max.y])))
                 .collect::<serde_json::Map<_, _>>(),
             "frames": stats.frames(),
+            "first_frames": self.runtime.harness.first_frames,
             "renders": {"robot": robot_renders, "velocity": velocity_renders},
             "median_frame_ms": stats.median_ms(),
             "median_app_ms": stats.median_app_ms(),

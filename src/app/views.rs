@@ -53,7 +53,7 @@ impl ManipulabApp {
             cam.zoom_by(t.zoom_delta);
             cam.pan(
                 [t.translation_delta.x, t.translation_delta.y],
-                rect.height(),
+                rect.size().min_elem(),
             );
         } else if resp.dragged_by(egui::PointerButton::Primary) {
             let d = resp.drag_delta();
@@ -61,7 +61,7 @@ impl ManipulabApp {
         }
         if resp.dragged_by(egui::PointerButton::Secondary) {
             let d = resp.drag_delta();
-            cam.pan([d.x, d.y], rect.height());
+            cam.pan([d.x, d.y], rect.size().min_elem());
         }
         if resp.double_clicked() {
             cam.reset();
@@ -79,7 +79,7 @@ impl ManipulabApp {
                     },
                 );
             });
-            keys_move(ui, cam, rect.height());
+            keys_move(ui, cam, rect.size().min_elem());
         }
         if resp.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
@@ -414,7 +414,7 @@ impl ManipulabApp {
 
 /// The keys of a focused 3D view: arrows turn it (Shift: pan), + and −
 /// or PageUp and PageDown zoom, Home resets the camera.
-fn keys_move(ui: &egui::Ui, cam: &mut OrbitCamera, height: f32) {
+fn keys_move(ui: &egui::Ui, cam: &mut OrbitCamera, side: f32) {
     use egui::Key;
     const STEP: f32 = 12.0;
     ui.input(|i| {
@@ -432,7 +432,7 @@ fn keys_move(ui: &egui::Ui, cam: &mut OrbitCamera, height: f32) {
         }
         if d != [0.0, 0.0] {
             if shift {
-                cam.pan(d, height);
+                cam.pan(d, side);
             } else {
                 cam.rotate(d);
             }

@@ -679,9 +679,11 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
     // The app's own account of its start (web/src/lib.rs): when it was
     // launched, what creating it and its first frames cost.
     const startup = app ? JSON.parse((await page.evaluate(() => window.manipulab_startup)) ?? "[]") : [];
+    const firstFrames = app ? (await query(page)).first_frames : [];
     await page.close();
     return {
       startup,
+      first_frames: firstFrames,
       throttled, first_frame_ms: first, slider_ms: slider, wasm_transfer_bytes: t.bytes, wasm: t.wasm,
       build_chosen_ms: Math.round(t.chosen), wasm_requested_ms: Math.round(t.requested),
       wasm_received_ms: Math.round(t.received), module_started_ms: Math.round(t.started),
@@ -726,6 +728,8 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
   console.log(`        bare eframe page beside it: ${steps(base)}`);
   const account = (st) => st.slice(0, 8).map(([what, a, b]) => `${what} ${Math.round(a)}–${Math.round(b)}`).join(", ");
   console.log(`        the app's start, unthrottled (ms since navigation): ${account(app.unthrottled.startup)}`);
+  const sections = (f) => f.map(([what, ms]) => `${what} ${ms.toFixed(1)}`).join(", ");
+  console.log(`        its first frames by section (ms): ${(app.unthrottled.first_frames ?? []).map((f, k) => `${k + 1}: ${sections(f)}`).join(" | ")}`);
   console.log(`        unthrottled: .wasm in at ${s_(app.unthrottled.wasm_received_ms)}, module started ${s_(app.unthrottled.module_started_ms)}, first frame ${s_(app.unthrottled.first_frame_ms)} (bare ${s_(base.unthrottled.first_frame_ms)}), slider ${s_(app.unthrottled.slider_ms)}`);
 }
 

@@ -112,7 +112,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                             "{} / {}",
                             ranges[zi].0, ranges[zi].1
                         ))])
-                        .custom_y_axes(vec![fill::y_axis(index.label_for(groups))])
+                        .custom_y_axes(vec![fill::y_axis(index.symbol_for(groups))])
                         .allow_scroll(false),
                     |p| {
                         p.line(
