@@ -890,13 +890,22 @@ mod entry {
             let since = A11Y_AT
                 .with(std::cell::Cell::get)
                 .map(|t| now.duration_since(t));
-            let due = since.is_none_or(|d| d >= MIRROR_EVERY) || !input.events.is_empty();
+            // The first frame goes without (its widgets' nodes cost it
+            // time the page's first paint waits for): the tree comes with
+            // the frame MIRROR_EVERY later.
+            let Some(since) = since else {
+                A11Y_AT.with(|t| t.set(Some(now)));
+                ctx.disable_accesskit();
+                ctx.request_repaint_after(MIRROR_EVERY);
+                return;
+            };
+            let due = since >= MIRROR_EVERY || !input.events.is_empty();
             if due {
                 ctx.enable_accesskit();
                 A11Y_AT.with(|t| t.set(Some(now)));
             } else {
                 ctx.disable_accesskit();
-                ctx.request_repaint_after(MIRROR_EVERY.saturating_sub(since.unwrap_or_default()));
+                ctx.request_repaint_after(MIRROR_EVERY.saturating_sub(since));
             }
         }
 
