@@ -1149,3 +1149,63 @@ fn bad_mechanism_files_are_one_line() {
     ]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Issue #36, item 3: the units are the mechanism's. A wrist of three
+/// angles prints rad/s and (rad/s)^3 (it printed m/s and (m/s)^3), a file
+/// of mixed units without parts prints its volume's unit and no speed
+/// unit, and an atlas names each varied parameter's unit (it said m for a
+/// speed).
+#[test]
+fn units_come_from_the_mechanism() {
+    let dir = std::env::temp_dir().join(format!("manipulab-cli-units-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let wrist = dir.join("wrist.toml");
+    let mut text = String::from("name = \"Wrist\"\nid = \"wrist\"\nsource = \"a test\"\n");
+    for t in ["a", "b", "c"] {
+        text.push_str(&format!(
+            "\n[[task]]\nname = \"{t}\"\nunit = \"rad\"\nkind = \"angular\"\nrange = [-1, 1]\n"
+        ));
+    }
+    text.push_str(
+        "\n[[group]]\nname = \"motors\"\nkind = \"revolute\"\nactuator = [\n  { name = \"m1\", coordinate = \"a\", speed = 1 },\n  { name = \"m2\", coordinate = \"b\", speed = 1 },\n  { name = \"m3\", coordinate = \"c\", speed = 1 },\n]\n",
+    );
+    std::fs::write(&wrist, &text).unwrap();
+    let w = wrist.to_str().unwrap();
+    let out = run(&["index", "--mechanism", w, "--pose", "0.1,0.2,0.3"]);
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(table.contains("8.000000  (rad/s)^3"), "{table}");
+    assert!(table.contains("1.000000  rad/s    distance"), "{table}");
+    assert!(!table.contains("m/s"), "{table}");
+    let j = json(&["index", "--mechanism", w, "--pose", "0.1,0.2,0.3", "--json"]);
+    assert_eq!(j["units"]["mu"], "rad/s");
+    assert_eq!(j["units"]["volume"], "(rad/s)^3");
+    // pu3rpr.toml has no parts: its volume's unit, and μ's none.
+    let out = run(&[
+        "index",
+        "--mechanism",
+        "assets/mechanisms/pu3rpr.toml",
+        "--pose",
+        "0.5,0,0",
+    ]);
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains("16.624105  m·rad^2/s^3"), "{table}");
+    assert!(table.contains("mixed    distance"), "{table}");
+    let a = json(&[
+        "atlas",
+        "--robot",
+        "pu3rpr",
+        "--vary",
+        "base_radius=0.4:0.5:2",
+        "--vary",
+        "cable_speed=0.4:0.6:2",
+        "--grid",
+        "3,3,3",
+        "--json",
+    ]);
+    assert_eq!(a["units"]["values"], serde_json::json!(["m", "m/s"]));
+}

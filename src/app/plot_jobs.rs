@@ -188,23 +188,59 @@ mod tests {
         assert!(j.along_z.as_ref().unwrap().is_done());
     }
 
+    /// The plot's samples against the core's own per-pose path, the one
+    /// `gmi` takes (`Measure` and `Mechanism::volume`, the bodies checked
+    /// by the mechanism's scene): the same m to 1e-12 where both measure,
+    /// and the same exclusions, for both built-ins.
     #[test]
-    fn along_z_agrees_with_direct_evaluation() {
-        let s = Settings::default();
-        let mut j = PlotJobs::default();
-        j.sync(&s);
-        j.finish();
-        let job = j.along_z.unwrap();
-        assert_eq!(job.cells.len(), Z_SAMPLES);
-        for (p, c) in job.poses().iter().zip(&job.cells) {
-            let mut t = s.clone();
-            t.rpc3_pose = *p;
-            assert_eq!(t.indices().ok(), c.as_ref().ok().cloned());
-            assert_eq!(t.sample(), *c);
+    fn along_z_agrees_with_the_cores_measure() {
+        use crate::indices::PolytopeKind;
+        use crate::mechanism::Measure;
+        for robot in [RobotKind::Rpc3, RobotKind::Pu3rpr] {
+            let s = Settings {
+                robot,
+                ..Settings::default()
+            };
+            let mut j = PlotJobs::default();
+            j.sync(&s);
+            j.finish();
+            let job = j.along_z.unwrap();
+            assert_eq!(job.cells.len(), Z_SAMPLES);
+            let m = s.mechanism().unwrap();
+            let limits = s.limits();
+            let measure = Measure::new(&*m, &limits, PolytopeKind::Sum, None).unwrap();
+            let (mut measured, mut out) = (0, 0);
+            for (p, c) in job.poses().iter().zip(&job.cells) {
+                let interferes = m
+                    .bodies(*p, &s.bodies)
+                    .interference(s.bodies.margin)
+                    .is_some();
+                match (m.volume(*p, &measure), c) {
+                    (Ok(v), Ok(i)) => {
+                        assert!(!interferes, "{robot:?} at {p:?}: interference plotted");
+                        let got = i.summary.volume;
+                        assert!(
+                            (v - got).abs() <= 1e-12 * v.abs().max(1e-300),
+                            "{robot:?} at {p:?}: {v} against {got}"
+                        );
+                        measured += 1;
+                    }
+                    (Err(_), Err(Excluded::Unreachable)) => out += 1,
+                    (Ok(_), Err(Excluded::Interference)) => {
+                        assert!(
+                            interferes,
+                            "{robot:?} at {p:?}: excluded without interference"
+                        );
+                    }
+                    (v, c) => panic!("{robot:?} at {p:?}: the core says {v:?}, the plot {c:?}"),
+                }
+            }
+            assert!(measured > 0, "{robot:?}: nothing measured");
+            // The 3-RPC's slider range reaches past its legs.
+            if robot == RobotKind::Rpc3 {
+                assert!(out > 0, "the 3-RPC: nothing out of reach");
+            }
         }
-        // The slider range reaches past the legs: some samples are out of reach.
-        assert!(job.cells.iter().any(Result::is_err));
-        assert!(job.cells.iter().any(Result::is_ok));
     }
 
     #[test]

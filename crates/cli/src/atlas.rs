@@ -129,7 +129,9 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
             "best": atlas.best,
             "poses": atlas.poses,
             "wall_ms": wall_ms,
-            "units": {"values": "m", "gmi": gmi_unit},
+            // The two varied parameters' units, in the order of `vary`
+            // (an angle's is rad, a speed's m/s: not always m).
+            "units": {"values": [base.param_label(n0).1, base.param_label(n1).1], "gmi": gmi_unit},
         });
         return Ok(format!("{v:#}\n"));
     }

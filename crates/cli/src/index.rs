@@ -93,8 +93,22 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
         v["pose"] = json!(pose);
         v["polytope"] = json!(c.polytope.to_string());
         v["limits"] = limits_json(&limits);
-        let (task, volume) = (m.task()[0].unit, super::gmi::m_unit(&*m));
-        v["units"] = json!({"task": format!("{task}/s"), "volume": volume, "yoshikawa": volume, "mu": format!("{task}/s")});
+        let volume = super::gmi::m_unit(&*m);
+        // One speed unit where the task's coordinates share one, else each
+        // coordinate's (and μ's is null: mixed).
+        let task = speed_unit(&*m).map_or_else(
+            || {
+                json!(
+                    m.task()
+                        .iter()
+                        .map(|t| format!("{}/s", t.unit))
+                        .collect::<Vec<_>>()
+                )
+            },
+            |u| json!(u),
+        );
+        let mu = speed_unit(&*m);
+        v["units"] = json!({"task": task, "volume": volume, "yoshikawa": volume, "mu": mu});
         add_indices_json(&mut v, &i);
         add_clearance_json(&mut v, &bodies, clearance.as_ref());
         return Ok(format!("{v:#}\n"));
@@ -145,14 +159,21 @@ fn index_table(c: &Common, m: &dyn Mechanism, pose: [f64; 3], i: &Indices) -> St
     } else {
         "ι"
     };
+    // The units are the mechanism's: its volume's, and its task's speed
+    // where its coordinates share one unit (rad/s for a wrist of three
+    // angles), else none (mixed, as a file without parts may be).
+    let volume = super::gmi::m_unit(m);
+    let speed = speed_unit(m);
+    let mu = speed.as_deref().unwrap_or("mixed");
     let mut o = String::new();
     let variant = m.variant().map_or(String::new(), |v| format!("{v}, "));
     let _ = writeln!(o, "{}, {variant}{}, {poly}", m.title(), m.pose_text(pose));
     let _ = writeln!(o, "  conventional (limit-scaled Jacobian)");
     let _ = writeln!(
         o,
-        "    w     {:>12}  (m/s)^3  Yoshikawa, eq. 2.1",
-        fixed(i.yoshikawa, 6)
+        "    w     {:>12}  {}Yoshikawa, eq. 2.1",
+        fixed(i.yoshikawa, 6),
+        format!("{} ", pad(volume, 8))
     );
     let _ = writeln!(
         o,
@@ -162,18 +183,21 @@ fn index_table(c: &Common, m: &dyn Mechanism, pose: [f64; 3], i: &Indices) -> St
     let _ = writeln!(o, "  new (∞-norm polytope)");
     let _ = writeln!(
         o,
-        "    m     {:>12}  (m/s)^3  volume, eq. 3.5",
-        fixed(s.volume, 6)
+        "    m     {:>12}  {}volume, eq. 3.5",
+        fixed(s.volume, 6),
+        format!("{} ", pad(volume, 8))
     );
     let _ = writeln!(
         o,
-        "    μmin  {:>12}  m/s      distance to the boundary, eq. 3.1",
-        fixed(s.mu_min, 6)
+        "    μmin  {:>12}  {}distance to the boundary, eq. 3.1",
+        fixed(s.mu_min, 6),
+        format!("{} ", pad(mu, 8))
     );
     let _ = writeln!(
         o,
-        "    μmax  {:>12}  m/s      farthest vertex, eq. 3.2",
-        fixed(s.mu_max, 6)
+        "    μmax  {:>12}  {}farthest vertex, eq. 3.2",
+        fixed(s.mu_max, 6),
+        format!("{} ", pad(mu, 8))
     );
     let _ = writeln!(
         o,
@@ -193,7 +217,7 @@ fn index_table(c: &Common, m: &dyn Mechanism, pose: [f64; 3], i: &Indices) -> St
     );
     let _ = writeln!(o, "  per group (own zonotope)");
     for g in &i.group_volumes {
-        let _ = writeln!(o, "    {:<10}{:>12}  (m/s)^3", g.name, fixed(g.volume, 6));
+        let _ = writeln!(o, "    {:<10}{:>12}  {volume}", g.name, fixed(g.volume, 6));
     }
     o
 }
@@ -293,6 +317,14 @@ fn mixed_units(
     }
     o.push_str(&clearance_line(bodies, clearance));
     o
+}
+
+/// The task's speed unit (`m/s`, `rad/s`) where its coordinates share a
+/// unit, else `None`.
+fn speed_unit(m: &dyn Mechanism) -> Option<String> {
+    let task = m.task();
+    let u = task[0].unit;
+    task.iter().all(|t| t.unit == u).then(|| format!("{u}/s"))
 }
 
 /// A unit with its powers as superscripts (`rad^2/s^2` → `rad²/s²`).
