@@ -653,6 +653,17 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
         offline: false, latency: 40, downloadThroughput: 20e6 / 8, uploadThroughput: 20e6 / 8,
       });
     }
+    // When the page itself first sees a frame (ms since navigation),
+    // polled every 2 ms from before the page's own script.
+    await page.addInitScript(() => {
+      const t = setInterval(() => {
+        const q = window.manipulab_query?.();
+        if (q && q.frames >= 1) {
+          window.manipulab_first_seen = [performance.now(), q.frames];
+          clearInterval(t);
+        }
+      }, 2);
+    });
     const t0 = Date.now();
     await page.goto(`${server.base}/`);
     await waitFor(page, () => (window.manipulab_query?.()?.frames ?? 0) >= 1, null, 120000);
@@ -680,10 +691,12 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
     // launched, what creating it and its first frames cost.
     const startup = app ? JSON.parse((await page.evaluate(() => window.manipulab_startup)) ?? "[]") : [];
     const firstFrames = app ? (await query(page)).first_frames : [];
+    const firstSeen = await page.evaluate(() => window.manipulab_first_seen ?? null);
     await page.close();
     return {
       startup,
       first_frames: firstFrames,
+      first_seen: firstSeen,
       throttled, first_frame_ms: first, slider_ms: slider, wasm_transfer_bytes: t.bytes, wasm: t.wasm,
       build_chosen_ms: Math.round(t.chosen), wasm_requested_ms: Math.round(t.requested),
       wasm_received_ms: Math.round(t.received), module_started_ms: Math.round(t.started),
@@ -730,6 +743,7 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
   console.log(`        the app's start, unthrottled (ms since navigation): ${account(app.unthrottled.startup)}`);
   const sections = (f) => f.map(([what, ms]) => `${what} ${ms.toFixed(1)}`).join(", ");
   console.log(`        its first frames by section (ms): ${(app.unthrottled.first_frames ?? []).map((f, k) => `${k + 1}: ${sections(f)}`).join(" | ")}`);
+  console.log(`        first frame seen by the page itself (ms since navigation, frames): app ${JSON.stringify(app.runs.map((r) => r.first_seen))}, bare ${JSON.stringify(base.runs.map((r) => r.first_seen))}`);
   console.log(`        unthrottled: .wasm in at ${s_(app.unthrottled.wasm_received_ms)}, module started ${s_(app.unthrottled.module_started_ms)}, first frame ${s_(app.unthrottled.first_frame_ms)} (bare ${s_(base.unthrottled.first_frame_ms)}), slider ${s_(app.unthrottled.slider_ms)}`);
 }
 
