@@ -2102,3 +2102,38 @@ fn the_editor_scrolls_to_its_errors_line() {
         "the text's top went from {at_top} to {shown}: line {last} not brought into view"
     );
 }
+
+/// Issue #36: 10 000 different task ranges typed into the editor keep
+/// nothing for the program's life (a range was kept in each distinct
+/// mechanism's names, found again by a linear scan).
+#[test]
+fn ten_thousand_ranges_typed_keep_memory_flat() {
+    let (name, text) = manipulab::app::mechanism_file::EXAMPLES[0];
+    let mut h = harness_with_file(name, text);
+    let anchor = "range = [";
+    let at = text.find(anchor).expect("a task range") + anchor.len();
+    let with_range = |k: usize| {
+        let end = text[at..].find(']').unwrap() + at;
+        format!("{}-0.3{k:05}, 0.3]{}", &text[..at], &text[end + 1..])
+    };
+    h.state_mut()
+        .state
+        .settings
+        .edit_file(&with_range(0))
+        .unwrap();
+    let before = manipulab::described::names_kept();
+    for k in 1..10_000 {
+        h.state_mut()
+            .state
+            .settings
+            .edit_file(&with_range(k))
+            .unwrap();
+    }
+    let after = manipulab::described::names_kept();
+    assert_eq!(
+        before, after,
+        "kept names and lists grew over 10 000 ranges"
+    );
+    let range = h.state().state.settings.kind().task()[0].range;
+    assert!((range.0 + 0.309_999).abs() < 1e-12, "{range:?}");
+}

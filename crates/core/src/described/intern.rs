@@ -11,8 +11,6 @@ use std::any::Any;
 use std::collections::HashSet;
 use std::sync::{Mutex, PoisonError};
 
-use crate::mechanism::TaskCoord;
-
 static STRINGS: Mutex<Option<HashSet<&'static str>>> = Mutex::new(None);
 static SLICES: Mutex<Vec<&'static (dyn Any + Send + Sync)>> = Mutex::new(Vec::new());
 
@@ -42,14 +40,21 @@ fn keep<T: PartialEq + Send + Sync + 'static>(v: T) -> &'static T {
     k
 }
 
+/// How many distinct names and values are kept: what an edit of a file
+/// adds (a number typed in the editor: nothing).
+pub fn kept() -> (usize, usize) {
+    let strings = STRINGS
+        .lock()
+        .unwrap_or_else(PoisonError::into_inner)
+        .as_ref()
+        .map_or(0, HashSet::len);
+    let values = SLICES.lock().unwrap_or_else(PoisonError::into_inner).len();
+    (strings, values)
+}
+
 /// `v`, kept.
 pub fn slice<T: PartialEq + Send + Sync + 'static>(v: Vec<T>) -> &'static [T] {
     keep(v).as_slice()
-}
-
-/// Three task coordinates, kept.
-pub fn task(t: [TaskCoord; 3]) -> &'static [TaskCoord; 3] {
-    keep(t)
 }
 
 /// A mechanism's names, kept.

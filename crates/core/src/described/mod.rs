@@ -28,6 +28,14 @@ pub mod compile;
 pub mod expr;
 pub mod file;
 mod intern;
+
+/// How many distinct names and name lists the described mechanisms keep
+/// for the program's life (`intern`): they grow with the distinct names a
+/// session sees, never with numbers (a range or a default typed in the
+/// editor). For tests and diagnostics.
+pub fn names_kept() -> (usize, usize) {
+    intern::kept()
+}
 pub mod tape;
 
 use compile::Compiler;
@@ -99,10 +107,12 @@ impl From<FileError> for InputError {
 /// value, an atlas cell, the editor's next keystroke with the same names)
 /// keeps nothing new.
 #[derive(Debug, PartialEq)]
+/// A mechanism's names, kept once per distinct value (`intern`): names
+/// only, so that an edit of a number (a task's range, a parameter) keeps
+/// nothing new.
 struct Meta {
     id: &'static str,
     title: &'static str,
-    task: &'static [TaskCoord; 3],
     params: &'static [&'static str],
     labels: &'static [(&'static str, &'static str)],
     known: &'static str,
@@ -202,6 +212,9 @@ pub struct Described {
     /// This compilation's number ([`TAPES`]).
     id: u64,
     meta: &'static Meta,
+    /// Its task coordinates, with their ranges (owned: a range typed in
+    /// the editor is not kept past the mechanism).
+    task: [TaskCoord; 3],
     text: Arc<str>,
     file_name: Arc<str>,
     values: Vec<f64>,
@@ -1355,7 +1368,6 @@ fn build(
     let meta = intern::meta(Meta {
         id: intern::str(&file.id),
         title: intern::str(&file.name),
-        task: intern::task(task),
         params: intern::slice(param_names),
         labels: intern::slice(labels),
         known,
@@ -1376,6 +1388,7 @@ fn build(
     let described = Described {
         id: TAPES.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         meta,
+        task,
         text: Arc::from(text),
         file_name: Arc::from(file_name),
         values: params.iter().map(|(_, v)| *v).collect(),
@@ -1713,7 +1726,6 @@ impl Kinematics for Described {
             })
             .collect();
         let task_rows = self
-            .meta
             .task
             .iter()
             .map(|t| TaskRow::new(&format!("{}\u{307}", t.name), &format!("{}/s", t.unit)))
@@ -1737,7 +1749,6 @@ impl Mechanism for Described {
     }
     fn pose_text(&self, pose: P3) -> String {
         let coords: Vec<String> = self
-            .meta
             .task
             .iter()
             .zip(pose)
@@ -1745,8 +1756,8 @@ impl Mechanism for Described {
             .collect();
         format!("pose {}", coords.join(", "))
     }
-    fn task(&self) -> &'static [TaskCoord; 3] {
-        self.meta.task
+    fn task(&self) -> &[TaskCoord; 3] {
+        &self.task
     }
     fn volume_unit(&self) -> &'static str {
         self.meta.volume_unit

@@ -311,7 +311,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     /// (0, 0, 0.5) m`).
     fn pose_text(&self, pose: P3) -> String;
     /// Its three task coordinates.
-    fn task(&self) -> &'static [TaskCoord; 3];
+    fn task(&self) -> &[TaskCoord; 3];
     /// The unit of `m`, the whole task polytope's volume.
     fn volume_unit(&self) -> &'static str;
     /// What bounds its reach, in words (`the leg-length limits`).
