@@ -1209,3 +1209,72 @@ fn units_come_from_the_mechanism() {
     ]);
     assert_eq!(a["units"]["values"], serde_json::json!(["m", "m/s"]));
 }
+
+/// Issue #36, item 3: a variant by `--variant NAME=VALUE`, checked against
+/// the mechanism at hand: the same as `--actuation` on the 3-RPC, and one
+/// line naming the mechanism and its variants otherwise.
+#[test]
+fn a_variant_is_named_by_the_mechanism() {
+    let by_flag = run(&[
+        "index",
+        "--actuation",
+        "prismatic",
+        "--pose",
+        "0,0,0.5",
+        "--json",
+    ]);
+    let by_variant = run(&[
+        "index",
+        "--variant",
+        "actuation=prismatic",
+        "--pose",
+        "0,0,0.5",
+        "--json",
+    ]);
+    assert!(by_flag.status.success() && by_variant.status.success());
+    assert_eq!(by_flag.stdout, by_variant.stdout);
+    for (args, want) in [
+        (
+            vec!["index", "--variant", "actuation=foo", "--pose", "0,0,0.5"],
+            "--variant actuation=foo: the 3-RPC's actuation is one of prismatic, revolute, mixed",
+        ),
+        (
+            vec![
+                "index",
+                "--robot",
+                "pu3rpr",
+                "--variant",
+                "actuation=mixed",
+                "--pose",
+                "0.5,0,0",
+            ],
+            "--variant actuation: PU-3RPR has no variants",
+        ),
+        (
+            vec!["gmi", "--grid", "2,2,2", "--variant", "speed"],
+            "--variant speed: give NAME=VALUE",
+        ),
+        (
+            vec!["index", "--variant", "legs=4", "--pose", "0,0,0.5"],
+            "--variant legs: 3-RPC has the variants actuation",
+        ),
+        (
+            vec![
+                "index",
+                "--actuation",
+                "revolute",
+                "--variant",
+                "actuation=mixed",
+                "--pose",
+                "0,0,0.5",
+            ],
+            "--actuation and --variant actuation=… are one choice",
+        ),
+    ] {
+        let out = run(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    }
+}

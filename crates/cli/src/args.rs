@@ -20,9 +20,15 @@ pub(super) struct Common {
     /// parameters are set by --geometry and varied by the atlas's --vary.
     #[arg(long, value_name = "FILE", conflicts_with = "robot")]
     pub(super) mechanism: Option<std::path::PathBuf>,
-    /// Actuated joints of the 3-RPC: prismatic, revolute or mixed (all six).
+    /// Actuated joints of the 3-RPC: prismatic, revolute or mixed (all six);
+    /// the same as `--variant actuation=…`.
     #[arg(long, default_value = "mixed")]
     pub(super) actuation: Actuation,
+    /// A variant of the mechanism, NAME=VALUE (repeatable): the 3-RPC's
+    /// actuation=prismatic|revolute|mixed. A mechanism names its own
+    /// variants; the error lists them.
+    #[arg(long = "variant", value_name = "NAME=VALUE")]
+    pub(super) variant: Vec<String>,
     /// Speed limits, one per actuator, prismatic first: V for ±V, or MIN:MAX
     /// (m/s for prismatic, rad/s for revolute), each within ±1e9 and, unless
     /// 0 (a locked actuator), at least 1e-12 wide. Default: 0.25 m/s, 0.5 rad/s
@@ -81,6 +87,7 @@ impl Common {
             .build()
             .map_err(|e| usage(&format!("--robot: {e}")))?
         };
+        let m = self.with_variants(m)?;
         let Some(part) = part else {
             return Ok(m);
         };
@@ -106,6 +113,47 @@ impl Common {
         let mut design = m.design();
         design.value["part"] = serde_json::json!(part);
         design.build().map_err(|e| usage(&format!("--part: {e}")))
+    }
+
+    /// `m` with the variants `--variant` chooses, each checked against
+    /// the variants `m` declares (the message names `m` and lists them).
+    fn with_variants(&self, m: Box<dyn Mechanism>) -> Result<Box<dyn Mechanism>, Failure> {
+        if self.variant.is_empty() {
+            return Ok(m);
+        }
+        let line = |s: &str| manipulab_core::error::one_line(s, 60);
+        let known = m.variants();
+        let mut design = m.design();
+        for v in &self.variant {
+            let Some((name, value)) = v.split_once('=') else {
+                return Err(usage(&format!("--variant {}: give NAME=VALUE", line(v))));
+            };
+            let Some(spec) = known.iter().find(|k| k.name == name) else {
+                let names: Vec<&str> = known.iter().map(|k| k.name).collect();
+                return Err(usage(&format!(
+                    "--variant {}: {} has {}",
+                    line(name),
+                    m.title(),
+                    if names.is_empty() {
+                        "no variants".to_owned()
+                    } else {
+                        format!("the variants {}", names.join(", "))
+                    }
+                )));
+            };
+            if !spec.values.contains(&value) {
+                return Err(usage(&format!(
+                    "--variant {name}={}: the {}'s {name} is one of {}",
+                    line(value),
+                    m.title(),
+                    spec.values.join(", ")
+                )));
+            }
+            design.value[name] = serde_json::json!(value);
+        }
+        design
+            .build()
+            .map_err(|e| usage(&format!("--variant: {e}")))
     }
 
     /// The geometry `--geometry` sets, over the defaults of `base`.

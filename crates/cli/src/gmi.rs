@@ -44,6 +44,11 @@ pub(super) fn robot_flags(
     index: bool,
     given: &dyn Fn(&str) -> bool,
 ) -> Result<(), Failure> {
+    if given("actuation") && c.variant.iter().any(|v| v.starts_with("actuation=")) {
+        return Err(usage(
+            &"--actuation and --variant actuation=… are one choice: give one of them",
+        ));
+    }
     let m = c.base(None)?;
     let design = m.design().value;
     if given("actuation") && design.get("actuation").is_none() {

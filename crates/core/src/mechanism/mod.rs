@@ -77,6 +77,17 @@ pub struct Part {
     pub unit: &'static str,
 }
 
+/// A variant of a mechanism: a choice its design makes among named
+/// values (the 3-RPC's actuation), set by the command line's `--variant
+/// NAME=VALUE` and kept in its design under `name`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Variant {
+    /// Its name, a field of the design, e.g. `actuation`.
+    pub name: &'static str,
+    /// The values it takes, e.g. `prismatic`, `revolute`, `mixed`.
+    pub values: &'static [&'static str],
+}
+
 /// A workspace box over a mechanism's three task coordinates.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Workspace {
@@ -359,6 +370,11 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     /// The parts of the task space whose projections are reported apart
     /// (none when every task row has one unit).
     fn parts(&self) -> &'static [Part] {
+        &[]
+    }
+    /// Its variants (none for most mechanisms): each a field of its
+    /// design with the values it takes.
+    fn variants(&self) -> &'static [Variant] {
         &[]
     }
     /// The part `m` is measured over, if not the whole polytope.

@@ -683,6 +683,12 @@ impl Kinematics for Rpc3Mechanism {
 }
 
 impl Mechanism for Rpc3Mechanism {
+    fn variants(&self) -> &'static [crate::mechanism::Variant] {
+        &[crate::mechanism::Variant {
+            name: "actuation",
+            values: &["prismatic", "revolute", "mixed"],
+        }]
+    }
     fn id(&self) -> &'static str {
         "rpc3"
     }
