@@ -1832,6 +1832,8 @@ fn the_plan_plots_fit_the_window() {
 
 /// The focused widget's role, name and value, as a screen reader reads it.
 fn focused_node(h: &Harness<'_, ManipulabApp>) -> Option<(Role, String, String)> {
+    #[allow(clippy::redundant_closure_for_method_calls)]
+    // the method's lifetime is not general enough
     let n = h.query_by(|n| n.is_focused())?;
     let a = n.accesskit_node();
     Some((
@@ -2136,4 +2138,143 @@ fn ten_thousand_ranges_typed_keep_memory_flat() {
     );
     let range = h.state().state.settings.kind().task()[0].range;
     assert!((range.0 + 0.309_999).abs() < 1e-12, "{range:?}");
+}
+
+/// A file singular on the plane x = 0 (`p.x = x³`) whose two rods meet
+/// wherever |y| < 0.2.
+const CUBIC: &str = r#"name = "Cubic"
+id = "cubic"
+source = "a test"
+
+[[task]]
+name = "x"
+unit = "m"
+kind = "axial"
+range = [-1, 1]
+
+[[task]]
+name = "y"
+unit = "m"
+kind = "axial"
+range = [-1, 1]
+
+[[task]]
+name = "z"
+unit = "m"
+kind = "axial"
+range = [-1, 1]
+
+[quantities]
+p = "[x * x * x, y, z]"
+
+[[group]]
+name = "axes"
+kind = "prismatic"
+actuator = [
+    { name = "a", coordinate = "p.x", speed = 1 },
+    { name = "b", coordinate = "p.y", speed = 1 },
+    { name = "c", coordinate = "p.z", speed = 1 },
+]
+
+[[body]]
+name = "rod a"
+capsule = ["[0, 0, 0]", "[0, 0, 1]"]
+radius = "0.1"
+
+[[body]]
+name = "rod b"
+capsule = ["[0, y, 0]", "[1, y, 0]"]
+radius = "0.1"
+
+[interference]
+pairs = [["rod a", "rod b"]]
+"#;
+
+/// Issue #36: one classification everywhere. The same poses of a file —
+/// one both singular and interfering among them — are classified alike by
+/// the app's plot and heat-map samples, `index` and `gmi`: out of reach,
+/// then interference, then singular (the plots called a singular and
+/// interfering pose out of reach, the GMI interfering).
+#[test]
+fn a_pose_is_classified_alike_by_the_plots_index_and_gmi() {
+    use manipulab::app::model::Excluded;
+    let mut h = harness_with_file("cubic.toml", CUBIC);
+    let cases: [([f64; 3], Result<(), Excluded>); 4] = [
+        ([0.0, 0.0, 0.3], Err(Excluded::Interference)),
+        ([0.0, 0.5, 0.3], Err(Excluded::Unreachable)),
+        ([0.5, 0.0, 0.3], Err(Excluded::Interference)),
+        ([0.5, 0.5, 0.3], Ok(())),
+    ];
+    let dir = std::env::temp_dir().join(format!("manipulab-classes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("cubic.toml");
+    std::fs::write(&file, CUBIC).unwrap();
+    let bin = env!("CARGO_BIN_EXE_manipulab");
+    for (pose, want) in cases {
+        *h.state_mut().state.settings.pose_mut() = pose;
+        let got = h.state().state.settings.sample().map(|_| ());
+        assert_eq!(got, want, "the plots' sample at {pose:?}");
+        let p = format!("{},{},{}", pose[0], pose[1], pose[2]);
+        let out = std::process::Command::new(bin)
+            .args(["index", "--mechanism", file.to_str().unwrap(), "--pose", &p])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        let table = String::from_utf8_lossy(&out.stdout);
+        // An interfering pose that has indices prints them and says so.
+        let said = match want {
+            Ok(()) => out.status.success() && !table.contains("INTERFERENCE"),
+            Err(Excluded::Interference) => {
+                err.contains("interference") || table.contains("INTERFERENCE")
+            }
+            Err(Excluded::Unreachable) => err.contains("singular"),
+        };
+        assert!(said, "index at {p} ({want:?}): {err}");
+    }
+    // The GMI over those four and two more: x ∈ {-0.5, 0, 0.5}, y ∈ {0, 0.5}.
+    let out = std::process::Command::new(bin)
+        .args([
+            "gmi",
+            "--mechanism",
+            file.to_str().unwrap(),
+            "--grid",
+            "3,2,1",
+            "--workspace=-0.5,0.5,0,0.5,0.2,0.4",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let g: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        (
+            g["excluded_interference"].as_u64(),
+            g["singular"].as_u64(),
+            g["samples"].as_u64()
+        ),
+        (Some(3), Some(1), Some(2)),
+        "{g}"
+    );
+    // The heat map's cells at z = 0.3 are the samples: (0, 0) interferes.
+    *h.state_mut().state.settings.pose_mut() = [0.0, 0.0, 0.3];
+    h.state_mut().finish_plot_jobs();
+    h.run_steps(3);
+    let map = h
+        .query_all_by_role(Role::Image)
+        .find(|n| {
+            n.accesskit_node()
+                .label()
+                .is_some_and(|l| l.starts_with("heat map"))
+        })
+        .expect("a heat map");
+    let d = map
+        .accesskit_node()
+        .description()
+        .unwrap_or_default()
+        .to_string();
+    assert!(d.contains("interfere"), "{d}");
 }

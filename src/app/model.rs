@@ -928,12 +928,24 @@ impl Settings {
     /// A plot's sample at the pose: the indices, or why there are none
     /// (an interfering pose is excluded like one out of reach, and told
     /// apart).
+    ///
+    /// Through the core's one per-pose evaluation (`Mechanism::indices`),
+    /// with its order of exclusions: out of reach, then interference, then
+    /// singular — so a pose both singular and interfering is interfering
+    /// here as in the GMI and the atlas (it was out of reach in the plots).
     pub fn sample(&self) -> Result<Indices, Excluded> {
-        let i = self.indices().map_err(|_| Excluded::Unreachable)?;
-        if self.interference().is_some() {
-            return Err(Excluded::Interference);
+        let m = self.mechanism().map_err(|_| Excluded::Unreachable)?;
+        let limits = self.limits();
+        let bodies = self.bodies.validate().is_ok().then_some(&self.bodies);
+        let measure = crate::mechanism::Measure::new(&*m, &limits, PolytopeKind::Sum, bodies)
+            .map_err(|_| Excluded::Unreachable)?;
+        match m.indices(self.pose(), &measure) {
+            Ok(i) => Ok(i),
+            Err(crate::mechanism::KinematicsError::Interference { .. }) => {
+                Err(Excluded::Interference)
+            }
+            Err(_) => Err(Excluded::Unreachable),
         }
-        Ok(i)
     }
 
     /// The bodies at the pose (drawn also out of reach), if the geometry

@@ -95,7 +95,7 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
         v["limits"] = limits_json(&limits);
         let volume = super::gmi::m_unit(&*m);
         // One speed unit where the task's coordinates share one, else each
-        // coordinate's (and μ's is null: mixed).
+        // coordinate's (and μ's is "mixed", as in the table).
         let task = speed_unit(&*m).map_or_else(
             || {
                 json!(
@@ -107,7 +107,7 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
             },
             |u| json!(u),
         );
-        let mu = speed_unit(&*m);
+        let mu = speed_unit(&*m).unwrap_or_else(|| "mixed".to_owned());
         v["units"] = json!({"task": task, "volume": volume, "yoshikawa": volume, "mu": mu});
         add_indices_json(&mut v, &i);
         add_clearance_json(&mut v, &bodies, clearance.as_ref());
@@ -165,6 +165,8 @@ fn index_table(c: &Common, m: &dyn Mechanism, pose: [f64; 3], i: &Indices) -> St
     let volume = super::gmi::m_unit(m);
     let speed = speed_unit(m);
     let mu = speed.as_deref().unwrap_or("mixed");
+    // Each unit in a column of nine, as "(m/s)^3  " and "m/s      " were.
+    let (vol_col, mu_col) = (format!("{} ", pad(volume, 8)), format!("{} ", pad(mu, 8)));
     let mut o = String::new();
     let variant = m.variant().map_or(String::new(), |v| format!("{v}, "));
     let _ = writeln!(o, "{}, {variant}{}, {poly}", m.title(), m.pose_text(pose));
@@ -173,7 +175,7 @@ fn index_table(c: &Common, m: &dyn Mechanism, pose: [f64; 3], i: &Indices) -> St
         o,
         "    w     {:>12}  {}Yoshikawa, eq. 2.1",
         fixed(i.yoshikawa, 6),
-        format!("{} ", pad(volume, 8))
+        vol_col
     );
     let _ = writeln!(
         o,
@@ -185,19 +187,19 @@ fn index_table(c: &Common, m: &dyn Mechanism, pose: [f64; 3], i: &Indices) -> St
         o,
         "    m     {:>12}  {}volume, eq. 3.5",
         fixed(s.volume, 6),
-        format!("{} ", pad(volume, 8))
+        vol_col
     );
     let _ = writeln!(
         o,
         "    μmin  {:>12}  {}distance to the boundary, eq. 3.1",
         fixed(s.mu_min, 6),
-        format!("{} ", pad(mu, 8))
+        mu_col
     );
     let _ = writeln!(
         o,
         "    μmax  {:>12}  {}farthest vertex, eq. 3.2",
         fixed(s.mu_max, 6),
-        format!("{} ", pad(mu, 8))
+        mu_col
     );
     let _ = writeln!(
         o,

@@ -51,7 +51,7 @@ use crate::mechanism::{
     Actuator, CoordKind, Design, Drawing, Kinematics, KinematicsError, Measure, Mechanism, Part,
     Role, Stroke, TaskCoord, Workspace, check_scene,
 };
-use crate::polytope::{P3, PolytopeIndices, Zonotope};
+use crate::polytope::{P3, Zonotope};
 use smallvec::SmallVec;
 
 /// The name of a described mechanism's [`Design`]: `{"file": {"text":
@@ -1936,11 +1936,13 @@ impl Mechanism for Described {
         d.faults = faults;
         d
     }
-    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError> {
-        crate::mechanism::measure(self, pose, m)
-    }
-    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
-        crate::mechanism::measure_summary(self, pose, m)
+    fn evaluate(
+        &self,
+        pose: P3,
+        m: &Measure<'_>,
+        want: crate::mechanism::Want,
+    ) -> Result<crate::mechanism::Evaluated, KinematicsError> {
+        crate::mechanism::evaluate(self, pose, m, want)
     }
     fn cost(&self, polytope: PolytopeKind) -> crate::mechanism::Cost {
         // The tape's operations at a pose (the dual pass about three times

@@ -299,7 +299,7 @@ fn error(text: &str) -> String {
 fn a_file_that_draws_nothing_is_drawn_by_its_points() {
     use crate::mechanism::Stroke;
     let m = Described::from_text(SMALL, "m.toml").unwrap();
-    let d = m.drawing([0.2, 0.3, 0.4], &crate::interference::BodySizes::default());
+    let d = m.drawing([0.2, 0.3, 0.4], &BodySizes::default());
     assert_eq!(d.strokes.len(), 1, "{:?}", d.strokes);
     let Stroke::Sphere { center, radius, .. } = &d.strokes[0] else {
         panic!("{:?}", d.strokes[0]);
@@ -314,14 +314,14 @@ fn a_file_that_draws_nothing_is_drawn_by_its_points() {
     );
     assert!((radius - 0.02).abs() < 1e-6, "{radius}");
     let m2 = m.with_params(&[("k", 2.0)]).unwrap();
-    let d2 = m2.drawing([0.2, 0.3, 0.4], &crate::interference::BodySizes::default());
+    let d2 = m2.drawing([0.2, 0.3, 0.4], &BodySizes::default());
     assert!(
         matches!(&d2.strokes[0], Stroke::Sphere { center, .. } if (center[2] - 0.8).abs() < 1e-15)
     );
     // One that draws: its own shapes only.
     let own = format!("{SMALL}\n[[draw]]\nsphere = \"[0, 0, 0]\"\nsize = 0.05\n");
     let m3 = Described::from_text(&own, "m.toml").unwrap();
-    let d3 = m3.drawing([0.2, 0.3, 0.4], &crate::interference::BodySizes::default());
+    let d3 = m3.drawing([0.2, 0.3, 0.4], &BodySizes::default());
     assert_eq!(d3.strokes.len(), 1);
     assert!(matches!(&d3.strokes[0], Stroke::Sphere { center, .. } if *center == [0.0; 3]));
 }

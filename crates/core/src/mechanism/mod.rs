@@ -24,7 +24,7 @@ pub use error::{KinematicsError, TASK_SPEED_RANGE};
 use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
-use crate::indices::{ActuatorKind, PolytopeKind, VelocityModel};
+use crate::indices::{ActuatorKind, Indices, PolytopeKind, VelocityModel};
 use crate::interference::{BodyScene, BodySizes};
 use crate::limits::Limit;
 use crate::polytope::{P3, PolytopeIndices, SlabPolytope, Zonotope};
@@ -403,16 +403,51 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     /// reach: the joints beyond their limits are faults); nothing at a
     /// pose that is not finite.
     fn drawing(&self, pose: P3, sizes: &BodySizes) -> Drawing;
+    /// The one per-pose evaluation ([`evaluate`]): what `want` asks for at
+    /// `pose`, with one order of exclusions — out of reach, then
+    /// interference (where `m` has bodies), then a singular or unbounded
+    /// polytope. Each mechanism forwards to [`evaluate`] with itself (its
+    /// [`Kinematics`]: its limbs solved once per pose).
+    ///
+    /// # Errors
+    /// Why the pose has none.
+    fn evaluate(&self, pose: P3, m: &Measure<'_>, want: Want)
+    -> Result<Evaluated, KinematicsError>;
     /// `m` at `pose` ([`measure`]).
     ///
     /// # Errors
     /// Why the pose has no `m`.
-    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError>;
+    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError> {
+        Ok(match self.evaluate(pose, m, Want::Volume)? {
+            Evaluated::Volume(v) => v,
+            Evaluated::Summary(s) => s.volume,
+            Evaluated::Indices(i) => i.summary.volume,
+        })
+    }
     /// `m`, μ and ζ at `pose` ([`measure`]).
     ///
     /// # Errors
     /// Why the pose has none.
-    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError>;
+    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
+        match self.evaluate(pose, m, Want::Summary)? {
+            Evaluated::Summary(s) => Ok(s),
+            Evaluated::Indices(i) if m.rows.is_none() => Ok(i.summary),
+            _ => measure_summary_of_model(self, pose, m),
+        }
+    }
+    /// Every index at `pose` (eq. 2.1–3.5: w, κ⁻¹, m, μ, ζ, the groups'
+    /// volumes) of the whole polytope, with the exclusions of
+    /// [`Mechanism::evaluate`] (so a pose singular and interfering is
+    /// interfering here as in the GMI).
+    ///
+    /// # Errors
+    /// Why the pose has none.
+    fn indices(&self, pose: P3, m: &Measure<'_>) -> Result<Indices, KinematicsError> {
+        match self.evaluate(pose, m, Want::Indices)? {
+            Evaluated::Indices(i) => Ok(*i),
+            _ => Ok(self.velocity_model(pose, m.limits)?.indices(m.polytope)?),
+        }
+    }
     /// What a pose and a design of it cost ([`Cost`]). The default: a
     /// closed-form kinematics of about 1 µs with its bodies, and the
     /// polytope's [`Cost::polytope_ns`].
@@ -581,6 +616,72 @@ fn polytope<K: Kinematics + ?Sized>(
                 Some(rows) => Measured::Projected(s.project_summary(rows)?),
                 None => Measured::Slabs(s),
             }
+        }
+    })
+}
+
+/// What an evaluation at a pose is asked for, cheapest first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Want {
+    /// `m` alone (the GMI, an atlas cell): no vertices or facets.
+    Volume,
+    /// `m`, μmin, μmax, ζ (of the measured part, where there is one).
+    Summary,
+    /// Every index of the whole polytope (the readouts, the plots).
+    Indices,
+}
+
+/// What an evaluation gives: what was asked for.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Evaluated {
+    /// [`Want::Volume`].
+    Volume(f64),
+    /// [`Want::Summary`].
+    Summary(PolytopeIndices),
+    /// [`Want::Indices`].
+    Indices(Box<Indices>),
+}
+
+/// The one per-pose evaluation of a mechanism's [`Kinematics`]: its limbs
+/// solved once, then its bodies checked (where `m` has them), then the
+/// polytope and what `want` asks of it.
+///
+/// # Errors
+/// Out of reach first, then interference, then singular or unbounded.
+pub fn evaluate<K: Kinematics + ?Sized>(
+    k: &K,
+    pose: P3,
+    m: &Measure<'_>,
+    want: Want,
+) -> Result<Evaluated, KinematicsError> {
+    match want {
+        Want::Volume => measure(k, pose, m).map(Evaluated::Volume),
+        Want::Summary => measure_summary(k, pose, m).map(Evaluated::Summary),
+        Want::Indices => {
+            let solved = k.solve(pose)?;
+            if let Some(b) = m.bodies {
+                k.check_bodies(&solved, pose, b)?;
+            }
+            let model = k.model(&solved, pose, m.limits)?;
+            Ok(Evaluated::Indices(Box::new(model.indices(m.polytope)?)))
+        }
+    }
+}
+
+/// The summary through the velocity model, for a mechanism whose
+/// [`Mechanism::evaluate`] answered with something else.
+fn measure_summary_of_model<M: Mechanism + ?Sized>(
+    mech: &M,
+    pose: P3,
+    m: &Measure<'_>,
+) -> Result<PolytopeIndices, KinematicsError> {
+    let model = mech.velocity_model(pose, m.limits)?;
+    Ok(match (m.polytope, m.rows) {
+        (PolytopeKind::Sum, None) => model.mixed_polytope()?.summary(),
+        (PolytopeKind::Sum, Some(rows)) => model.mixed_polytope()?.project(rows)?.summary(),
+        (PolytopeKind::Consistent, None) => model.consistent_polytope()?.summary()?,
+        (PolytopeKind::Consistent, Some(rows)) => {
+            model.consistent_polytope()?.project_summary(rows)?
         }
     })
 }

@@ -14,7 +14,7 @@ use crate::mechanism::{
     Actuator, Builtin, CoordKind, Design, Drawing, Kinematics, KinematicsError, Measure, Mechanism,
     Role, TaskCoord, Workspace, design_field,
 };
-use crate::polytope::{P3, PolytopeIndices, Zonotope};
+use crate::polytope::{P3, Zonotope};
 
 /// Its geometry: each axis travels over `[0, stroke]` m at up to `speed`
 /// m/s.
@@ -241,11 +241,13 @@ impl Mechanism for Cartesian {
         }
         d
     }
-    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError> {
-        crate::mechanism::measure(self, pose, m)
-    }
-    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
-        crate::mechanism::measure_summary(self, pose, m)
+    fn evaluate(
+        &self,
+        pose: P3,
+        m: &Measure<'_>,
+        want: crate::mechanism::Want,
+    ) -> Result<crate::mechanism::Evaluated, KinematicsError> {
+        crate::mechanism::evaluate(self, pose, m, want)
     }
     fn as_any(&self) -> &dyn std::any::Any {
         self

@@ -882,11 +882,13 @@ impl Mechanism for Pu3rprMechanism {
         d.plate(pts.to_vec(), Role::Plate);
         d
     }
-    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError> {
-        crate::mechanism::measure(self, pose, m)
-    }
-    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
-        crate::mechanism::measure_summary(self, pose, m)
+    fn evaluate(
+        &self,
+        pose: P3,
+        m: &Measure<'_>,
+        want: crate::mechanism::Want,
+    ) -> Result<crate::mechanism::Evaluated, KinematicsError> {
+        crate::mechanism::evaluate(self, pose, m, want)
     }
     fn cost(&self, polytope: PolytopeKind) -> crate::mechanism::Cost {
         // Its forward kinematics (Newton, warm-started) and the cable

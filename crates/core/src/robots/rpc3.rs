@@ -23,7 +23,7 @@ use crate::mechanism::{
     Actuator, Builtin, CoordKind, Design, Drawing, Kinematics, Measure, Mechanism, Role, Stroke,
     TaskCoord, check_scene, design_field,
 };
-use crate::polytope::{P3, PolytopeIndices, Zonotope};
+use crate::polytope::{P3, Zonotope};
 use crate::robots::KinematicsError;
 use crate::vec3::{cross, dot};
 
@@ -860,11 +860,13 @@ impl Mechanism for Rpc3Mechanism {
         });
         d
     }
-    fn volume(&self, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError> {
-        crate::mechanism::measure(self, pose, m)
-    }
-    fn summary(&self, pose: P3, m: &Measure<'_>) -> Result<PolytopeIndices, KinematicsError> {
-        crate::mechanism::measure_summary(self, pose, m)
+    fn evaluate(
+        &self,
+        pose: P3,
+        m: &Measure<'_>,
+        want: crate::mechanism::Want,
+    ) -> Result<crate::mechanism::Evaluated, KinematicsError> {
+        crate::mechanism::evaluate(self, pose, m, want)
     }
     fn cost(&self, polytope: PolytopeKind) -> crate::mechanism::Cost {
         // Closed-form legs and their capsules: the polytope is most of a
