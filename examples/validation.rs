@@ -2,7 +2,7 @@
 //! (docs/VALIDATION.md): `cargo run --release --example validation`.
 
 use manipulab::analysis::rpc3_gmi;
-use manipulab::robots::rpc3::{Actuation, Rpc3, Workspace};
+use manipulab::robots::rpc3::{Actuation, Rpc3, WORKSPACE};
 use manipulab::{Limit, PolytopeKind};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -51,7 +51,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 a,
                 &a.default_limits(),
                 kind,
-                Workspace::default(),
+                WORKSPACE,
                 [41, 41, 41],
                 &|_, _| {},
             )

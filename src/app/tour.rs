@@ -332,7 +332,7 @@ mod tests {
                 a,
                 &a.default_limits(),
                 crate::PolytopeKind::Sum,
-                crate::mechanism::Workspace::default(),
+                crate::robots::rpc3::WORKSPACE,
                 [41, 41, 41],
                 &|_, _| {},
             )

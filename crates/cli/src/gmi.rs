@@ -50,8 +50,7 @@ pub(super) fn robot_flags(
         ));
     }
     let m = c.base(None)?;
-    let design = m.design().value;
-    if given("actuation") && design.get("actuation").is_none() {
+    if given("actuation") && !m.variants().iter().any(|v| v.name == "actuation") {
         return Err(usage(&format!(
             "--actuation applies to --robot rpc3 only: {} has one actuation",
             m.title()

@@ -8,7 +8,7 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use manipulab_core::PolytopeKind;
 use manipulab_core::analysis::rpc3_gmi;
-use manipulab_core::robots::rpc3::{Actuation, Rpc3, Workspace};
+use manipulab_core::robots::rpc3::{Actuation, Rpc3, WORKSPACE};
 
 fn gmi(c: &mut Criterion) {
     let r = Rpc3::default();
@@ -23,7 +23,7 @@ fn gmi(c: &mut Criterion) {
                     a,
                     &l,
                     PolytopeKind::Sum,
-                    Workspace::default(),
+                    WORKSPACE,
                     black_box([41, 41, 41]),
                     &|_, _| {},
                 )
@@ -51,7 +51,7 @@ fn gmi_with_interference(c: &mut Criterion) {
             manipulab_core::analysis::gmi(
                 &m,
                 &measure,
-                Workspace::default(),
+                WORKSPACE,
                 black_box([41, 41, 41]),
                 &|_, _| {},
             )
@@ -72,7 +72,7 @@ fn atlas(c: &mut Criterion) {
         ],
         limits: Actuation::Mixed.default_limits(),
         polytope: PolytopeKind::Sum,
-        workspace: Workspace::default(),
+        workspace: WORKSPACE,
         grid: [11, 11, 11],
         bodies: Default::default(),
     };

@@ -388,7 +388,7 @@ mod tests {
             vary,
             limits: Actuation::Mixed.default_limits(),
             polytope: PolytopeKind::Sum,
-            workspace: Workspace::default(),
+            workspace: crate::robots::rpc3::WORKSPACE,
             grid,
             bodies: Default::default(),
         }
@@ -506,7 +506,7 @@ mod tests {
         let g = crate::analysis::gmi(
             &m,
             &Measure::new(&m, &limits, PolytopeKind::Sum, Some(&bodies)).unwrap(),
-            Workspace::default(),
+            crate::robots::rpc3::WORKSPACE,
             [5, 5, 5],
             &|_, _| {},
         )

@@ -12,7 +12,7 @@ use std::f64::consts::PI;
 
 use approx::assert_relative_eq;
 use manipulab_core::analysis::{gmi_with, rpc3_gmi};
-use manipulab_core::robots::rpc3::{Actuation, Rpc3, Workspace};
+use manipulab_core::robots::rpc3::{Actuation, Rpc3, WORKSPACE};
 use manipulab_core::{Limit, PolytopeKind};
 
 const Z: [f64; 6] = [0.4, 0.44, 0.48, 0.52, 0.56, 0.6];
@@ -146,7 +146,7 @@ fn table2(a: Actuation) -> f64 {
         a,
         &a.default_limits(),
         PolytopeKind::Sum,
-        Workspace::default(),
+        WORKSPACE,
         [41, 41, 41],
         &|_, _| {},
     )
@@ -177,7 +177,7 @@ fn table2_prismatic_gmi_by_an_independent_computation() {
     // A_d's rows the unit legs, each leg built here from the geometry.
     let alpha = [0.0, 2.0 * PI / 3.0, 4.0 * PI / 3.0];
     let g = gmi_with(
-        Workspace::default(),
+        WORKSPACE,
         [15, 15, 15],
         |p| {
             let rows: Vec<[f64; 3]> = alpha
@@ -202,7 +202,7 @@ fn table2_prismatic_gmi_by_an_independent_computation() {
         Actuation::Prismatic,
         &Actuation::Prismatic.default_limits(),
         PolytopeKind::Sum,
-        Workspace::default(),
+        WORKSPACE,
         [15, 15, 15],
         &|_, _| {},
     )
@@ -219,7 +219,7 @@ fn table2_mixed_value_is_bounded_below_by_brunn_minkowski() {
     let a = Actuation::Mixed;
     let lim = a.default_limits();
     let bound = gmi_with(
-        Workspace::default(),
+        WORKSPACE,
         [11, 11, 11],
         |p| {
             let i = r.indices(p, a, &lim, PolytopeKind::Sum)?;

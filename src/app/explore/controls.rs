@@ -87,7 +87,7 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let actuators = kind.actuators();
     let groups = groups_of(&actuators);
     // A file's design carries its whole text: only a built-in's is asked.
-    if s.robot.builtin().is_some() && kind.design().value.get("actuation").is_some() {
+    if s.robot.builtin().is_some() && kind.variants().iter().any(|v| v.name == "actuation") {
         ui.horizontal(|ui| {
             ui.label("Actuation");
             for a in Actuation::ALL {

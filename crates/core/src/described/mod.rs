@@ -1964,9 +1964,6 @@ impl Mechanism for Described {
             build_ns: 100_000.0 + 600.0 * bytes,
         }
     }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }
 
 impl Described {

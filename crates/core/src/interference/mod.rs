@@ -598,7 +598,7 @@ mod tests {
         Pu3rpr, body_scene as pu3rpr_scene, check_interference as check_pu3rpr,
     };
     use crate::robots::rpc3::{
-        PAIRS as RPC3_PAIRS, Rpc3, Workspace, body_scene as rpc3_scene,
+        PAIRS as RPC3_PAIRS, Rpc3, WORKSPACE, body_scene as rpc3_scene,
         check_interference as check_rpc3,
     };
 
@@ -1042,7 +1042,7 @@ mod tests {
     fn the_paper_workspaces_are_free_with_the_default_bodies() {
         let sizes = BodySizes::default();
         let robot = Rpc3::default();
-        let ws = Workspace::default();
+        let ws = WORKSPACE;
         let n = 9;
         for i in 0..n {
             for j in 0..n {

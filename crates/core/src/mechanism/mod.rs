@@ -97,17 +97,6 @@ pub struct Workspace {
     pub max: P3,
 }
 
-impl Default for Workspace {
-    /// The 3-RPC's (docs/MODEL.md, *Mechanisms*: a 0.15 m square around
-    /// the axis, z ∈ [0.4, 0.6] m).
-    fn default() -> Self {
-        Self {
-            min: [-0.075, -0.075, 0.4],
-            max: [0.075, 0.075, 0.6],
-        }
-    }
-}
-
 impl Workspace {
     /// A box, checked: finite, within ±1e3 and `min ≤ max` on every axis.
     ///
@@ -457,9 +446,6 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
             build_ns: 1000.0,
         }
     }
-    /// The mechanism itself, for what only it knows (the PU-3RPR's
-    /// planning, the 3D view's joints).
-    fn as_any(&self) -> &dyn std::any::Any;
 }
 
 /// What a mechanism's kinematics gives the one per-pose evaluation

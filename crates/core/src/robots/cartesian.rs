@@ -249,9 +249,6 @@ impl Mechanism for Cartesian {
     ) -> Result<crate::mechanism::Evaluated, KinematicsError> {
         crate::mechanism::evaluate(self, pose, m, want)
     }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }
 
 #[cfg(test)]

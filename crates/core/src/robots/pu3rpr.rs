@@ -898,9 +898,6 @@ impl Mechanism for Pu3rprMechanism {
             build_ns: 1000.0,
         }
     }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }
 
 #[cfg(test)]

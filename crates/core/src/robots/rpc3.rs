@@ -27,6 +27,13 @@ use crate::polytope::{P3, Zonotope};
 use crate::robots::KinematicsError;
 use crate::vec3::{cross, dot};
 
+/// The 3-RPC's workspace (docs/MODEL.md, *Mechanisms*: a 0.15 m square
+/// around the axis, z ∈ [0.4, 0.6] m), its GMI's and atlas's default.
+pub const WORKSPACE: Workspace = Workspace {
+    min: [-0.075, -0.075, 0.4],
+    max: [0.075, 0.075, 0.6],
+};
+
 /// Geometry of the 3-RPC (defaults: paper sec. 4.1, docs/MODEL.md, *Mechanisms*).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -717,7 +724,7 @@ impl Mechanism for Rpc3Mechanism {
         format!("{} actuation (prismatic first)", self.actuation)
     }
     fn workspace(&self) -> Workspace {
-        Workspace::default()
+        WORKSPACE
     }
     fn params(&self) -> &'static [&'static str] {
         &Rpc3Geometry::PARAMS
@@ -875,9 +882,6 @@ impl Mechanism for Rpc3Mechanism {
             pose_ns: 150.0 + crate::mechanism::Cost::polytope_ns(self.actuators().len(), polytope),
             build_ns: 1000.0,
         }
-    }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
     }
 }
 

@@ -350,7 +350,7 @@ fn the_worker_thread_survives_a_panicking_step() {
 fn atlas_task(id: u64, counts: [usize; 2], grid: [usize; 3]) -> Request {
     use crate::atlas::{AtlasJob, Vary};
     use crate::mechanism::Mechanism;
-    use crate::robots::rpc3::{Actuation, Rpc3Mechanism, Workspace};
+    use crate::robots::rpc3::{Actuation, Rpc3Mechanism, WORKSPACE};
     Request::start(AtlasTask::new(
         id,
         AtlasJob {
@@ -361,7 +361,7 @@ fn atlas_task(id: u64, counts: [usize; 2], grid: [usize; 3]) -> Request {
             ],
             limits: Actuation::Mixed.default_limits(),
             polytope: crate::PolytopeKind::Sum,
-            workspace: Workspace::default(),
+            workspace: WORKSPACE,
             grid,
             bodies: Default::default(),
         },
