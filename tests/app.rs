@@ -2278,3 +2278,76 @@ fn a_pose_is_classified_alike_by_the_plots_index_and_gmi() {
         .to_string();
     assert!(d.contains("interfere"), "{d}");
 }
+
+/// Two legs from (±0.1, 0, 0) to a point at y ≈ 0.25: no bodies, no
+/// `[[draw]]`, a fifth of the size the default robot camera frames.
+const POINTS_ONLY: &str = r#"name = "Points only"
+id = "points-only"
+source = "a test: a planar two-leg linkage, no bodies, no [[draw]]"
+
+[[task]]
+name = "x"
+unit = "m"
+kind = "axial"
+range = [-0.15, 0.15]
+
+[[task]]
+name = "y"
+unit = "m"
+kind = "axial"
+range = [0.15, 0.35]
+
+[[task]]
+name = "z"
+unit = "m"
+kind = "axial"
+range = [0, 0.2]
+
+[[parameter]]
+name = "d"
+default = 0.1
+bounds = [0.01, 1]
+
+[quantities]
+a1 = "[-d, 0, 0]"
+a2 = "[d, 0, 0]"
+p = "[x, y, z]"
+l1 = "norm(p - a1)"
+l2 = "norm(p - a2)"
+
+[[group]]
+name = "legs"
+kind = "prismatic"
+actuator = [
+    { name = "l1", coordinate = "l1", speed = 0.2 },
+    { name = "l2", coordinate = "l2", speed = 0.2 },
+    { name = "lz", coordinate = "z", speed = 0.2 },
+]
+"#;
+
+/// Issue #35, item 7: a file drawn by its points is framed in the robot
+/// view (its drawing's sphere, 0.2 m, sat in a fifth of the default view);
+/// a built-in keeps the default camera.
+#[test]
+fn a_small_files_points_are_framed_in_the_robot_view() {
+    let h = harness();
+    let default = manipulab::app::camera::OrbitCamera::default();
+    let cam = h.state().state.robot_camera.unwrap();
+    assert_eq!(
+        (cam.target, cam.distance),
+        (default.target, default.distance)
+    );
+    let h = harness_with_file("points.toml", POINTS_ONLY);
+    let cam = h.state().state.robot_camera.unwrap();
+    assert!(
+        cam.distance < 0.6 * default.distance,
+        "distance {}",
+        cam.distance
+    );
+    // The points' centre: x 0, y from 0 to 0.25, z from 0 to 0.1.
+    assert!(
+        (cam.target[1] - 0.125).abs() < 0.02 && cam.target[0].abs() < 0.02,
+        "{:?}",
+        cam.target
+    );
+}

@@ -54,6 +54,10 @@ pub(super) struct Derived {
     pub(super) velocity: Versioned,
     /// The robot and polytope radius the velocity camera was framed for.
     framed: Option<(RobotKind, f32)>,
+    /// The robot the robot view's camera was last checked for.
+    robot_framed: Option<RobotKind>,
+    /// The sphere around the robot's drawing at the shown pose.
+    robot_bounds: Option<([f32; 3], f32)>,
     /// Take the state's velocity camera as framed on the next refresh (it
     /// came with a loaded state).
     trust_camera: bool,
@@ -85,6 +89,8 @@ impl Derived {
             velocity_key: None,
             velocity: Versioned::default(),
             framed: None,
+            robot_framed: None,
+            robot_bounds: None,
             trust_camera: false,
             figure: Keyed::default(),
             jobs: PlotJobs::default(),
@@ -103,6 +109,7 @@ impl Derived {
     /// then the state's camera (loaded with it) counts as framed.
     pub(super) fn forget_framing(&mut self, trust_camera: bool) {
         self.framed = None;
+        self.robot_framed = None;
         self.trust_camera = trust_camera;
     }
 
@@ -129,6 +136,7 @@ impl Derived {
         if self.eval_key.as_ref() != Some(&key) {
             self.evaluation = shown.evaluate();
             let (scene, faults) = draw::robot_scene(&shown);
+            self.robot_bounds = draw::drawing_bounds(&shown);
             let generation = self.next_generation();
             self.robot = Versioned { scene, generation };
             self.faults = faults;
@@ -159,6 +167,7 @@ impl Derived {
         let r = self.velocity_radius();
         if self.trust_camera && has_camera {
             self.framed = Some((self.shown.robot, r));
+            self.robot_framed = Some(self.shown.robot);
         }
         self.trust_camera = false;
         let refit = match self.framed {
@@ -169,6 +178,30 @@ impl Derived {
             self.framed = Some((self.shown.robot, r));
             r
         })
+    }
+
+    /// Where to frame the robot view's camera `cam` (centre, radius), when
+    /// the robot changed (or on the first refresh) and its drawing does
+    /// not sit well in that view: past its edge by more than a quarter, or
+    /// filling less than 35 % of it (a file's mechanism of another size or
+    /// place than the default camera's).
+    pub(super) fn robot_framing(&mut self, cam: &OrbitCamera) -> Option<([f32; 3], f32)> {
+        if self.robot_framed == Some(self.shown.robot) {
+            return None;
+        }
+        self.robot_framed = Some(self.shown.robot);
+        let (c, r) = self.robot_bounds?;
+        let half = cam.distance * (0.5 * cam.fov_y).tan();
+        let off = (0..3)
+            .map(|k| (c[k] - cam.target[k]).powi(2))
+            .sum::<f32>()
+            .sqrt();
+        // The bounding sphere is loose (a drawing fills less of it than
+        // it): out of view means more than a quarter past the view's edge.
+        // The 3-RPC's and the PU-3RPR's (0.65 m, 0.11 and 0.17 m off the
+        // default target, in a view 0.69 and 0.76 m across its half) sit.
+        let sits = off + r <= 1.25 * half && r >= 0.35 * half;
+        (!sits && r.is_finite() && r > 0.0).then_some((c, r))
     }
 
     pub(super) fn shown(&self) -> &Settings {

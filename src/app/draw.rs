@@ -45,6 +45,16 @@ pub fn robot_scene(s: &Settings) -> (Scene, Faults) {
     (scene, faults)
 }
 
+/// The sphere around the mechanism's drawing at the settings' pose
+/// (centre, radius; m), for framing the robot view on a mechanism of
+/// another size or place than the default camera's.
+pub fn drawing_bounds(s: &Settings) -> Option<([f32; 3], f32)> {
+    let m = s.mechanism().ok()?;
+    let (c, r) = m.drawing(s.pose(), &s.bodies).bounds()?;
+    #[allow(clippy::cast_possible_truncation)]
+    Some((c.map(|v| v as f32), r as f32))
+}
+
 /// The interfering pair over the robot, in red and a little larger than
 /// the links, with its closest points and the segment between them.
 fn interference(scene: &mut Scene, bodies: &BodyScene, hit: &Clearance) {

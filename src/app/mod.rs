@@ -574,9 +574,13 @@ impl ManipulabApp {
         if let Some(r) = frame {
             camera.frame([0.0; 3], r);
         }
-        self.state
+        let robot = self
+            .state
             .robot_camera
             .get_or_insert_with(OrbitCamera::default);
+        if let Some((c, r)) = self.derived.robot_framing(robot) {
+            robot.frame(c, r);
+        }
     }
 
     /// The settings the views show: the persisted ones, with the plan

@@ -194,6 +194,41 @@ pub struct Drawing {
 }
 
 impl Drawing {
+    /// The sphere around every shape (centre, radius; m), or `None` for a
+    /// drawing of nothing (or of points not finite).
+    pub fn bounds(&self) -> Option<(P3, f64)> {
+        let mut pts: Vec<(P3, f64)> = Vec::new();
+        for s in &self.strokes {
+            match s {
+                Stroke::Sphere { center, radius, .. } => pts.push((*center, f64::from(*radius))),
+                Stroke::Cylinder { a, b, radius, .. } => {
+                    pts.push((*a, f64::from(*radius)));
+                    pts.push((*b, f64::from(*radius)));
+                }
+                Stroke::Plate { points, .. } => pts.extend(points.iter().map(|p| (*p, 0.0))),
+                Stroke::Axes { origin, length, .. } => pts.push((*origin, *length)),
+            }
+        }
+        pts.retain(|(p, r)| p.iter().all(|v| v.is_finite()) && r.is_finite());
+        if pts.is_empty() {
+            return None;
+        }
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for (p, r) in &pts {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k] - r);
+                hi[k] = hi[k].max(p[k] + r);
+            }
+        }
+        let c: P3 = std::array::from_fn(|k| 0.5 * (lo[k] + hi[k]));
+        let r = pts
+            .iter()
+            .map(|(p, rr)| crate::vec3::norm(crate::vec3::sub(*p, c)) + rr)
+            .fold(0.0, f64::max);
+        Some((c, r))
+    }
+
     /// A ball.
     pub fn sphere(&mut self, center: P3, radius: f32, role: Role) {
         self.strokes.push(Stroke::Sphere {
@@ -764,5 +799,34 @@ pub fn design_field<T: serde::de::DeserializeOwned + Default>(
             name: format!("{name}: {}", crate::error::one_line(&e.to_string(), 80)),
             known: "the design's fields",
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sphere around a ball and a rod: the rod's ends with its radius,
+    /// the ball's centre with its own; nothing for an empty drawing or one
+    /// whose points are not finite.
+    #[test]
+    fn a_drawings_bounds_hold_its_shapes() {
+        let mut d = Drawing::default();
+        assert_eq!(d.bounds(), None);
+        d.cylinder([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.5, Role::Link);
+        d.sphere([0.0, 0.0, 2.0], 0.25, Role::Link);
+        let (c, r) = d.bounds().unwrap();
+        // The box: x ±1.5, y ±0.5, z −0.5 … 2.25: centre (0, 0, 0.875).
+        assert!((c[2] - 0.875).abs() < 1e-12 && c[0].abs() < 1e-12, "{c:?}");
+        for (p, pr) in [
+            ([-1.0, 0.0, 0.0], 0.5),
+            ([1.0, 0.0, 0.0], 0.5),
+            ([0.0, 0.0, 2.0], 0.25),
+        ] {
+            assert!(crate::vec3::norm(crate::vec3::sub(p, c)) + pr <= r + 1e-12);
+        }
+        let mut bad = Drawing::default();
+        bad.sphere([f64::NAN, 0.0, 0.0], 1.0, Role::Link);
+        assert_eq!(bad.bounds(), None);
     }
 }
