@@ -672,7 +672,7 @@ mod entry {
         }) else {
             return;
         };
-        if SHOWN.with(|s| s.get()) == Some(fill) {
+        if SHOWN.with(std::cell::Cell::get) == Some(fill) {
             return;
         }
         let Some(root) = web_sys::window()
