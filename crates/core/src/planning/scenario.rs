@@ -124,10 +124,26 @@ impl Scenario {
     ///
     /// # Errors
     /// The first of those.
+    ///
+    /// Through the mechanism's one per-pose evaluation
+    /// (`Mechanism::volume` over `mechanism::evaluate`): the part `m`
+    /// measures is the mechanism's (its rows), as in `gmi`.
     pub fn evaluate(&self, x: P3) -> Result<f64, crate::robots::KinematicsError> {
-        self.robot.inverse_kinematics(x)?;
-        crate::robots::pu3rpr::check_interference(&self.robot, x, &self.bodies)?;
-        self.robot.manipulability(x, &self.limits, self.part)
+        use crate::mechanism::{Measure, Mechanism as _};
+        let mechanism = crate::robots::pu3rpr::Pu3rprMechanism {
+            robot: self.robot.clone(),
+            part: self.part,
+        };
+        // The limits and bodies are checked once, by `validate`, not at
+        // each of the planner's nodes (`Measure::new` would list the
+        // actuators each time).
+        let measure = Measure {
+            limits: &self.limits,
+            polytope: crate::PolytopeKind::Sum,
+            rows: mechanism.measured_part().map(|p| p.rows),
+            bodies: Some(&self.bodies),
+        };
+        mechanism.volume(x, &measure)
     }
 
     /// The stage cost of joint rate `l̇` at a pose with index `m`, or `None`
