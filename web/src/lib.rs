@@ -703,7 +703,13 @@ mod entry {
         };
         if let Some(state) = manipulab::app::state_from_fragment(&hash) {
             match state {
-                Ok(p) => app.apply_state(p),
+                // A setup link shows that setup, not a tour's step (as on
+                // a load): the tour is left first, so that a step still
+                // to be entered does not replace the setup a frame later.
+                Ok(p) => {
+                    app.leave_tour();
+                    app.apply_state(p);
+                }
                 Err(e) => app.add_notice(&format!(
                     "⚠ the setup in this link could not be used ({e}); the view is unchanged"
                 )),

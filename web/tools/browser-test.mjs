@@ -849,6 +849,12 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
     await waitFor(page, () => window.manipulab_query().mode === "Concepts", null, 20000).catch(async () => {
       throw new Error(`#s= not followed: mode ${(await query(page)).mode}`);
     });
+    // And it stays: the tour is left, so that its step (entered on the
+    // frame after a step is chosen) does not replace the setup.
+    const f0 = (await query(page)).frames;
+    await waitFor(page, (f) => window.manipulab_query().frames >= f + 5, f0, 20000);
+    const qs = await query(page);
+    check(qs.mode === "Concepts" && qs.tour === null, `after #s=: mode ${qs.mode}, tour ${JSON.stringify(qs.tour)}`);
     // A broken one is a notice, the view stays.
     await page.evaluate(() => { location.hash = "#s=%7Bnot%20json"; });
     await waitFor(page, () => /could not be used/.test(window.manipulab_query().notice ?? ""), null, 20000);
