@@ -135,8 +135,8 @@ impl Derived {
         };
         if self.eval_key.as_ref() != Some(&key) {
             self.evaluation = shown.evaluate();
-            let (scene, faults) = draw::robot_scene(&shown);
-            self.robot_bounds = draw::drawing_bounds(&shown);
+            let (scene, faults, bounds) = draw::robot_scene_and_bounds(&shown);
+            self.robot_bounds = bounds;
             let generation = self.next_generation();
             self.robot = Versioned { scene, generation };
             self.faults = faults;
@@ -191,6 +191,10 @@ impl Derived {
         }
         self.robot_framed = Some(self.shown.robot);
         let (c, r) = self.robot_bounds?;
+        // Within the camera's reach (a drawing at 1e300 m is not framed).
+        if !(c.iter().all(|v| v.is_finite() && v.abs() < 1e3) && r.is_finite() && r < 1e3) {
+            return None;
+        }
         let half = cam.distance * (0.5 * cam.fov_y).tan();
         let off = (0..3)
             .map(|k| (c[k] - cam.target[k]).powi(2))

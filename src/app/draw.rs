@@ -30,29 +30,32 @@ impl Faults {
 /// The robot at the settings' pose, drawn even when out of reach (the
 /// offending joints in red), with a ground grid and axes.
 pub fn robot_scene(s: &Settings) -> (Scene, Faults) {
+    let (scene, faults, _) = robot_scene_and_bounds(s);
+    (scene, faults)
+}
+
+/// [`robot_scene`] and the sphere around the mechanism's drawing (centre,
+/// radius; m), from the one drawing: for framing the robot view on a
+/// mechanism of another size or place than the default camera's.
+pub fn robot_scene_and_bounds(s: &Settings) -> (Scene, Faults, Option<([f32; 3], f32)>) {
     let mut scene = Scene::default();
     scene.ground_grid(0.6, 0.1);
     scene.axes([0.0; 3], 0.15);
-    let faults = match s.mechanism() {
-        Ok(m) => draw(&mut scene, &m.drawing(s.pose(), &s.bodies)),
-        Err(_) => Faults::default(),
+    let (faults, bounds) = match s.mechanism() {
+        Ok(m) => {
+            let d = m.drawing(s.pose(), &s.bodies);
+            #[allow(clippy::cast_possible_truncation)]
+            let bounds = d.bounds().map(|(c, r)| (c.map(|v| v as f32), r as f32));
+            (draw(&mut scene, &d), bounds)
+        }
+        Err(_) => (Faults::default(), None),
     };
     if let Some(bodies) = s.body_scene()
         && let Some(hit) = bodies.interference(s.bodies.margin)
     {
         interference(&mut scene, &bodies, &hit);
     }
-    (scene, faults)
-}
-
-/// The sphere around the mechanism's drawing at the settings' pose
-/// (centre, radius; m), for framing the robot view on a mechanism of
-/// another size or place than the default camera's.
-pub fn drawing_bounds(s: &Settings) -> Option<([f32; 3], f32)> {
-    let m = s.mechanism().ok()?;
-    let (c, r) = m.drawing(s.pose(), &s.bodies).bounds()?;
-    #[allow(clippy::cast_possible_truncation)]
-    Some((c.map(|v| v as f32), r as f32))
+    (scene, faults, bounds)
 }
 
 /// The interfering pair over the robot, in red and a little larger than

@@ -30,12 +30,17 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let index = app.state.settings.display.plot_index;
     // ζ for a mixed polytope (several groups), ι for one, as the readouts
     // and the command line name it.
-    let groups = {
-        let actuators = app.derived.shown().kind().actuators();
-        let mut g: Vec<&str> = actuators.iter().map(|a| a.group).collect();
-        g.dedup();
-        g.len()
-    };
+    // As the readouts decide (their indices' groups); the mechanism's
+    // actuators only where the pose has no indices.
+    let groups = app.derived.evaluation().readout.as_ref().map_or_else(
+        |_| {
+            let actuators = app.derived.shown().kind().actuators();
+            let mut g: Vec<&str> = actuators.iter().map(|a| a.group).collect();
+            g.dedup();
+            g.len()
+        },
+        |r| r.indices.group_volumes.len(),
+    );
     ui.horizontal(|ui| {
         egui::ComboBox::from_label("plotted")
             .selected_text(index.label_for(groups))
