@@ -1021,6 +1021,10 @@ mod entry {
         static ATTEMPTS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
         /// The lost canvas had the keyboard focus: the new one takes it.
         static FOCUSED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+        /// Losses seen since the page loaded: a retry timer set for one
+        /// loss does nothing in a later one (it would restore that one
+        /// before its wait, while its notice is still to be read).
+        static LOSSES: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
     }
 
     /// How long the page waits for the browser to restore a lost WebGL
@@ -1066,6 +1070,10 @@ mod entry {
             return;
         }
         GPU.with(|g| g.set(Gpu::Lost));
+        let loss = LOSSES.with(|l| {
+            l.set(l.get() + 1);
+            l.get()
+        });
         log::warn!("manipulab: the GPU was lost ({why}); restoring");
         forget_webgpu_device();
         if let Some(runner) = RUNNER.with(|r| r.borrow_mut().take()) {
@@ -1084,7 +1092,11 @@ mod entry {
         gpu_notice(Some(&format!(
             "The browser took the GPU away ({why}). Restoring, with the same setup…"
         )));
-        let retry = Closure::once_into_js(restore_gpu);
+        let retry = Closure::once_into_js(move || {
+            if LOSSES.with(std::cell::Cell::get) == loss {
+                restore_gpu();
+            }
+        });
         if let Some(w) = web_sys::window() {
             let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
                 retry.unchecked_ref(),
@@ -1220,7 +1232,14 @@ mod entry {
             e.prevent_default();
             gpu_lost("WebGL context lost", RESTORE_WAIT_MS);
         });
-        let restored = Closure::<dyn FnMut(web_sys::Event)>::new(|_: web_sys::Event| restore_gpu());
+        // Only the canvas on the page: a replaced one restored late is not
+        // the loss at hand.
+        let this = canvas.clone();
+        let restored = Closure::<dyn FnMut(web_sys::Event)>::new(move |_: web_sys::Event| {
+            if this.is_connected() {
+                restore_gpu();
+            }
+        });
         let _ = canvas
             .add_event_listener_with_callback("webglcontextlost", lost.as_ref().unchecked_ref());
         let _ = canvas.add_event_listener_with_callback(

@@ -192,6 +192,15 @@ async function colours(page, r) {
 /// WebGPU by destroying the app's device (index.html keeps it).
 async function loseGpu(page, mode, restore) {
   await page.evaluate((mode) => {
+    // The notice may come and go between two polls on a loaded machine:
+    // an observer records that it was shown.
+    window.manipulab_notice_seen = false;
+    const seen = () => document.getElementById("gpu-status")?.textContent.includes("took the GPU away");
+    window.manipulab_notice_watch?.disconnect();
+    window.manipulab_notice_watch = new MutationObserver(() => {
+      if (seen()) window.manipulab_notice_seen = true;
+    });
+    window.manipulab_notice_watch.observe(document.body, { childList: true, subtree: true, characterData: true });
     if (mode === "webgpu") {
       window.manipulab_gpu_device.destroy();
     } else {
@@ -200,7 +209,7 @@ async function loseGpu(page, mode, restore) {
       window.lose_context.loseContext();
     }
   }, mode);
-  await page.waitForFunction(() => document.getElementById("gpu-status")?.textContent.includes("took the GPU away"), null, { timeout: 10000 });
+  await page.waitForFunction(() => window.manipulab_notice_seen, null, { timeout: 10000 });
   if (restore && mode !== "webgpu") {
     await sleep(500);
     await page.evaluate(() => window.lose_context.restoreContext());
