@@ -499,10 +499,28 @@ fn caps_fit_what_the_job_costs() {
         ],
         "the GMI would take about",
     );
-    // A 1 MB file compiles once per design.
+    // A 1 MB file compiles once per job, not once per design: its
+    // 10 000 designs give the small file's cells.
     let extra: String = (0..95_000).map(|i| format!("k{i}=\"x\"\n")).collect();
     let big = read("3rpr.toml").replacen("[quantities]\n", &format!("[quantities]\n{extra}"), 1);
     let big = dir.write("big.toml", &big);
+    let atlas = |file: &str| {
+        json(&[
+            "atlas",
+            "--mechanism",
+            file,
+            "--vary",
+            "r_b=0.1:0.2:100",
+            "--vary",
+            "rho_max=0.7:0.8:100",
+            "--grid",
+            "1,1,1",
+            "--json",
+        ])["cells"]
+            .clone()
+    };
+    assert_eq!(atlas(&big), atlas(&asset("3rpr.toml")));
+    // Its poses are what a cap weighs now: a grid too fine is refused.
     one_line(
         &[
             "atlas",
@@ -513,7 +531,7 @@ fn caps_fit_what_the_job_costs() {
             "--vary",
             "rho_max=0.7:0.8:1000",
             "--grid",
-            "1,1,1",
+            "40,1,1",
         ],
         "the atlas would take about",
     );

@@ -1,7 +1,9 @@
 //! A described mechanism against the built-in it describes, in one run:
 //! the 3-RPC written in the format (assets/mechanisms/rpc3.toml) and the
 //! built-in `rpc3`, per pose (`m`, μ and ζ with the interference check)
-//! and over the GMI's 41³ grid; and what compiling the file costs.
+//! and over the GMI's 41³ grid; an atlas over each (a design of the file
+//! is its tape at other values, not a compile); and what compiling the
+//! file costs.
 #![allow(missing_docs, clippy::expect_used)]
 
 use std::hint::black_box;
@@ -63,6 +65,45 @@ fn gmi(c: &mut Criterion) {
     g.finish();
 }
 
+/// The atlas of issue #36's figure (100 × 100 designs, one pose each:
+/// what a design costs) and the 21 × 21 atlas over 11³ poses, for the
+/// built-in and the file in one run.
+fn atlas(c: &mut Criterion) {
+    use manipulab_core::atlas::{AtlasJob, Vary};
+    let mut g = c.benchmark_group("described/rpc3_mixed_atlas");
+    g.sample_size(10).measurement_time(Duration::from_secs(8));
+    for (name, m) in pair() {
+        for (designs, grid) in [(100, [1, 1, 1]), (21, [11, 11, 11])] {
+            let job = AtlasJob {
+                design: m.design(),
+                vary: [
+                    Vary::parse(&format!("r_a=0.3:0.6:{designs}")).expect("vary"),
+                    Vary::parse(&format!("r_b=0.1:0.3:{designs}")).expect("vary"),
+                ],
+                limits: m.default_limits(),
+                polytope: PolytopeKind::Sum,
+                workspace: m.workspace(),
+                grid,
+                bodies: BodySizes::default(),
+            };
+            let label = format!(
+                "{name}/{designs}x{designs}_designs/{}x{}x{}",
+                grid[0], grid[1], grid[2]
+            );
+            g.bench_function(label, |b| {
+                b.iter(|| {
+                    job.run(
+                        &std::sync::atomic::AtomicBool::new(false),
+                        black_box(&|_, _| {}),
+                    )
+                    .expect("the atlas runs")
+                });
+            });
+        }
+    }
+    g.finish();
+}
+
 fn compile(c: &mut Criterion) {
     c.bench_function("described/compile_rpc3", |b| {
         b.iter(|| Described::from_text(black_box(RPC3), "rpc3.toml"));
@@ -81,5 +122,5 @@ fn compile(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, per_pose, gmi, compile);
+criterion_group!(benches, per_pose, gmi, atlas, compile);
 criterion_main!(benches);

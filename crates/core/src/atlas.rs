@@ -23,7 +23,7 @@ use crate::error::InputError;
 use crate::indices::PolytopeKind;
 use crate::interference::BodySizes;
 use crate::limits::Limit;
-use crate::mechanism::{Design, Measure, Workspace};
+use crate::mechanism::{Design, Measure, Mechanism, Workspace};
 
 /// One varied parameter: its name (one of [`crate::mechanism::Mechanism::params`]) and
 /// `count` equally spaced values from `lo` to `hi` (both included).
@@ -115,26 +115,28 @@ impl Vary {
 
     /// The values, `lo` to `hi`.
     pub fn values(&self) -> Vec<f64> {
-        if self.count == 1 {
-            return vec![self.lo];
+        (0..self.count).map(|i| self.value(i)).collect()
+    }
+
+    /// Value `i` of [`Self::values`].
+    #[allow(clippy::cast_precision_loss)]
+    pub fn value(&self, i: usize) -> f64 {
+        if self.count <= 1 {
+            return self.lo;
         }
         let last = (self.count - 1) as f64;
         let width = self.hi - self.lo;
-        (0..self.count)
-            .map(|i| {
-                let step = width * i as f64;
-                if step.is_finite() {
-                    self.lo + step / last
-                } else if width.is_finite() {
-                    self.lo + width * (i as f64 / last)
-                } else {
-                    // A range wider than the largest float (-1e308 to
-                    // 1e308): the same points without the width.
-                    let t = i as f64 / last;
-                    self.lo * (1.0 - t) + self.hi * t
-                }
-            })
-            .collect()
+        let step = width * i as f64;
+        if step.is_finite() {
+            self.lo + step / last
+        } else if width.is_finite() {
+            self.lo + width * (i as f64 / last)
+        } else {
+            // A range wider than the largest float (-1e308 to 1e308):
+            // the same points without the width.
+            let t = i as f64 / last;
+            self.lo * (1.0 - t) + self.hi * t
+        }
     }
 }
 
@@ -263,8 +265,35 @@ impl AtlasJob {
 
     /// Evaluate cell `i` (the first parameter varies fastest).
     pub fn cell(&self, i: usize) -> Cell {
-        let (a, b) = (self.vary[0].values(), self.vary[1].values());
-        let values = [a[i % a.len()], b[i / a.len()]];
+        match self.design.build() {
+            Ok(base) => self.cell_of(&*base, i),
+            Err(e) => self.cell_error(i, e.to_string()),
+        }
+    }
+
+    /// Cell `i`'s values, without a result: `e` says why.
+    /// Cell `i`'s two values (the first parameter varies fastest).
+    fn values_of(&self, i: usize) -> [f64; 2] {
+        let n = self.vary[0].count.max(1);
+        [self.vary[0].value(i % n), self.vary[1].value(i / n)]
+    }
+
+    fn cell_error(&self, i: usize, e: String) -> Cell {
+        Cell {
+            values: self.values_of(i),
+            gmi: None,
+            worst_dexterity: None,
+            reachable: 0.0,
+            interfering: 0.0,
+            error: Some(e),
+        }
+    }
+
+    /// Cell `i` of `base`, the job's design built once (a file is then
+    /// compiled once per job, and each design is its tape at other
+    /// values).
+    fn cell_of(&self, base: &dyn Mechanism, i: usize) -> Cell {
+        let values = self.values_of(i);
         let error = |e: String| Cell {
             values,
             gmi: None,
@@ -274,7 +303,7 @@ impl AtlasJob {
             error: Some(e),
         };
         let built = (|| {
-            let mechanism = self.design.build()?.with_params(&[
+            let mechanism = base.with_params(&[
                 (&self.vary[0].name, values[0]),
                 (&self.vary[1].name, values[1]),
             ])?;
@@ -320,7 +349,10 @@ impl AtlasJob {
 
     /// Cells `range`, spread over the cores.
     pub fn cells_in(&self, range: std::ops::Range<usize>) -> Vec<Cell> {
-        crate::parallel::map(range, true, |i| self.cell(i))
+        match self.design.build() {
+            Ok(base) => crate::parallel::map(range, true, |i| self.cell_of(&*base, i)),
+            Err(e) => range.map(|i| self.cell_error(i, e.to_string())).collect(),
+        }
     }
 
     /// The best cell by GMI: the first of equal GMIs (the lowest values of
@@ -350,13 +382,14 @@ impl AtlasJob {
     ) -> Result<Option<Atlas>, InputError> {
         use std::sync::atomic::{AtomicUsize, Ordering};
         self.validate()?;
+        let base = self.design.build()?;
         let n = self.cells();
         let done = AtomicUsize::new(0);
         let one = |i: usize| -> Option<Cell> {
             if cancel.load(Ordering::Relaxed) {
                 return None;
             }
-            let c = self.cell(i);
+            let c = self.cell_of(&*base, i);
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
             Some(c)
         };

@@ -1,6 +1,7 @@
 //! From a parsed file to a tape: names resolved, quantities ordered (a
 //! cycle is an error), expressions typed (scalars and 3-vectors) and
-//! lowered into scalar operations with the parameters as constants.
+//! lowered into scalar operations, the parameters as design constants
+//! (`tape.rs`: a new design runs their operations, not a compile).
 
 use std::collections::HashMap;
 
@@ -74,7 +75,8 @@ pub struct Compiler<'f> {
 #[derive(Clone, Copy, Debug)]
 enum Name {
     Pose(u8),
-    Param(f64),
+    /// Parameter `k`, and its value at the design being compiled.
+    Param(u16, f64),
     Constant(f64),
     Size(u8),
     Quantity,
@@ -149,8 +151,9 @@ impl<'f> Compiler<'f> {
         for (k, name) in pose.iter().enumerate() {
             define(&mut c, name, Name::Pose(k as u8), "task")?;
         }
-        for (name, v) in params {
-            define(&mut c, name, Name::Param(*v), "parameter")?;
+        for (k, (name, v)) in params.iter().enumerate() {
+            let k = u16::try_from(k).map_err(|_| c.too_big())?;
+            define(&mut c, name, Name::Param(k, *v), "parameter")?;
         }
         for (name, ex) in quantities {
             define(
@@ -281,18 +284,18 @@ impl<'f> Compiler<'f> {
         }
     }
 
-    /// As [`Self::scalar`], a constant: an expression in the parameters
-    /// only.
+    /// As [`Self::scalar`], a design constant: an expression in the
+    /// parameters only; its slot and its value at this design.
     ///
     /// # Errors
     /// An expression that names the pose, or has no finite value.
-    pub fn constant(&mut self, ex: &Ex, what: &str) -> Result<f64, FileError> {
+    pub fn constant(&mut self, ex: &Ex, what: &str) -> Result<(u32, f64), FileError> {
         let pose = std::mem::replace(&mut self.pose_allowed, false);
         let r = self.scalar(ex, what);
         self.pose_allowed = pose;
         let k = r?;
-        match self.tape.constant(k) {
-            Some(v) if v.is_finite() => Ok(v),
+        match self.tape.known(k) {
+            Some(v) if v.is_finite() => Ok((k, v)),
             Some(v) => Err(self.at(
                 ex.span().start,
                 &format!("{what} is {v} for these parameters"),
@@ -306,7 +309,7 @@ impl<'f> Compiler<'f> {
 
     fn push(&mut self, op: Op, origin: u32) -> Result<u32, FileError> {
         let k = self.tape.push(op, origin).map_err(|_| self.too_big())?;
-        if let Some(v) = self.tape.constant(k)
+        if let Some(v) = self.tape.known(k)
             && !v.is_finite()
         {
             let o = &self.origins[origin as usize];
@@ -332,7 +335,7 @@ impl<'f> Compiler<'f> {
             (Op::PowI(_, n), 1) => return f64::from(n),
             _ => return 0.0,
         };
-        self.tape.constant(k).unwrap_or(f64::NAN)
+        self.tape.known(k).unwrap_or(f64::NAN)
     }
 
     fn constant_slot(&mut self, v: f64, origin: u32) -> Result<u32, FileError> {
@@ -438,7 +441,9 @@ impl<'f> Compiler<'f> {
             (BinOp::Mul, V(v), S(s)) => scaled(self, Bin::Mul, v, s, false),
             (BinOp::Div, V(v), S(s)) => scaled(self, Bin::Div, v, s, false),
             (BinOp::Pow, S(a), S(b)) => {
-                let exp = self.tape.constant(b);
+                // A literal exponent only: the tape's shape must not
+                // depend on a parameter's value.
+                let exp = self.tape.literal(b);
                 Ok(S(match exp {
                     Some(2.0) => self.bin(Bin::Mul, a, a, o)?,
                     Some(n) if n.fract() == 0.0 && n.abs() <= 64.0 =>
@@ -618,7 +623,14 @@ impl<'f> Compiler<'f> {
             return Err(self.at(here, &msg));
         };
         match kind {
-            Name::Constant(v) | Name::Param(v) => Ok(Val::S(self.constant_slot(v, o)?)),
+            Name::Constant(v) => Ok(Val::S(self.constant_slot(v, o)?)),
+            Name::Param(k, v) => {
+                let slot = self.tape.param(k, v, o).map_err(|_| self.too_big())?;
+                if !v.is_finite() {
+                    return Err(self.at(here, &format!("parameter '{n}' is {v}")));
+                }
+                Ok(Val::S(slot))
+            }
             Name::Pose(k) => {
                 if !self.pose_allowed {
                     return Err(self.at(here, &format!("'{n}' is a pose coordinate: a range or bound must not depend on the pose")));
@@ -690,8 +702,8 @@ impl<'f> Compiler<'f> {
 
     fn is_constant(&self, v: Val) -> bool {
         match v {
-            Val::S(k) => self.tape.constant(k).is_some(),
-            Val::V(v) => v.iter().all(|&k| self.tape.constant(k).is_some()),
+            Val::S(k) => self.tape.known(k).is_some(),
+            Val::V(v) => v.iter().all(|&k| self.tape.known(k).is_some()),
         }
     }
 

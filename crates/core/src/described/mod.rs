@@ -131,11 +131,24 @@ struct Act {
     name: String,
     joint: String,
     coord: u32,
-    range: Option<(f64, f64)>,
-    limit: Limit,
+    /// The slots of its lower and upper limits (design constants: the
+    /// slot template holds their values).
+    range: Option<(u32, u32)>,
+    /// Its speed limit as the file writes it, or the parameter it names
+    /// (a symmetric limit of that parameter's value).
+    speed: Speed,
     group: usize,
     unit: &'static str,
     origin: u32,
+}
+
+/// An actuator's speed limit in the file.
+#[derive(Clone, Copy, Debug)]
+enum Speed {
+    /// A number or a range.
+    Given(Limit),
+    /// A parameter's value, `±v`.
+    Param(usize),
 }
 
 #[derive(Clone, Debug)]
@@ -148,7 +161,8 @@ struct Grp {
 struct Constraint {
     name: String,
     value: u32,
-    range: (f64, f64),
+    /// The slots of its limits (design constants).
+    range: (u32, u32),
     unit: &'static str,
 }
 
@@ -206,33 +220,48 @@ enum DrawC {
     Axes([u32; 3], f64),
 }
 
-/// A mechanism described in a file, compiled.
+/// A mechanism described in a file, compiled: what its file fixes
+/// ([`Compiled`], shared by all its designs) and its design.
 #[derive(Clone)]
 pub struct Described {
-    /// This compilation's number ([`TAPES`]).
+    /// This design's number ([`TAPES`]: the buffers that keep a
+    /// template are keyed by it).
     id: u64,
+    /// What the file fixes.
+    compiled: Arc<Compiled>,
+    values: Vec<f64>,
+    /// The actuators' speed limits at this design.
+    limits: Arc<Vec<Limit>>,
+    /// The part `m` measures (an index into its parts), or the whole
+    /// polytope.
+    measured: Option<usize>,
+    /// The slots every pose starts from: the design constants at this
+    /// design (`Tape::design_template`).
+    template: Arc<Vec<f64>>,
+}
+
+/// What a file fixes, whatever its parameters' values: its names, its
+/// tape and programs, its actuators, bodies and drawings.
+struct Compiled {
     meta: &'static Meta,
     /// Its task coordinates, with their ranges (owned: a range typed in
     /// the editor is not kept past the mechanism).
     task: [TaskCoord; 3],
     text: Arc<str>,
     file_name: Arc<str>,
-    values: Vec<f64>,
-    /// The part `m` measures (an index into its parts), or the whole
-    /// polytope.
-    measured: Option<usize>,
     speed_params: Vec<Option<Range<usize>>>,
+    /// Each parameter's bounds.
+    bounds: Vec<[f64; 2]>,
     workspace: Workspace,
-    tape: Arc<Tape>,
-    origins: Arc<Vec<compile::Origin>>,
-    template: Arc<Vec<f64>>,
+    tape: Tape,
+    origins: Vec<compile::Origin>,
     /// What the reach needs: the limited coordinates and constraints.
-    kin: Arc<Vec<u32>>,
+    kin: Vec<u32>,
     /// Every coordinate.
-    full: Arc<Vec<u32>>,
-    kin_dual: Arc<tape::DualProgram>,
-    body_prog: Arc<Vec<u32>>,
-    closure_prog: Arc<Vec<u32>>,
+    full: Vec<u32>,
+    kin_dual: tape::DualProgram,
+    body_prog: Vec<u32>,
+    closure_prog: Vec<u32>,
     actuators: Vec<Act>,
     groups: Vec<Grp>,
     forward: ForwardSpec,
@@ -246,8 +275,8 @@ impl fmt::Debug for Described {
     /// Its names, not its tape (which a message has no use for).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Described")
-            .field("id", &self.meta.id)
-            .field("file", &&*self.file_name)
+            .field("id", &self.compiled.meta.id)
+            .field("file", &&*self.compiled.file_name)
             .field("params", &self.values)
             .finish_non_exhaustive()
     }
@@ -312,49 +341,87 @@ impl Described {
     }
 }
 
-/// The mechanisms compiled last, kept: the app asks for its mechanism many
-/// times a frame and for every sample of its plots.
-type Compiled = (Arc<str>, Arc<str>, Vec<(String, u64)>, Described);
-static COMPILED: Mutex<Vec<Compiled>> = Mutex::new(Vec::new());
-/// How many compiled mechanisms are kept.
+/// The files compiled last, each at its defaults, kept: the app asks for
+/// its mechanism many times a frame and for every sample of its plots, an
+/// atlas for every design.
+type Kept = (Arc<str>, Arc<str>, Described);
+static COMPILED: Mutex<Vec<Kept>> = Mutex::new(Vec::new());
+/// How many compiled files are kept.
 const KEPT: usize = 8;
 
 impl Described {
-    /// As [`Self::with_values`], from a small cache of the last
-    /// mechanisms compiled (the same text, name and values give a clone,
-    /// which shares the tape).
+    /// As [`Self::with_values`], from a small cache of the last files
+    /// compiled: the same text and name give the compiled file at these
+    /// values ([`Self::at_design`]: no compile, the tape shared).
     ///
     /// # Errors
     /// As [`Self::with_values`] (errors are not kept).
     pub fn cached(text: &str, file_name: &str, values: &[(&str, f64)]) -> Result<Self, FileError> {
-        let key: Vec<(String, u64)> = values
-            .iter()
-            .map(|(n, v)| ((*n).to_owned(), v.to_bits()))
-            .collect();
-        {
+        let hit = {
             let mut all = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
-            if let Some(k) = all
-                .iter()
-                .position(|(t, n, v, _)| **t == *text && **n == *file_name && *v == key)
-            {
-                let hit = all.remove(k);
-                let m = hit.3.clone();
-                all.push(hit);
-                return Ok(m);
+            all.iter()
+                .position(|(t, n, _)| **t == *text && **n == *file_name)
+                .map(|k| {
+                    let hit = all.remove(k);
+                    let m = hit.2.clone();
+                    all.push(hit);
+                    m
+                })
+        };
+        let base = match hit {
+            Some(m) => m,
+            None => {
+                // A file whose defaults do not compile is compiled at the
+                // values given, and not kept.
+                let Ok(m) = Self::with_values(text, file_name, &[]) else {
+                    return Self::with_values(text, file_name, values);
+                };
+                let mut all = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
+                if all.len() >= KEPT {
+                    all.remove(0);
+                }
+                all.push((
+                    Arc::clone(&m.compiled.text),
+                    Arc::clone(&m.compiled.file_name),
+                    m.clone(),
+                ));
+                m
             }
+        };
+        if values.is_empty() {
+            return Ok(base);
         }
-        let m = Self::with_values(text, file_name, values)?;
-        let mut all = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
-        if all.len() >= KEPT {
-            all.remove(0);
+        let v = base.values_with(values).map_err(|e| FileError {
+            file: file_name.to_owned(),
+            line: None,
+            column: None,
+            field: Some("parameter".into()),
+            message: e,
+        })?;
+        if v.iter()
+            .zip(&base.values)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+        {
+            return Ok(base);
         }
-        all.push((
-            Arc::clone(&m.text),
-            Arc::clone(&m.file_name),
-            key,
-            m.clone(),
-        ));
-        Ok(m)
+        base.at_design(v)
+    }
+
+    /// This design's values with some set by name (a value `+ 0.0`: no
+    /// negative zero).
+    fn values_with(&self, values: &[(&str, f64)]) -> Result<Vec<f64>, String> {
+        let mut v = self.values.clone();
+        for &(name, x) in values {
+            let Some(k) = self.compiled.meta.params.iter().position(|p| *p == name) else {
+                return Err(format!(
+                    "unknown parameter '{}' (expected one of {})",
+                    clip(name),
+                    self.compiled.meta.known
+                ));
+            };
+            v[k] = x + 0.0;
+        }
+        Ok(v)
     }
 }
 
@@ -389,35 +456,42 @@ impl Described {
             self.measured = None;
             return Ok(self);
         }
-        match self.meta.parts.iter().position(|p| p.name == name) {
+        match self.compiled.meta.parts.iter().position(|p| p.name == name) {
             Some(k) => {
                 self.measured = Some(k);
                 Ok(self)
             }
             None => Err(InputError::UnknownParameter {
                 name: clip(name),
-                known: self.meta.part_names,
+                known: self.compiled.meta.part_names,
             }),
         }
     }
 
     /// The file's text.
     pub fn text(&self) -> &str {
-        &self.text
+        &self.compiled.text
     }
 
     /// The file's name, as messages call it.
     pub fn file_name(&self) -> &str {
-        &self.file_name
+        &self.compiled.file_name
     }
 
     /// The loop-closure residuals at `pose` (the file's `closure`
     /// expressions), `None` where one has no finite value.
     pub fn closure_residuals(&self, pose: P3) -> Option<Vec<f64>> {
         let mut slots = self.slots(pose);
-        self.tape
-            .eval(&self.closure_prog, &mut slots)
-            .then(|| self.closure.iter().map(|&k| slots[k as usize]).collect())
+        self.compiled
+            .tape
+            .eval(&self.compiled.closure_prog, &mut slots)
+            .then(|| {
+                self.compiled
+                    .closure
+                    .iter()
+                    .map(|&k| slots[k as usize])
+                    .collect()
+            })
     }
 
     /// The exact inverse Jacobian `∂q/∂x` at `pose`: one row per
@@ -434,12 +508,16 @@ impl Described {
     /// one has no finite value.
     pub fn coordinates(&self, pose: P3) -> Option<Vec<f64>> {
         let mut slots = self.slots(pose);
-        self.tape.eval(&self.full, &mut slots).then(|| {
-            self.actuators
-                .iter()
-                .map(|a| slots[a.coord as usize])
-                .collect()
-        })
+        self.compiled
+            .tape
+            .eval(&self.compiled.full, &mut slots)
+            .then(|| {
+                self.compiled
+                    .actuators
+                    .iter()
+                    .map(|a| slots[a.coord as usize])
+                    .collect()
+            })
     }
 
     fn slots(&self, pose: P3) -> Vec<f64> {
@@ -450,10 +528,11 @@ impl Described {
 
     fn undefined(&self, program: &[u32], slots: &[f64]) -> KinematicsError {
         let (k, reason) = self
+            .compiled
             .tape
             .first_undefined(program, slots)
             .unwrap_or((0, "a value that is not finite".to_owned()));
-        let o = &self.origins[self.tape.origin[k as usize] as usize];
+        let o = &self.compiled.origins[self.compiled.tape.origin[k as usize] as usize];
         KinematicsError::Undefined {
             reason,
             quantity: o.what.clone(),
@@ -468,25 +547,27 @@ impl Described {
             if d.len() < slots.len() {
                 d.resize(slots.len(), D3::from_re(0.0));
             }
-            for &k in &self.kin_dual.leaves {
+            for &k in &self.compiled.kin_dual.leaves {
                 d[k as usize] = D3::from_re(slots[k as usize]);
             }
             for (k, v) in d.iter_mut().take(3).enumerate() {
                 *v = D3::from_re(slots[k]).derivative(k);
             }
-            self.tape.eval_dual_program(&self.kin_dual, &mut d);
+            self.compiled
+                .tape
+                .eval_dual_program(&self.compiled.kin_dual, &mut d);
             let mut rows = Rows::new();
-            for a in &self.actuators {
+            for a in &self.compiled.actuators {
                 let g = tape::gradient(&d[a.coord as usize]);
                 if !d[a.coord as usize].re.is_finite() {
                     // A coordinate without limits, not evaluated by the
                     // reach: its reason from the values.
                     let mut f = slots.to_vec();
-                    self.tape.eval(&self.full, &mut f);
-                    return Err(self.undefined(&self.full, &f));
+                    self.compiled.tape.eval(&self.compiled.full, &mut f);
+                    return Err(self.undefined(&self.compiled.full, &f));
                 }
                 if !g.iter().all(|v| v.is_finite()) {
-                    let o = &self.origins[a.origin as usize];
+                    let o = &self.compiled.origins[a.origin as usize];
                     return Err(KinematicsError::Undefined {
                         reason: "a derivative without a finite value".to_owned(),
                         quantity: o.what.clone(),
@@ -506,14 +587,14 @@ impl Described {
         limits: &[Limit],
     ) -> Result<Rows, KinematicsError> {
         let mut cols: Rows = smallvec::smallvec![[0.0; 3]; rows.len()];
-        match self.forward {
+        match self.compiled.forward {
             ForwardSpec::PerGroup => {
-                for (g, grp) in self.groups.iter().enumerate() {
+                for (g, grp) in self.compiled.groups.iter().enumerate() {
                     let r = &rows[grp.members.clone()];
                     let a = Matrix3::from_fn(|i, j| r[i][j]);
                     let j = crate::robots::rpc3::Rpc3::forward(&a).map_err(|det| {
                         KinematicsError::Singular {
-                            group: self.meta.groups[g],
+                            group: self.compiled.meta.groups[g],
                             det,
                         }
                     })?;
@@ -542,7 +623,13 @@ impl Described {
                 }
                 let det = ata.determinant();
                 let scale: f64 = (0..3).map(|c| ata[(c, c)]).product();
-                let group = self.meta.groups.first().copied().unwrap_or("actuator");
+                let group = self
+                    .compiled
+                    .meta
+                    .groups
+                    .first()
+                    .copied()
+                    .unwrap_or("actuator");
                 if det.is_nan() || det.abs() <= 1e-12 * scale {
                     return Err(KinematicsError::Singular { group, det });
                 }
@@ -562,16 +649,20 @@ impl Described {
     /// else `1/s²` with `s` the largest magnitude of the actuator's limit
     /// (of its default limit where the given one is locked at 0, else 1).
     fn stacked_weights(&self, limits: &[Limit]) -> SmallVec<[f64; 8]> {
-        let one_kind = self.groups.windows(2).all(|g| g[0].kind == g[1].kind);
-        self.actuators
+        let one_kind = self
+            .compiled
+            .groups
+            .windows(2)
+            .all(|g| g[0].kind == g[1].kind);
+        self.limits
             .iter()
             .zip(limits)
-            .map(|(a, l)| {
+            .map(|(own, l)| {
                 if one_kind {
                     return 1.0;
                 }
                 let scale = |l: &Limit| l.min.abs().max(l.max.abs());
-                let s = [scale(l), scale(&a.limit), 1.0]
+                let s = [scale(l), scale(own), 1.0]
                     .into_iter()
                     .find(|s| *s > 0.0)
                     .unwrap_or(1.0);
@@ -588,7 +679,7 @@ impl Described {
     /// m 0 and μmax inf).
     fn check_span(&self, cols: &[[f64; 3]], limits: &[Limit]) -> Result<(), KinematicsError> {
         let (lo, hi) = crate::mechanism::TASK_SPEED_RANGE;
-        for (g, grp) in self.groups.iter().enumerate() {
+        for (g, grp) in self.compiled.groups.iter().enumerate() {
             let mut reach = [0.0_f64; 3];
             for k in grp.members.clone() {
                 let l = limits[k];
@@ -602,7 +693,7 @@ impl Described {
                 .find(|&&r| r.is_nan() || r > hi || (r > 0.0 && r < lo))
             {
                 return Err(KinematicsError::IllConditioned {
-                    group: self.meta.groups[g],
+                    group: self.compiled.meta.groups[g],
                     speed,
                 });
             }
@@ -611,12 +702,12 @@ impl Described {
     }
 
     fn check_limits(&self, limits: &[Limit]) -> Result<(), KinematicsError> {
-        if limits.len() == self.actuators.len() {
+        if limits.len() == self.compiled.actuators.len() {
             return Ok(());
         }
         Err(InputError::WrongLength {
             what: "limits",
-            expected: self.actuators.len(),
+            expected: self.compiled.actuators.len(),
             got: limits.len(),
         }
         .into())
@@ -636,15 +727,20 @@ impl Described {
             return None;
         }
         let mut slots = self.slots(pose);
-        self.tape
+        self.compiled
+            .tape
             .set_inputs(&mut slots, &Self::size_inputs(pose, sizes));
-        (self.tape.eval(&self.kin, &mut slots) && self.tape.eval(&self.body_prog, &mut slots))
-            .then_some(slots)
+        (self.compiled.tape.eval(&self.compiled.kin, &mut slots)
+            && self
+                .compiled
+                .tape
+                .eval(&self.compiled.body_prog, &mut slots))
+        .then_some(slots)
     }
 
     /// Every body's shape at these slots ([`BodyC::check`]).
     fn check_shapes(&self, slots: &[f64]) -> Result<(), KinematicsError> {
-        for b in &self.bodies {
+        for b in &self.compiled.bodies {
             b.check(|k| Some(slots[k as usize]))?;
         }
         Ok(())
@@ -653,16 +749,17 @@ impl Described {
     /// The bodies at these slots, checked by [`Self::check_shapes`].
     fn scene_of(&self, slots: &[f64]) -> BodyScene {
         let p = |v: [u32; 3]| v.map(|k| slots[k as usize]);
-        let names = self.meta.bodies;
+        let names = self.compiled.meta.bodies;
         let caps = self
+            .compiled
             .bodies
             .iter()
             .filter(|b| matches!(b.shape, Shape::Capsule { .. }))
             .count();
-        let mut whole = Vec::with_capacity(self.bodies.len() + 2 * caps);
+        let mut whole = Vec::with_capacity(self.compiled.bodies.len() + 2 * caps);
         let mut cut_b = SmallVec::<[Body; 16]>::new();
         let mut cut_a = SmallVec::<[Body; 16]>::new();
-        for (i, b) in self.bodies.iter().enumerate() {
+        for (i, b) in self.compiled.bodies.iter().enumerate() {
             let radius = slots[b.radius as usize].max(0.0);
             match b.shape {
                 Shape::Capsule { a, b: end, trim } => {
@@ -693,15 +790,15 @@ impl Described {
         whole.extend(cut_a);
         BodyScene {
             bodies: whole,
-            pairs: self.meta.pairs,
+            pairs: self.compiled.meta.pairs,
             drawn,
         }
     }
 
     fn beyond(&self, slots: &[f64]) -> Result<(), KinematicsError> {
-        for a in &self.actuators {
+        for a in &self.compiled.actuators {
             let v = slots[a.coord as usize];
-            if let Some((lo, hi)) = a.range
+            if let Some((lo, hi)) = a.range.map(|(l, h)| (slots[l as usize], slots[h as usize]))
                 && (v < lo || v > hi)
             {
                 return Err(if a.unit == "m" {
@@ -722,14 +819,15 @@ impl Described {
                 });
             }
         }
-        for c in &self.constraints {
+        for c in &self.compiled.constraints {
             let v = slots[c.value as usize];
-            if v < c.range.0 || v > c.range.1 {
+            let (lo, hi) = (slots[c.range.0 as usize], slots[c.range.1 as usize]);
+            if v < lo || v > hi {
                 return Err(KinematicsError::Beyond {
                     joint: c.name.clone(),
                     value: v,
-                    min: c.range.0,
-                    max: c.range.1,
+                    min: lo,
+                    max: hi,
                     unit: c.unit,
                 });
             }
@@ -948,23 +1046,23 @@ fn build(
             let origin = u32::try_from(c.origins.len() - 1).unwrap_or(0);
             let range = match &a.range {
                 Some([lo, hi]) => {
-                    let lo = c.constant(lo, &format!("{what}'s lower limit"))?;
-                    let hi = c.constant(hi, &format!("{what}'s upper limit"))?;
-                    if lo > hi {
-                        return Err(field(
-                            &format!("{what}.range"),
-                            format!("[{lo}, {hi}]: the lower limit is above the upper"),
-                        ));
-                    }
+                    let lo = c.constant(lo, &format!("{what}'s lower limit"))?.0;
+                    let hi = c.constant(hi, &format!("{what}'s upper limit"))?.0;
                     Some((lo, hi))
                 }
                 None => None,
             };
-            let limit = match &a.speed {
-                SpeedSpec::Symmetric(v) => Limit::symmetric(*v),
-                SpeedSpec::Range([lo, hi]) => Limit::new(*lo, *hi),
-                SpeedSpec::Param(p) => match params.iter().find(|(n, _)| n == p) {
-                    Some((_, v)) => Limit::symmetric(*v),
+            let speed = match &a.speed {
+                SpeedSpec::Symmetric(v) => Speed::Given(
+                    Limit::symmetric(*v)
+                        .map_err(|e| field(&format!("{what}.speed"), e.to_string()))?,
+                ),
+                SpeedSpec::Range([lo, hi]) => Speed::Given(
+                    Limit::new(*lo, *hi)
+                        .map_err(|e| field(&format!("{what}.speed"), e.to_string()))?,
+                ),
+                SpeedSpec::Param(p) => match params.iter().position(|(n, _)| n == p) {
+                    Some(k) => Speed::Param(k),
                     None => {
                         return Err(field(
                             &format!("{what}.speed"),
@@ -972,11 +1070,7 @@ fn build(
                         ));
                     }
                 },
-            }
-            .map_err(|e| field(&format!("{what}.speed"), e.to_string()))?;
-            limit
-                .validate()
-                .map_err(|e| field(&format!("{what}.speed"), e.to_string()))?;
+            };
             if actuators.iter().any(|x: &Act| x.name == a.name) {
                 return Err(field(&what, "two actuators have this name".into()));
             }
@@ -985,7 +1079,7 @@ fn build(
                 joint: a.joint.clone().unwrap_or_else(|| a.name.clone()),
                 coord,
                 range,
-                limit,
+                speed,
                 group: g,
                 unit: match spec.kind {
                     ActuatorKind::Prismatic => "m",
@@ -1054,8 +1148,8 @@ fn build(
     for s in &file.constraint {
         let what = format!("constraint '{}'", clip(&s.name));
         let value = c.scalar(&s.value, &what)?;
-        let lo = c.constant(&s.range[0], &format!("{what}'s lower limit"))?;
-        let hi = c.constant(&s.range[1], &format!("{what}'s upper limit"))?;
+        let lo = c.constant(&s.range[0], &format!("{what}'s lower limit"))?.0;
+        let hi = c.constant(&s.range[1], &format!("{what}'s upper limit"))?.0;
         constraints.push(Constraint {
             name: s.name.clone(),
             value,
@@ -1339,11 +1433,10 @@ fn build(
     let mut kin_dual = tape.dual_program(&kin_dual);
     // Outputs that are leaves themselves (a constant coordinate).
     for a in &actuators {
-        if tape.constant(a.coord).is_some() {
+        if tape.known(a.coord).is_some() {
             kin_dual.leaves.push(a.coord);
         }
     }
-    let template = tape.template();
 
     let labels: Vec<(&'static str, &'static str)> = file
         .parameter
@@ -1385,33 +1478,155 @@ fn build(
         volume_unit: intern::str(&volume_unit(&task)),
     });
     let origins = std::mem::take(&mut c.origins);
-    let described = Described {
-        id: TAPES.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
-        meta,
-        task,
-        text: Arc::from(text),
-        file_name: Arc::from(file_name),
-        values: params.iter().map(|(_, v)| *v).collect(),
+    let bounds = file
+        .parameter
+        .iter()
+        .map(|p| {
+            p.bounds
+                .unwrap_or([-crate::error::MAX_POSE, crate::error::MAX_POSE])
+        })
+        .collect();
+    // The compiled file without a design; its design is set as every
+    // other design of it is (`Described::at_design`).
+    let compiled = Described {
+        id: 0,
+        compiled: Arc::new(Compiled {
+            meta,
+            task,
+            text: Arc::from(text),
+            file_name: Arc::from(file_name),
+            speed_params,
+            bounds,
+            workspace,
+            tape,
+            origins,
+            kin,
+            full,
+            kin_dual,
+            body_prog,
+            closure_prog,
+            actuators,
+            groups,
+            forward,
+            constraints,
+            closure,
+            bodies,
+            draws,
+        }),
+        values: Vec::new(),
+        limits: Arc::new(Vec::new()),
         measured: None,
-        speed_params,
-        workspace,
-        tape: Arc::new(tape),
-        origins: Arc::new(origins),
-        template: Arc::new(template),
-        kin: Arc::new(kin),
-        full: Arc::new(full),
-        kin_dual: Arc::new(kin_dual),
-        body_prog: Arc::new(body_prog),
-        closure_prog: Arc::new(closure_prog),
-        actuators,
-        groups,
-        forward,
-        constraints,
-        closure,
-        bodies,
-        draws,
+        template: Arc::new(Vec::new()),
     };
-    Ok(described)
+    compiled.at_design(params.iter().map(|(_, v)| *v).collect())
+}
+
+impl Described {
+    /// The same file at the design whose parameters are `values` (in the
+    /// file's order): each in its bounds, the design constants computed
+    /// (`Tape::design_template`: a pass over their operations, no
+    /// compile), the actuators' limits and the bodies that do not depend
+    /// on the pose checked. The tape is shared: its shape does not depend
+    /// on a parameter's value, so this is the mechanism a compile at
+    /// `values` gives, number for number.
+    ///
+    /// # Errors
+    /// A value outside its bounds; a range, body or expression without a
+    /// finite or valid value at this design, at its line.
+    fn at_design(&self, values: Vec<f64>) -> Result<Self, FileError> {
+        let err = |field: Option<String>, line: Option<usize>, message: String| FileError {
+            file: (*self.compiled.file_name).to_owned(),
+            line,
+            column: None,
+            field,
+            message,
+        };
+        if values.len() != self.compiled.meta.params.len() {
+            return Err(err(
+                Some("parameter".into()),
+                None,
+                format!(
+                    "{} values for {} parameters",
+                    values.len(),
+                    self.compiled.meta.params.len()
+                ),
+            ));
+        }
+        check_bounds(self.compiled.meta.params, &self.compiled.bounds, &values)
+            .map_err(|(f, m)| err(Some(f), None, m))?;
+        let template = self
+            .compiled
+            .tape
+            .design_template(&values)
+            .map_err(|(k, why)| {
+                let o = &self.compiled.origins[self.compiled.tape.origin[k as usize] as usize];
+                err(
+                    None,
+                    Some(o.line),
+                    format!(
+                        "{} has no finite value for these parameters ({why})",
+                        o.what
+                    ),
+                )
+            })?;
+        let mut limits = Vec::with_capacity(self.compiled.actuators.len());
+        for a in &self.compiled.actuators {
+            let what = || format!("actuator '{}'", clip(&a.name));
+            if let Some((lo, hi)) = a.range {
+                let (lo, hi) = (template[lo as usize], template[hi as usize]);
+                if lo > hi {
+                    return Err(err(
+                        Some(format!("{}.range", what())),
+                        None,
+                        format!("[{lo}, {hi}]: the lower limit is above the upper"),
+                    ));
+                }
+            }
+            let limit = match a.speed {
+                Speed::Given(l) => Ok(l),
+                Speed::Param(k) => Limit::symmetric(values[k]),
+            }
+            .and_then(|l| l.validate().map(|()| l))
+            .map_err(|e| err(Some(format!("{}.speed", what())), None, e.to_string()))?;
+            limits.push(limit);
+        }
+        for b in &self.compiled.bodies {
+            let known = |k: u32| self.compiled.tape.known(k).map(|_| template[k as usize]);
+            if let Err(KinematicsError::Undefined { reason, line, .. }) = b.check(known) {
+                return Err(err(None, Some(line), format!("{} has {reason}", b.what)));
+            }
+        }
+        Ok(Self {
+            id: TAPES.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            values,
+            limits: Arc::new(limits),
+            template: Arc::new(template),
+            ..self.clone()
+        })
+    }
+}
+
+/// Each parameter's value within its bounds (finite): the field and the
+/// message of the first that is not.
+fn check_bounds(
+    names: &[&str],
+    bounds: &[[f64; 2]],
+    values: &[f64],
+) -> Result<(), (String, String)> {
+    for ((name, [lo, hi]), v) in names.iter().zip(bounds).zip(values) {
+        if !v.is_finite() || *v < *lo || *v > *hi {
+            return Err((
+                format!("parameter '{}'", clip(name)),
+                format!(
+                    "{} is outside its bounds [{}, {}]",
+                    crate::numfmt::short(*v),
+                    crate::numfmt::short(*lo),
+                    crate::numfmt::short(*hi)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn role_of(role: Option<&str>, groups: &[String]) -> Result<Role, String> {
@@ -1522,8 +1737,7 @@ fn body(
     };
     // What does not depend on the pose is checked here, at its line; the
     // rest at each pose.
-    if let Err(KinematicsError::Undefined { reason, line, .. }) = body.check(|k| c.tape.constant(k))
-    {
+    if let Err(KinematicsError::Undefined { reason, line, .. }) = body.check(|k| c.tape.known(k)) {
         return Err(FileError {
             file: c.file_name.to_owned(),
             line: Some(line),
@@ -1632,8 +1846,8 @@ impl Kinematics for Described {
                 *id = self.id;
             }
             slots[..3].copy_from_slice(&pose);
-            if !self.tape.eval(&self.kin, slots) {
-                return Err(self.undefined(&self.kin, slots));
+            if !self.compiled.tape.eval(&self.compiled.kin, slots) {
+                return Err(self.undefined(&self.compiled.kin, slots));
             }
             self.beyond(slots)?;
             Ok(slots.clone())
@@ -1645,17 +1859,22 @@ impl Kinematics for Described {
         pose: P3,
         sizes: &BodySizes,
     ) -> Result<(), KinematicsError> {
-        if self.bodies.is_empty() || self.meta.pairs.is_empty() {
+        if self.compiled.bodies.is_empty() || self.compiled.meta.pairs.is_empty() {
             return Ok(());
         }
         SCRATCH.with(|cell| {
             let mut slots = cell.borrow_mut();
             slots.clear();
             slots.extend_from_slice(solved);
-            self.tape
+            self.compiled
+                .tape
                 .set_inputs(&mut slots, &Self::size_inputs(pose, sizes));
-            if !self.tape.eval(&self.body_prog, &mut slots) {
-                return Err(self.undefined(&self.body_prog, &slots));
+            if !self
+                .compiled
+                .tape
+                .eval(&self.compiled.body_prog, &mut slots)
+            {
+                return Err(self.undefined(&self.compiled.body_prog, &slots));
             }
             self.check_shapes(&slots)?;
             check_scene(&self.scene_of(&slots), sizes.margin)
@@ -1677,7 +1896,7 @@ impl Kinematics for Described {
         self.check_span(&cols, limits)?;
         let mut center = [0.0; 3];
         let mut generators = crate::polytope::Generators::with_capacity(cols.len());
-        for grp in &self.groups {
+        for grp in &self.compiled.groups {
             let mut c = [0.0; 3];
             for k in grp.members.clone() {
                 let l = limits[k];
@@ -1711,13 +1930,14 @@ impl Kinematics for Described {
         let cols = self.forward_columns(&rows, limits)?;
         self.check_span(&cols, limits)?;
         let groups = self
+            .compiled
             .groups
             .iter()
             .enumerate()
             .map(|(g, grp)| {
                 let m = grp.members.clone();
                 ActuatorGroup {
-                    name: self.meta.groups[g].to_owned(),
+                    name: self.compiled.meta.groups[g].to_owned(),
                     kind: grp.kind,
                     jacobian: DMatrix::from_fn(3, m.len(), |r, c| cols[m.start + c][r]),
                     inverse: Some(DMatrix::from_fn(m.len(), 3, |r, c| rows[m.start + r][c])),
@@ -1726,6 +1946,7 @@ impl Kinematics for Described {
             })
             .collect();
         let task_rows = self
+            .compiled
             .task
             .iter()
             .map(|t| TaskRow::new(&format!("{}\u{307}", t.name), &format!("{}/s", t.unit)))
@@ -1736,19 +1957,23 @@ impl Kinematics for Described {
 
 impl Mechanism for Described {
     fn id(&self) -> &'static str {
-        self.meta.id
+        self.compiled.meta.id
     }
     fn title(&self) -> &'static str {
-        self.meta.title
+        self.compiled.meta.title
     }
     fn describe(&self, polytope: PolytopeKind) -> String {
         match self.measured_part() {
-            Some(p) => format!("{}, {} index, {polytope} polytope", self.meta.title, p.name),
-            None => format!("{}, {polytope} polytope", self.meta.title),
+            Some(p) => format!(
+                "{}, {} index, {polytope} polytope",
+                self.compiled.meta.title, p.name
+            ),
+            None => format!("{}, {polytope} polytope", self.compiled.meta.title),
         }
     }
     fn pose_text(&self, pose: P3) -> String {
         let coords: Vec<String> = self
+            .compiled
             .task
             .iter()
             .zip(pose)
@@ -1757,33 +1982,40 @@ impl Mechanism for Described {
         format!("pose {}", coords.join(", "))
     }
     fn task(&self) -> &[TaskCoord; 3] {
-        &self.task
+        &self.compiled.task
     }
     fn volume_unit(&self) -> &'static str {
-        self.meta.volume_unit
+        self.compiled.meta.volume_unit
     }
     fn reach(&self) -> &'static str {
         "the limits of its joints"
     }
     fn limits_order(&self) -> String {
-        let names: Vec<&str> = self.actuators.iter().map(|a| a.name.as_str()).collect();
-        format!("{} ({})", self.meta.id, names.join(", "))
+        let names: Vec<&str> = self
+            .compiled
+            .actuators
+            .iter()
+            .map(|a| a.name.as_str())
+            .collect();
+        format!("{} ({})", self.compiled.meta.id, names.join(", "))
     }
     fn workspace(&self) -> Workspace {
-        self.workspace
+        self.compiled.workspace
     }
     fn params(&self) -> &'static [&'static str] {
-        self.meta.params
+        self.compiled.meta.params
     }
     fn param_label(&self, name: &str) -> (&'static str, &'static str) {
-        self.meta
+        self.compiled
+            .meta
             .params
             .iter()
             .position(|p| *p == name)
-            .map_or(("", ""), |k| self.meta.labels[k])
+            .map_or(("", ""), |k| self.compiled.meta.labels[k])
     }
     fn param(&self, name: &str) -> Option<f64> {
-        self.meta
+        self.compiled
+            .meta
             .params
             .iter()
             .position(|p| *p == name)
@@ -1791,19 +2023,28 @@ impl Mechanism for Described {
     }
     fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError> {
         if values.is_empty() {
-            // Itself: a second compile of a 1 MB file would double its
-            // cost for nothing.
             return Ok(Box::new(self.clone()));
         }
-        self.design_with(values)?.build()
+        // The same tape at other values: no compile (`at_design`).
+        let mut v = self.values.clone();
+        for &(name, x) in values {
+            let Some(k) = self.compiled.meta.params.iter().position(|p| *p == name) else {
+                return Err(InputError::UnknownParameter {
+                    name: clip(name),
+                    known: self.compiled.meta.known,
+                });
+            };
+            v[k] = x + 0.0;
+        }
+        Ok(Box::new(self.at_design(v)?))
     }
     fn design_with(&self, values: &[(&str, f64)]) -> Result<Design, InputError> {
         let mut v = self.values.clone();
         for &(name, x) in values {
-            let Some(k) = self.meta.params.iter().position(|p| *p == name) else {
+            let Some(k) = self.compiled.meta.params.iter().position(|p| *p == name) else {
                 return Err(InputError::UnknownParameter {
                     name: clip(name),
-                    known: self.meta.known,
+                    known: self.compiled.meta.known,
                 });
             };
             v[k] = x;
@@ -1811,12 +2052,12 @@ impl Mechanism for Described {
         Ok(self.design_of(&v))
     }
     fn speed_param(&self, name: &str) -> Option<Range<usize>> {
-        let k = self.meta.params.iter().position(|p| *p == name)?;
-        self.speed_params[k].clone()
+        let k = self.compiled.meta.params.iter().position(|p| *p == name)?;
+        self.compiled.speed_params[k].clone()
     }
     fn geometry_json(&self) -> serde_json::Value {
         let mut m = serde_json::Map::new();
-        for (n, v) in self.meta.params.iter().zip(&self.values) {
+        for (n, v) in self.compiled.meta.params.iter().zip(&self.values) {
             m.insert((*n).to_owned(), serde_json::json!(v));
         }
         serde_json::Value::Object(m)
@@ -1825,27 +2066,29 @@ impl Mechanism for Described {
         self.design_of(&self.values)
     }
     fn actuators(&self) -> Vec<Actuator> {
-        self.actuators
+        self.compiled
+            .actuators
             .iter()
-            .map(|a| Actuator {
+            .zip(self.limits.iter())
+            .map(|(a, l)| Actuator {
                 name: a.name.clone(),
-                group: self.meta.groups[a.group],
-                kind: self.groups[a.group].kind,
-                limit: a.limit,
+                group: self.compiled.meta.groups[a.group],
+                kind: self.compiled.groups[a.group].kind,
+                limit: *l,
             })
             .collect()
     }
     fn parts(&self) -> &'static [Part] {
-        self.meta.parts
+        self.compiled.meta.parts
     }
     fn measured_part(&self) -> Option<&'static Part> {
-        self.measured.and_then(|k| self.meta.parts.get(k))
+        self.measured.and_then(|k| self.compiled.meta.parts.get(k))
     }
     fn variant(&self) -> Option<String> {
         self.measured_part().map(|p| format!("{} index", p.name))
     }
     fn body_sizes(&self) -> &'static [&'static str] {
-        self.meta.sizes
+        self.compiled.meta.sizes
     }
     fn joints(&self, pose: P3) -> Vec<f64> {
         self.coordinates(pose).unwrap_or_default()
@@ -1868,7 +2111,7 @@ impl Mechanism for Described {
         }
     }
     fn declares_bodies(&self) -> bool {
-        !self.bodies.is_empty()
+        !self.compiled.bodies.is_empty()
     }
     fn drawing(&self, pose: P3, sizes: &BodySizes) -> Drawing {
         let mut d = Drawing::default();
@@ -1876,15 +2119,17 @@ impl Mechanism for Described {
             return d;
         };
         let faults: Vec<bool> = self
+            .compiled
             .actuators
             .iter()
             .map(|a| {
                 let v = slots[a.coord as usize];
-                a.range.is_some_and(|(lo, hi)| v < lo || v > hi)
+                a.range
+                    .is_some_and(|(lo, hi)| v < slots[lo as usize] || v > slots[hi as usize])
             })
             .collect();
         let p = |v: [u32; 3]| v.map(|k| slots[k as usize]);
-        for b in self.bodies.iter().filter(|b| b.drawn) {
+        for b in self.compiled.bodies.iter().filter(|b| b.drawn) {
             let role = match b.actuator {
                 Some(a) if faults[a] => Role::Fault,
                 _ => b.role,
@@ -1918,7 +2163,7 @@ impl Mechanism for Described {
                 }
             }
         }
-        for item in &self.draws {
+        for item in &self.compiled.draws {
             let role = match item.actuator {
                 Some(a) if faults[a] => Role::Fault,
                 _ => item.role,
@@ -1946,22 +2191,25 @@ impl Mechanism for Described {
     }
     fn cost(&self, polytope: PolytopeKind) -> crate::mechanism::Cost {
         // The tape's operations at a pose (the dual pass about three times
-        // a value's), each pair's distance, the polytope; a design is
-        // compiled from its text. Fitted to the bundled files (1.4–2.6 µs
-        // a pose for the sum polytope) and a 1 MB file (0.5 s a design,
-        // both cores busy).
+        // a value's), each pair's distance, the polytope; a design is a
+        // pass over the tape's slots (`at_design`: its template written,
+        // its design constants computed), not a compile. Fitted to the
+        // bundled files (1.4–2.6 µs a pose for the sum polytope, about
+        // 2 µs a design).
         #[allow(clippy::cast_precision_loss)]
-        let ops = (self.kin.len() + 3 * self.kin_dual.steps.len() + self.body_prog.len()) as f64;
+        let ops = (self.compiled.kin.len()
+            + 3 * self.compiled.kin_dual.steps.len()
+            + self.compiled.body_prog.len()) as f64;
         #[allow(clippy::cast_precision_loss)]
-        let pairs = self.meta.pairs.len() as f64;
+        let pairs = self.compiled.meta.pairs.len() as f64;
         #[allow(clippy::cast_precision_loss)]
-        let bytes = self.text.len() as f64;
+        let slots = self.compiled.tape.ops.len() as f64;
         crate::mechanism::Cost {
             pose_ns: 500.0
                 + 3.0 * ops
                 + 150.0 * pairs
-                + crate::mechanism::Cost::polytope_ns(self.actuators.len(), polytope),
-            build_ns: 100_000.0 + 600.0 * bytes,
+                + crate::mechanism::Cost::polytope_ns(self.compiled.actuators.len(), polytope),
+            build_ns: 1000.0 + 4.0 * slots,
         }
     }
 }
@@ -1969,17 +2217,17 @@ impl Mechanism for Described {
 impl Described {
     fn design_of(&self, values: &[f64]) -> Design {
         let mut params = serde_json::Map::new();
-        for (n, v) in self.meta.params.iter().zip(values) {
+        for (n, v) in self.compiled.meta.params.iter().zip(values) {
             params.insert((*n).to_owned(), serde_json::json!(v));
         }
         let mut value = serde_json::json!({
-            "name": &*self.file_name,
-            "text": &*self.text,
+            "name": &*self.compiled.file_name,
+            "text": &*self.compiled.text,
             "params": params,
         });
         // A mechanism with parts names the one `m` measures (as the
         // PU-3RPR's design does).
-        if !self.meta.parts.is_empty() {
+        if !self.compiled.meta.parts.is_empty() {
             value["part"] = serde_json::json!(self.measured_part().map_or("volume", |p| p.name));
         }
         Design {
@@ -2017,7 +2265,7 @@ pub fn from_design(value: &serde_json::Value) -> Result<Box<dyn Mechanism>, Inpu
             values.push((k.as_str(), x));
         }
     }
-    let m = Described::with_values(text, name, &values)?;
+    let m = Described::cached(text, name, &values)?;
     Ok(Box::new(match value.get("part") {
         None => m,
         Some(p) => m.with_part(

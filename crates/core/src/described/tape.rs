@@ -1,12 +1,20 @@
 //! A mechanism file compiled once into a tape: a list of scalar operations
-//! in dependency order, each writing one slot. What depends only on the
-//! parameters is folded into constants when the tape is built (a
-//! mechanism is rebuilt when a parameter changes), repeated
-//! subexpressions are written once (hash-consing), and a pose is then a
-//! single pass over the operations it needs: in `f64` for values, or in
-//! forward-mode dual numbers (num-dual's `DualSVec64<3>`: a value and its
-//! three partial derivatives with respect to the pose) for the exact
-//! Jacobians.
+//! in dependency order, each writing one slot. What depends only on
+//! literal numbers is folded into constants when the tape is built; what
+//! depends on the parameters too (and not on the pose) is a *design
+//! constant*: its operations run once per design
+//! ([`Tape::design_template`]) into the slot template every pose starts
+//! from, so a new design is a pass over those operations, not a compile.
+//! Repeated subexpressions are written once (hash-consing), and a pose is
+//! then a single pass over the operations it needs: in `f64` for values,
+//! or in forward-mode dual numbers (num-dual's `DualSVec64<3>`: a value
+//! and its three partial derivatives with respect to the pose) for the
+//! exact Jacobians.
+//!
+//! The shape of the tape never depends on a parameter's value: the
+//! simplifications (`x·0`, `x+0`, an exponent taken as a whole number)
+//! look at literals only, so every design of a file runs the same
+//! operations as a compile at its values would.
 
 use std::collections::HashMap;
 
@@ -73,6 +81,8 @@ pub enum Op {
     Const(u64),
     /// Input `k`: a pose coordinate (0–2) or a body size (3…).
     Input(u8),
+    /// Parameter `k` of the file (a design constant).
+    Param(u16),
     /// `f(a)`.
     Un(Un, u32),
     /// `f(a, b)`.
@@ -81,17 +91,20 @@ pub enum Op {
     PowI(u32, i32),
 }
 
-/// A step of a [`DualProgram`].
+/// A step of a [`DualProgram`]; `c` is the slot of a design constant (a
+/// leaf, whose value the step reads without a derivative).
 #[derive(Clone, Copy, Debug)]
 pub enum DOp {
     /// `a + c`.
-    AddC(u32, f64),
+    AddC(u32, u32),
+    /// `a + (−c)`.
+    AddNegC(u32, u32),
     /// `c − a`.
-    CSub(f64, u32),
+    CSub(u32, u32),
     /// `a · c`.
-    MulC(u32, f64),
+    MulC(u32, u32),
     /// `a / c`.
-    DivC(u32, f64),
+    DivC(u32, u32),
     /// Any other operation.
     Op(Op),
 }
@@ -101,7 +114,7 @@ pub enum DOp {
 pub struct DualProgram {
     /// The steps: the slot written and how.
     pub steps: Vec<(u32, DOp)>,
-    /// The constant slots the steps read.
+    /// The design constants' slots the steps read.
     pub leaves: Vec<u32>,
 }
 
@@ -115,6 +128,10 @@ pub struct Tape {
     pub origin: Vec<u32>,
     /// The slots of the inputs, with their input numbers.
     inputs: Vec<(u32, u8)>,
+    /// Each slot's value at the design the tape was built at, where it is
+    /// a design constant (a literal, a parameter or what rests on them
+    /// only); `None` where it depends on the pose or a body size.
+    known: Vec<Option<f64>>,
     dedup: HashMap<Op, u32>,
 }
 
@@ -287,7 +304,7 @@ impl Tape {
     /// constants. [`Full`] when the tape is.
     pub fn push(&mut self, op: Op, origin: u32) -> Result<u32, Full> {
         let op = self.simplify(op);
-        if let Op::Const(_) | Op::Input(_) = op {
+        if let Op::Const(_) | Op::Input(_) | Op::Param(_) = op {
         } else if let Some(v) = self.fold(op) {
             return self.push_raw(Op::Const(v.to_bits()), origin);
         }
@@ -316,6 +333,14 @@ impl Tape {
         }
     }
 
+    /// Parameter `k` of the file, whose value at the design the tape is
+    /// built at is `value`.
+    pub fn param(&mut self, k: u16, value: f64, origin: u32) -> Result<u32, Full> {
+        let slot = self.push_raw(Op::Param(k), origin)?;
+        self.known[slot as usize] = Some(value);
+        Ok(slot)
+    }
+
     fn push_raw(&mut self, op: Op, origin: u32) -> Result<u32, Full> {
         if let Some(&k) = self.dedup.get(&op) {
             return Ok(k);
@@ -324,8 +349,19 @@ impl Tape {
             return Err(Full);
         }
         let k = u32::try_from(self.ops.len()).map_err(|_| Full)?;
+        let known = match op {
+            Op::Const(b) => Some(f64::from_bits(b)),
+            Op::Input(_) | Op::Param(_) => None,
+            Op::Un(f, a) => self.known(a).map(|a| un_f64(f, a)),
+            Op::Bin(f, a, b) => match (self.known(a), self.known(b)) {
+                (Some(a), Some(b)) => Some(bin_f64(f, a, b)),
+                _ => None,
+            },
+            Op::PowI(a, n) => self.known(a).map(|a| a.powi(n)),
+        };
         self.ops.push(op);
         self.origin.push(origin);
+        self.known.push(known);
         if let Op::Input(i) = op {
             self.inputs.push((k, i));
         }
@@ -333,56 +369,94 @@ impl Tape {
         Ok(k)
     }
 
-    /// The constant in slot `k`, if it is one.
-    pub fn constant(&self, k: u32) -> Option<f64> {
+    /// The literal constant in slot `k`, if it is one (the same at every
+    /// design).
+    pub fn literal(&self, k: u32) -> Option<f64> {
         match self.ops[k as usize] {
             Op::Const(bits) => Some(f64::from_bits(bits)),
             _ => None,
         }
     }
 
+    /// Slot `k`'s value at the design the tape was built at, if it is a
+    /// design constant (it depends on no pose coordinate and no body
+    /// size).
+    pub fn known(&self, k: u32) -> Option<f64> {
+        self.known[k as usize]
+    }
+
     fn is(&self, k: u32, v: f64) -> bool {
-        self.constant(k) == Some(v)
+        self.literal(k) == Some(v)
     }
 
     fn fold(&self, op: Op) -> Option<f64> {
         match op {
-            Op::Un(f, a) => Some(un_f64(f, self.constant(a)?)),
-            Op::Bin(f, a, b) => Some(bin_f64(f, self.constant(a)?, self.constant(b)?)),
-            Op::PowI(a, n) => Some(self.constant(a)?.powi(n)),
+            Op::Un(f, a) => Some(un_f64(f, self.literal(a)?)),
+            Op::Bin(f, a, b) => Some(bin_f64(f, self.literal(a)?, self.literal(b)?)),
+            Op::PowI(a, n) => Some(self.literal(a)?.powi(n)),
             _ => None,
         }
     }
 
-    /// The operations needed for `outputs`, in order, without the
+    /// The slots a design fills before any pose: every design constant,
+    /// in order.
+    fn design_slots(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.ops.len()).filter(|&k| self.known[k].is_some())
+    }
+
+    /// The slot template of the design whose parameters are `params`:
+    /// the literals written, the design constants computed (the same
+    /// operations, in the same order, as the folding at a compile would
+    /// do), the inputs at zero. The first design constant without a
+    /// finite value is the error, with the slot.
+    ///
+    /// # Errors
+    /// That slot, and why in words.
+    pub fn design_template(&self, params: &[f64]) -> Result<Vec<f64>, (u32, String)> {
+        let mut slots = vec![0.0; self.ops.len()];
+        for k in self.design_slots() {
+            let v = match self.ops[k] {
+                Op::Const(b) => f64::from_bits(b),
+                Op::Param(i) => params.get(usize::from(i)).copied().unwrap_or(f64::NAN),
+                Op::Un(f, a) => un_f64(f, slots[a as usize]),
+                Op::Bin(f, a, b) => bin_f64(f, slots[a as usize], slots[b as usize]),
+                Op::PowI(a, n) => slots[a as usize].powi(n),
+                Op::Input(_) => 0.0,
+            };
+            if !v.is_finite() {
+                let arg = |a: u32| slots[a as usize];
+                let (a, b) = match self.ops[k] {
+                    Op::Un(_, a) => (arg(a), 0.0),
+                    Op::Bin(_, a, b) => (arg(a), arg(b)),
+                    Op::PowI(a, n) => (arg(a), f64::from(n)),
+                    _ => (v, 0.0),
+                };
+                #[allow(clippy::cast_possible_truncation)]
+                return Err((k as u32, reason(self.ops[k], a, b)));
+            }
+            slots[k] = v;
+        }
+        Ok(slots)
+    }
+
+    /// The operations needed for `outputs`, in order, without the design
     /// constants and inputs (which a slot template holds).
     pub fn program(&self, outputs: &[u32]) -> Vec<u32> {
         let mut need = vec![false; self.ops.len()];
         let mut stack: Vec<u32> = outputs.to_vec();
         while let Some(k) = stack.pop() {
-            if std::mem::replace(&mut need[k as usize], true) {
+            if std::mem::replace(&mut need[k as usize], true) || self.known[k as usize].is_some() {
                 continue;
             }
             match self.ops[k as usize] {
                 Op::Un(_, a) | Op::PowI(a, _) => stack.push(a),
                 Op::Bin(_, a, b) => stack.extend([a, b]),
-                Op::Const(_) | Op::Input(_) => {}
+                Op::Const(_) | Op::Input(_) | Op::Param(_) => {}
             }
         }
         (0..self.ops.len())
-            .filter(|&k| need[k] && !matches!(self.ops[k], Op::Const(_) | Op::Input(_)))
+            .filter(|&k| need[k] && self.known[k].is_none() && !matches!(self.ops[k], Op::Input(_)))
             .map(|k| k as u32)
-            .collect()
-    }
-
-    /// The slots with the constants written and the inputs at zero.
-    pub fn template(&self) -> Vec<f64> {
-        self.ops
-            .iter()
-            .map(|op| match op {
-                Op::Const(b) => f64::from_bits(*b),
-                _ => 0.0,
-            })
             .collect()
     }
 
@@ -403,7 +477,7 @@ impl Tape {
                 Op::Bin(f, a, b) => bin_f64(f, slots[a as usize], slots[b as usize]),
                 Op::PowI(a, n) => slots[a as usize].powi(n),
                 Op::Const(b) => f64::from_bits(b),
-                Op::Input(_) => slots[k as usize],
+                Op::Input(_) | Op::Param(_) => slots[k as usize],
             };
             finite &= v.is_finite();
             slots[k as usize] = v;
@@ -411,29 +485,32 @@ impl Tape {
         finite
     }
 
-    /// `program` for dual numbers: each step with a constant argument
-    /// takes it as an `f64` (no derivative to carry), and the constants
-    /// the other steps read are listed to be written first.
+    /// `program` for dual numbers: each step with a design constant as
+    /// an argument takes it as an `f64` (no derivative to carry), and the
+    /// design constants the steps read are listed to be written first.
     pub fn dual_program(&self, program: &[u32]) -> DualProgram {
         let mut steps = Vec::with_capacity(program.len());
         let mut leaves = Vec::new();
+        let c = |x: u32| self.known(x).is_some();
         for &k in program {
             let op = match self.ops[k as usize] {
-                Op::Bin(f, a, b) => match (f, self.constant(a), self.constant(b)) {
-                    (Bin::Add, None, Some(c)) => DOp::AddC(a, c),
-                    (Bin::Add, Some(c), None) => DOp::AddC(b, c),
-                    (Bin::Sub, None, Some(c)) => DOp::AddC(a, -c),
-                    (Bin::Sub, Some(c), None) => DOp::CSub(c, b),
-                    (Bin::Mul, None, Some(c)) => DOp::MulC(a, c),
-                    (Bin::Mul, Some(c), None) => DOp::MulC(b, c),
-                    (Bin::Div, None, Some(c)) => DOp::DivC(a, c),
-                    _ => {
-                        leaves.extend([a, b].into_iter().filter(|&x| self.constant(x).is_some()));
-                        DOp::Op(self.ops[k as usize])
-                    }
+                Op::Bin(f, a, b) => match (f, c(a), c(b)) {
+                    (Bin::Add, false, true) => DOp::AddC(a, b),
+                    (Bin::Add, true, false) => DOp::AddC(b, a),
+                    (Bin::Sub, false, true) => DOp::AddNegC(a, b),
+                    (Bin::Sub, true, false) => DOp::CSub(a, b),
+                    (Bin::Mul, false, true) => DOp::MulC(a, b),
+                    (Bin::Mul, true, false) => DOp::MulC(b, a),
+                    (Bin::Div, false, true) => DOp::DivC(a, b),
+                    _ => DOp::Op(self.ops[k as usize]),
                 },
                 op => DOp::Op(op),
             };
+            match self.ops[k as usize] {
+                Op::Un(_, a) | Op::PowI(a, _) => leaves.extend(c(a).then_some(a)),
+                Op::Bin(_, a, b) => leaves.extend([a, b].into_iter().filter(|&x| c(x))),
+                _ => {}
+            }
             steps.push((k, op));
         }
         leaves.sort_unstable();
@@ -448,15 +525,16 @@ impl Tape {
     pub fn eval_dual_program(&self, program: &DualProgram, slots: &mut [D3]) {
         for &(k, op) in &program.steps {
             let v = match op {
-                DOp::AddC(a, c) => slots[a as usize] + c,
-                DOp::CSub(c, a) => -slots[a as usize] + c,
-                DOp::MulC(a, c) => slots[a as usize] * c,
-                DOp::DivC(a, c) => slots[a as usize] / c,
+                DOp::AddC(a, c) => slots[a as usize] + slots[c as usize].re,
+                DOp::AddNegC(a, c) => slots[a as usize] + -slots[c as usize].re,
+                DOp::CSub(c, a) => -slots[a as usize] + slots[c as usize].re,
+                DOp::MulC(a, c) => slots[a as usize] * slots[c as usize].re,
+                DOp::DivC(a, c) => slots[a as usize] / slots[c as usize].re,
                 DOp::Op(Op::Un(f, a)) => un_d3(f, &slots[a as usize]),
                 DOp::Op(Op::Bin(f, a, b)) => bin_d3(f, &slots[a as usize], &slots[b as usize]),
                 DOp::Op(Op::PowI(a, n)) => slots[a as usize].powi(n),
                 DOp::Op(Op::Const(b)) => D3::from_re(f64::from_bits(b)),
-                DOp::Op(Op::Input(_)) => slots[k as usize],
+                DOp::Op(Op::Input(_) | Op::Param(_)) => slots[k as usize],
             };
             slots[k as usize] = v;
         }
@@ -473,7 +551,7 @@ impl Tape {
                 Op::Bin(f, a, b) => bin_d3(f, &slots[a as usize], &slots[b as usize]),
                 Op::PowI(a, n) => slots[a as usize].powi(n),
                 Op::Const(b) => D3::from_re(f64::from_bits(b)),
-                Op::Input(_) => slots[k as usize],
+                Op::Input(_) | Op::Param(_) => slots[k as usize],
             };
             slots[k as usize] = v;
         }
@@ -512,7 +590,7 @@ mod tests {
         let two = t.push(Op::Const(2f64.to_bits()), 0).unwrap();
         let three = t.push(Op::Const(3f64.to_bits()), 0).unwrap();
         let six = t.push(Op::Bin(Bin::Mul, two, three), 0).unwrap();
-        assert_eq!(t.constant(six), Some(6.0));
+        assert_eq!(t.literal(six), Some(6.0));
         let a = t.push(Op::Bin(Bin::Mul, x, six), 0).unwrap();
         let b = t.push(Op::Bin(Bin::Mul, x, six), 0).unwrap();
         assert_eq!(a, b, "one slot for a repeated subexpression");
@@ -552,7 +630,7 @@ mod tests {
         let one = t.push(Op::Const(1f64.to_bits()), 0).unwrap();
         let r = t.push(Op::Bin(Bin::Add, s, one), 7).unwrap();
         let prog = t.program(&[r]);
-        let mut slots = t.template();
+        let mut slots = t.design_template(&[]).unwrap();
         t.set_inputs(&mut slots, &[-4.0]);
         assert!(!t.eval(&prog, &mut slots));
         let (k, why) = t.first_undefined(&prog, &slots).unwrap();

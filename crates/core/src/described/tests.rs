@@ -198,7 +198,10 @@ fn derivatives_agree_with_central_differences() {
 fn closure_residuals_vanish() {
     for (name, _) in ASSETS {
         let m = asset(name);
-        assert!(!m.closure.is_empty(), "{name} has no closure equations");
+        assert!(
+            !m.compiled.closure.is_empty(),
+            "{name} has no closure equations"
+        );
         let mut rng = Rng(5);
         let mut checked = 0;
         for _ in 0..5000 {
@@ -755,4 +758,86 @@ fn the_files_agree_with_the_built_ins_within_their_conditioning() {
         edge >= 20 && beyond >= 100 && within >= 20,
         "{within} {edge} {beyond}"
     );
+}
+
+/// A design set by `with_params` is the tape at other values, not a
+/// compile; it must be what a compile at those values gives, number for
+/// number (the tape's shape does not depend on a parameter's value), and
+/// refuse what that compile refuses.
+#[test]
+fn a_design_is_a_compile_at_its_values_without_the_compile() {
+    let mut rng = Rng(0x5eed_d351_9a11);
+    let mut compared = 0;
+    for (name, text) in ASSETS {
+        let base = asset(name);
+        for _ in 0..12 {
+            // Each parameter scaled by 0.7–1.4 (some designs fall outside
+            // their bounds or out of reach: their errors are compared).
+            let values: Vec<(&str, f64)> = base
+                .compiled
+                .meta
+                .params
+                .iter()
+                .zip(&base.values)
+                .map(|(n, v)| (*n, v * (0.7 + 0.7 * rng.unit())))
+                .collect();
+            let fresh = Described::with_values(text, name, &values);
+            let v = base.values_with(&values).unwrap();
+            let fast = base.at_design(v);
+            let (fresh, fast) = match (fresh, fast) {
+                (Ok(a), Ok(b)) => (a, b),
+                (Err(a), Err(b)) => {
+                    assert_eq!(a.message, b.message, "{name} {values:?}");
+                    continue;
+                }
+                (a, b) => panic!("{name} {values:?}: a compile gives {a:?}, the design {b:?}"),
+            };
+            assert!(
+                Arc::ptr_eq(&fast.compiled, &base.compiled),
+                "{name}: the design compiled"
+            );
+            assert_eq!(fresh.default_limits(), fast.default_limits());
+            let limits = fresh.default_limits();
+            let m = Measure::new(&fresh, &limits, PolytopeKind::Sum, None).unwrap();
+            for _ in 0..20 {
+                let p = rng.pose(fresh.workspace());
+                let a = format!("{:?}", fresh.indices(p, &m));
+                let b = format!("{:?}", fast.indices(p, &m));
+                assert_eq!(a, b, "{name} {values:?} at {p:?}");
+                assert_eq!(
+                    format!("{:?}", fresh.joints(p)),
+                    format!("{:?}", fast.joints(p))
+                );
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared > 500, "{compared} poses compared");
+}
+
+/// A parameter's value does not shape the tape: an exponent or a factor
+/// that is a parameter is an operation, so a design where it is 2 or 0
+/// computes what a compile there computes.
+#[test]
+fn a_parameter_does_not_shape_the_tape() {
+    let text = ASSETS[2].1.replacen(
+        "[quantities]\n",
+        "[quantities]\nshaped = \"r_a^n_exp * k_zero + 1\"\n",
+        1,
+    );
+    let text = text.replacen(
+        "[[parameter]]",
+        "[[parameter]]\nname = \"n_exp\"\ndefault = 3\n\n[[parameter]]\nname = \"k_zero\"\ndefault = 1\n\n[[parameter]]",
+        1,
+    );
+    let base = Described::from_text(&text, "shaped.toml").unwrap_or_else(|e| panic!("{e}"));
+    for values in [
+        [("n_exp", 2.0), ("k_zero", 0.0)],
+        [("n_exp", 2.5), ("k_zero", 1.0)],
+    ] {
+        let fresh = Described::with_values(&text, "shaped.toml", &values).unwrap();
+        let fast = base.at_design(base.values_with(&values).unwrap()).unwrap();
+        assert_eq!(fresh.compiled.tape.ops.len(), fast.compiled.tape.ops.len());
+        assert_eq!(fresh.template, fast.template, "{values:?}");
+    }
 }
