@@ -5,7 +5,17 @@
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
-use manipulab::app::model::{RobotKind, Settings};
+use manipulab::app::model::{Settings, Shown};
+
+#[allow(clippy::unwrap_used)]
+fn rpc3() -> Shown {
+    Shown::builtin_named("rpc3").unwrap()
+}
+
+#[allow(clippy::unwrap_used)]
+fn pu3rpr() -> Shown {
+    Shown::builtin_named("pu3rpr").unwrap()
+}
 use manipulab::app::{ManipulabApp, State};
 
 mod common;
@@ -66,7 +76,7 @@ fn moving_the_z_slider_changes_the_readouts() {
     let w_before = readout(&h, "w = ");
     slider(&h, "z").set_value_accesskit(0.55);
     h.run();
-    assert!((h.state().state.settings.rpc3_pose[2] - 0.55).abs() < 1e-9);
+    assert!((h.state().state.settings.pose_of("rpc3")[2] - 0.55).abs() < 1e-9);
     let after = readout(&h, "m = ");
     assert_ne!(before, after, "m readout did not change");
     assert_ne!(w_before, readout(&h, "w = "));
@@ -107,8 +117,8 @@ fn table3_preset_loads_the_paper_values() {
     h.get_by_label("Table 3 (prismatic, z = 0.4)").click();
     h.run();
     let s = &h.state().state.settings;
-    assert_eq!(s.robot, RobotKind::Rpc3);
-    assert_eq!(s.rpc3_pose, [0.0, 0.0, 0.4]);
+    assert_eq!(s.robot, rpc3());
+    assert_eq!(s.pose_of("rpc3"), [0.0, 0.0, 0.4]);
     // Paper Table 3 at z = 0.4: w = 0.334; new manipulability 8.018 = 3 m.
     let w = readout(&h, "w = ");
     assert!(w.starts_with("w = 0.334"), "{w}");
@@ -117,7 +127,7 @@ fn table3_preset_loads_the_paper_values() {
     // And the sec. 8.3 preset switches to the PU-3RPR at the path start.
     h.get_by_label("Sec. 8.3, n = 1 (PU-3RPR)").click();
     h.run();
-    assert_eq!(h.state().state.settings.robot, RobotKind::Pu3rpr);
+    assert_eq!(h.state().state.settings.robot, pu3rpr());
     assert!(readout(&h, "m = ").starts_with("m = 16.6"));
     assert!(readout(&h, "m_axial = ").ends_with("m/s"));
 }
@@ -154,7 +164,7 @@ fn reset_restores_defaults_and_state_round_trips() {
     assert_eq!(back, p);
     assert_eq!(
         ManipulabApp::with_state(back).state.settings.robot,
-        RobotKind::Pu3rpr
+        pu3rpr()
     );
     h.get_by_label("Reset to defaults").click();
     h.run();
@@ -164,7 +174,7 @@ fn reset_restores_defaults_and_state_round_trips() {
 #[test]
 fn bad_limits_are_a_message() {
     let mut h = harness();
-    h.state_mut().state.settings.rpc3_prismatic[0].min = 1.0;
+    h.state_mut().state.settings.limits_mut()[0].min = 1.0;
     h.run();
     let text = all_text(&h);
     assert!(
@@ -227,9 +237,12 @@ fn hovering_a_vertex_lists_the_actuator_speeds() {
 fn a_settings_file_restores_a_setup() {
     let json = r#"{"robot": "Pu3rpr", "pu_pose": [0.6, 0.1, -0.05]}"#;
     let s: Settings = serde_json::from_str(json).unwrap();
-    assert_eq!(s.robot, RobotKind::Pu3rpr);
-    assert_eq!(s.pu_pose, [0.6, 0.1, -0.05]);
-    assert_eq!(s.rpc3_pose, Settings::default().rpc3_pose);
+    assert_eq!(s.robot, pu3rpr());
+    assert_eq!(s.pose_of("pu3rpr"), [0.6, 0.1, -0.05]);
+    assert_eq!(s.pose_of("rpc3"), Settings::default().pose_of("rpc3"));
+    // As this version writes it, it reads back the same.
+    let again: Settings = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
+    assert_eq!(again, s);
 }
 
 // ---- Planning mode: the worker, live plots, export ----------------------
@@ -244,7 +257,9 @@ fn planning_harness() -> Harness<'static, ManipulabApp> {
     h.get_by_label("Plan trajectory").click();
     h.run();
     assert_eq!(h.state().state.mode, manipulab::app::Mode::Plan);
-    assert_eq!(h.state().state.settings.robot, RobotKind::Pu3rpr);
+    // Plan mode shows its own robot; the settings' stays for Explore.
+    assert_eq!(h.state().shown_settings().robot, pu3rpr());
+    assert_eq!(h.state().state.settings.robot, rpc3());
     h
 }
 
@@ -428,10 +443,10 @@ fn a_finished_plan_plays_back_and_exports() {
     h.run();
     assert!(has_text(&h, "GA-DP − DP = "));
     // Playback moves the robot along the path.
-    let before = h.state().shown_settings().pu_pose;
+    let before = h.state().shown_settings().pose();
     slider(&h, "t").set_value_accesskit(0.5);
     h.run();
-    let after = h.state().shown_settings().pu_pose;
+    let after = h.state().shown_settings().pose();
     assert!(
         (after[0] - 0.55).abs() < 1e-9,
         "z follows the path: {after:?}"
@@ -464,7 +479,7 @@ fn a_shared_state_restores_mode_and_plan_setup() {
     assert_eq!(app.state.clone().plan, p.plan);
     // A bare settings object still works.
     let s = manipulab::app::parse_state(r#"{"robot": "Pu3rpr"}"#).unwrap();
-    assert_eq!(s.settings.robot, RobotKind::Pu3rpr);
+    assert_eq!(s.settings.robot, pu3rpr());
     assert!(manipulab::app::parse_state("not json").is_err());
 }
 
@@ -559,7 +574,7 @@ fn a_state_round_trips_through_json_and_the_link() {
     h.run();
     {
         let s = &mut h.state_mut().state;
-        s.settings.pu_pose = [0.55, 0.1, -0.05];
+        s.settings.builtin_mut("pu3rpr").pose = Some([0.55, 0.1, -0.05]);
         s.settings.display.ellipsoid = true;
         s.plan.n = 1.0;
         s.plan.free = [false, true, true];
@@ -798,8 +813,11 @@ fn the_atlas_window_runs_in_the_worker_and_loads_the_best_design() {
     let best = direct.best.unwrap();
     h.get_by_label("load it").click();
     h.run();
-    let g = &h.state().state.settings.rpc3_geometry;
-    assert_eq!([g.r_b, g.r_a], direct.cells[best].values);
+    let s = &h.state().state.settings;
+    assert_eq!(
+        [s.param("r_b").unwrap(), s.param("r_a").unwrap()],
+        direct.cells[best].values
+    );
     let status: serde_json::Value = serde_json::from_str(&h.state_mut().status_json()).unwrap();
     assert_eq!(status["atlas"]["status"], "finished");
     assert_eq!(status["atlas"]["done"], 6);
@@ -1097,11 +1115,11 @@ fn a_narrow_window_folds_the_side_panels_into_drawers() {
             "{size:?}: slider z {z:?} in {drawer:?}"
         );
         // The drawer's sliders work as the panel's.
-        let before = h.state().state.settings.rpc3_pose[2];
+        let before = h.state().state.settings.pose_of("rpc3")[2];
         slider(&h, "z").focus();
         h.key_press(egui::Key::ArrowRight);
         h.run();
-        assert!(h.state().state.settings.rpc3_pose[2] > before);
+        assert!(h.state().state.settings.pose_of("rpc3")[2] > before);
     }
     let h = harness_sized(egui::vec2(1280.0, 800.0));
     assert!(!h.state().is_narrow());
@@ -1145,7 +1163,7 @@ fn a_mechanism_file_opens_shows_its_indices_and_edits() {
     h.state_mut().open_mechanism(name, text).unwrap();
     h.run();
     let s = &h.state().state.settings;
-    assert_eq!(s.robot, RobotKind::File(0));
+    assert_eq!(s.robot, Shown::File(0));
     // Its title in the selector, its pose sliders, its indices.
     assert!(
         h.query_by_label("Planar 3-RPR, legs and base joints actuated")
@@ -1219,7 +1237,7 @@ fn a_mechanism_file_opens_shows_its_indices_and_edits() {
     let mut broken = back.clone();
     broken.settings.files[0].text = format!("{}\n[[[", broken.settings.files[0].text).into();
     let h2 = harness_at(broken);
-    assert_eq!(h2.state().state.settings.robot, RobotKind::Rpc3);
+    assert_eq!(h2.state().state.settings.robot, rpc3());
     assert!(
         all_text(&h2).iter().any(|t| t.contains("does not compile")),
         "{:?}",
@@ -1397,7 +1415,7 @@ fn two_big_files_survive_a_restart() {
     assert_eq!(back.notice(), None);
     assert_eq!(back.state, app.state);
     assert_eq!(back.state.settings.files.len(), 2);
-    assert_eq!(back.state.settings.robot, RobotKind::File(1));
+    assert_eq!(back.state.settings.robot, Shown::File(1));
     assert_eq!(back.state.settings.files[0].pose[2], 0.3);
 }
 
@@ -1431,7 +1449,7 @@ fn a_saved_state_names_its_files_stored_once_beside_it() {
     let changed =
         ManipulabApp::with_saved_in(Some(&saved), Some(Box::new(DirStore::new(&dir))), None);
     assert_eq!(changed.state.settings.files.len(), 1);
-    assert_eq!(changed.state.settings.robot, RobotKind::File(0));
+    assert_eq!(changed.state.settings.robot, Shown::File(0));
     let n = changed.notice().unwrap_or_default();
     assert!(
         n.contains("big-3rpr.toml was left out") && n.contains(&id),
@@ -1439,7 +1457,7 @@ fn a_saved_state_names_its_files_stored_once_beside_it() {
     );
     let without = ManipulabApp::with_saved(Some(&saved), None);
     assert!(without.state.settings.files.is_empty());
-    assert_eq!(without.state.settings.robot, RobotKind::Rpc3);
+    assert_eq!(without.state.settings.robot, rpc3());
     assert_eq!(without.state.theme, manipulab::app::Theme::Dark);
     assert!(
         without
@@ -2350,4 +2368,53 @@ fn a_small_files_points_are_framed_in_the_robot_view() {
         "{:?}",
         cam.target
     );
+}
+
+/// Issue #36: a saved state and a link written before each mechanism had
+/// its own settings (the robots' flat fields, recorded from that version
+/// in tests/fixtures/) open with every value where it was.
+#[test]
+fn states_and_links_written_before_still_open() {
+    use manipulab::limits::Limit;
+    let lim = |a: f64, b: f64| Limit { min: a, max: b };
+    let text = include_str!("fixtures/state-before-36.json");
+    let mut s = manipulab::app::parse_state(text).unwrap().settings;
+    assert_eq!(s.robot, pu3rpr());
+    assert_eq!(s.pose(), [0.55, 0.1, -0.05]);
+    assert_eq!(s.param("cable_min"), Some(0.25));
+    assert_eq!(
+        s.limits(),
+        [
+            lim(-0.3, 0.3),
+            lim(-0.5, 0.5),
+            lim(-0.5, 0.5),
+            lim(-0.2, 0.2)
+        ]
+    );
+    assert!(s.display.ellipsoid);
+    s.show_builtin("rpc3");
+    assert_eq!(s.pose(), [0.01, 0.02, 0.45]);
+    assert_eq!(s.variant("actuation").as_deref(), Some("prismatic"));
+    assert_eq!(s.param("r_a"), Some(0.55));
+    assert_eq!(
+        s.limits(),
+        [lim(-1.0, 1.0), lim(-1.0, 1.0), lim(-0.25, 0.25)]
+    );
+    // The revolute limits wait for their variant.
+    s.set_variant("actuation", "revolute");
+    assert_eq!(s.limits()[0], lim(-0.4, 0.6));
+    assert!(s.evaluate().readout.is_ok());
+    // Written back, it is in today's form and reads back the same.
+    let json = serde_json::to_value(&s).unwrap();
+    assert!(json.get("rpc3_pose").is_none(), "{json}");
+    let again: Settings = serde_json::from_value(json).unwrap();
+    assert_eq!(again, s);
+
+    let link = include_str!("fixtures/link-before-36.json");
+    let l = manipulab::app::parse_state(link).unwrap();
+    assert_eq!(l.settings.robot, rpc3());
+    assert_eq!(l.settings.variant("actuation").as_deref(), Some("revolute"));
+    assert_eq!(l.settings.pose(), [0.01, 0.02, 0.45]);
+    // A settings file in that form is read strictly: its keys are known.
+    assert!(manipulab::app::parse_state_strict(link).is_ok());
 }

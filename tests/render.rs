@@ -14,7 +14,7 @@
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::{Harness, SnapshotOptions};
 use image::RgbaImage;
-use manipulab::app::model::{Preset, RobotKind, Settings};
+use manipulab::app::model::{Preset, Settings, Shown};
 use manipulab::app::plan::Status;
 use manipulab::app::render::srgb_encode;
 use manipulab::app::{Animation, ManipulabApp, Mode, State, Sweep, VIEW_BACKGROUND, View};
@@ -306,15 +306,14 @@ fn assert_robot_drawn(h: &mut Harness<'_, ManipulabApp>, img: &RgbaImage) {
     let dark = h.ctx.theme() == egui::Theme::Dark;
     let bg = assert_view_drawn(img, view, dark, "robot view");
     let s = app.shown_settings();
-    let centre = match s.robot {
-        RobotKind::Rpc3 => s.rpc3_pose,
-        RobotKind::Pu3rpr => {
-            let r = Pu3rpr::new(s.pu_geometry.clone()).expect("geometry");
-            let p = r.platform_points(s.pu_pose);
-            [0, 1, 2].map(|k| (p[0][k] + p[1][k] + p[2][k]) / 3.0)
-        }
-        // A mechanism file: its first task coordinates are a position.
-        RobotKind::File(_) => s.pose(),
+    // The PU-3RPR's pose is (z, α, β): its platform's centre from its
+    // points; the 3-RPC's and a file's first coordinates are a position.
+    let centre = if s.robot == Shown::builtin_named("pu3rpr").unwrap() {
+        let r = Pu3rpr::new(Default::default()).expect("geometry");
+        let p = r.platform_points(s.pose());
+        [0, 1, 2].map(|k| (p[0][k] + p[1][k] + p[2][k]) / 3.0)
+    } else {
+        s.pose()
     };
     #[allow(clippy::cast_possible_truncation)]
     let p = app
@@ -331,7 +330,7 @@ fn assert_robot_drawn(h: &mut Harness<'_, ManipulabApp>, img: &RgbaImage) {
 fn snapshot_rpc3_mixed_at_the_table3_pose() {
     // Table 3's pose (z = 0.4 m) with Fig. 4's mixed limits.
     let mut h = harness(state(Some(Preset::Fig4Low)));
-    assert!((h.state().state.settings.rpc3_pose[2] - 0.4).abs() < 1e-12);
+    assert!((h.state().state.settings.pose_of("rpc3")[2] - 0.4).abs() < 1e-12);
     let img = snapshot(&mut h, "rpc3_mixed_table3_pose");
     assert_robot_drawn(&mut h, &img);
     assert_polytope_where_projected(&mut h, &img);
@@ -340,7 +339,10 @@ fn snapshot_rpc3_mixed_at_the_table3_pose() {
 #[test]
 fn snapshot_pu3rpr_at_the_start_of_the_sec83_path() {
     let mut h = harness(state(Some(Preset::Sec83N0)));
-    assert_eq!(h.state().state.settings.robot, RobotKind::Pu3rpr);
+    assert_eq!(
+        h.state().state.settings.robot,
+        Shown::builtin_named("pu3rpr").unwrap()
+    );
     let img = snapshot(&mut h, "pu3rpr_sec83_start");
     assert_robot_drawn(&mut h, &img);
     assert_polytope_where_projected(&mut h, &img);
@@ -658,7 +660,7 @@ fn an_idle_frame_renders_no_3d_view() {
     h.run();
     assert_eq!(h.state().stats().renders(), [robot, velocity + 1]);
     // A new pose changes both views: each renders once more.
-    h.state_mut().state.settings.rpc3_pose[2] = 0.45;
+    h.state_mut().state.settings.pose_mut()[2] = 0.45;
     h.run();
     assert_eq!(h.state().stats().renders(), [robot + 1, velocity + 2]);
 }
@@ -823,7 +825,7 @@ fn two_big_files_and_the_state_survive_restarts_under_xvfb() {
     let state: serde_json::Value = serde_json::from_str(&kv[manipulab::app::STORAGE_KEY]).unwrap();
     assert_eq!(state["theme"], "Dark", "app.ron: {} bytes", ron_text.len());
     assert_eq!(
-        state["settings"]["rpc3_pose"],
+        state["settings"]["builtins"]["rpc3"]["pose"],
         serde_json::json!([0.01, 0.02, 0.45])
     );
     assert_eq!(state["settings"]["robot"], serde_json::json!({"File": 1}));

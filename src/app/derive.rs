@@ -18,7 +18,7 @@
 use super::cache::{Heat, Keyed};
 use super::concepts::{ConceptSettings, Figure};
 use super::draw::{self, Faults};
-use super::model::{Evaluation, RobotKind, Settings, ViewToggles};
+use super::model::{Evaluation, Settings, Shown, ViewToggles};
 use super::plot_jobs::PlotJobs;
 use super::scene::Scene;
 use super::{Animation, camera::OrbitCamera};
@@ -53,9 +53,9 @@ pub(super) struct Derived {
     velocity_key: Option<VelocityKey>,
     pub(super) velocity: Versioned,
     /// The robot and polytope radius the velocity camera was framed for.
-    framed: Option<(RobotKind, f32)>,
+    framed: Option<(Shown, f32)>,
     /// The robot the robot view's camera was last checked for.
-    robot_framed: Option<RobotKind>,
+    robot_framed: Option<Shown>,
     /// The sphere around the robot's drawing at the shown pose.
     robot_bounds: Option<([f32; 3], f32)>,
     /// Take the state's velocity camera as framed on the next refresh (it

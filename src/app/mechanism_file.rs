@@ -6,7 +6,7 @@
 //! as the text changes (docs/MECHANISM-FILES.md).
 
 use super::ManipulabApp;
-use super::model::RobotKind;
+use super::model::Shown;
 
 /// The mechanisms of assets/mechanisms/, bundled: (file name, text).
 pub const EXAMPLES: [(&str, &str); 5] = [
@@ -105,7 +105,7 @@ impl ManipulabApp {
 pub(crate) fn selector(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let s = &mut app.state.settings;
     ui.horizontal_wrapped(|ui| {
-        for r in RobotKind::ALL {
+        for r in Shown::builtins() {
             ui.selectable_value(&mut s.robot, r, r.label());
         }
         let titles: Vec<(u8, String, String)> = s
@@ -122,7 +122,7 @@ pub(crate) fn selector(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             })
             .collect();
         for (k, title, name) in titles {
-            ui.selectable_value(&mut s.robot, RobotKind::File(k), title)
+            ui.selectable_value(&mut s.robot, Shown::File(k), title)
                 .on_hover_text(format!("mechanism file {name}"));
         }
     });

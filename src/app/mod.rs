@@ -42,6 +42,7 @@ mod fill;
 mod fonts;
 pub mod format;
 mod help;
+mod legacy;
 pub mod mechanism_file;
 pub mod model;
 pub mod persist;
@@ -65,7 +66,7 @@ use crate::polytope::P3;
 use camera::OrbitCamera;
 use derive::Derived;
 use draw::Faults;
-use model::{Evaluation, RobotKind, Settings};
+use model::{Evaluation, Settings};
 use render::{Renderer3d, ViewTarget};
 
 pub use fonts::{MARKS, install_fonts, marked};
@@ -564,6 +565,7 @@ impl ManipulabApp {
     /// Re-derive what the state (and the animation) changed; cheap when
     /// nothing did.
     pub fn refresh(&mut self) {
+        self.state.settings.tidy();
         let shown = self.shown_settings_of_state();
         let has_camera = self.state.velocity_camera.is_some();
         let frame = self.derived.refresh(has_camera, shown, &self.animation);
@@ -588,9 +590,11 @@ impl ManipulabApp {
     fn shown_settings_of_state(&self) -> Settings {
         let mut s = self.state.settings.clone();
         if self.state.mode == Mode::Plan {
-            s.robot = RobotKind::Pu3rpr;
+            // Plan mode plans the PU-3RPR (sec. 8.3), whatever Explore
+            // shows: its own robot, not a change of the settings.
+            let st = s.show_builtin(plan::ROBOT);
             if let Some(p) = self.runtime.presenter.playback_pose {
-                s.pu_pose = p;
+                st.pose = Some(p);
             }
         }
         s
@@ -751,9 +755,6 @@ impl ManipulabApp {
         }
         self.runtime.presenter.playback_pose = None;
         if self.state.mode == Mode::Plan {
-            if self.state.settings.robot != RobotKind::Pu3rpr {
-                self.state.settings.robot = RobotKind::Pu3rpr;
-            }
             if self.planning.playback.playing {
                 ctx.request_repaint();
             }

@@ -8,36 +8,52 @@ use crate::error::InputError;
 use crate::indices::{Ellipsoid, Indices, PolytopeKind, SumPolytopes, VelocityModel};
 use crate::interference::{self, BodySizes, Clearance};
 use crate::limits::Limit;
+use std::collections::BTreeMap;
+
 use crate::mechanism::{Builtin, Design, Mechanism};
 use crate::polytope::{Boundary, Mesh, P3, PolytopeIndices, SlabPolytope, Zonotope};
-use crate::robots::pu3rpr::{Pu3rprGeometry, Pu3rprMechanism, TaskPart};
-use crate::robots::rpc3::{Actuation, Rpc3Geometry, Rpc3Mechanism};
 
 pub use super::file_text::FileText;
 
-/// Which mechanism the settings show: a built-in (the persisted name; the
-/// order of [`crate::robots::BUILTINS`]) or a loaded mechanism file
-/// ([`Settings::files`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum RobotKind {
-    /// The 3-RPC translational platform (paper sec. 4–5).
-    #[default]
-    Rpc3,
-    /// The PU-3RPR cable platform with a central cylinder (paper sec. 8).
-    Pu3rpr,
+/// Which mechanism the settings show: a built-in (its place in the
+/// registry, [`crate::robots::BUILTINS`], persisted by its id) or a loaded
+/// mechanism file ([`Settings::files`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Shown {
+    /// The `k`-th built-in.
+    Builtin(u8),
     /// The `k`-th loaded mechanism file.
     File(u8),
 }
 
-impl RobotKind {
+impl Default for Shown {
+    fn default() -> Self {
+        Self::Builtin(0)
+    }
+}
+
+impl Shown {
     /// The built-ins, in the registry's order (menus).
-    pub const ALL: [Self; 2] = [Self::Rpc3, Self::Pu3rpr];
+    pub fn builtins() -> impl Iterator<Item = Self> {
+        (0..crate::robots::BUILTINS.len())
+            .filter_map(|k| u8::try_from(k).ok())
+            .map(Self::Builtin)
+    }
+
+    /// The built-in named `id`, in any case (states written before this
+    /// version name them `Rpc3`, `Pu3rpr`).
+    pub fn builtin_named(id: &str) -> Option<Self> {
+        crate::robots::BUILTINS
+            .iter()
+            .position(|b| b.id.eq_ignore_ascii_case(id))
+            .and_then(|k| u8::try_from(k).ok())
+            .map(Self::Builtin)
+    }
 
     /// Its entry in the registry, for a built-in.
     pub fn builtin(self) -> Option<&'static Builtin> {
         match self {
-            Self::Rpc3 => Some(&crate::robots::BUILTINS[0]),
-            Self::Pu3rpr => Some(&crate::robots::BUILTINS[1]),
+            Self::Builtin(k) => crate::robots::BUILTINS.get(usize::from(k)),
             Self::File(_) => None,
         }
     }
@@ -46,6 +62,94 @@ impl RobotKind {
     pub fn label(self) -> &'static str {
         self.builtin()
             .map_or("mechanism file", |b| (b.default)().title())
+    }
+}
+
+impl Serialize for Shown {
+    /// A built-in by its id (`"rpc3"`), a file as `{"File": k}`.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        match self {
+            Self::Builtin(_) => s.serialize_str(self.builtin().map_or("", |b| b.id)),
+            Self::File(k) => {
+                let mut m = s.serialize_map(Some(1))?;
+                m.serialize_entry("File", k)?;
+                m.end()
+            }
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Shown {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let v = serde_json::Value::deserialize(d)?;
+        if let Some(id) = v.as_str() {
+            return Self::builtin_named(id).ok_or_else(|| {
+                D::Error::custom(format!(
+                    "no built-in mechanism '{}' (expected one of {})",
+                    crate::error::one_line(id, 40),
+                    crate::robots::BUILTIN_NAMES
+                ))
+            });
+        }
+        v.get("File")
+            .and_then(serde_json::Value::as_u64)
+            .and_then(|k| u8::try_from(k).ok())
+            .map(Self::File)
+            .ok_or_else(|| D::Error::custom("a mechanism is a built-in's id or {\"File\": k}"))
+    }
+}
+
+/// What the user set for one built-in: its variants and parameters over
+/// its defaults, its pose, and the speed limits set by hand (by actuator
+/// name: a variant's actuators keep theirs when it changes, and the rest
+/// follow the design).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct BuiltinState {
+    /// Its variants by name, e.g. `actuation = "prismatic"`
+    /// ([`Mechanism::variants`]).
+    pub variants: BTreeMap<String, String>,
+    /// Its parameters set by name ([`Mechanism::params`]).
+    pub params: BTreeMap<String, f64>,
+    /// The pose, in its task coordinates (its home pose,
+    /// [`Mechanism::home`], where none is set).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pose: Option<P3>,
+    /// Speed limits set by hand, by actuator name.
+    pub limits: BTreeMap<String, Limit>,
+}
+
+impl BuiltinState {
+    /// The built-in at these variants, at its default parameters: its
+    /// names, units and actuators, whatever the parameters.
+    fn kind(&self, b: &Builtin) -> Result<Box<dyn Mechanism>, InputError> {
+        let base = (b.default)();
+        if self.variants.is_empty() {
+            return Ok(base);
+        }
+        let mut d = base.design();
+        for (name, value) in &self.variants {
+            if !base.variants().iter().any(|v| v.name == name) {
+                return Err(InputError::UnknownParameter {
+                    name: crate::error::one_line(name, 40),
+                    known: "the mechanism's variants",
+                });
+            }
+            d.value[name] = serde_json::json!(value);
+        }
+        d.build()
+    }
+
+    /// The built-in at these variants and parameters.
+    fn mechanism(&self, b: &Builtin) -> Result<Box<dyn Mechanism>, InputError> {
+        let kind = self.kind(b)?;
+        if self.params.is_empty() {
+            return Ok(kind);
+        }
+        let values: Vec<(&str, f64)> = self.params.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+        kind.with_params(&values)
     }
 }
 
@@ -285,61 +389,43 @@ impl Default for ViewToggles {
     }
 }
 
-/// Everything the user sets; persisted between runs.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+/// Everything the user sets; persisted between runs. Per mechanism: a
+/// built-in's state by its id ([`Self::builtins`]), a file's with it
+/// ([`Self::files`]). States and links written before this version (the
+/// robots' flat fields) are read by `legacy.rs`.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(from = "super::legacy::SettingsWire")]
 pub struct Settings {
-    /// Mechanism.
-    pub robot: RobotKind,
-    /// 3-RPC actuation variant.
-    pub actuation: Actuation,
-    /// 3-RPC platform position (x, y, z), m.
-    pub rpc3_pose: P3,
-    /// 3-RPC prismatic joint speed limits, m/s.
-    pub rpc3_prismatic: [Limit; 3],
-    /// 3-RPC revolute joint speed limits, rad/s.
-    pub rpc3_revolute: [Limit; 3],
-    /// 3-RPC geometry.
-    pub rpc3_geometry: Rpc3Geometry,
-    /// PU-3RPR pose (z m, α rad, β rad).
-    pub pu_pose: P3,
-    /// PU-3RPR cable speed limits, m/s.
-    pub pu_cables: [Limit; 3],
-    /// PU-3RPR cylinder speed limit, m/s.
-    pub pu_cylinder: Limit,
-    /// PU-3RPR geometry.
-    pub pu_geometry: Pu3rprGeometry,
+    /// The mechanism shown.
+    pub robot: Shown,
+    /// What the user set for each built-in, by its id (one not here is at
+    /// its defaults).
+    pub builtins: BTreeMap<String, BuiltinState>,
     /// Body sizes and the interference margin (every mechanism).
     pub bodies: BodySizes,
-    /// Loaded mechanism files (`RobotKind::File(k)` shows the `k`-th).
+    /// Loaded mechanism files (`Shown::File(k)` shows the `k`-th).
     pub files: Vec<MechanismFile>,
     /// Velocity-view toggles.
     pub display: ViewToggles,
 }
 
-fn sym(v: f64) -> Limit {
-    Limit { min: -v, max: v }
+/// Settings are equal when they mean the same: a value written down at
+/// its default ([`Settings::tidy`]) is the default.
+impl PartialEq for Settings {
+    fn eq(&self, other: &Self) -> bool {
+        let (mut a, mut b) = (self.clone(), other.clone());
+        a.tidy();
+        b.tidy();
+        a.robot == b.robot
+            && a.builtins == b.builtins
+            && a.bodies == b.bodies
+            && a.files == b.files
+            && a.display == b.display
+    }
 }
 
-impl Default for Settings {
-    fn default() -> Self {
-        let pu = Pu3rprGeometry::default();
-        Self {
-            robot: RobotKind::Rpc3,
-            actuation: Actuation::Mixed,
-            rpc3_pose: [0.0, 0.0, 0.5],
-            rpc3_prismatic: [sym(0.25); 3],
-            rpc3_revolute: [sym(0.5); 3],
-            rpc3_geometry: Rpc3Geometry::default(),
-            pu_pose: [0.5, 0.0, 0.0],
-            pu_cables: [sym(pu.cable_speed); 3],
-            pu_cylinder: sym(pu.cylinder_speed),
-            pu_geometry: pu,
-            bodies: BodySizes::default(),
-            files: Vec::new(),
-            display: ViewToggles::default(),
-        }
-    }
+fn sym(v: f64) -> Limit {
+    Limit { min: -v, max: v }
 }
 
 /// A preset of the paper's setups.
@@ -379,23 +465,26 @@ impl Preset {
         }
     }
 
-    /// The settings of this preset; display toggles are kept.
+    /// The settings of this preset; display toggles are kept. (The
+    /// paper's setups name its two robots: here, and in the registry, only.)
     pub fn apply(self, s: &mut Settings) {
         let display = s.display.clone();
         *s = Settings::default();
         s.display = display;
         match self {
             Self::Table3 => {
-                s.actuation = Actuation::Prismatic;
-                s.rpc3_pose = [0.0, 0.0, 0.4];
-                s.rpc3_prismatic = [sym(1.0), sym(1.0), sym(0.25)];
+                let b = s.show_builtin("rpc3");
+                b.variants.insert("actuation".into(), "prismatic".into());
+                b.pose = Some([0.0, 0.0, 0.4]);
+                for (name, v) in [("ḋ1", 1.0), ("ḋ2", 1.0), ("ḋ3", 0.25)] {
+                    b.limits.insert(name.into(), sym(v));
+                }
             }
-            Self::Fig4Low => s.rpc3_pose = [0.0, 0.0, 0.4],
-            Self::Fig4High => s.rpc3_pose = [0.0, 0.0, 0.5],
+            Self::Fig4Low => s.show_builtin("rpc3").pose = Some([0.0, 0.0, 0.4]),
+            Self::Fig4High => s.show_builtin("rpc3").pose = Some([0.0, 0.0, 0.5]),
             Self::Sec83N0 | Self::Sec83N1 => {
-                s.robot = RobotKind::Pu3rpr;
                 // x(0) of z = 0.5 + 0.1 t, α = π t / 18, β = 0.
-                s.pu_pose = [0.5, 0.0, 0.0];
+                s.show_builtin("pu3rpr").pose = Some([0.5, 0.0, 0.0]);
             }
         }
     }
@@ -552,21 +641,106 @@ impl Settings {
     /// # Errors
     /// A geometry the model cannot take.
     pub fn mechanism(&self) -> Result<Box<dyn Mechanism>, InputError> {
-        Ok(match self.robot {
-            RobotKind::Rpc3 => Box::new(Rpc3Mechanism::new(
-                self.rpc3_geometry.clone(),
-                self.actuation,
-            )?),
-            RobotKind::Pu3rpr => Box::new(Pu3rprMechanism::new(
-                self.pu_geometry.clone(),
-                TaskPart::Volume,
-            )?),
-            RobotKind::File(k) => Box::new(
+        match self.robot {
+            Shown::Builtin(_) => match self.robot.builtin() {
+                Some(b) => self.builtin_state(b).mechanism(b),
+                None => Err(InputError::Unsupported("no such built-in mechanism")),
+            },
+            Shown::File(k) => Ok(Box::new(
                 self.file(k)
                     .ok_or(InputError::Unsupported("no such mechanism file"))?
                     .mechanism()?,
-            ),
-        })
+            )),
+        }
+    }
+
+    /// What the user set for built-in `b` (its defaults where nothing is).
+    pub fn builtin_state(&self, b: &Builtin) -> std::borrow::Cow<'_, BuiltinState> {
+        match self.builtins.get(b.id) {
+            Some(st) => std::borrow::Cow::Borrowed(st),
+            None => std::borrow::Cow::Owned(BuiltinState::default()),
+        }
+    }
+
+    /// What the user sets for the built-in named `id`, to edit (created at
+    /// its defaults).
+    pub fn builtin_mut(&mut self, id: &str) -> &mut BuiltinState {
+        self.builtins.entry(id.to_owned()).or_default()
+    }
+
+    /// Show the built-in named `id` (an unknown one leaves the robot as it
+    /// is), and edit what the user sets for it.
+    pub fn show_builtin(&mut self, id: &str) -> &mut BuiltinState {
+        if let Some(r) = Shown::builtin_named(id) {
+            self.robot = r;
+        }
+        self.builtin_mut(id)
+    }
+
+    /// The pose of the built-in named `id` (its home pose where none is
+    /// set).
+    pub fn pose_of(&self, id: &str) -> P3 {
+        let Some(b) = crate::robots::BUILTINS.iter().find(|b| b.id == id) else {
+            return [0.0; 3];
+        };
+        self.builtin_state(b)
+            .pose
+            .unwrap_or_else(|| (b.default)().home())
+    }
+
+    /// What the user set that equals a default, dropped: a limit at its
+    /// actuator's default, a pose at the home pose, a built-in with nothing
+    /// set (the editors take `&mut` to a value each frame, which writes the
+    /// default down; the settings mean the same without it).
+    pub fn tidy(&mut self) {
+        for b in crate::robots::BUILTINS {
+            let Some(st) = self.builtins.get_mut(b.id) else {
+                continue;
+            };
+            let m = st.mechanism(b).or_else(|_| st.kind(b));
+            if let Ok(m) = m {
+                let acts = m.actuators();
+                st.limits.retain(|n, l| {
+                    acts.iter()
+                        .find(|a| a.name == *n)
+                        .is_none_or(|a| a.limit != *l)
+                });
+                if st.pose == Some(m.home()) {
+                    st.pose = None;
+                }
+            }
+            if *st == BuiltinState::default() {
+                self.builtins.remove(b.id);
+            }
+        }
+    }
+
+    /// The state of the built-in shown, to edit.
+    fn current_builtin_mut(&mut self) -> Option<&mut BuiltinState> {
+        let id = self.robot.builtin()?.id;
+        Some(self.builtin_mut(id))
+    }
+
+    /// The value of variant `name` of the built-in shown (its design's
+    /// where the user set none).
+    pub fn variant(&self, name: &str) -> Option<String> {
+        let b = self.robot.builtin()?;
+        if let Some(v) = self.builtin_state(b).variants.get(name) {
+            return Some(v.clone());
+        }
+        self.kind()
+            .design()
+            .value
+            .get(name)
+            .and_then(serde_json::Value::as_str)
+            .map(str::to_owned)
+    }
+
+    /// Set variant `name` of the built-in shown.
+    pub fn set_variant(&mut self, name: &str, value: &str) {
+        if let Some(st) = self.current_builtin_mut() {
+            st.variants.insert(name.to_owned(), value.to_owned());
+        }
     }
 
     /// The `k`-th mechanism file.
@@ -577,15 +751,15 @@ impl Settings {
     /// The mechanism file shown, if one is.
     pub fn current_file(&self) -> Option<&MechanismFile> {
         match self.robot {
-            RobotKind::File(k) => self.file(k),
-            _ => None,
+            Shown::File(k) => self.file(k),
+            Shown::Builtin(_) => None,
         }
     }
 
     fn current_file_mut(&mut self) -> Option<&mut MechanismFile> {
         match self.robot {
-            RobotKind::File(k) => self.files.get_mut(usize::from(k)),
-            _ => None,
+            Shown::File(k) => self.files.get_mut(usize::from(k)),
+            Shown::Builtin(_) => None,
         }
     }
 
@@ -611,7 +785,7 @@ impl Settings {
                 self.files.len() - 1
             }
         };
-        self.robot = RobotKind::File(u8::try_from(k).unwrap_or(0));
+        self.robot = Shown::File(u8::try_from(k).unwrap_or(0));
         Ok(())
     }
 
@@ -665,10 +839,10 @@ impl Settings {
             }
         }
         self.files.truncate(MAX_FILES);
-        if let RobotKind::File(j) = self.robot
+        if let Shown::File(j) = self.robot
             && usize::from(j) >= self.files.len()
         {
-            self.robot = RobotKind::Rpc3;
+            self.robot = Shown::default();
         }
         dropped
     }
@@ -708,17 +882,17 @@ impl Settings {
         left
     }
 
-    /// Remove the `k`-th file; the robot that shows it becomes the 3-RPC,
-    /// one that shows a later file follows it.
+    /// Remove the `k`-th file; the robot that shows it becomes the first
+    /// built-in, one that shows a later file follows it.
     fn remove_file(&mut self, k: usize) {
         self.files.remove(k);
-        if let RobotKind::File(j) = self.robot
+        if let Shown::File(j) = self.robot
             && usize::from(j) >= k
         {
             self.robot = if usize::from(j) == k {
-                RobotKind::Rpc3
+                Shown::default()
             } else {
-                RobotKind::File(j - 1)
+                Shown::File(j - 1)
             };
         }
     }
@@ -732,12 +906,9 @@ impl Settings {
                 None => (crate::robots::BUILTINS[0].default)(),
             };
         };
-        Design {
-            id: b.id.to_owned(),
-            value: serde_json::json!({ "actuation": self.actuation }),
-        }
-        .build()
-        .unwrap_or_else(|_| (b.default)())
+        self.builtin_state(b)
+            .kind(b)
+            .unwrap_or_else(|_| (b.default)())
     }
 
     /// Load `design` (a mechanism's serialised form, e.g. an atlas cell's)
@@ -774,38 +945,43 @@ impl Settings {
                 .iter()
                 .position(|f| f.name == name && f.text == text)
             {
-                self.robot = RobotKind::File(u8::try_from(k).unwrap_or(0));
+                self.robot = Shown::File(u8::try_from(k).unwrap_or(0));
                 self.files[k].params = params;
             }
             return true;
         }
-        let Some(robot) = RobotKind::ALL
-            .into_iter()
-            .find(|r| r.builtin().is_some_and(|b| b.id == d.id))
-        else {
+        let (Some(robot), Ok(m)) = (Shown::builtin_named(&d.id), d.build()) else {
             return false;
         };
-        let Some(g) = d.value.get("geometry") else {
-            return false;
-        };
-        let ok = match robot {
-            RobotKind::Rpc3 => Rpc3Geometry::deserialize(g).map(|g| self.rpc3_geometry = g),
-            RobotKind::Pu3rpr | RobotKind::File(_) => {
-                Pu3rprGeometry::deserialize(g).map(|g| self.pu_geometry = g)
-            }
-        };
-        if ok.is_ok() {
-            self.robot = robot;
-        }
-        ok.is_ok()
+        let st = self.builtin_mut(&d.id);
+        st.variants = m
+            .variants()
+            .iter()
+            .filter_map(|v| {
+                let value = d.value.get(v.name)?.as_str()?;
+                Some((v.name.to_owned(), value.to_owned()))
+            })
+            .collect();
+        st.params = m
+            .params()
+            .iter()
+            .filter_map(|p| Some(((*p).to_owned(), m.param(p)?)))
+            .collect();
+        self.robot = robot;
+        true
     }
 
     /// The value of geometry parameter `name` of the current robot.
     pub fn param(&self, name: &str) -> Option<f64> {
         match self.robot {
-            RobotKind::Rpc3 => self.rpc3_geometry.get(name),
-            RobotKind::Pu3rpr => self.pu_geometry.get(name),
-            RobotKind::File(_) => {
+            Shown::Builtin(_) => {
+                let b = self.robot.builtin()?;
+                match self.builtin_state(b).params.get(name) {
+                    Some(v) => Some(*v),
+                    None => self.kind().param(name),
+                }
+            }
+            Shown::File(_) => {
                 let f = self.current_file()?;
                 f.params
                     .iter()
@@ -817,43 +993,65 @@ impl Settings {
     }
 
     /// Set geometry parameter `name` of the current robot (unchecked: the
-    /// evaluation says what is wrong with a geometry).
+    /// evaluation says what is wrong with a geometry). A speed parameter
+    /// ([`Mechanism::speed_param`]) is its actuators' symmetric limit: the
+    /// limits set by hand for them go, and they follow it.
     pub fn set_param(&mut self, name: &str, value: f64) {
-        let _ = match self.robot {
-            RobotKind::Rpc3 => self.rpc3_geometry.set(name, value),
-            RobotKind::Pu3rpr => self.pu_geometry.set(name, value),
-            RobotKind::File(_) => {
+        match self.robot {
+            Shown::Builtin(_) => {
+                let kind = self.kind();
+                if !kind.params().contains(&name) {
+                    return;
+                }
+                let driven: Vec<String> = kind
+                    .speed_param(name)
+                    .map(|r| kind.actuators()[r].iter().map(|a| a.name.clone()).collect())
+                    .unwrap_or_default();
+                if let Some(st) = self.current_builtin_mut() {
+                    st.params.insert(name.to_owned(), value);
+                    for a in driven {
+                        st.limits.remove(&a);
+                    }
+                }
+            }
+            Shown::File(_) => {
                 if let Some(f) = self.current_file_mut() {
                     match f.params.iter_mut().find(|(n, _)| n == name) {
                         Some(p) => p.1 = value,
                         None => f.params.push((name.to_owned(), value)),
                     }
                 }
-                Ok(())
             }
-        };
+        }
+    }
+
+    /// The current actuators' names and default limits (at the design's
+    /// parameters where it builds).
+    fn default_actuators(&self) -> Vec<crate::mechanism::Actuator> {
+        self.mechanism()
+            .map_or_else(|_| self.kind().actuators(), |m| m.actuators())
     }
 
     /// The limits of the current actuators, in order, to edit in place.
     pub fn limits_mut(&mut self) -> Vec<&mut Limit> {
         match self.robot {
-            RobotKind::Rpc3 => {
-                let (p, r) = (
-                    self.rpc3_prismatic.iter_mut(),
-                    self.rpc3_revolute.iter_mut(),
-                );
-                match self.actuation {
-                    Actuation::Prismatic => p.collect(),
-                    Actuation::Revolute => r.collect(),
-                    Actuation::Mixed => p.chain(r).collect(),
+            Shown::Builtin(_) => {
+                let acts = self.default_actuators();
+                let Some(st) = self.current_builtin_mut() else {
+                    return Vec::new();
+                };
+                for a in &acts {
+                    st.limits.entry(a.name.clone()).or_insert(a.limit);
                 }
+                let mut refs: Vec<(usize, &mut Limit)> = st
+                    .limits
+                    .iter_mut()
+                    .filter_map(|(n, l)| acts.iter().position(|a| a.name == *n).map(|i| (i, l)))
+                    .collect();
+                refs.sort_by_key(|(i, _)| *i);
+                refs.into_iter().map(|(_, l)| l).collect()
             }
-            RobotKind::Pu3rpr => self
-                .pu_cables
-                .iter_mut()
-                .chain(std::iter::once(&mut self.pu_cylinder))
-                .collect(),
-            RobotKind::File(_) => {
+            Shown::File(_) => {
                 let n = self.kind().actuators().len();
                 let defaults = self.kind().default_limits();
                 match self.current_file_mut() {
@@ -887,21 +1085,17 @@ impl Settings {
     /// Limits of the current actuators, in order.
     pub fn limits(&self) -> Vec<Limit> {
         match self.robot {
-            RobotKind::Rpc3 => {
-                let (p, r) = (self.rpc3_prismatic.iter(), self.rpc3_revolute.iter());
-                match self.actuation {
-                    Actuation::Prismatic => p.copied().collect(),
-                    Actuation::Revolute => r.copied().collect(),
-                    Actuation::Mixed => p.chain(r).copied().collect(),
-                }
+            Shown::Builtin(_) => {
+                let Some(b) = self.robot.builtin() else {
+                    return Vec::new();
+                };
+                let st = self.builtin_state(b);
+                self.default_actuators()
+                    .into_iter()
+                    .map(|a| st.limits.get(&a.name).copied().unwrap_or(a.limit))
+                    .collect()
             }
-            RobotKind::Pu3rpr => self
-                .pu_cables
-                .iter()
-                .chain(std::iter::once(&self.pu_cylinder))
-                .copied()
-                .collect(),
-            RobotKind::File(_) => {
+            Shown::File(_) => {
                 let kind = self.kind();
                 match self.current_file() {
                     Some(f) if f.limits.len() == kind.actuators().len() => f.limits.clone(),
@@ -1092,23 +1286,27 @@ impl Settings {
     /// The current pose.
     pub fn pose(&self) -> P3 {
         match self.robot {
-            RobotKind::Rpc3 => self.rpc3_pose,
-            RobotKind::Pu3rpr => self.pu_pose,
-            RobotKind::File(_) => self.current_file().map_or([0.0; 3], |f| f.pose),
+            Shown::Builtin(_) => match self.robot.builtin() {
+                Some(b) => self
+                    .builtin_state(b)
+                    .pose
+                    .unwrap_or_else(|| (b.default)().home()),
+                None => [0.0; 3],
+            },
+            Shown::File(_) => self.current_file().map_or([0.0; 3], |f| f.pose),
         }
     }
 
     /// Mutable pose of the current robot.
     pub fn pose_mut(&mut self) -> &mut P3 {
-        if let RobotKind::File(k) = self.robot
+        if let Shown::File(k) = self.robot
             && usize::from(k) < self.files.len()
         {
             return &mut self.files[usize::from(k)].pose;
         }
-        match self.robot {
-            RobotKind::Pu3rpr => &mut self.pu_pose,
-            _ => &mut self.rpc3_pose,
-        }
+        let b = self.robot.builtin().unwrap_or(&crate::robots::BUILTINS[0]);
+        let st = self.builtin_mut(b.id);
+        st.pose.get_or_insert_with(|| (b.default)().home())
     }
 }
 
@@ -1129,10 +1327,8 @@ mod tests {
 
     #[test]
     fn unreachable_pose_is_a_message() {
-        let s = Settings {
-            rpc3_pose: [0.0, 0.0, 0.9],
-            ..Settings::default()
-        };
+        let mut s = Settings::default();
+        s.builtin_mut("rpc3").pose = Some([0.0, 0.0, 0.9]);
         let e = s.evaluate();
         let msg = e.readout.unwrap_err();
         assert!(msg.contains("out of reach"), "{msg}");
@@ -1148,7 +1344,7 @@ mod tests {
         assert!((i.yoshikawa - 0.334).abs() < 1e-3);
         assert!((3.0 * i.summary.volume - 8.018).abs() < 1e-3);
         Preset::Sec83N1.apply(&mut s);
-        assert_eq!(s.robot, RobotKind::Pu3rpr);
+        assert_eq!(s.robot, Shown::builtin_named("pu3rpr").unwrap());
         let v = s.indices().unwrap().summary.volume;
         assert!((v - 16.62).abs() < 0.01, "{v}");
     }

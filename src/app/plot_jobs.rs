@@ -160,7 +160,7 @@ impl PlotJobs {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::app::model::RobotKind;
+    use crate::app::model::Shown;
 
     #[test]
     fn jobs_restart_only_when_their_inputs_change() {
@@ -170,14 +170,14 @@ mod tests {
         j.finish();
         let rev = j.map_revision;
         // Moving z keeps the z sweep, restarts the map.
-        s.rpc3_pose[2] = 0.45;
+        s.pose_mut()[2] = 0.45;
         j.sync(&s);
         assert!(j.along_z.as_ref().unwrap().is_done());
         assert!(j.map.as_ref().unwrap().cells.is_empty());
         assert!(j.map_revision > rev);
         // Moving x restarts the sweep, keeps nothing else.
         j.finish();
-        s.rpc3_pose[0] = 0.01;
+        s.pose_mut()[0] = 0.01;
         j.sync(&s);
         assert!(j.along_z.as_ref().unwrap().cells.is_empty());
         assert!(j.map.as_ref().unwrap().is_done());
@@ -196,7 +196,7 @@ mod tests {
     fn along_z_agrees_with_the_cores_measure() {
         use crate::indices::PolytopeKind;
         use crate::mechanism::Measure;
-        for robot in [RobotKind::Rpc3, RobotKind::Pu3rpr] {
+        for robot in Shown::builtins() {
             let s = Settings {
                 robot,
                 ..Settings::default()
@@ -237,7 +237,7 @@ mod tests {
             }
             assert!(measured > 0, "{robot:?}: nothing measured");
             // The 3-RPC's slider range reaches past its legs.
-            if robot == RobotKind::Rpc3 {
+            if robot == Shown::builtin_named("rpc3").unwrap() {
                 assert!(out > 0, "the 3-RPC: nothing out of reach");
             }
         }
@@ -246,10 +246,8 @@ mod tests {
     #[test]
     fn a_zero_budget_still_makes_progress() {
         let mut j = PlotJobs::default();
-        let s = Settings {
-            robot: RobotKind::Pu3rpr,
-            ..Settings::default()
-        };
+        let mut s = Settings::default();
+        s.show_builtin("pu3rpr");
         j.sync(&s);
         assert!(j.advance(Duration::ZERO));
         assert!(!j.map.as_ref().unwrap().cells.is_empty());

@@ -70,7 +70,20 @@ pub fn read_value(given: &serde_json::Value, keys: Keys) -> Result<State, ReadEr
         } else {
             back.get("settings").cloned().unwrap_or_default()
         };
-        if let Some(path) = unknown_key(given, &back, "") {
+        // The settings' fields of the versions before are read (legacy.rs),
+        // not written back: they are known keys.
+        let mut given = given.clone();
+        let settings = if whole {
+            given.get_mut("settings")
+        } else {
+            Some(&mut given)
+        };
+        if let Some(serde_json::Value::Object(m)) = settings {
+            for k in super::legacy::FIELDS {
+                m.remove(k);
+            }
+        }
+        if let Some(path) = unknown_key(&given, &back, "") {
             return Err(ReadError::UnknownKey(path));
         }
     }

@@ -1,6 +1,5 @@
 //! The top bar: the modes, Reset, the theme and the frame time.
 
-use super::model::RobotKind;
 use super::{ManipulabApp, Mode};
 
 pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
@@ -41,9 +40,6 @@ pub(crate) fn top_bar(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             .selectable_value(&mut app.state.mode, Mode::Plan, "Plan trajectory")
             .on_hover_text("The PU-3RPR's optimal path by DP and GA-DP (sec. 8.3)");
         app.runtime.harness.landmarks.insert("Plan trajectory".into(), plan.rect);
-        if plan.clicked() {
-            app.state.settings.robot = RobotKind::Pu3rpr;
-        }
         ui.separator();
         app.tour_menu(ui);
         if ui

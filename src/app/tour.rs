@@ -260,7 +260,7 @@ pub fn step_json(title: &str, text: &str, state: &State) -> String {
 mod tests {
     use super::*;
     use crate::app::Mode;
-    use crate::app::model::RobotKind;
+    use crate::app::model::Shown;
     use crate::robots::rpc3::Actuation;
 
     #[test]
@@ -285,17 +285,18 @@ mod tests {
         ));
         let mut table3 = Settings::default();
         Preset::Table3.apply(&mut table3);
-        assert!(has(&|s| s.state.settings.actuation == table3.actuation
-            && s.state.settings.rpc3_pose == table3.rpc3_pose
-            && s.state.settings.rpc3_prismatic == table3.rpc3_prismatic));
+        assert!(has(&|s| s.state.settings.robot == table3.robot
+            && s.state.settings.builtins.get("rpc3")
+                == table3.builtins.get("rpc3")));
+        let rpc3 = Shown::builtin_named("rpc3").unwrap();
         for a in [Actuation::Prismatic, Actuation::Revolute, Actuation::Mixed] {
             assert!(has(&|s| s.state.mode == Mode::Explore
-                && s.state.settings.robot == RobotKind::Rpc3
-                && s.state.settings.actuation == a));
+                && s.state.settings.robot == rpc3
+                && s.state.settings.variant("actuation") == Some(a.to_string())));
         }
-        assert!(has(
-            &|s| s.state.settings.robot == RobotKind::Pu3rpr && s.state.mode == Mode::Explore
-        ));
+        assert!(has(&|s| s.state.settings.robot
+            == Shown::builtin_named("pu3rpr").unwrap()
+            && s.state.mode == Mode::Explore));
         for n in [0.0, 1.0] {
             assert!(has(&|s| s.state.mode == Mode::Plan
                 && s.run_plan
@@ -349,7 +350,7 @@ mod tests {
         )
         .unwrap();
         let s = &t.steps[0].state.settings;
-        assert_eq!(s.robot, RobotKind::File(0));
+        assert_eq!(s.robot, Shown::File(0));
         assert_eq!(s.pose(), [0.5, 0.1, 0.0]);
         assert!(s.mechanism().is_ok());
         let e = parse(r#"{"steps": [{"title": "a", "text": "x", "mechanism": "delta.toml"}]}"#)
@@ -368,7 +369,7 @@ mod tests {
         .unwrap();
         let mut want = Settings::default();
         Preset::Table3.apply(&mut want);
-        want.rpc3_pose = [0.0, 0.0, 0.5];
+        want.builtin_mut("rpc3").pose = Some([0.0, 0.0, 0.5]);
         assert_eq!(t.steps[0].state.settings, want);
         assert_eq!(t.steps[1].state, State::default());
     }
@@ -450,7 +451,7 @@ mod tests {
             mode: Mode::Plan,
             ..State::default()
         };
-        state.settings.robot = RobotKind::Pu3rpr;
+        state.settings.show_builtin("pu3rpr");
         state.ui_scale = crate::app::UiScale(2.0);
         let text = format!(r#"{{"steps": [{}]}}"#, step_json("t", "x. y.", &state));
         let t = parse(&text).unwrap();

@@ -3,7 +3,6 @@
 
 use crate::limits::Limit;
 use crate::mechanism::Actuator;
-use crate::robots::rpc3::Actuation;
 
 use crate::app::ManipulabApp;
 use crate::app::model::Preset;
@@ -86,14 +85,32 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     let kind = s.kind();
     let actuators = kind.actuators();
     let groups = groups_of(&actuators);
-    // A file's design carries its whole text: only a built-in's is asked.
-    if s.robot.builtin().is_some() && kind.variants().iter().any(|v| v.name == "actuation") {
-        ui.horizontal(|ui| {
-            ui.label("Actuation");
-            for a in Actuation::ALL {
-                ui.selectable_value(&mut s.actuation, a, a.to_string());
-            }
-        });
+    // A built-in's variants, each a row of its values (a file has none:
+    // its design carries its whole text).
+    let variants = if s.robot.builtin().is_some() {
+        kind.variants()
+    } else {
+        &[]
+    };
+    if !variants.is_empty() {
+        for v in variants {
+            let current = s.variant(v.name);
+            ui.horizontal(|ui| {
+                let mut name = v.name.to_owned();
+                if let Some(first) = name.get_mut(..1) {
+                    first.make_ascii_uppercase();
+                }
+                ui.label(name);
+                for value in v.values {
+                    if ui
+                        .selectable_label(current.as_deref() == Some(*value), *value)
+                        .clicked()
+                    {
+                        s.set_variant(v.name, value);
+                    }
+                }
+            });
+        }
     } else {
         let each: Vec<String> = groups
             .iter()

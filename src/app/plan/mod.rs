@@ -14,6 +14,10 @@ mod panel;
 mod plots;
 mod run;
 
+/// The built-in Plan mode plans (sec. 8.3's PU-3RPR): its own robot,
+/// whatever Explore shows.
+pub const ROBOT: &str = "pu3rpr";
+
 pub use panel::status_text;
 pub(crate) use panel::{controls, readouts};
 pub(crate) use plots::plots;

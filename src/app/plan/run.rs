@@ -218,9 +218,16 @@ fn with_bodies(spec: &PlanSpec, settings: &Settings) -> PlanSpec {
 
 /// The PU-3RPR and its limits `(l̇_1, l̇_2, l̇_3, ḋ)` from the app's settings.
 pub fn robot_of(s: &Settings) -> Result<(Pu3rpr, Vec<Limit>), String> {
-    let robot = Pu3rpr::new(s.pu_geometry.clone()).map_err(|e| format!("geometry: {e}"))?;
-    let limits = s.pu_cables.iter().copied().chain([s.pu_cylinder]).collect();
-    Ok((robot, limits))
+    let mut shown = s.clone();
+    shown.show_builtin(super::ROBOT);
+    let mut g = crate::robots::pu3rpr::Pu3rprGeometry::default();
+    for p in shown.kind().params() {
+        if let Some(v) = shown.param(p) {
+            g.set(p, v).map_err(|e| format!("geometry: {e}"))?;
+        }
+    }
+    let robot = Pu3rpr::new(g).map_err(|e| format!("geometry: {e}"))?;
+    Ok((robot, shown.limits()))
 }
 
 impl Planning {

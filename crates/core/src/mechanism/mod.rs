@@ -356,6 +356,12 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     fn limits_order(&self) -> String;
     /// The default workspace box of `gmi` and the atlas.
     fn workspace(&self) -> Workspace;
+    /// The pose a view opens at: the middle of the workspace unless the
+    /// mechanism names another.
+    fn home(&self) -> P3 {
+        let w = self.workspace();
+        std::array::from_fn(|k| 0.5 * (w.min[k] + w.max[k]))
+    }
 
     /// The geometry parameters a design study may set by name.
     fn params(&self) -> &'static [&'static str];

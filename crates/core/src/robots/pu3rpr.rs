@@ -740,6 +740,10 @@ impl Mechanism for Pu3rprMechanism {
     }
     /// `z ∈ [0.45, 0.65]` m, α and β within ±0.35 rad (the ranges of sec.
     /// 8.3's planning meshgrid).
+    /// The start of sec. 8.3's path: z = 0.5 m, α = β = 0.
+    fn home(&self) -> P3 {
+        [0.5, 0.0, 0.0]
+    }
     fn workspace(&self) -> Workspace {
         Workspace {
             min: [0.45, -0.35, -0.35],
