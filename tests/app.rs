@@ -2418,3 +2418,47 @@ fn states_and_links_written_before_still_open() {
     // A settings file in that form is read strictly: its keys are known.
     assert!(manipulab::app::parse_state_strict(link).is_ok());
 }
+
+/// Issue #36: a built-in added to the registry (the tests' Cartesian 3-P,
+/// the core's `cartesian` feature, on for the app's tests) is in the robot
+/// menu, with its pose sliders, readouts and plots, and nothing else
+/// edited; what the user sets for it is its own.
+#[test]
+fn a_new_builtin_is_in_the_robot_menu_with_its_sliders_readouts_and_plots() {
+    let mut h = harness();
+    h.get_by_label("Cartesian 3-P").click();
+    h.run();
+    let cartesian = Shown::builtin_named("cartesian").expect("the tests' built-in");
+    assert_eq!(h.state().state.settings.robot, cartesian);
+    // J = I and ±0.5 m/s on each axis: m = 1 m³/s³, μmin = 0.5, μmax = √3/2.
+    assert!(
+        readout(&h, "m = ").starts_with("m = 1.000"),
+        "{}",
+        readout(&h, "m = ")
+    );
+    assert!(readout(&h, "m = ").ends_with("m³/s³"));
+    slider(&h, "x").set_value_accesskit(0.25);
+    h.run();
+    assert_eq!(h.state().state.settings.pose(), [0.25, 0.5, 0.5]);
+    h.state_mut().finish_plot_jobs();
+    h.run_steps(3);
+    for label in [
+        "plot of m (manipulability) along z",
+        "heat map of m (manipulability) over x and y",
+    ] {
+        let n = h.get_by_role_and_label(Role::Image, label);
+        let d = n
+            .accesskit_node()
+            .description()
+            .map(|d| d.to_string())
+            .unwrap_or_default();
+        assert!(d.contains("points") || d.contains("poses"), "{label}: {d}");
+    }
+    // Its pose is its own: the 3-RPC's is where it was.
+    h.get_by_label("3-RPC").click();
+    h.run();
+    assert_eq!(h.state().state.settings.pose(), Settings::default().pose());
+    h.get_by_label("Cartesian 3-P").click();
+    h.run();
+    assert_eq!(h.state().state.settings.pose(), [0.25, 0.5, 0.5]);
+}

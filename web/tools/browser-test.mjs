@@ -85,7 +85,7 @@ const bothFlags = ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-
 const GENERATIONS = 10000;
 const planState = (generations) => ({
   mode: "Plan",
-  settings: { robot: "Pu3rpr" },
+  settings: { robot: "pu3rpr" },
   plan: { n: 1.0, ga: { population: 200, generations, stall: generations, seed: 3 } },
 });
 // The same run on the command line (the native build, when there is one):
@@ -141,7 +141,7 @@ async function runPlan(page) {
 /// Open the app with the atlas window set up as `atlas`, click Run atlas
 /// and follow it to its end (at most `timeout` ms); returns the last status.
 async function runAtlas(page, query_, atlas, timeout) {
-  const state = { mode: "Explore", settings: { robot: "Rpc3" }, atlas };
+  const state = { mode: "Explore", settings: { robot: "rpc3" }, atlas };
   await load(page, `${base}/${query_}#s=${encodeURIComponent(JSON.stringify(state))}`);
   await page.waitForFunction(() => window.manipulab_query()?.widgets?.["atlas run"], null, { timeout: 60000 });
   const q0 = await query(page);
@@ -232,7 +232,7 @@ async function dragZ(page) {
   const q0 = await query(page);
   const r = q0.widgets["slider z"];
   check(r, "no z slider on screen");
-  const iz = q0.robot === "Pu3rpr" ? 0 : 2;
+  const iz = q0.robot === "pu3rpr" ? 0 : 2;
   const y = (r[1] + r[3]) / 2;
   await page.mouse.move(r[0] + 20, y);
   await page.mouse.down();

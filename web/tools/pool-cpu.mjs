@@ -83,7 +83,7 @@ function machine() {
 const { server, base } = await serveBundle(bundle);
 const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium", headless: true,
   args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", ...flags] });
-const state = { mode: "Explore", settings: { robot: "Rpc3" }, atlas: { open: true } };
+const state = { mode: "Explore", settings: { robot: "rpc3" }, atlas: { open: true } };
 for (let r = 0; r < rounds; r++) {
   for (const cores of [0, 1]) {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });

@@ -1,8 +1,8 @@
 //! The built-in mechanisms (geometry, inverse kinematics, Jacobians,
 //! velocity models, bodies, drawings) and their registry.
 
-#[cfg(test)]
-mod cartesian;
+#[cfg(any(test, feature = "cartesian"))]
+pub mod cartesian;
 pub mod pu3rpr;
 pub mod rpc3;
 
@@ -15,10 +15,10 @@ pub use crate::mechanism::KinematicsError;
 
 /// The built-in mechanisms, in the order menus list them. A new built-in
 /// is its own file in this folder and one line here.
-#[cfg(not(test))]
+#[cfg(not(any(test, feature = "cartesian")))]
 pub const BUILTINS: &[Builtin] = &[rpc3::BUILTIN, pu3rpr::BUILTIN];
 /// The built-ins of the tests: a third one beside the paper's.
-#[cfg(test)]
+#[cfg(any(test, feature = "cartesian"))]
 pub const BUILTINS: &[Builtin] = &[rpc3::BUILTIN, pu3rpr::BUILTIN, cartesian::BUILTIN];
 
 /// The built-ins' names, for messages.
