@@ -227,7 +227,9 @@ fn compiled(
             return m;
         }
     }
-    let m = crate::described::Described::with_values(text, name, values);
+    // The core's cache compiles a text once: other values are its tape
+    // at those values (`Described::cached`), not a compile.
+    let m = crate::described::Described::cached(text, name, values);
     let mut all = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
     if all.len() >= KEPT {
         drop(all.remove(0));
