@@ -42,7 +42,6 @@ mod fill;
 mod fonts;
 pub mod format;
 mod help;
-mod legacy;
 pub mod mechanism_file;
 pub mod model;
 pub mod persist;

@@ -79,7 +79,7 @@ pub fn read_value(given: &serde_json::Value, keys: Keys) -> Result<State, ReadEr
             Some(&mut given)
         };
         if let Some(serde_json::Value::Object(m)) = settings {
-            for k in super::legacy::FIELDS {
+            for k in super::model::legacy::FIELDS {
                 m.remove(k);
             }
         }

@@ -15,6 +15,8 @@ use crate::polytope::{Boundary, Mesh, P3, PolytopeIndices, SlabPolytope, Zonotop
 
 pub use super::file_text::FileText;
 
+pub(crate) mod legacy;
+
 /// Which mechanism the settings show: a built-in (its place in the
 /// registry, [`crate::robots::BUILTINS`], persisted by its id) or a loaded
 /// mechanism file ([`Settings::files`]).
@@ -394,9 +396,9 @@ impl Default for ViewToggles {
 /// Everything the user sets; persisted between runs. Per mechanism: a
 /// built-in's state by its id ([`Self::builtins`]), a file's with it
 /// ([`Self::files`]). States and links written before this version (the
-/// robots' flat fields) are read by `legacy.rs`.
+/// robots' flat fields) are read by `model/legacy.rs`.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
-#[serde(from = "super::legacy::SettingsWire")]
+#[serde(from = "legacy::SettingsWire")]
 pub struct Settings {
     /// The mechanism shown.
     pub robot: Shown,

@@ -9,7 +9,7 @@
 
 use serde::Deserialize;
 
-use super::model::{BuiltinState, MechanismFile, Settings, Shown, ViewToggles};
+use super::{BuiltinState, MechanismFile, Settings, Shown, ViewToggles};
 use crate::interference::BodySizes;
 use crate::limits::Limit;
 use crate::mechanism::Mechanism;
