@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use clap::Args;
 use manipulab_core::interference::{BodySizes, Clearance};
-use manipulab_core::mechanism::{KinematicsError, Measure, Mechanism};
+use manipulab_core::mechanism::{Measure, Mechanism};
 use manipulab_core::numfmt::fixed;
 use manipulab_core::polytope::{PolytopeError, PolytopeIndices};
 use manipulab_core::{Indices, Limit, PolytopeKind};
@@ -43,18 +43,23 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
     // that `index` and `gmi` never disagree on a pose. An interfering pose
     // still gets its indices, with the pair named below them.
     let measure = Measure::new(&*m, &limits, c.polytope, Some(&bodies)).map_err(|e| usage(&e))?;
-    let interference = match m.summary(pose, &measure) {
-        Ok(_) => None,
-        Err(e @ KinematicsError::Interference { .. }) => Some(e),
-        Err(e) => return Err(fail(&e)),
-    };
+    // One solve of the limbs (`Mechanism::report`): the velocity model,
+    // the bodies and the pose's class by the one per-pose evaluation `gmi`
+    // and the atlas count with (out of reach, then interference, then
+    // singular), so that `index` and `gmi` never disagree on a pose. An
+    // interfering pose still gets its indices, with the pair named below.
+    let report = m.report(pose, &measure).map_err(|e| fail(&e))?;
+    let interference = report.interference;
+    if interference.is_none()
+        && let Err(e) = &report.summary
+    {
+        return Err(fail(e));
+    }
     let or_interference = |e: &dyn std::fmt::Display| match &interference {
         Some(i) => fail(i),
         None => fail(&e.to_string()),
     };
-    let model = m
-        .velocity_model(pose, &limits)
-        .map_err(|e| or_interference(&e))?;
+    let model = report.model.map_err(|e| or_interference(&e))?;
     let i = model.indices(c.polytope).map_err(|e| or_interference(&e))?;
     // Each part of the polytope `index` reports on: its own projection
     // (the consistent polytope's projected exactly, not the sum's).
@@ -73,7 +78,10 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
             .collect::<Result<Vec<_>, PolytopeError>>()
             .map_err(|e| or_interference(&e))?
     };
-    let clearance = m.bodies(pose, &bodies).min_clearance();
+    let clearance = report
+        .scene
+        .as_ref()
+        .and_then(manipulab_core::interference::BodyScene::min_clearance);
     if !parts.is_empty() {
         return Ok(mixed_units(
             c,

@@ -1880,6 +1880,30 @@ impl Kinematics for Described {
             check_scene(&self.scene_of(&slots), sizes.margin)
         })
     }
+    fn scene(
+        &self,
+        solved: &Vec<f64>,
+        pose: P3,
+        sizes: &BodySizes,
+    ) -> Result<BodyScene, KinematicsError> {
+        SCRATCH.with(|cell| {
+            let mut slots = cell.borrow_mut();
+            slots.clear();
+            slots.extend_from_slice(solved);
+            self.compiled
+                .tape
+                .set_inputs(&mut slots, &Self::size_inputs(pose, sizes));
+            if !self
+                .compiled
+                .tape
+                .eval(&self.compiled.body_prog, &mut slots)
+            {
+                return Err(self.undefined(&self.compiled.body_prog, &slots));
+            }
+            self.check_shapes(&slots)?;
+            Ok(self.scene_of(&slots))
+        })
+    }
     fn mixed(
         &self,
         solved: &Vec<f64>,

@@ -452,6 +452,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
             Evaluated::Volume(v) => v,
             Evaluated::Summary(s) => s.volume,
             Evaluated::Indices(i) => i.summary.volume,
+            Evaluated::Report(_) => self.summary(pose, m)?.volume,
         })
     }
     /// `m`, μ and ζ at `pose` ([`measure`]).
@@ -476,6 +477,33 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
         match self.evaluate(pose, m, Want::Indices)? {
             Evaluated::Indices(i) => Ok(*i),
             _ => Ok(self.velocity_model(pose, m.limits)?.indices(m.polytope)?),
+        }
+    }
+    /// What a report of `pose` shows ([`Report`]: the velocity model, the
+    /// bodies and whether they interfere), from one solve of the limbs,
+    /// with the exclusions of [`Mechanism::evaluate`] but for
+    /// interference, which it names instead (an interfering pose is
+    /// reported with its pair).
+    ///
+    /// # Errors
+    /// Out of reach (or a body without a value at the pose).
+    fn report(&self, pose: P3, m: &Measure<'_>) -> Result<Report, KinematicsError> {
+        match self.evaluate(pose, m, Want::Report)? {
+            Evaluated::Report(r) => Ok(*r),
+            _ => {
+                let scene = m.bodies.map(|b| self.bodies(pose, b));
+                let interference = match (&scene, m.bodies) {
+                    (Some(s), Some(b)) => check_scene(s, b.margin).err(),
+                    _ => None,
+                };
+                let unchecked = Measure { bodies: None, ..*m };
+                Ok(Report {
+                    summary: self.summary(pose, &unchecked),
+                    model: self.velocity_model(pose, m.limits),
+                    scene,
+                    interference,
+                })
+            }
         }
     }
     /// What a pose and a design of it cost ([`Cost`]). The default: a
@@ -509,7 +537,19 @@ pub trait Kinematics {
         solved: &Self::Solved,
         pose: P3,
         sizes: &BodySizes,
-    ) -> Result<(), KinematicsError>;
+    ) -> Result<(), KinematicsError> {
+        check_scene(&self.scene(solved, pose, sizes)?, sizes.margin)
+    }
+    /// The bodies of the limbs solved at `pose`.
+    ///
+    /// # Errors
+    /// A body without a valid value at the pose.
+    fn scene(
+        &self,
+        solved: &Self::Solved,
+        pose: P3,
+        sizes: &BodySizes,
+    ) -> Result<BodyScene, KinematicsError>;
     /// The mixed polytope (Minkowski sum of the groups' zonotopes, eq.
     /// 3.4–3.5).
     ///
@@ -629,16 +669,26 @@ fn polytope<K: Kinematics + ?Sized>(
     if let Some(b) = m.bodies {
         k.check_bodies(&solved, pose, b)?;
     }
+    polytope_of(k, &solved, pose, m)
+}
+
+/// The measured polytope of limbs solved at `pose` (their bodies checked).
+fn polytope_of<K: Kinematics + ?Sized>(
+    k: &K,
+    solved: &K::Solved,
+    pose: P3,
+    m: &Measure<'_>,
+) -> Result<Measured, KinematicsError> {
     Ok(match m.polytope {
         PolytopeKind::Sum => {
-            let z = k.mixed(&solved, pose, m.limits)?;
+            let z = k.mixed(solved, pose, m.limits)?;
             Measured::Zonotope(match m.rows {
                 Some(rows) => z.project(rows)?,
                 None => z,
             })
         }
         PolytopeKind::Consistent => {
-            let s = k.model(&solved, pose, m.limits)?.consistent_polytope()?;
+            let s = k.model(solved, pose, m.limits)?.consistent_polytope()?;
             match m.rows {
                 Some(rows) => Measured::Projected(s.project_summary(rows)?),
                 None => Measured::Slabs(s),
@@ -656,6 +706,26 @@ pub enum Want {
     Summary,
     /// Every index of the whole polytope (the readouts, the plots).
     Indices,
+    /// What a report shows ([`Report`]): the velocity model and the
+    /// bodies (`index`, the app's readouts).
+    Report,
+}
+
+/// What a report of one pose shows, from one solve of the limbs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// The measured polytope's `m`, μ and ζ, or why the pose has none
+    /// past its reach (singular, unbounded; interference aside: see
+    /// [`Self::interference`]) — what `gmi` counts.
+    pub summary: Result<PolytopeIndices, KinematicsError>,
+    /// The velocity model (the polytopes, their meshes, their parts), or
+    /// why there is none.
+    pub model: Result<VelocityModel, KinematicsError>,
+    /// The bodies at the pose, where the measure has sizes.
+    pub scene: Option<BodyScene>,
+    /// The pair of bodies closer than the margin, as the one evaluation
+    /// classifies it ([`KinematicsError::Interference`]).
+    pub interference: Option<KinematicsError>,
 }
 
 /// What an evaluation gives: what was asked for.
@@ -667,6 +737,8 @@ pub enum Evaluated {
     Summary(PolytopeIndices),
     /// [`Want::Indices`].
     Indices(Box<Indices>),
+    /// [`Want::Report`].
+    Report(Box<Report>),
 }
 
 /// The one per-pose evaluation of a mechanism's [`Kinematics`]: its limbs
@@ -691,6 +763,32 @@ pub fn evaluate<K: Kinematics + ?Sized>(
             }
             let model = k.model(&solved, pose, m.limits)?;
             Ok(Evaluated::Indices(Box::new(model.indices(m.polytope)?)))
+        }
+        Want::Report => {
+            let solved = k.solve(pose)?;
+            let scene = match m.bodies {
+                Some(b) => Some(k.scene(&solved, pose, b)?),
+                None => None,
+            };
+            // As `check_bodies` classifies (each is `check_scene` of this
+            // scene).
+            let interference = match (&scene, m.bodies) {
+                (Some(s), Some(b)) => check_scene(s, b.margin).err(),
+                _ => None,
+            };
+            let summary = polytope_of(k, &solved, pose, m).and_then(|p| {
+                Ok(match p {
+                    Measured::Zonotope(z) => z.summary(),
+                    Measured::Slabs(s) => s.summary()?,
+                    Measured::Projected(p) => p,
+                })
+            });
+            Ok(Evaluated::Report(Box::new(Report {
+                summary,
+                model: k.model(&solved, pose, m.limits),
+                scene,
+                interference,
+            })))
         }
     }
 }
@@ -811,6 +909,49 @@ pub fn design_field<T: serde::de::DeserializeOwned + Default>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A report is the one evaluation's classification and numbers from
+    /// one solve: with a margin above the 3-RPC's clearance at its home
+    /// pose (0.023 m) it names the interference that `summary` refuses the
+    /// pose for, and keeps the pose's model; elsewhere its summary is
+    /// `summary`'s; its model is the mechanism's, its scene the
+    /// mechanism's bodies.
+    #[test]
+    fn a_report_classifies_as_the_one_evaluation() {
+        use crate::robots::rpc3::Rpc3Mechanism;
+        let m = Rpc3Mechanism::default();
+        let limits = m.default_limits();
+        let wide = BodySizes {
+            margin: 0.03,
+            ..BodySizes::default()
+        };
+        let (mut interfering, mut clear) = (0, 0);
+        for sizes in [BodySizes::default(), wide] {
+            let measure = Measure::new(&m, &limits, PolytopeKind::Sum, Some(&sizes)).unwrap();
+            for pose in [[0.0, 0.0, 0.5], [0.05, -0.02, 0.45], [0.07, 0.07, 0.6]] {
+                let r = m.report(pose, &measure).unwrap();
+                match m.summary(pose, &measure) {
+                    Err(e @ KinematicsError::Interference { .. }) => {
+                        assert_eq!(r.interference, Some(e));
+                        interfering += 1;
+                    }
+                    Ok(s) => {
+                        assert_eq!(r.interference, None);
+                        assert_eq!(r.summary, Ok(s));
+                        clear += 1;
+                    }
+                    Err(e) => panic!("{pose:?}: {e}"),
+                }
+                assert_eq!(r.model, m.velocity_model(pose, &limits));
+                assert_eq!(r.scene, Some(m.bodies(pose, &sizes)));
+            }
+            assert!(m.report([0.0, 0.0, 0.9], &measure).is_err(), "out of reach");
+        }
+        assert!(
+            interfering > 0 && clear > 0,
+            "{interfering} interfering, {clear} clear"
+        );
+    }
 
     /// The sphere around a ball and a rod: the rod's ends with its radius,
     /// the ball's centre with its own; nothing for an empty drawing or one

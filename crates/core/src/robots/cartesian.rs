@@ -101,6 +101,9 @@ impl Kinematics for Cartesian {
     fn check_bodies(&self, _: &(), _: P3, _: &BodySizes) -> Result<(), KinematicsError> {
         Ok(())
     }
+    fn scene(&self, _: &(), p: P3, sizes: &BodySizes) -> Result<BodyScene, KinematicsError> {
+        Ok(self.bodies(p, sizes))
+    }
     fn mixed(&self, _: &(), pose: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
         Ok(self.velocity_model(pose, limits)?.mixed_polytope()?)
     }

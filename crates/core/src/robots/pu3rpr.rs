@@ -696,6 +696,9 @@ impl Kinematics for Pu3rprMechanism {
     fn check_bodies(&self, _: &(), pose: P3, sizes: &BodySizes) -> Result<(), KinematicsError> {
         check_interference(&self.robot, pose, sizes)
     }
+    fn scene(&self, _: &(), pose: P3, sizes: &BodySizes) -> Result<BodyScene, KinematicsError> {
+        Ok(body_scene(&self.robot, pose, sizes))
+    }
     fn mixed(&self, _: &(), pose: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
         self.robot.polytope(pose, limits)
     }

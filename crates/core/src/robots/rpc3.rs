@@ -674,6 +674,14 @@ impl Kinematics for Rpc3Mechanism {
     ) -> Result<(), KinematicsError> {
         check_interference_of(&self.robot, legs, pose, sizes)
     }
+    fn scene(
+        &self,
+        legs: &[Leg; 3],
+        pose: P3,
+        sizes: &BodySizes,
+    ) -> Result<BodyScene, KinematicsError> {
+        Ok(body_scene_of(&self.robot, legs, pose, sizes))
+    }
     // Inlined: see `mechanism::polytope` (a returned zonotope is a copy).
     #[inline(always)]
     fn mixed(&self, legs: &[Leg; 3], _: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
