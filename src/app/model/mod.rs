@@ -1169,8 +1169,19 @@ impl Settings {
     /// Evaluate: readouts and velocity geometry, or a message.
     pub fn evaluate(&self) -> Evaluation {
         let actuators = self.actuators();
-        let clearance = self.clearance();
-        match self.evaluate_inner() {
+        // One solve of the limbs for the model and the bodies
+        // (`Mechanism::report`); a pose it has no report of (out of reach,
+        // bad limits or sizes) takes the model's own message, and its
+        // bodies are drawn as they stand.
+        let report = self.report();
+        let (model, clearance) = match report {
+            Some(r) => (
+                r.model.map_err(|e| e.to_string()),
+                r.scene.as_ref().and_then(interference::BodyScene::min_clearance),
+            ),
+            None => (self.model(), self.clearance()),
+        };
+        match model.and_then(|m| self.evaluate_inner(&m)) {
             Ok((r, v)) => Evaluation {
                 readout: Ok(r),
                 velocity: Some(v),
@@ -1186,8 +1197,18 @@ impl Settings {
         }
     }
 
-    fn evaluate_inner(&self) -> Result<(Readout, Velocity), String> {
-        let model = self.model()?;
+    /// The report of the pose ([`Mechanism::report`]), where the limits
+    /// and sizes make a measure and the pose has one.
+    fn report(&self) -> Option<crate::mechanism::Report> {
+        let m = self.mechanism().ok()?;
+        let limits = self.limits();
+        let bodies = self.bodies.validate().is_ok().then_some(&self.bodies);
+        let measure =
+            crate::mechanism::Measure::new(&*m, &limits, PolytopeKind::Sum, bodies).ok()?;
+        m.report(self.pose(), &measure).ok()
+    }
+
+    fn evaluate_inner(&self, model: &VelocityModel) -> Result<(Readout, Velocity), String> {
         let err = |e: crate::polytope::PolytopeError| e.to_string();
         let SumPolytopes { groups, mixed } = model.sum_polytopes().map_err(err)?;
         let boundary = mixed.boundary();
