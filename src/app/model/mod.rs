@@ -1177,7 +1177,9 @@ impl Settings {
         let (model, clearance) = match report {
             Some(r) => (
                 r.model.map_err(|e| e.to_string()),
-                r.scene.as_ref().and_then(interference::BodyScene::min_clearance),
+                r.scene
+                    .as_ref()
+                    .and_then(interference::BodyScene::min_clearance),
             ),
             None => (self.model(), self.clearance()),
         };

@@ -630,12 +630,33 @@ impl Described {
                     .first()
                     .copied()
                     .unwrap_or("actuator");
-                if det.is_nan() || det.abs() <= 1e-12 * scale {
-                    return Err(KinematicsError::Singular { group, det });
-                }
-                let inv = ata
-                    .try_inverse()
-                    .ok_or(KinematicsError::Singular { group, det })?;
+                let inv = if det.is_finite() && scale.is_normal() && (det == 0.0 || det.is_normal())
+                {
+                    if det.abs() <= 1e-12 * scale {
+                        return Err(KinematicsError::Singular { group, det });
+                    }
+                    ata.try_inverse()
+                        .ok_or(KinematicsError::Singular { group, det })?
+                } else {
+                    // Beyond f64's range (rows of 1e59 square to 1e118,
+                    // their determinant to 1e354): the same test on the
+                    // matrix scaled to a unit diagonal, B = D·AᵀWA·D with
+                    // D = diag(1/√(AᵀWA)_ii), whose determinant is
+                    // det / scale; then (AᵀWA)⁻¹ = D·B⁻¹·D.
+                    let d = nalgebra::Vector3::from_fn(|i, _| 1.0 / ata[(i, i)].sqrt());
+                    if !d.iter().all(|v| v.is_finite() && *v > 0.0) {
+                        return Err(KinematicsError::Singular { group, det });
+                    }
+                    let b = Matrix3::from_fn(|i, j| d[i] * ata[(i, j)] * d[j]);
+                    let det_b = b.determinant();
+                    if det_b.is_nan() || det_b.abs() <= 1e-12 {
+                        return Err(KinematicsError::Singular { group, det: det_b });
+                    }
+                    let bi = b
+                        .try_inverse()
+                        .ok_or(KinematicsError::Singular { group, det: det_b })?;
+                    Matrix3::from_fn(|i, j| d[i] * bi[(i, j)] * d[j])
+                };
                 for (c, (r, w)) in rows.iter().zip(&w).enumerate() {
                     let v = inv * (*w * nalgebra::Vector3::new(r[0], r[1], r[2]));
                     cols[c] = [v.x, v.y, v.z];

@@ -247,6 +247,19 @@ impl Zonotope {
         })
     }
 
+    /// A 3-D zonotope as [`Self::from_jacobian`] and
+    /// [`Self::minkowski_sum`] leave it, without [`Self::new`]'s check of
+    /// its coordinates (a mechanism that builds its polytope on the stack,
+    /// with the checks `from_jacobian` makes before: the same zonotope,
+    /// the same errors).
+    pub(crate) fn from_columns_unchecked(center: P3, generators: Generators) -> Self {
+        Self {
+            dim: 3,
+            center,
+            generators,
+        }
+    }
+
     /// Task-space dimension d.
     pub fn dim(&self) -> usize {
         self.dim

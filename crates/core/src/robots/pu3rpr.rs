@@ -479,7 +479,55 @@ impl Pu3rpr {
 
     /// The task-velocity polytope `J_f · box(l̇)`: 4 generators in (ż, α̇, β̇).
     pub fn polytope(&self, x: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
-        Ok(self.velocity_model(x, limits)?.mixed_polytope()?)
+        Self::check_limit_count(limits)?;
+        self.inverse_kinematics(x)?;
+        self.polytope_of(x, limits)
+    }
+
+    fn check_limit_count(limits: &[Limit]) -> Result<(), KinematicsError> {
+        if limits.len() == 4 {
+            return Ok(());
+        }
+        Err(InputError::WrongLength {
+            what: "limits",
+            expected: 4,
+            got: limits.len(),
+        }
+        .into())
+    }
+
+    /// [`Self::polytope`] at a pose already solved (within the joint
+    /// limits): the groups' zonotopes (the cables', the cylinder's) and
+    /// their sum built on the stack, with [`Self::velocity_model`]'s
+    /// checks in its order, so the same zonotope and the same errors
+    /// without the model's matrices (a GMI sample allocated one).
+    fn polytope_of(&self, x: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
+        use crate::polytope::{Generators, PolytopeError, add, scale};
+        Self::check_limit_count(limits)?;
+        let jf = self.forward_jacobian(x)?;
+        for l in limits {
+            l.validate()?;
+        }
+        let mut center = [0.0; 3];
+        let mut generators = Generators::with_capacity(4);
+        for cols in [0..3, 3..4] {
+            let column = |k: usize| [jf[(0, k)], jf[(1, k)], jf[(2, k)]];
+            if let Some(v) = cols.clone().flat_map(&column).find(|v| !v.is_finite()) {
+                return Err(PolytopeError::from(InputError::NonFinite {
+                    what: "Jacobian entry",
+                    value: v,
+                })
+                .into());
+            }
+            let mut c = [0.0; 3];
+            for k in cols {
+                let l = limits[k];
+                c = add(c, scale(column(k), l.mid()));
+                generators.push(scale(column(k), l.half_width()));
+            }
+            center = add(center, c);
+        }
+        Ok(Zonotope::from_columns_unchecked(center, generators))
     }
 
     /// The manipulability `m` used by the planners: volume of the whole
@@ -700,7 +748,9 @@ impl Kinematics for Pu3rprMechanism {
         Ok(body_scene(&self.robot, pose, sizes))
     }
     fn mixed(&self, _: &(), pose: P3, limits: &[Limit]) -> Result<Zonotope, KinematicsError> {
-        self.robot.polytope(pose, limits)
+        // The pose is solved (`solve`): the polytope without a second
+        // inverse kinematics or the model's matrices.
+        self.robot.polytope_of(pose, limits)
     }
     fn model(&self, _: &(), pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
         self.robot.velocity_model(pose, limits)
