@@ -1030,6 +1030,57 @@ mod tests {
         assert!(c.indices.summary.volume <= i.indices.summary.volume);
     }
 
+    /// The polytope built on the stack is the velocity model's Minkowski
+    /// sum to the bit, with the model's errors, over a grid of poses and
+    /// bad limits.
+    #[test]
+    fn the_stack_polytope_is_the_models() {
+        let r = Pu3rpr::new(Pu3rprGeometry::default()).unwrap();
+        let limits = r.default_limits();
+        let mut compared = 0;
+        for i in 0..9 {
+            for j in 0..9 {
+                let x = [
+                    0.3 + 0.05 * f64::from(i),
+                    -0.8 + 0.2 * f64::from(j),
+                    0.3 - 0.07 * f64::from(j),
+                ];
+                let a = r.polytope(x, &limits);
+                let b = r
+                    .velocity_model(x, &limits)
+                    .and_then(|m| Ok(m.mixed_polytope()?));
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "{x:?}");
+                compared += usize::from(a.is_ok());
+            }
+        }
+        assert!(compared > 20, "{compared} polytopes");
+        let x = [0.5, 0.0, 0.0];
+        for bad in [
+            vec![
+                Limit {
+                    min: 1.0,
+                    max: -1.0
+                };
+                4
+            ],
+            vec![
+                Limit {
+                    min: -1e308,
+                    max: 1e308
+                };
+                4
+            ],
+            limits[..3].to_vec(),
+        ] {
+            let a = r.polytope(x, &bad).map(|z| format!("{z:?}"));
+            let b = r
+                .velocity_model(x, &bad)
+                .and_then(|m| Ok(m.mixed_polytope()?))
+                .map(|z| format!("{z:?}"));
+            assert_eq!(a.map_err(|e| e.to_string()), b.map_err(|e| e.to_string()));
+        }
+    }
+
     #[test]
     fn limits_and_bad_input() {
         let r = Pu3rpr::default();
