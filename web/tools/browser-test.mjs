@@ -226,6 +226,26 @@ async function focusApp(page) {
   for (let i = 0; i < 100 && (await query(page)).frames < f + 2; i++) await sleep(50);
 }
 
+/// Let `n` more frames of the app pass (each query asks for one), at most
+/// about 10 s: a drag's press, moves and release then reach the app in
+/// frames of their own, as a user's do, also when a loaded machine makes
+/// frames slow (they would otherwise arrive in one frame).
+async function frames(page, n) {
+  const f = (await query(page))?.frames ?? 0;
+  for (let i = 0; i < 200 && ((await query(page))?.frames ?? 0) < f + n; i++) await sleep(50);
+}
+
+/// A drag along a slider's rail from `x0` to `x1` at height `y`, in frames
+/// of its own (see [`frames`]).
+async function drag(page, x0, x1, y) {
+  await page.mouse.move(x0, y);
+  await page.mouse.down();
+  await frames(page, 2);
+  await page.mouse.move(x1, y, { steps: 8 });
+  await frames(page, 2);
+  await page.mouse.up();
+}
+
 /// Drag the z slider from 20 % to 70 % of its rail: the pose's z (the
 /// 3-RPC's third coordinate, the PU-3RPR's first) grows and m moves.
 async function dragZ(page) {
@@ -234,10 +254,7 @@ async function dragZ(page) {
   check(r, "no z slider on screen");
   const iz = q0.robot === "pu3rpr" ? 0 : 2;
   const y = (r[1] + r[3]) / 2;
-  await page.mouse.move(r[0] + 20, y);
-  await page.mouse.down();
-  await page.mouse.move(r[0] + 70, y, { steps: 8 });
-  await page.mouse.up();
+  await drag(page, r[0] + 20, r[0] + 70, y);
   await page.waitForFunction(
     ([iz, z, m]) => {
       const q = window.manipulab_query();
@@ -991,10 +1008,7 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
       check(r, "no z slider on screen");
       const y = (r[1] + r[3]) / 2;
       const t0 = Date.now();
-      await page.mouse.move(r[0] + 20, y);
-      await page.mouse.down();
-      await page.mouse.move(r[0] + 70, y, { steps: 8 });
-      await page.mouse.up();
+      await drag(page, r[0] + 20, r[0] + 70, y);
       await page.waitForFunction(
         ([z, m]) => {
           const q = window.manipulab_query();
