@@ -2462,3 +2462,31 @@ fn a_new_builtin_is_in_the_robot_menu_with_its_sliders_readouts_and_plots() {
     h.run();
     assert_eq!(h.state().state.settings.pose(), [0.25, 0.5, 0.5]);
 }
+
+/// Hand-edited per-mechanism settings (issue #36): absurd parameters,
+/// poses and limits, an unknown variant value, an unknown built-in's entry,
+/// a pose of -0 — the app runs, says what is wrong, and shows no NaN; an
+/// unknown robot is one error of the state.
+#[test]
+fn hand_edited_mechanism_settings_run_the_app() {
+    for settings in [
+        r#"{"builtins": {"rpc3": {"params": {"r_a": 1e308}, "pose": [1e308, -1e-300, 0.5]}}}"#,
+        r#"{"builtins": {"rpc3": {"limits": {"ḋ1": {"min": -1e308, "max": 1e308}, "nobody": {"min": 0, "max": 1}}}}}"#,
+        r#"{"builtins": {"rpc3": {"variants": {"actuation": "bogus", "colour": "red"}}}}"#,
+        r#"{"robot": "pu3rpr", "builtins": {"pu3rpr": {"params": {"cable_speed": -0.0}, "pose": [-0.0, -0.0, -0.0]}, "delta": {"pose": [1, 2, 3]}}}"#,
+        r#"{"robot": {"File": 200}}"#,
+    ] {
+        let state =
+            manipulab::app::parse_state(settings).unwrap_or_else(|e| panic!("{settings}: {e}"));
+        let mut h = harness_at(state);
+        h.run_steps(3);
+        let text = all_text(&h);
+        assert!(
+            text.iter()
+                .all(|t| !t.contains("NaN") && !t.contains("inf ")),
+            "{settings}: {text:?}"
+        );
+    }
+    let e = manipulab::app::parse_state(r#"{"robot": "delta"}"#).unwrap_err();
+    assert!(e.contains("no built-in mechanism 'delta'"), "{e}");
+}

@@ -417,14 +417,25 @@ pub struct Settings {
 /// its default ([`Settings::tidy`]) is the default.
 impl PartialEq for Settings {
     fn eq(&self, other: &Self) -> bool {
+        let same = |a: &Self, b: &Self| {
+            a.robot == b.robot
+                && a.builtins == b.builtins
+                && a.bodies == b.bodies
+                && a.files == b.files
+                && a.display == b.display
+        };
+        // Equal as written (the derived views' keys, every frame) needs
+        // no tidying; unequal as written may still mean the same.
+        if same(self, other) {
+            return true;
+        }
+        if self.builtins == other.builtins {
+            return false;
+        }
         let (mut a, mut b) = (self.clone(), other.clone());
         a.tidy();
         b.tidy();
-        a.robot == b.robot
-            && a.builtins == b.builtins
-            && a.bodies == b.bodies
-            && a.files == b.files
-            && a.display == b.display
+        same(&a, &b)
     }
 }
 
@@ -684,9 +695,13 @@ impl Settings {
     /// The pose of the built-in named `id` (its home pose where none is
     /// set).
     pub fn pose_of(&self, id: &str) -> P3 {
-        let Some(b) = crate::robots::BUILTINS.iter().find(|b| b.id == id) else {
-            return [0.0; 3];
-        };
+        Shown::builtin_named(id)
+            .and_then(Shown::builtin)
+            .map_or([0.0; 3], |b| self.builtin_pose(b))
+    }
+
+    /// The pose set for built-in `b`, or its home pose.
+    fn builtin_pose(&self, b: &Builtin) -> P3 {
         self.builtin_state(b)
             .pose
             .unwrap_or_else(|| (b.default)().home())
@@ -1313,13 +1328,10 @@ impl Settings {
     /// The current pose.
     pub fn pose(&self) -> P3 {
         match self.robot {
-            Shown::Builtin(_) => match self.robot.builtin() {
-                Some(b) => self
-                    .builtin_state(b)
-                    .pose
-                    .unwrap_or_else(|| (b.default)().home()),
-                None => [0.0; 3],
-            },
+            Shown::Builtin(_) => self
+                .robot
+                .builtin()
+                .map_or([0.0; 3], |b| self.builtin_pose(b)),
             Shown::File(_) => self.current_file().map_or([0.0; 3], |f| f.pose),
         }
     }
@@ -1331,7 +1343,10 @@ impl Settings {
         {
             return &mut self.files[usize::from(k)].pose;
         }
-        let b = self.robot.builtin().unwrap_or(&crate::robots::BUILTINS[0]);
+        const _: () = assert!(!crate::robots::BUILTINS.is_empty());
+        let Some(b) = self.robot.builtin().or_else(|| Shown::default().builtin()) else {
+            unreachable!("the registry has a first built-in (asserted above)")
+        };
         let st = self.builtin_mut(b.id);
         st.pose.get_or_insert_with(|| (b.default)().home())
     }

@@ -1883,23 +1883,7 @@ impl Kinematics for Described {
         if self.compiled.bodies.is_empty() || self.compiled.meta.pairs.is_empty() {
             return Ok(());
         }
-        SCRATCH.with(|cell| {
-            let mut slots = cell.borrow_mut();
-            slots.clear();
-            slots.extend_from_slice(solved);
-            self.compiled
-                .tape
-                .set_inputs(&mut slots, &Self::size_inputs(pose, sizes));
-            if !self
-                .compiled
-                .tape
-                .eval(&self.compiled.body_prog, &mut slots)
-            {
-                return Err(self.undefined(&self.compiled.body_prog, &slots));
-            }
-            self.check_shapes(&slots)?;
-            check_scene(&self.scene_of(&slots), sizes.margin)
-        })
+        check_scene(&self.scene(solved, pose, sizes)?, sizes.margin)
     }
     fn scene(
         &self,
