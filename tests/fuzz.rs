@@ -397,13 +397,13 @@ fn zeroish() -> BoxedStrategy<String> {
 static RPC3_BODIES: std::sync::LazyLock<Vec<&str>> = std::sync::LazyLock::new(|| {
     manipulab::robots::rpc3::BODY_SIZES
         .iter()
-        .map(manipulab::name::Name::as_str)
+        .map(|s| s.name.as_str())
         .collect()
 });
 static PU_BODIES: std::sync::LazyLock<Vec<&str>> = std::sync::LazyLock::new(|| {
     manipulab::robots::pu3rpr::BODY_SIZES
         .iter()
-        .map(manipulab::name::Name::as_str)
+        .map(|s| s.name.as_str())
         .collect()
 });
 const RPC3_GEOMETRY: &[&str] = &manipulab::robots::rpc3::Rpc3Geometry::PARAMS;

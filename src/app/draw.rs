@@ -43,7 +43,7 @@ pub fn robot_scene_and_bounds(s: &Settings) -> (Scene, Faults, Option<([f32; 3],
     scene.axes([0.0; 3], 0.15);
     let (faults, bounds) = match s.mechanism() {
         Ok(m) => {
-            let d = m.drawing(s.pose(), &s.bodies);
+            let d = m.drawing(s.pose(), &s.bodies.resolve(m.body_sizes()));
             #[allow(clippy::cast_possible_truncation)]
             let bounds = d.bounds().map(|(c, r)| (c.map(|v| v as f32), r as f32));
             (draw(&mut scene, &d), bounds)
@@ -51,7 +51,7 @@ pub fn robot_scene_and_bounds(s: &Settings) -> (Scene, Faults, Option<([f32; 3],
         Err(_) => (Faults::default(), None),
     };
     if let Some(bodies) = s.body_scene()
-        && let Some(hit) = bodies.interference(s.bodies.margin)
+        && let Some(hit) = bodies.interference(s.bodies.margin())
     {
         interference(&mut scene, &bodies, &hit);
     }
@@ -288,7 +288,9 @@ mod tests {
         // Within the joint limits but interfering: a margin above the
         // default pose's smallest clearance.
         let mut t = Settings::default();
-        t.bodies.margin = t.clearance().unwrap().distance + 0.001;
+        t.bodies
+            .set("margin", t.clearance().unwrap().distance + 0.001)
+            .unwrap();
         assert_eq!(
             t.sample().unwrap_err(),
             super::super::model::Excluded::Interference

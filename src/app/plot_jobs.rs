@@ -213,8 +213,8 @@ mod tests {
             let mut data = manipulab_core::mechanism::Data::new();
             for (p, c) in job.poses().iter().zip(&job.cells) {
                 let interferes = m
-                    .bodies(*p, &s.bodies)
-                    .interference(s.bodies.margin)
+                    .bodies(*p, &s.bodies.resolve(m.body_sizes()))
+                    .interference(s.bodies.margin())
                     .is_some();
                 match (m.volume(&mut data, *p, &measure), c) {
                     (Ok(v), Ok(i)) => {

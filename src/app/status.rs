@@ -35,7 +35,7 @@ impl ManipulabApp {
             }),
             Err(msg) => serde_json::json!({ "error": msg }),
         };
-        let margin = self.shown_settings().bodies.margin;
+        let margin = self.shown_settings().bodies.margin();
         let clearance = self.evaluation().clearance.as_ref().map(|c| {
             serde_json::json!({
                 "min": c.distance,

@@ -209,7 +209,7 @@ impl ManipulabApp {
         match which {
             View::Robot => {
                 let e = self.derived.evaluation();
-                let margin = self.derived.shown().bodies.margin;
+                let margin = self.derived.shown().bodies.margin();
                 let hit = e
                     .clearance
                     .as_ref()
@@ -266,7 +266,7 @@ impl ManipulabApp {
         let e = self.derived.evaluation();
         match which {
             View::Robot => {
-                let margin = self.derived.shown().bodies.margin;
+                let margin = self.derived.shown().bodies.margin();
                 let clearance = match &e.clearance {
                     Some(c) if c.distance < margin => format!(
                         "Interference: {} and {} are {} m apart.",

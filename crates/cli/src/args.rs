@@ -233,22 +233,23 @@ pub(super) fn speed_conflict(flag: &str, name: &str, m: &dyn Mechanism) -> Failu
 }
 
 /// Body sizes: the defaults with `list` over them, each a size that `own`
-/// (the robot's) names, so that none is silently unused.
+/// (the mechanism's) declares, so that none is silently unused.
 pub(super) fn bodies(
     list: Option<&GeometryList>,
-    own: &[manipulab_core::name::Name],
+    own: &[manipulab_core::interference::BodySize],
     robot: &str,
 ) -> Result<BodySizes, Failure> {
     let mut b = BodySizes::default();
     for (name, v) in list.iter().flat_map(|l| &l.0) {
-        b.set(name, *v)
-            .map_err(|e| usage(&format!("--bodies: {e}")))?;
-        if !own.iter().any(|o| *o == name.as_str()) {
+        if !own.iter().any(|o| o.name == name.as_str()) {
+            let names: Vec<&str> = own.iter().map(|o| o.name.as_str()).collect();
             return Err(usage(&format!(
                 "--bodies: {name} is not a body of {robot} (its sizes: {})",
-                own.join(", ")
+                names.join(", ")
             )));
         }
+        b.set(name, *v)
+            .map_err(|e| usage(&format!("--bodies: {e}")))?;
     }
     Ok(b)
 }

@@ -124,7 +124,7 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
             "vary": atlas.vary,
             "grid": job.grid,
             "workspace": {"min": workspace.min, "max": workspace.max},
-            "bodies": job.bodies,
+            "bodies": job.bodies.of(base.body_sizes()),
             "cells": atlas.cells,
             "best": atlas.best,
             "poses": atlas.poses,

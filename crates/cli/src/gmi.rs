@@ -148,7 +148,7 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
         v["limits"] = limits_json(&limits);
         v["gmi"] = json!(g.gmi);
         v["samples"] = json!(g.samples);
-        v["bodies"] = json!(bodies);
+        v["bodies"] = serde_json::Value::Object(bodies.of(m.body_sizes()));
         v["excluded"] = json!(g.excluded);
         v["excluded_interference"] = json!(g.excluded_interference);
         v["singular"] = json!(g.singular);
@@ -178,7 +178,7 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
         o,
         "  interfering {:>10}  (two bodies closer than {} m)",
         g.excluded_interference,
-        fixed(bodies.margin, 6)
+        fixed(bodies.margin(), 6)
     );
     let _ = writeln!(o, "  singular  {:>12}", g.singular);
     let _ = writeln!(o, "  wall time {:>12.1}  ms", wall_ms);

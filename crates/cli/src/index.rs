@@ -118,7 +118,7 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
         let mu = speed_unit(&*m).unwrap_or_else(|| "mixed".to_owned());
         v["units"] = json!({"task": task, "volume": volume, "yoshikawa": volume, "mu": mu});
         add_indices_json(&mut v, &i);
-        add_clearance_json(&mut v, &bodies, clearance.as_ref());
+        add_clearance_json(&mut v, &bodies, &*m, clearance.as_ref());
         return Ok(format!("{v:#}\n"));
     }
     let mut o = index_table(c, &*m, pose, &i);
@@ -126,11 +126,12 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
     Ok(o)
 }
 
+/// `bodies` (the sizes of `m`'s bodies, set or at their defaults),
 /// `min_clearance` (m), its pair, and `interference` (the pair closer
 /// than the margin, or null).
-fn add_clearance_json(v: &mut Value, bodies: &BodySizes, c: Option<&Clearance>) {
-    let hit = c.filter(|c| c.distance < bodies.margin);
-    v["bodies"] = json!(bodies);
+fn add_clearance_json(v: &mut Value, bodies: &BodySizes, m: &dyn Mechanism, c: Option<&Clearance>) {
+    let hit = c.filter(|c| c.distance < bodies.margin());
+    v["bodies"] = Value::Object(bodies.of(m.body_sizes()));
     v["min_clearance"] = json!(c.map(|c| c.distance));
     v["clearance_pair"] = json!(c.map(|c| &c.pair));
     v["interference"] = json!(hit.map(|c| &c.pair));
@@ -139,19 +140,19 @@ fn add_clearance_json(v: &mut Value, bodies: &BodySizes, c: Option<&Clearance>) 
 fn clearance_line(bodies: &BodySizes, c: Option<&Clearance>) -> String {
     match c {
         None => String::new(),
-        Some(c) if c.distance < bodies.margin => format!(
+        Some(c) if c.distance < bodies.margin() => format!(
             "  INTERFERENCE: {} and {} are {} m apart (margin {} m)\n",
             c.pair[0],
             c.pair[1],
             fixed(c.distance, 6),
-            fixed(bodies.margin, 6)
+            fixed(bodies.margin(), 6)
         ),
         Some(c) => format!(
             "  clearance {:>9} m        smallest, between {} and {} (margin {} m)\n",
             fixed(c.distance, 6),
             c.pair[0],
             c.pair[1],
-            fixed(bodies.margin, 6)
+            fixed(bodies.margin(), 6)
         ),
     }
 }
@@ -285,7 +286,7 @@ fn mixed_units(
             v["units"][p.name.as_str()] = json!(p.unit);
         }
         add_indices_json(&mut v, i);
-        add_clearance_json(&mut v, bodies, clearance);
+        add_clearance_json(&mut v, bodies, m, clearance);
         return format!("{v:#}\n");
     }
     let rows: Vec<&str> = model.task_rows.iter().map(|r| r.name.as_str()).collect();

@@ -92,7 +92,7 @@ fn atlas(c: &mut Criterion) {
 /// The per-pose clearance the atlas and `gmi` run at every sample, beside
 /// the per-pose velocity model and polytope volume it joins.
 fn clearance(c: &mut Criterion) {
-    use manipulab_core::interference::BodySizes;
+    use manipulab_core::interference::{BodySizes, Sizes};
     use manipulab_core::mechanism::check_scene;
     use manipulab_core::mechanism::{Measure, Mechanism};
     use manipulab_core::robots::pu3rpr::Pu3rprMechanism;
@@ -100,10 +100,11 @@ fn clearance(c: &mut Criterion) {
     // The bodies as the app draws them (solved without the joint limits)
     // and their check, as the one evaluation makes it.
     let check =
-        |m: &dyn Mechanism, p, sizes: &BodySizes| check_scene(&m.bodies(p, sizes), sizes.margin);
+        |m: &dyn Mechanism, p, sizes: &Sizes| check_scene(&m.bodies(p, sizes), sizes.margin);
     let m = Rpc3Mechanism::default();
     let pu = Pu3rprMechanism::default();
-    let sizes = BodySizes::default();
+    let sizes = BodySizes::default().resolve(m.body_sizes());
+    let pu_sizes = BodySizes::default().resolve(pu.body_sizes());
     let limits = Actuation::Mixed.default_limits();
     let p = [0.03, -0.02, 0.5];
     let mut g = c.benchmark_group("per_pose");
@@ -114,7 +115,7 @@ fn clearance(c: &mut Criterion) {
         b.iter(|| m.bodies(black_box(p), &sizes).min_clearance());
     });
     g.bench_function("pu3rpr_interference_check", |b| {
-        b.iter(|| check(&pu, black_box([0.55, 0.1, -0.2]), &sizes));
+        b.iter(|| check(&pu, black_box([0.55, 0.1, -0.2]), &pu_sizes));
     });
     let paper = Measure::new(&m, &limits, PolytopeKind::Sum, None).expect("a good measure");
     let mut data = manipulab_core::mechanism::Data::new();

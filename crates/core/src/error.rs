@@ -63,6 +63,15 @@ pub enum InputError {
         /// The names the model has.
         known: crate::name::Name,
     },
+    /// A body size that is not a length in `[0, 1e3]` m (its name is the
+    /// mechanism's, so it is owned).
+    #[error("{}", size_message(name, *value))]
+    Size {
+        /// The size's name (at most 40 characters of it).
+        name: crate::name::Name,
+        /// The value given.
+        value: f64,
+    },
     /// A value outside the range the model supports.
     #[error("{what} {} is outside the supported range: {range}", crate::numfmt::short(*value))]
     OutOfRange {
@@ -113,6 +122,18 @@ pub enum InputError {
         /// Upper bound given.
         max: f64,
     },
+}
+
+/// A bad body size in the words of [`check_length`].
+fn size_message(name: &str, value: f64) -> String {
+    if value.is_finite() {
+        format!(
+            "{name} {} is outside the supported range: 0 ≤ length ≤ 1e3 m",
+            crate::numfmt::short(value)
+        )
+    } else {
+        format!("{name} must be finite, got {value}")
+    }
 }
 
 /// `message` as one line of at most `max` characters (`max` ≥ 80): line

@@ -543,9 +543,11 @@ fn planner_runs_on_a_named_worker_thread_and_progress_serialises() {
 fn the_planner_avoids_a_node_made_interfering_on_purpose() {
     use manipulab_core::interference::BodySizes;
     use manipulab_core::mechanism::{Mechanism, check_scene};
-    let pu3rpr_scene = |m: &dyn Mechanism, x: [f64; 3], b: &BodySizes| m.bodies(x, b);
-    let check_pu3rpr =
-        |m: &dyn Mechanism, x: [f64; 3], b: &BodySizes| check_scene(&m.bodies(x, b), b.margin);
+    let pu3rpr_scene =
+        |m: &dyn Mechanism, x: [f64; 3], b: &BodySizes| m.bodies(x, &b.resolve(m.body_sizes()));
+    let check_pu3rpr = |m: &dyn Mechanism, x: [f64; 3], b: &BodySizes| {
+        check_scene(&pu3rpr_scene(m, x, b), b.margin())
+    };
     let mesh_with = |bodies: BodySizes| {
         let sc = Scenario {
             stages: 8,
@@ -557,10 +559,7 @@ fn the_planner_avoids_a_node_made_interfering_on_purpose() {
         m.levels = 15;
         Arc::new(Problem::Meshgrid(m.grid().unwrap()))
     };
-    let wide = BodySizes {
-        barrel_radius: 0.19,
-        ..BodySizes::default()
-    };
+    let wide = BodySizes::default().with("barrel_radius", 0.19);
     let before = solve(&mesh_with(wide.clone()), Method::Dp, &GaParams::default());
     let robot = manipulab_core::robots::pu3rpr::Pu3rprMechanism::default();
     let gap = |x: [f64; 3], b: &BodySizes| {
@@ -578,17 +577,18 @@ fn the_planner_avoids_a_node_made_interfering_on_purpose() {
         .unwrap();
     let start = poses[0];
     assert!(
-        gap(start, &wide) > gap(node, &wide) + wide.margin,
+        gap(start, &wide) > gap(node, &wide) + wide.margin(),
         "the tilt brings no node lower than the start: {node:?}"
     );
     // Raise the barrel until the plate is a quarter margin above it there.
     let mut raised = wide.clone();
     for _ in 0..50 {
         let g = gap(node, &raised);
-        if g < 0.5 * wide.margin {
+        if g < 0.5 * wide.margin() {
             break;
         }
-        raised.barrel_length += g - 0.25 * wide.margin;
+        let length = raised.value(&manipulab_core::robots::pu3rpr::BODY_SIZES[2]);
+        raised = raised.with("barrel_length", length + g - 0.25 * wide.margin());
     }
     assert!(check_pu3rpr(&robot, node, &raised).is_err());
     assert!(check_pu3rpr(&robot, start, &raised).is_ok());

@@ -217,8 +217,8 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new("Bodies (interference)")
         .id_salt("bodies")
         .show(ui, |ui| {
-            let drag = |ui: &mut egui::Ui, label: &str, v: &mut f64| {
-                ui.label(label);
+            let drag = |ui: &mut egui::Ui, label: &str, about: &str, v: &mut f64| {
+                ui.label(label).on_hover_text(about);
                 let r = ui.add(
                     egui::DragValue::new(v)
                         .speed(0.001)
@@ -226,20 +226,29 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                         .max_decimals(4),
                 );
                 crate::app::a11y::name(ui.ctx(), &r, &format!("{label} (m)"), None);
+                r.on_hover_text(about);
                 ui.label("m");
                 ui.end_row();
             };
             let b = &mut s.bodies;
             egui::Grid::new("bodies").num_columns(3).show(ui, |ui| {
-                for name in kind.body_sizes() {
-                    if let Some(v) = b.slot(name.as_str()) {
-                        drag(ui, &name.replace('_', " "), v);
+                // The mechanism's own sizes; one set stays set (a value is
+                // written only when the user changes it).
+                for size in kind.body_sizes() {
+                    let mut v = b.value(size);
+                    let before = v;
+                    drag(ui, &size.name.replace('_', " "), &size.about, &mut v);
+                    if v != before {
+                        // The drag's range keeps it a valid length.
+                        let _ = b.set(&size.name, v);
                     }
                 }
             });
             ui.weak("A pose interferes when two bodies come closer than the margin; the maps, the GMI and the planner leave it out.");
             if ui.button("default sizes").clicked() {
-                *b = crate::interference::BodySizes::default();
+                for size in kind.body_sizes() {
+                    b.remove(&size.name);
+                }
             }
         });
 

@@ -106,7 +106,7 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
     }
     ui.separator();
     ui.strong("Clearance");
-    let margin = app.derived.shown().bodies.margin;
+    let margin = app.derived.shown().bodies.margin();
     match &app.derived.evaluation().clearance {
         Some(c) if c.distance < margin => {
             ui.colored_label(

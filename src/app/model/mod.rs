@@ -1171,7 +1171,8 @@ impl Settings {
         if p.iter().any(|v| !v.is_finite()) || self.bodies.validate().is_err() {
             return None;
         }
-        Some(self.mechanism().ok()?.bodies(p, &self.bodies))
+        let m = self.mechanism().ok()?;
+        Some(m.bodies(p, &self.bodies.resolve(m.body_sizes())))
     }
 
     /// The smallest clearance at the pose.
@@ -1181,7 +1182,7 @@ impl Settings {
 
     /// The pair closer than the margin at the pose, if any.
     pub fn interference(&self) -> Option<Clearance> {
-        self.body_scene()?.interference(self.bodies.margin)
+        self.body_scene()?.interference(self.bodies.margin())
     }
 
     /// Evaluate: readouts and velocity geometry, or a message.

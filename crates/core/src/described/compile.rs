@@ -9,7 +9,6 @@ use super::FileError;
 use super::expr::{self, BinOp, Kind, Node};
 use super::file::{Ex, ExprText, clip, line_col};
 use super::tape::{Bin, Op, Tape, Un};
-use crate::interference::BodySizes;
 
 /// How deep quantities may rest on each other (`a = "b"`, `b = "c"`, …):
 /// the compiler lowers a chain by recursion, each level of which may nest
@@ -120,9 +119,9 @@ impl<'f> Compiler<'f> {
         ] {
             c.names.insert(name.into(), Name::Constant(v));
         }
-        for (k, s) in BodySizes::PARAMS.iter().enumerate() {
+        for (k, s) in super::SIZES.iter().enumerate() {
             c.names
-                .insert((*s).into(), Name::Size(SIZE_INPUT + k as u8));
+                .insert(s.name.to_string(), Name::Size(SIZE_INPUT + k as u8));
         }
         let define = |c: &mut Self, name: &str, n: Name, field: &str| {
             if !is_identifier(name) {

@@ -36,7 +36,7 @@ use tape::{D3, Tape};
 
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, PolytopeKind, TaskRow, VelocityModel};
-use crate::interference::{Body, BodyScene, BodySizes, disc, link};
+use crate::interference::{Body, BodyScene, BodySize, MARGIN, Sizes, disc, link};
 use crate::limits::Limit;
 use crate::mechanism::{
     Actuator, CoordKind, Design, Drawing, Kinematics, KinematicsError, Measure, Mechanism, Part,
@@ -97,6 +97,30 @@ impl From<FileError> for InputError {
 /// form (`Arc<Compiled>`), so shared by every design of it (a parameter
 /// value, an atlas cell) and freed with the last ([`crate::name`]); the
 /// trait's accessors borrow them.
+/// The body sizes a file's bodies may name (docs/MECHANISM-FILES.md,
+/// *Bodies*), with their defaults, m: a file's
+/// [`body_sizes`](Mechanism::body_sizes) are those its bodies name, and
+/// the margin.
+pub static SIZES: [BodySize; 9] = [
+    BodySize::new("leg_radius", 0.015, "radius of a leg"),
+    BodySize::new("cable_radius", 0.003, "radius of a cable"),
+    BodySize::new("barrel_radius", 0.03, "radius of a barrel"),
+    BodySize::new("barrel_length", 0.2, "length of a barrel"),
+    BodySize::new("rod_radius", 0.012, "radius of a rod"),
+    BodySize::new("base_thickness", 0.01, "thickness of the base plate"),
+    BodySize::new(
+        "platform_thickness",
+        0.01,
+        "thickness of the platform plate",
+    ),
+    BodySize::new(
+        "joint_length",
+        0.05,
+        "length of a link at a joint that belongs to the joint",
+    ),
+    MARGIN,
+];
+
 #[derive(Debug, PartialEq)]
 struct Meta {
     id: Name,
@@ -107,7 +131,11 @@ struct Meta {
     parts: Vec<Part>,
     /// `volume` and the parts' names, for messages.
     part_names: Name,
-    sizes: Vec<Name>,
+    /// The body sizes its bodies name (and the margin), in the order of
+    /// [`SIZES`].
+    sizes: Vec<BodySize>,
+    /// Where each of `sizes` is in [`SIZES`] (its tape input).
+    size_slots: Vec<u8>,
     pairs: Shared<[(u8, u8)]>,
     groups: Vec<Name>,
     bodies: Vec<Name>,
@@ -718,23 +746,30 @@ impl Described {
         .into())
     }
 
-    fn size_inputs(pose: P3, sizes: &BodySizes) -> [f64; 12] {
-        let s = sizes.values();
-        [
-            pose[0], pose[1], pose[2], s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8],
-        ]
+    /// The tape's inputs: the pose, then every size of [`SIZES`] (the
+    /// file's own at their values, the others at their defaults).
+    fn size_inputs(&self, pose: P3, sizes: &Sizes) -> [f64; 3 + SIZES.len()] {
+        let mut v = [0.0; 3 + SIZES.len()];
+        v[..3].copy_from_slice(&pose);
+        for (x, s) in v[3..].iter_mut().zip(&SIZES) {
+            *x = s.default;
+        }
+        for (i, &k) in self.compiled.meta.size_slots.iter().enumerate() {
+            v[3 + usize::from(k)] = sizes[i];
+        }
+        v
     }
 
     /// The body and drawing slots at `pose` with `sizes`, or `None` where
     /// one has no finite value.
-    fn body_slots(&self, pose: P3, sizes: &BodySizes) -> Option<Vec<f64>> {
+    fn body_slots(&self, pose: P3, sizes: &Sizes) -> Option<Vec<f64>> {
         if !pose.iter().all(|v| v.is_finite()) {
             return None;
         }
         let mut slots = self.slots(pose);
         self.compiled
             .tape
-            .set_inputs(&mut slots, &Self::size_inputs(pose, sizes));
+            .set_inputs(&mut slots, &self.size_inputs(pose, sizes));
         (self.compiled.tape.eval(&self.compiled.kin, &mut slots)
             && self
                 .compiled
@@ -1382,10 +1417,8 @@ fn build(
     }
     sizes_used.sort_unstable();
     sizes_used.dedup();
-    let sizes: Vec<&'static str> = BodySizes::PARAMS
-        .iter()
-        .copied()
-        .filter(|s| sizes_used.contains(s))
+    let size_slots: Vec<u8> = (0..SIZES.len() as u8)
+        .filter(|&k| sizes_used.contains(&SIZES[usize::from(k)].name.as_str()))
         .collect();
 
     let outputs: Vec<u32> = actuators
@@ -1477,7 +1510,11 @@ fn build(
                 .join(", "),
         ),
         parts,
-        sizes: sizes.into_iter().map(Name::new).collect(),
+        sizes: size_slots
+            .iter()
+            .map(|&k| SIZES[usize::from(k)].clone())
+            .collect(),
+        size_slots,
         pairs: pairs.into(),
         groups: group_names.iter().map(Name::from).collect(),
         bodies: body_names.iter().map(|b| Name::from(*b)).collect(),
@@ -1667,8 +1704,8 @@ fn body(
             let mut used = Vec::new();
             expr::names(&node, &mut used);
             for (n, _) in used {
-                if let Some(s) = BodySizes::PARAMS.iter().find(|s| **s == n) {
-                    sizes_used.push(s);
+                if let Some(s) = SIZES.iter().find(|s| s.name == n.as_str()) {
+                    sizes_used.push(s.name.as_str());
                 }
             }
         }
@@ -1863,7 +1900,7 @@ impl Kinematics for Described {
         data: &mut Buffers,
         solved: &(),
         pose: P3,
-        sizes: &BodySizes,
+        sizes: &Sizes,
     ) -> Result<(), KinematicsError> {
         if self.compiled.bodies.is_empty() || self.compiled.meta.pairs.is_empty() {
             return Ok(());
@@ -1875,7 +1912,7 @@ impl Kinematics for Described {
         data: &mut Buffers,
         _: &(),
         pose: P3,
-        sizes: &BodySizes,
+        sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
         let Buffers {
             slots: solved,
@@ -1886,7 +1923,7 @@ impl Kinematics for Described {
         slots.extend_from_slice(solved);
         self.compiled
             .tape
-            .set_inputs(slots, &Self::size_inputs(pose, sizes));
+            .set_inputs(slots, &self.size_inputs(pose, sizes));
         if !self.compiled.tape.eval(&self.compiled.body_prog, slots) {
             return Err(self.undefined(&self.compiled.body_prog, slots));
         }
@@ -2077,7 +2114,7 @@ impl Mechanism for Described {
     fn measured_part(&self) -> Option<&Part> {
         self.measured.and_then(|k| self.compiled.meta.parts.get(k))
     }
-    fn body_sizes(&self) -> &[Name] {
+    fn body_sizes(&self) -> &[BodySize] {
         &self.compiled.meta.sizes
     }
     fn joints(&self, pose: P3) -> Vec<f64> {
@@ -2088,7 +2125,7 @@ impl Mechanism for Described {
         self.solve(&mut b, pose)?;
         self.model(&mut b, &(), pose, limits)
     }
-    fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene {
+    fn bodies(&self, pose: P3, sizes: &Sizes) -> BodyScene {
         match self
             .body_slots(pose, sizes)
             .filter(|s| self.check_shapes(s).is_ok())
@@ -2104,7 +2141,7 @@ impl Mechanism for Described {
     fn declares_bodies(&self) -> bool {
         !self.compiled.bodies.is_empty()
     }
-    fn drawing(&self, pose: P3, sizes: &BodySizes) -> Drawing {
+    fn drawing(&self, pose: P3, sizes: &Sizes) -> Drawing {
         let mut d = Drawing::default();
         let Some(slots) = self.body_slots(pose, sizes) else {
             return d;

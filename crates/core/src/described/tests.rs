@@ -114,7 +114,7 @@ fn the_pu3rpr_file_is_the_built_in() {
 /// The GMI over 21³ with the interference check, as `gmi` computes it.
 #[test]
 fn the_files_gmi_equal_the_built_ins() {
-    let sizes = BodySizes::default();
+    let sizes = crate::interference::BodySizes::default();
     for (file, builtin) in [
         (
             asset("rpc3.toml"),
@@ -222,7 +222,7 @@ fn closure_residuals_vanish() {
 /// poses (and says what it excluded).
 #[test]
 fn every_asset_has_a_workspace_it_reaches() {
-    let sizes = BodySizes::default();
+    let sizes = crate::interference::BodySizes::default();
     for (name, _) in ASSETS {
         let m = asset(name);
         let limits = m.default_limits();
@@ -302,7 +302,10 @@ fn error(text: &str) -> String {
 fn a_file_that_draws_nothing_is_drawn_by_its_points() {
     use crate::mechanism::Stroke;
     let m = Described::from_text(SMALL, "m.toml").unwrap();
-    let d = m.drawing([0.2, 0.3, 0.4], &BodySizes::default());
+    let d = m.drawing(
+        [0.2, 0.3, 0.4],
+        &crate::interference::BodySizes::default().resolve(m.body_sizes()),
+    );
     assert_eq!(d.strokes.len(), 1, "{:?}", d.strokes);
     let Stroke::Sphere { center, radius, .. } = &d.strokes[0] else {
         panic!("{:?}", d.strokes[0]);
@@ -317,14 +320,20 @@ fn a_file_that_draws_nothing_is_drawn_by_its_points() {
     );
     assert!((radius - 0.02).abs() < 1e-6, "{radius}");
     let m2 = m.with_params(&[("k", 2.0)]).unwrap();
-    let d2 = m2.drawing([0.2, 0.3, 0.4], &BodySizes::default());
+    let d2 = m2.drawing(
+        [0.2, 0.3, 0.4],
+        &crate::interference::BodySizes::default().resolve(m2.body_sizes()),
+    );
     assert!(
         matches!(&d2.strokes[0], Stroke::Sphere { center, .. } if (center[2] - 0.8).abs() < 1e-15)
     );
     // One that draws: its own shapes only.
     let own = format!("{SMALL}\n[[draw]]\nsphere = \"[0, 0, 0]\"\nsize = 0.05\n");
     let m3 = Described::from_text(&own, "m.toml").unwrap();
-    let d3 = m3.drawing([0.2, 0.3, 0.4], &BodySizes::default());
+    let d3 = m3.drawing(
+        [0.2, 0.3, 0.4],
+        &crate::interference::BodySizes::default().resolve(m3.body_sizes()),
+    );
     assert_eq!(d3.strokes.len(), 1);
     assert!(matches!(&d3.strokes[0], Stroke::Sphere { center, .. } if *center == [0.0; 3]));
 }
@@ -920,7 +929,7 @@ fn a_workspace_reused_across_designs_and_mechanisms_is_a_fresh_one() {
     let wide = file.with_params(&[("r_a", 0.45), ("r_b", 0.25)]).unwrap();
     let builtin: Box<dyn Mechanism> = Box::new(Rpc3Mechanism::default());
     let mechanisms: [&dyn Mechanism; 4] = [&file, &*wide, &*builtin, &file];
-    let bodies = BodySizes::default();
+    let bodies = crate::interference::BodySizes::default();
     let mut shared = Data::new();
     let mut rng = Rng(11);
     let mut compared = 0;
@@ -960,11 +969,14 @@ fn a_files_names_go_with_its_last_copy() {
         ];
         v.extend(m.parts().iter().map(|p| p.name.clone()));
         v.extend(
-            m.bodies(m.home(), &BodySizes::default())
-                .bodies
-                .iter()
-                .take(1)
-                .map(|b| b.name.clone()),
+            m.bodies(
+                m.home(),
+                &crate::interference::BodySizes::default().resolve(m.body_sizes()),
+            )
+            .bodies
+            .iter()
+            .take(1)
+            .map(|b| b.name.clone()),
         );
         v
     };

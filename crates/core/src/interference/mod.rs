@@ -1,25 +1,24 @@
-//! Interference: the mechanisms' bodies as parry3d shapes and the smallest
+//! Interference: a mechanism's bodies as parry3d shapes and the smallest
 //! clearance between the pairs of bodies that can touch.
 //!
 //! The paper's indices (eq. 3.4–4.6) take a pose as possible whenever the
 //! joint limits allow it; a real mechanism also needs its links not to run
-//! into each other. Each body is a parry3d [`Capsule`] (a leg, a cable,
-//! the cylinder's rod) or a [`Cylinder`] (a plate, the cylinder's barrel)
-//! with the sizes of [`BodySizes`], placed at the pose; the clearance of a
-//! pair is parry's signed distance between the two shapes (GJK, EPA when
-//! they overlap: negative by the depth of the overlap). A pose *interferes*
-//! when a clearance is below the margin.
+//! into each other. Each body is a parry3d [`Capsule`] (a leg, a cable, a
+//! rod) or a [`Cylinder`] (a plate, a barrel) placed at the pose, with the
+//! sizes the mechanism declares ([`BodySize`]) and the user sets by name
+//! ([`BodySizes`]); the clearance of a pair is parry's signed distance
+//! between the two shapes (GJK, EPA when they overlap: negative by the
+//! depth of the overlap). A pose *interferes* when a clearance is below the
+//! [`MARGIN`].
 //!
-//! A leg or cable is attached to a plate at one end: the part of it within
-//! [`BodySizes::joint_length`] of that joint belongs to the joint and is
-//! left out when the leg is checked against that plate, so that a leg does
-//! not "touch" the plate it is mounted on.
-//!
-//! Pairs checked — 3-RPC: leg–leg, leg–platform, leg–base,
-//! platform–base. PU-3RPR: cable–cable, cable–barrel, cable–rod,
-//! cable–platform, cable–base, platform–barrel, platform–base. The rod is
-//! joined to the platform at its centre and rides in the barrel, so those
-//! two pairs always touch and are not checked.
+//! A link is attached to a plate at each end: the part of it within a
+//! joint length of that joint belongs to the joint and is left out when
+//! the link is checked against that plate ([`link`]), so that a leg does
+//! not "touch" the plate it is mounted on. Which pairs are checked is the
+//! mechanism's ([`BodyScene::pairs`]; the built-ins list theirs in their
+//! own files).
+
+use std::collections::BTreeMap;
 
 use nalgebra::{UnitQuaternion, Vector3};
 use parry3d_f64::math::{Isometry, Point};
@@ -29,6 +28,7 @@ use parry3d_f64::query::details::{
     intersection_test_support_map_support_map,
 };
 use parry3d_f64::shape::{Capsule, Cylinder, SupportMap};
+
 use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
@@ -38,131 +38,212 @@ use crate::vec3::{add_scaled, norm, sub};
 
 mod exact;
 
-/// Sizes of the bodies and the margin, m (defaults: docs/MODEL.md, *Interference*).
-///
-/// The defaults leave the paper's workspaces free of interference (tested),
-/// so that the paper's GMI values (Table 2) are unchanged.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct BodySizes {
-    /// Radius of a 3-RPC leg.
-    pub leg_radius: f64,
-    /// Radius of a PU-3RPR cable.
-    pub cable_radius: f64,
-    /// Radius of the PU-3RPR cylinder's barrel.
-    pub barrel_radius: f64,
-    /// Height of the barrel above the base (the rod runs from its top to
-    /// the platform centre).
-    pub barrel_length: f64,
-    /// Radius of the cylinder's rod.
-    pub rod_radius: f64,
-    /// Thickness of the base plate (a disc of the anchor radius, centred on
-    /// the base joints' plane).
-    pub base_thickness: f64,
-    /// Thickness of the platform plate (a disc of the platform radius,
-    /// centred on the platform joints' plane).
-    pub platform_thickness: f64,
-    /// Length of a leg or cable at a joint that belongs to the joint: not
-    /// checked against the plate it is mounted on.
-    pub joint_length: f64,
-    /// A pose interferes when a clearance is below this.
-    pub margin: f64,
+/// The interference margin every mechanism with bodies declares: a pose
+/// interferes when two bodies come closer than this, m.
+pub const MARGIN: BodySize = BodySize::new(
+    "margin",
+    0.005,
+    "a pose interferes when two bodies come closer than this",
+);
+
+/// Most body sizes a mechanism declares.
+pub const MAX_BODY_SIZES: usize = 16;
+
+/// One body size a mechanism declares ([`crate::mechanism::Mechanism::body_sizes`]):
+/// its name, its default and what it is. Every size is a length, m.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodySize {
+    /// Its name (`--bodies NAME=…`, the app's Bodies panel, a file's body
+    /// expressions).
+    pub name: Name,
+    /// Its value unless the user sets one, m.
+    pub default: f64,
+    /// What it is, for people.
+    pub about: Name,
 }
 
-impl Default for BodySizes {
-    fn default() -> Self {
+impl BodySize {
+    /// A size with constant texts (the built-ins').
+    pub const fn new(name: &'static str, default: f64, about: &'static str) -> Self {
         Self {
-            leg_radius: 0.015,
-            cable_radius: 0.003,
-            barrel_radius: 0.03,
-            barrel_length: 0.2,
-            rod_radius: 0.012,
-            base_thickness: 0.01,
-            platform_thickness: 0.01,
-            joint_length: 0.05,
-            margin: 0.005,
+            name: Name::new(name),
+            default,
+            about: Name::new(about),
         }
     }
 }
 
+/// The body sizes the user set, by name; a size not here is at the
+/// mechanism's default ([`BodySize::default`]). Persisted flat, as
+/// `{"leg_radius": 0.02, "margin": 0.01}`. One map serves every
+/// mechanism: each reads the names it declares
+/// ([`Self::resolve`]), so a margin set once holds for all of them.
+///
+/// Read from a file or a link, it holds at most [`Self::MAX_SET`] sizes
+/// with names of at most [`Self::MAX_NAME`] characters: beyond, it is an
+/// error of the state, found while reading (a state of a million names is
+/// not kept in memory to be refused later).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct BodySizes(BTreeMap<Name, f64>);
+
+impl<'de> Deserialize<'de> for BodySizes {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = BodySizes;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                write!(
+                    f,
+                    "body sizes: a map of at most {} names to lengths in m",
+                    BodySizes::MAX_SET
+                )
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<BodySizes, A::Error> {
+                use serde::de::Error;
+                let mut out = BTreeMap::new();
+                while let Some(name) = map.next_key::<std::borrow::Cow<'de, str>>()? {
+                    if name.chars().count() > BodySizes::MAX_NAME {
+                        return Err(A::Error::custom(format!(
+                            "a body size's name is longer than {} characters",
+                            BodySizes::MAX_NAME
+                        )));
+                    }
+                    let value: f64 = map.next_value()?;
+                    out.insert(Name::from(&*name), value);
+                    if out.len() > BodySizes::MAX_SET {
+                        return Err(A::Error::custom(format!(
+                            "more than {} body sizes",
+                            BodySizes::MAX_SET
+                        )));
+                    }
+                }
+                Ok(BodySizes(out))
+            }
+        }
+        d.deserialize_map(Visitor)
+    }
+}
+
 impl BodySizes {
-    /// The sizes a user may set by name (`--bodies`), m.
-    pub const PARAMS: [&'static str; 9] = [
-        "leg_radius",
-        "cable_radius",
-        "barrel_radius",
-        "barrel_length",
-        "rod_radius",
-        "base_thickness",
-        "platform_thickness",
-        "joint_length",
-        "margin",
-    ];
+    /// Most sizes a state read from a file or a link sets.
+    pub const MAX_SET: usize = 256;
+    /// Longest name of a size read from a file or a link, in characters.
+    pub const MAX_NAME: usize = 64;
 
-    /// Every size, in the order of [`Self::PARAMS`].
-    pub fn values(&self) -> [f64; 9] {
-        [
-            self.leg_radius,
-            self.cable_radius,
-            self.barrel_radius,
-            self.barrel_length,
-            self.rod_radius,
-            self.base_thickness,
-            self.platform_thickness,
-            self.joint_length,
-            self.margin,
-        ]
+    /// The value set for `name`, if any.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.0.get(name).copied()
     }
 
-    /// The size `name` (one of [`Self::PARAMS`]), to edit in place.
-    pub fn slot(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "leg_radius" => &mut self.leg_radius,
-            "cable_radius" => &mut self.cable_radius,
-            "barrel_radius" => &mut self.barrel_radius,
-            "barrel_length" => &mut self.barrel_length,
-            "rod_radius" => &mut self.rod_radius,
-            "base_thickness" => &mut self.base_thickness,
-            "platform_thickness" => &mut self.platform_thickness,
-            "joint_length" => &mut self.joint_length,
-            "margin" => &mut self.margin,
-            _ => return None,
-        })
+    /// The value of `size`: the one set, else its default.
+    pub fn value(&self, size: &BodySize) -> f64 {
+        self.get(&size.name).unwrap_or(size.default)
     }
 
-    /// Set size `name` (one of [`Self::PARAMS`]) to `value`, checked.
+    /// The margin: the one set, else [`MARGIN`]'s default.
+    pub fn margin(&self) -> f64 {
+        self.value(&MARGIN)
+    }
+
+    /// Set size `name` to `value`, checked as a length.
     ///
     /// # Errors
-    /// An unknown name, or a value that is not a length in `[0, 1e3]` m.
+    /// A value that is not a length in `[0, 1e3]` m (nothing is set).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), InputError> {
-        let Some(slot) = self.slot(name) else {
-            return Err(InputError::UnknownParameter {
-                name: name.chars().take(40).collect(),
-                known: Name::new(
-                    "leg_radius, cable_radius, barrel_radius, barrel_length, rod_radius, base_thickness, platform_thickness, joint_length, margin",
-                ),
-            });
-        };
+        check_size(name, value)?;
         // `+ 0.0`: a negative zero is zero.
-        *slot = value + 0.0;
-        self.validate()
+        self.0.insert(Name::from(name), value + 0.0);
+        Ok(())
     }
 
-    /// Check every size: finite and within `[0, 1e3]` m.
+    /// `self` with size `name` set to `value`, unchecked ([`Self::validate`]
+    /// checks it).
+    #[must_use]
+    pub fn with(mut self, name: &str, value: f64) -> Self {
+        self.0.insert(Name::from(name), value);
+        self
+    }
+
+    /// Size `name` back at its mechanism's default.
+    pub fn remove(&mut self, name: &str) {
+        self.0.remove(name);
+    }
+
+    /// Every size set, by name.
+    pub fn iter(&self) -> impl Iterator<Item = (&Name, f64)> {
+        self.0.iter().map(|(k, v)| (k, *v))
+    }
+
+    /// Check every size set: finite and within `[0, 1e3]` m.
     ///
     /// # Errors
     /// The first size out of range.
     pub fn validate(&self) -> Result<(), InputError> {
-        use crate::error::check_length;
-        check_length("leg_radius", self.leg_radius, true)?;
-        check_length("cable_radius", self.cable_radius, true)?;
-        check_length("barrel_radius", self.barrel_radius, true)?;
-        check_length("barrel_length", self.barrel_length, true)?;
-        check_length("rod_radius", self.rod_radius, true)?;
-        check_length("base_thickness", self.base_thickness, true)?;
-        check_length("platform_thickness", self.platform_thickness, true)?;
-        check_length("joint_length", self.joint_length, true)?;
-        check_length("margin", self.margin, true)
+        self.0.iter().try_for_each(|(k, v)| check_size(k, *v))
+    }
+
+    /// The values of the sizes `spec` declares, in its order (the margin
+    /// kept apart): what a mechanism's bodies read at every pose, resolved
+    /// once per evaluation rather than looked up by name per pose.
+    pub fn resolve(&self, spec: &[BodySize]) -> Sizes {
+        let mut values = [0.0; MAX_BODY_SIZES];
+        for (v, s) in values.iter_mut().zip(spec) {
+            *v = self.value(s);
+        }
+        Sizes {
+            values,
+            len: spec.len().min(MAX_BODY_SIZES) as u8,
+            margin: self.margin(),
+        }
+    }
+
+    /// The sizes `spec` declares with their values, in its order (the
+    /// `bodies` of the JSON reports).
+    pub fn of(&self, spec: &[BodySize]) -> serde_json::Map<String, serde_json::Value> {
+        spec.iter()
+            .map(|s| (s.name.to_string(), serde_json::json!(self.value(s))))
+            .collect()
+    }
+}
+
+fn check_size(name: &str, value: f64) -> Result<(), InputError> {
+    if value.is_finite() && (0.0..=crate::error::MAX_POSE).contains(&value) {
+        Ok(())
+    } else {
+        Err(InputError::Size {
+            name: name.chars().take(40).collect::<String>().into(),
+            value,
+        })
+    }
+}
+
+/// A mechanism's body sizes resolved for one evaluation
+/// ([`BodySizes::resolve`]): indexed in the order the mechanism declares
+/// them, and the margin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sizes {
+    values: [f64; MAX_BODY_SIZES],
+    len: u8,
+    /// A pose interferes when a clearance is below this, m.
+    pub margin: f64,
+}
+
+impl Sizes {
+    /// The values, in the order of the mechanism's
+    /// [`body_sizes`](crate::mechanism::Mechanism::body_sizes).
+    pub fn values(&self) -> &[f64] {
+        &self.values[..usize::from(self.len)]
+    }
+}
+
+impl std::ops::Index<usize> for Sizes {
+    type Output = f64;
+    fn index(&self, k: usize) -> &f64 {
+        &self.values()[k]
     }
 }
 
@@ -576,13 +657,13 @@ mod tests {
 
     /// A mechanism's bodies at a pose (drawn as they stand).
     fn rpc3_scene(m: &dyn Mechanism, pose: P3, sizes: &BodySizes) -> BodyScene {
-        m.bodies(pose, sizes)
+        m.bodies(pose, &sizes.resolve(m.body_sizes()))
     }
     use rpc3_scene as pu3rpr_scene;
 
     /// Whether the bodies at a pose keep the margin.
     fn check_rpc3(m: &dyn Mechanism, pose: P3, sizes: &BodySizes) -> Result<(), KinematicsError> {
-        check_scene(&m.bodies(pose, sizes), sizes.margin)
+        check_scene(&rpc3_scene(m, pose, sizes), sizes.margin())
     }
     use check_rpc3 as check_pu3rpr;
 
@@ -902,11 +983,9 @@ mod tests {
         assert_eq!(c.pair, ["leg 2", "leg 3"], "{c:?}");
         assert!((c.distance - sd_by_support(&legs.bodies[1], &legs.bodies[2])).abs() < 1e-9);
         assert!(c.distance < -0.015, "{c:?}");
-        let thick = BodySizes {
-            base_thickness: 1e3,
-            platform_thickness: 1e3,
-            ..Default::default()
-        };
+        let thick = BodySizes::default()
+            .with("base_thickness", 1e3)
+            .with("platform_thickness", 1e3);
         let plates = rpc3_scene(&Rpc3::default(), [0.0, 0.0, 0.5], &thick);
         let c = plates.min_clearance().unwrap();
         assert_eq!(c.pair, ["platform", "base"], "{c:?}");
@@ -916,15 +995,13 @@ mod tests {
         // Random poses of both robots with bodies thick enough to overlap:
         // the minimum against the independent one, pair by pair.
         let mut next = uniform(5);
-        let fat = BodySizes {
-            leg_radius: 0.06,
-            cable_radius: 0.05,
-            barrel_radius: 0.08,
-            rod_radius: 0.04,
-            base_thickness: 0.2,
-            platform_thickness: 0.1,
-            ..Default::default()
-        };
+        let fat = BodySizes::default()
+            .with("leg_radius", 0.06)
+            .with("cable_radius", 0.05)
+            .with("barrel_radius", 0.08)
+            .with("rod_radius", 0.04)
+            .with("base_thickness", 0.2)
+            .with("platform_thickness", 0.1);
         let (pu, rpc) = (Pu3rpr::default(), Rpc3::default());
         let mut overlapping = 0;
         for k in 0..40 {
@@ -984,12 +1061,12 @@ mod tests {
             .find(|c| c.pair == ["leg 1", "leg 2"])
             .unwrap();
         assert!(
-            (legs.distance + 2.0 * sizes.leg_radius).abs() < 1e-6,
+            (legs.distance + 2.0 * crate::robots::rpc3::BODY_SIZES[0].default).abs() < 1e-6,
             "{legs:?}"
         );
         let min = scene.min_clearance().unwrap();
         assert!(min.distance <= legs.distance);
-        assert!(scene.interference(sizes.margin).is_some());
+        assert!(scene.interference(sizes.margin()).is_some());
         assert!(matches!(
             check_rpc3(&robot, p, &sizes),
             Err(KinematicsError::Interference { .. })
@@ -1015,14 +1092,14 @@ mod tests {
             let min = scene.min_clearance().unwrap();
             assert!((min.distance - smallest).abs() < 1e-12, "{p:?}");
             assert_eq!(
-                scene.interference(sizes.margin).is_some(),
-                smallest < sizes.margin,
+                scene.interference(sizes.margin()).is_some(),
+                smallest < sizes.margin(),
                 "{p:?}"
             );
         }
         // A platform sunk to the base plate interferes with it.
         let low = rpc3_scene(&robot, [0.0, 0.0, 0.005], &sizes);
-        assert!(low.interference(sizes.margin).is_some());
+        assert!(low.interference(sizes.margin()).is_some());
     }
 
     #[test]
@@ -1063,7 +1140,7 @@ mod tests {
         assert!(err.to_string().starts_with("interference: "), "{err}");
         let scene = pu3rpr_scene(&pu, [0.3, 0.0, 1.2], &sizes);
         let c = scene.min_clearance().unwrap();
-        assert!(c.distance < sizes.margin);
+        assert!(c.distance < sizes.margin());
         assert_eq!(scene.bodies.len(), 13);
     }
 
@@ -1071,14 +1148,56 @@ mod tests {
     fn sizes_are_checked_by_name() {
         let mut s = BodySizes::default();
         s.set("margin", 0.01).unwrap();
-        assert_eq!(s.margin, 0.01);
-        assert!(s.set("margin", -1.0).is_err());
-        assert!(s.set("margin", f64::NAN).is_err());
-        assert!(
-            s.set("width", 1.0)
-                .unwrap_err()
-                .to_string()
-                .contains("leg_radius")
+        assert_eq!(s.margin(), 0.01);
+        let e = s.set("margin", -1.0).unwrap_err().to_string();
+        assert!(e.contains("margin -1 is outside"), "{e}");
+        let e = s.set("margin", f64::NAN).unwrap_err().to_string();
+        assert_eq!(e, "margin must be finite, got NaN");
+        assert_eq!(s.margin(), 0.01, "a refused value sets nothing");
+        assert!(s.with("margin", 1e308).validate().is_err());
+    }
+
+    /// A mechanism reads the sizes it declares, in its order, at their
+    /// defaults unless set; a name it does not declare is not its.
+    #[test]
+    fn sizes_resolve_in_the_mechanisms_order() {
+        let spec = [
+            BodySize::new("b", 0.2, ""),
+            BodySize::new("a", 0.1, ""),
+            MARGIN,
+        ];
+        let set = BodySizes::default().with("a", 0.5).with("other", 9.0);
+        let r = set.resolve(&spec);
+        assert_eq!(r.values(), [0.2, 0.5, MARGIN.default]);
+        assert_eq!((r[1], r.margin), (0.5, MARGIN.default));
+        assert_eq!(
+            serde_json::Value::Object(set.of(&spec)).to_string(),
+            r#"{"b":0.2,"a":0.5,"margin":0.005}"#
         );
+    }
+
+    /// The flat form written before sizes were per mechanism (every size
+    /// of both robots) reads unchanged, and writes back flat.
+    #[test]
+    fn the_flat_form_of_before_reads_unchanged() {
+        let old = r#"{"leg_radius":0.015,"cable_radius":0.003,"barrel_radius":0.03,"barrel_length":0.2,"rod_radius":0.012,"base_thickness":0.01,"platform_thickness":0.02,"joint_length":0.05,"margin":0.005}"#;
+        let s: BodySizes = serde_json::from_str(old).unwrap();
+        assert_eq!(s.get("platform_thickness"), Some(0.02));
+        assert_eq!(s.iter().count(), 9);
+        let back: BodySizes = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
+        assert_eq!(back, s);
+        let rpc = crate::robots::rpc3::BODY_SIZES.clone();
+        assert_eq!(s.resolve(&rpc).values(), [0.015, 0.01, 0.02, 0.05, 0.005]);
+        // Bounded while read: too many names, or too long a name.
+        let many: String = (0..=BodySizes::MAX_SET)
+            .map(|k| format!("\"s{k}\":0.1"))
+            .collect::<Vec<_>>()
+            .join(",");
+        let e = serde_json::from_str::<BodySizes>(&format!("{{{many}}}")).unwrap_err();
+        assert!(e.to_string().starts_with("more than 256 body sizes"), "{e}");
+        let long = format!("{{\"{}\":0.1}}", "x".repeat(65));
+        let e = serde_json::from_str::<BodySizes>(&long).unwrap_err();
+        assert!(e.to_string().contains("longer than 64"), "{e}");
+        assert!(serde_json::from_str::<BodySizes>("[1]").is_err());
     }
 }

@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::indices::{ActuatorKind, Indices, PolytopeKind, VelocityModel};
-use crate::interference::{BodyScene, BodySizes};
+use crate::interference::{BodyScene, BodySize, BodySizes, Sizes};
 use crate::limits::Limit;
 use crate::name::{Name, Shared};
 use crate::polytope::{P3, PolytopeIndices, SlabPolytope, Zonotope};
@@ -479,8 +479,10 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     fn measured_part(&self) -> Option<&Part> {
         None
     }
-    /// The body sizes its bodies use.
-    fn body_sizes(&self) -> &[Name];
+    /// The body sizes its bodies use, with their defaults (the margin
+    /// among them where it has bodies): what `--bodies` and the app's
+    /// Bodies panel offer, and the order of [`Sizes`].
+    fn body_sizes(&self) -> &[BodySize];
 
     /// The actuator coordinates at `pose`, whether or not within their
     /// limits (m or rad).
@@ -491,7 +493,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     /// Out of reach, a wrong number of limits, or a singular group.
     fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError>;
     /// The bodies at `pose`, as they stand (also out of reach).
-    fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene;
+    fn bodies(&self, pose: P3, sizes: &Sizes) -> BodyScene;
     /// Whether it has bodies at all (a file may declare none: then nothing
     /// is checked for interference, which is not an error of the pose).
     fn declares_bodies(&self) -> bool {
@@ -500,7 +502,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     /// What the 3D view draws at `pose` (as it stands, also out of
     /// reach: the joints beyond their limits are faults); nothing at a
     /// pose that is not finite.
-    fn drawing(&self, pose: P3, sizes: &BodySizes) -> Drawing;
+    fn drawing(&self, pose: P3, sizes: &Sizes) -> Drawing;
     /// The one per-pose evaluation ([`evaluate`]): what `want` asks for at
     /// `pose`, with one order of exclusions — out of reach, then
     /// interference (where `m` has bodies), then a singular or unbounded
@@ -570,7 +572,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
         match self.evaluate(&mut data, pose, m, Want::Report)? {
             Evaluated::Report(r) => Ok(*r),
             _ => {
-                let scene = m.bodies.map(|b| self.bodies(pose, b));
+                let scene = m.bodies.map(|b| self.bodies(pose, &b));
                 let interference = match (&scene, m.bodies) {
                     (Some(s), Some(b)) => check_scene(s, b.margin).err(),
                     _ => None,
@@ -662,7 +664,7 @@ pub trait Kinematics {
         data: &mut Self::Data,
         solved: &Self::Solved,
         pose: P3,
-        sizes: &BodySizes,
+        sizes: &Sizes,
     ) -> Result<(), KinematicsError> {
         check_scene(&self.scene(data, solved, pose, sizes)?, sizes.margin)
     }
@@ -675,7 +677,7 @@ pub trait Kinematics {
         data: &mut Self::Data,
         solved: &Self::Solved,
         pose: P3,
-        sizes: &BodySizes,
+        sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError>;
     /// The mixed polytope (Minkowski sum of the groups' zonotopes, eq.
     /// 3.4–3.5).
@@ -728,9 +730,10 @@ pub struct Measure<'a> {
     pub polytope: PolytopeKind,
     /// The task rows kept (a [`Part`]'s), or all.
     pub rows: Option<&'a [usize]>,
-    /// The bodies checked for interference; `None`: the paper's model,
-    /// joint limits only.
-    pub bodies: Option<&'a BodySizes>,
+    /// The mechanism's body sizes checked for interference, resolved
+    /// ([`BodySizes::resolve`]); `None`: the paper's model, joint limits
+    /// only.
+    pub bodies: Option<Sizes>,
 }
 
 impl<'a> Measure<'a> {
@@ -757,6 +760,7 @@ impl<'a> Measure<'a> {
         if let Some(b) = bodies {
             b.validate()?;
         }
+        let bodies = bodies.map(|b| b.resolve(mechanism.body_sizes()));
         let rows = mechanism.measured_part().map(|p| &p.rows[..]);
         Ok(Self {
             limits,
@@ -796,7 +800,7 @@ fn polytope<K: Kinematics + ?Sized>(
     m: &Measure<'_>,
 ) -> Result<Measured, KinematicsError> {
     let solved = k.solve(data, pose)?;
-    if let Some(b) = m.bodies {
+    if let Some(b) = &m.bodies {
         k.check_bodies(data, &solved, pose, b)?;
     }
     polytope_of(k, data, &solved, pose, m)
@@ -892,7 +896,7 @@ pub fn evaluate<K: Kinematics + ?Sized>(
         Want::Summary => measure_summary(k, data, pose, m).map(Evaluated::Summary),
         Want::Indices => {
             let solved = k.solve(data, pose)?;
-            if let Some(b) = m.bodies {
+            if let Some(b) = &m.bodies {
                 k.check_bodies(data, &solved, pose, b)?;
             }
             let model = k.model(data, &solved, pose, m.limits)?;
@@ -900,7 +904,7 @@ pub fn evaluate<K: Kinematics + ?Sized>(
         }
         Want::Report => {
             let solved = k.solve(data, pose)?;
-            let scene = match m.bodies {
+            let scene = match &m.bodies {
                 Some(b) => Some(k.scene(data, &solved, pose, b)?),
                 None => None,
             };
@@ -1057,10 +1061,7 @@ mod tests {
         use crate::robots::rpc3::Rpc3Mechanism;
         let m = Rpc3Mechanism::default();
         let limits = m.default_limits();
-        let wide = BodySizes {
-            margin: 0.03,
-            ..BodySizes::default()
-        };
+        let wide = BodySizes::default().with("margin", 0.03);
         let (mut interfering, mut clear) = (0, 0);
         for sizes in [BodySizes::default(), wide] {
             let measure = Measure::new(&m, &limits, PolytopeKind::Sum, Some(&sizes)).unwrap();
@@ -1079,7 +1080,10 @@ mod tests {
                     Err(e) => panic!("{pose:?}: {e}"),
                 }
                 assert_eq!(r.model, m.velocity_model(pose, &limits));
-                assert_eq!(r.scene, Some(m.bodies(pose, &sizes)));
+                assert_eq!(
+                    r.scene,
+                    Some(m.bodies(pose, &sizes.resolve(m.body_sizes())))
+                );
             }
             assert!(m.report([0.0, 0.0, 0.9], &measure).is_err(), "out of reach");
         }

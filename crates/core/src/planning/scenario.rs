@@ -141,7 +141,7 @@ impl Scenario {
             limits: &self.limits,
             polytope: crate::PolytopeKind::Sum,
             rows: mechanism.measured_part().map(|p| &p.rows[..]),
-            bodies: Some(&self.bodies),
+            bodies: Some(self.bodies.resolve(mechanism.body_sizes())),
         };
         // Its workspace is `()`: a closed form, nothing to keep.
         mechanism.volume(&mut crate::mechanism::Data::new(), x, &measure)

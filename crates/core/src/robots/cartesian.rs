@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, TaskRow, VelocityModel};
-use crate::interference::{BodyScene, BodySizes};
+use crate::interference::{BodyScene, BodySize, MARGIN, Sizes};
 use crate::limits::Limit;
 use crate::mechanism::{
     Actuator, Builtin, CoordKind, Design, Drawing, Kinematics, KinematicsError, Measure, Mechanism,
@@ -100,13 +100,7 @@ impl Kinematics for Cartesian {
         }
         Ok(())
     }
-    fn check_bodies(
-        &self,
-        _: &mut (),
-        _: &(),
-        _: P3,
-        _: &BodySizes,
-    ) -> Result<(), KinematicsError> {
+    fn check_bodies(&self, _: &mut (), _: &(), _: P3, _: &Sizes) -> Result<(), KinematicsError> {
         Ok(())
     }
     fn scene(
@@ -114,7 +108,7 @@ impl Kinematics for Cartesian {
         _: &mut (),
         _: &(),
         p: P3,
-        sizes: &BodySizes,
+        sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
         Ok(self.bodies(p, sizes))
     }
@@ -226,8 +220,8 @@ impl Mechanism for Cartesian {
             })
             .collect()
     }
-    fn body_sizes(&self) -> &[Name] {
-        static SIZES: [Name; 1] = [Name::new("margin")];
+    fn body_sizes(&self) -> &[BodySize] {
+        static SIZES: [BodySize; 1] = [MARGIN];
         &SIZES
     }
     fn joints(&self, pose: P3) -> Vec<f64> {
@@ -246,14 +240,14 @@ impl Mechanism for Cartesian {
         };
         Ok(VelocityModel::new(rows, vec![group])?)
     }
-    fn bodies(&self, _: P3, _: &BodySizes) -> BodyScene {
+    fn bodies(&self, _: P3, _: &Sizes) -> BodyScene {
         BodyScene {
             bodies: Vec::new(),
             pairs: crate::name::Shared::new(&[]),
             drawn: 0,
         }
     }
-    fn drawing(&self, p: P3, _: &BodySizes) -> Drawing {
+    fn drawing(&self, p: P3, _: &Sizes) -> Drawing {
         let mut d = Drawing::default();
         for k in 0..3 {
             let mut end = [0.0; 3];
@@ -315,7 +309,7 @@ mod tests {
             polytope: PolytopeKind::Sum,
             workspace: twice,
             grid: [10, 10, 10],
-            bodies: BodySizes::default(),
+            bodies: crate::interference::BodySizes::default(),
         };
         let atlas = job
             .run(&std::sync::atomic::AtomicBool::new(false), &|_, _| {})

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, PolytopeKind, TaskRow, VelocityModel};
-use crate::interference::{Body, BodyScene, BodyShape, BodySizes, disc, link};
+use crate::interference::{Body, BodyScene, BodyShape, BodySize, MARGIN, Sizes, disc, link};
 use crate::limits::Limit;
 use crate::mechanism::{
     Actuator, Builtin, CoordKind, Design, Drawing, Kinematics, Measure, Mechanism, Part, Role,
@@ -600,8 +600,11 @@ pub(crate) const PAIRS: [(u8, u8); 17] = [
 /// The PU-3RPR's bodies at pose `x = (z, α, β)`: three cables, the
 /// cylinder's barrel (from the base to `barrel_length`) and its rod (from
 /// the barrel's top to the platform centre), the platform plate and the
-/// base plate.
-fn body_scene(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &BodySizes) -> BodyScene {
+/// base plate. Pairs checked ([`PAIRS`]): cable–cable, cable–barrel,
+/// cable–rod, cable–platform, cable–base, platform–barrel, platform–base.
+/// The rod is joined to the platform at its centre and rides in the
+/// barrel, so those two pairs always touch and are not checked.
+fn body_scene(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &Sizes) -> BodyScene {
     let g = robot.geometry();
     let pts = limbs.points;
     let links: [[Body; 3]; 3] = std::array::from_fn(|i| {
@@ -609,20 +612,20 @@ fn body_scene(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &BodySizes) -> BodySc
             &CABLE[i],
             robot.anchor(i),
             pts[i],
-            sizes.cable_radius,
-            sizes.joint_length,
+            sizes[CABLE_RADIUS],
+            sizes[JOINT_LENGTH],
         )
     });
     // Nine cable bodies, the barrel, the rod, the platform and the base:
     // one allocation.
     let mut bodies: Vec<Body> = Vec::with_capacity(13);
     bodies.extend((0..3).flat_map(|k| links.iter().map(move |l| l[k].clone())));
-    let top = sizes.barrel_length;
+    let top = sizes[BARREL_LENGTH];
     bodies.push(disc(
         Name::new("barrel"),
         [0.0, 0.0, 0.5 * top],
         [0.0, 0.0, 1.0],
-        sizes.barrel_radius,
+        sizes[BARREL_RADIUS],
         0.5 * top,
     ));
     bodies.push(Body {
@@ -630,7 +633,7 @@ fn body_scene(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &BodySizes) -> BodySc
         shape: BodyShape::Capsule {
             a: [0.0, 0.0, top.min(x[0])],
             b: [0.0, 0.0, x[0]],
-            radius: sizes.rod_radius,
+            radius: sizes[ROD_RADIUS],
         },
     });
     let n = limbs.r * nalgebra::Vector3::z();
@@ -639,14 +642,14 @@ fn body_scene(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &BodySizes) -> BodySc
         [0.0, 0.0, x[0]],
         [n.x, n.y, n.z],
         g.platform_radius,
-        0.5 * sizes.platform_thickness,
+        0.5 * sizes[PLATFORM_THICKNESS],
     ));
     bodies.push(disc(
         Name::new("base"),
         [0.0; 3],
         [0.0, 0.0, 1.0],
         g.base_radius,
-        0.5 * sizes.base_thickness,
+        0.5 * sizes[BASE_THICKNESS],
     ));
     BodyScene {
         bodies,
@@ -736,17 +739,43 @@ static PARTS: [Part; 2] = [
     },
 ];
 
-/// The body sizes its bodies use (`Mechanism::body_sizes`).
-pub static BODY_SIZES: [Name; 8] = [
-    Name::new("cable_radius"),
-    Name::new("barrel_radius"),
-    Name::new("barrel_length"),
-    Name::new("rod_radius"),
-    Name::new("base_thickness"),
-    Name::new("platform_thickness"),
-    Name::new("joint_length"),
-    Name::new("margin"),
+/// The body sizes its bodies use (`Mechanism::body_sizes`), m; the
+/// defaults leave the paper's workspace free of interference (tested), so
+/// that the paper's GMI values (Table 2) are unchanged.
+pub static BODY_SIZES: [BodySize; 8] = [
+    BodySize::new("cable_radius", 0.003, "radius of a cable"),
+    BodySize::new("barrel_radius", 0.03, "radius of the cylinder's barrel"),
+    BodySize::new(
+        "barrel_length",
+        0.2,
+        "height of the barrel above the base (the rod runs from its top to the platform centre)",
+    ),
+    BodySize::new("rod_radius", 0.012, "radius of the cylinder's rod"),
+    BodySize::new(
+        "base_thickness",
+        0.01,
+        "thickness of the base plate (a disc of the anchor radius on the base joints' plane)",
+    ),
+    BodySize::new(
+        "platform_thickness",
+        0.01,
+        "thickness of the platform plate (a disc of the platform radius on its joints' plane)",
+    ),
+    BodySize::new(
+        "joint_length",
+        0.05,
+        "length of a cable at a joint that belongs to the joint (not checked against its plate)",
+    ),
+    MARGIN,
 ];
+/// Indices into [`BODY_SIZES`] (and the [`Sizes`] resolved from it).
+const CABLE_RADIUS: usize = 0;
+const BARREL_RADIUS: usize = 1;
+const BARREL_LENGTH: usize = 2;
+const ROD_RADIUS: usize = 3;
+const BASE_THICKNESS: usize = 4;
+const PLATFORM_THICKNESS: usize = 5;
+const JOINT_LENGTH: usize = 6;
 
 /// [`Pu3rprGeometry::PARAMS`] as names (`Mechanism::params`).
 static PARAM_NAMES: [Name; 8] = crate::names!(Pu3rprGeometry::PARAMS; 0, 1, 2, 3, 4, 5, 6, 7);
@@ -762,7 +791,7 @@ impl Kinematics for Pu3rprMechanism {
         _: &mut (),
         limbs: &Limbs,
         pose: P3,
-        sizes: &BodySizes,
+        sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
         Ok(body_scene(&self.robot, limbs, pose, sizes))
     }
@@ -887,7 +916,7 @@ impl Mechanism for Pu3rprMechanism {
             TaskPart::Angular => Some(&PARTS[1]),
         }
     }
-    fn body_sizes(&self) -> &[Name] {
+    fn body_sizes(&self) -> &[BodySize] {
         &BODY_SIZES
     }
     fn joints(&self, pose: P3) -> Vec<f64> {
@@ -896,10 +925,10 @@ impl Mechanism for Pu3rprMechanism {
     fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
         self.robot.velocity_model(pose, limits)
     }
-    fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene {
+    fn bodies(&self, pose: P3, sizes: &Sizes) -> BodyScene {
         body_scene(&self.robot, &self.robot.limbs(pose), pose, sizes)
     }
-    fn drawing(&self, x: P3, bodies: &BodySizes) -> Drawing {
+    fn drawing(&self, x: P3, bodies: &Sizes) -> Drawing {
         let mut d = Drawing::default();
         if x.iter().any(|v| !v.is_finite()) {
             return d;
@@ -921,7 +950,7 @@ impl Mechanism for Pu3rprMechanism {
             d.cylinder(
                 *a,
                 *p,
-                bodies.cable_radius.max(0.002) as f32,
+                bodies[CABLE_RADIUS].max(0.002) as f32,
                 if bad { Role::Fault } else { Role::Group(0) },
             );
             d.sphere(*p, 0.012, Role::Link);
@@ -931,19 +960,19 @@ impl Mechanism for Pu3rprMechanism {
         d.faults.push(bad);
         // The cylinder: the barrel and the moving rod above it, at the
         // sizes the interference check uses.
-        let sleeve = bodies.barrel_length.min(z).max(0.0);
+        let sleeve = bodies[BARREL_LENGTH].min(z).max(0.0);
         #[allow(clippy::cast_possible_truncation)]
         {
             d.cylinder(
                 [0.0; 3],
                 [0.0, 0.0, sleeve],
-                bodies.barrel_radius.max(0.004) as f32,
+                bodies[BARREL_RADIUS].max(0.004) as f32,
                 Role::Link,
             );
             d.cylinder(
                 [0.0, 0.0, sleeve],
                 [0.0, 0.0, z],
-                bodies.rod_radius.max(0.003) as f32,
+                bodies[ROD_RADIUS].max(0.003) as f32,
                 if bad { Role::Fault } else { Role::Group(1) },
             );
         }

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, PolytopeKind, TaskRow, VelocityModel};
-use crate::interference::{Body, BodyScene, BodySizes, disc, link};
+use crate::interference::{Body, BodyScene, BodySize, MARGIN, Sizes, disc, link};
 use crate::limits::Limit;
 use crate::mechanism::{
     Actuator, Builtin, CoordKind, Design, Drawing, Kinematics, Measure, Mechanism, Role, Stroke,
@@ -542,20 +542,22 @@ pub(crate) const PAIRS: [(u8, u8); 10] = [
 /// The 3-RPC's bodies at platform position `p` (drawn as it stands, also
 /// out of reach): three legs from the revolute joints to the C joints,
 /// the platform plate (radius `r_b`) and the base plate (radius `r_a`).
-fn body_scene(robot: &Rpc3, p: P3, sizes: &BodySizes) -> BodyScene {
+/// Pairs checked ([`PAIRS`]): leg–leg, leg–platform, leg–base,
+/// platform–base.
+fn body_scene(robot: &Rpc3, p: P3, sizes: &Sizes) -> BodyScene {
     body_scene_of(robot, &robot.legs(p), p, sizes)
 }
 
 /// [`body_scene`] of limbs already solved at `p`.
-fn body_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &BodySizes) -> BodyScene {
+fn body_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &Sizes) -> BodyScene {
     let g = robot.geometry();
     let links: [[Body; 3]; 3] = std::array::from_fn(|i| {
         link(
             &LEG[i],
             legs[i].base,
             legs[i].leg_end,
-            sizes.leg_radius,
-            sizes.joint_length,
+            sizes[LEG_RADIUS],
+            sizes[JOINT_LENGTH],
         )
     });
     // Nine link bodies, the platform and the base: one allocation.
@@ -567,14 +569,14 @@ fn body_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &BodySizes) -> Bod
         p,
         up,
         g.r_b,
-        0.5 * sizes.platform_thickness,
+        0.5 * sizes[PLATFORM_THICKNESS],
     ));
     bodies.push(disc(
         Name::new("base"),
         [0.0; 3],
         up,
         g.r_a,
-        0.5 * sizes.base_thickness,
+        0.5 * sizes[BASE_THICKNESS],
     ));
     BodyScene {
         bodies,
@@ -649,14 +651,33 @@ static TASK: [TaskCoord; 3] = [
     },
 ];
 
-/// The body sizes its bodies use (`Mechanism::body_sizes`).
-pub static BODY_SIZES: [Name; 5] = [
-    Name::new("leg_radius"),
-    Name::new("base_thickness"),
-    Name::new("platform_thickness"),
-    Name::new("joint_length"),
-    Name::new("margin"),
+/// The body sizes its bodies use (`Mechanism::body_sizes`), m; the
+/// defaults leave the paper's workspace free of interference (tested), so
+/// that the paper's GMI values (Table 2) are unchanged.
+pub static BODY_SIZES: [BodySize; 5] = [
+    BodySize::new("leg_radius", 0.015, "radius of a leg"),
+    BodySize::new(
+        "base_thickness",
+        0.01,
+        "thickness of the base plate (a disc of radius r_a on the base joints' plane)",
+    ),
+    BodySize::new(
+        "platform_thickness",
+        0.01,
+        "thickness of the platform plate (a disc of radius r_b on the platform joints' plane)",
+    ),
+    BodySize::new(
+        "joint_length",
+        0.05,
+        "length of a leg at a joint that belongs to the joint (not checked against its plate)",
+    ),
+    MARGIN,
 ];
+/// Indices into [`BODY_SIZES`] (and the [`Sizes`] resolved from it).
+const LEG_RADIUS: usize = 0;
+const BASE_THICKNESS: usize = 1;
+const PLATFORM_THICKNESS: usize = 2;
+const JOINT_LENGTH: usize = 3;
 
 /// [`Rpc3Geometry::PARAMS`] as names (`Mechanism::params`).
 static PARAM_NAMES: [Name; 4] = crate::names!(Rpc3Geometry::PARAMS; 0, 1, 2, 3);
@@ -672,7 +693,7 @@ impl Kinematics for Rpc3Mechanism {
         _: &mut (),
         legs: &[Leg; 3],
         pose: P3,
-        sizes: &BodySizes,
+        sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
         Ok(body_scene_of(&self.robot, legs, pose, sizes))
     }
@@ -785,7 +806,7 @@ impl Mechanism for Rpc3Mechanism {
             })
             .collect()
     }
-    fn body_sizes(&self) -> &[Name] {
+    fn body_sizes(&self) -> &[BodySize] {
         &BODY_SIZES
     }
     fn joints(&self, pose: P3) -> Vec<f64> {
@@ -800,10 +821,10 @@ impl Mechanism for Rpc3Mechanism {
     fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
         self.robot.velocity_model(pose, self.actuation, limits)
     }
-    fn bodies(&self, pose: P3, sizes: &BodySizes) -> BodyScene {
+    fn bodies(&self, pose: P3, sizes: &Sizes) -> BodyScene {
         body_scene(&self.robot, pose, sizes)
     }
-    fn drawing(&self, p: P3, bodies: &BodySizes) -> Drawing {
+    fn drawing(&self, p: P3, bodies: &Sizes) -> Drawing {
         let mut d = Drawing::default();
         if p.iter().any(|v| !v.is_finite()) {
             return d;
@@ -853,7 +874,7 @@ impl Mechanism for Rpc3Mechanism {
             };
             // Drawn at the size the interference check uses.
             #[allow(clippy::cast_possible_truncation)]
-            d.cylinder(l.base, l.leg_end, bodies.leg_radius.max(0.004) as f32, leg);
+            d.cylinder(l.base, l.leg_end, bodies[LEG_RADIUS].max(0.004) as f32, leg);
             // The cylindrical joint: a slide along e_i to the platform point.
             d.sphere(l.leg_end, 0.016, Role::Link);
             d.cylinder(l.leg_end, l.platform_point, 0.006, Role::Link);
