@@ -213,11 +213,16 @@ fn spec(a: &PlanArgs) -> Result<PlanSpec, Failure> {
             refine: a.refine,
             ..GaParams::default()
         },
-        bodies: super::args::bodies(
-            a.bodies.as_ref(),
-            &manipulab_core::robots::pu3rpr::BODY_SIZES,
-            "the PU-3RPR",
-        )?,
+        bodies: {
+            // Planning is sec. 8.3's: the PU-3RPR's bodies, in its words.
+            use manipulab_core::mechanism::Mechanism as _;
+            let m = manipulab_core::robots::pu3rpr::Pu3rprMechanism::default();
+            super::args::bodies(
+                a.bodies.as_ref(),
+                m.body_sizes(),
+                &format!("the {}", m.title()),
+            )?
+        },
     })
 }
 

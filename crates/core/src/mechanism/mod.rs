@@ -437,6 +437,15 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     fn param_spec(&self, name: &str) -> Option<ParamSpec>;
     /// The value of parameter `name`.
     fn param(&self, name: &str) -> Option<f64>;
+    // A design has three forms, each for its own reader: `design` (what
+    // rebuilds it: persisted, in links and atlas jobs; a file's holds its
+    // text), `geometry_json` (the `geometry` of the reports: no text, no
+    // variant) and a built mechanism (`with_params`). `design_with` is the
+    // atlas's: names checked, the whole not, so that a bad design is one
+    // cell's error and not the job's. `with_params` is not
+    // `design_with` + the registry's build: a file's copy shares its
+    // compiled tape instead of compiling its text again.
+
     /// A copy with parameters set, the result checked as a whole.
     ///
     /// # Errors
@@ -454,8 +463,15 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     fn speed_param(&self, _name: &str) -> Option<std::ops::Range<usize>> {
         None
     }
-    /// Its geometry as a serde value (the `geometry` of the JSON reports).
-    fn geometry_json(&self) -> serde_json::Value;
+    /// Its geometry as a serde value (the `geometry` of the JSON reports):
+    /// by default its design's `geometry` field.
+    fn geometry_json(&self) -> serde_json::Value {
+        self.design()
+            .value
+            .get("geometry")
+            .cloned()
+            .unwrap_or_default()
+    }
     /// Its design: the serialised form the registry rebuilds it from.
     fn design(&self) -> Design;
 

@@ -197,9 +197,6 @@ impl Mechanism for Cartesian {
     fn with_params(&self, values: &[(&str, f64)]) -> Result<Box<dyn Mechanism>, InputError> {
         self.design_with(values)?.build()
     }
-    fn geometry_json(&self) -> serde_json::Value {
-        serde_json::to_value(&self.geometry).unwrap_or_default()
-    }
     fn design(&self) -> Design {
         Design {
             id: "cartesian".into(),

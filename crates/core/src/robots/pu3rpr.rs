@@ -880,14 +880,11 @@ impl Mechanism for Pu3rprMechanism {
             value: serde_json::json!({ "geometry": g, "part": self.part, }),
         })
     }
-    fn geometry_json(&self) -> serde_json::Value {
-        serde_json::to_value(&self.robot.geometry).unwrap_or_default()
-    }
     fn design(&self) -> Design {
         Design {
             id: "pu3rpr".into(),
             value: serde_json::json!({
-                "geometry": self.geometry_json(),
+                "geometry": &self.robot.geometry,
                 "part": self.part,
             }),
         }

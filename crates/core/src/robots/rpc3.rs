@@ -774,14 +774,11 @@ impl Mechanism for Rpc3Mechanism {
             value: serde_json::json!({ "geometry": g, "actuation": self.actuation, }),
         })
     }
-    fn geometry_json(&self) -> serde_json::Value {
-        serde_json::to_value(&self.robot.geometry).unwrap_or_default()
-    }
     fn design(&self) -> Design {
         Design {
             id: "rpc3".into(),
             value: serde_json::json!({
-                "geometry": self.geometry_json(),
+                "geometry": &self.robot.geometry,
                 "actuation": self.actuation,
             }),
         }
