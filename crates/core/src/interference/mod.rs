@@ -557,6 +557,35 @@ const MAX_BODIES: usize = 13;
 /// Largest distance looked for, m: beyond any body of a model within 1e3 m.
 const FAR: f64 = 1e4;
 
+/// [`BodyScene::interference`] of bodies and pairs held anywhere (a
+/// mechanism's per-pose check builds its bodies on the stack: no
+/// allocation per pose).
+pub fn interference_of(bodies: &[Body], pairs: &[(u8, u8)], margin: f64) -> Option<Clearance> {
+    let mut boxes = [([0.0; 3], [0.0; 3]); MAX_BODIES];
+    for (b, body) in boxes.iter_mut().zip(bodies) {
+        *b = aabb(body);
+    }
+    for &(i, j) in pairs {
+        let (i, j) = (i as usize, j as usize);
+        let (Some(a), Some(b)) = (bodies.get(i), bodies.get(j)) else {
+            continue;
+        };
+        let near =
+            i >= MAX_BODIES || j >= MAX_BODIES || box_distance(&boxes[i], &boxes[j]) <= margin;
+        if near
+            && let Some((d, pa, pb)) = pair_contact(a, b, margin)
+            && d < margin
+        {
+            return Some(Clearance {
+                distance: d,
+                pair: [a.name.clone(), b.name.clone()],
+                points: [pa, pb],
+            });
+        }
+    }
+    None
+}
+
 impl BodyScene {
     /// The smallest clearance over the checked pairs, exactly: the pairs
     /// are visited by the distance of their bounding boxes (a lower bound),
@@ -570,29 +599,7 @@ impl BodyScene {
     /// free. Pairs whose bounding boxes are `margin` apart are not asked
     /// (the per-pose path of `gmi` and the atlas: no sort, no allocation).
     pub fn interference(&self, margin: f64) -> Option<Clearance> {
-        let mut boxes = [([0.0; 3], [0.0; 3]); MAX_BODIES];
-        for (b, body) in boxes.iter_mut().zip(&self.bodies) {
-            *b = aabb(body);
-        }
-        for &(i, j) in self.pairs.iter() {
-            let (i, j) = (i as usize, j as usize);
-            let (Some(a), Some(b)) = (self.bodies.get(i), self.bodies.get(j)) else {
-                continue;
-            };
-            let near =
-                i >= MAX_BODIES || j >= MAX_BODIES || box_distance(&boxes[i], &boxes[j]) <= margin;
-            if near
-                && let Some((d, pa, pb)) = pair_contact(a, b, margin)
-                && d < margin
-            {
-                return Some(Clearance {
-                    distance: d,
-                    pair: [a.name.clone(), b.name.clone()],
-                    points: [pa, pb],
-                });
-            }
-        }
-        None
+        interference_of(&self.bodies, &self.pairs, margin)
     }
 
     /// The clearance of every checked pair, in the order of the pairs.
@@ -1142,6 +1149,50 @@ mod tests {
         let c = scene.min_clearance().unwrap();
         assert!(c.distance < sizes.margin());
         assert_eq!(scene.bodies.len(), 13);
+    }
+
+    /// The per-pose check builds a built-in's bodies on the stack
+    /// (`Kinematics::check_bodies`); it classifies every reached pose as
+    /// the scene the app and `index` see does, naming the same pair at
+    /// the same clearance, with bodies thick enough to overlap often.
+    #[test]
+    fn the_stack_check_is_the_scenes() {
+        use crate::mechanism::{Data, Measure};
+        let fat = BodySizes::default()
+            .with("leg_radius", 0.03)
+            .with("cable_radius", 0.02)
+            .with("barrel_radius", 0.06);
+        let (pu, rpc) = (Pu3rpr::default(), Rpc3::default());
+        let mut next = uniform(17);
+        let (mut hits, mut free) = (0, 0);
+        for k in 0..600 {
+            let (m, p): (&dyn Mechanism, P3) = if k % 2 == 0 {
+                (
+                    &rpc,
+                    [0.3 * next() - 0.15, 0.3 * next() - 0.15, 0.2 + 0.6 * next()],
+                )
+            } else {
+                (
+                    &pu,
+                    [0.2 + 0.6 * next(), 1.4 * next() - 0.7, 1.4 * next() - 0.7],
+                )
+            };
+            let limits = m.default_limits();
+            let measure = Measure::new(m, &limits, crate::PolytopeKind::Sum, Some(&fat)).unwrap();
+            let scene = check_scene(&rpc3_scene(m, p, &fat), fat.margin());
+            match m.volume(&mut Data::new(), p, &measure) {
+                Err(e @ KinematicsError::Interference { .. }) => {
+                    assert_eq!(Err(e), scene, "{} at {p:?}", m.id());
+                    hits += 1;
+                }
+                Err(KinematicsError::OutOfReach { .. }) => {}
+                _ => {
+                    assert_eq!(scene, Ok(()), "{} at {p:?}", m.id());
+                    free += 1;
+                }
+            }
+        }
+        assert!(hits > 50 && free > 50, "{hits} interfering, {free} free");
     }
 
     #[test]

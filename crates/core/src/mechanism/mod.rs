@@ -726,7 +726,20 @@ pub trait Kinematics {
 /// # Errors
 /// [`KinematicsError::Interference`] naming the pair.
 pub fn check_scene(scene: &BodyScene, margin: f64) -> Result<(), KinematicsError> {
-    match scene.interference(margin) {
+    check_bodies_of(&scene.bodies, &scene.pairs, margin)
+}
+
+/// [`check_scene`] of bodies and pairs held anywhere (a mechanism's
+/// per-pose check with its bodies on the stack).
+///
+/// # Errors
+/// [`KinematicsError::Interference`] naming the pair.
+pub fn check_bodies_of(
+    bodies: &[crate::interference::Body],
+    pairs: &[(u8, u8)],
+    margin: f64,
+) -> Result<(), KinematicsError> {
+    match crate::interference::interference_of(bodies, pairs, margin) {
         Some(c) => Err(KinematicsError::Interference {
             pair: c.pair,
             clearance: c.distance,
@@ -823,6 +836,10 @@ fn polytope<K: Kinematics + ?Sized>(
 }
 
 /// The measured polytope of limbs solved at `pose` (their bodies checked).
+// Inlined as `polytope` is: returned by value, the zonotope (its
+// generators inline) is a copy of about 1.6 KB per pose (the GMI of the
+// 3-RPC took 1.17x as long with this out of line).
+#[inline(always)]
 fn polytope_of<K: Kinematics + ?Sized>(
     k: &K,
     data: &mut K::Data,

@@ -605,9 +605,22 @@ pub(crate) const PAIRS: [(u8, u8); 17] = [
 /// The rod is joined to the platform at its centre and rides in the
 /// barrel, so those two pairs always touch and are not checked.
 fn body_scene(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &Sizes) -> BodyScene {
+    BodyScene {
+        // One allocation.
+        bodies: Vec::from(bodies_of(robot, limbs, x, sizes)),
+        pairs: Shared::new(&PAIRS),
+        drawn: 3,
+    }
+}
+
+/// The bodies of [`body_scene`], on the stack: nine cable bodies (each
+/// cable whole, then without its platform end, then without its base
+/// end), the barrel, the rod, the platform and the base.
+#[inline(always)]
+fn bodies_of(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &Sizes) -> [Body; 13] {
     let g = robot.geometry();
     let pts = limbs.points;
-    let links: [[Body; 3]; 3] = std::array::from_fn(|i| {
+    let link = |i: usize| {
         link(
             &CABLE[i],
             robot.anchor(i),
@@ -615,47 +628,50 @@ fn body_scene(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &Sizes) -> BodyScene 
             sizes[CABLE_RADIUS],
             sizes[JOINT_LENGTH],
         )
-    });
-    // Nine cable bodies, the barrel, the rod, the platform and the base:
-    // one allocation.
-    let mut bodies: Vec<Body> = Vec::with_capacity(13);
-    bodies.extend((0..3).flat_map(|k| links.iter().map(move |l| l[k].clone())));
+    };
+    let ([a0, a1, a2], [b0, b1, b2], [c0, c1, c2]) = (link(0), link(1), link(2));
     let top = sizes[BARREL_LENGTH];
-    bodies.push(disc(
-        Name::new("barrel"),
-        [0.0, 0.0, 0.5 * top],
-        [0.0, 0.0, 1.0],
-        sizes[BARREL_RADIUS],
-        0.5 * top,
-    ));
-    bodies.push(Body {
-        name: Name::new("rod"),
-        shape: BodyShape::Capsule {
-            a: [0.0, 0.0, top.min(x[0])],
-            b: [0.0, 0.0, x[0]],
-            radius: sizes[ROD_RADIUS],
-        },
-    });
     let n = limbs.r * nalgebra::Vector3::z();
-    bodies.push(disc(
-        Name::new("platform"),
-        [0.0, 0.0, x[0]],
-        [n.x, n.y, n.z],
-        g.platform_radius,
-        0.5 * sizes[PLATFORM_THICKNESS],
-    ));
-    bodies.push(disc(
-        Name::new("base"),
-        [0.0; 3],
-        [0.0, 0.0, 1.0],
-        g.base_radius,
-        0.5 * sizes[BASE_THICKNESS],
-    ));
-    BodyScene {
-        bodies,
-        pairs: Shared::new(&PAIRS),
-        drawn: 3,
-    }
+    [
+        a0,
+        b0,
+        c0,
+        a1,
+        b1,
+        c1,
+        a2,
+        b2,
+        c2,
+        disc(
+            Name::new("barrel"),
+            [0.0, 0.0, 0.5 * top],
+            [0.0, 0.0, 1.0],
+            sizes[BARREL_RADIUS],
+            0.5 * top,
+        ),
+        Body {
+            name: Name::new("rod"),
+            shape: BodyShape::Capsule {
+                a: [0.0, 0.0, top.min(x[0])],
+                b: [0.0, 0.0, x[0]],
+                radius: sizes[ROD_RADIUS],
+            },
+        },
+        disc(
+            Name::new("platform"),
+            [0.0, 0.0, x[0]],
+            [n.x, n.y, n.z],
+            g.platform_radius,
+            0.5 * sizes[PLATFORM_THICKNESS],
+        ),
+        disc(
+            Name::new("base"),
+            [0.0; 3],
+            [0.0, 0.0, 1.0],
+            g.base_radius,
+            0.5 * sizes[BASE_THICKNESS],
+        ),
+    ]
 }
 
 /// The PU-3RPR as a [`Mechanism`]: the platform and the part of its task
@@ -794,6 +810,18 @@ impl Kinematics for Pu3rprMechanism {
         sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
         Ok(body_scene(&self.robot, limbs, pose, sizes))
+    }
+    // The bodies on the stack: no allocation per pose (the GMI's check).
+    #[inline(always)]
+    fn check_bodies(
+        &self,
+        _: &mut (),
+        limbs: &Limbs,
+        pose: P3,
+        sizes: &Sizes,
+    ) -> Result<(), KinematicsError> {
+        let bodies = bodies_of(&self.robot, limbs, pose, sizes);
+        crate::mechanism::check_bodies_of(&bodies, &PAIRS, sizes.margin)
     }
     fn mixed(
         &self,

@@ -550,8 +550,21 @@ fn body_scene(robot: &Rpc3, p: P3, sizes: &Sizes) -> BodyScene {
 
 /// [`body_scene`] of limbs already solved at `p`.
 fn body_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &Sizes) -> BodyScene {
+    BodyScene {
+        // One allocation.
+        bodies: Vec::from(bodies_of(robot, legs, p, sizes)),
+        pairs: Shared::new(&PAIRS),
+        drawn: 3,
+    }
+}
+
+/// The bodies of [`body_scene_of`], on the stack: nine link bodies (each
+/// leg whole, then without its platform end, then without its base end),
+/// the platform and the base.
+#[inline(always)]
+fn bodies_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &Sizes) -> [Body; 11] {
     let g = robot.geometry();
-    let links: [[Body; 3]; 3] = std::array::from_fn(|i| {
+    let link = |i: usize| {
         link(
             &LEG[i],
             legs[i].base,
@@ -559,30 +572,34 @@ fn body_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &Sizes) -> BodySce
             sizes[LEG_RADIUS],
             sizes[JOINT_LENGTH],
         )
-    });
-    // Nine link bodies, the platform and the base: one allocation.
-    let mut bodies: Vec<Body> = Vec::with_capacity(11);
-    bodies.extend((0..3).flat_map(|k| links.iter().map(move |l| l[k].clone())));
+    };
+    let ([a0, a1, a2], [b0, b1, b2], [c0, c1, c2]) = (link(0), link(1), link(2));
     let up = [0.0, 0.0, 1.0];
-    bodies.push(disc(
-        Name::new("platform"),
-        p,
-        up,
-        g.r_b,
-        0.5 * sizes[PLATFORM_THICKNESS],
-    ));
-    bodies.push(disc(
-        Name::new("base"),
-        [0.0; 3],
-        up,
-        g.r_a,
-        0.5 * sizes[BASE_THICKNESS],
-    ));
-    BodyScene {
-        bodies,
-        pairs: Shared::new(&PAIRS),
-        drawn: 3,
-    }
+    [
+        a0,
+        b0,
+        c0,
+        a1,
+        b1,
+        c1,
+        a2,
+        b2,
+        c2,
+        disc(
+            Name::new("platform"),
+            p,
+            up,
+            g.r_b,
+            0.5 * sizes[PLATFORM_THICKNESS],
+        ),
+        disc(
+            Name::new("base"),
+            [0.0; 3],
+            up,
+            g.r_a,
+            0.5 * sizes[BASE_THICKNESS],
+        ),
+    ]
 }
 
 /// The 3-RPC as a [`Mechanism`]: the manipulator and its actuated joints.
@@ -696,6 +713,18 @@ impl Kinematics for Rpc3Mechanism {
         sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
         Ok(body_scene_of(&self.robot, legs, pose, sizes))
+    }
+    // The bodies on the stack: no allocation per pose (the GMI's check).
+    #[inline(always)]
+    fn check_bodies(
+        &self,
+        _: &mut (),
+        legs: &[Leg; 3],
+        pose: P3,
+        sizes: &Sizes,
+    ) -> Result<(), KinematicsError> {
+        let bodies = bodies_of(&self.robot, legs, pose, sizes);
+        crate::mechanism::check_bodies_of(&bodies, &PAIRS, sizes.margin)
     }
     // Inlined: see `mechanism::polytope` (a returned zonotope is a copy).
     #[inline(always)]
