@@ -1156,12 +1156,11 @@ impl Settings {
     /// What samples these settings at many poses (a plot, a map): the
     /// mechanism built once, with one workspace for all its poses.
     pub fn sampler(&self) -> Sampler {
-        Sampler {
-            mechanism: self.mechanism().ok(),
-            limits: self.limits(),
-            bodies: self.bodies.validate().is_ok().then(|| self.bodies.clone()),
-            data: crate::mechanism::Data::new(),
-        }
+        Sampler::new(
+            self.mechanism().ok(),
+            self.limits(),
+            self.bodies.validate().is_ok().then_some(&self.bodies),
+        )
     }
 
     /// The bodies at the pose (drawn also out of reach), if the geometry
@@ -1365,19 +1364,47 @@ impl Settings {
 /// exclusions, in one workspace.
 #[derive(Debug)]
 pub struct Sampler {
+    /// The mechanism, if its measure is valid (`Measure::new` checked it
+    /// once, with the limits and the bodies).
     mechanism: Option<Box<dyn Mechanism>>,
     limits: Vec<Limit>,
-    bodies: Option<BodySizes>,
+    /// The mechanism's body sizes, resolved once.
+    bodies: Option<interference::Sizes>,
     data: crate::mechanism::Data,
 }
 
 impl Sampler {
+    fn new(
+        mechanism: Option<Box<dyn Mechanism>>,
+        limits: Vec<Limit>,
+        bodies: Option<&BodySizes>,
+    ) -> Self {
+        use crate::mechanism::Measure;
+        let mechanism =
+            mechanism.filter(|m| Measure::new(&**m, &limits, PolytopeKind::Sum, bodies).is_ok());
+        let bodies = mechanism
+            .as_ref()
+            .zip(bodies)
+            .map(|(m, b)| b.resolve(m.body_sizes()));
+        Self {
+            mechanism,
+            limits,
+            bodies,
+            data: crate::mechanism::Data::new(),
+        }
+    }
+
     /// The indices at `pose`, or why there are none.
     pub fn sample(&mut self, pose: P3) -> Result<Indices, Excluded> {
         use crate::mechanism::{Evaluated, KinematicsError, Measure, Want};
         let m = self.mechanism.as_deref().ok_or(Excluded::Unreachable)?;
-        let measure = Measure::new(m, &self.limits, PolytopeKind::Sum, self.bodies.as_ref())
-            .map_err(|_| Excluded::Unreachable)?;
+        // Checked once by `Measure::new` in `Self::new`.
+        let measure = Measure {
+            limits: &self.limits,
+            polytope: PolytopeKind::Sum,
+            rows: m.measured_part().map(|p| &p.rows[..]),
+            bodies: self.bodies,
+        };
         match m.evaluate(&mut self.data, pose, &measure, Want::Indices) {
             Ok(Evaluated::Indices(i)) => Ok(*i),
             Ok(_) => m.indices(pose, &measure).map_err(|_| Excluded::Unreachable),

@@ -36,7 +36,7 @@ use tape::{D3, Tape};
 
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, PolytopeKind, TaskRow, VelocityModel};
-use crate::interference::{Body, BodyScene, BodySize, MARGIN, Sizes, disc, link};
+use crate::interference::{Body, BodyScene, BodyShape, BodySize, MARGIN, Sizes, disc, link};
 use crate::limits::Limit;
 use crate::mechanism::{
     Actuator, CoordKind, Design, Drawing, Kinematics, KinematicsError, Measure, Mechanism, Part,
@@ -746,6 +746,30 @@ impl Described {
         .into())
     }
 
+    /// The body pass at `pose` with `sizes` into `data.scratch` (from the
+    /// limbs solved into `data.slots`), its shapes checked.
+    fn body_values(
+        &self,
+        data: &mut Buffers,
+        pose: P3,
+        sizes: &Sizes,
+    ) -> Result<(), KinematicsError> {
+        let Buffers {
+            slots: solved,
+            scratch: slots,
+            ..
+        } = data;
+        slots.clear();
+        slots.extend_from_slice(solved);
+        self.compiled
+            .tape
+            .set_inputs(slots, &self.size_inputs(pose, sizes));
+        if !self.compiled.tape.eval(&self.compiled.body_prog, slots) {
+            return Err(self.undefined(&self.compiled.body_prog, slots));
+        }
+        self.check_shapes(slots)
+    }
+
     /// The tape's inputs: the pose, then every size of [`SIZES`] (the
     /// file's own at their values, the others at their defaults).
     fn size_inputs(&self, pose: P3, sizes: &Sizes) -> [f64; 3 + SIZES.len()] {
@@ -788,26 +812,59 @@ impl Described {
 
     /// The bodies at these slots, checked by [`Self::check_shapes`].
     fn scene_of(&self, slots: &[f64]) -> BodyScene {
+        let mut bodies = Vec::new();
+        let drawn = self.bodies_into(slots, true, &mut bodies);
+        BodyScene {
+            bodies,
+            pairs: self.compiled.meta.pairs.clone(),
+            drawn,
+        }
+    }
+
+    /// The bodies at these slots into `out` (cleared), in the order of
+    /// [`BodyScene::bodies`], named or not (`Name::default()`: the
+    /// per-pose check names a pair only when it finds one); the number of
+    /// bodies to draw.
+    fn bodies_into(&self, slots: &[f64], named: bool, out: &mut Vec<Body>) -> usize {
         let p = |v: [u32; 3]| v.map(|k| slots[k as usize]);
         let names = &self.compiled.meta.bodies;
+        let name = |i: usize| {
+            if named {
+                names[i].clone()
+            } else {
+                Name::default()
+            }
+        };
         let caps = self
             .compiled
             .bodies
             .iter()
             .filter(|b| matches!(b.shape, Shape::Capsule { .. }))
             .count();
-        let mut whole = Vec::with_capacity(self.compiled.bodies.len() + 2 * caps);
-        let mut cut_b = SmallVec::<[Body; 16]>::new();
-        let mut cut_a = SmallVec::<[Body; 16]>::new();
+        // In place: the whole bodies first, then the capsules without their
+        // end `b`, then without their end `a`.
+        let n = self.compiled.bodies.len();
+        let placeholder = Body {
+            name: Name::default(),
+            shape: BodyShape::Capsule {
+                a: [0.0; 3],
+                b: [0.0; 3],
+                radius: 0.0,
+            },
+        };
+        out.clear();
+        out.resize(n + 2 * caps, placeholder);
+        let mut k = 0;
         for (i, b) in self.compiled.bodies.iter().enumerate() {
             let radius = slots[b.radius as usize].max(0.0);
             match b.shape {
                 Shape::Capsule { a, b: end, trim } => {
                     let joint = trim.map_or(0.0, |t| slots[t as usize].max(0.0));
-                    let [w, nb, na] = link(&names[i], p(a), p(end), radius, joint);
-                    whole.push(w);
-                    cut_b.push(nb);
-                    cut_a.push(na);
+                    let [w, nb, na] = link(&name(i), p(a), p(end), radius, joint);
+                    out[i] = w;
+                    out[n + k] = nb;
+                    out[n + caps + k] = na;
+                    k += 1;
                 }
                 Shape::Disc {
                     center,
@@ -815,24 +872,18 @@ impl Described {
                     thickness,
                 } => {
                     let ax = crate::vec3::unit_scaled(p(axis)).unwrap_or([0.0, 0.0, 1.0]);
-                    whole.push(disc(
-                        names[i].clone(),
+                    out[i] = disc(
+                        name(i),
                         p(center),
                         ax,
                         radius,
                         0.5 * slots[thickness as usize].max(0.0),
-                    ));
+                    );
                 }
             }
         }
-        let drawn = whole.len();
-        whole.extend(cut_b);
-        whole.extend(cut_a);
-        BodyScene {
-            bodies: whole,
-            pairs: self.compiled.meta.pairs.clone(),
-            drawn,
-        }
+        let drawn = n;
+        drawn
     }
 
     fn beyond(&self, slots: &[f64]) -> Result<(), KinematicsError> {
@@ -892,6 +943,9 @@ pub struct Buffers {
     slots: Vec<f64>,
     scratch: Vec<f64>,
     dual: Vec<D3>,
+    /// The bodies of the per-pose interference check, unnamed (no
+    /// reference count touched per pose), kept from pose to pose.
+    bodies: Vec<Body>,
 }
 
 fn unit_of(kind: CoordKind) -> &'static str {
@@ -1905,7 +1959,21 @@ impl Kinematics for Described {
         if self.compiled.bodies.is_empty() || self.compiled.meta.pairs.is_empty() {
             return Ok(());
         }
-        check_scene(&self.scene(data, solved, pose, sizes)?, sizes.margin)
+        self.body_values(data, pose, sizes)?;
+        let Buffers {
+            scratch: slots,
+            bodies,
+            ..
+        } = data;
+        self.bodies_into(slots, false, bodies);
+        let hit =
+            crate::interference::interference_of(bodies, &self.compiled.meta.pairs, sizes.margin);
+        bodies.clear();
+        match hit {
+            // Named: the scene's check (the same bodies, the same pair).
+            Some(_) => check_scene(&self.scene(data, solved, pose, sizes)?, sizes.margin),
+            None => Ok(()),
+        }
     }
     fn scene(
         &self,
@@ -1914,21 +1982,8 @@ impl Kinematics for Described {
         pose: P3,
         sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
-        let Buffers {
-            slots: solved,
-            scratch: slots,
-            ..
-        } = data;
-        slots.clear();
-        slots.extend_from_slice(solved);
-        self.compiled
-            .tape
-            .set_inputs(slots, &self.size_inputs(pose, sizes));
-        if !self.compiled.tape.eval(&self.compiled.body_prog, slots) {
-            return Err(self.undefined(&self.compiled.body_prog, slots));
-        }
-        self.check_shapes(slots)?;
-        Ok(self.scene_of(slots))
+        self.body_values(data, pose, sizes)?;
+        Ok(self.scene_of(&data.scratch))
     }
     fn mixed(
         &self,

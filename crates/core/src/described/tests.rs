@@ -1002,3 +1002,45 @@ fn a_files_names_go_with_its_last_copy() {
     }
     assert!(held.iter().filter(|n| n.holders().is_some()).count() >= 4);
 }
+
+/// A file's per-pose interference check builds its bodies unnamed in its
+/// workspace; it classifies every reached pose as its named scene does
+/// (the same pair at the same clearance), with bodies thick enough to
+/// overlap often, for every bundled file with bodies.
+#[test]
+fn a_files_unnamed_check_is_its_scenes() {
+    use crate::interference::BodySizes;
+    use crate::mechanism::{Data, Measure, check_scene};
+    let fat = BodySizes::default()
+        .with("leg_radius", 0.03)
+        .with("cable_radius", 0.02)
+        .with("barrel_radius", 0.06);
+    let (mut hits, mut free) = (0, 0);
+    let mut rng = Rng(23);
+    for (name, _) in ASSETS {
+        let m = asset(name);
+        if !m.declares_bodies() {
+            continue;
+        }
+        let limits = m.default_limits();
+        let measure = Measure::new(&m, &limits, PolytopeKind::Sum, Some(&fat)).unwrap();
+        let sizes = fat.resolve(m.body_sizes());
+        let mut data = Data::new();
+        for _ in 0..150 {
+            let p = rng.pose(m.workspace());
+            let scene = check_scene(&m.bodies(p, &sizes), sizes.margin);
+            match m.volume(&mut data, p, &measure) {
+                Err(e @ KinematicsError::Interference { .. }) => {
+                    assert_eq!(Err(e), scene, "{name} at {p:?}");
+                    hits += 1;
+                }
+                Err(KinematicsError::OutOfReach { .. } | KinematicsError::Beyond { .. }) => {}
+                _ => {
+                    assert_eq!(scene, Ok(()), "{name} at {p:?}");
+                    free += 1;
+                }
+            }
+        }
+    }
+    assert!(hits > 30 && free > 30, "{hits} interfering, {free} free");
+}
