@@ -882,8 +882,7 @@ impl Described {
                 }
             }
         }
-        let drawn = n;
-        drawn
+        n
     }
 
     fn beyond(&self, slots: &[f64]) -> Result<(), KinematicsError> {
