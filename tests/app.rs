@@ -2519,3 +2519,48 @@ fn hand_edited_mechanism_settings_run_the_app() {
     let e = manipulab::app::parse_state(r#"{"robot": "delta"}"#).unwrap_err();
     assert!(e.contains("no built-in mechanism 'delta'"), "{e}");
 }
+
+/// Body sizes per mechanism (issue #36): the Bodies panel offers the sizes
+/// the shown mechanism declares, at their defaults; a size set for one is
+/// kept while another is shown, and "default sizes" resets the shown
+/// one's only.
+#[test]
+fn the_bodies_panel_offers_the_mechanisms_own_sizes() {
+    let mut h = harness();
+    h.get_by_label("Bodies (interference)").click();
+    h.run();
+    let has = |h: &Harness<'_, ManipulabApp>, l: &str| all_text(h).iter().any(|t| t == l);
+    for l in ["leg radius", "base thickness", "joint length", "margin"] {
+        assert!(has(&h, l), "the 3-RPC's {l}");
+    }
+    assert!(!has(&h, "cable radius") && !has(&h, "rod radius"));
+    h.get_by_label("leg radius (m)").set_value_accesskit(0.02);
+    h.run();
+    let bodies = |h: &Harness<'_, ManipulabApp>| h.state().state.settings.bodies.clone();
+    assert_eq!(bodies(&h).get("leg_radius"), Some(0.02));
+    assert_eq!(bodies(&h).iter().count(), 1, "only the size changed is set");
+    h.get_by_label("PU-3RPR").click();
+    h.run();
+    for l in [
+        "cable radius",
+        "barrel radius",
+        "barrel length",
+        "rod radius",
+    ] {
+        assert!(has(&h, l), "the PU-3RPR's {l}");
+    }
+    assert!(!has(&h, "leg radius"));
+    h.get_by_label("cable radius (m)")
+        .set_value_accesskit(0.004);
+    h.run();
+    assert_eq!(bodies(&h).get("cable_radius"), Some(0.004));
+    h.get_by_label("default sizes").click();
+    h.run();
+    assert_eq!(bodies(&h).get("cable_radius"), None);
+    assert_eq!(bodies(&h).get("leg_radius"), Some(0.02), "the 3-RPC's kept");
+    h.get_by_label("3-RPC").click();
+    h.run();
+    h.get_by_label("default sizes").click();
+    h.run();
+    assert_eq!(bodies(&h).iter().count(), 0);
+}
