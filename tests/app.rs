@@ -2564,3 +2564,34 @@ fn the_bodies_panel_offers_the_mechanisms_own_sizes() {
     h.run();
     assert_eq!(bodies(&h).iter().count(), 0);
 }
+
+/// A state or link may hold any body sizes by name (issue #36): a bad size
+/// of the shown mechanism's is named on screen and nothing is checked for
+/// interference; a bad size no shown mechanism declares changes nothing.
+#[test]
+fn a_bad_body_size_in_a_state_is_named_and_anothers_is_ignored() {
+    let bad = manipulab::app::parse_state(r#"{"settings": {"bodies": {"margin": -1}}}"#).unwrap();
+    let h = harness_at(bad);
+    assert!(
+        all_text(&h)
+            .iter()
+            .any(|t| t.starts_with("⚠ body sizes: margin -1 is outside")),
+        "{:?}",
+        all_text(&h)
+            .iter()
+            .filter(|t| t.contains("bod"))
+            .collect::<Vec<_>>()
+    );
+    assert!(
+        h.state().evaluation().readout.is_ok(),
+        "the indices still show"
+    );
+    let other =
+        manipulab::app::parse_state(r#"{"settings": {"bodies": {"elsewhere": -1}}}"#).unwrap();
+    let h = harness_at(other);
+    assert!(
+        all_text(&h).iter().any(|t| t.starts_with("min clearance")),
+        "the 3-RPC's bodies are checked"
+    );
+    assert!(all_text(&h).iter().all(|t| !t.contains("body sizes")));
+}

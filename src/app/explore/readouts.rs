@@ -132,6 +132,12 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         None if !app.derived.shown().kind().declares_bodies() => {
             ui.label("this mechanism declares no bodies: nothing to check for interference");
         }
+        None if let Some(e) = app.derived.shown().bodies_error() => {
+            ui.colored_label(
+                ui.visuals().error_fg_color,
+                format!("⚠ body sizes: {e}; nothing is checked for interference"),
+            );
+        }
         None => {
             ui.label("no bodies at this pose (invalid geometry or sizes)");
         }

@@ -1156,21 +1156,38 @@ impl Settings {
     /// What samples these settings at many poses (a plot, a map): the
     /// mechanism built once, with one workspace for all its poses.
     pub fn sampler(&self) -> Sampler {
-        Sampler::new(
-            self.mechanism().ok(),
-            self.limits(),
-            self.bodies.validate().is_ok().then_some(&self.bodies),
-        )
+        let m = self.mechanism().ok();
+        let bodies = m.as_deref().and_then(|m| self.checked_bodies(m));
+        Sampler::new(m, self.limits(), bodies)
+    }
+
+    /// The body sizes, where `m`'s own are valid (a loaded state or link
+    /// may hold any); otherwise nothing is checked for interference and
+    /// [`Self::bodies_error`] says why.
+    fn checked_bodies(&self, m: &dyn Mechanism) -> Option<&BodySizes> {
+        self.bodies
+            .validate_for(m.body_sizes())
+            .is_ok()
+            .then_some(&self.bodies)
+    }
+
+    /// Why the shown mechanism's body sizes are not used, if they are not.
+    pub fn bodies_error(&self) -> Option<String> {
+        let m = self.mechanism().ok()?;
+        self.bodies
+            .validate_for(m.body_sizes())
+            .err()
+            .map(|e| e.to_string())
     }
 
     /// The bodies at the pose (drawn also out of reach), if the geometry
-    /// is valid and the pose finite.
+    /// and the sizes are valid and the pose finite.
     pub fn body_scene(&self) -> Option<interference::BodyScene> {
         let p = self.pose();
-        if p.iter().any(|v| !v.is_finite()) || self.bodies.validate().is_err() {
+        let m = self.mechanism().ok()?;
+        if p.iter().any(|v| !v.is_finite()) || self.checked_bodies(&*m).is_none() {
             return None;
         }
-        let m = self.mechanism().ok()?;
         Some(m.bodies(p, &self.bodies.resolve(m.body_sizes())))
     }
 
@@ -1222,7 +1239,7 @@ impl Settings {
     fn report(&self) -> Option<crate::mechanism::Report> {
         let m = self.mechanism().ok()?;
         let limits = self.limits();
-        let bodies = self.bodies.validate().is_ok().then_some(&self.bodies);
+        let bodies = self.checked_bodies(&*m);
         let measure =
             crate::mechanism::Measure::new(&*m, &limits, PolytopeKind::Sum, bodies).ok()?;
         m.report(self.pose(), &measure).ok()

@@ -186,6 +186,19 @@ impl BodySizes {
         self.0.iter().try_for_each(|(k, v)| check_size(k, *v))
     }
 
+    /// Check the sizes `spec` declares (a mechanism's), where set: finite
+    /// and within `[0, 1e3]` m. A size it does not declare is not its
+    /// concern (the map serves every mechanism).
+    ///
+    /// # Errors
+    /// The first of its sizes out of range.
+    pub fn validate_for(&self, spec: &[BodySize]) -> Result<(), InputError> {
+        spec.iter()
+            .chain(std::iter::once(&MARGIN))
+            .filter_map(|s| self.get(&s.name).map(|v| (&s.name, v)))
+            .try_for_each(|(k, v)| check_size(k, v))
+    }
+
     /// The values of the sizes `spec` declares, in its order (the margin
     /// kept apart): what a mechanism's bodies read at every pose, resolved
     /// once per evaluation rather than looked up by name per pose.
@@ -1218,6 +1231,15 @@ mod tests {
             MARGIN,
         ];
         let set = BodySizes::default().with("a", 0.5).with("other", 9.0);
+        // A bad size of another mechanism's is not this one's concern.
+        let other = set.clone().with("elsewhere", -1.0);
+        assert!(other.validate().is_err());
+        assert_eq!(other.validate_for(&spec), Ok(()));
+        let e = other
+            .with("b", f64::INFINITY)
+            .validate_for(&spec)
+            .unwrap_err();
+        assert_eq!(e.to_string(), "b must be finite, got inf");
         let r = set.resolve(&spec);
         assert_eq!(r.values(), [0.2, 0.5, MARGIN.default]);
         assert_eq!((r[1], r.margin), (0.5, MARGIN.default));

@@ -787,7 +787,7 @@ impl<'a> Measure<'a> {
             });
         }
         if let Some(b) = bodies {
-            b.validate()?;
+            b.validate_for(mechanism.body_sizes())?;
         }
         let bodies = bodies.map(|b| b.resolve(mechanism.body_sizes()));
         let rows = mechanism.measured_part().map(|p| &p.rows[..]);
