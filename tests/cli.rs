@@ -505,6 +505,42 @@ fn clearance_and_interference_reach_the_json() {
     assert_eq!(hit["min_clearance"], free["min_clearance"]);
     let pu = json(&["index", "--robot", "pu3rpr", "--pose", "0.5,0,0", "--json"]);
     assert!(pu["min_clearance"].as_f64().unwrap() > 0.005);
+    // Each report lists the mechanism's own sizes (issue #36), set or at
+    // their defaults, in its order.
+    let keys =
+        |v: &serde_json::Value| -> Vec<String> { v.as_object().unwrap().keys().cloned().collect() };
+    assert_eq!(
+        keys(&free["bodies"]),
+        [
+            "leg_radius",
+            "base_thickness",
+            "platform_thickness",
+            "joint_length",
+            "margin"
+        ]
+    );
+    let pu_sizes = [
+        "cable_radius",
+        "barrel_radius",
+        "barrel_length",
+        "rod_radius",
+        "base_thickness",
+        "platform_thickness",
+        "joint_length",
+        "margin",
+    ];
+    assert_eq!(keys(&pu["bodies"]), pu_sizes);
+    let plan = json(&[
+        "plan",
+        "--stages",
+        "4",
+        "--bodies",
+        "margin=0.004",
+        "--json",
+    ]);
+    assert_eq!(keys(&plan["spec"]["bodies"]), pu_sizes);
+    assert_eq!(plan["spec"]["bodies"]["margin"], 0.004);
+    assert_eq!(plan["spec"]["bodies"]["rod_radius"], 0.012);
     // Short joints at the base: low poses bring the legs onto the base plate.
     let g = json(&[
         "gmi",

@@ -49,12 +49,16 @@ pub fn plan_document(spec: &PlanSpec, robot: &Pu3rpr, limits: &[Limit], plan: &P
             })
         })
         .collect();
+    // The spec as set, its body sizes as the PU-3RPR reads them (each of
+    // its sizes with its value, set or at its default).
+    let mut spec_json = json!(spec);
+    spec_json["bodies"] = Value::Object(spec.bodies.of(&crate::robots::pu3rpr::BODY_SIZES));
     json!({
         "format": PLAN_FORMAT,
         "robot": "pu3rpr",
         "geometry": robot,
         "limits": limits,
-        "spec": spec,
+        "spec": spec_json,
         "formulation": spec.formulation,
         "method": plan.method,
         "variant": plan.variant,
