@@ -538,9 +538,10 @@ fn clearance_and_interference_reach_the_json() {
         "margin=0.004",
         "--json",
     ]);
-    assert_eq!(keys(&plan["spec"]["bodies"]), pu_sizes);
-    assert_eq!(plan["spec"]["bodies"]["margin"], 0.004);
-    assert_eq!(plan["spec"]["bodies"]["rod_radius"], 0.012);
+    assert_eq!(keys(&plan["bodies"]), pu_sizes);
+    assert_eq!(plan["bodies"]["margin"], 0.004);
+    assert_eq!(plan["bodies"]["rod_radius"], 0.012);
+    assert_eq!(plan["spec"]["bodies"], serde_json::json!({"margin": 0.004}));
     // Short joints at the base: low poses bring the legs onto the base plate.
     let g = json(&[
         "gmi",

@@ -28,6 +28,8 @@ pub const PLAN_FORMAT: &str = "manipulab-plan/1";
 ///   `l` (m, three cables), `d` (m), `m`, `cumulative_cost`, and for the
 ///   stage that starts there `rate` (m/s, l̇1..l̇3, ḋ) and `kinetic_power`
 ///   (½|l̇|², m²/s²; none at the last node);
+/// * `bodies`: the PU-3RPR's body sizes with their values, set or at
+///   their defaults (`spec.bodies` holds those set);
 /// * `plan`: the [`Plan`] itself, which loads back unchanged.
 pub fn plan_document(spec: &PlanSpec, robot: &Pu3rpr, limits: &[Limit], plan: &Plan) -> Value {
     let t = &plan.trajectory;
@@ -49,16 +51,15 @@ pub fn plan_document(spec: &PlanSpec, robot: &Pu3rpr, limits: &[Limit], plan: &P
             })
         })
         .collect();
-    // The spec as set, its body sizes as the PU-3RPR reads them (each of
-    // its sizes with its value, set or at its default).
-    let mut spec_json = json!(spec);
-    spec_json["bodies"] = Value::Object(spec.bodies.of(&crate::robots::pu3rpr::BODY_SIZES));
     json!({
         "format": PLAN_FORMAT,
         "robot": "pu3rpr",
         "geometry": robot,
         "limits": limits,
-        "spec": spec_json,
+        // The spec as set (it loads back unchanged); `bodies` below are
+        // the sizes the PU-3RPR read, each set or at its default.
+        "spec": spec,
+        "bodies": spec.bodies.of(&crate::robots::pu3rpr::BODY_SIZES),
         "formulation": spec.formulation,
         "method": plan.method,
         "variant": plan.variant,
