@@ -17,6 +17,7 @@
 mod golden;
 mod halfspace;
 mod mesh;
+pub mod nd;
 mod zonotope;
 
 pub use halfspace::{SlabExit, SlabPolytope};

@@ -1,0 +1,951 @@
+//! Zonotopes in n dimensions, `1 ≤ n ≤ 6` (issue #37): the construction of
+//! the paper (eq. 3.4–3.5) does not depend on the dimension, and the
+//! parallel robots people build have 2 (the five-bar), 4 (the Schönflies
+//! robots) or 6 (the Gough–Stewart platform) task coordinates.
+//!
+//! `Z = { c + Σ_k t_k g_k : t_k ∈ [−1, 1] }` with at most
+//! [`MAX_GENERATORS`] generators. Everything is exact in the sense of the
+//! 3-D code ([`super::Zonotope`]), with the same relative tolerance
+//! (`REL_TOL`) for "flat", "parallel" and "in the plane":
+//!
+//! * the volume is `2^n Σ_S |det G_S|` over the n-subsets `S` of the
+//!   generators whose determinant is not rounding noise (`|det G_S|` above
+//!   `REL_TOL` times the product of their lengths);
+//! * the facets' planes are spanned by (n−1)-subsets of the generators:
+//!   the normal of a subset is its generalised cross product (the
+//!   cofactors of its n−1 rows), a plane is visited once, for the first
+//!   subset (in lexicographic order) of its in-plane generators that spans
+//!   it, and gives the two facets `±u` at the offsets
+//!   `h(±u) = ±u·c + Σ_{k ∉ P} |u·g_k|`;
+//! * `μmin` is the smallest facet offset when the origin is strictly
+//!   inside (0 otherwise, as [`PolytopeIndices`] defines it), `μmax` the
+//!   largest vertex norm;
+//! * the vertices are the facets' vertices, found by the same
+//!   construction one dimension down (a facet is the zonotope of its
+//!   in-plane generators, in coordinates of its plane), each with its
+//!   actuator signs;
+//! * the ray exit is the facet a ray from the origin leaves through.
+//!
+//! Work that grows combinatorially is estimated before it starts and
+//! checked against [`MAX_WORK`]: `C(p, n) n³` for the volume (a
+//! determinant per n-subset), `C(p, n−1) (n⁴ + p n)` for the facets (n
+//! cofactors per (n−1)-subset, then the in-plane test of each generator)
+//! and `2^(n−1)` times that for the vertices (each facet's vertices, one
+//! dimension down). Beyond it, a one-line error.
+
+use std::collections::HashSet;
+
+use super::{PolytopeError, PolytopeIndices, REL_TOL};
+use crate::error::InputError;
+
+/// Largest task dimension.
+pub const MAX_DIM: usize = 6;
+/// Most generators (actuators) of a zonotope.
+pub const MAX_GENERATORS: usize = 64;
+/// Most work one query does, in the units of the estimates above
+/// (floating-point operations, roughly).
+pub const MAX_WORK: f64 = 3e8;
+
+/// Which query's work [`ZonotopeN::check_work`] estimates.
+#[derive(Clone, Copy)]
+enum Work {
+    Volume,
+    Facets,
+    Vertices,
+}
+
+/// A point or direction in n-D task space (coordinates beyond `n` zero).
+pub type PN = [f64; MAX_DIM];
+
+/// A zonotope in `n` dimensions: centre and generators (half-extents).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ZonotopeN {
+    dim: usize,
+    center: PN,
+    generators: Vec<PN>,
+}
+
+/// A vertex `c + Σ_k s_k g_k`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VertexN {
+    /// Its position.
+    pub point: PN,
+    /// `s_k ∈ {−1, 0, +1}` per generator (0 for a zero generator).
+    pub signs: Vec<i8>,
+}
+
+/// A facet: the half-space `normal · x ≤ offset` touching the zonotope.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FacetN {
+    /// Outward unit normal.
+    pub normal: PN,
+    /// `h(normal)`.
+    pub offset: f64,
+    /// Per generator: +1 or −1 at the bound the facet holds it at, 0 for a
+    /// generator in the facet's plane (its actuator free on it).
+    pub signs: Vec<i8>,
+}
+
+/// Where a ray from the origin leaves the zonotope.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RayExitN {
+    /// The largest `t` with `t·û` in the zonotope.
+    pub speed: f64,
+    /// The facet it leaves through (an index into [`ZonotopeN::facets`]).
+    pub facet: usize,
+}
+
+fn dot(a: &PN, b: &PN, n: usize) -> f64 {
+    (0..n).map(|i| a[i] * b[i]).sum()
+}
+
+fn norm(a: &PN, n: usize) -> f64 {
+    dot(a, a, n).sqrt()
+}
+
+/// `C(p, k)` as a float (exact below 2^53, saturating beyond).
+fn choose(p: usize, k: usize) -> f64 {
+    if k > p {
+        return 0.0;
+    }
+    let k = k.min(p - k);
+    (0..k).fold(1.0, |acc, i| acc * (p - i) as f64 / (i + 1) as f64)
+}
+
+/// Visit every k-subset of `0..p` in lexicographic order.
+fn for_each_subset(p: usize, k: usize, mut f: impl FnMut(&[usize])) {
+    if k > p {
+        return;
+    }
+    let mut idx: Vec<usize> = (0..k).collect();
+    loop {
+        f(&idx);
+        // The rightmost index that can still move right.
+        let Some(i) = (0..k).rev().find(|&i| idx[i] < p - k + i) else {
+            return;
+        };
+        idx[i] += 1;
+        for j in i + 1..k {
+            idx[j] = idx[j - 1] + 1;
+        }
+    }
+}
+
+/// The determinant of the `k × k` matrix whose rows are `rows[r][..k]`
+/// (Gaussian elimination with partial pivoting).
+#[allow(clippy::needless_range_loop)] // two rows of `m` at once
+fn det(rows: &[PN], k: usize) -> f64 {
+    let mut m = [[0.0; MAX_DIM]; MAX_DIM];
+    for (r, row) in rows.iter().enumerate().take(k) {
+        m[r][..k].copy_from_slice(&row[..k]);
+    }
+    let mut d = 1.0;
+    for c in 0..k {
+        let p = (c..k)
+            .max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))
+            .unwrap_or(c);
+        if m[p][c] == 0.0 {
+            return 0.0;
+        }
+        if p != c {
+            m.swap(p, c);
+            d = -d;
+        }
+        d *= m[c][c];
+        for r in c + 1..k {
+            let f = m[r][c] / m[c][c];
+            for j in c..k {
+                m[r][j] -= f * m[c][j];
+            }
+        }
+    }
+    d
+}
+
+/// The generalised cross product of `n − 1` vectors of R^n: `u_i =
+/// (−1)^i det(G without column i)`, orthogonal to each of them, of length
+/// their (n−1)-volume. For n = 1: the unit vector.
+fn normal_of(gens: &[PN], n: usize) -> PN {
+    let mut u = [0.0; MAX_DIM];
+    if n == 1 {
+        u[0] = 1.0;
+        return u;
+    }
+    let mut minor = [[0.0; MAX_DIM]; MAX_DIM - 1];
+    for (i, ui) in u.iter_mut().enumerate().take(n) {
+        for (r, g) in gens.iter().enumerate().take(n - 1) {
+            let mut c = 0;
+            for (j, &v) in g.iter().enumerate().take(n) {
+                if j != i {
+                    minor[r][c] = v;
+                    c += 1;
+                }
+            }
+        }
+        let d = det(&minor[..n - 1], n - 1);
+        *ui = if i % 2 == 0 { d } else { -d };
+    }
+    u
+}
+
+/// Coordinates in the plane `u⊥` (u a unit vector of R^n): the first
+/// `n − 1` coordinates of the Householder reflection that takes `u` to
+/// ±e_n.
+fn in_plane(u: &PN, n: usize, g: &PN) -> PN {
+    // w = u − s e_n with s = −sign(u_n): no cancellation.
+    let s = if u[n - 1] >= 0.0 { -1.0 } else { 1.0 };
+    let mut w = *u;
+    w[n - 1] -= s;
+    let ww = dot(&w, &w, n);
+    let mut out = [0.0; MAX_DIM];
+    let f = if ww > 0.0 {
+        2.0 * dot(&w, g, n) / ww
+    } else {
+        0.0
+    };
+    for i in 0..n - 1 {
+        out[i] = g[i] - f * w[i];
+    }
+    out
+}
+
+impl ZonotopeN {
+    /// A zonotope from its centre and generators (each `dim` long),
+    /// checked: `dim ∈ 1..=6`, at most [`MAX_GENERATORS`] generators,
+    /// finite values.
+    ///
+    /// # Errors
+    /// A bad dimension, count, length or value, in one line.
+    pub fn new(dim: usize, center: &[f64], generators: &[Vec<f64>]) -> Result<Self, PolytopeError> {
+        if !(1..=MAX_DIM).contains(&dim) {
+            return Err(InputError::Unsupported(
+                "a zonotope has 1 to 6 dimensions (task coordinates)",
+            )
+            .into());
+        }
+        if generators.len() > MAX_GENERATORS {
+            return Err(InputError::TooLarge {
+                what: "a zonotope",
+                size: generators.len() as f64,
+                unit: "generators",
+                limit: MAX_GENERATORS as f64,
+            }
+            .into());
+        }
+        let point = |v: &[f64], what: &'static str| -> Result<PN, PolytopeError> {
+            if v.len() != dim {
+                return Err(InputError::WrongLength {
+                    what,
+                    expected: dim,
+                    got: v.len(),
+                }
+                .into());
+            }
+            let mut p = [0.0; MAX_DIM];
+            for (x, &y) in p.iter_mut().zip(v) {
+                if !y.is_finite() {
+                    return Err(InputError::NonFinite {
+                        what: "zonotope coordinate",
+                        value: y,
+                    }
+                    .into());
+                }
+                *x = y;
+            }
+            Ok(p)
+        };
+        Ok(Self {
+            dim,
+            center: point(center, "a zonotope's centre")?,
+            generators: generators
+                .iter()
+                .map(|g| point(g, "a zonotope's generator"))
+                .collect::<Result<_, _>>()?,
+        })
+    }
+
+    /// The 3-D code's zonotope in this form (the first `dim` coordinates).
+    pub fn from_zonotope(z: &super::Zonotope) -> Self {
+        let dim = z.dim();
+        let lift = |p: super::P3| {
+            let mut q = [0.0; MAX_DIM];
+            q[..dim].copy_from_slice(&p[..dim]);
+            q
+        };
+        Self {
+            dim,
+            center: lift(z.center()),
+            generators: z.generators().iter().map(|&g| lift(g)).collect(),
+        }
+    }
+
+    /// Its dimension.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Its centre.
+    pub fn center(&self) -> &PN {
+        &self.center
+    }
+
+    /// Its generators.
+    pub fn generators(&self) -> &[PN] {
+        &self.generators
+    }
+
+    /// The work of a query checked against [`MAX_WORK`]: the volume's
+    /// (`Work::Volume`), the facets' or the vertices'.
+    fn check_work(&self, what: Work) -> Result<(), PolytopeError> {
+        let (n, p) = (self.dim as f64, self.generators.len());
+        let facets = choose(p, self.dim - 1) * (n.powi(4) + p as f64 * n);
+        let (size, name) = match what {
+            Work::Volume => (choose(p, self.dim) * n.powi(3), "the zonotope's volume"),
+            Work::Facets => (facets, "the zonotope's facets"),
+            Work::Vertices => (
+                facets * 2f64.powi(self.dim as i32 - 1),
+                "the zonotope's vertices",
+            ),
+        };
+        if size > MAX_WORK {
+            return Err(InputError::TooLarge {
+                what: name,
+                size,
+                unit: "operations (C(p, n) subsets of its p generators)",
+                limit: MAX_WORK,
+            }
+            .into());
+        }
+        Ok(())
+    }
+
+    /// The Minkowski sum: the centres added, the generators of `self`
+    /// then those of `other`.
+    ///
+    /// # Errors
+    /// Different dimensions, or too many generators.
+    pub fn minkowski_sum(&self, other: &Self) -> Result<Self, PolytopeError> {
+        if self.dim != other.dim {
+            return Err(PolytopeError::DimensionMismatch(self.dim, other.dim));
+        }
+        if self.generators.len() + other.generators.len() > MAX_GENERATORS {
+            return Err(InputError::TooLarge {
+                what: "a zonotope",
+                size: (self.generators.len() + other.generators.len()) as f64,
+                unit: "generators",
+                limit: MAX_GENERATORS as f64,
+            }
+            .into());
+        }
+        let mut center = self.center;
+        for (c, o) in center.iter_mut().zip(&other.center) {
+            *c += o;
+        }
+        let mut generators = self.generators.clone();
+        generators.extend_from_slice(&other.generators);
+        Ok(Self {
+            dim: self.dim,
+            center,
+            generators,
+        })
+    }
+
+    /// The projection on the task rows `rows` (a part, sec. 3.3).
+    ///
+    /// # Errors
+    /// No rows, more rows than the dimension, a row out of range or
+    /// repeated.
+    pub fn project(&self, rows: &[usize]) -> Result<Self, PolytopeError> {
+        if rows.is_empty() || rows.len() > self.dim {
+            return Err(InputError::Dimension(rows.len()).into());
+        }
+        for (k, &r) in rows.iter().enumerate() {
+            if r >= self.dim {
+                return Err(InputError::Row {
+                    row: r,
+                    dim: self.dim,
+                }
+                .into());
+            }
+            if rows[..k].contains(&r) {
+                return Err(InputError::Unsupported("a part names a task row twice").into());
+            }
+        }
+        let pick = |p: &PN| {
+            let mut q = [0.0; MAX_DIM];
+            for (k, &r) in rows.iter().enumerate() {
+                q[k] = p[r];
+            }
+            q
+        };
+        Ok(Self {
+            dim: rows.len(),
+            center: pick(&self.center),
+            generators: self.generators.iter().map(pick).collect(),
+        })
+    }
+
+    /// The support function `h(u) = u·c + Σ_k |u·g_k|`.
+    pub fn support(&self, u: &PN) -> f64 {
+        let n = self.dim;
+        dot(u, &self.center, n)
+            + self
+                .generators
+                .iter()
+                .map(|g| dot(u, g, n).abs())
+                .sum::<f64>()
+    }
+
+    /// The n-volume (eq. 3.4's `m`).
+    ///
+    /// # Errors
+    /// Work beyond [`MAX_WORK`].
+    pub fn volume(&self) -> Result<f64, PolytopeError> {
+        let n = self.dim;
+        self.check_work(Work::Volume)?;
+        let g = &self.generators;
+        let lens: Vec<f64> = g.iter().map(|v| norm(v, n)).collect();
+        let mut rows = [[0.0; MAX_DIM]; MAX_DIM];
+        let mut s = 0.0;
+        for_each_subset(g.len(), n, |idx| {
+            let mut scale = 1.0;
+            for (r, &k) in idx.iter().enumerate() {
+                rows[r] = g[k];
+                scale *= lens[k];
+            }
+            let d = det(&rows[..n], n).abs();
+            if d > REL_TOL * scale {
+                s += d;
+            }
+        });
+        Ok(2f64.powi(n as i32) * s)
+    }
+
+    /// The planes of the facets, each once: its unit normal `u` and the
+    /// generators in it.
+    fn planes(&self) -> Vec<(PN, Vec<usize>)> {
+        let n = self.dim;
+        let g = &self.generators;
+        let lens: Vec<f64> = g.iter().map(|v| norm(v, n)).collect();
+        let nonzero: Vec<usize> = (0..g.len()).filter(|&k| lens[k] > 0.0).collect();
+        // The unit normal of an (n−1)-subset of `nonzero`, if it spans a
+        // plane.
+        let spans = |idx: &[usize]| -> Option<PN> {
+            let mut rows = [[0.0; MAX_DIM]; MAX_DIM];
+            let mut scale = 1.0;
+            for (r, &k) in idx.iter().enumerate() {
+                rows[r] = g[nonzero[k]];
+                scale *= lens[nonzero[k]];
+            }
+            let mut u = normal_of(&rows[..n - 1], n);
+            let l = norm(&u, n);
+            if l <= REL_TOL * scale || l == 0.0 {
+                return None;
+            }
+            for v in u.iter_mut().take(n) {
+                *v /= l;
+            }
+            Some(u)
+        };
+        let mut out = Vec::new();
+        if n == 1 {
+            if !nonzero.is_empty() {
+                out.push((normal_of(&[], 1), Vec::new()));
+            }
+            return out;
+        }
+        for_each_subset(nonzero.len(), n - 1, |idx| {
+            let Some(u) = spans(idx) else { return };
+            // The generators in the plane (positions in `nonzero`).
+            let inplane: Vec<usize> = (0..nonzero.len())
+                .filter(|&k| dot(&u, &g[nonzero[k]], n).abs() <= REL_TOL * lens[nonzero[k]])
+                .collect();
+            // Visited for the first subset of them that spans it.
+            let mut first: Option<Vec<usize>> = None;
+            for_each_subset(inplane.len(), n - 1, |sub| {
+                if first.is_none() {
+                    let cand: Vec<usize> = sub.iter().map(|&s| inplane[s]).collect();
+                    if spans(&cand).is_some() {
+                        first = Some(cand);
+                    }
+                }
+            });
+            if first.as_deref() == Some(idx) {
+                out.push((u, inplane.iter().map(|&k| nonzero[k]).collect()));
+            }
+        });
+        out
+    }
+
+    /// The facets, `+u` then `−u` for each plane. A flat zonotope (its
+    /// generators in one hyperplane) has the plane's two sides; one of
+    /// lower rank has none.
+    ///
+    /// # Errors
+    /// Work beyond [`MAX_WORK`].
+    pub fn facets(&self) -> Result<Vec<FacetN>, PolytopeError> {
+        let n = self.dim;
+        self.check_work(Work::Facets)?;
+        let mut out = Vec::new();
+        for (u, inplane) in self.planes() {
+            let mut signs = vec![0i8; self.generators.len()];
+            let mut hs = 0.0;
+            for (k, g) in self.generators.iter().enumerate() {
+                if inplane.contains(&k) {
+                    continue;
+                }
+                let d = dot(&u, g, n);
+                if d > 0.0 {
+                    signs[k] = 1;
+                } else if d < 0.0 {
+                    signs[k] = -1;
+                }
+                hs += d.abs();
+            }
+            let uc = dot(&u, &self.center, n);
+            let mut minus = [0.0; MAX_DIM];
+            for (m, v) in minus.iter_mut().zip(&u).take(n) {
+                *m = -v;
+            }
+            let neg: Vec<i8> = signs.iter().map(|s| -s).collect();
+            out.push(FacetN {
+                normal: u,
+                offset: uc + hs,
+                signs,
+            });
+            out.push(FacetN {
+                normal: minus,
+                offset: hs - uc,
+                signs: neg,
+            });
+        }
+        Ok(out)
+    }
+
+    /// The sign vectors of the vertices of the zonotope of generators
+    /// `gens` (the generators' indices `ids`) in `n` dimensions.
+    fn vertex_signs(
+        n: usize,
+        gens: &[PN],
+        ids: &[usize],
+        out: &mut HashSet<Vec<i8>>,
+        width: usize,
+    ) {
+        let lens: Vec<f64> = gens.iter().map(|v| norm(v, n)).collect();
+        let live: Vec<usize> = (0..gens.len()).filter(|&k| lens[k] > 0.0).collect();
+        if live.is_empty() {
+            out.insert(vec![0; width]);
+            return;
+        }
+        // The span's orthonormal basis, greedily (modified Gram–Schmidt).
+        let mut basis: Vec<PN> = Vec::new();
+        for &k in &live {
+            let mut r = gens[k];
+            for b in &basis {
+                let d = dot(b, &r, n);
+                for i in 0..n {
+                    r[i] -= d * b[i];
+                }
+            }
+            let l = norm(&r, n);
+            if l > REL_TOL * lens[k] && basis.len() < n {
+                for v in r.iter_mut().take(n) {
+                    *v /= l;
+                }
+                basis.push(r);
+            }
+        }
+        let rank = basis.len();
+        if live.len() == rank {
+            // A parallelotope (every facet in general position): each of
+            // the 2^rank sign combinations is a vertex.
+            for bits in 0u32..1 << rank {
+                let mut s = vec![0i8; width];
+                for (b, &k) in live.iter().enumerate() {
+                    s[ids[k]] = if bits >> b & 1 == 1 { 1 } else { -1 };
+                }
+                out.insert(s);
+            }
+            return;
+        }
+        if rank < n {
+            // Flat: the same zonotope in the coordinates of its span.
+            let coords: Vec<PN> = gens
+                .iter()
+                .map(|g| {
+                    let mut q = [0.0; MAX_DIM];
+                    for (i, b) in basis.iter().enumerate() {
+                        q[i] = dot(b, g, n);
+                    }
+                    q
+                })
+                .collect();
+            Self::vertex_signs(rank, &coords, ids, out, width);
+            return;
+        }
+        if n == 1 {
+            for side in [1i8, -1] {
+                let mut s = vec![0i8; width];
+                for (k, g) in gens.iter().enumerate() {
+                    if g[0] != 0.0 {
+                        s[ids[k]] = if g[0] > 0.0 { side } else { -side };
+                    }
+                }
+                out.insert(s);
+            }
+            return;
+        }
+        let z = Self {
+            dim: n,
+            center: [0.0; MAX_DIM],
+            generators: gens.to_vec(),
+        };
+        for (u, inplane) in z.planes() {
+            for side in [1.0, -1.0] {
+                let mut fixed = vec![0i8; width];
+                for (k, g) in gens.iter().enumerate() {
+                    if inplane.contains(&k) {
+                        continue;
+                    }
+                    let d = side * dot(&u, g, n);
+                    if d != 0.0 {
+                        fixed[ids[k]] = if d > 0.0 { 1 } else { -1 };
+                    }
+                }
+                // The facet: the in-plane generators in its coordinates.
+                let sub: Vec<PN> = inplane.iter().map(|&k| in_plane(&u, n, &gens[k])).collect();
+                let sub_ids: Vec<usize> = inplane.iter().map(|&k| ids[k]).collect();
+                let mut inner = HashSet::new();
+                Self::vertex_signs(n - 1, &sub, &sub_ids, &mut inner, width);
+                for s in inner {
+                    let mut v = fixed.clone();
+                    for &k in &sub_ids {
+                        v[k] = s[k];
+                    }
+                    out.insert(v);
+                }
+            }
+        }
+    }
+
+    /// The vertices, each with its actuator signs, in the lexicographic
+    /// order of their sign vectors.
+    ///
+    /// # Errors
+    /// Work beyond [`MAX_WORK`].
+    pub fn vertices(&self) -> Result<Vec<VertexN>, PolytopeError> {
+        let n = self.dim;
+        self.check_work(Work::Vertices)?;
+        let p = self.generators.len();
+        let ids: Vec<usize> = (0..p).collect();
+        let mut signs = HashSet::new();
+        Self::vertex_signs(n, &self.generators, &ids, &mut signs, p);
+        let mut signs: Vec<Vec<i8>> = signs.into_iter().collect();
+        signs.sort_unstable();
+        Ok(signs
+            .into_iter()
+            .map(|s| {
+                let mut point = self.center;
+                for (g, &sk) in self.generators.iter().zip(&s) {
+                    for i in 0..n {
+                        point[i] += f64::from(sk) * g[i];
+                    }
+                }
+                VertexN { point, signs: s }
+            })
+            .collect())
+    }
+
+    /// The indices: `m`, `μmin`, `μmax`, `ζ` (eq. 3.1–3.5), the vertex
+    /// and facet counts.
+    ///
+    /// # Errors
+    /// Work beyond [`MAX_WORK`].
+    pub fn summary(&self) -> Result<PolytopeIndices, PolytopeError> {
+        let n = self.dim;
+        let volume = self.volume()?;
+        let facets = self.facets()?;
+        let vertices = self.vertices()?;
+        let mu_max = vertices
+            .iter()
+            .map(|v| norm(&v.point, n))
+            .fold(0.0, f64::max);
+        let mut mu_min = f64::INFINITY;
+        let mut inside = volume > 0.0 && !facets.is_empty();
+        for f in &facets {
+            mu_min = mu_min.min(f.offset);
+            // The offset's rounding is relative to the support of its
+            // plane's two sides (as the 3-D code's `support_positive`).
+            let scale = self
+                .generators
+                .iter()
+                .map(|g| dot(&f.normal, g, n).abs())
+                .sum::<f64>()
+                + dot(&f.normal, &self.center, n).abs();
+            inside = inside && f.offset > REL_TOL * scale;
+        }
+        if !mu_min.is_finite() {
+            mu_min = 0.0;
+        }
+        Ok(PolytopeIndices::new(
+            n,
+            volume,
+            mu_min,
+            mu_max,
+            inside,
+            vertices.len(),
+            facets.len(),
+        ))
+    }
+
+    /// The ray from the origin along `u` (any non-zero length): where it
+    /// leaves, `speed = min over facets with n·û > 0 of offset / (n·û)`.
+    /// `None` for a zero or non-finite direction, a flat zonotope or an
+    /// origin not strictly inside.
+    ///
+    /// # Errors
+    /// Work beyond [`MAX_WORK`].
+    pub fn ray_exit(&self, u: &[f64]) -> Result<Option<RayExitN>, PolytopeError> {
+        let n = self.dim;
+        if u.len() != n {
+            return Err(InputError::WrongLength {
+                what: "a direction",
+                expected: n,
+                got: u.len(),
+            }
+            .into());
+        }
+        let mut d = [0.0; MAX_DIM];
+        d[..n].copy_from_slice(u);
+        let l = norm(&d, n);
+        if !l.is_finite() || l == 0.0 {
+            return Ok(None);
+        }
+        for v in d.iter_mut().take(n) {
+            *v /= l;
+        }
+        let facets = self.facets()?;
+        if facets.is_empty() || facets.iter().any(|f| f.offset <= 0.0) || self.volume()? == 0.0 {
+            return Ok(None);
+        }
+        Ok(facets
+            .iter()
+            .enumerate()
+            .filter_map(|(k, f)| {
+                let c = dot(&f.normal, &d, n);
+                (c > 0.0).then(|| (k, f.offset / c))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(facet, speed)| RayExitN { speed, facet }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::Zonotope;
+    use super::*;
+
+    /// A small deterministic generator (xorshift64*), uniform in [−1, 1).
+    struct Rng(u64);
+    impl Rng {
+        fn unit(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+        fn vec(&mut self, n: usize) -> Vec<f64> {
+            (0..n).map(|_| self.unit()).collect()
+        }
+    }
+
+    fn close(a: f64, b: f64, rel: f64) -> bool {
+        (a - b).abs() <= rel * a.abs().max(b.abs()).max(1e-300)
+    }
+
+    /// For n ≤ 3 the n-D code is the 3-D code's: volume, μmin, μmax, ζ,
+    /// the vertex and facet counts, the vertices' points and signs, on
+    /// random zonotopes in general position and on degenerate ones
+    /// (parallel generators, three in one plane, a zero generator, the
+    /// origin outside).
+    #[test]
+    fn up_to_three_dimensions_it_is_the_3d_code() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut compared = 0;
+        for case in 0..300 {
+            let dim = 1 + case % 3;
+            let p = 1 + (case / 3) % 7;
+            let mut gens: Vec<[f64; 3]> = (0..p)
+                .map(|_| {
+                    let v = rng.vec(3);
+                    [v[0], v[1], v[2]]
+                })
+                .collect();
+            match case % 5 {
+                // Two parallel generators.
+                1 if p >= 2 => gens[1] = gens[0].map(|v| -0.5 * v),
+                // Three in one plane.
+                2 if p >= 3 => {
+                    gens[2] = [0, 1, 2].map(|i| 0.3 * gens[0][i] + 0.7 * gens[1][i]);
+                }
+                // A zero generator.
+                3 => gens[p - 1] = [0.0; 3],
+                _ => {}
+            }
+            let far = if case % 4 == 0 { 3.0 } else { 0.1 };
+            let c = rng.vec(3).iter().map(|v| far * v).collect::<Vec<_>>();
+            let z3 = Zonotope::new(dim, [c[0], c[1], c[2]], gens.clone()).unwrap();
+            let zn = ZonotopeN::from_zonotope(&z3);
+            let (a, b) = (z3.summary(), zn.summary().unwrap());
+            assert!(
+                close(a.volume, b.volume, 1e-12),
+                "{case}: volume {a:?} {b:?}"
+            );
+            assert_eq!(a.origin_inside, b.origin_inside, "{case}: {a:?} {b:?}");
+            assert!(close(a.mu_min, b.mu_min, 1e-12), "{case}: μmin {a:?} {b:?}");
+            assert!(close(a.mu_max, b.mu_max, 1e-12), "{case}: μmax {a:?} {b:?}");
+            if a.volume > 0.0 {
+                assert_eq!(
+                    (a.vertices, a.facets),
+                    (b.vertices, b.facets),
+                    "{case}: {a:?} {b:?}"
+                );
+                let mut va: Vec<Vec<i8>> = z3
+                    .boundary()
+                    .vertices
+                    .iter()
+                    .map(|v| v.signs.to_vec())
+                    .collect();
+                va.sort_unstable();
+                let vb = zn.vertices().unwrap();
+                let vbs: Vec<Vec<i8>> = vb.iter().map(|v| v.signs.clone()).collect();
+                assert_eq!(va, vbs, "{case}: the vertices' signs");
+                compared += 1;
+            }
+        }
+        assert!(compared > 150, "{compared}");
+    }
+
+    /// The unit cube in n dimensions: volume 2^n, μmin 1, μmax √n, 2^n
+    /// vertices, 2n facets; a random linear map multiplies the volume by
+    /// |det A| (an independent check of the determinant sum).
+    #[test]
+    fn the_cube_and_a_linear_map_in_every_dimension() {
+        let mut rng = Rng(7);
+        for n in 1..=MAX_DIM {
+            let eye: Vec<Vec<f64>> = (0..n)
+                .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
+                .collect();
+            let cube = ZonotopeN::new(n, &vec![0.0; n], &eye).unwrap();
+            let s = cube.summary().unwrap();
+            assert!(close(s.volume, 2f64.powi(n as i32), 1e-15), "{n}: {s:?}");
+            assert!(close(s.mu_min, 1.0, 1e-15) && close(s.mu_max, (n as f64).sqrt(), 1e-15));
+            assert_eq!((s.vertices, s.facets), (1 << n, 2 * n), "{n}");
+            // A·cube with more generators: A Z's volume is |det A| vol Z.
+            let p = n + 3;
+            let gens: Vec<Vec<f64>> = (0..p).map(|_| rng.vec(n)).collect();
+            let z = ZonotopeN::new(n, &vec![0.0; n], &gens).unwrap();
+            let a: Vec<Vec<f64>> = (0..n).map(|_| rng.vec(n)).collect();
+            let mapped: Vec<Vec<f64>> = gens
+                .iter()
+                .map(|g| {
+                    (0..n)
+                        .map(|i| (0..n).map(|j| a[i][j] * g[j]).sum())
+                        .collect()
+                })
+                .collect();
+            let za = ZonotopeN::new(n, &vec![0.0; n], &mapped).unwrap();
+            let mut rows = [[0.0; MAX_DIM]; MAX_DIM];
+            for i in 0..n {
+                rows[i][..n].copy_from_slice(&a[i]);
+            }
+            let d = det(&rows[..n], n).abs();
+            let (v, va) = (z.volume().unwrap(), za.volume().unwrap());
+            assert!(close(va, d * v, 1e-10), "{n}: {va} against {d} × {v}");
+        }
+    }
+
+    /// In general position a zonotope of p generators in n dimensions has
+    /// `2 C(p, n−1)` facets and `2 Σ_{i<n} C(p−1, i)` vertices; each
+    /// vertex's support is attained (it is `c + Σ s_k g_k` and lies on the
+    /// boundary: some facet holds it), and the ray exit along a vertex's
+    /// direction is no farther than the vertex.
+    #[test]
+    fn counts_in_general_position_and_the_ray_exit() {
+        let mut rng = Rng(11);
+        for n in 2..=MAX_DIM {
+            for p in [n, n + 2, n + 4] {
+                let gens: Vec<Vec<f64>> = (0..p).map(|_| rng.vec(n)).collect();
+                let center: Vec<f64> = rng.vec(n).iter().map(|v| 0.05 * v).collect();
+                let z = ZonotopeN::new(n, &center, &gens).unwrap();
+                let facets = z.facets().unwrap();
+                let vertices = z.vertices().unwrap();
+                assert_eq!(facets.len() as f64, 2.0 * choose(p, n - 1), "{n} {p}");
+                let want: f64 = 2.0 * (0..n).map(|i| choose(p - 1, i)).sum::<f64>();
+                assert_eq!(vertices.len() as f64, want, "{n} {p}");
+                let scale: f64 = gens.iter().flatten().map(|v| v.abs()).sum();
+                for v in &vertices {
+                    let on = facets
+                        .iter()
+                        .any(|f| (dot(&f.normal, &v.point, n) - f.offset).abs() <= 1e-12 * scale);
+                    assert!(on, "{n} {p}: a vertex on no facet");
+                    for f in &facets {
+                        assert!(dot(&f.normal, &v.point, n) <= f.offset + 1e-12 * scale);
+                    }
+                    let exit = z.ray_exit(&v.point[..n]).unwrap().unwrap();
+                    assert!(exit.speed <= norm(&v.point, n) * (1.0 + 1e-12));
+                }
+                // μmax is the farthest vertex; μmin the nearest facet.
+                let s = z.summary().unwrap();
+                assert!(s.origin_inside && s.mu_min > 0.0 && s.mu_max >= s.mu_min);
+            }
+        }
+    }
+
+    /// Bad input is one line; work beyond the bound is refused before it
+    /// starts.
+    #[test]
+    fn bad_input_and_too_much_work_are_errors() {
+        let e = ZonotopeN::new(7, &[0.0; 7], &[]).unwrap_err().to_string();
+        assert!(e.contains("1 to 6"), "{e}");
+        let e = ZonotopeN::new(2, &[0.0, f64::NAN], &[])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("finite"), "{e}");
+        let e = ZonotopeN::new(2, &[0.0, 0.0], &[vec![1.0]])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("needs 2 values, got 1"), "{e}");
+        let many: Vec<Vec<f64>> = (0..65).map(|_| vec![1.0; 3]).collect();
+        assert!(ZonotopeN::new(3, &[0.0; 3], &many).is_err());
+        let mut rng = Rng(3);
+        let big: Vec<Vec<f64>> = (0..64).map(|_| rng.vec(6)).collect();
+        let z = ZonotopeN::new(6, &[0.0; 6], &big).unwrap();
+        for e in [
+            z.volume().unwrap_err(),
+            z.facets().unwrap_err(),
+            z.vertices().unwrap_err(),
+            z.summary().unwrap_err(),
+        ] {
+            let e = e.to_string();
+            assert!(e.contains("operations") && e.contains("at most 3e8"), "{e}");
+        }
+        // What a 6-DOF mechanism of 24 actuators needs is admitted.
+        let gens: Vec<Vec<f64>> = (0..24).map(|_| rng.vec(6)).collect();
+        let z = ZonotopeN::new(6, &[0.0; 6], &gens).unwrap();
+        assert!(z.volume().is_ok() && z.facets().is_ok());
+        // A point: volume 0, one vertex, nothing inside.
+        let p = ZonotopeN::new(4, &[0.0; 4], &[])
+            .unwrap()
+            .summary()
+            .unwrap();
+        assert_eq!(
+            (p.volume, p.vertices, p.facets, p.origin_inside),
+            (0.0, 1, 0, false)
+        );
+        assert_eq!(
+            z.project(&[0, 0]).unwrap_err().to_string(),
+            "a part names a task row twice"
+        );
+    }
+}
