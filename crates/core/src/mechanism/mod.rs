@@ -838,8 +838,9 @@ fn polytope<K: Kinematics + ?Sized>(
 /// The measured polytope of limbs solved at `pose` (their bodies checked).
 // Inlined as `polytope` is: returned by value, the zonotope (its
 // generators inline) is a copy of about 1.6 KB per pose (the GMI of the
-// 3-RPC took 1.17x as long with this out of line).
-#[inline(always)]
+// 3-RPC took 1.17x as long with this out of line). Not in the browser's
+// build, whose size has a budget (the copies added 20 KB gzip).
+#[cfg_attr(not(target_arch = "wasm32"), inline(always))]
 fn polytope_of<K: Kinematics + ?Sized>(
     k: &K,
     data: &mut K::Data,

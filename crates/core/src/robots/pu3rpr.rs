@@ -616,7 +616,7 @@ fn body_scene(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &Sizes) -> BodyScene 
 /// The bodies of [`body_scene`], on the stack: nine cable bodies (each
 /// cable whole, then without its platform end, then without its base
 /// end), the barrel, the rod, the platform and the base.
-#[inline(always)]
+#[cfg_attr(not(target_arch = "wasm32"), inline(always))]
 fn bodies_of(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &Sizes) -> [Body; 13] {
     let g = robot.geometry();
     let pts = limbs.points;
@@ -811,8 +811,9 @@ impl Kinematics for Pu3rprMechanism {
     ) -> Result<BodyScene, KinematicsError> {
         Ok(body_scene(&self.robot, limbs, pose, sizes))
     }
-    // The bodies on the stack: no allocation per pose (the GMI's check).
-    #[inline(always)]
+    // The bodies on the stack: no allocation per pose (the GMI's check);
+    // inlined but in the browser's build (its size has a budget).
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     fn check_bodies(
         &self,
         _: &mut (),

@@ -561,7 +561,7 @@ fn body_scene_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &Sizes) -> BodySce
 /// The bodies of [`body_scene_of`], on the stack: nine link bodies (each
 /// leg whole, then without its platform end, then without its base end),
 /// the platform and the base.
-#[inline(always)]
+#[cfg_attr(not(target_arch = "wasm32"), inline(always))]
 fn bodies_of(robot: &Rpc3, legs: &[Leg; 3], p: P3, sizes: &Sizes) -> [Body; 11] {
     let g = robot.geometry();
     let link = |i: usize| {
@@ -714,8 +714,9 @@ impl Kinematics for Rpc3Mechanism {
     ) -> Result<BodyScene, KinematicsError> {
         Ok(body_scene_of(&self.robot, legs, pose, sizes))
     }
-    // The bodies on the stack: no allocation per pose (the GMI's check).
-    #[inline(always)]
+    // The bodies on the stack: no allocation per pose (the GMI's check);
+    // inlined but in the browser's build (its size has a budget).
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     fn check_bodies(
         &self,
         _: &mut (),
