@@ -1958,6 +1958,11 @@ impl Kinematics for Described {
         if self.compiled.bodies.is_empty() || self.compiled.meta.pairs.is_empty() {
             return Ok(());
         }
+        // In the browser's build (its size has a budget), the scene's
+        // check: the same classification, with the names.
+        if cfg!(target_arch = "wasm32") {
+            return check_scene(&self.scene(data, solved, pose, sizes)?, sizes.margin);
+        }
         self.body_values(data, pose, sizes)?;
         let Buffers {
             scratch: slots,

@@ -18,8 +18,6 @@
 //! mechanism's ([`BodyScene::pairs`]; the built-ins list theirs in their
 //! own files).
 
-use std::collections::BTreeMap;
-
 use nalgebra::{UnitQuaternion, Vector3};
 use parry3d_f64::math::{Isometry, Point};
 use parry3d_f64::query::Contact;
@@ -83,9 +81,21 @@ impl BodySize {
 /// with names of at most [`Self::MAX_NAME`] characters: beyond, it is an
 /// error of the state, found while reading (a state of a million names is
 /// not kept in memory to be refused later).
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
-#[serde(transparent)]
-pub struct BodySizes(BTreeMap<Name, f64>);
+// A list sorted by name, not a `BTreeMap`: a few entries, and the
+// browser's bundle has a size budget.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BodySizes(Vec<(Name, f64)>);
+
+impl Serialize for BodySizes {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
 
 impl<'de> Deserialize<'de> for BodySizes {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
@@ -104,7 +114,7 @@ impl<'de> Deserialize<'de> for BodySizes {
                 mut map: A,
             ) -> Result<BodySizes, A::Error> {
                 use serde::de::Error;
-                let mut out = BTreeMap::new();
+                let mut out = BodySizes::default();
                 while let Some(name) = map.next_key::<std::borrow::Cow<'de, str>>()? {
                     if name.chars().count() > BodySizes::MAX_NAME {
                         return Err(A::Error::custom(format!(
@@ -114,14 +124,14 @@ impl<'de> Deserialize<'de> for BodySizes {
                     }
                     let value: f64 = map.next_value()?;
                     out.insert(Name::from(&*name), value);
-                    if out.len() > BodySizes::MAX_SET {
+                    if out.0.len() > BodySizes::MAX_SET {
                         return Err(A::Error::custom(format!(
                             "more than {} body sizes",
                             BodySizes::MAX_SET
                         )));
                     }
                 }
-                Ok(BodySizes(out))
+                Ok(out)
             }
         }
         d.deserialize_map(Visitor)
@@ -134,9 +144,21 @@ impl BodySizes {
     /// Longest name of a size read from a file or a link, in characters.
     pub const MAX_NAME: usize = 64;
 
+    fn find(&self, name: &str) -> Result<usize, usize> {
+        self.0.binary_search_by(|(k, _)| k.as_str().cmp(name))
+    }
+
+    /// Set `name` to `value`, replacing a value set before.
+    fn insert(&mut self, name: Name, value: f64) {
+        match self.find(&name) {
+            Ok(k) => self.0[k].1 = value,
+            Err(k) => self.0.insert(k, (name, value)),
+        }
+    }
+
     /// The value set for `name`, if any.
     pub fn get(&self, name: &str) -> Option<f64> {
-        self.0.get(name).copied()
+        self.find(name).ok().map(|k| self.0[k].1)
     }
 
     /// The value of `size`: the one set, else its default.
@@ -156,7 +178,7 @@ impl BodySizes {
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), InputError> {
         check_size(name, value)?;
         // `+ 0.0`: a negative zero is zero.
-        self.0.insert(Name::from(name), value + 0.0);
+        self.insert(Name::from(name), value + 0.0);
         Ok(())
     }
 
@@ -164,13 +186,15 @@ impl BodySizes {
     /// checks it).
     #[must_use]
     pub fn with(mut self, name: &str, value: f64) -> Self {
-        self.0.insert(Name::from(name), value);
+        self.insert(Name::from(name), value);
         self
     }
 
     /// Size `name` back at its mechanism's default.
     pub fn remove(&mut self, name: &str) {
-        self.0.remove(name);
+        if let Ok(k) = self.find(name) {
+            self.0.remove(k);
+        }
     }
 
     /// Every size set, by name.

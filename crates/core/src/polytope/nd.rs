@@ -264,6 +264,45 @@ impl ZonotopeN {
         })
     }
 
+    /// The zonotope `{J q̇ : min_k ≤ q̇_k ≤ max_k}` of an n×p Jacobian
+    /// block (n ∈ 1..=6) and p actuator limits, as the 3-D code makes it:
+    /// `c = J (q̇max + q̇min)/2`, `g_k = J_k (q̇max_k − q̇min_k)/2`.
+    ///
+    /// # Errors
+    /// A bad dimension, a limit count other than the column count, a bad
+    /// limit or a non-finite entry.
+    pub fn from_jacobian(
+        j: &nalgebra::DMatrix<f64>,
+        limits: &[crate::limits::Limit],
+    ) -> Result<Self, PolytopeError> {
+        let dim = j.nrows();
+        if j.ncols() != limits.len() {
+            return Err(InputError::WrongLength {
+                what: "limits",
+                expected: j.ncols(),
+                got: limits.len(),
+            }
+            .into());
+        }
+        for lim in limits {
+            lim.validate()?;
+        }
+        let mut center = vec![0.0; dim];
+        let mut generators = Vec::with_capacity(limits.len());
+        for (k, lim) in limits.iter().enumerate() {
+            let col = j.column(k);
+            for (c, v) in center.iter_mut().zip(col.iter()) {
+                *c += v * lim.mid();
+            }
+            generators.push(
+                col.iter()
+                    .map(|v| v * lim.half_width())
+                    .collect::<Vec<f64>>(),
+            );
+        }
+        Self::new(dim, &center, &generators)
+    }
+
     /// The 3-D code's zonotope in this form (the first `dim` coordinates).
     pub fn from_zonotope(z: &super::Zonotope) -> Self {
         let dim = z.dim();
@@ -824,6 +863,58 @@ mod tests {
             }
         }
         assert!(compared > 150, "{compared}");
+    }
+
+    /// A mechanism's mixed polytope (eq. 3.4–3.5: its groups' zonotopes
+    /// summed) made from its velocity model's Jacobians in n-D is the one
+    /// the per-pose path measures: the 3-RPC (mixed) and the PU-3RPR at
+    /// poses across their workspaces, m, μ and ζ to 1e-12.
+    #[test]
+    fn the_robots_mixed_polytopes_from_their_jacobians() {
+        use crate::mechanism::Mechanism;
+        use crate::robots::{pu3rpr::Pu3rprMechanism, rpc3::Rpc3Mechanism};
+        let robots: [(Box<dyn Mechanism>, [f64; 3], [f64; 3]); 2] = [
+            (
+                Box::new(Rpc3Mechanism::default()),
+                [-0.07, -0.07, 0.42],
+                [0.07, 0.07, 0.58],
+            ),
+            (
+                Box::new(Pu3rprMechanism::default()),
+                [0.42, -0.3, -0.3],
+                [0.68, 0.3, 0.3],
+            ),
+        ];
+        let mut compared = 0;
+        for (m, lo, hi) in &robots {
+            let limits = m.default_limits();
+            for k in 0..27 {
+                let t = [k % 3, (k / 3) % 3, k / 9].map(|i| i as f64 / 2.0);
+                let pose: [f64; 3] = std::array::from_fn(|i| lo[i] + t[i] * (hi[i] - lo[i]));
+                let Ok(model) = m.velocity_model(pose, &limits) else {
+                    continue;
+                };
+                let mut sum = ZonotopeN::new(3, &[0.0; 3], &[]).unwrap();
+                for g in &model.groups {
+                    sum = sum
+                        .minkowski_sum(&ZonotopeN::from_jacobian(&g.jacobian, &g.limits).unwrap())
+                        .unwrap();
+                }
+                let (a, b) = (
+                    model.mixed_polytope().unwrap().summary(),
+                    sum.summary().unwrap(),
+                );
+                assert!(
+                    close(a.volume, b.volume, 1e-12),
+                    "{} {pose:?}: {a:?} {b:?}",
+                    m.id()
+                );
+                assert!(close(a.mu_min, b.mu_min, 1e-12) && close(a.mu_max, b.mu_max, 1e-12));
+                assert!(close(a.dexterity, b.dexterity, 1e-12));
+                compared += 1;
+            }
+        }
+        assert!(compared > 40, "{compared}");
     }
 
     /// The unit cube in n dimensions: volume 2^n, μmin 1, μmax √n, 2^n

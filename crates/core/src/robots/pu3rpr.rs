@@ -811,9 +811,11 @@ impl Kinematics for Pu3rprMechanism {
     ) -> Result<BodyScene, KinematicsError> {
         Ok(body_scene(&self.robot, limbs, pose, sizes))
     }
-    // The bodies on the stack: no allocation per pose (the GMI's check);
-    // inlined but in the browser's build (its size has a budget).
-    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    // The bodies on the stack: no allocation per pose (the GMI's check).
+    // Not in the browser's build, whose size has a budget: there the
+    // check is the scene's (the default), the same classification.
+    #[cfg(not(target_arch = "wasm32"))]
+    #[inline(always)]
     fn check_bodies(
         &self,
         _: &mut (),
