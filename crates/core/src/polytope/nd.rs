@@ -873,7 +873,8 @@ mod tests {
     fn the_robots_mixed_polytopes_from_their_jacobians() {
         use crate::mechanism::Mechanism;
         use crate::robots::{pu3rpr::Pu3rprMechanism, rpc3::Rpc3Mechanism};
-        let robots: [(Box<dyn Mechanism>, [f64; 3], [f64; 3]); 2] = [
+        type Case = (Box<dyn Mechanism>, [f64; 3], [f64; 3]);
+        let robots: [Case; 2] = [
             (
                 Box::new(Rpc3Mechanism::default()),
                 [-0.07, -0.07, 0.42],
