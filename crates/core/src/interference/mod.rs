@@ -370,6 +370,14 @@ pub(crate) fn link(name: &Name, a: P3, b: P3, radius: f64, joint: f64) -> [Body;
     ]
 }
 
+/// Three links' bodies ([`link`]) in a scene's order: the three whole,
+/// then the three without their platform end, then without their base end.
+#[inline]
+pub(crate) fn by_end(links: [[Body; 3]; 3]) -> [Body; 9] {
+    let [[a0, a1, a2], [b0, b1, b2], [c0, c1, c2]] = links;
+    [a0, b0, c0, a1, b1, c1, a2, b2, c2]
+}
+
 #[inline]
 pub(crate) fn disc(name: Name, center: P3, axis: P3, radius: f64, half_height: f64) -> Body {
     Body {

@@ -17,7 +17,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::indices::{ActuatorGroup, ActuatorKind, PolytopeKind, TaskRow, VelocityModel};
-use crate::interference::{Body, BodyScene, BodyShape, BodySize, MARGIN, Sizes, disc, link};
+use crate::interference::{
+    Body, BodyScene, BodyShape, BodySize, MARGIN, Sizes, by_end, disc, link,
+};
 use crate::limits::Limit;
 use crate::mechanism::{
     Actuator, Builtin, CoordKind, Design, Drawing, Kinematics, Measure, Mechanism, Part, Role,
@@ -629,19 +631,19 @@ fn bodies_of(robot: &Pu3rpr, limbs: &Limbs, x: P3, sizes: &Sizes) -> [Body; 13] 
             sizes[JOINT_LENGTH],
         )
     };
-    let ([a0, a1, a2], [b0, b1, b2], [c0, c1, c2]) = (link(0), link(1), link(2));
+    let [l0, l1, l2, l3, l4, l5, l6, l7, l8] = by_end([link(0), link(1), link(2)]);
     let top = sizes[BARREL_LENGTH];
     let n = limbs.r * nalgebra::Vector3::z();
     [
-        a0,
-        b0,
-        c0,
-        a1,
-        b1,
-        c1,
-        a2,
-        b2,
-        c2,
+        l0,
+        l1,
+        l2,
+        l3,
+        l4,
+        l5,
+        l6,
+        l7,
+        l8,
         disc(
             Name::new("barrel"),
             [0.0, 0.0, 0.5 * top],
