@@ -1172,7 +1172,7 @@ fn a_mechanism_file_opens_shows_its_indices_and_edits() {
     let file = manipulab::described::Described::from_text(text, name).unwrap();
     let limits = manipulab::mechanism::Mechanism::default_limits(&file);
     let pose = s.pose();
-    let want = manipulab::mechanism::Mechanism::velocity_model(&file, pose, &limits)
+    let want = manipulab::mechanism::Mechanism::velocity_model(&file, &pose, &limits)
         .unwrap()
         .indices(manipulab::PolytopeKind::Sum)
         .unwrap();

@@ -1156,12 +1156,12 @@ fn gmi_class(
     let bodies = manipulab::interference::BodySizes::default();
     let measure = manipulab::mechanism::Measure::new(m, &limits, kind, Some(&bodies)).unwrap();
     let w = manipulab::mechanism::Workspace {
-        min: pose,
-        max: pose,
+        min: pose.into(),
+        max: pose.into(),
     };
     let i = manipulab::analysis::integrate(
         w,
-        [1, 1, 1],
+        &[1, 1, 1],
         false,
         |d, p| m.summary(d, p, &measure).map(|s| (s.volume, s.dexterity)),
         &|_, _| {},

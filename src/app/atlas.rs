@@ -117,7 +117,7 @@ impl AtlasSetup {
             limits: s.limits(),
             polytope: PolytopeKind::Sum,
             workspace: kind.workspace(),
-            grid: self.grid,
+            grid: self.grid.to_vec(),
             bodies: s.bodies.clone(),
         }
     }

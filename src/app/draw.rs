@@ -43,7 +43,7 @@ pub fn robot_scene_and_bounds(s: &Settings) -> (Scene, Faults, Option<([f32; 3],
     scene.axes([0.0; 3], 0.15);
     let (faults, bounds) = match s.mechanism() {
         Ok(m) => {
-            let d = m.drawing(s.pose(), &s.bodies.resolve(m.body_sizes()));
+            let d = m.drawing(&s.pose(), &s.bodies.resolve(m.body_sizes()));
             #[allow(clippy::cast_possible_truncation)]
             let bounds = d.bounds().map(|(c, r)| (c.map(|v| v as f32), r as f32));
             (draw(&mut scene, &d), bounds)

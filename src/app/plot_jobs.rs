@@ -77,7 +77,7 @@ fn key(s: &Settings, vary: &[usize]) -> Settings {
 /// coordinates (the map's plane): z is the coordinate named `z`, else the
 /// last.
 pub fn axes(s: &Settings) -> (usize, [usize; 2]) {
-    let task = s.kind().task().each_ref().map(|t| t.name.clone());
+    let task: Vec<_> = s.kind().task().iter().map(|t| t.name.clone()).collect();
     match task.iter().position(|n| *n == "z").unwrap_or(2) {
         0 => (0, [1, 2]),
         1 => (1, [0, 2]),
@@ -213,10 +213,10 @@ mod tests {
             let mut data = manipulab_core::mechanism::Data::new();
             for (p, c) in job.poses().iter().zip(&job.cells) {
                 let interferes = m
-                    .bodies(*p, &s.bodies.resolve(m.body_sizes()))
+                    .bodies(p, &s.bodies.resolve(m.body_sizes()))
                     .interference(s.bodies.margin())
                     .is_some();
-                match (m.volume(&mut data, *p, &measure), c) {
+                match (m.volume(&mut data, p, &measure), c) {
                     (Ok(v), Ok(i)) => {
                         assert!(!interferes, "{robot:?} at {p:?}: interference plotted");
                         let got = i.summary.volume;

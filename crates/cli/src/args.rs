@@ -307,31 +307,107 @@ impl<const N: usize> FromStr for Numbers<N> {
     }
 }
 
-/// Three positive integers.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Counts(pub(super) [usize; 3]);
+/// 1 to 6 positive integers: one grid count per task coordinate (how
+/// many the mechanism needs is checked against it: [`Counts::for_mechanism`]).
+#[derive(Clone, Debug)]
+pub(super) struct Counts(pub(super) Vec<usize>, String);
 
 impl FromStr for Counts {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         let parts: Vec<&str> = s.split(',').collect();
-        if parts.len() != 3 {
+        if parts.len() > manipulab_core::pose::MAX_TASK {
             return Err(format!(
-                "needs 3 comma-separated counts, got {}",
+                "needs one comma-separated count per task coordinate (at most {}), got {}",
+                manipulab_core::pose::MAX_TASK,
                 parts.len()
             ));
         }
-        let mut out = [0; 3];
-        for (o, p) in out.iter_mut().zip(parts) {
-            *o = p
+        let mut out = Vec::with_capacity(parts.len());
+        for p in parts {
+            let n: usize = p
                 .trim()
                 .parse()
                 .map_err(|_| format!("'{p}' is not a whole number"))?;
-            if *o == 0 {
+            if n == 0 {
                 return Err("grid counts must be at least 1, got 0".to_owned());
             }
+            out.push(n);
         }
-        Ok(Self(out))
+        Ok(Self(out, s.to_owned()))
+    }
+}
+
+impl Counts {
+    /// The counts of `given`, one per task coordinate of `m`, or the
+    /// default: 41 along each (11 for a mechanism of more than 3
+    /// coordinates, whose grid grows as 11ⁿ).
+    pub(super) fn for_mechanism(
+        given: Option<&Self>,
+        m: &dyn Mechanism,
+        flag: &str,
+        default: usize,
+    ) -> Result<Vec<usize>, Failure> {
+        let n = m.task().len();
+        match given {
+            None => Ok(vec![if n > 3 { 11 } else { default }; n]),
+            Some(c) if c.0.len() == n => Ok(c.0.clone()),
+            Some(c) => Err(usage(&format!(
+                "{flag} {}: needs {n} counts for {} (one per task coordinate: {}), got {}",
+                c.1,
+                m.title(),
+                coordinate_names(m),
+                c.0.len()
+            ))),
+        }
+    }
+}
+
+/// The task coordinates' names, `x, y, z`.
+pub(super) fn coordinate_names(m: &dyn Mechanism) -> String {
+    m.task()
+        .iter()
+        .map(|t| t.name.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// 1 to 12 comma-separated finite numbers: a pose (one per task
+/// coordinate) or a workspace box (a pair per coordinate); how many the
+/// mechanism needs is checked against it.
+#[derive(Clone, Debug)]
+pub(super) struct List(pub(super) Vec<f64>, pub(super) String);
+
+impl FromStr for List {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(',').collect();
+        let most = 2 * manipulab_core::pose::MAX_TASK;
+        if parts.len() > most {
+            return Err(format!(
+                "needs at most {most} comma-separated numbers, got {}",
+                parts.len()
+            ));
+        }
+        let values = parts.into_iter().map(number).collect::<Result<_, _>>()?;
+        Ok(Self(values, s.to_owned()))
+    }
+}
+
+impl List {
+    /// The pose of `m` this gives: one value per task coordinate.
+    pub(super) fn pose(&self, m: &dyn Mechanism) -> Result<manipulab_core::Pose, Failure> {
+        let n = m.task().len();
+        if self.0.len() != n {
+            return Err(usage(&format!(
+                "--pose {}: needs {n} values for {} (one per task coordinate: {}), got {}",
+                self.1,
+                m.title(),
+                coordinate_names(m),
+                self.0.len()
+            )));
+        }
+        manipulab_core::Pose::new(&self.0).map_err(|e| usage(&e))
     }
 }
 

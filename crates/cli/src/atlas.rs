@@ -9,7 +9,7 @@ use manipulab_core::atlas::{AtlasJob, Vary};
 use manipulab_core::numfmt::fixed;
 use serde_json::json;
 
-use super::args::{Common, Counts, Numbers};
+use super::args::{Common, Counts, List};
 use super::output::{Failure, limits_json, usage};
 
 /// A varied parameter, `NAME=LO:HI:COUNT`.
@@ -41,13 +41,14 @@ pub(super) struct AtlasArgs {
         allow_hyphen_values = true
     )]
     vary: Vec<VaryArg>,
-    /// Workspace grid counts along x, y, z for each design.
-    #[arg(long, value_name = "NX,NY,NZ", default_value = "11,11,11")]
-    grid: Counts,
+    /// Workspace grid counts for each design, one per task coordinate
+    /// (default 11 along each).
+    #[arg(long, value_name = "NX,NY,NZ")]
+    grid: Option<Counts>,
     /// Workspace box, as `gmi --workspace` (rpc3: metres; pu3rpr: z in m,
     /// α and β in rad).
     #[arg(long, value_name = "X0,X1,Y0,Y1,Z0,Z1", allow_hyphen_values = true)]
-    workspace: Option<Numbers<6>>,
+    workspace: Option<List>,
     /// Which m, for a mechanism whose task rows mix units: a part it
     /// declares, or volume (as `gmi --part`).
     #[arg(long = "part", visible_alias = "index", value_name = "PART")]
@@ -88,14 +89,15 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
     let design = base
         .design_with(&c.params())
         .map_err(|e| usage(&format!("--geometry: {e}")))?;
-    let workspace = super::gmi::workspace(a.workspace, &*base)?;
+    let workspace = super::gmi::workspace(a.workspace.as_ref(), &*base)?;
+    let grid = Counts::for_mechanism(a.grid.as_ref(), &*base, "--grid", 11)?;
     let job = AtlasJob {
         design,
         vary: [x.0.clone(), y.0.clone()],
         limits: c.limits(&*base)?,
         polytope: c.polytope,
         workspace,
-        grid: a.grid.0,
+        grid,
         bodies: c.bodies(&*base)?,
     };
     job.validate().map_err(|e| usage(&e))?;
@@ -159,8 +161,10 @@ pub(super) fn run(a: &AtlasArgs) -> Result<String, Failure> {
     }
     let _ = writeln!(
         o,
-        "{what} design atlas: {} × {} designs over a {}×{}×{} grid",
-        atlas.vary[0].count, atlas.vary[1].count, job.grid[0], job.grid[1], job.grid[2]
+        "{what} design atlas: {} × {} designs over a {} grid",
+        atlas.vary[0].count,
+        atlas.vary[1].count,
+        crate::prose::grid(&job.grid)
     );
     let _ = writeln!(
         o,

@@ -8,23 +8,25 @@ use manipulab_core::mechanism::{CoordKind, Measure, Mechanism, Workspace};
 use manipulab_core::numfmt::fixed;
 use serde_json::json;
 
-use super::args::{Common, Counts, Numbers};
+use super::args::{Common, Counts, List};
 use super::output::{Failure, fail, limits_json, usage};
 
 #[derive(Debug, Args)]
 pub(super) struct GmiArgs {
     #[command(flatten)]
     common: Common,
-    /// Grid counts along x, y, z (cell midpoints are sampled); at most 1e7
-    /// samples in all.
-    #[arg(long, value_name = "NX,NY,NZ", default_value = "41,41,41")]
-    grid: Counts,
-    /// Workspace box: X0,X1,Y0,Y1,Z0,Z1 in metres (rpc3; default the
-    /// paper's, a 0.15 m square around the axis and z ∈ [0.4, 0.6]), or
-    /// Z0,Z1,ALPHA0,ALPHA1,BETA0,BETA1 in m and rad (pu3rpr; default
-    /// z ∈ [0.45, 0.65], α and β within ±0.35).
+    /// Grid counts, one per task coordinate (cell midpoints are sampled;
+    /// a count of 1 holds that coordinate at the middle of its range); at
+    /// most 1e7 samples in all. Default 41 along each (11 for a mechanism
+    /// of more than 3 coordinates).
+    #[arg(long, value_name = "NX,NY,NZ")]
+    grid: Option<Counts>,
+    /// Workspace box, a pair per task coordinate: X0,X1,Y0,Y1,Z0,Z1 in
+    /// metres (rpc3; default the paper's, a 0.15 m square around the axis
+    /// and z ∈ [0.4, 0.6]), or Z0,Z1,ALPHA0,ALPHA1,BETA0,BETA1 in m and rad
+    /// (pu3rpr; default z ∈ [0.45, 0.65], α and β within ±0.35).
     #[arg(long, value_name = "X0,X1,Y0,Y1,Z0,Z1", allow_hyphen_values = true)]
-    workspace: Option<Numbers<6>>,
+    workspace: Option<List>,
     /// Which m is averaged, for a mechanism whose task rows mix units: a
     /// part it declares (pu3rpr: axial, ż, or angular, α̇ and β̇; a file:
     /// its [[part]]s), or volume (the whole task polytope).
@@ -66,15 +68,22 @@ pub(super) fn robot_flags(
 }
 
 /// The workspace `--workspace` gives, else the mechanism's default.
-pub(super) fn workspace(
-    given: Option<Numbers<6>>,
-    m: &dyn Mechanism,
-) -> Result<Workspace, Failure> {
+pub(super) fn workspace(given: Option<&List>, m: &dyn Mechanism) -> Result<Workspace, Failure> {
+    let n = m.task().len();
     match given {
         None => Ok(m.workspace()),
-        Some(Numbers(w)) => {
-            Workspace::new([w[0], w[2], w[4]], [w[1], w[3], w[5]]).map_err(|e| usage(&e))
+        Some(List(w, _)) if w.len() == 2 * n => {
+            let lo: Vec<f64> = w.iter().step_by(2).copied().collect();
+            let hi: Vec<f64> = w.iter().skip(1).step_by(2).copied().collect();
+            Workspace::new(&lo, &hi).map_err(|e| usage(&e))
         }
+        Some(List(w, text)) => Err(usage(&format!(
+            "--workspace {text}: needs {} values for {} (a min,max pair per task coordinate: {}), got {}",
+            2 * n,
+            m.title(),
+            super::args::coordinate_names(m),
+            w.len()
+        ))),
     }
 }
 
@@ -118,14 +127,14 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
     let base = c.base(a.index.as_deref())?;
     let limits = c.limits(&*base)?;
     let bodies = c.bodies(&*base)?;
-    let grid = a.grid.0;
-    let workspace = workspace(a.workspace, &*base)?;
-    let bar = progress_bar(grid);
+    let grid = Counts::for_mechanism(a.grid.as_ref(), &*base, "--grid", 41)?;
+    let workspace = workspace(a.workspace.as_ref(), &*base)?;
+    let bar = progress_bar(&grid);
     let progress = |done: usize, _: usize| bar.set_position(done as u64);
     let start = web_time::Instant::now();
     let m = c.mechanism(&*base)?;
     let measure = Measure::new(&*m, &limits, c.polytope, Some(&bodies)).map_err(|e| usage(&e))?;
-    let g = manipulab_core::analysis::gmi(&*m, &measure, workspace, grid, &progress)
+    let g = manipulab_core::analysis::gmi(&*m, &measure, workspace, &grid, &progress)
         .map_err(|e| fail(&e))?;
     let mut v = head(&*m, c.polytope);
     let names: Vec<&str> = m.task().iter().map(|t| t.name.as_str()).collect();
@@ -135,11 +144,9 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
         format!(" over ({})", names.join(", "))
     };
     let title = format!(
-        "{}, {}×{}×{} grid{over}",
+        "{}, {} grid{over}",
         crate::prose::describe(&*m, c.polytope),
-        grid[0],
-        grid[1],
-        grid[2]
+        crate::prose::grid(&grid),
     );
     let unit = m_unit(&*m);
     bar.finish_and_clear();
@@ -157,7 +164,7 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
         v["wall_ms"] = json!(wall_ms);
         v["units"] = json!({ "gmi": unit });
         if m.task().iter().any(|t| t.kind == CoordKind::Angular) {
-            v["units"]["workspace"] = json!(m.task().each_ref().map(|t| &t.unit));
+            v["units"]["workspace"] = json!(m.task().iter().map(|t| &t.unit).collect::<Vec<_>>());
         }
         return Ok(format!("{v:#}\n"));
     }
@@ -185,7 +192,7 @@ pub(super) fn run(a: &GmiArgs) -> Result<String, Failure> {
     Ok(o)
 }
 
-fn progress_bar(grid: [usize; 3]) -> indicatif::ProgressBar {
+fn progress_bar(grid: &[usize]) -> indicatif::ProgressBar {
     let samples = grid.iter().fold(1usize, |a, &n| a.saturating_mul(n));
     let bar = indicatif::ProgressBar::new(samples as u64);
     if samples < 20_000 {

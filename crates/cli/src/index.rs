@@ -10,17 +10,18 @@ use manipulab_core::polytope::{PolytopeError, PolytopeIndices};
 use manipulab_core::{Indices, Limit, PolytopeKind};
 use serde_json::{Value, json};
 
-use super::args::{Common, Numbers};
+use super::args::{Common, List};
 use super::output::{Failure, add_indices_json, fail, limits_json, usage};
 
 #[derive(Debug, Args)]
 pub(super) struct IndexArgs {
     #[command(flatten)]
     common: Common,
-    /// Pose: platform position X,Y,Z in metres (rpc3), or Z,ALPHA,BETA in
-    /// metres and radians (pu3rpr).
+    /// Pose, one value per task coordinate: platform position X,Y,Z in
+    /// metres (rpc3), or Z,ALPHA,BETA in metres and radians (pu3rpr); a
+    /// file's own coordinates in its order.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
-    pose: Numbers<3>,
+    pose: List,
 }
 
 /// `--actuation` chooses among the 3-RPC's joints; the PU-3RPR has one
@@ -35,7 +36,7 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
     let c = &a.common;
     let base = c.base(None)?;
     let limits = c.limits(&*base)?;
-    let pose = a.pose.0;
+    let pose = a.pose.pose(&*base)?;
     let m = c.mechanism(&*base)?;
     let bodies = c.bodies(&*base)?;
     // The pose's class by the one per-pose evaluation `gmi` and the atlas
@@ -48,7 +49,7 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
     // and the atlas count with (out of reach, then interference, then
     // singular), so that `index` and `gmi` never disagree on a pose. An
     // interfering pose still gets its indices, with the pair named below.
-    let report = m.report(pose, &measure).map_err(|e| fail(&e))?;
+    let report = m.report(&pose, &measure).map_err(|e| fail(&e))?;
     let interference = report.interference;
     if interference.is_none()
         && let Err(e) = &report.summary
@@ -86,7 +87,7 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
         return Ok(mixed_units(
             c,
             &*m,
-            pose,
+            &pose,
             &limits,
             &model,
             &i,
@@ -121,7 +122,7 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
         add_clearance_json(&mut v, &bodies, &*m, clearance.as_ref());
         return Ok(format!("{v:#}\n"));
     }
-    let mut o = index_table(c, &*m, pose, &i);
+    let mut o = index_table(c, &*m, &pose, &i);
     o.push_str(&clearance_line(&bodies, clearance.as_ref()));
     Ok(o)
 }
@@ -157,7 +158,7 @@ fn clearance_line(bodies: &BodySizes, c: Option<&Clearance>) -> String {
     }
 }
 
-fn index_table(c: &Common, m: &dyn Mechanism, pose: [f64; 3], i: &Indices) -> String {
+fn index_table(c: &Common, m: &dyn Mechanism, pose: &[f64], i: &Indices) -> String {
     let s = &i.summary;
     let poly = match c.polytope {
         PolytopeKind::Sum => "Minkowski-sum polytope",
@@ -237,7 +238,7 @@ fn index_table(c: &Common, m: &dyn Mechanism, pose: [f64; 3], i: &Indices) -> St
 
 /// A report's first words: the mechanism, its choices and the pose
 /// (`3-RPC, mixed actuation, p = (0, 0, 0.5) m`).
-fn header(m: &dyn Mechanism, pose: [f64; 3]) -> String {
+fn header(m: &dyn Mechanism, pose: &[f64]) -> String {
     let mut words = vec![m.title().to_owned()];
     words.extend(crate::prose::choices(m));
     words.push(crate::prose::pose(m, pose));
@@ -260,7 +261,7 @@ fn summary_json(s: &PolytopeIndices) -> Value {
 fn mixed_units(
     c: &Common,
     m: &dyn Mechanism,
-    pose: [f64; 3],
+    pose: &[f64],
     limits: &[Limit],
     model: &manipulab_core::VelocityModel,
     i: &Indices,

@@ -35,15 +35,22 @@ pub(crate) fn describe(m: &dyn Mechanism, polytope: PolytopeKind) -> String {
     words.join(", ")
 }
 
+/// A grid's counts in words, `41×41×41`.
+pub(crate) fn grid(counts: &[usize]) -> String {
+    counts
+        .iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join("×")
+}
+
 /// A pose in words: `p = (0, 0, 0.5) m` where the coordinates share one
 /// unit, else each named (`pose z = 0.5 m, α = 0 rad, β = 0 rad`).
-pub(crate) fn pose(m: &dyn Mechanism, pose: [f64; 3]) -> String {
+pub(crate) fn pose(m: &dyn Mechanism, pose: &[f64]) -> String {
     let task = m.task();
     if task.iter().all(|t| t.unit == task[0].unit) {
-        return format!(
-            "p = ({}, {}, {}) {}",
-            pose[0], pose[1], pose[2], task[0].unit
-        );
+        let values: Vec<String> = pose.iter().map(ToString::to_string).collect();
+        return format!("p = ({}) {}", values.join(", "), task[0].unit);
     }
     let coords: Vec<String> = task
         .iter()
@@ -80,7 +87,7 @@ pub(crate) fn joint_name(speed: &str) -> String {
 /// The actuator coordinates at `pose` in words, each with its unit
 /// (`joints l1 = 0.5831 m, …, d = 0.5000 m`), or `None` where they have no
 /// values.
-pub(crate) fn joints(m: &dyn Mechanism, pose: [f64; 3]) -> Option<String> {
+pub(crate) fn joints(m: &dyn Mechanism, pose: &[f64]) -> Option<String> {
     let q = m.joints(pose);
     let actuators = m.actuators();
     if q.len() != actuators.len() || q.iter().any(|v| !v.is_finite()) {
@@ -129,7 +136,7 @@ mod tests {
             let d = describe(&*m, PolytopeKind::Sum);
             assert!(d.starts_with(m.title()), "{d}");
             assert!(d.ends_with("sum polytope"), "{d}");
-            let j = joints(&*m, m.home()).expect("the home pose has joints");
+            let j = joints(&*m, &m.home()).expect("the home pose has joints");
             assert_eq!(j.matches(" = ").count(), m.actuators().len(), "{j}");
             let o = limits_order(&*m);
             assert!(o.contains(&m.actuators()[0].name), "{o}");

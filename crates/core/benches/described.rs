@@ -38,7 +38,7 @@ fn per_pose(c: &mut Criterion) {
         // One workspace for every pose, as the GMI's pieces keep one.
         let mut data = Data::new();
         g.bench_function(name, |b| {
-            b.iter(|| m.summary(&mut data, black_box([0.02, -0.03, 0.5]), &measure));
+            b.iter(|| m.summary(&mut data, black_box(&[0.02, -0.03, 0.5]), &measure));
         });
     }
     g.finish();
@@ -58,7 +58,7 @@ fn gmi(c: &mut Criterion) {
                     m.as_ref(),
                     &measure,
                     m.workspace(),
-                    black_box([41, 41, 41]),
+                    black_box(&[41, 41, 41]),
                     &|_, _| {},
                 )
             });
@@ -85,7 +85,7 @@ fn atlas(c: &mut Criterion) {
                 limits: m.default_limits(),
                 polytope: PolytopeKind::Sum,
                 workspace: m.workspace(),
-                grid,
+                grid: grid.to_vec(),
                 bodies: BodySizes::default(),
             };
             let label = format!(

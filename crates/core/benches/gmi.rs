@@ -52,7 +52,7 @@ fn gmi_with_interference(c: &mut Criterion) {
                 &m,
                 &measure,
                 WORKSPACE,
-                black_box([41, 41, 41]),
+                black_box(&[41, 41, 41]),
                 &|_, _| {},
             )
         });
@@ -73,7 +73,7 @@ fn atlas(c: &mut Criterion) {
         limits: Actuation::Mixed.default_limits(),
         polytope: PolytopeKind::Sum,
         workspace: WORKSPACE,
-        grid: [11, 11, 11],
+        grid: vec![11, 11, 11],
         bodies: Default::default(),
     };
     let mut g = c.benchmark_group("atlas");
@@ -109,18 +109,18 @@ fn clearance(c: &mut Criterion) {
     let p = [0.03, -0.02, 0.5];
     let mut g = c.benchmark_group("per_pose");
     g.bench_function("rpc3_interference_check", |b| {
-        b.iter(|| check(&m, black_box(p), &sizes));
+        b.iter(|| check(&m, black_box(&p), &sizes));
     });
     g.bench_function("rpc3_min_clearance", |b| {
-        b.iter(|| m.bodies(black_box(p), &sizes).min_clearance());
+        b.iter(|| m.bodies(black_box(&p), &sizes).min_clearance());
     });
     g.bench_function("pu3rpr_interference_check", |b| {
-        b.iter(|| check(&pu, black_box([0.55, 0.1, -0.2]), &pu_sizes));
+        b.iter(|| check(&pu, black_box(&[0.55, 0.1, -0.2]), &pu_sizes));
     });
     let paper = Measure::new(&m, &limits, PolytopeKind::Sum, None).expect("a good measure");
     let mut data = manipulab_core::mechanism::Data::new();
     g.bench_function("rpc3_mixed_volume", |b| {
-        b.iter(|| m.volume(&mut data, black_box(p), &paper));
+        b.iter(|| m.volume(&mut data, black_box(&p), &paper));
     });
     g.finish();
 }

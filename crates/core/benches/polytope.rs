@@ -68,13 +68,13 @@ fn polytope(c: &mut Criterion) {
     let l = Actuation::Mixed.default_limits();
     let sum = Measure::new(&m, &l, PolytopeKind::Sum, None).expect("a good measure");
     c.bench_function("rpc3_mixed/indices from pose (sum)", |b| {
-        b.iter(|| m.indices(black_box([0.03, -0.02, 0.47]), &sum));
+        b.iter(|| m.indices(black_box(&[0.03, -0.02, 0.47]), &sum));
     });
     let consistent = Measure::new(&m, &l, PolytopeKind::Consistent, None).expect("a good measure");
     c.bench_function(
         "rpc3_mixed/indices from pose (consistent, parry3d hull)",
         |b| {
-            b.iter(|| m.indices(black_box([0.03, -0.02, 0.47]), &consistent));
+            b.iter(|| m.indices(black_box(&[0.03, -0.02, 0.47]), &consistent));
         },
     );
 }

@@ -9,7 +9,6 @@ use thiserror::Error;
 use crate::error::InputError;
 use crate::mechanism::KinematicsError;
 use crate::mechanism::{Data, Measure, Mechanism, Workspace};
-use crate::polytope::P3;
 
 /// Errors of the workspace analyses.
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -42,8 +41,8 @@ pub struct Gmi {
     pub excluded_interference: usize,
     /// Samples at a singular pose, not in the mean.
     pub singular: usize,
-    /// Grid counts along x, y, z.
-    pub grid: [usize; 3],
+    /// Grid counts, one per task coordinate.
+    pub grid: Vec<usize>,
     /// The workspace box.
     pub workspace: Workspace,
 }
@@ -58,9 +57,9 @@ pub fn midpoints(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 /// 3-RPC's indices on two cores).
 pub const MAX_GRID_SAMPLES: usize = 10_000_000;
 
-fn check_grid(grid: [usize; 3]) -> Result<(), InputError> {
+fn check_grid(grid: &[usize]) -> Result<(), InputError> {
     if grid.contains(&0) {
-        return Err(InputError::EmptyGrid(grid));
+        return Err(InputError::EmptyGrid(grid.to_vec()));
     }
     let samples = grid.iter().try_fold(1usize, |acc, &n| acc.checked_mul(n));
     match samples {
@@ -162,8 +161,8 @@ pub struct Integral {
 /// A bad grid, or no sample evaluated.
 pub fn gmi_with(
     workspace: Workspace,
-    grid: [usize; 3],
-    eval: impl Fn(P3) -> Result<f64, KinematicsError> + Sync + Send,
+    grid: &[usize],
+    eval: impl Fn(&[f64]) -> Result<f64, KinematicsError> + Sync + Send,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Gmi, AnalysisError> {
     gmi_in(workspace, grid, |_, p| eval(p), progress)
@@ -173,8 +172,8 @@ pub fn gmi_with(
 /// per piece of the grid).
 fn gmi_in(
     workspace: Workspace,
-    grid: [usize; 3],
-    eval: impl Fn(&mut Data, P3) -> Result<f64, KinematicsError> + Sync + Send,
+    grid: &[usize],
+    eval: impl Fn(&mut Data, &[f64]) -> Result<f64, KinematicsError> + Sync + Send,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Gmi, AnalysisError> {
     let i = integrate(
@@ -195,7 +194,7 @@ fn gmi_in(
         excluded: i.excluded,
         excluded_interference: i.excluded_interference,
         singular: i.singular,
-        grid,
+        grid: grid.to_vec(),
         workspace,
     })
 }
@@ -209,7 +208,7 @@ pub fn gmi(
     mechanism: &dyn Mechanism,
     measure: &Measure<'_>,
     workspace: Workspace,
-    grid: [usize; 3],
+    grid: &[usize],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Gmi, AnalysisError> {
     check_grid(grid)?;
@@ -249,9 +248,9 @@ pub fn gmi(
 /// A bad grid.
 pub fn integrate(
     workspace: Workspace,
-    grid: [usize; 3],
+    grid: &[usize],
     spread: bool,
-    eval: impl Fn(&mut Data, P3) -> Result<(f64, f64), KinematicsError> + Sync + Send,
+    eval: impl Fn(&mut Data, &[f64]) -> Result<(f64, f64), KinematicsError> + Sync + Send,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Integral, AnalysisError> {
     integrate_on(workspace, grid, spread, None, eval, progress)
@@ -264,9 +263,9 @@ pub fn integrate(
 /// A bad grid.
 pub fn integrate_in(
     workspace: Workspace,
-    grid: [usize; 3],
+    grid: &[usize],
     data: &mut Data,
-    eval: impl Fn(&mut Data, P3) -> Result<(f64, f64), KinematicsError> + Sync + Send,
+    eval: impl Fn(&mut Data, &[f64]) -> Result<(f64, f64), KinematicsError> + Sync + Send,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Integral, AnalysisError> {
     integrate_on(workspace, grid, false, Some(data), eval, progress)
@@ -274,27 +273,52 @@ pub fn integrate_in(
 
 fn integrate_on(
     workspace: Workspace,
-    grid: [usize; 3],
+    grid: &[usize],
     spread: bool,
     mut given: Option<&mut Data>,
-    eval: impl Fn(&mut Data, P3) -> Result<(f64, f64), KinematicsError> + Sync + Send,
+    eval: impl Fn(&mut Data, &[f64]) -> Result<(f64, f64), KinematicsError> + Sync + Send,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Integral, AnalysisError> {
+    let n = workspace.dim();
+    if grid.len() != n {
+        return Err(InputError::WrongLength {
+            what: "grid counts",
+            expected: n,
+            got: grid.len(),
+        }
+        .into());
+    }
     check_grid(grid)?;
-    let xs = midpoints(workspace.min[0], workspace.max[0], grid[0]);
-    let ys = midpoints(workspace.min[1], workspace.max[1], grid[1]);
-    let zs = midpoints(workspace.min[2], workspace.max[2], grid[2]);
-    let per_layer = xs.len() * ys.len();
-    let total = per_layer * zs.len();
+    // One axis of midpoints per coordinate; a layer is a plane of the
+    // first two (x fastest), the layers run over the others (the third
+    // fastest): in 3-D the z-layers.
+    let axes: Vec<Vec<f64>> = (0..n)
+        .map(|k| midpoints(workspace.min[k], workspace.max[k], grid[k]))
+        .collect();
+    let xs = &axes[0];
+    let ny = if n > 1 { grid[1] } else { 1 };
+    let per_layer = xs.len() * ny;
+    let layer_count: usize = grid.iter().skip(2).product();
+    let total = per_layer * layer_count;
     // Samples `start..end` of layer `iz` (flat over (y, x), x fastest).
     let run = |data: &mut Data,
                iz: usize,
                start: usize,
                end: usize,
                each: &mut dyn FnMut(Result<(f64, f64), KinematicsError>)| {
+        let mut p = [0.0; crate::pose::MAX_TASK];
+        let mut rest = iz;
+        for k in 2..n {
+            p[k] = axes[k][rest % grid[k]];
+            rest /= grid[k];
+        }
         let (mut iy, mut ix) = (start / xs.len(), start % xs.len());
         for _ in start..end {
-            each(eval(data, [xs[ix], ys[iy], zs[iz]]));
+            p[0] = xs[ix];
+            if n > 1 {
+                p[1] = axes[1][iy];
+            }
+            each(eval(data, &p[..n]));
             ix += 1;
             if ix == xs.len() {
                 (ix, iy) = (0, iy + 1);
@@ -307,13 +331,13 @@ fn integrate_on(
     let layers_per = (256 / per_layer.max(1)).max(1);
     let parts_per = per_layer.div_ceil(CHUNK);
     let pieces = if whole {
-        zs.len().div_ceil(layers_per)
+        layer_count.div_ceil(layers_per)
     } else {
-        zs.len() * parts_per
+        layer_count * parts_per
     };
     let piece = |data: &mut Data, k: usize| {
         if whole {
-            let layers = k * layers_per..((k + 1) * layers_per).min(zs.len());
+            let layers = k * layers_per..((k + 1) * layers_per).min(layer_count);
             Piece::Layers(
                 layers
                     .map(|iz| {
@@ -413,7 +437,7 @@ mod tests {
         };
         let limits = a.default_limits();
         let measure = Measure::new(&m, &limits, PolytopeKind::Sum, None)?;
-        gmi(&m, &measure, ws, grid, &|_, _| {})
+        gmi(&m, &measure, ws, &grid, &|_, _| {})
     }
 
     /// Issue #22, item 7: a grid of one z layer reports its progress as
@@ -422,11 +446,11 @@ mod tests {
     /// order (x fastest, each layer's sum added in z order).
     #[test]
     fn every_grid_shape_is_summed_in_grid_order_and_reports_progress() {
-        let Ok(ws) = Workspace::new([-1.0, -2.0, 0.5], [1.0, 3.0, 2.0]) else {
+        let Ok(ws) = Workspace::new(&[-1.0, -2.0, 0.5], &[1.0, 3.0, 2.0]) else {
             panic!("a good box");
         };
         // A function with no pattern the order could hide, and exclusions.
-        let eval = |p: P3| -> Result<f64, KinematicsError> {
+        let eval = |p: &[f64]| -> Result<f64, KinematicsError> {
             let v = (p[0] * 12.9898 + p[1] * 78.233 + p[2] * 37.719).sin() * 43_758.545;
             let f = v - v.floor();
             if f < 0.1 {
@@ -447,7 +471,7 @@ mod tests {
             [1, 1, 1],
         ] {
             let calls = std::sync::Mutex::new(Vec::new());
-            let g = gmi_with(ws, grid, eval, &|done, total| {
+            let g = gmi_with(ws, &grid, eval, &|done, total| {
                 if let Ok(mut c) = calls.lock() {
                     c.push((done, total));
                 }
@@ -463,7 +487,7 @@ mod tests {
                 let mut layer = 0.0;
                 for &y in &ys {
                     for &x in &xs {
-                        match eval([x, y, z]) {
+                        match eval(&[x, y, z]) {
                             Ok(m) => {
                                 layer += m;
                                 ok += 1;
@@ -494,8 +518,8 @@ mod tests {
         assert_eq!(midpoints(0.0, 1.0, 2), vec![0.25, 0.75]);
         // The mean of a linear function is exact under the midpoint rule.
         let g = gmi_with(
-            Workspace::new([0.0; 3], [1.0, 2.0, 3.0]).unwrap(),
-            [3, 4, 5],
+            Workspace::new(&[0.0; 3], &[1.0, 2.0, 3.0]).unwrap(),
+            &[3, 4, 5],
             |p| Ok(p[0] + p[1] + p[2]),
             &|_, _| {},
         )
@@ -507,12 +531,12 @@ mod tests {
     #[test]
     fn exclusions_are_counted() {
         // A box reaching above the legs' 0.8 m limit.
-        let ws = Workspace::new([-0.05, -0.05, 0.5], [0.05, 0.05, 1.0]).unwrap();
+        let ws = Workspace::new(&[-0.05, -0.05, 0.5], &[0.05, 0.05, 1.0]).unwrap();
         let a = Actuation::Prismatic;
         let g = paper_gmi(a, ws, [4, 4, 10]).unwrap();
         assert!(g.excluded > 0 && g.samples > 0);
         assert_eq!(g.samples + g.excluded + g.singular, 160);
-        let far = Workspace::new([0.0, 0.0, 2.0], [0.1, 0.1, 3.0]).unwrap();
+        let far = Workspace::new(&[0.0, 0.0, 2.0], &[0.1, 0.1, 3.0]).unwrap();
         assert!(matches!(
             paper_gmi(a, far, [2, 2, 2]),
             Err(AnalysisError::NothingReachable { samples: 8 })

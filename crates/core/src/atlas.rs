@@ -196,8 +196,8 @@ pub struct AtlasJob {
     /// The workspace box: positions (3-RPC) or poses `(z, α, β)`
     /// (PU-3RPR).
     pub workspace: Workspace,
-    /// Grid counts along each coordinate (cell midpoints).
-    pub grid: [usize; 3],
+    /// Grid counts, one per task coordinate (cell midpoints).
+    pub grid: Vec<usize>,
     /// The bodies checked for interference at every pose.
     #[serde(default)]
     pub bodies: BodySizes,
@@ -229,8 +229,21 @@ impl AtlasJob {
         for l in &self.limits {
             l.validate()?;
         }
+        let n = mechanism.task().len();
+        for (what, got) in [
+            ("grid counts", self.grid.len()),
+            ("workspace bounds", self.workspace.dim()),
+        ] {
+            if got != n {
+                return Err(InputError::WrongLength {
+                    what,
+                    expected: n,
+                    got,
+                });
+            }
+        }
         if self.grid.contains(&0) {
-            return Err(InputError::EmptyGrid(self.grid));
+            return Err(InputError::EmptyGrid(self.grid.clone()));
         }
         #[allow(clippy::cast_precision_loss)]
         let poses = self.grid.iter().map(|&n| n as f64).product::<f64>()
@@ -324,7 +337,7 @@ impl AtlasJob {
         let sums = measure.map_err(Into::into).and_then(|m| {
             integrate_in(
                 self.workspace,
-                self.grid,
+                &self.grid,
                 data,
                 |d, p| mechanism.summary(d, p, &m).map(|s| (s.volume, s.dexterity)),
                 &|_, _| {},
@@ -424,7 +437,7 @@ mod tests {
             limits: Actuation::Mixed.default_limits(),
             polytope: PolytopeKind::Sum,
             workspace: crate::robots::rpc3::WORKSPACE,
-            grid,
+            grid: grid.to_vec(),
             bodies: Default::default(),
         }
     }
@@ -481,7 +494,7 @@ mod tests {
             limits: Pu3rpr::default().default_limits(),
             polytope: PolytopeKind::Sum,
             workspace: Pu3rprMechanism::default().workspace(),
-            grid: [4, 4, 4],
+            grid: vec![4, 4, 4],
             bodies: BodySizes::default(),
         };
         let c = j.cell(1);
@@ -494,7 +507,7 @@ mod tests {
             &m,
             &Measure::new(&m, &j.limits, PolytopeKind::Sum, Some(&bodies)).unwrap(),
             m.workspace(),
-            [4, 4, 4],
+            &[4, 4, 4],
             &|_, _| {},
         )
         .unwrap();
@@ -542,7 +555,7 @@ mod tests {
             &m,
             &Measure::new(&m, &limits, PolytopeKind::Sum, Some(&bodies)).unwrap(),
             crate::robots::rpc3::WORKSPACE,
-            [5, 5, 5],
+            &[5, 5, 5],
             &|_, _| {},
         )
         .unwrap();

@@ -34,7 +34,10 @@ pub enum InputError {
         /// Length given.
         got: usize,
     },
-    /// Task-space dimension outside 1..=3.
+    /// A number of task coordinates outside 1..=6.
+    #[error("a mechanism has 1 to 6 task coordinates, got {0}")]
+    TaskCount(usize),
+    /// A polytope's task dimension beyond the 3-D code's.
     #[error("task dimension must be 1, 2 or 3, got {0}")]
     Dimension(usize),
     /// A task row index that does not exist.
@@ -47,7 +50,7 @@ pub enum InputError {
     },
     /// A grid with a zero count along some axis.
     #[error("grid counts must be at least 1, got {0:?}")]
-    EmptyGrid([usize; 3]),
+    EmptyGrid(Vec<usize>),
     /// A combination of settings the model does not have, in words.
     #[error("{0}")]
     Unsupported(&'static str),
@@ -113,10 +116,10 @@ pub enum InputError {
         hint: &'static str,
     },
     /// A workspace box with min > max on some axis.
-    #[error("workspace axis {axis}: min {min} is greater than max {max}")]
+    #[error("workspace coordinate {}: min {min} is greater than max {max}", axis + 1)]
     Workspace {
-        /// Axis name.
-        axis: char,
+        /// The coordinate's index (from 0).
+        axis: usize,
         /// Lower bound given.
         min: f64,
         /// Upper bound given.
@@ -216,12 +219,20 @@ pub fn check_length(what: &'static str, v: f64, zero_ok: bool) -> Result<(), Inp
     Ok(())
 }
 
-/// A pose: each coordinate finite and within ±[`MAX_POSE`] (m or rad).
+/// A pose of a mechanism with `n` task coordinates: `n` values, each
+/// finite and within ±[`MAX_POSE`] (m or rad).
 ///
 /// # Errors
-/// The first coordinate that is not.
-pub fn check_pose(pose: [f64; 3]) -> Result<(), InputError> {
-    for v in pose {
+/// A wrong count, or the first coordinate that is not.
+pub fn check_pose(pose: &[f64], n: usize) -> Result<(), InputError> {
+    if pose.len() != n {
+        return Err(InputError::WrongLength {
+            what: "pose",
+            expected: n,
+            got: pose.len(),
+        });
+    }
+    for &v in pose {
         if !v.is_finite() {
             return Err(InputError::NonFinite {
                 what: "pose coordinate",

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 use crate::limits::Limit;
+use crate::polytope::nd::ZonotopeN;
 use crate::polytope::{P3, PolytopeError, PolytopeIndices, SlabPolytope, Zonotope};
 
 /// Iteration limit of every SVD of a limit-scaled Jacobian (at most 3 × 6:
@@ -182,12 +183,12 @@ pub struct SumPolytopes {
 }
 
 impl VelocityModel {
-    /// A model, checked: 1 ≤ d ≤ 3, every group's Jacobian has d rows and
+    /// A model, checked: 1 ≤ d ≤ 6, every group's Jacobian has d rows and
     /// one limit per column, every inverse is n_g × d.
     pub fn new(task_rows: Vec<TaskRow>, groups: Vec<ActuatorGroup>) -> Result<Self, InputError> {
         let d = task_rows.len();
-        if !(1..=3).contains(&d) {
-            return Err(InputError::Dimension(d));
+        if !(1..=crate::pose::MAX_TASK).contains(&d) {
+            return Err(InputError::TaskCount(d));
         }
         for g in &groups {
             if g.jacobian.nrows() != d {
@@ -355,8 +356,53 @@ impl VelocityModel {
         (sv.iter().product(), min / max)
     }
 
+    /// Each group's zonotope and their sum in the n-D code (any d; the
+    /// 3-D code's [`Self::sum_polytopes`] is the one for d ≤ 3).
+    ///
+    /// # Errors
+    /// A bad limit or entry, or more generators than the n-D code takes.
+    pub fn sum_polytopes_n(&self) -> Result<(Vec<ZonotopeN>, ZonotopeN), PolytopeError> {
+        let groups = self
+            .groups
+            .iter()
+            .map(|g| ZonotopeN::from_jacobian(&g.jacobian, &g.limits))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut mixed = ZonotopeN::new(self.dim(), &vec![0.0; self.dim()], &[])?;
+        for z in &groups {
+            mixed = mixed.minkowski_sum(z)?;
+        }
+        Ok((groups, mixed))
+    }
+
     /// All indices for the chosen polytope.
     pub fn indices(&self, kind: PolytopeKind) -> Result<Indices, PolytopeError> {
+        if self.dim() > 3 {
+            let (groups, mixed) = self.sum_polytopes_n()?;
+            let summary = match kind {
+                PolytopeKind::Sum => mixed.summary()?,
+                PolytopeKind::Consistent => self.consistent_polytope()?.summary()?,
+            };
+            let group_volumes = self
+                .groups
+                .iter()
+                .zip(&groups)
+                .map(|(g, z)| {
+                    Ok(GroupVolume {
+                        name: g.name.clone(),
+                        kind: g.kind,
+                        volume: z.volume()?,
+                    })
+                })
+                .collect::<Result<Vec<_>, PolytopeError>>()?;
+            let (yoshikawa, inv_condition) = self.conventional();
+            return Ok(Indices {
+                polytope: kind,
+                yoshikawa,
+                inv_condition,
+                summary,
+                group_volumes,
+            });
+        }
         let p = self.sum_polytopes()?;
         let summary = match kind {
             PolytopeKind::Sum => p.mixed.summary(),
@@ -404,6 +450,18 @@ pub(crate) fn forward3(a: &Matrix3<f64>) -> Result<Matrix3<f64>, f64> {
         return Err(det);
     }
     a.try_inverse().ok_or(det)
+}
+
+/// [`forward3`] for a square group of any size n (a task of n ≠ 3
+/// coordinates): `Err(det)` when `|det A| ≤ 1e-9 ∏ |a_r|`.
+pub(crate) fn forward_n(a: &DMatrix<f64>) -> Result<DMatrix<f64>, f64> {
+    let n = a.nrows();
+    let det = a.determinant();
+    let scale: f64 = (0..n).map(|r| a.row(r).norm()).product();
+    if det.is_nan() || det.abs() <= 1e-9 * scale {
+        return Err(det);
+    }
+    a.clone().try_inverse().ok_or(det)
 }
 
 #[cfg(test)]

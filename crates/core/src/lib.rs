@@ -29,11 +29,11 @@
 //! // Manipulability m and dexterity ζ at one pose (eq. 3.4–3.5), in a
 //! // workspace that many poses may share ...
 //! let mut data = Data::new();
-//! let at = robot.summary(&mut data, [0.0, 0.0, 0.5], &m)?;
+//! let at = robot.summary(&mut data, &[0.0, 0.0, 0.5], &m)?;
 //! assert!(at.volume > 0.0 && (0.0..=1.0).contains(&at.dexterity));
 //!
 //! // ... and their mean over the paper's workspace (eq. 4.6).
-//! let g = gmi(&robot, &m, robot.workspace(), [11, 11, 11], &|_, _| {})?;
+//! let g = gmi(&robot, &m, robot.workspace(), &[11, 11, 11], &|_, _| {})?;
 //! assert_eq!(g.samples + g.excluded + g.singular + g.excluded_interference, 1331);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -52,6 +52,7 @@ pub mod numfmt;
 pub mod parallel;
 pub mod planning;
 pub mod polytope;
+pub mod pose;
 pub mod registry;
 pub mod robots;
 #[cfg(not(target_arch = "wasm32"))]
@@ -62,4 +63,5 @@ pub mod worker;
 pub use error::InputError;
 pub use indices::{ActuatorGroup, ActuatorKind, Indices, PolytopeKind, TaskRow, VelocityModel};
 pub use limits::Limit;
+pub use pose::Pose;
 pub use robots::KinematicsError;

@@ -52,7 +52,7 @@ fn table3(z: f64) -> manipulab_core::Indices {
     let m = Rpc3Mechanism::new(Default::default(), Actuation::Prismatic).unwrap();
     let limits = table3_limits();
     let measure = Measure::new(&m, &limits, PolytopeKind::Sum, None).unwrap();
-    m.indices([0.0, 0.0, z], &measure).unwrap()
+    m.indices(&[0.0, 0.0, z], &measure).unwrap()
 }
 
 #[test]
@@ -177,7 +177,7 @@ fn table2_prismatic_gmi_by_an_independent_computation() {
     let alpha = [0.0, 2.0 * PI / 3.0, 4.0 * PI / 3.0];
     let g = gmi_with(
         WORKSPACE,
-        [15, 15, 15],
+        &[15, 15, 15],
         |p| {
             let rows: Vec<[f64; 3]> = alpha
                 .iter()
@@ -219,9 +219,11 @@ fn table2_mixed_value_is_bounded_below_by_brunn_minkowski() {
     let lim = a.default_limits();
     let bound = gmi_with(
         WORKSPACE,
-        [11, 11, 11],
+        &[11, 11, 11],
         |p| {
-            let i = r.velocity_model(p, a, &lim)?.indices(PolytopeKind::Sum)?;
+            let i = r
+                .velocity_model(manipulab_core::pose::three(p), a, &lim)?
+                .indices(PolytopeKind::Sum)?;
             let (x, y) = (i.group_volumes[0].volume, i.group_volumes[1].volume);
             assert!(i.summary.volume >= (x.cbrt() + y.cbrt()).powi(3) * (1.0 - 1e-12));
             Ok((x.cbrt() + y.cbrt()).powi(3))

@@ -544,7 +544,7 @@ fn the_planner_avoids_a_node_made_interfering_on_purpose() {
     use manipulab_core::interference::BodySizes;
     use manipulab_core::mechanism::{Mechanism, check_scene};
     let pu3rpr_scene =
-        |m: &dyn Mechanism, x: [f64; 3], b: &BodySizes| m.bodies(x, &b.resolve(m.body_sizes()));
+        |m: &dyn Mechanism, x: [f64; 3], b: &BodySizes| m.bodies(&x, &b.resolve(m.body_sizes()));
     let check_pu3rpr = |m: &dyn Mechanism, x: [f64; 3], b: &BodySizes| {
         check_scene(&pu3rpr_scene(m, x, b), b.margin())
     };

@@ -707,7 +707,7 @@ impl Settings {
     fn builtin_pose(&self, b: &Builtin) -> P3 {
         self.builtin_state(b)
             .pose
-            .unwrap_or_else(|| (b.default)().home())
+            .unwrap_or_else(|| (b.default)().home().p3())
     }
 
     /// What the user set that equals a default, dropped: a limit at its
@@ -727,7 +727,7 @@ impl Settings {
                         .find(|a| a.name == *n)
                         .is_none_or(|a| a.limit != *l)
                 });
-                if st.pose == Some(m.home()) {
+                if st.pose == Some(m.home().p3()) {
                     st.pose = None;
                 }
             }
@@ -1130,7 +1130,7 @@ impl Settings {
     fn model(&self) -> Result<VelocityModel, String> {
         self.mechanism()
             .map_err(|e| format!("geometry: {e}"))?
-            .velocity_model(self.pose(), &self.limits())
+            .velocity_model(&self.pose(), &self.limits())
             .map_err(|e| e.to_string())
     }
 
@@ -1188,7 +1188,7 @@ impl Settings {
         if p.iter().any(|v| !v.is_finite()) || self.checked_bodies(&*m).is_none() {
             return None;
         }
-        Some(m.bodies(p, &self.bodies.resolve(m.body_sizes())))
+        Some(m.bodies(&p, &self.bodies.resolve(m.body_sizes())))
     }
 
     /// The smallest clearance at the pose.
@@ -1242,7 +1242,7 @@ impl Settings {
         let bodies = self.checked_bodies(&*m);
         let measure =
             crate::mechanism::Measure::new(&*m, &limits, PolytopeKind::Sum, bodies).ok()?;
-        m.report(self.pose(), &measure).ok()
+        m.report(&self.pose(), &measure).ok()
     }
 
     fn evaluate_inner(&self, model: &VelocityModel) -> Result<(Readout, Velocity), String> {
@@ -1342,10 +1342,14 @@ impl Settings {
 
     /// Pose sliders: (label, unit, range) for the current robot.
     pub fn pose_ranges(&self) -> [(Name, Name, (f64, f64)); 3] {
-        self.kind()
-            .task()
-            .each_ref()
-            .map(|t| (t.name.clone(), t.unit.clone(), t.range))
+        let kind = self.kind();
+        let task = kind.task();
+        std::array::from_fn(|k| {
+            task.get(k)
+                .map_or((Name::default(), Name::default(), (0.0, 0.0)), |t| {
+                    (t.name.clone(), t.unit.clone(), t.range)
+                })
+        })
     }
 
     /// The current pose.
@@ -1371,7 +1375,7 @@ impl Settings {
             unreachable!("the registry has a first built-in (asserted above)")
         };
         let st = self.builtin_mut(b.id);
-        st.pose.get_or_insert_with(|| (b.default)().home())
+        st.pose.get_or_insert_with(|| (b.default)().home().p3())
     }
 }
 
@@ -1422,9 +1426,11 @@ impl Sampler {
             rows: m.measured_part().map(|p| &p.rows[..]),
             bodies: self.bodies,
         };
-        match m.evaluate(&mut self.data, pose, &measure, Want::Indices) {
+        match m.evaluate(&mut self.data, &pose, &measure, Want::Indices) {
             Ok(Evaluated::Indices(i)) => Ok(*i),
-            Ok(_) => m.indices(pose, &measure).map_err(|_| Excluded::Unreachable),
+            Ok(_) => m
+                .indices(&pose, &measure)
+                .map_err(|_| Excluded::Unreachable),
             Err(KinematicsError::Interference { .. }) => Err(Excluded::Interference),
             Err(_) => Err(Excluded::Unreachable),
         }

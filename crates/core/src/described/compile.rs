@@ -25,9 +25,9 @@ pub enum Val {
     V([u32; 3]),
 }
 
-/// The first input slot of the body sizes (after the three pose
-/// coordinates).
-pub const SIZE_INPUT: u8 = 3;
+/// The first input of the body sizes (after the pose's coordinates, at
+/// most [`crate::pose::MAX_TASK`] of them).
+pub const SIZE_INPUT: u8 = crate::pose::MAX_TASK as u8;
 
 /// Where an expression is: what it belongs to and its place in the file.
 #[derive(Clone, Debug)]
@@ -95,7 +95,7 @@ impl<'f> Compiler<'f> {
     pub fn new(
         text: &'f str,
         file_name: &'f str,
-        pose: &[String; 3],
+        pose: &[String],
         params: &[(String, f64)],
         quantities: &std::collections::BTreeMap<String, Ex>,
     ) -> Result<Self, FileError> {
@@ -164,7 +164,9 @@ impl<'f> Compiler<'f> {
             let p = c.parse(ex, &format!("quantity '{}'", clip(name)))?;
             c.quantities.insert(name.clone(), p);
         }
-        for k in 0..3u8 {
+        // The pose's coordinates are the tape's first slots, in order.
+        for k in 0..pose.len() {
+            let k = u8::try_from(k).map_err(|_| c.too_big())?;
             c.tape.push(Op::Input(k), 0).map_err(|_| c.too_big())?;
         }
         Ok(c)

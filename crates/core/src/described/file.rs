@@ -36,7 +36,7 @@ pub struct File {
     pub source: String,
     /// A sentence on what it is.
     pub description: String,
-    /// Exactly three task coordinates.
+    /// 1 to 6 task coordinates.
     pub task: Vec<TaskSpec>,
     /// The default workspace box (default: the task coordinates' ranges).
     pub workspace: Option<WorkspaceSpec>,
@@ -97,10 +97,10 @@ pub struct TaskSpec {
 /// A workspace box.
 #[derive(Clone, Debug)]
 pub struct WorkspaceSpec {
-    /// Lower corner.
-    pub min: [f64; 3],
+    /// Lower corner (one value per task coordinate).
+    pub min: Vec<f64>,
     /// Upper corner.
-    pub max: [f64; 3],
+    pub max: Vec<f64>,
 }
 
 /// One geometry parameter.
@@ -435,6 +435,24 @@ impl Reader<'_> {
         Ok(out)
     }
 
+    /// 1 to [`crate::pose::MAX_TASK`] numbers (one per task coordinate).
+    fn req_list(&self, t: &Table<'_, '_>, key: &str) -> Result<Vec<f64>, FileError> {
+        let node = t.get(key).ok_or_else(|| self.missing(t, key))?;
+        let what = format!("`{key}` in {}", t.what);
+        let a = self.array(node, &what)?;
+        if a.is_empty() || a.len() > crate::pose::MAX_TASK {
+            return Err(self.at(
+                &node.span(),
+                format!(
+                    "{what} must have 1 to {} numbers (one per task coordinate), not {}",
+                    crate::pose::MAX_TASK,
+                    a.len()
+                ),
+            ));
+        }
+        a.iter().map(|v| self.number(v, &what)).collect()
+    }
+
     fn req_numbers<const N: usize>(
         &self,
         t: &Table<'_, '_>,
@@ -568,8 +586,8 @@ impl Reader<'_> {
             Some(node) => {
                 let w = self.table(node, "[workspace]", &["min", "max"])?;
                 Some(WorkspaceSpec {
-                    min: self.req_numbers(&w, "min")?,
-                    max: self.req_numbers(&w, "max")?,
+                    min: self.req_list(&w, "min")?,
+                    max: self.req_list(&w, "max")?,
                 })
             }
         };

@@ -43,7 +43,9 @@ use crate::mechanism::{
     Role, Stroke, TaskCoord, Workspace, check_scene,
 };
 use crate::name::{Name, Shared};
+use crate::polytope::nd::ZonotopeN;
 use crate::polytope::{P3, Zonotope};
+use crate::pose::MAX_TASK;
 use smallvec::SmallVec;
 
 /// The name of a described mechanism's [`Design`]: `{"file": {"text":
@@ -259,7 +261,7 @@ struct Compiled {
     meta: Meta,
     /// Its task coordinates, with their ranges (owned: a range typed in
     /// the editor is not kept past the mechanism).
-    task: [TaskCoord; 3],
+    task: Vec<TaskCoord>,
     text: Arc<str>,
     file_name: Arc<str>,
     speed_params: Vec<Option<Range<usize>>>,
@@ -493,7 +495,10 @@ impl Described {
 
     /// The loop-closure residuals at `pose` (the file's `closure`
     /// expressions), `None` where one has no finite value.
-    pub fn closure_residuals(&self, pose: P3) -> Option<Vec<f64>> {
+    pub fn closure_residuals(&self, pose: &[f64]) -> Option<Vec<f64>> {
+        if pose.len() != self.compiled.task.len() {
+            return None;
+        }
         let mut slots = self.slots(pose);
         self.compiled
             .tape
@@ -512,15 +517,23 @@ impl Described {
     ///
     /// # Errors
     /// As [`Kinematics::solve`], or a derivative without a finite value.
-    pub fn inverse_jacobian(&self, pose: P3) -> Result<Vec<[f64; 3]>, KinematicsError> {
+    pub fn inverse_jacobian(&self, pose: &[f64]) -> Result<Vec<Vec<f64>>, KinematicsError> {
         let mut b = Buffers::default();
         self.solve(&mut b, pose)?;
-        Ok(self.rows(&mut b.dual, &b.slots)?.to_vec())
+        let n = pose.len();
+        Ok(self
+            .rows(&mut b.dual, &b.slots)?
+            .iter()
+            .map(|r| r[..n].to_vec())
+            .collect())
     }
 
     /// The actuator coordinates at `pose` (solved or not), `None` where
     /// one has no finite value.
-    pub fn coordinates(&self, pose: P3) -> Option<Vec<f64>> {
+    pub fn coordinates(&self, pose: &[f64]) -> Option<Vec<f64>> {
+        if pose.len() != self.compiled.task.len() {
+            return None;
+        }
         let mut slots = self.slots(pose);
         self.compiled
             .tape
@@ -534,9 +547,9 @@ impl Described {
             })
     }
 
-    fn slots(&self, pose: P3) -> Vec<f64> {
+    fn slots(&self, pose: &[f64]) -> Vec<f64> {
         let mut slots = (*self.template).clone();
-        slots[..3].copy_from_slice(&pose);
+        slots[..pose.len()].copy_from_slice(pose);
         slots
     }
 
@@ -554,23 +567,30 @@ impl Described {
         }
     }
 
-    /// The rows `∂q_i/∂x` of every actuator, from a dual pass.
+    /// The rows `∂q_i/∂x` of every actuator, from dual passes of three
+    /// coordinates each (one for a task of up to 3, two above: the values
+    /// are the same in both).
     fn rows(&self, d: &mut Vec<D3>, slots: &[f64]) -> Result<Rows, KinematicsError> {
-        {
-            if d.len() < slots.len() {
-                d.resize(slots.len(), D3::from_re(0.0));
-            }
+        let n = self.compiled.task.len();
+        if d.len() < slots.len() {
+            d.resize(slots.len(), D3::from_re(0.0));
+        }
+        let mut rows: Rows = smallvec::smallvec![[0.0; MAX_TASK]; self.compiled.actuators.len()];
+        for first in (0..n).step_by(3) {
             for &k in &self.compiled.kin_dual.leaves {
                 d[k as usize] = D3::from_re(slots[k as usize]);
             }
-            for (k, v) in d.iter_mut().take(3).enumerate() {
-                *v = D3::from_re(slots[k]).derivative(k);
+            for (k, v) in d.iter_mut().take(n).enumerate() {
+                *v = if (first..first + 3).contains(&k) {
+                    D3::from_re(slots[k]).derivative(k - first)
+                } else {
+                    D3::from_re(slots[k])
+                };
             }
             self.compiled
                 .tape
                 .eval_dual_program(&self.compiled.kin_dual, d);
-            let mut rows = Rows::new();
-            for a in &self.compiled.actuators {
+            for (a, row) in self.compiled.actuators.iter().zip(rows.iter_mut()) {
                 let g = tape::gradient(&d[a.coord as usize]);
                 if !d[a.coord as usize].re.is_finite() {
                     // A coordinate without limits, not evaluated by the
@@ -587,31 +607,43 @@ impl Described {
                         line: o.line,
                     });
                 }
-                rows.push(g);
+                let m = (n - first).min(3);
+                row[first..first + m].copy_from_slice(&g[..m]);
             }
-            Ok(rows)
         }
+        Ok(rows)
     }
 
     /// Each group's forward Jacobian columns, from the rows `A`.
     fn forward_columns(
         &self,
-        rows: &[[f64; 3]],
+        rows: &[[f64; MAX_TASK]],
         limits: &[Limit],
     ) -> Result<Rows, KinematicsError> {
-        let mut cols: Rows = smallvec::smallvec![[0.0; 3]; rows.len()];
+        let n = self.compiled.task.len();
+        let mut cols: Rows = smallvec::smallvec![[0.0; MAX_TASK]; rows.len()];
         match self.compiled.forward {
             ForwardSpec::PerGroup => {
                 for (g, grp) in self.compiled.groups.iter().enumerate() {
                     let r = &rows[grp.members.clone()];
-                    let a = Matrix3::from_fn(|i, j| r[i][j]);
-                    let j =
-                        crate::indices::forward3(&a).map_err(|det| KinematicsError::Singular {
-                            group: self.compiled.meta.groups[g].clone(),
-                            det,
-                        })?;
-                    for (k, c) in grp.members.clone().enumerate() {
-                        cols[c] = [j[(0, k)], j[(1, k)], j[(2, k)]];
+                    let singular = |det| KinematicsError::Singular {
+                        group: self.compiled.meta.groups[g].clone(),
+                        det,
+                    };
+                    if n == 3 {
+                        let a = Matrix3::from_fn(|i, j| r[i][j]);
+                        let j = crate::indices::forward3(&a).map_err(singular)?;
+                        for (k, c) in grp.members.clone().enumerate() {
+                            cols[c][..3].copy_from_slice(&[j[(0, k)], j[(1, k)], j[(2, k)]]);
+                        }
+                    } else {
+                        let a = DMatrix::from_fn(n, n, |i, j| r[i][j]);
+                        let j = crate::indices::forward_n(&a).map_err(singular)?;
+                        for (k, c) in grp.members.clone().enumerate() {
+                            for i in 0..n {
+                                cols[c][i] = j[(i, k)];
+                            }
+                        }
                     }
                 }
             }
@@ -625,6 +657,23 @@ impl Described {
                 // change of one actuator's unit (q_i → c·q_i, its limit
                 // with it) leaves the polytope as it is.
                 let w = self.stacked_weights(limits);
+                let group = self
+                    .compiled
+                    .meta
+                    .groups
+                    .first()
+                    .cloned()
+                    .unwrap_or(Name::new("actuator"));
+                if n != 3 {
+                    let inv = stacked_inverse(rows, &w, n)
+                        .map_err(|det| KinematicsError::Singular { group, det })?;
+                    for (c, (r, w)) in rows.iter().zip(&w).enumerate() {
+                        for i in 0..n {
+                            cols[c][i] = (0..n).map(|j| inv[(i, j)] * (w * r[j])).sum();
+                        }
+                    }
+                    return Ok(cols);
+                }
                 let mut ata = Matrix3::<f64>::zeros();
                 for (r, w) in rows.iter().zip(&w) {
                     for i in 0..3 {
@@ -635,13 +684,6 @@ impl Described {
                 }
                 let det = ata.determinant();
                 let scale: f64 = (0..3).map(|c| ata[(c, c)]).product();
-                let group = self
-                    .compiled
-                    .meta
-                    .groups
-                    .first()
-                    .cloned()
-                    .unwrap_or(Name::new("actuator"));
                 let inv = if det.is_finite() && scale.is_normal() && (det == 0.0 || det.is_normal())
                 {
                     if det.abs() <= 1e-12 * scale {
@@ -671,7 +713,7 @@ impl Described {
                 };
                 for (c, (r, w)) in rows.iter().zip(&w).enumerate() {
                     let v = inv * (*w * nalgebra::Vector3::new(r[0], r[1], r[2]));
-                    cols[c] = [v.x, v.y, v.z];
+                    cols[c][..3].copy_from_slice(&[v.x, v.y, v.z]);
                 }
             }
         }
@@ -710,10 +752,15 @@ impl Described {
     /// are valid): beyond it the polytope's squares and volumes would
     /// overflow or underflow (rows of 1e-300 beside rows of 1e300 printed
     /// m 0 and μmax inf).
-    fn check_span(&self, cols: &[[f64; 3]], limits: &[Limit]) -> Result<(), KinematicsError> {
+    fn check_span(
+        &self,
+        cols: &[[f64; MAX_TASK]],
+        limits: &[Limit],
+    ) -> Result<(), KinematicsError> {
         let (lo, hi) = crate::mechanism::TASK_SPEED_RANGE;
+        let n = self.compiled.task.len();
         for (g, grp) in self.compiled.groups.iter().enumerate() {
-            let mut reach = [0.0_f64; 3];
+            let mut reach = [0.0_f64; MAX_TASK];
             for k in grp.members.clone() {
                 let l = limits[k];
                 let v = l.min.abs().max(l.max.abs());
@@ -721,7 +768,7 @@ impl Described {
                     *r += c.abs() * v;
                 }
             }
-            if let Some(&speed) = reach
+            if let Some(&speed) = reach[..n]
                 .iter()
                 .find(|&&r| r.is_nan() || r > hi || (r > 0.0 && r < lo))
             {
@@ -732,6 +779,26 @@ impl Described {
             }
         }
         Ok(())
+    }
+
+    /// The forward Jacobian's columns at the solved pose (one per
+    /// actuator), checked: limits, finite entries, a span within range.
+    fn columns(&self, data: &mut Buffers, limits: &[Limit]) -> Result<Rows, KinematicsError> {
+        self.check_limits(limits)?;
+        let rows = self.rows(&mut data.dual, &data.slots)?;
+        for l in limits {
+            l.validate().map_err(crate::polytope::PolytopeError::from)?;
+        }
+        let cols = self.forward_columns(&rows, limits)?;
+        self.check_span(&cols, limits)?;
+        if let Some(&v) = cols.iter().flatten().find(|v| !v.is_finite()) {
+            return Err(crate::polytope::PolytopeError::from(InputError::NonFinite {
+                what: "Jacobian entry",
+                value: v,
+            })
+            .into());
+        }
+        Ok(cols)
     }
 
     fn check_limits(&self, limits: &[Limit]) -> Result<(), KinematicsError> {
@@ -751,7 +818,7 @@ impl Described {
     fn body_values(
         &self,
         data: &mut Buffers,
-        pose: P3,
+        pose: &[f64],
         sizes: &Sizes,
     ) -> Result<(), KinematicsError> {
         let Buffers {
@@ -772,22 +839,22 @@ impl Described {
 
     /// The tape's inputs: the pose, then every size of [`SIZES`] (the
     /// file's own at their values, the others at their defaults).
-    fn size_inputs(&self, pose: P3, sizes: &Sizes) -> [f64; 3 + SIZES.len()] {
-        let mut v = [0.0; 3 + SIZES.len()];
-        v[..3].copy_from_slice(&pose);
-        for (x, s) in v[3..].iter_mut().zip(&SIZES) {
+    fn size_inputs(&self, pose: &[f64], sizes: &Sizes) -> [f64; MAX_TASK + SIZES.len()] {
+        let mut v = [0.0; MAX_TASK + SIZES.len()];
+        v[..pose.len()].copy_from_slice(pose);
+        for (x, s) in v[MAX_TASK..].iter_mut().zip(&SIZES) {
             *x = s.default;
         }
         for (i, &k) in self.compiled.meta.size_slots.iter().enumerate() {
-            v[3 + usize::from(k)] = sizes[i];
+            v[MAX_TASK + usize::from(k)] = sizes[i];
         }
         v
     }
 
     /// The body and drawing slots at `pose` with `sizes`, or `None` where
     /// one has no finite value.
-    fn body_slots(&self, pose: P3, sizes: &Sizes) -> Option<Vec<f64>> {
-        if !pose.iter().all(|v| v.is_finite()) {
+    fn body_slots(&self, pose: &[f64], sizes: &Sizes) -> Option<Vec<f64>> {
+        if pose.len() != self.compiled.task.len() || !pose.iter().all(|v| v.is_finite()) {
             return None;
         }
         let mut slots = self.slots(pose);
@@ -926,8 +993,36 @@ impl Described {
     }
 }
 
-/// One row (or column) per actuator, on the stack for up to eight.
-type Rows = SmallVec<[[f64; 3]; 8]>;
+/// `(AᵀWA)⁻¹` of a stacked map of `n` task coordinates (the 3-D code's
+/// test on the matrix scaled to a unit diagonal, `B = D·AᵀWA·D` with
+/// `D = diag(1/√(AᵀWA)_ii)`: singular when `|det B| ≤ 1e-12`, which is
+/// `|det| ≤ 1e-12 ∏ (AᵀWA)_ii` without its overflow); `Err(det B)` when
+/// singular.
+fn stacked_inverse(rows: &[[f64; MAX_TASK]], w: &[f64], n: usize) -> Result<DMatrix<f64>, f64> {
+    let mut ata = DMatrix::<f64>::zeros(n, n);
+    for (r, w) in rows.iter().zip(w) {
+        for i in 0..n {
+            for j in 0..n {
+                ata[(i, j)] += w * r[i] * r[j];
+            }
+        }
+    }
+    let d: Vec<f64> = (0..n).map(|i| 1.0 / ata[(i, i)].sqrt()).collect();
+    if !d.iter().all(|v| v.is_finite() && *v > 0.0) {
+        return Err(0.0);
+    }
+    let b = DMatrix::from_fn(n, n, |i, j| d[i] * ata[(i, j)] * d[j]);
+    let det_b = b.determinant();
+    if det_b.is_nan() || det_b.abs() <= 1e-12 {
+        return Err(det_b);
+    }
+    let bi = b.try_inverse().ok_or(det_b)?;
+    Ok(DMatrix::from_fn(n, n, |i, j| d[i] * bi[(i, j)] * d[j]))
+}
+
+/// One row (or column) per actuator, on the stack for up to eight: its
+/// first n values (n the task's coordinates), zero past them.
+type Rows = SmallVec<[[f64; MAX_TASK]; 8]>;
 
 /// A described mechanism's workspace ([`crate::mechanism::Data`]): its
 /// tape's slots at the pose being evaluated, which keep its design's
@@ -954,7 +1049,8 @@ fn unit_of(kind: CoordKind) -> &'static str {
     }
 }
 
-fn volume_unit(task: &[TaskCoord; 3]) -> String {
+fn volume_unit(task: &[TaskCoord]) -> String {
+    let d = task.len();
     let mut units: Vec<(&str, usize)> = Vec::new();
     for t in task {
         match units.iter_mut().find(|(u, _)| *u == t.unit) {
@@ -963,7 +1059,11 @@ fn volume_unit(task: &[TaskCoord; 3]) -> String {
         }
     }
     if units.len() == 1 {
-        return format!("({}/s)^3", units[0].0);
+        return if d == 1 {
+            format!("{}/s", units[0].0)
+        } else {
+            format!("({}/s)^{d}", units[0].0)
+        };
     }
     let parts: Vec<String> = units
         .iter()
@@ -975,7 +1075,7 @@ fn volume_unit(task: &[TaskCoord; 3]) -> String {
             }
         })
         .collect();
-    format!("{}/s^3", parts.join("·"))
+    format!("{}/s^{d}", parts.join("·"))
 }
 
 #[allow(clippy::too_many_lines)]
@@ -1016,23 +1116,18 @@ fn build(
             "say where the mechanism comes from (a reference)".into(),
         ));
     }
-    if file.task.len() != 3 {
+    let n = file.task.len();
+    if !(1..=MAX_TASK).contains(&n) {
         return Err(field(
             "task",
             format!(
-                "a mechanism has 3 task coordinates, the file gives {}",
-                file.task.len()
+                "a mechanism has 1 to {MAX_TASK} task coordinates ([[task]] tables), the file gives {n}"
             ),
         ));
     }
-    let mut task: [TaskCoord; 3] = std::array::from_fn(|_| TaskCoord {
-        name: Name::default(),
-        unit: Name::default(),
-        kind: CoordKind::Axial,
-        range: (0.0, 0.0),
-    });
-    let mut pose_names: [String; 3] = Default::default();
-    for (k, t) in file.task.iter().enumerate() {
+    let mut task: Vec<TaskCoord> = Vec::with_capacity(n);
+    let mut pose_names: Vec<String> = Vec::with_capacity(n);
+    for t in &file.task {
         let [lo, hi] = t.range;
         if !(lo.is_finite()
             && hi.is_finite()
@@ -1059,19 +1154,29 @@ fn build(
                 ),
             ));
         }
-        task[k] = TaskCoord {
+        task.push(TaskCoord {
             name: Name::from(t.symbol.as_deref().unwrap_or(&t.name)),
             unit: Name::new(unit_of(t.kind)),
             kind: t.kind,
             range: (lo, hi),
-        };
-        pose_names[k].clone_from(&t.name);
+        });
+        pose_names.push(t.name.clone());
     }
     let workspace = match &file.workspace {
-        Some(w) => Workspace::new(w.min, w.max).map_err(|e| field("workspace", e.to_string()))?,
+        Some(w) if w.min.len() != n || w.max.len() != n => {
+            return Err(field(
+                "workspace",
+                format!(
+                    "min and max need {n} values each, one per task coordinate, not {} and {}",
+                    w.min.len(),
+                    w.max.len()
+                ),
+            ));
+        }
+        Some(w) => Workspace::new(&w.min, &w.max).map_err(|e| field("workspace", e.to_string()))?,
         None => Workspace {
-            min: std::array::from_fn(|k| task[k].range.0),
-            max: std::array::from_fn(|k| task[k].range.1),
+            min: crate::pose::Pose::from_fn(n, |k| task[k].range.0),
+            max: crate::pose::Pose::from_fn(n, |k| task[k].range.1),
         },
     };
     // Parameters: defaults, then the values given, each in its bounds.
@@ -1196,17 +1301,17 @@ fn build(
     }
     let forward = match file.forward {
         Some(f) => f,
-        None if groups.iter().all(|g| g.members.len() == 3) => ForwardSpec::PerGroup,
+        None if groups.iter().all(|g| g.members.len() == n) => ForwardSpec::PerGroup,
         None => ForwardSpec::Stacked,
     };
     match forward {
         ForwardSpec::PerGroup => {
             for (g, grp) in groups.iter().enumerate() {
-                if grp.members.len() != 3 {
+                if grp.members.len() != n {
                     return Err(field(
                         &format!("group '{}'", clip(&group_names[g])),
                         format!(
-                            "has {} actuators: with forward = \"per-group\" each group needs 3, one per task coordinate (or forward = \"stacked\")",
+                            "has {} actuators: with forward = \"per-group\" each group needs {n}, one per task coordinate (or forward = \"stacked\")",
                             grp.members.len()
                         ),
                     ));
@@ -1214,11 +1319,11 @@ fn build(
             }
         }
         ForwardSpec::Stacked => {
-            if actuators.len() < 3 {
+            if actuators.len() < n {
                 return Err(field(
                     "group",
                     format!(
-                        "{} actuators cannot drive 3 task coordinates",
+                        "{} actuators cannot drive {n} task coordinates",
                         actuators.len()
                     ),
                 ));
@@ -1928,8 +2033,8 @@ impl BodyC {
 impl Kinematics for Described {
     type Solved = ();
     type Data = Buffers;
-    fn solve(&self, data: &mut Buffers, pose: P3) -> Result<(), KinematicsError> {
-        crate::error::check_pose(pose)?;
+    fn solve(&self, data: &mut Buffers, pose: &[f64]) -> Result<(), KinematicsError> {
+        crate::error::check_pose(pose, self.compiled.task.len())?;
         // In the caller's workspace, which keeps this design's constants
         // from one pose to the next.
         if !data
@@ -1942,7 +2047,7 @@ impl Kinematics for Described {
             data.template = Some(Arc::clone(&self.template));
         }
         let slots = &mut data.slots;
-        slots[..3].copy_from_slice(&pose);
+        slots[..pose.len()].copy_from_slice(pose);
         if !self.compiled.tape.eval(&self.compiled.kin, slots) {
             return Err(self.undefined(&self.compiled.kin, slots));
         }
@@ -1952,7 +2057,7 @@ impl Kinematics for Described {
         &self,
         data: &mut Buffers,
         solved: &(),
-        pose: P3,
+        pose: &[f64],
         sizes: &Sizes,
     ) -> Result<(), KinematicsError> {
         if self.compiled.bodies.is_empty() || self.compiled.meta.pairs.is_empty() {
@@ -1983,7 +2088,7 @@ impl Kinematics for Described {
         &self,
         data: &mut Buffers,
         _: &(),
-        pose: P3,
+        pose: &[f64],
         sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
         self.body_values(data, pose, sizes)?;
@@ -1993,46 +2098,54 @@ impl Kinematics for Described {
         &self,
         data: &mut Buffers,
         _: &(),
-        _: P3,
+        _: &[f64],
         limits: &[Limit],
     ) -> Result<Zonotope, KinematicsError> {
         use crate::polytope::{add, scale};
-        self.check_limits(limits)?;
-        let rows = self.rows(&mut data.dual, &data.slots)?;
-        for l in limits {
-            l.validate().map_err(crate::polytope::PolytopeError::from)?;
-        }
-        let cols = self.forward_columns(&rows, limits)?;
-        self.check_span(&cols, limits)?;
+        let n = self.compiled.task.len();
+        let cols = self.columns(data, limits)?;
         let mut center = [0.0; 3];
         let mut generators = crate::polytope::Generators::with_capacity(cols.len());
         for grp in &self.compiled.groups {
             let mut c = [0.0; 3];
             for k in grp.members.clone() {
                 let l = limits[k];
-                l.validate().map_err(crate::polytope::PolytopeError::from)?;
-                let col = cols[k];
-                if let Some(&v) = col.iter().find(|v| !v.is_finite()) {
-                    return Err(crate::polytope::PolytopeError::from(InputError::NonFinite {
-                        what: "Jacobian entry",
-                        value: v,
-                    })
-                    .into());
-                }
+                let col = [cols[k][0], cols[k][1], cols[k][2]];
                 c = add(c, scale(col, l.mid()));
                 generators.push(scale(col, l.half_width()));
             }
             center = add(center, c);
         }
-        Ok(Zonotope::new(3, center, generators)?)
+        Ok(Zonotope::new(n, center, generators)?)
+    }
+    fn mixed_high(
+        &self,
+        data: &mut Buffers,
+        _: &(),
+        _: &[f64],
+        limits: &[Limit],
+    ) -> Result<ZonotopeN, KinematicsError> {
+        let n = self.compiled.task.len();
+        let cols = self.columns(data, limits)?;
+        let mut center = [0.0; MAX_TASK];
+        let mut generators = Vec::with_capacity(cols.len());
+        for (col, l) in cols.iter().zip(limits) {
+            let (mid, half) = (l.mid(), l.half_width());
+            for (c, v) in center.iter_mut().zip(col) {
+                *c += v * mid;
+            }
+            generators.push(col.map(|v| v * half));
+        }
+        Ok(ZonotopeN::from_points(n, center, generators)?)
     }
     fn model(
         &self,
         data: &mut Buffers,
         _: &(),
-        _: P3,
+        _: &[f64],
         limits: &[Limit],
     ) -> Result<VelocityModel, KinematicsError> {
+        let n = self.compiled.task.len();
         self.check_limits(limits)?;
         let rows = self.rows(&mut data.dual, &data.slots)?;
         for l in limits {
@@ -2050,8 +2163,8 @@ impl Kinematics for Described {
                 ActuatorGroup {
                     name: self.compiled.meta.groups[g].to_string(),
                     kind: grp.kind,
-                    jacobian: DMatrix::from_fn(3, m.len(), |r, c| cols[m.start + c][r]),
-                    inverse: Some(DMatrix::from_fn(m.len(), 3, |r, c| rows[m.start + r][c])),
+                    jacobian: DMatrix::from_fn(n, m.len(), |r, c| cols[m.start + c][r]),
+                    inverse: Some(DMatrix::from_fn(m.len(), n, |r, c| rows[m.start + r][c])),
                     limits: limits[m.clone()].to_vec(),
                 }
             })
@@ -2073,7 +2186,7 @@ impl Mechanism for Described {
     fn title(&self) -> &str {
         &self.compiled.meta.title
     }
-    fn task(&self) -> &[TaskCoord; 3] {
+    fn task(&self) -> &[TaskCoord] {
         &self.compiled.task
     }
     fn volume_unit(&self) -> &str {
@@ -2176,15 +2289,19 @@ impl Mechanism for Described {
     fn body_sizes(&self) -> &[BodySize] {
         &self.compiled.meta.sizes
     }
-    fn joints(&self, pose: P3) -> Vec<f64> {
+    fn joints(&self, pose: &[f64]) -> Vec<f64> {
         self.coordinates(pose).unwrap_or_default()
     }
-    fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+    fn velocity_model(
+        &self,
+        pose: &[f64],
+        limits: &[Limit],
+    ) -> Result<VelocityModel, KinematicsError> {
         let mut b = Buffers::default();
         self.solve(&mut b, pose)?;
         self.model(&mut b, &(), pose, limits)
     }
-    fn bodies(&self, pose: P3, sizes: &Sizes) -> BodyScene {
+    fn bodies(&self, pose: &[f64], sizes: &Sizes) -> BodyScene {
         match self
             .body_slots(pose, sizes)
             .filter(|s| self.check_shapes(s).is_ok())
@@ -2200,7 +2317,7 @@ impl Mechanism for Described {
     fn declares_bodies(&self) -> bool {
         !self.compiled.bodies.is_empty()
     }
-    fn drawing(&self, pose: P3, sizes: &Sizes) -> Drawing {
+    fn drawing(&self, pose: &[f64], sizes: &Sizes) -> Drawing {
         let mut d = Drawing::default();
         let Some(slots) = self.body_slots(pose, sizes) else {
             return d;
@@ -2271,7 +2388,7 @@ impl Mechanism for Described {
     fn evaluate(
         &self,
         data: &mut crate::mechanism::Data,
-        pose: P3,
+        pose: &[f64],
         m: &Measure<'_>,
         want: crate::mechanism::Want,
     ) -> Result<crate::mechanism::Evaluated, KinematicsError> {

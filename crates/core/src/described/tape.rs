@@ -519,8 +519,8 @@ impl Tape {
     }
 
     /// Run a [`DualProgram`]; the slots of its leaves and of the inputs
-    /// must hold their values (inputs 0–2 seeded with the unit
-    /// derivatives).
+    /// must hold their values (the pose's inputs seeded with the unit
+    /// derivatives, at most three at a pass).
     #[inline]
     pub fn eval_dual_program(&self, program: &DualProgram, slots: &mut [D3]) {
         for &(k, op) in &program.steps {
@@ -541,8 +541,8 @@ impl Tape {
     }
 
     /// Run `program` in dual numbers; the slots of constants and inputs
-    /// must hold their values (inputs 0–2 seeded with the unit
-    /// derivatives).
+    /// must hold their values (the pose's inputs seeded with the unit
+    /// derivatives, at most three at a pass).
     #[inline]
     pub fn eval_dual(&self, program: &[u32], slots: &mut [D3]) {
         for &k in program {

@@ -7,7 +7,7 @@ use crate::robots::pu3rpr::Pu3rprMechanism;
 use crate::robots::rpc3::Rpc3Mechanism;
 
 /// Every file of assets/mechanisms/, by name.
-pub(crate) const ASSETS: [(&str, &str); 5] = [
+pub(crate) const ASSETS: [(&str, &str); 6] = [
     (
         "rpc3.toml",
         include_str!("../../../../assets/mechanisms/rpc3.toml"),
@@ -28,6 +28,10 @@ pub(crate) const ASSETS: [(&str, &str); 5] = [
         "3prs.toml",
         include_str!("../../../../assets/mechanisms/3prs.toml"),
     ),
+    (
+        "fivebar-pr.toml",
+        include_str!("../../../../assets/mechanisms/fivebar-pr.toml"),
+    ),
 ];
 
 fn asset(name: &str) -> Described {
@@ -45,8 +49,8 @@ impl Rng {
         let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
         (v >> 11) as f64 / (1u64 << 53) as f64
     }
-    fn pose(&mut self, w: Workspace) -> P3 {
-        std::array::from_fn(|k| w.min[k] + (w.max[k] - w.min[k]) * self.unit())
+    fn pose(&mut self, w: Workspace) -> crate::pose::Pose {
+        crate::pose::Pose::from_fn(w.dim(), |k| w.min[k] + (w.max[k] - w.min[k]) * self.unit())
     }
 }
 
@@ -65,8 +69,8 @@ fn same_indices(file: &dyn Mechanism, builtin: &dyn Mechanism, poses: usize, see
         assert!(tries < 100 * poses, "too few reachable poses");
         let p = rng.pose(builtin.workspace());
         let (a, b) = (
-            file.velocity_model(p, &limits),
-            builtin.velocity_model(p, &limits),
+            file.velocity_model(&p, &limits),
+            builtin.velocity_model(&p, &limits),
         );
         let (a, b) = match (a, b) {
             (Ok(a), Ok(b)) => (a, b),
@@ -125,12 +129,12 @@ fn the_files_gmi_equal_the_built_ins() {
         let limits = builtin.default_limits();
         let ma = Measure::new(&file, &limits, PolytopeKind::Sum, Some(&sizes)).unwrap();
         let mb = Measure::new(builtin.as_ref(), &limits, PolytopeKind::Sum, Some(&sizes)).unwrap();
-        let a = gmi(&file, &ma, builtin.workspace(), [21; 3], &|_, _| {}).unwrap();
+        let a = gmi(&file, &ma, builtin.workspace(), &[21; 3], &|_, _| {}).unwrap();
         let b = gmi(
             builtin.as_ref(),
             &mb,
             builtin.workspace(),
-            [21; 3],
+            &[21; 3],
             &|_, _| {},
         )
         .unwrap();
@@ -161,16 +165,16 @@ fn derivatives_agree_with_central_differences() {
         let mut checked = 0;
         for _ in 0..2000 {
             let p = rng.pose(m.workspace());
-            let Ok(rows) = m.inverse_jacobian(p) else {
+            let Ok(rows) = m.inverse_jacobian(&p) else {
                 continue;
             };
             let h = 1e-6;
-            for k in 0..3 {
+            for k in 0..p.len() {
                 let mut hi = p;
                 let mut lo = p;
                 hi[k] += h;
                 lo[k] -= h;
-                let (Some(a), Some(b)) = (m.coordinates(hi), m.coordinates(lo)) else {
+                let (Some(a), Some(b)) = (m.coordinates(&hi), m.coordinates(&lo)) else {
                     continue;
                 };
                 for (i, row) in rows.iter().enumerate() {
@@ -206,10 +210,10 @@ fn closure_residuals_vanish() {
         let mut checked = 0;
         for _ in 0..5000 {
             let p = rng.pose(m.workspace());
-            if m.solve(&mut Buffers::default(), p).is_err() {
+            if m.solve(&mut Buffers::default(), &p).is_err() {
                 continue;
             }
-            for (k, r) in m.closure_residuals(p).unwrap().iter().enumerate() {
+            for (k, r) in m.closure_residuals(&p).unwrap().iter().enumerate() {
                 assert!(r.abs() <= 1e-12, "{name} {p:?} residual {}: {r}", k + 1);
             }
             checked += 1;
@@ -227,15 +231,18 @@ fn every_asset_has_a_workspace_it_reaches() {
         let m = asset(name);
         let limits = m.default_limits();
         let measure = Measure::new(&m, &limits, PolytopeKind::Sum, Some(&sizes)).unwrap();
-        let g = gmi(&m, &measure, m.workspace(), [11; 3], &|_, _| {}).unwrap();
+        let n = m.task().len();
+        let grid = vec![if n > 3 { 4 } else { 11 }; n];
+        let total: usize = grid.iter().product();
+        let g = gmi(&m, &measure, m.workspace(), &grid, &|_, _| {}).unwrap();
         eprintln!(
             "{name}: gmi {} over {} samples ({} out, {} singular, {} interfering)",
             g.gmi, g.samples, g.excluded, g.singular, g.excluded_interference
         );
         assert!(g.gmi.is_finite() && g.gmi > 0.0, "{name}");
         assert!(
-            g.samples * 2 > 1331,
-            "{name}: {} of 1331 reached",
+            g.samples * 2 > total,
+            "{name}: {} of {total} reached",
             g.samples
         );
     }
@@ -303,7 +310,7 @@ fn a_file_that_draws_nothing_is_drawn_by_its_points() {
     use crate::mechanism::Stroke;
     let m = Described::from_text(SMALL, "m.toml").unwrap();
     let d = m.drawing(
-        [0.2, 0.3, 0.4],
+        &[0.2, 0.3, 0.4],
         &crate::interference::BodySizes::default().resolve(m.body_sizes()),
     );
     assert_eq!(d.strokes.len(), 1, "{:?}", d.strokes);
@@ -321,7 +328,7 @@ fn a_file_that_draws_nothing_is_drawn_by_its_points() {
     assert!((radius - 0.02).abs() < 1e-6, "{radius}");
     let m2 = m.with_params(&[("k", 2.0)]).unwrap();
     let d2 = m2.drawing(
-        [0.2, 0.3, 0.4],
+        &[0.2, 0.3, 0.4],
         &crate::interference::BodySizes::default().resolve(m2.body_sizes()),
     );
     assert!(
@@ -331,7 +338,7 @@ fn a_file_that_draws_nothing_is_drawn_by_its_points() {
     let own = format!("{SMALL}\n[[draw]]\nsphere = \"[0, 0, 0]\"\nsize = 0.05\n");
     let m3 = Described::from_text(&own, "m.toml").unwrap();
     let d3 = m3.drawing(
-        [0.2, 0.3, 0.4],
+        &[0.2, 0.3, 0.4],
         &crate::interference::BodySizes::default().resolve(m3.body_sizes()),
     );
     assert_eq!(d3.strokes.len(), 1);
@@ -347,7 +354,7 @@ fn a_small_file_has_its_closed_form() {
     assert!(close(
         m.volume(
             &mut crate::mechanism::Data::new(),
-            [0.2, 0.3, 0.4],
+            &[0.2, 0.3, 0.4],
             &measure
         )
         .unwrap(),
@@ -358,7 +365,7 @@ fn a_small_file_has_its_closed_form() {
     assert!(close(
         m2.volume(
             &mut crate::mechanism::Data::new(),
-            [0.2, 0.3, 0.4],
+            &[0.2, 0.3, 0.4],
             &measure
         )
         .unwrap(),
@@ -369,7 +376,7 @@ fn a_small_file_has_its_closed_form() {
     let e = m
         .volume(
             &mut crate::mechanism::Data::new(),
-            [0.2, 0.3, 1.5],
+            &[0.2, 0.3, 1.5],
             &measure,
         )
         .unwrap_err()
@@ -517,13 +524,44 @@ fn bad_files_are_one_named_line() {
             "function's name",
         ),
         (SMALL.replace("name = \"k\"", "name = \"pi\""), "constant"),
-        // Three task coordinates, in their units.
+        // 1 to 6 task coordinates, in their units; a pose of two
+        // coordinates does not know z.
         (
             SMALL.replace(
                 "[[task]]\nname = \"z\"\nunit = \"m\"\nkind = \"axial\"\nrange = [0, 1]\n",
                 "",
             ),
-            "3 task coordinates",
+            "unknown name 'z'",
+        ),
+        (
+            SMALL.replace(
+                "[[task]]\nname = \"z\"",
+                &format!(
+                    "{}[[task]]\nname = \"z\"",
+                    (1..=4)
+                        .map(|k| format!("[[task]]\nname = \"w{k}\"\nunit = \"m\"\nkind = \"axial\"\nrange = [0, 1]\n\n"))
+                        .collect::<String>()
+                ),
+            ),
+            "1 to 6 task coordinates ([[task]] tables), the file gives 7",
+        ),
+        (
+            SMALL.replace("range = [0, 1]\n\n[[parameter]]", "range = [0, 1]\n\n[workspace]\nmin = [0, 0]\nmax = [1, 1]\n\n[[parameter]]"),
+            "min and max need 3 values each, one per task coordinate, not 2 and 2",
+        ),
+        (
+            SMALL.replace("range = [0, 1]\n\n[[parameter]]", "range = [0, 1]\n\n[workspace]\nmin = [0, 0, 0, 0, 0, 0, 0]\nmax = [1, 1]\n\n[[parameter]]"),
+            "must have 1 to 6 numbers (one per task coordinate), not 7",
+        ),
+        (
+            SMALL
+                .replace(
+                    "[[task]]\nname = \"z\"\nunit = \"m\"\nkind = \"axial\"\nrange = [0, 1]\n",
+                    "",
+                )
+                .replace("k * [x, y, z]", "k * [x, y, x + y]")
+                .replace("name = \"Cartesian\"", "forward = \"per-group\"\nname = \"Cartesian\""),
+            "each group needs 2, one per task coordinate",
         ),
         (
             SMALL.replace(
@@ -568,7 +606,7 @@ fn undefined_poses_are_out_of_reach_with_their_reason() {
         let measure = Measure::new(&m, &limits, PolytopeKind::Sum, None).unwrap();
         let at = [x, 0.5, 0.5];
         let e = m
-            .volume(&mut crate::mechanism::Data::new(), at, &measure)
+            .volume(&mut crate::mechanism::Data::new(), &at, &measure)
             .unwrap_err();
         let s = e.to_string();
         assert!(
@@ -579,10 +617,10 @@ fn undefined_poses_are_out_of_reach_with_their_reason() {
             s.contains(reason) && s.contains("actuator 'a'") && s.contains("line"),
             "{expr}: {s}"
         );
-        let g = gmi(&m, &measure, m.workspace(), [5, 5, 5], &|_, _| {}).unwrap();
+        let g = gmi(&m, &measure, m.workspace(), &[5, 5, 5], &|_, _| {}).unwrap();
         assert!(g.gmi.is_finite() && g.excluded > 0, "{expr}: {g:?}");
         // The readouts of such a pose: no NaN.
-        assert!(m.joints(at).iter().all(|v| v.is_finite()));
+        assert!(m.joints(&at).iter().all(|v| v.is_finite()));
     }
 }
 
@@ -684,7 +722,7 @@ fn the_files_agree_with_the_built_ins_within_their_conditioning() {
                     })
                     .collect();
                 let p = rng.pose(b.workspace());
-                let (Ok(x), Ok(y)) = (f.velocity_model(p, &limits), b.velocity_model(p, &limits))
+                let (Ok(x), Ok(y)) = (f.velocity_model(&p, &limits), b.velocity_model(&p, &limits))
                 else {
                     continue;
                 };
@@ -832,12 +870,12 @@ fn a_design_is_a_compile_at_its_values_without_the_compile() {
             let m = Measure::new(&fresh, &limits, PolytopeKind::Sum, None).unwrap();
             for _ in 0..20 {
                 let p = rng.pose(fresh.workspace());
-                let a = format!("{:?}", fresh.indices(p, &m));
-                let b = format!("{:?}", fast.indices(p, &m));
+                let a = format!("{:?}", fresh.indices(&p, &m));
+                let b = format!("{:?}", fast.indices(&p, &m));
                 assert_eq!(a, b, "{name} {values:?} at {p:?}");
                 assert_eq!(
-                    format!("{:?}", fresh.joints(p)),
-                    format!("{:?}", fast.joints(p))
+                    format!("{:?}", fresh.joints(&p)),
+                    format!("{:?}", fast.joints(&p))
                 );
                 compared += 1;
             }
@@ -938,8 +976,8 @@ fn a_workspace_reused_across_designs_and_mechanisms_is_a_fresh_one() {
         for m in mechanisms {
             let limits = m.default_limits();
             let measure = Measure::new(m, &limits, PolytopeKind::Sum, Some(&bodies)).unwrap();
-            let reused = m.summary(&mut shared, pose, &measure);
-            let fresh = m.summary(&mut Data::new(), pose, &measure);
+            let reused = m.summary(&mut shared, &pose, &measure);
+            let fresh = m.summary(&mut Data::new(), &pose, &measure);
             assert_eq!(
                 format!("{reused:?}"),
                 format!("{fresh:?}"),
@@ -970,7 +1008,7 @@ fn a_files_names_go_with_its_last_copy() {
         v.extend(m.parts().iter().map(|p| p.name.clone()));
         v.extend(
             m.bodies(
-                m.home(),
+                &m.home(),
                 &crate::interference::BodySizes::default().resolve(m.body_sizes()),
             )
             .bodies
@@ -1028,8 +1066,8 @@ fn a_files_unnamed_check_is_its_scenes() {
         let mut data = Data::new();
         for _ in 0..150 {
             let p = rng.pose(m.workspace());
-            let scene = check_scene(&m.bodies(p, &sizes), sizes.margin);
-            match m.volume(&mut data, p, &measure) {
+            let scene = check_scene(&m.bodies(&p, &sizes), sizes.margin);
+            match m.volume(&mut data, &p, &measure) {
                 Err(e @ KinematicsError::Interference { .. }) => {
                     assert_eq!(Err(e), scene, "{name} at {p:?}");
                     hits += 1;
@@ -1043,4 +1081,95 @@ fn a_files_unnamed_check_is_its_scenes() {
         }
     }
     assert!(hits > 30 && free > 30, "{hits} interfering, {free} free");
+}
+
+/// The P-R five-bar (`fivebar-pr.toml`, 2 task coordinates) against its
+/// closed form, computed here without the tape: the crank's inverse
+/// Jacobian row from its distal link's constraint, `θ̇ = u·ṗ / (l1 u·e⊥)`
+/// (`u = p − c1`, `e⊥` the crank's normal), the slider's from its link's,
+/// `ṡ = v·ṗ / v_x` (`v = p − slider`); then the parallelogram `J = A⁻¹`
+/// times the box: area `4 h_θ h_s / |det A|`, μmax its longest half
+/// diagonal, μmin its smallest half height `|g1 × g2| / max |g_k|`.
+#[test]
+fn the_pr_five_bar_is_its_closed_form_parallelogram() {
+    let m = asset("fivebar-pr.toml");
+    assert_eq!(m.task().len(), 2);
+    let (a, l1, l2, l3) = (0.15, 0.25, 0.3, 0.3);
+    let limits = m.default_limits();
+    let (ht, hs) = (limits[0].half_width(), limits[1].half_width());
+    let measure = Measure::new(&m, &limits, PolytopeKind::Sum, None).unwrap();
+    let mut checked = 0;
+    for i in 0..=20 {
+        for j in 0..=20 {
+            let x = -0.2 + 0.5 * f64::from(i) / 20.0;
+            let y = 0.05 + 0.23 * f64::from(j) / 20.0;
+            let (dx, dy) = (x + a, y);
+            let r = dx.hypot(dy);
+            let c = (l1 * l1 + r * r - l2 * l2) / (2.0 * l1 * r);
+            if c.abs() >= 1.0 || y.abs() >= l3 {
+                continue;
+            }
+            let th = dy.atan2(dx) + c.acos();
+            let (cx, cy) = (-a + l1 * th.cos(), l1 * th.sin());
+            let u = [x - cx, y - cy];
+            let e = [-th.sin(), th.cos()];
+            let k1 = l1 * (u[0] * e[0] + u[1] * e[1]);
+            // Near the crank's singularity (distal link along the crank)
+            // both sides lose digits in step with the conditioning.
+            if k1.abs() < 1e-2 * l1 * u[0].hypot(u[1]) {
+                continue;
+            }
+            let row1 = [u[0] / k1, u[1] / k1];
+            let s = x + (l3 * l3 - y * y).sqrt();
+            let v = [x - s, y];
+            let row2 = [v[0] / v[0], v[1] / v[0]];
+            let Ok(rows) = m.inverse_jacobian(&[x, y]) else {
+                continue;
+            };
+            for (got, want) in rows.iter().zip([row1, row2]) {
+                for k in 0..2 {
+                    assert!(
+                        close(got[k], want[k], 1e-10),
+                        "({x}, {y}): {got:?} vs {want:?}"
+                    );
+                }
+            }
+            let det = row1[0] * row2[1] - row1[1] * row2[0];
+            // J = A⁻¹, its columns times the half-widths.
+            let g1 = [row2[1] / det * ht, -row2[0] / det * ht];
+            let g2 = [-row1[1] / det * hs, row1[0] / det * hs];
+            let cross = (g1[0] * g2[1] - g1[1] * g2[0]).abs();
+            let n1 = g1[0].hypot(g1[1]);
+            let n2 = g2[0].hypot(g2[1]);
+            let area = 4.0 * ht * hs / det.abs();
+            // Both sides lose digits with A's conditioning (Hadamard's
+            // ratio |a1||a2|/|det A| ≥ 1).
+            let kappa = row1[0].hypot(row1[1]) * row2[0].hypot(row2[1]) / det.abs();
+            let tol = 1e-12 * kappa.max(1.0);
+            let mu_max = (g1[0] + g2[0])
+                .hypot(g1[1] + g2[1])
+                .max((g1[0] - g2[0]).hypot(g1[1] - g2[1]));
+            let mu_min = cross / n1.max(n2);
+            let sum = m
+                .summary(&mut crate::mechanism::Data::new(), &[x, y], &measure)
+                .unwrap();
+            assert!(
+                close(sum.volume, area, tol),
+                "({x}, {y}): m {} vs {area}",
+                sum.volume
+            );
+            assert!(
+                close(sum.mu_max, mu_max, tol),
+                "({x}, {y}): μmax {} vs {mu_max}",
+                sum.mu_max
+            );
+            assert!(
+                close(sum.mu_min, mu_min, tol),
+                "({x}, {y}): μmin {} vs {mu_min}",
+                sum.mu_min
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 250, "{checked} poses");
 }

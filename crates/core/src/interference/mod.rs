@@ -709,7 +709,7 @@ mod tests {
 
     /// A mechanism's bodies at a pose (drawn as they stand).
     fn rpc3_scene(m: &dyn Mechanism, pose: P3, sizes: &BodySizes) -> BodyScene {
-        m.bodies(pose, &sizes.resolve(m.body_sizes()))
+        m.bodies(&pose, &sizes.resolve(m.body_sizes()))
     }
     use rpc3_scene as pu3rpr_scene;
 
@@ -1225,7 +1225,7 @@ mod tests {
             let limits = m.default_limits();
             let measure = Measure::new(m, &limits, crate::PolytopeKind::Sum, Some(&fat)).unwrap();
             let scene = check_scene(&rpc3_scene(m, p, &fat), fat.margin());
-            match m.volume(&mut Data::new(), p, &measure) {
+            match m.volume(&mut Data::new(), &p, &measure) {
                 Err(e @ KinematicsError::Interference { .. }) => {
                     assert_eq!(Err(e), scene, "{} at {p:?}", m.id());
                     hits += 1;

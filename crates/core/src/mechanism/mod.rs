@@ -28,7 +28,9 @@ use crate::indices::{ActuatorKind, Indices, PolytopeKind, VelocityModel};
 use crate::interference::{BodyScene, BodySize, BodySizes, Sizes};
 use crate::limits::Limit;
 use crate::name::{Name, Shared};
+use crate::polytope::nd::ZonotopeN;
 use crate::polytope::{P3, PolytopeIndices, SlabPolytope, Zonotope};
+use crate::pose::Pose;
 
 /// Whether a task coordinate is a position or an angle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -169,23 +171,33 @@ pub struct Variant {
     pub values: &'static [&'static str],
 }
 
-/// A workspace box over a mechanism's three task coordinates.
+/// A workspace box over a mechanism's task coordinates (one range per
+/// coordinate).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Workspace {
     /// Lower corner (m or rad per coordinate).
-    pub min: P3,
+    pub min: Pose,
     /// Upper corner.
-    pub max: P3,
+    pub max: Pose,
 }
 
 impl Workspace {
-    /// A box, checked: finite, within ±1e3 and `min ≤ max` on every axis.
+    /// A box, checked: 1 to 6 coordinates, as many in `min` as in `max`,
+    /// finite, within ±1e3 and `min ≤ max` on every axis.
     ///
     /// # Errors
     /// The first bad bound, in words.
-    pub fn new(min: P3, max: P3) -> Result<Self, InputError> {
-        for (a, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
-            for v in [min[a], max[a]] {
+    pub fn new(min: &[f64], max: &[f64]) -> Result<Self, InputError> {
+        if max.len() != min.len() {
+            return Err(InputError::WrongLength {
+                what: "workspace maximum",
+                expected: min.len(),
+                got: max.len(),
+            });
+        }
+        let (lo, hi) = (Pose::new(min)?, Pose::new(max)?);
+        for (axis, (&a, &b)) in min.iter().zip(max).enumerate() {
+            for v in [a, b] {
                 if !v.is_finite() {
                     return Err(InputError::NonFinite {
                         what: "workspace bound",
@@ -200,15 +212,25 @@ impl Workspace {
                     });
                 }
             }
-            if min[a] > max[a] {
+            if a > b {
                 return Err(InputError::Workspace {
                     axis,
-                    min: min[a],
-                    max: max[a],
+                    min: a,
+                    max: b,
                 });
             }
         }
-        Ok(Self { min, max })
+        Ok(Self { min: lo, max: hi })
+    }
+
+    /// How many task coordinates it spans.
+    pub fn dim(&self) -> usize {
+        self.min.len()
+    }
+
+    /// Its middle.
+    pub fn middle(&self) -> Pose {
+        Pose::from_fn(self.dim(), |k| 0.5 * (self.min[k] + self.max[k]))
     }
 }
 
@@ -416,17 +438,17 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     fn id(&self) -> &str;
     /// Its name for people, e.g. `3-RPC`.
     fn title(&self) -> &str;
-    /// Its three task coordinates.
-    fn task(&self) -> &[TaskCoord; 3];
+    /// Its task coordinates, 1 to [`crate::pose::MAX_TASK`] of them: a
+    /// pose has one value per coordinate.
+    fn task(&self) -> &[TaskCoord];
     /// The unit of `m`, the whole task polytope's volume.
     fn volume_unit(&self) -> &str;
     /// The default workspace box of `gmi` and the atlas.
     fn workspace(&self) -> Workspace;
     /// The pose a view opens at: the middle of the workspace unless the
     /// mechanism names another.
-    fn home(&self) -> P3 {
-        let w = self.workspace();
-        std::array::from_fn(|k| 0.5 * (w.min[k] + w.max[k]))
+    fn home(&self) -> Pose {
+        self.workspace().middle()
     }
 
     /// The geometry parameters a design study may set by name.
@@ -502,14 +524,18 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
 
     /// The actuator coordinates at `pose`, whether or not within their
     /// limits (m or rad).
-    fn joints(&self, pose: P3) -> Vec<f64>;
+    fn joints(&self, pose: &[f64]) -> Vec<f64>;
     /// The velocity model at `pose` with `limits`.
     ///
     /// # Errors
     /// Out of reach, a wrong number of limits, or a singular group.
-    fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError>;
+    fn velocity_model(
+        &self,
+        pose: &[f64],
+        limits: &[Limit],
+    ) -> Result<VelocityModel, KinematicsError>;
     /// The bodies at `pose`, as they stand (also out of reach).
-    fn bodies(&self, pose: P3, sizes: &Sizes) -> BodyScene;
+    fn bodies(&self, pose: &[f64], sizes: &Sizes) -> BodyScene;
     /// Whether it has bodies at all (a file may declare none: then nothing
     /// is checked for interference, which is not an error of the pose).
     fn declares_bodies(&self) -> bool {
@@ -518,7 +544,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     /// What the 3D view draws at `pose` (as it stands, also out of
     /// reach: the joints beyond their limits are faults); nothing at a
     /// pose that is not finite.
-    fn drawing(&self, pose: P3, sizes: &Sizes) -> Drawing;
+    fn drawing(&self, pose: &[f64], sizes: &Sizes) -> Drawing;
     /// The one per-pose evaluation ([`evaluate`]): what `want` asks for at
     /// `pose`, with one order of exclusions — out of reach, then
     /// interference (where `m` has bodies), then a singular or unbounded
@@ -530,7 +556,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     fn evaluate(
         &self,
         data: &mut Data,
-        pose: P3,
+        pose: &[f64],
         m: &Measure<'_>,
         want: Want,
     ) -> Result<Evaluated, KinematicsError>;
@@ -538,7 +564,12 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     ///
     /// # Errors
     /// Why the pose has no `m`.
-    fn volume(&self, data: &mut Data, pose: P3, m: &Measure<'_>) -> Result<f64, KinematicsError> {
+    fn volume(
+        &self,
+        data: &mut Data,
+        pose: &[f64],
+        m: &Measure<'_>,
+    ) -> Result<f64, KinematicsError> {
         Ok(match self.evaluate(data, pose, m, Want::Volume)? {
             Evaluated::Volume(v) => v,
             Evaluated::Summary(s) => s.volume,
@@ -553,7 +584,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     fn summary(
         &self,
         data: &mut Data,
-        pose: P3,
+        pose: &[f64],
         m: &Measure<'_>,
     ) -> Result<PolytopeIndices, KinematicsError> {
         match self.evaluate(data, pose, m, Want::Summary)? {
@@ -569,7 +600,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     ///
     /// # Errors
     /// Why the pose has none.
-    fn indices(&self, pose: P3, m: &Measure<'_>) -> Result<Indices, KinematicsError> {
+    fn indices(&self, pose: &[f64], m: &Measure<'_>) -> Result<Indices, KinematicsError> {
         match self.evaluate(&mut Data::new(), pose, m, Want::Indices)? {
             Evaluated::Indices(i) => Ok(*i),
             _ => Ok(self.velocity_model(pose, m.limits)?.indices(m.polytope)?),
@@ -583,7 +614,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     ///
     /// # Errors
     /// Out of reach (or a body without a value at the pose).
-    fn report(&self, pose: P3, m: &Measure<'_>) -> Result<Report, KinematicsError> {
+    fn report(&self, pose: &[f64], m: &Measure<'_>) -> Result<Report, KinematicsError> {
         let mut data = Data::new();
         match self.evaluate(&mut data, pose, m, Want::Report)? {
             Evaluated::Report(r) => Ok(*r),
@@ -670,7 +701,7 @@ pub trait Kinematics {
     ///
     /// # Errors
     /// Out of reach, or a bad pose.
-    fn solve(&self, data: &mut Self::Data, pose: P3) -> Result<Self::Solved, KinematicsError>;
+    fn solve(&self, data: &mut Self::Data, pose: &[f64]) -> Result<Self::Solved, KinematicsError>;
     /// `Err(Interference)` when two bodies are closer than the margin.
     ///
     /// # Errors
@@ -679,7 +710,7 @@ pub trait Kinematics {
         &self,
         data: &mut Self::Data,
         solved: &Self::Solved,
-        pose: P3,
+        pose: &[f64],
         sizes: &Sizes,
     ) -> Result<(), KinematicsError> {
         check_scene(&self.scene(data, solved, pose, sizes)?, sizes.margin)
@@ -692,7 +723,7 @@ pub trait Kinematics {
         &self,
         data: &mut Self::Data,
         solved: &Self::Solved,
-        pose: P3,
+        pose: &[f64],
         sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError>;
     /// The mixed polytope (Minkowski sum of the groups' zonotopes, eq.
@@ -704,9 +735,29 @@ pub trait Kinematics {
         &self,
         data: &mut Self::Data,
         solved: &Self::Solved,
-        pose: P3,
+        pose: &[f64],
         limits: &[Limit],
     ) -> Result<Zonotope, KinematicsError>;
+    /// The mixed polytope of a pose of more than 3 task coordinates (the
+    /// n-D code); a mechanism of at most 3 never gets this call.
+    ///
+    /// # Errors
+    /// Wrong limits, or a singular group; by default, that the mechanism
+    /// has no such poses.
+    fn mixed_high(
+        &self,
+        _data: &mut Self::Data,
+        _solved: &Self::Solved,
+        pose: &[f64],
+        _limits: &[Limit],
+    ) -> Result<ZonotopeN, KinematicsError> {
+        Err(InputError::WrongLength {
+            what: "pose",
+            expected: 3,
+            got: pose.len(),
+        }
+        .into())
+    }
     /// The velocity model (for the consistent polytope).
     ///
     /// # Errors
@@ -715,7 +766,7 @@ pub trait Kinematics {
         &self,
         data: &mut Self::Data,
         solved: &Self::Solved,
-        pose: P3,
+        pose: &[f64],
         limits: &[Limit],
     ) -> Result<VelocityModel, KinematicsError>;
 }
@@ -806,6 +857,8 @@ impl<'a> Measure<'a> {
 #[allow(clippy::large_enum_variant)]
 enum Measured {
     Zonotope(Zonotope),
+    /// A zonotope of more than 3 dimensions (the n-D code).
+    High(ZonotopeN),
     Slabs(SlabPolytope),
     /// The consistent polytope's projection on a part, measured.
     Projected(PolytopeIndices),
@@ -825,7 +878,7 @@ enum Measured {
 fn polytope<K: Kinematics + ?Sized>(
     k: &K,
     data: &mut K::Data,
-    pose: P3,
+    pose: &[f64],
     m: &Measure<'_>,
 ) -> Result<Measured, KinematicsError> {
     let solved = k.solve(data, pose)?;
@@ -845,10 +898,23 @@ fn polytope_of<K: Kinematics + ?Sized>(
     k: &K,
     data: &mut K::Data,
     solved: &K::Solved,
-    pose: P3,
+    pose: &[f64],
     m: &Measure<'_>,
 ) -> Result<Measured, KinematicsError> {
     Ok(match m.polytope {
+        PolytopeKind::Sum if pose.len() > 3 => {
+            let z = k.mixed_high(data, solved, pose, m.limits)?;
+            match m.rows {
+                Some(rows) => {
+                    let p = z.project(rows)?;
+                    match p.to_zonotope() {
+                        Some(low) => Measured::Zonotope(low),
+                        None => Measured::High(p),
+                    }
+                }
+                None => Measured::High(z),
+            }
+        }
         PolytopeKind::Sum => {
             let z = k.mixed(data, solved, pose, m.limits)?;
             Measured::Zonotope(match m.rows {
@@ -921,7 +987,7 @@ pub enum Evaluated {
 pub fn evaluate<K: Kinematics + ?Sized>(
     k: &K,
     data: &mut K::Data,
-    pose: P3,
+    pose: &[f64],
     m: &Measure<'_>,
     want: Want,
 ) -> Result<Evaluated, KinematicsError> {
@@ -951,6 +1017,7 @@ pub fn evaluate<K: Kinematics + ?Sized>(
             let summary = polytope_of(k, data, &solved, pose, m).and_then(|p| {
                 Ok(match p {
                     Measured::Zonotope(z) => z.summary(),
+                    Measured::High(z) => z.summary()?,
                     Measured::Slabs(s) => s.summary()?,
                     Measured::Projected(p) => p,
                 })
@@ -969,7 +1036,7 @@ pub fn evaluate<K: Kinematics + ?Sized>(
 /// [`Mechanism::evaluate`] answered with something else.
 fn measure_summary_of_model<M: Mechanism + ?Sized>(
     mech: &M,
-    pose: P3,
+    pose: &[f64],
     m: &Measure<'_>,
 ) -> Result<PolytopeIndices, KinematicsError> {
     let model = mech.velocity_model(pose, m.limits)?;
@@ -991,11 +1058,12 @@ fn measure_summary_of_model<M: Mechanism + ?Sized>(
 pub fn measure<K: Kinematics + ?Sized>(
     k: &K,
     data: &mut K::Data,
-    pose: P3,
+    pose: &[f64],
     m: &Measure<'_>,
 ) -> Result<f64, KinematicsError> {
     Ok(match polytope(k, data, pose, m)? {
         Measured::Zonotope(z) => z.volume(),
+        Measured::High(z) => z.volume()?,
         Measured::Slabs(s) => s.volume()?,
         Measured::Projected(p) => p.volume,
     })
@@ -1008,11 +1076,12 @@ pub fn measure<K: Kinematics + ?Sized>(
 pub fn measure_summary<K: Kinematics + ?Sized>(
     k: &K,
     data: &mut K::Data,
-    pose: P3,
+    pose: &[f64],
     m: &Measure<'_>,
 ) -> Result<PolytopeIndices, KinematicsError> {
     Ok(match polytope(k, data, pose, m)? {
         Measured::Zonotope(z) => z.summary(),
+        Measured::High(z) => z.summary()?,
         Measured::Slabs(s) => s.summary()?,
         Measured::Projected(p) => p,
     })
@@ -1100,8 +1169,8 @@ mod tests {
         for sizes in [BodySizes::default(), wide] {
             let measure = Measure::new(&m, &limits, PolytopeKind::Sum, Some(&sizes)).unwrap();
             for pose in [[0.0, 0.0, 0.5], [0.05, -0.02, 0.45], [0.07, 0.07, 0.6]] {
-                let r = m.report(pose, &measure).unwrap();
-                match m.summary(&mut Data::new(), pose, &measure) {
+                let r = m.report(&pose, &measure).unwrap();
+                match m.summary(&mut Data::new(), &pose, &measure) {
                     Err(e @ KinematicsError::Interference { .. }) => {
                         assert_eq!(r.interference, Some(e));
                         interfering += 1;
@@ -1113,13 +1182,16 @@ mod tests {
                     }
                     Err(e) => panic!("{pose:?}: {e}"),
                 }
-                assert_eq!(r.model, m.velocity_model(pose, &limits));
+                assert_eq!(r.model, m.velocity_model(&pose, &limits));
                 assert_eq!(
                     r.scene,
-                    Some(m.bodies(pose, &sizes.resolve(m.body_sizes())))
+                    Some(m.bodies(&pose, &sizes.resolve(m.body_sizes())))
                 );
             }
-            assert!(m.report([0.0, 0.0, 0.9], &measure).is_err(), "out of reach");
+            assert!(
+                m.report(&[0.0, 0.0, 0.9], &measure).is_err(),
+                "out of reach"
+            );
         }
         assert!(
             interfering > 0 && clear > 0,

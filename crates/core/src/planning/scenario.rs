@@ -144,7 +144,7 @@ impl Scenario {
             bodies: Some(self.bodies.resolve(mechanism.body_sizes())),
         };
         // Its workspace is `()`: a closed form, nothing to keep.
-        mechanism.volume(&mut crate::mechanism::Data::new(), x, &measure)
+        mechanism.volume(&mut crate::mechanism::Data::new(), &x, &measure)
     }
 
     /// The stage cost of joint rate `l̇` at a pose with index `m`, or `None`

@@ -303,6 +303,45 @@ impl ZonotopeN {
         Self::new(dim, &center, &generators)
     }
 
+    /// A zonotope from its centre and generators as points (their first
+    /// `dim` values; the rest must be zero), checked as [`Self::new`]
+    /// checks: the per-pose form, which copies nothing.
+    ///
+    /// # Errors
+    /// A bad dimension, too many generators or a value that is not
+    /// finite.
+    pub fn from_points(dim: usize, center: PN, generators: Vec<PN>) -> Result<Self, PolytopeError> {
+        if !(1..=MAX_DIM).contains(&dim) {
+            return Err(InputError::Unsupported(
+                "a zonotope has 1 to 6 dimensions (task coordinates)",
+            )
+            .into());
+        }
+        if generators.len() > MAX_GENERATORS {
+            return Err(InputError::TooLarge {
+                what: "a zonotope",
+                size: generators.len() as f64,
+                unit: "generators",
+                limit: MAX_GENERATORS as f64,
+            }
+            .into());
+        }
+        for p in std::iter::once(&center).chain(&generators) {
+            if let Some(&v) = p.iter().find(|v| !v.is_finite()) {
+                return Err(InputError::NonFinite {
+                    what: "zonotope coordinate",
+                    value: v,
+                }
+                .into());
+            }
+        }
+        Ok(Self {
+            dim,
+            center,
+            generators,
+        })
+    }
+
     /// The 3-D code's zonotope in this form (the first `dim` coordinates).
     pub fn from_zonotope(z: &super::Zonotope) -> Self {
         let dim = z.dim();
@@ -316,6 +355,23 @@ impl ZonotopeN {
             center: lift(z.center()),
             generators: z.generators().iter().map(|&g| lift(g)).collect(),
         }
+    }
+
+    /// In the 3-D code's form, where it has at most 3 dimensions (the
+    /// same zonotope: its indices are that code's, to the bit).
+    pub fn to_zonotope(&self) -> Option<super::Zonotope> {
+        (self.dim <= 3).then(|| {
+            let low = |p: &PN| [p[0], p[1], p[2]];
+            super::Zonotope::new(
+                self.dim,
+                low(&self.center),
+                self.generators
+                    .iter()
+                    .map(low)
+                    .collect::<super::Generators>(),
+            )
+            .ok()
+        })?
     }
 
     /// Its dimension.
@@ -892,7 +948,7 @@ mod tests {
             for k in 0..27 {
                 let t = [k % 3, (k / 3) % 3, k / 9].map(|i| i as f64 / 2.0);
                 let pose: [f64; 3] = std::array::from_fn(|i| lo[i] + t[i] * (hi[i] - lo[i]));
-                let Ok(model) = m.velocity_model(pose, &limits) else {
+                let Ok(model) = m.velocity_model(&pose, &limits) else {
                     continue;
                 };
                 let mut sum = ZonotopeN::new(3, &[0.0; 3], &[]).unwrap();

@@ -15,7 +15,7 @@ use crate::mechanism::{
     Role, TaskCoord, Workspace, design_field,
 };
 use crate::name::Name;
-use crate::polytope::{P3, Zonotope};
+use crate::polytope::Zonotope;
 
 /// Its geometry: each axis travels over `[0, stroke]` m at up to `speed`
 /// m/s.
@@ -86,7 +86,9 @@ static TASK: [TaskCoord; 3] = [
 impl Kinematics for Cartesian {
     type Solved = ();
     type Data = ();
-    fn solve(&self, _: &mut (), pose: P3) -> Result<(), KinematicsError> {
+    fn solve(&self, _: &mut (), pose: &[f64]) -> Result<(), KinematicsError> {
+        crate::error::check_pose(pose, 3)?;
+        let pose = crate::pose::three(pose);
         let max = self.geometry.stroke;
         for (k, &q) in pose.iter().enumerate() {
             if !(0.0..=max).contains(&q) {
@@ -100,14 +102,20 @@ impl Kinematics for Cartesian {
         }
         Ok(())
     }
-    fn check_bodies(&self, _: &mut (), _: &(), _: P3, _: &Sizes) -> Result<(), KinematicsError> {
+    fn check_bodies(
+        &self,
+        _: &mut (),
+        _: &(),
+        _: &[f64],
+        _: &Sizes,
+    ) -> Result<(), KinematicsError> {
         Ok(())
     }
     fn scene(
         &self,
         _: &mut (),
         _: &(),
-        p: P3,
+        p: &[f64],
         sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
         Ok(self.bodies(p, sizes))
@@ -116,19 +124,21 @@ impl Kinematics for Cartesian {
         &self,
         _: &mut (),
         _: &(),
-        pose: P3,
+        pose: &[f64],
         limits: &[Limit],
     ) -> Result<Zonotope, KinematicsError> {
-        Ok(self.velocity_model(pose, limits)?.mixed_polytope()?)
+        let pose = crate::pose::three(pose);
+        Ok(self.velocity_model(&pose, limits)?.mixed_polytope()?)
     }
     fn model(
         &self,
         _: &mut (),
         _: &(),
-        pose: P3,
+        pose: &[f64],
         limits: &[Limit],
     ) -> Result<VelocityModel, KinematicsError> {
-        self.velocity_model(pose, limits)
+        let pose = crate::pose::three(pose);
+        self.velocity_model(&pose, limits)
     }
 }
 
@@ -139,7 +149,7 @@ impl Mechanism for Cartesian {
     fn title(&self) -> &str {
         "Cartesian 3-P"
     }
-    fn task(&self) -> &[TaskCoord; 3] {
+    fn task(&self) -> &[TaskCoord] {
         &TASK
     }
     fn volume_unit(&self) -> &str {
@@ -148,8 +158,8 @@ impl Mechanism for Cartesian {
     fn workspace(&self) -> Workspace {
         let s = self.geometry.stroke;
         Workspace {
-            min: [0.0; 3],
-            max: [s; 3],
+            min: crate::pose::Pose::of([0.0; 3]),
+            max: crate::pose::Pose::of([s; 3]),
         }
     }
     fn params(&self) -> &[Name] {
@@ -221,11 +231,17 @@ impl Mechanism for Cartesian {
         static SIZES: [BodySize; 1] = [MARGIN];
         &SIZES
     }
-    fn joints(&self, pose: P3) -> Vec<f64> {
+    fn joints(&self, pose: &[f64]) -> Vec<f64> {
+        let pose = crate::pose::three(pose);
         pose.to_vec()
     }
-    fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
-        self.solve(&mut (), pose)?;
+    fn velocity_model(
+        &self,
+        pose: &[f64],
+        limits: &[Limit],
+    ) -> Result<VelocityModel, KinematicsError> {
+        let pose = crate::pose::three(pose);
+        self.solve(&mut (), &pose)?;
         let i = nalgebra::DMatrix::identity(3, 3);
         let rows = ["ẋ", "ẏ", "ż"].map(|n| TaskRow::new(n, "m/s")).to_vec();
         let group = ActuatorGroup {
@@ -237,14 +253,15 @@ impl Mechanism for Cartesian {
         };
         Ok(VelocityModel::new(rows, vec![group])?)
     }
-    fn bodies(&self, _: P3, _: &Sizes) -> BodyScene {
+    fn bodies(&self, _: &[f64], _: &Sizes) -> BodyScene {
         BodyScene {
             bodies: Vec::new(),
             pairs: crate::name::Shared::new(&[]),
             drawn: 0,
         }
     }
-    fn drawing(&self, p: P3, _: &Sizes) -> Drawing {
+    fn drawing(&self, p: &[f64], _: &Sizes) -> Drawing {
+        let p = crate::pose::three(p);
         let mut d = Drawing::default();
         for k in 0..3 {
             let mut end = [0.0; 3];
@@ -257,7 +274,7 @@ impl Mechanism for Cartesian {
     fn evaluate(
         &self,
         _: &mut crate::mechanism::Data,
-        pose: P3,
+        pose: &[f64],
         m: &Measure<'_>,
         want: crate::mechanism::Want,
     ) -> Result<crate::mechanism::Evaluated, KinematicsError> {
@@ -286,14 +303,14 @@ mod tests {
         let s = robot
             .summary(
                 &mut crate::mechanism::Data::new(),
-                [0.5, 0.5, 0.5],
+                &[0.5, 0.5, 0.5],
                 &measure,
             )
             .unwrap();
         assert_relative_eq!(s.volume, 1.0, epsilon = 1e-12);
         assert_relative_eq!(s.mu_min, 0.5, epsilon = 1e-12);
-        let twice = Workspace::new([0.0; 3], [2.0; 3]).unwrap();
-        let g = crate::analysis::gmi(&*robot, &measure, twice, [10, 10, 10], &|_, _| {}).unwrap();
+        let twice = Workspace::new(&[0.0; 3], &[2.0; 3]).unwrap();
+        let g = crate::analysis::gmi(&*robot, &measure, twice, &[10, 10, 10], &|_, _| {}).unwrap();
         assert_relative_eq!(g.gmi, 1.0, epsilon = 1e-12);
         assert_eq!((g.samples, g.excluded), (125, 875));
         let job = AtlasJob {
@@ -305,7 +322,7 @@ mod tests {
             limits,
             polytope: PolytopeKind::Sum,
             workspace: twice,
-            grid: [10, 10, 10],
+            grid: vec![10, 10, 10],
             bodies: crate::interference::BodySizes::default(),
         };
         let atlas = job

@@ -305,7 +305,7 @@ impl Pu3rpr {
 
     /// The platform at `x` within the joint limits.
     fn solve(&self, x: P3) -> Result<Limbs, KinematicsError> {
-        crate::error::check_pose(x)?;
+        crate::error::check_pose(&x, 3)?;
         let limbs = self.limbs(x);
         self.check_joints(&self.joints_of(&limbs, x))?;
         Ok(limbs)
@@ -801,16 +801,19 @@ static PARAM_NAMES: [Name; 8] = crate::names!(Pu3rprGeometry::PARAMS; 0, 1, 2, 3
 impl Kinematics for Pu3rprMechanism {
     type Solved = Limbs;
     type Data = ();
-    fn solve(&self, _: &mut (), pose: P3) -> Result<Limbs, KinematicsError> {
+    fn solve(&self, _: &mut (), pose: &[f64]) -> Result<Limbs, KinematicsError> {
+        crate::error::check_pose(pose, 3)?;
+        let pose = crate::pose::three(pose);
         self.robot.solve(pose)
     }
     fn scene(
         &self,
         _: &mut (),
         limbs: &Limbs,
-        pose: P3,
+        pose: &[f64],
         sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
+        let pose = crate::pose::three(pose);
         Ok(body_scene(&self.robot, limbs, pose, sizes))
     }
     // The bodies on the stack: no allocation per pose (the GMI's check).
@@ -822,9 +825,10 @@ impl Kinematics for Pu3rprMechanism {
         &self,
         _: &mut (),
         limbs: &Limbs,
-        pose: P3,
+        pose: &[f64],
         sizes: &Sizes,
     ) -> Result<(), KinematicsError> {
+        let pose = crate::pose::three(pose);
         let bodies = bodies_of(&self.robot, limbs, pose, sizes);
         crate::mechanism::check_bodies_of(&bodies, &PAIRS, sizes.margin)
     }
@@ -832,9 +836,10 @@ impl Kinematics for Pu3rprMechanism {
         &self,
         _: &mut (),
         limbs: &Limbs,
-        pose: P3,
+        pose: &[f64],
         limits: &[Limit],
     ) -> Result<Zonotope, KinematicsError> {
+        let pose = crate::pose::three(pose);
         // The polytope of the solved platform, without the model's
         // matrices.
         self.robot.polytope_of(limbs, pose, limits)
@@ -843,9 +848,10 @@ impl Kinematics for Pu3rprMechanism {
         &self,
         _: &mut (),
         limbs: &Limbs,
-        pose: P3,
+        pose: &[f64],
         limits: &[Limit],
     ) -> Result<VelocityModel, KinematicsError> {
+        let pose = crate::pose::three(pose);
         self.robot.model_of(limbs, pose, limits)
     }
 }
@@ -857,7 +863,7 @@ impl Mechanism for Pu3rprMechanism {
     fn title(&self) -> &str {
         "PU-3RPR"
     }
-    fn task(&self) -> &[TaskCoord; 3] {
+    fn task(&self) -> &[TaskCoord] {
         &TASK
     }
     fn volume_unit(&self) -> &str {
@@ -866,13 +872,13 @@ impl Mechanism for Pu3rprMechanism {
     /// `z ∈ [0.45, 0.65]` m, α and β within ±0.35 rad (the ranges of sec.
     /// 8.3's planning meshgrid).
     /// The start of sec. 8.3's path: z = 0.5 m, α = β = 0.
-    fn home(&self) -> P3 {
-        [0.5, 0.0, 0.0]
+    fn home(&self) -> crate::pose::Pose {
+        crate::pose::Pose::of([0.5, 0.0, 0.0])
     }
     fn workspace(&self) -> Workspace {
         Workspace {
-            min: [0.45, -0.35, -0.35],
-            max: [0.65, 0.35, 0.35],
+            min: crate::pose::Pose::of([0.45, -0.35, -0.35]),
+            max: crate::pose::Pose::of([0.65, 0.35, 0.35]),
         }
     }
     fn params(&self) -> &[Name] {
@@ -949,16 +955,24 @@ impl Mechanism for Pu3rprMechanism {
     fn body_sizes(&self) -> &[BodySize] {
         &BODY_SIZES
     }
-    fn joints(&self, pose: P3) -> Vec<f64> {
+    fn joints(&self, pose: &[f64]) -> Vec<f64> {
+        let pose = crate::pose::three(pose);
         self.robot.joints(pose).to_vec()
     }
-    fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+    fn velocity_model(
+        &self,
+        pose: &[f64],
+        limits: &[Limit],
+    ) -> Result<VelocityModel, KinematicsError> {
+        let pose = crate::pose::three(pose);
         self.robot.velocity_model(pose, limits)
     }
-    fn bodies(&self, pose: P3, sizes: &Sizes) -> BodyScene {
+    fn bodies(&self, pose: &[f64], sizes: &Sizes) -> BodyScene {
+        let pose = crate::pose::three(pose);
         body_scene(&self.robot, &self.robot.limbs(pose), pose, sizes)
     }
-    fn drawing(&self, x: P3, bodies: &Sizes) -> Drawing {
+    fn drawing(&self, x: &[f64], bodies: &Sizes) -> Drawing {
+        let x = crate::pose::three(x);
         let mut d = Drawing::default();
         if x.iter().any(|v| !v.is_finite()) {
             return d;
@@ -1013,7 +1027,7 @@ impl Mechanism for Pu3rprMechanism {
     fn evaluate(
         &self,
         _: &mut crate::mechanism::Data,
-        pose: P3,
+        pose: &[f64],
         m: &Measure<'_>,
         want: crate::mechanism::Want,
     ) -> Result<crate::mechanism::Evaluated, KinematicsError> {
@@ -1104,7 +1118,7 @@ mod tests {
         let m = Pu3rprMechanism::new(Pu3rprGeometry::default(), TaskPart::Angular).unwrap();
         let measure = Measure::new(&m, &lim, PolytopeKind::Sum, None).unwrap();
         assert_relative_eq!(
-            m.volume(&mut crate::mechanism::Data::new(), x, &measure)
+            m.volume(&mut crate::mechanism::Data::new(), &x, &measure)
                 .unwrap(),
             angular.volume,
             max_relative = 1e-12

@@ -31,8 +31,8 @@ use crate::vec3::{cross, dot};
 /// The 3-RPC's workspace (docs/MODEL.md, *Mechanisms*: a 0.15 m square
 /// around the axis, z ∈ [0.4, 0.6] m), its GMI's and atlas's default.
 pub const WORKSPACE: Workspace = Workspace {
-    min: [-0.075, -0.075, 0.4],
-    max: [0.075, 0.075, 0.6],
+    min: crate::pose::Pose::of([-0.075, -0.075, 0.4]),
+    max: crate::pose::Pose::of([0.075, 0.075, 0.6]),
 };
 
 /// Geometry of the 3-RPC (defaults: paper sec. 4.1, docs/MODEL.md, *Mechanisms*).
@@ -332,7 +332,7 @@ impl Rpc3 {
     /// A non-finite coordinate, or [`KinematicsError::OutOfReach`] naming the
     /// first leg outside `[d_min, d_max]`.
     pub fn inverse_kinematics(&self, p: P3) -> Result<[Leg; 3], KinematicsError> {
-        crate::error::check_pose(p)?;
+        crate::error::check_pose(&p, 3)?;
         let legs = self.legs(p);
         let g = &self.geometry;
         for (i, l) in legs.iter().enumerate() {
@@ -702,16 +702,19 @@ static PARAM_NAMES: [Name; 4] = crate::names!(Rpc3Geometry::PARAMS; 0, 1, 2, 3);
 impl Kinematics for Rpc3Mechanism {
     type Solved = [Leg; 3];
     type Data = ();
-    fn solve(&self, _: &mut (), pose: P3) -> Result<[Leg; 3], KinematicsError> {
+    fn solve(&self, _: &mut (), pose: &[f64]) -> Result<[Leg; 3], KinematicsError> {
+        crate::error::check_pose(pose, 3)?;
+        let pose = crate::pose::three(pose);
         self.robot.inverse_kinematics(pose)
     }
     fn scene(
         &self,
         _: &mut (),
         legs: &[Leg; 3],
-        pose: P3,
+        pose: &[f64],
         sizes: &Sizes,
     ) -> Result<BodyScene, KinematicsError> {
+        let pose = crate::pose::three(pose);
         Ok(body_scene_of(&self.robot, legs, pose, sizes))
     }
     // The bodies on the stack: no allocation per pose (the GMI's check).
@@ -723,9 +726,10 @@ impl Kinematics for Rpc3Mechanism {
         &self,
         _: &mut (),
         legs: &[Leg; 3],
-        pose: P3,
+        pose: &[f64],
         sizes: &Sizes,
     ) -> Result<(), KinematicsError> {
+        let pose = crate::pose::three(pose);
         let bodies = bodies_of(&self.robot, legs, pose, sizes);
         crate::mechanism::check_bodies_of(&bodies, &PAIRS, sizes.margin)
     }
@@ -735,7 +739,7 @@ impl Kinematics for Rpc3Mechanism {
         &self,
         _: &mut (),
         legs: &[Leg; 3],
-        _: P3,
+        _: &[f64],
         limits: &[Limit],
     ) -> Result<Zonotope, KinematicsError> {
         Rpc3::mixed_zonotope_of(legs, self.actuation, limits)
@@ -744,7 +748,7 @@ impl Kinematics for Rpc3Mechanism {
         &self,
         _: &mut (),
         legs: &[Leg; 3],
-        _: P3,
+        _: &[f64],
         limits: &[Limit],
     ) -> Result<VelocityModel, KinematicsError> {
         Rpc3::velocity_model_of(legs, self.actuation, limits)
@@ -764,7 +768,7 @@ impl Mechanism for Rpc3Mechanism {
     fn title(&self) -> &str {
         "3-RPC"
     }
-    fn task(&self) -> &[TaskCoord; 3] {
+    fn task(&self) -> &[TaskCoord] {
         &TASK
     }
     fn volume_unit(&self) -> &str {
@@ -838,7 +842,8 @@ impl Mechanism for Rpc3Mechanism {
     fn body_sizes(&self) -> &[BodySize] {
         &BODY_SIZES
     }
-    fn joints(&self, pose: P3) -> Vec<f64> {
+    fn joints(&self, pose: &[f64]) -> Vec<f64> {
+        let pose = crate::pose::three(pose);
         let legs = self.robot.legs(pose);
         let (d, t) = (legs.map(|l| l.length), legs.map(|l| l.angle()));
         match self.actuation {
@@ -847,13 +852,20 @@ impl Mechanism for Rpc3Mechanism {
             Actuation::Mixed => d.into_iter().chain(t).collect(),
         }
     }
-    fn velocity_model(&self, pose: P3, limits: &[Limit]) -> Result<VelocityModel, KinematicsError> {
+    fn velocity_model(
+        &self,
+        pose: &[f64],
+        limits: &[Limit],
+    ) -> Result<VelocityModel, KinematicsError> {
+        let pose = crate::pose::three(pose);
         self.robot.velocity_model(pose, self.actuation, limits)
     }
-    fn bodies(&self, pose: P3, sizes: &Sizes) -> BodyScene {
+    fn bodies(&self, pose: &[f64], sizes: &Sizes) -> BodyScene {
+        let pose = crate::pose::three(pose);
         body_scene(&self.robot, pose, sizes)
     }
-    fn drawing(&self, p: P3, bodies: &Sizes) -> Drawing {
+    fn drawing(&self, p: &[f64], bodies: &Sizes) -> Drawing {
+        let p = crate::pose::three(p);
         let mut d = Drawing::default();
         if p.iter().any(|v| !v.is_finite()) {
             return d;
@@ -918,7 +930,7 @@ impl Mechanism for Rpc3Mechanism {
     fn evaluate(
         &self,
         _: &mut crate::mechanism::Data,
-        pose: P3,
+        pose: &[f64],
         m: &Measure<'_>,
         want: crate::mechanism::Want,
     ) -> Result<crate::mechanism::Evaluated, KinematicsError> {
@@ -955,7 +967,7 @@ pub fn gmi(
         actuation,
     };
     let measure = Measure::new(&m, limits, kind, None)?;
-    crate::analysis::gmi(&m, &measure, workspace, grid, progress)
+    crate::analysis::gmi(&m, &measure, workspace, &grid, progress)
 }
 
 #[cfg(test)]

@@ -362,7 +362,7 @@ fn atlas_task(id: u64, counts: [usize; 2], grid: [usize; 3]) -> Request {
             limits: Actuation::Mixed.default_limits(),
             polytope: crate::PolytopeKind::Sum,
             workspace: WORKSPACE,
-            grid,
+            grid: grid.to_vec(),
             bodies: Default::default(),
         },
     ))
