@@ -353,4 +353,19 @@ mod tests {
         assert_eq!(error_line("m.toml:12:3: unknown name", "m.toml"), Some(12));
         assert_eq!(error_line("m.toml: group: wrong", "m.toml"), None);
     }
+
+    /// A file of 2 (or 4, 6) task coordinates is refused by the app in
+    /// words, never drawn with a wrong pose (its three sliders would index
+    /// past its pose); the command line takes it.
+    #[test]
+    fn a_file_of_other_than_three_coordinates_is_refused_in_words() {
+        let mut s = crate::app::model::Settings::default();
+        let text = include_str!("../../assets/mechanisms/fivebar-pr.toml");
+        let e = s.add_file("fivebar-pr.toml", text).unwrap_err();
+        assert!(
+            e.contains("2 task coordinates: the app shows mechanisms of 3 so far"),
+            "{e}"
+        );
+        assert!(s.files.is_empty());
+    }
 }

@@ -67,12 +67,7 @@ pub(super) fn run(a: &IndexArgs) -> Result<String, Failure> {
     let parts = if m.parts().is_empty() {
         Vec::new()
     } else {
-        let project = |rows: &[usize]| -> Result<PolytopeIndices, PolytopeError> {
-            Ok(match c.polytope {
-                PolytopeKind::Sum => model.mixed_polytope()?.project(rows)?.summary(),
-                PolytopeKind::Consistent => model.consistent_polytope()?.project_summary(rows)?,
-            })
-        };
+        let project = |rows: &[usize]| model.part_summary(c.polytope, Some(rows));
         m.parts()
             .iter()
             .map(|p| Ok((p, project(&p.rows[..])?)))
@@ -319,19 +314,35 @@ fn mixed_units(
         "    ι     {:>12}  (mixed units: read the parts below)",
         fixed(s.dexterity, 6)
     );
-    for (p, s) in parts {
-        let names: Vec<&str> = p
-            .rows
-            .iter()
-            .filter_map(|&r| rows.get(r).copied())
-            .collect();
-        let label = format!("{} ({})", p.name, names.join(", "));
+    let labels: Vec<String> = parts
+        .iter()
+        .map(|(p, _)| {
+            let names: Vec<&str> = p
+                .rows
+                .iter()
+                .filter_map(|&r| rows.get(r).copied())
+                .collect();
+            format!("{} ({})", p.name, names.join(", "))
+        })
+        .collect();
+    // The paper's labels fit in 16 columns; a longer one widens them all.
+    let width = labels
+        .iter()
+        .map(|l| {
+            pad(l, 0)
+                .chars()
+                .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+                .count()
+                + 1
+        })
+        .fold(16, usize::max);
+    for ((p, s), label) in parts.iter().zip(&labels) {
         let measure = ["length", "area", "volume"][p.rows.len().clamp(1, 3) - 1];
         let mu = &m.task()[p.rows[0]].unit;
         let _ = writeln!(
             o,
             "  {}{measure:<6} {:>10} {}μmin {} {}μmax {} {}ι {}",
-            pad(&label, 16),
+            pad(label, width),
             fixed(s.volume, 6),
             pad(&pretty(p.unit.as_str()), 9),
             fixed(s.mu_min, 6),
@@ -353,9 +364,14 @@ fn speed_unit(m: &dyn Mechanism) -> Option<String> {
     task.iter().all(|t| t.unit == *u).then(|| format!("{u}/s"))
 }
 
-/// A unit with its powers as superscripts (`rad^2/s^2` → `rad²/s²`).
+/// A unit with its powers as superscripts (`rad^2/s^2` → `rad²/s²`, up
+/// to the 6th of a 6-D volume).
 fn pretty(unit: &str) -> String {
-    unit.replace("^2", "²").replace("^3", "³")
+    unit.replace("^2", "²")
+        .replace("^3", "³")
+        .replace("^4", "⁴")
+        .replace("^5", "⁵")
+        .replace("^6", "⁶")
 }
 
 /// `s` padded with spaces to `width` columns (combining marks take none).

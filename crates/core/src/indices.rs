@@ -374,6 +374,40 @@ impl VelocityModel {
         Ok((groups, mixed))
     }
 
+    /// The indices of the chosen polytope's projection on task `rows` (a
+    /// part of the task space, sec. 3.3), or of the whole where `rows` is
+    /// `None`: the n-D code above 3 dimensions, its projection on at most
+    /// 3 rows measured by the 3-D code (the same numbers as a 3-D model's).
+    ///
+    /// # Errors
+    /// Rows out of range or repeated, a singular or unbounded polytope,
+    /// or more work than the n-D code takes.
+    pub fn part_summary(
+        &self,
+        kind: PolytopeKind,
+        rows: Option<&[usize]>,
+    ) -> Result<PolytopeIndices, PolytopeError> {
+        match (kind, rows) {
+            (PolytopeKind::Sum, rows) if self.dim() > 3 => {
+                let (_, z) = self.sum_polytopes_n()?;
+                let z = match rows {
+                    Some(rows) => z.project(rows)?,
+                    None => z,
+                };
+                match z.to_zonotope() {
+                    Some(low) => Ok(low.summary()),
+                    None => z.summary(),
+                }
+            }
+            (PolytopeKind::Sum, None) => Ok(self.mixed_polytope()?.summary()),
+            (PolytopeKind::Sum, Some(rows)) => Ok(self.mixed_polytope()?.project(rows)?.summary()),
+            (PolytopeKind::Consistent, None) => self.consistent_polytope()?.summary(),
+            (PolytopeKind::Consistent, Some(rows)) => {
+                self.consistent_polytope()?.project_summary(rows)
+            }
+        }
+    }
+
     /// All indices for the chosen polytope.
     pub fn indices(&self, kind: PolytopeKind) -> Result<Indices, PolytopeError> {
         if self.dim() > 3 {

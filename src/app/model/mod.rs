@@ -234,7 +234,23 @@ fn compiled(
     }
     // The core's cache compiles a text once: other values are its tape
     // at those values (`Described::cached`), not a compile.
-    let m = crate::described::Described::cached(text, name, values);
+    let m = crate::described::Described::cached(text, name, values).and_then(|m| {
+        use crate::mechanism::Mechanism as _;
+        // The app's views, sliders and plots are those of three task
+        // coordinates so far (#37 item 3); the command line takes 1 to 6.
+        match m.task().len() {
+            3 => Ok(m),
+            n => Err(crate::described::FileError {
+                file: name.to_owned(),
+                line: None,
+                column: None,
+                field: Some("task".to_owned()),
+                message: format!(
+                    "{n} task coordinates: the app shows mechanisms of 3 so far; `manipulab index`, `gmi` and `atlas --mechanism FILE` take 1 to 6"
+                ),
+            }),
+        }
+    });
     let mut all = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
     if all.len() >= KEPT {
         drop(all.remove(0));

@@ -7,7 +7,7 @@ use crate::robots::pu3rpr::Pu3rprMechanism;
 use crate::robots::rpc3::Rpc3Mechanism;
 
 /// Every file of assets/mechanisms/, by name.
-pub(crate) const ASSETS: [(&str, &str); 6] = [
+pub(crate) const ASSETS: [(&str, &str); 11] = [
     (
         "rpc3.toml",
         include_str!("../../../../assets/mechanisms/rpc3.toml"),
@@ -31,6 +31,26 @@ pub(crate) const ASSETS: [(&str, &str); 6] = [
     (
         "fivebar-pr.toml",
         include_str!("../../../../assets/mechanisms/fivebar-pr.toml"),
+    ),
+    (
+        "fivebar-rr.toml",
+        include_str!("../../../../assets/mechanisms/fivebar-rr.toml"),
+    ),
+    (
+        "delta-4.toml",
+        include_str!("../../../../assets/mechanisms/delta-4.toml"),
+    ),
+    (
+        "gough-stewart.toml",
+        include_str!("../../../../assets/mechanisms/gough-stewart.toml"),
+    ),
+    (
+        "hexapod-rus.toml",
+        include_str!("../../../../assets/mechanisms/hexapod-rus.toml"),
+    ),
+    (
+        "hexapod-mixed.toml",
+        include_str!("../../../../assets/mechanisms/hexapod-mixed.toml"),
     ),
 ];
 
@@ -213,7 +233,10 @@ fn closure_residuals_vanish() {
             if m.solve(&mut Buffers::default(), &p).is_err() {
                 continue;
             }
-            for (k, r) in m.closure_residuals(&p).unwrap().iter().enumerate() {
+            let residuals = m
+                .closure_residuals(&p)
+                .unwrap_or_else(|| panic!("{name} {p:?}: a residual without a value"));
+            for (k, r) in residuals.iter().enumerate() {
                 assert!(r.abs() <= 1e-12, "{name} {p:?} residual {}: {r}", k + 1);
             }
             checked += 1;
@@ -1172,4 +1195,99 @@ fn the_pr_five_bar_is_its_closed_form_parallelogram() {
         }
     }
     assert!(checked > 250, "{checked} poses");
+}
+
+/// The Gough–Stewart platform's 6-D parallelotope against an independent
+/// computation: its legs' lengths written here from the geometry (own
+/// rotation matrices, not the tape), the inverse Jacobian `A` by central
+/// differences of them, and the volume `∏ (q̇max − q̇min) / |det A|` (a
+/// parallelotope's, `|det J| ∏ ranges` with `J = A⁻¹`); the parts'
+/// volumes bounded by the whole's (the projection of a parallelotope).
+#[test]
+fn the_gough_stewart_parallelotope_is_its_determinant() {
+    use std::f64::consts::PI;
+    let m = asset("gough-stewart.toml");
+    assert_eq!(m.task().len(), 6);
+    let (ra, rb, pa, pb) = (0.5, 0.3, 0.2, 0.3);
+    let base = [
+        -pa,
+        pa,
+        2.0 * PI / 3.0 - pa,
+        2.0 * PI / 3.0 + pa,
+        4.0 * PI / 3.0 - pa,
+        4.0 * PI / 3.0 + pa,
+    ];
+    let plat = [
+        -PI / 3.0 + pb,
+        PI / 3.0 - pb,
+        PI / 3.0 + pb,
+        PI - pb,
+        PI + pb,
+        5.0 * PI / 3.0 - pb,
+    ];
+    let legs = |x: &[f64]| -> [f64; 6] {
+        let (sa, ca) = x[3].sin_cos();
+        let (sb, cb) = x[4].sin_cos();
+        let (sg, cg) = x[5].sin_cos();
+        // R = Rz(γ) Ry(β) Rx(α).
+        let r = [
+            [cg * cb, cg * sb * sa - sg * ca, cg * sb * ca + sg * sa],
+            [sg * cb, sg * sb * sa + cg * ca, sg * sb * ca - cg * sa],
+            [-sb, cb * sa, cb * ca],
+        ];
+        std::array::from_fn(|i| {
+            let a = [ra * base[i].cos(), ra * base[i].sin(), 0.0];
+            let bl = [rb * plat[i].cos(), rb * plat[i].sin(), 0.0];
+            let d: [f64; 3] = std::array::from_fn(|k| {
+                x[k] + r[k][0] * bl[0] + r[k][1] * bl[1] + r[k][2] * bl[2] - a[k]
+            });
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+        })
+    };
+    let limits = m.default_limits();
+    let ranges: f64 = limits.iter().map(|l| l.max - l.min).product();
+    let measure = Measure::new(&m, &limits, PolytopeKind::Sum, None).unwrap();
+    let mut rng = Rng(11);
+    let mut checked = 0;
+    for _ in 0..400 {
+        let p = rng.pose(m.workspace());
+        let Ok(model) = m.velocity_model(&p, &limits) else {
+            continue;
+        };
+        let q = legs(&p);
+        let got = m.joints(&p);
+        for i in 0..6 {
+            assert!(
+                close(got[i], q[i], 1e-12),
+                "{p:?}: leg {i} {} vs {}",
+                got[i],
+                q[i]
+            );
+        }
+        let h = 1e-6;
+        let a = DMatrix::from_fn(6, 6, |i, j| {
+            let (mut hi, mut lo) = (p, p);
+            hi[j] += h;
+            lo[j] -= h;
+            (legs(&hi)[i] - legs(&lo)[i]) / (2.0 * h)
+        });
+        let want = ranges / a.determinant().abs();
+        let i = model.indices(PolytopeKind::Sum).unwrap();
+        assert!(
+            close(i.summary.volume, want, 1e-6),
+            "{p:?}: m {} vs {want}",
+            i.summary.volume
+        );
+        // The per-pose path gives the model's numbers.
+        let s = m
+            .summary(&mut crate::mechanism::Data::new(), &p, &measure)
+            .unwrap();
+        assert!(close(s.volume, i.summary.volume, 1e-12));
+        assert!(close(s.mu_max, i.summary.mu_max, 1e-12));
+        assert!(close(s.mu_min, i.summary.mu_min, 1e-12));
+        assert!(s.mu_min > 0.0 && s.mu_min <= s.mu_max);
+        assert_eq!((s.vertices, s.facets), (64, 12), "{p:?}");
+        checked += 1;
+    }
+    assert!(checked > 300, "{checked}");
 }

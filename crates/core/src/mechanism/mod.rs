@@ -1040,14 +1040,7 @@ fn measure_summary_of_model<M: Mechanism + ?Sized>(
     m: &Measure<'_>,
 ) -> Result<PolytopeIndices, KinematicsError> {
     let model = mech.velocity_model(pose, m.limits)?;
-    Ok(match (m.polytope, m.rows) {
-        (PolytopeKind::Sum, None) => model.mixed_polytope()?.summary(),
-        (PolytopeKind::Sum, Some(rows)) => model.mixed_polytope()?.project(rows)?.summary(),
-        (PolytopeKind::Consistent, None) => model.consistent_polytope()?.summary()?,
-        (PolytopeKind::Consistent, Some(rows)) => {
-            model.consistent_polytope()?.project_summary(rows)?
-        }
-    })
+    Ok(model.part_summary(m.polytope, m.rows)?)
 }
 
 /// `m` at `pose`: the volume of the measured polytope (eq. 3.5), or why
