@@ -499,12 +499,17 @@ fn sizes_line() -> BoxedStrategy<Vec<String>> {
 }
 
 /// The mechanism files a mutation starts from.
-const MECHANISM_FILES: [&str; 5] = [
+const MECHANISM_FILES: [&str; 10] = [
     include_str!("../assets/mechanisms/rpc3.toml"),
     include_str!("../assets/mechanisms/pu3rpr.toml"),
     include_str!("../assets/mechanisms/3rpr.toml"),
     include_str!("../assets/mechanisms/3rps.toml"),
     include_str!("../assets/mechanisms/3prs.toml"),
+    include_str!("../assets/mechanisms/fivebar-pr.toml"),
+    include_str!("../assets/mechanisms/fivebar-rr.toml"),
+    include_str!("../assets/mechanisms/delta-4.toml"),
+    include_str!("../assets/mechanisms/gough-stewart.toml"),
+    include_str!("../assets/mechanisms/hexapod-mixed.toml"),
 ];
 
 /// One change to a mechanism file.
@@ -704,6 +709,31 @@ fn mechanism_line() -> BoxedStrategy<(String, Vec<String>)> {
                 "2,2,2".to_owned(),
                 "--polytope".to_owned(),
                 "consistent".to_owned()
+            ]),
+            // One value per coordinate of the 2-, 4- and 6-DOF files (a
+            // usage line for the others).
+            Just(vec![
+                "index".to_owned(),
+                "--pose".to_owned(),
+                "0.01,0.2".to_owned(),
+                "--json".to_owned()
+            ]),
+            Just(vec![
+                "index".to_owned(),
+                "--pose".to_owned(),
+                "0.01,0,-0.8,0.3".to_owned()
+            ]),
+            Just(vec![
+                "index".to_owned(),
+                "--pose".to_owned(),
+                "0.01,0,0.45,0.05,0,-0.1".to_owned(),
+                "--json".to_owned()
+            ]),
+            Just(vec![
+                "gmi".to_owned(),
+                "--grid".to_owned(),
+                "2,1,2,1,2,1".to_owned(),
+                "--json".to_owned()
             ]),
         ],
     )
@@ -1320,5 +1350,85 @@ proptest! {
             let _ = std::fs::remove_file(p);
         }
         r?;
+    }
+}
+
+/// A zonotope in n dimensions (1 to 6) with up to 12 generators of mixed
+/// magnitudes, some of them parallel or zero.
+fn zonotope_n() -> BoxedStrategy<manipulab::polytope::nd::ZonotopeN> {
+    (1usize..=6, 0usize..=12)
+        .prop_flat_map(|(n, p)| {
+            let entry = prop_oneof![
+                4 => -2.0f64..2.0,
+                1 => Just(0.0),
+                1 => (-1.0f64..1.0).prop_map(|v| v * 1e-6),
+                1 => (-1.0f64..1.0).prop_map(|v| v * 1e6),
+            ];
+            (
+                Just(n),
+                prop::collection::vec(-0.5f64..0.5, n),
+                prop::collection::vec(prop::collection::vec(entry, n), p),
+                prop::collection::vec(any::<bool>(), p),
+            )
+        })
+        .prop_map(|(n, center, mut gens, twin)| {
+            // Some generators twice (parallel: a degenerate arrangement).
+            for k in 1..gens.len() {
+                if twin[k] {
+                    gens[k] = gens[k - 1].iter().map(|v| -0.5 * v).collect();
+                }
+            }
+            manipulab::polytope::nd::ZonotopeN::new(n, &center, &gens).unwrap()
+        })
+        .boxed()
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// n-D polytopes (issue #37): volume finite and ≥ 0, μmin ≤ μmax
+    /// where the origin is inside, scaling by c scales the volume by cⁿ
+    /// and μ by c, and a part's projection is inside the whole (its
+    /// support is the whole's in the lifted direction, its farthest
+    /// vertex no farther).
+    #[test]
+    fn fuzz_n_dimensional_polytopes(z in zonotope_n(), c in 0.01f64..100.0, pick in any::<u64>()) {
+        let n = z.dim();
+        let Ok(s) = z.summary() else {
+            // Only the stated work bound may refuse a zonotope this small.
+            prop_assert!(false, "the summary of {n}-D with {} generators was refused", z.generators().len());
+            unreachable!();
+        };
+        prop_assert!(s.volume.is_finite() && s.volume >= 0.0, "volume {}", s.volume);
+        prop_assert!(s.mu_max.is_finite() && s.mu_min.is_finite());
+        if s.origin_inside {
+            prop_assert!(s.mu_min <= s.mu_max * (1.0 + 1e-12), "{} > {}", s.mu_min, s.mu_max);
+        }
+        let center: Vec<f64> = z.center()[..n].iter().map(|v| v * c).collect();
+        let gens: Vec<Vec<f64>> = z.generators().iter().map(|g| g[..n].iter().map(|v| v * c).collect()).collect();
+        let scaled = manipulab::polytope::nd::ZonotopeN::new(n, &center, &gens).unwrap();
+        let t = scaled.summary().unwrap();
+        let cn = c.powi(i32::try_from(n).unwrap());
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) + 1e-300;
+        prop_assert!(close(t.volume, s.volume * cn), "volume {} vs {}·{cn}", t.volume, s.volume);
+        prop_assert!(close(t.mu_max, s.mu_max * c), "μmax {} vs {}·{c}", t.mu_max, s.mu_max);
+        // A part: the rows picked by the bits of `pick`.
+        // (A flat whole counts no vertices, as the 3-D code's: μmax 0.)
+        let rows: Vec<usize> = (0..n).filter(|k| pick >> k & 1 == 1).collect();
+        if !rows.is_empty() && s.volume > 0.0 {
+            let part = z.project(&rows).unwrap();
+            let ps = part.summary().unwrap();
+            prop_assert!(ps.mu_max <= s.mu_max * (1.0 + 1e-12) + 1e-300, "part μmax {} > {}", ps.mu_max, s.mu_max);
+            for k in 0..8u64 {
+                let mut u = [0.0; 6];
+                let mut lifted = [0.0; 6];
+                for (i, &r) in rows.iter().enumerate() {
+                    u[i] = (((pick.rotate_left(7 * k as u32) >> (3 * i)) & 7) as f64) - 3.5;
+                    lifted[r] = u[i];
+                }
+                let (a, b) = (part.support(&u), z.support(&lifted));
+                prop_assert!(close(a, b), "support {a} vs {b}");
+            }
+        }
     }
 }
