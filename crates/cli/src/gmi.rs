@@ -75,7 +75,14 @@ pub(super) fn workspace(given: Option<&List>, m: &dyn Mechanism) -> Result<Works
         Some(List(w, _)) if w.len() == 2 * n => {
             let lo: Vec<f64> = w.iter().step_by(2).copied().collect();
             let hi: Vec<f64> = w.iter().skip(1).step_by(2).copied().collect();
-            Workspace::new(&lo, &hi).map_err(|e| usage(&e))
+            Workspace::new(&lo, &hi).map_err(|e| match e {
+                // The coordinate by its name.
+                manipulab_core::InputError::Workspace { axis, min, max } => usage(&format!(
+                    "workspace {}: min {min} is greater than max {max}",
+                    m.task().get(axis).map_or("?", |t| t.name.as_str())
+                )),
+                e => usage(&e),
+            })
         }
         Some(List(w, text)) => Err(usage(&format!(
             "--workspace {text}: needs {} values for {} (a min,max pair per task coordinate: {}), got {}",

@@ -44,6 +44,43 @@ fn per_pose(c: &mut Criterion) {
     g.finish();
 }
 
+const GOUGH_STEWART: &str = include_str!("../../../assets/mechanisms/gough-stewart.toml");
+
+/// The Gough–Stewart platform from its file (issue #37, item 6), per pose:
+/// the inverse kinematics, the exact Jacobian and the 6-D polytope's `m`
+/// (`volume`, the GMI's), its summary (`m`, μmin, μmax), and the summary
+/// with its two parts (`report`: the velocity model too, as `index` has
+/// it), with the interference check of its six legs.
+fn gough_stewart(c: &mut Criterion) {
+    let bodies = BodySizes::default();
+    let m = Described::from_text(GOUGH_STEWART, "gough-stewart.toml").expect("the asset compiles");
+    let limits = m.default_limits();
+    let measure =
+        Measure::new(&m, &limits, PolytopeKind::Sum, Some(&bodies)).expect("a good measure");
+    let pose = [0.02, -0.03, 0.62, 0.1, -0.05, 0.08];
+    let mut g = c.benchmark_group("described/gough_stewart_per_pose");
+    let mut data = Data::new();
+    g.bench_function("volume", |b| {
+        b.iter(|| m.volume(&mut data, black_box(&pose), &measure));
+    });
+    g.bench_function("summary", |b| {
+        b.iter(|| m.summary(&mut data, black_box(&pose), &measure));
+    });
+    g.bench_function("summary_and_parts", |b| {
+        b.iter(|| {
+            let s = m.summary(&mut data, black_box(&pose), &measure);
+            let model = m.velocity_model(black_box(&pose), &limits).expect("reachable");
+            let parts: Vec<_> = m
+                .parts()
+                .iter()
+                .map(|p| model.part_summary(PolytopeKind::Sum, Some(&p.rows[..])))
+                .collect();
+            (s, parts)
+        });
+    });
+    g.finish();
+}
+
 fn gmi(c: &mut Criterion) {
     let bodies = BodySizes::default();
     let mut g = c.benchmark_group("described/rpc3_mixed_gmi");
@@ -124,5 +161,5 @@ fn compile(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, per_pose, gmi, atlas, compile);
+criterion_group!(benches, per_pose, gough_stewart, gmi, atlas, compile);
 criterion_main!(benches);

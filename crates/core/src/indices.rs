@@ -490,12 +490,14 @@ pub(crate) fn forward3(a: &Matrix3<f64>) -> Result<Matrix3<f64>, f64> {
 /// coordinates): `Err(det)` when `|det A| ≤ 1e-9 ∏ |a_r|`.
 pub(crate) fn forward_n(a: &DMatrix<f64>) -> Result<DMatrix<f64>, f64> {
     let n = a.nrows();
-    let det = a.determinant();
     let scale: f64 = (0..n).map(|r| a.row(r).norm()).product();
+    // One factorisation for the test and the inverse.
+    let lu = a.clone().lu();
+    let det = lu.determinant();
     if det.is_nan() || det.abs() <= 1e-9 * scale {
         return Err(det);
     }
-    a.clone().try_inverse().ok_or(det)
+    lu.try_inverse().ok_or(det)
 }
 
 #[cfg(test)]
