@@ -69,7 +69,9 @@ fn gough_stewart(c: &mut Criterion) {
     g.bench_function("summary_and_parts", |b| {
         b.iter(|| {
             let s = m.summary(&mut data, black_box(&pose), &measure);
-            let model = m.velocity_model(black_box(&pose), &limits).expect("reachable");
+            let model = m
+                .velocity_model(black_box(&pose), &limits)
+                .expect("reachable");
             let parts: Vec<_> = m
                 .parts()
                 .iter()

@@ -388,6 +388,10 @@ impl VelocityModel {
         rows: Option<&[usize]>,
     ) -> Result<PolytopeIndices, PolytopeError> {
         match (kind, rows) {
+            // Not in the browser's build (the app there shows mechanisms
+            // of 3 task coordinates; its size has a budget): there the
+            // 3-D code's error names the dimension.
+            #[cfg(not(target_arch = "wasm32"))]
             (PolytopeKind::Sum, rows) if self.dim() > 3 => {
                 let (_, z) = self.sum_polytopes_n()?;
                 let z = match rows {
@@ -410,6 +414,7 @@ impl VelocityModel {
 
     /// All indices for the chosen polytope.
     pub fn indices(&self, kind: PolytopeKind) -> Result<Indices, PolytopeError> {
+        #[cfg(not(target_arch = "wasm32"))]
         if self.dim() > 3 {
             let (groups, mixed) = self.sum_polytopes_n()?;
             let summary = match kind {
@@ -488,6 +493,7 @@ pub(crate) fn forward3(a: &Matrix3<f64>) -> Result<Matrix3<f64>, f64> {
 
 /// [`forward3`] for a square group of any size n (a task of n ≠ 3
 /// coordinates): `Err(det)` when `|det A| ≤ 1e-9 ∏ |a_r|`.
+#[cfg(not(target_arch = "wasm32"))]
 pub(crate) fn forward_n(a: &DMatrix<f64>) -> Result<DMatrix<f64>, f64> {
     let n = a.nrows();
     let scale: f64 = (0..n).map(|r| a.row(r).norm()).product();

@@ -857,7 +857,10 @@ impl<'a> Measure<'a> {
 #[allow(clippy::large_enum_variant)]
 enum Measured {
     Zonotope(Zonotope),
-    /// A zonotope of more than 3 dimensions (the n-D code).
+    /// A zonotope of more than 3 dimensions (the n-D code; not in the
+    /// browser's build, whose app shows mechanisms of 3 task coordinates
+    /// and whose size has a budget).
+    #[cfg(not(target_arch = "wasm32"))]
     High(ZonotopeN),
     Slabs(SlabPolytope),
     /// The consistent polytope's projection on a part, measured.
@@ -902,6 +905,14 @@ fn polytope_of<K: Kinematics + ?Sized>(
     m: &Measure<'_>,
 ) -> Result<Measured, KinematicsError> {
     Ok(match m.polytope {
+        #[cfg(target_arch = "wasm32")]
+        PolytopeKind::Sum if pose.len() > 3 => {
+            return Err(InputError::Unsupported(
+                "a mechanism of more than 3 task coordinates runs in the command line, not in the browser yet",
+            )
+            .into());
+        }
+        #[cfg(not(target_arch = "wasm32"))]
         PolytopeKind::Sum if pose.len() > 3 => {
             let z = k.mixed_high(data, solved, pose, m.limits)?;
             match m.rows {
@@ -1017,6 +1028,8 @@ pub fn evaluate<K: Kinematics + ?Sized>(
             let summary = polytope_of(k, data, &solved, pose, m).and_then(|p| {
                 Ok(match p {
                     Measured::Zonotope(z) => z.summary(),
+                    #[cfg(not(target_arch = "wasm32"))]
+                    #[cfg(not(target_arch = "wasm32"))]
                     Measured::High(z) => z.summary()?,
                     Measured::Slabs(s) => s.summary()?,
                     Measured::Projected(p) => p,
@@ -1056,6 +1069,7 @@ pub fn measure<K: Kinematics + ?Sized>(
 ) -> Result<f64, KinematicsError> {
     Ok(match polytope(k, data, pose, m)? {
         Measured::Zonotope(z) => z.volume(),
+        #[cfg(not(target_arch = "wasm32"))]
         Measured::High(z) => z.volume()?,
         Measured::Slabs(s) => s.volume()?,
         Measured::Projected(p) => p.volume,
@@ -1074,6 +1088,7 @@ pub fn measure_summary<K: Kinematics + ?Sized>(
 ) -> Result<PolytopeIndices, KinematicsError> {
     Ok(match polytope(k, data, pose, m)? {
         Measured::Zonotope(z) => z.summary(),
+        #[cfg(not(target_arch = "wasm32"))]
         Measured::High(z) => z.summary()?,
         Measured::Slabs(s) => s.summary()?,
         Measured::Projected(p) => p,

@@ -759,6 +759,9 @@ impl ZonotopeN {
     pub fn summary(&self) -> Result<PolytopeIndices, PolytopeError> {
         let n = self.dim;
         let volume = self.volume()?;
+        if let Some(s) = self.parallelotope_summary(volume) {
+            return Ok(s);
+        }
         let facets = self.facets()?;
         let vertices = self.vertices()?;
         let mu_max = vertices
@@ -791,6 +794,88 @@ impl ZonotopeN {
             vertices.len(),
             facets.len(),
         ))
+    }
+
+    /// [`Self::summary`] of a parallelotope (n generators spanning R^n: a
+    /// Gough–Stewart platform's six legs), without the general path's
+    /// subsets and sign vectors: facet `±k`'s normal is row k of `G⁻¹`
+    /// (the dual basis: at right angles to every other generator),
+    /// normalised, so its offsets are `u_k·c ± 1/|row_k|`; its 2^n
+    /// vertices are points. The general path's numbers to 1e-12
+    /// (`the_parallelotope_path_is_the_general_one`). `None` for any other
+    /// zonotope, or where `G` is too close to singular for its inverse
+    /// (the general path then decides).
+    #[allow(clippy::needless_range_loop)] // two rows of `m` at once
+    fn parallelotope_summary(&self, volume: f64) -> Option<PolytopeIndices> {
+        let n = self.dim;
+        let g = &self.generators;
+        if n < 2 || g.len() != n || volume <= 0.0 {
+            return None;
+        }
+        // G⁻¹ by Gauss–Jordan with partial pivoting on [G | I], G's
+        // columns the generators.
+        let mut m = [[0.0; 2 * MAX_DIM]; MAX_DIM];
+        for (r, row) in m.iter_mut().enumerate().take(n) {
+            for (c, gc) in g.iter().enumerate() {
+                row[c] = gc[r];
+            }
+            row[n + r] = 1.0;
+        }
+        let scale = g.iter().map(|x| norm(x, n)).fold(0.0, f64::max);
+        for c in 0..n {
+            let p = (c..n).max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))?;
+            if m[p][c].abs() <= REL_TOL * scale {
+                return None;
+            }
+            m.swap(p, c);
+            let d = m[c][c];
+            for v in m[c].iter_mut().take(2 * n) {
+                *v /= d;
+            }
+            for r in 0..n {
+                if r != c {
+                    let f = m[r][c];
+                    if f != 0.0 {
+                        for j in 0..2 * n {
+                            m[r][j] -= f * m[c][j];
+                        }
+                    }
+                }
+            }
+        }
+        let mut mu_min = f64::INFINITY;
+        let mut inside = true;
+        for row in m.iter().take(n) {
+            let mut u = [0.0; MAX_DIM];
+            u[..n].copy_from_slice(&row[n..2 * n]);
+            let l = norm(&u, n);
+            if !l.is_finite() || l == 0.0 {
+                return None;
+            }
+            for v in u.iter_mut().take(n) {
+                *v /= l;
+            }
+            let hs = 1.0 / l;
+            let uc = dot(&u, &self.center, n);
+            for offset in [uc + hs, hs - uc] {
+                mu_min = mu_min.min(offset);
+                inside = inside && offset > REL_TOL * (hs + uc.abs());
+            }
+        }
+        let mut mu_max = 0.0f64;
+        for bits in 0u32..1 << n {
+            let mut point = self.center;
+            for (k, gk) in g.iter().enumerate() {
+                let sk = if bits >> k & 1 == 1 { 1.0 } else { -1.0 };
+                for i in 0..n {
+                    point[i] += sk * gk[i];
+                }
+            }
+            mu_max = mu_max.max(norm(&point, n));
+        }
+        mu_min
+            .is_finite()
+            .then(|| PolytopeIndices::new(n, volume, mu_min, mu_max, inside, 1 << n, 2 * n))
     }
 
     /// The ray from the origin along `u` (any non-zero length): where it
@@ -856,6 +941,74 @@ mod tests {
 
     fn close(a: f64, b: f64, rel: f64) -> bool {
         (a - b).abs() <= rel * a.abs().max(b.abs()).max(1e-300)
+    }
+
+    /// The parallelotope's path of [`ZonotopeN::summary`] (n generators
+    /// spanning R^n) against the general path's pieces: its volume and
+    /// vertices to the bit, its facets' offsets to 1e-12 of its extent,
+    /// the counts, the origin inside or outside.
+    #[test]
+    fn the_parallelotope_path_is_the_general_one() {
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        // Origins outside and inside, both.
+        let mut seen = [0; 2];
+        for case in 0..250 {
+            let n = 2 + case % 5;
+            let far = if case % 3 == 0 { 2.0 } else { 0.05 };
+            let c: Vec<f64> = rng.vec(n).iter().map(|v| far * v).collect();
+            let gens: Vec<Vec<f64>> = (0..n).map(|_| rng.vec(n)).collect();
+            let z = ZonotopeN::new(n, &c, &gens).unwrap();
+            let fast = z.summary().unwrap();
+            let volume = z.volume().unwrap();
+            assert!(volume > 0.0);
+            let facets = z.facets().unwrap();
+            let vertices = z.vertices().unwrap();
+            let mu_max = vertices
+                .iter()
+                .map(|v| norm(&v.point, n))
+                .fold(0.0, f64::max);
+            let mu_min = facets
+                .iter()
+                .map(|f| f.offset)
+                .fold(f64::INFINITY, f64::min);
+            let inside = facets.iter().all(|f| {
+                let scale = z
+                    .generators
+                    .iter()
+                    .map(|g| dot(&f.normal, g, n).abs())
+                    .sum::<f64>()
+                    + dot(&f.normal, &z.center, n).abs();
+                f.offset > REL_TOL * scale
+            });
+            let general = PolytopeIndices::new(
+                n,
+                volume,
+                mu_min,
+                mu_max,
+                volume > 0.0 && inside,
+                vertices.len(),
+                facets.len(),
+            );
+            assert_eq!(fast.volume.to_bits(), general.volume.to_bits(), "{case}");
+            assert_eq!(fast.mu_max.to_bits(), general.mu_max.to_bits(), "{case}");
+            // The offsets from the dual basis, not the (n−1)-subsets'
+            // cross products: equal to the rounding, relative to the
+            // polytope's extent.
+            let extent = general.mu_max;
+            assert!(
+                (fast.mu_min - general.mu_min).abs() <= 1e-12 * extent,
+                "{case}: {fast:?} {general:?}"
+            );
+            assert!(
+                (fast.dexterity - general.dexterity).abs() <= 1e-12,
+                "{case}"
+            );
+            assert_eq!(fast.origin_inside, general.origin_inside, "{case}");
+            seen[usize::from(fast.origin_inside)] += 1;
+            assert_eq!((fast.vertices, fast.facets), (vertices.len(), facets.len()));
+            assert_eq!((fast.vertices, fast.facets), (1 << n, 2 * n));
+        }
+        assert!(seen[0] > 20 && seen[1] > 20, "{seen:?}");
     }
 
     /// For n ≤ 3 the n-D code is the 3-D code's: volume, μmin, μmax, ζ,
