@@ -20,7 +20,11 @@ from pycapacity.robot import velocity_polytope
 
 
 def median_seconds(f, runs=200):
+    t = time.perf_counter()
     f()  # warm up
+    if time.perf_counter() - t > 0.5:
+        runs = 3  # seconds a call (6 x 12): three
+
     times = []
     for _ in range(runs):
         t = time.perf_counter()
@@ -53,6 +57,41 @@ def main():
             ns = est["median"]["point_estimate"]
             out[f"{name}_ns"] = ns
             out[f"{name}_ratio"] = out["pycapacity_faces_s"] * 1e9 / ns
+    # The n-D code's Jacobians (issue #37), written beside the 3x6 one.
+    import os
+    base = os.path.dirname(sys.argv[1])
+    for nd in ["nd_6x6", "nd_6x12"]:
+        path = os.path.join(base, f"{nd}.json")
+        if not os.path.exists(path):
+            continue
+        d = json.load(open(path))
+        Jn = np.array(d["jacobian"])
+        lo_n, hi_n = np.array(d["dq_min"]), np.array(d["dq_max"])
+        f = lambda: velocity_polytope(Jn, hi_n, lo_n, options={"calculate_faces": True})
+        plain = lambda: velocity_polytope(Jn, hi_n, lo_n)
+        # Qhull may refuse the faces of a 6-D polytope (a topology
+        # error); that is a result too, kept with the vertices' time.
+        try:
+            out[f"{nd}_pycapacity_faces_s"] = median_seconds(f)
+        except Exception as e:  # noqa: BLE001 (scipy's QhullError)
+            out[f"{nd}_pycapacity_faces_error"] = str(e).splitlines()[0][:200]
+        try:
+            out[f"{nd}_pycapacity_vertices_s"] = median_seconds(plain)
+            out[f"{nd}_pycapacity_vertices"] = int(plain().vertices.shape[1])
+        except Exception as e:  # noqa: BLE001
+            out[f"{nd}_pycapacity_vertices_error"] = str(e).splitlines()[0][:200]
+        if len(sys.argv) > 2:
+            for name in ["summary", "boundary"]:
+                est_path = f"{sys.argv[2]}/nd/{nd[3:]}_{name}/new/estimates.json"
+                try:
+                    est = json.load(open(est_path))
+                except OSError:
+                    continue
+                ns = est["median"]["point_estimate"]
+                out[f"{nd}_{name}_ns"] = ns
+                py = out.get(f"{nd}_pycapacity_faces_s", out.get(f"{nd}_pycapacity_vertices_s"))
+                if py is not None:
+                    out[f"{nd}_{name}_ratio"] = py * 1e9 / ns
     print(json.dumps(out, indent=1))
 
 

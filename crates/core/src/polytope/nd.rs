@@ -209,6 +209,16 @@ fn in_plane(u: &PN, n: usize, g: &PN) -> PN {
     out
 }
 
+/// A vertex's sign vector as two masks over the generators: the bit of
+/// generator k set in `nonzero` where its sign is ±1 (0 for a generator in
+/// every plane of the vertex's facets, e.g. a zero one), and in `plus`
+/// where it is +1.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+struct Signs {
+    plus: u64,
+    nonzero: u64,
+}
+
 impl ZonotopeN {
     /// A zonotope from its centre and generators (each `dim` long),
     /// checked: `dim ∈ 1..=6`, at most [`MAX_GENERATORS`] generators,
@@ -618,18 +628,15 @@ impl ZonotopeN {
     }
 
     /// The sign vectors of the vertices of the zonotope of generators
-    /// `gens` (the generators' indices `ids`) in `n` dimensions.
-    fn vertex_signs(
-        n: usize,
-        gens: &[PN],
-        ids: &[usize],
-        out: &mut HashSet<Vec<i8>>,
-        width: usize,
-    ) {
+    /// `gens` (the generators' indices `ids`) in `n` dimensions, as bit
+    /// masks over the generators (at most [`MAX_GENERATORS`] = 64): no
+    /// allocation per sign vector (a 6×12 zonotope's facets hold 50 000 of
+    /// them before they are merged into its 2 048 vertices).
+    fn vertex_signs(n: usize, gens: &[PN], ids: &[usize], out: &mut HashSet<Signs>) {
         let lens: Vec<f64> = gens.iter().map(|v| norm(v, n)).collect();
         let live: Vec<usize> = (0..gens.len()).filter(|&k| lens[k] > 0.0).collect();
         if live.is_empty() {
-            out.insert(vec![0; width]);
+            out.insert(Signs::default());
             return;
         }
         // The span's orthonormal basis, greedily (modified Gram–Schmidt).
@@ -654,12 +661,14 @@ impl ZonotopeN {
         if live.len() == rank {
             // A parallelotope (every facet in general position): each of
             // the 2^rank sign combinations is a vertex.
-            for bits in 0u32..1 << rank {
-                let mut s = vec![0i8; width];
-                for (b, &k) in live.iter().enumerate() {
-                    s[ids[k]] = if bits >> b & 1 == 1 { 1 } else { -1 };
-                }
-                out.insert(s);
+            let nonzero = live.iter().fold(0u64, |m, &k| m | 1 << ids[k]);
+            for bits in 0u64..1 << rank {
+                let plus = live
+                    .iter()
+                    .enumerate()
+                    .filter(|(b, _)| bits >> b & 1 == 1)
+                    .fold(0u64, |m, (_, &k)| m | 1 << ids[k]);
+                out.insert(Signs { plus, nonzero });
             }
             return;
         }
@@ -675,19 +684,24 @@ impl ZonotopeN {
                     q
                 })
                 .collect();
-            Self::vertex_signs(rank, &coords, ids, out, width);
+            Self::vertex_signs(rank, &coords, ids, out);
             return;
         }
         if n == 1 {
-            for side in [1i8, -1] {
-                let mut s = vec![0i8; width];
-                for (k, g) in gens.iter().enumerate() {
-                    if g[0] != 0.0 {
-                        s[ids[k]] = if g[0] > 0.0 { side } else { -side };
-                    }
-                }
-                out.insert(s);
-            }
+            let nonzero = (0..gens.len())
+                .filter(|&k| gens[k][0] != 0.0)
+                .fold(0u64, |m, k| m | 1 << ids[k]);
+            let positive = (0..gens.len())
+                .filter(|&k| gens[k][0] > 0.0)
+                .fold(0u64, |m, k| m | 1 << ids[k]);
+            out.insert(Signs {
+                plus: positive,
+                nonzero,
+            });
+            out.insert(Signs {
+                plus: nonzero & !positive,
+                nonzero,
+            });
             return;
         }
         let z = Self {
@@ -695,29 +709,33 @@ impl ZonotopeN {
             center: [0.0; MAX_DIM],
             generators: gens.to_vec(),
         };
+        let mut inner = HashSet::new();
         for (u, inplane) in z.planes() {
-            for side in [1.0, -1.0] {
-                let mut fixed = vec![0i8; width];
-                for (k, g) in gens.iter().enumerate() {
-                    if inplane.contains(&k) {
-                        continue;
-                    }
-                    let d = side * dot(&u, g, n);
-                    if d != 0.0 {
-                        fixed[ids[k]] = if d > 0.0 { 1 } else { -1 };
+            // The facet: the in-plane generators in its coordinates, the
+            // same for both sides.
+            let sub: Vec<PN> = inplane.iter().map(|&k| in_plane(&u, n, &gens[k])).collect();
+            let sub_ids: Vec<usize> = inplane.iter().map(|&k| ids[k]).collect();
+            inner.clear();
+            Self::vertex_signs(n - 1, &sub, &sub_ids, &mut inner);
+            let (mut above, mut fixed) = (0u64, 0u64);
+            for (k, g) in gens.iter().enumerate() {
+                if inplane.contains(&k) {
+                    continue;
+                }
+                let d = dot(&u, g, n);
+                if d != 0.0 {
+                    fixed |= 1 << ids[k];
+                    if d > 0.0 {
+                        above |= 1 << ids[k];
                     }
                 }
-                // The facet: the in-plane generators in its coordinates.
-                let sub: Vec<PN> = inplane.iter().map(|&k| in_plane(&u, n, &gens[k])).collect();
-                let sub_ids: Vec<usize> = inplane.iter().map(|&k| ids[k]).collect();
-                let mut inner = HashSet::new();
-                Self::vertex_signs(n - 1, &sub, &sub_ids, &mut inner, width);
-                for s in inner {
-                    let mut v = fixed.clone();
-                    for &k in &sub_ids {
-                        v[k] = s[k];
-                    }
-                    out.insert(v);
+            }
+            for side in [above, fixed & !above] {
+                for s in &inner {
+                    out.insert(Signs {
+                        plus: side | s.plus,
+                        nonzero: fixed | s.nonzero,
+                    });
                 }
             }
         }
@@ -733,9 +751,20 @@ impl ZonotopeN {
         self.check_work(Work::Vertices)?;
         let p = self.generators.len();
         let ids: Vec<usize> = (0..p).collect();
-        let mut signs = HashSet::new();
-        Self::vertex_signs(n, &self.generators, &ids, &mut signs, p);
-        let mut signs: Vec<Vec<i8>> = signs.into_iter().collect();
+        let mut set = HashSet::new();
+        Self::vertex_signs(n, &self.generators, &ids, &mut set);
+        let mut signs: Vec<Vec<i8>> = set
+            .into_iter()
+            .map(|s| {
+                (0..p)
+                    .map(|k| match (s.nonzero >> k & 1, s.plus >> k & 1) {
+                        (0, _) => 0,
+                        (_, 1) => 1,
+                        _ => -1,
+                    })
+                    .collect()
+            })
+            .collect();
         signs.sort_unstable();
         Ok(signs
             .into_iter()
