@@ -9,7 +9,7 @@ pub use manipulab_core::textfile;
 pub use manipulab_core::{
     ActuatorGroup, ActuatorKind, Indices, InputError, KinematicsError, Limit, PolytopeKind,
     TaskRow, VelocityModel, analysis, atlas, described, document, error, indices, interference,
-    limits, mechanism, name, numfmt, parallel, planning, polytope, robots, vec3, worker,
+    limits, mechanism, name, numfmt, parallel, planning, polytope, pose, robots, vec3, worker,
 };
 
 #[cfg(feature = "app")]

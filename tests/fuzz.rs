@@ -1180,18 +1180,15 @@ fn index_class(args: &[String]) -> Result<&'static str, TestCaseError> {
 fn gmi_class(
     m: &dyn manipulab::mechanism::Mechanism,
     kind: manipulab::PolytopeKind,
-    pose: [f64; 3],
+    pose: &[f64],
 ) -> &'static str {
     let limits = m.default_limits();
     let bodies = manipulab::interference::BodySizes::default();
     let measure = manipulab::mechanism::Measure::new(m, &limits, kind, Some(&bodies)).unwrap();
-    let w = manipulab::mechanism::Workspace {
-        min: pose.into(),
-        max: pose.into(),
-    };
+    let w = manipulab::mechanism::Workspace::new(pose, pose).unwrap();
     let i = manipulab::analysis::integrate(
         w,
-        &[1, 1, 1],
+        &vec![1; pose.len()],
         false,
         |d, p| m.summary(d, p, &measure).map(|s| (s.volume, s.dexterity)),
         &|_, _| {},
@@ -1206,9 +1203,10 @@ fn gmi_class(
 }
 
 /// A pose in the mechanism's workspace widened by half its size on each
-/// side (so that some are out of reach), from three unit numbers.
-fn pose_in(w: manipulab::mechanism::Workspace, u: [f64; 3]) -> [f64; 3] {
-    std::array::from_fn(|k| {
+/// side (so that some are out of reach), from unit numbers (one per task
+/// coordinate).
+fn pose_in(w: manipulab::mechanism::Workspace, u: [f64; 6]) -> manipulab::pose::Pose {
+    manipulab::pose::Pose::from_fn(w.dim(), |k| {
         let (lo, hi) = (w.min[k], w.max[k]);
         lo - 0.5 * (hi - lo) + 2.0 * (hi - lo) * u[k]
     })
@@ -1258,7 +1256,7 @@ proptest! {
     #[test]
     fn index_and_gmi_agree_on_every_pose_class(
         f in 0..MECHANISM_FILES.len(),
-        u in prop::array::uniform3(0.0f64..1.0),
+        u in prop::array::uniform6(0.0f64..1.0),
         consistent in prop::bool::ANY,
     ) {
         let m = manipulab::described::Described::from_text(MECHANISM_FILES[f], "bundled").unwrap();
@@ -1267,14 +1265,14 @@ proptest! {
         let path = write_case("class", MECHANISM_FILES[f]);
         let args: Vec<String> = [
             "index", "--mechanism", path.to_str().unwrap(),
-            "--pose", &format!("{},{},{}", pose[0], pose[1], pose[2]),
+            "--pose", &pose.iter().map(ToString::to_string).collect::<Vec<_>>().join(","),
             "--polytope", if consistent { "consistent" } else { "sum" },
             "--json",
         ].map(str::to_owned).to_vec();
         let a = index_class(&args);
         let _ = std::fs::remove_file(&path);
         let a = a?;
-        let b = gmi_class(&m, kind, pose);
+        let b = gmi_class(&m, kind, &pose);
         prop_assert_eq!(a, b, "file {} at {:?} ({})", f, pose, kind);
     }
 
@@ -1296,7 +1294,7 @@ proptest! {
         let _ = std::fs::remove_file(&path);
         let out = out.map_err(|p| TestCaseError::fail(format!("panic {p:?}")))?;
         check_outcome(&args, &out).map_err(TestCaseError::fail)?;
-        let class = gmi_class(&m, manipulab::PolytopeKind::Sum, [0.1, -0.2, 0.3]);
+        let class = gmi_class(&m, manipulab::PolytopeKind::Sum, &[0.1, -0.2, 0.3]);
         // Each row reaches 0.25·10^-e m/s, to be within 1e-60…1e60.
         let reach = |e: i32| 0.25 * 10f64.powi(-e);
         let within = e.iter().all(|&e| reach(e) > 1.01e-60 && reach(e) < 0.99e60);
