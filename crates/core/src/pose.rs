@@ -89,6 +89,22 @@ pub fn three(pose: &[f64]) -> [f64; 3] {
     }
 }
 
+/// A pose of a three-coordinate mechanism as its point, its count checked
+/// (its values are the mechanism's to check, as its closed form does).
+///
+/// # Errors
+/// A pose of other than 3 values.
+pub fn three_of(pose: &[f64]) -> Result<[f64; 3], InputError> {
+    match pose {
+        &[x, y, z] => Ok([x, y, z]),
+        _ => Err(InputError::WrongLength {
+            what: "pose",
+            expected: 3,
+            got: pose.len(),
+        }),
+    }
+}
+
 impl Deref for Pose {
     type Target = [f64];
     fn deref(&self) -> &[f64] {

@@ -522,11 +522,9 @@ impl Described {
         let mut b = Buffers::default();
         self.solve(&mut b, pose)?;
         let n = pose.len();
-        Ok(self
-            .rows(&mut b.dual, &b.slots)?
-            .iter()
-            .map(|r| r[..n].to_vec())
-            .collect())
+        let mut rows = Vec::new();
+        self.rows(&mut b.dual, &b.slots, &mut rows)?;
+        Ok(rows.iter().map(|r| r[..n].to_vec()).collect())
     }
 
     /// The actuator coordinates at `pose` (solved or not), `None` where
@@ -571,12 +569,18 @@ impl Described {
     /// The rows `∂q_i/∂x` of every actuator, from dual passes of three
     /// coordinates each (one for a task of up to 3, two above: the values
     /// are the same in both).
-    fn rows(&self, d: &mut Vec<D3>, slots: &[f64]) -> Result<Rows, KinematicsError> {
+    fn rows(
+        &self,
+        d: &mut Vec<D3>,
+        slots: &[f64],
+        rows: &mut Vec<[f64; MAX_TASK]>,
+    ) -> Result<(), KinematicsError> {
         let n = self.compiled.task.len();
         if d.len() < slots.len() {
             d.resize(slots.len(), D3::from_re(0.0));
         }
-        let mut rows: Rows = smallvec::smallvec![[0.0; MAX_TASK]; self.compiled.actuators.len()];
+        rows.clear();
+        rows.resize(self.compiled.actuators.len(), [0.0; MAX_TASK]);
         for first in (0..n).step_by(3) {
             for &k in &self.compiled.kin_dual.leaves {
                 d[k as usize] = D3::from_re(slots[k as usize]);
@@ -612,7 +616,7 @@ impl Described {
                 row[first..first + m].copy_from_slice(&g[..m]);
             }
         }
-        Ok(rows)
+        Ok(())
     }
 
     /// Each group's forward Jacobian columns, from the rows `A`.
@@ -620,9 +624,11 @@ impl Described {
         &self,
         rows: &[[f64; MAX_TASK]],
         limits: &[Limit],
-    ) -> Result<Rows, KinematicsError> {
+        cols: &mut Vec<[f64; MAX_TASK]>,
+    ) -> Result<(), KinematicsError> {
         let n = self.compiled.task.len();
-        let mut cols: Rows = smallvec::smallvec![[0.0; MAX_TASK]; rows.len()];
+        cols.clear();
+        cols.resize(rows.len(), [0.0; MAX_TASK]);
         match self.compiled.forward {
             ForwardSpec::PerGroup => {
                 for (g, grp) in self.compiled.groups.iter().enumerate() {
@@ -682,7 +688,7 @@ impl Described {
                                 cols[c][i] = (0..n).map(|j| inv[(i, j)] * (w * r[j])).sum();
                             }
                         }
-                        return Ok(cols);
+                        return Ok(());
                     }
                 }
                 let mut ata = Matrix3::<f64>::zeros();
@@ -728,7 +734,7 @@ impl Described {
                 }
             }
         }
-        Ok(cols)
+        Ok(())
     }
 
     /// The stacked map's row weights: 1 where every group is of one kind,
@@ -792,24 +798,31 @@ impl Described {
         Ok(())
     }
 
-    /// The forward Jacobian's columns at the solved pose (one per
-    /// actuator), checked: limits, finite entries, a span within range.
-    fn columns(&self, data: &mut Buffers, limits: &[Limit]) -> Result<Rows, KinematicsError> {
+    /// The inverse Jacobian's rows and the forward Jacobian's columns at
+    /// the solved pose (one per actuator) into `data.rows` and
+    /// `data.cols`, checked: limits, finite entries, a span within range.
+    fn columns(&self, data: &mut Buffers, limits: &[Limit]) -> Result<(), KinematicsError> {
         self.check_limits(limits)?;
-        let rows = self.rows(&mut data.dual, &data.slots)?;
+        self.rows(&mut data.dual, &data.slots, &mut data.rows)?;
         for l in limits {
             l.validate().map_err(crate::polytope::PolytopeError::from)?;
         }
-        let cols = self.forward_columns(&rows, limits)?;
-        self.check_span(&cols, limits)?;
-        if let Some(&v) = cols.iter().flatten().find(|v| !v.is_finite()) {
+        self.forward_columns(&data.rows, limits, &mut data.cols)?;
+        self.check_span(&data.cols, limits)?;
+        let n = self.compiled.task.len();
+        if let Some(&v) = data
+            .cols
+            .iter()
+            .flat_map(|c| &c[..n])
+            .find(|v| !v.is_finite())
+        {
             return Err(crate::polytope::PolytopeError::from(InputError::NonFinite {
                 what: "Jacobian entry",
                 value: v,
             })
             .into());
         }
-        Ok(cols)
+        Ok(())
     }
 
     fn check_limits(&self, limits: &[Limit]) -> Result<(), KinematicsError> {
@@ -1044,10 +1057,6 @@ fn stacked_inverse(rows: &[[f64; MAX_TASK]], w: &[f64], n: usize) -> Result<DMat
     Ok(DMatrix::from_fn(n, n, |i, j| d[i] * bi[(i, j)] * d[j]))
 }
 
-/// One row (or column) per actuator, on the stack for up to eight: its
-/// first n values (n the task's coordinates), zero past them.
-type Rows = SmallVec<[[f64; MAX_TASK]; 8]>;
-
 /// A described mechanism's workspace ([`crate::mechanism::Data`]): its
 /// tape's slots at the pose being evaluated, which keep its design's
 /// constants from one pose to the next (a pose costs no allocation), a
@@ -1061,6 +1070,10 @@ pub struct Buffers {
     slots: Vec<f64>,
     scratch: Vec<f64>,
     dual: Vec<D3>,
+    /// The inverse Jacobian's rows and the forward Jacobian's columns at
+    /// the pose (one per actuator), kept from pose to pose.
+    rows: Vec<[f64; MAX_TASK]>,
+    cols: Vec<[f64; MAX_TASK]>,
     /// The bodies of the per-pose interference check, unnamed (no
     /// reference count touched per pose), kept from pose to pose.
     bodies: Vec<Body>,
@@ -2127,7 +2140,8 @@ impl Kinematics for Described {
     ) -> Result<Zonotope, KinematicsError> {
         use crate::polytope::{add, scale};
         let n = self.compiled.task.len();
-        let cols = self.columns(data, limits)?;
+        self.columns(data, limits)?;
+        let cols = &data.cols;
         let mut center = [0.0; 3];
         let mut generators = crate::polytope::Generators::with_capacity(cols.len());
         for grp in &self.compiled.groups {
@@ -2151,7 +2165,8 @@ impl Kinematics for Described {
         limits: &[Limit],
     ) -> Result<ZonotopeN, KinematicsError> {
         let n = self.compiled.task.len();
-        let cols = self.columns(data, limits)?;
+        self.columns(data, limits)?;
+        let cols = &data.cols;
         let mut center = [0.0; MAX_TASK];
         let mut generators = Vec::with_capacity(cols.len());
         for (col, l) in cols.iter().zip(limits) {
@@ -2172,12 +2187,13 @@ impl Kinematics for Described {
     ) -> Result<VelocityModel, KinematicsError> {
         let n = self.compiled.task.len();
         self.check_limits(limits)?;
-        let rows = self.rows(&mut data.dual, &data.slots)?;
+        self.rows(&mut data.dual, &data.slots, &mut data.rows)?;
         for l in limits {
             l.validate().map_err(crate::polytope::PolytopeError::from)?;
         }
-        let cols = self.forward_columns(&rows, limits)?;
-        self.check_span(&cols, limits)?;
+        self.forward_columns(&data.rows, limits, &mut data.cols)?;
+        self.check_span(&data.cols, limits)?;
+        let (rows, cols) = (&data.rows, &data.cols);
         let groups = self
             .compiled
             .groups

@@ -802,8 +802,8 @@ impl Kinematics for Pu3rprMechanism {
     type Solved = Limbs;
     type Data = ();
     fn solve(&self, _: &mut (), pose: &[f64]) -> Result<Limbs, KinematicsError> {
-        crate::error::check_pose(pose, 3)?;
-        let pose = crate::pose::three(pose);
+        // The values are checked by the closed form's own entry.
+        let pose = crate::pose::three_of(pose)?;
         self.robot.solve(pose)
     }
     fn scene(

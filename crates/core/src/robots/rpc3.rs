@@ -703,8 +703,8 @@ impl Kinematics for Rpc3Mechanism {
     type Solved = [Leg; 3];
     type Data = ();
     fn solve(&self, _: &mut (), pose: &[f64]) -> Result<[Leg; 3], KinematicsError> {
-        crate::error::check_pose(pose, 3)?;
-        let pose = crate::pose::three(pose);
+        // The values are checked by the closed form's own entry.
+        let pose = crate::pose::three_of(pose)?;
         self.robot.inverse_kinematics(pose)
     }
     fn scene(
