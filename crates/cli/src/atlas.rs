@@ -43,11 +43,11 @@ pub(super) struct AtlasArgs {
     vary: Vec<VaryArg>,
     /// Workspace grid counts for each design, one per task coordinate
     /// (default 11 along each).
-    #[arg(long, value_name = "NX,NY,NZ")]
+    #[arg(long, value_name = "NX,NY,NZ,…")]
     grid: Option<Counts>,
     /// Workspace box, as `gmi --workspace` (rpc3: metres; pu3rpr: z in m,
     /// α and β in rad).
-    #[arg(long, value_name = "X0,X1,Y0,Y1,Z0,Z1", allow_hyphen_values = true)]
+    #[arg(long, value_name = "X0,X1,Y0,Y1,…", allow_hyphen_values = true)]
     workspace: Option<List>,
     /// Which m, for a mechanism whose task rows mix units: a part it
     /// declares, or volume (as `gmi --part`).

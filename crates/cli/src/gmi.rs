@@ -19,13 +19,13 @@ pub(super) struct GmiArgs {
     /// a count of 1 holds that coordinate at the middle of its range); at
     /// most 1e7 samples in all. Default 41 along each (11 for a mechanism
     /// of more than 3 coordinates).
-    #[arg(long, value_name = "NX,NY,NZ")]
+    #[arg(long, value_name = "NX,NY,NZ,…")]
     grid: Option<Counts>,
     /// Workspace box, a pair per task coordinate: X0,X1,Y0,Y1,Z0,Z1 in
     /// metres (rpc3; default the paper's, a 0.15 m square around the axis
     /// and z ∈ [0.4, 0.6]), or Z0,Z1,ALPHA0,ALPHA1,BETA0,BETA1 in m and rad
     /// (pu3rpr; default z ∈ [0.45, 0.65], α and β within ±0.35).
-    #[arg(long, value_name = "X0,X1,Y0,Y1,Z0,Z1", allow_hyphen_values = true)]
+    #[arg(long, value_name = "X0,X1,Y0,Y1,…", allow_hyphen_values = true)]
     workspace: Option<List>,
     /// Which m is averaged, for a mechanism whose task rows mix units: a
     /// part it declares (pu3rpr: axial, ż, or angular, α̇ and β̇; a file:

@@ -20,7 +20,7 @@ pub(super) struct IndexArgs {
     /// Pose, one value per task coordinate: platform position X,Y,Z in
     /// metres (rpc3), or Z,ALPHA,BETA in metres and radians (pu3rpr); a
     /// file's own coordinates in its order.
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z,…", allow_hyphen_values = true)]
     pose: List,
 }
 

@@ -356,6 +356,34 @@ impl VelocityModel {
         (sv.iter().product(), min / max)
     }
 
+    /// The kinematically consistent polytope in the n-D code (any d; the
+    /// 3-D code's [`Self::consistent_polytope`] is the one for d ≤ 3).
+    ///
+    /// # Errors
+    /// A group without an inverse Jacobian, a bad limit or entry, or more
+    /// slabs than the n-D code takes.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn consistent_polytope_n(
+        &self,
+    ) -> Result<crate::polytope::slabs_nd::SlabPolytopeN, PolytopeError> {
+        let mut acc: Option<crate::polytope::slabs_nd::SlabPolytopeN> = None;
+        for g in &self.groups {
+            let a = g
+                .inverse
+                .as_ref()
+                .ok_or_else(|| PolytopeError::MissingInverse(g.name.clone()))?;
+            let s = crate::polytope::slabs_nd::SlabPolytopeN::from_inverse_jacobian(a, &g.limits)?;
+            acc = Some(match acc {
+                None => s,
+                Some(p) => p.intersect(&s)?,
+            });
+        }
+        acc.ok_or(PolytopeError::Unbounded {
+            rank: 0,
+            dim: self.dim(),
+        })
+    }
+
     /// Each group's zonotope and their sum in the n-D code (any d; the
     /// 3-D code's [`Self::sum_polytopes`] is the one for d ≤ 3).
     ///
@@ -403,6 +431,14 @@ impl VelocityModel {
                     None => z.summary(),
                 }
             }
+            #[cfg(not(target_arch = "wasm32"))]
+            (PolytopeKind::Consistent, None) if self.dim() > 3 => {
+                self.consistent_polytope_n()?.summary()
+            }
+            #[cfg(not(target_arch = "wasm32"))]
+            (PolytopeKind::Consistent, Some(rows)) if self.dim() > 3 => {
+                self.consistent_polytope_n()?.project_summary(rows)
+            }
             (PolytopeKind::Sum, None) => Ok(self.mixed_polytope()?.summary()),
             (PolytopeKind::Sum, Some(rows)) => Ok(self.mixed_polytope()?.project(rows)?.summary()),
             (PolytopeKind::Consistent, None) => self.consistent_polytope()?.summary(),
@@ -419,7 +455,7 @@ impl VelocityModel {
             let (groups, mixed) = self.sum_polytopes_n()?;
             let summary = match kind {
                 PolytopeKind::Sum => mixed.summary()?,
-                PolytopeKind::Consistent => self.consistent_polytope()?.summary()?,
+                PolytopeKind::Consistent => self.consistent_polytope_n()?.summary()?,
             };
             let group_volumes = self
                 .groups

@@ -605,3 +605,43 @@ fn slab_ray_exits_stop_at_the_named_actuator() {
     assert!(p.ray_exit([0.0; 3]).is_none());
     assert!(p.ray_exit([f64::INFINITY, 0.0, 0.0]).is_none());
 }
+
+/// The parts of an n-D zonotope against their vertices projected and
+/// hulled (issue #37): a random 6-D zonotope of 6 to 9 generators,
+/// projected on three of its rows by the n-D code and measured by the 3-D
+/// code, has parry3d's hull volume of the whole's vertices projected on
+/// those rows, and no projected vertex farther than its μmax.
+#[test]
+fn an_n_dimensional_part_is_its_vertices_projected_and_hulled() {
+    use manipulab_core::polytope::nd::ZonotopeN;
+    let mut state = 0x853c_49e6_748f_ea9b_u64;
+    let mut unit = move || {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    };
+    for case in 0..40 {
+        let p = 6 + case % 4;
+        let gens: Vec<Vec<f64>> = (0..p).map(|_| (0..6).map(|_| unit()).collect()).collect();
+        let center: Vec<f64> = (0..6).map(|_| 0.1 * unit()).collect();
+        let z = ZonotopeN::new(6, &center, &gens).unwrap();
+        let rows = [[0, 1, 2], [3, 4, 5], [0, 2, 4], [5, 1, 3]][case % 4];
+        let part = z.project(&rows).unwrap();
+        let low = part.to_zonotope().expect("three rows");
+        let s = low.summary();
+        let projected: Vec<P3> = z
+            .vertices()
+            .unwrap()
+            .iter()
+            .map(|v| [v.point[rows[0]], v.point[rows[1]], v.point[rows[2]]])
+            .collect();
+        let hull = parry_hull_volume(&projected);
+        assert_relative_eq!(s.volume, hull, max_relative = 1e-9);
+        let far = projected
+            .iter()
+            .map(|q| (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt())
+            .fold(0.0, f64::max);
+        assert_relative_eq!(s.mu_max, far, max_relative = 1e-12);
+    }
+}

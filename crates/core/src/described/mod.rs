@@ -2454,7 +2454,11 @@ impl Mechanism for Described {
             pose_ns: 500.0
                 + 3.0 * ops
                 + 150.0 * pairs
-                + crate::mechanism::Cost::polytope_ns(self.compiled.actuators.len(), polytope),
+                + crate::mechanism::Cost::polytope_ns_in(
+                    self.compiled.task.len(),
+                    self.compiled.actuators.len(),
+                    polytope,
+                ),
             build_ns: 1000.0 + 4.0 * slots,
         }
     }

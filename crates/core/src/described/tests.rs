@@ -1291,3 +1291,58 @@ fn the_gough_stewart_parallelotope_is_its_determinant() {
     }
     assert!(checked > 300, "{checked}");
 }
+
+/// The consistent polytope of a 6-DOF file (the n-D slabs): for the
+/// Gough–Stewart platform's one square group it is the sum polytope (the
+/// slabs of `A` are `A⁻¹` times the box), and for the mixed hexapod's two
+/// groups it lies inside the sum (every actuator must follow the platform).
+#[test]
+fn the_consistent_polytope_in_six_dimensions() {
+    // Both are square overall (six actuators: the mixed hexapod's two
+    // groups of three stacked), so the slabs' intersection is the sum's
+    // parallelotope: the n-D slab code (vertex enumeration, facet
+    // pyramids, the parts' hulls) against the n-D zonotope code, for the
+    // whole and for both parts.
+    let mut rng = Rng(13);
+    for name in ["gough-stewart.toml", "hexapod-mixed.toml"] {
+        let m = asset(name);
+        let limits = m.default_limits();
+        let mut checked = 0;
+        for rows in [
+            None,
+            Some(&[0usize, 1, 2][..]),
+            Some(&[3usize, 4, 5][..]),
+            Some(&[2usize, 4][..]),
+        ] {
+            let mut sum = Measure::new(&m, &limits, PolytopeKind::Sum, None).unwrap();
+            let mut cons = Measure::new(&m, &limits, PolytopeKind::Consistent, None).unwrap();
+            sum.rows = rows;
+            cons.rows = rows;
+            for _ in 0..25 {
+                let p = rng.pose(m.workspace());
+                let mut data = crate::mechanism::Data::new();
+                let (Ok(a), Ok(b)) = (
+                    m.summary(&mut data, &p, &sum),
+                    m.summary(&mut data, &p, &cons),
+                ) else {
+                    continue;
+                };
+                assert!(
+                    close(a.volume, b.volume, 1e-9),
+                    "{rows:?} {p:?}: {a:?} {b:?}"
+                );
+                assert!(
+                    close(a.mu_max, b.mu_max, 1e-9),
+                    "{rows:?} {p:?}: {a:?} {b:?}"
+                );
+                assert!(
+                    close(a.mu_min, b.mu_min, 1e-9),
+                    "{rows:?} {p:?}: {a:?} {b:?}"
+                );
+                assert_eq!((a.vertices, a.facets), (b.vertices, b.facets), "{rows:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 40, "{name}: {checked}");
+    }
+}

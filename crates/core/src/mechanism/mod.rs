@@ -385,6 +385,28 @@ impl Cost {
         }
     }
 
+    /// [`Self::polytope_ns`] in `d` task dimensions: the same up to 3;
+    /// above, the n-D code's: the volume's `C(n, d)` determinants of
+    /// `d³`, and the consistent polytope's `C(2n, d)` systems of `d³`
+    /// with their tests against the `2n` planes, about 5 ns each (the
+    /// Gough–Stewart's 6 slabs in 6-D measured 1.2 ms a pose).
+    #[allow(clippy::cast_precision_loss)]
+    pub fn polytope_ns_in(d: usize, n: usize, polytope: PolytopeKind) -> f64 {
+        if d <= 3 {
+            return Self::polytope_ns(n, polytope);
+        }
+        let choose = |p: usize, k: usize| -> f64 {
+            (0..k.min(p)).fold(1.0, |acc, i| acc * (p - i) as f64 / (i + 1) as f64)
+        };
+        let df = d as f64;
+        match polytope {
+            PolytopeKind::Sum => 300.0 + choose(n, d) * df.powi(3),
+            PolytopeKind::Consistent => {
+                6500.0 + 5.0 * choose(2 * n, d) * (df.powi(3) + 2.0 * n as f64 * df)
+            }
+        }
+    }
+
     /// A job of `designs` designs over `samples` poses each, ns.
     #[allow(clippy::cast_precision_loss)]
     pub fn job_ns(&self, designs: usize, samples: usize) -> f64 {
@@ -639,7 +661,8 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
     /// polytope's [`Cost::polytope_ns`].
     fn cost(&self, polytope: PolytopeKind) -> Cost {
         Cost {
-            pose_ns: 1000.0 + Cost::polytope_ns(self.actuators().len(), polytope),
+            pose_ns: 1000.0
+                + Cost::polytope_ns_in(self.task().len(), self.actuators().len(), polytope),
             build_ns: 1000.0,
         }
     }
@@ -933,6 +956,13 @@ fn polytope_of<K: Kinematics + ?Sized>(
                 None => z,
             })
         }
+        // Above 3 task coordinates the n-D slabs' indices (native only,
+        // as the n-D zonotope).
+        #[cfg(not(target_arch = "wasm32"))]
+        PolytopeKind::Consistent if pose.len() > 3 => Measured::Projected(
+            k.model(data, solved, pose, m.limits)?
+                .part_summary(PolytopeKind::Consistent, m.rows)?,
+        ),
         PolytopeKind::Consistent => {
             let s = k
                 .model(data, solved, pose, m.limits)?

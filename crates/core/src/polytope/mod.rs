@@ -16,8 +16,10 @@
 #[cfg(test)]
 mod golden;
 mod halfspace;
+mod hull;
 mod mesh;
 pub mod nd;
+pub mod slabs_nd;
 mod zonotope;
 
 pub use halfspace::{SlabExit, SlabPolytope};

@@ -104,7 +104,7 @@ fn norm(a: &PN, n: usize) -> f64 {
 }
 
 /// `C(p, k)` as a float (exact below 2^53, saturating beyond).
-fn choose(p: usize, k: usize) -> f64 {
+pub(crate) fn choose(p: usize, k: usize) -> f64 {
     if k > p {
         return 0.0;
     }
@@ -113,7 +113,7 @@ fn choose(p: usize, k: usize) -> f64 {
 }
 
 /// Visit every k-subset of `0..p` in lexicographic order.
-fn for_each_subset(p: usize, k: usize, mut f: impl FnMut(&[usize])) {
+pub(crate) fn for_each_subset(p: usize, k: usize, mut f: impl FnMut(&[usize])) {
     if k > p {
         return;
     }
