@@ -787,10 +787,23 @@ impl ZonotopeN {
     /// Work beyond [`MAX_WORK`].
     pub fn summary(&self) -> Result<PolytopeIndices, PolytopeError> {
         let n = self.dim;
+        if self.generators.len() > n
+            && n >= 2
+            && let Some(s) = self.general_summary()
+        {
+            return Ok(s);
+        }
         let volume = self.volume()?;
         if let Some(s) = self.parallelotope_summary(volume) {
             return Ok(s);
         }
+        self.summary_from_lists(volume)
+    }
+
+    /// [`Self::summary`] from the facet and vertex lists: any zonotope
+    /// (the fast paths' reference in the tests).
+    fn summary_from_lists(&self, volume: f64) -> Result<PolytopeIndices, PolytopeError> {
+        let n = self.dim;
         let facets = self.facets()?;
         let vertices = self.vertices()?;
         let mu_max = vertices
@@ -822,6 +835,81 @@ impl ZonotopeN {
             inside,
             vertices.len(),
             facets.len(),
+        ))
+    }
+
+    /// [`Self::summary`] of a zonotope in general position (every
+    /// n-subset of its generators independent, more than n of them: a
+    /// mixed hexapod's 6 × 12), without the general path's facet and
+    /// vertex lists. One walk over the (n−1)-subsets in lexicographic
+    /// order keeps an orthonormal basis of each prefix's span (modified
+    /// Gram–Schmidt, `|det|` of a subset the product of its residuals'
+    /// lengths). At a full (n−1)-subset `S` the residual of any other
+    /// generator is the facet's normal `u`; the dots `u·g_l` give the
+    /// facet pair's offsets `Σ_{l∉S} |u·g_l| ± u·c` (μmin) and every
+    /// n-subset `S ∪ {l}`, `l` after `S`'s last, its `|det|` (the volume,
+    /// eq. 3.4). In general position every (n−1)-subset is its own facet
+    /// pair and the counts are closed forms: `2·C(p, n−1)` facets and
+    /// `2·Σ_{i<n} C(p−1, i)` vertices (the regions of the generators'
+    /// hyperplane arrangement). μmax, the farthest vertex, is the farthest
+    /// of the `2^p` box corners' images (every vertex is one, and every
+    /// image is in the zonotope), walked in Gray-code order, or of each
+    /// facet's `2^(n−1)` vertices, whichever is less work. `None` where
+    /// any subset is degenerate (below `REL_TOL` of its lengths, as
+    /// [`Self::volume`] judges it): the general path decides.
+    fn general_summary(&self) -> Option<PolytopeIndices> {
+        let n = self.dim;
+        let g = &self.generators;
+        let p = g.len();
+        let lens: Vec<f64> = g.iter().map(|v| norm(v, n)).collect();
+        if lens.iter().any(|&l| !(l > 0.0 && l.is_finite())) {
+            return None;
+        }
+        let facet_pairs = choose(p, n - 1);
+        // μmax's two ways, in multiply-adds.
+        let corners_work = 2f64.powi(p as i32) * (2 * n) as f64;
+        let facets_work = facet_pairs * (2.0 * 2f64.powi(n as i32 - 1) * (2 * n) as f64);
+        let by_corners = corners_work <= facets_work && p < 40;
+        // Beyond the work bound the general path's checks decide.
+        if facet_pairs * (p * n) as f64 + corners_work.min(facets_work) > MAX_WORK {
+            return None;
+        }
+        let (c, facet_vertices) = (&self.center, !by_corners);
+        let walk = match n {
+            2 => general_walk::<2>(g, c, facet_vertices),
+            3 => general_walk::<3>(g, c, facet_vertices),
+            4 => general_walk::<4>(g, c, facet_vertices),
+            5 => general_walk::<5>(g, c, facet_vertices),
+            6 => general_walk::<6>(g, c, facet_vertices),
+            _ => None,
+        }?;
+        let mu_max = if by_corners {
+            match n {
+                2 => corners_max::<2>(g, c),
+                3 => corners_max::<3>(g, c),
+                4 => corners_max::<4>(g, c),
+                5 => corners_max::<5>(g, c),
+                _ => corners_max::<6>(g, c),
+            }
+        } else {
+            walk.mu_max
+        };
+        let volume = 2f64.powi(n as i32) * walk.volume;
+        let vertices = 2.0 * (0..n).map(|i| choose(p - 1, i)).sum::<f64>();
+        let (vertices, facets) = (vertices as usize, 2 * facet_pairs as usize);
+        let mu_min = if walk.mu_min.is_finite() {
+            walk.mu_min
+        } else {
+            0.0
+        };
+        Some(PolytopeIndices::new(
+            n,
+            volume,
+            mu_min,
+            mu_max,
+            walk.inside && volume > 0.0,
+            vertices,
+            facets,
         ))
     }
 
@@ -949,6 +1037,329 @@ impl ZonotopeN {
     }
 }
 
+/// What [`ZonotopeN::general_summary`]'s walk gives: `Σ |det|` over the
+/// n-subsets, μmin, whether the origin is inside, μmax (per facet, or 0
+/// where the corners give it; squared during the walk), or `None` at a
+/// degenerate subset.
+struct Walked {
+    volume: f64,
+    mu_min: f64,
+    inside: bool,
+    mu_max: f64,
+}
+
+/// The walk of [`ZonotopeN::general_summary`] in `N` dimensions (a
+/// constant, so that the short loops unroll).
+fn general_walk<const N: usize>(g: &[PN], center: &PN, facet_vertices: bool) -> Option<Walked> {
+    // Scaled by a power of two (exact) to unit size, so that squares
+    // neither overflow nor underflow (a 2-D length is `√(a² + b²)`).
+    let big = g.iter().map(|v| norm(v, N)).fold(0.0, f64::max);
+    let e = big.log2().round().clamp(-1000.0, 1000.0) as i32;
+    let down = 2f64.powi(-e);
+    let take = |v: &PN| -> [f64; N] { std::array::from_fn(|i| v[i] * down) };
+    let g: Vec<[f64; N]> = g.iter().map(take).collect();
+    let lens: Vec<f64> = g.iter().map(|v| dot_n(v, v).sqrt()).collect();
+    let mut w = GeneralWalk::<N> {
+        g: &g,
+        lens: &lens,
+        center: take(center),
+        basis: [[0.0; N]; N],
+        prefix: [0; N],
+        members: 0,
+        out: Walked {
+            volume: 0.0,
+            mu_min: f64::INFINITY,
+            inside: true,
+            mu_max: 0.0,
+        },
+        facet_vertices,
+        general: true,
+    };
+    w.visit(0, 0, 1.0, 1.0);
+    let up = 2f64.powi(e);
+    let mut out = w.out;
+    for _ in 0..N {
+        out.volume *= up;
+    }
+    out.mu_min *= up;
+    out.mu_max = out.mu_max.sqrt() * up;
+    w.general.then_some(out)
+}
+
+/// `a ≤ b` or either NaN: a check that fails closed.
+fn not_above(a: f64, b: f64) -> bool {
+    !matches!(a.partial_cmp(&b), Some(std::cmp::Ordering::Greater))
+}
+
+fn dot_n<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        s += a[i] * b[i];
+    }
+    s
+}
+
+/// The state of [`general_walk`] over the (n−1)-subsets.
+struct GeneralWalk<'a, const N: usize> {
+    g: &'a [[f64; N]],
+    lens: &'a [f64],
+    center: [f64; N],
+    /// An orthonormal basis of the prefix's span, one vector per element.
+    basis: [[f64; N]; N],
+    prefix: [usize; N],
+    /// The prefix as a bit mask over the generators.
+    members: u64,
+    out: Walked,
+    facet_vertices: bool,
+    /// No degenerate subset met so far.
+    general: bool,
+}
+
+impl<const N: usize> GeneralWalk<'_, N> {
+    /// The residual of generator `k` against the first `depth` basis
+    /// vectors (modified Gram–Schmidt).
+    fn residual(&self, k: usize, depth: usize) -> [f64; N] {
+        let mut r = self.g[k];
+        for b in &self.basis[..depth] {
+            let d = dot_n(b, &r);
+            for i in 0..N {
+                r[i] -= d * b[i];
+            }
+        }
+        r
+    }
+
+    /// Extends the prefix of `depth` elements (the last below `from`),
+    /// whose `|det|` is `prod` and lengths' product `scale`.
+    fn visit(&mut self, depth: usize, from: usize, prod: f64, scale: f64) {
+        let p = self.g.len();
+        if depth == N - 2 {
+            self.pencil(prod, scale);
+            return;
+        }
+        // Room for the rest of an (n−1)-subset after `k`.
+        for k in from..=p - (N - 1 - depth) {
+            if !self.general {
+                return;
+            }
+            let r = self.residual(k, depth);
+            let l = dot_n(&r, &r).sqrt();
+            let (prod_k, scale_k) = (prod * l, scale * self.lens[k]);
+            if not_above(prod_k, REL_TOL * scale_k) {
+                self.general = false;
+                return;
+            }
+            let mut b = r;
+            for v in &mut b {
+                *v /= l;
+            }
+            self.basis[depth] = b;
+            self.prefix[depth] = k;
+            self.members |= 1 << k;
+            self.visit(depth + 1, k + 1, prod_k, scale_k);
+            self.members &= !(1 << k);
+        }
+    }
+
+    /// The unit vector along `e_i` off the first `depth` basis vectors
+    /// for the `i` that leaves the most of it (`1 − Σ b_i²`), and its
+    /// residual against them (modified Gram–Schmidt).
+    fn off_basis(&self, depth: usize) -> [f64; N] {
+        let mut left = [1.0; N];
+        for b in &self.basis[..depth] {
+            for i in 0..N {
+                left[i] -= b[i] * b[i];
+            }
+        }
+        let mut i = 0;
+        for k in 1..N {
+            if left[k] > left[i] {
+                i = k;
+            }
+        }
+        let mut w = [0.0; N];
+        w[i] = 1.0;
+        for b in &self.basis[..depth] {
+            let d = dot_n(b, &w);
+            for t in 0..N {
+                w[t] -= d * b[t];
+            }
+        }
+        let l = dot_n(&w, &w).sqrt();
+        for v in &mut w {
+            *v /= l;
+        }
+        w
+    }
+
+    /// An (n−2)-subset `T` (the prefix) and every facet pair through it:
+    /// in the plane `(w1, w2)` at right angles to `T`'s span each
+    /// generator is `(α_l, β_l)`, the facet of `T ∪ {k}` has the normal
+    /// `(−β_k w1 + α_k w2)/r_k` (`r_k = |(α_k, β_k)|`), so `u·g_l` is the
+    /// 2-D cross product `(α_k β_l − β_k α_l)/r_k` and the n-subset
+    /// `T ∪ {k, l}`'s `|det|` is `|det T| · |α_k β_l − β_k α_l|`.
+    #[allow(clippy::needless_range_loop)] // `ab` and the mask by generator
+    fn pencil(&mut self, prod: f64, scale: f64) {
+        let p = self.g.len();
+        let t = N - 2;
+        let members = self.members;
+        // The plane from the residuals of two generators off `T` (in
+        // general position neither is short; where one is, `T` with it
+        // is degenerate and the general path decides).
+        let mut off = (0..p).filter(|&l| members >> l & 1 == 0);
+        let (Some(j1), Some(j2)) = (off.next(), off.next()) else {
+            self.general = false;
+            return;
+        };
+        let mut w = [[0.0; N]; 2];
+        for (depth, (j, w)) in [j1, j2].into_iter().zip(w.iter_mut()).enumerate() {
+            let mut r = self.residual(j, t + depth);
+            let mut l = dot_n(&r, &r).sqrt();
+            if l < 0.5 * self.lens[j] {
+                // Twice is enough (Kahan–Parlett): orthogonal to the
+                // rounding after a second pass.
+                for b in &self.basis[..t + depth] {
+                    let d = dot_n(b, &r);
+                    for i in 0..N {
+                        r[i] -= d * b[i];
+                    }
+                }
+                l = dot_n(&r, &r).sqrt();
+            }
+            if not_above(l, 1e-6 * self.lens[j]) {
+                // Nearly in `T`'s span: the unit vectors off it instead.
+                *w = self.off_basis(t + depth);
+            } else {
+                *w = r.map(|v| v / l);
+            }
+            self.basis[t + depth] = *w;
+        }
+        let [w1, w2] = w;
+        let mut ab = [[0.0; 2]; MAX_GENERATORS];
+        for l in 0..p {
+            if members >> l & 1 == 0 {
+                ab[l] = [dot_n(&w1, &self.g[l]), dot_n(&w2, &self.g[l])];
+            }
+        }
+        let abc = [dot_n(&w1, &self.center), dot_n(&w2, &self.center)];
+        let from = if t == 0 { 0 } else { self.prefix[t - 1] + 1 };
+        for k in from..p {
+            let [ak, bk] = ab[k];
+            let r = (ak * ak + bk * bk).sqrt();
+            let scale_k = scale * self.lens[k];
+            if not_above(prod * r, REL_TOL * scale_k) {
+                self.general = false;
+                return;
+            }
+            let (mut h, mut volume) = (0.0, 0.0);
+            for l in 0..p {
+                if l == k || members >> l & 1 == 1 {
+                    continue;
+                }
+                let cross = (ak * ab[l][1] - bk * ab[l][0]).abs();
+                let det = prod * cross;
+                if not_above(det, REL_TOL * scale_k * self.lens[l]) {
+                    self.general = false;
+                    return;
+                }
+                if l > k {
+                    volume += det;
+                }
+                h += cross;
+            }
+            let h = h / r;
+            self.out.volume += volume;
+            let uc = (ak * abc[1] - bk * abc[0]) / r;
+            for offset in [h + uc, h - uc] {
+                self.out.mu_min = self.out.mu_min.min(offset);
+                self.out.inside = self.out.inside && offset > REL_TOL * (h + uc.abs());
+            }
+            if self.facet_vertices {
+                self.prefix[t] = k;
+                let u: [f64; N] = std::array::from_fn(|i| (ak * w2[i] - bk * w1[i]) / r);
+                self.facet_vertices_of(&u, members | 1 << k);
+            }
+        }
+    }
+
+    /// The farthest of both sides' `2^(n−1)` vertices of the facet of
+    /// normal `u` over the prefix's `n − 1` generators (`members`): the
+    /// others at their signs along `±u`, the prefix's in Gray-code order.
+    #[allow(clippy::needless_range_loop)] // `v` and a generator at once
+    fn facet_vertices_of(&mut self, u: &[f64; N], members: u64) {
+        let p = self.g.len();
+        for side in [1.0, -1.0] {
+            let mut v = self.center;
+            for k in 0..p {
+                let sk = if members >> k & 1 == 1 {
+                    -1.0
+                } else if side * dot_n(u, &self.g[k]) > 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                };
+                for i in 0..N {
+                    v[i] += sk * self.g[k][i];
+                }
+            }
+            let mut best = dot_n(&v, &v);
+            let mut mask = 0u32;
+            for step in 1u32..1 << (N - 1) {
+                let bit = step.trailing_zeros() as usize;
+                mask ^= 1 << bit;
+                let sign = if mask >> bit & 1 == 1 { 2.0 } else { -2.0 };
+                let gk = &self.g[self.prefix[bit]];
+                for i in 0..N {
+                    v[i] += sign * gk[i];
+                }
+                best = best.max(dot_n(&v, &v));
+            }
+            self.out.mu_max = self.out.mu_max.max(best);
+        }
+    }
+}
+
+/// The farthest of the images `c + Σ ±g_k` of the box's `2^p` corners,
+/// in Gray-code order (one generator flipped per step; the point summed
+/// afresh every 256 steps and for the farthest, so rounding does not
+/// build up), in `N` dimensions.
+fn corners_max<const N: usize>(g: &[PN], center: &PN) -> f64 {
+    let g: Vec<[f64; N]> = g.iter().map(|v| std::array::from_fn(|i| v[i])).collect();
+    let c: [f64; N] = std::array::from_fn(|i| center[i]);
+    let p = g.len();
+    let at = |mask: u64| {
+        let mut v = c;
+        for (k, gk) in g.iter().enumerate() {
+            let sk = if mask >> k & 1 == 1 { 1.0 } else { -1.0 };
+            for i in 0..N {
+                v[i] += sk * gk[i];
+            }
+        }
+        v
+    };
+    let mut mask = 0u64;
+    let mut v = at(mask);
+    let (mut best, mut best_mask) = (dot_n(&v, &v), mask);
+    for step in 1u64..1 << p {
+        let bit = step.trailing_zeros() as usize;
+        mask ^= 1 << bit;
+        if step % 256 == 0 {
+            v = at(mask);
+        } else {
+            let sign = if mask >> bit & 1 == 1 { 2.0 } else { -2.0 };
+            for i in 0..N {
+                v[i] += sign * g[bit][i];
+            }
+        }
+        let d = dot_n(&v, &v);
+        if d > best {
+            (best, best_mask) = (d, mask);
+        }
+    }
+    let v = at(best_mask);
+    dot_n(&v, &v).sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::Zonotope;
@@ -1038,6 +1449,66 @@ mod tests {
             assert_eq!((fast.vertices, fast.facets), (1 << n, 2 * n));
         }
         assert!(seen[0] > 20 && seen[1] > 20, "{seen:?}");
+    }
+
+    /// The general-position path (one walk over the (n−1)-subsets, the
+    /// counts in closed form, μmax over the box's corners or per facet) is
+    /// the facet and vertex lists' summary: in 2 to 6 dimensions with up
+    /// to 14 generators, the origin inside and outside, both ways of μmax
+    /// taken; degenerate sets (a parallel pair, a zero generator, n in one
+    /// hyperplane) leave it for the lists.
+    #[test]
+    fn the_general_position_path_is_the_lists() {
+        let mut rng = Rng(0x1f83_d9ab_fb41_bd6b);
+        let (mut seen, mut corners, mut facets) = ([0; 2], 0, 0);
+        for case in 0..300 {
+            let n = 2 + case % 5;
+            let p = n + 1 + (case / 5) % (15 - n);
+            let far = if case % 3 == 0 { 2.5 } else { 0.05 };
+            let c: Vec<f64> = rng.vec(n).iter().map(|v| far * v).collect();
+            let mut gens: Vec<Vec<f64>> = (0..p).map(|_| rng.vec(n)).collect();
+            let degenerate = case % 11 == 0;
+            if degenerate {
+                match case % 3 {
+                    0 => gens[1] = gens[0].iter().map(|v| -0.5 * v).collect(),
+                    1 => gens[p - 1] = vec![0.0; n],
+                    _ => {
+                        for g in gens.iter_mut().take(n) {
+                            g[n - 1] = 0.0;
+                        }
+                    }
+                }
+            }
+            let z = ZonotopeN::new(n, &c, &gens).unwrap();
+            let fast = z.general_summary();
+            assert_eq!(fast.is_none(), degenerate, "{case}");
+            let Some(fast) = fast else { continue };
+            let lists = z.summary_from_lists(z.volume().unwrap()).unwrap();
+            assert_eq!(z.summary().unwrap(), fast);
+            let rel = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+            assert!(rel(fast.volume, lists.volume), "{case}: {fast:?} {lists:?}");
+            assert!(rel(fast.mu_max, lists.mu_max), "{case}: {fast:?} {lists:?}");
+            assert!(
+                (fast.mu_min - lists.mu_min).abs() <= 1e-12 * lists.mu_max,
+                "{case}: {fast:?} {lists:?}"
+            );
+            assert_eq!(fast.origin_inside, lists.origin_inside, "{case}");
+            assert_eq!(
+                (fast.vertices, fast.facets),
+                (lists.vertices, lists.facets),
+                "{case}"
+            );
+            seen[usize::from(fast.origin_inside)] += 1;
+            let corner_work = 2f64.powi(p as i32) * (2 * n) as f64;
+            let facet_work = choose(p, n - 1) * 2f64.powi(n as i32) * (2 * n) as f64;
+            if corner_work <= facet_work {
+                corners += 1;
+            } else {
+                facets += 1;
+            }
+        }
+        assert!(seen[0] > 20 && seen[1] > 20, "{seen:?}");
+        assert!(corners > 20 && facets > 20, "{corners} {facets}");
     }
 
     /// For n ≤ 3 the n-D code is the 3-D code's: volume, μmin, μmax, ζ,
