@@ -645,3 +645,168 @@ fn an_n_dimensional_part_is_its_vertices_projected_and_hulled() {
         assert_relative_eq!(s.mu_max, far, max_relative = 1e-12);
     }
 }
+
+/// `max cᵀx` subject to `A x = b`, `x ≥ 0`: a dense two-phase simplex
+/// with Bland's rule (independent of the polytope code: no facets, no
+/// supports). `None` where the program is infeasible or unbounded.
+fn simplex(a: &[Vec<f64>], b: &[f64], c: &[f64]) -> Option<f64> {
+    let (m, nv) = (a.len(), c.len());
+    let w = nv + m + 1;
+    let mut t = vec![vec![0.0; w]; m];
+    for i in 0..m {
+        let sg = if b[i] < 0.0 { -1.0 } else { 1.0 };
+        for j in 0..nv {
+            t[i][j] = sg * a[i][j];
+        }
+        t[i][nv + i] = 1.0;
+        t[i][w - 1] = sg * b[i];
+    }
+    let mut basis: Vec<usize> = (nv..nv + m).collect();
+    let pivot = |t: &mut Vec<Vec<f64>>, basis: &mut Vec<usize>, r: usize, e: usize| {
+        let d = t[r][e];
+        for v in &mut t[r] {
+            *v /= d;
+        }
+        for i in 0..t.len() {
+            if i != r && t[i][e] != 0.0 {
+                let f = t[i][e];
+                for j in 0..w {
+                    t[i][j] -= f * t[r][j];
+                }
+            }
+        }
+        basis[r] = e;
+    };
+    // Maximises `cost` over the columns below `allowed`; false where
+    // unbounded.
+    let run = |t: &mut Vec<Vec<f64>>, basis: &mut Vec<usize>, cost: &[f64], allowed: usize| {
+        for _ in 0..10_000 {
+            let reduced =
+                |j: usize| cost[j] - (0..m).map(|i| cost[basis[i]] * t[i][j]).sum::<f64>();
+            let Some(e) = (0..allowed).find(|&j| !basis.contains(&j) && reduced(j) > 1e-11) else {
+                return true;
+            };
+            let r = (0..m).filter(|&i| t[i][e] > 1e-12).min_by(|&i, &k| {
+                (t[i][w - 1] / t[i][e])
+                    .total_cmp(&(t[k][w - 1] / t[k][e]))
+                    .then(basis[i].cmp(&basis[k]))
+            });
+            let Some(r) = r else { return false };
+            pivot(t, basis, r, e);
+        }
+        panic!("the simplex did not end in 10 000 pivots");
+    };
+    let mut phase1 = vec![0.0; nv + m];
+    for v in &mut phase1[nv..] {
+        *v = -1.0;
+    }
+    run(&mut t, &mut basis, &phase1, nv + m);
+    let infeasibility: f64 = (0..m)
+        .filter(|&i| basis[i] >= nv)
+        .map(|i| t[i][w - 1])
+        .sum();
+    if infeasibility > 1e-9 {
+        return None;
+    }
+    // Drive the artificials left in the basis (at zero) out of it.
+    for r in 0..m {
+        if basis[r] >= nv
+            && let Some(e) = (0..nv).find(|&j| t[r][j].abs() > 1e-9 && !basis.contains(&j))
+        {
+            pivot(&mut t, &mut basis, r, e);
+        }
+    }
+    let mut phase2 = vec![0.0; nv + m];
+    phase2[..nv].copy_from_slice(c);
+    if !run(&mut t, &mut basis, &phase2, nv) {
+        return None;
+    }
+    Some((0..m).map(|i| phase2[basis[i]] * t[i][w - 1]).sum())
+}
+
+/// The ray exit along unit `u` as a linear program: `max t` with
+/// `t·u = c + G q`, `−1 ≤ q ≤ 1` (in standard form: `q = y − 1`,
+/// `y + s = 2`).
+fn lp_ray_exit(n: usize, c: &[f64], gens: &[Vec<f64>], u: &[f64]) -> Option<f64> {
+    let p = gens.len();
+    // Variables: y (p), s (p), t.
+    let nv = 2 * p + 1;
+    let mut a = Vec::new();
+    let mut b = Vec::new();
+    for i in 0..n {
+        let mut row = vec![0.0; nv];
+        for (k, g) in gens.iter().enumerate() {
+            row[k] = g[i];
+        }
+        row[2 * p] = -u[i];
+        a.push(row);
+        b.push(-c[i] + gens.iter().map(|g| g[i]).sum::<f64>());
+    }
+    for k in 0..p {
+        let mut row = vec![0.0; nv];
+        row[k] = 1.0;
+        row[p + k] = 1.0;
+        a.push(row);
+        b.push(2.0);
+    }
+    let mut cost = vec![0.0; nv];
+    cost[2 * p] = 1.0;
+    simplex(&a, &b, &cost)
+}
+
+/// μmin against a linear program (issue #37, item 5): along the nearest
+/// facet's normal the LP's ray exit is μmin, along any other direction
+/// no nearer; and the LP's exit is the n-D code's `ray_exit`. In 2 to 6
+/// dimensions, with up to 6 generators more than the dimension.
+#[test]
+fn mu_min_is_a_linear_programs_nearest_exit() {
+    use manipulab_core::polytope::nd::ZonotopeN;
+    let mut state = 0x6a09_e667_f3bc_c908u64;
+    let mut unit = move || {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    };
+    let mut checked = 0;
+    for case in 0..60 {
+        let n = 2 + case % 5;
+        let p = n + case % 7;
+        let gens: Vec<Vec<f64>> = (0..p).map(|_| (0..n).map(|_| unit()).collect()).collect();
+        let c: Vec<f64> = (0..n).map(|_| 0.05 * unit()).collect();
+        let z = ZonotopeN::new(n, &c, &gens).unwrap();
+        let s = z.summary().unwrap();
+        if !s.origin_inside {
+            continue;
+        }
+        let facets = z.facets().unwrap();
+        let nearest = facets
+            .iter()
+            .min_by(|a, b| a.offset.total_cmp(&b.offset))
+            .unwrap();
+        let exit = lp_ray_exit(n, &c, &gens, &nearest.normal[..n]).unwrap();
+        assert!(
+            (exit - s.mu_min).abs() <= 1e-9 * s.mu_max,
+            "{case}: LP {exit} vs μmin {}",
+            s.mu_min
+        );
+        for _ in 0..20 {
+            let mut u: Vec<f64> = (0..n).map(|_| unit()).collect();
+            let l = u.iter().map(|v| v * v).sum::<f64>().sqrt();
+            u.iter_mut().for_each(|v| *v /= l);
+            let exit = lp_ray_exit(n, &c, &gens, &u).unwrap();
+            assert!(
+                exit >= s.mu_min - 1e-9 * s.mu_max,
+                "{case}: {exit} < μmin {}",
+                s.mu_min
+            );
+            let ours = z.ray_exit(&u).unwrap().unwrap().speed;
+            assert!(
+                (exit - ours).abs() <= 1e-9 * s.mu_max,
+                "{case}: LP {exit} vs ray_exit {ours}"
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked > 40, "{checked}");
+}
