@@ -649,6 +649,7 @@ fn an_n_dimensional_part_is_its_vertices_projected_and_hulled() {
 /// `max cᵀx` subject to `A x = b`, `x ≥ 0`: a dense two-phase simplex
 /// with Bland's rule (independent of the polytope code: no facets, no
 /// supports). `None` where the program is infeasible or unbounded.
+#[allow(clippy::needless_range_loop)] // a tableau: rows against rows
 fn simplex(a: &[Vec<f64>], b: &[f64], c: &[f64]) -> Option<f64> {
     let (m, nv) = (a.len(), c.len());
     let w = nv + m + 1;

@@ -33,7 +33,9 @@
 //! and `2^(n−1)` times that for the vertices (each facet's vertices, one
 //! dimension down). Beyond it, a one-line error.
 
-use std::collections::HashSet;
+// foldhash (hashbrown's default): a 6×12 zonotope's vertices merge 50 000
+// sign vectors.
+use hashbrown::HashSet;
 
 use super::{PolytopeError, PolytopeIndices, REL_TOL};
 use crate::error::InputError;
@@ -531,6 +533,30 @@ impl ZonotopeN {
     fn planes(&self) -> Vec<(PN, Vec<usize>)> {
         let n = self.dim;
         let g = &self.generators;
+        // In general position, from the walk (no generalised cross
+        // products, no search for the generators in each plane).
+        if n >= 2 && g.len() >= n {
+            let c = &self.center;
+            let walked = match n {
+                2 => general_walk::<2>(g, c, false, true),
+                3 => general_walk::<3>(g, c, false, true),
+                4 => general_walk::<4>(g, c, false, true),
+                5 => general_walk::<5>(g, c, false, true),
+                _ => general_walk::<6>(g, c, false, true),
+            };
+            if let Some(planes) = walked.and_then(|w| w.planes) {
+                return planes;
+            }
+        }
+        self.planes_by_search()
+    }
+
+    /// [`Self::planes`] for any zonotope: each (n−1)-subset's
+    /// generalised cross product, the generators in its plane, the plane
+    /// kept for the first subset of them that spans it.
+    fn planes_by_search(&self) -> Vec<(PN, Vec<usize>)> {
+        let n = self.dim;
+        let g = &self.generators;
         let lens: Vec<f64> = g.iter().map(|v| norm(v, n)).collect();
         let nonzero: Vec<usize> = (0..g.len()).filter(|&k| lens[k] > 0.0).collect();
         // The unit normal of an (n−1)-subset of `nonzero`, if it spans a
@@ -741,6 +767,55 @@ impl ZonotopeN {
         }
     }
 
+    /// The vertices' sign vectors of a zonotope in general position, from
+    /// its facet planes: each facet holds the generators off its plane at
+    /// their signs along its normal and those in it (n − 1, independent)
+    /// at all 2^(n−1) combinations. False (and nothing added) for any
+    /// other zonotope.
+    fn general_vertex_signs(&self, out: &mut HashSet<Signs>) -> bool {
+        let n = self.dim;
+        let g = &self.generators;
+        let p = g.len();
+        if n < 2 || p < n {
+            return false;
+        }
+        let c = &self.center;
+        let walked = match n {
+            2 => general_walk::<2>(g, c, false, true),
+            3 => general_walk::<3>(g, c, false, true),
+            4 => general_walk::<4>(g, c, false, true),
+            5 => general_walk::<5>(g, c, false, true),
+            _ => general_walk::<6>(g, c, false, true),
+        };
+        let Some(planes) = walked.and_then(|w| w.planes) else {
+            return false;
+        };
+        let nonzero = if p == 64 { u64::MAX } else { (1u64 << p) - 1 };
+        for (u, subset) in &planes {
+            let inside = subset.iter().fold(0u64, |m, &k| m | 1 << k);
+            let above = (0..p)
+                .filter(|&k| inside >> k & 1 == 0 && dot(u, &g[k], n) > 0.0)
+                .fold(0u64, |m, k| m | 1 << k);
+            let below = nonzero & !inside & !above;
+            for bits in 0u64..1 << subset.len() {
+                let plus = subset
+                    .iter()
+                    .enumerate()
+                    .filter(|(b, _)| bits >> b & 1 == 1)
+                    .fold(0u64, |m, (_, &k)| m | 1 << k);
+                out.insert(Signs {
+                    plus: above | plus,
+                    nonzero,
+                });
+                out.insert(Signs {
+                    plus: below | plus,
+                    nonzero,
+                });
+            }
+        }
+        true
+    }
+
     /// The vertices, each with its actuator signs, in the lexicographic
     /// order of their sign vectors.
     ///
@@ -752,22 +827,28 @@ impl ZonotopeN {
         let p = self.generators.len();
         let ids: Vec<usize> = (0..p).collect();
         let mut set = HashSet::new();
-        Self::vertex_signs(n, &self.generators, &ids, &mut set);
-        let mut signs: Vec<Vec<i8>> = set
-            .into_iter()
-            .map(|s| {
-                (0..p)
-                    .map(|k| match (s.nonzero >> k & 1, s.plus >> k & 1) {
-                        (0, _) => 0,
-                        (_, 1) => 1,
-                        _ => -1,
-                    })
-                    .collect()
-            })
-            .collect();
-        signs.sort_unstable();
-        Ok(signs
-            .into_iter()
+        if !self.general_vertex_signs(&mut set) {
+            Self::vertex_signs(n, &self.generators, &ids, &mut set);
+        }
+        let sign = |s: &Signs, k: u32| match (s.nonzero >> k & 1, s.plus >> k & 1) {
+            (0, _) => 0i8,
+            (_, 1) => 1,
+            _ => -1,
+        };
+        // In the lexicographic order of the sign vectors: decided at the
+        // first generator where two differ.
+        let mut masks: Vec<Signs> = set.into_iter().collect();
+        masks.sort_unstable_by(|a, b| {
+            let diff = (a.plus ^ b.plus) | (a.nonzero ^ b.nonzero);
+            if diff == 0 {
+                return std::cmp::Ordering::Equal;
+            }
+            let k = diff.trailing_zeros();
+            sign(a, k).cmp(&sign(b, k))
+        });
+        Ok(masks
+            .iter()
+            .map(|m| (0..p as u32).map(|k| sign(m, k)).collect::<Vec<i8>>())
             .map(|s| {
                 let mut point = self.center;
                 for (g, &sk) in self.generators.iter().zip(&s) {
@@ -876,11 +957,11 @@ impl ZonotopeN {
         }
         let (c, facet_vertices) = (&self.center, !by_corners);
         let walk = match n {
-            2 => general_walk::<2>(g, c, facet_vertices),
-            3 => general_walk::<3>(g, c, facet_vertices),
-            4 => general_walk::<4>(g, c, facet_vertices),
-            5 => general_walk::<5>(g, c, facet_vertices),
-            6 => general_walk::<6>(g, c, facet_vertices),
+            2 => general_walk::<2>(g, c, facet_vertices, false),
+            3 => general_walk::<3>(g, c, facet_vertices, false),
+            4 => general_walk::<4>(g, c, facet_vertices, false),
+            5 => general_walk::<5>(g, c, facet_vertices, false),
+            6 => general_walk::<6>(g, c, facet_vertices, false),
             _ => None,
         }?;
         let mu_max = if by_corners {
@@ -1046,11 +1127,19 @@ struct Walked {
     mu_min: f64,
     inside: bool,
     mu_max: f64,
+    /// The facet planes (unit normal, the subset in it), when asked for:
+    /// [`ZonotopeN::planes`]'s, in its order and orientation.
+    planes: Option<Vec<(PN, Vec<usize>)>>,
 }
 
 /// The walk of [`ZonotopeN::general_summary`] in `N` dimensions (a
 /// constant, so that the short loops unroll).
-fn general_walk<const N: usize>(g: &[PN], center: &PN, facet_vertices: bool) -> Option<Walked> {
+fn general_walk<const N: usize>(
+    g: &[PN],
+    center: &PN,
+    facet_vertices: bool,
+    planes: bool,
+) -> Option<Walked> {
     // Scaled by a power of two (exact) to unit size, so that squares
     // neither overflow nor underflow (a 2-D length is `√(a² + b²)`).
     let big = g.iter().map(|v| norm(v, N)).fold(0.0, f64::max);
@@ -1071,6 +1160,7 @@ fn general_walk<const N: usize>(g: &[PN], center: &PN, facet_vertices: bool) -> 
             mu_min: f64::INFINITY,
             inside: true,
             mu_max: 0.0,
+            planes: planes.then(Vec::new),
         },
         facet_vertices,
         general: true,
@@ -1242,6 +1332,21 @@ impl<const N: usize> GeneralWalk<'_, N> {
             }
         }
         let abc = [dot_n(&w1, &self.center), dot_n(&w2, &self.center)];
+        // The orientation of `normal_of`'s generalised cross product:
+        // `det[G_S; u]` has the sign of (−1)^(n−1), and it is `|det G_S|`
+        // times `det[B; w1; w2]` (B the prefix's basis) for the normal
+        // below.
+        let flip = if self.out.planes.is_some() {
+            let mut m = [[0.0; MAX_DIM]; MAX_DIM];
+            for (r, row) in self.basis[..t].iter().chain([&w1, &w2]).enumerate() {
+                m[r][..N].copy_from_slice(row);
+            }
+            let sigma = det(&m[..N], N);
+            let want = if N % 2 == 1 { 1.0 } else { -1.0 };
+            if sigma * want > 0.0 { 1.0 } else { -1.0 }
+        } else {
+            1.0
+        };
         let from = if t == 0 { 0 } else { self.prefix[t - 1] + 1 };
         for k in from..p {
             let [ak, bk] = ab[k];
@@ -1273,6 +1378,15 @@ impl<const N: usize> GeneralWalk<'_, N> {
             for offset in [h + uc, h - uc] {
                 self.out.mu_min = self.out.mu_min.min(offset);
                 self.out.inside = self.out.inside && offset > REL_TOL * (h + uc.abs());
+            }
+            if let Some(planes) = self.out.planes.as_mut() {
+                let mut u = [0.0; MAX_DIM];
+                for i in 0..N {
+                    u[i] = flip * (ak * w2[i] - bk * w1[i]) / r;
+                }
+                let mut subset: Vec<usize> = self.prefix[..t].to_vec();
+                subset.push(k);
+                planes.push((u, subset));
             }
             if self.facet_vertices {
                 self.prefix[t] = k;
@@ -1509,6 +1623,35 @@ mod tests {
         }
         assert!(seen[0] > 20 && seen[1] > 20, "{seen:?}");
         assert!(corners > 20 && facets > 20, "{corners} {facets}");
+    }
+
+    /// The facet planes from the general-position walk are the search's:
+    /// the same subsets in the same order, the same orientation, the
+    /// normals equal to 1e-12, and the same vertex sign vectors from
+    /// them as the recursion's.
+    #[test]
+    fn the_walks_planes_are_the_searchs() {
+        let mut rng = Rng(0x3c6e_f372_fe94_f82b);
+        for case in 0..200 {
+            let n = 2 + case % 5;
+            let p = n + (case / 5) % 8;
+            let gens: Vec<Vec<f64>> = (0..p).map(|_| rng.vec(n)).collect();
+            let z = ZonotopeN::new(n, &vec![0.0; n], &gens).unwrap();
+            let (fast, slow) = (z.planes(), z.planes_by_search());
+            assert_eq!(fast.len(), slow.len(), "{case}");
+            // The vertices' sign vectors from the planes, as the recursion
+            // over the facets gives them.
+            let (mut a, mut b) = (HashSet::new(), HashSet::new());
+            let ids: Vec<usize> = (0..p).collect();
+            ZonotopeN::vertex_signs(n, &z.generators, &ids, &mut a);
+            assert!(z.general_vertex_signs(&mut b), "{case}");
+            assert_eq!(a, b, "{case}");
+            for ((u, a), (v, b)) in fast.iter().zip(&slow) {
+                assert_eq!(a, b, "{case}");
+                let d: f64 = (0..n).map(|i| (u[i] - v[i]).abs()).fold(0.0, f64::max);
+                assert!(d <= 1e-12, "{case}: {u:?} {v:?}");
+            }
+        }
     }
 
     /// For n ≤ 3 the n-D code is the 3-D code's: volume, μmin, μmax, ζ,
