@@ -80,6 +80,20 @@ fn gough_stewart(c: &mut Criterion) {
             (s, parts)
         });
     });
+    // As `index` has it: one solve for the report (the summary, the
+    // velocity model and the bodies), the parts from its model.
+    g.bench_function("report_and_parts", |b| {
+        b.iter(|| {
+            let r = m.report(black_box(&pose), &measure).expect("reachable");
+            let model = r.model.as_ref().expect("a model");
+            let parts: Vec<_> = m
+                .parts()
+                .iter()
+                .map(|p| model.part_summary(PolytopeKind::Sum, Some(&p.rows[..])))
+                .collect();
+            (r.summary.is_ok(), parts)
+        });
+    });
     g.finish();
 }
 

@@ -803,7 +803,10 @@ impl Described {
     /// `data.cols`, checked: limits, finite entries, a span within range.
     fn columns(&self, data: &mut Buffers, limits: &[Limit]) -> Result<(), KinematicsError> {
         self.check_limits(limits)?;
-        self.rows(&mut data.dual, &data.slots, &mut data.rows)?;
+        if !data.rows_fresh {
+            self.rows(&mut data.dual, &data.slots, &mut data.rows)?;
+            data.rows_fresh = true;
+        }
         for l in limits {
             l.validate().map_err(crate::polytope::PolytopeError::from)?;
         }
@@ -1074,6 +1077,10 @@ pub struct Buffers {
     /// the pose (one per actuator), kept from pose to pose.
     rows: Vec<[f64; MAX_TASK]>,
     cols: Vec<[f64; MAX_TASK]>,
+    /// `rows` are those of the pose `slots` hold (set when they are
+    /// computed, cleared by every solve): a report's summary and its
+    /// velocity model take the dual passes once.
+    rows_fresh: bool,
     /// The bodies of the per-pose interference check, unnamed (no
     /// reference count touched per pose), kept from pose to pose.
     bodies: Vec<Body>,
@@ -2083,6 +2090,7 @@ impl Kinematics for Described {
             data.slots.extend_from_slice(&self.template);
             data.template = Some(Arc::clone(&self.template));
         }
+        data.rows_fresh = false;
         let slots = &mut data.slots;
         slots[..pose.len()].copy_from_slice(pose);
         if !self.compiled.tape.eval(&self.compiled.kin, slots) {
@@ -2187,7 +2195,10 @@ impl Kinematics for Described {
     ) -> Result<VelocityModel, KinematicsError> {
         let n = self.compiled.task.len();
         self.check_limits(limits)?;
-        self.rows(&mut data.dual, &data.slots, &mut data.rows)?;
+        if !data.rows_fresh {
+            self.rows(&mut data.dual, &data.slots, &mut data.rows)?;
+            data.rows_fresh = true;
+        }
         for l in limits {
             l.validate().map_err(crate::polytope::PolytopeError::from)?;
         }
