@@ -132,12 +132,15 @@ fn hull_2d_indices(pts: &[[f64; 2]], tol: f64) -> Vec<usize> {
     if idx.len() < 3 {
         return idx;
     }
-    let turn = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
         let c = (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-        // Relative to the lengths: nearly collinear points are dropped.
         let s = (a[0] - o[0]).hypot(a[1] - o[1]) * (b[0] - o[0]).hypot(b[1] - o[1]);
-        c > 1e-12 * s
+        (c, s)
     };
+    // The chain keeps every strict left turn: with a tolerance here, the
+    // points of a nearly vertical edge, sorted by the rounding of their
+    // x, would go back and forth along it, and a "nearly collinear" end
+    // of it would be dropped (a sliver's area halved).
     let mut hull: Vec<usize> = Vec::with_capacity(2 * idx.len());
     for pass in 0..2 {
         let start = hull.len();
@@ -148,13 +151,31 @@ fn hull_2d_indices(pts: &[[f64; 2]], tol: f64) -> Vec<usize> {
         };
         for &p in it {
             while hull.len() >= start + 2
-                && !turn(pts[hull[hull.len() - 2]], pts[hull[hull.len() - 1]], pts[p])
+                && cross(pts[hull[hull.len() - 2]], pts[hull[hull.len() - 1]], pts[p]).0 <= 0.0
             {
                 hull.pop();
             }
             hull.push(p);
         }
         hull.pop();
+    }
+    // Then, on the convex polygon, the nearly collinear vertices go
+    // (relative to the lengths): each lies between its neighbours there.
+    let mut k = 0;
+    while hull.len() > 3 && k < hull.len() {
+        let m = hull.len();
+        let (o, a, b) = (
+            pts[hull[(k + m - 1) % m]],
+            pts[hull[k]],
+            pts[hull[(k + 1) % m]],
+        );
+        let (c, s) = cross(o, a, b);
+        if c <= 1e-12 * s {
+            hull.remove(k);
+            k = k.saturating_sub(1);
+        } else {
+            k += 1;
+        }
     }
     hull
 }
@@ -229,6 +250,7 @@ fn facet_on(pts: &[P3], n: P3, a: P3, tol: f64) -> Option<(Vec<usize>, Facet3)> 
 /// point is on the current plane or the line.
 fn turn_over(pts: &[P3], a: P3, e: P3, nf: P3, tol: f64) -> Option<P3> {
     let x_axis = cross(e, nf);
+    // The best ray so far, (x, y) and its length.
     let mut best: Option<(f64, f64, f64)> = None;
     for p in pts {
         let w = sub(*p, a);
@@ -238,13 +260,23 @@ fn turn_over(pts: &[P3], a: P3, e: P3, nf: P3, tol: f64) -> Option<P3> {
         if r <= tol || (y >= -tol && x < 0.0) {
             continue;
         }
-        let angle = y.atan2(x);
-        if best.is_none_or(|(b, _, _)| angle > b) {
-            best = Some((angle, x / r, y / r));
+        // Above the best ray's plane by more than `tol` (a distance, not
+        // an angle: a point near the line has a poorly known angle), or
+        // on it and farther from the line (its plane better known).
+        let better = match best {
+            None => true,
+            Some((bx, by, br)) => {
+                let d = (bx * y - by * x) / br;
+                d > tol || (d >= -tol && r > br)
+            }
+        };
+        if better {
+            best = Some((x, y, r));
         }
     }
     // The plane of the ray at angle θ, its outward normal at θ + π/2.
-    best.map(|(_, c, s)| {
+    best.map(|(x, y, r)| {
+        let (c, s) = (x / r, y / r);
         let n = [
             -s * x_axis[0] + c * nf[0],
             -s * x_axis[1] + c * nf[1],
@@ -502,6 +534,37 @@ mod tests {
         let out: Vec<P3> = cube.iter().map(|p| [p[0] + 2.5, p[1], p[2]]).collect();
         let s = summary_3d(&out).unwrap();
         assert!(!s.origin_inside && s.mu_min == 0.0 && s.dexterity == 0.0);
+    }
+
+    /// A sliver (a parallelogram 2w wide and L long, w/L ~ 1e-7) whose
+    /// long edges hold points with x off by the rounding: its area 2wL and
+    /// its 4 corners, however the noise sorts them (found by the fuzz:
+    /// a tolerance in the chain had dropped an end and halved the area).
+    #[test]
+    fn a_slivers_hull_keeps_its_ends() {
+        let (w, l, d) = (2e-6, 6.6, 3.1);
+        let mut rng = Rng(0x2718_2818_2845_9045);
+        for _ in 0..50 {
+            let mut pts = Vec::new();
+            for k in 0..=8 {
+                let t = f64::from(k) / 8.0;
+                let noise = |r: &mut Rng| w * 1e-10 * r.unit();
+                pts.push([-w + noise(&mut rng), t * l]);
+                pts.push([w + noise(&mut rng), d + t * l]);
+            }
+            let hull = hull_2d(&pts, 1e-12 * 10.0);
+            let n = hull.len();
+            let area = 0.5
+                * (0..n)
+                    .map(|i| hull[i][0] * hull[(i + 1) % n][1] - hull[i][1] * hull[(i + 1) % n][0])
+                    .sum::<f64>();
+            assert_eq!(n, 4, "{hull:?}");
+            assert!(
+                (area - 2.0 * w * l).abs() <= 1e-8 * 2.0 * w * l,
+                "{area} vs {}",
+                2.0 * w * l
+            );
+        }
     }
 
     /// Flat sets have volume 0 and no facets; fewer than 4 points too.
