@@ -220,9 +220,120 @@ impl SlabPolytopeN {
         let n = self.dim;
         self.rows.iter().zip(&self.limits).all(|(a, l)| {
             let v = dot(a, x, n);
-            let tol = 1e-9 * (norm(a, n) * norm(x, n) + l.min.abs().max(l.max.abs()));
+            // The dot product's own rounding scale, Σ|a_i x_i|: not
+            // |a|·|x|, which a large coordinate across the slab's
+            // normal would inflate past a thin slab's width.
+            let terms: f64 = (0..n).map(|i| (a[i] * x[i]).abs()).sum();
+            let tol = 1e-9 * (terms + l.min.abs().max(l.max.abs()));
             v >= l.min - tol && v <= l.max + tol
         })
+    }
+
+    /// The same polytope in the coordinates of its slabs: `x = T u`,
+    /// with `T⁻¹` the rows of `n` of its slabs, each divided by its width
+    /// (the thinnest independent ones, chosen as a pivoted Gram–Schmidt
+    /// chooses), so that in `u` those slabs are unit intervals and every
+    /// other slab is a slab of width 1 too. Its tolerances are then
+    /// relative to one scale, whatever the task coordinates' units or
+    /// the limits' spread (a turn's 1e-12 rad/s beside a translation's
+    /// 1e9 m/s); volumes scale by `|det T|`. `None` where no such frame
+    /// is well conditioned (the caller works in `x`).
+    fn slab_frame(&self) -> Option<(Self, DMatrix<f64>, f64)> {
+        let n = self.dim;
+        let hat: Vec<PN> = self
+            .rows
+            .iter()
+            .zip(&self.limits)
+            .map(|(a, l)| {
+                let w = l.max - l.min;
+                let w = if w > 0.0 {
+                    w
+                } else {
+                    l.min.abs().max(l.max.abs())
+                };
+                let w = if w > 0.0 && w.is_finite() { w } else { 1.0 };
+                let mut r = [0.0; MAX_DIM];
+                for i in 0..n {
+                    r[i] = a[i] / w;
+                }
+                r
+            })
+            .collect();
+        // Pivoted Gram–Schmidt over the scaled rows: the longest residual
+        // (the thinnest slab not yet spanned) next.
+        let mut chosen: Vec<usize> = Vec::with_capacity(n);
+        let mut basis: Vec<PN> = Vec::with_capacity(n);
+        for _ in 0..n {
+            let mut best: Option<(usize, f64, PN)> = None;
+            for (k, h) in hat.iter().enumerate() {
+                if chosen.contains(&k) {
+                    continue;
+                }
+                let mut r = *h;
+                for b in &basis {
+                    let d = dot(b, &r, n);
+                    for i in 0..n {
+                        r[i] -= d * b[i];
+                    }
+                }
+                let l = norm(&r, n);
+                if l > REL_TOL * norm(h, n) && best.as_ref().is_none_or(|(_, m, _)| l > *m) {
+                    best = Some((k, l, r));
+                }
+            }
+            let (k, l, mut r) = best?;
+            for v in r.iter_mut().take(n) {
+                *v /= l;
+            }
+            chosen.push(k);
+            basis.push(r);
+        }
+        // T = A_B⁻¹ · diag(w_B) from the rows as they are (a well-posed
+        // A_B however far apart the widths are), and the chosen rows in
+        // `u` set exactly (w_k e_k): a product through T would carry the
+        // widest slab's rounding into the thinnest's row.
+        let width = |k: usize| norm(&self.rows[k], n) / norm(&hat[k], n);
+        let frame = DMatrix::from_fn(n, n, |r, c| self.rows[chosen[r]][c]);
+        let lu = frame.lu();
+        let det = lu.determinant();
+        let inv = lu.try_inverse()?;
+        let w: Vec<f64> = chosen.iter().map(|&k| width(k)).collect();
+        let t = DMatrix::from_fn(n, n, |r, c| inv[(r, c)] * w[c]);
+        let scale: f64 = w.iter().product::<f64>() / det.abs();
+        if !scale.is_finite() || scale == 0.0 || t.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let rows = self
+            .rows
+            .iter()
+            .enumerate()
+            .map(|(k, a)| {
+                let mut r = [0.0; MAX_DIM];
+                if let Some(p) = chosen.iter().position(|&j| j == k) {
+                    r[p] = w[p];
+                    return r;
+                }
+                for (c, v) in r.iter_mut().enumerate().take(n) {
+                    *v = (0..n).map(|i| a[i] * inv[(i, c)]).sum::<f64>() * w[c];
+                }
+                r
+            })
+            .collect();
+        let u = Self {
+            dim: n,
+            rows,
+            limits: self.limits.clone(),
+        };
+        Some((u, t, scale))
+    }
+
+    /// `T u`.
+    fn from_frame(t: &DMatrix<f64>, u: &PN, n: usize) -> PN {
+        let mut x = [0.0; MAX_DIM];
+        for (r, v) in x.iter_mut().enumerate().take(n) {
+            *v = (0..n).map(|c| t[(r, c)] * u[c]).sum();
+        }
+        x
     }
 
     /// The work of its vertex enumeration, checked before it starts:
@@ -258,6 +369,21 @@ impl SlabPolytopeN {
             return Err(PolytopeError::Unbounded { rank, dim: n });
         }
         self.check_work()?;
+        match self.slab_frame() {
+            Some((u, t, _)) => Ok(u
+                .enumerate()
+                .iter()
+                .map(|p| Self::from_frame(&t, p, n))
+                .collect()),
+            None => Ok(self.enumerate()),
+        }
+    }
+
+    /// The vertices in its own coordinates (its rank and work checked by
+    /// the caller): every n-subset of its planes solved, the solutions
+    /// inside every slab kept and merged (within 1e-9 of the farthest).
+    fn enumerate(&self) -> Vec<PN> {
+        let n = self.dim;
         let hs = self.halfspaces();
         let mut cand: Vec<PN> = Vec::new();
         for_each_subset(hs.len(), n, |idx| {
@@ -287,7 +413,7 @@ impl SlabPolytopeN {
                 out.push(p);
             }
         }
-        Ok(out)
+        out
     }
 
     /// Volume, μmin, μmax, dexterity, vertex and facet counts (eq.
@@ -299,7 +425,42 @@ impl SlabPolytopeN {
     /// As [`Self::vertices`].
     pub fn summary(&self) -> Result<PolytopeIndices, PolytopeError> {
         let n = self.dim;
-        let verts = self.vertices()?;
+        let rank = self.rank();
+        if rank < n {
+            return Err(PolytopeError::Unbounded { rank, dim: n });
+        }
+        self.check_work()?;
+        // Measured in the slabs' frame (one scale for every tolerance),
+        // its volume scaled back, μmin and μmax taken in the task space.
+        let Some((u, t, det)) = self.slab_frame() else {
+            return Ok(self.measure(&self.enumerate()));
+        };
+        let verts_u = u.enumerate();
+        let s = u.measure(&verts_u);
+        let mu_max = verts_u
+            .iter()
+            .map(|p| norm(&Self::from_frame(&t, p, n), n))
+            .fold(0.0, f64::max);
+        let mu_min = self
+            .halfspaces()
+            .iter()
+            .map(|(a, b)| b / norm(a, n))
+            .fold(f64::INFINITY, f64::min);
+        let mu_min = if mu_min.is_finite() { mu_min } else { 0.0 };
+        Ok(PolytopeIndices::new(
+            n,
+            s.volume * det,
+            mu_min,
+            mu_max,
+            s.origin_inside,
+            s.vertices,
+            s.facets,
+        ))
+    }
+
+    /// [`Self::summary`] of `verts`, its vertices, in its own coordinates.
+    fn measure(&self, verts: &[PN]) -> PolytopeIndices {
+        let n = self.dim;
         let hs = self.halfspaces();
         let mu_max = verts.iter().map(|p| norm(p, n)).fold(0.0, f64::max);
         let tol = |a: &PN, b: f64| 1e-9 * (norm(a, n) * mu_max + b.abs());
@@ -315,7 +476,7 @@ impl SlabPolytopeN {
         let all: Vec<usize> = (0..verts.len()).collect();
         let mut memo = HashMap::new();
         let volume = if verts.len() > n {
-            face_volume(&verts, &all, n, n, &on, mu_max, &mut memo)
+            face_volume(verts, &all, n, n, &on, mu_max, &mut memo)
         } else {
             0.0
         };
@@ -344,15 +505,7 @@ impl SlabPolytopeN {
                 }
             }
         }
-        Ok(PolytopeIndices::new(
-            n,
-            volume,
-            mu_min,
-            mu_max,
-            inside,
-            verts.len(),
-            facets.len(),
-        ))
+        PolytopeIndices::new(n, volume, mu_min, mu_max, inside, verts.len(), facets.len())
     }
 
     /// The indices of its projection on task `rows` (a part of the task
@@ -377,6 +530,9 @@ impl SlabPolytopeN {
             )
             .into());
         }
+        // Its vertices come from its slabs' frame; the hull is of their
+        // projections as they are (a part far thinner across its rows
+        // than their extent, 1e-9 and below, reads as flat).
         let verts = self.vertices()?;
         super::hull::points_summary(&verts, rows)
     }
@@ -775,5 +931,61 @@ mod tests {
             compared += 1;
         }
         assert_eq!(compared, 60);
+    }
+
+    /// Limits 21 orders of magnitude apart (a turn's 1e-12 rad/s beside a
+    /// translation's 1e9 m/s): the whole is measured in its slabs' frame,
+    /// its volume `∏ w_k / |det A|` and its 2ⁿ vertices kept (one scale
+    /// over every coordinate had merged the turn's two ends and read it
+    /// flat); a part along the task axes is its interval.
+    #[test]
+    fn limits_far_apart_keep_the_volume_and_say_what_they_cannot() {
+        for n in 2..=6usize {
+            let a = DMatrix::from_fn(n, n, |r, c| {
+                if r == c {
+                    1.0
+                } else {
+                    0.1 * ((r * 7 + c * 3) % 5) as f64 - 0.2
+                }
+            });
+            let mut lims: Vec<(f64, f64)> = (0..n)
+                .map(|k| {
+                    if k % 2 == 0 {
+                        (-1e9, 1e9)
+                    } else {
+                        (-1.5e-12, 0.5e-12)
+                    }
+                })
+                .collect();
+            lims[n - 1] = (1e-12, 3e-12);
+            let l = limits(&lims);
+            let p = SlabPolytopeN::from_inverse_jacobian(&a, &l).unwrap();
+            let want: f64 = lims.iter().map(|(lo, hi)| hi - lo).product::<f64>()
+                / a.clone().determinant().abs();
+            let s = p.summary().unwrap();
+            assert!(close(s.volume, want, 1e-9), "{n}: {} vs {want}", s.volume);
+            assert_eq!(s.vertices, 1 << n, "{n}");
+            assert_eq!(s.facets, 2 * n, "{n}");
+            // A part along the last task axis alone, where a thin slab's
+            // row is that axis: the interval of T's last row over the box.
+            let v = p.vertices().unwrap();
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                    (lo.min(x[n - 1]), hi.max(x[n - 1]))
+                });
+            let part = p.project_summary(&[n - 1]).unwrap();
+            assert!(
+                close(part.volume, hi - lo, 1e-9) && hi > lo,
+                "{n}: {part:?}"
+            );
+        }
+        // 3-D, rows at an angle: two slabs 1e9 wide, one 2e-12: the
+        // whole in its slabs' frame is measured to 1e-9.
+        let a = DMatrix::from_row_slice(3, 3, &[1.0, 0.3, -0.2, 0.1, 1.0, 0.4, 0.5, -0.3, 1.0]);
+        let l = limits(&[(-1e9, 1e9), (-1e9, 1e9), (1e-12, 3e-12)]);
+        let p = SlabPolytopeN::from_inverse_jacobian(&a, &l).unwrap();
+        let want = 4e18 * 2e-12 / a.clone().determinant().abs();
+        assert!(close(p.summary().unwrap().volume, want, 1e-9));
     }
 }
