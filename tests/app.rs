@@ -118,7 +118,7 @@ fn table3_preset_loads_the_paper_values() {
     h.run();
     let s = &h.state().state.settings;
     assert_eq!(s.robot, rpc3());
-    assert_eq!(s.pose_of("rpc3"), [0.0, 0.0, 0.4]);
+    assert_eq!(&s.pose_of("rpc3")[..], &[0.0, 0.0, 0.4]);
     // Paper Table 3 at z = 0.4: w = 0.334; new manipulability 8.018 = 3 m.
     let w = readout(&h, "w = ");
     assert!(w.starts_with("w = 0.334"), "{w}");
@@ -238,7 +238,7 @@ fn a_settings_file_restores_a_setup() {
     let json = r#"{"robot": "Pu3rpr", "pu_pose": [0.6, 0.1, -0.05]}"#;
     let s: Settings = serde_json::from_str(json).unwrap();
     assert_eq!(s.robot, pu3rpr());
-    assert_eq!(s.pose_of("pu3rpr"), [0.6, 0.1, -0.05]);
+    assert_eq!(&s.pose_of("pu3rpr")[..], &[0.6, 0.1, -0.05]);
     assert_eq!(s.pose_of("rpc3"), Settings::default().pose_of("rpc3"));
     // As this version writes it, it reads back the same.
     let again: Settings = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
@@ -574,7 +574,7 @@ fn a_state_round_trips_through_json_and_the_link() {
     h.run();
     {
         let s = &mut h.state_mut().state;
-        s.settings.builtin_mut("pu3rpr").pose = Some([0.55, 0.1, -0.05]);
+        s.settings.builtin_mut("pu3rpr").pose = Some(manipulab::pose::Pose::of([0.55, 0.1, -0.05]));
         s.settings.display.ellipsoid = true;
         s.plan.n = 1.0;
         s.plan.free = [false, true, true];
@@ -792,7 +792,7 @@ fn the_atlas_window_runs_in_the_worker_and_loads_the_best_design() {
     state.atlas.open = true;
     state.atlas.vary[0] = manipulab::atlas::Vary::parse("r_b=0.15:0.25:3").unwrap();
     state.atlas.vary[1] = manipulab::atlas::Vary::parse("r_a=0.45:0.55:2").unwrap();
-    state.atlas.grid = [4, 4, 4];
+    state.atlas.grid = vec![4, 4, 4];
     let mut h = harness_at(state);
     h.get_by_label("Run atlas").click();
     h.run();
@@ -2019,7 +2019,7 @@ actuator = [
 #[test]
 fn a_file_without_bodies_reads_plainly_with_a_log_map_and_its_iota() {
     let mut h = harness_with_file("exp.toml", NO_BODIES);
-    *h.state_mut().state.settings.pose_mut() = [0.5, 0.5, 0.5];
+    *h.state_mut().state.settings.pose_mut() = manipulab::pose::Pose::of([0.5, 0.5, 0.5]);
     h.state_mut().finish_plot_jobs();
     h.run_steps(5);
     assert!(
@@ -2258,7 +2258,7 @@ fn a_pose_is_classified_alike_by_the_plots_index_and_gmi() {
     std::fs::write(&file, CUBIC).unwrap();
     let bin = env!("CARGO_BIN_EXE_manipulab");
     for (pose, want) in cases {
-        *h.state_mut().state.settings.pose_mut() = pose;
+        *h.state_mut().state.settings.pose_mut() = manipulab::pose::Pose::from(pose);
         let got = h.state().state.settings.sample().map(|_| ());
         assert_eq!(got, want, "the plots' sample at {pose:?}");
         let p = format!("{},{},{}", pose[0], pose[1], pose[2]);
@@ -2307,7 +2307,7 @@ fn a_pose_is_classified_alike_by_the_plots_index_and_gmi() {
         "{g}"
     );
     // The heat map's cells at z = 0.3 are the samples: (0, 0) interferes.
-    *h.state_mut().state.settings.pose_mut() = [0.0, 0.0, 0.3];
+    *h.state_mut().state.settings.pose_mut() = manipulab::pose::Pose::of([0.0, 0.0, 0.3]);
     h.state_mut().finish_plot_jobs();
     h.run_steps(3);
     let map = h
@@ -2409,7 +2409,7 @@ fn states_and_links_written_before_still_open() {
     let text = include_str!("fixtures/state-before-36.json");
     let mut s = manipulab::app::parse_state(text).unwrap().settings;
     assert_eq!(s.robot, pu3rpr());
-    assert_eq!(s.pose(), [0.55, 0.1, -0.05]);
+    assert_eq!(&s.pose()[..], &[0.55, 0.1, -0.05]);
     assert_eq!(s.param("cable_min"), Some(0.25));
     assert_eq!(
         s.limits(),
@@ -2422,7 +2422,7 @@ fn states_and_links_written_before_still_open() {
     );
     assert!(s.display.ellipsoid);
     s.show_builtin("rpc3");
-    assert_eq!(s.pose(), [0.01, 0.02, 0.45]);
+    assert_eq!(&s.pose()[..], &[0.01, 0.02, 0.45]);
     assert_eq!(s.variant("actuation").as_deref(), Some("prismatic"));
     assert_eq!(s.param("r_a"), Some(0.55));
     assert_eq!(
@@ -2443,7 +2443,7 @@ fn states_and_links_written_before_still_open() {
     let l = manipulab::app::parse_state(link).unwrap();
     assert_eq!(l.settings.robot, rpc3());
     assert_eq!(l.settings.variant("actuation").as_deref(), Some("revolute"));
-    assert_eq!(l.settings.pose(), [0.01, 0.02, 0.45]);
+    assert_eq!(&l.settings.pose()[..], &[0.01, 0.02, 0.45]);
     // A settings file in that form is read strictly: its keys are known.
     assert!(manipulab::app::parse_state_strict(link).is_ok());
 }
@@ -2468,7 +2468,7 @@ fn a_new_builtin_is_in_the_robot_menu_with_its_sliders_readouts_and_plots() {
     assert!(readout(&h, "m = ").ends_with("m³/s³"));
     slider(&h, "x").set_value_accesskit(0.25);
     h.run();
-    assert_eq!(h.state().state.settings.pose(), [0.25, 0.5, 0.5]);
+    assert_eq!(&h.state().state.settings.pose()[..], &[0.25, 0.5, 0.5]);
     h.state_mut().finish_plot_jobs();
     h.run_steps(3);
     for label in [
@@ -2489,7 +2489,7 @@ fn a_new_builtin_is_in_the_robot_menu_with_its_sliders_readouts_and_plots() {
     assert_eq!(h.state().state.settings.pose(), Settings::default().pose());
     h.get_by_label("Cartesian 3-P").click();
     h.run();
-    assert_eq!(h.state().state.settings.pose(), [0.25, 0.5, 0.5]);
+    assert_eq!(&h.state().state.settings.pose()[..], &[0.25, 0.5, 0.5]);
 }
 
 /// Hand-edited per-mechanism settings (issue #36): absurd parameters,

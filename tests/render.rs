@@ -310,10 +310,10 @@ fn assert_robot_drawn(h: &mut Harness<'_, ManipulabApp>, img: &RgbaImage) {
     // points; the 3-RPC's and a file's first coordinates are a position.
     let centre = if s.robot == Shown::builtin_named("pu3rpr").unwrap() {
         let r = Pu3rpr::new(Default::default()).expect("geometry");
-        let p = r.platform_points(s.pose());
+        let p = r.platform_points(s.pose().p3());
         [0, 1, 2].map(|k| (p[0][k] + p[1][k] + p[2][k]) / 3.0)
     } else {
-        s.pose()
+        s.pose().p3()
     };
     #[allow(clippy::cast_possible_truncation)]
     let p = app

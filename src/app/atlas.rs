@@ -71,8 +71,10 @@ pub struct AtlasSetup {
     pub open: bool,
     /// The two varied parameters.
     pub vary: [Vary; 2],
-    /// Workspace grid counts for each design.
-    pub grid: [usize; 3],
+    /// Workspace grid counts for each design, one per task coordinate
+    /// (a coordinate past the list, e.g. a 6-DOF mechanism's turns, is
+    /// held at the middle of its range: a count of 1).
+    pub grid: Vec<usize>,
     /// The figure shown.
     pub merit: Merit,
     /// Colour by the logarithm (a GMI that spans an order of magnitude).
@@ -90,7 +92,7 @@ impl Default for AtlasSetup {
         Self {
             open: false,
             vary: [vary("r_b", 0.1, 0.3), vary("r_a", 0.4, 0.6)],
-            grid: [11, 11, 11],
+            grid: vec![11, 11, 11],
             merit: Merit::Gmi,
             log_colour: true,
         }
@@ -117,9 +119,17 @@ impl AtlasSetup {
             limits: s.limits(),
             polytope: PolytopeKind::Sum,
             workspace: kind.workspace(),
-            grid: self.grid.to_vec(),
+            grid: self.grid_for(kind.task().len()),
             bodies: s.bodies.clone(),
         }
+    }
+
+    /// The grid counts for a task of `n` coordinates: the setup's, 1 past
+    /// them.
+    pub fn grid_for(&self, n: usize) -> Vec<usize> {
+        (0..n)
+            .map(|k| self.grid.get(k).copied().unwrap_or(1))
+            .collect()
     }
 
     /// Parameters of the robot shown: the setup's if they are its, else
@@ -502,17 +512,31 @@ fn body(app: &mut super::ManipulabApp, ui: &mut egui::Ui) {
                 ui.end_row();
             }
         });
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label("workspace grid");
-            for (n, axis) in setup.grid.iter_mut().zip(["n1 ", "n2 ", "n3 "]) {
-                ui.add(egui::DragValue::new(n).range(1..=41).prefix(axis));
+            let kind = app.derived.shown().kind();
+            let task = kind.task();
+            if setup.grid.len() < task.len() {
+                setup.grid.resize(task.len(), 1);
+            }
+            for (n, t) in setup.grid.iter_mut().zip(task.iter()) {
+                let r = ui.add(
+                    egui::DragValue::new(n)
+                        .range(1..=41)
+                        .prefix(format!("{} ", t.name)),
+                );
+                crate::app::a11y::name(ui.ctx(), &r, &format!("grid count along {}", t.name), None);
             }
         });
     });
     // The job (whose design carries a file's whole text) is made only
     // when it runs, not in every frame the window shows.
     let cells = setup.vary[0].count.saturating_mul(setup.vary[1].count);
-    let poses = setup.grid.iter().fold(cells, |a, &n| a.saturating_mul(n));
+    let n_task = app.derived.shown().kind().task().len();
+    let poses = setup
+        .grid_for(n_task)
+        .iter()
+        .fold(cells, |a, &n| a.saturating_mul(n));
     ui.horizontal(|ui| {
         if running {
             if ui.button("Cancel").clicked() {
@@ -717,7 +741,7 @@ mod tests {
         let mut setup = AtlasSetup::default();
         setup.vary[0].count = 3;
         setup.vary[1].count = 2;
-        setup.grid = [3, 3, 3];
+        setup.grid = vec![3, 3, 3];
         let s = Settings::default();
         let job = setup.job(&s);
         let direct = job

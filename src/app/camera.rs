@@ -99,6 +99,22 @@ impl OrbitCamera {
         }
     }
 
+    /// Look from azimuth `yaw` and elevation `pitch` (clamped short of the
+    /// poles), now and as the home view.
+    pub fn look_from(&mut self, yaw: f32, pitch: f32) {
+        let pitch = pitch.clamp(-MAX_PITCH, MAX_PITCH);
+        self.yaw = yaw;
+        self.pitch = pitch;
+        self.home.yaw = yaw;
+        self.home.pitch = pitch;
+    }
+
+    /// Looking down on the x–y plane, x to the right and y up (a planar
+    /// mechanism's views).
+    pub fn look_down(&mut self) {
+        self.look_from(-std::f32::consts::FRAC_PI_2, MAX_PITCH);
+    }
+
     /// Back to the home view (double-click).
     pub fn reset(&mut self) {
         self.target = self.home.target;

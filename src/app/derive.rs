@@ -56,6 +56,9 @@ pub(super) struct Derived {
     framed: Option<(Shown, f32)>,
     /// The robot the robot view's camera was last checked for.
     robot_framed: Option<Shown>,
+    /// The robot last shown and whether it is planar (a task of at most
+    /// 2 coordinates).
+    planar: Option<(Shown, bool)>,
     /// The sphere around the robot's drawing at the shown pose.
     robot_bounds: Option<([f32; 3], f32)>,
     /// Take the state's velocity camera as framed on the next refresh (it
@@ -90,6 +93,7 @@ impl Derived {
             velocity: Versioned::default(),
             framed: None,
             robot_framed: None,
+            planar: None,
             robot_bounds: None,
             trust_camera: false,
             figure: Keyed::default(),
@@ -206,6 +210,21 @@ impl Derived {
         // default target, in a view 0.69 and 0.76 m across its half) sit.
         let sits = off + r <= 1.25 * half && r >= 0.35 * half;
         (!sits && r.is_finite() && r > 0.0).then_some((c, r))
+    }
+
+    /// Whether the mechanism shown is planar, when that changed with the
+    /// robot: the views then look down on its plane (or, from a planar
+    /// one, back from their default angles). A first robot that is not
+    /// planar keeps the cameras as they are (a loaded state's).
+    pub(super) fn planar_change(&mut self) -> Option<bool> {
+        let robot = self.shown.robot;
+        if self.planar.is_some_and(|(r, _)| r == robot) {
+            return None;
+        }
+        let planar = self.shown.kind().task().len() <= 2;
+        let before = self.planar.map(|(_, p)| p);
+        self.planar = Some((robot, planar));
+        (before != Some(planar) && (planar || before.is_some())).then_some(planar)
     }
 
     pub(super) fn shown(&self) -> &Settings {

@@ -278,7 +278,11 @@ mod tests {
         let mut s = Settings::default();
         let free = reds(&s);
         // Legs 1 and 2 cross on the z axis (see the interference tests).
-        s.builtin_mut("rpc3").pose = Some([-0.4, -0.6 / (3f64.sqrt() / 2.0), 0.5]);
+        s.builtin_mut("rpc3").pose = Some(crate::pose::Pose::of([
+            -0.4,
+            -0.6 / (3f64.sqrt() / 2.0),
+            0.5,
+        ]));
         assert!(s.interference().is_some());
         assert!(reds(&s) > free, "the interfering pair is drawn red");
         assert_eq!(
@@ -304,10 +308,10 @@ mod tests {
         let (scene, f) = robot_scene(&s);
         assert!(!scene.opaque.is_empty());
         assert_eq!(f.joints, vec![false; 3]);
-        s.builtin_mut("rpc3").pose = Some([0.0, 0.0, 0.9]);
+        s.builtin_mut("rpc3").pose = Some(crate::pose::Pose::of([0.0, 0.0, 0.9]));
         let (_, f) = robot_scene(&s);
         assert!(f.any());
-        s.show_builtin("pu3rpr").pose = Some([0.9, 0.0, 0.0]);
+        s.show_builtin("pu3rpr").pose = Some(crate::pose::Pose::of([0.9, 0.0, 0.0]));
         let (_, f) = robot_scene(&s);
         assert_eq!(f.joints, vec![false, false, false, true]);
     }

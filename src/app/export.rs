@@ -196,25 +196,19 @@ fn index_cells(i: Option<&Indices>) -> String {
 }
 
 /// An index table (indices along z, or a heat-map slice): one row per pose;
-/// `coords` names the three pose columns (with units).
-pub fn index_csv(job: &PlotJob, coords: [&str; 3]) -> String {
+/// `coords` names the pose columns (with units), one per task coordinate.
+pub fn index_csv(job: &PlotJob, coords: &[&str]) -> String {
     let mut o = format!("{},{INDEX_COLUMNS}\n", coords.join(","));
     for (p, c) in job.poses().iter().zip(&job.cells) {
-        let _ = writeln!(
-            o,
-            "{},{},{},{}",
-            csv_num(p[0]),
-            csv_num(p[1]),
-            csv_num(p[2]),
-            index_cells(c.as_ref().ok())
-        );
+        let pose: Vec<String> = p.iter().map(|&v| csv_num(v)).collect();
+        let _ = writeln!(o, "{},{}", pose.join(","), index_cells(c.as_ref().ok()));
     }
     o
 }
 
 /// The same table as JSON: `{"coords": [...], "rows": [{"pose": [...],
 /// "indices": {...} | null}]}`.
-pub fn index_json(job: &PlotJob, coords: [&str; 3]) -> String {
+pub fn index_json(job: &PlotJob, coords: &[&str]) -> String {
     let rows: Vec<_> = job
         .poses()
         .iter()

@@ -14,7 +14,7 @@ pub(crate) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 .iter()
                 .map(|t| format!("{}_{}", ascii_name(t.name.as_str()), t.unit))
                 .collect();
-            let coords: [&str; 3] = [&coords[0], &coords[1], &coords[2]];
+            let coords: Vec<&str> = coords.iter().map(String::as_str).collect();
             let robot = kind.id();
             // What can be saved; the text is only built on a click.
             #[derive(Clone, Copy)]
@@ -81,9 +81,9 @@ pub(crate) fn export_buttons(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                             jobs.along_z.as_ref()
                         }?;
                         let text = if json {
-                            export::index_json(job, coords)
+                            export::index_json(job, &coords)
                         } else {
-                            export::index_csv(job, coords)
+                            export::index_csv(job, &coords)
                         };
                         Some((name, text, mime(json)))
                     }

@@ -9,7 +9,7 @@ use super::ManipulabApp;
 use super::model::Shown;
 
 /// The mechanisms of assets/mechanisms/, bundled: (file name, text).
-pub const EXAMPLES: [(&str, &str); 5] = [
+pub const EXAMPLES: [(&str, &str); 11] = [
     (
         "3rpr.toml",
         include_str!("../../assets/mechanisms/3rpr.toml"),
@@ -29,6 +29,30 @@ pub const EXAMPLES: [(&str, &str); 5] = [
     (
         "pu3rpr.toml",
         include_str!("../../assets/mechanisms/pu3rpr.toml"),
+    ),
+    (
+        "fivebar-pr.toml",
+        include_str!("../../assets/mechanisms/fivebar-pr.toml"),
+    ),
+    (
+        "fivebar-rr.toml",
+        include_str!("../../assets/mechanisms/fivebar-rr.toml"),
+    ),
+    (
+        "delta-4.toml",
+        include_str!("../../assets/mechanisms/delta-4.toml"),
+    ),
+    (
+        "gough-stewart.toml",
+        include_str!("../../assets/mechanisms/gough-stewart.toml"),
+    ),
+    (
+        "hexapod-rus.toml",
+        include_str!("../../assets/mechanisms/hexapod-rus.toml"),
+    ),
+    (
+        "hexapod-mixed.toml",
+        include_str!("../../assets/mechanisms/hexapod-mixed.toml"),
     ),
 ];
 
@@ -354,18 +378,60 @@ mod tests {
         assert_eq!(error_line("m.toml: group: wrong", "m.toml"), None);
     }
 
-    /// A file of 2 (or 4, 6) task coordinates is refused by the app in
-    /// words, never drawn with a wrong pose (its three sliders would index
-    /// past its pose); the command line takes it.
+    /// Every bundled file opens and evaluates, whatever its count of task
+    /// coordinates (2, 3, 4, 6): one pose value per coordinate, readouts
+    /// equal to the core's per-pose entry (the command line's `index`),
+    /// each part's, a velocity view of at most 3 rows (a projection, said
+    /// so, above 3), and plots over coordinates it has.
     #[test]
-    fn a_file_of_other_than_three_coordinates_is_refused_in_words() {
-        let mut s = crate::app::model::Settings::default();
-        let text = include_str!("../../assets/mechanisms/fivebar-pr.toml");
-        let e = s.add_file("fivebar-pr.toml", text).unwrap_err();
-        assert!(
-            e.contains("2 task coordinates: the app shows mechanisms of 3 so far"),
-            "{e}"
-        );
-        assert!(s.files.is_empty());
+    fn every_example_opens_whatever_its_count_of_coordinates() {
+        use crate::indices::PolytopeKind;
+        use crate::mechanism::Measure;
+        for (name, text) in EXAMPLES {
+            let mut s = crate::app::model::Settings::default();
+            s.add_file(name, text).unwrap();
+            let m = s.mechanism().unwrap();
+            let n = m.task().len();
+            assert_eq!(s.pose().len(), n, "{name}");
+            assert_eq!(s.pose_ranges().len(), n, "{name}");
+            let e = s.evaluate();
+            let r = e.readout.as_ref().unwrap_or_else(|e| panic!("{name}: {e}"));
+            let limits = s.limits();
+            let measure = Measure::new(&*m, &limits, PolytopeKind::Sum, None).unwrap();
+            let want = m.indices(&s.pose(), &measure).unwrap();
+            let rel = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+            assert!(rel(r.indices.summary.volume, want.summary.volume), "{name}");
+            assert!(rel(r.indices.summary.mu_min, want.summary.mu_min), "{name}");
+            assert!(rel(r.indices.summary.mu_max, want.summary.mu_max), "{name}");
+            assert_eq!(r.parts.len(), m.parts().len(), "{name}");
+            let v = e.velocity.as_ref().unwrap();
+            assert_eq!(v.rows.len(), n.min(3), "{name}");
+            assert_eq!(v.projection.is_some(), n > 3, "{name}");
+            assert!(v.mixed.volume() > 0.0, "{name}");
+            if n > 3 {
+                // The view's polytope is the projection of the whole's on
+                // its rows: its volume is that part's.
+                let rows = &s.view_parts()[0].1;
+                let part = m
+                    .parts()
+                    .iter()
+                    .position(|p| p.rows[..] == rows[..])
+                    .unwrap();
+                assert!(
+                    rel(v.mixed.volume(), r.parts[part].indices.volume),
+                    "{name}"
+                );
+            }
+            let (along, plane) = crate::app::plot_jobs::axes(&s);
+            assert!(along < n && plane.is_none_or(|[a, b]| a < n && b < n && a != b));
+            let mut jobs = crate::app::plot_jobs::PlotJobs::default();
+            jobs.sync(&s);
+            jobs.finish();
+            let z = jobs.along_z.as_ref().unwrap();
+            assert!(
+                z.cells.iter().any(Result::is_ok),
+                "{name}: no pose along {along} measured"
+            );
+        }
     }
 }

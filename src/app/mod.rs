@@ -588,6 +588,23 @@ impl ManipulabApp {
         if let Some((c, r)) = self.derived.robot_framing(robot) {
             robot.frame(c, r);
         }
+        match self.derived.planar_change() {
+            Some(true) => {
+                robot.look_down();
+                if let Some(v) = self.state.velocity_camera.as_mut() {
+                    v.look_down();
+                }
+            }
+            Some(false) => {
+                let d = OrbitCamera::default();
+                robot.look_from(d.yaw, d.pitch);
+                let v = derive::default_velocity_camera();
+                if let Some(c) = self.state.velocity_camera.as_mut() {
+                    c.look_from(v.yaw, v.pitch);
+                }
+            }
+            None => {}
+        }
     }
 
     /// The settings the views show: the persisted ones, with the plan
@@ -599,7 +616,7 @@ impl ManipulabApp {
             // shows: its own robot, not a change of the settings.
             let st = s.show_builtin(plan::ROBOT);
             if let Some(p) = self.runtime.presenter.playback_pose {
-                st.pose = Some(p);
+                st.pose = Some(crate::pose::Pose::from(p));
             }
         }
         s

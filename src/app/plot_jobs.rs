@@ -6,7 +6,7 @@
 use web_time::{Duration, Instant};
 
 use crate::indices::Indices;
-use crate::polytope::P3;
+use crate::pose::Pose;
 
 use super::model::{Excluded, Settings, ViewToggles};
 
@@ -19,15 +19,18 @@ pub const MAP_SIDE: usize = 41;
 #[derive(Clone, Debug)]
 pub struct PlotJob {
     key: Settings,
-    poses: Vec<P3>,
+    /// The task coordinates it varies.
+    axes: Vec<usize>,
+    poses: Vec<Pose>,
     /// One result per pose, filled in order (or why there is none).
     pub cells: Vec<Result<Indices, Excluded>>,
 }
 
 impl PlotJob {
-    fn new(key: Settings, poses: Vec<P3>) -> Self {
+    fn new(key: Settings, axes: Vec<usize>, poses: Vec<Pose>) -> Self {
         Self {
             key,
+            axes,
             cells: Vec::with_capacity(poses.len()),
             poses,
         }
@@ -45,8 +48,13 @@ impl PlotJob {
         f
     }
 
+    /// The task coordinates it varies (the curve's one, the map's two).
+    pub fn axes(&self) -> &[usize] {
+        &self.axes
+    }
+
     /// The poses.
-    pub fn poses(&self) -> &[P3] {
+    pub fn poses(&self) -> &[Pose] {
         &self.poses
     }
 
@@ -54,7 +62,7 @@ impl PlotJob {
         let mut sampler = self.key.sampler();
         while !self.is_done() {
             self.cells
-                .push(sampler.sample(self.poses[self.cells.len()]));
+                .push(sampler.sample(&self.poses[self.cells.len()]));
             if self.cells.len().is_multiple_of(4) && Instant::now() >= deadline {
                 break;
             }
@@ -73,16 +81,31 @@ fn key(s: &Settings, vary: &[usize]) -> Settings {
     k
 }
 
-/// Index of z in the pose (the plot along z), and of the two other
-/// coordinates (the map's plane): z is the coordinate named `z`, else the
-/// last.
-pub fn axes(s: &Settings) -> (usize, [usize; 2]) {
+/// The plots' task coordinates: the one the index plot runs along, and
+/// the heat map's two (none for a task of one coordinate). The user's
+/// choice ([`ViewToggles::along`], [`ViewToggles::plane`]) where it is
+/// the mechanism's; else along `z` (or the third coordinate, or the last)
+/// and the map over the first two others.
+pub fn axes(s: &Settings) -> (usize, Option<[usize; 2]>) {
     let task: Vec<_> = s.kind().task().iter().map(|t| t.name.clone()).collect();
-    match task.iter().position(|n| *n == "z").unwrap_or(2) {
-        0 => (0, [1, 2]),
-        1 => (1, [0, 2]),
-        _ => (2, [0, 1]),
-    }
+    let n = task.len().max(1);
+    let along = s.display.along.filter(|&k| k < n).unwrap_or_else(|| {
+        task.iter()
+            .position(|t| *t == "z")
+            .unwrap_or_else(|| 2.min(n - 1))
+    });
+    let plane = match s.display.plane {
+        Some([a, b]) if a < n && b < n && a != b => Some([a, b]),
+        _ => match n {
+            1 => None,
+            2 => Some([0, 1]),
+            _ => {
+                let mut others = (0..n).filter(|&k| k != along);
+                others.next().zip(others.next()).map(|(a, b)| [a, b])
+            }
+        },
+    };
+    (along, plane)
 }
 
 /// Both plots' jobs (the app's derived state: restarted when their inputs change).
@@ -101,7 +124,11 @@ impl PlotJobs {
     pub fn sync(&mut self, s: &Settings) {
         let (z, plane) = axes(s);
         let kz = key(s, &[z]);
-        if self.along_z.as_ref().is_none_or(|j| j.key != kz) {
+        if self
+            .along_z
+            .as_ref()
+            .is_none_or(|j| j.key != kz || j.axes != [z])
+        {
             let (lo, hi) = s.pose_ranges()[z].2;
             let poses = (0..Z_SAMPLES)
                 .map(|k| {
@@ -112,10 +139,18 @@ impl PlotJobs {
                     p
                 })
                 .collect();
-            self.along_z = Some(PlotJob::new(kz, poses));
+            self.along_z = Some(PlotJob::new(kz, vec![z], poses));
         }
+        let Some(plane) = plane else {
+            self.map = None;
+            return;
+        };
         let km = key(s, &plane);
-        if self.map.as_ref().is_none_or(|j| j.key != km) {
+        if self
+            .map
+            .as_ref()
+            .is_none_or(|j| j.key != km || j.axes != plane)
+        {
             let r = s.pose_ranges();
             let (ax, ay) = (r[plane[0]].2, r[plane[1]].2);
             let mut poses = Vec::with_capacity(MAP_SIDE * MAP_SIDE);
@@ -131,7 +166,7 @@ impl PlotJobs {
                     poses.push(p);
                 }
             }
-            self.map = Some(PlotJob::new(km, poses));
+            self.map = Some(PlotJob::new(km, plane.to_vec(), poses));
             self.map_revision += 1;
         }
     }

@@ -29,9 +29,26 @@ impl ManipulabApp {
             Ok(r) => serde_json::json!({
                 "m": r.indices.summary.volume,
                 "mu_min": r.indices.summary.mu_min,
+                "mu_max": r.indices.summary.mu_max,
                 "dexterity": r.indices.summary.dexterity,
                 "yoshikawa": r.indices.yoshikawa,
                 "inv_condition": r.indices.inv_condition,
+                // Each part's, by name, as `index --json` gives them.
+                "parts": r
+                    .parts
+                    .iter()
+                    .map(|p| {
+                        (
+                            p.name.to_string(),
+                            serde_json::json!({
+                                "volume": p.indices.volume,
+                                "mu_min": p.indices.mu_min,
+                                "mu_max": p.indices.mu_max,
+                                "dexterity": p.indices.dexterity,
+                            }),
+                        )
+                    })
+                    .collect::<serde_json::Map<_, _>>(),
             }),
             Err(msg) => serde_json::json!({ "error": msg }),
         };

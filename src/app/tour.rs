@@ -351,7 +351,7 @@ mod tests {
         .unwrap();
         let s = &t.steps[0].state.settings;
         assert_eq!(s.robot, Shown::File(0));
-        assert_eq!(s.pose(), [0.5, 0.1, 0.0]);
+        assert_eq!(&s.pose()[..], &[0.5, 0.1, 0.0]);
         assert!(s.mechanism().is_ok());
         let e = parse(r#"{"steps": [{"title": "a", "text": "x", "mechanism": "delta.toml"}]}"#)
             .unwrap_err();
@@ -369,7 +369,7 @@ mod tests {
         .unwrap();
         let mut want = Settings::default();
         Preset::Table3.apply(&mut want);
-        want.builtin_mut("rpc3").pose = Some([0.0, 0.0, 0.5]);
+        want.builtin_mut("rpc3").pose = Some(crate::pose::Pose::of([0.0, 0.0, 0.5]));
         assert_eq!(t.steps[0].state.settings, want);
         assert_eq!(t.steps[1].state, State::default());
     }

@@ -136,15 +136,25 @@ impl ManipulabApp {
         let title = match which {
             View::Robot => {
                 let s = self.derived.shown();
-                let [a, b, c] = s.pose_ranges().map(|r| r.0);
+                let names: Vec<String> = s.pose_ranges().iter().map(|r| r.0.to_string()).collect();
                 let p = s.pose();
                 format!(
-                    "{} at ({a}, {b}, {c}) = {}",
+                    "{} at ({}) = {}",
                     s.kind().title(),
+                    names.join(", "),
                     crate::app::format::coords(&p)
                 )
             }
-            View::Velocity => "Velocity space".to_owned(),
+            View::Velocity => match self
+                .derived
+                .evaluation()
+                .velocity
+                .as_ref()
+                .and_then(|v| v.projection.as_ref())
+            {
+                Some(p) => format!("Velocity space: {p}"),
+                None => "Velocity space".to_owned(),
+            },
         };
         let summary = self.view_summary(which);
         super::a11y::describe(ui.ctx(), &resp, &title, &summary);

@@ -360,7 +360,7 @@ mod tests {
         let mut setup = crate::app::atlas::AtlasSetup::default();
         setup.vary[0].count = 2;
         setup.vary[1].count = 2;
-        setup.grid = [2, 2, 2];
+        setup.grid = vec![2, 2, 2];
         crate::worker::AtlasTask::new(id, setup.job(&Settings::default())).into()
     }
 

@@ -933,7 +933,7 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
   // Mechanism files (issue #24): by ?mechanism=URL, the file picker and a
   // drop; the readouts are the command line's at the same pose; the link
   // carries the file; a missing or broken one is a notice.
-  await test("webgl2: a mechanism file opens by ?mechanism=URL, the file picker and a drop, with the command line's indices; the link carries it", async () => {
+  await test("webgl2: a mechanism file opens by ?mechanism=URL, the file picker and a drop, with the command line's indices (2 and 6 task coordinates too); the link carries it", async () => {
     const page = await openPage(browser, "mechanism", errors);
     // A wait that says where the page stood when it timed out.
     const until = async (what, fn) => {
@@ -973,6 +973,29 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
     await until("the drop", () => window.manipulab_query()?.mechanism?.startsWith("3-PRS"));
     q = await query(page);
     check(q.readout.m > 0 && Number.isFinite(q.readout.dexterity), `3-PRS readout ${JSON.stringify(q.readout)}`);
+    // Any count of task coordinates (issue #37): the five-bar's 2, the
+    // Gough–Stewart's 6; the page's indices, and each part's, are the
+    // command line's at the same pose.
+    for (const [file, title, parts] of [["fivebar-rr.toml", "Five-bar", []], ["gough-stewart.toml", "Gough", ["translation", "rotation"]]]) {
+      await load(page, `${own.base}/?mechanism=mechanisms/${file}`);
+      await until(file, () => window.manipulab_query()?.mechanism?.startsWith(title));
+      await until(`${file}: its readout`, () => window.manipulab_query()?.readout?.m > 0);
+      q = await query(page);
+      if (fs.existsSync(cli)) {
+        const want = JSON.parse(execFileSync(cli, ["index", "--mechanism", `assets/mechanisms/${file}`, `--pose=${q.pose.join(",")}`, "--json"]));
+        const close = (a, b) => Math.abs(a - b) <= 1e-12 * Math.abs(b);
+        check(q.pose.length === want.pose.length, `${file}: the page's pose ${q.pose}, the command line's ${want.pose}`);
+        for (const [k, w] of [["m", want.volume], ["mu_min", want.mu_min], ["mu_max", want.mu_max], ["yoshikawa", want.yoshikawa]]) {
+          check(close(q.readout[k], w), `${file}: ${k}: the page's ${q.readout[k]}, the command line's ${w}`);
+        }
+        for (const part of parts) {
+          for (const k of ["volume", "mu_min", "mu_max"]) {
+            check(close(q.readout.parts?.[part]?.[k], want[part][k]), `${file}: ${part} ${k}: the page's ${q.readout.parts?.[part]?.[k]}, the command line's ${want[part][k]}`);
+          }
+        }
+      }
+      await page.screenshot({ path: path.join(out, `mechanism-${file.replace(".toml", "")}.png`) });
+    }
     for (const [file, want] of [["none.toml", /404/], ["broken.toml", /broken.toml:1:/]]) {
       await load(page, `${own.base}/?mechanism=mechanisms/${file}`);
       await waitFor(page, () => window.manipulab_query()?.notice);

@@ -226,6 +226,40 @@ impl VelocityModel {
         self.task_rows.len()
     }
 
+    /// The model of the projection on task `rows` (a part of the task
+    /// space, sec. 3.3): each group's Jacobian keeps those rows, so its
+    /// zonotopes, their sum and its ellipsoid are the projections of this
+    /// model's (`P · J · box = (P J) · box`). Without inverse Jacobians:
+    /// the consistent polytope's projection is not the slabs of fewer rows.
+    ///
+    /// # Errors
+    /// No rows, a row out of range or repeated.
+    pub fn project(&self, rows: &[usize]) -> Result<Self, InputError> {
+        let d = self.dim();
+        if rows.is_empty() {
+            return Err(InputError::TaskCount(0));
+        }
+        for (k, &r) in rows.iter().enumerate() {
+            if r >= d || rows[..k].contains(&r) {
+                return Err(InputError::Row { row: r, dim: d });
+            }
+        }
+        Ok(Self {
+            task_rows: rows.iter().map(|&r| self.task_rows[r].clone()).collect(),
+            groups: self
+                .groups
+                .iter()
+                .map(|g| ActuatorGroup {
+                    name: g.name.clone(),
+                    kind: g.kind,
+                    jacobian: g.jacobian.select_rows(rows),
+                    inverse: None,
+                    limits: g.limits.clone(),
+                })
+                .collect(),
+        })
+    }
+
     /// Each group's zonotope `Z_g = J_g · box_g`.
     pub fn group_zonotopes(&self) -> Result<Vec<Zonotope>, PolytopeError> {
         self.groups
@@ -362,7 +396,6 @@ impl VelocityModel {
     /// # Errors
     /// A group without an inverse Jacobian, a bad limit or entry, or more
     /// slabs than the n-D code takes.
-    #[cfg(not(target_arch = "wasm32"))]
     pub fn consistent_polytope_n(
         &self,
     ) -> Result<crate::polytope::slabs_nd::SlabPolytopeN, PolytopeError> {
@@ -416,10 +449,6 @@ impl VelocityModel {
         rows: Option<&[usize]>,
     ) -> Result<PolytopeIndices, PolytopeError> {
         match (kind, rows) {
-            // Not in the browser's build (the app there shows mechanisms
-            // of 3 task coordinates; its size has a budget): there the
-            // 3-D code's error names the dimension.
-            #[cfg(not(target_arch = "wasm32"))]
             (PolytopeKind::Sum, rows) if self.dim() > 3 => {
                 let (_, z) = self.sum_polytopes_n()?;
                 let z = match rows {
@@ -431,11 +460,9 @@ impl VelocityModel {
                     None => z.summary(),
                 }
             }
-            #[cfg(not(target_arch = "wasm32"))]
             (PolytopeKind::Consistent, None) if self.dim() > 3 => {
                 self.consistent_polytope_n()?.summary()
             }
-            #[cfg(not(target_arch = "wasm32"))]
             (PolytopeKind::Consistent, Some(rows)) if self.dim() > 3 => {
                 self.consistent_polytope_n()?.project_summary(rows)
             }
@@ -450,7 +477,6 @@ impl VelocityModel {
 
     /// All indices for the chosen polytope.
     pub fn indices(&self, kind: PolytopeKind) -> Result<Indices, PolytopeError> {
-        #[cfg(not(target_arch = "wasm32"))]
         if self.dim() > 3 {
             let (groups, mixed) = self.sum_polytopes_n()?;
             let summary = match kind {
@@ -529,7 +555,6 @@ pub(crate) fn forward3(a: &Matrix3<f64>) -> Result<Matrix3<f64>, f64> {
 
 /// [`forward3`] for a square group of any size n (a task of n ≠ 3
 /// coordinates): `Err(det)` when `|det A| ≤ 1e-9 ∏ |a_r|`.
-#[cfg(not(target_arch = "wasm32"))]
 pub(crate) fn forward_n(a: &DMatrix<f64>) -> Result<DMatrix<f64>, f64> {
     let n = a.nrows();
     let scale: f64 = (0..n).map(|r| a.row(r).norm()).product();

@@ -105,6 +105,14 @@ pub fn three_of(pose: &[f64]) -> Result<[f64; 3], InputError> {
     }
 }
 
+/// Three zeros (the paper's robots' count; a mechanism's own pose comes
+/// from its home or its workspace).
+impl Default for Pose {
+    fn default() -> Self {
+        Self::of([0.0; 3])
+    }
+}
+
 impl Deref for Pose {
     type Target = [f64];
     fn deref(&self) -> &[f64] {

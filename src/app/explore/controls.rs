@@ -272,6 +272,31 @@ pub(crate) fn controls(app: &mut ManipulabApp, ui: &mut egui::Ui) {
 
     ui.separator();
     ui.heading("Velocity view");
+    // More than 3 task coordinates: the view is a projection, on a part.
+    if s.kind().task().len() > 3 {
+        let parts = s.view_parts();
+        let k = if s.display.projection < parts.len() {
+            s.display.projection
+        } else {
+            0
+        };
+        let mut chosen = k;
+        ui.horizontal(|ui| {
+            ui.label("projected on");
+            let now = parts.get(k).map_or("", |p| p.0.as_str());
+            let r = egui::ComboBox::from_id_salt("view-projection")
+                .selected_text(now)
+                .show_ui(ui, |ui| {
+                    for (j, (name, _)) in parts.iter().enumerate() {
+                        ui.selectable_value(&mut chosen, j, name);
+                    }
+                })
+                .response;
+            crate::app::a11y::name(ui.ctx(), &r, "the velocity view's part", Some(now));
+            r.on_hover_text("the task has more than 3 coordinates: the view shows the polytopes' projection on one part of it (the readouts above are of the whole and of each part)");
+        });
+        s.display.projection = chosen;
+    }
     let d = &mut s.display;
     ui.checkbox(&mut d.groups, "actuator groups' zonotopes");
     ui.checkbox(&mut d.mixed, "mixed polytope (Minkowski sum)");

@@ -41,7 +41,12 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
         },
         |r| r.indices.group_volumes.len(),
     );
-    ui.horizontal(|ui| {
+    let s = app.derived.shown().clone();
+    let (zi, plane) = crate::app::plot_jobs::axes(&s);
+    let ranges = s.pose_ranges();
+    // One row (wrapped where the window is narrow): the index, the
+    // coordinates, the progress.
+    ui.horizontal_wrapped(|ui| {
         egui::ComboBox::from_label("plotted")
             .selected_text(index.label_for(groups))
             .show_ui(ui, |ui| {
@@ -53,6 +58,7 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                     );
                 }
             });
+        coordinate_pickers(app, ui, &ranges, zi, plane);
         for (name, job) in [
             ("along z", &app.derived.jobs().along_z),
             ("map", &app.derived.jobs().map),
@@ -68,9 +74,6 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             }
         }
     });
-    let s = app.derived.shown().clone();
-    let (zi, plane) = crate::app::plot_jobs::axes(&s);
-    let ranges = s.pose_ranges();
     // Side by side, or stacked (a narrow window), each as tall as fits.
     let stacked = app.plots_stack();
     let (w, h) = if stacked {
@@ -97,16 +100,20 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                             .collect()
                     })
                     .unwrap_or_default();
-                let others: Vec<String> = (0..3)
+                let others: Vec<String> = (0..ranges.len())
                     .filter(|&k| k != zi)
                     .map(|k| format!("{} = {}", ranges[k].0, num(s.pose()[k])))
                     .collect();
-                ui.label(format!(
-                    "{} along {} at {}",
-                    index.label_for(groups),
-                    ranges[zi].0,
-                    others.join(", ")
-                ));
+                ui.label(if others.is_empty() {
+                    format!("{} along {}", index.label_for(groups), ranges[zi].0)
+                } else {
+                    format!(
+                        "{} along {} at {}",
+                        index.label_for(groups),
+                        ranges[zi].0,
+                        others.join(", ")
+                    )
+                });
                 let summary = crate::app::a11y::curve_summary(
                     ranges[zi].0.as_str(),
                     index.label_for(groups),
@@ -139,6 +146,10 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 );
             },
         );
+        let Some(plane) = plane else {
+            ui.label("No heat map: the task has one coordinate.");
+            return;
+        };
         ui.allocate_ui_with_layout(
             egui::vec2(w, h),
             egui::Layout::top_down(egui::Align::LEFT),
@@ -152,12 +163,20 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 }
                 let range = app.derived.map_texture.get().map(|h| h.range);
                 let (ax, ay) = (ranges[plane[0]].clone(), ranges[plane[1]].clone());
+                // The coordinates the map holds at the pose.
+                let held: Vec<String> = (0..ranges.len())
+                    .filter(|k| !plane.contains(k))
+                    .map(|k| format!("{} = {}", ranges[k].0, num(s.pose()[k])))
+                    .collect();
+                let at = if held.is_empty() {
+                    format!(" over {} and {}", ranges[plane[0]].0, ranges[plane[1]].0)
+                } else {
+                    format!(" at {}", held.join(", "))
+                };
                 let title = match range {
                     Some((lo, hi)) if lo.is_finite() => format!(
-                        "{} at {} = {}: {} … {}{}",
+                        "{}{at}: {} … {}{}",
                         index.label_for(groups),
-                        ranges[zi].0,
-                        num(s.pose()[zi]),
                         num(lo),
                         num(hi),
                         if crate::app::color::log_scale(lo, hi) {
@@ -243,4 +262,79 @@ pub(crate) fn plots(app: &mut ManipulabApp, ui: &mut egui::Ui) {
             },
         );
     });
+}
+
+/// The plots' coordinates, where the task has more than one: which the
+/// index runs along, and which two the heat map spans (the others held at
+/// the pose).
+fn coordinate_pickers(
+    app: &mut ManipulabApp,
+    ui: &mut egui::Ui,
+    ranges: &[(crate::name::Name, crate::name::Name, (f64, f64))],
+    along: usize,
+    plane: Option<[usize; 2]>,
+) {
+    let n = ranges.len();
+    if n < 2 {
+        return;
+    }
+    let name = |k: usize| ranges[k].0.to_string();
+    {
+        let mut a = along;
+        let r = egui::ComboBox::from_id_salt("plot-along")
+            .width(48.0)
+            .selected_text(name(a))
+            .show_ui(ui, |ui| {
+                for k in 0..n {
+                    ui.selectable_value(&mut a, k, name(k));
+                }
+            })
+            .response;
+        crate::app::a11y::name(
+            ui.ctx(),
+            &r,
+            "the index plot's coordinate",
+            Some(&name(along)),
+        );
+        r.on_hover_text("the coordinate the index plot runs along");
+        ui.label("along;");
+        if a != along {
+            app.state.settings.display.along = Some(a);
+        }
+        if let Some([x, y]) = plane
+            && n > 2
+        {
+            let (mut nx, mut ny) = (x, y);
+            ui.label("map over");
+            for (id, v, other, what) in [
+                (
+                    "plot-map-x",
+                    &mut nx,
+                    y,
+                    "the heat map's horizontal coordinate",
+                ),
+                (
+                    "plot-map-y",
+                    &mut ny,
+                    x,
+                    "the heat map's vertical coordinate",
+                ),
+            ] {
+                let now = name(*v);
+                let r = egui::ComboBox::from_id_salt(id)
+                    .width(48.0)
+                    .selected_text(now.clone())
+                    .show_ui(ui, |ui| {
+                        for k in (0..n).filter(|&k| k != other) {
+                            ui.selectable_value(v, k, name(k));
+                        }
+                    })
+                    .response;
+                crate::app::a11y::name(ui.ctx(), &r, what, Some(&now));
+            }
+            if [nx, ny] != [x, y] {
+                app.state.settings.display.plane = Some([nx, ny]);
+            }
+        }
+    }
 }

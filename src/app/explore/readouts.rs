@@ -138,6 +138,14 @@ pub(crate) fn readouts(app: &mut ManipulabApp, ui: &mut egui::Ui) {
                 format!("⚠ body sizes: {e}; nothing is checked for interference"),
             );
         }
+        None if app
+            .derived
+            .shown()
+            .body_scene()
+            .is_some_and(|sc| !sc.bodies.is_empty() && sc.pairs.is_empty()) =>
+        {
+            ui.label("no pair of its bodies is declared to be checked for interference");
+        }
         None => {
             ui.label("no bodies at this pose (invalid geometry or sizes)");
         }

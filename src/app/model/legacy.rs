@@ -103,7 +103,7 @@ impl From<SettingsWire> for Settings {
                     .insert("actuation".into(), a.to_ascii_lowercase());
             }
             if let Some(p) = w.rpc3_pose {
-                st.pose = Some(p);
+                st.pose = Some(crate::pose::Pose::from(p));
             }
             if let Some(g) = &w.rpc3_geometry {
                 st.params.extend(params_of(&*rpc3, g));
@@ -129,7 +129,7 @@ impl From<SettingsWire> for Settings {
         if let Some(pu) = builtin("pu3rpr").filter(|_| old_pu) {
             let st = s.builtin_mut("pu3rpr");
             if let Some(p) = w.pu_pose {
-                st.pose = Some(p);
+                st.pose = Some(crate::pose::Pose::from(p));
             }
             if let Some(g) = &w.pu_geometry {
                 st.params.extend(params_of(&*pu, g));

@@ -13,6 +13,7 @@ use std::collections::BTreeMap;
 use crate::mechanism::{Builtin, Design, Mechanism};
 use crate::name::Name;
 use crate::polytope::{Boundary, Mesh, P3, PolytopeIndices, SlabPolytope, Zonotope};
+use crate::pose::Pose;
 
 pub use super::file_text::FileText;
 
@@ -121,7 +122,7 @@ pub struct BuiltinState {
     /// The pose, in its task coordinates (its home pose,
     /// [`Mechanism::home`], where none is set).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub pose: Option<P3>,
+    pub pose: Option<Pose>,
     /// Speed limits set by hand, by actuator name.
     pub limits: BTreeMap<String, Limit>,
 }
@@ -179,7 +180,7 @@ pub struct MechanismFile {
     #[serde(skip_serializing_if = "String::is_empty")]
     pub text_id: String,
     /// The pose, in its task coordinates.
-    pub pose: P3,
+    pub pose: Pose,
     /// Its speed limits, one per actuator (its defaults when the count is
     /// not the actuators').
     pub limits: Vec<Limit>,
@@ -234,23 +235,7 @@ fn compiled(
     }
     // The core's cache compiles a text once: other values are its tape
     // at those values (`Described::cached`), not a compile.
-    let m = crate::described::Described::cached(text, name, values).and_then(|m| {
-        use crate::mechanism::Mechanism as _;
-        // The app's views, sliders and plots are those of three task
-        // coordinates so far (#37 item 3); the command line takes 1 to 6.
-        match m.task().len() {
-            3 => Ok(m),
-            n => Err(crate::described::FileError {
-                file: name.to_owned(),
-                line: None,
-                column: None,
-                field: Some("task".to_owned()),
-                message: format!(
-                    "{n} task coordinates: the app shows mechanisms of 3 so far; `manipulab index`, `gmi` and `atlas --mechanism FILE` take 1 to 6"
-                ),
-            }),
-        }
-    });
+    let m = crate::described::Described::cached(text, name, values);
     let mut all = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
     if all.len() >= KEPT {
         drop(all.remove(0));
@@ -277,7 +262,7 @@ impl MechanismFile {
             name: name.to_owned(),
             text,
             text_id: String::new(),
-            pose: std::array::from_fn(|k| 0.5 * (w.min[k] + w.max[k])),
+            pose: Pose::from_fn(w.min.len(), |k| 0.5 * (w.min[k] + w.max[k])),
             limits: m.default_limits(),
             params: Vec::new(),
         })
@@ -396,6 +381,24 @@ pub struct ViewToggles {
     /// A direction pinned by a click on a polytope (an arrow and its
     /// readout), if any.
     pub pinned: Option<super::explore::Pinned>,
+    /// The task coordinate the index plot runs along (its default where
+    /// none is set or it is not the mechanism's: `z`, else the third).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub along: Option<usize>,
+    /// The two task coordinates of the heat map (the first two others
+    /// where none are set or they are not the mechanism's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plane: Option<[usize; 2]>,
+    /// For a task of more than 3 coordinates: which of the mechanism's
+    /// parts of at most 3 rows the velocity view projects on (its first
+    /// where this is not one; the first three rows where it has none).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub projection: usize,
+}
+
+#[allow(clippy::trivially_copy_pass_by_ref)] // serde's signature
+fn is_zero(k: &usize) -> bool {
+    *k == 0
 }
 
 impl Default for ViewToggles {
@@ -408,6 +411,9 @@ impl Default for ViewToggles {
             sweep: false,
             plot_index: PlotIndex::Volume,
             pinned: None,
+            along: None,
+            plane: None,
+            projection: 0,
         }
     }
 }
@@ -509,16 +515,16 @@ impl Preset {
             Self::Table3 => {
                 let b = s.show_builtin("rpc3");
                 b.variants.insert("actuation".into(), "prismatic".into());
-                b.pose = Some([0.0, 0.0, 0.4]);
+                b.pose = Some(Pose::of([0.0, 0.0, 0.4]));
                 for (name, v) in [("ḋ1", 1.0), ("ḋ2", 1.0), ("ḋ3", 0.25)] {
                     b.limits.insert(name.into(), sym(v));
                 }
             }
-            Self::Fig4Low => s.show_builtin("rpc3").pose = Some([0.0, 0.0, 0.4]),
-            Self::Fig4High => s.show_builtin("rpc3").pose = Some([0.0, 0.0, 0.5]),
+            Self::Fig4Low => s.show_builtin("rpc3").pose = Some(Pose::of([0.0, 0.0, 0.4])),
+            Self::Fig4High => s.show_builtin("rpc3").pose = Some(Pose::of([0.0, 0.0, 0.5])),
             Self::Sec83N0 | Self::Sec83N1 => {
                 // x(0) of z = 0.5 + 0.1 t, α = π t / 18, β = 0.
-                s.show_builtin("pu3rpr").pose = Some([0.5, 0.0, 0.0]);
+                s.show_builtin("pu3rpr").pose = Some(Pose::of([0.5, 0.0, 0.0]));
             }
         }
     }
@@ -552,11 +558,11 @@ impl Units {
         units.dedup();
         match units.as_slice() {
             [u] => Self {
-                volume: format!("{u}³/s³"),
+                volume: superscripts(&format!("{u}^{n}/s^{n}", n = m.task().len())),
                 speed: format!("{u}/s"),
             },
             _ => Self {
-                volume: m.volume_unit().replace("^2", "²").replace("^3", "³"),
+                volume: superscripts(m.volume_unit()),
                 speed: format!(
                     "({})",
                     units
@@ -568,6 +574,28 @@ impl Units {
             },
         }
     }
+}
+
+/// A unit's powers as superscripts (`m^2/s^2` → `m²/s²`; `^1` dropped).
+fn superscripts(unit: &str) -> String {
+    const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let mut out = String::with_capacity(unit.len());
+    let mut chars = unit.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '^' && chars.peek().is_some_and(char::is_ascii_digit) {
+            let mut digits = String::new();
+            while let Some(d) = chars.peek().copied().filter(char::is_ascii_digit) {
+                digits.push(d);
+                chars.next();
+            }
+            if digits != "1" {
+                out.extend(digits.bytes().map(|d| SUP[usize::from(d - b'0')]));
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// Readouts at a reachable, non-singular pose.
@@ -642,6 +670,9 @@ pub struct Velocity {
     pub rows: Vec<String>,
     /// The sweep's path on the first group (with two groups or more).
     pub sweep: Option<SweepPath>,
+    /// For a task of more than 3 coordinates, what the view shows: the
+    /// projection of its polytopes on a part's rows, in words.
+    pub projection: Option<String>,
 }
 
 /// The evaluation of one setting.
@@ -713,17 +744,17 @@ impl Settings {
 
     /// The pose of the built-in named `id` (its home pose where none is
     /// set).
-    pub fn pose_of(&self, id: &str) -> P3 {
+    pub fn pose_of(&self, id: &str) -> Pose {
         Shown::builtin_named(id)
             .and_then(Shown::builtin)
-            .map_or([0.0; 3], |b| self.builtin_pose(b))
+            .map_or(Pose::of([0.0; 3]), |b| self.builtin_pose(b))
     }
 
     /// The pose set for built-in `b`, or its home pose.
-    fn builtin_pose(&self, b: &Builtin) -> P3 {
+    fn builtin_pose(&self, b: &Builtin) -> Pose {
         self.builtin_state(b)
             .pose
-            .unwrap_or_else(|| (b.default)().home().p3())
+            .unwrap_or_else(|| (b.default)().home())
     }
 
     /// What the user set that equals a default, dropped: a limit at its
@@ -743,7 +774,7 @@ impl Settings {
                         .find(|a| a.name == *n)
                         .is_none_or(|a| a.limit != *l)
                 });
-                if st.pose == Some(m.home().p3()) {
+                if st.pose == Some(m.home()) {
                     st.pose = None;
                 }
             }
@@ -1166,7 +1197,7 @@ impl Settings {
     /// singular — so a pose both singular and interfering is interfering
     /// here as in the GMI and the atlas (it was out of reach in the plots).
     pub fn sample(&self) -> Result<Indices, Excluded> {
-        self.sampler().sample(self.pose())
+        self.sampler().sample(&self.pose())
     }
 
     /// What samples these settings at many poses (a plot, a map): the
@@ -1234,7 +1265,14 @@ impl Settings {
             ),
             None => (self.model(), self.clearance()),
         };
-        match model.and_then(|m| self.evaluate_inner(&m)) {
+        let evaluated = model.and_then(|m| {
+            if m.dim() > 3 {
+                self.evaluate_high(&m)
+            } else {
+                self.evaluate_inner(&m, true)
+            }
+        });
+        match evaluated {
             Ok((r, v)) => Evaluation {
                 readout: Ok(r),
                 velocity: Some(v),
@@ -1261,22 +1299,91 @@ impl Settings {
         m.report(&self.pose(), &measure).ok()
     }
 
-    fn evaluate_inner(&self, model: &VelocityModel) -> Result<(Readout, Velocity), String> {
+    /// The parts of the mechanism shown that the velocity view can project
+    /// on, for a task of more than 3 coordinates: each part of at most 3
+    /// rows (name, rows), else the first three rows.
+    pub fn view_parts(&self) -> Vec<(String, Vec<usize>)> {
+        let kind = self.kind();
+        let parts: Vec<(String, Vec<usize>)> = kind
+            .parts()
+            .iter()
+            .filter(|p| (1..=3).contains(&p.rows.len()))
+            .map(|p| (p.name.to_string(), p.rows.to_vec()))
+            .collect();
+        if parts.is_empty() {
+            let n = kind.task().len().min(3);
+            return vec![("the first three coordinates".to_owned(), (0..n).collect())];
+        }
+        parts
+    }
+
+    /// A task of more than 3 coordinates: the indices of its n-D polytope
+    /// and of its parts, and the velocity view of its projection on the
+    /// part chosen ([`ViewToggles::projection`]).
+    fn evaluate_high(&self, model: &VelocityModel) -> Result<(Readout, Velocity), String> {
+        let err = |e: crate::polytope::PolytopeError| e.to_string();
+        let indices = model.indices(PolytopeKind::Sum).map_err(err)?;
+        finite(&indices)?;
+        let kind = self.kind();
+        let part_of = |p: &crate::mechanism::Part| {
+            let s = model
+                .part_summary(PolytopeKind::Sum, Some(&p.rows[..]))
+                .ok()?;
+            Some(PartReadout {
+                name: p.name.clone(),
+                rows: row_names(model, &p.rows),
+                unit: superscripts(&p.unit),
+                indices: s,
+            })
+        };
+        let parts = kind.parts().iter().filter_map(part_of).collect();
+        let consistent = if self.display.consistent {
+            model.part_summary(PolytopeKind::Consistent, None).ok()
+        } else {
+            None
+        };
+        let views = self.view_parts();
+        let (name, rows) = views
+            .get(self.display.projection)
+            .or_else(|| views.first())
+            .cloned()
+            .ok_or_else(|| "no part to project the polytopes on".to_owned())?;
+        let projected = model.project(&rows).map_err(|e| e.to_string())?;
+        let (_, mut velocity) = self.evaluate_inner(&projected, false)?;
+        // The consistent polytope's projection on the part: the hull of
+        // its vertices projected (drawn; its readout is the whole's).
+        if self.display.consistent {
+            velocity.consistent = model
+                .consistent_polytope_n()
+                .and_then(|p| p.project_mesh(&rows))
+                .ok();
+        }
+        velocity.projection = Some(format!(
+            "{name} ({}), projected from {}-D",
+            row_names(model, &rows),
+            model.dim()
+        ));
+        Ok((
+            Readout {
+                indices,
+                consistent,
+                parts,
+                units: Units::of(&*kind),
+            },
+            velocity,
+        ))
+    }
+
+    fn evaluate_inner(
+        &self,
+        model: &VelocityModel,
+        with_parts: bool,
+    ) -> Result<(Readout, Velocity), String> {
         let err = |e: crate::polytope::PolytopeError| e.to_string();
         let SumPolytopes { groups, mixed } = model.sum_polytopes().map_err(err)?;
         let boundary = mixed.boundary();
         let indices = model.indices_of(PolytopeKind::Sum, &groups, mixed.summary());
-        for v in [
-            indices.summary.volume,
-            indices.summary.mu_min,
-            indices.summary.mu_max,
-            indices.yoshikawa,
-            indices.inv_condition,
-        ] {
-            if !v.is_finite() {
-                return Err("the indices are not finite at this pose (near a singularity)".into());
-            }
-        }
+        finite(&indices)?;
         let sweep = (groups.len() >= 2).then(|| {
             let a = &groups[0];
             SweepPath {
@@ -1318,6 +1425,7 @@ impl Settings {
         let parts = kind
             .parts()
             .iter()
+            .filter(|_| with_parts)
             .filter_map(|p| {
                 let s = mixed.project(&p.rows[..]).ok()?.summary();
                 let rows: Vec<&str> = p
@@ -1328,7 +1436,7 @@ impl Settings {
                 Some(PartReadout {
                     name: p.name.clone(),
                     rows: rows.join(", "),
-                    unit: p.unit.replace("^2", "²").replace("^3", "³"),
+                    unit: superscripts(&p.unit),
                     indices: s,
                 })
             })
@@ -1344,6 +1452,7 @@ impl Settings {
             rows: model.task_rows.iter().map(|r| r.name.clone()).collect(),
             mixed,
             sweep,
+            projection: None,
         };
         Ok((
             Readout {
@@ -1356,31 +1465,29 @@ impl Settings {
         ))
     }
 
-    /// Pose sliders: (label, unit, range) for the current robot.
-    pub fn pose_ranges(&self) -> [(Name, Name, (f64, f64)); 3] {
-        let kind = self.kind();
-        let task = kind.task();
-        std::array::from_fn(|k| {
-            task.get(k)
-                .map_or((Name::default(), Name::default(), (0.0, 0.0)), |t| {
-                    (t.name.clone(), t.unit.clone(), t.range)
-                })
-        })
+    /// Pose sliders: (label, unit, range) for the current robot, one per
+    /// task coordinate.
+    pub fn pose_ranges(&self) -> Vec<(Name, Name, (f64, f64))> {
+        self.kind()
+            .task()
+            .iter()
+            .map(|t| (t.name.clone(), t.unit.clone(), t.range))
+            .collect()
     }
 
-    /// The current pose.
-    pub fn pose(&self) -> P3 {
+    /// The current pose (one value per task coordinate).
+    pub fn pose(&self) -> Pose {
         match self.robot {
             Shown::Builtin(_) => self
                 .robot
                 .builtin()
-                .map_or([0.0; 3], |b| self.builtin_pose(b)),
-            Shown::File(_) => self.current_file().map_or([0.0; 3], |f| f.pose),
+                .map_or(Pose::of([0.0; 3]), |b| self.builtin_pose(b)),
+            Shown::File(_) => self.current_file().map_or(Pose::of([0.0; 3]), |f| f.pose),
         }
     }
 
     /// Mutable pose of the current robot.
-    pub fn pose_mut(&mut self) -> &mut P3 {
+    pub fn pose_mut(&mut self) -> &mut Pose {
         if let Shown::File(k) = self.robot
             && usize::from(k) < self.files.len()
         {
@@ -1391,8 +1498,32 @@ impl Settings {
             unreachable!("the registry has a first built-in (asserted above)")
         };
         let st = self.builtin_mut(b.id);
-        st.pose.get_or_insert_with(|| (b.default)().home().p3())
+        st.pose.get_or_insert_with(|| (b.default)().home())
     }
+}
+
+/// Not finite indices (near a singularity) as a message.
+fn finite(i: &Indices) -> Result<(), String> {
+    for v in [
+        i.summary.volume,
+        i.summary.mu_min,
+        i.summary.mu_max,
+        i.yoshikawa,
+        i.inv_condition,
+    ] {
+        if !v.is_finite() {
+            return Err("the indices are not finite at this pose (near a singularity)".into());
+        }
+    }
+    Ok(())
+}
+
+/// The names of a model's task `rows`, e.g. `ẋ, ẏ, ż`.
+fn row_names(model: &VelocityModel, rows: &[usize]) -> String {
+    rows.iter()
+        .filter_map(|&r| model.task_rows.get(r).map(|t| t.name.as_str()))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The settings' mechanism at many poses ([`Settings::sampler`]): each
@@ -1432,7 +1563,7 @@ impl Sampler {
     }
 
     /// The indices at `pose`, or why there are none.
-    pub fn sample(&mut self, pose: P3) -> Result<Indices, Excluded> {
+    pub fn sample(&mut self, pose: &[f64]) -> Result<Indices, Excluded> {
         use crate::mechanism::{Evaluated, KinematicsError, Measure, Want};
         let m = self.mechanism.as_deref().ok_or(Excluded::Unreachable)?;
         // Checked once by `Measure::new` in `Self::new`.
@@ -1442,11 +1573,9 @@ impl Sampler {
             rows: m.measured_part().map(|p| &p.rows[..]),
             bodies: self.bodies,
         };
-        match m.evaluate(&mut self.data, &pose, &measure, Want::Indices) {
+        match m.evaluate(&mut self.data, pose, &measure, Want::Indices) {
             Ok(Evaluated::Indices(i)) => Ok(*i),
-            Ok(_) => m
-                .indices(&pose, &measure)
-                .map_err(|_| Excluded::Unreachable),
+            Ok(_) => m.indices(pose, &measure).map_err(|_| Excluded::Unreachable),
             Err(KinematicsError::Interference { .. }) => Err(Excluded::Interference),
             Err(_) => Err(Excluded::Unreachable),
         }
@@ -1469,9 +1598,17 @@ mod tests {
     }
 
     #[test]
+    fn units_take_any_power() {
+        assert_eq!(superscripts("m^3·rad^3/s^6"), "m³·rad³/s⁶");
+        assert_eq!(superscripts("m^2/s^2"), "m²/s²");
+        assert_eq!(superscripts("rad^1/s^12"), "rad/s¹²");
+        assert_eq!(superscripts("m^/s^x"), "m^/s^x");
+    }
+
+    #[test]
     fn unreachable_pose_is_a_message() {
         let mut s = Settings::default();
-        s.builtin_mut("rpc3").pose = Some([0.0, 0.0, 0.9]);
+        s.builtin_mut("rpc3").pose = Some(Pose::of([0.0, 0.0, 0.9]));
         let e = s.evaluate();
         let msg = e.readout.unwrap_err();
         assert!(msg.contains("out of reach"), "{msg}");

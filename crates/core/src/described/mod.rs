@@ -43,7 +43,6 @@ use crate::mechanism::{
     Role, Stroke, TaskCoord, Workspace, check_scene,
 };
 use crate::name::{Name, Shared};
-#[cfg(not(target_arch = "wasm32"))]
 use crate::polytope::nd::ZonotopeN;
 use crate::polytope::{P3, Zonotope};
 use crate::pose::MAX_TASK;
@@ -644,16 +643,11 @@ impl Described {
                             cols[c][..3].copy_from_slice(&[j[(0, k)], j[(1, k)], j[(2, k)]]);
                         }
                     } else {
-                        #[cfg(target_arch = "wasm32")]
-                        return Err(not_in_the_browser(n));
-                        #[cfg(not(target_arch = "wasm32"))]
-                        {
-                            let a = DMatrix::from_fn(n, n, |i, j| r[i][j]);
-                            let j = crate::indices::forward_n(&a).map_err(singular)?;
-                            for (k, c) in grp.members.clone().enumerate() {
-                                for i in 0..n {
-                                    cols[c][i] = j[(i, k)];
-                                }
+                        let a = DMatrix::from_fn(n, n, |i, j| r[i][j]);
+                        let j = crate::indices::forward_n(&a).map_err(singular)?;
+                        for (k, c) in grp.members.clone().enumerate() {
+                            for i in 0..n {
+                                cols[c][i] = j[(i, k)];
                             }
                         }
                     }
@@ -677,19 +671,14 @@ impl Described {
                     .cloned()
                     .unwrap_or(Name::new("actuator"));
                 if n != 3 {
-                    #[cfg(target_arch = "wasm32")]
-                    return Err(not_in_the_browser(n));
-                    #[cfg(not(target_arch = "wasm32"))]
-                    {
-                        let inv = stacked_inverse(rows, &w, n)
-                            .map_err(|det| KinematicsError::Singular { group, det })?;
-                        for (c, (r, w)) in rows.iter().zip(&w).enumerate() {
-                            for i in 0..n {
-                                cols[c][i] = (0..n).map(|j| inv[(i, j)] * (w * r[j])).sum();
-                            }
+                    let inv = stacked_inverse(rows, &w, n)
+                        .map_err(|det| KinematicsError::Singular { group, det })?;
+                    for (c, (r, w)) in rows.iter().zip(&w).enumerate() {
+                        for i in 0..n {
+                            cols[c][i] = (0..n).map(|j| inv[(i, j)] * (w * r[j])).sum();
                         }
-                        return Ok(());
                     }
+                    return Ok(());
                 }
                 let mut ata = Matrix3::<f64>::zeros();
                 for (r, w) in rows.iter().zip(&w) {
@@ -1020,24 +1009,11 @@ impl Described {
     }
 }
 
-/// The browser's build evaluates mechanisms of 3 task coordinates (its
-/// app shows those; its size has a budget): another count is this error
-/// there, in words.
-#[cfg(target_arch = "wasm32")]
-fn not_in_the_browser(n: usize) -> KinematicsError {
-    let _ = n;
-    InputError::Unsupported(
-        "a mechanism of other than 3 task coordinates runs in the command line, not in the browser yet",
-    )
-    .into()
-}
-
 /// `(AᵀWA)⁻¹` of a stacked map of `n` task coordinates (the 3-D code's
 /// test on the matrix scaled to a unit diagonal, `B = D·AᵀWA·D` with
 /// `D = diag(1/√(AᵀWA)_ii)`: singular when `|det B| ≤ 1e-12`, which is
 /// `|det| ≤ 1e-12 ∏ (AᵀWA)_ii` without its overflow); `Err(det B)` when
 /// singular.
-#[cfg(not(target_arch = "wasm32"))]
 fn stacked_inverse(rows: &[[f64; MAX_TASK]], w: &[f64], n: usize) -> Result<DMatrix<f64>, f64> {
     let mut ata = DMatrix::<f64>::zeros(n, n);
     for (r, w) in rows.iter().zip(w) {
@@ -2164,7 +2140,6 @@ impl Kinematics for Described {
         }
         Ok(Zonotope::new(n, center, generators)?)
     }
-    #[cfg(not(target_arch = "wasm32"))]
     fn mixed_high(
         &self,
         data: &mut Buffers,

@@ -880,10 +880,7 @@ impl<'a> Measure<'a> {
 #[allow(clippy::large_enum_variant)]
 enum Measured {
     Zonotope(Zonotope),
-    /// A zonotope of more than 3 dimensions (the n-D code; not in the
-    /// browser's build, whose app shows mechanisms of 3 task coordinates
-    /// and whose size has a budget).
-    #[cfg(not(target_arch = "wasm32"))]
+    /// A zonotope of more than 3 dimensions (the n-D code).
     High(ZonotopeN),
     Slabs(SlabPolytope),
     /// The consistent polytope's projection on a part, measured.
@@ -928,14 +925,6 @@ fn polytope_of<K: Kinematics + ?Sized>(
     m: &Measure<'_>,
 ) -> Result<Measured, KinematicsError> {
     Ok(match m.polytope {
-        #[cfg(target_arch = "wasm32")]
-        PolytopeKind::Sum if pose.len() > 3 => {
-            return Err(InputError::Unsupported(
-                "a mechanism of more than 3 task coordinates runs in the command line, not in the browser yet",
-            )
-            .into());
-        }
-        #[cfg(not(target_arch = "wasm32"))]
         PolytopeKind::Sum if pose.len() > 3 => {
             let z = k.mixed_high(data, solved, pose, m.limits)?;
             match m.rows {
@@ -956,9 +945,7 @@ fn polytope_of<K: Kinematics + ?Sized>(
                 None => z,
             })
         }
-        // Above 3 task coordinates the n-D slabs' indices (native only,
-        // as the n-D zonotope).
-        #[cfg(not(target_arch = "wasm32"))]
+        // Above 3 task coordinates the n-D slabs' indices.
         PolytopeKind::Consistent if pose.len() > 3 => Measured::Projected(
             k.model(data, solved, pose, m.limits)?
                 .part_summary(PolytopeKind::Consistent, m.rows)?,
@@ -1058,8 +1045,6 @@ pub fn evaluate<K: Kinematics + ?Sized>(
             let summary = polytope_of(k, data, &solved, pose, m).and_then(|p| {
                 Ok(match p {
                     Measured::Zonotope(z) => z.summary(),
-                    #[cfg(not(target_arch = "wasm32"))]
-                    #[cfg(not(target_arch = "wasm32"))]
                     Measured::High(z) => z.summary()?,
                     Measured::Slabs(s) => s.summary()?,
                     Measured::Projected(p) => p,
@@ -1099,7 +1084,6 @@ pub fn measure<K: Kinematics + ?Sized>(
 ) -> Result<f64, KinematicsError> {
     Ok(match polytope(k, data, pose, m)? {
         Measured::Zonotope(z) => z.volume(),
-        #[cfg(not(target_arch = "wasm32"))]
         Measured::High(z) => z.volume()?,
         Measured::Slabs(s) => s.volume()?,
         Measured::Projected(p) => p.volume,
@@ -1118,7 +1102,6 @@ pub fn measure_summary<K: Kinematics + ?Sized>(
 ) -> Result<PolytopeIndices, KinematicsError> {
     Ok(match polytope(k, data, pose, m)? {
         Measured::Zonotope(z) => z.summary(),
-        #[cfg(not(target_arch = "wasm32"))]
         Measured::High(z) => z.summary()?,
         Measured::Slabs(s) => s.summary()?,
         Measured::Projected(p) => p,

@@ -421,9 +421,89 @@ fn summary_3d(pts: &[P3]) -> Result<PolytopeIndices, PolytopeError> {
     ))
 }
 
+/// The convex hull of `verts` projected on `rows` (1 to 3 distinct rows)
+/// as a flat-shaded mesh for the views: in 3-D one fan per facet polygon,
+/// in 2-D the polygon in the z = 0 plane, in 1-D its segment on the x
+/// axis. Empty for a flat 3-D set.
+///
+/// # Errors
+/// As [`points_summary`].
+pub(crate) fn points_mesh<const N: usize>(
+    verts: &[[f64; N]],
+    rows: &[usize],
+) -> Result<super::Mesh, PolytopeError> {
+    // The rows' checks are the summary's.
+    points_summary(verts, rows)?;
+    let mut m = super::Mesh::default();
+    let ext = verts.iter().map(full_norm).fold(0.0, f64::max);
+    match rows.len() {
+        1 => {
+            let (lo, hi) = verts
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                    (l.min(p[rows[0]]), h.max(p[rows[0]]))
+                });
+            if lo < hi {
+                m.edges.push([[lo, 0.0, 0.0], [hi, 0.0, 0.0]]);
+            }
+        }
+        2 => {
+            let pts: Vec<[f64; 2]> = verts.iter().map(|p| [p[rows[0]], p[rows[1]]]).collect();
+            let poly: Vec<P3> = hull_2d(&pts, 1e-12 * ext)
+                .into_iter()
+                .map(|q| [q[0], q[1], 0.0])
+                .collect();
+            if poly.len() >= 3 {
+                m.push_polygon(&poly, [0.0, 0.0, 1.0]);
+            }
+        }
+        _ => {
+            let pts: Vec<P3> = verts
+                .iter()
+                .map(|p| [p[rows[0]], p[rows[1]], p[rows[2]]])
+                .collect();
+            if summary_3d(&pts)?.volume > 0.0 {
+                let c = pts
+                    .iter()
+                    .fold([0.0; 3], |s, p| [s[0] + p[0], s[1] + p[1], s[2] + p[2]]);
+                let c = scale(c, 1.0 / pts.len() as f64);
+                let extent = pts.iter().map(|p| norm(sub(*p, c))).fold(0.0, f64::max);
+                for f in facets_3d(&pts, 1e-9 * extent)? {
+                    let poly: Vec<P3> = f.polygon.iter().map(|&i| pts[i]).collect();
+                    m.push_polygon(&poly, f.normal);
+                }
+            }
+        }
+    }
+    Ok(m)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A projected cube's mesh: the hull's facets, its enclosed volume the
+    /// hull's; the square and the segment of fewer rows.
+    #[test]
+    fn a_hulls_mesh_encloses_its_volume() {
+        let mut cube: Vec<[f64; 4]> = Vec::new();
+        for k in 0..16u32 {
+            let b = |i: u32| if k >> i & 1 == 1 { 1.0 } else { -1.0 };
+            cube.push([b(0), 2.0 * b(1), b(2), b(3)]);
+        }
+        let m = points_mesh(&cube, &[0, 1, 3]).unwrap();
+        assert!(
+            (m.enclosed_volume() - 16.0).abs() < 1e-12,
+            "{}",
+            m.enclosed_volume()
+        );
+        assert_eq!(m.triangles.len(), 12);
+        let sq = points_mesh(&cube, &[1, 2]).unwrap();
+        assert!((sq.area() - 8.0).abs() < 1e-12, "{}", sq.area());
+        let seg = points_mesh(&cube, &[2]).unwrap();
+        assert_eq!(seg.edges, vec![[[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]]);
+        assert!(points_mesh(&cube, &[0, 0]).is_err());
+    }
 
     /// A small deterministic generator (xorshift64*), uniform in [−1, 1).
     fn facets_of(pts: &[P3]) -> Vec<Facet3> {

@@ -21,7 +21,7 @@ pub struct Mesh {
 }
 
 impl Mesh {
-    fn push_polygon(&mut self, poly: &[P3], normal: P3) {
+    pub(crate) fn push_polygon(&mut self, poly: &[P3], normal: P3) {
         if poly.len() < 3 {
             return;
         }

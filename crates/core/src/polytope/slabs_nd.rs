@@ -537,6 +537,16 @@ impl SlabPolytopeN {
         super::hull::points_summary(&verts, rows)
     }
 
+    /// The mesh of its projection on task `rows` (1 to 3 rows: a part of
+    /// the task space), the convex hull of its vertices projected, for
+    /// the views.
+    ///
+    /// # Errors
+    /// As [`Self::project_summary`].
+    pub fn project_mesh(&self, rows: &[usize]) -> Result<super::Mesh, PolytopeError> {
+        super::hull::points_mesh(&self.vertices()?, rows)
+    }
+
     /// Its volume (area in 2-D, length in 1-D); 0 when it is empty or flat.
     ///
     /// # Errors
