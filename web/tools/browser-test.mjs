@@ -978,8 +978,7 @@ async function measureLoad(browser, own, bare, mode, want, budget, errors) {
     // command line's at the same pose.
     for (const [file, title, parts] of [["fivebar-rr.toml", "Five-bar", []], ["gough-stewart.toml", "Gough", ["translation", "rotation"]]]) {
       await load(page, `${own.base}/?mechanism=mechanisms/${file}`);
-      await until(file, () => window.manipulab_query()?.mechanism?.startsWith(title));
-      await until(`${file}: its readout`, () => window.manipulab_query()?.readout?.m > 0);
+      await waitFor(page, (t) => window.manipulab_query()?.mechanism?.startsWith(t) && window.manipulab_query()?.readout?.m > 0, title, 30000);
       q = await query(page);
       if (fs.existsSync(cli)) {
         const want = JSON.parse(execFileSync(cli, ["index", "--mechanism", `assets/mechanisms/${file}`, `--pose=${q.pose.join(",")}`, "--json"]));

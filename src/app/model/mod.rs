@@ -277,6 +277,19 @@ impl MechanismFile {
         Ok(compiled(&self.text, &self.name, &values)?)
     }
 
+    /// Its pose where it has one value per task coordinate of its text;
+    /// else (a hand-edited state or link) the middle of its workspace.
+    pub fn fitted_pose(&self) -> Pose {
+        match self.kind() {
+            Some(m) if m.task().len() != self.pose.len() => {
+                use crate::mechanism::Mechanism as _;
+                let w = m.workspace();
+                Pose::from_fn(w.min.len(), |k| 0.5 * (w.min[k] + w.max[k]))
+            }
+            _ => self.pose,
+        }
+    }
+
     /// Its mechanism at the file's defaults.
     pub fn kind(&self) -> Option<crate::described::Described> {
         compiled(&self.text, &self.name, &[]).ok()
@@ -751,10 +764,14 @@ impl Settings {
     }
 
     /// The pose set for built-in `b`, or its home pose.
+    /// One of another count than its task's (a hand-edited state or
+    /// link) is not its pose: the home pose is.
     fn builtin_pose(&self, b: &Builtin) -> Pose {
+        let home = (b.default)().home();
         self.builtin_state(b)
             .pose
-            .unwrap_or_else(|| (b.default)().home())
+            .filter(|p| p.len() == home.len())
+            .unwrap_or(home)
     }
 
     /// What the user set that equals a default, dropped: a limit at its
@@ -880,7 +897,12 @@ impl Settings {
         } else {
             fresh.limits.clone()
         };
-        let pose = f.pose;
+        // The pose kept where the task keeps its count.
+        let pose = if f.pose.len() == fresh.pose.len() {
+            f.pose
+        } else {
+            fresh.pose
+        };
         *f = MechanismFile {
             params,
             limits,
@@ -1482,7 +1504,9 @@ impl Settings {
                 .robot
                 .builtin()
                 .map_or(Pose::of([0.0; 3]), |b| self.builtin_pose(b)),
-            Shown::File(_) => self.current_file().map_or(Pose::of([0.0; 3]), |f| f.pose),
+            Shown::File(_) => self
+                .current_file()
+                .map_or(Pose::of([0.0; 3]), MechanismFile::fitted_pose),
         }
     }
 
@@ -1491,14 +1515,17 @@ impl Settings {
         if let Shown::File(k) = self.robot
             && usize::from(k) < self.files.len()
         {
-            return &mut self.files[usize::from(k)].pose;
+            let f = &mut self.files[usize::from(k)];
+            f.pose = f.fitted_pose();
+            return &mut f.pose;
         }
         const _: () = assert!(!crate::robots::BUILTINS.is_empty());
         let Some(b) = self.robot.builtin().or_else(|| Shown::default().builtin()) else {
             unreachable!("the registry has a first built-in (asserted above)")
         };
+        let home = self.builtin_pose(b);
         let st = self.builtin_mut(b.id);
-        st.pose.get_or_insert_with(|| (b.default)().home())
+        &mut *st.pose.insert(home)
     }
 }
 
@@ -1595,6 +1622,29 @@ mod tests {
         let v = e.velocity.unwrap();
         assert_eq!(v.groups.len(), 2);
         assert!(v.boundary.vertices.iter().all(|x| x.signs.len() == 6));
+    }
+
+    /// A pose of another count than the task's (a hand-edited state or
+    /// link, a file edited to fewer coordinates) is not used: every
+    /// slider and plot indexes a pose of the mechanism's count.
+    #[test]
+    fn a_pose_of_the_wrong_count_is_replaced() {
+        let mut s = Settings::default();
+        s.builtin_mut("rpc3").pose = Some(Pose::of([0.1]));
+        assert_eq!(s.pose().len(), 3);
+        assert_eq!(s.pose_mut().len(), 3);
+        let text = include_str!("../../../assets/mechanisms/gough-stewart.toml");
+        s.add_file("gs.toml", text).unwrap();
+        s.files[0].pose = Pose::of([0.0, 0.0, 0.6]);
+        assert_eq!(s.pose().len(), 6);
+        assert!(s.evaluate().readout.is_ok());
+        s.pose_mut()[5] = 0.01;
+        assert_eq!(s.pose().len(), 6);
+        // An edit to 2 coordinates: the pose follows.
+        let five = include_str!("../../../assets/mechanisms/fivebar-rr.toml");
+        s.edit_file(five).unwrap();
+        assert_eq!(s.pose().len(), 2);
+        assert!(s.evaluate().readout.is_ok());
     }
 
     #[test]
