@@ -378,6 +378,60 @@ mod tests {
         assert_eq!(error_line("m.toml: group: wrong", "m.toml"), None);
     }
 
+    /// A task of one coordinate (a linear axis driven by one slider): its
+    /// measure is a length (the slider's range of speeds times dx/ds),
+    /// its view a segment, its plot along its one coordinate, and no map.
+    #[test]
+    fn a_task_of_one_coordinate_has_a_length_and_no_map() {
+        let text = r#"
+name = "Linear axis"
+id = "axis"
+source = "A test's own: a carriage on a rail"
+description = "A carriage on a rail, driven by a slider geared 2:1."
+
+[[task]]
+name = "x"
+unit = "m"
+kind = "axial"
+range = [-0.5, 0.5]
+
+[[group]]
+name = "slider"
+kind = "prismatic"
+actuator = [
+    { name = "ṡ", joint = "slider", coordinate = "2 * x", speed = 0.5 },
+]
+
+[[draw]]
+sphere = "[x, 0, 0]"
+size = 0.02
+"#;
+        let mut s = crate::app::model::Settings::default();
+        s.add_file("axis.toml", text).unwrap();
+        assert_eq!(s.pose().len(), 1);
+        let e = s.evaluate();
+        let r = e.readout.as_ref().unwrap();
+        // ẋ = ṡ / 2 over ṡ ∈ ±0.5: a segment of length 0.5.
+        assert!((r.indices.summary.volume - 0.5).abs() < 1e-12, "{r:?}");
+        assert!((r.indices.summary.mu_min - 0.25).abs() < 1e-12);
+        let v = e.velocity.as_ref().unwrap();
+        assert_eq!(v.rows.len(), 1);
+        assert_eq!(v.mixed_mesh.edges.len(), 1);
+        assert_eq!(crate::app::plot_jobs::axes(&s), (0, None));
+        let mut jobs = crate::app::plot_jobs::PlotJobs::default();
+        jobs.sync(&s);
+        jobs.finish();
+        assert!(jobs.map.is_none());
+        assert!(
+            jobs.along_z
+                .as_ref()
+                .unwrap()
+                .cells
+                .iter()
+                .all(Result::is_ok)
+        );
+    }
+
     /// Every bundled file opens and evaluates, whatever its count of task
     /// coordinates (2, 3, 4, 6): one pose value per coordinate, readouts
     /// equal to the core's per-pose entry (the command line's `index`),

@@ -570,50 +570,62 @@ impl Described {
     /// are the same in both).
     fn rows(
         &self,
-        d: &mut Vec<D3>,
+        d: &mut Duals,
         slots: &[f64],
         rows: &mut Vec<[f64; MAX_TASK]>,
     ) -> Result<(), KinematicsError> {
-        let n = self.compiled.task.len();
-        if d.len() < slots.len() {
-            d.resize(slots.len(), D3::from_re(0.0));
-        }
         rows.clear();
         rows.resize(self.compiled.actuators.len(), [0.0; MAX_TASK]);
-        for first in (0..n).step_by(3) {
-            for &k in &self.compiled.kin_dual.leaves {
-                d[k as usize] = D3::from_re(slots[k as usize]);
+        // One pass of the width the task needs: up to 3 coordinates in
+        // `D3`, 4 to 6 in `D6` (the values once, where two passes of `D3`
+        // had them twice).
+        if self.compiled.task.len() <= 3 {
+            self.rows_pass(&mut d.d3, slots, rows)
+        } else {
+            self.rows_pass(&mut d.d6, slots, rows)
+        }
+    }
+
+    /// [`Self::rows`] in dual numbers of `N` derivatives (`N` at least the
+    /// task's coordinates).
+    fn rows_pass<const N: usize>(
+        &self,
+        d: &mut Vec<num_dual::DualSVec64<N>>,
+        slots: &[f64],
+        rows: &mut [[f64; MAX_TASK]],
+    ) -> Result<(), KinematicsError> {
+        use num_dual::DualSVec64;
+        let n = self.compiled.task.len();
+        if d.len() < slots.len() {
+            d.resize(slots.len(), DualSVec64::from_re(0.0));
+        }
+        for &k in &self.compiled.kin_dual.leaves {
+            d[k as usize] = DualSVec64::from_re(slots[k as usize]);
+        }
+        for (k, v) in d.iter_mut().take(n).enumerate() {
+            *v = DualSVec64::from_re(slots[k]).derivative(k);
+        }
+        self.compiled
+            .tape
+            .eval_dual_program(&self.compiled.kin_dual, d);
+        for (a, row) in self.compiled.actuators.iter().zip(rows.iter_mut()) {
+            let g = tape::gradient(&d[a.coord as usize]);
+            if !d[a.coord as usize].re.is_finite() {
+                // A coordinate without limits, not evaluated by the
+                // reach: its reason from the values.
+                let mut f = slots.to_vec();
+                self.compiled.tape.eval(&self.compiled.full, &mut f);
+                return Err(self.undefined(&self.compiled.full, &f));
             }
-            for (k, v) in d.iter_mut().take(n).enumerate() {
-                *v = if (first..first + 3).contains(&k) {
-                    D3::from_re(slots[k]).derivative(k - first)
-                } else {
-                    D3::from_re(slots[k])
-                };
+            if !g[..n].iter().all(|v| v.is_finite()) {
+                let o = &self.compiled.origins[a.origin as usize];
+                return Err(KinematicsError::Undefined {
+                    reason: "a derivative without a finite value".to_owned(),
+                    quantity: o.what.clone(),
+                    line: o.line,
+                });
             }
-            self.compiled
-                .tape
-                .eval_dual_program(&self.compiled.kin_dual, d);
-            for (a, row) in self.compiled.actuators.iter().zip(rows.iter_mut()) {
-                let g = tape::gradient(&d[a.coord as usize]);
-                if !d[a.coord as usize].re.is_finite() {
-                    // A coordinate without limits, not evaluated by the
-                    // reach: its reason from the values.
-                    let mut f = slots.to_vec();
-                    self.compiled.tape.eval(&self.compiled.full, &mut f);
-                    return Err(self.undefined(&self.compiled.full, &f));
-                }
-                if !g.iter().all(|v| v.is_finite()) {
-                    let o = &self.compiled.origins[a.origin as usize];
-                    return Err(KinematicsError::Undefined {
-                        reason: "a derivative without a finite value".to_owned(),
-                        quantity: o.what.clone(),
-                        line: o.line,
-                    });
-                }
-                let m = (n - first).min(3);
-                row[first..first + m].copy_from_slice(&g[..m]);
-            }
+            row[..n].copy_from_slice(&g[..n]);
         }
         Ok(())
     }
@@ -1048,7 +1060,7 @@ pub struct Buffers {
     template: Option<Arc<Vec<f64>>>,
     slots: Vec<f64>,
     scratch: Vec<f64>,
-    dual: Vec<D3>,
+    dual: Duals,
     /// The inverse Jacobian's rows and the forward Jacobian's columns at
     /// the pose (one per actuator), kept from pose to pose.
     rows: Vec<[f64; MAX_TASK]>,
@@ -1060,6 +1072,13 @@ pub struct Buffers {
     /// The bodies of the per-pose interference check, unnamed (no
     /// reference count touched per pose), kept from pose to pose.
     bodies: Vec<Body>,
+}
+
+/// The dual numbers of the Jacobian's pass, of the width the task needs.
+#[derive(Default)]
+struct Duals {
+    d3: Vec<D3>,
+    d6: Vec<tape::D6>,
 }
 
 fn unit_of(kind: CoordKind) -> &'static str {

@@ -18,11 +18,16 @@
 
 use std::collections::HashMap;
 
-use nalgebra::{U1, U3};
+use nalgebra::{Const, U1};
 use num_dual::{DualNum, DualSVec64};
 
-/// A value with its gradient over the three pose coordinates.
+/// A value with its gradient over three pose coordinates.
 pub type D3 = DualSVec64<3>;
+
+/// A value with its gradient over six pose coordinates: a task of 4 to 6
+/// coordinates in one pass, where two passes of [`D3`] evaluated every
+/// value twice (the same operations on each derivative, so the same bits).
+pub type D6 = DualSVec64<6>;
 
 /// A one-argument operation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -185,7 +190,7 @@ fn bin_f64(f: Bin, a: f64, b: f64) -> f64 {
     }
 }
 
-fn un_d3(f: Un, a: &D3) -> D3 {
+fn un_d3<const N: usize>(f: Un, a: &DualSVec64<N>) -> DualSVec64<N> {
     match f {
         Un::Neg => -*a,
         Un::Sqrt => a.sqrt(),
@@ -208,7 +213,7 @@ fn un_d3(f: Un, a: &D3) -> D3 {
     }
 }
 
-fn bin_d3(f: Bin, a: &D3, b: &D3) -> D3 {
+fn bin_d3<const N: usize>(f: Bin, a: &DualSVec64<N>, b: &DualSVec64<N>) -> DualSVec64<N> {
     match f {
         Bin::Add => *a + *b,
         Bin::Sub => *a - *b,
@@ -233,7 +238,7 @@ fn bin_d3(f: Bin, a: &D3, b: &D3) -> D3 {
         }
         Bin::Min => {
             if a.re.is_nan() || b.re.is_nan() {
-                D3::from_re(f64::NAN)
+                DualSVec64::from_re(f64::NAN)
             } else if a.re <= b.re {
                 *a
             } else {
@@ -242,7 +247,7 @@ fn bin_d3(f: Bin, a: &D3, b: &D3) -> D3 {
         }
         Bin::Max => {
             if a.re.is_nan() || b.re.is_nan() {
-                D3::from_re(f64::NAN)
+                DualSVec64::from_re(f64::NAN)
             } else if a.re >= b.re {
                 *a
             } else {
@@ -253,9 +258,9 @@ fn bin_d3(f: Bin, a: &D3, b: &D3) -> D3 {
 }
 
 /// The gradient of a dual value.
-pub fn gradient(d: &D3) -> [f64; 3] {
-    let g = d.eps.unwrap_generic(U3, U1);
-    [g[0], g[1], g[2]]
+pub fn gradient<const N: usize>(d: &DualSVec64<N>) -> [f64; N] {
+    let g = d.eps.unwrap_generic(Const::<N>, U1);
+    std::array::from_fn(|k| g[k])
 }
 
 /// `v` to four significant digits (a reason's number, not its last bit).
@@ -522,7 +527,11 @@ impl Tape {
     /// must hold their values (the pose's inputs seeded with the unit
     /// derivatives, at most three at a pass).
     #[inline]
-    pub fn eval_dual_program(&self, program: &DualProgram, slots: &mut [D3]) {
+    pub fn eval_dual_program<const N: usize>(
+        &self,
+        program: &DualProgram,
+        slots: &mut [DualSVec64<N>],
+    ) {
         for &(k, op) in &program.steps {
             let v = match op {
                 DOp::AddC(a, c) => slots[a as usize] + slots[c as usize].re,
@@ -533,7 +542,7 @@ impl Tape {
                 DOp::Op(Op::Un(f, a)) => un_d3(f, &slots[a as usize]),
                 DOp::Op(Op::Bin(f, a, b)) => bin_d3(f, &slots[a as usize], &slots[b as usize]),
                 DOp::Op(Op::PowI(a, n)) => slots[a as usize].powi(n),
-                DOp::Op(Op::Const(b)) => D3::from_re(f64::from_bits(b)),
+                DOp::Op(Op::Const(b)) => DualSVec64::from_re(f64::from_bits(b)),
                 DOp::Op(Op::Input(_) | Op::Param(_)) => slots[k as usize],
             };
             slots[k as usize] = v;
