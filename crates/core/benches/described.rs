@@ -80,6 +80,18 @@ fn gough_stewart(c: &mut Criterion) {
             (s, parts)
         });
     });
+    // The per-pose entry with the parts: one solve, the 6-D polytope's
+    // summary and its projection on each part (`Want::Parts`).
+    g.bench_function("parts", |b| {
+        b.iter(|| {
+            m.evaluate(
+                &mut data,
+                black_box(&pose),
+                &measure,
+                manipulab_core::mechanism::Want::Parts(m.parts()),
+            )
+        });
+    });
     // As `index` has it: one solve for the report (the summary, the
     // velocity model and the bodies), the parts from its model.
     g.bench_function("report_and_parts", |b| {

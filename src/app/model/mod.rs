@@ -1339,6 +1339,30 @@ impl Settings {
         parts
     }
 
+    /// Each part's indices of the sum polytope at `pose`, in the order of
+    /// the mechanism's parts (none where the pose has no polytope).
+    fn parts_at(
+        &self,
+        pose: &[f64],
+    ) -> Vec<Result<PolytopeIndices, crate::polytope::PolytopeError>> {
+        use crate::mechanism::{Data, Evaluated, Measure, Want};
+        let Ok(m) = self.mechanism() else {
+            return Vec::new();
+        };
+        let limits = self.limits();
+        let Ok(measure) = Measure::new(&*m, &limits, PolytopeKind::Sum, None) else {
+            return Vec::new();
+        };
+        let whole = Measure {
+            rows: None,
+            ..measure
+        };
+        match m.evaluate(&mut Data::new(), pose, &whole, Want::Parts(m.parts())) {
+            Ok(Evaluated::Parts(w)) => w.parts,
+            _ => Vec::new(),
+        }
+    }
+
     /// A task of more than 3 coordinates: the indices of its n-D polytope
     /// and of its parts, and the velocity view of its projection on the
     /// part chosen ([`ViewToggles::projection`]).
@@ -1347,18 +1371,23 @@ impl Settings {
         let indices = model.indices(PolytopeKind::Sum).map_err(err)?;
         finite(&indices)?;
         let kind = self.kind();
-        let part_of = |p: &crate::mechanism::Part| {
-            let s = model
-                .part_summary(PolytopeKind::Sum, Some(&p.rows[..]))
-                .ok()?;
+        // Each part's from the core's per-pose entry (`Want::Parts`: the
+        // one polytope projected; `index`'s numbers to the bit).
+        let parts = self.parts_at(&self.pose());
+        let part_of = |(p, s): (&crate::mechanism::Part, &Result<PolytopeIndices, _>)| {
             Some(PartReadout {
                 name: p.name.clone(),
                 rows: row_names(model, &p.rows),
                 unit: superscripts(&p.unit),
-                indices: s,
+                indices: *s.as_ref().ok()?,
             })
         };
-        let parts = kind.parts().iter().filter_map(part_of).collect();
+        let parts = kind
+            .parts()
+            .iter()
+            .zip(&parts)
+            .filter_map(part_of)
+            .collect();
         let consistent = if self.display.consistent {
             model.part_summary(PolytopeKind::Consistent, None).ok()
         } else {

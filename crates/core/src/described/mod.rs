@@ -2436,7 +2436,7 @@ impl Mechanism for Described {
         data: &mut crate::mechanism::Data,
         pose: &[f64],
         m: &Measure<'_>,
-        want: crate::mechanism::Want,
+        want: crate::mechanism::Want<'_>,
     ) -> Result<crate::mechanism::Evaluated, KinematicsError> {
         crate::mechanism::evaluate(self, data.get(), pose, m, want)
     }

@@ -1346,3 +1346,72 @@ fn the_consistent_polytope_in_six_dimensions() {
         assert!(checked > 40, "{name}: {checked}");
     }
 }
+
+/// `Want::Parts` (one solve, the polytope projected on each part) gives
+/// the whole's and each part's indices to the bit as the velocity model's
+/// `part_summary` (what `index` prints), for the sum and the consistent
+/// polytope, in 3 to 6 task coordinates; an unreachable pose is the same
+/// error.
+#[test]
+fn the_parts_entry_is_the_models_to_the_bit() {
+    use crate::mechanism::{Data, Evaluated, Measure, Part, Want};
+    use crate::name::Name;
+    let mut rng = Rng(29);
+    for name in [
+        "gough-stewart.toml",
+        "hexapod-mixed.toml",
+        "delta-4.toml",
+        "3rpr.toml",
+        "pu3rpr.toml",
+    ] {
+        let m = asset(name);
+        let limits = m.default_limits();
+        let n = m.task().len();
+        // The file's own parts, and two of any rows.
+        let mut parts: Vec<Part> = m.parts().to_vec();
+        parts.push(Part {
+            name: Name::new("first two"),
+            rows: vec![0, 1].into(),
+            unit: Name::new("m"),
+        });
+        parts.push(Part {
+            name: Name::new("last"),
+            rows: vec![n - 1].into(),
+            unit: Name::new("m"),
+        });
+        let mut compared = 0;
+        for kind in [PolytopeKind::Sum, PolytopeKind::Consistent] {
+            let Ok(measure) = Measure::new(&m, &limits, kind, None) else {
+                continue;
+            };
+            let measure = Measure {
+                rows: None,
+                ..measure
+            };
+            for _ in 0..20 {
+                let p = rng.pose(m.workspace());
+                let mut data = Data::new();
+                let got = m.evaluate(&mut data, &p, &measure, Want::Parts(&parts));
+                let model = m.velocity_model(&p, &limits);
+                match (got, model) {
+                    (Ok(Evaluated::Parts(w)), Ok(model)) => {
+                        let whole = model.part_summary(kind, None).unwrap();
+                        assert_eq!(w.whole, whole, "{name} {kind:?} {p:?}");
+                        for (q, got) in parts.iter().zip(&w.parts) {
+                            let want = model.part_summary(kind, Some(&q.rows[..]));
+                            assert_eq!(got, &want, "{name} {kind:?} {} {p:?}", q.name);
+                        }
+                        compared += 1;
+                    }
+                    (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                    (a, b) => {
+                        // Reachable with a singular or unbounded polytope:
+                        // the entry says why, the model has one.
+                        assert!(a.is_err() && b.is_ok(), "{name}: {a:?} {b:?}");
+                    }
+                }
+            }
+        }
+        assert!(compared >= 10, "{name}: {compared}");
+    }
+}

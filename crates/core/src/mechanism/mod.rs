@@ -580,7 +580,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
         data: &mut Data,
         pose: &[f64],
         m: &Measure<'_>,
-        want: Want,
+        want: Want<'_>,
     ) -> Result<Evaluated, KinematicsError>;
     /// `m` at `pose` ([`measure`]), in the caller's workspace.
     ///
@@ -596,7 +596,7 @@ pub trait Mechanism: Send + Sync + fmt::Debug {
             Evaluated::Volume(v) => v,
             Evaluated::Summary(s) => s.volume,
             Evaluated::Indices(i) => i.summary.volume,
-            Evaluated::Report(_) => self.summary(data, pose, m)?.volume,
+            Evaluated::Report(_) | Evaluated::Parts(_) => self.summary(data, pose, m)?.volume,
         })
     }
     /// `m`, μ and ζ at `pose` ([`measure`]), in the caller's workspace.
@@ -964,7 +964,7 @@ fn polytope_of<K: Kinematics + ?Sized>(
 
 /// What an evaluation at a pose is asked for, cheapest first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Want {
+pub enum Want<'a> {
     /// `m` alone (the GMI, an atlas cell): no vertices or facets.
     Volume,
     /// `m`, μmin, μmax, ζ (of the measured part, where there is one).
@@ -974,6 +974,20 @@ pub enum Want {
     /// What a report shows ([`Report`]): the velocity model and the
     /// bodies (`index`, the app's readouts).
     Report,
+    /// `m`, μmin, μmax, ζ of the whole polytope and of its projection on
+    /// each of these parts (sec. 3.3), from the one polytope the pose
+    /// has: what `index` reports of a task whose rows mix units, without
+    /// the report's velocity model.
+    Parts(&'a [Part]),
+}
+
+/// The whole polytope's indices at a pose and each part's ([`Want::Parts`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WithParts {
+    /// The whole polytope's (its measure's part aside).
+    pub whole: PolytopeIndices,
+    /// Each part's projection, in the order asked, or why it has none.
+    pub parts: Vec<Result<PolytopeIndices, crate::polytope::PolytopeError>>,
 }
 
 /// What a report of one pose shows, from one solve of the limbs.
@@ -1004,6 +1018,8 @@ pub enum Evaluated {
     Indices(Box<Indices>),
     /// [`Want::Report`].
     Report(Box<Report>),
+    /// [`Want::Parts`].
+    Parts(Box<WithParts>),
 }
 
 /// The one per-pose evaluation of a mechanism's [`Kinematics`]: its limbs
@@ -1017,9 +1033,60 @@ pub fn evaluate<K: Kinematics + ?Sized>(
     data: &mut K::Data,
     pose: &[f64],
     m: &Measure<'_>,
-    want: Want,
+    want: Want<'_>,
 ) -> Result<Evaluated, KinematicsError> {
     match want {
+        Want::Parts(parts) => {
+            // The whole (not the measure's own part), once; each part its
+            // projection.
+            let whole = Measure { rows: None, ..*m };
+            let solved = k.solve(data, pose)?;
+            if let Some(b) = &m.bodies {
+                k.check_bodies(data, &solved, pose, b)?;
+            }
+            let with = match polytope_of(k, data, &solved, pose, &whole)? {
+                Measured::Zonotope(z) => WithParts {
+                    whole: z.summary(),
+                    parts: parts
+                        .iter()
+                        .map(|p| Ok(z.project(&p.rows[..])?.summary()))
+                        .collect(),
+                },
+                Measured::High(z) => WithParts {
+                    whole: z.summary()?,
+                    parts: parts
+                        .iter()
+                        .map(|p| {
+                            let q = z.project(&p.rows[..])?;
+                            match q.to_zonotope() {
+                                Some(low) => Ok(low.summary()),
+                                None => q.summary(),
+                            }
+                        })
+                        .collect(),
+                },
+                Measured::Slabs(s) => WithParts {
+                    whole: s.summary()?,
+                    parts: parts
+                        .iter()
+                        .map(|p| s.project_summary(&p.rows[..]))
+                        .collect(),
+                },
+                // The n-D consistent polytope's, measured through its
+                // model (its vertices' hull per part).
+                Measured::Projected(whole) => {
+                    let model = k.model(data, &solved, pose, m.limits)?;
+                    WithParts {
+                        whole,
+                        parts: parts
+                            .iter()
+                            .map(|p| model.part_summary(m.polytope, Some(&p.rows[..])))
+                            .collect(),
+                    }
+                }
+            };
+            Ok(Evaluated::Parts(Box::new(with)))
+        }
         Want::Volume => measure(k, data, pose, m).map(Evaluated::Volume),
         Want::Summary => measure_summary(k, data, pose, m).map(Evaluated::Summary),
         Want::Indices => {

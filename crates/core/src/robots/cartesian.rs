@@ -276,7 +276,7 @@ impl Mechanism for Cartesian {
         _: &mut crate::mechanism::Data,
         pose: &[f64],
         m: &Measure<'_>,
-        want: crate::mechanism::Want,
+        want: crate::mechanism::Want<'_>,
     ) -> Result<crate::mechanism::Evaluated, KinematicsError> {
         // A closed form: its workspace is `()`, nothing to look up.
         crate::mechanism::evaluate(self, &mut (), pose, m, want)
