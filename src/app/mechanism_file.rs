@@ -476,6 +476,17 @@ size = 0.02
                     "{name}"
                 );
             }
+            // Picking a direction: the largest speed along ẋ in the view's
+            // polytope (the part's, above 3), the mixed polytope's support.
+            let pick = crate::app::explore::pick::exit(
+                v,
+                crate::app::explore::pick::PickTarget::Mixed,
+                [1.0, 0.0, 0.0],
+            )
+            .unwrap_or_else(|| panic!("{name}: no exit along the first row"));
+            assert!(
+                pick.speed > 0.0 && pick.speed <= v.mixed.support([1.0, 0.0, 0.0]) * (1.0 + 1e-12)
+            );
             let (along, plane) = crate::app::plot_jobs::axes(&s);
             assert!(along < n && plane.is_none_or(|[a, b]| a < n && b < n && a != b));
             let mut jobs = crate::app::plot_jobs::PlotJobs::default();
