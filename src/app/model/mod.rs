@@ -248,6 +248,11 @@ fn compiled(
     m
 }
 
+/// The middle of a workspace: a file's pose where it has none of its own.
+fn middle(w: &crate::mechanism::Workspace) -> Pose {
+    Pose::from_fn(w.min.len(), |k| 0.5 * (w.min[k] + w.max[k]))
+}
+
 impl MechanismFile {
     /// A file's text, checked: its mechanism, at the middle of its
     /// workspace.
@@ -262,7 +267,7 @@ impl MechanismFile {
             name: name.to_owned(),
             text,
             text_id: String::new(),
-            pose: Pose::from_fn(w.min.len(), |k| 0.5 * (w.min[k] + w.max[k])),
+            pose: middle(&w),
             limits: m.default_limits(),
             params: Vec::new(),
         })
@@ -283,8 +288,7 @@ impl MechanismFile {
         match self.kind() {
             Some(m) if m.task().len() != self.pose.len() => {
                 use crate::mechanism::Mechanism as _;
-                let w = m.workspace();
-                Pose::from_fn(w.min.len(), |k| 0.5 * (w.min[k] + w.max[k]))
+                middle(&m.workspace())
             }
             _ => self.pose,
         }
@@ -1479,14 +1483,9 @@ impl Settings {
             .filter(|_| with_parts)
             .filter_map(|p| {
                 let s = mixed.project(&p.rows[..]).ok()?.summary();
-                let rows: Vec<&str> = p
-                    .rows
-                    .iter()
-                    .filter_map(|&r| model.task_rows.get(r).map(|t| t.name.as_str()))
-                    .collect();
                 Some(PartReadout {
                     name: p.name.clone(),
-                    rows: rows.join(", "),
+                    rows: row_names(model, &p.rows),
                     unit: superscripts(&p.unit),
                     indices: s,
                 })

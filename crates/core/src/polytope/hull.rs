@@ -28,15 +28,7 @@ pub(crate) fn points_summary<const N: usize>(
     verts: &[[f64; N]],
     rows: &[usize],
 ) -> Result<PolytopeIndices, PolytopeError> {
-    if rows.is_empty() || rows.len() > 3 {
-        return Err(InputError::Dimension(rows.len()).into());
-    }
-    if let Some(&row) = rows.iter().find(|&&r| r >= N) {
-        return Err(InputError::Row { row, dim: N }.into());
-    }
-    if (1..rows.len()).any(|i| rows[..i].contains(&rows[i])) {
-        return Err(InputError::Unsupported("a part names a task row twice").into());
-    }
+    check_rows(rows, N)?;
     let ext = verts.iter().map(full_norm).fold(0.0, f64::max);
     let tol = 1e-12 * ext;
     if rows.len() == 1 {
@@ -421,6 +413,20 @@ fn summary_3d(pts: &[P3]) -> Result<PolytopeIndices, PolytopeError> {
     ))
 }
 
+/// 1 to 3 distinct rows of `n`.
+fn check_rows(rows: &[usize], n: usize) -> Result<(), PolytopeError> {
+    if rows.is_empty() || rows.len() > 3 {
+        return Err(InputError::Dimension(rows.len()).into());
+    }
+    if let Some(&row) = rows.iter().find(|&&r| r >= n) {
+        return Err(InputError::Row { row, dim: n }.into());
+    }
+    if (1..rows.len()).any(|i| rows[..i].contains(&rows[i])) {
+        return Err(InputError::Unsupported("a part names a task row twice").into());
+    }
+    Ok(())
+}
+
 /// The convex hull of `verts` projected on `rows` (1 to 3 distinct rows)
 /// as a flat-shaded mesh for the views: in 3-D one fan per facet polygon,
 /// in 2-D the polygon in the z = 0 plane, in 1-D its segment on the x
@@ -432,8 +438,7 @@ pub(crate) fn points_mesh<const N: usize>(
     verts: &[[f64; N]],
     rows: &[usize],
 ) -> Result<super::Mesh, PolytopeError> {
-    // The rows' checks are the summary's.
-    points_summary(verts, rows)?;
+    check_rows(rows, N)?;
     let mut m = super::Mesh::default();
     let ext = verts.iter().map(full_norm).fold(0.0, f64::max);
     match rows.len() {
